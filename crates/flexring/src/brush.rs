@@ -1,0 +1,66 @@
+//! The brush model of the tangential (longitudinal) contact stress, eq. (10).
+//!
+//! Signs follow the crate's [conventions](crate#frames-and-sign-conventions): the slip ratio
+//! `s` has the SAE/ISO sign and τ_x is positive forward, so eq. (10) is used with
+//! `ε_x = −s`.
+
+/// Longitudinal contact stress τ_x at angle `phi`, eq. (10).
+///
+/// ```text
+/// adhesion:  τ_x = (φ_f − φ) k_x ε_x = k_x s (φ − φ_f)     if |k_x s (φ − φ_f)| ≤ μ_s q_z(φ)
+/// sliding:   τ_x = −μ_d q_z(φ) sgn(ε_x) = μ_d q_z(φ) sgn(s)  elsewhere
+/// ```
+///
+/// - `k_x`: bristle stiffness \[N/m\];
+/// - `mu_s`, `mu_d`: static and dynamic friction coefficients \[-\];
+/// - `slip`: slip ratio s \[-\], SAE/ISO sign (ε_x = −s of the paper);
+/// - `phi`, `phi_f`: the angle and the leading-edge angle φ_f = −φ_r \[rad\];
+/// - `q_z`: contact pressure at `phi`, eq. (8) \[N/m\];
+/// - returns τ_x \[N/m\], positive forward.
+///
+/// The rule is applied point by point, as the paper does: from the leading edge the bristle
+/// stress grows linearly until it meets the static-friction parabola `μ_s q_z`, then follows
+/// the dynamic one `μ_d q_z` (Fig. 7). With zero slip the stress is zero.
+#[inline]
+pub fn tangential_stress(
+    k_x: f64,
+    mu_s: f64,
+    mu_d: f64,
+    slip: f64,
+    phi: f64,
+    phi_f: f64,
+    q_z: f64,
+) -> f64 {
+    let adhesion = k_x * slip * (phi - phi_f);
+    if adhesion.abs() <= mu_s * q_z {
+        adhesion
+    } else if slip > 0.0 {
+        mu_d * q_z
+    } else {
+        -mu_d * q_z
+    }
+}
+
+/// The textbook brush-model force for a parabolic pressure with one friction coefficient
+/// (μ_s = μ_d = μ), used to check the discrete model.
+///
+/// ```text
+/// θ = 2 k_x R φ_r² / (3 μ Fz)
+/// Fx = sgn(s) μ Fz (3θσ − 3(θσ)² + (θσ)³)   for θσ ≤ 1 (partial sliding), σ = |s|
+/// Fx = sgn(s) μ Fz                          for θσ > 1 (full sliding)
+/// ```
+///
+/// Symbols: `k_x` \[N/m\], `radius` R \[m\], `phi_r` half-angle \[rad\], `mu` \[-\], `fz` \[N\],
+/// `slip` s \[-\]; returns Fx \[N\]. Source: the brush model with a parabolic pressure,
+/// e.g. H. B. Pacejka, *Tire and Vehicle Dynamics*, 3rd ed., section 3.2 (with the bristle
+/// stiffness per unit angle of eq. (10)).
+pub fn parabolic_brush_force(k_x: f64, radius: f64, phi_r: f64, mu: f64, fz: f64, slip: f64) -> f64 {
+    let theta = 2.0 * k_x * radius * phi_r * phi_r / (3.0 * mu * fz);
+    let ts = theta * slip.abs();
+    let magnitude = if ts <= 1.0 {
+        mu * fz * (3.0 * ts - 3.0 * ts * ts + ts * ts * ts)
+    } else {
+        mu * fz
+    };
+    if slip < 0.0 { -magnitude } else { magnitude }
+}

@@ -1,0 +1,486 @@
+//! Contact loads: the parabolic pressure (eqs. 8-9), its discretisation into concentrated line
+//! loads (eq. 14), the concentrated-force model (eq. 3) and the contact patch extent.
+//!
+//! Frames and signs: see the [crate docs](crate#frames-and-sign-conventions). Loads are
+//! positive along `e_r` (outward) and `e_φ` (towards increasing φ), so the road's normal
+//! push is negative.
+
+use crate::brush::tangential_stress;
+use crate::math::{acos, asin, cos, sin};
+use crate::response::ModalResponse;
+use crate::{Error, Params, Result};
+use alloc::vec;
+use alloc::vec::Vec;
+use core::f64::consts::FRAC_PI_2;
+
+/// How the contact patch half-angle φ_r is set.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum PatchSpec {
+    /// The self-consistent geometric rule of CORRECTIONS.md (the default):
+    /// `φ_r = arccos(1 − δ/R)`, δ the radial deflection at φ = 0 under the normal load of that
+    /// same patch. See [`solve_geometric_patch`].
+    #[default]
+    Geometric,
+    /// A given half-angle φ_r \[rad\], 0 < φ_r < π/2.
+    HalfAngle(f64),
+    /// A given contact length L \[m\] on the road, 0 < L < 2R: `φ_r = arcsin(L / 2R)`.
+    Length(f64),
+}
+
+/// The parabolic contact pressure, eq. (8):
+///
+/// ```text
+/// q_z(φ) = (3/4) Fz / (R φ_r³) · (φ_r² − φ²)     for |φ| ≤ φ_r, else 0
+/// ```
+///
+/// `fz` Fz \[N\], `radius` R \[m\], `phi_r` φ_r \[rad\], `phi` φ \[rad\]; returns q_z \[N/m\]
+/// per unit arc length, pointing up (from the road into the tire). It integrates to Fz:
+/// `∫ q_z R dφ = Fz` (CORRECTIONS.md item 5).
+#[inline]
+pub fn pressure(fz: f64, radius: f64, phi_r: f64, phi: f64) -> f64 {
+    if phi.abs() > phi_r {
+        return 0.0;
+    }
+    0.75 * fz / (radius * phi_r * phi_r * phi_r) * (phi_r * phi_r - phi * phi)
+}
+
+/// The radial load of the normal interaction, eq. (9), in this crate's outward-positive
+/// frame:
+///
+/// ```text
+/// q_w^NI(φ) = −q_z(φ) / cos φ      [N/m]
+/// ```
+///
+/// The paper prints `+q_z/cos φ` as a pressure magnitude; the minus sign says it pushes
+/// inward. Its vertical projection is exactly q_z, so the load integrates to Fz.
+#[inline]
+pub fn radial_normal_load(q_z: f64, cos_phi: f64) -> f64 {
+    -q_z / cos_phi
+}
+
+/// The radial and tangential loads of the tangential interaction, eq. (11), in this crate's
+/// frame (τ_x positive forward, loads along `e_r` and `e_φ`):
+///
+/// ```text
+/// q_w^TI = −τ_x sin φ,   q_v^TI = −τ_x cos φ      [N/m]
+/// ```
+///
+/// The paper's `+τ_x sin φ`, `+τ_x cos φ` count τ_x along the material motion (rearward).
+/// Returns `(q_w^TI, q_v^TI)`.
+#[inline]
+pub fn tangential_loads(tau_x: f64, cos_phi: f64, sin_phi: f64) -> (f64, f64) {
+    (-tau_x * sin_phi, -tau_x * cos_phi)
+}
+
+/// Checks a patch half-angle: finite and in (0, π/2).
+pub fn check_half_angle(phi_r: f64) -> Result<f64> {
+    if !phi_r.is_finite() || phi_r <= 0.0 || phi_r >= FRAC_PI_2 {
+        return Err(Error::InvalidInput {
+            name: "patch_half_angle_rad",
+            value: phi_r,
+            reason: "patch half-angle must be finite, positive and below pi/2",
+        });
+    }
+    Ok(phi_r)
+}
+
+/// The half-angle of a patch of road length `length` \[m\] on a ring of radius `radius` \[m\]:
+/// `φ_r = arcsin(L / 2R)`, the circle cut by the road along a chord of length L.
+pub fn half_angle_from_length(length: f64, radius: f64) -> Result<f64> {
+    if !length.is_finite() || length <= 0.0 || length >= 2.0 * radius {
+        return Err(Error::InvalidInput {
+            name: "patch_length_m",
+            value: length,
+            reason: "contact length must be finite, positive and below the diameter 2R",
+        });
+    }
+    Ok(asin(length / (2.0 * radius)))
+}
+
+/// The road contact length of a half-angle: `L = 2 R sin φ_r` \[m\].
+pub fn contact_length(phi_r: f64, radius: f64) -> f64 {
+    2.0 * radius * sin(phi_r)
+}
+
+/// A set of concentrated line loads `Q_w,i`, `Q_v,i` \[N/m\] at angles `φ_0,i` \[rad\], eq. (14):
+/// the discrete approach of the paper, or a single concentrated force (eq. 3).
+///
+/// Made once with a capacity (the number of load steps N_φ); refilled for each load case
+/// without allocating. Besides the plain list, it keeps the points folded into symmetric
+/// pairs ±φ_k (even and odd parts of the loads), which halves the work of the modal
+/// projection in [`ModalResponse::project`].
+#[derive(Debug, Clone)]
+pub struct Loads {
+    capacity: usize,
+    len: usize,
+    dphi: f64,
+    phi: Vec<f64>,
+    q_w: Vec<f64>,
+    q_v: Vec<f64>,
+    q_z: Vec<f64>,
+    tau: Vec<f64>,
+    cos_phi: Vec<f64>,
+    sin_phi: Vec<f64>,
+    // Folded pairs, padded with zeros to a multiple of 4.
+    pub(crate) pairs: usize,
+    pub(crate) pair_cos: Vec<f64>,
+    pub(crate) pair_sin: Vec<f64>,
+    pub(crate) even_w: Vec<f64>,
+    pub(crate) odd_w: Vec<f64>,
+    pub(crate) even_v: Vec<f64>,
+    pub(crate) odd_v: Vec<f64>,
+}
+
+/// Rounds a pair count up to the SIMD block of the projection kernel.
+pub(crate) fn padded_pairs(steps: usize) -> usize {
+    steps.div_ceil(2).div_ceil(4) * 4
+}
+
+impl Loads {
+    /// Empty loads with room for `steps` load points (N_φ ≥ 1).
+    pub fn new(steps: usize) -> Result<Loads> {
+        if steps == 0 || steps > 1_000_000 {
+            return Err(Error::InvalidInput {
+                name: "load_steps",
+                value: steps as f64,
+                reason: "number of load steps must be between 1 and 1000000",
+            });
+        }
+        let p = padded_pairs(steps);
+        Ok(Loads {
+            capacity: steps,
+            len: 0,
+            dphi: 0.0,
+            phi: vec![0.0; steps],
+            q_w: vec![0.0; steps],
+            q_v: vec![0.0; steps],
+            q_z: vec![0.0; steps],
+            tau: vec![0.0; steps],
+            cos_phi: vec![1.0; steps],
+            sin_phi: vec![0.0; steps],
+            pairs: 0,
+            pair_cos: vec![1.0; p],
+            pair_sin: vec![0.0; p],
+            even_w: vec![0.0; p],
+            odd_w: vec![0.0; p],
+            even_v: vec![0.0; p],
+            odd_v: vec![0.0; p],
+        })
+    }
+
+    /// Capacity (maximum number of load points).
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// Load points `φ_0,i` \[rad\].
+    pub fn phi(&self) -> &[f64] {
+        &self.phi[..self.len]
+    }
+    /// Radial line loads `Q_w,i` \[N/m\], positive outward.
+    pub fn q_w(&self) -> &[f64] {
+        &self.q_w[..self.len]
+    }
+    /// Tangential line loads `Q_v,i` \[N/m\], positive towards increasing φ.
+    pub fn q_v(&self) -> &[f64] {
+        &self.q_v[..self.len]
+    }
+    /// Contact pressure `q_z` at the load points \[N/m\] (eq. 8, after the scaling of
+    /// [`Loads::fill_distributed`]); zero for a concentrated load.
+    pub fn pressure(&self) -> &[f64] {
+        &self.q_z[..self.len]
+    }
+    /// Brush stress τ_x at the load points \[N/m\], positive forward (eq. 10).
+    pub fn tau_x(&self) -> &[f64] {
+        &self.tau[..self.len]
+    }
+    /// Angular step Δφ \[rad\] (0 for a concentrated load).
+    pub fn dphi(&self) -> f64 {
+        self.dphi
+    }
+
+    /// The resultant force of the loads on the ring, `(Fx, Fz)` \[N\] in wheel-fixed x/z:
+    /// `Σ R (Q_w,i e_r + Q_v,i e_φ)`. It returns the applied Fz and the brush Fx (equilibrium).
+    pub fn resultant(&self, radius: f64) -> (f64, f64) {
+        let mut fx = 0.0;
+        let mut fz = 0.0;
+        for i in 0..self.len {
+            let (s, c) = (self.sin_phi[i], self.cos_phi[i]);
+            fx += radius * (-self.q_w[i] * s - self.q_v[i] * c);
+            fz += radius * (-self.q_w[i] * c + self.q_v[i] * s);
+        }
+        (fx, fz)
+    }
+
+    /// The brush force `Fx = Σ τ_x,i R Δφ` \[N\] of the last distributed fill.
+    pub fn brush_force(&self, radius: f64) -> f64 {
+        self.tau[..self.len].iter().sum::<f64>() * radius * self.dphi
+    }
+
+    /// Fills the discrete distributed contact load, eqs. (8)-(14), with `steps` ≤ capacity
+    /// points (the midpoint rule on `[−φ_r, φ_r]`):
+    ///
+    /// ```text
+    /// Δφ = 2φ_r / N_φ,  φ_0,i = −φ_r + (i + ½) Δφ
+    /// q_z,i = q_z(φ_0,i) / (1 + 1/(2N_φ²))                      eq. (8), rescaled
+    /// τ_i   = τ_x(φ_0,i; q_z,i)                                  eq. (10)
+    /// Q_w,i = (−q_z,i / cos φ_0,i − τ_i sin φ_0,i) Δφ             eqs. (9), (11)-(14)
+    /// Q_v,i = (−τ_i cos φ_0,i) Δφ
+    /// ```
+    ///
+    /// Symbols: Fz \[N\], slip s \[-\] (SAE/ISO), φ_r \[rad\], q \[N/m\], Q \[N/m\].
+    /// Departure from the paper: the midpoint values of the parabola sum to
+    /// `Fz (1 + 1/(2N_φ²))`, not Fz; they are rescaled by the inverse so that the discrete
+    /// load is in exact vertical equilibrium (5·10⁻⁵ at N_φ = 100). The brush limit uses the
+    /// same rescaled pressure. `params` must be valid; the inputs are checked.
+    pub fn fill_distributed(
+        &mut self,
+        params: &Params,
+        fz: f64,
+        slip: f64,
+        phi_r: f64,
+        steps: usize,
+    ) -> Result<()> {
+        check_half_angle(phi_r)?;
+        self.check_steps(steps)?;
+        let r = params.radius;
+        let n = steps as f64;
+        let dphi = 2.0 * phi_r / n;
+        let scale = 1.0 / (1.0 + 1.0 / (2.0 * n * n));
+        let amp = 0.75 * fz / (r * phi_r * phi_r * phi_r) * scale;
+        let phi_f = -phi_r;
+        // cos/sin of the midpoints by rotation (error ~ N·eps), two libm calls in all.
+        // φ_0,i = (i + ½ − N/2)·Δφ, exactly antisymmetric about the patch centre.
+        let phi0 = (0.5 - 0.5 * n) * dphi;
+        let (mut c, mut s) = (cos(phi0), sin(phi0));
+        let (cd, sd) = (cos(dphi), sin(dphi));
+        for i in 0..steps {
+            let phi = (i as f64 + 0.5 - 0.5 * n) * dphi;
+            let qz = amp * (phi_r * phi_r - phi * phi);
+            let tau = tangential_stress(params.k_x, params.mu_s, params.mu_d, slip, phi, phi_f, qz);
+            let (qw_ti, qv_ti) = tangential_loads(tau, c, s);
+            self.phi[i] = phi;
+            self.q_z[i] = qz;
+            self.tau[i] = tau;
+            self.cos_phi[i] = c;
+            self.sin_phi[i] = s;
+            self.q_w[i] = (radial_normal_load(qz, c) + qw_ti) * dphi;
+            self.q_v[i] = qv_ti * dphi;
+            let c_next = c * cd - s * sd;
+            s = s * cd + c * sd;
+            c = c_next;
+        }
+        self.len = steps;
+        self.dphi = dphi;
+        self.fold_symmetric();
+        Ok(())
+    }
+
+    /// Fills a single concentrated force at φ = 0 (eq. 3 with φ_0 = 0): the vertical load Fz
+    /// \[N\] and the longitudinal force Fx \[N\] (positive forward) as line loads
+    /// `Q_w = −Fz/R`, `Q_v = −Fx/R` \[N/m\] (CORRECTIONS.md item 5; at φ = 0, `e_r` points down
+    /// and `e_φ` rearward).
+    pub fn fill_concentrated(&mut self, params: &Params, fz: f64, fx: f64) {
+        let r = params.radius;
+        self.phi[0] = 0.0;
+        self.q_w[0] = -fz / r;
+        self.q_v[0] = -fx / r;
+        self.q_z[0] = 0.0;
+        self.tau[0] = 0.0;
+        self.cos_phi[0] = 1.0;
+        self.sin_phi[0] = 0.0;
+        self.len = 1;
+        self.dphi = 0.0;
+        self.fold_symmetric();
+    }
+
+    fn check_steps(&self, steps: usize) -> Result<()> {
+        if steps == 0 || steps > self.capacity {
+            return Err(Error::InvalidInput {
+                name: "load_steps",
+                value: steps as f64,
+                reason: "number of load steps must be at least 1 and within the capacity",
+            });
+        }
+        Ok(())
+    }
+
+    /// Folds the points, which lie symmetrically about φ = 0, into pairs (φ_k ≥ 0; the odd
+    /// middle point at φ = 0 pairs with nothing). Even part `Q(φ_k) + Q(−φ_k)`, odd part
+    /// `Q(φ_k) − Q(−φ_k)`.
+    fn fold_symmetric(&mut self) {
+        let len = self.len;
+        let half = len / 2;
+        let mut k = 0;
+        for lo in 0..half {
+            let hi = len - 1 - lo;
+            self.pair_cos[k] = self.cos_phi[hi];
+            self.pair_sin[k] = self.sin_phi[hi];
+            self.even_w[k] = self.q_w[hi] + self.q_w[lo];
+            self.odd_w[k] = self.q_w[hi] - self.q_w[lo];
+            self.even_v[k] = self.q_v[hi] + self.q_v[lo];
+            self.odd_v[k] = self.q_v[hi] - self.q_v[lo];
+            k += 1;
+        }
+        if len % 2 == 1 {
+            let mid = half;
+            self.pair_cos[k] = self.cos_phi[mid];
+            self.pair_sin[k] = self.sin_phi[mid];
+            self.even_w[k] = self.q_w[mid];
+            self.odd_w[k] = self.q_w[mid];
+            self.even_v[k] = self.q_v[mid];
+            self.odd_v[k] = self.q_v[mid];
+            k += 1;
+        }
+        self.pairs = k;
+        let padded = k.div_ceil(4) * 4;
+        for j in k..padded {
+            self.pair_cos[j] = 1.0;
+            self.pair_sin[j] = 0.0;
+            self.even_w[j] = 0.0;
+            self.odd_w[j] = 0.0;
+            self.even_v[j] = 0.0;
+            self.odd_v[j] = 0.0;
+        }
+    }
+}
+
+/// Outcome of the geometric patch solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GeometricPatch {
+    /// Half-angle φ_r \[rad\].
+    pub phi_r: f64,
+    /// Radial deflection δ = −w(0) under the normal load of that patch \[m\].
+    pub deflection_m: f64,
+    /// Residual `φ_r − arccos(1 − δ/R)` at the returned root \[rad\].
+    pub residual_rad: f64,
+    /// Root-finder iterations.
+    pub iterations: usize,
+}
+
+/// The self-consistent geometric contact patch (CORRECTIONS.md, "Gaps"): the root of
+///
+/// ```text
+/// f(φ_r) = φ_r − arccos(1 − δ(φ_r)/R) = 0,    δ(φ_r) = −w(0) under q_w^NI of that patch
+/// ```
+///
+/// with `R` \[m\], δ \[m\], φ_r \[rad\]. δ uses the normal load only (no slip), so the patch does
+/// not depend on slip, and the same `steps` load steps and modal basis as the solution. The
+/// root is bracketed on `[1e-6, π/2 − 1e-6]` and found with Brent's method to 1e-12 rad.
+///
+/// `loads` and `response` are scratch (they hold the normal load of the root on return).
+pub fn solve_geometric_patch(
+    basis: &crate::modes::ModalBasis,
+    loads: &mut Loads,
+    response: &mut ModalResponse,
+    fz: f64,
+    steps: usize,
+) -> Result<GeometricPatch> {
+    let params = *basis.params();
+    let r = params.radius;
+    let mut f = |phi_r: f64| -> Result<(f64, f64)> {
+        loads.fill_distributed(&params, fz, 0.0, phi_r, steps)?;
+        response.project(basis, loads)?;
+        let delta = -response.at(0.0, 0.0).w;
+        let arg = (1.0 - delta / r).clamp(-1.0, 1.0);
+        Ok((phi_r - acos(arg), delta))
+    };
+    let lo = 1e-6;
+    let hi = FRAC_PI_2 - 1e-6;
+    let (flo, _) = f(lo)?;
+    let (fhi, _) = f(hi)?;
+    if flo >= 0.0 {
+        return Err(Error::PatchNotFound {
+            fz_n: fz,
+            reason: "the load is too small to open a patch of 1e-6 rad",
+        });
+    }
+    if fhi <= 0.0 {
+        return Err(Error::PatchNotFound {
+            fz_n: fz,
+            reason: "the load is too large: the patch would reach pi/2",
+        });
+    }
+    let (root, iterations) = brent(&mut |x| f(x).map(|v| v.0), lo, hi, flo, fhi, 1e-12, 200)?;
+    let (residual, delta) = f(root)?;
+    Ok(GeometricPatch {
+        phi_r: root,
+        deflection_m: delta,
+        residual_rad: residual,
+        iterations,
+    })
+}
+
+/// Brent's root finder on a bracket `[a, b]` with `f(a)·f(b) < 0` (R. P. Brent, *Algorithms
+/// for Minimization without Derivatives*, 1973, ch. 4). Returns the root and the iterations.
+fn brent(
+    f: &mut dyn FnMut(f64) -> Result<f64>,
+    mut a: f64,
+    mut b: f64,
+    mut fa: f64,
+    mut fb: f64,
+    xtol: f64,
+    max_iter: usize,
+) -> Result<(f64, usize)> {
+    let mut c = a;
+    let mut fc = fa;
+    let mut d = b - a;
+    let mut e = d;
+    for iter in 1..=max_iter {
+        if (fb > 0.0) == (fc > 0.0) {
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        let tol = 2.0 * f64::EPSILON * b.abs() + 0.5 * xtol;
+        let m = 0.5 * (c - b);
+        if m.abs() <= tol || fb == 0.0 {
+            return Ok((b, iter));
+        }
+        if e.abs() >= tol && fa.abs() > fb.abs() {
+            let s = fb / fa;
+            let (mut p, mut q);
+            if a == c {
+                p = 2.0 * m * s;
+                q = 1.0 - s;
+            } else {
+                let qa = fa / fc;
+                let r = fb / fc;
+                p = s * (2.0 * m * qa * (qa - r) - (b - a) * (r - 1.0));
+                q = (qa - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if p > 0.0 {
+                q = -q;
+            } else {
+                p = -p;
+            }
+            if 2.0 * p < (3.0 * m * q - (tol * q).abs()).min((e * q).abs()) {
+                e = d;
+                d = p / q;
+            } else {
+                d = m;
+                e = m;
+            }
+        } else {
+            d = m;
+            e = m;
+        }
+        a = b;
+        fa = fb;
+        b += if d.abs() > tol { d } else { tol.copysign(m) };
+        fb = f(b)?;
+    }
+    Err(Error::PatchNotFound {
+        fz_n: f64::NAN,
+        reason: "the root finder did not converge in 200 iterations",
+    })
+}

@@ -1,0 +1,70 @@
+//! The error type of the physics core.
+
+use alloc::string::String;
+
+/// Everything that can go wrong in the physics core. No function of this crate panics on bad
+/// input: it returns one of these, naming the offending key or input, its value and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A tire parameter ([`crate::Params`]) is non-finite or physically impossible.
+    #[error("invalid parameter `{name}` = {value}: {reason}")]
+    InvalidParameter {
+        /// The parameter key, as in TOML files (`k_w`, `p0`, ...).
+        name: &'static str,
+        /// The rejected value, in SI units.
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// A load-case or configuration input (Fz, slip, speed, modes, patch, ...) is invalid.
+    #[error("invalid input `{name}` = {value}: {reason}")]
+    InvalidInput {
+        /// The input's name (`fz_n`, `slip`, `modes`, ...).
+        name: &'static str,
+        /// The rejected value (counts are given as floats).
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// A parameter key that does not exist.
+    #[error("unknown parameter key `{key}` (known keys: {known})")]
+    UnknownKey {
+        /// The key as given.
+        key: String,
+        /// The known keys, comma separated.
+        known: &'static str,
+    },
+    /// A preset name that does not exist.
+    #[error("unknown preset `{name}` (known presets: table2, int1, int2)")]
+    UnknownPreset {
+        /// The name as given.
+        name: String,
+    },
+    /// A caller-provided buffer has the wrong length.
+    #[error("buffer `{name}` has length {got}, expected {expected}")]
+    BufferLength {
+        /// Which buffer.
+        name: &'static str,
+        /// The length the call needs.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// The self-consistent geometric contact patch has no solution.
+    #[error("no self-consistent contact patch for Fz = {fz_n} N: {reason}")]
+    PatchNotFound {
+        /// The vertical load \[N\].
+        fz_n: f64,
+        /// Why the root finder failed.
+        reason: &'static str,
+    },
+    /// A mode's static stiffness is not positive: the ring would buckle.
+    #[error("mode n = {n} has non-positive static stiffness k_n = {k_n} N/m^2: the ring is unstable")]
+    UnstableMode {
+        /// Mode number.
+        n: usize,
+        /// Its stiffness \[N/m²\].
+        k_n: f64,
+    },
+}

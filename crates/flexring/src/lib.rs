@@ -1,0 +1,100 @@
+//! # flexring: the real-time analytical flexible ring tire model
+//!
+//! This crate is the physics core of flexring. It implements the flexible ring tire model
+//! (FRTM) of *"Development and experimental validation of a real-time analytical model for
+//! different intelligent tire concepts"* (the paper; our copy and reading notes live in
+//! `shared/paper/flexible-ring-tire-model.md` and `shared/paper/CORRECTIONS.md`). The tread
+//! band is a thin inextensible ring of radius `R` on a viscoelastic foundation; its steady
+//! rolling response to the contact loads is found by modal expansion in closed form.
+//!
+//! The crate has no I/O. It builds without `std` (`--no-default-features`, using `libm` for
+//! all maths and `alloc` for the buffers made at set-up); the `std` feature (on by default)
+//! adds the FFT evaluator for uniform grids, [`response::GridEvaluator`].
+//!
+//! ## Plan once, run many
+//! 1. [`Params`] holds a tire (Table 1 of the paper, SI units) and is validated on use.
+//! 2. [`Model::new`] builds the modal basis ([`modes::ModalBasis`], eq. 5) for a parameter
+//!    set, a rolling speed and a number of modes, and allocates every buffer it needs.
+//! 3. [`Model::solve`] takes a [`LoadCase`] (Fz, slip, load model, contact patch), builds the
+//!    discrete contact loads (eqs. 8-14), projects them onto the modes and returns a
+//!    [`Summary`]. It does not allocate.
+//! 4. The response ([`response::ModalResponse`]) is then evaluated at any angles into
+//!    buffers the caller provides: w, v and strain (eqs. 4, 15, 16), and the deformed shape.
+//!
+//! The slow, obviously correct triple sum of eq. 15 is kept in [`reference`]; the tests check
+//! the fast path against it.
+//!
+//! ## Frames and sign conventions
+//! These hold everywhere in flexring; other docs link here.
+//!
+//! - **Angle φ** \[rad\] is measured in the wheel-fixed (non-rotating) frame, with φ = 0 at
+//!   the centre of the contact patch. The tire rolls forward; its material moves towards
+//!   increasing φ, so the tread enters the patch at the leading edge `φ_f = -φ_r < 0` and
+//!   leaves it at the trailing edge `φ_r > 0` (the paper's front and rear angles). Rolling
+//!   speed `V` \[m/s\] ≥ 0 and `Ω = V/R` \[rad/s\].
+//! - **Wheel-fixed x/z** \[m\]: origin at the wheel centre, x forward (direction of travel),
+//!   z upward. The undeformed ring point at φ is `R·(−sin φ, −cos φ)`: φ = 0 is the bottom,
+//!   φ < 0 lies ahead of the centre. The outward unit vector is `e_r = (−sin φ, −cos φ)` and
+//!   the unit vector towards increasing φ is `e_φ = (−cos φ, sin φ)` (rearward at the patch).
+//!   The deformed point is `(R + w)·e_r + v·e_φ`.
+//! - **w** \[m\], radial displacement, positive outward: the patch centre has `w < 0`.
+//! - **v** \[m\], tangential displacement, positive towards increasing φ.
+//! - **Loads** `q_w`, `q_v` \[N/m, per unit arc length\] and their discrete line loads
+//!   `Q_w`, `Q_v` \[N/m\] (CORRECTIONS.md item 5) are positive along `e_r` and `e_φ`. The road
+//!   pushes the ring inward, so the normal contact load is negative in this frame.
+//! - **Strain** ε \[-\] is circumferential, positive in tension, at the offset `y` \[m\]
+//!   measured outward from the ring's mid-surface (`y = −h/2` is the inner liner).
+//! - **Slip ratio** `s` \[-\] uses the SAE/ISO sign: traction positive, braking negative.
+//!   **Fx** \[N\] is the road's force on the tire along x: positive forward, so traction gives
+//!   `Fx > 0`. **Fz** \[N\] > 0 is the vertical load.
+//! - **τ_x** \[N/m\] is the brush model's longitudinal stress on the tire, positive forward.
+//!   Eq. (10) of the paper is used with `ε_x = −s`: in adhesion
+//!   `τ_x = (φ_f − φ)·k_x·ε_x = k_x·s·(φ − φ_f)`, in sliding `τ_x = −μ_d q_z sgn(ε_x) =
+//!   μ_d q_z sgn(s)`. So `Fx = ∫ τ_x R dφ` has the sign of `s`.
+//!
+//! ## Known differences from the paper
+//! Each is documented at the item that implements it; in short:
+//!
+//! 1. Eq. (5): the pretension term uses `σ_A = p0 b R + ρA R² Ω²` \[N\] (a force, not a
+//!    stress) and the phase uses `atan2` (CORRECTIONS.md items 1-2).
+//! 2. Mode n = 0 (rigid rotation, normalised by `1/(2π)`) is kept in v (item 3).
+//! 3. Eq. (16): the modal strain factor is `n³ − n`, not `n³` (item 4), and, with w and the
+//!    loads positive *outward* as above, the strain is `ε = −(y/R²)(w + ∂²w/∂φ²)`. This is
+//!    eq. (2) with the sign that makes flattening stretch the inner liner; the paper's
+//!    printed sign corresponds to loads and displacements counted positive inward.
+//! 4. Eq. (11): with τ_x positive forward, the loads on the ring are
+//!    `q_w^TI = −τ_x sin φ` and `q_v^TI = −τ_x cos φ` (the projections of a forward force on
+//!    `e_r` and `e_φ`); eq. (9) enters as `q_w^NI = −q_z / cos φ`.
+//! 5. Eq. (14): the midpoint-rule pressure values are rescaled so that the discrete vertical
+//!    load sums to Fz exactly (the unscaled sum is `Fz·(1 + 1/(2N_φ²))`).
+//! 6. The contact patch, which the paper takes as known, is by default the self-consistent
+//!    geometric rule of CORRECTIONS.md ([`contact::solve_geometric_patch`]).
+//! 7. μ_s, μ_d (all presets) and INT1's k_x are not in the paper: see [`Preset`].
+#![cfg_attr(not(feature = "std"), no_std)]
+#![warn(missing_docs)]
+
+extern crate alloc;
+
+pub mod brush;
+pub mod contact;
+pub mod error;
+mod math;
+pub mod model;
+pub mod modes;
+pub mod params;
+pub mod reference;
+pub mod response;
+
+pub use contact::PatchSpec;
+pub use error::Error;
+pub use model::{LoadCase, LoadModel, Model, ModelConfig, Summary};
+pub use params::{Params, Preset};
+
+/// Result type of this crate.
+pub type Result<T> = core::result::Result<T, Error>;
+
+/// Converts a speed from km/h to m/s.
+#[inline]
+pub fn kmh_to_mps(kmh: f64) -> f64 {
+    kmh / 3.6
+}

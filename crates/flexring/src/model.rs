@@ -1,0 +1,217 @@
+//! The high-level model: a modal basis, its load and response buffers, and the load-case
+//! solve. Plan once with [`Model::new`], then [`Model::solve`] many load cases.
+
+use crate::contact::{
+    self, GeometricPatch, Loads, PatchSpec, check_half_angle, half_angle_from_length,
+};
+use crate::modes::ModalBasis;
+use crate::response::ModalResponse;
+use crate::{Error, Params, Result};
+
+/// How the contact force is applied.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LoadModel {
+    /// The parabolic pressure and brush stress over the patch, in N_φ load steps (eqs. 8-14).
+    #[default]
+    Distributed,
+    /// A single concentrated force at φ = 0 (eqs. 3-4): Fz and the brush Fx of the same
+    /// patch, lumped.
+    Concentrated,
+}
+
+/// Set-up of a [`Model`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelConfig {
+    /// Rolling speed V \[m/s\] ≥ 0.
+    pub speed_mps: f64,
+    /// Highest mode number kept (the paper's "number of modes"; mode 0 is always added).
+    pub modes: usize,
+    /// Number of load steps N_φ of the discrete approach (eq. 14).
+    pub load_steps: usize,
+}
+
+impl Default for ModelConfig {
+    /// At rest, 30 modes, 100 load steps: the paper's section 3 settings.
+    fn default() -> Self {
+        ModelConfig {
+            speed_mps: 0.0,
+            modes: 30,
+            load_steps: 100,
+        }
+    }
+}
+
+/// One load case.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadCase {
+    /// Vertical load Fz \[N\] > 0.
+    pub fz_n: f64,
+    /// Slip ratio s \[-\] in \[−1, 1\], SAE/ISO sign (traction positive).
+    pub slip: f64,
+    /// Distributed or concentrated.
+    pub load: LoadModel,
+    /// How the patch is set.
+    pub patch: PatchSpec,
+}
+
+impl Default for LoadCase {
+    /// 3000 N, free rolling, distributed, geometric patch.
+    fn default() -> Self {
+        LoadCase {
+            fz_n: 3000.0,
+            slip: 0.0,
+            load: LoadModel::Distributed,
+            patch: PatchSpec::Geometric,
+        }
+    }
+}
+
+/// What a solve reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    /// Requested vertical load Fz \[N\].
+    pub fz_n: f64,
+    /// Vertical resultant of the applied loads \[N\] (equals Fz: equilibrium).
+    pub fz_integrated_n: f64,
+    /// Longitudinal force `Fx = ∫ τ_x R dφ` \[N\], positive forward.
+    pub fx_n: f64,
+    /// Slip ratio \[-\].
+    pub slip: f64,
+    /// Patch half-angle φ_r \[rad\].
+    pub patch_half_angle_rad: f64,
+    /// Contact length on the road `2 R sin φ_r` \[m\].
+    pub contact_length_m: f64,
+    /// Rim lowering: radial deflection at the patch centre, `−w(0)` \[m\].
+    pub rim_lowering_m: f64,
+    /// Iterations of the geometric patch solve (0 when the patch was given).
+    pub patch_iterations: usize,
+    /// Highest mode number.
+    pub modes: usize,
+    /// Load steps N_φ (1 for the concentrated model).
+    pub load_steps: usize,
+    /// Rolling speed \[m/s\].
+    pub speed_mps: f64,
+    /// Load model used.
+    pub load: LoadModel,
+}
+
+/// A tire model ready to solve load cases: the modal basis for one parameter set, speed and
+/// number of modes, with every buffer allocated.
+#[derive(Debug, Clone)]
+pub struct Model {
+    basis: ModalBasis,
+    config: ModelConfig,
+    loads: Loads,
+    response: ModalResponse,
+}
+
+impl Model {
+    /// Validates `params` and `config` and builds the modal basis (eq. 5) and buffers.
+    pub fn new(params: &Params, config: ModelConfig) -> Result<Model> {
+        let basis = ModalBasis::new(params, config.speed_mps, config.modes)?;
+        let loads = Loads::new(config.load_steps)?;
+        let response = ModalResponse::new(&basis, config.load_steps);
+        Ok(Model {
+            basis,
+            config,
+            loads,
+            response,
+        })
+    }
+
+    /// The modal basis.
+    pub fn basis(&self) -> &ModalBasis {
+        &self.basis
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        self.basis.params()
+    }
+
+    /// The set-up.
+    pub fn config(&self) -> &ModelConfig {
+        &self.config
+    }
+
+    /// The loads of the last solve.
+    pub fn loads(&self) -> &Loads {
+        &self.loads
+    }
+
+    /// The response of the last solve; evaluate it with
+    /// [`ModalResponse::evaluate`] or a [`crate::response::GridEvaluator`].
+    pub fn response(&self) -> &ModalResponse {
+        &self.response
+    }
+
+    /// The self-consistent geometric patch for a vertical load `fz` \[N\]
+    /// ([`contact::solve_geometric_patch`]). Leaves the model's buffers holding that normal
+    /// load.
+    pub fn geometric_patch(&mut self, fz: f64) -> Result<GeometricPatch> {
+        check_fz(fz)?;
+        contact::solve_geometric_patch(
+            &self.basis,
+            &mut self.loads,
+            &mut self.response,
+            fz,
+            self.config.load_steps,
+        )
+    }
+
+    /// Solves one load case: sets the patch, builds the loads, projects them onto the modes.
+    /// Allocation-free. The response is then in [`Model::response`].
+    pub fn solve(&mut self, case: &LoadCase) -> Result<Summary> {
+        check_fz(case.fz_n)?;
+        if !case.slip.is_finite() || case.slip.abs() > 1.0 {
+            return Err(Error::InvalidInput {
+                name: "slip",
+                value: case.slip,
+                reason: "slip ratio must be finite and within [-1, 1]",
+            });
+        }
+        let (phi_r, iterations) = match case.patch {
+            PatchSpec::Geometric => {
+                let g = self.geometric_patch(case.fz_n)?;
+                (g.phi_r, g.iterations)
+            }
+            PatchSpec::HalfAngle(a) => (check_half_angle(a)?, 0),
+            PatchSpec::Length(l) => (half_angle_from_length(l, self.params().radius)?, 0),
+        };
+        let params = *self.params();
+        let steps = self.config.load_steps;
+        self.loads
+            .fill_distributed(&params, case.fz_n, case.slip, phi_r, steps)?;
+        let fx = self.loads.brush_force(params.radius);
+        if case.load == LoadModel::Concentrated {
+            self.loads.fill_concentrated(&params, case.fz_n, fx);
+        }
+        self.response.project(&self.basis, &self.loads)?;
+        let (_, fz_integrated) = self.loads.resultant(params.radius);
+        Ok(Summary {
+            fz_n: case.fz_n,
+            fz_integrated_n: fz_integrated,
+            fx_n: fx,
+            slip: case.slip,
+            patch_half_angle_rad: phi_r,
+            contact_length_m: contact::contact_length(phi_r, params.radius),
+            rim_lowering_m: -self.response.at(0.0, 0.0).w,
+            patch_iterations: iterations,
+            modes: self.basis.modes(),
+            load_steps: if case.load == LoadModel::Concentrated { 1 } else { steps },
+            speed_mps: self.basis.speed_mps(),
+            load: case.load,
+        })
+    }
+}
+
+fn check_fz(fz: f64) -> Result<()> {
+    if !fz.is_finite() || fz <= 0.0 {
+        return Err(Error::InvalidInput {
+            name: "fz_n",
+            value: fz,
+            reason: "vertical load must be finite and positive",
+        });
+    }
+    Ok(())
+}

@@ -1,0 +1,207 @@
+//! The modal basis of the rolling ring: the per-mode coefficients of eq. (5).
+//!
+//! Built once for a parameter set, a rolling speed and a number of modes (plan once, run
+//! many); then reused for every load case. See the crate docs for
+//! [frames and signs](crate#frames-and-sign-conventions).
+
+use crate::math::{atan2, cos, sin, sqrt};
+use crate::{Error, Params, Result};
+use alloc::vec::Vec;
+use core::f64::consts::PI;
+
+/// Highest mode number accepted by [`ModalBasis::new`]: far above what a smooth contact load
+/// needs (30), and enough for the point-load convergence studies of CORRECTIONS.md (≈ 2000).
+pub const MAX_MODES: usize = 20_000;
+
+/// The coefficients of one mode n, eq. (5) with CORRECTIONS.md items 1-3.
+///
+/// With `Ω = V/R` \[rad/s\], `ρA` \[kg/m\], `EI` \[N m²\], `R` \[m\], `b` \[m\], `p0` \[Pa\],
+/// `k_w, k_v` \[N/m²\] and `c_w, c_v` \[N s/m²\]:
+///
+/// ```text
+/// σ_A  = p0 b R + ρA R² Ω²                                  [N]     (item 1: a force)
+/// k_n  = (EI n²/R⁴ + σ_A/R²)(1 − n²)² − (p0 b/R)(1 − n²)
+///        + k_v + k_w n² − ρA (1 + n²) Ω²                    [N/m²]
+/// m_n  = ρA (1 + n²)                                        [kg/m]
+/// g_n  = −4 ρA n Ω                                          [kg/(m s)]
+/// c_n  = c_v + c_w n²                                       [N s/m²]
+/// M_n  = k_n − (nΩ)² m_n,  G_n = (nΩ) g_n,  C_n = (nΩ) c_n  [N/m²]
+/// A_n1 = 1 / (π √((M_n − G_n)² + C_n²))                     [m²/N]  (n = 0: 1/(2π …), item 3)
+/// A_n2 = n A_n1                                             [m²/N]
+/// nγ_n = atan2(C_n, M_n − G_n)                              [rad]   (item 2: atan2)
+/// ```
+///
+/// The Ω² terms cancel in `M_n − G_n` (CORRECTIONS.md, facts), so without damping the
+/// deformation does not depend on speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModeCoefficients {
+    /// Mode number n \[-\].
+    pub n: usize,
+    /// Generalised stiffness k_n \[N/m²\].
+    pub k_n: f64,
+    /// Generalised mass m_n \[kg/m\].
+    pub m_n: f64,
+    /// Gyroscopic coefficient g_n \[kg/(m s)\].
+    pub g_n: f64,
+    /// Generalised damping c_n \[N s/m²\].
+    pub c_n: f64,
+    /// Dynamic stiffness M_n \[N/m²\].
+    pub big_m_n: f64,
+    /// Gyroscopic term G_n \[N/m²\].
+    pub big_g_n: f64,
+    /// Damping term C_n \[N/m²\].
+    pub big_c_n: f64,
+    /// Modal compliance A_n1 \[m²/N\].
+    pub a_n1: f64,
+    /// Modal compliance A_n2 = n A_n1 \[m²/N\].
+    pub a_n2: f64,
+    /// Phase n γ_n \[rad\].
+    pub n_gamma_n: f64,
+    /// Natural frequency at rest `√(k_n/m_n)/(2π)` with Ω = 0 \[Hz\].
+    pub natural_frequency_hz: f64,
+}
+
+impl ModeCoefficients {
+    /// Eq. (5) for mode `n` at rotation speed `omega` \[rad/s\]. This is the one place eq. (5)
+    /// is implemented. `params` must be valid.
+    pub fn new(params: &Params, omega: f64, n: usize) -> ModeCoefficients {
+        let p = params;
+        let nf = n as f64;
+        let n2 = nf * nf;
+        let r = p.radius;
+        let r2 = r * r;
+        let stiffness = |om: f64| {
+            let sigma_a = p.p0 * p.b * r + p.rho_a * r2 * om * om;
+            let one_minus = 1.0 - n2;
+            (p.ei / (r2 * r2) * n2 + sigma_a / r2) * one_minus * one_minus
+                - p.p0 * p.b / r * one_minus
+                + p.k_v
+                + p.k_w * n2
+                - p.rho_a * (1.0 + n2) * om * om
+        };
+        let k_n = stiffness(omega);
+        let m_n = p.rho_a * (1.0 + n2);
+        let g_n = -4.0 * p.rho_a * nf * omega;
+        let c_n = p.c_v + p.c_w * n2;
+        let n_om = nf * omega;
+        let big_m_n = k_n - n_om * n_om * m_n;
+        let big_g_n = n_om * g_n;
+        let big_c_n = n_om * c_n;
+        let dyn_stiff = big_m_n - big_g_n;
+        let norm = if n == 0 { 2.0 * PI } else { PI };
+        let a_n1 = 1.0 / (norm * sqrt(dyn_stiff * dyn_stiff + big_c_n * big_c_n));
+        let k_rest = stiffness(0.0);
+        ModeCoefficients {
+            n,
+            k_n,
+            m_n,
+            g_n,
+            c_n,
+            big_m_n,
+            big_g_n,
+            big_c_n,
+            a_n1,
+            a_n2: nf * a_n1,
+            n_gamma_n: atan2(big_c_n, dyn_stiff),
+            natural_frequency_hz: sqrt(k_rest.max(0.0) / m_n) / (2.0 * PI),
+        }
+    }
+
+    /// The static stiffness at rest, k_n with Ω = 0 \[N/m²\]; equal to `M_n − G_n` at any
+    /// speed.
+    pub fn static_stiffness(&self) -> f64 {
+        self.big_m_n - self.big_g_n
+    }
+}
+
+/// The modal basis for one parameter set, speed and number of modes: the coefficients of
+/// modes `n = 0..=modes` (eq. 5), stored as arrays for the fast path.
+///
+/// `modes` is the highest mode number kept (the paper's "number of modes"); mode 0, the
+/// rigid rotation of the belt against the rim, is always kept (CORRECTIONS.md item 3).
+#[derive(Debug, Clone)]
+pub struct ModalBasis {
+    params: Params,
+    speed_mps: f64,
+    omega: f64,
+    coeffs: Vec<ModeCoefficients>,
+    /// `A_n1 cos nγ_n`, `A_n1 sin nγ_n`, `A_n2 cos nγ_n`, `A_n2 sin nγ_n` per mode.
+    pub(crate) a1c: Vec<f64>,
+    pub(crate) a1s: Vec<f64>,
+    pub(crate) a2c: Vec<f64>,
+    pub(crate) a2s: Vec<f64>,
+}
+
+impl ModalBasis {
+    /// Builds the basis for `params` (validated here), rolling speed `speed_mps` \[m/s\] ≥ 0 and
+    /// modes `0..=modes` (1 ≤ `modes` ≤ [`MAX_MODES`]).
+    pub fn new(params: &Params, speed_mps: f64, modes: usize) -> Result<ModalBasis> {
+        params.validate()?;
+        if !speed_mps.is_finite() || speed_mps < 0.0 {
+            return Err(Error::InvalidInput {
+                name: "speed_mps",
+                value: speed_mps,
+                reason: "rolling speed must be finite and not negative",
+            });
+        }
+        if modes == 0 || modes > MAX_MODES {
+            return Err(Error::InvalidInput {
+                name: "modes",
+                value: modes as f64,
+                reason: "number of modes must be between 1 and 20000",
+            });
+        }
+        let omega = speed_mps / params.radius;
+        let mut coeffs = Vec::with_capacity(modes + 1);
+        for n in 0..=modes {
+            let c = ModeCoefficients::new(params, omega, n);
+            let k = c.static_stiffness();
+            if k.is_nan() || k <= 0.0 {
+                return Err(Error::UnstableMode { n, k_n: k });
+            }
+            coeffs.push(c);
+        }
+        let trig = |f: fn(f64) -> f64, amp: fn(&ModeCoefficients) -> f64| -> Vec<f64> {
+            coeffs.iter().map(|c| amp(c) * f(c.n_gamma_n)).collect()
+        };
+        let a1c = trig(cos, |c| c.a_n1);
+        let a1s = trig(sin, |c| c.a_n1);
+        let a2c = trig(cos, |c| c.a_n2);
+        let a2s = trig(sin, |c| c.a_n2);
+        Ok(ModalBasis {
+            params: *params,
+            speed_mps,
+            omega,
+            coeffs,
+            a1c,
+            a1s,
+            a2c,
+            a2s,
+        })
+    }
+
+    /// The parameters the basis was built for.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// Rolling speed V \[m/s\].
+    pub fn speed_mps(&self) -> f64 {
+        self.speed_mps
+    }
+
+    /// Rotation speed Ω = V/R \[rad/s\].
+    pub fn omega(&self) -> f64 {
+        self.omega
+    }
+
+    /// Highest mode number kept.
+    pub fn modes(&self) -> usize {
+        self.coeffs.len() - 1
+    }
+
+    /// The coefficients of every mode, `n = 0..=modes`.
+    pub fn coefficients(&self) -> &[ModeCoefficients] {
+        &self.coeffs
+    }
+}

@@ -1,0 +1,271 @@
+//! Tire parameters (Table 1 of the paper) and the built-in presets (Tables 2, 3 and 4).
+
+use crate::{Error, Result};
+use alloc::string::ToString;
+
+/// One tire: the parameters of Table 1, all in SI units.
+///
+/// The field names are the keys used in TOML parameter files and in `--set KEY=VALUE`
+/// overrides. Construct one from a [`Preset`], then change fields directly or by key with
+/// [`Params::set`]; every consumer calls [`Params::validate`] before use.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Params {
+    /// `b`: ring (tread band) width \[m\].
+    pub b: f64,
+    /// `h`: ring thickness \[m\].
+    pub h: f64,
+    /// `ei`: bending stiffness EI of the ring \[N m²\].
+    pub ei: f64,
+    /// `radius`: mean radius R of the ring \[m\].
+    pub radius: f64,
+    /// `rho_a`: mass per unit length ρA \[kg/m\].
+    pub rho_a: f64,
+    /// `k_w`: radial foundation stiffness per unit length \[N/m²\].
+    pub k_w: f64,
+    /// `k_v`: tangential foundation stiffness per unit length \[N/m²\].
+    pub k_v: f64,
+    /// `c_w`: radial foundation damping per unit length \[N s/m²\].
+    pub c_w: f64,
+    /// `c_v`: tangential foundation damping per unit length \[N s/m²\].
+    pub c_v: f64,
+    /// `k_x`: bristle tangential stiffness of the brush model, eq. (10) \[N/m\].
+    pub k_x: f64,
+    /// `p0`: inflation pressure (gauge) \[Pa\].
+    pub p0: f64,
+    /// `mu_s`: static friction coefficient \[-\].
+    pub mu_s: f64,
+    /// `mu_d`: dynamic (sliding) friction coefficient \[-\].
+    pub mu_d: f64,
+}
+
+/// The built-in parameter sets.
+///
+/// Values the paper does not give, and that flexring chose:
+/// - `mu_s = 1.0`, `mu_d = 0.8` for every preset: a dry road, with sliding friction 20 %
+///   below static friction, which makes the two parabolas of Fig. 7 distinct.
+/// - INT1's `k_x = 5.43e5 N/m`: INT1 was tested free rolling only, so Table 3 has no k_x;
+///   flexring uses Table 2's bristle stiffness.
+/// - `p0`: Table 2 gives 1.2 bar; INT1 is at 1 bar and INT2 at 2.6 bar, the pressures of the
+///   paper's tests (section 4).
+/// - Tables 3 and 4 print ρ in kg/m; it is a density in kg/m³ (CORRECTIONS.md item 6), and
+///   `rho_a = ρ·b·h`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Preset {
+    /// Table 2: the simulation parameters of section 3 (from the paper's ref. [28]).
+    Table2,
+    /// Table 3: INT1, the strain-gauge tire of section 4.1, at 1 bar.
+    Int1,
+    /// Table 4: INT2, the laser-sensor tire of section 4.2, at 2.6 bar.
+    Int2,
+}
+
+/// The parameter keys, in the order of Table 1.
+pub const KEYS: [&str; 13] = [
+    "b", "h", "ei", "radius", "rho_a", "k_w", "k_v", "c_w", "c_v", "k_x", "p0", "mu_s", "mu_d",
+];
+
+const KNOWN_KEYS: &str = "b, h, ei, radius, rho_a, k_w, k_v, c_w, c_v, k_x, p0, mu_s, mu_d";
+
+/// The unit of each key in [`KEYS`], for tables and docs.
+pub const UNITS: [&str; 13] = [
+    "m", "m", "N m^2", "m", "kg/m", "N/m^2", "N/m^2", "N s/m^2", "N s/m^2", "N/m", "Pa", "-",
+    "-",
+];
+
+impl Preset {
+    /// All presets.
+    pub const ALL: [Preset; 3] = [Preset::Table2, Preset::Int1, Preset::Int2];
+
+    /// The preset's name as used on the command line: `table2`, `int1`, `int2`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Table2 => "table2",
+            Preset::Int1 => "int1",
+            Preset::Int2 => "int2",
+        }
+    }
+
+    /// A one-line description with the source table.
+    pub fn description(self) -> &'static str {
+        match self {
+            Preset::Table2 => "Table 2 of the paper: simulation parameters of section 3, 1.2 bar",
+            Preset::Int1 => "Table 3 of the paper: INT1 strain-gauge tire, 1 bar",
+            Preset::Int2 => "Table 4 of the paper: INT2 laser-sensor tire, 2.6 bar",
+        }
+    }
+
+    /// Looks a preset up by name (case-insensitive).
+    pub fn from_name(name: &str) -> Result<Preset> {
+        Preset::ALL
+            .into_iter()
+            .find(|p| p.name().eq_ignore_ascii_case(name))
+            .ok_or_else(|| Error::UnknownPreset {
+                name: name.to_string(),
+            })
+    }
+
+    /// The preset's parameters.
+    pub fn params(self) -> Params {
+        const MU_S: f64 = 1.0;
+        const MU_D: f64 = 0.8;
+        match self {
+            Preset::Table2 => Params {
+                b: 0.14,
+                h: 0.01,
+                ei: 2.0,
+                radius: 0.3,
+                rho_a: 3.15,
+                k_w: 6.3e5,
+                k_v: 1.9e5,
+                c_w: 0.0,
+                c_v: 0.0,
+                k_x: 5.43e5,
+                p0: 1.2e5,
+                mu_s: MU_S,
+                mu_d: MU_D,
+            },
+            Preset::Int1 => Params {
+                b: 0.175,
+                h: 0.002,
+                ei: 0.03,
+                radius: 0.23,
+                rho_a: 2000.0 * 0.175 * 0.002,
+                k_w: 5e5,
+                k_v: 1e5,
+                c_w: 0.0,
+                c_v: 0.0,
+                k_x: 5.43e5,
+                p0: 1.0e5,
+                mu_s: MU_S,
+                mu_d: MU_D,
+            },
+            Preset::Int2 => Params {
+                b: 0.16,
+                h: 0.001,
+                ei: 1.41,
+                radius: 0.285,
+                rho_a: 2280.0 * 0.16 * 0.001,
+                k_w: 4.88e5,
+                k_v: 3.20e5,
+                c_w: 0.0,
+                c_v: 0.0,
+                k_x: 7.2e5,
+                p0: 2.6e5,
+                mu_s: MU_S,
+                mu_d: MU_D,
+            },
+        }
+    }
+}
+
+impl Default for Params {
+    /// Table 2, the paper's simulation set.
+    fn default() -> Self {
+        Preset::Table2.params()
+    }
+}
+
+impl Params {
+    /// The parameters of a preset.
+    pub fn preset(preset: Preset) -> Params {
+        preset.params()
+    }
+
+    /// The value of a key (see [`KEYS`]).
+    pub fn get(&self, key: &str) -> Result<f64> {
+        Ok(self.values()[Self::index_of(key)?].1)
+    }
+
+    /// Sets a key (see [`KEYS`]) to a value. The value is checked by [`Params::validate`]
+    /// when the parameters are used, not here, so that several keys can change together.
+    pub fn set(&mut self, key: &str, value: f64) -> Result<()> {
+        *self.slot_mut(key)? = value;
+        Ok(())
+    }
+
+    /// All keys with their values, in the order of [`KEYS`].
+    pub fn values(&self) -> [(&'static str, f64); 13] {
+        let v = [
+            self.b, self.h, self.ei, self.radius, self.rho_a, self.k_w, self.k_v, self.c_w,
+            self.c_v, self.k_x, self.p0, self.mu_s, self.mu_d,
+        ];
+        core::array::from_fn(|i| (KEYS[i], v[i]))
+    }
+
+    fn slot_mut(&mut self, key: &str) -> Result<&mut f64> {
+        Ok(match Self::index_of(key)? {
+            0 => &mut self.b,
+            1 => &mut self.h,
+            2 => &mut self.ei,
+            3 => &mut self.radius,
+            4 => &mut self.rho_a,
+            5 => &mut self.k_w,
+            6 => &mut self.k_v,
+            7 => &mut self.c_w,
+            8 => &mut self.c_v,
+            9 => &mut self.k_x,
+            10 => &mut self.p0,
+            11 => &mut self.mu_s,
+            _ => &mut self.mu_d,
+        })
+    }
+
+    fn index_of(key: &str) -> Result<usize> {
+        KEYS.iter()
+            .position(|k| *k == key)
+            .ok_or_else(|| Error::UnknownKey {
+                key: key.to_string(),
+                known: KNOWN_KEYS,
+            })
+    }
+
+    /// Checks that every value is finite and physically possible.
+    ///
+    /// Rules: `b, h, ei, radius, rho_a, k_w, k_v, k_x` > 0; `h < radius` (a thin ring);
+    /// `c_w, c_v, p0` ≥ 0; `mu_s` > 0 and `0 ≤ mu_d ≤ mu_s` (sliding friction cannot exceed
+    /// static friction). The error names the first offending key.
+    pub fn validate(&self) -> Result<()> {
+        for (name, value) in self.values() {
+            if !value.is_finite() {
+                return Err(Error::InvalidParameter {
+                    name,
+                    value,
+                    reason: "must be a finite number",
+                });
+            }
+            let positive = matches!(
+                name,
+                "b" | "h" | "ei" | "radius" | "rho_a" | "k_w" | "k_v" | "k_x" | "mu_s"
+            );
+            if positive && value <= 0.0 {
+                return Err(Error::InvalidParameter {
+                    name,
+                    value,
+                    reason: "must be positive",
+                });
+            }
+            if !positive && value < 0.0 {
+                return Err(Error::InvalidParameter {
+                    name,
+                    value,
+                    reason: "must not be negative",
+                });
+            }
+        }
+        if self.h >= self.radius {
+            return Err(Error::InvalidParameter {
+                name: "h",
+                value: self.h,
+                reason: "ring thickness must be smaller than its radius (thin ring)",
+            });
+        }
+        if self.mu_d > self.mu_s {
+            return Err(Error::InvalidParameter {
+                name: "mu_d",
+                value: self.mu_d,
+                reason: "dynamic friction must not exceed static friction mu_s",
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,409 @@
+//! The ring's response to the contact loads: radial displacement w, tangential displacement
+//! v and circumferential strain ε, eqs. (1), (2), (4), (15) and (16).
+//!
+//! Frames and signs: see the [crate docs](crate#frames-and-sign-conventions).
+//!
+//! ## The fast path
+//! Eq. (15) is a triple sum over evaluation points j, load points i and modes n. Expanding
+//! `cos(n(φ_0,i + γ_n − φ))` and `sin(…)` separates it into a projection of the loads onto the
+//! modes, done once per load case in `O(N_φ · N_modes)` by [`ModalResponse::project`],
+//!
+//! ```text
+//! v(φ) = Σ_n a_n cos nφ + b_n sin nφ
+//! a_n  = Σ_i A_n1 Q_v,i cos n(φ_0,i + γ_n) + A_n2 Q_w,i sin n(φ_0,i + γ_n)
+//! b_n  = Σ_i A_n1 Q_v,i sin n(φ_0,i + γ_n) − A_n2 Q_w,i cos n(φ_0,i + γ_n)
+//! ```
+//!
+//! and an evaluation of the Fourier series, `O(N_points · N_modes)` at arbitrary angles
+//! ([`ModalResponse::evaluate`]) or `O(N_points log N_points)` on a uniform grid
+//! ([`GridEvaluator`], with `std`). The trigonometric functions of `nφ` come from rotation
+//! recurrences, so a load case calls `libm` only a handful of times.
+
+use crate::contact::Loads;
+use crate::math::{cos, sin};
+use crate::modes::ModalBasis;
+use crate::{Error, Result};
+use alloc::vec;
+use alloc::vec::Vec;
+
+/// The response at one angle.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Point {
+    /// Radial displacement w \[m\], positive outward.
+    pub w: f64,
+    /// Tangential displacement v \[m\], positive towards increasing φ.
+    pub v: f64,
+    /// Circumferential strain ε \[-\], positive in tension, at the requested offset y.
+    pub strain: f64,
+}
+
+/// The modal coefficients of one solved load case: `v(φ) = Σ a_n cos nφ + b_n sin nφ`.
+///
+/// From them, with `w = −∂v/∂φ` (eq. 1) and eq. (2):
+///
+/// ```text
+/// w(φ) = Σ_n n (a_n sin nφ − b_n cos nφ)                       [m]
+/// ε(φ) = −(y/R²)(w + ∂²w/∂φ²) = (y/R²) Σ_n (n³ − n)(a_n sin nφ − b_n cos nφ)   [-]
+/// ```
+///
+/// with y \[m\] the offset from the mid-surface (outward) and R \[m\] the radius. This is
+/// eq. (16) with the factor `n³ − n` of CORRECTIONS.md item 4; its overall sign is the one
+/// that makes flattening stretch the inner liner (y < 0) in our outward-positive frame, the
+/// opposite of the paper's printed sign, which counts loads and displacements inward. The
+/// n = 1 mode (a rigid translation) gives no strain and n = 0 (a rigid rotation) neither w
+/// nor strain.
+#[derive(Debug, Clone)]
+pub struct ModalResponse {
+    radius: f64,
+    a: Vec<f64>,
+    b: Vec<f64>,
+    // Derived per-mode weights: n·a_n, n·b_n, (n³−n)·a_n, (n³−n)·b_n.
+    wa: Vec<f64>,
+    wb: Vec<f64>,
+    ea: Vec<f64>,
+    eb: Vec<f64>,
+    row_c: Vec<f64>,
+    row_s: Vec<f64>,
+}
+
+const LANES: usize = 4;
+
+impl ModalResponse {
+    /// A response for modes `0..=modes` and loads of up to `load_steps` points (the scratch
+    /// of the projection is sized here, so [`ModalResponse::project`] does not allocate).
+    pub fn new(basis: &ModalBasis, load_steps: usize) -> ModalResponse {
+        let m = basis.modes() + 1;
+        let p = crate::contact::padded_pairs(load_steps.max(1));
+        ModalResponse {
+            radius: basis.params().radius,
+            a: vec![0.0; m],
+            b: vec![0.0; m],
+            wa: vec![0.0; m],
+            wb: vec![0.0; m],
+            ea: vec![0.0; m],
+            eb: vec![0.0; m],
+            row_c: vec![1.0; p],
+            row_s: vec![0.0; p],
+        }
+    }
+
+    /// Highest mode number.
+    pub fn modes(&self) -> usize {
+        self.a.len() - 1
+    }
+
+    /// Ring radius R \[m\].
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// The coefficients `(a_n, b_n)` \[m\], n = 0..=modes.
+    pub fn coefficients(&self) -> (&[f64], &[f64]) {
+        (&self.a, &self.b)
+    }
+
+    /// Projects `loads` onto the modes of `basis` (the load sums of eq. 15). Allocation-free.
+    ///
+    /// Cost: `(N_φ/2)·(N_modes+1)` multiply-adds for each of 4 load sums plus a rotation,
+    /// using the even/odd folding of the symmetric load points.
+    pub fn project(&mut self, basis: &ModalBasis, loads: &Loads) -> Result<()> {
+        let m = basis.modes() + 1;
+        if self.a.len() != m {
+            return Err(Error::BufferLength {
+                name: "modal coefficients",
+                expected: m,
+                got: self.a.len(),
+            });
+        }
+        let p = loads.pairs.div_ceil(LANES) * LANES;
+        if p > self.row_c.len() {
+            return Err(Error::BufferLength {
+                name: "projection scratch (load steps)",
+                expected: 2 * p,
+                got: 2 * self.row_c.len(),
+            });
+        }
+        let pc = &loads.pair_cos[..p];
+        let ps = &loads.pair_sin[..p];
+        let ev = &loads.even_v[..p];
+        let ov = &loads.odd_v[..p];
+        let ew = &loads.even_w[..p];
+        let ow = &loads.odd_w[..p];
+        let rc = &mut self.row_c[..p];
+        let rs = &mut self.row_s[..p];
+        rc.fill(1.0);
+        rs.fill(0.0);
+        for n in 0..m {
+            let mut acc = [[0.0f64; LANES]; 4];
+            for k in (0..p).step_by(LANES) {
+                for l in 0..LANES {
+                    let j = k + l;
+                    let (c, s) = (rc[j], rs[j]);
+                    acc[0][l] += ev[j] * c;
+                    acc[1][l] += ov[j] * s;
+                    acc[2][l] += ew[j] * c;
+                    acc[3][l] += ow[j] * s;
+                    rc[j] = c * pc[j] - s * ps[j];
+                    rs[j] = s * pc[j] + c * ps[j];
+                }
+            }
+            let sum = |x: [f64; LANES]| (x[0] + x[1]) + (x[2] + x[3]);
+            let (cv, sv, cw, sw) = (sum(acc[0]), sum(acc[1]), sum(acc[2]), sum(acc[3]));
+            let (a1c, a1s, a2c, a2s) = (basis.a1c[n], basis.a1s[n], basis.a2c[n], basis.a2s[n]);
+            self.a[n] = a1c * cv - a1s * sv + a2c * sw + a2s * cw;
+            self.b[n] = a1c * sv + a1s * cv - a2c * cw + a2s * sw;
+        }
+        self.derive_weights();
+        Ok(())
+    }
+
+    fn derive_weights(&mut self) {
+        for n in 0..self.a.len() {
+            let nf = n as f64;
+            let e = nf * nf * nf - nf;
+            self.wa[n] = nf * self.a[n];
+            self.wb[n] = nf * self.b[n];
+            self.ea[n] = e * self.a[n];
+            self.eb[n] = e * self.b[n];
+        }
+    }
+
+    /// w, v and the strain at offset `y` \[m\] at one angle `phi` \[rad\]. `O(N_modes)`.
+    pub fn at(&self, phi: f64, y: f64) -> Point {
+        let mut out = [Point::default(); 1];
+        self.eval_block::<1>(&[phi], y, &mut out);
+        out[0]
+    }
+
+    /// w \[m\], v \[m\] and strain \[-\] at offset `y` \[m\] at the angles `phi` \[rad\], into
+    /// the caller's buffers (each as long as `phi`). `O(N_points · N_modes)`, allocation-free.
+    pub fn evaluate(
+        &self,
+        phi: &[f64],
+        y: f64,
+        w: &mut [f64],
+        v: &mut [f64],
+        strain: &mut [f64],
+    ) -> Result<()> {
+        check_len("w", phi.len(), w.len())?;
+        check_len("v", phi.len(), v.len())?;
+        check_len("strain", phi.len(), strain.len())?;
+        let mut block = [Point::default(); LANES];
+        let mut start = 0;
+        while start < phi.len() {
+            let end = (start + LANES).min(phi.len());
+            let mut angles = [0.0; LANES];
+            angles[..end - start].copy_from_slice(&phi[start..end]);
+            self.eval_block::<LANES>(&angles, y, &mut block);
+            for (j, p) in block[..end - start].iter().enumerate() {
+                w[start + j] = p.w;
+                v[start + j] = p.v;
+                strain[start + j] = p.strain;
+            }
+            start = end;
+        }
+        Ok(())
+    }
+
+    /// Sums the series for L angles at once (the lanes vectorise).
+    fn eval_block<const L: usize>(&self, phi: &[f64; L], y: f64, out: &mut [Point; L]) {
+        let mut cp = [0.0; L];
+        let mut sp = [0.0; L];
+        for l in 0..L {
+            cp[l] = cos(phi[l]);
+            sp[l] = sin(phi[l]);
+        }
+        let mut c = [1.0; L];
+        let mut s = [0.0; L];
+        let mut v = [0.0; L];
+        let mut w = [0.0; L];
+        let mut e = [0.0; L];
+        for n in 0..self.a.len() {
+            let (a, b) = (self.a[n], self.b[n]);
+            let (wa, wb) = (self.wa[n], self.wb[n]);
+            let (ea, eb) = (self.ea[n], self.eb[n]);
+            for l in 0..L {
+                v[l] += a * c[l] + b * s[l];
+                w[l] += wa * s[l] - wb * c[l];
+                e[l] += ea * s[l] - eb * c[l];
+                let cn = c[l] * cp[l] - s[l] * sp[l];
+                s[l] = s[l] * cp[l] + c[l] * sp[l];
+                c[l] = cn;
+            }
+        }
+        let k = y / (self.radius * self.radius);
+        for l in 0..L {
+            out[l] = Point {
+                w: w[l],
+                v: v[l],
+                strain: k * e[l],
+            };
+        }
+    }
+}
+
+fn check_len(name: &'static str, expected: usize, got: usize) -> Result<()> {
+    if expected != got {
+        return Err(Error::BufferLength {
+            name,
+            expected,
+            got,
+        });
+    }
+    Ok(())
+}
+
+/// The deformed ring in wheel-fixed x/z coordinates \[m\]:
+/// `(x, z) = (R + w)·e_r + v·e_φ` with `e_r = (−sin φ, −cos φ)`, `e_φ = (−cos φ, sin φ)`
+/// (see [frames](crate#frames-and-sign-conventions)). Writes into `x`, `z`.
+pub fn deformed_shape(
+    radius: f64,
+    phi: &[f64],
+    w: &[f64],
+    v: &[f64],
+    x: &mut [f64],
+    z: &mut [f64],
+) -> Result<()> {
+    for (name, len) in [("w", w.len()), ("v", v.len()), ("x", x.len()), ("z", z.len())] {
+        check_len(name, phi.len(), len)?;
+    }
+    for j in 0..phi.len() {
+        let (s, c) = (sin(phi[j]), cos(phi[j]));
+        let r = radius + w[j];
+        x[j] = -r * s - v[j] * c;
+        z[j] = -r * c + v[j] * s;
+    }
+    Ok(())
+}
+
+/// The uniform grid of `n` angles over `[−π, π)` starting at −π: `φ_j = −π + 2πj/n` \[rad\].
+pub fn uniform_grid(n: usize, out: &mut [f64]) -> Result<()> {
+    check_len("grid", n, out.len())?;
+    let step = 2.0 * core::f64::consts::PI / n as f64;
+    for (j, o) in out.iter_mut().enumerate() {
+        *o = -core::f64::consts::PI + step * j as f64;
+    }
+    Ok(())
+}
+
+#[cfg(feature = "std")]
+pub use grid::GridEvaluator;
+
+#[cfg(feature = "std")]
+mod grid {
+    use super::{ModalResponse, check_len};
+    use crate::{Error, Result};
+    use alloc::sync::Arc;
+    use alloc::vec;
+    use alloc::vec::Vec;
+    use rustfft::num_complex::Complex64;
+    use rustfft::{Fft, FftPlanner};
+
+    /// Evaluates a [`ModalResponse`] on the uniform grid `φ_j = −π + 2πj/N` (see
+    /// [`super::uniform_grid`]) with two inverse FFTs of length N: one for `v + i·w`, one for
+    /// the strain. `O(N log N)` instead of `O(N · N_modes)`; allocation-free after
+    /// [`GridEvaluator::new`], which plans the FFT (RustFFT's planner).
+    ///
+    /// The series is exact on the grid when `N > 2·N_modes`; for coarser grids the evaluator
+    /// falls back on the direct series ([`ModalResponse::evaluate`]).
+    pub struct GridEvaluator {
+        n: usize,
+        phi: Vec<f64>,
+        fft: Arc<dyn Fft<f64>>,
+        buf: Vec<Complex64>,
+        buf2: Vec<Complex64>,
+        scratch: Vec<Complex64>,
+    }
+
+    impl core::fmt::Debug for GridEvaluator {
+        fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+            f.debug_struct("GridEvaluator").field("n", &self.n).finish()
+        }
+    }
+
+    impl GridEvaluator {
+        /// Plans the evaluation on `n ≥ 1` uniform points.
+        pub fn new(n: usize) -> Result<GridEvaluator> {
+            if n == 0 || n > 10_000_000 {
+                return Err(Error::InvalidInput {
+                    name: "points",
+                    value: n as f64,
+                    reason: "number of points must be between 1 and 10000000",
+                });
+            }
+            let fft = FftPlanner::<f64>::new().plan_fft_inverse(n);
+            let scratch = vec![Complex64::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+            let mut phi = vec![0.0; n];
+            super::uniform_grid(n, &mut phi)?;
+            Ok(GridEvaluator {
+                n,
+                phi,
+                fft,
+                buf: vec![Complex64::new(0.0, 0.0); n],
+                buf2: vec![Complex64::new(0.0, 0.0); n],
+                scratch,
+            })
+        }
+
+        /// The grid angles \[rad\].
+        pub fn phi(&self) -> &[f64] {
+            &self.phi
+        }
+
+        /// Number of points.
+        pub fn len(&self) -> usize {
+            self.n
+        }
+
+        /// Always false: a grid has at least one point.
+        pub fn is_empty(&self) -> bool {
+            false
+        }
+
+        /// w \[m\], v \[m\] and strain \[-\] at offset `y` \[m\] on the grid, into the caller's
+        /// buffers (each of length N).
+        pub fn evaluate(
+            &mut self,
+            response: &ModalResponse,
+            y: f64,
+            w: &mut [f64],
+            v: &mut [f64],
+            strain: &mut [f64],
+        ) -> Result<()> {
+            check_len("w", self.n, w.len())?;
+            check_len("v", self.n, v.len())?;
+            check_len("strain", self.n, strain.len())?;
+            let modes = response.modes();
+            if 2 * modes >= self.n {
+                return response.evaluate(&self.phi, y, w, v, strain);
+            }
+            let zero = Complex64::new(0.0, 0.0);
+            self.buf.fill(zero);
+            self.buf2.fill(zero);
+            let n = self.n;
+            let k = y / (response.radius * response.radius);
+            // Grid starts at −π: e^{inφ_j} = (−1)^n e^{2πi nj/N}.
+            self.buf[0] = Complex64::new(response.a[0], 0.0);
+            for m in 1..=modes {
+                let sign = if m % 2 == 0 { 0.5 } else { -0.5 };
+                // v: Re((a − ib) e^{imφ}); w: Re((−m b − i m a) e^{imφ}); ε: k(m²−1)·w-term.
+                let cv = Complex64::new(response.a[m], -response.b[m]) * sign;
+                let cw = Complex64::new(-response.wb[m], -response.wa[m]) * sign;
+                let ce = Complex64::new(-response.eb[m], -response.ea[m]) * (sign * k);
+                let i = Complex64::new(0.0, 1.0);
+                self.buf[m] = cv + i * cw;
+                self.buf[n - m] = cv.conj() + i * cw.conj();
+                self.buf2[m] = ce;
+                self.buf2[n - m] = ce.conj();
+            }
+            self.fft.process_with_scratch(&mut self.buf, &mut self.scratch);
+            self.fft.process_with_scratch(&mut self.buf2, &mut self.scratch);
+            for j in 0..n {
+                v[j] = self.buf[j].re;
+                w[j] = self.buf[j].im;
+                strain[j] = self.buf2[j].re;
+            }
+            Ok(())
+        }
+    }
+}
