@@ -1,1 +1,74 @@
-fn main(){}
+//! Speed of the reference case (BENCHMARKS.md): the fast path against the direct triple sum
+//! of eq. (15), and the geometric patch solve. Run with `cargo bench -p flexring`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use flexring::reference::ReferenceCase;
+use std::hint::black_box;
+
+fn reference_case(c: &mut Criterion) {
+    let mut case = ReferenceCase::new().expect("reference case");
+    let mut g = c.benchmark_group("reference_case");
+    g.bench_function("fast_path", |b| {
+        b.iter(|| {
+            case.run_fast().unwrap();
+            black_box(case.strain[180])
+        })
+    });
+    g.bench_function("patch_solve", |b| b.iter(|| black_box(case.run_patch_solve().unwrap())));
+    case.run_fast().unwrap();
+    g.sample_size(10);
+    g.bench_function("direct_triple_sum", |b| {
+        b.iter(|| {
+            case.run_direct();
+            black_box(case.strain[180])
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, reference_case);
+criterion_main!(benches, parts);
+
+fn components(c: &mut Criterion) {
+    let mut case = ReferenceCase::new().expect("reference case");
+    case.run_fast().unwrap();
+    let params = *case.model.params();
+    let phi_r = match case.case.patch {
+        flexring::PatchSpec::HalfAngle(a) => a,
+        _ => unreachable!(),
+    };
+    let mut g = c.benchmark_group("components");
+    let mut loads = flexring::contact::Loads::new(100).unwrap();
+    g.bench_function("fill_loads", |b| {
+        b.iter(|| {
+            loads.fill_distributed(&params, 3000.0, 0.0, phi_r, 100).unwrap();
+            black_box(loads.q_w()[3])
+        })
+    });
+    let mut slip_loads = flexring::contact::Loads::new(100).unwrap();
+    slip_loads.fill_distributed(&params, 3000.0, -0.15, phi_r, 100).unwrap();
+    let mut response = case.model.response().clone();
+    g.bench_function("project_no_slip", |b| {
+        b.iter(|| {
+            response.project(case.model.basis(), &loads).unwrap();
+            black_box(response.coefficients().0[3])
+        })
+    });
+    g.bench_function("project_slip", |b| {
+        b.iter(|| {
+            response.project(case.model.basis(), &slip_loads).unwrap();
+            black_box(response.coefficients().0[3])
+        })
+    });
+    g.bench_function("grid_evaluate_360", |b| {
+        b.iter(|| {
+            case.grid
+                .evaluate(&response, case.y, &mut case.w, &mut case.v, &mut case.strain)
+                .unwrap();
+            black_box(case.w[7])
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(parts, components);

@@ -122,6 +122,7 @@ pub struct Loads {
     cos_phi: Vec<f64>,
     sin_phi: Vec<f64>,
     // Folded pairs, padded with zeros to a multiple of 4.
+    tangential: bool,
     pub(crate) pairs: usize,
     pub(crate) pair_cos: Vec<f64>,
     pub(crate) pair_sin: Vec<f64>,
@@ -158,6 +159,7 @@ impl Loads {
             tau: vec![0.0; steps],
             cos_phi: vec![1.0; steps],
             sin_phi: vec![0.0; steps],
+            tangential: false,
             pairs: 0,
             pair_cos: vec![1.0; p],
             pair_sin: vec![0.0; p],
@@ -166,6 +168,12 @@ impl Loads {
             even_v: vec![0.0; p],
             odd_v: vec![0.0; p],
         })
+    }
+
+    /// Whether the loads have a tangential part or an asymmetric radial part (any slip).
+    /// When false the projection only needs the cosine sums of the radial load.
+    pub fn has_tangential(&self) -> bool {
+        self.tangential
     }
 
     /// Capacity (maximum number of load points).
@@ -250,29 +258,71 @@ impl Loads {
         let amp = 0.75 * fz / (r * phi_r * phi_r * phi_r) * scale;
         let phi_f = -phi_r;
         // cos/sin of the midpoints by rotation (error ~ N·eps), two libm calls in all.
-        // φ_0,i = (i + ½ − N/2)·Δφ, exactly antisymmetric about the patch centre.
+        // φ_0,i = (i + ½ − N/2)·Δφ: exactly antisymmetric about the patch centre. The points
+        // are made in mirror pairs (i, N−1−i), leading point first; cos/sin come from a
+        // rotation recurrence (error ~ N·eps), four libm calls in all.
         let phi0 = (0.5 - 0.5 * n) * dphi;
         let (mut c, mut s) = (cos(phi0), sin(phi0));
         let (cd, sd) = (cos(dphi), sin(dphi));
-        for i in 0..steps {
-            let phi = (i as f64 + 0.5 - 0.5 * n) * dphi;
-            let qz = amp * (phi_r * phi_r - phi * phi);
-            let tau = tangential_stress(params.k_x, params.mu_s, params.mu_d, slip, phi, phi_f, qz);
-            let (qw_ti, qv_ti) = tangential_loads(tau, c, s);
-            self.phi[i] = phi;
-            self.q_z[i] = qz;
-            self.tau[i] = tau;
-            self.cos_phi[i] = c;
-            self.sin_phi[i] = s;
-            self.q_w[i] = (radial_normal_load(qz, c) + qw_ti) * dphi;
-            self.q_v[i] = qv_ti * dphi;
+        let (kx, mu_s, mu_d) = (params.k_x, params.mu_s, params.mu_d);
+        let half = steps / 2;
+        let mut tangential = false;
+        for k in 0..half {
+            let (lo, hi) = (k, steps - 1 - k);
+            let phi_lo = (k as f64 + 0.5 - 0.5 * n) * dphi;
+            let qz = amp * (phi_r * phi_r - phi_lo * phi_lo);
+            let normal = radial_normal_load(qz, c) * dphi;
+            let tau_lo = tangential_stress(kx, mu_s, mu_d, slip, phi_lo, phi_f, qz);
+            let tau_hi = tangential_stress(kx, mu_s, mu_d, slip, -phi_lo, phi_f, qz);
+            tangential |= tau_lo != 0.0 || tau_hi != 0.0;
+            let (qw_lo, qv_lo) = tangential_loads(tau_lo, c, s);
+            let (qw_hi, qv_hi) = tangential_loads(tau_hi, c, -s);
+            let (w_lo, v_lo) = (normal + qw_lo * dphi, qv_lo * dphi);
+            let (w_hi, v_hi) = (normal + qw_hi * dphi, qv_hi * dphi);
+            self.phi[lo] = phi_lo;
+            self.phi[hi] = -phi_lo;
+            self.q_z[lo] = qz;
+            self.q_z[hi] = qz;
+            self.tau[lo] = tau_lo;
+            self.tau[hi] = tau_hi;
+            self.cos_phi[lo] = c;
+            self.cos_phi[hi] = c;
+            self.sin_phi[lo] = s;
+            self.sin_phi[hi] = -s;
+            self.q_w[lo] = w_lo;
+            self.q_w[hi] = w_hi;
+            self.q_v[lo] = v_lo;
+            self.q_v[hi] = v_hi;
+            // Pair k: the trailing point φ_k = −φ_lo > 0 and its mirror.
+            self.pair_cos[k] = c;
+            self.pair_sin[k] = -s;
+            self.even_w[k] = w_hi + w_lo;
+            self.odd_w[k] = w_hi - w_lo;
+            self.even_v[k] = v_hi + v_lo;
+            self.odd_v[k] = v_hi - v_lo;
             let c_next = c * cd - s * sd;
             s = s * cd + c * sd;
             c = c_next;
         }
+        let mut pairs = half;
+        if steps % 2 == 1 {
+            let qz = amp * phi_r * phi_r;
+            let tau = tangential_stress(kx, mu_s, mu_d, slip, 0.0, phi_f, qz);
+            tangential |= tau != 0.0;
+            self.phi[half] = 0.0;
+            self.q_z[half] = qz;
+            self.tau[half] = tau;
+            self.cos_phi[half] = 1.0;
+            self.sin_phi[half] = 0.0;
+            let (qw_ti, qv_ti) = tangential_loads(tau, 1.0, 0.0);
+            self.q_w[half] = (radial_normal_load(qz, 1.0) + qw_ti) * dphi;
+            self.q_v[half] = qv_ti * dphi;
+            self.set_centre_pair(half, self.q_w[half], self.q_v[half]);
+            pairs += 1;
+        }
         self.len = steps;
         self.dphi = dphi;
-        self.fold_symmetric();
+        self.finish_pairs(pairs, tangential);
         Ok(())
     }
 
@@ -291,7 +341,8 @@ impl Loads {
         self.sin_phi[0] = 0.0;
         self.len = 1;
         self.dphi = 0.0;
-        self.fold_symmetric();
+        self.set_centre_pair(0, self.q_w[0], self.q_v[0]);
+        self.finish_pairs(1, fx != 0.0);
     }
 
     fn check_steps(&self, steps: usize) -> Result<()> {
@@ -305,42 +356,23 @@ impl Loads {
         Ok(())
     }
 
-    /// Folds the points, which lie symmetrically about φ = 0, into pairs (φ_k ≥ 0; the odd
-    /// middle point at φ = 0 pairs with nothing). Even part `Q(φ_k) + Q(−φ_k)`, odd part
-    /// `Q(φ_k) − Q(−φ_k)`.
-    fn fold_symmetric(&mut self) {
-        let len = self.len;
-        let half = len / 2;
-        let mut k = 0;
-        for lo in 0..half {
-            let hi = len - 1 - lo;
-            self.pair_cos[k] = self.cos_phi[hi];
-            self.pair_sin[k] = self.sin_phi[hi];
-            self.even_w[k] = self.q_w[hi] + self.q_w[lo];
-            self.odd_w[k] = self.q_w[hi] - self.q_w[lo];
-            self.even_v[k] = self.q_v[hi] + self.q_v[lo];
-            self.odd_v[k] = self.q_v[hi] - self.q_v[lo];
-            k += 1;
-        }
-        if len % 2 == 1 {
-            let mid = half;
-            self.pair_cos[k] = self.cos_phi[mid];
-            self.pair_sin[k] = self.sin_phi[mid];
-            self.even_w[k] = self.q_w[mid];
-            self.odd_w[k] = self.q_w[mid];
-            self.even_v[k] = self.q_v[mid];
-            self.odd_v[k] = self.q_v[mid];
-            k += 1;
-        }
-        self.pairs = k;
-        let padded = k.div_ceil(4) * 4;
-        for j in k..padded {
-            self.pair_cos[j] = 1.0;
-            self.pair_sin[j] = 0.0;
-            self.even_w[j] = 0.0;
-            self.odd_w[j] = 0.0;
-            self.even_v[j] = 0.0;
-            self.odd_v[j] = 0.0;
+    /// A pair at φ = 0: only the cosine sums see it (the odd part multiplies sin 0).
+    fn set_centre_pair(&mut self, k: usize, q_w: f64, q_v: f64) {
+        self.pair_cos[k] = 1.0;
+        self.pair_sin[k] = 0.0;
+        self.even_w[k] = q_w;
+        self.odd_w[k] = 0.0;
+        self.even_v[k] = q_v;
+        self.odd_v[k] = 0.0;
+    }
+
+    /// Records the pair count and pads the pair arrays with zero loads to the SIMD block.
+    fn finish_pairs(&mut self, pairs: usize, tangential: bool) {
+        self.pairs = pairs;
+        self.tangential = tangential;
+        let padded = pairs.div_ceil(4) * 4;
+        for k in pairs..padded {
+            self.set_centre_pair(k, 0.0, 0.0);
         }
     }
 }

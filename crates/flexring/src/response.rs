@@ -62,8 +62,7 @@ pub struct ModalResponse {
     wb: Vec<f64>,
     ea: Vec<f64>,
     eb: Vec<f64>,
-    row_c: Vec<f64>,
-    row_s: Vec<f64>,
+    rows: Vec<f64>,
 }
 
 const LANES: usize = 4;
@@ -82,8 +81,7 @@ impl ModalResponse {
             wb: vec![0.0; m],
             ea: vec![0.0; m],
             eb: vec![0.0; m],
-            row_c: vec![1.0; p],
-            row_s: vec![0.0; p],
+            rows: vec![0.0; 4 * p],
         }
     }
 
@@ -116,42 +114,87 @@ impl ModalResponse {
             });
         }
         let p = loads.pairs.div_ceil(LANES) * LANES;
-        if p > self.row_c.len() {
+        if 4 * p > self.rows.len() {
             return Err(Error::BufferLength {
                 name: "projection scratch (load steps)",
-                expected: 2 * p,
-                got: 2 * self.row_c.len(),
+                expected: 4 * p,
+                got: self.rows.len(),
             });
         }
-        let pc = &loads.pair_cos[..p];
-        let ps = &loads.pair_sin[..p];
-        let ev = &loads.even_v[..p];
-        let ov = &loads.odd_v[..p];
-        let ew = &loads.even_w[..p];
-        let ow = &loads.odd_w[..p];
-        let rc = &mut self.row_c[..p];
-        let rs = &mut self.row_s[..p];
-        rc.fill(1.0);
-        rs.fill(0.0);
-        for n in 0..m {
-            let mut acc = [[0.0f64; LANES]; 4];
-            for k in (0..p).step_by(LANES) {
-                for l in 0..LANES {
-                    let j = k + l;
-                    let (c, s) = (rc[j], rs[j]);
-                    acc[0][l] += ev[j] * c;
-                    acc[1][l] += ov[j] * s;
-                    acc[2][l] += ew[j] * c;
-                    acc[3][l] += ow[j] * s;
-                    rc[j] = c * pc[j] - s * ps[j];
-                    rs[j] = s * pc[j] + c * ps[j];
-                }
+        let nb = p / LANES;
+        fn blocks(x: &[f64], p: usize) -> &[[f64; LANES]] {
+            x[..p].as_chunks::<LANES>().0
+        }
+        let pc = blocks(&loads.pair_cos, p);
+        let ps = blocks(&loads.pair_sin, p);
+        let ew = blocks(&loads.even_w, p);
+        let ow = blocks(&loads.odd_w, p);
+        let ev = blocks(&loads.even_v, p);
+        let ov = blocks(&loads.odd_v, p);
+        // Rows of cos nφ_k and sin nφ_k for the current and previous n, advanced by the
+        // Chebyshev recurrence X_{n+1} = 2 cos φ_k · X_n − X_{n−1} (2 flops per entry; the
+        // rounding error grows like n²·eps, 1e-13 relative at n = 30).
+        let (c_prev, rest) = self.rows.split_at_mut(p);
+        let (c_cur, rest) = rest.split_at_mut(p);
+        let (s_prev, s_cur) = rest.split_at_mut(p);
+        let c_prev = &mut c_prev.as_chunks_mut::<LANES>().0[..nb];
+        let c_cur = &mut c_cur.as_chunks_mut::<LANES>().0[..nb];
+        let s_prev = &mut s_prev.as_chunks_mut::<LANES>().0[..nb];
+        let s_cur = &mut s_cur[..p].as_chunks_mut::<LANES>().0[..nb];
+        for b in 0..nb {
+            // Start at n = 0 with the "previous" row n = −1: cos(−φ), sin(−φ).
+            c_cur[b] = [1.0; LANES];
+            s_cur[b] = [0.0; LANES];
+            c_prev[b] = pc[b];
+            for l in 0..LANES {
+                s_prev[b][l] = -ps[b][l];
             }
-            let sum = |x: [f64; LANES]| (x[0] + x[1]) + (x[2] + x[3]);
-            let (cv, sv, cw, sw) = (sum(acc[0]), sum(acc[1]), sum(acc[2]), sum(acc[3]));
+        }
+        let sum = |x: [f64; LANES]| (x[0] + x[1]) + (x[2] + x[3]);
+        let tangential = loads.has_tangential();
+        for n in 0..m {
             let (a1c, a1s, a2c, a2s) = (basis.a1c[n], basis.a1s[n], basis.a2c[n], basis.a2s[n]);
-            self.a[n] = a1c * cv - a1s * sv + a2c * sw + a2s * cw;
-            self.b[n] = a1c * sv + a1s * cv - a2c * cw + a2s * sw;
+            if tangential {
+                let mut acc = [[0.0f64; LANES]; 4];
+                for b in 0..nb {
+                    let (c, s, cp, sp) = (c_cur[b], s_cur[b], c_prev[b], s_prev[b]);
+                    let mut cn = [0.0; LANES];
+                    let mut sn = [0.0; LANES];
+                    for l in 0..LANES {
+                        acc[0][l] += ev[b][l] * c[l];
+                        acc[1][l] += ov[b][l] * s[l];
+                        acc[2][l] += ew[b][l] * c[l];
+                        acc[3][l] += ow[b][l] * s[l];
+                        let x2 = 2.0 * pc[b][l];
+                        cn[l] = x2 * c[l] - cp[l];
+                        sn[l] = x2 * s[l] - sp[l];
+                    }
+                    c_prev[b] = c;
+                    s_prev[b] = s;
+                    c_cur[b] = cn;
+                    s_cur[b] = sn;
+                }
+                let (cv, sv, cw, sw) = (sum(acc[0]), sum(acc[1]), sum(acc[2]), sum(acc[3]));
+                self.a[n] = a1c * cv - a1s * sv + a2c * sw + a2s * cw;
+                self.b[n] = a1c * sv + a1s * cv - a2c * cw + a2s * sw;
+            } else {
+                // Symmetric radial load only: Q_v = 0 and the odd part of Q_w is 0, so only
+                // Cw = Σ Q_w cos nφ survives, and only the cosine rows are needed.
+                let mut acc = [0.0f64; LANES];
+                for b in 0..nb {
+                    let (c, cp) = (c_cur[b], c_prev[b]);
+                    let mut cn = [0.0; LANES];
+                    for l in 0..LANES {
+                        acc[l] += ew[b][l] * c[l];
+                        cn[l] = 2.0 * pc[b][l] * c[l] - cp[l];
+                    }
+                    c_prev[b] = c;
+                    c_cur[b] = cn;
+                }
+                let cw = sum(acc);
+                self.a[n] = a2s * cw;
+                self.b[n] = -a2c * cw;
+            }
         }
         self.derive_weights();
         Ok(())
@@ -296,12 +339,13 @@ mod grid {
     use alloc::sync::Arc;
     use alloc::vec;
     use alloc::vec::Vec;
+    use realfft::{ComplexToReal, RealFftPlanner};
     use rustfft::num_complex::Complex64;
     use rustfft::{Fft, FftPlanner};
 
     /// Evaluates a [`ModalResponse`] on the uniform grid `φ_j = −π + 2πj/N` (see
-    /// [`super::uniform_grid`]) with two inverse FFTs of length N: one for `v + i·w`, one for
-    /// the strain. `O(N log N)` instead of `O(N · N_modes)`; allocation-free after
+    /// [`super::uniform_grid`]) with two inverse FFTs of length N: a complex one for `v + i·w`
+    /// and a real one for the strain. `O(N log N)` instead of `O(N · N_modes)`; allocation-free after
     /// [`GridEvaluator::new`], which plans the FFT (RustFFT's planner).
     ///
     /// The series is exact on the grid when `N > 2·N_modes`; for coarser grids the evaluator
@@ -310,9 +354,11 @@ mod grid {
         n: usize,
         phi: Vec<f64>,
         fft: Arc<dyn Fft<f64>>,
+        c2r: Arc<dyn ComplexToReal<f64>>,
         buf: Vec<Complex64>,
-        buf2: Vec<Complex64>,
+        spectrum: Vec<Complex64>,
         scratch: Vec<Complex64>,
+        real_scratch: Vec<Complex64>,
     }
 
     impl core::fmt::Debug for GridEvaluator {
@@ -333,6 +379,7 @@ mod grid {
             }
             let fft = FftPlanner::<f64>::new().plan_fft_inverse(n);
             let scratch = vec![Complex64::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+            let c2r = RealFftPlanner::<f64>::new().plan_fft_inverse(n);
             let mut phi = vec![0.0; n];
             super::uniform_grid(n, &mut phi)?;
             Ok(GridEvaluator {
@@ -340,7 +387,9 @@ mod grid {
                 phi,
                 fft,
                 buf: vec![Complex64::new(0.0, 0.0); n],
-                buf2: vec![Complex64::new(0.0, 0.0); n],
+                spectrum: c2r.make_input_vec(),
+                real_scratch: c2r.make_scratch_vec(),
+                c2r,
                 scratch,
             })
         }
@@ -379,29 +428,34 @@ mod grid {
             }
             let zero = Complex64::new(0.0, 0.0);
             self.buf.fill(zero);
-            self.buf2.fill(zero);
+            self.spectrum.fill(zero);
             let n = self.n;
             let k = y / (response.radius * response.radius);
+            let i = Complex64::new(0.0, 1.0);
             // Grid starts at −π: e^{inφ_j} = (−1)^n e^{2πi nj/N}.
             self.buf[0] = Complex64::new(response.a[0], 0.0);
             for m in 1..=modes {
                 let sign = if m % 2 == 0 { 0.5 } else { -0.5 };
-                // v: Re((a − ib) e^{imφ}); w: Re((−m b − i m a) e^{imφ}); ε: k(m²−1)·w-term.
+                // v: Re((a − ib) e^{imφ}); w: Re((−m b − i m a) e^{imφ}); ε: k(m³ − m)·(…).
                 let cv = Complex64::new(response.a[m], -response.b[m]) * sign;
                 let cw = Complex64::new(-response.wb[m], -response.wa[m]) * sign;
-                let ce = Complex64::new(-response.eb[m], -response.ea[m]) * (sign * k);
-                let i = Complex64::new(0.0, 1.0);
                 self.buf[m] = cv + i * cw;
                 self.buf[n - m] = cv.conj() + i * cw.conj();
-                self.buf2[m] = ce;
-                self.buf2[n - m] = ce.conj();
+                // The real inverse FFT takes the half spectrum X_m (m ≤ N/2) with
+                // X_{N−m} = conj(X_m) implied.
+                self.spectrum[m] = Complex64::new(-response.eb[m], -response.ea[m]) * (sign * k);
             }
             self.fft.process_with_scratch(&mut self.buf, &mut self.scratch);
-            self.fft.process_with_scratch(&mut self.buf2, &mut self.scratch);
-            for j in 0..n {
-                v[j] = self.buf[j].re;
-                w[j] = self.buf[j].im;
-                strain[j] = self.buf2[j].re;
+            self.c2r
+                .process_with_scratch(&mut self.spectrum, strain, &mut self.real_scratch)
+                .map_err(|_| Error::BufferLength {
+                    name: "strain",
+                    expected: n,
+                    got: strain.len(),
+                })?;
+            for ((b, v), w) in self.buf.iter().zip(v.iter_mut()).zip(w.iter_mut()) {
+                *v = b.re;
+                *w = b.im;
             }
             Ok(())
         }

@@ -1,0 +1,168 @@
+//! Every class of invalid input gives its named error, never a panic.
+
+mod common;
+
+use common::*;
+use flexring::response::GridEvaluator;
+use flexring::{Error, LoadCase, Model, ModelConfig, Params, PatchSpec, Preset};
+
+fn param_error(key: &str, value: f64) -> Error {
+    let mut p = table2();
+    p.set(key, value).unwrap();
+    Model::new(&p, ModelConfig::default()).unwrap_err()
+}
+
+#[test]
+fn non_finite_parameters_name_the_key() {
+    for key in flexring::params::KEYS {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            match param_error(key, bad) {
+                Error::InvalidParameter { name, .. } => assert_eq!(name, key),
+                e => panic!("{key}: {e}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn negative_parameters_are_rejected() {
+    for key in flexring::params::KEYS {
+        match param_error(key, -1.0) {
+            Error::InvalidParameter { name, value, .. } => {
+                assert_eq!(name, key);
+                assert_eq!(value, -1.0);
+            }
+            e => panic!("{key}: {e}"),
+        }
+    }
+}
+
+#[test]
+fn zero_stiffness_and_geometry_are_rejected() {
+    for key in ["b", "h", "ei", "radius", "rho_a", "k_w", "k_v", "k_x", "mu_s"] {
+        assert!(
+            matches!(param_error(key, 0.0), Error::InvalidParameter { name, .. } if name == key),
+            "{key}"
+        );
+    }
+    // Zero damping and zero pressure are physical.
+    let mut p = table2();
+    p.p0 = 0.0;
+    p.c_w = 0.0;
+    assert!(p.validate().is_ok());
+}
+
+#[test]
+fn physically_impossible_combinations_are_rejected() {
+    let mut p = table2();
+    p.mu_d = 1.2; // above mu_s = 1.0
+    assert!(matches!(p.validate(), Err(Error::InvalidParameter { name: "mu_d", .. })));
+    let mut p = table2();
+    p.h = 0.5; // thicker than the radius
+    assert!(matches!(p.validate(), Err(Error::InvalidParameter { name: "h", .. })));
+}
+
+#[test]
+fn unknown_keys_and_presets() {
+    let mut p = table2();
+    let e = p.set("k_z", 1.0).unwrap_err();
+    assert!(matches!(&e, Error::UnknownKey { key, .. } if key == "k_z"));
+    assert!(e.to_string().contains("k_w"), "the message lists the known keys: {e}");
+    assert!(matches!(p.get("stiffness"), Err(Error::UnknownKey { .. })));
+    assert!(matches!(Preset::from_name("table9"), Err(Error::UnknownPreset { .. })));
+    assert_eq!(Preset::from_name("INT2").unwrap(), Preset::Int2);
+}
+
+#[test]
+fn bad_configuration_is_rejected() {
+    let p = table2();
+    let cfg = |speed_mps, modes, load_steps| ModelConfig {
+        speed_mps,
+        modes,
+        load_steps,
+    };
+    for (c, key) in [
+        (cfg(-1.0, 30, 100), "speed_mps"),
+        (cfg(f64::NAN, 30, 100), "speed_mps"),
+        (cfg(0.0, 0, 100), "modes"),
+        (cfg(0.0, 1_000_000, 100), "modes"),
+        (cfg(0.0, 30, 0), "load_steps"),
+    ] {
+        match Model::new(&p, c) {
+            Err(Error::InvalidInput { name, .. }) => assert_eq!(name, key),
+            other => panic!("{key}: {other:?}"),
+        }
+    }
+    assert!(matches!(GridEvaluator::new(0), Err(Error::InvalidInput { name: "points", .. })));
+}
+
+#[test]
+fn bad_load_cases_are_rejected() {
+    let mut m = model(&table2(), 0.0, 30, 100);
+    let base = LoadCase::default();
+    let cases = [
+        (LoadCase { fz_n: 0.0, ..base }, "fz_n"),
+        (LoadCase { fz_n: -10.0, ..base }, "fz_n"),
+        (LoadCase { fz_n: f64::NAN, ..base }, "fz_n"),
+        (LoadCase { slip: 1.5, ..base }, "slip"),
+        (LoadCase { slip: f64::INFINITY, ..base }, "slip"),
+        (LoadCase { patch: PatchSpec::HalfAngle(0.0), ..base }, "patch_half_angle_rad"),
+        (LoadCase { patch: PatchSpec::HalfAngle(1.6), ..base }, "patch_half_angle_rad"),
+        (LoadCase { patch: PatchSpec::HalfAngle(f64::NAN), ..base }, "patch_half_angle_rad"),
+        (LoadCase { patch: PatchSpec::Length(0.7), ..base }, "patch_length_m"),
+        (LoadCase { patch: PatchSpec::Length(-0.1), ..base }, "patch_length_m"),
+    ];
+    for (case, key) in cases {
+        match m.solve(&case) {
+            Err(Error::InvalidInput { name, .. }) => assert_eq!(name, key),
+            other => panic!("{key}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn impossible_patch_is_reported() {
+    let mut m = model(&table2(), 0.0, 30, 100);
+    let e = m
+        .solve(&LoadCase {
+            fz_n: 1e9,
+            ..LoadCase::default()
+        })
+        .unwrap_err();
+    assert!(matches!(e, Error::PatchNotFound { .. }), "{e}");
+}
+
+#[test]
+fn wrong_buffer_lengths_are_reported() {
+    let mut m = model(&table2(), 0.0, 30, 100);
+    m.solve(&LoadCase::default()).unwrap();
+    let phi = [0.0, 0.1, 0.2];
+    let (mut w, mut v, mut e) = ([0.0; 3], [0.0; 2], [0.0; 3]);
+    assert!(matches!(
+        m.response().evaluate(&phi, 0.0, &mut w, &mut v, &mut e),
+        Err(Error::BufferLength { name: "v", expected: 3, got: 2 })
+    ));
+    let mut grid = GridEvaluator::new(8).unwrap();
+    assert!(matches!(
+        grid.evaluate(m.response(), 0.0, &mut w, &mut [0.0; 3], &mut e),
+        Err(Error::BufferLength { name: "w", .. })
+    ));
+    // A response built for other loads refuses a projection it has no scratch for.
+    let small = model(&table2(), 0.0, 30, 10);
+    let mut r = small.response().clone();
+    assert!(matches!(r.project(m.basis(), m.loads()), Err(Error::BufferLength { .. })));
+}
+
+#[test]
+fn presets_are_valid_and_round_trip_by_key() {
+    for preset in Preset::ALL {
+        let p = Params::preset(preset);
+        p.validate().unwrap();
+        let mut q = Params::preset(Preset::Table2);
+        for (k, v) in p.values() {
+            q.set(k, v).unwrap();
+            assert_eq!(q.get(k).unwrap().to_bits(), v.to_bits());
+        }
+        assert_eq!(p, q);
+    }
+}
