@@ -1,1 +1,267 @@
-fn main(){}
+//! `flexring`: the command-line tool of the flexible ring tire model.
+// The doc comments below are clap help texts, where `[N]` is a unit, not a link.
+#![allow(rustdoc::broken_intra_doc_links)]
+
+mod bench;
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use flexring::{LoadCase, LoadModel, Model, ModelConfig, Params, PatchSpec, Preset};
+use flexring_io::SummaryRecord;
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "flexring",
+    version,
+    about = "Real-time analytical flexible ring tire model (FRTM) for intelligent tires",
+    long_about = "Real-time analytical flexible ring tire model (FRTM) for intelligent tires.\n\
+                  All inputs and outputs are SI units (angles in rad, forces in N, lengths in m) \
+                  unless a flag says otherwise (--speed-kmh)."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Solve one load case and write w, v, strain and the deformed shape around the ring.
+    Simulate(SimulateArgs),
+    /// Print a parameter preset as TOML, to start a parameter file from.
+    Params(ParamsArgs),
+    /// Print the modal coefficients of eq. (5) and the natural frequencies.
+    Modes(ModesArgs),
+    /// Time the reference case on this machine (fast path, direct triple sum, patch solve).
+    Bench(BenchArgs),
+}
+
+/// Where the tire parameters come from.
+#[derive(Args, Clone)]
+struct ParamSource {
+    /// Built-in parameter set: table2 (paper Table 2), int1 (Table 3), int2 (Table 4).
+    #[arg(long, value_name = "NAME", conflicts_with = "params")]
+    preset: Option<String>,
+    /// TOML parameter file (keys as printed by `flexring params`).
+    #[arg(long, value_name = "FILE")]
+    params: Option<PathBuf>,
+    /// Override one parameter, e.g. `--set k_w=6e5` (SI units; repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+}
+
+impl ParamSource {
+    /// The parameters and a short name of their source.
+    fn load(&self) -> Result<(Params, String)> {
+        let (mut params, mut name) = match (&self.preset, &self.params) {
+            (_, Some(path)) => (flexring_io::read_params(path)?, path.display().to_string()),
+            (Some(p), None) => {
+                let preset = Preset::from_name(p)?;
+                (preset.params(), preset.name().to_string())
+            }
+            (None, None) => (Preset::Table2.params(), "table2".to_string()),
+        };
+        for kv in &self.set {
+            let (key, value) = kv
+                .split_once('=')
+                .with_context(|| format!("--set {kv}: expected KEY=VALUE"))?;
+            let value: f64 = value
+                .trim()
+                .parse()
+                .with_context(|| format!("--set {kv}: `{}` is not a number", value.trim()))?;
+            params.set(key.trim(), value)?;
+            name.push_str(&format!(" {}={value}", key.trim()));
+        }
+        params.validate()?;
+        Ok((params, name))
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum LoadArg {
+    Distributed,
+    Concentrated,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum DataFormat {
+    Csv,
+    Json,
+}
+
+#[derive(Args)]
+#[command(allow_negative_numbers = true)]
+struct SimulateArgs {
+    #[command(flatten)]
+    source: ParamSource,
+    /// Vertical load Fz [N].
+    #[arg(long, default_value_t = 3000.0)]
+    fz: f64,
+    /// Slip ratio, SAE/ISO sign: traction positive, braking negative [-].
+    #[arg(long, default_value_t = 0.0)]
+    slip: f64,
+    /// Rolling speed [km/h].
+    #[arg(long, default_value_t = 0.0)]
+    speed_kmh: f64,
+    /// Contact load model.
+    #[arg(long, value_enum, default_value = "distributed")]
+    load: LoadArg,
+    /// Contact patch half-angle phi_r [rad] (default: self-consistent geometric rule).
+    #[arg(long, value_name = "RAD", conflicts_with = "patch_length")]
+    patch_half_angle: Option<f64>,
+    /// Contact patch length on the road [m] (default: geometric rule).
+    #[arg(long, value_name = "M")]
+    patch_length: Option<f64>,
+    /// Highest mode number kept.
+    #[arg(long, default_value_t = 30)]
+    modes: usize,
+    /// Load steps N_phi of the discrete approach.
+    #[arg(long, default_value_t = 100)]
+    load_steps: usize,
+    /// Output points, uniform over [-pi, pi) starting at -pi.
+    #[arg(long, default_value_t = 360)]
+    points: usize,
+    /// Strain sensor offset y from the ring mid-surface, outward [m] (default -h/2, the
+    /// inner liner).
+    #[arg(long, value_name = "M")]
+    sensor_offset: Option<f64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "csv")]
+    format: DataFormat,
+    /// Output file (default: standard output).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct ParamsArgs {
+    #[command(flatten)]
+    source: ParamSource,
+    /// Output file (default: standard output).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum TableFormat {
+    Table,
+    Csv,
+    Json,
+}
+
+#[derive(Args)]
+#[command(allow_negative_numbers = true)]
+struct ModesArgs {
+    #[command(flatten)]
+    source: ParamSource,
+    /// Rolling speed [km/h].
+    #[arg(long, default_value_t = 0.0)]
+    speed_kmh: f64,
+    /// Highest mode number.
+    #[arg(long, default_value_t = 30)]
+    modes: usize,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "table")]
+    format: TableFormat,
+    /// Output file (default: standard output).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum BenchFormat {
+    Text,
+    Json,
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    format: BenchFormat,
+    /// Timing samples per measurement (the median is reported).
+    #[arg(long, default_value_t = 101)]
+    samples: usize,
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate(a) => simulate(a),
+        Command::Params(a) => params(a),
+        Command::Modes(a) => modes(a),
+        Command::Bench(a) => bench::run(a.format == BenchFormat::Json, a.samples),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn simulate(a: SimulateArgs) -> Result<()> {
+    let (params, source) = a.source.load()?;
+    let patch = match (a.patch_half_angle, a.patch_length) {
+        (Some(phi), _) => PatchSpec::HalfAngle(phi),
+        (None, Some(l)) => PatchSpec::Length(l),
+        (None, None) => PatchSpec::Geometric,
+    };
+    let case = LoadCase {
+        fz_n: a.fz,
+        slip: a.slip,
+        load: match a.load {
+            LoadArg::Distributed => LoadModel::Distributed,
+            LoadArg::Concentrated => LoadModel::Concentrated,
+        },
+        patch,
+    };
+    let config = ModelConfig {
+        speed_mps: flexring::kmh_to_mps(a.speed_kmh),
+        modes: a.modes,
+        load_steps: a.load_steps,
+    };
+    let y = a.sensor_offset.unwrap_or(-params.h / 2.0);
+    let mut model = Model::new(&params, config)?;
+    let (summary, curves) = model.simulate(&case, a.points, y)?;
+    let record = SummaryRecord::new(&summary, patch, y, &params, &source);
+    let text = match a.format {
+        DataFormat::Csv => flexring_io::curves_to_csv(&curves),
+        DataFormat::Json => flexring_io::curves_to_json(&curves, &record),
+    };
+    flexring_io::write_output(a.out.as_deref(), &text)?;
+    eprintln!("{}", record.one_line());
+    Ok(())
+}
+
+fn params(a: ParamsArgs) -> Result<()> {
+    if a.source.preset.is_none() && a.source.params.is_none() {
+        bail!("give --preset NAME (table2, int1, int2) or --params FILE");
+    }
+    let (params, source) = a.source.load()?;
+    let description = Preset::from_name(&source)
+        .map(|p| p.description().to_string())
+        .unwrap_or_else(|_| format!("parameters from {source}"));
+    let header = [
+        format!("flexring parameter file: {description}"),
+        "All values in SI units. Load with `flexring simulate --params FILE`.".to_string(),
+    ];
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    flexring_io::write_output(
+        a.out.as_deref(),
+        &flexring_io::params_to_toml(&params, &header),
+    )?;
+    Ok(())
+}
+
+fn modes(a: ModesArgs) -> Result<()> {
+    let (params, _) = a.source.load()?;
+    let basis =
+        flexring::modes::ModalBasis::new(&params, flexring::kmh_to_mps(a.speed_kmh), a.modes)?;
+    let c = basis.coefficients();
+    let text = match a.format {
+        TableFormat::Table => flexring_io::modes_to_table(c),
+        TableFormat::Csv => flexring_io::modes_to_csv(c),
+        TableFormat::Json => flexring_io::modes_to_json(c),
+    };
+    flexring_io::write_output(a.out.as_deref(), &text)?;
+    Ok(())
+}

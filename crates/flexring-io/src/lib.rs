@@ -1,1 +1,531 @@
+//! File formats of flexring: TOML parameter files, and the CSV and JSON tables that
+//! `flexring simulate` and `flexring modes` write.
+//!
+//! All quantities are SI; column and key names carry their unit (`w_m`, `fz_n`, ...).
 
+use flexring::modes::ModeCoefficients;
+use flexring::params::{KEYS, UNITS};
+use flexring::{Curves, LoadModel, Params, PatchSpec, Preset, Summary};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Errors of the file-format layer.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum IoError {
+    /// The TOML text does not parse.
+    #[error("{source_name}: not valid TOML: {message}")]
+    Toml {
+        /// File name (or `<string>`).
+        source_name: String,
+        /// Parser message, with line and column.
+        message: String,
+    },
+    /// A parameter key is neither known nor `preset`.
+    #[error("{source_name}: unknown key `{key}` (known keys: preset, {known})")]
+    UnknownKey {
+        /// File name.
+        source_name: String,
+        /// The key.
+        key: String,
+        /// The known keys.
+        known: String,
+    },
+    /// A key's value is not a number.
+    #[error("{source_name}: key `{key}` must be a number in SI units, got {found}")]
+    NotANumber {
+        /// File name.
+        source_name: String,
+        /// The key.
+        key: String,
+        /// What was found.
+        found: String,
+    },
+    /// Keys are missing and no `preset` supplies them.
+    #[error("{source_name}: missing keys {missing} (give them, or a `preset = \"table2\"` base)")]
+    MissingKeys {
+        /// File name.
+        source_name: String,
+        /// The missing keys, comma separated.
+        missing: String,
+    },
+    /// The physics core rejected a value.
+    #[error("{source_name}: {source}")]
+    Core {
+        /// File name.
+        source_name: String,
+        /// The core's error.
+        #[source]
+        source: flexring::Error,
+    },
+    /// Reading or writing a file failed.
+    #[error("{path}: {source}")]
+    File {
+        /// The path.
+        path: String,
+        /// The OS error.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// Result type of this crate.
+pub type Result<T> = std::result::Result<T, IoError>;
+
+/// Parses a parameter file. Keys are those of [`flexring::params::KEYS`], values numbers in
+/// SI units. An optional `preset = "NAME"` supplies every key not given; without it all keys
+/// are required. The result is validated.
+pub fn params_from_toml(text: &str, source_name: &str) -> Result<Params> {
+    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| IoError::Toml {
+        source_name: source_name.to_string(),
+        message: e.to_string().trim().to_string(),
+    })?;
+    let mut params = Params::default();
+    let base = match table.get("preset") {
+        Some(toml::Value::String(name)) => {
+            let p = Preset::from_name(name).map_err(|source| IoError::Core {
+                source_name: source_name.to_string(),
+                source,
+            })?;
+            params = p.params();
+            true
+        }
+        Some(other) => {
+            return Err(IoError::NotANumber {
+                source_name: source_name.to_string(),
+                key: "preset".into(),
+                found: format!("{other} (expected a preset name string)"),
+            });
+        }
+        None => false,
+    };
+    for (key, value) in &table {
+        if key == "preset" {
+            continue;
+        }
+        if !KEYS.contains(&key.as_str()) {
+            return Err(IoError::UnknownKey {
+                source_name: source_name.to_string(),
+                key: key.clone(),
+                known: KEYS.join(", "),
+            });
+        }
+        let number = match value {
+            toml::Value::Float(f) => *f,
+            toml::Value::Integer(i) => *i as f64,
+            other => {
+                return Err(IoError::NotANumber {
+                    source_name: source_name.to_string(),
+                    key: key.clone(),
+                    found: other.to_string(),
+                });
+            }
+        };
+        params.set(key, number).map_err(|source| IoError::Core {
+            source_name: source_name.to_string(),
+            source,
+        })?;
+    }
+    if !base {
+        let missing: Vec<&str> = KEYS
+            .iter()
+            .copied()
+            .filter(|k| !table.contains_key(*k))
+            .collect();
+        if !missing.is_empty() {
+            return Err(IoError::MissingKeys {
+                source_name: source_name.to_string(),
+                missing: missing.join(", "),
+            });
+        }
+    }
+    params.validate().map_err(|source| IoError::Core {
+        source_name: source_name.to_string(),
+        source,
+    })?;
+    Ok(params)
+}
+
+/// Reads and parses a parameter file ([`params_from_toml`]).
+pub fn read_params(path: &Path) -> Result<Params> {
+    let text = std::fs::read_to_string(path).map_err(|source| IoError::File {
+        path: path.display().to_string(),
+        source,
+    })?;
+    params_from_toml(&text, &path.display().to_string())
+}
+
+/// Writes parameters as a TOML file with every key, commented with units; loadable by
+/// [`params_from_toml`]. `header` lines become leading comments.
+pub fn params_to_toml(params: &Params, header: &[&str]) -> String {
+    let mut out = String::new();
+    for line in header {
+        let _ = writeln!(out, "# {line}");
+    }
+    for ((key, value), unit) in params.values().iter().zip(UNITS) {
+        let _ = writeln!(out, "{key} = {} # [{unit}]", toml_float(*value));
+    }
+    out
+}
+
+/// A float in TOML syntax that round-trips exactly.
+fn toml_float(x: f64) -> String {
+    let s = format!("{x:?}");
+    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("nan") {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// The `summary` object of `flexring simulate --format json`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SummaryRecord {
+    /// Requested vertical load \[N\].
+    pub fz_n: f64,
+    /// Vertical resultant of the applied loads \[N\].
+    pub fz_integrated_n: f64,
+    /// Longitudinal force \[N\], positive forward.
+    pub fx_n: f64,
+    /// Slip ratio (SAE/ISO sign).
+    pub slip: f64,
+    /// Patch half-angle \[rad\].
+    pub patch_half_angle_rad: f64,
+    /// Contact length on the road \[m\].
+    pub contact_length_m: f64,
+    /// Radial deflection at the patch centre \[m\].
+    pub rim_lowering_m: f64,
+    /// Highest mode number.
+    pub modes: usize,
+    /// Load steps (1 for the concentrated model).
+    pub load_steps: usize,
+    /// Rolling speed \[km/h\].
+    pub speed_kmh: f64,
+    /// `distributed` or `concentrated`.
+    pub load: &'static str,
+    /// `geometric`, `half_angle` or `length`.
+    pub patch_rule: &'static str,
+    /// Iterations of the geometric patch solve.
+    pub patch_iterations: usize,
+    /// Strain sensor offset from the mid-surface, outward \[m\].
+    pub sensor_offset_m: f64,
+    /// Where the parameters came from (preset name or file).
+    pub params_source: String,
+    /// The parameters used, by key.
+    pub params: std::collections::BTreeMap<&'static str, f64>,
+}
+
+impl SummaryRecord {
+    /// Builds the record from a core [`Summary`].
+    pub fn new(
+        summary: &Summary,
+        patch: PatchSpec,
+        sensor_offset_m: f64,
+        params: &Params,
+        params_source: &str,
+    ) -> SummaryRecord {
+        SummaryRecord {
+            fz_n: summary.fz_n,
+            fz_integrated_n: summary.fz_integrated_n,
+            fx_n: summary.fx_n,
+            slip: summary.slip,
+            patch_half_angle_rad: summary.patch_half_angle_rad,
+            contact_length_m: summary.contact_length_m,
+            rim_lowering_m: summary.rim_lowering_m,
+            modes: summary.modes,
+            load_steps: summary.load_steps,
+            speed_kmh: summary.speed_mps * 3.6,
+            load: match summary.load {
+                LoadModel::Distributed => "distributed",
+                LoadModel::Concentrated => "concentrated",
+            },
+            patch_rule: match patch {
+                PatchSpec::Geometric => "geometric",
+                PatchSpec::HalfAngle(_) => "half_angle",
+                PatchSpec::Length(_) => "length",
+            },
+            patch_iterations: summary.patch_iterations,
+            sensor_offset_m,
+            params_source: params_source.to_string(),
+            params: params.values().into_iter().collect(),
+        }
+    }
+
+    /// The one-line human summary `flexring simulate` prints to stderr.
+    pub fn one_line(&self) -> String {
+        format!(
+            "{} {} load, Fz {:.1} N, slip {:+.4}, {:.1} km/h: Fx {:.1} N, patch half-angle {:.4} rad \
+             ({} rule), contact length {:.1} mm, rim lowering {:.2} mm ({} modes, {} load steps)",
+            self.params_source,
+            self.load,
+            self.fz_n,
+            self.slip,
+            self.speed_kmh,
+            self.fx_n,
+            self.patch_half_angle_rad,
+            self.patch_rule,
+            self.contact_length_m * 1e3,
+            self.rim_lowering_m * 1e3,
+            self.modes,
+            self.load_steps,
+        )
+    }
+}
+
+/// The CSV header of a simulation table.
+pub const CURVES_HEADER: &str = "phi_rad,w_m,v_m,strain,x_m,z_m";
+
+/// The curves as CSV: a header line, then `phi_rad,w_m,v_m,strain,x_m,z_m` per angle, in
+/// shortest round-trip notation.
+pub fn curves_to_csv(c: &Curves) -> String {
+    let mut out = String::with_capacity(c.phi.len() * 120);
+    out.push_str(CURVES_HEADER);
+    out.push('\n');
+    for j in 0..c.phi.len() {
+        let _ = writeln!(
+            out,
+            "{:?},{:?},{:?},{:?},{:?},{:?}",
+            c.phi[j], c.w[j], c.v[j], c.strain[j], c.x[j], c.z[j]
+        );
+    }
+    out
+}
+
+#[derive(Serialize)]
+struct CurvesJson<'a> {
+    phi_rad: &'a [f64],
+    w_m: &'a [f64],
+    v_m: &'a [f64],
+    strain: &'a [f64],
+    x_m: &'a [f64],
+    z_m: &'a [f64],
+    summary: &'a SummaryRecord,
+}
+
+/// The curves and summary as a JSON object (arrays named like the CSV columns, plus
+/// `summary`).
+pub fn curves_to_json(c: &Curves, summary: &SummaryRecord) -> String {
+    let j = CurvesJson {
+        phi_rad: &c.phi,
+        w_m: &c.w,
+        v_m: &c.v,
+        strain: &c.strain,
+        x_m: &c.x,
+        z_m: &c.z,
+        summary,
+    };
+    serde_json::to_string_pretty(&j).expect("plain numbers and strings serialise")
+}
+
+/// One row of `flexring modes`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModeRecord {
+    /// Mode number.
+    pub n: usize,
+    /// k_n \[N/m²\].
+    pub k_n: f64,
+    /// m_n \[kg/m\].
+    pub m_n: f64,
+    /// g_n \[kg/(m s)\].
+    pub g_n: f64,
+    /// c_n \[N s/m²\].
+    pub c_n: f64,
+    /// M_n \[N/m²\].
+    pub big_m_n: f64,
+    /// G_n \[N/m²\].
+    pub big_g_n: f64,
+    /// C_n \[N/m²\].
+    pub big_c_n: f64,
+    /// A_n1 \[m²/N\].
+    pub a_n1: f64,
+    /// A_n2 \[m²/N\].
+    pub a_n2: f64,
+    /// n γ_n \[rad\].
+    pub n_gamma_n: f64,
+    /// Natural frequency at rest \[Hz\].
+    pub natural_frequency_hz: f64,
+}
+
+impl From<&ModeCoefficients> for ModeRecord {
+    fn from(c: &ModeCoefficients) -> Self {
+        ModeRecord {
+            n: c.n,
+            k_n: c.k_n,
+            m_n: c.m_n,
+            g_n: c.g_n,
+            c_n: c.c_n,
+            big_m_n: c.big_m_n,
+            big_g_n: c.big_g_n,
+            big_c_n: c.big_c_n,
+            a_n1: c.a_n1,
+            a_n2: c.a_n2,
+            n_gamma_n: c.n_gamma_n,
+            natural_frequency_hz: c.natural_frequency_hz,
+        }
+    }
+}
+
+/// Column names of the modes table, with units.
+pub const MODES_HEADER: &str = "n,k_n_n_per_m2,m_n_kg_per_m,g_n_kg_per_m_s,c_n_n_s_per_m2,\
+M_n_n_per_m2,G_n_n_per_m2,C_n_n_per_m2,A_n1_m2_per_n,A_n2_m2_per_n,n_gamma_n_rad,f_n_hz";
+
+/// The modes as CSV.
+pub fn modes_to_csv(modes: &[ModeCoefficients]) -> String {
+    let mut out = String::new();
+    out.push_str(MODES_HEADER);
+    out.push('\n');
+    for c in modes {
+        let _ = writeln!(
+            out,
+            "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+            c.n,
+            c.k_n,
+            c.m_n,
+            c.g_n,
+            c.c_n,
+            c.big_m_n,
+            c.big_g_n,
+            c.big_c_n,
+            c.a_n1,
+            c.a_n2,
+            c.n_gamma_n,
+            c.natural_frequency_hz
+        );
+    }
+    out
+}
+
+/// The modes as an aligned text table for people.
+pub fn modes_to_table(modes: &[ModeCoefficients]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{:>4} {:>11} {:>9} {:>11} {:>9} {:>11} {:>11} {:>10} {:>11} {:>11} {:>9} {:>8}",
+        "n", "k_n", "m_n", "g_n", "c_n", "M_n", "G_n", "C_n", "A_n1", "A_n2", "n*gam_n", "f_n"
+    );
+    let _ = writeln!(
+        out,
+        "{:>4} {:>11} {:>9} {:>11} {:>9} {:>11} {:>11} {:>10} {:>11} {:>11} {:>9} {:>8}",
+        "",
+        "[N/m^2]",
+        "[kg/m]",
+        "[kg/(m s)]",
+        "[N s/m^2]",
+        "[N/m^2]",
+        "[N/m^2]",
+        "[N/m^2]",
+        "[m^2/N]",
+        "[m^2/N]",
+        "[rad]",
+        "[Hz]"
+    );
+    for c in modes {
+        let _ = writeln!(
+            out,
+            "{:>4} {:>11.4e} {:>9.3} {:>11.4e} {:>9.2} {:>11.4e} {:>11.4e} {:>10.3e} {:>11.4e} {:>11.4e} {:>9.5} {:>8.2}",
+            c.n,
+            c.k_n,
+            c.m_n,
+            c.g_n,
+            c.c_n,
+            c.big_m_n,
+            c.big_g_n,
+            c.big_c_n,
+            c.a_n1,
+            c.a_n2,
+            c.n_gamma_n,
+            c.natural_frequency_hz
+        );
+    }
+    out
+}
+
+/// The modes as JSON (an array of objects).
+pub fn modes_to_json(modes: &[ModeCoefficients]) -> String {
+    let rows: Vec<ModeRecord> = modes.iter().map(ModeRecord::from).collect();
+    serde_json::to_string_pretty(&rows).expect("plain numbers serialise")
+}
+
+/// Writes `text` to `path`, or to stdout when `path` is `None`.
+pub fn write_output(path: Option<&Path>, text: &str) -> Result<()> {
+    match path {
+        Some(p) => std::fs::write(p, text).map_err(|source| IoError::File {
+            path: p.display().to_string(),
+            source,
+        }),
+        None => {
+            use std::io::Write;
+            let mut out = std::io::stdout().lock();
+            out.write_all(text.as_bytes())
+                .and_then(|_| out.flush())
+                .map_err(|source| IoError::File {
+                    path: "<stdout>".into(),
+                    source,
+                })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn preset_round_trips_through_toml_exactly() {
+        for preset in Preset::ALL {
+            let p = preset.params();
+            let text = params_to_toml(&p, &[preset.description()]);
+            let q = params_from_toml(&text, "test.toml").unwrap();
+            assert_eq!(p, q, "{text}");
+        }
+    }
+
+    #[test]
+    fn preset_base_with_overrides() {
+        let p = params_from_toml("preset = \"int2\"\nk_w = 5e5\np0 = 200000\n", "t").unwrap();
+        assert_eq!(p.k_w, 5e5);
+        assert_eq!(p.p0, 2e5);
+        assert_eq!(p.ei, Preset::Int2.params().ei);
+    }
+
+    #[test]
+    fn bad_files_name_the_problem() {
+        let e = params_from_toml("k_w = 5e5\n", "f.toml").unwrap_err();
+        assert!(matches!(&e, IoError::MissingKeys { missing, .. } if missing.contains("ei")));
+        let e = params_from_toml("preset = \"table2\"\nk_q = 1\n", "f.toml").unwrap_err();
+        assert!(
+            matches!(&e, IoError::UnknownKey { key, .. } if key == "k_q"),
+            "{e}"
+        );
+        let e = params_from_toml("preset = \"table2\"\nk_w = \"stiff\"\n", "f.toml").unwrap_err();
+        assert!(
+            matches!(&e, IoError::NotANumber { key, .. } if key == "k_w"),
+            "{e}"
+        );
+        let e = params_from_toml("preset = \"table2\"\nk_w = -1.0\n", "f.toml").unwrap_err();
+        assert!(e.to_string().contains("k_w"), "{e}");
+        assert!(e.to_string().starts_with("f.toml"), "{e}");
+        let e = params_from_toml("preset = \"table7\"\n", "f.toml").unwrap_err();
+        assert!(e.to_string().contains("table7"), "{e}");
+        let e = params_from_toml("k_w = = 1", "f.toml").unwrap_err();
+        assert!(matches!(e, IoError::Toml { .. }), "{e}");
+    }
+
+    #[test]
+    fn csv_has_the_documented_columns() {
+        let c = Curves {
+            phi: vec![0.0, 1.0],
+            w: vec![1e-3, 2e-3],
+            v: vec![0.0; 2],
+            strain: vec![0.0; 2],
+            x: vec![0.0; 2],
+            z: vec![0.0; 2],
+        };
+        let text = curves_to_csv(&c);
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("phi_rad,w_m,v_m,strain,x_m,z_m"));
+        assert_eq!(lines.next(), Some("0.0,0.001,0.0,0.0,0.0,0.0"));
+        assert_eq!(lines.count(), 1);
+    }
+}

@@ -14,7 +14,9 @@ fn reference_case(c: &mut Criterion) {
             black_box(case.strain[180])
         })
     });
-    g.bench_function("patch_solve", |b| b.iter(|| black_box(case.run_patch_solve().unwrap())));
+    g.bench_function("patch_solve", |b| {
+        b.iter(|| black_box(case.run_patch_solve().unwrap()))
+    });
     case.run_fast().unwrap();
     g.sample_size(10);
     g.bench_function("direct_triple_sum", |b| {
@@ -41,12 +43,16 @@ fn components(c: &mut Criterion) {
     let mut loads = flexring::contact::Loads::new(100).unwrap();
     g.bench_function("fill_loads", |b| {
         b.iter(|| {
-            loads.fill_distributed(&params, 3000.0, 0.0, phi_r, 100).unwrap();
+            loads
+                .fill_distributed(&params, 3000.0, 0.0, phi_r, 100)
+                .unwrap();
             black_box(loads.q_w()[3])
         })
     });
     let mut slip_loads = flexring::contact::Loads::new(100).unwrap();
-    slip_loads.fill_distributed(&params, 3000.0, -0.15, phi_r, 100).unwrap();
+    slip_loads
+        .fill_distributed(&params, 3000.0, -0.15, phi_r, 100)
+        .unwrap();
     let mut response = case.model.response().clone();
     g.bench_function("project_no_slip", |b| {
         b.iter(|| {
@@ -63,7 +69,13 @@ fn components(c: &mut Criterion) {
     g.bench_function("grid_evaluate_360", |b| {
         b.iter(|| {
             case.grid
-                .evaluate(&response, case.y, &mut case.w, &mut case.v, &mut case.strain)
+                .evaluate(
+                    &response,
+                    case.y,
+                    &mut case.w,
+                    &mut case.v,
+                    &mut case.strain,
+                )
                 .unwrap();
             black_box(case.w[7])
         })

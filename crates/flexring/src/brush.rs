@@ -54,7 +54,14 @@ pub fn tangential_stress(
 /// `slip` s \[-\]; returns Fx \[N\]. Source: the brush model with a parabolic pressure,
 /// e.g. H. B. Pacejka, *Tire and Vehicle Dynamics*, 3rd ed., section 3.2 (with the bristle
 /// stiffness per unit angle of eq. (10)).
-pub fn parabolic_brush_force(k_x: f64, radius: f64, phi_r: f64, mu: f64, fz: f64, slip: f64) -> f64 {
+pub fn parabolic_brush_force(
+    k_x: f64,
+    radius: f64,
+    phi_r: f64,
+    mu: f64,
+    fz: f64,
+    slip: f64,
+) -> f64 {
     let theta = 2.0 * k_x * radius * phi_r * phi_r / (3.0 * mu * fz);
     let ts = theta * slip.abs();
     let magnitude = if ts <= 1.0 {

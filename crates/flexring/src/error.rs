@@ -60,7 +60,9 @@ pub enum Error {
         reason: &'static str,
     },
     /// A mode's static stiffness is not positive: the ring would buckle.
-    #[error("mode n = {n} has non-positive static stiffness k_n = {k_n} N/m^2: the ring is unstable")]
+    #[error(
+        "mode n = {n} has non-positive static stiffness k_n = {k_n} N/m^2: the ring is unstable"
+    )]
     UnstableMode {
         /// Mode number.
         n: usize,

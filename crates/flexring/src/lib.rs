@@ -21,7 +21,7 @@
 //! 4. The response ([`response::ModalResponse`]) is then evaluated at any angles into
 //!    buffers the caller provides: w, v and strain (eqs. 4, 15, 16), and the deformed shape.
 //!
-//! The slow, obviously correct triple sum of eq. 15 is kept in [`reference`]; the tests check
+//! The slow, obviously correct triple sum of eq. 15 is kept in [`mod@reference`]; the tests check
 //! the fast path against it.
 //!
 //! ## Frames and sign conventions
@@ -87,7 +87,7 @@ pub mod response;
 
 pub use contact::PatchSpec;
 pub use error::Error;
-pub use model::{LoadCase, LoadModel, Model, ModelConfig, Summary};
+pub use model::{Curves, LoadCase, LoadModel, Model, ModelConfig, Summary};
 pub use params::{Params, Preset};
 
 /// Result type of this crate.

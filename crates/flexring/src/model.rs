@@ -198,7 +198,11 @@ impl Model {
             rim_lowering_m: -self.response.at(0.0, 0.0).w,
             patch_iterations: iterations,
             modes: self.basis.modes(),
-            load_steps: if case.load == LoadModel::Concentrated { 1 } else { steps },
+            load_steps: if case.load == LoadModel::Concentrated {
+                1
+            } else {
+                steps
+            },
             speed_mps: self.basis.speed_mps(),
             load: case.load,
         })
@@ -214,4 +218,86 @@ fn check_fz(fz: f64) -> Result<()> {
         });
     }
     Ok(())
+}
+
+/// A whole simulation on the uniform grid `φ_j = −π + 2πj/N`: the response curves and the
+/// deformed shape. A convenience that allocates its outputs; for repeated evaluation keep a
+/// [`Model`] and a [`crate::response::GridEvaluator`] instead.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curves {
+    /// Angles φ \[rad\].
+    pub phi: alloc::vec::Vec<f64>,
+    /// Radial displacement w \[m\].
+    pub w: alloc::vec::Vec<f64>,
+    /// Tangential displacement v \[m\].
+    pub v: alloc::vec::Vec<f64>,
+    /// Circumferential strain \[-\] at the sensor offset.
+    pub strain: alloc::vec::Vec<f64>,
+    /// Deformed shape, wheel-fixed x \[m\] (forward).
+    pub x: alloc::vec::Vec<f64>,
+    /// Deformed shape, wheel-fixed z \[m\] (up).
+    pub z: alloc::vec::Vec<f64>,
+}
+
+/// Checks a sensor offset y \[m\] (from the mid-surface, outward): finite and `|y| < R`.
+pub fn check_sensor_offset(y: f64, params: &Params) -> Result<f64> {
+    if !y.is_finite() || y.abs() >= params.radius {
+        return Err(Error::InvalidInput {
+            name: "sensor_offset_m",
+            value: y,
+            reason: "sensor offset must be finite and smaller than the radius in magnitude",
+        });
+    }
+    Ok(y)
+}
+
+impl Model {
+    /// Solves `case` and evaluates w, v, strain at offset `y` \[m\] and the deformed shape on
+    /// `points` uniform angles over `[−π, π)`.
+    pub fn simulate(
+        &mut self,
+        case: &LoadCase,
+        points: usize,
+        y: f64,
+    ) -> Result<(Summary, Curves)> {
+        use alloc::vec;
+        check_sensor_offset(y, self.params())?;
+        if points == 0 || points > 10_000_000 {
+            return Err(Error::InvalidInput {
+                name: "points",
+                value: points as f64,
+                reason: "number of points must be between 1 and 10000000",
+            });
+        }
+        let summary = self.solve(case)?;
+        let mut c = Curves {
+            phi: vec![0.0; points],
+            w: vec![0.0; points],
+            v: vec![0.0; points],
+            strain: vec![0.0; points],
+            x: vec![0.0; points],
+            z: vec![0.0; points],
+        };
+        #[cfg(feature = "std")]
+        {
+            let mut grid = crate::response::GridEvaluator::new(points)?;
+            c.phi.copy_from_slice(grid.phi());
+            grid.evaluate(&self.response, y, &mut c.w, &mut c.v, &mut c.strain)?;
+        }
+        #[cfg(not(feature = "std"))]
+        {
+            crate::response::uniform_grid(points, &mut c.phi)?;
+            self.response
+                .evaluate(&c.phi, y, &mut c.w, &mut c.v, &mut c.strain)?;
+        }
+        crate::response::deformed_shape(
+            self.params().radius,
+            &c.phi,
+            &c.w,
+            &c.v,
+            &mut c.x,
+            &mut c.z,
+        )?;
+        Ok((summary, c))
+    }
 }

@@ -81,7 +81,7 @@ impl ModeCoefficients {
         };
         let k_n = stiffness(omega);
         let m_n = p.rho_a * (1.0 + n2);
-        let g_n = -4.0 * p.rho_a * nf * omega;
+        let g_n = 0.0 - 4.0 * p.rho_a * nf * omega; // 0.0 − …: no negative zero at rest
         let c_n = p.c_v + p.c_w * n2;
         let n_om = nf * omega;
         let big_m_n = k_n - n_om * n_om * m_n;

@@ -51,7 +51,7 @@ pub struct Params {
 ///   `rho_a = ρ·b·h`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Preset {
-    /// Table 2: the simulation parameters of section 3 (from the paper's ref. [28]).
+    /// Table 2: the simulation parameters of section 3 (from the paper's ref. \[28\]).
     Table2,
     /// Table 3: INT1, the strain-gauge tire of section 4.1, at 1 bar.
     Int1,
@@ -68,8 +68,7 @@ const KNOWN_KEYS: &str = "b, h, ei, radius, rho_a, k_w, k_v, c_w, c_v, k_x, p0, 
 
 /// The unit of each key in [`KEYS`], for tables and docs.
 pub const UNITS: [&str; 13] = [
-    "m", "m", "N m^2", "m", "kg/m", "N/m^2", "N/m^2", "N s/m^2", "N s/m^2", "N/m", "Pa", "-",
-    "-",
+    "m", "m", "N m^2", "m", "kg/m", "N/m^2", "N/m^2", "N s/m^2", "N s/m^2", "N/m", "Pa", "-", "-",
 ];
 
 impl Preset {
@@ -186,8 +185,19 @@ impl Params {
     /// All keys with their values, in the order of [`KEYS`].
     pub fn values(&self) -> [(&'static str, f64); 13] {
         let v = [
-            self.b, self.h, self.ei, self.radius, self.rho_a, self.k_w, self.k_v, self.c_w,
-            self.c_v, self.k_x, self.p0, self.mu_s, self.mu_d,
+            self.b,
+            self.h,
+            self.ei,
+            self.radius,
+            self.rho_a,
+            self.k_w,
+            self.k_v,
+            self.c_w,
+            self.c_v,
+            self.k_x,
+            self.p0,
+            self.mu_s,
+            self.mu_d,
         ];
         core::array::from_fn(|i| (KEYS[i], v[i]))
     }

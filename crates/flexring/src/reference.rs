@@ -46,7 +46,11 @@ pub fn direct_many(
     v: &mut [f64],
     strain: &mut [f64],
 ) {
-    for (j, &angle) in phi.iter().enumerate().take(w.len().min(v.len()).min(strain.len())) {
+    for (j, &angle) in phi
+        .iter()
+        .enumerate()
+        .take(w.len().min(v.len()).min(strain.len()))
+    {
         let p = direct(basis, loads, angle, y);
         w[j] = p.w;
         v[j] = p.v;

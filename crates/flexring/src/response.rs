@@ -307,7 +307,12 @@ pub fn deformed_shape(
     x: &mut [f64],
     z: &mut [f64],
 ) -> Result<()> {
-    for (name, len) in [("w", w.len()), ("v", v.len()), ("x", x.len()), ("z", z.len())] {
+    for (name, len) in [
+        ("w", w.len()),
+        ("v", v.len()),
+        ("x", x.len()),
+        ("z", z.len()),
+    ] {
         check_len(name, phi.len(), len)?;
     }
     for j in 0..phi.len() {
@@ -445,7 +450,8 @@ mod grid {
                 // X_{N−m} = conj(X_m) implied.
                 self.spectrum[m] = Complex64::new(-response.eb[m], -response.ea[m]) * (sign * k);
             }
-            self.fft.process_with_scratch(&mut self.buf, &mut self.scratch);
+            self.fft
+                .process_with_scratch(&mut self.buf, &mut self.scratch);
             self.c2r
                 .process_with_scratch(&mut self.spectrum, strain, &mut self.real_scratch)
                 .map_err(|_| Error::BufferLength {

@@ -39,7 +39,9 @@ fn negative_parameters_are_rejected() {
 
 #[test]
 fn zero_stiffness_and_geometry_are_rejected() {
-    for key in ["b", "h", "ei", "radius", "rho_a", "k_w", "k_v", "k_x", "mu_s"] {
+    for key in [
+        "b", "h", "ei", "radius", "rho_a", "k_w", "k_v", "k_x", "mu_s",
+    ] {
         assert!(
             matches!(param_error(key, 0.0), Error::InvalidParameter { name, .. } if name == key),
             "{key}"
@@ -56,10 +58,16 @@ fn zero_stiffness_and_geometry_are_rejected() {
 fn physically_impossible_combinations_are_rejected() {
     let mut p = table2();
     p.mu_d = 1.2; // above mu_s = 1.0
-    assert!(matches!(p.validate(), Err(Error::InvalidParameter { name: "mu_d", .. })));
+    assert!(matches!(
+        p.validate(),
+        Err(Error::InvalidParameter { name: "mu_d", .. })
+    ));
     let mut p = table2();
     p.h = 0.5; // thicker than the radius
-    assert!(matches!(p.validate(), Err(Error::InvalidParameter { name: "h", .. })));
+    assert!(matches!(
+        p.validate(),
+        Err(Error::InvalidParameter { name: "h", .. })
+    ));
 }
 
 #[test]
@@ -67,9 +75,15 @@ fn unknown_keys_and_presets() {
     let mut p = table2();
     let e = p.set("k_z", 1.0).unwrap_err();
     assert!(matches!(&e, Error::UnknownKey { key, .. } if key == "k_z"));
-    assert!(e.to_string().contains("k_w"), "the message lists the known keys: {e}");
+    assert!(
+        e.to_string().contains("k_w"),
+        "the message lists the known keys: {e}"
+    );
     assert!(matches!(p.get("stiffness"), Err(Error::UnknownKey { .. })));
-    assert!(matches!(Preset::from_name("table9"), Err(Error::UnknownPreset { .. })));
+    assert!(matches!(
+        Preset::from_name("table9"),
+        Err(Error::UnknownPreset { .. })
+    ));
     assert_eq!(Preset::from_name("INT2").unwrap(), Preset::Int2);
 }
 
@@ -93,7 +107,10 @@ fn bad_configuration_is_rejected() {
             other => panic!("{key}: {other:?}"),
         }
     }
-    assert!(matches!(GridEvaluator::new(0), Err(Error::InvalidInput { name: "points", .. })));
+    assert!(matches!(
+        GridEvaluator::new(0),
+        Err(Error::InvalidInput { name: "points", .. })
+    ));
 }
 
 #[test]
@@ -102,15 +119,63 @@ fn bad_load_cases_are_rejected() {
     let base = LoadCase::default();
     let cases = [
         (LoadCase { fz_n: 0.0, ..base }, "fz_n"),
-        (LoadCase { fz_n: -10.0, ..base }, "fz_n"),
-        (LoadCase { fz_n: f64::NAN, ..base }, "fz_n"),
+        (
+            LoadCase {
+                fz_n: -10.0,
+                ..base
+            },
+            "fz_n",
+        ),
+        (
+            LoadCase {
+                fz_n: f64::NAN,
+                ..base
+            },
+            "fz_n",
+        ),
         (LoadCase { slip: 1.5, ..base }, "slip"),
-        (LoadCase { slip: f64::INFINITY, ..base }, "slip"),
-        (LoadCase { patch: PatchSpec::HalfAngle(0.0), ..base }, "patch_half_angle_rad"),
-        (LoadCase { patch: PatchSpec::HalfAngle(1.6), ..base }, "patch_half_angle_rad"),
-        (LoadCase { patch: PatchSpec::HalfAngle(f64::NAN), ..base }, "patch_half_angle_rad"),
-        (LoadCase { patch: PatchSpec::Length(0.7), ..base }, "patch_length_m"),
-        (LoadCase { patch: PatchSpec::Length(-0.1), ..base }, "patch_length_m"),
+        (
+            LoadCase {
+                slip: f64::INFINITY,
+                ..base
+            },
+            "slip",
+        ),
+        (
+            LoadCase {
+                patch: PatchSpec::HalfAngle(0.0),
+                ..base
+            },
+            "patch_half_angle_rad",
+        ),
+        (
+            LoadCase {
+                patch: PatchSpec::HalfAngle(1.6),
+                ..base
+            },
+            "patch_half_angle_rad",
+        ),
+        (
+            LoadCase {
+                patch: PatchSpec::HalfAngle(f64::NAN),
+                ..base
+            },
+            "patch_half_angle_rad",
+        ),
+        (
+            LoadCase {
+                patch: PatchSpec::Length(0.7),
+                ..base
+            },
+            "patch_length_m",
+        ),
+        (
+            LoadCase {
+                patch: PatchSpec::Length(-0.1),
+                ..base
+            },
+            "patch_length_m",
+        ),
     ];
     for (case, key) in cases {
         match m.solve(&case) {
@@ -140,7 +205,11 @@ fn wrong_buffer_lengths_are_reported() {
     let (mut w, mut v, mut e) = ([0.0; 3], [0.0; 2], [0.0; 3]);
     assert!(matches!(
         m.response().evaluate(&phi, 0.0, &mut w, &mut v, &mut e),
-        Err(Error::BufferLength { name: "v", expected: 3, got: 2 })
+        Err(Error::BufferLength {
+            name: "v",
+            expected: 3,
+            got: 2
+        })
     ));
     let mut grid = GridEvaluator::new(8).unwrap();
     assert!(matches!(
@@ -150,7 +219,10 @@ fn wrong_buffer_lengths_are_reported() {
     // A response built for other loads refuses a projection it has no scratch for.
     let small = model(&table2(), 0.0, 30, 10);
     let mut r = small.response().clone();
-    assert!(matches!(r.project(m.basis(), m.loads()), Err(Error::BufferLength { .. })));
+    assert!(matches!(
+        r.project(m.basis(), m.loads()),
+        Err(Error::BufferLength { .. })
+    ));
 }
 
 #[test]

@@ -16,7 +16,10 @@ fn natural_frequencies_of_table2_match_corrections() {
         .map(|c| c.natural_frequency_hz)
         .collect();
     for (got, want) in f.iter().zip([57.0, 74.0, 90.0, 108.0]) {
-        assert!((got - want).abs() < 0.6, "f = {got} Hz, expected about {want} Hz");
+        assert!(
+            (got - want).abs() < 0.6,
+            "f = {got} Hz, expected about {want} Hz"
+        );
     }
 }
 
@@ -101,7 +104,12 @@ fn linearity_in_fz_at_a_fixed_patch() {
     for j in 0..360 {
         assert_relative_eq!(b.w[j], 2.5 * a.w[j], epsilon = 1e-15, max_relative = 1e-10);
         assert_relative_eq!(b.v[j], 2.5 * a.v[j], epsilon = 1e-15, max_relative = 1e-10);
-        assert_relative_eq!(b.strain[j], 2.5 * a.strain[j], epsilon = 1e-15, max_relative = 1e-10);
+        assert_relative_eq!(
+            b.strain[j],
+            2.5 * a.strain[j],
+            epsilon = 1e-15,
+            max_relative = 1e-10
+        );
     }
 }
 
@@ -144,7 +152,11 @@ fn speed_invariance_without_damping() {
     };
     let sa = solve(&mut rest, case);
     let sb = solve(&mut fast, case);
-    assert_relative_eq!(sa.patch_half_angle_rad, sb.patch_half_angle_rad, max_relative = 1e-9);
+    assert_relative_eq!(
+        sa.patch_half_angle_rad,
+        sb.patch_half_angle_rad,
+        max_relative = 1e-9
+    );
     let (a, b) = (curves(&rest, 360), curves(&fast, 360));
     let scale = max_abs(&a.w);
     for j in 0..360 {
@@ -167,7 +179,9 @@ fn damping_shifts_the_deformation_towards_the_trailing_edge() {
     }
     // The deepest point of the ring lies behind the patch centre.
     let c = curves(&m, 3600);
-    let jmin = (0..3600).min_by(|&i, &j| c.w[i].total_cmp(&c.w[j])).unwrap();
+    let jmin = (0..3600)
+        .min_by(|&i, &j| c.w[i].total_cmp(&c.w[j]))
+        .unwrap();
     assert!(c.phi[jmin] > 0.0, "minimum of w at {}", c.phi[jmin]);
 }
 
@@ -212,16 +226,26 @@ fn convergence_in_load_steps() {
     let mut errs = vec![];
     for steps in [25, 50, 100, 200, 400, 800] {
         let (rim, fx) = run(steps);
-        errs.push(((rim - fine.0).abs() / fine.0, (fx - fine.1).abs() / fine.1.abs()));
+        errs.push((
+            (rim - fine.0).abs() / fine.0,
+            (fx - fine.1).abs() / fine.1.abs(),
+        ));
     }
     // Rim lowering: smooth loads, second order in the step; shrinks every time.
     for k in 1..errs.len() {
-        assert!(errs[k].0 < errs[k - 1].0, "rim lowering errors must shrink: {errs:?}");
+        assert!(
+            errs[k].0 < errs[k - 1].0,
+            "rim lowering errors must shrink: {errs:?}"
+        );
     }
     // Fx: the stick/slip transition falls inside one cell, so the error is first order and
     // not monotone; it stays below one cell's share of the force and shrinks overall.
     for (k, steps) in [25.0, 50.0, 100.0, 200.0, 400.0, 800.0].iter().enumerate() {
-        assert!(errs[k].1 < 1.0 / steps, "Fx error {} at {steps} steps", errs[k].1);
+        assert!(
+            errs[k].1 < 1.0 / steps,
+            "Fx error {} at {steps} steps",
+            errs[k].1
+        );
     }
     assert!(errs[5].1 < errs[0].1 / 8.0, "{errs:?}");
     assert!(errs[3].0 < 1e-5, "{errs:?}");
@@ -242,9 +266,15 @@ fn strain_is_tensile_at_the_centre_and_compressive_outside_both_edges() {
         let r = m.response();
         let y = -p.h / 2.0;
         let pr = s.patch_half_angle_rad;
-        assert!(r.at(0.0, y).strain > 0.0, "{preset:?}: tension at the centre");
+        assert!(
+            r.at(0.0, y).strain > 0.0,
+            "{preset:?}: tension at the centre"
+        );
         for phi in [-1.15 * pr, 1.15 * pr] {
-            assert!(r.at(phi, y).strain < 0.0, "{preset:?}: compression at {phi}");
+            assert!(
+                r.at(phi, y).strain < 0.0,
+                "{preset:?}: compression at {phi}"
+            );
         }
         // And the outer surface sees the opposite sign.
         assert!(r.at(0.0, p.h / 2.0).strain < 0.0);
@@ -272,7 +302,11 @@ fn brush_force_matches_the_textbook_closed_form() {
             let want =
                 parabolic_brush_force(p.k_x, p.radius, s.patch_half_angle_rad, 0.9, fz, slip);
             assert_relative_eq!(s.fx_n, want, max_relative = 5e-3);
-            assert_eq!(s.fx_n.signum(), slip.signum(), "Fx has the sign of the SAE slip");
+            assert_eq!(
+                s.fx_n.signum(),
+                slip.signum(),
+                "Fx has the sign of the SAE slip"
+            );
         }
     }
 }
@@ -301,8 +335,16 @@ fn paper_section3_at_500n_displacements_agree_but_concentrated_strain_is_larger(
         let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
         max_abs(&d) / max_abs(b)
     };
-    assert!(rel(&conc.w, &dist.w) < 0.10, "w differs by {}", rel(&conc.w, &dist.w));
-    assert!(rel(&conc.v, &dist.v) < 0.10, "v differs by {}", rel(&conc.v, &dist.v));
+    assert!(
+        rel(&conc.w, &dist.w) < 0.10,
+        "w differs by {}",
+        rel(&conc.w, &dist.w)
+    );
+    assert!(
+        rel(&conc.v, &dist.v) < 0.10,
+        "v differs by {}",
+        rel(&conc.v, &dist.v)
+    );
     let ratio = peak_strain(&conc) / peak_strain(&dist);
     assert!(ratio > 1.5, "concentrated strain only {ratio} times larger");
 }
@@ -333,6 +375,12 @@ fn paper_section3_distributed_shape_is_flat_bottomed_concentrated_has_a_cusp() {
         near.iter().fold(0.0f64, |m, v| m.max(*v)) / lowering
     };
     let (flat, cusp) = (bottom(&dist), bottom(&conc));
-    assert!(flat < 0.05, "distributed bottom departs {flat} of the deflection from flat");
-    assert!(cusp > 0.1 && cusp > 3.0 * flat, "concentrated bottom departs only {cusp} from flat");
+    assert!(
+        flat < 0.05,
+        "distributed bottom departs {flat} of the deflection from flat"
+    );
+    assert!(
+        cusp > 0.1 && cusp > 3.0 * flat,
+        "concentrated bottom departs only {cusp} from flat"
+    );
 }

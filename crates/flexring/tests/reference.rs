@@ -91,6 +91,11 @@ fn point_evaluation_matches_reference_at_the_reference_case() {
         let slow = direct(m.basis(), m.loads(), phi, -0.005);
         approx::assert_relative_eq!(fast.w, slow.w, epsilon = 1e-16, max_relative = 1e-11);
         approx::assert_relative_eq!(fast.v, slow.v, epsilon = 1e-16, max_relative = 1e-11);
-        approx::assert_relative_eq!(fast.strain, slow.strain, epsilon = 1e-16, max_relative = 1e-11);
+        approx::assert_relative_eq!(
+            fast.strain,
+            slow.strain,
+            epsilon = 1e-16,
+            max_relative = 1e-11
+        );
     }
 }

@@ -1,0 +1,79 @@
+//! `flexring bench`: times the reference case in-process on the user's machine.
+
+use anyhow::Result;
+use flexring::reference::ReferenceCase;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::hint::black_box;
+use std::time::Instant;
+
+/// Median time per call \[ns\] of `f`, over `samples` samples of `batch` calls each, after a
+/// warm-up of one sample.
+fn median_ns(samples: usize, batch: usize, bar: &ProgressBar, mut f: impl FnMut()) -> f64 {
+    for _ in 0..batch {
+        f();
+    }
+    let mut t: Vec<f64> = (0..samples)
+        .map(|_| {
+            let start = Instant::now();
+            for _ in 0..batch {
+                f();
+            }
+            bar.inc(1);
+            start.elapsed().as_nanos() as f64 / batch as f64
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
+}
+
+/// Runs the three measurements and prints them.
+pub fn run(json: bool, samples: usize) -> Result<()> {
+    let samples = samples.max(1);
+    let direct_samples = samples.div_ceil(10).max(3);
+    let mut case = ReferenceCase::new()?;
+    let bar = ProgressBar::new((2 * samples + direct_samples) as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{msg:>18} [{bar:40}] {pos}/{len} samples")
+            .expect("static template")
+            .progress_chars("=> "),
+    );
+    bar.set_message("fast path");
+    let fast = median_ns(samples, 2000, &bar, || {
+        case.run_fast().expect("reference case solves");
+        black_box(case.strain[180]);
+    });
+    bar.set_message("patch solve");
+    let patch = median_ns(samples, 100, &bar, || {
+        black_box(case.run_patch_solve().expect("reference patch solves"));
+    });
+    case.run_fast()?;
+    bar.set_message("direct triple sum");
+    let direct = median_ns(direct_samples, 1, &bar, || {
+        case.run_direct();
+        black_box(case.strain[180]);
+    });
+    bar.finish_and_clear();
+    let ratio = direct / fast;
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "case": "table2, 3000 N, no slip, distributed, 100 load steps, 30 modes, 360 points",
+                "fast_ns": fast,
+                "direct_ns": direct,
+                "ratio": ratio,
+                "patch_solve_ns": patch,
+            })
+        );
+    } else {
+        println!("reference case: Table 2, 3000 N, no slip, distributed load, 100 load steps,");
+        println!(
+            "                30 modes, w/v/strain at 360 points (median of {samples} samples)"
+        );
+        println!("fast path          {fast:>14.0} ns");
+        println!("direct triple sum  {direct:>14.0} ns");
+        println!("ratio              {ratio:>14.0} x");
+        println!("patch solve        {patch:>14.0} ns");
+    }
+    Ok(())
+}

@@ -1,0 +1,238 @@
+//! The `flexring` binary end to end.
+
+use std::process::{Command, Output};
+
+fn flexring(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_flexring"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = flexring(args);
+    assert!(
+        out.status.success(),
+        "flexring {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Runs a command that must fail cleanly: exit code 1, an `error:` line, no panic.
+fn fails(args: &[&str]) -> String {
+    let out = flexring(args);
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!out.status.success(), "flexring {args:?} should fail");
+    assert!(
+        !err.contains("panicked"),
+        "flexring {args:?} panicked: {err}"
+    );
+    err
+}
+
+#[test]
+fn simulate_default_writes_the_documented_csv() {
+    let out = flexring(&["simulate"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("phi_rad,w_m,v_m,strain,x_m,z_m"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 360);
+    assert!(rows.iter().all(|r| r.len() == 6));
+    approx::assert_relative_eq!(rows[0][0], -std::f64::consts::PI);
+    approx::assert_relative_eq!(rows[180][0], 0.0, epsilon = 1e-15);
+    assert!(rows[180][1] < 0.0, "the patch centre moves inward");
+    assert!(
+        rows[180][3] > 0.0,
+        "the inner liner is in tension at the centre"
+    );
+    let summary = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(
+        summary.lines().count(),
+        1,
+        "one human summary line: {summary}"
+    );
+    assert!(summary.contains("0.3173 rad"), "{summary}");
+}
+
+#[test]
+fn simulate_json_has_arrays_and_summary() {
+    let text = ok(&[
+        "simulate",
+        "--format",
+        "json",
+        "--points",
+        "90",
+        "--slip",
+        "-0.15",
+        "--speed-kmh",
+        "30",
+    ]);
+    let j: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for key in ["phi_rad", "w_m", "v_m", "strain", "x_m", "z_m"] {
+        assert_eq!(j[key].as_array().unwrap().len(), 90, "{key}");
+    }
+    let s = &j["summary"];
+    for key in [
+        "fz_n",
+        "fx_n",
+        "patch_half_angle_rad",
+        "contact_length_m",
+        "rim_lowering_m",
+        "modes",
+        "load_steps",
+        "speed_kmh",
+        "slip",
+    ] {
+        assert!(!s[key].is_null(), "summary.{key} missing");
+    }
+    assert_eq!(s["fz_n"], 3000.0);
+    assert!(s["fx_n"].as_f64().unwrap() < 0.0, "braking gives Fx < 0");
+    approx::assert_relative_eq!(s["speed_kmh"].as_f64().unwrap(), 30.0, max_relative = 1e-12);
+    assert_eq!(s["modes"], 30);
+    assert_eq!(s["load_steps"], 100);
+}
+
+#[test]
+fn simulate_options_reach_the_model() {
+    let dir = std::env::temp_dir().join(format!("flexring-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("run.json");
+    ok(&[
+        "simulate",
+        "--preset",
+        "int1",
+        "--fz",
+        "1000",
+        "--load",
+        "concentrated",
+        "--patch-length",
+        "0.1",
+        "--modes",
+        "40",
+        "--load-steps",
+        "50",
+        "--points",
+        "100",
+        "--sensor-offset",
+        "0.001",
+        "--format",
+        "json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let s = &j["summary"];
+    assert_eq!(s["load"], "concentrated");
+    assert_eq!(s["modes"], 40);
+    assert_eq!(s["load_steps"], 1);
+    assert_eq!(s["patch_rule"], "length");
+    approx::assert_relative_eq!(
+        s["contact_length_m"].as_f64().unwrap(),
+        0.1,
+        max_relative = 1e-12
+    );
+    assert_eq!(s["sensor_offset_m"], 0.001);
+    assert_eq!(s["params"]["radius"], 0.23);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn params_file_round_trips_through_simulate() {
+    let dir = std::env::temp_dir().join(format!("flexring-params-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("int2.toml");
+    ok(&[
+        "params",
+        "--preset",
+        "int2",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    let from_file = ok(&[
+        "simulate",
+        "--params",
+        file.to_str().unwrap(),
+        "--points",
+        "36",
+    ]);
+    let from_preset = ok(&["simulate", "--preset", "int2", "--points", "36"]);
+    assert_eq!(from_file, from_preset);
+    // --set overrides a key.
+    let stiffer = ok(&[
+        "simulate", "--preset", "int2", "--points", "36", "--set", "k_w=9e5",
+    ]);
+    assert_ne!(stiffer, from_preset);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn modes_prints_the_coefficient_table() {
+    let text = ok(&["modes", "--preset", "table2"]);
+    assert!(text.contains("k_n") && text.contains("[Hz]"));
+    assert_eq!(text.lines().count(), 2 + 31);
+    let csv = ok(&[
+        "modes", "--preset", "table2", "--format", "csv", "--modes", "4",
+    ]);
+    let row1: Vec<f64> = csv
+        .lines()
+        .nth(2)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(row1[0], 1.0);
+    assert!((row1[11] - 57.4).abs() < 0.1, "f_1 = {}", row1[11]);
+    assert!(!text.contains("-0.0000e0"), "no negative zeros:\n{text}");
+}
+
+#[test]
+fn bench_reports_the_documented_keys() {
+    let text = ok(&["bench", "--format", "json", "--samples", "3"]);
+    let j: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for key in ["fast_ns", "direct_ns", "ratio", "patch_solve_ns"] {
+        assert!(j[key].as_f64().unwrap() > 0.0, "{key}");
+    }
+}
+
+#[test]
+fn bad_input_gives_a_clear_error() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["simulate", "--fz", "-5"], "fz_n"),
+        (&["simulate", "--fz", "nan"], "fz_n"),
+        (&["simulate", "--slip", "3"], "slip"),
+        (&["simulate", "--speed-kmh", "-10"], "speed"),
+        (&["simulate", "--modes", "0"], "modes"),
+        (&["simulate", "--load-steps", "0"], "load_steps"),
+        (&["simulate", "--points", "0"], "points"),
+        (
+            &["simulate", "--patch-half-angle", "2"],
+            "patch_half_angle_rad",
+        ),
+        (&["simulate", "--patch-length", "1"], "patch_length_m"),
+        (&["simulate", "--sensor-offset", "1"], "sensor_offset_m"),
+        (&["simulate", "--set", "k_w=-1"], "k_w"),
+        (&["simulate", "--set", "k_q=1"], "k_q"),
+        (&["simulate", "--set", "k_w"], "KEY=VALUE"),
+        (&["simulate", "--set", "k_w=stiff"], "not a number"),
+        (&["simulate", "--preset", "table9"], "table9"),
+        (
+            &["simulate", "--params", "/nonexistent/file.toml"],
+            "/nonexistent/file.toml",
+        ),
+        (&["simulate", "--fz", "1e9"], "patch"),
+        (&["params"], "--preset"),
+    ];
+    for (args, needle) in cases {
+        let err = fails(args);
+        assert!(
+            err.contains(needle),
+            "flexring {args:?}: `{needle}` not in: {err}"
+        );
+    }
+}
