@@ -222,7 +222,7 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     let y = a.sensor_offset.unwrap_or(-params.h / 2.0);
     let mut model = Model::new(&params, config)?;
     let (summary, curves) = model.simulate(&case, a.points, y)?;
-    let record = SummaryRecord::new(&summary, patch, y, &params, &source);
+    let record = SummaryRecord::new(&summary, a.speed_kmh, patch, y, &params, &source);
     let text = match a.format {
         DataFormat::Csv => flexring_io::curves_to_csv(&curves),
         DataFormat::Json => flexring_io::curves_to_json(&curves, &record),

@@ -217,9 +217,11 @@ pub struct SummaryRecord {
 }
 
 impl SummaryRecord {
-    /// Builds the record from a core [`Summary`].
+    /// Builds the record from a core [`Summary`]; `speed_kmh` is the speed as the user gave
+    /// it (the summary holds it in m/s).
     pub fn new(
         summary: &Summary,
+        speed_kmh: f64,
         patch: PatchSpec,
         sensor_offset_m: f64,
         params: &Params,
@@ -235,7 +237,7 @@ impl SummaryRecord {
             rim_lowering_m: summary.rim_lowering_m,
             modes: summary.modes,
             load_steps: summary.load_steps,
-            speed_kmh: summary.speed_mps * 3.6,
+            speed_kmh,
             load: match summary.load {
                 LoadModel::Distributed => "distributed",
                 LoadModel::Concentrated => "concentrated",

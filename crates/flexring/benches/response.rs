@@ -14,6 +14,14 @@ fn reference_case(c: &mut Criterion) {
             black_box(case.strain[180])
         })
     });
+    let mut braking = ReferenceCase::new().expect("reference case");
+    braking.case.slip = -0.15;
+    g.bench_function("fast_path_slip_-0.15", |b| {
+        b.iter(|| {
+            braking.run_fast().unwrap();
+            black_box(braking.strain[180])
+        })
+    });
     g.bench_function("patch_solve", |b| {
         b.iter(|| black_box(case.run_patch_solve().unwrap()))
     });

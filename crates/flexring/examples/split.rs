@@ -1,3 +1,4 @@
+//! Runs the reference case's fast path N times (for profiling with callgrind).
 use flexring::reference::ReferenceCase;
 fn main() {
     let mut c = ReferenceCase::new().unwrap();
@@ -5,8 +6,13 @@ fn main() {
         .nth(1)
         .map(|s| s.parse().unwrap())
         .unwrap_or(10000);
+    let t = std::time::Instant::now();
     for _ in 0..n {
         c.run_fast().unwrap();
     }
-    println!("{}", c.strain[180]);
+    println!(
+        "{} ns per run, strain[180] = {}",
+        t.elapsed().as_nanos() / n as u128,
+        c.strain[180]
+    );
 }

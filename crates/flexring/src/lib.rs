@@ -98,3 +98,8 @@ pub type Result<T> = core::result::Result<T, Error>;
 pub fn kmh_to_mps(kmh: f64) -> f64 {
     kmh / 3.6
 }
+
+/// The README's Rust examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+struct ReadmeDoctests;

@@ -63,6 +63,7 @@ pub struct ModalResponse {
     ea: Vec<f64>,
     eb: Vec<f64>,
     rows: Vec<f64>,
+    sums: Vec<[f64; 4]>,
 }
 
 const LANES: usize = 4;
@@ -81,7 +82,8 @@ impl ModalResponse {
             wb: vec![0.0; m],
             ea: vec![0.0; m],
             eb: vec![0.0; m],
-            rows: vec![0.0; 4 * p],
+            rows: vec![0.0; 3 * p],
+            sums: vec![[0.0; 4]; m],
         }
     }
 
@@ -114,10 +116,10 @@ impl ModalResponse {
             });
         }
         let p = loads.pairs.div_ceil(LANES) * LANES;
-        if 4 * p > self.rows.len() {
+        if 3 * p > self.rows.len() {
             return Err(Error::BufferLength {
                 name: "projection scratch (load steps)",
-                expected: 4 * p,
+                expected: 3 * p,
                 got: self.rows.len(),
             });
         }
@@ -131,69 +133,51 @@ impl ModalResponse {
         let ow = blocks(&loads.odd_w, p);
         let ev = blocks(&loads.even_v, p);
         let ov = blocks(&loads.odd_v, p);
-        // Rows of cos nφ_k and sin nφ_k for the current and previous n, advanced by the
-        // Chebyshev recurrence X_{n+1} = 2 cos φ_k · X_n − X_{n−1} (2 flops per entry; the
-        // rounding error grows like n²·eps, 1e-13 relative at n = 30).
-        let (c_prev, rest) = self.rows.split_at_mut(p);
-        let (c_cur, rest) = rest.split_at_mut(p);
-        let (s_prev, s_cur) = rest.split_at_mut(p);
-        let c_prev = &mut c_prev.as_chunks_mut::<LANES>().0[..nb];
-        let c_cur = &mut c_cur.as_chunks_mut::<LANES>().0[..nb];
-        let s_prev = &mut s_prev.as_chunks_mut::<LANES>().0[..nb];
-        let s_cur = &mut s_cur[..p].as_chunks_mut::<LANES>().0[..nb];
+        // Rows of cos nφ_k and sin nφ_k, advanced over n by the Chebyshev recurrence
+        // X_{n+1} = 2 cos φ_k · X_n − X_{n−1} (see `chebyshev_sums`).
+        let (x2, rest) = self.rows.split_at_mut(p);
+        let (prev, cur) = rest.split_at_mut(p);
+        let x2 = &mut x2.as_chunks_mut::<LANES>().0[..nb];
+        let prev = &mut prev.as_chunks_mut::<LANES>().0[..nb];
+        let cur = &mut cur[..p].as_chunks_mut::<LANES>().0[..nb];
         for b in 0..nb {
-            // Start at n = 0 with the "previous" row n = −1: cos(−φ), sin(−φ).
-            c_cur[b] = [1.0; LANES];
-            s_cur[b] = [0.0; LANES];
-            c_prev[b] = pc[b];
             for l in 0..LANES {
-                s_prev[b][l] = -ps[b][l];
+                x2[b][l] = 2.0 * pc[b][l];
             }
         }
-        let sum = |x: [f64; LANES]| (x[0] + x[1]) + (x[2] + x[3]);
-        let tangential = loads.has_tangential();
-        for n in 0..m {
-            let (a1c, a1s, a2c, a2s) = (basis.a1c[n], basis.a1s[n], basis.a2c[n], basis.a2s[n]);
-            if tangential {
-                let mut acc = [[0.0f64; LANES]; 4];
-                for b in 0..nb {
-                    let (c, s, cp, sp) = (c_cur[b], s_cur[b], c_prev[b], s_prev[b]);
-                    let mut cn = [0.0; LANES];
-                    let mut sn = [0.0; LANES];
-                    for l in 0..LANES {
-                        acc[0][l] += ev[b][l] * c[l];
-                        acc[1][l] += ov[b][l] * s[l];
-                        acc[2][l] += ew[b][l] * c[l];
-                        acc[3][l] += ow[b][l] * s[l];
-                        let x2 = 2.0 * pc[b][l];
-                        cn[l] = x2 * c[l] - cp[l];
-                        sn[l] = x2 * s[l] - sp[l];
-                    }
-                    c_prev[b] = c;
-                    s_prev[b] = s;
-                    c_cur[b] = cn;
-                    s_cur[b] = sn;
+        let x2 = &*x2;
+        let sums = &mut self.sums[..m];
+        // Cosine rows start at n = 0 with cos 0 = 1 and the row n = −1, cos(−φ) = cos φ.
+        let start_cos = |prev: &mut [[f64; LANES]], cur: &mut [[f64; LANES]]| {
+            prev.copy_from_slice(pc);
+            cur.fill([1.0; LANES]);
+        };
+        if loads.has_tangential() {
+            start_cos(prev, cur);
+            chebyshev_sums(x2, prev, cur, [ev, ew], sums, 0);
+            // Sine rows: sin 0 = 0, sin(−φ) = −sin φ.
+            for b in 0..nb {
+                for l in 0..LANES {
+                    prev[b][l] = -ps[b][l];
                 }
-                let (cv, sv, cw, sw) = (sum(acc[0]), sum(acc[1]), sum(acc[2]), sum(acc[3]));
-                self.a[n] = a1c * cv - a1s * sv + a2c * sw + a2s * cw;
-                self.b[n] = a1c * sv + a1s * cv - a2c * cw + a2s * sw;
-            } else {
-                // Symmetric radial load only: Q_v = 0 and the odd part of Q_w is 0, so only
-                // Cw = Σ Q_w cos nφ survives, and only the cosine rows are needed.
-                let mut acc = [0.0f64; LANES];
-                for b in 0..nb {
-                    let (c, cp) = (c_cur[b], c_prev[b]);
-                    let mut cn = [0.0; LANES];
-                    for l in 0..LANES {
-                        acc[l] += ew[b][l] * c[l];
-                        cn[l] = 2.0 * pc[b][l] * c[l] - cp[l];
-                    }
-                    c_prev[b] = c;
-                    c_cur[b] = cn;
-                }
-                let cw = sum(acc);
-                self.a[n] = a2s * cw;
-                self.b[n] = -a2c * cw;
+            }
+            cur.fill([0.0; LANES]);
+            chebyshev_sums(x2, prev, cur, [ov, ow], sums, 2);
+            for (k, t) in sums.iter().enumerate() {
+                let [cv, cw, sv, sw] = *t;
+                let (a1c, a1s, a2c, a2s) = (basis.a1c[k], basis.a1s[k], basis.a2c[k], basis.a2s[k]);
+                self.a[k] = a1c * cv - a1s * sv + a2c * sw + a2s * cw;
+                self.b[k] = a1c * sv + a1s * cv - a2c * cw + a2s * sw;
+            }
+        } else {
+            // Symmetric radial load only: Q_v = 0 and the odd part of Q_w is 0, so only
+            // Cw = Σ Q_w cos nφ survives.
+            start_cos(prev, cur);
+            chebyshev_sums(x2, prev, cur, [ew], sums, 1);
+            for (k, t) in sums.iter().enumerate() {
+                let cw = t[1];
+                self.a[k] = basis.a2s[k] * cw;
+                self.b[k] = -basis.a2c[k] * cw;
             }
         }
         self.derive_weights();
@@ -282,6 +266,55 @@ impl ModalResponse {
                 strain: k * e[l],
             };
         }
+    }
+}
+
+/// The load sums `Σ_k w_k X_n(φ_k)` for every mode n and each of the K weight rows, where the
+/// rows X_n (cos nφ_k or sin nφ_k, both satisfy the same recurrence) start from `prev` = X_{−1}
+/// and `cur` = X_0 and advance by the Chebyshev recurrence `X_{n+1} = x2 · X_n − X_{n−1}`,
+/// `x2 = 2 cos φ_k`: 2 flops per entry, rounding error growing like n²·eps (1e-13 relative at
+/// n = 30). Two modes per pass keep the rows in registers between them. The sum of weight row
+/// j goes to `out[n][first + j]`.
+fn chebyshev_sums<const K: usize>(
+    x2: &[[f64; LANES]],
+    prev: &mut [[f64; LANES]],
+    cur: &mut [[f64; LANES]],
+    weights: [&[[f64; LANES]]; K],
+    out: &mut [[f64; 4]],
+    first: usize,
+) {
+    let nb = x2.len();
+    let (prev, cur) = (&mut prev[..nb], &mut cur[..nb]);
+    let weights = weights.map(|w| &w[..nb]);
+    let sum = |x: [f64; LANES]| (x[0] + x[1]) + (x[2] + x[3]);
+    let m = out.len();
+    let mut n = 0;
+    while n < m {
+        let mut acc = [[[0.0f64; LANES]; K]; 2];
+        for b in 0..nb {
+            let (x0, xm, x) = (cur[b], prev[b], x2[b]);
+            let mut x1 = [0.0; LANES];
+            let mut xn2 = [0.0; LANES];
+            for l in 0..LANES {
+                x1[l] = x[l] * x0[l] - xm[l];
+                xn2[l] = x[l] * x1[l] - x0[l];
+            }
+            for j in 0..K {
+                let w = weights[j][b];
+                for l in 0..LANES {
+                    acc[0][j][l] += w[l] * x0[l];
+                    acc[1][j][l] += w[l] * x1[l];
+                }
+            }
+            prev[b] = x1;
+            cur[b] = xn2;
+        }
+        for (i, a) in acc.iter().enumerate().take(m - n) {
+            for j in 0..K {
+                out[n + i][first + j] = sum(a[j]);
+            }
+        }
+        n += 2;
     }
 }
 
