@@ -3,6 +3,8 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 mod bench;
+mod figures;
+mod plots;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -34,6 +36,8 @@ enum Command {
     Modes(ModesArgs),
     /// Time the reference case on this machine (fast path, direct triple sum, patch solve).
     Bench(BenchArgs),
+    /// Regenerate the figures of the paper's section 3 (SVG, PNG and CSV per panel, index.md).
+    Figures(FiguresArgs),
 }
 
 /// Where the tire parameters come from.
@@ -89,7 +93,7 @@ enum DataFormat {
     Json,
 }
 
-#[derive(Args)]
+#[derive(Args, Clone)]
 #[command(allow_negative_numbers = true)]
 struct SimulateArgs {
     #[command(flatten)]
@@ -131,6 +135,22 @@ struct SimulateArgs {
     /// Output file (default: standard output).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Also plot w, v and strain against phi as stacked panels (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+    /// Also draw the deformed ring over the undeformed one and the road line (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    plot_shape: Option<PathBuf>,
+    /// Scale factor of the displacements in --plot-shape (1 = true scale).
+    #[arg(long, value_name = "K", default_value_t = 1.0)]
+    shape_scale: f64,
+}
+
+#[derive(Args)]
+struct FiguresArgs {
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "figures")]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -191,6 +211,7 @@ fn main() {
         Command::Params(a) => params(a),
         Command::Modes(a) => modes(a),
         Command::Bench(a) => bench::run(a.format == BenchFormat::Json, a.samples),
+        Command::Figures(a) => figures::run(&a.out),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
@@ -198,7 +219,16 @@ fn main() {
     }
 }
 
-fn simulate(a: SimulateArgs) -> Result<()> {
+/// One solved `simulate` case.
+struct Run {
+    params: Params,
+    model: Model,
+    record: SummaryRecord,
+    curves: flexring::Curves,
+}
+
+/// Solves the case that `simulate` arguments describe (shared by `simulate` and `figures`).
+fn run_case(a: &SimulateArgs) -> Result<Run> {
     let (params, source) = a.source.load()?;
     let patch = match (a.patch_half_angle, a.patch_length) {
         (Some(phi), _) => PatchSpec::HalfAngle(phi),
@@ -223,12 +253,55 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     let mut model = Model::new(&params, config)?;
     let (summary, curves) = model.simulate(&case, a.points, y)?;
     let record = SummaryRecord::new(&summary, a.speed_kmh, patch, y, &params, &source);
+    Ok(Run {
+        params,
+        model,
+        record,
+        curves,
+    })
+}
+
+/// Parses `simulate` arguments from a list (as `flexring simulate ARGS...` would).
+fn parse_simulate(args: &[String]) -> Result<SimulateArgs> {
+    let argv = ["flexring", "simulate"]
+        .into_iter()
+        .map(String::from)
+        .chain(args.iter().cloned());
+    match Cli::try_parse_from(argv)?.command {
+        Command::Simulate(a) => Ok(a),
+        _ => unreachable!("parsed as simulate"),
+    }
+}
+
+fn simulate(a: SimulateArgs) -> Result<()> {
+    if !a.shape_scale.is_finite() || a.shape_scale <= 0.0 {
+        bail!("--shape-scale {}: must be a positive number", a.shape_scale);
+    }
+    for path in a.plot.iter().chain(&a.plot_shape) {
+        flexring_plot::check_path(path)?;
+    }
+    let run = run_case(&a)?;
     let text = match a.format {
-        DataFormat::Csv => flexring_io::curves_to_csv(&curves),
-        DataFormat::Json => flexring_io::curves_to_json(&curves, &record),
+        DataFormat::Csv => flexring_io::curves_to_csv(&run.curves),
+        DataFormat::Json => flexring_io::curves_to_json(&run.curves, &run.record),
     };
     flexring_io::write_output(a.out.as_deref(), &text)?;
-    eprintln!("{}", record.one_line());
+    let title = plots::case_title(&run.record, &run.params);
+    if let Some(path) = &a.plot {
+        let fig = plots::response_figure(&title, &[plots::Curve::new("", &run.curves, 0)]);
+        flexring_plot::render(&fig, path)?;
+    }
+    if let Some(path) = &a.plot_shape {
+        let fig = plots::shape_figure(
+            &title,
+            &run.params,
+            &[plots::Curve::new("deformed", &run.curves, 0)],
+            run.record.rim_lowering_m,
+            a.shape_scale,
+        );
+        flexring_plot::render(&fig, path)?;
+    }
+    eprintln!("{}", run.record.one_line());
     Ok(())
 }
 

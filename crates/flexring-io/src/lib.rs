@@ -284,14 +284,24 @@ pub fn curves_to_csv(c: &Curves) -> String {
     let mut out = String::with_capacity(c.phi.len() * 120);
     out.push_str(CURVES_HEADER);
     out.push('\n');
+    push_curve_rows(&mut out, None, c);
+    out
+}
+
+/// Appends one CSV row per angle of `c`, `phi_rad,w_m,v_m,strain,x_m,z_m`, each row led by
+/// `label,` when a label is given (the `curve` column of multi-curve tables).
+pub fn push_curve_rows(out: &mut String, label: Option<&str>, c: &Curves) {
     for j in 0..c.phi.len() {
+        if let Some(l) = label {
+            out.push_str(l);
+            out.push(',');
+        }
         let _ = writeln!(
             out,
             "{:?},{:?},{:?},{:?},{:?},{:?}",
             c.phi[j], c.w[j], c.v[j], c.strain[j], c.x[j], c.z[j]
         );
     }
-    out
 }
 
 #[derive(Serialize)]

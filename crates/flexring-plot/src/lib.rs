@@ -138,6 +138,36 @@ fn register_font() {
     });
 }
 
+/// Checks that `path` names a format [`render`] can write (`.svg` or `.png`), so that callers
+/// can refuse a bad name before doing any work.
+pub fn check_path(path: &Path) -> Result<()> {
+    match format_of(path) {
+        Some(_) => Ok(()),
+        None => Err(PlotError::Format {
+            path: path.display().to_string(),
+        }),
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Format {
+    Svg,
+    Png,
+}
+
+fn format_of(path: &Path) -> Option<Format> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("svg") => Some(Format::Svg),
+        Some("png") => Some(Format::Png),
+        _ => None,
+    }
+}
+
 /// Draws `figure` to `path`: SVG for `.svg`, PNG for `.png` (case-insensitive).
 pub fn render(figure: &Figure, path: &Path) -> Result<()> {
     let p = path.display().to_string();
@@ -148,26 +178,22 @@ pub fn render(figure: &Figure, path: &Path) -> Result<()> {
         figure.width,
         title_h + figure.panel_height * figure.panels.len() as u32,
     );
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
     let draw_err = |e: String| PlotError::Draw {
         path: p.clone(),
         message: e,
     };
-    match ext.as_deref() {
-        Some("svg") => {
+    match format_of(path) {
+        Some(Format::Svg) => {
             let root = SVGBackend::new(path, size).into_drawing_area();
             draw(figure, &root, title_h).map_err(draw_err)?;
             root.present().map_err(|e| draw_err(e.to_string()))
         }
-        Some("png") => {
+        Some(Format::Png) => {
             let root = BitMapBackend::new(path, size).into_drawing_area();
             draw(figure, &root, title_h).map_err(draw_err)?;
             root.present().map_err(|e| draw_err(e.to_string()))
         }
-        _ => Err(PlotError::Format { path: p }),
+        None => Err(PlotError::Format { path: p }),
     }
 }
 
@@ -232,13 +258,19 @@ where
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let (title_area, body) = root.split_vertically(title_h);
     title_area
-        .titled(&figure.title, (FAMILY, 22).into_font())
+        .titled(&figure.title, (FAMILY, title_size(figure)).into_font())
         .map_err(|e| e.to_string())?;
     let panels = body.split_evenly((figure.panels.len(), 1));
     for (panel, area) in figure.panels.iter().zip(panels.iter()) {
         draw_panel(panel, area).map_err(|e| e.to_string())?;
     }
     Ok(())
+}
+
+/// A title font size that fits the figure's width (about 0.55 em per character).
+fn title_size(figure: &Figure) -> u32 {
+    let chars = figure.title.chars().count().max(1) as f64;
+    ((figure.width as f64 - 20.0) / (0.55 * chars)).clamp(11.0, 22.0) as u32
 }
 
 fn draw_panel<DB: DrawingBackend>(
@@ -283,9 +315,7 @@ where
         let points: Vec<(f64, f64)> = s.x.iter().copied().zip(s.y.iter().copied()).collect();
         let anno = match s.style {
             LineStyle::Solid => chart.draw_series(LineSeries::new(points, style))?,
-            LineStyle::Dashed => {
-                chart.draw_series(DashedLineSeries::new(points, 12, 7, style))?
-            }
+            LineStyle::Dashed => chart.draw_series(DashedLineSeries::new(points, 12, 7, style))?,
             LineStyle::Dotted => chart.draw_series(DashedLineSeries::new(points, 3, 5, style))?,
         };
         let legend_style = s.style;
@@ -293,21 +323,54 @@ where
             let pts = vec![(x, y), (x + 28, y)];
             match legend_style {
                 LineStyle::Solid => PathElement::new(pts, style).into_dyn(),
-                LineStyle::Dashed => DashedPathElement::new(pts.into_iter(), 7, 4, style).into_dyn(),
-                LineStyle::Dotted => DashedPathElement::new(pts.into_iter(), 3, 4, style).into_dyn(),
+                LineStyle::Dashed => {
+                    DashedPathElement::new(pts, 7, 4, style).into_dyn()
+                }
+                LineStyle::Dotted => {
+                    DashedPathElement::new(pts, 3, 4, style).into_dyn()
+                }
             }
         });
     }
     if panel.series.len() > 1 {
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(legend_corner(panel, (x0, x1), (y0, y1)))
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(160, 160, 160))
             .label_font((FAMILY, 15).into_font())
             .draw()?;
     }
     Ok(())
+}
+
+/// The corner of the plot whose box (35 % of the width, 40 % of the height) holds the fewest
+/// data points: where the legend hides the least.
+fn legend_corner(panel: &Panel, xr: (f64, f64), yr: (f64, f64)) -> SeriesLabelPosition {
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let inside = |right: bool, upper: bool, x: f64, y: f64| {
+        let fx = (x - xr.0) / (xr.1 - xr.0);
+        let fy = (y - yr.0) / (yr.1 - yr.0);
+        (if right { fx > 0.65 } else { fx < 0.35 }) && (if upper { fy > 0.6 } else { fy < 0.4 })
+    };
+    let count = |right, upper| {
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.x.iter().zip(&s.y))
+            .filter(|(x, y)| inside(right, upper, **x, **y))
+            .count()
+    };
+    corners
+        .into_iter()
+        .min_by_key(|&(_, right, upper)| count(right, upper))
+        .map(|c| c.0)
+        .unwrap_or(SeriesLabelPosition::UpperRight)
 }
 
 #[cfg(test)]

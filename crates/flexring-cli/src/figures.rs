@@ -1,0 +1,483 @@
+//! `flexring figures`: the figures of the paper's section 3, one file per panel, each with the
+//! CSV of its data, an `index.md` and a machine-readable `figures.json`.
+//!
+//! Every curve is a `flexring simulate` case, run through the same code as that command, so
+//! its CSV rows are the numbers `flexring simulate ARGS` prints.
+
+use crate::plots::{self, Curve, Quantity};
+use crate::{Run, parse_simulate, run_case};
+use anyhow::{Context, Result};
+use flexring_plot::{Figure, LineStyle, Panel, Series};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Grid of every response figure.
+const POINTS: &str = "720";
+
+/// What a figure shows.
+enum Kind {
+    /// One response quantity against φ.
+    Response(Quantity),
+    /// The deformed shape, displacements scaled by the factor.
+    Shape(f64),
+    /// The brush stress with its friction parabolas.
+    Traction,
+    /// Fx against slip.
+    FxSlip,
+}
+
+struct CurveDef {
+    label: String,
+    args: Vec<String>,
+    color: usize,
+    style: LineStyle,
+}
+
+fn curve(label: &str, args: &[&str], color: usize, style: LineStyle) -> CurveDef {
+    debug_assert!(!label.contains(','), "labels go into a CSV column");
+    CurveDef {
+        label: label.to_string(),
+        args: args.iter().map(|s| s.to_string()).collect(),
+        color,
+        style,
+    }
+}
+
+struct FigureDef {
+    id: &'static str,
+    title: String,
+    caption: String,
+    kind: Kind,
+    curves: Vec<CurveDef>,
+}
+
+#[derive(Serialize)]
+struct CurveEntry {
+    label: String,
+    args: Vec<String>,
+    command: String,
+}
+
+#[derive(Serialize)]
+struct Entry {
+    id: &'static str,
+    caption: String,
+    kind: &'static str,
+    svg: String,
+    png: String,
+    csv: String,
+    width: u32,
+    height: u32,
+    curves: Vec<CurveEntry>,
+    /// Slip values of an Fx-slip figure (each curve is run at each slip).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    slips: Vec<f64>,
+}
+
+fn slips() -> Vec<f64> {
+    (-30..=30).map(|i| i as f64 / 100.0).collect()
+}
+
+fn definitions() -> Vec<FigureDef> {
+    use LineStyle::{Dashed, Dotted, Solid};
+    let mut defs = vec![];
+    // Fig. 2: pressure (stroke) and load (colour).
+    for (id, q, name) in [
+        ("fig02a", Quantity::V, "Tangential"),
+        ("fig02b", Quantity::W, "Radial"),
+    ] {
+        let mut curves = vec![];
+        for (p0, bar, style) in [
+            ("p0=120000", "1.2", Solid),
+            ("p0=200000", "2.0", Dashed),
+            ("p0=260000", "2.6", Dotted),
+        ] {
+            for (fz, color) in [("1000", 0), ("3000", 1), ("5000", 2)] {
+                curves.push(curve(
+                    &format!("{bar} bar {fz} N"),
+                    &["--set", p0, "--fz", fz, "--points", POINTS],
+                    color,
+                    style,
+                ));
+            }
+        }
+        defs.push(FigureDef {
+            id,
+            title: format!(
+                "Fig. 2{}: {name} displacement, table2, distributed load, free rolling, 0 km/h",
+                &id[5..]
+            ),
+            caption: format!(
+                "{name} displacement with the distributed load for inflation pressures of 1.2 \
+                 (solid), 2.0 (dashed) and 2.6 bar (dotted) and loads of 1000, 3000 and 5000 N \
+                 (Table 2, geometric patch)."
+            ),
+            kind: Kind::Response(q),
+            curves,
+        });
+    }
+    // Figs. 3-5: concentrated (red) against distributed (black) at 500 and 5000 N.
+    for (num, q, name) in [
+        (3, Quantity::W, "Radial displacement"),
+        (4, Quantity::V, "Tangential displacement"),
+        (5, Quantity::Strain, "Circumferential strain (inner liner)"),
+    ] {
+        for (sub, fz) in [("a", "500"), ("b", "5000")] {
+            defs.push(FigureDef {
+                id: leak(format!("fig{num:02}{sub}")),
+                title: format!(
+                    "Fig. {num}{sub}: {name}, table2, p0 1.20 bar, Fz {fz} N, slip 0, 0 km/h"
+                ),
+                caption: format!(
+                    "{name}: concentrated force model (red) against distributed load (black), \
+                     Fz = {fz} N, Table 2."
+                ),
+                kind: Kind::Response(q),
+                curves: vec![
+                    curve(
+                        "concentrated",
+                        &["--fz", fz, "--load", "concentrated", "--points", POINTS],
+                        1,
+                        Solid,
+                    ),
+                    curve("distributed", &["--fz", fz, "--points", POINTS], 0, Solid),
+                ],
+            });
+        }
+    }
+    // Fig. 6: deformed shapes at 5000 N.
+    for (sub, load, color) in [("a", "concentrated", 1), ("b", "distributed", 0)] {
+        defs.push(FigureDef {
+            id: leak(format!("fig06{sub}")),
+            title: format!("Fig. 6{sub}: table2, p0 1.20 bar, {load} load, Fz 5000 N, slip 0"),
+            caption: format!(
+                "Deformed shape at 5000 N, {load} load model, at true aspect ratio with the \
+                 displacements scaled by 3 (Table 2). The concentrated force gives a cusp, the \
+                 distributed load a flat contact."
+            ),
+            kind: Kind::Shape(3.0),
+            curves: vec![curve(
+                load,
+                &["--fz", "5000", "--load", load, "--points", POINTS],
+                color,
+                Solid,
+            )],
+        });
+    }
+    // Fig. 7: tangential stress.
+    defs.push(FigureDef {
+        id: "fig07",
+        title: "Fig. 7: brush stress, table2, p0 1.20 bar, Fz 3000 N, slip -0.15 (braking)".into(),
+        caption: "Longitudinal stress tau_x along the patch (black) under braking at slip -0.15 \
+                  and 3000 N: it grows linearly from the leading edge until it meets the static \
+                  friction parabola mu_s q_z (red, dashed), then follows the dynamic one \
+                  mu_d q_z (blue, dotted). Stresses are positive forward; braking makes them \
+                  negative. mu_s = 1.0, mu_d = 0.8."
+            .into(),
+        kind: Kind::Traction,
+        curves: vec![curve(
+            "tau_x",
+            &["--fz", "3000", "--slip", "-0.15", "--points", POINTS],
+            0,
+            Solid,
+        )],
+    });
+    // Figs. 8-9: braking against free rolling.
+    for (id, q, name) in [
+        ("fig08a", Quantity::W, "Fig. 8a: Radial displacement"),
+        ("fig08b", Quantity::V, "Fig. 8b: Tangential displacement"),
+        ("fig09", Quantity::Strain, "Fig. 9: Circumferential strain"),
+    ] {
+        defs.push(FigureDef {
+            id,
+            title: format!("{name}, table2, p0 1.20 bar, Fz 3000 N, slip -0.15, 0 km/h"),
+            caption: format!(
+                "{}: braking at slip -0.15 (black) against free rolling (blue, dashed), \
+                 Fz = 3000 N, Table 2. The tangential load makes the response asymmetric.",
+                &name[name.find(':').unwrap() + 2..]
+            ),
+            kind: Kind::Response(q),
+            curves: vec![
+                curve(
+                    "slip -0.15",
+                    &["--fz", "3000", "--slip", "-0.15", "--points", POINTS],
+                    0,
+                    Solid,
+                ),
+                curve("slip 0", &["--fz", "3000", "--points", POINTS], 2, Dashed),
+            ],
+        });
+    }
+    // Fig. 13: INT1 contour.
+    defs.push(FigureDef {
+        id: "fig13",
+        title: "Fig. 13: int1, p0 1.00 bar, distributed load, Fz 1000 N, slip 0, 30 km/h".into(),
+        caption: "Carcass contour of the INT1 strain-gauge tire (Table 3, 1 bar) at 30 km/h and \
+                  1000 N, displacements scaled by 5."
+            .into(),
+        kind: Kind::Shape(5.0),
+        curves: vec![curve(
+            "int1",
+            &[
+                "--preset",
+                "int1",
+                "--fz",
+                "1000",
+                "--speed-kmh",
+                "30",
+                "--points",
+                POINTS,
+            ],
+            0,
+            Solid,
+        )],
+    });
+    // Beyond the paper: the longitudinal force curve.
+    defs.push(FigureDef {
+        id: "fx_slip",
+        title: "Fx against slip, table2, p0 1.20 bar, 0 km/h, mu_s 1.0, mu_d 0.8".into(),
+        caption: "Not in the paper: the brush model's longitudinal force against slip ratio \
+                  (SAE sign, traction positive) for 1000, 3000 and 5000 N on Table 2. The peak \
+                  is where the adhesion zone vanishes; beyond it the whole patch slides at mu_d."
+            .into(),
+        kind: Kind::FxSlip,
+        curves: vec![
+            curve(
+                "1000 N",
+                &["--fz", "1000", "--load-steps", "1000", "--points", "8"],
+                0,
+                Solid,
+            ),
+            curve(
+                "3000 N",
+                &["--fz", "3000", "--load-steps", "1000", "--points", "8"],
+                1,
+                Solid,
+            ),
+            curve(
+                "5000 N",
+                &["--fz", "5000", "--load-steps", "1000", "--points", "8"],
+                2,
+                Solid,
+            ),
+        ],
+    });
+    defs
+}
+
+/// Figure ids are made once per run; leaking a few short strings keeps the table simple.
+fn leak(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
+}
+
+fn solve(c: &CurveDef) -> Result<Run> {
+    let args = parse_simulate(&c.args)?;
+    run_case(&args).with_context(|| format!("case `flexring simulate {}`", c.args.join(" ")))
+}
+
+/// Makes one figure: its data (CSV text) and plot.
+fn build(def: &FigureDef) -> Result<(Figure, String)> {
+    let mut csv = String::new();
+    let figure = match def.kind {
+        Kind::Response(_) | Kind::Shape(_) => {
+            let runs: Vec<Run> = def.curves.iter().map(solve).collect::<Result<_>>()?;
+            csv.push_str("curve,");
+            csv.push_str(flexring_io::CURVES_HEADER);
+            csv.push('\n');
+            for (c, r) in def.curves.iter().zip(&runs) {
+                flexring_io::push_curve_rows(&mut csv, Some(&c.label), &r.curves);
+            }
+            let curves: Vec<Curve> = def
+                .curves
+                .iter()
+                .zip(&runs)
+                .map(|(c, r)| Curve::new(&c.label, &r.curves, c.color).styled(c.style))
+                .collect();
+            match def.kind {
+                Kind::Response(q) => {
+                    Figure::new(&def.title, vec![plots::quantity_panel(&curves, q)])
+                }
+                Kind::Shape(scale) => {
+                    let r = &runs[0];
+                    let mut f =
+                        plots::shape_figure("", &r.params, &curves, r.record.rim_lowering_m, scale);
+                    f.title = format!("{} (displacements x{scale})", def.title);
+                    f
+                }
+                _ => unreachable!(),
+            }
+        }
+        Kind::Traction => {
+            let r = solve(&def.curves[0])?;
+            let loads = r.model.loads();
+            let sign = r.record.slip.signum();
+            csv.push_str("phi_rad,tau_x_n_per_m,mu_s_q_z_n_per_m,mu_d_q_z_n_per_m\n");
+            let (mut deg, mut tau, mut st, mut dy) = (vec![], vec![], vec![], vec![]);
+            for ((phi, t), q) in loads.phi().iter().zip(loads.tau_x()).zip(loads.pressure()) {
+                let (s, d) = (sign * r.params.mu_s * q, sign * r.params.mu_d * q);
+                let _ = writeln!(csv, "{phi:?},{t:?},{s:?},{d:?}");
+                deg.push(phi.to_degrees());
+                tau.push(*t);
+                st.push(s);
+                dy.push(d);
+            }
+            let s = |label: &str, y: Vec<f64>, color, style| Series {
+                label: label.into(),
+                x: deg.clone(),
+                y,
+                color,
+                style,
+            };
+            Figure::new(
+                &def.title,
+                vec![Panel {
+                    x_label: "phi [deg]".into(),
+                    y_label: "longitudinal stress [N/m]".into(),
+                    series: vec![
+                        s("tau_x", tau, 0, LineStyle::Solid),
+                        s("mu_s q_z sgn(slip)", st, 1, LineStyle::Dashed),
+                        s("mu_d q_z sgn(slip)", dy, 2, LineStyle::Dotted),
+                    ],
+                    equal_aspect: false,
+                }],
+            )
+        }
+        Kind::FxSlip => {
+            csv.push_str("curve,slip,fx_n\n");
+            let mut series = vec![];
+            for c in &def.curves {
+                let mut fx = vec![];
+                for slip in slips() {
+                    let mut args = c.args.clone();
+                    args.extend(["--slip".to_string(), slip.to_string()]);
+                    let r = solve(&CurveDef {
+                        args,
+                        label: c.label.clone(),
+                        color: c.color,
+                        style: c.style,
+                    })?;
+                    let _ = writeln!(csv, "{},{slip:?},{:?}", c.label, r.record.fx_n);
+                    fx.push(r.record.fx_n);
+                }
+                series.push(Series {
+                    label: c.label.clone(),
+                    x: slips(),
+                    y: fx,
+                    color: c.color,
+                    style: c.style,
+                });
+            }
+            Figure::new(
+                &def.title,
+                vec![Panel {
+                    x_label: "slip ratio [-]".into(),
+                    y_label: "Fx [N]".into(),
+                    series,
+                    equal_aspect: false,
+                }],
+            )
+        }
+    };
+    Ok((figure, csv))
+}
+
+/// Writes every figure into `out`.
+pub fn run(out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create the output folder {}", out.display()))?;
+    let defs = definitions();
+    let bar = ProgressBar::new(defs.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{msg:>10} [{bar:40}] {pos}/{len} figures")
+            .expect("static template")
+            .progress_chars("=> "),
+    );
+    let mut entries = vec![];
+    let mut index = String::from(
+        "# flexring figures\n\nThe figures of the paper's section 3, regenerated by \
+         `flexring figures --out DIR` (`cargo run --release -- figures --out DIR`). Each panel \
+         is an SVG and a PNG, with the plotted data in a CSV beside it (SI units). Each \
+         curve is the `flexring simulate` case listed under it; its CSV rows are exactly what \
+         that command prints.\n\n",
+    );
+    for def in &defs {
+        bar.set_message(def.id);
+        let (figure, csv) = build(def)?;
+        let (svg, png, csv_name) = (
+            format!("{}.svg", def.id),
+            format!("{}.png", def.id),
+            format!("{}.csv", def.id),
+        );
+        flexring_plot::render(&figure, &out.join(&svg))?;
+        flexring_plot::render(&figure, &out.join(&png))?;
+        flexring_io::write_output(Some(&out.join(&csv_name)), &csv)?;
+        let curves: Vec<CurveEntry> = def
+            .curves
+            .iter()
+            .map(|c| CurveEntry {
+                label: c.label.clone(),
+                args: c.args.clone(),
+                command: format!("flexring simulate {}", c.args.join(" ")),
+            })
+            .collect();
+        let _ = writeln!(
+            index,
+            "## {}\n\n![{}]({png})\n\n{}\n",
+            figure.title, def.id, def.caption
+        );
+        let _ = writeln!(
+            index,
+            "Data: [{csv_name}]({csv_name}) · vector: [{svg}]({svg})\n"
+        );
+        for c in &curves {
+            match def.kind {
+                Kind::FxSlip => {
+                    let _ = writeln!(
+                        index,
+                        "- {}: `{} --slip S` for S = -0.30, -0.29, …, 0.30",
+                        c.label, c.command
+                    );
+                }
+                _ => {
+                    let _ = writeln!(index, "- {}: `{}`", c.label, c.command);
+                }
+            }
+        }
+        index.push('\n');
+        entries.push(Entry {
+            id: def.id,
+            caption: def.caption.clone(),
+            kind: match def.kind {
+                Kind::Response(_) => "response",
+                Kind::Shape(_) => "shape",
+                Kind::Traction => "traction",
+                Kind::FxSlip => "fx_slip",
+            },
+            svg,
+            png,
+            csv: csv_name,
+            width: figure.width,
+            height: 50 + figure.panel_height * figure.panels.len() as u32,
+            curves,
+            slips: match def.kind {
+                Kind::FxSlip => slips(),
+                _ => vec![],
+            },
+        });
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    flexring_io::write_output(Some(&out.join("index.md")), &index)?;
+    flexring_io::write_output(
+        Some(&out.join("figures.json")),
+        &serde_json::to_string_pretty(&entries)?,
+    )?;
+    eprintln!(
+        "wrote {} figures (SVG, PNG, CSV) and index.md to {}",
+        entries.len(),
+        out.display()
+    );
+    Ok(())
+}
