@@ -151,11 +151,15 @@ fn definitions() -> Vec<FigureDef> {
     for (sub, load, color) in [("a", "concentrated", 1), ("b", "distributed", 0)] {
         defs.push(FigureDef {
             id: leak(format!("fig06{sub}")),
-            title: format!("Fig. 6{sub}: table2, p0 1.20 bar, {load} load, Fz 5000 N, slip 0"),
+            title: format!(
+                "Fig. 6{sub}: table2, p0 1.20 bar, {load} load, Fz 5000 N, slip 0, 0 km/h"
+            ),
             caption: format!(
                 "Deformed shape at 5000 N, {load} load model, at true aspect ratio with the \
                  displacements scaled by 3 (Table 2). The concentrated force gives a cusp, the \
-                 distributed load a flat contact."
+                 distributed load a flat contact. The model prescribes the contact pressure, \
+                 not the contact itself, so the ring may dip slightly below the road line near \
+                 the patch edges; the scaling magnifies that too."
             ),
             kind: Kind::Shape(3.0),
             curves: vec![curve(
@@ -169,7 +173,8 @@ fn definitions() -> Vec<FigureDef> {
     // Fig. 7: tangential stress.
     defs.push(FigureDef {
         id: "fig07",
-        title: "Fig. 7: brush stress, table2, p0 1.20 bar, Fz 3000 N, slip -0.15 (braking)".into(),
+        title: "Fig. 7: brush stress, table2, p0 1.20 bar, Fz 3000 N, slip -0.15 (braking), 0 km/h"
+            .into(),
         caption: "Longitudinal stress tau_x along the patch (black) under braking at slip -0.15 \
                   and 3000 N: it grows linearly from the leading edge until it meets the static \
                   friction parabola mu_s q_z (red, dashed), then follows the dynamic one \

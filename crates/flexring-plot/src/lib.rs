@@ -323,12 +323,8 @@ where
             let pts = vec![(x, y), (x + 28, y)];
             match legend_style {
                 LineStyle::Solid => PathElement::new(pts, style).into_dyn(),
-                LineStyle::Dashed => {
-                    DashedPathElement::new(pts, 7, 4, style).into_dyn()
-                }
-                LineStyle::Dotted => {
-                    DashedPathElement::new(pts, 3, 4, style).into_dyn()
-                }
+                LineStyle::Dashed => DashedPathElement::new(pts, 7, 4, style).into_dyn(),
+                LineStyle::Dotted => DashedPathElement::new(pts, 3, 4, style).into_dyn(),
             }
         });
     }
