@@ -59,6 +59,18 @@ pub enum Error {
         /// Why the root finder failed.
         reason: &'static str,
     },
+    /// The sample rate puts fewer than 8 samples across the contact patch.
+    #[error(
+        "sample rate {sample_rate_hz} Hz aliases the contact patch ({samples_per_patch:.1} samples across it, at least 8 needed): use at least {minimum_hz:.0} Hz"
+    )]
+    Aliasing {
+        /// The requested rate \[Hz\].
+        sample_rate_hz: f64,
+        /// The minimum rate \[Hz\].
+        minimum_hz: f64,
+        /// Samples across the patch at the requested rate.
+        samples_per_patch: f64,
+    },
     /// A mode's static stiffness is not positive: the ring would buckle.
     #[error(
         "mode n = {n} has non-positive static stiffness k_n = {k_n} N/m^2: the ring is unstable"

@@ -84,6 +84,7 @@ pub mod modes;
 pub mod params;
 pub mod reference;
 pub mod response;
+pub mod sensor;
 
 pub use contact::PatchSpec;
 pub use error::Error;

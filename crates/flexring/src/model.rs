@@ -252,6 +252,36 @@ pub fn check_sensor_offset(y: f64, params: &Params) -> Result<f64> {
 }
 
 impl Model {
+    /// Solves `case` and samples the sensor signal of `plan` into `ch1` (and `ch2` for the
+    /// accelerometer's tangential axis), after checking that the plan matches this model
+    /// (speed, modes) and that its sample rate resolves the contact patch. Allocation-free.
+    pub fn signal(
+        &mut self,
+        case: &LoadCase,
+        plan: &mut crate::sensor::SensorPlan,
+        ch1: &mut [f64],
+        ch2: &mut [f64],
+    ) -> Result<Summary> {
+        if plan.modes() != self.basis.modes() {
+            return Err(Error::InvalidInput {
+                name: "modes",
+                value: plan.modes() as f64,
+                reason: "the sensor plan was made for another number of modes",
+            });
+        }
+        if (plan.speed_mps() - self.basis.speed_mps()).abs() > 1e-12 * plan.speed_mps() {
+            return Err(Error::InvalidInput {
+                name: "speed_mps",
+                value: plan.speed_mps(),
+                reason: "the sensor plan was made for another speed than the model",
+            });
+        }
+        let summary = self.solve(case)?;
+        plan.check_patch_resolution(summary.patch_half_angle_rad)?;
+        plan.sample(&self.response, ch1, ch2)?;
+        Ok(summary)
+    }
+
     /// Solves `case` and evaluates w, v, strain at offset `y` \[m\] and the deformed shape on
     /// `points` uniform angles over `[−π, π)`.
     pub fn simulate(

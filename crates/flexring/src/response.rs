@@ -37,6 +37,22 @@ pub struct Point {
     pub strain: f64,
 }
 
+/// v, w and derivatives of w with respect to φ at one angle (see
+/// [`ModalResponse::derivatives_at`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Derivatives {
+    /// v \[m\].
+    pub v: f64,
+    /// w \[m\].
+    pub w: f64,
+    /// ∂w/∂φ \[m/rad\].
+    pub dw: f64,
+    /// ∂²w/∂φ² \[m/rad²\].
+    pub d2w: f64,
+    /// ∂³w/∂φ³ \[m/rad³\].
+    pub d3w: f64,
+}
+
 /// The modal coefficients of one solved load case: `v(φ) = Σ a_n cos nφ + b_n sin nφ`.
 ///
 /// From them, with `w = −∂v/∂φ` (eq. 1) and eq. (2):
@@ -200,6 +216,28 @@ impl ModalResponse {
         let mut out = [Point::default(); 1];
         self.eval_block::<1>(&[phi], y, &mut out);
         out[0]
+    }
+
+    /// v, w and the derivatives of w up to the third at one angle, summed term by term from
+    /// the modal series (exact, `O(N_modes)`, for checks and slow paths): with
+    /// `P_n = a_n cos nφ + b_n sin nφ` and `Q_n = a_n sin nφ − b_n cos nφ`,
+    /// `v = Σ P_n`, `w = Σ n Q_n`, `∂w/∂φ = Σ n² P_n`, `∂²w/∂φ² = −Σ n³ Q_n`,
+    /// `∂³w/∂φ³ = −Σ n⁴ P_n` (and `∂v/∂φ = −w` by eq. 1).
+    pub fn derivatives_at(&self, phi: f64) -> Derivatives {
+        let mut d = Derivatives::default();
+        for n in 0..self.a.len() {
+            let nf = n as f64;
+            let (s, c) = (sin(nf * phi), cos(nf * phi));
+            let p = self.a[n] * c + self.b[n] * s;
+            let q = self.a[n] * s - self.b[n] * c;
+            let n2 = nf * nf;
+            d.v += p;
+            d.w += nf * q;
+            d.dw += n2 * p;
+            d.d2w -= n2 * nf * q;
+            d.d3w -= n2 * n2 * p;
+        }
+        d
     }
 
     /// w \[m\], v \[m\] and strain \[-\] at offset `y` \[m\] at the angles `phi` \[rad\], into

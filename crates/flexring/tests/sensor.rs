@@ -1,0 +1,499 @@
+//! Virtual sensors: signals against the response, the accelerometer identities, the
+//! finite-difference check of the kinematics, noise, bad input, and features.
+
+mod common;
+
+use approx::assert_relative_eq;
+use common::*;
+use flexring::response::ModalResponse;
+use flexring::sensor::{
+    STANDARD_GRAVITY, Sampling, SensorKind, SensorPlan, add_noise, extract_features, quantize,
+};
+use flexring::{Error, LoadCase, Model, ModelConfig, Params, Preset};
+use std::f64::consts::PI;
+
+const KMH60: f64 = 60.0 / 3.6;
+
+fn setup(
+    p: &Params,
+    speed: f64,
+    modes: usize,
+    kind: SensorKind,
+    s: &Sampling,
+) -> (Model, SensorPlan) {
+    let m = model(p, speed, modes, 100);
+    let plan = SensorPlan::new(p, speed, modes, kind, s).unwrap();
+    (m, plan)
+}
+
+fn record(m: &mut Model, plan: &mut SensorPlan, fz: f64) -> (Vec<f64>, Vec<f64>) {
+    let mut a = vec![0.0; plan.len()];
+    let mut b = vec![0.0; plan.len()];
+    m.signal(
+        &LoadCase {
+            fz_n: fz,
+            ..LoadCase::default()
+        },
+        plan,
+        &mut a,
+        &mut b,
+    )
+    .unwrap();
+    (a, b)
+}
+
+#[test]
+fn one_revolution_of_strain_equals_the_simulated_strain_at_the_same_angles() {
+    let p = Preset::Int1.params();
+    let s = Sampling::new(&p, 10_000.0);
+    let (mut m, mut plan) = setup(&p, 30.0 / 3.6, 30, SensorKind::Strain, &s);
+    let (sig, _) = record(&mut m, &mut plan, 1000.0);
+    let scale = max_abs(&sig);
+    for j in (0..plan.len()).step_by(7) {
+        let want = m.response().at(plan.angle(j), s.sensor_offset_m).strain;
+        assert!(
+            (sig[j] - want).abs() < 1e-10 * scale,
+            "j = {j}: {} vs {want}",
+            sig[j]
+        );
+    }
+}
+
+#[test]
+fn laser_reads_the_radial_displacement() {
+    let p = Preset::Int2.params();
+    let s = Sampling::new(&p, 5_000.0);
+    let (mut m, mut plan) = setup(&p, 40.0 / 3.6, 30, SensorKind::Laser, &s);
+    let (sig, _) = record(&mut m, &mut plan, 3000.0);
+    let scale = max_abs(&sig);
+    for j in (0..plan.len()).step_by(5) {
+        let want = m.response().at(plan.angle(j), 0.0).w;
+        assert!((sig[j] - want).abs() < 1e-10 * scale);
+    }
+}
+
+#[test]
+fn period_and_time_base() {
+    let p = table2();
+    for (speed_kmh, fs) in [(60.0, 10_000.0), (20.0, 2_000.0), (100.0, 48_000.0)] {
+        let v = speed_kmh / 3.6;
+        let mut s = Sampling::new(&p, fs);
+        let plan = SensorPlan::new(&p, v, 30, SensorKind::Strain, &s).unwrap();
+        let period = 2.0 * PI * p.radius / v;
+        assert_relative_eq!(plan.period_s(), period, max_relative = 1e-12);
+        assert_eq!(plan.len(), (fs * period).ceil() as usize);
+        assert_relative_eq!(plan.time(1) - plan.time(0), 1.0 / fs, max_relative = 1e-12);
+        // The sensor starts at the mount angle and advances by Ω/fs per sample.
+        assert_relative_eq!(plan.angle(0), -PI);
+        let step = flexring::sensor::wrap_angle(plan.angle(1) - plan.angle(0));
+        assert_relative_eq!(step, v / p.radius / fs, max_relative = 1e-9);
+        s.revolutions = 3.0;
+        let three = SensorPlan::new(&p, v, 30, SensorKind::Strain, &s).unwrap();
+        assert_eq!(three.len(), (3.0 * fs * period).ceil() as usize);
+    }
+    // About 1130 samples per revolution at 10 kHz and 60 km/h on Table 2.
+    let plan = SensorPlan::new(&p, KMH60, 30, SensorKind::Strain, &Sampling::new(&p, 1e4)).unwrap();
+    assert_eq!(plan.len(), 1131);
+}
+
+#[test]
+fn the_signal_repeats_every_revolution() {
+    let p = table2();
+    let mut s = Sampling::new(&p, 10_000.0);
+    s.revolutions = 2.0;
+    let (mut m, mut plan) = setup(&p, KMH60, 30, SensorKind::Accelerometer, &s);
+    let (ar, _) = record(&mut m, &mut plan, 3000.0);
+    // Sample j + N_rev lands Ω·frac later than j; compare with the response there.
+    let per = plan.samples_per_revolution();
+    let j = 100;
+    let k = j + per.floor() as usize;
+    let r = &mut SensorPlan::new(
+        &p,
+        KMH60,
+        30,
+        SensorKind::Accelerometer,
+        &Sampling {
+            mount_angle_rad: plan.angle(k),
+            revolutions: 0.01,
+            ..s
+        },
+    )
+    .unwrap();
+    let mut a = vec![0.0; r.len()];
+    let mut b = vec![0.0; r.len()];
+    r.sample(m.response(), &mut a, &mut b).unwrap();
+    assert_relative_eq!(ar[k], a[0], max_relative = 1e-9);
+    assert!(k < ar.len());
+}
+
+#[test]
+fn unloaded_accelerometer_reads_the_centripetal_level() {
+    let p = table2();
+    let mut s = Sampling::new(&p, 10_000.0);
+    let basis = flexring::modes::ModalBasis::new(&p, KMH60, 30).unwrap();
+    let unloaded = ModalResponse::new(&basis, 100); // all modal coefficients zero
+    for y in [-p.h / 2.0, 0.0, p.h / 2.0] {
+        s.sensor_offset_m = y;
+        let mut plan = SensorPlan::new(&p, KMH60, 30, SensorKind::Accelerometer, &s).unwrap();
+        let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
+        plan.sample(&unloaded, &mut ar, &mut at).unwrap();
+        let om = KMH60 / p.radius;
+        for j in 0..plan.len() {
+            assert_relative_eq!(ar[j], om * om * (p.radius + y), max_relative = 1e-12);
+            assert!(at[j].abs() < 1e-9, "tangential {}", at[j]);
+        }
+    }
+}
+
+#[test]
+fn loaded_accelerometer_reads_close_to_the_centripetal_level_far_from_the_patch() {
+    // (preset, load, the most the patch-centre reading may keep of the free level): the belt
+    // flattens in the patch and the radial reading drops (measured: to 40 % of the free level
+    // on Table 2 at 3000 N, 56 % on INT1 at 1000 N; the prescribed parabolic pressure does not
+    // flatten the belt completely).
+    for (preset, fz, keep) in [(Preset::Table2, 3000.0, 0.5), (Preset::Int1, 1000.0, 0.6)] {
+        let p = preset.params();
+        let s = Sampling::new(&p, 10_000.0);
+        let (mut m, mut plan) = setup(&p, KMH60, 120, SensorKind::Accelerometer, &s);
+        let (ar, at) = record(&mut m, &mut plan, fz);
+        let om = KMH60 / p.radius;
+        let level = om * om * (p.radius + s.sensor_offset_m);
+        let mut in_patch = f64::INFINITY;
+        for j in 0..plan.len() {
+            let phi = plan.angle(j);
+            if phi.abs() > 2.5 {
+                assert!(
+                    (ar[j] - level).abs() < 0.05 * level,
+                    "a_r {} at {phi}",
+                    ar[j]
+                );
+                assert!(at[j].abs() < 0.05 * level, "a_t {} at {phi}", at[j]);
+            }
+            if phi.abs() < 0.02 {
+                in_patch = in_patch.min(ar[j]);
+            }
+        }
+        assert!(
+            in_patch < keep * level,
+            "{preset:?}: a_r in the patch {in_patch} vs {level}"
+        );
+    }
+}
+
+/// The exact trajectory of the sensor point, `P_y = (R + y + w) e_r + (v + yβ) e_φ`, in x/z.
+fn trajectory(r: &ModalResponse, radius: f64, y: f64, phi: f64) -> (f64, f64, f64) {
+    let d = r.derivatives_at(phi);
+    let beta = (d.v - d.dw) / radius;
+    let (s, c) = phi.sin_cos();
+    let (er, ep) = ((-s, -c), (-c, s));
+    let (rr, t) = (radius + y + d.w, d.v + y * beta);
+    (rr * er.0 + t * ep.0, rr * er.1 + t * ep.1, beta)
+}
+
+/// The largest difference between the accelerometer readings and a finite-difference second
+/// derivative of the exact sensor trajectory, projected on the turned sensor axes, and the
+/// largest departure of the reading from the free-rolling level.
+fn fd_check(preset: Preset, fz: f64, gravity: bool) -> (f64, f64) {
+    let p = preset.params();
+    let speed = 40.0 / 3.6;
+    let mut s = Sampling::new(&p, 5_000.0);
+    s.gravity = gravity;
+    let (mut m, mut plan) = setup(&p, speed, 30, SensorKind::Accelerometer, &s);
+    // A fixed patch, so that the displacements are proportional to the load.
+    let case = LoadCase {
+        fz_n: fz,
+        patch: flexring::PatchSpec::HalfAngle(0.2),
+        ..LoadCase::default()
+    };
+    let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
+    m.signal(&case, &mut plan, &mut ar, &mut at).unwrap();
+    let om = speed / p.radius;
+    let y = s.sensor_offset_m;
+    let h = 2e-5; // seconds
+    let level = om * om * (p.radius + y);
+    let g = if gravity { STANDARD_GRAVITY } else { 0.0 };
+    let (mut worst, mut signal): (f64, f64) = (0.0, 0.0);
+    for j in (0..plan.len()).step_by(3) {
+        let t = plan.time(j);
+        let pos = |tt: f64| trajectory(m.response(), p.radius, y, -PI + om * tt);
+        let (xm, zm, _) = pos(t - h);
+        let (x0, z0, beta) = pos(t);
+        let (xp, zp, _) = pos(t + h);
+        let (ax, az) = (
+            (xp - 2.0 * x0 + xm) / (h * h),
+            (zp - 2.0 * z0 + zm) / (h * h),
+        );
+        // Specific force f = a − g with g = (0, −g).
+        let (fx, fz_) = (ax, az + g);
+        let phi = -PI + om * t;
+        let (sn, cs) = phi.sin_cos();
+        let (er, ep) = ((-sn, -cs), (-cs, sn));
+        let (cb, sb) = (beta.cos(), beta.sin());
+        let n = (cb * er.0 + sb * ep.0, cb * er.1 + sb * ep.1);
+        let tt = (-sb * er.0 + cb * ep.0, -sb * er.1 + cb * ep.1);
+        let fd_r = -(fx * n.0 + fz_ * n.1);
+        let fd_t = fx * tt.0 + fz_ * tt.1;
+        worst = worst.max((fd_r - ar[j]).abs()).max((fd_t - at[j]).abs());
+        let grav_r = g * cs;
+        signal = signal.max((ar[j] - level - grav_r).abs());
+    }
+    (worst, signal)
+}
+
+#[test]
+fn accelerometer_matches_a_finite_difference_of_the_trajectory() {
+    for (preset, gravity) in [
+        (Preset::Table2, false),
+        (Preset::Int1, true),
+        (Preset::Int2, false),
+    ] {
+        // The reading is first order in the displacements, like the model: against the exact
+        // kinematics it may differ by a remainder of second order. At a light load that
+        // remainder is a small fraction of the load's own signal...
+        let (e1, s1) = fd_check(preset, 200.0, gravity);
+        assert!(
+            e1 < 0.03 * s1,
+            "{preset:?}: difference {e1} against a signal of {s1}"
+        );
+        // ...and it grows with the square of the load (a first-order slip would grow
+        // linearly): doubling the load multiplies it by about 4.
+        let (e2, _) = fd_check(preset, 400.0, gravity);
+        let ratio = e2 / e1;
+        assert!(
+            (3.0..5.0).contains(&ratio),
+            "{preset:?}: remainder ratio {ratio}"
+        );
+    }
+}
+
+#[test]
+fn noise_is_reproducible_and_has_the_requested_statistics() {
+    let mut a = vec![0.0; 200_000];
+    let mut b = a.clone();
+    add_noise(&mut a, 0.5, 42).unwrap();
+    add_noise(&mut b, 0.5, 42).unwrap();
+    assert_eq!(a, b);
+    let mut c = vec![0.0; 200_000];
+    add_noise(&mut c, 0.5, 43).unwrap();
+    assert_ne!(a, c);
+    let mean = a.iter().sum::<f64>() / a.len() as f64;
+    let std = (a.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / a.len() as f64).sqrt();
+    assert!(mean.abs() < 0.01, "mean {mean}");
+    assert_relative_eq!(std, 0.5, max_relative = 0.01);
+    let mut q = vec![0.12, -0.37, 1.04];
+    quantize(&mut q, 0.25).unwrap();
+    assert_eq!(q, vec![0.0, -0.25, 1.0]);
+    assert!(add_noise(&mut q, -1.0, 1).is_err());
+    assert!(quantize(&mut q, 0.0).is_err());
+}
+
+#[test]
+fn bad_sampling_input_is_rejected() {
+    let p = table2();
+    let s = Sampling::new(&p, 10_000.0);
+    let err =
+        |speed, s: Sampling| SensorPlan::new(&p, speed, 30, SensorKind::Strain, &s).unwrap_err();
+    assert!(matches!(
+        err(
+            KMH60,
+            Sampling {
+                sample_rate_hz: 0.0,
+                ..s
+            }
+        ),
+        Error::InvalidInput {
+            name: "sample_rate_hz",
+            ..
+        }
+    ));
+    assert!(matches!(
+        err(
+            KMH60,
+            Sampling {
+                sample_rate_hz: -5.0,
+                ..s
+            }
+        ),
+        Error::InvalidInput {
+            name: "sample_rate_hz",
+            ..
+        }
+    ));
+    assert!(matches!(
+        err(0.0, s),
+        Error::InvalidInput {
+            name: "speed_mps",
+            ..
+        }
+    ));
+    assert!(matches!(
+        err(
+            KMH60,
+            Sampling {
+                revolutions: 0.0,
+                ..s
+            }
+        ),
+        Error::InvalidInput {
+            name: "revolutions",
+            ..
+        }
+    ));
+    assert!(matches!(
+        err(
+            KMH60,
+            Sampling {
+                sensor_offset_m: 1.0,
+                ..s
+            }
+        ),
+        Error::InvalidInput {
+            name: "sensor_offset_m",
+            ..
+        }
+    ));
+    // Aliasing: 300 Hz at 60 km/h puts about 2 samples across the 3000 N patch.
+    let (mut m, mut plan) = setup(
+        &p,
+        KMH60,
+        30,
+        SensorKind::Strain,
+        &Sampling {
+            sample_rate_hz: 300.0,
+            ..s
+        },
+    );
+    let mut a = vec![0.0; plan.len()];
+    let e = m
+        .signal(&LoadCase::default(), &mut plan, &mut a, &mut [])
+        .unwrap_err();
+    match e {
+        Error::Aliasing {
+            minimum_hz,
+            samples_per_patch,
+            ..
+        } => {
+            let om = KMH60 / p.radius;
+            assert_relative_eq!(minimum_hz, 8.0 * om / (2.0 * 0.31726), max_relative = 1e-3);
+            assert!(samples_per_patch < 8.0);
+            assert!(e.to_string().contains("use at least"), "{e}");
+        }
+        other => panic!("{other}"),
+    }
+    // A plan for another speed or mode count is refused.
+    let mut other = SensorPlan::new(&p, 2.0 * KMH60, 30, SensorKind::Strain, &s).unwrap();
+    let mut b = vec![0.0; other.len()];
+    assert!(
+        m.signal(&LoadCase::default(), &mut other, &mut b, &mut [])
+            .is_err()
+    );
+    let mut short = vec![0.0; 3];
+    let mut plan = SensorPlan::new(&p, KMH60, 30, SensorKind::Strain, &s).unwrap();
+    assert!(matches!(
+        m.signal(&LoadCase::default(), &mut plan, &mut short, &mut []),
+        Err(Error::BufferLength { .. })
+    ));
+}
+
+fn contact_length_error(preset: Preset, kind: SensorKind, fz: f64) -> f64 {
+    let p = preset.params();
+    let s = Sampling::new(&p, 10_000.0);
+    let (mut m, mut plan) = setup(&p, KMH60, 200, kind, &s);
+    let mut a = vec![0.0; plan.len()];
+    let mut b = vec![0.0; plan.len()];
+    let summary = m
+        .signal(
+            &LoadCase {
+                fz_n: fz,
+                ..LoadCase::default()
+            },
+            &mut plan,
+            &mut a,
+            &mut b,
+        )
+        .unwrap();
+    let t: Vec<f64> = (0..plan.len()).map(|j| plan.time(j)).collect();
+    let f = extract_features(kind, &t, &a, plan.omega(), p.radius, plan.angle(0)).unwrap();
+    assert!(f.entry_angle_rad < 0.0 && f.exit_angle_rad > 0.0, "{f:?}");
+    assert!(f.entry_t_s < f.exit_t_s);
+    (f.contact_length_m - summary.contact_length_m) / summary.contact_length_m
+}
+
+#[test]
+fn strain_features_find_the_patch_within_5_percent() {
+    for preset in Preset::ALL {
+        for fz in [500.0, 1000.0, 2000.0, 3000.0, 5000.0] {
+            let e = contact_length_error(preset, SensorKind::Strain, fz);
+            assert!(
+                e.abs() < 0.05,
+                "{preset:?} {fz} N: contact length off by {:.1} %",
+                e * 100.0
+            );
+        }
+    }
+}
+
+#[test]
+fn accelerometer_features_find_the_patch_within_5_percent() {
+    for preset in Preset::ALL {
+        for fz in [500.0, 1000.0, 3000.0, 5000.0] {
+            let e = contact_length_error(preset, SensorKind::Accelerometer, fz);
+            assert!(
+                e.abs() < 0.05,
+                "{preset:?} {fz} N: contact length off by {:.1} %",
+                e * 100.0
+            );
+        }
+    }
+}
+
+#[test]
+fn strain_features_report_the_peaks() {
+    let p = Preset::Int1.params();
+    let s = Sampling::new(&p, 10_000.0);
+    let (mut m, mut plan) = setup(&p, KMH60, 30, SensorKind::Strain, &s);
+    let (a, _) = record(&mut m, &mut plan, 1000.0);
+    let t: Vec<f64> = (0..plan.len()).map(|j| plan.time(j)).collect();
+    let f = extract_features(
+        SensorKind::Strain,
+        &t,
+        &a,
+        plan.omega(),
+        p.radius,
+        plan.angle(0),
+    )
+    .unwrap();
+    let (c1, c2) = f.compressive_peaks.unwrap();
+    assert!(f.peak_strain.unwrap() > 0.0 && c1 < 0.0 && c2 < 0.0);
+    assert_relative_eq!(
+        f.peak_strain.unwrap(),
+        m.response().at(0.0, s.sensor_offset_m).strain,
+        max_relative = 1e-3
+    );
+    // Bad input.
+    assert!(extract_features(SensorKind::Strain, &t[..10], &a[..10], 1.0, 0.3, 0.0).is_err());
+    let mut bad = a.clone();
+    bad[5] = f64::NAN;
+    assert!(extract_features(SensorKind::Strain, &t, &bad, 1.0, 0.3, 0.0).is_err());
+    assert!(extract_features(SensorKind::Strain, &t, &vec![0.0; t.len()], 1.0, 0.3, 0.0).is_err());
+}
+
+#[test]
+fn modes_and_config_of_the_plan_are_checked() {
+    let p = table2();
+    let m = Model::new(
+        &p,
+        ModelConfig {
+            speed_mps: KMH60,
+            ..ModelConfig::default()
+        },
+    )
+    .unwrap();
+    let mut plan =
+        SensorPlan::new(&p, KMH60, 40, SensorKind::Strain, &Sampling::new(&p, 1e4)).unwrap();
+    let mut a = vec![0.0; plan.len()];
+    assert!(matches!(
+        plan.sample(m.response(), &mut a, &mut []),
+        Err(Error::BufferLength { .. })
+    ));
+}
