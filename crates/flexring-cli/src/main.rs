@@ -5,6 +5,7 @@
 mod bench;
 mod figures;
 mod plots;
+mod signal;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -30,6 +31,8 @@ struct Cli {
 enum Command {
     /// Solve one load case and write w, v, strain and the deformed shape around the ring.
     Simulate(SimulateArgs),
+    /// Sample what a strain gauge, rim laser or accelerometer on the inner liner records.
+    Signal(SignalArgs),
     /// Print a parameter preset as TOML, to start a parameter file from.
     Params(ParamsArgs),
     /// Print the modal coefficients of eq. (5) and the natural frequencies.
@@ -93,9 +96,9 @@ enum DataFormat {
     Json,
 }
 
+/// The tire and load case, shared by `simulate` and `signal`.
 #[derive(Args, Clone)]
-#[command(allow_negative_numbers = true)]
-struct SimulateArgs {
+struct ModelArgs {
     #[command(flatten)]
     source: ParamSource,
     /// Vertical load Fz [N].
@@ -116,19 +119,26 @@ struct SimulateArgs {
     /// Contact patch length on the road [m] (default: geometric rule).
     #[arg(long, value_name = "M")]
     patch_length: Option<f64>,
-    /// Highest mode number kept.
-    #[arg(long, default_value_t = 30)]
-    modes: usize,
+    /// Highest mode number kept (default 30 for simulate, 120 for signal).
+    #[arg(long)]
+    modes: Option<usize>,
     /// Load steps N_phi of the discrete approach.
     #[arg(long, default_value_t = 100)]
     load_steps: usize,
+    /// Strain/accelerometer offset y from the ring mid-surface, outward [m] (default -h/2,
+    /// the inner liner).
+    #[arg(long, value_name = "M")]
+    sensor_offset: Option<f64>,
+}
+
+#[derive(Args, Clone)]
+#[command(allow_negative_numbers = true)]
+struct SimulateArgs {
+    #[command(flatten)]
+    model: ModelArgs,
     /// Output points, uniform over [-pi, pi) starting at -pi.
     #[arg(long, default_value_t = 360)]
     points: usize,
-    /// Strain sensor offset y from the ring mid-surface, outward [m] (default -h/2, the
-    /// inner liner).
-    #[arg(long, value_name = "M")]
-    sensor_offset: Option<f64>,
     /// Output format.
     #[arg(long, value_enum, default_value = "csv")]
     format: DataFormat,
@@ -144,6 +154,58 @@ struct SimulateArgs {
     /// Scale factor of the displacements in --plot-shape (1 = true scale).
     #[arg(long, value_name = "K", default_value_t = 1.0)]
     shape_scale: f64,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum SensorArg {
+    Strain,
+    Laser,
+    Accel,
+}
+
+#[derive(Args, Clone)]
+#[command(allow_negative_numbers = true)]
+struct SignalArgs {
+    /// The sensor: strain gauge, rim laser or accelerometer on the inner liner.
+    #[arg(long, value_enum)]
+    sensor: SensorArg,
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Sample rate [Hz].
+    #[arg(long, value_name = "HZ")]
+    sample_rate: f64,
+    /// Record length in revolutions (need not be whole).
+    #[arg(long, default_value_t = 1.0)]
+    revolutions: f64,
+    /// Fixed-frame angle of the sensor at t = 0 [rad] (default -pi: the top, so the patch
+    /// passes mid-revolution).
+    #[arg(long, value_name = "RAD", default_value_t = -std::f64::consts::PI)]
+    mount_angle: f64,
+    /// Standard deviation of added Gaussian noise, in the signal's unit.
+    #[arg(long, value_name = "STD")]
+    noise: Option<f64>,
+    /// Seed of the noise.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Quantisation step (ADC resolution), in the signal's unit.
+    #[arg(long, value_name = "STEP")]
+    quantize: Option<f64>,
+    /// Add gravity to the accelerometer reading.
+    #[arg(long)]
+    gravity: bool,
+    /// Extract the contact-patch features of the first revolution (printed to standard
+    /// error as JSON with --format csv; always in the JSON output).
+    #[arg(long)]
+    features: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "csv")]
+    format: DataFormat,
+    /// Output file (default: standard output).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Also plot the signal against time (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -208,6 +270,7 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate(a) => simulate(a),
+        Command::Signal(a) => signal::run(a),
         Command::Params(a) => params(a),
         Command::Modes(a) => modes(a),
         Command::Bench(a) => bench::run(a.format == BenchFormat::Json, a.samples),
@@ -227,34 +290,63 @@ struct Run {
     curves: flexring::Curves,
 }
 
+/// The parameters, load case and model set-up that `ModelArgs` describe.
+struct Setup {
+    params: Params,
+    source: String,
+    case: LoadCase,
+    config: ModelConfig,
+    y: f64,
+}
+
+impl ModelArgs {
+    fn setup(&self, default_modes: usize) -> Result<Setup> {
+        let (params, source) = self.source.load()?;
+        let patch = match (self.patch_half_angle, self.patch_length) {
+            (Some(phi), _) => PatchSpec::HalfAngle(phi),
+            (None, Some(l)) => PatchSpec::Length(l),
+            (None, None) => PatchSpec::Geometric,
+        };
+        let case = LoadCase {
+            fz_n: self.fz,
+            slip: self.slip,
+            load: match self.load {
+                LoadArg::Distributed => LoadModel::Distributed,
+                LoadArg::Concentrated => LoadModel::Concentrated,
+            },
+            patch,
+        };
+        let config = ModelConfig {
+            speed_mps: flexring::kmh_to_mps(self.speed_kmh),
+            modes: self.modes.unwrap_or(default_modes),
+            load_steps: self.load_steps,
+        };
+        let y = self.sensor_offset.unwrap_or(-params.h / 2.0);
+        Ok(Setup {
+            params,
+            source,
+            case,
+            config,
+            y,
+        })
+    }
+}
+
 /// Solves the case that `simulate` arguments describe (shared by `simulate` and `figures`).
 fn run_case(a: &SimulateArgs) -> Result<Run> {
-    let (params, source) = a.source.load()?;
-    let patch = match (a.patch_half_angle, a.patch_length) {
-        (Some(phi), _) => PatchSpec::HalfAngle(phi),
-        (None, Some(l)) => PatchSpec::Length(l),
-        (None, None) => PatchSpec::Geometric,
-    };
-    let case = LoadCase {
-        fz_n: a.fz,
-        slip: a.slip,
-        load: match a.load {
-            LoadArg::Distributed => LoadModel::Distributed,
-            LoadArg::Concentrated => LoadModel::Concentrated,
-        },
-        patch,
-    };
-    let config = ModelConfig {
-        speed_mps: flexring::kmh_to_mps(a.speed_kmh),
-        modes: a.modes,
-        load_steps: a.load_steps,
-    };
-    let y = a.sensor_offset.unwrap_or(-params.h / 2.0);
-    let mut model = Model::new(&params, config)?;
-    let (summary, curves) = model.simulate(&case, a.points, y)?;
-    let record = SummaryRecord::new(&summary, a.speed_kmh, patch, y, &params, &source);
+    let s = a.model.setup(30)?;
+    let mut model = Model::new(&s.params, s.config)?;
+    let (summary, curves) = model.simulate(&s.case, a.points, s.y)?;
+    let record = SummaryRecord::new(
+        &summary,
+        a.model.speed_kmh,
+        s.case.patch,
+        s.y,
+        &s.params,
+        &s.source,
+    );
     Ok(Run {
-        params,
+        params: s.params,
         model,
         record,
         curves,

@@ -330,6 +330,122 @@ pub fn curves_to_json(c: &Curves, summary: &SummaryRecord) -> String {
     serde_json::to_string_pretty(&j).expect("plain numbers and strings serialise")
 }
 
+/// A sampled sensor record: times, fixed-frame angles and one or two signal channels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SignalTable<'a> {
+    /// Condition lines written as `# key=value` comments before the header (`fz_n`,
+    /// `speed_kmh`, `p0`, `slip`, `signal`, ...), so that the file documents itself and can be
+    /// read back as a measurement record.
+    pub conditions: Vec<(String, String)>,
+    /// Sample times \[s\].
+    pub t_s: &'a [f64],
+    /// Fixed-frame sensor angles \[rad\].
+    pub phi_rad: &'a [f64],
+    /// `(column name, values)`: `strain`, `dz_m`, or `a_r_mps2` and `a_t_mps2`.
+    pub channels: Vec<(&'static str, &'a [f64])>,
+}
+
+/// The record as CSV: `# key=value` condition lines, then the header
+/// `t_s,phi_rad,<channels>` and one row per sample.
+pub fn signal_to_csv(s: &SignalTable) -> String {
+    let mut out = String::with_capacity(s.t_s.len() * 64);
+    for (k, v) in &s.conditions {
+        let _ = writeln!(out, "# {k}={v}");
+    }
+    out.push_str("t_s,phi_rad");
+    for (name, _) in &s.channels {
+        out.push(',');
+        out.push_str(name);
+    }
+    out.push('\n');
+    for j in 0..s.t_s.len() {
+        let _ = write!(out, "{:?},{:?}", s.t_s[j], s.phi_rad[j]);
+        for (_, c) in &s.channels {
+            let _ = write!(out, ",{:?}", c[j]);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The `features` object of `flexring signal --format json`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct FeaturesRecord {
+    /// Entry time \[s\].
+    pub entry_t_s: f64,
+    /// Exit time \[s\].
+    pub exit_t_s: f64,
+    /// Entry angle \[rad\].
+    pub entry_angle_rad: f64,
+    /// Exit angle \[rad\].
+    pub exit_angle_rad: f64,
+    /// Contact length \[m\].
+    pub contact_length_m: f64,
+    /// Tensile strain peak (strain gauge).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_strain: Option<f64>,
+    /// Compressive strain peak before the patch (strain gauge).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub compressive_peak_entry: Option<f64>,
+    /// Compressive strain peak after the patch (strain gauge).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub compressive_peak_exit: Option<f64>,
+    /// Radial acceleration peak-to-peak \[m/s²\] (accelerometer).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_to_peak_a_r_mps2: Option<f64>,
+}
+
+impl From<&flexring::sensor::Features> for FeaturesRecord {
+    fn from(f: &flexring::sensor::Features) -> Self {
+        FeaturesRecord {
+            entry_t_s: f.entry_t_s,
+            exit_t_s: f.exit_t_s,
+            entry_angle_rad: f.entry_angle_rad,
+            exit_angle_rad: f.exit_angle_rad,
+            contact_length_m: f.contact_length_m,
+            peak_strain: f.peak_strain,
+            compressive_peak_entry: f.compressive_peaks.map(|p| p.0),
+            compressive_peak_exit: f.compressive_peaks.map(|p| p.1),
+            peak_to_peak_a_r_mps2: f.peak_to_peak_a_r_mps2,
+        }
+    }
+}
+
+/// The record, summary and features as one JSON object: `t_s`, `phi_rad`, the channels by
+/// name, `summary` and `features` (null when none were extracted).
+pub fn signal_to_json(
+    s: &SignalTable,
+    summary: &SummaryRecord,
+    features: Option<&FeaturesRecord>,
+) -> String {
+    let mut map = serde_json::Map::new();
+    map.insert("t_s".into(), serde_json::json!(s.t_s));
+    map.insert("phi_rad".into(), serde_json::json!(s.phi_rad));
+    for (name, c) in &s.channels {
+        map.insert((*name).into(), serde_json::json!(c));
+    }
+    map.insert(
+        "conditions".into(),
+        serde_json::Value::Object(
+            s.conditions
+                .iter()
+                .map(|(k, v)| (k.clone(), serde_json::Value::String(v.clone())))
+                .collect(),
+        ),
+    );
+    map.insert(
+        "summary".into(),
+        serde_json::to_value(summary).expect("plain numbers and strings serialise"),
+    );
+    map.insert(
+        "features".into(),
+        features.map_or(serde_json::Value::Null, |f| {
+            serde_json::to_value(f).expect("plain numbers serialise")
+        }),
+    );
+    serde_json::to_string_pretty(&serde_json::Value::Object(map)).expect("serialisable")
+}
+
 /// One row of `flexring modes`.
 #[derive(Debug, Clone, Serialize)]
 pub struct ModeRecord {
@@ -469,12 +585,14 @@ pub fn write_output(path: Option<&Path>, text: &str) -> Result<()> {
         None => {
             use std::io::Write;
             let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes())
-                .and_then(|_| out.flush())
-                .map_err(|source| IoError::File {
+            match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+                // A reader that stops early (`| head`) is not an error of ours.
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+                r => r.map_err(|source| IoError::File {
                     path: "<stdout>".into(),
                     source,
-                })
+                }),
+            }
         }
     }
 }

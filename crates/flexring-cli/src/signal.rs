@@ -1,0 +1,214 @@
+//! `flexring signal`: what a sensor on the inner liner records.
+
+use crate::{DataFormat, SensorArg, SignalArgs};
+use anyhow::{Context, Result};
+use flexring::sensor::{self, Features, Sampling, SensorKind, SensorPlan};
+use flexring::{Model, Params};
+use flexring_io::{FeaturesRecord, SignalTable, SummaryRecord};
+use flexring_plot::{Figure, Panel, Series};
+
+/// A sampled record with its summary.
+pub struct SignalRun {
+    pub kind: SensorKind,
+    pub params: Params,
+    pub plan: SensorPlan,
+    pub record: SummaryRecord,
+    pub t: Vec<f64>,
+    pub phi: Vec<f64>,
+    pub ch1: Vec<f64>,
+    pub ch2: Vec<f64>,
+}
+
+impl SensorArg {
+    pub fn kind(self) -> SensorKind {
+        match self {
+            SensorArg::Strain => SensorKind::Strain,
+            SensorArg::Laser => SensorKind::Laser,
+            SensorArg::Accel => SensorKind::Accelerometer,
+        }
+    }
+}
+
+/// Solves the case and samples the sensor (noise and quantisation included).
+pub fn record(a: &SignalArgs) -> Result<SignalRun> {
+    if a.model.speed_kmh.is_nan() || a.model.speed_kmh <= 0.0 {
+        anyhow::bail!(
+            "--speed-kmh {}: a sensor signal needs a positive rolling speed",
+            a.model.speed_kmh
+        );
+    }
+    let s = a.model.setup(120)?;
+    let kind = a.sensor.kind();
+    let sampling = Sampling {
+        sample_rate_hz: a.sample_rate,
+        revolutions: a.revolutions,
+        mount_angle_rad: a.mount_angle,
+        gravity: a.gravity,
+        sensor_offset_m: s.y,
+    };
+    let mut model = Model::new(&s.params, s.config)?;
+    let mut plan = SensorPlan::new(
+        &s.params,
+        s.config.speed_mps,
+        s.config.modes,
+        kind,
+        &sampling,
+    )?;
+    let n = plan.len();
+    let mut ch1 = vec![0.0; n];
+    let mut ch2 = if kind == SensorKind::Accelerometer {
+        vec![0.0; n]
+    } else {
+        vec![]
+    };
+    let summary = model.signal(&s.case, &mut plan, &mut ch1, &mut ch2)?;
+    if let Some(std) = a.noise {
+        sensor::add_noise(&mut ch1, std, a.seed)?;
+        // The second axis gets its own, independent noise.
+        sensor::add_noise(&mut ch2, std, a.seed.wrapping_add(0x5EED))?;
+    }
+    if let Some(step) = a.quantize {
+        sensor::quantize(&mut ch1, step)?;
+        sensor::quantize(&mut ch2, step)?;
+    }
+    let record = SummaryRecord::new(
+        &summary,
+        a.model.speed_kmh,
+        s.case.patch,
+        s.y,
+        &s.params,
+        &s.source,
+    );
+    Ok(SignalRun {
+        kind,
+        params: s.params,
+        t: (0..n).map(|j| plan.time(j)).collect(),
+        phi: (0..n).map(|j| plan.angle(j)).collect(),
+        plan,
+        record,
+        ch1,
+        ch2,
+    })
+}
+
+impl SignalRun {
+    fn channels(&self) -> Vec<(&'static str, &[f64])> {
+        let names = self.kind.channels();
+        let mut c = vec![(names[0], self.ch1.as_slice())];
+        if names.len() > 1 {
+            c.push((names[1], self.ch2.as_slice()));
+        }
+        c
+    }
+
+    fn table(&self) -> SignalTable<'_> {
+        let r = &self.record;
+        SignalTable {
+            conditions: vec![
+                ("signal".into(), self.kind.channels()[0].into()),
+                ("sensor".into(), self.kind.name().into()),
+                ("fz_n".into(), format!("{:?}", r.fz_n)),
+                ("speed_kmh".into(), format!("{:?}", r.speed_kmh)),
+                ("slip".into(), format!("{:?}", r.slip)),
+                ("p0".into(), format!("{:?}", self.params.p0)),
+                ("fx_n".into(), format!("{:?}", r.fx_n)),
+                ("sensor_offset_m".into(), format!("{:?}", r.sensor_offset_m)),
+                ("params".into(), r.params_source.clone()),
+            ],
+            t_s: &self.t,
+            phi_rad: &self.phi,
+            channels: self.channels(),
+        }
+    }
+
+    /// Features of one revolution centred on the first patch passage.
+    pub fn features(&self) -> Result<Features> {
+        let n = self.t.len();
+        let per = (self.plan.samples_per_revolution().round() as usize).clamp(1, n);
+        // The first passage: where the sensor is nearest φ = 0 in the first revolution.
+        let first = (0..per)
+            .min_by(|&i, &j| self.phi[i].abs().total_cmp(&self.phi[j].abs()))
+            .unwrap_or(0);
+        let lo = first.saturating_sub(per / 2).min(n - per);
+        let hi = lo + per;
+        sensor::extract_features(
+            self.kind,
+            &self.t[lo..hi],
+            &self.ch1[lo..hi],
+            self.plan.omega(),
+            self.params.radius,
+            self.phi[lo],
+        )
+        .context("extracting the contact-patch features of the first revolution")
+    }
+}
+
+pub fn run(a: SignalArgs) -> Result<()> {
+    if let Some(p) = &a.plot {
+        flexring_plot::check_path(p)?;
+    }
+    let run = record(&a)?;
+    let features = if a.features || a.format == DataFormat::Json {
+        Some(FeaturesRecord::from(&run.features()?))
+    } else {
+        None
+    };
+    let table = run.table();
+    let text = match a.format {
+        DataFormat::Csv => flexring_io::signal_to_csv(&table),
+        DataFormat::Json => flexring_io::signal_to_json(&table, &run.record, features.as_ref()),
+    };
+    flexring_io::write_output(a.out.as_deref(), &text)?;
+    if let Some(path) = &a.plot {
+        flexring_plot::render(&figure(&run), path)?;
+    }
+    eprintln!(
+        "{} sensor, {} samples at {} Hz ({:.1} per revolution): {}",
+        run.kind.name(),
+        run.t.len(),
+        a.sample_rate,
+        run.plan.samples_per_revolution(),
+        run.record.one_line()
+    );
+    if a.features && a.format == DataFormat::Csv {
+        eprintln!("{}", serde_json::to_string(&features)?);
+    }
+    Ok(())
+}
+
+fn figure(run: &SignalRun) -> Figure {
+    let t_ms: Vec<f64> = run.t.iter().map(|t| t * 1e3).collect();
+    let panel = |label: &str, y: Vec<f64>| Panel {
+        x_label: "t [ms]".into(),
+        y_label: label.into(),
+        series: vec![Series {
+            label: label.into(),
+            x: t_ms.clone(),
+            y,
+            ..Series::default()
+        }],
+        equal_aspect: false,
+    };
+    let panels = match run.kind {
+        SensorKind::Strain => vec![panel(
+            "strain [µm/m]",
+            run.ch1.iter().map(|x| x * 1e6).collect(),
+        )],
+        SensorKind::Laser => vec![panel(
+            "laser distance change dz [mm]",
+            run.ch1.iter().map(|x| x * 1e3).collect(),
+        )],
+        SensorKind::Accelerometer => vec![
+            panel("radial acceleration a_r [m/s²]", run.ch1.clone()),
+            panel("tangential acceleration a_t [m/s²]", run.ch2.clone()),
+        ],
+    };
+    Figure::new(
+        format!(
+            "{} sensor: {}",
+            run.kind.name(),
+            crate::plots::case_title(&run.record, &run.params)
+        ),
+        panels,
+    )
+}
