@@ -78,6 +78,7 @@ extern crate alloc;
 pub mod brush;
 pub mod contact;
 pub mod error;
+pub mod identify;
 mod math;
 pub mod model;
 pub mod modes;

@@ -119,6 +119,13 @@ impl Model {
         })
     }
 
+    /// Changes the tire parameters (same speed, modes and load steps), rebuilding the modal
+    /// basis in place without allocating. The radius must stay the same if a
+    /// [`crate::sensor::SensorPlan`] or evaluator made for it is to be reused.
+    pub fn set_params(&mut self, params: &Params) -> Result<()> {
+        self.basis.set_params(params)
+    }
+
     /// The modal basis.
     pub fn basis(&self) -> &ModalBasis {
         &self.basis

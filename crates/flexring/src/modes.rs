@@ -6,6 +6,7 @@
 
 use crate::math::{atan2, cos, sin, sqrt};
 use crate::{Error, Params, Result};
+use alloc::vec;
 use alloc::vec::Vec;
 use core::f64::consts::PI;
 
@@ -151,33 +152,49 @@ impl ModalBasis {
                 reason: "number of modes must be between 1 and 20000",
             });
         }
-        let omega = speed_mps / params.radius;
-        let mut coeffs = Vec::with_capacity(modes + 1);
-        for n in 0..=modes {
-            let c = ModeCoefficients::new(params, omega, n);
-            let k = c.static_stiffness();
+        let m = modes + 1;
+        let mut basis = ModalBasis {
+            params: *params,
+            speed_mps,
+            omega: speed_mps / params.radius,
+            coeffs: Vec::with_capacity(m),
+            a1c: vec![0.0; m],
+            a1s: vec![0.0; m],
+            a2c: vec![0.0; m],
+            a2s: vec![0.0; m],
+        };
+        for n in 0..m {
+            basis
+                .coeffs
+                .push(ModeCoefficients::new(params, basis.omega, n));
+        }
+        basis.set_params(params)?;
+        Ok(basis)
+    }
+
+    /// Rebuilds the basis in place for new parameters (same speed and modes), without
+    /// allocating: what a parameter fit does at every evaluation. On error the basis is left
+    /// unchanged.
+    pub fn set_params(&mut self, params: &Params) -> Result<()> {
+        params.validate()?;
+        let omega = self.speed_mps / params.radius;
+        for n in 0..self.coeffs.len() {
+            let k = ModeCoefficients::new(params, omega, n).static_stiffness();
             if k.is_nan() || k <= 0.0 {
                 return Err(Error::UnstableMode { n, k_n: k });
             }
-            coeffs.push(c);
         }
-        let trig = |f: fn(f64) -> f64, amp: fn(&ModeCoefficients) -> f64| -> Vec<f64> {
-            coeffs.iter().map(|c| amp(c) * f(c.n_gamma_n)).collect()
-        };
-        let a1c = trig(cos, |c| c.a_n1);
-        let a1s = trig(sin, |c| c.a_n1);
-        let a2c = trig(cos, |c| c.a_n2);
-        let a2s = trig(sin, |c| c.a_n2);
-        Ok(ModalBasis {
-            params: *params,
-            speed_mps,
-            omega,
-            coeffs,
-            a1c,
-            a1s,
-            a2c,
-            a2s,
-        })
+        self.params = *params;
+        self.omega = omega;
+        for n in 0..self.coeffs.len() {
+            let c = ModeCoefficients::new(params, omega, n);
+            self.a1c[n] = c.a_n1 * cos(c.n_gamma_n);
+            self.a1s[n] = c.a_n1 * sin(c.n_gamma_n);
+            self.a2c[n] = c.a_n2 * cos(c.n_gamma_n);
+            self.a2s[n] = c.a_n2 * sin(c.n_gamma_n);
+            self.coeffs[n] = c;
+        }
+        Ok(())
     }
 
     /// The parameters the basis was built for.

@@ -131,6 +131,7 @@ impl ModalResponse {
                 got: self.a.len(),
             });
         }
+        self.radius = basis.params().radius;
         let p = loads.pairs.div_ceil(LANES) * LANES;
         if 3 * p > self.rows.len() {
             return Err(Error::BufferLength {
