@@ -804,14 +804,14 @@ pub fn fit(
                         .collect()
                 })
                 .collect();
-            for a in 0..nk {
-                for b in 0..a {
-                    if corr[a][b].abs() > 0.98 {
+            for (a, row) in corr.iter().enumerate() {
+                for (b, c) in row.iter().enumerate().take(a) {
+                    if c.abs() > 0.98 {
                         warnings.push(alloc::format!(
                             "`{}` and `{}` are correlated at {:.3}: the records cannot tell them apart",
                             p.u.keys[a],
                             p.u.keys[b],
-                            corr[a][b]
+                            c
                         ));
                     }
                 }
