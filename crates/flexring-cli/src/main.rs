@@ -4,6 +4,7 @@
 
 mod bench;
 mod figures;
+mod fit;
 mod plots;
 mod signal;
 
@@ -39,6 +40,8 @@ enum Command {
     Modes(ModesArgs),
     /// Time the reference case on this machine (fast path, direct triple sum, patch solve).
     Bench(BenchArgs),
+    /// Fit ring parameters (EI, k_w, k_v, k_x, ...) to measured records.
+    Fit(FitArgs),
     /// Regenerate the figures of the paper's section 3 (SVG, PNG and CSV per panel, index.md).
     Figures(FiguresArgs),
 }
@@ -208,6 +211,49 @@ struct SignalArgs {
     plot: Option<PathBuf>,
 }
 
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum ReportFormat {
+    Toml,
+    Json,
+}
+
+#[derive(Args)]
+struct FitArgs {
+    #[command(flatten)]
+    source: ParamSource,
+    /// A record: a CSV as `flexring signal` writes it. Conditions missing from its `# key=value`
+    /// lines can follow the name: `FILE:fz_n=500,speed_kmh=10,slip=0`. Repeatable.
+    #[arg(long, value_name = "FILE", required = true)]
+    data: Vec<String>,
+    /// The parameters to fit, comma separated (ei, k_w, k_v, k_x, c_w, c_v, mu_s, mu_d, p0).
+    #[arg(long, value_name = "KEYS")]
+    fit: String,
+    /// Also fit every record's angular offset.
+    #[arg(long)]
+    fit_offset: bool,
+    /// Also fit every record's contact patch half-angle.
+    #[arg(long)]
+    fit_patch: bool,
+    /// Highest mode number of the model.
+    #[arg(long, default_value_t = 30)]
+    modes: usize,
+    /// Load steps of the model.
+    #[arg(long, default_value_t = 100)]
+    load_steps: usize,
+    /// Number of starts of the multi-start (1 to 3).
+    #[arg(long, default_value_t = 3)]
+    starts: usize,
+    /// Output: the fitted parameter set as TOML (loadable by --params), or a JSON report.
+    #[arg(long, value_enum, default_value = "toml")]
+    format: ReportFormat,
+    /// Output file (default: standard output).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Plot measured against fitted signals, with residuals (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+}
+
 #[derive(Args)]
 struct FiguresArgs {
     /// Output folder (created if missing).
@@ -275,6 +321,7 @@ fn main() {
         Command::Modes(a) => modes(a),
         Command::Bench(a) => bench::run(a.format == BenchFormat::Json, a.samples),
         Command::Figures(a) => figures::run(&a.out),
+        Command::Fit(a) => fit::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

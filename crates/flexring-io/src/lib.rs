@@ -59,6 +59,17 @@ pub enum IoError {
         #[source]
         source: flexring::Error,
     },
+    /// A measurement record is malformed: the file, the line (1-based; 0 for the file as a
+    /// whole) and what is wrong.
+    #[error("{path}:{line}: {message}")]
+    Record {
+        /// The file.
+        path: String,
+        /// The line, 1-based (0: the whole file).
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
     /// Reading or writing a file failed.
     #[error("{path}: {source}")]
     File {
@@ -444,6 +455,253 @@ pub fn signal_to_json(
         }),
     );
     serde_json::to_string_pretty(&serde_json::Value::Object(map)).expect("serialisable")
+}
+
+/// The columns a record may have.
+pub const RECORD_COLUMNS: [&str; 7] = [
+    "t_s", "phi_rad", "strain", "w_m", "dz_m", "a_r_mps2", "a_t_mps2",
+];
+
+/// The condition keys a record may give as `# key=value` lines or overrides.
+pub const RECORD_CONDITIONS: [&str; 11] = [
+    "fz_n",
+    "speed_kmh",
+    "p0",
+    "slip",
+    "fx_n",
+    "signal",
+    "sensor",
+    "sensor_offset_m",
+    "params",
+    "fit_offset",
+    "fit_patch",
+];
+
+/// Reads a measurement record (see [`parse_record`]).
+pub fn read_record(
+    path: &Path,
+    overrides: &[(String, String)],
+) -> Result<flexring::identify::Record> {
+    let text = std::fs::read_to_string(path).map_err(|source| IoError::File {
+        path: path.display().to_string(),
+        source,
+    })?;
+    parse_record(&text, &path.display().to_string(), overrides)
+}
+
+/// Parses a measurement record: a CSV with a header, preceded by optional `# key=value`
+/// condition lines (what `flexring signal` writes), e.g. `# fz_n=500`, `# speed_kmh=10`,
+/// `# p0=1e5`, `# slip=0` or `# fx_n=-510`, `# signal=strain`. `overrides` (from the command
+/// line) win over the file's lines.
+///
+/// Columns: `phi_rad` (used when present and increasing) or `t_s`, then exactly one signal
+/// column: `strain`, `w_m` or `dz_m` (radial displacement), or `a_r_mps2` (`a_t_mps2` may be
+/// present and is ignored). Records against time fit their angular offset unless
+/// `fit_offset=false`. Every error names the file and the line.
+pub fn parse_record(
+    text: &str,
+    name: &str,
+    overrides: &[(String, String)],
+) -> Result<flexring::identify::Record> {
+    use flexring::identify::{Longitudinal, Record, Signal};
+    let err = |line: usize, message: String| IoError::Record {
+        path: name.to_string(),
+        line,
+        message,
+    };
+    let mut cond: Vec<(String, String, usize)> = vec![];
+    let mut header: Option<(usize, Vec<String>)> = None;
+    let mut rows: Vec<(usize, Vec<f64>)> = vec![];
+    for (i, raw) in text.lines().enumerate() {
+        let ln = i + 1;
+        let line = raw.trim();
+        if line.is_empty() {
+            continue;
+        }
+        if let Some(c) = line.strip_prefix('#') {
+            let c = c.trim();
+            if c.is_empty() {
+                continue;
+            }
+            let (k, v) = c
+                .split_once('=')
+                .ok_or_else(|| err(ln, format!("condition line `{line}` is not `# key=value`")))?;
+            cond.push((k.trim().to_string(), v.trim().to_string(), ln));
+            continue;
+        }
+        match &header {
+            None => {
+                let cols: Vec<String> = line.split(',').map(|c| c.trim().to_string()).collect();
+                for c in &cols {
+                    if !RECORD_COLUMNS.contains(&c.as_str()) {
+                        return Err(err(
+                            ln,
+                            format!(
+                                "unknown column `{c}` (known: {})",
+                                RECORD_COLUMNS.join(", ")
+                            ),
+                        ));
+                    }
+                }
+                header = Some((ln, cols));
+            }
+            Some((_, cols)) => {
+                let fields: Vec<&str> = line.split(',').collect();
+                if fields.len() != cols.len() {
+                    return Err(err(
+                        ln,
+                        format!("{} fields, the header has {}", fields.len(), cols.len()),
+                    ));
+                }
+                let mut vals = Vec::with_capacity(fields.len());
+                for (f, c) in fields.iter().zip(cols) {
+                    let v: f64 = f.trim().parse().map_err(|_| {
+                        err(
+                            ln,
+                            format!("`{}` in column `{c}` is not a number", f.trim()),
+                        )
+                    })?;
+                    if !v.is_finite() {
+                        return Err(err(
+                            ln,
+                            format!("non-finite value `{}` in column `{c}`", f.trim()),
+                        ));
+                    }
+                    vals.push(v);
+                }
+                rows.push((ln, vals));
+            }
+        }
+    }
+    let (_, cols) = header.ok_or_else(|| err(0, "empty record: no header line".into()))?;
+    if rows.is_empty() {
+        return Err(err(0, "empty record: a header but no samples".into()));
+    }
+    for (k, v) in overrides {
+        cond.push((k.clone(), v.clone(), 0));
+    }
+    let mut get = std::collections::BTreeMap::new();
+    for (k, v, ln) in &cond {
+        if !RECORD_CONDITIONS.contains(&k.as_str()) {
+            return Err(err(
+                *ln,
+                format!(
+                    "unknown condition `{k}` (known: {})",
+                    RECORD_CONDITIONS.join(", ")
+                ),
+            ));
+        }
+        get.insert(k.clone(), (v.clone(), *ln));
+    }
+    let number = |key: &str| -> Result<Option<f64>> {
+        match get.get(key) {
+            None => Ok(None),
+            Some((v, ln)) => v
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .map(Some)
+                .ok_or_else(|| err(*ln, format!("condition `{key}={v}` is not a finite number"))),
+        }
+    };
+    let flag = |key: &str, default: bool| -> Result<bool> {
+        match get.get(key) {
+            None => Ok(default),
+            Some((v, ln)) => v
+                .parse::<bool>()
+                .map_err(|_| err(*ln, format!("condition `{key}={v}` must be true or false"))),
+        }
+    };
+    let col = |c: &str| cols.iter().position(|x| x == c);
+    let signals: Vec<(usize, Signal, &str)> = [
+        ("strain", Signal::Strain),
+        ("w_m", Signal::RadialDisplacement),
+        ("dz_m", Signal::RadialDisplacement),
+        ("a_r_mps2", Signal::RadialAcceleration),
+    ]
+    .iter()
+    .filter_map(|(c, s)| col(c).map(|i| (i, *s, *c)))
+    .collect();
+    let (sig_col, signal, sig_name) = match signals.as_slice() {
+        [one] => *one,
+        [] => {
+            return Err(err(
+                0,
+                "no signal column (strain, w_m, dz_m or a_r_mps2)".into(),
+            ));
+        }
+        _ => return Err(err(0, "more than one signal column".into())),
+    };
+    if let Some((v, ln)) = get.get("signal")
+        && v != sig_name
+        && !(v == "dz_m" && sig_name == "w_m" || v == "w_m" && sig_name == "dz_m")
+    {
+        return Err(err(
+            *ln,
+            format!("`signal={v}` but the signal column is `{sig_name}`"),
+        ));
+    }
+    let increasing = |c: usize| -> std::result::Result<(), usize> {
+        for w in rows.windows(2) {
+            if w[1].1[c] <= w[0].1[c] {
+                return Err(w[1].0);
+            }
+        }
+        Ok(())
+    };
+    let (x_col, x_is_time) = match (col("phi_rad"), col("t_s")) {
+        (Some(p), Some(t)) => match increasing(p) {
+            Ok(()) => (p, false),
+            Err(_) => (t, true),
+        },
+        (Some(p), None) => (p, false),
+        (None, Some(t)) => (t, true),
+        (None, None) => return Err(err(0, "no abscissa column (phi_rad or t_s)".into())),
+    };
+    if let Err(ln) = increasing(x_col) {
+        return Err(err(
+            ln,
+            format!(
+                "unsorted or duplicated `{}`: values must increase strictly",
+                cols[x_col]
+            ),
+        ));
+    }
+    if rows.len() < 16 {
+        return Err(err(
+            0,
+            format!(
+                "record too short: {} samples, at least 16 needed",
+                rows.len()
+            ),
+        ));
+    }
+    let fz_n = number("fz_n")?.ok_or_else(|| {
+        err(
+            0,
+            "missing condition `fz_n` (a `# fz_n=...` line or `FILE:fz_n=...`)".into(),
+        )
+    })?;
+    let speed_kmh = number("speed_kmh")?.unwrap_or(0.0);
+    let longitudinal = match (number("slip")?, number("fx_n")?) {
+        (Some(s), _) => Longitudinal::Slip(s),
+        (None, Some(f)) => Longitudinal::Force(f),
+        (None, None) => Longitudinal::Slip(0.0),
+    };
+    Ok(Record {
+        name: name.to_string(),
+        fz_n,
+        speed_mps: flexring::kmh_to_mps(speed_kmh),
+        longitudinal,
+        p0: number("p0")?,
+        signal,
+        sensor_offset_m: number("sensor_offset_m")?,
+        x_is_time,
+        x: rows.iter().map(|r| r.1[x_col]).collect(),
+        y: rows.iter().map(|r| r.1[sig_col]).collect(),
+        fit_offset: flag("fit_offset", x_is_time)?,
+        fit_patch: flag("fit_patch", false)?,
+    })
 }
 
 /// One row of `flexring modes`.

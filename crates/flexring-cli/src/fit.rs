@@ -1,0 +1,229 @@
+//! `flexring fit`: identify a tire's ring parameters from measured records.
+
+use crate::{FitArgs, ReportFormat};
+use anyhow::{Context, Result, bail};
+use flexring::identify::{self, FitConfig, FitReport, Record, Signal};
+use flexring_plot::{Figure, LineStyle, Panel, Series};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// `FILE` or `FILE:key=value,key=value` (conditions given on the command line).
+fn split_data(arg: &str) -> Result<(PathBuf, Vec<(String, String)>)> {
+    if let Some((path, rest)) = arg.rsplit_once(':')
+        && rest.contains('=')
+    {
+        let mut kv = vec![];
+        for item in rest.split(',') {
+            let (k, v) = item
+                .split_once('=')
+                .with_context(|| format!("--data {arg}: `{item}` is not key=value"))?;
+            kv.push((k.trim().to_string(), v.trim().to_string()));
+        }
+        return Ok((PathBuf::from(path), kv));
+    }
+    Ok((PathBuf::from(arg), vec![]))
+}
+
+pub fn run(a: FitArgs) -> Result<()> {
+    if let Some(p) = &a.plot {
+        flexring_plot::check_path(p)?;
+    }
+    let (params, source) = a.source.load()?;
+    let keys: Vec<&str> = a
+        .fit
+        .split(',')
+        .map(str::trim)
+        .filter(|k| !k.is_empty())
+        .collect();
+    if keys.is_empty() {
+        bail!("--fit: give the parameters to fit, e.g. --fit ei,k_w,k_v");
+    }
+    let mut records: Vec<Record> = vec![];
+    for d in &a.data {
+        let (path, overrides) = split_data(d)?;
+        let mut r = flexring_io::read_record(&path, &overrides)?;
+        if a.fit_offset {
+            r.fit_offset = true;
+        }
+        if a.fit_patch {
+            r.fit_patch = true;
+        }
+        records.push(r);
+    }
+    let cfg = FitConfig {
+        modes: a.modes,
+        load_steps: a.load_steps,
+        starts: a.starts,
+        ..FitConfig::default()
+    };
+    let t0 = Instant::now();
+    let report = identify::fit(&params, &keys, &records, &cfg)?;
+    let time_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let text = match a.format {
+        ReportFormat::Toml => toml_report(&report, &source, time_ms),
+        ReportFormat::Json => json_report(&report, time_ms)?,
+    };
+    flexring_io::write_output(a.out.as_deref(), &text)?;
+    if let Some(path) = &a.plot {
+        flexring_plot::render(&figure(&report, &records), path)?;
+    }
+    eprintln!("{}", human(&report, time_ms));
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(())
+}
+
+fn human(r: &FitReport, time_ms: f64) -> String {
+    let mut s = format!(
+        "fit of {} record(s): {} iterations, {} evaluations, {time_ms:.1} ms, stopped: {}\n",
+        r.records.len(),
+        r.iterations,
+        r.evaluations,
+        r.stop_reason
+    );
+    for ((k, v), se) in r.keys.iter().zip(&r.values).zip(&r.std_errors) {
+        s.push_str(&format!("  {k:>5} = {v:.6e} ± {se:.2e}\n"));
+    }
+    for rec in &r.records {
+        s.push_str(&format!(
+            "  {}: rmse {:.4e} ({} samples)\n",
+            rec.name, rec.rmse, rec.samples
+        ));
+    }
+    s.push_str(&format!(
+        "  overall rmse {:.4e} (normalised {:.4e})",
+        r.rmse, r.rmse_normalised
+    ));
+    s
+}
+
+fn toml_report(r: &FitReport, source: &str, time_ms: f64) -> String {
+    let mut header = vec![
+        format!(
+            "flexring fit: {} fitted from the start set {source}",
+            r.keys.join(", ")
+        ),
+        format!(
+            "overall rmse {:.6e}, normalised {:.6e}; {} iterations, {} evaluations, {time_ms:.1} ms ({})",
+            r.rmse, r.rmse_normalised, r.iterations, r.evaluations, r.stop_reason
+        ),
+    ];
+    for ((k, v), se) in r.keys.iter().zip(&r.values).zip(&r.std_errors) {
+        header.push(format!("{k} = {v:e} +/- {se:e}"));
+    }
+    for w in &r.warnings {
+        header.push(format!("warning: {w}"));
+    }
+    let h: Vec<&str> = header.iter().map(String::as_str).collect();
+    flexring_io::params_to_toml(&r.params, &h)
+}
+
+fn json_report(r: &FitReport, time_ms: f64) -> Result<String> {
+    let params: serde_json::Map<String, serde_json::Value> = r
+        .params
+        .values()
+        .iter()
+        .map(|(k, v)| (k.to_string(), serde_json::json!(v)))
+        .collect();
+    let se: serde_json::Map<String, serde_json::Value> = r
+        .keys
+        .iter()
+        .zip(&r.std_errors)
+        .map(|(k, v)| (k.to_string(), serde_json::json!(v)))
+        .collect();
+    let records: Vec<serde_json::Value> = r
+        .records
+        .iter()
+        .map(|x| {
+            serde_json::json!({
+                "file": x.name,
+                "rmse": x.rmse,
+                "samples": x.samples,
+                "offset_rad": x.offset_rad,
+                "patch_half_angle_rad": x.patch_half_angle_rad,
+                "slip": x.slip,
+            })
+        })
+        .collect();
+    Ok(serde_json::to_string_pretty(&serde_json::json!({
+        "params": params,
+        "fitted": r.keys,
+        "std_errors": se,
+        "correlation": r.correlation,
+        "rmse": r.rmse,
+        "rmse_normalised": r.rmse_normalised,
+        "records": records,
+        "iterations": r.iterations,
+        "evaluations": r.evaluations,
+        "time_ms": time_ms,
+        "stop_reason": r.stop_reason,
+        "warnings": r.warnings,
+    }))?)
+}
+
+fn figure(r: &FitReport, records: &[Record]) -> Figure {
+    let mut panels = vec![];
+    for (rec, fit) in records.iter().zip(&r.records) {
+        let (label, scale) = match rec.signal {
+            Signal::Strain => ("strain [µm/m]", 1e6),
+            Signal::RadialDisplacement => ("radial displacement [mm]", 1e3),
+            Signal::RadialAcceleration => ("radial acceleration [m/s²]", 1.0),
+        };
+        let (xlabel, xs): (&str, Vec<f64>) = if rec.x_is_time {
+            ("t [ms]", rec.x.iter().map(|t| t * 1e3).collect())
+        } else {
+            ("phi [deg]", rec.x.iter().map(|p| p.to_degrees()).collect())
+        };
+        let measured: Vec<f64> = rec.y.iter().map(|v| v * scale).collect();
+        let fitted: Vec<f64> = fit.fitted.iter().map(|v| v * scale).collect();
+        let resid: Vec<f64> = fitted.iter().zip(&measured).map(|(f, m)| f - m).collect();
+        panels.push(Panel {
+            x_label: xlabel.into(),
+            y_label: format!("{label}: {}", rec.name),
+            series: vec![
+                Series {
+                    label: "measured".into(),
+                    x: xs.clone(),
+                    y: measured,
+                    color: 0,
+                    style: LineStyle::Solid,
+                },
+                Series {
+                    label: "fitted".into(),
+                    x: xs.clone(),
+                    y: fitted,
+                    color: 1,
+                    style: LineStyle::Dashed,
+                },
+            ],
+            equal_aspect: false,
+        });
+        panels.push(Panel {
+            x_label: xlabel.into(),
+            y_label: format!(
+                "residual (fitted − measured) [{}]",
+                &label[label.find('[').unwrap() + 1..label.len() - 1]
+            ),
+            series: vec![Series {
+                label: "residual".into(),
+                x: xs,
+                y: resid,
+                color: 2,
+                style: LineStyle::Solid,
+            }],
+            equal_aspect: false,
+        });
+    }
+    let mut f = Figure::new(
+        format!(
+            "flexring fit of {}: rmse {:.3e} (normalised {:.3e})",
+            r.keys.join(", "),
+            r.rmse,
+            r.rmse_normalised
+        ),
+        panels,
+    );
+    f.panel_height = 300;
+    f
+}
