@@ -1,0 +1,707 @@
+//! The C ABI of flexring.
+//!
+//! Create a model once (`flexring_model_new` or `flexring_model_new_preset`), then solve load
+//! cases and evaluate the response into caller buffers; plan a sensor once
+//! (`flexring_sensor_new`) and sample revolutions into caller buffers. Every call returns a
+//! [`FlexringStatus`]; on failure [`flexring_last_error_message`] gives the text (kept in a
+//! fixed thread-local buffer, so even the error path does not allocate). No call allocates
+//! after its `*_new`, and every body runs under `catch_unwind`, so no panic crosses into C.
+//!
+//! Units are SI; frames and signs are those of the `flexring` crate.
+#![allow(clippy::missing_safety_doc)]
+
+use flexring::sensor::{Sampling, SensorKind, SensorPlan};
+use flexring::{LoadCase, LoadModel, Model, ModelConfig, Params, PatchSpec, Preset};
+use std::cell::RefCell;
+use std::ffi::{CStr, c_char};
+use std::fmt::Write as _;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+/// Status of every call.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlexringStatus {
+    /// Success.
+    Ok = 0,
+    /// An input is invalid (the message names it).
+    InvalidArgument = 1,
+    /// A required pointer is NULL.
+    NullPointer = 2,
+    /// A buffer is shorter than the call needs.
+    BufferTooSmall = 3,
+    /// An internal error (a caught panic); please report it.
+    Internal = 4,
+}
+
+/// Tire parameters (Table 1 of the paper), SI units; the fields are the TOML keys.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlexringParams {
+    /// Ring width \[m\].
+    pub b: f64,
+    /// Ring thickness \[m\].
+    pub h: f64,
+    /// Bending stiffness \[N m^2\].
+    pub ei: f64,
+    /// Mean radius \[m\].
+    pub radius: f64,
+    /// Mass per unit length \[kg/m\].
+    pub rho_a: f64,
+    /// Radial foundation stiffness \[N/m^2\].
+    pub k_w: f64,
+    /// Tangential foundation stiffness \[N/m^2\].
+    pub k_v: f64,
+    /// Radial foundation damping \[N s/m^2\].
+    pub c_w: f64,
+    /// Tangential foundation damping \[N s/m^2\].
+    pub c_v: f64,
+    /// Bristle stiffness \[N/m\].
+    pub k_x: f64,
+    /// Inflation pressure \[Pa\].
+    pub p0: f64,
+    /// Static friction coefficient.
+    pub mu_s: f64,
+    /// Dynamic friction coefficient.
+    pub mu_d: f64,
+}
+
+impl From<Params> for FlexringParams {
+    fn from(p: Params) -> Self {
+        FlexringParams {
+            b: p.b,
+            h: p.h,
+            ei: p.ei,
+            radius: p.radius,
+            rho_a: p.rho_a,
+            k_w: p.k_w,
+            k_v: p.k_v,
+            c_w: p.c_w,
+            c_v: p.c_v,
+            k_x: p.k_x,
+            p0: p.p0,
+            mu_s: p.mu_s,
+            mu_d: p.mu_d,
+        }
+    }
+}
+
+impl From<FlexringParams> for Params {
+    fn from(p: FlexringParams) -> Self {
+        Params {
+            b: p.b,
+            h: p.h,
+            ei: p.ei,
+            radius: p.radius,
+            rho_a: p.rho_a,
+            k_w: p.k_w,
+            k_v: p.k_v,
+            c_w: p.c_w,
+            c_v: p.c_v,
+            k_x: p.k_x,
+            p0: p.p0,
+            mu_s: p.mu_s,
+            mu_d: p.mu_d,
+        }
+    }
+}
+
+/// One load case.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlexringLoadCase {
+    /// Vertical load Fz \[N\] > 0.
+    pub fz_n: f64,
+    /// Slip ratio, SAE/ISO sign (traction positive), in \[-1, 1\].
+    pub slip: f64,
+    /// 0: distributed load (eqs. 8-14); 1: concentrated force (eq. 3).
+    pub concentrated: i32,
+    /// Patch half-angle \[rad\]; 0 selects the self-consistent geometric patch.
+    pub patch_half_angle_rad: f64,
+}
+
+/// What a solve reports.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FlexringSummary {
+    /// Requested Fz \[N\].
+    pub fz_n: f64,
+    /// Vertical resultant of the applied loads \[N\].
+    pub fz_integrated_n: f64,
+    /// Longitudinal force \[N\], positive forward.
+    pub fx_n: f64,
+    /// Slip ratio.
+    pub slip: f64,
+    /// Patch half-angle \[rad\].
+    pub patch_half_angle_rad: f64,
+    /// Contact length \[m\].
+    pub contact_length_m: f64,
+    /// Rim lowering -w(0) \[m\].
+    pub rim_lowering_m: f64,
+    /// Iterations of the geometric patch solve.
+    pub patch_iterations: u32,
+}
+
+/// A model: modal basis and buffers for one parameter set, speed and number of modes.
+pub struct FlexringModel {
+    model: Model,
+}
+
+/// A sensor plan: sample times, angles and transforms for one sensor and sample rate.
+pub struct FlexringSensor {
+    plan: SensorPlan,
+}
+
+/// Sensor kinds of `flexring_sensor_new`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlexringSensorKind {
+    /// Strain gauge: one channel, strain \[-\].
+    Strain = 0,
+    /// Rim laser: one channel, dz \[m\].
+    Laser = 1,
+    /// Accelerometer: two channels, a_r and a_t \[m/s^2\].
+    Accelerometer = 2,
+}
+
+const MESSAGE_CAP: usize = 512;
+
+thread_local! {
+    static LAST_ERROR: RefCell<[u8; MESSAGE_CAP]> = const { RefCell::new([0; MESSAGE_CAP]) };
+}
+
+/// Writes into the fixed buffer, truncating, always leaving a NUL.
+struct Fixed<'a> {
+    buf: &'a mut [u8; MESSAGE_CAP],
+    len: usize,
+}
+
+impl std::fmt::Write for Fixed<'_> {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        for &b in s.as_bytes() {
+            if self.len + 1 >= MESSAGE_CAP {
+                break;
+            }
+            self.buf[self.len] = b;
+            self.len += 1;
+        }
+        Ok(())
+    }
+}
+
+fn set_error(args: std::fmt::Arguments) {
+    LAST_ERROR.with(|e| {
+        let mut buf = e.borrow_mut();
+        let mut w = Fixed {
+            buf: &mut buf,
+            len: 0,
+        };
+        let _ = w.write_fmt(args);
+        let end = w.len;
+        buf[end] = 0;
+    });
+}
+
+fn clear_error() {
+    LAST_ERROR.with(|e| e.borrow_mut()[0] = 0);
+}
+
+/// Runs `f` under `catch_unwind`, turning errors and panics into a status and a message.
+fn guard(f: impl FnOnce() -> Result<(), (FlexringStatus, String)>) -> FlexringStatus {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(Ok(())) => {
+            clear_error();
+            FlexringStatus::Ok
+        }
+        Ok(Err((status, msg))) => {
+            set_error(format_args!("{msg}"));
+            status
+        }
+        Err(_) => {
+            set_error(format_args!(
+                "internal error: a panic was caught at the C boundary"
+            ));
+            FlexringStatus::Internal
+        }
+    }
+}
+
+fn invalid(e: flexring::Error) -> (FlexringStatus, String) {
+    let status = match e {
+        flexring::Error::BufferLength { .. } => FlexringStatus::BufferTooSmall,
+        _ => FlexringStatus::InvalidArgument,
+    };
+    (status, e.to_string())
+}
+
+fn null(name: &str) -> (FlexringStatus, String) {
+    (FlexringStatus::NullPointer, format!("`{name}` is NULL"))
+}
+
+fn case_of(c: &FlexringLoadCase) -> LoadCase {
+    LoadCase {
+        fz_n: c.fz_n,
+        slip: c.slip,
+        load: if c.concentrated != 0 {
+            LoadModel::Concentrated
+        } else {
+            LoadModel::Distributed
+        },
+        patch: if c.patch_half_angle_rad == 0.0 {
+            PatchSpec::Geometric
+        } else {
+            PatchSpec::HalfAngle(c.patch_half_angle_rad)
+        },
+    }
+}
+
+fn summary_of(s: &flexring::Summary) -> FlexringSummary {
+    FlexringSummary {
+        fz_n: s.fz_n,
+        fz_integrated_n: s.fz_integrated_n,
+        fx_n: s.fx_n,
+        slip: s.slip,
+        patch_half_angle_rad: s.patch_half_angle_rad,
+        contact_length_m: s.contact_length_m,
+        rim_lowering_m: s.rim_lowering_m,
+        patch_iterations: s.patch_iterations as u32,
+    }
+}
+
+/// The text of the last error on this thread (empty after a successful call). The pointer
+/// stays valid until the next flexring call on this thread.
+#[unsafe(no_mangle)]
+pub extern "C" fn flexring_last_error_message() -> *const c_char {
+    LAST_ERROR.with(|e| e.as_ptr() as *const c_char)
+}
+
+/// Fills `out` with a preset's parameters: "table2", "int1" or "int2".
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_params_preset(
+    name: *const c_char,
+    out: *mut FlexringParams,
+) -> FlexringStatus {
+    guard(|| {
+        if name.is_null() {
+            return Err(null("name"));
+        }
+        if out.is_null() {
+            return Err(null("out"));
+        }
+        // SAFETY: the caller passes a NUL-terminated string.
+        let name = unsafe { CStr::from_ptr(name) }.to_str().map_err(|_| {
+            (
+                FlexringStatus::InvalidArgument,
+                "preset name is not UTF-8".into(),
+            )
+        })?;
+        let p = Preset::from_name(name).map_err(invalid)?;
+        // SAFETY: checked non-null; the caller owns the struct.
+        unsafe { *out = p.params().into() };
+        Ok(())
+    })
+}
+
+/// Creates a model for `params`, rolling speed `speed_mps` \[m/s\], modes 0..=`modes` and
+/// `load_steps` load steps. Free it with `flexring_model_free`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_model_new(
+    params: *const FlexringParams,
+    speed_mps: f64,
+    modes: u32,
+    load_steps: u32,
+    out: *mut *mut FlexringModel,
+) -> FlexringStatus {
+    guard(|| {
+        if params.is_null() {
+            return Err(null("params"));
+        }
+        if out.is_null() {
+            return Err(null("out"));
+        }
+        // SAFETY: checked non-null.
+        let p: Params = unsafe { *params }.into();
+        let model = Model::new(
+            &p,
+            ModelConfig {
+                speed_mps,
+                modes: modes as usize,
+                load_steps: load_steps as usize,
+            },
+        )
+        .map_err(invalid)?;
+        // SAFETY: checked non-null.
+        unsafe { *out = Box::into_raw(Box::new(FlexringModel { model })) };
+        Ok(())
+    })
+}
+
+/// `flexring_model_new` with a preset's parameters.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_model_new_preset(
+    name: *const c_char,
+    speed_mps: f64,
+    modes: u32,
+    load_steps: u32,
+    out: *mut *mut FlexringModel,
+) -> FlexringStatus {
+    let mut p = FlexringParams::from(Params::default());
+    // SAFETY: forwarded pointers; `p` is a local.
+    let s = unsafe { flexring_params_preset(name, &mut p) };
+    if s != FlexringStatus::Ok {
+        return s;
+    }
+    // SAFETY: `p` is a valid local; `out` is forwarded.
+    unsafe { flexring_model_new(&p, speed_mps, modes, load_steps, out) }
+}
+
+/// Frees a model (NULL is ignored).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_model_free(model: *mut FlexringModel) {
+    if !model.is_null() {
+        // SAFETY: made by Box::into_raw in flexring_model_new.
+        drop(unsafe { Box::from_raw(model) });
+    }
+}
+
+/// Solves a load case; the response is kept in the model. `out` may be NULL.
+/// Allocation-free.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_solve(
+    model: *mut FlexringModel,
+    case: *const FlexringLoadCase,
+    out: *mut FlexringSummary,
+) -> FlexringStatus {
+    guard(|| {
+        if model.is_null() {
+            return Err(null("model"));
+        }
+        if case.is_null() {
+            return Err(null("case"));
+        }
+        // SAFETY: checked non-null; the caller owns both.
+        let (m, c) = unsafe { (&mut (*model).model, &*case) };
+        let s = m.solve(&case_of(c)).map_err(invalid)?;
+        if !out.is_null() {
+            // SAFETY: checked non-null.
+            unsafe { *out = summary_of(&s) };
+        }
+        Ok(())
+    })
+}
+
+/// Evaluates the last solve's w \[m\], v \[m\] and strain \[-\] (at offset `y` \[m\] from the
+/// mid-surface, outward) at `n` angles `phi` \[rad\] into the caller's buffers of length `n`.
+/// Allocation-free.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_evaluate(
+    model: *const FlexringModel,
+    phi: *const f64,
+    n: usize,
+    y: f64,
+    w: *mut f64,
+    v: *mut f64,
+    strain: *mut f64,
+) -> FlexringStatus {
+    guard(|| {
+        if model.is_null() {
+            return Err(null("model"));
+        }
+        for (p, name) in [(phi, "phi")] {
+            if p.is_null() {
+                return Err(null(name));
+            }
+        }
+        for (p, name) in [(w, "w"), (v, "v"), (strain, "strain")] {
+            if p.is_null() {
+                return Err(null(name));
+            }
+        }
+        // SAFETY: checked non-null; the caller guarantees n elements each.
+        let (m, phi, w, v, e) = unsafe {
+            (
+                &(*model).model,
+                std::slice::from_raw_parts(phi, n),
+                std::slice::from_raw_parts_mut(w, n),
+                std::slice::from_raw_parts_mut(v, n),
+                std::slice::from_raw_parts_mut(strain, n),
+            )
+        };
+        m.response().evaluate(phi, y, w, v, e).map_err(invalid)
+    })
+}
+
+/// Plans a sensor: `kind` (a `FlexringSensorKind` value), tire `params`, speed `speed_mps` \[m/s\] > 0, modes 0..=`modes`
+/// (as the model it will sample), sample rate \[Hz\], record length in revolutions, the
+/// sensor's fixed-frame angle at t = 0 \[rad\], its offset from the mid-surface \[m\], and
+/// gravity (0/1) for the accelerometer.
+#[unsafe(no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn flexring_sensor_new(
+    kind: i32,
+    params: *const FlexringParams,
+    speed_mps: f64,
+    modes: u32,
+    sample_rate_hz: f64,
+    revolutions: f64,
+    mount_angle_rad: f64,
+    sensor_offset_m: f64,
+    gravity: i32,
+    out: *mut *mut FlexringSensor,
+) -> FlexringStatus {
+    guard(|| {
+        if params.is_null() {
+            return Err(null("params"));
+        }
+        if out.is_null() {
+            return Err(null("out"));
+        }
+        // SAFETY: checked non-null.
+        let p: Params = unsafe { *params }.into();
+        let kind = match kind {
+            k if k == FlexringSensorKind::Strain as i32 => SensorKind::Strain,
+            k if k == FlexringSensorKind::Laser as i32 => SensorKind::Laser,
+            k if k == FlexringSensorKind::Accelerometer as i32 => SensorKind::Accelerometer,
+            k => {
+                return Err((
+                    FlexringStatus::InvalidArgument,
+                    format!("sensor kind {k} is none of FLEXRING_SENSOR_KIND_*"),
+                ));
+            }
+        };
+        let sampling = Sampling {
+            sample_rate_hz,
+            revolutions,
+            mount_angle_rad,
+            gravity: gravity != 0,
+            sensor_offset_m,
+        };
+        let plan =
+            SensorPlan::new(&p, speed_mps, modes as usize, kind, &sampling).map_err(invalid)?;
+        // SAFETY: checked non-null.
+        unsafe { *out = Box::into_raw(Box::new(FlexringSensor { plan })) };
+        Ok(())
+    })
+}
+
+/// Number of samples of a sensor plan (0 for NULL).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_sensor_len(sensor: *const FlexringSensor) -> usize {
+    if sensor.is_null() {
+        return 0;
+    }
+    // SAFETY: checked non-null.
+    unsafe { (*sensor).plan.len() }
+}
+
+/// Solves `case` on `model` and samples the sensor into `ch1` (and, for the accelerometer,
+/// the tangential channel into `ch2`), each of `len` ≥ `flexring_sensor_len` doubles; `ch2`
+/// may be NULL for the other sensors and `out` may be NULL. Allocation-free.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_sensor_sample(
+    sensor: *mut FlexringSensor,
+    model: *mut FlexringModel,
+    case: *const FlexringLoadCase,
+    ch1: *mut f64,
+    ch2: *mut f64,
+    len: usize,
+    out: *mut FlexringSummary,
+) -> FlexringStatus {
+    guard(|| {
+        if sensor.is_null() {
+            return Err(null("sensor"));
+        }
+        if model.is_null() {
+            return Err(null("model"));
+        }
+        if case.is_null() {
+            return Err(null("case"));
+        }
+        if ch1.is_null() {
+            return Err(null("ch1"));
+        }
+        // SAFETY: checked non-null.
+        let (plan, m, c) = unsafe { (&mut (*sensor).plan, &mut (*model).model, &*case) };
+        let n = plan.len();
+        if len < n {
+            return Err((
+                FlexringStatus::BufferTooSmall,
+                format!("the sensor records {n} samples, the buffers hold {len}"),
+            ));
+        }
+        let accel = plan.kind() == SensorKind::Accelerometer;
+        if accel && ch2.is_null() {
+            return Err(null("ch2"));
+        }
+        // SAFETY: the caller guarantees `len` ≥ n elements.
+        let a = unsafe { std::slice::from_raw_parts_mut(ch1, n) };
+        let b: &mut [f64] = if accel {
+            // SAFETY: checked non-null, `len` ≥ n elements.
+            unsafe { std::slice::from_raw_parts_mut(ch2, n) }
+        } else {
+            &mut []
+        };
+        let s = m.signal(&case_of(c), plan, a, b).map_err(invalid)?;
+        if !out.is_null() {
+            // SAFETY: checked non-null.
+            unsafe { *out = summary_of(&s) };
+        }
+        Ok(())
+    })
+}
+
+/// Frees a sensor plan (NULL is ignored).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_sensor_free(sensor: *mut FlexringSensor) {
+    if !sensor.is_null() {
+        // SAFETY: made by Box::into_raw in flexring_sensor_new.
+        drop(unsafe { Box::from_raw(sensor) });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ptr;
+
+    fn message() -> String {
+        // SAFETY: the buffer is NUL-terminated.
+        unsafe { CStr::from_ptr(flexring_last_error_message()) }
+            .to_string_lossy()
+            .into_owned()
+    }
+
+    #[test]
+    fn reference_case_through_the_abi() {
+        let mut m = ptr::null_mut();
+        let name = c"table2";
+        unsafe {
+            assert_eq!(
+                flexring_model_new_preset(name.as_ptr(), 0.0, 30, 100, &mut m),
+                FlexringStatus::Ok
+            );
+            let case = FlexringLoadCase {
+                fz_n: 3000.0,
+                slip: 0.0,
+                concentrated: 0,
+                patch_half_angle_rad: 0.0,
+            };
+            let mut s = FlexringSummary::default();
+            assert_eq!(flexring_solve(m, &case, &mut s), FlexringStatus::Ok);
+            assert!((s.patch_half_angle_rad - 0.3173).abs() < 1e-4);
+            let phi = [0.0, 0.5];
+            let (mut w, mut v, mut e) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+            assert_eq!(
+                flexring_evaluate(
+                    m,
+                    phi.as_ptr(),
+                    2,
+                    -0.005,
+                    w.as_mut_ptr(),
+                    v.as_mut_ptr(),
+                    e.as_mut_ptr()
+                ),
+                FlexringStatus::Ok
+            );
+            assert!((w[0] + s.rim_lowering_m).abs() < 1e-15);
+            assert!(e[0] > 0.0);
+            flexring_model_free(m);
+        }
+        assert_eq!(message(), "");
+    }
+
+    #[test]
+    fn errors_are_statuses_with_messages() {
+        let mut m = ptr::null_mut();
+        unsafe {
+            assert_eq!(
+                flexring_model_new_preset(c"table9".as_ptr(), 0.0, 30, 100, &mut m),
+                FlexringStatus::InvalidArgument
+            );
+            assert!(message().contains("table9"));
+            assert_eq!(
+                flexring_model_new_preset(ptr::null(), 0.0, 30, 100, &mut m),
+                FlexringStatus::NullPointer
+            );
+            let mut p = FlexringParams::from(Params::default());
+            p.k_w = -1.0;
+            assert_eq!(
+                flexring_model_new(&p, 0.0, 30, 100, &mut m),
+                FlexringStatus::InvalidArgument
+            );
+            assert!(message().contains("k_w"), "{}", message());
+            assert_eq!(
+                flexring_model_new_preset(c"int1".as_ptr(), 10.0, 30, 100, &mut m),
+                FlexringStatus::Ok
+            );
+            let bad = FlexringLoadCase {
+                fz_n: -1.0,
+                slip: 0.0,
+                concentrated: 0,
+                patch_half_angle_rad: 0.0,
+            };
+            assert_eq!(
+                flexring_solve(m, &bad, ptr::null_mut()),
+                FlexringStatus::InvalidArgument
+            );
+            assert!(message().contains("fz_n"));
+            // Sensor with a too small buffer.
+            let p = FlexringParams::from(Preset::Int1.params());
+            let mut sensor = ptr::null_mut();
+            assert_eq!(
+                flexring_sensor_new(
+                    FlexringSensorKind::Strain as i32,
+                    &p,
+                    10.0,
+                    30,
+                    5000.0,
+                    1.0,
+                    -std::f64::consts::PI,
+                    -0.001,
+                    0,
+                    &mut sensor
+                ),
+                FlexringStatus::Ok
+            );
+            let n = flexring_sensor_len(sensor);
+            let mut buf = vec![0.0; n];
+            let good = FlexringLoadCase {
+                fz_n: 800.0,
+                slip: 0.0,
+                concentrated: 0,
+                patch_half_angle_rad: 0.0,
+            };
+            assert_eq!(
+                flexring_sensor_sample(
+                    sensor,
+                    m,
+                    &good,
+                    buf.as_mut_ptr(),
+                    ptr::null_mut(),
+                    n - 1,
+                    ptr::null_mut()
+                ),
+                FlexringStatus::BufferTooSmall
+            );
+            assert_eq!(
+                flexring_sensor_sample(
+                    sensor,
+                    m,
+                    &good,
+                    buf.as_mut_ptr(),
+                    ptr::null_mut(),
+                    n,
+                    ptr::null_mut()
+                ),
+                FlexringStatus::Ok
+            );
+            assert!(buf.iter().any(|x| *x > 0.0));
+            flexring_sensor_free(sensor);
+            let mut none = ptr::null_mut();
+            assert_eq!(
+                flexring_sensor_new(7, &p, 10.0, 30, 5000.0, 1.0, 0.0, 0.0, 0, &mut none),
+                FlexringStatus::InvalidArgument
+            );
+            flexring_model_free(m);
+        }
+    }
+}
