@@ -306,7 +306,6 @@ impl Model {
                 reason: "number of points must be between 1 and 10000000",
             });
         }
-        let summary = self.solve(case)?;
         let mut c = Curves {
             phi: vec![0.0; points],
             w: vec![0.0; points],
@@ -316,17 +315,50 @@ impl Model {
             z: vec![0.0; points],
         };
         #[cfg(feature = "std")]
-        {
+        let summary = {
             let mut grid = crate::response::GridEvaluator::new(points)?;
-            c.phi.copy_from_slice(grid.phi());
-            grid.evaluate(&self.response, y, &mut c.w, &mut c.v, &mut c.strain)?;
-        }
+            self.simulate_into(case, &mut grid, y, &mut c)?
+        };
         #[cfg(not(feature = "std"))]
-        {
+        let summary = {
+            let summary = self.solve(case)?;
             crate::response::uniform_grid(points, &mut c.phi)?;
             self.response
                 .evaluate(&c.phi, y, &mut c.w, &mut c.v, &mut c.strain)?;
+            crate::response::deformed_shape(
+                self.params().radius,
+                &c.phi,
+                &c.w,
+                &c.v,
+                &mut c.x,
+                &mut c.z,
+            )?;
+            summary
+        };
+        Ok((summary, c))
+    }
+
+    /// [`Model::simulate`] into curves the caller keeps (each as long as the grid), with a
+    /// grid evaluator the caller plans once: allocation-free.
+    #[cfg(feature = "std")]
+    pub fn simulate_into(
+        &mut self,
+        case: &LoadCase,
+        grid: &mut crate::response::GridEvaluator,
+        y: f64,
+        c: &mut Curves,
+    ) -> Result<Summary> {
+        check_sensor_offset(y, self.params())?;
+        if c.phi.len() != grid.len() {
+            return Err(Error::BufferLength {
+                name: "phi",
+                expected: grid.len(),
+                got: c.phi.len(),
+            });
         }
+        let summary = self.solve(case)?;
+        c.phi.copy_from_slice(grid.phi());
+        grid.evaluate(&self.response, y, &mut c.w, &mut c.v, &mut c.strain)?;
         crate::response::deformed_shape(
             self.params().radius,
             &c.phi,
@@ -335,6 +367,6 @@ impl Model {
             &mut c.x,
             &mut c.z,
         )?;
-        Ok((summary, c))
+        Ok(summary)
     }
 }

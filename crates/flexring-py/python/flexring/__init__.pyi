@@ -1,0 +1,96 @@
+"""Type hints of the flexring extension. SI units throughout."""
+
+from typing import Any, Mapping, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+ArrayLike = Union[npt.ArrayLike, Sequence[float]]
+
+class Params:
+    """A tire's parameters (Table 1 of the paper), SI units.
+
+    Keys: b [m], h [m], ei [N m^2], radius [m], rho_a [kg/m], k_w [N/m^2], k_v [N/m^2],
+    c_w [N s/m^2], c_v [N s/m^2], k_x [N/m], p0 [Pa], mu_s [-], mu_d [-].
+    """
+
+    def __init__(self, preset: Optional[str] = None, **keys: float) -> None: ...
+    @staticmethod
+    def preset(name: str) -> "Params":
+        """The parameters of "table2", "int1" or "int2"."""
+    @staticmethod
+    def from_toml(path: str) -> "Params":
+        """Reads a TOML parameter file."""
+    def to_dict(self) -> dict[str, float]: ...
+    def to_toml(self) -> str: ...
+    def __getattr__(self, key: str) -> float: ...
+
+class Result:
+    """The response of one load case."""
+
+    phi: npt.NDArray[np.float64]
+    """Angles [rad]."""
+    w: npt.NDArray[np.float64]
+    """Radial displacement [m], positive outward."""
+    v: npt.NDArray[np.float64]
+    """Tangential displacement [m], positive towards increasing phi."""
+    strain: npt.NDArray[np.float64]
+    """Circumferential strain [-] at the sensor offset, positive in tension."""
+    x: npt.NDArray[np.float64]
+    """Deformed shape, wheel-fixed x [m] (forward)."""
+    z: npt.NDArray[np.float64]
+    """Deformed shape, wheel-fixed z [m] (up)."""
+    summary: dict[str, Any]
+    """fz_n, fz_integrated_n, fx_n [N], slip, patch_half_angle_rad, contact_length_m,
+    rim_lowering_m, patch_iterations, modes, load_steps, speed_kmh, load."""
+
+class Model:
+    """The modal basis for a parameter set, speed and number of modes, built once."""
+
+    def __init__(self, params: Params, modes: int = 30, speed_kmh: float = 0.0, load_steps: int = 100) -> None: ...
+    def simulate(
+        self,
+        fz: float,
+        slip: float = 0.0,
+        patch: Optional[float] = None,
+        phi: Optional[ArrayLike] = None,
+        load: str = "distributed",
+        sensor_offset: Optional[float] = None,
+        patch_length: Optional[float] = None,
+    ) -> Result:
+        """Solve one load case (fz [N], SAE slip, patch half-angle [rad] or None for the
+        geometric patch) and evaluate w, v, strain at phi [rad] (default: 360 angles)."""
+    def modes(self) -> dict[str, npt.NDArray[np.float64]]: ...
+
+def signal(
+    params: Params,
+    sensor: str,
+    fz: float,
+    speed_kmh: float,
+    sample_rate: float,
+    revolutions: float = 1.0,
+    slip: float = 0.0,
+    mount_angle: float = ...,
+    noise: Optional[float] = None,
+    seed: int = 0,
+    quantize: Optional[float] = None,
+    gravity: bool = False,
+    modes: int = 120,
+    load_steps: int = 100,
+    sensor_offset: Optional[float] = None,
+    patch: Optional[float] = None,
+) -> dict[str, Any]:
+    """The signal of a "strain", "laser" or "accel" sensor: t_s [s], phi_rad [rad], the
+    channel arrays, summary and features."""
+
+def fit(
+    records: Sequence[Union[str, Mapping[str, Any]]],
+    fit: Sequence[str],
+    params: Params,
+    modes: int = 30,
+    load_steps: int = 100,
+    starts: int = 3,
+) -> dict[str, Any]:
+    """Fit the parameters `fit` (e.g. ["ei", "k_w", "k_v"]) of `params` to the records."""

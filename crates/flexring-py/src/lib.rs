@@ -1,0 +1,622 @@
+//! Python bindings of flexring (`import flexring`). Arrays in and out are numpy float64; all
+//! loops run in Rust. Errors are `ValueError` with the Rust message.
+
+use flexring::identify::{FitConfig, Longitudinal, Record, Signal};
+use flexring::params::{KEYS, UNITS};
+use flexring::sensor::{self, Sampling, SensorKind, SensorPlan};
+use flexring::{LoadCase, LoadModel, Model as CoreModel, ModelConfig, PatchSpec, Preset};
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use pyo3::exceptions::{PyKeyError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// A 1-D float64 vector from a numpy array of any dtype and strides, or a sequence.
+fn to_vec(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
+    if let Ok(a) = obj.extract::<PyReadonlyArray1<f64>>() {
+        return Ok(a.as_array().iter().copied().collect());
+    }
+    let np = obj.py().import("numpy")?;
+    let arr = np
+        .call_method1("asarray", (obj, "float64"))
+        .map_err(|e| PyValueError::new_err(format!("{name}: not convertible to float64: {e}")))?;
+    let a: PyReadonlyArray1<f64> = arr
+        .extract()
+        .map_err(|_| PyValueError::new_err(format!("{name} must be a 1-D array of numbers")))?;
+    Ok(a.as_array().iter().copied().collect())
+}
+
+fn array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+    v.into_pyarray(py)
+}
+
+/// A tire's parameters (Table 1 of the paper), SI units. Build from a preset
+/// (`Params.preset("table2")`), a TOML file (`Params.from_toml(path)`) or keys
+/// (`Params(b=..., h=..., ...)`, all 13 keys, or `Params(preset="int1", k_w=6e5)`).
+#[pyclass(name = "Params", module = "flexring", from_py_object)]
+#[derive(Clone)]
+struct Params {
+    inner: flexring::Params,
+}
+
+#[pymethods]
+impl Params {
+    #[new]
+    #[pyo3(signature = (preset=None, **keys))]
+    fn new(preset: Option<&str>, keys: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let mut p = match preset {
+            Some(name) => Preset::from_name(name).map_err(value_error)?.params(),
+            None => flexring::Params::default(),
+        };
+        let mut given = vec![];
+        if let Some(k) = keys {
+            for (key, value) in k.iter() {
+                let key: String = key.extract()?;
+                let v: f64 = value.extract().map_err(|_| {
+                    PyValueError::new_err(format!("`{key}` must be a number in SI units"))
+                })?;
+                p.set(&key, v).map_err(value_error)?;
+                given.push(key);
+            }
+        }
+        if preset.is_none() {
+            let missing: Vec<&str> = KEYS
+                .iter()
+                .copied()
+                .filter(|k| !given.iter().any(|g| g == k))
+                .collect();
+            if !missing.is_empty() {
+                return Err(PyValueError::new_err(format!(
+                    "missing keys {} (give them all, or a preset=\"table2\" base)",
+                    missing.join(", ")
+                )));
+            }
+        }
+        p.validate().map_err(value_error)?;
+        Ok(Params { inner: p })
+    }
+
+    /// The parameters of a preset: "table2", "int1" or "int2".
+    #[staticmethod]
+    fn preset(name: &str) -> PyResult<Self> {
+        Ok(Params {
+            inner: Preset::from_name(name).map_err(value_error)?.params(),
+        })
+    }
+
+    /// Reads a TOML parameter file (as `flexring params` writes).
+    #[staticmethod]
+    fn from_toml(path: &str) -> PyResult<Self> {
+        Ok(Params {
+            inner: flexring_io::read_params(std::path::Path::new(path)).map_err(value_error)?,
+        })
+    }
+
+    /// All keys with their values (SI units).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in self.inner.values() {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// The TOML text of the parameters (loadable by `Params.from_toml` and `--params`).
+    fn to_toml(&self) -> String {
+        flexring_io::params_to_toml(&self.inner, &["flexring parameter file (from Python)"])
+    }
+
+    fn __getattr__(&self, key: &str) -> PyResult<f64> {
+        self.inner
+            .get(key)
+            .map_err(|_| PyKeyError::new_err(format!("no parameter `{key}`")))
+    }
+
+    fn __repr__(&self) -> String {
+        let items: Vec<String> = self
+            .inner
+            .values()
+            .iter()
+            .zip(UNITS)
+            .map(|((k, v), u)| format!("{k}={v} [{u}]"))
+            .collect();
+        format!("Params({})", items.join(", "))
+    }
+
+    fn __eq__(&self, other: &Self) -> bool {
+        self.inner == other.inner
+    }
+}
+
+/// The result of `Model.simulate`: arrays `phi`, `w`, `v`, `strain`, `x`, `z` (SI units:
+/// rad, m, m, -, m, m) and the `summary` dict.
+#[pyclass(name = "Result", module = "flexring", get_all)]
+struct SimResult {
+    phi: Py<PyArray1<f64>>,
+    w: Py<PyArray1<f64>>,
+    v: Py<PyArray1<f64>>,
+    strain: Py<PyArray1<f64>>,
+    x: Py<PyArray1<f64>>,
+    z: Py<PyArray1<f64>>,
+    summary: Py<PyDict>,
+}
+
+#[pymethods]
+impl SimResult {
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let s = self.summary.bind(py);
+        let get =
+            |k: &str| -> PyResult<f64> { s.get_item(k)?.map_or(Ok(f64::NAN), |v| v.extract()) };
+        Ok(format!(
+            "Result(fz={} N, fx={:.1} N, patch half-angle={:.4} rad, contact length={:.4} m, rim lowering={:.5} m, {} points)",
+            get("fz_n")?,
+            get("fx_n")?,
+            get("patch_half_angle_rad")?,
+            get("contact_length_m")?,
+            get("rim_lowering_m")?,
+            self.phi.bind(py).len()?
+        ))
+    }
+}
+
+fn summary_dict<'py>(
+    py: Python<'py>,
+    s: &flexring::Summary,
+    speed_kmh: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("fz_n", s.fz_n)?;
+    d.set_item("fz_integrated_n", s.fz_integrated_n)?;
+    d.set_item("fx_n", s.fx_n)?;
+    d.set_item("slip", s.slip)?;
+    d.set_item("patch_half_angle_rad", s.patch_half_angle_rad)?;
+    d.set_item("contact_length_m", s.contact_length_m)?;
+    d.set_item("rim_lowering_m", s.rim_lowering_m)?;
+    d.set_item("patch_iterations", s.patch_iterations)?;
+    d.set_item("modes", s.modes)?;
+    d.set_item("load_steps", s.load_steps)?;
+    d.set_item("speed_kmh", speed_kmh)?;
+    d.set_item(
+        "load",
+        match s.load {
+            LoadModel::Distributed => "distributed",
+            LoadModel::Concentrated => "concentrated",
+        },
+    )?;
+    Ok(d)
+}
+
+fn patch_spec(patch: Option<f64>, patch_length: Option<f64>) -> PatchSpec {
+    match (patch, patch_length) {
+        (Some(a), _) => PatchSpec::HalfAngle(a),
+        (None, Some(l)) => PatchSpec::Length(l),
+        (None, None) => PatchSpec::Geometric,
+    }
+}
+
+fn load_model(load: &str) -> PyResult<LoadModel> {
+    match load {
+        "distributed" => Ok(LoadModel::Distributed),
+        "concentrated" => Ok(LoadModel::Concentrated),
+        other => Err(PyValueError::new_err(format!(
+            "load must be \"distributed\" or \"concentrated\", not {other:?}"
+        ))),
+    }
+}
+
+/// A tire model: the modal basis for a parameter set, speed and number of modes, built once.
+/// `Model(params, modes=30, speed_kmh=0, load_steps=100)`.
+#[pyclass(name = "Model", module = "flexring")]
+struct Model {
+    inner: CoreModel,
+    speed_kmh: f64,
+    grid: flexring::response::GridEvaluator,
+    curves: flexring::Curves,
+}
+
+/// Points of the default output grid, as `flexring simulate`.
+const DEFAULT_POINTS: usize = 360;
+
+#[pymethods]
+impl Model {
+    #[new]
+    #[pyo3(signature = (params, modes=30, speed_kmh=0.0, load_steps=100))]
+    fn new(params: &Params, modes: usize, speed_kmh: f64, load_steps: usize) -> PyResult<Self> {
+        let inner = CoreModel::new(
+            &params.inner,
+            ModelConfig {
+                speed_mps: flexring::kmh_to_mps(speed_kmh),
+                modes,
+                load_steps,
+            },
+        )
+        .map_err(value_error)?;
+        let zeros = || vec![0.0; DEFAULT_POINTS];
+        Ok(Model {
+            inner,
+            speed_kmh,
+            grid: flexring::response::GridEvaluator::new(DEFAULT_POINTS).map_err(value_error)?,
+            curves: flexring::Curves {
+                phi: zeros(),
+                w: zeros(),
+                v: zeros(),
+                strain: zeros(),
+                x: zeros(),
+                z: zeros(),
+            },
+        })
+    }
+
+    /// Solves one load case and evaluates the response.
+    ///
+    /// - `fz` [N], `slip` [-] (SAE sign), `patch`: the half-angle [rad] (None: the geometric
+    ///   patch), or `patch_length` [m];
+    /// - `phi` [rad]: the angles (default: 360 uniform angles over [-pi, pi));
+    /// - `load`: "distributed" or "concentrated"; `sensor_offset` [m] (default -h/2).
+    #[pyo3(signature = (fz, slip=0.0, patch=None, phi=None, load="distributed", sensor_offset=None, patch_length=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &mut self,
+        py: Python<'py>,
+        fz: f64,
+        slip: f64,
+        patch: Option<f64>,
+        phi: Option<&Bound<'py, PyAny>>,
+        load: &str,
+        sensor_offset: Option<f64>,
+        patch_length: Option<f64>,
+    ) -> PyResult<SimResult> {
+        let p = *self.inner.params();
+        let y = flexring::model::check_sensor_offset(sensor_offset.unwrap_or(-p.h / 2.0), &p)
+            .map_err(value_error)?;
+        let case = LoadCase {
+            fz_n: fz,
+            slip,
+            load: load_model(load)?,
+            patch: patch_spec(patch, patch_length),
+        };
+        let (s, c) = match phi {
+            // The default grid goes through the same FFT path as `flexring simulate`.
+            None => {
+                let s = self
+                    .inner
+                    .simulate_into(&case, &mut self.grid, y, &mut self.curves)
+                    .map_err(value_error)?;
+                (s, self.curves.clone())
+            }
+            Some(obj) => {
+                let angles = to_vec(obj, "phi")?;
+                let s = self.inner.solve(&case).map_err(value_error)?;
+                let n = angles.len();
+                let mut c = flexring::Curves {
+                    phi: angles,
+                    w: vec![0.0; n],
+                    v: vec![0.0; n],
+                    strain: vec![0.0; n],
+                    x: vec![0.0; n],
+                    z: vec![0.0; n],
+                };
+                self.inner
+                    .response()
+                    .evaluate(&c.phi, y, &mut c.w, &mut c.v, &mut c.strain)
+                    .map_err(value_error)?;
+                flexring::response::deformed_shape(
+                    p.radius, &c.phi, &c.w, &c.v, &mut c.x, &mut c.z,
+                )
+                .map_err(value_error)?;
+                (s, c)
+            }
+        };
+        let (angles, w, v, e, x, z) = (c.phi, c.w, c.v, c.strain, c.x, c.z);
+        Ok(SimResult {
+            phi: array(py, angles).unbind(),
+            w: array(py, w).unbind(),
+            v: array(py, v).unbind(),
+            strain: array(py, e).unbind(),
+            x: array(py, x).unbind(),
+            z: array(py, z).unbind(),
+            summary: summary_dict(py, &s, self.speed_kmh)?.unbind(),
+        })
+    }
+
+    /// The modal coefficients of eq. (5) as a dict of arrays (n, k_n, m_n, ..., natural
+    /// frequency at rest in Hz).
+    fn modes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c = self.inner.basis().coefficients();
+        let d = PyDict::new(py);
+        let col = |f: fn(&flexring::modes::ModeCoefficients) -> f64| {
+            c.iter().map(f).collect::<Vec<f64>>()
+        };
+        d.set_item("n", array(py, col(|m| m.n as f64)))?;
+        d.set_item("k_n", array(py, col(|m| m.k_n)))?;
+        d.set_item("m_n", array(py, col(|m| m.m_n)))?;
+        d.set_item("A_n1", array(py, col(|m| m.a_n1)))?;
+        d.set_item("A_n2", array(py, col(|m| m.a_n2)))?;
+        d.set_item("n_gamma_n", array(py, col(|m| m.n_gamma_n)))?;
+        d.set_item(
+            "natural_frequency_hz",
+            array(py, col(|m| m.natural_frequency_hz)),
+        )?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Model({} modes, {} load steps, {} km/h, radius {} m)",
+            self.inner.basis().modes(),
+            self.inner.config().load_steps,
+            self.speed_kmh,
+            self.inner.params().radius
+        )
+    }
+}
+
+fn sensor_kind(name: &str) -> PyResult<SensorKind> {
+    match name {
+        "strain" => Ok(SensorKind::Strain),
+        "laser" => Ok(SensorKind::Laser),
+        "accel" => Ok(SensorKind::Accelerometer),
+        other => Err(PyValueError::new_err(format!(
+            "sensor must be \"strain\", \"laser\" or \"accel\", not {other:?}"
+        ))),
+    }
+}
+
+/// What a sensor records: returns a dict with `t_s`, `phi_rad`, the signal arrays (`strain`,
+/// `dz_m`, or `a_r_mps2` and `a_t_mps2`), `summary` and `features` (first revolution).
+#[pyfunction]
+#[pyo3(signature = (params, sensor, fz, speed_kmh, sample_rate, revolutions=1.0, slip=0.0, mount_angle=-std::f64::consts::PI, noise=None, seed=0, quantize=None, gravity=false, modes=120, load_steps=100, sensor_offset=None, patch=None))]
+#[allow(clippy::too_many_arguments)]
+fn signal<'py>(
+    py: Python<'py>,
+    params: &Params,
+    sensor: &str,
+    fz: f64,
+    speed_kmh: f64,
+    sample_rate: f64,
+    revolutions: f64,
+    slip: f64,
+    mount_angle: f64,
+    noise: Option<f64>,
+    seed: u64,
+    quantize: Option<f64>,
+    gravity: bool,
+    modes: usize,
+    load_steps: usize,
+    sensor_offset: Option<f64>,
+    patch: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let p = params.inner;
+    let kind = sensor_kind(sensor)?;
+    let v = flexring::kmh_to_mps(speed_kmh);
+    let sampling = Sampling {
+        sample_rate_hz: sample_rate,
+        revolutions,
+        mount_angle_rad: mount_angle,
+        gravity,
+        sensor_offset_m: sensor_offset.unwrap_or(-p.h / 2.0),
+    };
+    let mut model = CoreModel::new(
+        &p,
+        ModelConfig {
+            speed_mps: v,
+            modes,
+            load_steps,
+        },
+    )
+    .map_err(value_error)?;
+    let mut plan = SensorPlan::new(&p, v, modes, kind, &sampling).map_err(value_error)?;
+    let n = plan.len();
+    let mut a = vec![0.0; n];
+    let mut b = if kind == SensorKind::Accelerometer {
+        vec![0.0; n]
+    } else {
+        vec![]
+    };
+    let case = LoadCase {
+        fz_n: fz,
+        slip,
+        load: LoadModel::Distributed,
+        patch: patch_spec(patch, None),
+    };
+    let s = model
+        .signal(&case, &mut plan, &mut a, &mut b)
+        .map_err(value_error)?;
+    if let Some(std) = noise {
+        sensor::add_noise(&mut a, std, seed).map_err(value_error)?;
+        sensor::add_noise(&mut b, std, seed.wrapping_add(0x5EED)).map_err(value_error)?;
+    }
+    if let Some(step) = quantize {
+        sensor::quantize(&mut a, step).map_err(value_error)?;
+        sensor::quantize(&mut b, step).map_err(value_error)?;
+    }
+    let t: Vec<f64> = (0..n).map(|j| plan.time(j)).collect();
+    let phi: Vec<f64> = (0..n).map(|j| plan.angle(j)).collect();
+    let d = PyDict::new(py);
+    let per = (plan.samples_per_revolution().round() as usize).clamp(1, n);
+    let first = (0..per)
+        .min_by(|&i, &j| phi[i].abs().total_cmp(&phi[j].abs()))
+        .unwrap_or(0);
+    let lo = first.saturating_sub(per / 2).min(n - per);
+    let features = sensor::extract_features(
+        kind,
+        &t[lo..lo + per],
+        &a[lo..lo + per],
+        plan.omega(),
+        p.radius,
+        phi[lo],
+    );
+    match features {
+        Ok(f) => {
+            let fd = PyDict::new(py);
+            fd.set_item("entry_t_s", f.entry_t_s)?;
+            fd.set_item("exit_t_s", f.exit_t_s)?;
+            fd.set_item("entry_angle_rad", f.entry_angle_rad)?;
+            fd.set_item("exit_angle_rad", f.exit_angle_rad)?;
+            fd.set_item("contact_length_m", f.contact_length_m)?;
+            if let Some(x) = f.peak_strain {
+                fd.set_item("peak_strain", x)?;
+            }
+            if let Some((c1, c2)) = f.compressive_peaks {
+                fd.set_item("compressive_peak_entry", c1)?;
+                fd.set_item("compressive_peak_exit", c2)?;
+            }
+            if let Some(x) = f.peak_to_peak_a_r_mps2 {
+                fd.set_item("peak_to_peak_a_r_mps2", x)?;
+            }
+            d.set_item("features", fd)?;
+        }
+        Err(_) => d.set_item("features", py.None())?,
+    }
+    let names = kind.channels();
+    d.set_item("t_s", array(py, t))?;
+    d.set_item("phi_rad", array(py, phi))?;
+    d.set_item(names[0], array(py, a))?;
+    if names.len() > 1 {
+        d.set_item(names[1], array(py, b))?;
+    }
+    d.set_item("summary", summary_dict(py, &s, speed_kmh)?)?;
+    Ok(d)
+}
+
+fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> {
+    if let Ok(path) = obj.extract::<String>() {
+        return flexring_io::read_record(std::path::Path::new(&path), &[]).map_err(value_error);
+    }
+    let d = obj
+        .cast::<PyDict>()
+        .map_err(|_| PyValueError::new_err(format!("record {i} must be a file path or a dict")))?;
+    let get = |k: &str| -> PyResult<Option<Bound<'_, PyAny>>> { d.get_item(k) };
+    let num = |k: &str| -> PyResult<Option<f64>> { get(k)?.map(|v| v.extract()).transpose() };
+    let (x_is_time, x) = match (get("phi_rad")?, get("t_s")?) {
+        (Some(p), _) => (false, to_vec(&p, "phi_rad")?),
+        (None, Some(t)) => (true, to_vec(&t, "t_s")?),
+        (None, None) => {
+            return Err(PyValueError::new_err(format!(
+                "record {i}: give phi_rad or t_s"
+            )));
+        }
+    };
+    let signals = [
+        ("strain", Signal::Strain),
+        ("w_m", Signal::RadialDisplacement),
+        ("dz_m", Signal::RadialDisplacement),
+        ("a_r_mps2", Signal::RadialAcceleration),
+    ];
+    let mut found = None;
+    for (k, s) in signals {
+        if let Some(v) = get(k)? {
+            found = Some((s, to_vec(&v, k)?));
+        }
+    }
+    let (signal, y) = found.ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "record {i}: no signal (strain, w_m, dz_m or a_r_mps2)"
+        ))
+    })?;
+    let fz = num("fz_n")?
+        .ok_or_else(|| PyValueError::new_err(format!("record {i}: fz_n is required")))?;
+    let longitudinal = match (num("slip")?, num("fx_n")?) {
+        (Some(s), _) => Longitudinal::Slip(s),
+        (None, Some(f)) => Longitudinal::Force(f),
+        (None, None) => Longitudinal::Slip(0.0),
+    };
+    Ok(Record {
+        name: get("name")?
+            .map(|v| v.extract())
+            .transpose()?
+            .unwrap_or_else(|| format!("record {i}")),
+        fz_n: fz,
+        speed_mps: flexring::kmh_to_mps(num("speed_kmh")?.unwrap_or(0.0)),
+        longitudinal,
+        p0: num("p0")?,
+        signal,
+        sensor_offset_m: num("sensor_offset_m")?,
+        x_is_time,
+        x,
+        y,
+        fit_offset: get("fit_offset")?
+            .map(|v| v.extract())
+            .transpose()?
+            .unwrap_or(x_is_time),
+        fit_patch: get("fit_patch")?
+            .map(|v| v.extract())
+            .transpose()?
+            .unwrap_or(false),
+    })
+}
+
+/// Fits parameters to records. `records`: file paths (as `flexring signal` writes) or dicts
+/// with `phi_rad` or `t_s`, one signal array (`strain`, `w_m`/`dz_m`, `a_r_mps2`) and the
+/// condition (`fz_n`, `speed_kmh`, `slip` or `fx_n`, optional `p0`). Returns a dict report
+/// with `params` (a Params), `values`, `std_errors`, `correlation`, `rmse`, `records`, ...
+#[pyfunction]
+#[pyo3(signature = (records, fit, params, modes=30, load_steps=100, starts=3))]
+fn fit<'py>(
+    py: Python<'py>,
+    records: &Bound<'py, PyList>,
+    fit: Vec<String>,
+    params: &Params,
+    modes: usize,
+    load_steps: usize,
+    starts: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let recs: Vec<Record> = records
+        .iter()
+        .enumerate()
+        .map(|(i, r)| record_from(&r, i))
+        .collect::<PyResult<_>>()?;
+    let keys: Vec<&str> = fit.iter().map(String::as_str).collect();
+    let cfg = FitConfig {
+        modes,
+        load_steps,
+        starts,
+        ..FitConfig::default()
+    };
+    let r = flexring::identify::fit(&params.inner, &keys, &recs, &cfg).map_err(value_error)?;
+    let d = PyDict::new(py);
+    d.set_item("params", Params { inner: r.params })?;
+    let values = PyDict::new(py);
+    let se = PyDict::new(py);
+    for ((k, v), s) in r.keys.iter().zip(&r.values).zip(&r.std_errors) {
+        values.set_item(k, v)?;
+        se.set_item(k, s)?;
+    }
+    d.set_item("values", values)?;
+    d.set_item("std_errors", se)?;
+    d.set_item("correlation", r.correlation.clone())?;
+    d.set_item("rmse", r.rmse)?;
+    d.set_item("rmse_normalised", r.rmse_normalised)?;
+    let recs_out = PyList::empty(py);
+    for x in &r.records {
+        let rd = PyDict::new(py);
+        rd.set_item("name", &x.name)?;
+        rd.set_item("rmse", x.rmse)?;
+        rd.set_item("samples", x.samples)?;
+        rd.set_item("offset_rad", x.offset_rad)?;
+        rd.set_item("patch_half_angle_rad", x.patch_half_angle_rad)?;
+        rd.set_item("slip", x.slip)?;
+        rd.set_item("fitted", array(py, x.fitted.clone()))?;
+        recs_out.append(rd)?;
+    }
+    d.set_item("records", recs_out)?;
+    d.set_item("iterations", r.iterations)?;
+    d.set_item("evaluations", r.evaluations)?;
+    d.set_item("stop_reason", r.stop_reason)?;
+    d.set_item("warnings", r.warnings.clone())?;
+    Ok(d)
+}
+
+#[pymodule]
+fn _flexring(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Params>()?;
+    m.add_class::<Model>()?;
+    m.add_class::<SimResult>()?;
+    m.add_function(wrap_pyfunction!(signal, m)?)?;
+    m.add_function(wrap_pyfunction!(fit, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,124 @@
+"""The Python package against the CLI, its errors, and numpy dtype/shape handling.
+
+Run after building the wheel (see README): ``python -m pytest tests/python``. The CLI binary
+is taken from $FLEXRING_BIN or target/release/flexring.
+"""
+
+import json
+import math
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import flexring
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BIN = os.environ.get("FLEXRING_BIN", str(ROOT / "target" / "release" / "flexring"))
+
+
+def cli(*args):
+    out = subprocess.run([BIN, *args], check=True, capture_output=True, text=True)
+    return out.stdout
+
+
+def test_simulate_matches_the_cli():
+    cases = [
+        ([], {}),
+        (["--slip", "-0.15", "--speed-kmh", "60"], {"slip": -0.15}),
+        (["--preset", "int1", "--fz", "1000", "--load", "concentrated"], {"fz": 1000.0, "load": "concentrated"}),
+    ]
+    for args, kw in cases:
+        j = json.loads(cli("simulate", "--format", "json", *args))
+        preset = "int1" if "int1" in args else "table2"
+        speed = 60.0 if "60" in args else 0.0
+        model = flexring.Model(flexring.Params.preset(preset), speed_kmh=speed)
+        r = model.simulate(kw.pop("fz", 3000.0), **kw)
+        for key, col in [("w", "w_m"), ("v", "v_m"), ("strain", "strain"), ("x", "x_m"), ("z", "z_m"), ("phi", "phi_rad")]:
+            np.testing.assert_allclose(getattr(r, key), j[col], rtol=1e-12, atol=1e-18, err_msg=f"{args} {key}")
+        for key in ["fz_n", "fx_n", "patch_half_angle_rad", "contact_length_m", "rim_lowering_m", "modes", "load_steps"]:
+            assert r.summary[key] == pytest.approx(j["summary"][key], rel=1e-12, abs=1e-12), key
+
+
+def test_signal_matches_the_cli():
+    csv = cli("signal", "--sensor", "accel", "--speed-kmh", "60", "--sample-rate", "10000", "--modes", "30")
+    rows = [l for l in csv.splitlines() if not l.startswith("#")]
+    assert rows[0] == "t_s,phi_rad,a_r_mps2,a_t_mps2"
+    data = np.array([[float(x) for x in r.split(",")] for r in rows[1:]])
+    s = flexring.signal(flexring.Params.preset("table2"), "accel", 3000.0, 60.0, 10000.0, modes=30)
+    np.testing.assert_allclose(s["t_s"], data[:, 0], rtol=1e-15)
+    np.testing.assert_allclose(s["a_r_mps2"], data[:, 2], rtol=1e-12)
+    np.testing.assert_allclose(s["a_t_mps2"], data[:, 3], rtol=1e-9, atol=1e-9)
+    assert s["features"]["peak_to_peak_a_r_mps2"] > 100.0
+
+
+def test_params_round_trip_and_repr(tmp_path):
+    p = flexring.Params.preset("int2")
+    d = p.to_dict()
+    assert d["p0"] == 2.6e5 and len(d) == 13
+    assert flexring.Params(**d) == p
+    f = tmp_path / "p.toml"
+    f.write_text(p.to_toml())
+    assert flexring.Params.from_toml(str(f)) == p
+    assert flexring.Params(preset="int2", k_w=5e5).k_w == 5e5
+    assert "[N/m^2]" in repr(p) and "[Pa]" in repr(p)
+    model = flexring.Model(p)
+    r = model.simulate(1000.0)
+    assert "rim lowering" in repr(r) and " m" in repr(r)
+    assert "modes" in repr(model)
+
+
+@pytest.mark.parametrize(
+    "make, needle",
+    [
+        (lambda: flexring.Params.preset("table9"), "table9"),
+        (lambda: flexring.Params(k_w=5e5), "missing keys"),
+        (lambda: flexring.Params(preset="table2", k_w=-1.0), "k_w"),
+        (lambda: flexring.Params(preset="table2", k_q=1.0), "k_q"),
+        (lambda: flexring.Model(flexring.Params.preset("table2"), modes=0), "modes"),
+        (lambda: flexring.Model(flexring.Params.preset("table2")).simulate(-5.0), "fz_n"),
+        (lambda: flexring.Model(flexring.Params.preset("table2")).simulate(3000.0, slip=2.0), "slip"),
+        (lambda: flexring.Model(flexring.Params.preset("table2")).simulate(3000.0, patch=2.0), "patch"),
+        (lambda: flexring.Model(flexring.Params.preset("table2")).simulate(3000.0, load="spread"), "load"),
+        (lambda: flexring.Model(flexring.Params.preset("table2")).simulate(3000.0, phi=np.zeros((3, 3))), "1-D"),
+        (lambda: flexring.signal(flexring.Params.preset("table2"), "radar", 3000.0, 60.0, 1e4), "sensor"),
+        (lambda: flexring.signal(flexring.Params.preset("table2"), "strain", 3000.0, 60.0, 300.0), "at least"),
+        (lambda: flexring.Params.from_toml("/nonexistent.toml"), "nonexistent"),
+    ],
+)
+def test_errors_are_value_errors_with_the_rust_message(make, needle):
+    with pytest.raises(ValueError, match=needle):
+        make()
+
+
+def test_dtype_and_shape_handling():
+    model = flexring.Model(flexring.Params.preset("table2"))
+    ref = model.simulate(3000.0, phi=np.linspace(-1.0, 1.0, 21))
+    for phi in [
+        np.linspace(-1.0, 1.0, 21).astype(np.float32),  # other dtype
+        np.linspace(-1.0, 1.0, 41)[::2],  # non-contiguous view
+        list(np.linspace(-1.0, 1.0, 21)),  # a list
+    ]:
+        r = model.simulate(3000.0, phi=phi)
+        assert r.w.dtype == np.float64 and r.w.shape == (21,)
+        np.testing.assert_allclose(r.w, ref.w, rtol=1e-6 if getattr(phi, "dtype", None) == np.float32 else 1e-15)
+    r = model.simulate(3000.0, phi=[0, 1, 2])  # integers
+    assert r.strain.shape == (3,)
+    assert model.simulate(3000.0, phi=[]).w.shape == (0,)
+
+
+def test_fit_recovers_parameters_from_dict_records():
+    truth = flexring.Params.preset("int1")
+    phi = np.linspace(-math.pi, math.pi, 720, endpoint=False)
+    recs = []
+    for fz, v in [(500.0, 10.0), (1000.0, 30.0)]:
+        r = flexring.Model(truth, speed_kmh=v).simulate(fz, phi=phi)
+        recs.append({"phi_rad": r.phi, "strain": r.strain, "fz_n": fz, "speed_kmh": v, "name": f"{fz} N"})
+    start = flexring.Params(preset="int1", ei=0.039, k_w=3.5e5, k_v=1.3e5)
+    report = flexring.fit(recs, ["ei", "k_w", "k_v"], start)
+    for key, want in [("ei", 0.03), ("k_w", 5e5), ("k_v", 1e5)]:
+        assert report["values"][key] == pytest.approx(want, rel=5e-3)
+    assert report["params"].ei == pytest.approx(0.03, rel=5e-3)
+    assert len(report["records"]) == 2 and report["rmse"] < 1e-9
