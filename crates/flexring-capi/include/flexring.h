@@ -1,7 +1,7 @@
 /* flexring C ABI: the flexible ring tire model for ECUs, test rigs and Simulink S-functions.
  * All quantities SI (m, N, Pa, rad, s). Every call returns a FlexringStatus; on failure
- * flexring_last_error_message() gives the text. No call allocates after a *_new, and no
- * Rust panic crosses the boundary. */
+ * flexring_last_error_message() gives the text. No successful call allocates after a
+ * *_new, and no Rust panic crosses the boundary. */
 
 #ifndef FLEXRING_H
 #define FLEXRING_H

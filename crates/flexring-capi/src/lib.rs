@@ -4,8 +4,9 @@
 //! cases and evaluate the response into caller buffers; plan a sensor once
 //! (`flexring_sensor_new`) and sample revolutions into caller buffers. Every call returns a
 //! [`FlexringStatus`]; on failure [`flexring_last_error_message`] gives the text (kept in a
-//! fixed thread-local buffer, so even the error path does not allocate). No call allocates
-//! after its `*_new`, and every body runs under `catch_unwind`, so no panic crosses into C.
+//! fixed thread-local buffer of 512 bytes). No successful call allocates after its `*_new`
+//! (formatting an error message may), and every body runs under `catch_unwind`, so no panic
+//! crosses into C.
 //!
 //! Units are SI; frames and signs are those of the `flexring` crate.
 #![allow(clippy::missing_safety_doc)]

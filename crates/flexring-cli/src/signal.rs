@@ -62,15 +62,7 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
         vec![]
     };
     let summary = model.signal(&s.case, &mut plan, &mut ch1, &mut ch2)?;
-    if let Some(std) = a.noise {
-        sensor::add_noise(&mut ch1, std, a.seed)?;
-        // The second axis gets its own, independent noise.
-        sensor::add_noise(&mut ch2, std, a.seed.wrapping_add(0x5EED))?;
-    }
-    if let Some(step) = a.quantize {
-        sensor::quantize(&mut ch1, step)?;
-        sensor::quantize(&mut ch2, step)?;
-    }
+    sensor::degrade(&mut ch1, &mut ch2, a.noise, a.seed, a.quantize)?;
     let record = SummaryRecord::new(
         &summary,
         a.model.speed_kmh,
@@ -123,14 +115,8 @@ impl SignalRun {
 
     /// Features of one revolution centred on the first patch passage.
     pub fn features(&self) -> Result<Features> {
-        let n = self.t.len();
-        let per = (self.plan.samples_per_revolution().round() as usize).clamp(1, n);
-        // The first passage: where the sensor is nearest φ = 0 in the first revolution.
-        let first = (0..per)
-            .min_by(|&i, &j| self.phi[i].abs().total_cmp(&self.phi[j].abs()))
-            .unwrap_or(0);
-        let lo = first.saturating_sub(per / 2).min(n - per);
-        let hi = lo + per;
+        let range = self.plan.first_revolution();
+        let (lo, hi) = (range.start, range.end);
         sensor::extract_features(
             self.kind,
             &self.t[lo..hi],

@@ -425,29 +425,18 @@ fn signal<'py>(
     let s = model
         .signal(&case, &mut plan, &mut a, &mut b)
         .map_err(value_error)?;
-    if let Some(std) = noise {
-        sensor::add_noise(&mut a, std, seed).map_err(value_error)?;
-        sensor::add_noise(&mut b, std, seed.wrapping_add(0x5EED)).map_err(value_error)?;
-    }
-    if let Some(step) = quantize {
-        sensor::quantize(&mut a, step).map_err(value_error)?;
-        sensor::quantize(&mut b, step).map_err(value_error)?;
-    }
+    sensor::degrade(&mut a, &mut b, noise, seed, quantize).map_err(value_error)?;
     let t: Vec<f64> = (0..n).map(|j| plan.time(j)).collect();
     let phi: Vec<f64> = (0..n).map(|j| plan.angle(j)).collect();
     let d = PyDict::new(py);
-    let per = (plan.samples_per_revolution().round() as usize).clamp(1, n);
-    let first = (0..per)
-        .min_by(|&i, &j| phi[i].abs().total_cmp(&phi[j].abs()))
-        .unwrap_or(0);
-    let lo = first.saturating_sub(per / 2).min(n - per);
+    let w = plan.first_revolution();
     let features = sensor::extract_features(
         kind,
-        &t[lo..lo + per],
-        &a[lo..lo + per],
+        &t[w.clone()],
+        &a[w.clone()],
         plan.omega(),
         p.radius,
-        phi[lo],
+        phi[w.start],
     );
     match features {
         Ok(f) => {

@@ -671,6 +671,43 @@ pub fn quantize(signal: &mut [f64], step: f64) -> Result<()> {
     Ok(())
 }
 
+/// Degrades a recorded signal as a real sensor chain would: Gaussian noise of standard
+/// deviation `noise` (the signal's unit) from `seed`, then quantisation to `quantize`. The
+/// second channel (the accelerometer's tangential axis; may be empty) gets its own,
+/// independent noise.
+pub fn degrade(
+    ch1: &mut [f64],
+    ch2: &mut [f64],
+    noise: Option<f64>,
+    seed: u64,
+    quantize_step: Option<f64>,
+) -> Result<()> {
+    if let Some(std) = noise {
+        add_noise(ch1, std, seed)?;
+        add_noise(ch2, std, seed.wrapping_add(0x5EED))?;
+    }
+    if let Some(step) = quantize_step {
+        quantize(ch1, step)?;
+        quantize(ch2, step)?;
+    }
+    Ok(())
+}
+
+impl SensorPlan {
+    /// The sample range of one revolution centred on the first patch passage (where the
+    /// sensor comes nearest φ = 0 in the first revolution), clamped to the record: the
+    /// window [`extract_features`] wants.
+    pub fn first_revolution(&self) -> core::ops::Range<usize> {
+        let n = self.n;
+        let per = (libm::round(self.samples_per_revolution()) as usize).clamp(1, n);
+        let first = (0..per)
+            .min_by(|&i, &j| self.angle(i).abs().total_cmp(&self.angle(j).abs()))
+            .unwrap_or(0);
+        let lo = first.saturating_sub(per / 2).min(n - per);
+        lo..lo + per
+    }
+}
+
 /// The features of one revolution that contact-patch estimators use.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Features {
