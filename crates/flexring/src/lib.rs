@@ -24,6 +24,10 @@
 //! The slow, obviously correct triple sum of eq. 15 is kept in [`mod@reference`]; the tests check
 //! the fast path against it.
 //!
+//! Beyond the paper: [`sensor`] turns a solved response into the time signals of a strain
+//! gauge, a rim laser or an accelerometer on the inner liner (and extracts contact-patch
+//! features), and [`identify`] fits a tire's parameters to measured records.
+//!
 //! ## Frames and sign conventions
 //! These hold everywhere in flexring; other docs link here.
 //!
