@@ -326,3 +326,55 @@ fn fitting_a_patch_and_bad_requests() {
     assert!(fit(&truth, &["ei"], &[bad], &FitConfig::default()).is_err());
     let _ = PatchSpec::Geometric;
 }
+
+#[test]
+fn accelerometer_records_round_trip() {
+    // A radial-acceleration record sampled by the sensor plan, fitted back for k_w and EI.
+    use flexring::sensor::{Sampling, SensorKind, SensorPlan};
+    let truth = Preset::Table2.params();
+    let v = 50.0 / 3.6;
+    let mut m = Model::new(
+        &truth,
+        ModelConfig {
+            speed_mps: v,
+            ..ModelConfig::default()
+        },
+    )
+    .unwrap();
+    let s = Sampling::new(&truth, 8000.0);
+    let mut plan = SensorPlan::new(&truth, v, 30, SensorKind::Accelerometer, &s).unwrap();
+    let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
+    m.signal(
+        &LoadCase {
+            fz_n: 2500.0,
+            ..LoadCase::default()
+        },
+        &mut plan,
+        &mut ar,
+        &mut at,
+    )
+    .unwrap();
+    let rec = Record {
+        name: "accel".into(),
+        fz_n: 2500.0,
+        speed_mps: v,
+        longitudinal: Longitudinal::Slip(0.0),
+        p0: None,
+        signal: Signal::RadialAcceleration,
+        sensor_offset_m: None,
+        x_is_time: false,
+        x: (0..plan.len())
+            .map(|j| -std::f64::consts::PI + j as f64 * v / truth.radius / 8000.0)
+            .collect(),
+        y: ar,
+        fit_offset: false,
+        fit_patch: false,
+    };
+    let keys = ["ei", "k_w"];
+    let start = off(&truth, &keys, &[1.25, 0.8]);
+    let r = fit(&start, &keys, &[rec], &FitConfig::default()).unwrap();
+    for (k, val) in keys.iter().zip(&r.values) {
+        let t = truth.get(k).unwrap();
+        assert!(((val - t) / t).abs() < 5e-3, "{k}: {val} vs {t}");
+    }
+}
