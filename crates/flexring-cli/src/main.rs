@@ -3,6 +3,7 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 mod bench;
+mod features;
 mod figures;
 mod fit;
 mod plots;
@@ -40,6 +41,10 @@ enum Command {
     Modes(ModesArgs),
     /// Time the reference case on this machine (fast path, direct triple sum, patch solve).
     Bench(BenchArgs),
+    /// Contact-patch features (entry, exit, contact length, peaks) of a signal file, measured
+    /// or simulated: one revolution around the first patch passage. Angles are fixed-frame
+    /// for records against phi_rad, and counted from the patch centre for records against time.
+    Features(FeaturesArgs),
     /// Fit ring parameters (EI, k_w, k_v, k_x, ...) to measured records.
     Fit(FitArgs),
     /// Regenerate the figures of the paper's section 3 (SVG, PNG and CSV per panel, index.md).
@@ -211,6 +216,22 @@ struct SignalArgs {
     plot: Option<PathBuf>,
 }
 
+#[derive(Args)]
+struct FeaturesArgs {
+    #[command(flatten)]
+    source: ParamSource,
+    /// The signal: a CSV with `t_s` or `phi_rad` and one of `strain`, `dz_m`/`w_m`,
+    /// `a_r_mps2` (as `flexring signal` writes it, or measured).
+    #[arg(long, value_name = "FILE")]
+    input: PathBuf,
+    /// Rolling speed [km/h], when the file has no `# speed_kmh=` line.
+    #[arg(long)]
+    speed_kmh: Option<f64>,
+    /// Output file (default: standard output).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
 enum ReportFormat {
     Toml,
@@ -322,6 +343,7 @@ fn main() {
         Command::Bench(a) => bench::run(a.format == BenchFormat::Json, a.samples),
         Command::Figures(a) => figures::run(&a.out),
         Command::Fit(a) => fit::run(a),
+        Command::Features(a) => features::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

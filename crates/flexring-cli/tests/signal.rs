@@ -232,3 +232,75 @@ fn plot_and_bad_input() {
         "{err}"
     );
 }
+
+#[test]
+fn features_of_a_measured_file() {
+    let dir = std::env::temp_dir().join(format!("flexring-features-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rec = dir.join("s.csv");
+    let (_, err) = ok(&[
+        "signal",
+        "--sensor",
+        "strain",
+        "--preset",
+        "int1",
+        "--fz",
+        "1000",
+        "--speed-kmh",
+        "30",
+        "--sample-rate",
+        "10000",
+        "--revolutions",
+        "2.5",
+        "--mount-angle",
+        "1.0",
+        "--features",
+        "--format",
+        "csv",
+        "--out",
+        rec.to_str().unwrap(),
+    ]);
+    let from_signal: serde_json::Value = serde_json::from_str(err.lines().last().unwrap()).unwrap();
+    // The same file as a bare measurement: time and strain only, speed on the command line.
+    let text = std::fs::read_to_string(&rec).unwrap();
+    let bare: String = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            format!("{},{}\n", f[0], f[2])
+        })
+        .collect();
+    let measured = dir.join("measured.csv");
+    std::fs::write(&measured, bare).unwrap();
+    let (out, _) = ok(&[
+        "features",
+        "--preset",
+        "int1",
+        "--input",
+        measured.to_str().unwrap(),
+        "--speed-kmh",
+        "30",
+    ]);
+    let f: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (a, b) = (
+        f["contact_length_m"].as_f64().unwrap(),
+        from_signal["contact_length_m"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() < 0.02 * b, "{a} vs {b}");
+    assert!(
+        f["entry_angle_rad"].as_f64().unwrap() < 0.0 && f["exit_angle_rad"].as_f64().unwrap() > 0.0
+    );
+    assert!(f["peak_strain"].as_f64().unwrap() > 0.0);
+    // Without a speed it says so.
+    let o = flexring(&[
+        "features",
+        "--preset",
+        "int1",
+        "--input",
+        measured.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("speed"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,76 @@
+//! `flexring features`: contact-patch features of one revolution of a measured or simulated
+//! signal file.
+
+use crate::FeaturesArgs;
+use anyhow::{Context, Result, bail};
+use flexring::identify::Signal;
+use flexring::sensor::{self, SensorKind};
+use flexring_io::FeaturesRecord;
+
+pub fn run(a: FeaturesArgs) -> Result<()> {
+    let (params, _) = a.source.load()?;
+    let text = std::fs::read_to_string(&a.input)
+        .with_context(|| format!("cannot read {}", a.input.display()))?;
+    let name = a.input.display().to_string();
+    // The features do not depend on the load: a record without `# fz_n=` is read with a
+    // placeholder load, which nothing below uses.
+    let mut overrides = vec![];
+    if !text
+        .lines()
+        .any(|l| l.trim_start().starts_with('#') && l.contains("fz_n="))
+    {
+        overrides.push(("fz_n".to_string(), "1".to_string()));
+    }
+    if let Some(v) = a.speed_kmh {
+        overrides.push(("speed_kmh".to_string(), v.to_string()));
+    }
+    let rec = flexring_io::parse_record(&text, &name, &overrides)?;
+    if rec.speed_mps <= 0.0 {
+        bail!("{name}: the speed is unknown: give --speed-kmh or a `# speed_kmh=` line");
+    }
+    let kind = match rec.signal {
+        Signal::Strain => SensorKind::Strain,
+        Signal::RadialDisplacement => SensorKind::Laser,
+        Signal::RadialAcceleration => SensorKind::Accelerometer,
+    };
+    let omega = rec.speed_mps / params.radius;
+    // Times: the t_s column, or the angles turned into times at Ω.
+    let t: Vec<f64> = if rec.x_is_time {
+        rec.x.clone()
+    } else {
+        rec.x.iter().map(|phi| (phi - rec.x[0]) / omega).collect()
+    };
+    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+    let per = ((2.0 * std::f64::consts::PI / omega / dt).round() as usize).clamp(16, t.len());
+    // One revolution centred on the strongest patch passage of the first revolution.
+    let sign = if kind == SensorKind::Strain {
+        1.0
+    } else {
+        -1.0
+    };
+    let peak = (0..per)
+        .max_by(|&i, &j| (sign * rec.y[i]).total_cmp(&(sign * rec.y[j])))
+        .unwrap_or(0);
+    let lo = peak.saturating_sub(per / 2).min(t.len() - per);
+    let phi0 = if rec.x_is_time { 0.0 } else { rec.x[lo] };
+    let f = sensor::extract_features(
+        kind,
+        &t[lo..lo + per],
+        &rec.y[lo..lo + per],
+        omega,
+        params.radius,
+        phi0,
+    )
+    .with_context(|| format!("{name}: extracting the features"))?;
+    let mut f = f;
+    if rec.x_is_time {
+        // A record against time does not know the sensor's angle: the angles are then
+        // counted from the middle of the patch passage.
+        let half = 0.5 * omega * (f.exit_t_s - f.entry_t_s);
+        f.entry_angle_rad = -half;
+        f.exit_angle_rad = half;
+    }
+    let out = serde_json::to_string_pretty(&FeaturesRecord::from(&f))?;
+    flexring_io::write_output(a.out.as_deref(), &format!("{out}\n"))?;
+    Ok(())
+}
