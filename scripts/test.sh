@@ -28,6 +28,7 @@ PY
 step "Python package: build the wheel with maturin, install it in a venv, run pytest"
 python3 -m venv target/test-venv
 target/test-venv/bin/pip install --quiet --disable-pip-version-check "maturin>=1.16,<2" numpy pytest
+rm -rf target/wheels
 target/test-venv/bin/maturin build --release --quiet -m crates/flexring-py/Cargo.toml -o target/wheels
 target/test-venv/bin/pip install --quiet --force-reinstall --no-deps target/wheels/flexring-*.whl
 (cd target && test-venv/bin/python ../examples/python/quickstart.py)

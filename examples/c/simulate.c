@@ -1,6 +1,7 @@
 /* The reference case through the C ABI: Table 2, 3000 N, free rolling, distributed load,
  * 30 modes, 100 load steps, geometric patch. Prints the rim lowering and the strain at the
- * patch centre, and samples one revolution of a strain gauge at 10 kHz and 60 km/h.
+ * patch centre, samples one revolution of a strain gauge at 10 kHz and 60 km/h, and
+ * estimates the load back from it.
  *
  * Build (from the repository root, after `cargo build --release -p flexring-capi`):
  *   cc -O2 -Icrates/flexring-capi/include examples/c/simulate.c \
@@ -47,6 +48,15 @@ int main(void) {
     double peak = signal[0];
     for (size_t i = 1; i < n; i++) if (signal[i] > peak) peak = signal[i];
     printf("samples=%zu peak_strain=%.6g\n", n, peak);
+
+    /* Estimate the load back from that revolution (the signal came from 30 modes). */
+    FlexringEstimator *est = NULL;
+    if (check(flexring_estimator_new(&params, FLEXRING_SENSOR_KIND_STRAIN, 30, 30, &est), "estimator")) return 1;
+    FlexringEstimate e;
+    size_t per_rev = (size_t)(10000.0 * 2.0 * 3.141592653589793 * params.radius / speed + 0.5);
+    if (check(flexring_estimate(est, signal, per_rev < n ? per_rev : n, 10000.0, speed, &e), "estimate")) return 1;
+    printf("estimated_fz_n=%.3f fz_se_n=%.3g flags=%u\n", e.fz_n, e.fz_se_n, e.flags);
+    flexring_estimator_free(est);
 
     /* Errors come back as statuses with a message, never a crash. */
     FlexringLoadCase bad = load;

@@ -122,3 +122,17 @@ def test_fit_recovers_parameters_from_dict_records():
         assert report["values"][key] == pytest.approx(want, rel=5e-3)
     assert report["params"].ei == pytest.approx(0.03, rel=5e-3)
     assert len(report["records"]) == 2 and report["rmse"] < 1e-9
+
+
+def test_estimator_recovers_the_load_from_a_signal():
+    params = flexring.Params.preset("int1")
+    s = flexring.signal(params, "strain", 1500.0, 60.0, 10_000.0, slip=-0.08, noise=2e-5, seed=1)
+    n = int(round(2 * math.pi * params.radius / (60 / 3.6) * 10_000))
+    est = flexring.Estimator(params, "strain")
+    e = est.estimate(s["strain"][:n], 10_000.0, speed_kmh=60.0)
+    assert e["fz_n"] == pytest.approx(1500.0, rel=0.02)
+    assert e["fx_n"] == pytest.approx(s["summary"]["fx_n"], abs=0.03 * 1500.0)
+    assert e["flags"] == []
+    assert est.baseline(s["strain"][:n], 10_000.0, 60.0)["fz_n"] > 0
+    with pytest.raises(ValueError, match="samples"):
+        est.estimate([1.0, 2.0], 10_000.0)

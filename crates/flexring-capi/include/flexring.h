@@ -59,6 +59,11 @@ typedef enum FlexringSensorKind {
 } FlexringSensorKind;
 
 /*
+ A real-time estimator (see `flexring::estimate`).
+ */
+typedef struct FlexringEstimator FlexringEstimator;
+
+/*
  A model: modal basis and buffers for one parameter set, speed and number of modes.
  */
 typedef struct FlexringModel FlexringModel;
@@ -186,6 +191,72 @@ typedef struct FlexringSummary {
   uint32_t patch_iterations;
 } FlexringSummary;
 
+/*
+ One revolution's estimate; standard errors are one sigma.
+ */
+typedef struct FlexringEstimate {
+  /*
+   Vertical load \[N\] and its standard error.
+   */
+  double fz_n;
+  /*
+   Standard error of Fz \[N\].
+   */
+  double fz_se_n;
+  /*
+   Slip ratio (SAE sign).
+   */
+  double slip;
+  /*
+   Standard error of the slip (infinite in full sliding).
+   */
+  double slip_se;
+  /*
+   Longitudinal force \[N\], positive forward.
+   */
+  double fx_n;
+  /*
+   Standard error of Fx \[N\].
+   */
+  double fx_se_n;
+  /*
+   Contact length \[m\].
+   */
+  double contact_length_m;
+  /*
+   Standard error of the contact length \[m\].
+   */
+  double contact_length_se_m;
+  /*
+   Rim lowering \[m\].
+   */
+  double rim_lowering_m;
+  /*
+   Standard error of the rim lowering \[m\].
+   */
+  double rim_lowering_se_m;
+  /*
+   RMS misfit, in the signal's unit.
+   */
+  double rms;
+  /*
+   Sample noise estimated from the signal, in its unit.
+   */
+  double noise;
+  /*
+   Rolling speed used \[m/s\].
+   */
+  double speed_mps;
+  /*
+   Solver iterations.
+   */
+  uint32_t iterations;
+  /*
+   Bit set: 1 clipped, 2 no patch, 4 misfit, 8 not converged, 16 load out of range.
+   */
+  uint32_t flags;
+} FlexringEstimate;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -285,6 +356,33 @@ enum FlexringStatus flexring_sensor_sample(struct FlexringSensor *sensor,
  Frees a sensor plan (NULL is ignored).
  */
 void flexring_sensor_free(struct FlexringSensor *sensor);
+
+/*
+ Creates an estimator for `kind` (a `FlexringSensorKind` value) on a tire, comparing
+ `modes` harmonics, with a geometric patch table of `patch_modes` modes (as the model of
+ the signal).
+ */
+enum FlexringStatus flexring_estimator_new(const struct FlexringParams *params,
+                                           int32_t kind,
+                                           uint32_t modes,
+                                           uint32_t patch_modes,
+                                           struct FlexringEstimator **out);
+
+/*
+ Estimates one revolution of `n` samples at `sample_rate_hz`; `speed_mps` ≤ 0 takes the
+ speed from the revolution's length. Warm-starts from the previous call. Allocation-free.
+ */
+enum FlexringStatus flexring_estimate(struct FlexringEstimator *estimator,
+                                      const double *signal,
+                                      size_t n,
+                                      double sample_rate_hz,
+                                      double speed_mps,
+                                      struct FlexringEstimate *out);
+
+/*
+ Frees an estimator (NULL is ignored).
+ */
+void flexring_estimator_free(struct FlexringEstimator *estimator);
 
 #ifdef __cplusplus
 }  // extern "C"

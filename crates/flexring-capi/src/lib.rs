@@ -238,6 +238,18 @@ fn null(name: &str) -> (FlexringStatus, String) {
     (FlexringStatus::NullPointer, format!("`{name}` is NULL"))
 }
 
+fn sensor_kind(kind: i32) -> Result<SensorKind, (FlexringStatus, String)> {
+    match kind {
+        k if k == FlexringSensorKind::Strain as i32 => Ok(SensorKind::Strain),
+        k if k == FlexringSensorKind::Laser as i32 => Ok(SensorKind::Laser),
+        k if k == FlexringSensorKind::Accelerometer as i32 => Ok(SensorKind::Accelerometer),
+        k => Err((
+            FlexringStatus::InvalidArgument,
+            format!("sensor kind {k} is none of FLEXRING_SENSOR_KIND_*"),
+        )),
+    }
+}
+
 fn case_of(c: &FlexringLoadCase) -> LoadCase {
     LoadCase {
         fz_n: c.fz_n,
@@ -458,17 +470,7 @@ pub unsafe extern "C" fn flexring_sensor_new(
         }
         // SAFETY: checked non-null.
         let p: Params = unsafe { *params }.into();
-        let kind = match kind {
-            k if k == FlexringSensorKind::Strain as i32 => SensorKind::Strain,
-            k if k == FlexringSensorKind::Laser as i32 => SensorKind::Laser,
-            k if k == FlexringSensorKind::Accelerometer as i32 => SensorKind::Accelerometer,
-            k => {
-                return Err((
-                    FlexringStatus::InvalidArgument,
-                    format!("sensor kind {k} is none of FLEXRING_SENSOR_KIND_*"),
-                ));
-            }
-        };
+        let kind = sensor_kind(kind)?;
         let sampling = Sampling {
             sample_rate_hz,
             revolutions,
@@ -556,6 +558,136 @@ pub unsafe extern "C" fn flexring_sensor_free(sensor: *mut FlexringSensor) {
     if !sensor.is_null() {
         // SAFETY: made by Box::into_raw in flexring_sensor_new.
         drop(unsafe { Box::from_raw(sensor) });
+    }
+}
+
+/// A real-time estimator (see `flexring::estimate`).
+pub struct FlexringEstimator {
+    est: flexring::estimate::Estimator,
+}
+
+/// One revolution's estimate; standard errors are one sigma.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FlexringEstimate {
+    /// Vertical load \[N\] and its standard error.
+    pub fz_n: f64,
+    /// Standard error of Fz \[N\].
+    pub fz_se_n: f64,
+    /// Slip ratio (SAE sign).
+    pub slip: f64,
+    /// Standard error of the slip (infinite in full sliding).
+    pub slip_se: f64,
+    /// Longitudinal force \[N\], positive forward.
+    pub fx_n: f64,
+    /// Standard error of Fx \[N\].
+    pub fx_se_n: f64,
+    /// Contact length \[m\].
+    pub contact_length_m: f64,
+    /// Standard error of the contact length \[m\].
+    pub contact_length_se_m: f64,
+    /// Rim lowering \[m\].
+    pub rim_lowering_m: f64,
+    /// Standard error of the rim lowering \[m\].
+    pub rim_lowering_se_m: f64,
+    /// RMS misfit, in the signal's unit.
+    pub rms: f64,
+    /// Sample noise estimated from the signal, in its unit.
+    pub noise: f64,
+    /// Rolling speed used \[m/s\].
+    pub speed_mps: f64,
+    /// Solver iterations.
+    pub iterations: u32,
+    /// Bit set: 1 clipped, 2 no patch, 4 misfit, 8 not converged, 16 load out of range.
+    pub flags: u32,
+}
+
+/// Creates an estimator for `kind` (a `FlexringSensorKind` value) on a tire, comparing
+/// `modes` harmonics, with a geometric patch table of `patch_modes` modes (as the model of
+/// the signal).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_estimator_new(
+    params: *const FlexringParams,
+    kind: i32,
+    modes: u32,
+    patch_modes: u32,
+    out: *mut *mut FlexringEstimator,
+) -> FlexringStatus {
+    guard(|| {
+        if params.is_null() {
+            return Err(null("params"));
+        }
+        if out.is_null() {
+            return Err(null("out"));
+        }
+        let kind = sensor_kind(kind)?;
+        // SAFETY: checked non-null.
+        let p: Params = unsafe { *params }.into();
+        let mut cfg = flexring::estimate::EstimatorConfig::new(kind);
+        cfg.modes = modes as usize;
+        cfg.patch_modes = patch_modes as usize;
+        let est = flexring::estimate::Estimator::new(&p, 0.0, cfg).map_err(invalid)?;
+        // SAFETY: checked non-null.
+        unsafe { *out = Box::into_raw(Box::new(FlexringEstimator { est })) };
+        Ok(())
+    })
+}
+
+/// Estimates one revolution of `n` samples at `sample_rate_hz`; `speed_mps` ≤ 0 takes the
+/// speed from the revolution's length. Warm-starts from the previous call. Allocation-free.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_estimate(
+    estimator: *mut FlexringEstimator,
+    signal: *const f64,
+    n: usize,
+    sample_rate_hz: f64,
+    speed_mps: f64,
+    out: *mut FlexringEstimate,
+) -> FlexringStatus {
+    guard(|| {
+        if estimator.is_null() {
+            return Err(null("estimator"));
+        }
+        if signal.is_null() {
+            return Err(null("signal"));
+        }
+        if out.is_null() {
+            return Err(null("out"));
+        }
+        // SAFETY: checked non-null; the caller guarantees n samples.
+        let (e, y) = unsafe { (&mut (*estimator).est, std::slice::from_raw_parts(signal, n)) };
+        let speed = (speed_mps > 0.0).then_some(speed_mps);
+        let r = e.estimate(y, sample_rate_hz, speed).map_err(invalid)?;
+        // SAFETY: checked non-null.
+        unsafe {
+            *out = FlexringEstimate {
+                fz_n: r.fz_n,
+                fz_se_n: r.fz_se_n,
+                slip: r.slip,
+                slip_se: r.slip_se,
+                fx_n: r.fx_n,
+                fx_se_n: r.fx_se_n,
+                contact_length_m: r.contact_length_m,
+                contact_length_se_m: r.contact_length_se_m,
+                rim_lowering_m: r.rim_lowering_m,
+                rim_lowering_se_m: r.rim_lowering_se_m,
+                rms: r.rms,
+                noise: r.noise,
+                speed_mps: r.speed_mps,
+                iterations: r.iterations as u32,
+                flags: r.flags,
+            }
+        };
+        Ok(())
+    })
+}
+
+/// Frees an estimator (NULL is ignored).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_estimator_free(estimator: *mut FlexringEstimator) {
+    if !estimator.is_null() {
+        // SAFETY: made by Box::into_raw in flexring_estimator_new.
+        drop(unsafe { Box::from_raw(estimator) });
     }
 }
 
@@ -696,6 +828,24 @@ mod tests {
                 FlexringStatus::Ok
             );
             assert!(buf.iter().any(|x| *x > 0.0));
+            // Estimate the load back from that revolution (30-mode signal, 30-mode table).
+            let mut est = ptr::null_mut();
+            assert_eq!(
+                flexring_estimator_new(&p, FlexringSensorKind::Strain as i32, 30, 30, &mut est),
+                FlexringStatus::Ok
+            );
+            let mut e = FlexringEstimate::default();
+            let per_rev = (5000.0 * 2.0 * std::f64::consts::PI * p.radius / 10.0).round() as usize;
+            assert_eq!(
+                flexring_estimate(est, buf.as_ptr(), per_rev.min(n), 5000.0, 10.0, &mut e),
+                FlexringStatus::Ok
+            );
+            assert!((e.fz_n - 800.0).abs() < 8.0, "{e:?}");
+            assert_eq!(
+                flexring_estimate(est, buf.as_ptr(), 3, 5000.0, 10.0, &mut e),
+                FlexringStatus::InvalidArgument
+            );
+            flexring_estimator_free(est);
             flexring_sensor_free(sensor);
             let mut none = ptr::null_mut();
             assert_eq!(

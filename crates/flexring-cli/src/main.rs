@@ -3,6 +3,7 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 mod bench;
+mod estimate;
 mod features;
 mod figures;
 mod fit;
@@ -41,6 +42,9 @@ enum Command {
     Modes(ModesArgs),
     /// Time the reference case on this machine (fast path, direct triple sum, patch solve).
     Bench(BenchArgs),
+    /// Estimate Fz, slip, Fx, the contact patch and the rim lowering, once per revolution of a
+    /// sensor record (a file, or streamed on standard input).
+    Estimate(EstimateArgs),
     /// Contact-patch features (entry, exit, contact length, peaks) of a signal file, measured
     /// or simulated: one revolution around the first patch passage. Angles are fixed-frame
     /// for records against phi_rad, and counted from the patch centre for records against time.
@@ -217,6 +221,34 @@ struct SignalArgs {
 }
 
 #[derive(Args)]
+struct EstimateArgs {
+    #[command(flatten)]
+    source: ParamSource,
+    /// The sensor (default: from the signal column).
+    #[arg(long, value_enum)]
+    sensor: Option<SensorArg>,
+    /// The record: a CSV with `t_s` and one signal column (`strain`, `dz_m`, `w_m` or
+    /// `a_r_mps2`; `phi_rad` and `a_t_mps2` are ignored). `-` or none: standard input.
+    #[arg(long, value_name = "FILE")]
+    input: Option<String>,
+    /// Sample rate [Hz] (default: from the first two `t_s`).
+    #[arg(long, value_name = "HZ")]
+    sample_rate: Option<f64>,
+    /// Rolling speed [km/h] (default: from each revolution's length).
+    #[arg(long)]
+    speed_kmh: Option<f64>,
+    /// Output: CSV lines, or JSON lines.
+    #[arg(long, value_enum, default_value = "csv")]
+    format: DataFormat,
+    /// Harmonics compared by the estimator.
+    #[arg(long, default_value_t = 30)]
+    modes: usize,
+    /// Modes of the geometric patch table (as the model of the signal; `signal` uses 120).
+    #[arg(long, default_value_t = 120)]
+    patch_modes: usize,
+}
+
+#[derive(Args)]
 struct FeaturesArgs {
     #[command(flatten)]
     source: ParamSource,
@@ -344,8 +376,17 @@ fn main() {
         Command::Figures(a) => figures::run(&a.out),
         Command::Fit(a) => fit::run(a),
         Command::Features(a) => features::run(a),
+        Command::Estimate(a) => estimate::run(a),
     };
     if let Err(e) = result {
+        // A reader that stops early (`| head`) is not an error of ours.
+        let broken_pipe = e.chain().any(|c| {
+            c.downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+        });
+        if broken_pipe {
+            std::process::exit(0);
+        }
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }

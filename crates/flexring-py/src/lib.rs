@@ -599,11 +599,116 @@ fn fit<'py>(
     Ok(d)
 }
 
+/// A real-time estimator: `Estimator(params, sensor="strain", modes=30, patch_modes=120)`.
+/// `.estimate(signal, sample_rate, speed_kmh=None)` takes one revolution of samples and returns
+/// a dict: fz_n, slip, fx_n, contact_length_m, rim_lowering_m (each with a `_se` standard
+/// error), rms, noise, speed_mps, iterations and flags (a list of names). It warm-starts from
+/// the previous call; `.reset()` forgets that. `.baseline(...)` is the feature-based estimate.
+#[pyclass(name = "Estimator", module = "flexring")]
+struct Estimator {
+    inner: flexring::estimate::Estimator,
+}
+
+fn flag_names(f: u32) -> Vec<&'static str> {
+    use flexring::estimate::flags;
+    [
+        (flags::CLIPPED, "clipped"),
+        (flags::NO_PATCH, "no_patch"),
+        (flags::MISFIT, "misfit"),
+        (flags::NOT_CONVERGED, "not_converged"),
+        (flags::OUT_OF_RANGE, "out_of_range"),
+    ]
+    .iter()
+    .filter(|(b, _)| f & b != 0)
+    .map(|(_, n)| *n)
+    .collect()
+}
+
+#[pymethods]
+impl Estimator {
+    #[new]
+    #[pyo3(signature = (params, sensor="strain", modes=30, patch_modes=120))]
+    fn new(params: &Params, sensor: &str, modes: usize, patch_modes: usize) -> PyResult<Self> {
+        let mut cfg = flexring::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
+        cfg.modes = modes;
+        cfg.patch_modes = patch_modes;
+        Ok(Estimator {
+            inner: flexring::estimate::Estimator::new(&params.inner, 0.0, cfg)
+                .map_err(value_error)?,
+        })
+    }
+
+    #[pyo3(signature = (signal, sample_rate, speed_kmh=None))]
+    fn estimate<'py>(
+        &mut self,
+        py: Python<'py>,
+        signal: &Bound<'py, PyAny>,
+        sample_rate: f64,
+        speed_kmh: Option<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let y = to_vec(signal, "signal")?;
+        let e = self
+            .inner
+            .estimate(&y, sample_rate, speed_kmh.map(flexring::kmh_to_mps))
+            .map_err(value_error)?;
+        let d = PyDict::new(py);
+        for (k, v) in [
+            ("fz_n", e.fz_n),
+            ("fz_se_n", e.fz_se_n),
+            ("slip", e.slip),
+            ("slip_se", e.slip_se),
+            ("fx_n", e.fx_n),
+            ("fx_se_n", e.fx_se_n),
+            ("contact_length_m", e.contact_length_m),
+            ("contact_length_se_m", e.contact_length_se_m),
+            ("rim_lowering_m", e.rim_lowering_m),
+            ("rim_lowering_se_m", e.rim_lowering_se_m),
+            ("rms", e.rms),
+            ("noise", e.noise),
+            ("offset_rad", e.offset_rad),
+            ("speed_mps", e.speed_mps),
+        ] {
+            d.set_item(k, v)?;
+        }
+        d.set_item("iterations", e.iterations)?;
+        d.set_item("flags", flag_names(e.flags))?;
+        Ok(d)
+    }
+
+    /// The feature-based estimate: Fz from the contact length.
+    fn baseline<'py>(
+        &mut self,
+        py: Python<'py>,
+        signal: &Bound<'py, PyAny>,
+        sample_rate: f64,
+        speed_kmh: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let y = to_vec(signal, "signal")?;
+        let b = self
+            .inner
+            .baseline(&y, sample_rate, flexring::kmh_to_mps(speed_kmh))
+            .map_err(value_error)?;
+        let d = PyDict::new(py);
+        d.set_item("fz_n", b.fz_n)?;
+        d.set_item("contact_length_m", b.contact_length_m)?;
+        Ok(d)
+    }
+
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+
+    fn __repr__(&self) -> String {
+        "Estimator(Fz, slip, Fx, contact patch per revolution; units N, -, N, m)".into()
+    }
+}
+
 #[pymodule]
 fn _flexring(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Params>()?;
     m.add_class::<Model>()?;
     m.add_class::<SimResult>()?;
+    m.add_class::<Estimator>()?;
     m.add_function(wrap_pyfunction!(signal, m)?)?;
     m.add_function(wrap_pyfunction!(fit, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -82,6 +82,7 @@ extern crate alloc;
 pub mod brush;
 pub mod contact;
 pub mod error;
+pub mod estimate;
 pub mod identify;
 mod math;
 pub mod model;

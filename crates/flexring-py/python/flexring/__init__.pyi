@@ -94,3 +94,17 @@ def fit(
     starts: int = 3,
 ) -> dict[str, Any]:
     """Fit the parameters `fit` (e.g. ["ei", "k_w", "k_v"]) of `params` to the records."""
+
+class Estimator:
+    """Real-time estimation of Fz [N], slip, Fx [N], contact length [m] and rim lowering [m]
+    from one revolution of a "strain", "laser" or "accel" signal."""
+
+    def __init__(self, params: Params, sensor: str = "strain", modes: int = 30, patch_modes: int = 120) -> None: ...
+    def estimate(self, signal: ArrayLike, sample_rate: float, speed_kmh: Optional[float] = None) -> dict[str, Any]:
+        """One revolution of samples at sample_rate [Hz]; speed from the revolution's length
+        when speed_kmh is None. Keys: fz_n, fz_se_n, slip, slip_se, fx_n, fx_se_n,
+        contact_length_m, contact_length_se_m, rim_lowering_m, rim_lowering_se_m, rms, noise,
+        offset_rad, speed_mps, iterations, flags."""
+    def baseline(self, signal: ArrayLike, sample_rate: float, speed_kmh: float) -> dict[str, float]:
+        """The feature-based estimate: fz_n from the contact length."""
+    def reset(self) -> None: ...

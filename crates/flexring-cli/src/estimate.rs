@@ -1,0 +1,369 @@
+//! `flexring estimate`: one estimate per revolution of a long sensor record, from a file or
+//! streamed on standard input.
+
+use crate::{DataFormat, EstimateArgs};
+use anyhow::{Context, Result, bail};
+use flexring::estimate::{Estimate, Estimator, EstimatorConfig, flags};
+use flexring::sensor::SensorKind;
+use std::io::{BufRead, Write};
+
+/// The signal columns, and the sensor each means.
+const SIGNALS: [(&str, SensorKind); 4] = [
+    ("strain", SensorKind::Strain),
+    ("dz_m", SensorKind::Laser),
+    ("w_m", SensorKind::Laser),
+    ("a_r_mps2", SensorKind::Accelerometer),
+];
+
+fn flag_text(f: u32) -> String {
+    let names = [
+        (flags::CLIPPED, "clipped"),
+        (flags::NO_PATCH, "no_patch"),
+        (flags::MISFIT, "misfit"),
+        (flags::NOT_CONVERGED, "not_converged"),
+        (flags::OUT_OF_RANGE, "out_of_range"),
+    ];
+    let set: Vec<&str> = names
+        .iter()
+        .filter(|(b, _)| f & b != 0)
+        .map(|(_, n)| *n)
+        .collect();
+    if set.is_empty() {
+        "ok".into()
+    } else {
+        set.join("|")
+    }
+}
+
+pub const HEADER: &str =
+    "rev,t_s,fz_n,fz_se_n,fx_n,fx_se_n,slip,contact_length_m,rim_lowering_m,rms,flags";
+
+/// Finds the patch passages in `s` (the signal oriented so that the patch is a peak): the
+/// argmax of every run above `threshold` (runs closer than `min_gap` samples merge).
+fn passages(s: &[f64], threshold: f64, min_gap: usize, out: &mut Vec<usize>) {
+    out.clear();
+    let mut i = 0;
+    while i < s.len() {
+        if s[i] >= threshold {
+            let mut best = i;
+            let mut j = i;
+            let mut last_above = i;
+            while j < s.len() && j <= last_above + min_gap {
+                if s[j] >= threshold {
+                    last_above = j;
+                    if s[j] > s[best] {
+                        best = j;
+                    }
+                }
+                j += 1;
+            }
+            out.push(best);
+            i = j;
+        } else {
+            i += 1;
+        }
+    }
+}
+
+struct Output<'a> {
+    w: Box<dyn Write + 'a>,
+    json: bool,
+}
+
+impl Output<'_> {
+    fn line(
+        &mut self,
+        rev: usize,
+        t: f64,
+        e: Option<&Estimate>,
+        error: Option<&str>,
+    ) -> Result<()> {
+        match (self.json, e) {
+            (false, Some(e)) => writeln!(
+                self.w,
+                "{rev},{t:.6},{:.3},{:.3},{:.3},{:.3},{:.6},{:.6},{:.7},{:.6e},{}",
+                e.fz_n,
+                e.fz_se_n,
+                e.fx_n,
+                e.fx_se_n,
+                e.slip,
+                e.contact_length_m,
+                e.rim_lowering_m,
+                e.rms,
+                flag_text(e.flags)
+            )?,
+            (false, None) => writeln!(
+                self.w,
+                "{rev},{t:.6},,,,,,,,,error: {}",
+                error.unwrap_or("?").replace(',', ";")
+            )?,
+            (true, Some(e)) => writeln!(
+                self.w,
+                "{}",
+                serde_json::json!({
+                    "rev": rev, "t_s": t, "fz_n": e.fz_n, "fz_se_n": e.fz_se_n, "fx_n": e.fx_n,
+                    "fx_se_n": e.fx_se_n, "slip": e.slip, "slip_se": e.slip_se,
+                    "contact_length_m": e.contact_length_m, "contact_length_se_m": e.contact_length_se_m,
+                    "rim_lowering_m": e.rim_lowering_m, "rim_lowering_se_m": e.rim_lowering_se_m,
+                    "rms": e.rms, "noise": e.noise, "speed_mps": e.speed_mps,
+                    "iterations": e.iterations, "flags": flag_text(e.flags),
+                })
+            )?,
+            (true, None) => writeln!(
+                self.w,
+                "{}",
+                serde_json::json!({"rev": rev, "t_s": t, "error": error.unwrap_or("?")})
+            )?,
+        }
+        self.w.flush()?;
+        Ok(())
+    }
+}
+
+pub fn run(a: EstimateArgs) -> Result<()> {
+    let (params, _) = a.source.load()?;
+    let reader: Box<dyn BufRead> = match a.input.as_deref() {
+        None | Some("-") => Box::new(std::io::stdin().lock()),
+        Some(path) => Box::new(std::io::BufReader::new(
+            std::fs::File::open(path).with_context(|| format!("cannot open {path}"))?,
+        )),
+    };
+    let name = a.input.clone().unwrap_or_else(|| "<stdin>".into());
+    let mut header: Option<(usize, usize, SensorKind)> = None;
+    let mut t0 = f64::NAN;
+    let mut t_prev = f64::NAN;
+    let mut fs = a.sample_rate;
+    let mut buf: Vec<f64> = vec![];
+    let mut offset = 0usize; // samples dropped from the front of `buf`
+    let mut est: Option<Estimator> = None;
+    let mut rev = 0usize;
+    let mut out = Output {
+        w: Box::new(std::io::stdout().lock()),
+        json: a.format == DataFormat::Json,
+    };
+    if !out.json {
+        writeln!(out.w, "{HEADER}")?;
+    }
+    let speed = a.speed_kmh.map(flexring::kmh_to_mps);
+    let mut found = vec![];
+    let mut next_from = 0usize; // absolute index of the first passage not yet estimated
+    let mut sign = 1.0;
+    let mut level: Option<f64> = None;
+    for (i, line) in reader.lines().enumerate() {
+        let ln = i + 1;
+        let line = line.with_context(|| format!("{name}:{ln}: cannot read"))?;
+        let l = line.trim();
+        if l.is_empty() || l.starts_with('#') {
+            continue;
+        }
+        let Some((t_col, y_col, _)) = header else {
+            let cols: Vec<&str> = l.split(',').map(str::trim).collect();
+            let t_col = cols
+                .iter()
+                .position(|c| *c == "t_s")
+                .with_context(|| format!("{name}:{ln}: no `t_s` column in the header `{l}`"))?;
+            let (y_col, kind) = SIGNALS
+                .iter()
+                .find_map(|(c, k)| cols.iter().position(|x| x == c).map(|i| (i, *k)))
+                .with_context(|| {
+                    format!("{name}:{ln}: no signal column (strain, dz_m, w_m or a_r_mps2)")
+                })?;
+            if let Some(want) = a.sensor.map(|s| s.kind())
+                && want != kind
+            {
+                bail!(
+                    "{name}:{ln}: --sensor {} but the signal column is `{}`",
+                    want.name(),
+                    cols[y_col]
+                );
+            }
+            sign = if kind == SensorKind::Strain {
+                1.0
+            } else {
+                -1.0
+            };
+            header = Some((t_col, y_col, kind));
+            let mut cfg = EstimatorConfig::new(kind);
+            cfg.modes = a.modes;
+            cfg.patch_modes = a.patch_modes;
+            est = Some(Estimator::new(&params, speed.unwrap_or(0.0), cfg)?);
+            continue;
+        };
+        let fields: Vec<&str> = l.split(',').collect();
+        let parse = |c: usize| -> Result<f64> {
+            let f = fields
+                .get(c)
+                .with_context(|| format!("{name}:{ln}: missing field {}", c + 1))?;
+            let v: f64 = f
+                .trim()
+                .parse()
+                .with_context(|| format!("{name}:{ln}: `{}` is not a number", f.trim()))?;
+            Ok(v)
+        };
+        let (t, y) = (parse(t_col)?, parse(y_col)?);
+        if t0.is_nan() {
+            t0 = t;
+        } else if fs.is_none() {
+            fs = Some(1.0 / (t - t_prev));
+        }
+        if !t_prev.is_nan() && t <= t_prev {
+            bail!("{name}:{ln}: `t_s` must increase");
+        }
+        t_prev = t;
+        buf.push(if y.is_finite() { y } else { f64::NAN });
+        // Process whenever a revolution's worth of new samples may have arrived.
+        if buf.len().is_multiple_of(256) {
+            process(&mut Ctx {
+                buf: &mut buf,
+                offset: &mut offset,
+                est: est.as_mut().expect("made with the header"),
+                fs: fs.unwrap_or(f64::NAN),
+                t0,
+                speed,
+                radius: params.radius,
+                sign,
+                level: &mut level,
+                found: &mut found,
+                next_from: &mut next_from,
+                rev: &mut rev,
+                out: &mut out,
+                last: false,
+            })?;
+        }
+    }
+    if header.is_none() {
+        bail!("{name}: empty input: no header line");
+    }
+    process(&mut Ctx {
+        buf: &mut buf,
+        offset: &mut offset,
+        est: est.as_mut().expect("made with the header"),
+        fs: fs.unwrap_or(f64::NAN),
+        t0,
+        speed,
+        radius: params.radius,
+        sign,
+        level: &mut level,
+        found: &mut found,
+        next_from: &mut next_from,
+        rev: &mut rev,
+        out: &mut out,
+        last: true,
+    })?;
+    if rev == 0 {
+        eprintln!("{name}: no complete revolution found");
+    }
+    Ok(())
+}
+
+struct Ctx<'a, 'o> {
+    buf: &'a mut Vec<f64>,
+    offset: &'a mut usize,
+    est: &'a mut Estimator,
+    fs: f64,
+    t0: f64,
+    speed: Option<f64>,
+    radius: f64,
+    sign: f64,
+    level: &'a mut Option<f64>,
+    found: &'a mut Vec<usize>,
+    next_from: &'a mut usize,
+    rev: &'a mut usize,
+    out: &'a mut Output<'o>,
+    last: bool,
+}
+
+/// Cuts the buffered samples into revolutions centred on patch passages and estimates each.
+fn process(c: &mut Ctx) -> Result<()> {
+    if !c.fs.is_finite() || c.fs <= 0.0 || c.buf.len() < 64 {
+        return Ok(());
+    }
+    // Oriented signal and a detection level: halfway between the median and the highest
+    // peak seen (fixed once enough data has been seen, so it does not drift).
+    let s: Vec<f64> = c.buf.iter().map(|v| c.sign * v).collect();
+    let known_rev = c
+        .speed
+        .map(|v| (2.0 * std::f64::consts::PI * c.radius / v * c.fs).round() as usize);
+    // Enough data for a few passages: two revolutions, or two seconds when the speed is unknown.
+    let need = known_rev.map_or((2.0 * c.fs) as usize, |n| 2 * n);
+    if c.level.is_none() {
+        if s.len() < need && !c.last {
+            return Ok(());
+        }
+        let mut sorted: Vec<f64> = s.iter().copied().filter(|v| v.is_finite()).collect();
+        if sorted.is_empty() {
+            return Ok(());
+        }
+        sorted.sort_by(f64::total_cmp);
+        let med = sorted[sorted.len() / 2];
+        let max = sorted[sorted.len() - 1];
+        *c.level = Some(med + 0.5 * (max - med));
+    }
+    let level = c.level.expect("set above");
+    let min_gap = known_rev.map_or(32, |n| n / 4);
+    passages(&s, level, min_gap, c.found);
+    // Period [samples]: the known speed, or the mean spacing of the regular passages (those
+    // within ±30 % of the median gap).
+    let period_f = match (c.speed, known_rev) {
+        (Some(v), Some(_)) => 2.0 * std::f64::consts::PI * c.radius / v * c.fs,
+        _ => {
+            if c.found.len() < 3 {
+                return Ok(());
+            }
+            let mut gaps: Vec<usize> = c.found.windows(2).map(|w| w[1] - w[0]).collect();
+            gaps.sort_unstable();
+            let med = gaps[gaps.len() / 2] as f64;
+            let regular: Vec<f64> = gaps
+                .iter()
+                .map(|g| *g as f64)
+                .filter(|g| (g - med).abs() < 0.3 * med)
+                .collect();
+            regular.iter().sum::<f64>() / regular.len() as f64
+        }
+    };
+    let period = period_f.round() as usize;
+    let speed = 2.0 * std::f64::consts::PI * c.radius * c.fs / period_f;
+    let half = period / 2;
+    // Passages, with the missing ones (a clipped or lost patch) filled in at the period.
+    let mut expected: Vec<usize> = vec![];
+    for (k, &p) in c.found.iter().enumerate() {
+        if k > 0 {
+            let prev = *expected.last().expect("pushed below");
+            let mut next = prev as f64 + period_f;
+            while (p as f64) - next > 0.5 * period_f {
+                expected.push(next.round() as usize);
+                next += period_f;
+            }
+        }
+        expected.push(p);
+    }
+    let mut drop_to = 0;
+    for &p in expected.iter() {
+        let abs = p + *c.offset;
+        if abs < *c.next_from {
+            continue;
+        }
+        if p < half {
+            // The record starts inside this revolution: skip it.
+            *c.next_from = abs + 1;
+            continue;
+        }
+        if p - half + period > c.buf.len() {
+            break; // not all of it has arrived
+        }
+        let rev_samples = &c.buf[p - half..p - half + period];
+        *c.rev += 1;
+        let t = c.t0 + abs as f64 / c.fs;
+        match c.est.estimate(rev_samples, c.fs, Some(speed)) {
+            Ok(e) => c.out.line(*c.rev, t, Some(&e), None)?,
+            Err(e) => c.out.line(*c.rev, t, None, Some(&e.to_string()))?,
+        }
+        *c.next_from = abs + 1;
+        drop_to = p.saturating_sub(half);
+    }
+    if drop_to > 0 {
+        c.buf.drain(..drop_to);
+        *c.offset += drop_to;
+    }
+    Ok(())
+}

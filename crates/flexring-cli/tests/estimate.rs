@@ -1,0 +1,160 @@
+//! `flexring estimate` end to end, on records made by `flexring signal`.
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn flexring(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_flexring"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn record(dir: &std::path::Path, name: &str, extra: &[&str]) -> std::path::PathBuf {
+    let p = dir.join(name);
+    let mut a = vec![
+        "signal",
+        "--sensor",
+        "strain",
+        "--preset",
+        "int1",
+        "--fz",
+        "1500",
+        "--slip",
+        "-0.08",
+        "--speed-kmh",
+        "60",
+        "--sample-rate",
+        "10000",
+        "--revolutions",
+        "6.3",
+        "--mount-angle",
+        "0.7",
+        "--noise",
+        "2e-5",
+        "--seed",
+        "3",
+        "--out",
+        p.to_str().unwrap(),
+    ];
+    a.extend_from_slice(extra);
+    let o = flexring(&a);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    p
+}
+
+fn rows(text: &str) -> Vec<Vec<String>> {
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect()
+}
+
+#[test]
+fn one_line_per_revolution_from_a_file_and_from_stdin() {
+    let dir = std::env::temp_dir().join(format!("flexring-est-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = record(&dir, "long.csv", &[]);
+    let o = flexring(&[
+        "estimate",
+        "--preset",
+        "int1",
+        "--input",
+        p.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert_eq!(
+        text.lines().next().unwrap(),
+        "rev,t_s,fz_n,fz_se_n,fx_n,fx_se_n,slip,contact_length_m,rim_lowering_m,rms,flags"
+    );
+    let r = rows(&text);
+    assert!(r.len() >= 5, "{text}");
+    for row in &r {
+        let fz: f64 = row[2].parse().unwrap();
+        let fx: f64 = row[4].parse().unwrap();
+        assert!((fz - 1500.0).abs() < 0.02 * 1500.0, "{row:?}");
+        assert!(fx < -900.0 && fx > -1300.0, "{row:?}");
+        assert_eq!(row[10], "ok");
+    }
+    // The same record streamed on stdin, without the speed.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_flexring"))
+        .args(["estimate", "--preset", "int1", "--format", "json"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let data = std::fs::read(&p).unwrap();
+    child.stdin.take().unwrap().write_all(&data).unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success());
+    let lines: Vec<serde_json::Value> = String::from_utf8(o.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), r.len());
+    assert!(
+        lines
+            .iter()
+            .all(|j| (j["speed_mps"].as_f64().unwrap() - 60.0 / 3.6).abs() < 0.05)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_bad_revolution_is_flagged_and_the_stream_goes_on() {
+    let dir = std::env::temp_dir().join(format!("flexring-est-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = record(&dir, "long.csv", &[]);
+    // Clip the third revolution's patch passage (a saturated gauge).
+    let text = std::fs::read_to_string(&p).unwrap();
+    let mut out = String::new();
+    for l in text.lines() {
+        if l.starts_with('#') || l.starts_with('t') {
+            out.push_str(l);
+        } else {
+            let f: Vec<&str> = l.split(',').collect();
+            let (t, y): (f64, f64) = (f[0].parse().unwrap(), f[2].parse().unwrap());
+            let y = if (0.24..0.26).contains(&t) {
+                y.min(8e-4)
+            } else {
+                y
+            };
+            out.push_str(&format!("{t},{},{y}", f[1]));
+        }
+        out.push('\n');
+    }
+    std::fs::write(&p, out).unwrap();
+    let o = flexring(&[
+        "estimate",
+        "--preset",
+        "int1",
+        "--input",
+        p.to_str().unwrap(),
+        "--speed-kmh",
+        "60",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r = rows(&String::from_utf8(o.stdout).unwrap());
+    assert!(r.len() >= 5);
+    let flagged: Vec<&Vec<String>> = r.iter().filter(|row| row[10] != "ok").collect();
+    assert_eq!(flagged.len(), 1, "{r:?}");
+    assert!(flagged[0][10].contains("clipped"), "{:?}", flagged[0]);
+    // Errors in the input are named.
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "t_s,temperature\n0.0,1\n").unwrap();
+    let o = flexring(&[
+        "estimate",
+        "--preset",
+        "int1",
+        "--input",
+        bad.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("bad.csv:1") && err.contains("signal column"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,796 @@
+//! Real-time estimation: Fz, slip, Fx, the contact patch and the rim lowering from one
+//! revolution of a sensor signal.
+//!
+//! ## Method
+//! The model is linear in the modal coefficients, and a harmonic n of the response depends
+//! only on the load's projection on mode n (eq. 15), not on how many modes are kept. So the
+//! estimator compares the revolution with the model **in the Fourier domain**, on the first M
+//! harmonics:
+//!
+//! 1. From the N samples of one revolution, uniform in angle with step `Δ = Ω/f_s`, and the
+//!    patch passage found on the signal (its peak, sub-sample), the measured coefficients
+//!    `C_n = (1/N) Σ_j y_j e^{−i n φ_j}`, n = 0..M, with `φ_j = (j − j_peak) Δ`: `O(N·M)` once per
+//!    revolution. (With `NΔ` within half a sample of 2π, the leakage is below `1/(2N)`.)
+//! 2. The model's coefficients of the same signal for a load case (Fz, slip): the load case is
+//!    solved with the patch half-angle read from a table of the geometric patch φ_r(Fz), made at
+//!    set-up with `patch_modes` modes (the same rule, and modes, that made the signal), so a
+//!    load case costs one load fill and projection (1-3 µs), no root solve.
+//! 3. Least squares on `u = (ln Fz, slip, δ)`, δ the angle between the signal's peak and the
+//!    model's patch centre: residuals `√w_n (d_n e^{inδ}/2 − C_n)` (w_0 = 1, w_n = 2: Parseval,
+//!    so the cost is the mean squared misfit of the band ≤ M), Levenberg–Marquardt with
+//!    forward differences in ln Fz and slip and the analytic δ derivative, warm-started from
+//!    the previous revolution.
+//! 4. Standard errors from `(σ²/N)(JᵀJ)⁻¹`, σ the sample noise estimated from the median
+//!    absolute second difference of the samples (robust to the signal); Fx, contact length and
+//!    rim lowering by the delta method.
+//!
+//! The feature-based [`Baseline`]: contact length from [`crate::sensor::extract_features`],
+//! then Fz by inverting the model's load–length curve `L(Fz) = 2R sin φ_r(Fz)`.
+//!
+//! Everything is allocated in [`Estimator::new`]; [`Estimator::estimate`] does not allocate.
+
+use crate::contact::PatchSpec;
+use crate::math::{cos, sin, sqrt};
+use crate::sensor::{SensorKind, extract_features};
+use crate::{Error, LoadCase, LoadModel, Model, ModelConfig, Params, Result};
+use alloc::vec;
+use alloc::vec::Vec;
+
+/// Estimator set-up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EstimatorConfig {
+    /// The sensor.
+    pub kind: SensorKind,
+    /// Harmonics M compared (the model's modes).
+    pub modes: usize,
+    /// Load steps of the model.
+    pub load_steps: usize,
+    /// Modes of the geometric patch table (as the model that made the signal; `flexring
+    /// signal` uses 120).
+    pub patch_modes: usize,
+    /// Sensor offset y from the mid-surface \[m\] (None: −h/2).
+    pub sensor_offset_m: Option<f64>,
+    /// Load range of the patch table \[N\].
+    pub fz_min_n: f64,
+    /// Load range of the patch table \[N\].
+    pub fz_max_n: f64,
+    /// Longest revolution, in samples (buffers are sized for it).
+    pub max_samples: usize,
+}
+
+impl EstimatorConfig {
+    /// Defaults for a sensor: 30 harmonics, 100 load steps, a 120-mode patch table over
+    /// 100-10000 N, revolutions of up to 200 000 samples.
+    pub fn new(kind: SensorKind) -> EstimatorConfig {
+        EstimatorConfig {
+            kind,
+            modes: 30,
+            load_steps: 100,
+            patch_modes: 120,
+            sensor_offset_m: None,
+            fz_min_n: 100.0,
+            fz_max_n: 10_000.0,
+            max_samples: 200_000,
+        }
+    }
+}
+
+/// Reasons an estimate is not to be trusted.
+pub mod flags {
+    /// The sensor saturated: runs of samples stuck at the revolution's extreme.
+    pub const CLIPPED: u32 = 1;
+    /// No patch passage stands out of the noise.
+    pub const NO_PATCH: u32 = 2;
+    /// The model does not fit: the residual is far above the noise.
+    pub const MISFIT: u32 = 4;
+    /// The solver did not converge.
+    pub const NOT_CONVERGED: u32 = 8;
+    /// The load reached the end of the patch table.
+    pub const OUT_OF_RANGE: u32 = 16;
+}
+
+/// One revolution's estimate. Standard errors are one sigma.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Estimate {
+    /// Vertical load \[N\].
+    pub fz_n: f64,
+    /// Its standard error \[N\].
+    pub fz_se_n: f64,
+    /// Slip ratio (SAE sign).
+    pub slip: f64,
+    /// Its standard error.
+    pub slip_se: f64,
+    /// Longitudinal force \[N\], positive forward.
+    pub fx_n: f64,
+    /// Its standard error \[N\].
+    pub fx_se_n: f64,
+    /// Contact length \[m\].
+    pub contact_length_m: f64,
+    /// Its standard error \[m\].
+    pub contact_length_se_m: f64,
+    /// Rim lowering \[m\].
+    pub rim_lowering_m: f64,
+    /// Its standard error \[m\].
+    pub rim_lowering_se_m: f64,
+    /// RMS misfit of the compared band, in the signal's unit.
+    pub rms: f64,
+    /// The sample noise estimated from the signal, in its unit.
+    pub noise: f64,
+    /// Angle between the signal's peak and the model's patch centre \[rad\].
+    pub offset_rad: f64,
+    /// Rolling speed used \[m/s\].
+    pub speed_mps: f64,
+    /// LM iterations.
+    pub iterations: usize,
+    /// A bit set of [`flags`].
+    pub flags: u32,
+}
+
+/// The feature-based estimate.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Baseline {
+    /// Vertical load \[N\] from the contact length.
+    pub fz_n: f64,
+    /// Contact length from the features \[m\].
+    pub contact_length_m: f64,
+    /// Time of the middle of the patch passage from the revolution's first sample \[s\].
+    pub centre_t_s: f64,
+}
+
+/// One LM run.
+struct Fit {
+    lnf: f64,
+    slip: f64,
+    delta: f64,
+    cost: f64,
+    iterations: usize,
+    converged: bool,
+    jtj: [[f64; 3]; 3],
+}
+
+/// The estimator: a model, the patch table and every buffer, made once.
+#[derive(Debug)]
+pub struct Estimator {
+    params: Params,
+    cfg: EstimatorConfig,
+    y: f64,
+    model: Model,
+    ln_fz: Vec<f64>,
+    phi_r: Vec<f64>,
+    meas: Vec<(f64, f64)>,
+    model_d: Vec<(f64, f64)>,
+    jac_fz: Vec<(f64, f64)>,
+    jac_slip: Vec<(f64, f64)>,
+    rot: Vec<(f64, f64)>,
+    work: Vec<f64>,
+    speed: f64,
+    warm: Option<(f64, f64, f64)>,
+    /// Cost decrease below which the solver stops: a hundredth of the noise's own cost.
+    cost_tol: f64,
+}
+
+const TABLE: usize = 160;
+
+fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let n = xs.len();
+    if x <= xs[0] {
+        return ys[0];
+    }
+    if x >= xs[n - 1] {
+        return ys[n - 1];
+    }
+    let mut lo = 0;
+    let mut hi = n - 1;
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if xs[mid] <= x {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    // Cubic (Catmull–Rom) on the uniform ln Fz grid.
+    let h = xs[1] - xs[0];
+    let t = (x - xs[lo]) / h;
+    let y = |i: isize| ys[(i.clamp(0, n as isize - 1)) as usize];
+    let i = lo as isize;
+    let (p0, p1, p2, p3) = (y(i - 1), y(i), y(i + 1), y(i + 2));
+    0.5 * ((2.0 * p1)
+        + (-p0 + p2) * t
+        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t * t
+        + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t * t * t)
+}
+
+impl Estimator {
+    /// Builds the model (rolling at `speed_mps`, which only matters with damping) and the
+    /// patch table. Allocates.
+    pub fn new(params: &Params, speed_mps: f64, cfg: EstimatorConfig) -> Result<Estimator> {
+        params.validate()?;
+        if !(cfg.fz_min_n > 0.0 && cfg.fz_max_n > cfg.fz_min_n && cfg.fz_max_n.is_finite()) {
+            return Err(Error::InvalidInput {
+                name: "fz_range",
+                value: cfg.fz_min_n,
+                reason: "the load range must be positive and increasing",
+            });
+        }
+        let y = cfg.sensor_offset_m.unwrap_or(-params.h / 2.0);
+        crate::model::check_sensor_offset(y, params)?;
+        let mut table_model = Model::new(
+            params,
+            ModelConfig {
+                speed_mps,
+                modes: cfg.patch_modes,
+                load_steps: cfg.load_steps,
+            },
+        )?;
+        let (l0, l1) = (libm::log(cfg.fz_min_n), libm::log(cfg.fz_max_n));
+        let mut ln_fz = vec![0.0; TABLE];
+        let mut phi_r = vec![0.0; TABLE];
+        for i in 0..TABLE {
+            ln_fz[i] = l0 + (l1 - l0) * i as f64 / (TABLE - 1) as f64;
+            phi_r[i] = table_model.geometric_patch(libm::exp(ln_fz[i]))?.phi_r;
+        }
+        let m = cfg.modes + 1;
+        Ok(Estimator {
+            params: *params,
+            cfg,
+            y,
+            model: Model::new(
+                params,
+                ModelConfig {
+                    speed_mps,
+                    modes: cfg.modes,
+                    load_steps: cfg.load_steps,
+                },
+            )?,
+            ln_fz,
+            phi_r,
+            meas: vec![(0.0, 0.0); m],
+            model_d: vec![(0.0, 0.0); m],
+            jac_fz: vec![(0.0, 0.0); m],
+            jac_slip: vec![(0.0, 0.0); m],
+            rot: vec![(0.0, 0.0); m],
+            work: vec![0.0; cfg.max_samples.max(3 * (cfg.modes + 1)).max(16)],
+            speed: speed_mps,
+            warm: None,
+            cost_tol: 0.0,
+        })
+    }
+
+    /// The geometric patch half-angle at `fz` \[N\], from the table \[rad\].
+    pub fn patch_half_angle(&self, fz: f64) -> f64 {
+        interp(&self.ln_fz, &self.phi_r, libm::log(fz))
+    }
+
+    /// Forgets the warm start.
+    pub fn reset(&mut self) {
+        self.warm = None;
+    }
+
+    /// Model coefficients d_n of the signal for (Fz, slip) into `out`; the summary.
+    fn model_coefficients(&mut self, fz: f64, slip: f64, which: u8) -> Result<crate::Summary> {
+        let phi_r = self.patch_half_angle(fz);
+        let s = self.model.solve(&LoadCase {
+            fz_n: fz,
+            slip: slip.clamp(-1.0, 1.0),
+            load: LoadModel::Distributed,
+            patch: PatchSpec::HalfAngle(phi_r),
+        })?;
+        let r = self.params.radius;
+        let (a, b) = self.model.response().coefficients();
+        let om2 = (self.speed / r) * (self.speed / r);
+        let out = match which {
+            0 => &mut self.model_d,
+            1 => &mut self.jac_fz,
+            _ => &mut self.jac_slip,
+        };
+        for n in 0..a.len() {
+            let nf = n as f64;
+            // Field weights (α, γ): u = Σ α P_n + γ Q_n; d_n = (α − iγ)(a − ib).
+            let (al, ga) = match self.cfg.kind {
+                SensorKind::Strain => (0.0, self.y / (r * r) * (nf * nf * nf - nf)),
+                SensorKind::Laser => (0.0, nf),
+                SensorKind::Accelerometer => {
+                    (0.0, -om2 * (1.0 + 2.0 * self.y / r) * (nf - nf * nf * nf))
+                }
+            };
+            out[n] = (al * a[n] - ga * b[n], -(al * b[n] + ga * a[n]));
+        }
+        if self.cfg.kind == SensorKind::Accelerometer {
+            out[0].0 += om2 * (r + self.y);
+        }
+        Ok(s)
+    }
+
+    /// Residual vector of (d·e^{inδ}/2 vs C) into `res` (2M+1 values) from coefficients `d`.
+    fn residuals(d: &[(f64, f64)], meas: &[(f64, f64)], rot: &[(f64, f64)], res: &mut [f64]) {
+        res[0] = d[0].0 - meas[0].0;
+        let s2 = core::f64::consts::SQRT_2;
+        for n in 1..d.len() {
+            let (dr, di) = d[n];
+            let (c, s) = rot[n];
+            let (zr, zi) = (0.5 * (dr * c - di * s), 0.5 * (dr * s + di * c));
+            res[2 * n - 1] = s2 * (zr - meas[n].0);
+            res[2 * n] = s2 * (zi - meas[n].1);
+        }
+    }
+
+    fn set_rotation(&mut self, delta: f64) {
+        let (c1, s1) = (cos(delta), sin(delta));
+        let (mut c, mut s) = (1.0, 0.0);
+        for r in self.rot.iter_mut() {
+            *r = (c, s);
+            let cn = c * c1 - s * s1;
+            s = s * c1 + c * s1;
+            c = cn;
+        }
+    }
+
+    /// Levenberg–Marquardt on (ln Fz, slip, δ) from `start`, against `self.meas`.
+    fn lm(&mut self, start: (f64, f64, f64)) -> Result<Fit> {
+        let (lmin, lmax) = (self.ln_fz[0], self.ln_fz[TABLE - 1]);
+        let m = self.cfg.modes + 1;
+        let len = 2 * m - 1;
+        let (mut lnf, mut slip, mut delta) = start;
+        let mut res = [0.0f64; 2 * 256 + 1];
+        let mut trial = [0.0f64; 2 * 256 + 1];
+        if len > res.len() {
+            return Err(Error::InvalidInput {
+                name: "modes",
+                value: self.cfg.modes as f64,
+                reason: "the estimator compares at most 256 harmonics",
+            });
+        }
+        let cost_of = |res: &[f64]| res.iter().map(|x| x * x).sum::<f64>();
+        self.set_rotation(delta);
+        self.model_coefficients(libm::exp(lnf), slip, 0)?;
+        Self::residuals(&self.model_d, &self.meas, &self.rot, &mut res[..len]);
+        let mut cost = cost_of(&res[..len]);
+        let mut lambda = 1e-3;
+        let mut iterations = 0;
+        let mut converged = false;
+        let mut jtj = [[0.0f64; 3]; 3];
+        // Steps: the brush stress switches from adhesion to sliding cell by cell, so the slip
+        // step spans several such kinks.
+        let (hf, hs) = (1e-5, 1e-4);
+        let mut jac = [[0.0f64; 2 * 256 + 1]; 3];
+        while iterations < 30 {
+            iterations += 1;
+            // Jacobian: forward differences in ln Fz and slip, analytic in δ.
+            self.model_coefficients(libm::exp(lnf + hf), slip, 1)?;
+            self.model_coefficients(libm::exp(lnf), slip + hs, 2)?;
+            let (mut rf, mut rs) = ([0.0f64; 2 * 256 + 1], [0.0f64; 2 * 256 + 1]);
+            Self::residuals(&self.jac_fz, &self.meas, &self.rot, &mut rf[..len]);
+            Self::residuals(&self.jac_slip, &self.meas, &self.rot, &mut rs[..len]);
+            for i in 0..len {
+                jac[0][i] = (rf[i] - res[i]) / hf;
+                jac[1][i] = (rs[i] - res[i]) / hs;
+            }
+            // ∂/∂δ of √w (d e^{inδ}/2): i n times it.
+            jac[2][0] = 0.0;
+            for k in 1..m {
+                let (zr, zi) = (
+                    res[2 * k - 1] + core::f64::consts::SQRT_2 * self.meas[k].0,
+                    res[2 * k] + core::f64::consts::SQRT_2 * self.meas[k].1,
+                );
+                jac[2][2 * k - 1] = -(k as f64) * zi;
+                jac[2][2 * k] = (k as f64) * zr;
+            }
+            let mut g = [0.0f64; 3];
+            for a in 0..3 {
+                g[a] = (0..len).map(|i| jac[a][i] * res[i]).sum();
+                for b in 0..3 {
+                    jtj[a][b] = (0..len).map(|i| jac[a][i] * jac[b][i]).sum();
+                }
+            }
+            let mut accepted = false;
+            for _ in 0..12 {
+                let mut a = jtj;
+                for k in 0..3 {
+                    a[k][k] += lambda * jtj[k][k].max(1e-30);
+                }
+                let Some(step) = solve3(a, [-g[0], -g[1], -g[2]]) else {
+                    lambda *= 4.0;
+                    continue;
+                };
+                // The decrease the linearised model promises; below the noise floor no step
+                // is worth a trial.
+                let mut pred = 0.0;
+                for a in 0..3 {
+                    pred -= g[a] * step[a];
+                    for b in 0..3 {
+                        pred -= 0.5 * step[a] * jtj[a][b] * step[b];
+                    }
+                }
+                if pred < self.cost_tol {
+                    break;
+                }
+                let (tl, ts, td) = (
+                    (lnf + step[0]).clamp(lmin, lmax),
+                    (slip + step[1]).clamp(-1.0, 1.0),
+                    delta + step[2],
+                );
+                self.set_rotation(td);
+                self.model_coefficients(libm::exp(tl), ts, 0)?;
+                Self::residuals(&self.model_d, &self.meas, &self.rot, &mut trial[..len]);
+                let tc = cost_of(&trial[..len]);
+                if tc <= cost {
+                    let small =
+                        (step[0].abs() < 1e-5) && (step[1].abs() < 1e-5) && (step[2].abs() < 1e-6);
+                    let gain = cost - tc;
+                    let rel = gain / cost.max(1e-300);
+                    lnf = tl;
+                    slip = ts;
+                    delta = td;
+                    res[..len].copy_from_slice(&trial[..len]);
+                    cost = tc;
+                    lambda = (lambda / 3.0).max(1e-12);
+                    accepted = true;
+                    if small || rel < 1e-6 || gain < self.cost_tol {
+                        converged = true;
+                    }
+                    break;
+                }
+                lambda *= 4.0;
+            }
+            if !accepted {
+                // No step lowers the cost: at the minimum to working precision.
+                self.set_rotation(delta);
+                converged = true;
+            }
+            if converged {
+                break;
+            }
+        }
+        Ok(Fit {
+            lnf,
+            slip,
+            delta,
+            cost,
+            iterations,
+            converged,
+            jtj,
+        })
+    }
+
+    /// The feature-based estimate of one revolution (see the module docs).
+    pub fn baseline(
+        &mut self,
+        signal: &[f64],
+        sample_rate_hz: f64,
+        speed_mps: f64,
+    ) -> Result<Baseline> {
+        let n = signal.len();
+        if n > self.work.len() {
+            return Err(Error::BufferLength {
+                name: "revolution",
+                expected: self.work.len(),
+                got: n,
+            });
+        }
+        let dt = 1.0 / sample_rate_hz;
+        let omega = speed_mps / self.params.radius;
+        let t = &mut self.work[..n];
+        for (j, x) in t.iter_mut().enumerate() {
+            *x = j as f64 * dt;
+        }
+        let f = extract_features(self.cfg.kind, t, signal, omega, self.params.radius, 0.0)?;
+        // Invert L(Fz) = 2R sin φ_r(Fz), monotone, by bisection on the table.
+        let target = f.contact_length_m;
+        let l = |lnf: f64| 2.0 * self.params.radius * sin(interp(&self.ln_fz, &self.phi_r, lnf));
+        let (mut lo, mut hi) = (self.ln_fz[0], self.ln_fz[TABLE - 1]);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if l(mid) < target {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Ok(Baseline {
+            fz_n: libm::exp(0.5 * (lo + hi)),
+            contact_length_m: target,
+            centre_t_s: 0.5 * (f.entry_t_s + f.exit_t_s),
+        })
+    }
+
+    /// Estimates one revolution: `signal` holds N uniformly spaced samples at `sample_rate_hz`
+    /// covering one revolution (the patch passage anywhere inside, best near the middle);
+    /// `speed_mps` is the rolling speed, or None to take it from the revolution's length
+    /// (`V = 2πR f_s / N`). Allocation-free.
+    pub fn estimate(
+        &mut self,
+        signal: &[f64],
+        sample_rate_hz: f64,
+        speed_mps: Option<f64>,
+    ) -> Result<Estimate> {
+        let n = signal.len();
+        if n < 32 {
+            return Err(Error::InvalidInput {
+                name: "samples",
+                value: n as f64,
+                reason: "a revolution needs at least 32 samples",
+            });
+        }
+        if n > self.work.len() {
+            return Err(Error::BufferLength {
+                name: "revolution",
+                expected: self.work.len(),
+                got: n,
+            });
+        }
+        if !sample_rate_hz.is_finite() || sample_rate_hz <= 0.0 {
+            return Err(Error::InvalidInput {
+                name: "sample_rate_hz",
+                value: sample_rate_hz,
+                reason: "sample rate must be finite and positive",
+            });
+        }
+        if let Some(bad) = signal.iter().find(|v| !v.is_finite()) {
+            return Err(Error::InvalidInput {
+                name: "signal",
+                value: *bad,
+                reason: "the signal must be finite",
+            });
+        }
+        let r = self.params.radius;
+        let speed =
+            speed_mps.unwrap_or(2.0 * core::f64::consts::PI * r * sample_rate_hz / n as f64);
+        if !speed.is_finite() || speed <= 0.0 {
+            return Err(Error::InvalidInput {
+                name: "speed_mps",
+                value: speed,
+                reason: "speed must be finite and positive",
+            });
+        }
+        self.speed = speed;
+        let dphi = speed / r / sample_rate_hz;
+        let mut flags = 0u32;
+        // Noise from the median absolute second difference.
+        let work = &mut self.work[..n - 2];
+        for j in 0..n - 2 {
+            work[j] = (signal[j + 2] - 2.0 * signal[j + 1] + signal[j]).abs();
+        }
+        let mid = work.len() / 2;
+        let noise = 1.4826 * *work.select_nth_unstable_by(mid, f64::total_cmp).1 / sqrt(6.0);
+        // Patch passage: the signed peak, sub-sample.
+        let sign = if self.cfg.kind == SensorKind::Strain {
+            1.0
+        } else {
+            -1.0
+        };
+        let mut jp = 0;
+        let (mut max, mut min) = (f64::NEG_INFINITY, f64::INFINITY);
+        for (j, v) in signal.iter().enumerate() {
+            if sign * v > sign * signal[jp] {
+                jp = j;
+            }
+            max = max.max(*v);
+            min = min.min(*v);
+        }
+        let stuck = |level: f64| {
+            let mut run = 0;
+            let mut best = 0;
+            for v in signal {
+                run = if *v == level { run + 1 } else { 0 };
+                best = best.max(run);
+            }
+            best >= 3
+        };
+        if stuck(max) || stuck(min) {
+            flags |= flags::CLIPPED;
+        }
+        let median_level = {
+            let w = &mut self.work[..n];
+            w.copy_from_slice(signal);
+            *w.select_nth_unstable_by(n / 2, f64::total_cmp).1
+        };
+        if (sign * (signal[jp] - median_level)) < 8.0 * noise.max(1e-300) {
+            flags |= flags::NO_PATCH;
+        }
+        let off = if jp > 0 && jp + 1 < n {
+            let (a, b, c) = (signal[jp - 1], signal[jp], signal[jp + 1]);
+            let den = a - 2.0 * b + c;
+            if den != 0.0 {
+                (0.5 * (a - c) / den).clamp(-0.5, 0.5)
+            } else {
+                0.0
+            }
+        } else {
+            0.0
+        };
+        // Measured coefficients C_n, φ_j = (j − j_peak − off)Δ, by rotation over j.
+        let m = self.cfg.modes + 1;
+        for c in self.meas.iter_mut() {
+            *c = (0.0, 0.0);
+        }
+        {
+            // Goertzel per mode (3 flops per sample and mode; the modes are the lanes of the
+            // inner loop, so it vectorises): X_k = Σ_j y_j e^{−ikΔj}
+            // = e^{−ikΔ(N−1)} (s_{N−1} − e^{−ikΔ} s_{N−2}), s_j = y_j + 2cos(kΔ) s_{j−1} − s_{j−2}.
+            let phi0 = -(jp as f64 + off) * dphi;
+            let (c2, rest) = self.work[..3 * m].split_at_mut(m);
+            let (s1, s2) = rest.split_at_mut(m);
+            for k in 0..m {
+                c2[k] = 2.0 * cos(k as f64 * dphi);
+                s1[k] = 0.0;
+                s2[k] = 0.0;
+            }
+            for &v in signal {
+                for k in 0..m {
+                    let s0 = v + c2[k] * s1[k] - s2[k];
+                    s2[k] = s1[k];
+                    s1[k] = s0;
+                }
+            }
+            let inv = 1.0 / n as f64;
+            for k in 0..m {
+                let w = k as f64 * dphi;
+                // s_{N−1} − e^{−iw} s_{N−2}
+                let (xr, xi) = (s1[k] - cos(w) * s2[k], sin(w) * s2[k]);
+                // times e^{−ik(φ0 + Δ(N−1))}
+                let ph = -(k as f64) * (phi0 + dphi * (n - 1) as f64);
+                let (c, sn) = (cos(ph), sin(ph));
+                self.meas[k] = ((xr * c - xi * sn) * inv, (xr * sn + xi * c) * inv);
+            }
+        }
+        // Start warm; when that fits badly (or there is no warm start), from the baseline load
+        // with slips of 0 and ±0.1, and keep the best.
+        let var = noise * noise / n as f64;
+        let len = 2 * m - 1;
+        let misfit = |cost: f64| cost / (len as f64) > 25.0 * var;
+        self.cost_tol = 1e-2 * len as f64 * var;
+        let mut best: Option<Fit> = None;
+        if let Some(w) = self.warm {
+            best = Some(self.lm(w)?);
+        }
+        if best.as_ref().is_none_or(|b| misfit(b.cost) || !b.converged) {
+            // The baseline gives the load and, from the middle of the patch passage, the
+            // offset between the signal's peak and the patch centre (slip moves the peak).
+            let (fz0, delta0) = match self.baseline(signal, sample_rate_hz, speed) {
+                Ok(b) => (
+                    b.fz_n,
+                    -(b.centre_t_s * sample_rate_hz - jp as f64 - off) * dphi,
+                ),
+                Err(_) => (1000.0, 0.0),
+            };
+            let fz0 = fz0.clamp(self.cfg.fz_min_n, self.cfg.fz_max_n);
+            // All three: the cost has local minima in slip (the stick/slip transition moves
+            // cell by cell), so a fit that looks good need not be the best.
+            for slip0 in [0.0, -0.1, 0.1] {
+                let f = self.lm((libm::log(fz0), slip0, delta0))?;
+                if best.as_ref().is_none_or(|b| f.cost < b.cost) {
+                    best = Some(f);
+                }
+            }
+        }
+        let Fit {
+            lnf,
+            slip,
+            delta,
+            cost,
+            iterations,
+            converged,
+            jtj,
+        } = best.expect("at least one start ran");
+        let (lmin, lmax) = (self.ln_fz[0], self.ln_fz[TABLE - 1]);
+        if !converged {
+            flags |= flags::NOT_CONVERGED;
+        }
+        if lnf <= lmin + 1e-9 || lnf >= lmax - 1e-9 {
+            flags |= flags::OUT_OF_RANGE;
+        }
+        self.set_rotation(delta);
+        let fz = libm::exp(lnf);
+        // Derived quantities and their gradients in (ln Fz, slip).
+        let s0 = self.model_coefficients(fz, slip, 0)?;
+        let sf = self.model_coefficients(libm::exp(lnf + 1e-5), slip, 1)?;
+        let ss = self.model_coefficients(fz, slip + 1e-5, 2)?;
+        self.model_coefficients(fz, slip, 0)?;
+        let cov = covariance(jtj);
+        let se = |gf: f64, gs: f64| {
+            let mut v = gf * gf * cov[0][0];
+            if gs != 0.0 {
+                v += 2.0 * gf * gs * cov[0][1] + gs * gs * cov[1][1];
+            }
+            sqrt((var * v).max(0.0))
+        };
+        // Parseval: the cost is the mean squared misfit of the band ≤ M over the revolution.
+        let rms = sqrt(cost);
+        if misfit(cost) {
+            flags |= flags::MISFIT;
+        }
+        let d = 1e-5;
+        let est = Estimate {
+            fz_n: fz,
+            fz_se_n: fz * sqrt((var * cov[0][0]).max(0.0)),
+            slip,
+            slip_se: sqrt((var * cov[1][1]).max(0.0)),
+            fx_n: s0.fx_n,
+            fx_se_n: se((sf.fx_n - s0.fx_n) / d, (ss.fx_n - s0.fx_n) / d),
+            contact_length_m: s0.contact_length_m,
+            contact_length_se_m: se((sf.contact_length_m - s0.contact_length_m) / d, 0.0),
+            rim_lowering_m: s0.rim_lowering_m,
+            rim_lowering_se_m: se(
+                (sf.rim_lowering_m - s0.rim_lowering_m) / d,
+                (ss.rim_lowering_m - s0.rim_lowering_m) / d,
+            ),
+            rms,
+            noise,
+            offset_rad: delta,
+            speed_mps: speed,
+            iterations,
+            flags,
+        };
+        self.warm = if flags & (flags::NO_PATCH | flags::NOT_CONVERGED) == 0 {
+            Some((lnf, slip, delta))
+        } else {
+            None
+        };
+        Ok(est)
+    }
+}
+
+/// `(JᵀJ)⁻¹` for (ln Fz, slip, δ). In full sliding the loads do not depend on slip (its
+/// column vanishes): the slip then has an infinite variance, and the others come from the
+/// (ln Fz, δ) block.
+fn covariance(jtj: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let scale = jtj[0][0].max(jtj[2][2]).max(1e-300);
+    if jtj[1][1] > 1e-10 * scale
+        && let Some(c) = invert3(jtj)
+        && c[1][1] > 0.0
+    {
+        return c;
+    }
+    let (a, b, d) = (jtj[0][0], jtj[0][2], jtj[2][2]);
+    let det = a * d - b * b;
+    let mut c = [[0.0; 3]; 3];
+    if det > 0.0 {
+        c[0][0] = d / det;
+        c[0][2] = -b / det;
+        c[2][0] = -b / det;
+        c[2][2] = a / det;
+    } else {
+        c[0][0] = f64::INFINITY;
+        c[2][2] = f64::INFINITY;
+    }
+    c[1][1] = f64::INFINITY;
+    c
+}
+
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    let inv = invert3(a)?;
+    Some([
+        inv[0][0] * b[0] + inv[0][1] * b[1] + inv[0][2] * b[2],
+        inv[1][0] * b[0] + inv[1][1] * b[1] + inv[1][2] * b[2],
+        inv[2][0] * b[0] + inv[2][1] * b[1] + inv[2][2] * b[2],
+    ])
+}
+
+fn invert3(m: [[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
+    let c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
+    let c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
+    let c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
+    let det = m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02;
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    Some([
+        [
+            c00 * inv_det,
+            (m[0][2] * m[2][1] - m[0][1] * m[2][2]) * inv_det,
+            (m[0][1] * m[1][2] - m[0][2] * m[1][1]) * inv_det,
+        ],
+        [
+            c01 * inv_det,
+            (m[0][0] * m[2][2] - m[0][2] * m[2][0]) * inv_det,
+            (m[0][2] * m[1][0] - m[0][0] * m[1][2]) * inv_det,
+        ],
+        [
+            c02 * inv_det,
+            (m[0][1] * m[2][0] - m[0][0] * m[2][1]) * inv_det,
+            (m[0][0] * m[1][1] - m[0][1] * m[1][0]) * inv_det,
+        ],
+    ])
+}

@@ -1,0 +1,182 @@
+//! Real-time estimation on signals like `flexring signal`'s (120 modes, 10 kHz, 1 % noise).
+
+use flexring::estimate::{Estimator, EstimatorConfig, flags};
+use flexring::sensor::{Sampling, SensorKind, SensorPlan, add_noise};
+use flexring::{LoadCase, Model, ModelConfig, Params, Preset};
+
+/// One revolution of `kind` (mounted at −π: the patch passes mid-revolution), with noise of
+/// `noise` times the signal's peak, and the true summary.
+fn revolution(
+    p: &Params,
+    kind: SensorKind,
+    fz: f64,
+    slip: f64,
+    kmh: f64,
+    noise: f64,
+    seed: u64,
+) -> (Vec<f64>, flexring::Summary, f64) {
+    let v = kmh / 3.6;
+    let fs = 10_000.0;
+    let mut m = Model::new(
+        p,
+        ModelConfig {
+            speed_mps: v,
+            modes: 120,
+            load_steps: 100,
+        },
+    )
+    .unwrap();
+    let mut plan = SensorPlan::new(p, v, 120, kind, &Sampling::new(p, fs)).unwrap();
+    let (mut a, mut b) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
+    let s = m
+        .signal(
+            &LoadCase {
+                fz_n: fz,
+                slip,
+                ..LoadCase::default()
+            },
+            &mut plan,
+            &mut a,
+            &mut b,
+        )
+        .unwrap();
+    let peak = a.iter().fold(0.0f64, |x, y| x.max(y.abs()));
+    add_noise(&mut a, noise * peak, seed).unwrap();
+    a.truncate(plan.samples_per_revolution().round() as usize);
+    (a, s, v)
+}
+
+#[test]
+fn accuracy_on_int1_strain_and_int2_laser_with_one_percent_noise() {
+    let mut worst = (0.0f64, 0.0f64, 0.0f64);
+    let (mut model_err, mut base_err) = (0.0, 0.0);
+    let mut count = 0;
+    for (preset, kind) in [
+        (Preset::Int1, SensorKind::Strain),
+        (Preset::Int2, SensorKind::Laser),
+    ] {
+        let p = preset.params();
+        let mut est = Estimator::new(&p, 0.0, EstimatorConfig::new(kind)).unwrap();
+        for (i, fz) in [300.0, 1000.0, 2500.0, 5000.0].into_iter().enumerate() {
+            for (k, slip) in [-0.15, -0.05, 0.0, 0.1, 0.15].into_iter().enumerate() {
+                let kmh = [20.0, 60.0, 100.0][(i + k) % 3];
+                let (sig, truth, v) =
+                    revolution(&p, kind, fz, slip, kmh, 0.01, (i * 10 + k) as u64);
+                est.reset();
+                let e = est.estimate(&sig, 10_000.0, Some(v)).unwrap();
+                let ef = (e.fz_n - fz).abs() / fz;
+                let ex = (e.fx_n - truth.fx_n).abs() / fz;
+                let el =
+                    (e.contact_length_m - truth.contact_length_m).abs() / truth.contact_length_m;
+                assert!(
+                    ef < 0.02,
+                    "{preset:?} {fz} N slip {slip} {kmh} km/h: Fz {} ({:.2} %)",
+                    e.fz_n,
+                    100.0 * ef
+                );
+                assert!(
+                    ex < 0.03,
+                    "{preset:?} {fz} N slip {slip}: Fx {} vs {} ({:.2} % of Fz)",
+                    e.fx_n,
+                    truth.fx_n,
+                    100.0 * ex
+                );
+                assert!(
+                    el < 0.03,
+                    "{preset:?} {fz} N slip {slip}: contact length off {:.2} %",
+                    100.0 * el
+                );
+                assert_eq!(
+                    e.flags & (flags::NO_PATCH | flags::CLIPPED | flags::NOT_CONVERGED),
+                    0,
+                    "flags {}",
+                    e.flags
+                );
+                assert!(
+                    e.fz_se_n > 0.0 && e.fx_se_n.is_finite(),
+                    "{preset:?} {fz} {slip}: {e:?}"
+                );
+                worst = (worst.0.max(ef), worst.1.max(ex), worst.2.max(el));
+                model_err += ef;
+                if let Ok(b) = est.baseline(&sig, 10_000.0, v) {
+                    base_err += (b.fz_n - fz).abs() / fz;
+                }
+                count += 1;
+            }
+        }
+    }
+    eprintln!(
+        "worst: Fz {:.3} %, Fx {:.3} % of Fz, L {:.3} %",
+        100.0 * worst.0,
+        100.0 * worst.1,
+        100.0 * worst.2
+    );
+    // The model-based estimator beats the feature-based baseline.
+    assert!(
+        model_err < base_err,
+        "model {} vs baseline {}",
+        model_err / count as f64,
+        base_err / count as f64
+    );
+}
+
+#[test]
+fn speed_from_the_revolution_and_warm_starts() {
+    let p = Preset::Int1.params();
+    let mut est = Estimator::new(&p, 0.0, EstimatorConfig::new(SensorKind::Strain)).unwrap();
+    let mut iterations = vec![];
+    for seed in 0..6 {
+        let (sig, truth, v) = revolution(&p, SensorKind::Strain, 1500.0, -0.08, 60.0, 0.01, seed);
+        let e = est.estimate(&sig, 10_000.0, None).unwrap();
+        // Speed from N samples per revolution: within one sample of the truth.
+        assert!(
+            (e.speed_mps - v).abs() < v / sig.len() as f64,
+            "speed {} vs {v}",
+            e.speed_mps
+        );
+        assert!((e.fz_n - 1500.0).abs() < 0.02 * 1500.0);
+        assert!((e.fx_n - truth.fx_n).abs() < 0.03 * 1500.0);
+        iterations.push(e.iterations);
+    }
+    // Warm-started revolutions need no more iterations than the first, cold one.
+    assert!(
+        iterations[1..].iter().all(|&i| i <= iterations[0].max(4)),
+        "{iterations:?}"
+    );
+}
+
+#[test]
+fn flags_and_bad_input() {
+    let p = Preset::Int1.params();
+    let mut est = Estimator::new(&p, 0.0, EstimatorConfig::new(SensorKind::Strain)).unwrap();
+    let (sig, _, v) = revolution(&p, SensorKind::Strain, 1000.0, 0.0, 60.0, 0.01, 1);
+    // A clipped sensor.
+    let top = sig.iter().fold(f64::MIN, |a, b| a.max(*b)) * 0.6;
+    let clipped: Vec<f64> = sig.iter().map(|x| x.min(top)).collect();
+    assert_ne!(
+        est.estimate(&clipped, 1e4, Some(v)).unwrap().flags & flags::CLIPPED,
+        0
+    );
+    // Pure noise: no patch.
+    let mut noise = vec![0.0; sig.len()];
+    add_noise(&mut noise, 1e-5, 3).unwrap();
+    est.reset();
+    let e = est.estimate(&noise, 1e4, Some(v));
+    assert!(
+        e.map(|e| e.flags & (flags::NO_PATCH | flags::MISFIT) != 0)
+            .unwrap_or(true)
+    );
+    // A signal of another tire (scaled by 3) does not fit.
+    est.reset();
+    let wrong: Vec<f64> = sig
+        .iter()
+        .map(|x| 3.0 * x * x.signum() * x.abs().sqrt() / x.abs().sqrt().max(1e-300))
+        .collect();
+    let e = est.estimate(&wrong, 1e4, Some(v)).unwrap();
+    assert_ne!(e.flags & flags::MISFIT, 0, "{e:?}");
+    assert!(est.estimate(&sig[..10], 1e4, Some(v)).is_err());
+    assert!(est.estimate(&sig, 0.0, Some(v)).is_err());
+    let mut nan = sig.clone();
+    nan[4] = f64::NAN;
+    assert!(est.estimate(&nan, 1e4, Some(v)).is_err());
+}
