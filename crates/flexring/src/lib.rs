@@ -26,7 +26,8 @@
 //!
 //! Beyond the paper: [`sensor`] turns a solved response into the time signals of a strain
 //! gauge, a rim laser or an accelerometer on the inner liner (and extracts contact-patch
-//! features), and [`identify`] fits a tire's parameters to measured records.
+//! features), [`identify`] fits a tire's parameters to measured records, and [`estimate`]
+//! estimates Fz, slip and Fx from one revolution of a signal, in real time.
 //!
 //! ## Frames and sign conventions
 //! These hold everywhere in flexring; other docs link here.
