@@ -1,5 +1,5 @@
 //! The accuracy tables of BENCHMARKS.md: the model-based estimator against the feature-based
-//! baseline, on INT1 strain and INT2 laser revolutions (120 modes, 10 kHz, 300-5000 N, slip
+//! baseline, on INT1 strain, INT2 laser and Table 2 accelerometer revolutions (120 modes, 10 kHz, 300-5000 N, slip
 //! -0.15..0.15, 20-100 km/h), for several noise levels and with a wrong k_w.
 //!
 //!     cargo run --release -p flexring --example estimator_accuracy
@@ -119,6 +119,7 @@ fn main() {
     for (preset, kind) in [
         (Preset::Int1, SensorKind::Strain),
         (Preset::Int2, SensorKind::Laser),
+        (Preset::Table2, SensorKind::Accelerometer),
     ] {
         let truth = preset.params();
         let mut wrong = truth;
