@@ -130,13 +130,10 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     };
     let name = a.input.clone().unwrap_or_else(|| "<stdin>".into());
     let mut header: Option<(usize, usize, SensorKind)> = None;
-    let mut t0 = f64::NAN;
     let mut t_prev = f64::NAN;
     let mut fs = a.sample_rate;
-    let mut buf: Vec<f64> = vec![];
-    let mut offset = 0usize; // samples dropped from the front of `buf`
-    let mut est: Option<Estimator> = None;
-    let mut rev = 0usize;
+    let speed = a.speed_kmh.map(flexring::kmh_to_mps);
+    let mut stream: Option<Stream> = None;
     let mut out = Output {
         w: Box::new(std::io::stdout().lock()),
         json: a.format == DataFormat::Json,
@@ -144,11 +141,6 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     if !out.json {
         writeln!(out.w, "{HEADER}")?;
     }
-    let speed = a.speed_kmh.map(flexring::kmh_to_mps);
-    let mut found = vec![];
-    let mut next_from = 0usize; // absolute index of the first passage not yet estimated
-    let mut sign = 1.0;
-    let mut level: Option<f64> = None;
     for (i, line) in reader.lines().enumerate() {
         let ln = i + 1;
         let line = line.with_context(|| format!("{name}:{ln}: cannot read"))?;
@@ -177,16 +169,28 @@ pub fn run(a: EstimateArgs) -> Result<()> {
                     cols[y_col]
                 );
             }
-            sign = if kind == SensorKind::Strain {
-                1.0
-            } else {
-                -1.0
-            };
             header = Some((t_col, y_col, kind));
             let mut cfg = EstimatorConfig::new(kind);
             cfg.modes = a.modes;
             cfg.patch_modes = a.patch_modes;
-            est = Some(Estimator::new(&params, speed.unwrap_or(0.0), cfg)?);
+            stream = Some(Stream {
+                est: Estimator::new(&params, speed.unwrap_or(0.0), cfg)?,
+                sign: if kind == SensorKind::Strain {
+                    1.0
+                } else {
+                    -1.0
+                },
+                radius: params.radius,
+                speed,
+                fs: f64::NAN,
+                t0: f64::NAN,
+                buf: vec![],
+                offset: 0,
+                level: None,
+                found: vec![],
+                next_from: 0,
+                rev: 0,
+            });
             continue;
         };
         let fields: Vec<&str> = l.split(',').collect();
@@ -201,169 +205,145 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             Ok(v)
         };
         let (t, y) = (parse(t_col)?, parse(y_col)?);
-        if t0.is_nan() {
-            t0 = t;
+        let st = stream.as_mut().expect("made with the header");
+        if st.t0.is_nan() {
+            st.t0 = t;
         } else if fs.is_none() {
             fs = Some(1.0 / (t - t_prev));
         }
+        st.fs = fs.unwrap_or(f64::NAN);
         if !t_prev.is_nan() && t <= t_prev {
             bail!("{name}:{ln}: `t_s` must increase");
         }
         t_prev = t;
-        buf.push(if y.is_finite() { y } else { f64::NAN });
-        // Process whenever a revolution's worth of new samples may have arrived.
-        if buf.len().is_multiple_of(256) {
-            process(&mut Ctx {
-                buf: &mut buf,
-                offset: &mut offset,
-                est: est.as_mut().expect("made with the header"),
-                fs: fs.unwrap_or(f64::NAN),
-                t0,
-                speed,
-                radius: params.radius,
-                sign,
-                level: &mut level,
-                found: &mut found,
-                next_from: &mut next_from,
-                rev: &mut rev,
-                out: &mut out,
-                last: false,
-            })?;
+        st.buf.push(if y.is_finite() { y } else { f64::NAN });
+        // Look for complete revolutions every 256 samples.
+        if st.buf.len().is_multiple_of(256) {
+            st.process(&mut out, false)?;
         }
     }
-    if header.is_none() {
+    let Some(mut st) = stream else {
         bail!("{name}: empty input: no header line");
-    }
-    process(&mut Ctx {
-        buf: &mut buf,
-        offset: &mut offset,
-        est: est.as_mut().expect("made with the header"),
-        fs: fs.unwrap_or(f64::NAN),
-        t0,
-        speed,
-        radius: params.radius,
-        sign,
-        level: &mut level,
-        found: &mut found,
-        next_from: &mut next_from,
-        rev: &mut rev,
-        out: &mut out,
-        last: true,
-    })?;
-    if rev == 0 {
+    };
+    st.process(&mut out, true)?;
+    if st.rev == 0 {
         eprintln!("{name}: no complete revolution found");
     }
     Ok(())
 }
 
-struct Ctx<'a, 'o> {
-    buf: &'a mut Vec<f64>,
-    offset: &'a mut usize,
-    est: &'a mut Estimator,
+/// The state of a stream: the estimator, the samples not yet used, the detection level.
+struct Stream {
+    est: Estimator,
+    sign: f64,
+    radius: f64,
+    speed: Option<f64>,
     fs: f64,
     t0: f64,
-    speed: Option<f64>,
-    radius: f64,
-    sign: f64,
-    level: &'a mut Option<f64>,
-    found: &'a mut Vec<usize>,
-    next_from: &'a mut usize,
-    rev: &'a mut usize,
-    out: &'a mut Output<'o>,
-    last: bool,
+    buf: Vec<f64>,
+    /// Samples dropped from the front of `buf`.
+    offset: usize,
+    level: Option<f64>,
+    found: Vec<usize>,
+    /// Absolute index after the last passage estimated.
+    next_from: usize,
+    rev: usize,
 }
 
-/// Cuts the buffered samples into revolutions centred on patch passages and estimates each.
-fn process(c: &mut Ctx) -> Result<()> {
-    if !c.fs.is_finite() || c.fs <= 0.0 || c.buf.len() < 64 {
-        return Ok(());
-    }
-    // Oriented signal and a detection level: halfway between the median and the highest
-    // peak seen (fixed once enough data has been seen, so it does not drift).
-    let s: Vec<f64> = c.buf.iter().map(|v| c.sign * v).collect();
-    let known_rev = c
-        .speed
-        .map(|v| (2.0 * std::f64::consts::PI * c.radius / v * c.fs).round() as usize);
-    // Enough data for a few passages: two revolutions, or two seconds when the speed is unknown.
-    let need = known_rev.map_or((2.0 * c.fs) as usize, |n| 2 * n);
-    if c.level.is_none() {
-        if s.len() < need && !c.last {
+impl Stream {
+    /// Cuts the buffered samples into revolutions centred on patch passages and estimates
+    /// each; `last` at the end of the input.
+    fn process(&mut self, out: &mut Output, last: bool) -> Result<()> {
+        if !self.fs.is_finite() || self.fs <= 0.0 || self.buf.len() < 64 {
             return Ok(());
         }
-        let mut sorted: Vec<f64> = s.iter().copied().filter(|v| v.is_finite()).collect();
-        if sorted.is_empty() {
-            return Ok(());
-        }
-        sorted.sort_by(f64::total_cmp);
-        let med = sorted[sorted.len() / 2];
-        let max = sorted[sorted.len() - 1];
-        *c.level = Some(med + 0.5 * (max - med));
-    }
-    let level = c.level.expect("set above");
-    let min_gap = known_rev.map_or(32, |n| n / 4);
-    passages(&s, level, min_gap, c.found);
-    // Period [samples]: the known speed, or the mean spacing of the regular passages (those
-    // within ±30 % of the median gap).
-    let period_f = match (c.speed, known_rev) {
-        (Some(v), Some(_)) => 2.0 * std::f64::consts::PI * c.radius / v * c.fs,
-        _ => {
-            if c.found.len() < 3 {
+        // Oriented signal and a detection level: halfway between the median and the highest
+        // peak seen (fixed once enough data has been seen, so it does not drift).
+        let s: Vec<f64> = self.buf.iter().map(|v| self.sign * v).collect();
+        let known_rev = c
+            .speed
+            .map(|v| (2.0 * std::f64::consts::PI * self.radius / v * self.fs).round() as usize);
+        // Enough data for a few passages: two revolutions, or two seconds when the speed is unknown.
+        let need = known_rev.map_or((2.0 * self.fs) as usize, |n| 2 * n);
+        if self.level.is_none() {
+            if s.len() < need && !last {
                 return Ok(());
             }
-            let mut gaps: Vec<usize> = c.found.windows(2).map(|w| w[1] - w[0]).collect();
-            gaps.sort_unstable();
-            let med = gaps[gaps.len() / 2] as f64;
-            let regular: Vec<f64> = gaps
-                .iter()
-                .map(|g| *g as f64)
-                .filter(|g| (g - med).abs() < 0.3 * med)
-                .collect();
-            regular.iter().sum::<f64>() / regular.len() as f64
-        }
-    };
-    let period = period_f.round() as usize;
-    let speed = 2.0 * std::f64::consts::PI * c.radius * c.fs / period_f;
-    let half = period / 2;
-    // Passages, with the missing ones (a clipped or lost patch) filled in at the period.
-    let mut expected: Vec<usize> = vec![];
-    for (k, &p) in c.found.iter().enumerate() {
-        if k > 0 {
-            let prev = *expected.last().expect("pushed below");
-            let mut next = prev as f64 + period_f;
-            while (p as f64) - next > 0.5 * period_f {
-                expected.push(next.round() as usize);
-                next += period_f;
+            let mut sorted: Vec<f64> = s.iter().copied().filter(|v| v.is_finite()).collect();
+            if sorted.is_empty() {
+                return Ok(());
             }
+            sorted.sort_by(f64::total_cmp);
+            let med = sorted[sorted.len() / 2];
+            let max = sorted[sorted.len() - 1];
+            self.level = Some(med + 0.5 * (max - med));
         }
-        expected.push(p);
+        let level = self.level.expect("set above");
+        let min_gap = known_rev.map_or(32, |n| n / 4);
+        passages(&s, level, min_gap, &mut self.found);
+        // Period [samples]: the known speed, or the mean spacing of the regular passages (those
+        // within ±30 % of the median gap).
+        let period_f = match (self.speed, known_rev) {
+            (Some(v), Some(_)) => 2.0 * std::f64::consts::PI * self.radius / v * self.fs,
+            _ => {
+                if self.found.len() < 3 {
+                    return Ok(());
+                }
+                let mut gaps: Vec<usize> = self.found.windows(2).map(|w| w[1] - w[0]).collect();
+                gaps.sort_unstable();
+                let med = gaps[gaps.len() / 2] as f64;
+                let regular: Vec<f64> = gaps
+                    .iter()
+                    .map(|g| *g as f64)
+                    .filter(|g| (g - med).abs() < 0.3 * med)
+                    .collect();
+                regular.iter().sum::<f64>() / regular.len() as f64
+            }
+        };
+        let period = period_f.round() as usize;
+        let speed = 2.0 * std::f64::consts::PI * self.radius * self.fs / period_f;
+        let half = period / 2;
+        // Passages, with the missing ones (a clipped or lost patch) filled in at the period.
+        let mut expected: Vec<usize> = vec![];
+        for (k, &p) in self.found.iter().enumerate() {
+            if k > 0 {
+                let prev = *expected.last().expect("pushed below");
+                let mut next = prev as f64 + period_f;
+                while (p as f64) - next > 0.5 * period_f {
+                    expected.push(next.round() as usize);
+                    next += period_f;
+                }
+            }
+            expected.push(p);
+        }
+        let mut drop_to = 0;
+        for &p in expected.iter() {
+            let abs = p + self.offset;
+            if abs < self.next_from {
+                continue;
+            }
+            if p < half {
+                // The record starts inside this revolution: skip it.
+                self.next_from = abs + 1;
+                continue;
+            }
+            if p - half + period > self.buf.len() {
+                break; // not all of it has arrived
+            }
+            let rev_samples = &self.buf[p - half..p - half + period];
+            self.rev += 1;
+            let t = self.t0 + abs as f64 / self.fs;
+            match self.est.estimate(rev_samples, self.fs, Some(speed)) {
+                Ok(e) => out.line(self.rev, t, Some(&e), None)?,
+                Err(e) => out.line(self.rev, t, None, Some(&e.to_string()))?,
+            }
+            self.next_from = abs + 1;
+            drop_to = p.saturating_sub(half);
+        }
+        if drop_to > 0 {
+            self.buf.drain(..drop_to);
+            self.offset += drop_to;
+        }
+        Ok(())
     }
-    let mut drop_to = 0;
-    for &p in expected.iter() {
-        let abs = p + *c.offset;
-        if abs < *c.next_from {
-            continue;
-        }
-        if p < half {
-            // The record starts inside this revolution: skip it.
-            *c.next_from = abs + 1;
-            continue;
-        }
-        if p - half + period > c.buf.len() {
-            break; // not all of it has arrived
-        }
-        let rev_samples = &c.buf[p - half..p - half + period];
-        *c.rev += 1;
-        let t = c.t0 + abs as f64 / c.fs;
-        match c.est.estimate(rev_samples, c.fs, Some(speed)) {
-            Ok(e) => c.out.line(*c.rev, t, Some(&e), None)?,
-            Err(e) => c.out.line(*c.rev, t, None, Some(&e.to_string()))?,
-        }
-        *c.next_from = abs + 1;
-        drop_to = p.saturating_sub(half);
-    }
-    if drop_to > 0 {
-        c.buf.drain(..drop_to);
-        *c.offset += drop_to;
-    }
-    Ok(())
 }
