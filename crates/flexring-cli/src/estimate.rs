@@ -260,7 +260,7 @@ impl Stream {
         // Oriented signal and a detection level: halfway between the median and the highest
         // peak seen (fixed once enough data has been seen, so it does not drift).
         let s: Vec<f64> = self.buf.iter().map(|v| self.sign * v).collect();
-        let known_rev = c
+        let known_rev = self
             .speed
             .map(|v| (2.0 * std::f64::consts::PI * self.radius / v * self.fs).round() as usize);
         // Enough data for a few passages: two revolutions, or two seconds when the speed is unknown.
