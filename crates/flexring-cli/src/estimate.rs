@@ -16,18 +16,7 @@ const SIGNALS: [(&str, SensorKind); 4] = [
 ];
 
 fn flag_text(f: u32) -> String {
-    let names = [
-        (flags::CLIPPED, "clipped"),
-        (flags::NO_PATCH, "no_patch"),
-        (flags::MISFIT, "misfit"),
-        (flags::NOT_CONVERGED, "not_converged"),
-        (flags::OUT_OF_RANGE, "out_of_range"),
-    ];
-    let set: Vec<&str> = names
-        .iter()
-        .filter(|(b, _)| f & b != 0)
-        .map(|(_, n)| *n)
-        .collect();
+    let set: Vec<&str> = flags::names(f).collect();
     if set.is_empty() {
         "ok".into()
     } else {

@@ -610,18 +610,7 @@ struct Estimator {
 }
 
 fn flag_names(f: u32) -> Vec<&'static str> {
-    use flexring::estimate::flags;
-    [
-        (flags::CLIPPED, "clipped"),
-        (flags::NO_PATCH, "no_patch"),
-        (flags::MISFIT, "misfit"),
-        (flags::NOT_CONVERGED, "not_converged"),
-        (flags::OUT_OF_RANGE, "out_of_range"),
-    ]
-    .iter()
-    .filter(|(b, _)| f & b != 0)
-    .map(|(_, n)| *n)
-    .collect()
+    flexring::estimate::flags::names(f).collect()
 }
 
 #[pymethods]

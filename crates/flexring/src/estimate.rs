@@ -87,6 +87,23 @@ pub mod flags {
     pub const NOT_CONVERGED: u32 = 8;
     /// The load reached the end of the patch table.
     pub const OUT_OF_RANGE: u32 = 16;
+
+    /// The flags with their names, for reports.
+    pub const NAMES: [(u32, &str); 5] = [
+        (CLIPPED, "clipped"),
+        (NO_PATCH, "no_patch"),
+        (MISFIT, "misfit"),
+        (NOT_CONVERGED, "not_converged"),
+        (OUT_OF_RANGE, "out_of_range"),
+    ];
+
+    /// The names of the flags set in `bits`.
+    pub fn names(bits: u32) -> impl Iterator<Item = &'static str> {
+        NAMES
+            .into_iter()
+            .filter(move |(b, _)| bits & b != 0)
+            .map(|(_, n)| n)
+    }
 }
 
 /// One revolution's estimate. Standard errors are one sigma.
