@@ -234,8 +234,12 @@ fn invalid(e: flexring::Error) -> (FlexringStatus, String) {
     (status, e.to_string())
 }
 
-fn null(name: &str) -> (FlexringStatus, String) {
-    (FlexringStatus::NullPointer, format!("`{name}` is NULL"))
+/// Rejects a NULL pointer, naming it.
+fn non_null<T>(p: *const T, name: &str) -> Result<(), (FlexringStatus, String)> {
+    if p.is_null() {
+        return Err((FlexringStatus::NullPointer, format!("`{name}` is NULL")));
+    }
+    Ok(())
 }
 
 fn sensor_kind(kind: i32) -> Result<SensorKind, (FlexringStatus, String)> {
@@ -294,12 +298,8 @@ pub unsafe extern "C" fn flexring_params_preset(
     out: *mut FlexringParams,
 ) -> FlexringStatus {
     guard(|| {
-        if name.is_null() {
-            return Err(null("name"));
-        }
-        if out.is_null() {
-            return Err(null("out"));
-        }
+        non_null(name, "name")?;
+        non_null(out, "out")?;
         // SAFETY: the caller passes a NUL-terminated string.
         let name = unsafe { CStr::from_ptr(name) }.to_str().map_err(|_| {
             (
@@ -325,12 +325,8 @@ pub unsafe extern "C" fn flexring_model_new(
     out: *mut *mut FlexringModel,
 ) -> FlexringStatus {
     guard(|| {
-        if params.is_null() {
-            return Err(null("params"));
-        }
-        if out.is_null() {
-            return Err(null("out"));
-        }
+        non_null(params, "params")?;
+        non_null(out, "out")?;
         // SAFETY: checked non-null.
         let p: Params = unsafe { *params }.into();
         let model = Model::new(
@@ -385,12 +381,8 @@ pub unsafe extern "C" fn flexring_solve(
     out: *mut FlexringSummary,
 ) -> FlexringStatus {
     guard(|| {
-        if model.is_null() {
-            return Err(null("model"));
-        }
-        if case.is_null() {
-            return Err(null("case"));
-        }
+        non_null(model, "model")?;
+        non_null(case, "case")?;
         // SAFETY: checked non-null; the caller owns both.
         let (m, c) = unsafe { (&mut (*model).model, &*case) };
         let s = m.solve(&case_of(c)).map_err(invalid)?;
@@ -416,18 +408,10 @@ pub unsafe extern "C" fn flexring_evaluate(
     strain: *mut f64,
 ) -> FlexringStatus {
     guard(|| {
-        if model.is_null() {
-            return Err(null("model"));
-        }
-        for (p, name) in [(phi, "phi")] {
-            if p.is_null() {
-                return Err(null(name));
-            }
-        }
+        non_null(model, "model")?;
+        non_null(phi, "phi")?;
         for (p, name) in [(w, "w"), (v, "v"), (strain, "strain")] {
-            if p.is_null() {
-                return Err(null(name));
-            }
+            non_null(p, name)?;
         }
         // SAFETY: checked non-null; the caller guarantees n elements each.
         let (m, phi, w, v, e) = unsafe {
@@ -462,12 +446,8 @@ pub unsafe extern "C" fn flexring_sensor_new(
     out: *mut *mut FlexringSensor,
 ) -> FlexringStatus {
     guard(|| {
-        if params.is_null() {
-            return Err(null("params"));
-        }
-        if out.is_null() {
-            return Err(null("out"));
-        }
+        non_null(params, "params")?;
+        non_null(out, "out")?;
         // SAFETY: checked non-null.
         let p: Params = unsafe { *params }.into();
         let kind = sensor_kind(kind)?;
@@ -510,18 +490,10 @@ pub unsafe extern "C" fn flexring_sensor_sample(
     out: *mut FlexringSummary,
 ) -> FlexringStatus {
     guard(|| {
-        if sensor.is_null() {
-            return Err(null("sensor"));
-        }
-        if model.is_null() {
-            return Err(null("model"));
-        }
-        if case.is_null() {
-            return Err(null("case"));
-        }
-        if ch1.is_null() {
-            return Err(null("ch1"));
-        }
+        non_null(sensor, "sensor")?;
+        non_null(model, "model")?;
+        non_null(case, "case")?;
+        non_null(ch1, "ch1")?;
         // SAFETY: checked non-null.
         let (plan, m, c) = unsafe { (&mut (*sensor).plan, &mut (*model).model, &*case) };
         let n = plan.len();
@@ -532,8 +504,8 @@ pub unsafe extern "C" fn flexring_sensor_sample(
             ));
         }
         let accel = plan.kind() == SensorKind::Accelerometer;
-        if accel && ch2.is_null() {
-            return Err(null("ch2"));
+        if accel {
+            non_null(ch2, "ch2")?;
         }
         // SAFETY: the caller guarantees `len` ≥ n elements.
         let a = unsafe { std::slice::from_raw_parts_mut(ch1, n) };
@@ -614,12 +586,8 @@ pub unsafe extern "C" fn flexring_estimator_new(
     out: *mut *mut FlexringEstimator,
 ) -> FlexringStatus {
     guard(|| {
-        if params.is_null() {
-            return Err(null("params"));
-        }
-        if out.is_null() {
-            return Err(null("out"));
-        }
+        non_null(params, "params")?;
+        non_null(out, "out")?;
         let kind = sensor_kind(kind)?;
         // SAFETY: checked non-null.
         let p: Params = unsafe { *params }.into();
@@ -645,15 +613,9 @@ pub unsafe extern "C" fn flexring_estimate(
     out: *mut FlexringEstimate,
 ) -> FlexringStatus {
     guard(|| {
-        if estimator.is_null() {
-            return Err(null("estimator"));
-        }
-        if signal.is_null() {
-            return Err(null("signal"));
-        }
-        if out.is_null() {
-            return Err(null("out"));
-        }
+        non_null(estimator, "estimator")?;
+        non_null(signal, "signal")?;
+        non_null(out, "out")?;
         // SAFETY: checked non-null; the caller guarantees n samples.
         let (e, y) = unsafe { (&mut (*estimator).est, std::slice::from_raw_parts(signal, n)) };
         let speed = (speed_mps > 0.0).then_some(speed_mps);
