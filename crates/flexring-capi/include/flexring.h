@@ -59,7 +59,7 @@ typedef enum FlexringSensorKind {
 } FlexringSensorKind;
 
 /*
- A real-time estimator (see `flexring::estimate`).
+ A real-time estimator (see `flexring::inverse::estimate`).
  */
 typedef struct FlexringEstimator FlexringEstimator;
 

@@ -515,7 +515,7 @@ pub unsafe extern "C" fn flexring_sensor_sample(
         } else {
             &mut []
         };
-        let s = m.signal(&case_of(c), plan, a, b).map_err(invalid)?;
+        let s = plan.signal(m, &case_of(c), a, b).map_err(invalid)?;
         if !out.is_null() {
             // SAFETY: checked non-null.
             unsafe { *out = summary_of(&s) };
@@ -533,9 +533,9 @@ pub unsafe extern "C" fn flexring_sensor_free(sensor: *mut FlexringSensor) {
     }
 }
 
-/// A real-time estimator (see `flexring::estimate`).
+/// A real-time estimator (see `flexring::inverse::estimate`).
 pub struct FlexringEstimator {
-    est: flexring::estimate::Estimator,
+    est: flexring::inverse::estimate::Estimator,
 }
 
 /// One revolution's estimate; standard errors are one sigma.
@@ -591,10 +591,10 @@ pub unsafe extern "C" fn flexring_estimator_new(
         let kind = sensor_kind(kind)?;
         // SAFETY: checked non-null.
         let p: Params = unsafe { *params }.into();
-        let mut cfg = flexring::estimate::EstimatorConfig::new(kind);
+        let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(kind);
         cfg.modes = modes as usize;
         cfg.patch_modes = patch_modes as usize;
-        let est = flexring::estimate::Estimator::new(&p, 0.0, cfg).map_err(invalid)?;
+        let est = flexring::inverse::estimate::Estimator::new(&p, 0.0, cfg).map_err(invalid)?;
         // SAFETY: checked non-null.
         unsafe { *out = Box::into_raw(Box::new(FlexringEstimator { est })) };
         Ok(())

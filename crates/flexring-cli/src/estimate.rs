@@ -3,17 +3,9 @@
 
 use crate::{DataFormat, EstimateArgs};
 use anyhow::{Context, Result, bail};
-use flexring::estimate::{Estimate, Estimator, EstimatorConfig, flags};
+use flexring::inverse::estimate::{Estimate, Estimator, EstimatorConfig, flags};
 use flexring::sensor::SensorKind;
 use std::io::{BufRead, Write};
-
-/// The signal columns, and the sensor each means.
-const SIGNALS: [(&str, SensorKind); 4] = [
-    ("strain", SensorKind::Strain),
-    ("dz_m", SensorKind::Laser),
-    ("w_m", SensorKind::Laser),
-    ("a_r_mps2", SensorKind::Accelerometer),
-];
 
 fn flag_text(f: u32) -> String {
     let set: Vec<&str> = flags::names(f).collect();
@@ -143,7 +135,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
                 .iter()
                 .position(|c| *c == "t_s")
                 .with_context(|| format!("{name}:{ln}: no `t_s` column in the header `{l}`"))?;
-            let (y_col, kind) = SIGNALS
+            let (y_col, kind) = flexring::sensor::SIGNAL_COLUMNS
                 .iter()
                 .find_map(|(c, k)| cols.iter().position(|x| x == c).map(|i| (i, *k)))
                 .with_context(|| {
@@ -164,11 +156,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             cfg.patch_modes = a.patch_modes;
             stream = Some(Stream {
                 est: Estimator::new(&params, speed.unwrap_or(0.0), cfg)?,
-                sign: if kind == SensorKind::Strain {
-                    1.0
-                } else {
-                    -1.0
-                },
+                sign: kind.patch_sign(),
                 radius: params.radius,
                 speed,
                 fs: f64::NAN,

@@ -3,8 +3,7 @@
 
 use crate::FeaturesArgs;
 use anyhow::{Context, Result, bail};
-use flexring::identify::Signal;
-use flexring::sensor::{self, SensorKind};
+use flexring::sensor;
 use flexring_io::FeaturesRecord;
 
 pub fn run(a: FeaturesArgs) -> Result<()> {
@@ -28,11 +27,7 @@ pub fn run(a: FeaturesArgs) -> Result<()> {
     if rec.speed_mps <= 0.0 {
         bail!("{name}: the speed is unknown: give --speed-kmh or a `# speed_kmh=` line");
     }
-    let kind = match rec.signal {
-        Signal::Strain => SensorKind::Strain,
-        Signal::RadialDisplacement => SensorKind::Laser,
-        Signal::RadialAcceleration => SensorKind::Accelerometer,
-    };
+    let kind = rec.sensor;
     let omega = rec.speed_mps / params.radius;
     // Times: the t_s column, or the angles turned into times at Ω.
     let t: Vec<f64> = if rec.x_is_time {
@@ -43,11 +38,7 @@ pub fn run(a: FeaturesArgs) -> Result<()> {
     let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
     let per = ((2.0 * std::f64::consts::PI / omega / dt).round() as usize).clamp(16, t.len());
     // One revolution centred on the strongest patch passage of the first revolution.
-    let sign = if kind == SensorKind::Strain {
-        1.0
-    } else {
-        -1.0
-    };
+    let sign = kind.patch_sign();
     let peak = (0..per)
         .max_by(|&i, &j| (sign * rec.y[i]).total_cmp(&(sign * rec.y[j])))
         .unwrap_or(0);

@@ -2,7 +2,7 @@
 
 use crate::{FitArgs, ReportFormat};
 use anyhow::{Context, Result, bail};
-use flexring::identify::{self, FitConfig, FitReport, Record, Signal};
+use flexring::inverse::identify::{self, FitConfig, FitReport, Record};
 use flexring_plot::{Figure, LineStyle, Panel, Series};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -157,7 +157,7 @@ fn json_report(r: &FitReport, time_ms: f64) -> Result<String> {
         "iterations": r.iterations,
         "evaluations": r.evaluations,
         "time_ms": time_ms,
-        "stop_reason": r.stop_reason,
+        "stop_reason": r.stop_reason.to_string(),
         "warnings": r.warnings,
     }))?)
 }
@@ -165,11 +165,8 @@ fn json_report(r: &FitReport, time_ms: f64) -> Result<String> {
 fn figure(r: &FitReport, records: &[Record]) -> Figure {
     let mut panels = vec![];
     for (rec, fit) in records.iter().zip(&r.records) {
-        let (label, scale) = match rec.signal {
-            Signal::Strain => ("strain [µm/m]", 1e6),
-            Signal::RadialDisplacement => ("radial displacement [mm]", 1e3),
-            Signal::RadialAcceleration => ("radial acceleration [m/s²]", 1.0),
-        };
+        let channel = rec.sensor.channels()[0];
+        let (label, scale) = (channel.label, channel.display_scale);
         let (xlabel, xs): (&str, Vec<f64>) = if rec.x_is_time {
             ("t [ms]", rec.x.iter().map(|t| t * 1e3).collect())
         } else {

@@ -61,7 +61,7 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
     } else {
         vec![]
     };
-    let summary = model.signal(&s.case, &mut plan, &mut ch1, &mut ch2)?;
+    let summary = plan.signal(&mut model, &s.case, &mut ch1, &mut ch2)?;
     sensor::degrade(&mut ch1, &mut ch2, a.noise, a.seed, a.quantize)?;
     let record = SummaryRecord::new(
         &summary,
@@ -85,19 +85,19 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
 
 impl SignalRun {
     fn channels(&self) -> Vec<(&'static str, &[f64])> {
-        let names = self.kind.channels();
-        let mut c = vec![(names[0], self.ch1.as_slice())];
-        if names.len() > 1 {
-            c.push((names[1], self.ch2.as_slice()));
-        }
-        c
+        self.kind
+            .channels()
+            .iter()
+            .zip([self.ch1.as_slice(), self.ch2.as_slice()])
+            .map(|(c, v)| (c.column, v))
+            .collect()
     }
 
     fn table(&self) -> SignalTable<'_> {
         let r = &self.record;
         SignalTable {
             conditions: vec![
-                ("signal".into(), self.kind.channels()[0].into()),
+                ("signal".into(), self.kind.channels()[0].column.into()),
                 ("sensor".into(), self.kind.name().into()),
                 ("fz_n".into(), format!("{:?}", r.fz_n)),
                 ("speed_kmh".into(), format!("{:?}", r.speed_kmh)),
@@ -175,20 +175,13 @@ fn figure(run: &SignalRun) -> Figure {
         }],
         equal_aspect: false,
     };
-    let panels = match run.kind {
-        SensorKind::Strain => vec![panel(
-            "strain [µm/m]",
-            run.ch1.iter().map(|x| x * 1e6).collect(),
-        )],
-        SensorKind::Laser => vec![panel(
-            "laser distance change dz [mm]",
-            run.ch1.iter().map(|x| x * 1e3).collect(),
-        )],
-        SensorKind::Accelerometer => vec![
-            panel("radial acceleration a_r [m/s²]", run.ch1.clone()),
-            panel("tangential acceleration a_t [m/s²]", run.ch2.clone()),
-        ],
-    };
+    let panels = run
+        .kind
+        .channels()
+        .iter()
+        .zip([&run.ch1, &run.ch2])
+        .map(|(c, v)| panel(c.label, v.iter().map(|x| x * c.display_scale).collect()))
+        .collect();
     Figure::new(
         format!(
             "{} sensor: {}",

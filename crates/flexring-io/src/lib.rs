@@ -481,7 +481,7 @@ pub const RECORD_CONDITIONS: [&str; 11] = [
 pub fn read_record(
     path: &Path,
     overrides: &[(String, String)],
-) -> Result<flexring::identify::Record> {
+) -> Result<flexring::inverse::identify::Record> {
     let text = std::fs::read_to_string(path).map_err(|source| IoError::File {
         path: path.display().to_string(),
         source,
@@ -502,8 +502,9 @@ pub fn parse_record(
     text: &str,
     name: &str,
     overrides: &[(String, String)],
-) -> Result<flexring::identify::Record> {
-    use flexring::identify::{Longitudinal, Record, Signal};
+) -> Result<flexring::inverse::identify::Record> {
+    use flexring::inverse::identify::{Longitudinal, Record};
+    use flexring::sensor::{SIGNAL_COLUMNS, SensorKind};
     let err = |line: usize, message: String| IoError::Record {
         path: name.to_string(),
         line,
@@ -613,16 +614,11 @@ pub fn parse_record(
         }
     };
     let col = |c: &str| cols.iter().position(|x| x == c);
-    let signals: Vec<(usize, Signal, &str)> = [
-        ("strain", Signal::Strain),
-        ("w_m", Signal::RadialDisplacement),
-        ("dz_m", Signal::RadialDisplacement),
-        ("a_r_mps2", Signal::RadialAcceleration),
-    ]
-    .iter()
-    .filter_map(|(c, s)| col(c).map(|i| (i, *s, *c)))
-    .collect();
-    let (sig_col, signal, sig_name) = match signals.as_slice() {
+    let signals: Vec<(usize, SensorKind, &str)> = SIGNAL_COLUMNS
+        .iter()
+        .filter_map(|(c, s)| col(c).map(|i| (i, *s, *c)))
+        .collect();
+    let (sig_col, sensor, sig_name) = match signals.as_slice() {
         [one] => *one,
         [] => {
             return Err(err(
@@ -694,7 +690,7 @@ pub fn parse_record(
         speed_mps: flexring::kmh_to_mps(speed_kmh),
         longitudinal,
         p0: number("p0")?,
-        signal,
+        sensor,
         sensor_offset_m: number("sensor_offset_m")?,
         x_is_time,
         x: rows.iter().map(|r| r.1[x_col]).collect(),

@@ -1,7 +1,7 @@
 //! Python bindings of flexring (`import flexring`). Arrays in and out are numpy float64; all
 //! loops run in Rust. Errors are `ValueError` with the Rust message.
 
-use flexring::identify::{FitConfig, Longitudinal, Record, Signal};
+use flexring::inverse::identify::{FitConfig, Longitudinal, Record};
 use flexring::params::{KEYS, UNITS};
 use flexring::sensor::{self, Sampling, SensorKind, SensorPlan};
 use flexring::{LoadCase, LoadModel, Model as CoreModel, ModelConfig, PatchSpec, Preset};
@@ -270,7 +270,8 @@ impl Model {
         patch_length: Option<f64>,
     ) -> PyResult<SimResult> {
         let p = *self.inner.params();
-        let y = flexring::model::check_sensor_offset(sensor_offset.unwrap_or(-p.h / 2.0), &p)
+        let y = p
+            .check_sensor_offset(sensor_offset.unwrap_or(p.inner_liner_offset()))
             .map_err(value_error)?;
         let case = LoadCase {
             fz_n: fz,
@@ -355,14 +356,11 @@ impl Model {
 }
 
 fn sensor_kind(name: &str) -> PyResult<SensorKind> {
-    match name {
-        "strain" => Ok(SensorKind::Strain),
-        "laser" => Ok(SensorKind::Laser),
-        "accel" => Ok(SensorKind::Accelerometer),
-        other => Err(PyValueError::new_err(format!(
-            "sensor must be \"strain\", \"laser\" or \"accel\", not {other:?}"
-        ))),
-    }
+    SensorKind::from_name(name).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "sensor must be \"strain\", \"laser\" or \"accel\", not {name:?}"
+        ))
+    })
 }
 
 /// What a sensor records: returns a dict with `t_s`, `phi_rad`, the signal arrays (`strain`,
@@ -422,8 +420,8 @@ fn signal<'py>(
         load: LoadModel::Distributed,
         patch: patch_spec(patch, None),
     };
-    let s = model
-        .signal(&case, &mut plan, &mut a, &mut b)
+    let s = plan
+        .signal(&mut model, &case, &mut a, &mut b)
         .map_err(value_error)?;
     sensor::degrade(&mut a, &mut b, noise, seed, quantize).map_err(value_error)?;
     let t: Vec<f64> = (0..n).map(|j| plan.time(j)).collect();
@@ -463,9 +461,9 @@ fn signal<'py>(
     let names = kind.channels();
     d.set_item("t_s", array(py, t))?;
     d.set_item("phi_rad", array(py, phi))?;
-    d.set_item(names[0], array(py, a))?;
+    d.set_item(names[0].column, array(py, a))?;
     if names.len() > 1 {
-        d.set_item(names[1], array(py, b))?;
+        d.set_item(names[1].column, array(py, b))?;
     }
     d.set_item("summary", summary_dict(py, &s, speed_kmh)?)?;
     Ok(d)
@@ -489,19 +487,31 @@ fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> {
             )));
         }
     };
-    let signals = [
-        ("strain", Signal::Strain),
-        ("w_m", Signal::RadialDisplacement),
-        ("dz_m", Signal::RadialDisplacement),
-        ("a_r_mps2", Signal::RadialAcceleration),
-    ];
-    let mut found = None;
-    for (k, s) in signals {
-        if let Some(v) = get(k)? {
-            found = Some((s, to_vec(&v, k)?));
+    for key in d.keys() {
+        let key: String = key.extract()?;
+        let known = key == "name"
+            || flexring_io::RECORD_COLUMNS.contains(&key.as_str())
+            || flexring_io::RECORD_CONDITIONS.contains(&key.as_str());
+        if !known {
+            return Err(PyValueError::new_err(format!(
+                "record {i}: unknown key {key:?} (known: name, {}, {})",
+                flexring_io::RECORD_COLUMNS.join(", "),
+                flexring_io::RECORD_CONDITIONS.join(", ")
+            )));
         }
     }
-    let (signal, y) = found.ok_or_else(|| {
+    let mut found = None;
+    for (k, s) in flexring::sensor::SIGNAL_COLUMNS {
+        if let Some(v) = get(k)? {
+            if let Some((_, _, other)) = found {
+                return Err(PyValueError::new_err(format!(
+                    "record {i}: two signals, {other:?} and {k:?}: give one"
+                )));
+            }
+            found = Some((s, to_vec(&v, k)?, k));
+        }
+    }
+    let (sensor, y, _) = found.ok_or_else(|| {
         PyValueError::new_err(format!(
             "record {i}: no signal (strain, w_m, dz_m or a_r_mps2)"
         ))
@@ -522,7 +532,7 @@ fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> {
         speed_mps: flexring::kmh_to_mps(num("speed_kmh")?.unwrap_or(0.0)),
         longitudinal,
         p0: num("p0")?,
-        signal,
+        sensor,
         sensor_offset_m: num("sensor_offset_m")?,
         x_is_time,
         x,
@@ -565,7 +575,8 @@ fn fit<'py>(
         starts,
         ..FitConfig::default()
     };
-    let r = flexring::identify::fit(&params.inner, &keys, &recs, &cfg).map_err(value_error)?;
+    let r =
+        flexring::inverse::identify::fit(&params.inner, &keys, &recs, &cfg).map_err(value_error)?;
     let d = PyDict::new(py);
     d.set_item("params", Params { inner: r.params })?;
     let values = PyDict::new(py);
@@ -594,7 +605,7 @@ fn fit<'py>(
     d.set_item("records", recs_out)?;
     d.set_item("iterations", r.iterations)?;
     d.set_item("evaluations", r.evaluations)?;
-    d.set_item("stop_reason", r.stop_reason)?;
+    d.set_item("stop_reason", r.stop_reason.to_string())?;
     d.set_item("warnings", r.warnings.clone())?;
     Ok(d)
 }
@@ -606,11 +617,11 @@ fn fit<'py>(
 /// the previous call; `.reset()` forgets that. `.baseline(...)` is the feature-based estimate.
 #[pyclass(name = "Estimator", module = "flexring")]
 struct Estimator {
-    inner: flexring::estimate::Estimator,
+    inner: flexring::inverse::estimate::Estimator,
 }
 
 fn flag_names(f: u32) -> Vec<&'static str> {
-    flexring::estimate::flags::names(f).collect()
+    flexring::inverse::estimate::flags::names(f).collect()
 }
 
 #[pymethods]
@@ -618,11 +629,11 @@ impl Estimator {
     #[new]
     #[pyo3(signature = (params, sensor="strain", modes=30, patch_modes=120))]
     fn new(params: &Params, sensor: &str, modes: usize, patch_modes: usize) -> PyResult<Self> {
-        let mut cfg = flexring::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
+        let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
         cfg.modes = modes;
         cfg.patch_modes = patch_modes;
         Ok(Estimator {
-            inner: flexring::estimate::Estimator::new(&params.inner, 0.0, cfg)
+            inner: flexring::inverse::estimate::Estimator::new(&params.inner, 0.0, cfg)
                 .map_err(value_error)?,
         })
     }

@@ -3,7 +3,7 @@
 //! the feature-based baseline. Run with `cargo bench -p flexring --bench estimate`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use flexring::estimate::{Estimator, EstimatorConfig};
+use flexring::inverse::estimate::{Estimator, EstimatorConfig};
 use flexring::sensor::{Sampling, SensorKind, SensorPlan, add_noise};
 use flexring::{LoadCase, Model, ModelConfig, Preset};
 use std::hint::black_box;
@@ -23,13 +23,13 @@ fn estimate(c: &mut Criterion) {
     .unwrap();
     let mut plan = SensorPlan::new(&p, v, 120, SensorKind::Strain, &Sampling::new(&p, fs)).unwrap();
     let (mut a, mut b) = (vec![0.0; plan.len()], vec![]);
-    m.signal(
+    plan.signal(
+        &mut m,
         &LoadCase {
             fz_n: 1500.0,
             slip: -0.08,
             ..LoadCase::default()
         },
-        &mut plan,
         &mut a,
         &mut b,
     )

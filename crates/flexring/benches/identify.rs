@@ -3,8 +3,9 @@
 //! Run with `cargo bench -p flexring --bench identify`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use flexring::identify::{FitConfig, Longitudinal, Record, Signal, fit};
+use flexring::inverse::identify::{FitConfig, Longitudinal, Record, fit};
 use flexring::response::uniform_grid;
+use flexring::sensor::SensorKind;
 use flexring::{LoadCase, Model, ModelConfig, Params, Preset};
 use std::hint::black_box;
 
@@ -36,7 +37,7 @@ fn record(truth: &Params, fz: f64, speed_kmh: f64) -> Record {
         speed_mps: v,
         longitudinal: Longitudinal::Slip(0.0),
         p0: None,
-        signal: Signal::Strain,
+        sensor: SensorKind::Strain,
         sensor_offset_m: None,
         x_is_time: false,
         x: phi,

@@ -4,7 +4,7 @@
 //!
 //!     cargo run --release -p flexring --example estimator_accuracy
 
-use flexring::estimate::{Estimator, EstimatorConfig};
+use flexring::inverse::estimate::{Estimator, EstimatorConfig};
 use flexring::sensor::{Sampling, SensorKind, SensorPlan, add_noise};
 use flexring::{LoadCase, Model, ModelConfig, Params, Preset};
 
@@ -50,14 +50,14 @@ fn run(truth: &Params, model_params: &Params, kind: SensorKind, noise: f64) -> S
                 let mut plan =
                     SensorPlan::new(truth, v, 120, kind, &Sampling::new(truth, fs)).unwrap();
                 let (mut a, mut b) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
-                let s = m
+                let s = plan
                     .signal(
+                        &mut m,
                         &LoadCase {
                             fz_n: fz,
                             slip,
                             ..LoadCase::default()
                         },
-                        &mut plan,
                         &mut a,
                         &mut b,
                     )

@@ -6,8 +6,7 @@
 //! push is negative.
 
 use crate::brush::tangential_stress;
-use crate::math::{acos, asin, cos, sin};
-use crate::response::ModalResponse;
+use crate::math::{asin, cos, sin};
 use crate::{Error, Params, Result};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -16,9 +15,9 @@ use core::f64::consts::FRAC_PI_2;
 /// How the contact patch half-angle φ_r is set.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum PatchSpec {
-    /// The self-consistent geometric rule of CORRECTIONS.md (the default):
+    /// The self-consistent geometric rule (the default; docs/corrections.md, "Geometric patch"):
     /// `φ_r = arccos(1 − δ/R)`, δ the radial deflection at φ = 0 under the normal load of that
-    /// same patch. See [`solve_geometric_patch`].
+    /// same patch. See [`crate::patch::solve_geometric_patch`].
     #[default]
     Geometric,
     /// A given half-angle φ_r \[rad\], 0 < φ_r < π/2.
@@ -108,7 +107,7 @@ pub fn contact_length(phi_r: f64, radius: f64) -> f64 {
 /// Made once with a capacity (the number of load steps N_φ); refilled for each load case
 /// without allocating. Besides the plain list, it keeps the points folded into symmetric
 /// pairs ±φ_k (even and odd parts of the loads), which halves the work of the modal
-/// projection in [`ModalResponse::project`].
+/// projection in [`crate::response::ModalResponse::project`].
 #[derive(Debug, Clone)]
 pub struct Loads {
     capacity: usize,
@@ -375,144 +374,4 @@ impl Loads {
             self.set_centre_pair(k, 0.0, 0.0);
         }
     }
-}
-
-/// Outcome of the geometric patch solve.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GeometricPatch {
-    /// Half-angle φ_r \[rad\].
-    pub phi_r: f64,
-    /// Radial deflection δ = −w(0) under the normal load of that patch \[m\].
-    pub deflection_m: f64,
-    /// Residual `φ_r − arccos(1 − δ/R)` at the returned root \[rad\].
-    pub residual_rad: f64,
-    /// Root-finder iterations.
-    pub iterations: usize,
-}
-
-/// The self-consistent geometric contact patch (CORRECTIONS.md, "Gaps"): the root of
-///
-/// ```text
-/// f(φ_r) = φ_r − arccos(1 − δ(φ_r)/R) = 0,    δ(φ_r) = −w(0) under q_w^NI of that patch
-/// ```
-///
-/// with `R` \[m\], δ \[m\], φ_r \[rad\]. δ uses the normal load only (no slip), so the patch does
-/// not depend on slip, and the same `steps` load steps and modal basis as the solution. The
-/// root is bracketed on `[1e-6, π/2 − 1e-6]` and found with Brent's method to 1e-12 rad.
-///
-/// `loads` and `response` are scratch (they hold the normal load of the root on return).
-pub fn solve_geometric_patch(
-    basis: &crate::modes::ModalBasis,
-    loads: &mut Loads,
-    response: &mut ModalResponse,
-    fz: f64,
-    steps: usize,
-) -> Result<GeometricPatch> {
-    let params = *basis.params();
-    let r = params.radius;
-    let mut f = |phi_r: f64| -> Result<(f64, f64)> {
-        loads.fill_distributed(&params, fz, 0.0, phi_r, steps)?;
-        response.project(basis, loads)?;
-        let delta = -response.at(0.0, 0.0).w;
-        let arg = (1.0 - delta / r).clamp(-1.0, 1.0);
-        Ok((phi_r - acos(arg), delta))
-    };
-    let lo = 1e-6;
-    let hi = FRAC_PI_2 - 1e-6;
-    let (flo, _) = f(lo)?;
-    let (fhi, _) = f(hi)?;
-    if flo >= 0.0 {
-        return Err(Error::PatchNotFound {
-            fz_n: fz,
-            reason: "the load is too small to open a patch of 1e-6 rad",
-        });
-    }
-    if fhi <= 0.0 {
-        return Err(Error::PatchNotFound {
-            fz_n: fz,
-            reason: "the load is too large: the patch would reach pi/2",
-        });
-    }
-    let (root, iterations) = brent(&mut |x| f(x).map(|v| v.0), lo, hi, flo, fhi, 1e-12, 200)?;
-    let (residual, delta) = f(root)?;
-    Ok(GeometricPatch {
-        phi_r: root,
-        deflection_m: delta,
-        residual_rad: residual,
-        iterations,
-    })
-}
-
-/// Brent's root finder on a bracket `[a, b]` with `f(a)·f(b) < 0` (R. P. Brent, *Algorithms
-/// for Minimization without Derivatives*, 1973, ch. 4). Returns the root and the iterations.
-fn brent(
-    f: &mut dyn FnMut(f64) -> Result<f64>,
-    mut a: f64,
-    mut b: f64,
-    mut fa: f64,
-    mut fb: f64,
-    xtol: f64,
-    max_iter: usize,
-) -> Result<(f64, usize)> {
-    let mut c = a;
-    let mut fc = fa;
-    let mut d = b - a;
-    let mut e = d;
-    for iter in 1..=max_iter {
-        if (fb > 0.0) == (fc > 0.0) {
-            c = a;
-            fc = fa;
-            d = b - a;
-            e = d;
-        }
-        if fc.abs() < fb.abs() {
-            a = b;
-            b = c;
-            c = a;
-            fa = fb;
-            fb = fc;
-            fc = fa;
-        }
-        let tol = 2.0 * f64::EPSILON * b.abs() + 0.5 * xtol;
-        let m = 0.5 * (c - b);
-        if m.abs() <= tol || fb == 0.0 {
-            return Ok((b, iter));
-        }
-        if e.abs() >= tol && fa.abs() > fb.abs() {
-            let s = fb / fa;
-            let (mut p, mut q);
-            if a == c {
-                p = 2.0 * m * s;
-                q = 1.0 - s;
-            } else {
-                let qa = fa / fc;
-                let r = fb / fc;
-                p = s * (2.0 * m * qa * (qa - r) - (b - a) * (r - 1.0));
-                q = (qa - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if p > 0.0 {
-                q = -q;
-            } else {
-                p = -p;
-            }
-            if 2.0 * p < (3.0 * m * q - (tol * q).abs()).min((e * q).abs()) {
-                e = d;
-                d = p / q;
-            } else {
-                d = m;
-                e = m;
-            }
-        } else {
-            d = m;
-            e = m;
-        }
-        a = b;
-        fa = fb;
-        b += if d.abs() > tol { d } else { tol.copysign(m) };
-        fb = f(b)?;
-    }
-    Err(Error::PatchNotFound {
-        fz_n: f64::NAN,
-        reason: "the root finder did not converge in 200 iterations",
-    })
 }

@@ -27,13 +27,29 @@ pub enum Error {
         /// Why it is rejected.
         reason: &'static str,
     },
+    /// An input that is not a number is invalid: a choice, a list or a combination.
+    #[error("invalid input `{name}`: {reason}")]
+    InvalidChoice {
+        /// The input's name (`fit`, `records`, ...).
+        name: &'static str,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
     /// A parameter key that does not exist.
-    #[error("unknown parameter key `{key}` (known keys: {known})")]
+    #[error("unknown parameter key `{key}` (known keys: {})", .known.join(", "))]
     UnknownKey {
         /// The key as given.
         key: String,
-        /// The known keys, comma separated.
-        known: &'static str,
+        /// The known keys.
+        known: &'static [&'static str],
+    },
+    /// A key listed twice where each may appear once.
+    #[error("invalid input `{name}`: `{key}` is listed twice")]
+    DuplicateKey {
+        /// The list (`fit`, ...).
+        name: &'static str,
+        /// The repeated key.
+        key: String,
     },
     /// A preset name that does not exist.
     #[error("unknown preset `{name}` (known presets: table2, int1, int2)")]

@@ -1,10 +1,9 @@
 //! The high-level model: a modal basis, its load and response buffers, and the load-case
 //! solve. Plan once with [`Model::new`], then [`Model::solve`] many load cases.
 
-use crate::contact::{
-    self, GeometricPatch, Loads, PatchSpec, check_half_angle, half_angle_from_length,
-};
+use crate::contact::{self, Loads, PatchSpec, check_half_angle, half_angle_from_length};
 use crate::modes::ModalBasis;
+use crate::patch::{self, GeometricPatch};
 use crate::response::ModalResponse;
 use crate::{Error, Params, Result};
 
@@ -121,7 +120,7 @@ impl Model {
 
     /// Changes the tire parameters (same speed, modes and load steps), rebuilding the modal
     /// basis in place without allocating. The radius must stay the same if a
-    /// [`crate::sensor::SensorPlan`] or evaluator made for it is to be reused.
+    /// sensor plan or evaluator made for it is to be reused.
     pub fn set_params(&mut self, params: &Params) -> Result<()> {
         self.basis.set_params(params)
     }
@@ -153,11 +152,11 @@ impl Model {
     }
 
     /// The self-consistent geometric patch for a vertical load `fz` \[N\]
-    /// ([`contact::solve_geometric_patch`]). Leaves the model's buffers holding that normal
+    /// ([`patch::solve_geometric_patch`]). Leaves the model's buffers holding that normal
     /// load.
     pub fn geometric_patch(&mut self, fz: f64) -> Result<GeometricPatch> {
         check_fz(fz)?;
-        contact::solve_geometric_patch(
+        patch::solve_geometric_patch(
             &self.basis,
             &mut self.loads,
             &mut self.response,
@@ -246,49 +245,7 @@ pub struct Curves {
     pub z: alloc::vec::Vec<f64>,
 }
 
-/// Checks a sensor offset y \[m\] (from the mid-surface, outward): finite and `|y| < R`.
-pub fn check_sensor_offset(y: f64, params: &Params) -> Result<f64> {
-    if !y.is_finite() || y.abs() >= params.radius {
-        return Err(Error::InvalidInput {
-            name: "sensor_offset_m",
-            value: y,
-            reason: "sensor offset must be finite and smaller than the radius in magnitude",
-        });
-    }
-    Ok(y)
-}
-
 impl Model {
-    /// Solves `case` and samples the sensor signal of `plan` into `ch1` (and `ch2` for the
-    /// accelerometer's tangential axis), after checking that the plan matches this model
-    /// (speed, modes) and that its sample rate resolves the contact patch. Allocation-free.
-    pub fn signal(
-        &mut self,
-        case: &LoadCase,
-        plan: &mut crate::sensor::SensorPlan,
-        ch1: &mut [f64],
-        ch2: &mut [f64],
-    ) -> Result<Summary> {
-        if plan.modes() != self.basis.modes() {
-            return Err(Error::InvalidInput {
-                name: "modes",
-                value: plan.modes() as f64,
-                reason: "the sensor plan was made for another number of modes",
-            });
-        }
-        if (plan.speed_mps() - self.basis.speed_mps()).abs() > 1e-12 * plan.speed_mps() {
-            return Err(Error::InvalidInput {
-                name: "speed_mps",
-                value: plan.speed_mps(),
-                reason: "the sensor plan was made for another speed than the model",
-            });
-        }
-        let summary = self.solve(case)?;
-        plan.check_patch_resolution(summary.patch_half_angle_rad)?;
-        plan.sample(&self.response, ch1, ch2)?;
-        Ok(summary)
-    }
-
     /// Solves `case` and evaluates w, v, strain at offset `y` \[m\] and the deformed shape on
     /// `points` uniform angles over `[−π, π)`.
     pub fn simulate(
@@ -298,7 +255,7 @@ impl Model {
         y: f64,
     ) -> Result<(Summary, Curves)> {
         use alloc::vec;
-        check_sensor_offset(y, self.params())?;
+        self.params().check_sensor_offset(y)?;
         if points == 0 || points > 10_000_000 {
             return Err(Error::InvalidInput {
                 name: "points",
@@ -348,7 +305,7 @@ impl Model {
         y: f64,
         c: &mut Curves,
     ) -> Result<Summary> {
-        check_sensor_offset(y, self.params())?;
+        self.params().check_sensor_offset(y)?;
         if c.phi.len() != grid.len() {
             return Err(Error::BufferLength {
                 name: "phi",

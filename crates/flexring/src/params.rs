@@ -64,8 +64,6 @@ pub const KEYS: [&str; 13] = [
     "b", "h", "ei", "radius", "rho_a", "k_w", "k_v", "c_w", "c_v", "k_x", "p0", "mu_s", "mu_d",
 ];
 
-const KNOWN_KEYS: &str = "b, h, ei, radius, rho_a, k_w, k_v, c_w, c_v, k_x, p0, mu_s, mu_d";
-
 /// The unit of each key in [`KEYS`], for tables and docs.
 pub const UNITS: [&str; 13] = [
     "m", "m", "N m^2", "m", "kg/m", "N/m^2", "N/m^2", "N s/m^2", "N s/m^2", "N/m", "Pa", "-", "-",
@@ -225,7 +223,7 @@ impl Params {
             .position(|k| *k == key)
             .ok_or_else(|| Error::UnknownKey {
                 key: key.to_string(),
-                known: KNOWN_KEYS,
+                known: &KEYS,
             })
     }
 
@@ -277,5 +275,23 @@ impl Params {
             });
         }
         Ok(())
+    }
+
+    /// Checks a sensor offset y \[m\] (from the mid-surface, outward) on this ring: finite and
+    /// `|y| < R`. Returns y.
+    pub fn check_sensor_offset(&self, y: f64) -> Result<f64> {
+        if !y.is_finite() || y.abs() >= self.radius {
+            return Err(Error::InvalidInput {
+                name: "sensor_offset_m",
+                value: y,
+                reason: "sensor offset must be finite and smaller than the radius in magnitude",
+            });
+        }
+        Ok(y)
+    }
+
+    /// The default sensor offset: the inner liner, `y = −h/2` \[m\].
+    pub fn inner_liner_offset(&self) -> f64 {
+        -self.h / 2.0
     }
 }

@@ -271,6 +271,50 @@ impl ModalResponse {
         Ok(())
     }
 
+    /// A real modal series at the angles `phi` \[rad\], into `out` (as long as `phi`):
+    ///
+    /// ```text
+    /// u(φ) = c + Σ_n α_n P_n(φ) + γ_n Q_n(φ),  P_n = a_n cos nφ + b_n sin nφ,  Q_n = a_n sin nφ − b_n cos nφ
+    /// ```
+    ///
+    /// with `weights(n) = (α_n, γ_n)` and the constant `c`. Every field of the ring is such a
+    /// series (`v`: α = 1; `w`: γ = n; the sensor readings of
+    /// [`crate::sensor::SensorKind::weights`]). `O(N_points · N_modes)`, allocation-free.
+    pub fn evaluate_series(
+        &self,
+        phi: &[f64],
+        weights: impl Fn(usize) -> (f64, f64),
+        constant: f64,
+        out: &mut [f64],
+    ) -> Result<()> {
+        check_len("series", phi.len(), out.len())?;
+        let mut start = 0;
+        while start < phi.len() {
+            let end = (start + LANES).min(phi.len());
+            let mut cp = [1.0; LANES];
+            let mut sp = [0.0; LANES];
+            for (l, p) in phi[start..end].iter().enumerate() {
+                cp[l] = cos(*p);
+                sp[l] = sin(*p);
+            }
+            let (mut c, mut s, mut u) = ([1.0; LANES], [0.0; LANES], [constant; LANES]);
+            for n in 0..self.a.len() {
+                let (al, ga) = weights(n);
+                let (a, b) = (self.a[n], self.b[n]);
+                let (kc, ks) = (al * a - ga * b, al * b + ga * a);
+                for l in 0..LANES {
+                    u[l] += kc * c[l] + ks * s[l];
+                    let cn = c[l] * cp[l] - s[l] * sp[l];
+                    s[l] = s[l] * cp[l] + c[l] * sp[l];
+                    c[l] = cn;
+                }
+            }
+            out[start..end].copy_from_slice(&u[..end - start]);
+            start = end;
+        }
+        Ok(())
+    }
+
     /// Sums the series for L angles at once (the lanes vectorise).
     fn eval_block<const L: usize>(&self, phi: &[f64; L], y: f64, out: &mut [Point; L]) {
         let mut cp = [0.0; L];

@@ -1,6 +1,6 @@
 //! Real-time estimation on signals like `flexring signal`'s (120 modes, 10 kHz, 1 % noise).
 
-use flexring::estimate::{Estimator, EstimatorConfig, flags};
+use flexring::inverse::estimate::{Estimator, EstimatorConfig, flags};
 use flexring::sensor::{Sampling, SensorKind, SensorPlan, add_noise};
 use flexring::{LoadCase, Model, ModelConfig, Params, Preset};
 
@@ -28,14 +28,14 @@ fn revolution(
     .unwrap();
     let mut plan = SensorPlan::new(p, v, 120, kind, &Sampling::new(p, fs)).unwrap();
     let (mut a, mut b) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
-    let s = m
+    let s = plan
         .signal(
+            &mut m,
             &LoadCase {
                 fz_n: fz,
                 slip,
                 ..LoadCase::default()
             },
-            &mut plan,
             &mut a,
             &mut b,
         )

@@ -2,12 +2,12 @@
 
 mod common;
 
-use flexring::identify::{FitConfig, Longitudinal, Record, Signal, fit};
+use flexring::inverse::identify::{FitConfig, Longitudinal, Record, fit};
 use flexring::response::uniform_grid;
-use flexring::sensor::{SplitMix64, wrap_angle};
+use flexring::sensor::{SensorKind, SplitMix64, wrap_angle};
 use flexring::{LoadCase, Model, ModelConfig, Params, PatchSpec, Preset};
 
-/// A record of `signal` simulated on `points` uniform angles (or times when `time` is Some).
+/// A record of `sensor` simulated on `points` uniform angles (or times when `time` is Some).
 #[allow(clippy::too_many_arguments)]
 fn simulated(
     truth: &Params,
@@ -15,7 +15,7 @@ fn simulated(
     fz: f64,
     speed_kmh: f64,
     slip: f64,
-    signal: Signal,
+    sensor: SensorKind,
     points: usize,
     noise_frac: f64,
     seed: u64,
@@ -41,10 +41,10 @@ fn simulated(
     m.response()
         .evaluate(&phi, -truth.h / 2.0, &mut w, &mut vv, &mut e)
         .unwrap();
-    let mut y = match signal {
-        Signal::Strain => e,
-        Signal::RadialDisplacement => w,
-        Signal::RadialAcceleration => unimplemented!("not used here"),
+    let mut y = match sensor {
+        SensorKind::Strain => e,
+        SensorKind::Laser => w,
+        SensorKind::Accelerometer => unimplemented!("not used here"),
     };
     let peak = y.iter().fold(0.0f64, |a, b| a.max(b.abs()));
     let mut rng = SplitMix64::new(seed);
@@ -57,7 +57,7 @@ fn simulated(
         speed_mps: v,
         longitudinal: Longitudinal::Slip(slip),
         p0: None,
-        signal,
+        sensor,
         sensor_offset_m: None,
         x_is_time: false,
         x: phi,
@@ -85,7 +85,7 @@ fn noise_free_int1_strain_round_trip_within_half_a_percent() {
             500.0,
             10.0,
             0.0,
-            Signal::Strain,
+            SensorKind::Strain,
             720,
             0.0,
             1,
@@ -96,7 +96,7 @@ fn noise_free_int1_strain_round_trip_within_half_a_percent() {
             1000.0,
             30.0,
             0.0,
-            Signal::Strain,
+            SensorKind::Strain,
             720,
             0.0,
             2,
@@ -122,14 +122,24 @@ fn noise_free_int1_strain_round_trip_within_half_a_percent() {
 fn noisy_int1_strain_estimates_within_three_standard_errors() {
     let truth = Preset::Int1.params();
     let recs = vec![
-        simulated(&truth, "a", 500.0, 10.0, 0.0, Signal::Strain, 720, 0.02, 11),
+        simulated(
+            &truth,
+            "a",
+            500.0,
+            10.0,
+            0.0,
+            SensorKind::Strain,
+            720,
+            0.02,
+            11,
+        ),
         simulated(
             &truth,
             "b",
             1000.0,
             30.0,
             0.0,
-            Signal::Strain,
+            SensorKind::Strain,
             720,
             0.02,
             12,
@@ -170,7 +180,7 @@ fn int2_radial_displacement_with_slip_recovers_k_x() {
             1000.0,
             20.0,
             0.0,
-            Signal::RadialDisplacement,
+            SensorKind::Laser,
             720,
             0.0,
             1,
@@ -181,7 +191,7 @@ fn int2_radial_displacement_with_slip_recovers_k_x() {
             3000.0,
             20.0,
             -0.11,
-            Signal::RadialDisplacement,
+            SensorKind::Laser,
             720,
             0.0,
             2,
@@ -192,7 +202,7 @@ fn int2_radial_displacement_with_slip_recovers_k_x() {
             3000.0,
             20.0,
             -0.16,
-            Signal::RadialDisplacement,
+            SensorKind::Laser,
             720,
             0.0,
             3,
@@ -220,7 +230,7 @@ fn time_records_with_an_unknown_offset_and_a_measured_force() {
         3000.0,
         36.0,
         -0.1,
-        Signal::RadialDisplacement,
+        SensorKind::Laser,
         720,
         0.0,
         4,
@@ -257,7 +267,7 @@ fn time_records_with_an_unknown_offset_and_a_measured_force() {
     m.response()
         .evaluate(&phi, 0.0, &mut w, &mut vv, &mut e)
         .unwrap();
-    let rec = flexring::identify::Record {
+    let rec = flexring::inverse::identify::Record {
         name: "time".into(),
         speed_mps: v,
         longitudinal: Longitudinal::Force(s.fx_n),
@@ -290,7 +300,17 @@ fn time_records_with_an_unknown_offset_and_a_measured_force() {
 #[test]
 fn fitting_a_patch_and_bad_requests() {
     let truth = Preset::Int1.params();
-    let mut rec = simulated(&truth, "p", 1000.0, 10.0, 0.0, Signal::Strain, 360, 0.0, 5);
+    let mut rec = simulated(
+        &truth,
+        "p",
+        1000.0,
+        10.0,
+        0.0,
+        SensorKind::Strain,
+        360,
+        0.0,
+        5,
+    );
     rec.fit_patch = true;
     let r = fit(
         &truth,
@@ -344,12 +364,12 @@ fn accelerometer_records_round_trip() {
     let s = Sampling::new(&truth, 8000.0);
     let mut plan = SensorPlan::new(&truth, v, 30, SensorKind::Accelerometer, &s).unwrap();
     let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
-    m.signal(
+    plan.signal(
+        &mut m,
         &LoadCase {
             fz_n: 2500.0,
             ..LoadCase::default()
         },
-        &mut plan,
         &mut ar,
         &mut at,
     )
@@ -360,7 +380,7 @@ fn accelerometer_records_round_trip() {
         speed_mps: v,
         longitudinal: Longitudinal::Slip(0.0),
         p0: None,
-        signal: Signal::RadialAcceleration,
+        sensor: SensorKind::Accelerometer,
         sensor_offset_m: None,
         x_is_time: false,
         x: (0..plan.len())

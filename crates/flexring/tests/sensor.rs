@@ -29,12 +29,12 @@ fn setup(
 fn record(m: &mut Model, plan: &mut SensorPlan, fz: f64) -> (Vec<f64>, Vec<f64>) {
     let mut a = vec![0.0; plan.len()];
     let mut b = vec![0.0; plan.len()];
-    m.signal(
+    plan.signal(
+        m,
         &LoadCase {
             fz_n: fz,
             ..LoadCase::default()
         },
-        plan,
         &mut a,
         &mut b,
     )
@@ -206,7 +206,7 @@ fn fd_check(preset: Preset, fz: f64, gravity: bool) -> (f64, f64) {
         ..LoadCase::default()
     };
     let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
-    m.signal(&case, &mut plan, &mut ar, &mut at).unwrap();
+    plan.signal(&mut m, &case, &mut ar, &mut at).unwrap();
     let om = speed / p.radius;
     let y = s.sensor_offset_m;
     let h = 2e-5; // seconds
@@ -364,8 +364,8 @@ fn bad_sampling_input_is_rejected() {
         },
     );
     let mut a = vec![0.0; plan.len()];
-    let e = m
-        .signal(&LoadCase::default(), &mut plan, &mut a, &mut [])
+    let e = plan
+        .signal(&mut m, &LoadCase::default(), &mut a, &mut [])
         .unwrap_err();
     match e {
         Error::Aliasing {
@@ -384,13 +384,14 @@ fn bad_sampling_input_is_rejected() {
     let mut other = SensorPlan::new(&p, 2.0 * KMH60, 30, SensorKind::Strain, &s).unwrap();
     let mut b = vec![0.0; other.len()];
     assert!(
-        m.signal(&LoadCase::default(), &mut other, &mut b, &mut [])
+        other
+            .signal(&mut m, &LoadCase::default(), &mut b, &mut [])
             .is_err()
     );
     let mut short = vec![0.0; 3];
     let mut plan = SensorPlan::new(&p, KMH60, 30, SensorKind::Strain, &s).unwrap();
     assert!(matches!(
-        m.signal(&LoadCase::default(), &mut plan, &mut short, &mut []),
+        plan.signal(&mut m, &LoadCase::default(), &mut short, &mut []),
         Err(Error::BufferLength { .. })
     ));
 }
@@ -401,13 +402,13 @@ fn contact_length_error(preset: Preset, kind: SensorKind, fz: f64) -> f64 {
     let (mut m, mut plan) = setup(&p, KMH60, 200, kind, &s);
     let mut a = vec![0.0; plan.len()];
     let mut b = vec![0.0; plan.len()];
-    let summary = m
+    let summary = plan
         .signal(
+            &mut m,
             &LoadCase {
                 fz_n: fz,
                 ..LoadCase::default()
             },
-            &mut plan,
             &mut a,
             &mut b,
         )

@@ -27,12 +27,19 @@
 //! The feature-based [`Baseline`]: contact length from [`crate::sensor::extract_features`],
 //! then Fz by inverting the model's load–length curve `L(Fz) = 2R sin φ_r(Fz)`.
 //!
-//! Everything is allocated in [`Estimator::new`]; [`Estimator::estimate`] does not allocate.
+//! The solver is a three-unknown Levenberg–Marquardt of its own rather than the general
+//! [`super::lm`]: its unknowns are fixed (so its buffers are arrays), the δ column of its
+//! Jacobian is analytic, and it stops when the decrease it predicts falls below the noise's
+//! own cost. Its 3×3 systems are solved by [`super::dense::solve3`].
+//!
+//! Everything is allocated in [`Estimator::new`]; [`Estimator::estimate`], cold or warm, does
+//! not allocate (checked by the counting-allocator test).
 
+use super::dense::{invert3, solve3};
 use crate::contact::PatchSpec;
 use crate::math::{cos, sin, sqrt};
-use crate::sensor::{SensorKind, extract_features};
-use crate::{Error, LoadCase, LoadModel, Model, ModelConfig, Params, Result};
+use crate::sensor::{Placement, SensorKind, extract_features, patch_peak};
+use crate::{Error, LoadCase, LoadModel, Model, ModelConfig, Params, Result, Summary};
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -154,6 +161,15 @@ pub struct Baseline {
     pub centre_t_s: f64,
 }
 
+/// Which coefficient buffer a model solve fills: the model at the current unknowns, or the
+/// model at a forward step in ln Fz or in slip (for the Jacobian and the delta method).
+#[derive(Clone, Copy)]
+enum Target {
+    Model,
+    StepFz,
+    StepSlip,
+}
+
 /// One LM run.
 struct Fit {
     lnf: f64,
@@ -230,8 +246,8 @@ impl Estimator {
                 reason: "the load range must be positive and increasing",
             });
         }
-        let y = cfg.sensor_offset_m.unwrap_or(-params.h / 2.0);
-        crate::model::check_sensor_offset(y, params)?;
+        let y = params
+            .check_sensor_offset(cfg.sensor_offset_m.unwrap_or(params.inner_liner_offset()))?;
         let mut table_model = Model::new(
             params,
             ModelConfig {
@@ -284,8 +300,9 @@ impl Estimator {
         self.warm = None;
     }
 
-    /// Model coefficients d_n of the signal for (Fz, slip) into `out`; the summary.
-    fn model_coefficients(&mut self, fz: f64, slip: f64, which: u8) -> Result<crate::Summary> {
+    /// Solves the load case (Fz, slip) on the tabulated patch and puts the model's Fourier
+    /// coefficients `d_n` of the signal ([`SensorKind::coefficient`]) into `target`'s buffer.
+    fn model_coefficients(&mut self, fz: f64, slip: f64, target: Target) -> Result<Summary> {
         let phi_r = self.patch_half_angle(fz);
         let s = self.model.solve(&LoadCase {
             fz_n: fz,
@@ -293,28 +310,20 @@ impl Estimator {
             load: LoadModel::Distributed,
             patch: PatchSpec::HalfAngle(phi_r),
         })?;
-        let r = self.params.radius;
-        let (a, b) = self.model.response().coefficients();
-        let om2 = (self.speed / r) * (self.speed / r);
-        let out = match which {
-            0 => &mut self.model_d,
-            1 => &mut self.jac_fz,
-            _ => &mut self.jac_slip,
+        let at = Placement {
+            radius_m: self.params.radius,
+            sensor_offset_m: self.y,
+            omega_rad_per_s: self.speed / self.params.radius,
         };
-        for n in 0..a.len() {
-            let nf = n as f64;
-            // Field weights (α, γ): u = Σ α P_n + γ Q_n; d_n = (α − iγ)(a − ib).
-            let (al, ga) = match self.cfg.kind {
-                SensorKind::Strain => (0.0, self.y / (r * r) * (nf * nf * nf - nf)),
-                SensorKind::Laser => (0.0, nf),
-                SensorKind::Accelerometer => {
-                    (0.0, -om2 * (1.0 + 2.0 * self.y / r) * (nf - nf * nf * nf))
-                }
-            };
-            out[n] = (al * a[n] - ga * b[n], -(al * b[n] + ga * a[n]));
-        }
-        if self.cfg.kind == SensorKind::Accelerometer {
-            out[0].0 += om2 * (r + self.y);
+        let (a, b) = self.model.response().coefficients();
+        let out = match target {
+            Target::Model => &mut self.model_d,
+            Target::StepFz => &mut self.jac_fz,
+            Target::StepSlip => &mut self.jac_slip,
+        };
+        let kind = self.cfg.kind;
+        for (n, d) in out.iter_mut().enumerate().take(a.len()) {
+            *d = kind.coefficient(0, n, a[n], b[n], &at);
         }
         Ok(s)
     }
@@ -360,7 +369,7 @@ impl Estimator {
         }
         let cost_of = |res: &[f64]| res.iter().map(|x| x * x).sum::<f64>();
         self.set_rotation(delta);
-        self.model_coefficients(libm::exp(lnf), slip, 0)?;
+        self.model_coefficients(libm::exp(lnf), slip, Target::Model)?;
         Self::residuals(&self.model_d, &self.meas, &self.rot, &mut res[..len]);
         let mut cost = cost_of(&res[..len]);
         let mut lambda = 1e-3;
@@ -374,8 +383,8 @@ impl Estimator {
         while iterations < 30 {
             iterations += 1;
             // Jacobian: forward differences in ln Fz and slip, analytic in δ.
-            self.model_coefficients(libm::exp(lnf + hf), slip, 1)?;
-            self.model_coefficients(libm::exp(lnf), slip + hs, 2)?;
+            self.model_coefficients(libm::exp(lnf + hf), slip, Target::StepFz)?;
+            self.model_coefficients(libm::exp(lnf), slip + hs, Target::StepSlip)?;
             let (mut rf, mut rs) = ([0.0f64; 2 * 256 + 1], [0.0f64; 2 * 256 + 1]);
             Self::residuals(&self.jac_fz, &self.meas, &self.rot, &mut rf[..len]);
             Self::residuals(&self.jac_slip, &self.meas, &self.rot, &mut rs[..len]);
@@ -428,7 +437,7 @@ impl Estimator {
                     delta + step[2],
                 );
                 self.set_rotation(td);
-                self.model_coefficients(libm::exp(tl), ts, 0)?;
+                self.model_coefficients(libm::exp(tl), ts, Target::Model)?;
                 Self::residuals(&self.model_d, &self.meas, &self.rot, &mut trial[..len]);
                 let tc = cost_of(&trial[..len]);
                 if tc <= cost {
@@ -514,13 +523,51 @@ impl Estimator {
     /// Estimates one revolution: `signal` holds N uniformly spaced samples at `sample_rate_hz`
     /// covering one revolution (the patch passage anywhere inside, best near the middle);
     /// `speed_mps` is the rolling speed, or None to take it from the revolution's length
-    /// (`V = 2πR f_s / N`). Allocation-free.
+    /// (`V = 2πR f_s / N`). Allocation-free, cold or warm.
     pub fn estimate(
         &mut self,
         signal: &[f64],
         sample_rate_hz: f64,
         speed_mps: Option<f64>,
     ) -> Result<Estimate> {
+        let speed = self.check_revolution(signal, sample_rate_hz, speed_mps)?;
+        self.speed = speed;
+        let n = signal.len();
+        let dphi = speed / self.params.radius / sample_rate_hz;
+        let (noise, mut flags) = self.noise_and_flags(signal);
+        let (jp, off) = patch_peak(signal, self.cfg.kind.patch_sign());
+        self.measure(signal, jp as f64 + off, dphi);
+        let m = self.cfg.modes + 1;
+        let var = noise * noise / n as f64;
+        let len = 2 * m - 1;
+        self.cost_tol = 1e-2 * len as f64 * var;
+        let fit = self.solve(signal, sample_rate_hz, jp as f64 + off, dphi, var)?;
+        let (lmin, lmax) = (self.ln_fz[0], self.ln_fz[TABLE - 1]);
+        if !fit.converged {
+            flags |= flags::NOT_CONVERGED;
+        }
+        if fit.lnf <= lmin + 1e-9 || fit.lnf >= lmax - 1e-9 {
+            flags |= flags::OUT_OF_RANGE;
+        }
+        if Self::misfit(fit.cost, len, var) {
+            flags |= flags::MISFIT;
+        }
+        let est = self.report(&fit, noise, var, flags)?;
+        self.warm = if flags & (flags::NO_PATCH | flags::NOT_CONVERGED) == 0 {
+            Some((fit.lnf, fit.slip, fit.delta))
+        } else {
+            None
+        };
+        Ok(est)
+    }
+
+    /// Checks one revolution's input and returns the rolling speed \[m/s\] to use.
+    fn check_revolution(
+        &self,
+        signal: &[f64],
+        sample_rate_hz: f64,
+        speed_mps: Option<f64>,
+    ) -> Result<f64> {
         let n = signal.len();
         if n < 32 {
             return Err(Error::InvalidInput {
@@ -560,31 +607,25 @@ impl Estimator {
                 reason: "speed must be finite and positive",
             });
         }
-        self.speed = speed;
-        let dphi = speed / r / sample_rate_hz;
-        let mut flags = 0u32;
-        // Noise from the median absolute second difference.
+        Ok(speed)
+    }
+
+    /// The sample noise, from the median absolute second difference of the samples (robust
+    /// to the signal), and the `CLIPPED` and `NO_PATCH` flags.
+    fn noise_and_flags(&mut self, signal: &[f64]) -> (f64, u32) {
+        let n = signal.len();
         let work = &mut self.work[..n - 2];
         for j in 0..n - 2 {
             work[j] = (signal[j + 2] - 2.0 * signal[j + 1] + signal[j]).abs();
         }
         let mid = work.len() / 2;
         let noise = 1.4826 * *work.select_nth_unstable_by(mid, f64::total_cmp).1 / sqrt(6.0);
-        // Patch passage: the signed peak, sub-sample.
-        let sign = if self.cfg.kind == SensorKind::Strain {
-            1.0
-        } else {
-            -1.0
-        };
-        let mut jp = 0;
-        let (mut max, mut min) = (f64::NEG_INFINITY, f64::INFINITY);
-        for (j, v) in signal.iter().enumerate() {
-            if sign * v > sign * signal[jp] {
-                jp = j;
-            }
-            max = max.max(*v);
-            min = min.min(*v);
-        }
+        let mut flags = 0u32;
+        let (max, min) = signal
+            .iter()
+            .fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), v| {
+                (a.max(*v), b.min(*v))
+            });
         let stuck = |level: f64| {
             let mut run = 0;
             let mut best = 0;
@@ -602,73 +643,79 @@ impl Estimator {
             w.copy_from_slice(signal);
             *w.select_nth_unstable_by(n / 2, f64::total_cmp).1
         };
-        if (sign * (signal[jp] - median_level)) < 8.0 * noise.max(1e-300) {
+        let sign = self.cfg.kind.patch_sign();
+        let peak = signal
+            .iter()
+            .fold(f64::NEG_INFINITY, |m, v| m.max(sign * v));
+        if peak - sign * median_level < 8.0 * noise.max(1e-300) {
             flags |= flags::NO_PATCH;
         }
-        let off = if jp > 0 && jp + 1 < n {
-            let (a, b, c) = (signal[jp - 1], signal[jp], signal[jp + 1]);
-            let den = a - 2.0 * b + c;
-            if den != 0.0 {
-                (0.5 * (a - c) / den).clamp(-0.5, 0.5)
-            } else {
-                0.0
-            }
-        } else {
-            0.0
-        };
-        // Measured coefficients C_n, φ_j = (j − j_peak − off)Δ, by rotation over j.
+        (noise, flags)
+    }
+
+    /// The measured coefficients `C_n = (1/N) Σ_j y_j e^{−inφ_j}`, `φ_j = (j − peak)Δ`, into
+    /// `self.meas`, by Goertzel's recurrence per mode (3 flops per sample and mode; the modes
+    /// are the lanes of the inner loop, so it vectorises):
+    /// `X_k = Σ_j y_j e^{−ikΔj} = e^{−ikΔ(N−1)} (s_{N−1} − e^{−ikΔ} s_{N−2})`,
+    /// `s_j = y_j + 2cos(kΔ) s_{j−1} − s_{j−2}`.
+    fn measure(&mut self, signal: &[f64], peak: f64, dphi: f64) {
+        let n = signal.len();
         let m = self.cfg.modes + 1;
-        for c in self.meas.iter_mut() {
-            *c = (0.0, 0.0);
+        let phi0 = -peak * dphi;
+        let (c2, rest) = self.work[..3 * m].split_at_mut(m);
+        let (s1, s2) = rest.split_at_mut(m);
+        for k in 0..m {
+            c2[k] = 2.0 * cos(k as f64 * dphi);
+            s1[k] = 0.0;
+            s2[k] = 0.0;
         }
-        {
-            // Goertzel per mode (3 flops per sample and mode; the modes are the lanes of the
-            // inner loop, so it vectorises): X_k = Σ_j y_j e^{−ikΔj}
-            // = e^{−ikΔ(N−1)} (s_{N−1} − e^{−ikΔ} s_{N−2}), s_j = y_j + 2cos(kΔ) s_{j−1} − s_{j−2}.
-            let phi0 = -(jp as f64 + off) * dphi;
-            let (c2, rest) = self.work[..3 * m].split_at_mut(m);
-            let (s1, s2) = rest.split_at_mut(m);
+        for &v in signal {
             for k in 0..m {
-                c2[k] = 2.0 * cos(k as f64 * dphi);
-                s1[k] = 0.0;
-                s2[k] = 0.0;
-            }
-            for &v in signal {
-                for k in 0..m {
-                    let s0 = v + c2[k] * s1[k] - s2[k];
-                    s2[k] = s1[k];
-                    s1[k] = s0;
-                }
-            }
-            let inv = 1.0 / n as f64;
-            for k in 0..m {
-                let w = k as f64 * dphi;
-                // s_{N−1} − e^{−iw} s_{N−2}
-                let (xr, xi) = (s1[k] - cos(w) * s2[k], sin(w) * s2[k]);
-                // times e^{−ik(φ0 + Δ(N−1))}
-                let ph = -(k as f64) * (phi0 + dphi * (n - 1) as f64);
-                let (c, sn) = (cos(ph), sin(ph));
-                self.meas[k] = ((xr * c - xi * sn) * inv, (xr * sn + xi * c) * inv);
+                let s0 = v + c2[k] * s1[k] - s2[k];
+                s2[k] = s1[k];
+                s1[k] = s0;
             }
         }
-        // Start warm; when that fits badly (or there is no warm start), from the baseline load
-        // with slips of 0 and ±0.1, and keep the best.
-        let var = noise * noise / n as f64;
-        let len = 2 * m - 1;
-        let misfit = |cost: f64| cost / (len as f64) > 25.0 * var;
-        self.cost_tol = 1e-2 * len as f64 * var;
+        let inv = 1.0 / n as f64;
+        for k in 0..m {
+            let w = k as f64 * dphi;
+            // s_{N−1} − e^{−iw} s_{N−2}, times e^{−ik(φ0 + Δ(N−1))}.
+            let (xr, xi) = (s1[k] - cos(w) * s2[k], sin(w) * s2[k]);
+            let ph = -(k as f64) * (phi0 + dphi * (n - 1) as f64);
+            let (c, sn) = (cos(ph), sin(ph));
+            self.meas[k] = ((xr * c - xi * sn) * inv, (xr * sn + xi * c) * inv);
+        }
+    }
+
+    /// Whether a cost is far above what the noise explains: the mean squared misfit per
+    /// compared value above 25 times the noise variance of a coefficient.
+    fn misfit(cost: f64, len: usize, var: f64) -> bool {
+        cost / (len as f64) > 25.0 * var
+    }
+
+    /// The fit: warm from the previous revolution; when that fits badly (or there is no warm
+    /// start), from the baseline load and offset with slips of 0 and ±0.1, keeping the best.
+    fn solve(
+        &mut self,
+        signal: &[f64],
+        sample_rate_hz: f64,
+        peak: f64,
+        dphi: f64,
+        var: f64,
+    ) -> Result<Fit> {
+        let len = 2 * self.cfg.modes + 1;
         let mut best: Option<Fit> = None;
         if let Some(w) = self.warm {
             best = Some(self.lm(w)?);
         }
-        if best.as_ref().is_none_or(|b| misfit(b.cost) || !b.converged) {
+        if best
+            .as_ref()
+            .is_none_or(|b| Self::misfit(b.cost, len, var) || !b.converged)
+        {
             // The baseline gives the load and, from the middle of the patch passage, the
             // offset between the signal's peak and the patch centre (slip moves the peak).
-            let (fz0, delta0) = match self.baseline(signal, sample_rate_hz, speed) {
-                Ok(b) => (
-                    b.fz_n,
-                    -(b.centre_t_s * sample_rate_hz - jp as f64 - off) * dphi,
-                ),
+            let (fz0, delta0) = match self.baseline(signal, sample_rate_hz, self.speed) {
+                Ok(b) => (b.fz_n, -(b.centre_t_s * sample_rate_hz - peak) * dphi),
                 Err(_) => (1000.0, 0.0),
             };
             let fz0 = fz0.clamp(self.cfg.fz_min_n, self.cfg.fz_max_n);
@@ -681,30 +728,25 @@ impl Estimator {
                 }
             }
         }
-        let Fit {
-            lnf,
-            slip,
-            delta,
-            cost,
-            iterations,
-            converged,
-            jtj,
-        } = best.expect("at least one start ran");
-        let (lmin, lmax) = (self.ln_fz[0], self.ln_fz[TABLE - 1]);
-        if !converged {
-            flags |= flags::NOT_CONVERGED;
-        }
-        if lnf <= lmin + 1e-9 || lnf >= lmax - 1e-9 {
-            flags |= flags::OUT_OF_RANGE;
-        }
-        self.set_rotation(delta);
+        best.ok_or(Error::InvalidChoice {
+            name: "estimate",
+            reason: "no start of the fit ran",
+        })
+    }
+
+    /// The estimate of a fit: Fz, slip and their standard errors from `(σ²/N)(JᵀJ)⁻¹`, and
+    /// Fx, contact length and rim lowering with theirs by the delta method (forward steps
+    /// of 10⁻⁵ in ln Fz and slip).
+    fn report(&mut self, fit: &Fit, noise: f64, var: f64, flags: u32) -> Result<Estimate> {
+        let (lnf, slip) = (fit.lnf, fit.slip);
+        self.set_rotation(fit.delta);
         let fz = libm::exp(lnf);
-        // Derived quantities and their gradients in (ln Fz, slip).
-        let s0 = self.model_coefficients(fz, slip, 0)?;
-        let sf = self.model_coefficients(libm::exp(lnf + 1e-5), slip, 1)?;
-        let ss = self.model_coefficients(fz, slip + 1e-5, 2)?;
-        self.model_coefficients(fz, slip, 0)?;
-        let cov = covariance(jtj);
+        let d = 1e-5;
+        let sf = self.model_coefficients(libm::exp(lnf + d), slip, Target::StepFz)?;
+        let ss = self.model_coefficients(fz, slip + d, Target::StepSlip)?;
+        // Last, so that the model holds the solution.
+        let s0 = self.model_coefficients(fz, slip, Target::Model)?;
+        let cov = covariance(fit.jtj);
         let se = |gf: f64, gs: f64| {
             let mut v = gf * gf * cov[0][0];
             if gs != 0.0 {
@@ -712,13 +754,7 @@ impl Estimator {
             }
             sqrt((var * v).max(0.0))
         };
-        // Parseval: the cost is the mean squared misfit of the band ≤ M over the revolution.
-        let rms = sqrt(cost);
-        if misfit(cost) {
-            flags |= flags::MISFIT;
-        }
-        let d = 1e-5;
-        let est = Estimate {
+        Ok(Estimate {
             fz_n: fz,
             fz_se_n: fz * sqrt((var * cov[0][0]).max(0.0)),
             slip,
@@ -732,19 +768,14 @@ impl Estimator {
                 (sf.rim_lowering_m - s0.rim_lowering_m) / d,
                 (ss.rim_lowering_m - s0.rim_lowering_m) / d,
             ),
-            rms,
+            // Parseval: the cost is the mean squared misfit of the band ≤ M over the revolution.
+            rms: sqrt(fit.cost),
             noise,
-            offset_rad: delta,
-            speed_mps: speed,
-            iterations,
+            offset_rad: fit.delta,
+            speed_mps: self.speed,
+            iterations: fit.iterations,
             flags,
-        };
-        self.warm = if flags & (flags::NO_PATCH | flags::NOT_CONVERGED) == 0 {
-            Some((lnf, slip, delta))
-        } else {
-            None
-        };
-        Ok(est)
+        })
     }
 }
 
@@ -773,41 +804,4 @@ fn covariance(jtj: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
     }
     c[1][1] = f64::INFINITY;
     c
-}
-
-fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
-    let inv = invert3(a)?;
-    Some([
-        inv[0][0] * b[0] + inv[0][1] * b[1] + inv[0][2] * b[2],
-        inv[1][0] * b[0] + inv[1][1] * b[1] + inv[1][2] * b[2],
-        inv[2][0] * b[0] + inv[2][1] * b[1] + inv[2][2] * b[2],
-    ])
-}
-
-fn invert3(m: [[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
-    let c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
-    let c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
-    let c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
-    let det = m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02;
-    if det == 0.0 || !det.is_finite() {
-        return None;
-    }
-    let inv_det = 1.0 / det;
-    Some([
-        [
-            c00 * inv_det,
-            (m[0][2] * m[2][1] - m[0][1] * m[2][2]) * inv_det,
-            (m[0][1] * m[1][2] - m[0][2] * m[1][1]) * inv_det,
-        ],
-        [
-            c01 * inv_det,
-            (m[0][0] * m[2][2] - m[0][2] * m[2][0]) * inv_det,
-            (m[0][2] * m[1][0] - m[0][0] * m[1][2]) * inv_det,
-        ],
-        [
-            c02 * inv_det,
-            (m[0][1] * m[2][0] - m[0][0] * m[2][1]) * inv_det,
-            (m[0][0] * m[1][1] - m[0][1] * m[1][0]) * inv_det,
-        ],
-    ])
 }

@@ -7,9 +7,10 @@
 //!
 //! ## The problem
 //! Each [`Record`] is one test condition (Fz, speed, slip or measured Fx, optional pressure)
-//! with samples of one signal: the strain at the sensor offset, the radial displacement (the
-//! rim laser's `dz`, which is w) or the accelerometer's radial reading, against the
-//! fixed-frame angle or against time. The residual of sample i of record r is
+//! with samples of one sensor's first channel ([`SensorKind`]): the strain at the sensor
+//! offset, the rim laser's `dz` (which is w) or the accelerometer's radial reading, against
+//! the fixed-frame angle or against time. The model's reading is the sensor's modal series
+//! ([`SensorKind::weights`]), the same the sampler and the estimator use. The residual of sample i of record r is
 //! `(model_i − measured_i) / s_r`, with `s_r` the RMS of the record's measured signal, so that
 //! records of different units and sizes weigh alike. The model for a sample at time t is
 //! taken at `φ = φ_r0 + Ω t`.
@@ -18,24 +19,25 @@
 //! - Unknowns: the chosen parameter keys, as `θ = ln p` (all fit parameters are positive),
 //!   bounded to `p_start · [10⁻³, 10³]`; optionally, per record, the angular offset `φ_r0`
 //!   \[rad\] (a measured signal is never aligned to φ = 0) and the patch half-angle.
-//! - Jacobian: central differences in θ with step 10⁻⁵ (a relative step of 10⁻⁵ in p,
-//!   truncation error ~10⁻¹⁰), 2 evaluations per unknown.
-//! - Step: `(JᵀJ + λ diag JᵀJ) δ = −Jᵀr` (Marquardt's scaling) by Cholesky; λ falls ×1/3 on
-//!   success and rises ×4 on failure.
-//! - Stops when the relative cost change falls below `ftol`, the step below `xtol`, the
-//!   gradient vanishes, or after `max_iterations`.
+//! - Jacobian: central differences in θ with step `10⁻⁵·max(|θ|, 1)` (truncation error
+//!   ~10⁻¹⁰), 2 evaluations per unknown.
+//! - Solver: the general Levenberg–Marquardt of [`super::lm`] (its step by QR of the scaled
+//!   Jacobian, Marquardt's scaling, box bounds), which stops on `ftol`, `xtol`, a vanishing
+//!   gradient or `max_iterations` and says which in a [`StopReason`].
 //! - Multi-start: from the start values, then from them scaled by 0.7 and 1.4, keeping the
 //!   best; a start that already fits to the noise-free level (RMS residual below 10⁻⁹ of the
 //!   signal) ends the search.
-//! - At the optimum: `cov(θ) = s² (JᵀJ)⁻¹` with `s² = SSR / (N − n_unknowns)`, the standard
+//! - At the optimum: `cov(θ) = s² (JᵀJ)⁻¹` (from the QR of J, [`super::lm::Lm::covariance`])
+//!   with `s² = SSR / (N − n_unknowns)`, the standard
 //!   error of `p` is `p·σ_θ` (delta method), and the correlation matrix follows; parameters
-//!   correlated beyond 0.98, or a `JᵀJ` that is singular to 10⁻¹², are reported as not
-//!   identifiable.
+//!   correlated beyond 0.98, or a J whose scaled R factor is singular to 10⁻¹², are reported
+//!   as not identifiable. The report's per-record signals, patches and slips are those of a
+//!   final evaluation at the optimum.
 
+use super::lm::{self, Lm, StopReason};
 use crate::contact::PatchSpec;
 use crate::math::sqrt;
-use crate::model::check_sensor_offset;
-use crate::sensor::wrap_angle;
+use crate::sensor::{Placement, SensorKind, wrap_angle};
 use crate::{Error, LoadCase, LoadModel, Model, ModelConfig, Params, Result};
 use alloc::string::{String, ToString};
 use alloc::vec;
@@ -45,17 +47,6 @@ use alloc::vec::Vec;
 pub const FITTABLE: [&str; 9] = [
     "ei", "k_w", "k_v", "k_x", "c_w", "c_v", "mu_s", "mu_d", "p0",
 ];
-
-/// What a record measured.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Signal {
-    /// Circumferential strain at the sensor offset \[-\] (INT1).
-    Strain,
-    /// Radial displacement w \[m\]: the rim laser's `dz` (INT2).
-    RadialDisplacement,
-    /// The accelerometer's radial reading \[m/s²\] (see [`crate::sensor`]; no gravity).
-    RadialAcceleration,
-}
 
 /// The longitudinal condition of a record.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,8 +71,9 @@ pub struct Record {
     pub longitudinal: Longitudinal,
     /// Inflation pressure of this test \[Pa\], overriding the parameter set's `p0`.
     pub p0: Option<f64>,
-    /// What was measured.
-    pub signal: Signal,
+    /// The sensor whose first channel was measured (strain, laser dz or radial
+    /// acceleration; the accelerometer record has no gravity).
+    pub sensor: SensorKind,
     /// Strain gauge or accelerometer offset y \[m\] (default −h/2).
     pub sensor_offset_m: Option<f64>,
     /// True when `x` holds times \[s\], false for fixed-frame angles \[rad\].
@@ -170,7 +162,7 @@ pub struct FitReport {
     /// Residual evaluations (all starts, Jacobians included).
     pub evaluations: usize,
     /// Why the best start stopped.
-    pub stop_reason: &'static str,
+    pub stop_reason: StopReason,
     /// Identifiability warnings.
     pub warnings: Vec<String>,
 }
@@ -183,7 +175,7 @@ struct Unknowns {
 }
 
 /// The fitting machinery for one set of records: one model per record, built once.
-struct Problem<'a> {
+struct FitProblem<'a> {
     base: Params,
     records: &'a [Record],
     models: Vec<Model>,
@@ -192,7 +184,6 @@ struct Problem<'a> {
     u: Unknowns,
     phi: Vec<Vec<f64>>,
     out: Vec<Vec<f64>>,
-    scratch: Vec<Vec<f64>>,
     evaluations: usize,
     last_patch: Vec<f64>,
     last_slip: Vec<f64>,
@@ -206,34 +197,44 @@ fn invalid(name: &'static str, value: f64, reason: &'static str) -> Error {
     }
 }
 
-impl<'a> Problem<'a> {
+impl<'a> FitProblem<'a> {
     fn new(base: &Params, records: &'a [Record], keys: &[&str], cfg: &FitConfig) -> Result<Self> {
         base.validate()?;
         if records.is_empty() {
-            return Err(invalid("records", 0.0, "a fit needs at least one record"));
+            return Err(Error::InvalidChoice {
+                name: "records",
+                reason: "a fit needs at least one record",
+            });
         }
         let mut fit_keys = Vec::new();
         for k in keys {
             match FITTABLE.iter().find(|f| *f == k) {
                 Some(f) if !fit_keys.contains(f) => fit_keys.push(*f),
-                Some(_) => return Err(invalid("fit", 0.0, "a parameter is listed twice")),
+                Some(_) => {
+                    return Err(Error::DuplicateKey {
+                        name: "fit",
+                        key: k.to_string(),
+                    });
+                }
                 None => {
                     return Err(Error::UnknownKey {
                         key: k.to_string(),
-                        known: "ei, k_w, k_v, k_x, c_w, c_v, mu_s, mu_d, p0",
+                        known: &FITTABLE,
                     });
                 }
             }
         }
         if fit_keys.is_empty() {
-            return Err(invalid("fit", 0.0, "choose at least one parameter to fit"));
+            return Err(Error::InvalidChoice {
+                name: "fit",
+                reason: "choose at least one parameter to fit",
+            });
         }
         if fit_keys.contains(&"p0") && records.iter().any(|r| r.p0.is_some()) {
-            return Err(invalid(
-                "p0",
-                0.0,
-                "p0 cannot be fitted when records give their own pressure",
-            ));
+            return Err(Error::InvalidChoice {
+                name: "p0",
+                reason: "p0 cannot be fitted when records give their own pressure",
+            });
         }
         let mut n = fit_keys.len();
         let mut offsets = vec![];
@@ -265,11 +266,10 @@ impl<'a> Problem<'a> {
             )?);
             let rms = sqrt(r.y.iter().map(|v| v * v).sum::<f64>() / r.y.len() as f64);
             if rms <= 0.0 {
-                return Err(invalid(
-                    "signal",
-                    0.0,
-                    "a record's signal is zero everywhere",
-                ));
+                return Err(Error::InvalidChoice {
+                    name: "signal",
+                    reason: "a record's signal is zero everywhere",
+                });
             }
             scales.push(rms);
             offsets0.push(initial_offset(r, base.radius));
@@ -282,12 +282,11 @@ impl<'a> Problem<'a> {
                 "fewer samples than unknowns",
             ));
         }
-        Ok(Problem {
+        Ok(FitProblem {
             base: *base,
             records,
             phi: records.iter().map(|r| vec![0.0; r.y.len()]).collect(),
             out: records.iter().map(|r| vec![0.0; r.y.len()]).collect(),
-            scratch: records.iter().map(|r| vec![0.0; 2 * r.y.len()]).collect(),
             models,
             scales,
             offsets0,
@@ -338,7 +337,7 @@ impl<'a> Problem<'a> {
     }
 
     /// Fills the normalised residuals into `res`.
-    fn residuals(&mut self, theta: &[f64], res: &mut [f64]) -> Result<()> {
+    fn fill_residuals(&mut self, theta: &[f64], res: &mut [f64]) -> Result<()> {
         self.evaluations += 1;
         let params = self.params_of(theta)?;
         let mut at = 0;
@@ -384,15 +383,17 @@ impl<'a> Problem<'a> {
                     offset + x
                 });
             }
-            let y = rec.sensor_offset_m.unwrap_or(-p.h / 2.0);
-            model_signal(
-                model,
-                rec.signal,
+            let place = Placement {
+                radius_m: p.radius,
+                sensor_offset_m: rec.sensor_offset_m.unwrap_or(p.inner_liner_offset()),
+                omega_rad_per_s: omega,
+            };
+            let kind = rec.sensor;
+            model.response().evaluate_series(
                 &self.phi[r],
-                y,
-                omega,
+                |n| kind.weights(0, n, &place),
+                kind.constant(0, &place),
                 &mut self.out[r],
-                &mut self.scratch[r],
             )?;
             let s = self.scales[r];
             for (i, (m, v)) in self.out[r].iter().zip(&rec.y).enumerate() {
@@ -401,34 +402,6 @@ impl<'a> Problem<'a> {
             at += rec.y.len();
         }
         Ok(())
-    }
-}
-
-/// The signal of a solved model at angles `phi`, into `out`; `scratch` holds 2·len.
-fn model_signal(
-    model: &Model,
-    signal: Signal,
-    phi: &[f64],
-    y: f64,
-    omega: f64,
-    out: &mut [f64],
-    scratch: &mut [f64],
-) -> Result<()> {
-    let n = phi.len();
-    let (a, b) = scratch.split_at_mut(n);
-    let r = model.params().radius;
-    match signal {
-        Signal::Strain => model.response().evaluate(phi, y, a, b, out),
-        Signal::RadialDisplacement => model.response().evaluate(phi, y, out, b, a),
-        Signal::RadialAcceleration => {
-            // G = w + w'' is the strain at the offset y = −R² (ε = −(y/R²) G).
-            model.response().evaluate(phi, -r * r, a, b, out)?;
-            let om2 = omega * omega;
-            for g in out.iter_mut() {
-                *g = om2 * (r + y) - om2 * (1.0 + 2.0 * y / r) * *g;
-            }
-            Ok(())
-        }
     }
 }
 
@@ -469,10 +442,7 @@ fn initial_offset(r: &Record, radius: f64) -> f64 {
     if !r.x_is_time {
         return 0.0;
     }
-    let sign = match r.signal {
-        Signal::Strain => 1.0,
-        _ => -1.0,
-    };
+    let sign = r.sensor.patch_sign();
     let mut best = 0;
     for i in 0..r.y.len() {
         if sign * r.y[i] > sign * r.y[best] {
@@ -519,7 +489,7 @@ fn check_record(r: &Record, base: &Params) -> Result<()> {
         ));
     }
     if let Some(y) = r.sensor_offset_m {
-        check_sensor_offset(y, base)?;
+        base.check_sensor_offset(y)?;
     }
     if let Some(bad) = r.x.iter().chain(&r.y).find(|v| !v.is_finite()) {
         return Err(invalid(
@@ -528,197 +498,160 @@ fn check_record(r: &Record, base: &Params) -> Result<()> {
             "a record holds a non-finite value",
         ));
     }
-    if r.x.windows(2).any(|w| w[1] <= w[0]) {
+    if let Some(w) = r.x.windows(2).find(|w| w[1] <= w[0]) {
         return Err(invalid(
             "samples",
-            0.0,
+            w[1],
             "record abscissae must increase strictly",
         ));
     }
     Ok(())
 }
 
-/// Solves `A x = b` for a symmetric positive definite A (n×n, row-major) by Cholesky, in place
-/// (A is overwritten). Returns false when A is not positive definite.
-fn cholesky_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
-    for j in 0..n {
-        let mut d = a[j * n + j];
-        for k in 0..j {
-            d -= a[j * n + k] * a[j * n + k];
-        }
-        if d <= 0.0 || !d.is_finite() {
-            return false;
-        }
-        let d = sqrt(d);
-        a[j * n + j] = d;
-        for i in j + 1..n {
-            let mut s = a[i * n + j];
-            for k in 0..j {
-                s -= a[i * n + k] * a[j * n + k];
-            }
-            a[i * n + j] = s / d;
-        }
+impl lm::Problem for FitProblem<'_> {
+    fn residuals(&mut self, x: &[f64], r: &mut [f64]) -> Result<()> {
+        self.fill_residuals(x, r)
     }
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= a[i * n + k] * b[k];
-        }
-        b[i] = s / a[i * n + i];
-    }
-    for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= a[k * n + i] * b[k];
-        }
-        b[i] = s / a[i * n + i];
-    }
-    true
 }
 
-/// The inverse of a symmetric positive definite matrix (by n Cholesky solves).
-fn spd_inverse(a: &[f64], n: usize) -> Option<Vec<f64>> {
-    let mut inv = vec![0.0; n * n];
-    for c in 0..n {
-        let mut m = a.to_vec();
-        let mut e = vec![0.0; n];
-        e[c] = 1.0;
-        if !cholesky_solve(&mut m, &mut e, n) {
-            return None;
+impl FitProblem<'_> {
+    /// The bounds of the unknowns: each log parameter within ×10⁻³..×10³ of its start, each
+    /// patch half-angle within 10⁻⁴..π/2 rad, offsets free.
+    fn bounds(&self, theta0: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let n = self.u.n;
+        let (mut lo, mut hi) = (vec![f64::NEG_INFINITY; n], vec![f64::INFINITY; n]);
+        for k in 0..self.u.keys.len() {
+            lo[k] = theta0[k] - libm::log(1e3);
+            hi[k] = theta0[k] + libm::log(1e3);
         }
-        for r in 0..n {
-            inv[r * n + c] = e[r];
+        for i in self.u.patches.iter().flatten() {
+            lo[*i] = libm::log(1e-4);
+            hi[*i] = libm::log(core::f64::consts::FRAC_PI_2 - 1e-6);
         }
+        (lo, hi)
     }
-    Some(inv)
-}
 
-struct LmOutcome {
-    theta: Vec<f64>,
-    cost: f64,
-    iterations: usize,
-    stop: &'static str,
-}
-
-fn jacobian(p: &mut Problem, theta: &[f64], jac: &mut [f64], m: usize) -> Result<()> {
-    let n = p.u.n;
-    let h = 1e-5;
-    let mut rp = vec![0.0; m];
-    let mut rm = vec![0.0; m];
-    let mut t = theta.to_vec();
-    for k in 0..n {
-        t[k] = theta[k] + h;
-        p.residuals(&t, &mut rp)?;
-        t[k] = theta[k] - h;
-        p.residuals(&t, &mut rm)?;
-        t[k] = theta[k];
-        for i in 0..m {
-            jac[i * n + k] = (rp[i] - rm[i]) / (2.0 * h);
-        }
-    }
-    Ok(())
-}
-
-fn lm(
-    p: &mut Problem,
-    theta0: Vec<f64>,
-    lo: &[f64],
-    hi: &[f64],
-    cfg: &FitConfig,
-) -> Result<LmOutcome> {
-    let n = p.u.n;
-    let m = p.total();
-    let mut theta = theta0;
-    let mut r = vec![0.0; m];
-    p.residuals(&theta, &mut r)?;
-    let mut cost: f64 = r.iter().map(|v| v * v).sum();
-    let mut jac = vec![0.0; m * n];
-    let mut lambda = 1e-3;
-    let mut trial = vec![0.0; n];
-    let mut rt = vec![0.0; m];
-    let mut stop = "iteration limit";
-    let mut iterations = 0;
-    'outer: while iterations < cfg.max_iterations {
-        iterations += 1;
-        jacobian(p, &theta, &mut jac, m)?;
-        let mut jtj = vec![0.0; n * n];
-        let mut g = vec![0.0; n];
-        for i in 0..m {
-            let row = &jac[i * n..(i + 1) * n];
-            for a in 0..n {
-                g[a] += row[a] * r[i];
-                for b in 0..=a {
-                    jtj[a * n + b] += row[a] * row[b];
-                }
+    /// Runs LM from the start values and from them scaled by 0.7 and 1.4 (up to `starts`),
+    /// keeping the best; a start that fits to the noise-free level ends the search. Returns
+    /// the best unknowns, its outcome and the iterations of all starts.
+    fn multistart(
+        &mut self,
+        lm: &mut Lm,
+        theta0: &[f64],
+        cfg: &FitConfig,
+    ) -> Result<(Vec<f64>, lm::Outcome, usize)> {
+        let settings = lm::Settings {
+            ftol: cfg.ftol,
+            xtol: cfg.xtol,
+            max_iterations: cfg.max_iterations,
+            ..lm::Settings::default()
+        };
+        let m = self.total();
+        let nk = self.u.keys.len();
+        let mut best: Option<(Vec<f64>, lm::Outcome)> = None;
+        let mut iterations = 0;
+        let mut t0 = theta0.to_vec();
+        for (s, scale) in [1.0, 0.7, 1.4]
+            .iter()
+            .enumerate()
+            .take(cfg.starts.clamp(1, 3))
+        {
+            t0.copy_from_slice(theta0);
+            for v in t0.iter_mut().take(nk) {
+                *v += libm::log(*scale);
             }
-        }
-        for a in 0..n {
-            for b in 0..a {
-                jtj[b * n + a] = jtj[a * n + b];
-            }
-        }
-        if g.iter().all(|x| x.abs() <= 1e-15 * (1.0 + cost)) {
-            stop = "gradient vanished";
-            break;
-        }
-        loop {
-            let mut a = jtj.clone();
-            for k in 0..n {
-                a[k * n + k] += lambda * jtj[k * n + k].max(1e-12);
-            }
-            let mut step: Vec<f64> = g.iter().map(|x| -x).collect();
-            if !cholesky_solve(&mut a, &mut step, n) {
-                lambda *= 4.0;
-                if lambda > 1e12 {
-                    stop = "damping limit: no descent direction";
-                    break 'outer;
-                }
-                continue;
-            }
-            for k in 0..n {
-                trial[k] = (theta[k] + step[k]).clamp(lo[k], hi[k]);
-            }
-            let ok = p.residuals(&trial, &mut rt).is_ok();
-            let tcost: f64 = if ok {
-                rt.iter().map(|v| v * v).sum()
-            } else {
-                f64::INFINITY
+            let out = match lm.minimize(self, &t0, &settings) {
+                Ok(o) => o,
+                Err(e) if s == 0 => return Err(e),
+                Err(_) => continue,
             };
-            if tcost < cost {
-                let rel = (cost - tcost) / cost.max(1e-300);
-                let snorm = sqrt(step.iter().map(|s| s * s).sum::<f64>());
-                let tnorm = sqrt(theta.iter().map(|t| t * t).sum::<f64>());
-                theta.copy_from_slice(&trial);
-                r.copy_from_slice(&rt);
-                cost = tcost;
-                lambda = (lambda / 3.0).max(1e-12);
-                if rel < cfg.ftol {
-                    stop = "relative cost change below ftol";
-                    break 'outer;
-                }
-                if snorm < cfg.xtol * (tnorm + cfg.xtol) {
-                    stop = "step below xtol";
-                    break 'outer;
-                }
-                if cost <= 1e-30 {
-                    stop = "exact fit";
-                    break 'outer;
-                }
+            iterations += out.iterations;
+            let done = sqrt(out.cost / m as f64) < 1e-9;
+            if best.as_ref().is_none_or(|b| out.cost < b.1.cost) {
+                best = Some((lm.x().to_vec(), out));
+            }
+            if done {
                 break;
             }
-            lambda *= 4.0;
-            if lambda > 1e12 {
-                stop = "damping limit: no step lowers the cost";
-                break 'outer;
+        }
+        let (theta, out) = best.ok_or(Error::InvalidChoice {
+            name: "starts",
+            reason: "no start of the fit could be evaluated",
+        })?;
+        Ok((theta, out, iterations))
+    }
+
+    /// Standard errors and the correlation of the fitted keys from `cov(θ) = s²(JᵀJ)⁻¹`, and
+    /// the correlation warnings. Leaves the problem evaluated at `theta`.
+    fn statistics(
+        &mut self,
+        lm: &mut Lm,
+        theta: &[f64],
+        cost: f64,
+        values: &[f64],
+        warnings: &mut Vec<String>,
+    ) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
+        let (n, nk, m) = (self.u.n, self.u.keys.len(), self.total());
+        let mut inv = vec![0.0; n * n];
+        if !lm.covariance(self, theta, &mut inv)? {
+            warnings.push(
+                "the Jacobian is singular: some fitted parameters do not affect the records".into(),
+            );
+            return Ok((vec![f64::NAN; nk], vec![vec![f64::NAN; nk]; nk]));
+        }
+        let s2 = cost / (m - n) as f64;
+        let se: Vec<f64> = (0..nk)
+            .map(|k| values[k] * sqrt((s2 * inv[k * n + k]).max(0.0)))
+            .collect();
+        let corr: Vec<Vec<f64>> = (0..nk)
+            .map(|a| {
+                (0..nk)
+                    .map(|b| inv[a * n + b] / sqrt(inv[a * n + a] * inv[b * n + b]))
+                    .collect()
+            })
+            .collect();
+        for (a, row) in corr.iter().enumerate() {
+            for (b, c) in row.iter().enumerate().take(a) {
+                if c.abs() > 0.98 {
+                    warnings.push(alloc::format!(
+                        "`{}` and `{}` are correlated at {:.3}: the records cannot tell them apart",
+                        self.u.keys[a],
+                        self.u.keys[b],
+                        c
+                    ));
+                }
             }
         }
+        Ok((se, corr))
     }
-    Ok(LmOutcome {
-        theta,
-        cost,
-        iterations,
-        stop,
-    })
+
+    /// The per-record outcome from the residuals `r` of the last evaluation (at the
+    /// optimum), and the overall RMS residual in the signals' unit.
+    fn record_fits(&self, theta: &[f64], r: &[f64]) -> (Vec<RecordFit>, f64) {
+        let mut out = vec![];
+        let mut at = 0;
+        let mut ssr_unit = 0.0;
+        for (i, rec) in self.records.iter().enumerate() {
+            let k = rec.y.len();
+            let s = self.scales[i];
+            let ssr: f64 = r[at..at + k].iter().map(|v| v * v * s * s).sum();
+            ssr_unit += ssr;
+            out.push(RecordFit {
+                name: rec.name.clone(),
+                samples: k,
+                rmse: sqrt(ssr / k as f64),
+                offset_rad: match self.u.offsets[i] {
+                    Some(j) => theta[j],
+                    None => self.offsets0[i],
+                },
+                patch_half_angle_rad: self.last_patch[i],
+                slip: self.last_slip[i],
+                fitted: self.out[i].clone(),
+            });
+            at += k;
+        }
+        (out, sqrt(ssr_unit / self.total() as f64))
+    }
 }
 
 /// Fits the parameters `keys` (from [`FITTABLE`]) of `start` to `records`.
@@ -728,125 +661,25 @@ pub fn fit(
     records: &[Record],
     cfg: &FitConfig,
 ) -> Result<FitReport> {
-    let mut p = Problem::new(start, records, keys, cfg)?;
+    let mut p = FitProblem::new(start, records, keys, cfg)?;
     let theta0 = p.start()?;
-    let n = p.u.n;
-    let nk = p.u.keys.len();
-    let (mut lo, mut hi) = (vec![f64::NEG_INFINITY; n], vec![f64::INFINITY; n]);
-    for k in 0..nk {
-        lo[k] = theta0[k] - libm::log(1e3);
-        hi[k] = theta0[k] + libm::log(1e3);
-    }
-    for r in 0..records.len() {
-        if let Some(i) = p.u.patches[r] {
-            lo[i] = libm::log(1e-4);
-            hi[i] = libm::log(core::f64::consts::FRAC_PI_2 - 1e-6);
-        }
-    }
-    let mut best: Option<LmOutcome> = None;
-    let mut iterations = 0;
     let m = p.total();
-    for (s, scale) in [1.0, 0.7, 1.4]
-        .iter()
-        .enumerate()
-        .take(cfg.starts.clamp(1, 3))
-    {
-        let mut t0 = theta0.clone();
-        for v in t0.iter_mut().take(nk) {
-            *v += libm::log(*scale);
-        }
-        let out = match lm(&mut p, t0, &lo, &hi, cfg) {
-            Ok(o) => o,
-            Err(e) if s == 0 => return Err(e),
-            Err(_) => continue,
-        };
-        iterations += out.iterations;
-        let better = best.as_ref().is_none_or(|b| out.cost < b.cost);
-        let done = sqrt(out.cost / m as f64) < 1e-9;
-        if better {
-            best = Some(out);
-        }
-        if done {
-            break;
-        }
-    }
-    let best = best.expect("the first start either succeeds or returns its error");
-    // Statistics at the optimum.
-    let mut r = vec![0.0; m];
-    p.residuals(&best.theta, &mut r)?;
-    let mut jac = vec![0.0; m * n];
-    jacobian(&mut p, &best.theta, &mut jac, m)?;
-    let mut jtj = vec![0.0; n * n];
-    for i in 0..m {
-        for a in 0..n {
-            for b in 0..n {
-                jtj[a * n + b] += jac[i * n + a] * jac[i * n + b];
-            }
-        }
-    }
-    let s2 = best.cost / (m - n) as f64;
-    let params = p.params_of(&best.theta)?;
+    let mut lm = Lm::new(m, p.u.n)?;
+    let (lo, hi) = p.bounds(&theta0);
+    lm.set_bounds(&lo, &hi)?;
+    let (theta, best, iterations) = p.multistart(&mut lm, &theta0, cfg)?;
+    let params = p.params_of(&theta)?;
     let values: Vec<f64> =
         p.u.keys
             .iter()
-            .map(|k| params.get(k).unwrap_or(f64::NAN))
-            .collect();
+            .map(|k| params.get(k))
+            .collect::<Result<_>>()?;
     let mut warnings = vec![];
-    let (std_errors, correlation) = match spd_inverse(&jtj, n) {
-        Some(inv) => {
-            let se: Vec<f64> = (0..nk)
-                .map(|k| values[k] * sqrt((s2 * inv[k * n + k]).max(0.0)))
-                .collect();
-            let corr: Vec<Vec<f64>> = (0..nk)
-                .map(|a| {
-                    (0..nk)
-                        .map(|b| inv[a * n + b] / sqrt(inv[a * n + a] * inv[b * n + b]))
-                        .collect()
-                })
-                .collect();
-            for (a, row) in corr.iter().enumerate() {
-                for (b, c) in row.iter().enumerate().take(a) {
-                    if c.abs() > 0.98 {
-                        warnings.push(alloc::format!(
-                            "`{}` and `{}` are correlated at {:.3}: the records cannot tell them apart",
-                            p.u.keys[a],
-                            p.u.keys[b],
-                            c
-                        ));
-                    }
-                }
-            }
-            (se, corr)
-        }
-        None => {
-            warnings.push(
-                "the Jacobian is singular: some fitted parameters do not affect the records".into(),
-            );
-            (vec![f64::NAN; nk], vec![vec![f64::NAN; nk]; nk])
-        }
-    };
-    let mut records_out = vec![];
-    let mut at = 0;
-    let mut ssr_unit = 0.0;
-    for (i, rec) in records.iter().enumerate() {
-        let k = rec.y.len();
-        let s = p.scales[i];
-        let ssr: f64 = r[at..at + k].iter().map(|v| v * v * s * s).sum();
-        ssr_unit += ssr;
-        records_out.push(RecordFit {
-            name: rec.name.clone(),
-            samples: k,
-            rmse: sqrt(ssr / k as f64),
-            offset_rad: match p.u.offsets[i] {
-                Some(j) => best.theta[j],
-                None => p.offsets0[i],
-            },
-            patch_half_angle_rad: p.last_patch[i],
-            slip: p.last_slip[i],
-            fitted: p.out[i].clone(),
-        });
-        at += k;
-    }
+    let (std_errors, correlation) =
+        p.statistics(&mut lm, &theta, best.cost, &values, &mut warnings)?;
+    // `statistics` ends with an evaluation at the optimum: the residuals, signals, patches
+    // and slips below are those of the solution, not of a Jacobian column.
+    let (records_out, rmse) = p.record_fits(&theta, lm.residuals());
     Ok(FitReport {
         params,
         keys: p.u.keys.clone(),
@@ -854,7 +687,7 @@ pub fn fit(
         std_errors,
         correlation,
         rmse_normalised: sqrt(best.cost / m as f64),
-        rmse: sqrt(ssr_unit / m as f64),
+        rmse,
         records: records_out,
         iterations,
         evaluations: p.evaluations,

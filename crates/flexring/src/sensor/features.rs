@@ -1,0 +1,222 @@
+//! Contact-patch features of one revolution of a sensor signal.
+
+use super::{SensorKind, wrap_angle};
+use crate::math::{parabolic_vertex, sin};
+use crate::{Error, Result};
+
+/// The features of one revolution that contact-patch estimators use.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Features {
+    /// Time the sensor enters the contact patch \[s\].
+    pub entry_t_s: f64,
+    /// Time it leaves the patch \[s\].
+    pub exit_t_s: f64,
+    /// Fixed-frame angle at entry \[rad\] (the leading edge, about −φ_r).
+    pub entry_angle_rad: f64,
+    /// Fixed-frame angle at exit \[rad\] (the trailing edge, about φ_r).
+    pub exit_angle_rad: f64,
+    /// Contact length `2R sin(Ω (t_exit − t_entry)/2)` \[m\].
+    pub contact_length_m: f64,
+    /// Strain: the tensile peak in the patch \[-\].
+    pub peak_strain: Option<f64>,
+    /// Strain: the compressive peaks before and after the patch \[-\].
+    pub compressive_peaks: Option<(f64, f64)>,
+    /// Accelerometer: the peak-to-peak of the radial reading \[m/s²\].
+    pub peak_to_peak_a_r_mps2: Option<f64>,
+}
+
+/// Savitzky–Golay (quadratic, half-width k) second difference of `sign · x` at sample i, up
+/// to a positive constant factor.
+fn sg_second(x: &[f64], sign: f64, i: usize, k: usize) -> f64 {
+    let m2 = (k * (k + 1)) as f64 / 3.0;
+    let mut s = 0.0;
+    for j in 0..=2 * k {
+        let jf = j as f64 - k as f64;
+        s += (jf * jf - m2) * x[i + j - k];
+    }
+    sign * s
+}
+
+/// The index in `lo..hi` where `sign · x` is largest (the first of equals).
+fn argmax(x: &[f64], sign: f64, lo: usize, hi: usize) -> usize {
+    let mut best = lo;
+    for i in lo..hi {
+        if sign * x[i] > sign * x[best] {
+            best = i;
+        }
+    }
+    best
+}
+
+/// Checks one revolution's samples and returns the mean time step \[s\].
+fn check_revolution(t: &[f64], signal: &[f64]) -> Result<f64> {
+    let n = signal.len();
+    if t.len() != n {
+        return Err(Error::BufferLength {
+            name: "t",
+            expected: n,
+            got: t.len(),
+        });
+    }
+    if n < 16 {
+        return Err(Error::InvalidInput {
+            name: "samples",
+            value: n as f64,
+            reason: "feature extraction needs at least 16 samples in the revolution",
+        });
+    }
+    if let Some(bad) = signal.iter().chain(t).find(|v| !v.is_finite()) {
+        return Err(Error::InvalidInput {
+            name: "signal",
+            value: *bad,
+            reason: "the signal and its times must be finite",
+        });
+    }
+    let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+    if dt <= 0.0 || t.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(Error::InvalidInput {
+            name: "t_s",
+            value: dt,
+            reason: "sample times must increase",
+        });
+    }
+    Ok(dt)
+}
+
+/// The patch passage: the peak of `sign · signal` and the troughs on either side of it
+/// within the revolution, as `(left, peak, right)`.
+fn passage(signal: &[f64], sign: f64) -> Result<(usize, usize, usize)> {
+    let n = signal.len();
+    let peak = argmax(signal, sign, 0, n);
+    let left = if peak > 0 {
+        argmax(signal, -sign, 0, peak)
+    } else {
+        0
+    };
+    let right = if peak + 1 < n {
+        argmax(signal, -sign, peak + 1, n)
+    } else {
+        n - 1
+    };
+    if peak < 4 || peak + 4 >= n || peak - left < 3 || right - peak < 3 {
+        return Err(Error::InvalidInput {
+            name: "signal",
+            value: peak as f64,
+            reason: "no complete contact patch passage in the revolution",
+        });
+    }
+    Ok((left, peak, right))
+}
+
+/// The time of the patch edge in `(lo, hi)`: the extreme of the edge detector (second
+/// derivative for strain and acceleration, slope for the laser; `k` its half-width), with a
+/// parabolic sub-sample fit.
+fn edge_time(
+    kind: SensorKind,
+    t: &[f64],
+    signal: &[f64],
+    (lo, hi): (usize, usize),
+    peak: usize,
+    k: usize,
+) -> Result<f64> {
+    let n = signal.len();
+    let sign = kind.patch_sign();
+    let lo = lo.max(k + 1);
+    let hi = hi.min(n - k - 1);
+    if hi <= lo + 2 {
+        return Err(Error::InvalidInput {
+            name: "signal",
+            value: (hi as f64) - (lo as f64),
+            reason: "too few samples between the patch and its troughs to find an edge",
+        });
+    }
+    // Laser: the slope of the oriented signal by a centred difference over k samples; entry
+    // is its steepest rise, exit its steepest fall.
+    let flip = if kind == SensorKind::Laser && lo > peak {
+        -1.0
+    } else {
+        1.0
+    };
+    let detector = |i: usize| -> f64 {
+        flip * match kind {
+            SensorKind::Laser => sign * (signal[i + k] - signal[i - k]),
+            _ => sg_second(signal, sign, i, k),
+        }
+    };
+    let mut best = lo;
+    let mut bv = f64::NEG_INFINITY;
+    for i in lo..hi {
+        let v = detector(i);
+        if v > bv {
+            bv = v;
+            best = i;
+        }
+    }
+    let off = if best > lo && best + 1 < hi {
+        parabolic_vertex(detector(best - 1), bv, detector(best + 1))
+    } else {
+        0.0
+    };
+    let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+    Ok(t[best] + off * dt)
+}
+
+/// Extracts the [`Features`] of one revolution of a uniformly sampled signal.
+///
+/// - `kind`: the sensor; `t` \[s\] the sample times (uniform, increasing); `signal` its first
+///   channel (`strain`, `dz_m` or `a_r_mps2`); `omega` Ω \[rad/s\]; `radius` R \[m\];
+///   `phi_at_t0` the fixed-frame angle at `t[0]` \[rad\] (for the reported angles).
+/// - The patch passage is the tensile strain peak, the deepest laser reading or the radial
+///   acceleration dip.
+/// - **Edges.** The literature marks the leading and trailing edges by the peaks of a
+///   derivative of the signal: of the acceleration (Morinaga et al., "The possibility of
+///   intelligent tire (technology of contact area information sensing)", FISITA 2006) or of
+///   the strain (Garcia-Pozuelo et al., "A novel strain-based method to estimate tire
+///   conditions using fuzzy logic for intelligent tires", Sensors 17(2), 350, 2017). On this
+///   model's signals the first-derivative peaks lie 15-30 % inside the patch; the peaks of
+///   the *second* derivative of the strain (and of the radial acceleration, which carries the
+///   same curvature change G) mark the patch edges, where the pressure's slope jumps, to
+///   within 5 % from 500 to 5000 N. flexring uses those, with a quadratic Savitzky–Golay
+///   filter of half-width 1/32 of the trough-to-trough span and a parabolic sub-sample fit.
+///   For the laser, whose w carries the edge only in its fourth derivative, the edges are
+///   the extremes of the slope ∂w/∂t (Tuononen's carcass-deflection method, Vehicle System
+///   Dynamics 46(6), 2008), accurate to about 20 %.
+///
+/// Allocation-free.
+pub fn extract_features(
+    kind: SensorKind,
+    t: &[f64],
+    signal: &[f64],
+    omega: f64,
+    radius: f64,
+    phi_at_t0: f64,
+) -> Result<Features> {
+    check_revolution(t, signal)?;
+    let (left, peak, right) = passage(signal, kind.patch_sign())?;
+    let k = (right.saturating_sub(left) / 32).max(2);
+    let entry = edge_time(kind, t, signal, (left, peak), peak, k)?;
+    let exit = edge_time(kind, t, signal, (peak + 1, right), peak, k)?;
+    let angle = |time: f64| wrap_angle(phi_at_t0 + omega * (time - t[0]));
+    let mut f = Features {
+        entry_t_s: entry,
+        exit_t_s: exit,
+        entry_angle_rad: angle(entry),
+        exit_angle_rad: angle(exit),
+        contact_length_m: 2.0 * radius * sin(0.5 * omega * (exit - entry)),
+        ..Features::default()
+    };
+    match kind {
+        SensorKind::Strain => {
+            f.peak_strain = Some(signal[peak]);
+            f.compressive_peaks = Some((signal[left], signal[right]));
+        }
+        SensorKind::Accelerometer => {
+            let max = signal.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v));
+            let min = signal.iter().fold(f64::INFINITY, |m, v| m.min(*v));
+            f.peak_to_peak_a_r_mps2 = Some(max - min);
+        }
+        SensorKind::Laser => {}
+    }
+    Ok(f)
+}

@@ -1,0 +1,339 @@
+//! Virtual sensors: the time signals that a strain gauge, a rim-mounted laser and a tri-axial
+//! accelerometer on the inner liner record, and the features that estimators extract from
+//! them.
+//!
+//! Frames and signs: see the [crate docs](crate#frames-and-sign-conventions).
+//!
+//! ## Kinematics
+//! A sensor is fixed to the tire at a material point. Rolling at speed V (`Ω = V/R`), it
+//! passes the fixed-frame angle `φ_s(t) = φ_mount + Ω t` \[rad\]. The steady response w(φ), v(φ)
+//! is stationary in the fixed frame, so the signal is periodic with the revolution
+//! `T = 2π/Ω` \[s\]. Samples are taken at `t_j = j / f_s`, j = 0..N−1, with
+//! `N = ⌈revolutions · f_s · T⌉`.
+//!
+//! ## The three sensors
+//! Write `G = w + ∂²w/∂φ²` \[m\] (the curvature change, `Δκ = −G/R²`) and `β = (v − ∂w/∂φ)/R`
+//! \[rad\] (the rotation of the belt's cross-section). All three readings are first order in
+//! the displacements, like the model itself.
+//!
+//! - **Strain gauge**: `ε = −(y/R²) G` at the offset y \[m\] (eq. 2; see
+//!   [`crate::response::ModalResponse`]).
+//! - **Laser on the rim** (INT2): the change of the rim-to-inner-liner distance along the
+//!   rim-fixed ray, `dz = w(φ_s)` \[m\]. To first order the ray meets the liner at the point
+//!   that the radial displacement moved, and a tangential displacement only slides the liner
+//!   along the ray's foot (a second-order change of length).
+//! - **Tri-axial accelerometer** at offset y: the material point sits at
+//!   `P_y = (R + y + w) e_r + (v + yβ) e_φ` (the mid-surface point plus y along the rotated
+//!   normal `n = e_r + β e_φ`). With `φ = φ_s(t)` and constant Ω, its acceleration is
+//!   `a = Ω² d²P_y/dφ²`, using `de_r/dφ = e_φ`, `de_φ/dφ = −e_r` and `∂v/∂φ = −w` (eq. 1):
+//!
+//!   ```text
+//!   a·e_r = Ω² [ −(R + y) + (1 + 2y/R) G ] + O(u²)
+//!   a·e_φ = Ω² [ (∂w/∂φ − v) − (y/R)(v + ∂³w/∂φ³) ]
+//!   ```
+//!
+//!   The sensor's axes turn with the cross-section: radial `n = e_r + β e_φ`, tangential
+//!   `t = e_φ − β e_r`. It reads the specific force `f = a − g` (g the gravity vector, `(0, −g)`
+//!   in wheel-fixed x/z, when gravity is on). To first order:
+//!
+//!   ```text
+//!   a_r = −f·n = Ω² (R + y) − Ω² (1 + 2y/R) G + g (cos φ − β sin φ)      [m/s²]
+//!   a_t =  f·t = −Ω² (y/R) ∂G/∂φ            + g (sin φ + β cos φ)      [m/s²]
+//!   ```
+//!
+//!   `a_r` is counted positive towards the wheel centre, the way tire accelerometers are
+//!   plotted: free rolling reads `+Ω²(R + y)`, the "centrifugal" level, and in the patch, where
+//!   the belt flattens (G ≈ R), it drops to about zero. `a_t` is positive towards increasing
+//!   φ (the sensor's direction of travel); without gravity it is `Ω² R ∂ε/∂φ`, the stretching
+//!   of the liner fibre at offset y (the mid-surface is inextensible and reads none). The
+//!   centripetal term `−β a·e_r` cancels the `(∂w/∂φ − v)` part of `a·e_φ` exactly.
+//!
+//! The tests check these expressions against a finite-difference second derivative of the
+//! trajectory `P_y(φ_s(t))` projected on the turned axes.
+//!
+//! ## Layout
+//! - this module: [`SensorKind`], the one definition of each sensor: its columns and units,
+//!   its modal weights (what mode n contributes to its reading) and the sign of its patch
+//!   passage. The sampler, the fit ([`crate::inverse::identify`]) and the estimator
+//!   ([`crate::inverse::estimate`]) all read the sensors through these methods.
+//! - [`sampling`]: [`SensorPlan`], the sampled time signal (chirp-z);
+//! - [`features`]: contact-patch features of one revolution;
+//! - [`noise`]: reproducible noise and quantisation.
+//!
+//! ## Fast sampling
+//! Each reading is a real Fourier series in φ with per-mode weights, sampled at the uniform
+//! angles `φ_j = φ_mount + jΔ`, `Δ = Ω/f_s`, which are not a divisor of 2π. Two real series
+//! are packed into one complex one and evaluated at all N samples at once by Bluestein's
+//! chirp-z transform (`n j = (n² + j² − (j − n)²)/2` turns the sum into a convolution, done
+//! with FFTs of a length L ≥ N + 2·N_modes): `O(L log L)` instead of `O(N · N_modes)`. The
+//! chirp's transform and all phase factors are computed in [`SensorPlan::new`]; sampling is
+//! allocation-free. Without `std` the series are summed directly.
+
+use crate::math::parabolic_vertex;
+use core::f64::consts::PI;
+
+pub mod features;
+pub mod noise;
+pub mod sampling;
+
+pub use features::{Features, extract_features};
+pub use noise::{SplitMix64, add_noise, degrade, quantize};
+pub use sampling::{Sampling, SensorPlan};
+
+/// Standard gravity \[m/s²\].
+pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+/// Minimum number of samples across the contact patch that a signal must have.
+pub const MIN_SAMPLES_PER_PATCH: f64 = 8.0;
+
+/// Which sensor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum SensorKind {
+    /// Circumferential strain gauge on the inner liner (INT1).
+    Strain,
+    /// Rim-mounted laser measuring the distance to the inner liner (INT2).
+    Laser,
+    /// Tri-axial accelerometer on the inner liner (radial and tangential axes).
+    #[cfg_attr(feature = "serde", serde(rename = "accel"))]
+    Accelerometer,
+}
+
+/// One signal channel of a sensor: its column name (with the unit in it, as in every file),
+/// its SI unit, and how plots show it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Channel {
+    /// The column name in record files, JSON keys and Python dicts.
+    pub column: &'static str,
+    /// The SI unit of the values (`-` for a strain).
+    pub unit: &'static str,
+    /// Axis label of plots, with the display unit.
+    pub label: &'static str,
+    /// Factor from the SI value to the display unit of `label`.
+    pub display_scale: f64,
+}
+
+const STRAIN: [Channel; 1] = [Channel {
+    column: "strain",
+    unit: "-",
+    label: "strain [µm/m]",
+    display_scale: 1e6,
+}];
+const LASER: [Channel; 1] = [Channel {
+    column: "dz_m",
+    unit: "m",
+    label: "dz [mm]",
+    display_scale: 1e3,
+}];
+const ACCEL: [Channel; 2] = [
+    Channel {
+        column: "a_r_mps2",
+        unit: "m/s^2",
+        label: "a_r [m/s²]",
+        display_scale: 1.0,
+    },
+    Channel {
+        column: "a_t_mps2",
+        unit: "m/s^2",
+        label: "a_t [m/s²]",
+        display_scale: 1.0,
+    },
+];
+
+/// The signal columns a record file may have, and the sensor each one means (its first
+/// channel). `w_m` is the radial displacement, which is what the rim laser reads.
+pub const SIGNAL_COLUMNS: [(&str, SensorKind); 4] = [
+    ("strain", SensorKind::Strain),
+    ("dz_m", SensorKind::Laser),
+    ("w_m", SensorKind::Laser),
+    ("a_r_mps2", SensorKind::Accelerometer),
+];
+
+/// Where a sensor sits and how fast it turns: what its modal weights depend on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Placement {
+    /// Ring radius R \[m\].
+    pub radius_m: f64,
+    /// Offset y of the sensor from the ring mid-surface, outward \[m\] (−h/2: the inner
+    /// liner). The laser reads w and ignores it.
+    pub sensor_offset_m: f64,
+    /// Ω = V/R \[rad/s\] (only the accelerometer depends on it).
+    pub omega_rad_per_s: f64,
+}
+
+impl SensorKind {
+    /// Every sensor, in the order of the C enum.
+    pub const ALL: [SensorKind; 3] = [
+        SensorKind::Strain,
+        SensorKind::Laser,
+        SensorKind::Accelerometer,
+    ];
+
+    /// Name on the command line, in Python and in record headers: `strain`, `laser`, `accel`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SensorKind::Strain => "strain",
+            SensorKind::Laser => "laser",
+            SensorKind::Accelerometer => "accel",
+        }
+    }
+
+    /// The sensor of a name (see [`SensorKind::name`]).
+    pub fn from_name(name: &str) -> Option<SensorKind> {
+        SensorKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The sensor whose first channel a record column holds (see [`SIGNAL_COLUMNS`]).
+    pub fn from_signal_column(column: &str) -> Option<SensorKind> {
+        SIGNAL_COLUMNS
+            .iter()
+            .find(|(c, _)| *c == column)
+            .map(|(_, k)| *k)
+    }
+
+    /// The signal channels: one for the strain gauge and the laser, two (radial, tangential)
+    /// for the accelerometer.
+    pub fn channels(self) -> &'static [Channel] {
+        match self {
+            SensorKind::Strain => &STRAIN,
+            SensorKind::Laser => &LASER,
+            SensorKind::Accelerometer => &ACCEL,
+        }
+    }
+
+    /// The sign that makes the contact patch passage a peak of the first channel: +1 for the
+    /// strain (tension at the patch centre), −1 for the laser (the liner comes nearer the
+    /// rim) and the radial acceleration (it drops in the patch).
+    pub fn patch_sign(self) -> f64 {
+        match self {
+            SensorKind::Strain => 1.0,
+            SensorKind::Laser | SensorKind::Accelerometer => -1.0,
+        }
+    }
+
+    /// The modal weights `(α_n, γ_n)` of a channel: the reading is
+    /// `c + Σ_n α_n P_n + γ_n Q_n` with `P_n = a_n cos nφ + b_n sin nφ` and
+    /// `Q_n = a_n sin nφ − b_n cos nφ` (the modal series of v, see
+    /// [`crate::response::ModalResponse`]), and the constant `c` of
+    /// [`SensorKind::constant`]. From the readings of the module docs, with
+    /// `G = w + ∂²w/∂φ²` (weights `(0, n − n³)`) and y, R, Ω of `at`:
+    ///
+    /// ```text
+    /// strain      ε   = −(y/R²) G                    (0, −(y/R²)(n − n³))
+    /// laser       dz  = w                            (0, n)
+    /// accel, a_r      = Ω²(R + y) − Ω²(1 + 2y/R) G   (0, −Ω²(1 + 2y/R)(n − n³))
+    /// accel, a_t      = −Ω²(y/R) ∂G/∂φ               (−Ω²(y/R)(n² − n⁴), 0)
+    /// ```
+    ///
+    /// Gravity is not modal and is added by the sampler. A channel the sensor does not have
+    /// weighs zero.
+    pub fn weights(self, channel: usize, n: usize, at: &Placement) -> (f64, f64) {
+        let nf = n as f64;
+        let n2 = nf * nf;
+        let (r, y, om2) = (
+            at.radius_m,
+            at.sensor_offset_m,
+            at.omega_rad_per_s * at.omega_rad_per_s,
+        );
+        let curvature = nf - n2 * nf;
+        match (self, channel) {
+            (SensorKind::Strain, 0) => (0.0, -y / (r * r) * curvature),
+            (SensorKind::Laser, 0) => (0.0, nf),
+            (SensorKind::Accelerometer, 0) => (0.0, -om2 * (1.0 + 2.0 * y / r) * curvature),
+            (SensorKind::Accelerometer, 1) => (-om2 * y / r * (n2 - n2 * n2), 0.0),
+            _ => (0.0, 0.0),
+        }
+    }
+
+    /// The constant part of a channel's reading (in its SI unit): the accelerometer's
+    /// free-rolling radial level `Ω²(R + y)`, zero otherwise.
+    pub fn constant(self, channel: usize, at: &Placement) -> f64 {
+        match (self, channel) {
+            (SensorKind::Accelerometer, 0) => {
+                at.omega_rad_per_s * at.omega_rad_per_s * (at.radius_m + at.sensor_offset_m)
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// The complex Fourier coefficient `d_n` of a channel, such that the reading is
+    /// `Re Σ_{n≥0} d_n e^{inφ}`, from the modal coefficients `(a_n, b_n)`:
+    /// `d_n = (α_n − iγ_n)(a_n − i b_n)`, plus the constant at n = 0. Returns `(re, im)`.
+    pub fn coefficient(
+        self,
+        channel: usize,
+        n: usize,
+        a: f64,
+        b: f64,
+        at: &Placement,
+    ) -> (f64, f64) {
+        let (al, ga) = self.weights(channel, n, at);
+        let mut d = (al * a - ga * b, -(al * b + ga * a));
+        if n == 0 {
+            d.0 += self.constant(channel, at);
+        }
+        d
+    }
+}
+
+/// The weights `(α_n, γ_n)` of the cross-section rotation times the radius,
+/// `βR = v − ∂w/∂φ`: `(1 − n², 0)` (used for the accelerometer's gravity terms).
+pub fn rotation_weights(n: usize) -> (f64, f64) {
+    let nf = n as f64;
+    (1.0 - nf * nf, 0.0)
+}
+
+/// Wraps an angle into `[−π, π)`.
+pub fn wrap_angle(phi: f64) -> f64 {
+    let two_pi = 2.0 * PI;
+    let mut x = phi - two_pi * libm::floor((phi + PI) / two_pi);
+    if x >= PI {
+        x -= two_pi;
+    }
+    x
+}
+
+/// The patch passage of one revolution: the sample where `sign · signal` is largest, and the
+/// sub-sample offset of the vertex of the parabola through it and its neighbours, in
+/// (−½, ½). `sign` is [`SensorKind::patch_sign`]. Returns `(index, offset)`; `(0, 0)` for an
+/// empty signal.
+pub fn patch_peak(signal: &[f64], sign: f64) -> (usize, f64) {
+    let mut jp = 0;
+    for (j, v) in signal.iter().enumerate() {
+        if sign * v > sign * signal[jp] {
+            jp = j;
+        }
+    }
+    let off = if jp > 0 && jp + 1 < signal.len() {
+        parabolic_vertex(signal[jp - 1], signal[jp], signal[jp + 1])
+    } else {
+        0.0
+    };
+    (jp, off)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sensor::noise::add_noise;
+
+    #[test]
+    fn wrap_angle_lands_in_range() {
+        for x in [-10.0, -PI, -1.0, 0.0, 1.0, PI, 7.0, 100.0] {
+            let w = wrap_angle(x);
+            assert!((-PI..PI).contains(&w), "{x} -> {w}");
+            let k = (x - w) / (2.0 * PI);
+            assert!((k - libm::round(k)).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn noise_is_reproducible() {
+        let mut a = vec![0.0; 1000];
+        let mut b = vec![0.0; 1000];
+        add_noise(&mut a, 1.0, 7).unwrap();
+        add_noise(&mut b, 1.0, 7).unwrap();
+        assert_eq!(a, b);
+    }
+}
