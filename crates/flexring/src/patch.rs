@@ -67,7 +67,11 @@ pub fn solve_geometric_patch(
             reason: "the load is too large: the patch would reach pi/2",
         });
     }
-    let (root, iterations) = brent(&mut |x| f(x).map(|v| v.0), lo, hi, flo, fhi, 1e-12, 200)?;
+    let (root, iterations) = brent(&mut |x| f(x).map(|v| v.0), lo, hi, flo, fhi, 1e-12, 200)?
+        .ok_or(Error::PatchNotFound {
+            fz_n: fz,
+            reason: "the root finder did not converge in 200 iterations",
+        })?;
     let (residual, delta) = f(root)?;
     Ok(GeometricPatch {
         phi_r: root,
@@ -77,8 +81,11 @@ pub fn solve_geometric_patch(
     })
 }
 
-/// Brent's root finder on a bracket `[a, b]` with `f(a)·f(b) < 0` (R. P. Brent, *Algorithms
-/// for Minimization without Derivatives*, 1973, ch. 4). Returns the root and the iterations.
+/// Brent's root finder on a bracket `[a, b]` with `f(a) = fa`, `f(b) = fb` of opposite signs
+/// (R. P. Brent, *Algorithms for Minimization without Derivatives*, 1973, ch. 4): inverse
+/// quadratic interpolation, secant or bisection steps, to `xtol` \[x's unit\]. Returns the
+/// root and the iterations, `None` when `max_iter` iterations do not converge; an error of
+/// `f` is passed on, and a bracket that does not change sign is an error.
 pub fn brent(
     f: &mut dyn FnMut(f64) -> Result<f64>,
     mut a: f64,
@@ -87,7 +94,19 @@ pub fn brent(
     mut fb: f64,
     xtol: f64,
     max_iter: usize,
-) -> Result<(f64, usize)> {
+) -> Result<Option<(f64, usize)>> {
+    if fa == 0.0 {
+        return Ok(Some((a, 0)));
+    }
+    if fb == 0.0 {
+        return Ok(Some((b, 0)));
+    }
+    if (fa > 0.0) == (fb > 0.0) || !fa.is_finite() || !fb.is_finite() {
+        return Err(Error::InvalidChoice {
+            name: "bracket",
+            reason: "f(a) and f(b) must be finite and of opposite signs",
+        });
+    }
     let mut c = a;
     let mut fc = fa;
     let mut d = b - a;
@@ -110,7 +129,7 @@ pub fn brent(
         let tol = 2.0 * f64::EPSILON * b.abs() + 0.5 * xtol;
         let m = 0.5 * (c - b);
         if m.abs() <= tol || fb == 0.0 {
-            return Ok((b, iter));
+            return Ok(Some((b, iter)));
         }
         if e.abs() >= tol && fa.abs() > fb.abs() {
             let s = fb / fa;
@@ -145,8 +164,50 @@ pub fn brent(
         b += if d.abs() > tol { d } else { tol.copysign(m) };
         fb = f(b)?;
     }
-    Err(Error::PatchNotFound {
-        fz_n: f64::NAN,
-        reason: "the root finder did not converge in 200 iterations",
-    })
+    Ok(None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn root(f: fn(f64) -> f64, a: f64, b: f64) -> (f64, usize) {
+        brent(&mut |x| Ok(f(x)), a, b, f(a), f(b), 1e-15, 100)
+            .unwrap()
+            .unwrap()
+    }
+
+    /// Known roots: the Dottie number (cos x = x), the cube root of 2, and a root at a
+    /// bracket end; a bracket without a sign change is refused.
+    #[test]
+    fn brent_finds_known_roots() {
+        let (x, it) = root(|x| libm::cos(x) - x, 0.0, 1.0);
+        assert!(
+            (x - 0.739_085_133_215_160_6).abs() < 1e-15,
+            "{x} after {it}"
+        );
+        assert!(it < 12, "{it} iterations");
+        let (x, _) = root(|x| x * x * x - 2.0, 0.0, 2.0);
+        assert!((x - 1.259_921_049_894_873_2).abs() < 1e-15, "{x}");
+        assert_eq!(root(|x| x - 1.0, 1.0, 3.0), (1.0, 0));
+        let e = brent(&mut |x| Ok(x * x + 1.0), -1.0, 1.0, 2.0, 2.0, 1e-12, 50);
+        assert!(matches!(
+            e,
+            Err(Error::InvalidChoice {
+                name: "bracket",
+                ..
+            })
+        ));
+        // A function that keeps its sign change but converges slowly runs out of iterations.
+        let slow = brent(
+            &mut |x| Ok(libm::cbrt(x)),
+            -1.0,
+            2.0,
+            -1.0,
+            libm::cbrt(2.0),
+            1e-300,
+            3,
+        );
+        assert_eq!(slow.unwrap(), None);
+    }
 }
