@@ -74,13 +74,13 @@ fn thurber_grad(b: &[f64], x: f64, g: &mut [f64]) {
     let num = b[0] + x * (b[1] + x * (b[2] + x * b[3]));
     let den = 1.0 + x * (b[4] + x * (b[5] + x * b[6]));
     let mut p = 1.0;
-    for k in 0..4 {
-        g[k] = p / den;
+    for gk in &mut g[..4] {
+        *gk = p / den;
         p *= x;
     }
     let mut p = x;
-    for k in 4..7 {
-        g[k] = -num * p / (den * den);
+    for gk in &mut g[4..7] {
+        *gk = -num * p / (den * den);
         p *= x;
     }
 }
