@@ -38,9 +38,9 @@ int main(void) {
     if (check(flexring_params_preset("table2", &params), "params")) return 1;
     FlexringModel *rolling = NULL;
     FlexringSensor *gauge = NULL;
-    double speed = 60.0 / 3.6;
-    if (check(flexring_model_new(&params, speed, 30, 100, &rolling), "rolling model")) return 1;
-    if (check(flexring_sensor_new(FLEXRING_SENSOR_KIND_STRAIN, &params, speed, 30, 10000.0, 1.0,
+    double speed_kmh = 60.0;
+    if (check(flexring_model_new(&params, speed_kmh, 30, 100, &rolling), "rolling model")) return 1;
+    if (check(flexring_sensor_new(FLEXRING_SENSOR_KIND_STRAIN, &params, speed_kmh, 30, 10000.0, 1.0,
                                   -3.141592653589793, -params.h / 2.0, 0, &gauge), "sensor")) return 1;
     size_t n = flexring_sensor_len(gauge);
     double *signal = malloc(n * sizeof(double));
@@ -53,8 +53,8 @@ int main(void) {
     FlexringEstimator *est = NULL;
     if (check(flexring_estimator_new(&params, FLEXRING_SENSOR_KIND_STRAIN, 30, 30, &est), "estimator")) return 1;
     FlexringEstimate e;
-    size_t per_rev = (size_t)(10000.0 * 2.0 * 3.141592653589793 * params.radius / speed + 0.5);
-    if (check(flexring_estimate(est, signal, per_rev < n ? per_rev : n, 10000.0, speed, &e), "estimate")) return 1;
+    size_t per_rev = (size_t)(10000.0 * 2.0 * 3.141592653589793 * params.radius / (speed_kmh / 3.6) + 0.5);
+    if (check(flexring_estimate(est, signal, per_rev < n ? per_rev : n, 10000.0, speed_kmh, &e), "estimate")) return 1;
     printf("estimated_fz_n=%.3f fz_se_n=%.3g flags=%u\n", e.fz_n, e.fz_se_n, e.flags);
     flexring_estimator_free(est);
 

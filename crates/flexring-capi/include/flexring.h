@@ -244,9 +244,9 @@ typedef struct FlexringEstimate {
    */
   double noise;
   /*
-   Rolling speed used \[m/s\].
+   Rolling speed used \[km/h\].
    */
-  double speed_mps;
+  double speed_kmh;
   /*
    Solver iterations.
    */
@@ -273,11 +273,11 @@ const char *flexring_last_error_message(void);
 enum FlexringStatus flexring_params_preset(const char *name, struct FlexringParams *out);
 
 /*
- Creates a model for `params`, rolling speed `speed_mps` \[m/s\], modes 0..=`modes` and
+ Creates a model for `params`, rolling speed `speed_kmh` \[km/h\], modes 0..=`modes` and
  `load_steps` load steps. Free it with `flexring_model_free`.
  */
 enum FlexringStatus flexring_model_new(const struct FlexringParams *params,
-                                       double speed_mps,
+                                       double speed_kmh,
                                        uint32_t modes,
                                        uint32_t load_steps,
                                        struct FlexringModel **out);
@@ -286,7 +286,7 @@ enum FlexringStatus flexring_model_new(const struct FlexringParams *params,
  `flexring_model_new` with a preset's parameters.
  */
 enum FlexringStatus flexring_model_new_preset(const char *name,
-                                              double speed_mps,
+                                              double speed_kmh,
                                               uint32_t modes,
                                               uint32_t load_steps,
                                               struct FlexringModel **out);
@@ -318,14 +318,14 @@ enum FlexringStatus flexring_evaluate(const struct FlexringModel *model,
                                       double *strain);
 
 /*
- Plans a sensor: `kind` (a `FlexringSensorKind` value), tire `params`, speed `speed_mps` \[m/s\] > 0, modes 0..=`modes`
+ Plans a sensor: `kind` (a `FlexringSensorKind` value), tire `params`, speed `speed_kmh` \[km/h\] > 0, modes 0..=`modes`
  (as the model it will sample), sample rate \[Hz\], record length in revolutions, the
  sensor's fixed-frame angle at t = 0 \[rad\], its offset from the mid-surface \[m\], and
  gravity (0/1) for the accelerometer.
  */
 enum FlexringStatus flexring_sensor_new(int32_t kind,
                                         const struct FlexringParams *params,
-                                        double speed_mps,
+                                        double speed_kmh,
                                         uint32_t modes,
                                         double sample_rate_hz,
                                         double revolutions,
@@ -369,14 +369,14 @@ enum FlexringStatus flexring_estimator_new(const struct FlexringParams *params,
                                            struct FlexringEstimator **out);
 
 /*
- Estimates one revolution of `n` samples at `sample_rate_hz`; `speed_mps` ≤ 0 takes the
+ Estimates one revolution of `n` samples at `sample_rate_hz`; `speed_kmh` ≤ 0 takes the
  speed from the revolution's length. Warm-starts from the previous call. Allocation-free.
  */
 enum FlexringStatus flexring_estimate(struct FlexringEstimator *estimator,
                                       const double *signal,
                                       size_t n,
                                       double sample_rate_hz,
-                                      double speed_mps,
+                                      double speed_kmh,
                                       struct FlexringEstimate *out);
 
 /*

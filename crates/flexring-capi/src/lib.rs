@@ -314,12 +314,12 @@ pub unsafe extern "C" fn flexring_params_preset(
     })
 }
 
-/// Creates a model for `params`, rolling speed `speed_mps` \[m/s\], modes 0..=`modes` and
+/// Creates a model for `params`, rolling speed `speed_kmh` \[km/h\], modes 0..=`modes` and
 /// `load_steps` load steps. Free it with `flexring_model_free`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_model_new(
     params: *const FlexringParams,
-    speed_mps: f64,
+    speed_kmh: f64,
     modes: u32,
     load_steps: u32,
     out: *mut *mut FlexringModel,
@@ -332,7 +332,7 @@ pub unsafe extern "C" fn flexring_model_new(
         let model = Model::new(
             &p,
             ModelConfig {
-                speed_mps,
+                speed_kmh,
                 modes: modes as usize,
                 load_steps: load_steps as usize,
             },
@@ -348,7 +348,7 @@ pub unsafe extern "C" fn flexring_model_new(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_model_new_preset(
     name: *const c_char,
-    speed_mps: f64,
+    speed_kmh: f64,
     modes: u32,
     load_steps: u32,
     out: *mut *mut FlexringModel,
@@ -360,7 +360,7 @@ pub unsafe extern "C" fn flexring_model_new_preset(
         return s;
     }
     // SAFETY: `p` is a valid local; `out` is forwarded.
-    unsafe { flexring_model_new(&p, speed_mps, modes, load_steps, out) }
+    unsafe { flexring_model_new(&p, speed_kmh, modes, load_steps, out) }
 }
 
 /// Frees a model (NULL is ignored).
@@ -427,7 +427,7 @@ pub unsafe extern "C" fn flexring_evaluate(
     })
 }
 
-/// Plans a sensor: `kind` (a `FlexringSensorKind` value), tire `params`, speed `speed_mps` \[m/s\] > 0, modes 0..=`modes`
+/// Plans a sensor: `kind` (a `FlexringSensorKind` value), tire `params`, speed `speed_kmh` \[km/h\] > 0, modes 0..=`modes`
 /// (as the model it will sample), sample rate \[Hz\], record length in revolutions, the
 /// sensor's fixed-frame angle at t = 0 \[rad\], its offset from the mid-surface \[m\], and
 /// gravity (0/1) for the accelerometer.
@@ -436,7 +436,7 @@ pub unsafe extern "C" fn flexring_evaluate(
 pub unsafe extern "C" fn flexring_sensor_new(
     kind: i32,
     params: *const FlexringParams,
-    speed_mps: f64,
+    speed_kmh: f64,
     modes: u32,
     sample_rate_hz: f64,
     revolutions: f64,
@@ -459,7 +459,7 @@ pub unsafe extern "C" fn flexring_sensor_new(
             sensor_offset_m,
         };
         let plan =
-            SensorPlan::new(&p, speed_mps, modes as usize, kind, &sampling).map_err(invalid)?;
+            SensorPlan::new(&p, speed_kmh, modes as usize, kind, &sampling).map_err(invalid)?;
         // SAFETY: checked non-null.
         unsafe { *out = Box::into_raw(Box::new(FlexringSensor { plan })) };
         Ok(())
@@ -566,8 +566,8 @@ pub struct FlexringEstimate {
     pub rms: f64,
     /// Sample noise estimated from the signal, in its unit.
     pub noise: f64,
-    /// Rolling speed used \[m/s\].
-    pub speed_mps: f64,
+    /// Rolling speed used \[km/h\].
+    pub speed_kmh: f64,
     /// Solver iterations.
     pub iterations: u32,
     /// Bit set: 1 clipped, 2 no patch, 4 misfit, 8 not converged, 16 load out of range.
@@ -601,7 +601,7 @@ pub unsafe extern "C" fn flexring_estimator_new(
     })
 }
 
-/// Estimates one revolution of `n` samples at `sample_rate_hz`; `speed_mps` ≤ 0 takes the
+/// Estimates one revolution of `n` samples at `sample_rate_hz`; `speed_kmh` ≤ 0 takes the
 /// speed from the revolution's length. Warm-starts from the previous call. Allocation-free.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_estimate(
@@ -609,7 +609,7 @@ pub unsafe extern "C" fn flexring_estimate(
     signal: *const f64,
     n: usize,
     sample_rate_hz: f64,
-    speed_mps: f64,
+    speed_kmh: f64,
     out: *mut FlexringEstimate,
 ) -> FlexringStatus {
     guard(|| {
@@ -618,7 +618,7 @@ pub unsafe extern "C" fn flexring_estimate(
         non_null(out, "out")?;
         // SAFETY: checked non-null; the caller guarantees n samples.
         let (e, y) = unsafe { (&mut (*estimator).est, std::slice::from_raw_parts(signal, n)) };
-        let speed = (speed_mps > 0.0).then_some(speed_mps);
+        let speed = (speed_kmh > 0.0).then_some(speed_kmh);
         let r = e.estimate(y, sample_rate_hz, speed).map_err(invalid)?;
         // SAFETY: checked non-null.
         unsafe {
@@ -635,7 +635,7 @@ pub unsafe extern "C" fn flexring_estimate(
                 rim_lowering_se_m: r.rim_lowering_se_m,
                 rms: r.rms,
                 noise: r.noise,
-                speed_mps: r.speed_mps,
+                speed_kmh: r.speed_kmh,
                 iterations: r.iterations as u32,
                 flags: r.flags,
             }
@@ -725,7 +725,7 @@ mod tests {
             );
             assert!(message().contains("k_w"), "{}", message());
             assert_eq!(
-                flexring_model_new_preset(c"int1".as_ptr(), 10.0, 30, 100, &mut m),
+                flexring_model_new_preset(c"int1".as_ptr(), 36.0, 30, 100, &mut m),
                 FlexringStatus::Ok
             );
             let bad = FlexringLoadCase {
@@ -746,7 +746,7 @@ mod tests {
                 flexring_sensor_new(
                     FlexringSensorKind::Strain as i32,
                     &p,
-                    10.0,
+                    36.0,
                     30,
                     5000.0,
                     1.0,
@@ -797,21 +797,22 @@ mod tests {
                 FlexringStatus::Ok
             );
             let mut e = FlexringEstimate::default();
-            let per_rev = (5000.0 * 2.0 * std::f64::consts::PI * p.radius / 10.0).round() as usize;
+            let per_rev = (5000.0 * 2.0 * std::f64::consts::PI * p.radius / 10.0/* m/s: 36 km/h */)
+                .round() as usize;
             assert_eq!(
-                flexring_estimate(est, buf.as_ptr(), per_rev.min(n), 5000.0, 10.0, &mut e),
+                flexring_estimate(est, buf.as_ptr(), per_rev.min(n), 5000.0, 36.0, &mut e),
                 FlexringStatus::Ok
             );
             assert!((e.fz_n - 800.0).abs() < 8.0, "{e:?}");
             assert_eq!(
-                flexring_estimate(est, buf.as_ptr(), 3, 5000.0, 10.0, &mut e),
+                flexring_estimate(est, buf.as_ptr(), 3, 5000.0, 36.0, &mut e),
                 FlexringStatus::InvalidArgument
             );
             flexring_estimator_free(est);
             flexring_sensor_free(sensor);
             let mut none = ptr::null_mut();
             assert_eq!(
-                flexring_sensor_new(7, &p, 10.0, 30, 5000.0, 1.0, 0.0, 0.0, 0, &mut none),
+                flexring_sensor_new(7, &p, 36.0, 30, 5000.0, 1.0, 0.0, 0.0, 0, &mut none),
                 FlexringStatus::InvalidArgument
             );
             flexring_model_free(m);

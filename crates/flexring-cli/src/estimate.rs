@@ -86,7 +86,7 @@ impl Output<'_> {
                     "fx_se_n": e.fx_se_n, "slip": e.slip, "slip_se": e.slip_se,
                     "contact_length_m": e.contact_length_m, "contact_length_se_m": e.contact_length_se_m,
                     "rim_lowering_m": e.rim_lowering_m, "rim_lowering_se_m": e.rim_lowering_se_m,
-                    "rms": e.rms, "noise": e.noise, "speed_mps": e.speed_mps,
+                    "rms": e.rms, "noise": e.noise, "speed_kmh": e.speed_kmh,
                     "iterations": e.iterations, "flags": flag_text(e.flags),
                 })
             )?,
@@ -155,7 +155,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             cfg.modes = a.modes;
             cfg.patch_modes = a.patch_modes;
             stream = Some(Stream {
-                est: Estimator::new(&params, speed.unwrap_or(0.0), cfg)?,
+                est: Estimator::new(&params, a.speed_kmh.unwrap_or(0.0), cfg)?,
                 sign: kind.patch_sign(),
                 radius: params.radius,
                 speed,
@@ -310,7 +310,8 @@ impl Stream {
             let rev_samples = &self.buf[p - half..p - half + period];
             self.rev += 1;
             let t = self.t0 + abs as f64 / self.fs;
-            match self.est.estimate(rev_samples, self.fs, Some(speed)) {
+            let speed_kmh = flexring::mps_to_kmh(speed);
+            match self.est.estimate(rev_samples, self.fs, Some(speed_kmh)) {
                 Ok(e) => out.line(self.rev, t, Some(&e), None)?,
                 Err(e) => out.line(self.rev, t, None, Some(&e.to_string()))?,
             }

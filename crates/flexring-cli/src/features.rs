@@ -24,11 +24,11 @@ pub fn run(a: FeaturesArgs) -> Result<()> {
         overrides.push(("speed_kmh".to_string(), v.to_string()));
     }
     let rec = flexring_io::parse_record(&text, &name, &overrides)?;
-    if rec.speed_mps <= 0.0 {
+    if rec.speed_kmh <= 0.0 {
         bail!("{name}: the speed is unknown: give --speed-kmh or a `# speed_kmh=` line");
     }
     let kind = rec.sensor;
-    let omega = rec.speed_mps / params.radius;
+    let omega = flexring::kmh_to_mps(rec.speed_kmh) / params.radius;
     // Times: the t_s column, or the angles turned into times at Ω.
     let t: Vec<f64> = if rec.x_is_time {
         rec.x.clone()

@@ -427,7 +427,7 @@ impl ModelArgs {
             patch,
         };
         let config = ModelConfig {
-            speed_mps: flexring::kmh_to_mps(self.speed_kmh),
+            speed_kmh: self.speed_kmh,
             modes: self.modes.unwrap_or(default_modes),
             load_steps: self.load_steps,
         };
@@ -529,8 +529,7 @@ fn params(a: ParamsArgs) -> Result<()> {
 
 fn modes(a: ModesArgs) -> Result<()> {
     let (params, _) = a.source.load()?;
-    let basis =
-        flexring::modes::ModalBasis::new(&params, flexring::kmh_to_mps(a.speed_kmh), a.modes)?;
+    let basis = flexring::modes::ModalBasis::new(&params, a.speed_kmh, a.modes)?;
     let c = basis.coefficients();
     let text = match a.format {
         TableFormat::Table => flexring_io::modes_to_table(c),

@@ -49,7 +49,7 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
     let mut model = Model::new(&s.params, s.config)?;
     let mut plan = SensorPlan::new(
         &s.params,
-        s.config.speed_mps,
+        s.config.speed_kmh,
         s.config.modes,
         kind,
         &sampling,

@@ -97,7 +97,7 @@ fn one_line_per_revolution_from_a_file_and_from_stdin() {
     assert!(
         lines
             .iter()
-            .all(|j| (j["speed_mps"].as_f64().unwrap() - 60.0 / 3.6).abs() < 0.05)
+            .all(|j| (j["speed_kmh"].as_f64().unwrap() - 60.0).abs() < 0.18)
     );
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -687,7 +687,7 @@ pub fn parse_record(
     Ok(Record {
         name: name.to_string(),
         fz_n,
-        speed_mps: flexring::kmh_to_mps(speed_kmh),
+        speed_kmh,
         longitudinal,
         p0: number("p0")?,
         sensor,

@@ -228,7 +228,7 @@ impl Model {
         let inner = CoreModel::new(
             &params.inner,
             ModelConfig {
-                speed_mps: flexring::kmh_to_mps(speed_kmh),
+                speed_kmh,
                 modes,
                 load_steps,
             },
@@ -389,7 +389,7 @@ fn signal<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params.inner;
     let kind = sensor_kind(sensor)?;
-    let v = flexring::kmh_to_mps(speed_kmh);
+    let v = speed_kmh;
     let sampling = Sampling {
         sample_rate_hz: sample_rate,
         revolutions,
@@ -400,7 +400,7 @@ fn signal<'py>(
     let mut model = CoreModel::new(
         &p,
         ModelConfig {
-            speed_mps: v,
+            speed_kmh: v,
             modes,
             load_steps,
         },
@@ -529,7 +529,7 @@ fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> {
             .transpose()?
             .unwrap_or_else(|| format!("record {i}")),
         fz_n: fz,
-        speed_mps: flexring::kmh_to_mps(num("speed_kmh")?.unwrap_or(0.0)),
+        speed_kmh: num("speed_kmh")?.unwrap_or(0.0),
         longitudinal,
         p0: num("p0")?,
         sensor,
@@ -613,7 +613,7 @@ fn fit<'py>(
 /// A real-time estimator: `Estimator(params, sensor="strain", modes=30, patch_modes=120)`.
 /// `.estimate(signal, sample_rate, speed_kmh=None)` takes one revolution of samples and returns
 /// a dict: fz_n, slip, fx_n, contact_length_m, rim_lowering_m (each with a `_se` standard
-/// error), rms, noise, speed_mps, iterations and flags (a list of names). It warm-starts from
+/// error), rms, noise, speed_kmh, iterations and flags (a list of names). It warm-starts from
 /// the previous call; `.reset()` forgets that. `.baseline(...)` is the feature-based estimate.
 #[pyclass(name = "Estimator", module = "flexring")]
 struct Estimator {
@@ -649,7 +649,7 @@ impl Estimator {
         let y = to_vec(signal, "signal")?;
         let e = self
             .inner
-            .estimate(&y, sample_rate, speed_kmh.map(flexring::kmh_to_mps))
+            .estimate(&y, sample_rate, speed_kmh)
             .map_err(value_error)?;
         let d = PyDict::new(py);
         for (k, v) in [
@@ -666,7 +666,7 @@ impl Estimator {
             ("rms", e.rms),
             ("noise", e.noise),
             ("offset_rad", e.offset_rad),
-            ("speed_mps", e.speed_mps),
+            ("speed_kmh", e.speed_kmh),
         ] {
             d.set_item(k, v)?;
         }
@@ -686,7 +686,7 @@ impl Estimator {
         let y = to_vec(signal, "signal")?;
         let b = self
             .inner
-            .baseline(&y, sample_rate, flexring::kmh_to_mps(speed_kmh))
+            .baseline(&y, sample_rate, speed_kmh)
             .map_err(value_error)?;
         let d = PyDict::new(py);
         d.set_item("fz_n", b.fz_n)?;

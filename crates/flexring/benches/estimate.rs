@@ -10,12 +10,12 @@ use std::hint::black_box;
 
 fn estimate(c: &mut Criterion) {
     let p = Preset::Int1.params();
-    let v = 60.0 / 3.6;
+    let v = 60.0; // km/h
     let fs = 10_000.0;
     let mut m = Model::new(
         &p,
         ModelConfig {
-            speed_mps: v,
+            speed_kmh: v,
             modes: 120,
             load_steps: 100,
         },

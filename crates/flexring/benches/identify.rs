@@ -10,11 +10,11 @@ use flexring::{LoadCase, Model, ModelConfig, Params, Preset};
 use std::hint::black_box;
 
 fn record(truth: &Params, fz: f64, speed_kmh: f64) -> Record {
-    let v = speed_kmh / 3.6;
+    let v = speed_kmh;
     let mut m = Model::new(
         truth,
         ModelConfig {
-            speed_mps: v,
+            speed_kmh: v,
             ..ModelConfig::default()
         },
     )
@@ -34,7 +34,7 @@ fn record(truth: &Params, fz: f64, speed_kmh: f64) -> Record {
     Record {
         name: format!("{fz} N {speed_kmh} km/h"),
         fz_n: fz,
-        speed_mps: v,
+        speed_kmh: v,
         longitudinal: Longitudinal::Slip(0.0),
         p0: None,
         sensor: SensorKind::Strain,

@@ -9,13 +9,13 @@ use std::hint::black_box;
 
 fn one_revolution(c: &mut Criterion) {
     let p = Preset::Table2.params();
-    let speed = 60.0 / 3.6;
+    let speed = 60.0; // km/h
     let mut g = c.benchmark_group("sensor_revolution_10khz_60kmh");
     for modes in [30, 120] {
         let mut model = Model::new(
             &p,
             ModelConfig {
-                speed_mps: speed,
+                speed_kmh: speed,
                 modes,
                 load_steps: 100,
             },

@@ -36,12 +36,12 @@ fn run(truth: &Params, model_params: &Params, kind: SensorKind, noise: f64) -> S
     for fz in [300.0, 700.0, 1500.0, 3000.0, 5000.0] {
         for slip in [-0.15, -0.05, 0.0, 0.05, 0.15] {
             for kmh in [20.0, 60.0, 100.0] {
-                let v: f64 = kmh / 3.6;
+                let v: f64 = kmh;
                 let fs = 10_000.0;
                 let mut m = Model::new(
                     truth,
                     ModelConfig {
-                        speed_mps: v,
+                        speed_kmh: v,
                         modes: 120,
                         load_steps: 100,
                     },

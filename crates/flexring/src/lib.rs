@@ -101,10 +101,17 @@ pub use params::{Params, Preset};
 /// Result type of this crate.
 pub type Result<T> = core::result::Result<T, Error>;
 
-/// Converts a speed from km/h to m/s.
+/// Converts a speed from km/h to m/s. Speeds are given in km/h at every interface (the
+/// one exception to SI, see the conventions above); the physics uses m/s.
 #[inline]
 pub fn kmh_to_mps(kmh: f64) -> f64 {
     kmh / 3.6
+}
+
+/// Converts a speed from m/s to km/h.
+#[inline]
+pub fn mps_to_kmh(mps: f64) -> f64 {
+    mps * 3.6
 }
 
 /// The README's Rust examples, compiled and run as doctests.

@@ -21,8 +21,8 @@ pub enum LoadModel {
 /// Set-up of a [`Model`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModelConfig {
-    /// Rolling speed V \[m/s\] ≥ 0.
-    pub speed_mps: f64,
+    /// Rolling speed \[km/h\] ≥ 0.
+    pub speed_kmh: f64,
     /// Highest mode number kept (the paper's "number of modes"; mode 0 is always added).
     pub modes: usize,
     /// Number of load steps N_φ of the discrete approach (eq. 14).
@@ -33,7 +33,7 @@ impl Default for ModelConfig {
     /// At rest, 30 modes, 100 load steps: the paper's section 3 settings.
     fn default() -> Self {
         ModelConfig {
-            speed_mps: 0.0,
+            speed_kmh: 0.0,
             modes: 30,
             load_steps: 100,
         }
@@ -88,8 +88,8 @@ pub struct Summary {
     pub modes: usize,
     /// Load steps N_φ (1 for the concentrated model).
     pub load_steps: usize,
-    /// Rolling speed \[m/s\].
-    pub speed_mps: f64,
+    /// Rolling speed \[km/h\].
+    pub speed_kmh: f64,
     /// Load model used.
     pub load: LoadModel,
 }
@@ -107,7 +107,7 @@ pub struct Model {
 impl Model {
     /// Validates `params` and `config` and builds the modal basis (eq. 5) and buffers.
     pub fn new(params: &Params, config: ModelConfig) -> Result<Model> {
-        let basis = ModalBasis::new(params, config.speed_mps, config.modes)?;
+        let basis = ModalBasis::new(params, config.speed_kmh, config.modes)?;
         let loads = Loads::new(config.load_steps)?;
         let response = ModalResponse::new(&basis, config.load_steps);
         Ok(Model {
@@ -209,7 +209,7 @@ impl Model {
             } else {
                 steps
             },
-            speed_mps: self.basis.speed_mps(),
+            speed_kmh: self.basis.speed_kmh(),
             load: case.load,
         })
     }

@@ -123,7 +123,7 @@ impl ModeCoefficients {
 #[derive(Debug, Clone)]
 pub struct ModalBasis {
     params: Params,
-    speed_mps: f64,
+    speed_kmh: f64,
     omega: f64,
     coeffs: Vec<ModeCoefficients>,
     /// `A_n1 cos nγ_n`, `A_n1 sin nγ_n`, `A_n2 cos nγ_n`, `A_n2 sin nγ_n` per mode.
@@ -134,14 +134,14 @@ pub struct ModalBasis {
 }
 
 impl ModalBasis {
-    /// Builds the basis for `params` (validated here), rolling speed `speed_mps` \[m/s\] ≥ 0 and
+    /// Builds the basis for `params` (validated here), rolling speed `speed_kmh` \[km/h\] ≥ 0 and
     /// modes `0..=modes` (1 ≤ `modes` ≤ [`MAX_MODES`]).
-    pub fn new(params: &Params, speed_mps: f64, modes: usize) -> Result<ModalBasis> {
+    pub fn new(params: &Params, speed_kmh: f64, modes: usize) -> Result<ModalBasis> {
         params.validate()?;
-        if !speed_mps.is_finite() || speed_mps < 0.0 {
+        if !speed_kmh.is_finite() || speed_kmh < 0.0 {
             return Err(Error::InvalidInput {
-                name: "speed_mps",
-                value: speed_mps,
+                name: "speed_kmh",
+                value: speed_kmh,
                 reason: "rolling speed must be finite and not negative",
             });
         }
@@ -155,8 +155,8 @@ impl ModalBasis {
         let m = modes + 1;
         let mut basis = ModalBasis {
             params: *params,
-            speed_mps,
-            omega: speed_mps / params.radius,
+            speed_kmh,
+            omega: crate::kmh_to_mps(speed_kmh) / params.radius,
             coeffs: Vec::with_capacity(m),
             a1c: vec![0.0; m],
             a1s: vec![0.0; m],
@@ -177,7 +177,7 @@ impl ModalBasis {
     /// unchanged.
     pub fn set_params(&mut self, params: &Params) -> Result<()> {
         params.validate()?;
-        let omega = self.speed_mps / params.radius;
+        let omega = crate::kmh_to_mps(self.speed_kmh) / params.radius;
         for n in 0..self.coeffs.len() {
             let k = ModeCoefficients::new(params, omega, n).static_stiffness();
             if k.is_nan() || k <= 0.0 {
@@ -202,9 +202,9 @@ impl ModalBasis {
         &self.params
     }
 
-    /// Rolling speed V \[m/s\].
-    pub fn speed_mps(&self) -> f64 {
-        self.speed_mps
+    /// Rolling speed \[km/h\].
+    pub fn speed_kmh(&self) -> f64 {
+        self.speed_kmh
     }
 
     /// Rotation speed Ω = V/R \[rad/s\].

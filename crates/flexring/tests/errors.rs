@@ -90,14 +90,14 @@ fn unknown_keys_and_presets() {
 #[test]
 fn bad_configuration_is_rejected() {
     let p = table2();
-    let cfg = |speed_mps, modes, load_steps| ModelConfig {
-        speed_mps,
+    let cfg = |speed_kmh, modes, load_steps| ModelConfig {
+        speed_kmh,
         modes,
         load_steps,
     };
     for (c, key) in [
-        (cfg(-1.0, 30, 100), "speed_mps"),
-        (cfg(f64::NAN, 30, 100), "speed_mps"),
+        (cfg(-1.0, 30, 100), "speed_kmh"),
+        (cfg(f64::NAN, 30, 100), "speed_kmh"),
         (cfg(0.0, 0, 100), "modes"),
         (cfg(0.0, 1_000_000, 100), "modes"),
         (cfg(0.0, 30, 0), "load_steps"),

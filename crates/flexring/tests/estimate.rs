@@ -15,12 +15,12 @@ fn revolution(
     noise: f64,
     seed: u64,
 ) -> (Vec<f64>, flexring::Summary, f64) {
-    let v = kmh / 3.6;
+    let v = kmh;
     let fs = 10_000.0;
     let mut m = Model::new(
         p,
         ModelConfig {
-            speed_mps: v,
+            speed_kmh: v,
             modes: 120,
             load_steps: 100,
         },
@@ -130,9 +130,9 @@ fn speed_from_the_revolution_and_warm_starts() {
         let e = est.estimate(&sig, 10_000.0, None).unwrap();
         // Speed from N samples per revolution: within one sample of the truth.
         assert!(
-            (e.speed_mps - v).abs() < v / sig.len() as f64,
+            (e.speed_kmh - v).abs() < v / sig.len() as f64,
             "speed {} vs {v}",
-            e.speed_mps
+            e.speed_kmh
         );
         assert!((e.fz_n - 1500.0).abs() < 0.02 * 1500.0);
         assert!((e.fx_n - truth.fx_n).abs() < 0.03 * 1500.0);

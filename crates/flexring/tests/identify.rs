@@ -20,11 +20,11 @@ fn simulated(
     noise_frac: f64,
     seed: u64,
 ) -> Record {
-    let v = speed_kmh / 3.6;
+    let v = speed_kmh;
     let mut m = Model::new(
         truth,
         ModelConfig {
-            speed_mps: v,
+            speed_kmh: v,
             ..ModelConfig::default()
         },
     )
@@ -54,7 +54,7 @@ fn simulated(
     Record {
         name: name.into(),
         fz_n: fz,
-        speed_mps: v,
+        speed_kmh: v,
         longitudinal: Longitudinal::Slip(slip),
         p0: None,
         sensor,
@@ -237,13 +237,13 @@ fn time_records_with_an_unknown_offset_and_a_measured_force() {
     );
     // The same samples against time, with the sensor's angle at t = 0 unknown (0.4 rad off
     // what the peak suggests) and the slip replaced by the Fx it produced.
-    let v = 10.0;
-    let omega = v / truth.radius;
+    let v = 36.0; // km/h
+    let omega = flexring::kmh_to_mps(v) / truth.radius;
     let shift = 0.4;
     let mut m = Model::new(
         &truth,
         ModelConfig {
-            speed_mps: v,
+            speed_kmh: v,
             ..ModelConfig::default()
         },
     )
@@ -269,7 +269,7 @@ fn time_records_with_an_unknown_offset_and_a_measured_force() {
         .unwrap();
     let rec = flexring::inverse::identify::Record {
         name: "time".into(),
-        speed_mps: v,
+        speed_kmh: v,
         longitudinal: Longitudinal::Force(s.fx_n),
         x_is_time: true,
         x: t,
@@ -352,11 +352,11 @@ fn accelerometer_records_round_trip() {
     // A radial-acceleration record sampled by the sensor plan, fitted back for k_w and EI.
     use flexring::sensor::{Sampling, SensorKind, SensorPlan};
     let truth = Preset::Table2.params();
-    let v = 50.0 / 3.6;
+    let v = 50.0; // km/h
     let mut m = Model::new(
         &truth,
         ModelConfig {
-            speed_mps: v,
+            speed_kmh: v,
             ..ModelConfig::default()
         },
     )
@@ -377,14 +377,16 @@ fn accelerometer_records_round_trip() {
     let rec = Record {
         name: "accel".into(),
         fz_n: 2500.0,
-        speed_mps: v,
+        speed_kmh: v,
         longitudinal: Longitudinal::Slip(0.0),
         p0: None,
         sensor: SensorKind::Accelerometer,
         sensor_offset_m: None,
         x_is_time: false,
         x: (0..plan.len())
-            .map(|j| -std::f64::consts::PI + j as f64 * v / truth.radius / 8000.0)
+            .map(|j| {
+                -std::f64::consts::PI + j as f64 * flexring::kmh_to_mps(v) / truth.radius / 8000.0
+            })
             .collect(),
         y: ar,
         fit_offset: false,

@@ -145,7 +145,7 @@ fn a_rigid_translation_gives_no_strain() {
 fn speed_invariance_without_damping() {
     let p = table2();
     let mut rest = model(&p, 0.0, 30, 100);
-    let mut fast = model(&p, 100.0 / 3.6, 30, 100);
+    let mut fast = model(&p, 100.0, 30, 100);
     let case = LoadCase {
         slip: -0.1,
         ..LoadCase::default()

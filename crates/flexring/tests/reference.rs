@@ -38,7 +38,7 @@ proptest! {
         preset in 0usize..3,
         fz in 200.0f64..6000.0,
         slip in -0.4f64..0.4,
-        speed in 0.0f64..40.0,
+        speed in 0.0f64..144.0,
         damping in prop_oneof![Just(0.0), 1.0f64..800.0],
         modes in 1usize..70,
         steps in 1usize..160,

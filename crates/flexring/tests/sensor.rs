@@ -12,7 +12,9 @@ use flexring::sensor::{
 use flexring::{Error, LoadCase, Model, ModelConfig, Params, Preset};
 use std::f64::consts::PI;
 
-const KMH60: f64 = 60.0 / 3.6;
+const KMH60: f64 = 60.0; // km/h
+/// 60 km/h in m/s, for the tests' own kinematics.
+const MPS60: f64 = 60.0 / 3.6;
 
 fn setup(
     p: &Params,
@@ -46,7 +48,7 @@ fn record(m: &mut Model, plan: &mut SensorPlan, fz: f64) -> (Vec<f64>, Vec<f64>)
 fn one_revolution_of_strain_equals_the_simulated_strain_at_the_same_angles() {
     let p = Preset::Int1.params();
     let s = Sampling::new(&p, 10_000.0);
-    let (mut m, mut plan) = setup(&p, 30.0 / 3.6, 30, SensorKind::Strain, &s);
+    let (mut m, mut plan) = setup(&p, 30.0, 30, SensorKind::Strain, &s);
     let (sig, _) = record(&mut m, &mut plan, 1000.0);
     let scale = max_abs(&sig);
     for j in (0..plan.len()).step_by(7) {
@@ -63,7 +65,7 @@ fn one_revolution_of_strain_equals_the_simulated_strain_at_the_same_angles() {
 fn laser_reads_the_radial_displacement() {
     let p = Preset::Int2.params();
     let s = Sampling::new(&p, 5_000.0);
-    let (mut m, mut plan) = setup(&p, 40.0 / 3.6, 30, SensorKind::Laser, &s);
+    let (mut m, mut plan) = setup(&p, 40.0, 30, SensorKind::Laser, &s);
     let (sig, _) = record(&mut m, &mut plan, 3000.0);
     let scale = max_abs(&sig);
     for j in (0..plan.len()).step_by(5) {
@@ -78,7 +80,7 @@ fn period_and_time_base() {
     for (speed_kmh, fs) in [(60.0, 10_000.0), (20.0, 2_000.0), (100.0, 48_000.0)] {
         let v = speed_kmh / 3.6;
         let mut s = Sampling::new(&p, fs);
-        let plan = SensorPlan::new(&p, v, 30, SensorKind::Strain, &s).unwrap();
+        let plan = SensorPlan::new(&p, speed_kmh, 30, SensorKind::Strain, &s).unwrap();
         let period = 2.0 * PI * p.radius / v;
         assert_relative_eq!(plan.period_s(), period, max_relative = 1e-12);
         assert_eq!(plan.len(), (fs * period).ceil() as usize);
@@ -88,7 +90,7 @@ fn period_and_time_base() {
         let step = flexring::sensor::wrap_angle(plan.angle(1) - plan.angle(0));
         assert_relative_eq!(step, v / p.radius / fs, max_relative = 1e-9);
         s.revolutions = 3.0;
-        let three = SensorPlan::new(&p, v, 30, SensorKind::Strain, &s).unwrap();
+        let three = SensorPlan::new(&p, speed_kmh, 30, SensorKind::Strain, &s).unwrap();
         assert_eq!(three.len(), (3.0 * fs * period).ceil() as usize);
     }
     // About 1130 samples per revolution at 10 kHz and 60 km/h on Table 2.
@@ -137,7 +139,7 @@ fn unloaded_accelerometer_reads_the_centripetal_level() {
         let mut plan = SensorPlan::new(&p, KMH60, 30, SensorKind::Accelerometer, &s).unwrap();
         let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
         plan.sample(&unloaded, &mut ar, &mut at).unwrap();
-        let om = KMH60 / p.radius;
+        let om = MPS60 / p.radius;
         for j in 0..plan.len() {
             assert_relative_eq!(ar[j], om * om * (p.radius + y), max_relative = 1e-12);
             assert!(at[j].abs() < 1e-9, "tangential {}", at[j]);
@@ -156,7 +158,7 @@ fn loaded_accelerometer_reads_close_to_the_centripetal_level_far_from_the_patch(
         let s = Sampling::new(&p, 10_000.0);
         let (mut m, mut plan) = setup(&p, KMH60, 120, SensorKind::Accelerometer, &s);
         let (ar, at) = record(&mut m, &mut plan, fz);
-        let om = KMH60 / p.radius;
+        let om = MPS60 / p.radius;
         let level = om * om * (p.radius + s.sensor_offset_m);
         let mut in_patch = f64::INFINITY;
         for j in 0..plan.len() {
@@ -195,7 +197,7 @@ fn trajectory(r: &ModalResponse, radius: f64, y: f64, phi: f64) -> (f64, f64, f6
 /// largest departure of the reading from the free-rolling level.
 fn fd_check(preset: Preset, fz: f64, gravity: bool) -> (f64, f64) {
     let p = preset.params();
-    let speed = 40.0 / 3.6;
+    let speed = 40.0; // km/h
     let mut s = Sampling::new(&p, 5_000.0);
     s.gravity = gravity;
     let (mut m, mut plan) = setup(&p, speed, 30, SensorKind::Accelerometer, &s);
@@ -207,7 +209,7 @@ fn fd_check(preset: Preset, fz: f64, gravity: bool) -> (f64, f64) {
     };
     let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
     plan.signal(&mut m, &case, &mut ar, &mut at).unwrap();
-    let om = speed / p.radius;
+    let om = flexring::kmh_to_mps(speed) / p.radius;
     let y = s.sensor_offset_m;
     let h = 2e-5; // seconds
     let level = om * om * (p.radius + y);
@@ -322,7 +324,7 @@ fn bad_sampling_input_is_rejected() {
     assert!(matches!(
         err(0.0, s),
         Error::InvalidInput {
-            name: "speed_mps",
+            name: "speed_kmh",
             ..
         }
     ));
@@ -373,7 +375,7 @@ fn bad_sampling_input_is_rejected() {
             samples_per_patch,
             ..
         } => {
-            let om = KMH60 / p.radius;
+            let om = MPS60 / p.radius;
             assert_relative_eq!(minimum_hz, 8.0 * om / (2.0 * 0.31726), max_relative = 1e-3);
             assert!(samples_per_patch < 8.0);
             assert!(e.to_string().contains("use at least"), "{e}");
@@ -485,7 +487,7 @@ fn modes_and_config_of_the_plan_are_checked() {
     let m = Model::new(
         &p,
         ModelConfig {
-            speed_mps: KMH60,
+            speed_kmh: KMH60,
             ..ModelConfig::default()
         },
     )

@@ -104,7 +104,7 @@ class Estimator:
         """One revolution of samples at sample_rate [Hz]; speed from the revolution's length
         when speed_kmh is None. Keys: fz_n, fz_se_n, slip, slip_se, fx_n, fx_se_n,
         contact_length_m, contact_length_se_m, rim_lowering_m, rim_lowering_se_m, rms, noise,
-        offset_rad, speed_mps, iterations, flags."""
+        offset_rad, speed_kmh, iterations, flags."""
     def baseline(self, signal: ArrayLike, sample_rate: float, speed_kmh: float) -> dict[str, float]:
         """The feature-based estimate: fz_n from the contact length."""
     def reset(self) -> None: ...

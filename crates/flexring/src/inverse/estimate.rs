@@ -142,8 +142,8 @@ pub struct Estimate {
     pub noise: f64,
     /// Angle between the signal's peak and the model's patch centre \[rad\].
     pub offset_rad: f64,
-    /// Rolling speed used \[m/s\].
-    pub speed_mps: f64,
+    /// Rolling speed used \[km/h\].
+    pub speed_kmh: f64,
     /// LM iterations.
     pub iterations: usize,
     /// A bit set of [`flags`].
@@ -196,6 +196,7 @@ pub struct Estimator {
     jac_slip: Vec<(f64, f64)>,
     rot: Vec<(f64, f64)>,
     work: Vec<f64>,
+    /// The rolling speed of the current revolution [m/s] (the physics works in m/s).
     speed: f64,
     warm: Option<(f64, f64, f64)>,
     /// Cost decrease below which the solver stops: a hundredth of the noise's own cost.
@@ -235,9 +236,9 @@ fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 }
 
 impl Estimator {
-    /// Builds the model (rolling at `speed_mps`, which only matters with damping) and the
+    /// Builds the model (rolling at `speed_kmh`, which only matters with damping) and the
     /// patch table. Allocates.
-    pub fn new(params: &Params, speed_mps: f64, cfg: EstimatorConfig) -> Result<Estimator> {
+    pub fn new(params: &Params, speed_kmh: f64, cfg: EstimatorConfig) -> Result<Estimator> {
         params.validate()?;
         if !(cfg.fz_min_n > 0.0 && cfg.fz_max_n > cfg.fz_min_n && cfg.fz_max_n.is_finite()) {
             return Err(Error::InvalidInput {
@@ -251,7 +252,7 @@ impl Estimator {
         let mut table_model = Model::new(
             params,
             ModelConfig {
-                speed_mps,
+                speed_kmh,
                 modes: cfg.patch_modes,
                 load_steps: cfg.load_steps,
             },
@@ -271,7 +272,7 @@ impl Estimator {
             model: Model::new(
                 params,
                 ModelConfig {
-                    speed_mps,
+                    speed_kmh,
                     modes: cfg.modes,
                     load_steps: cfg.load_steps,
                 },
@@ -284,7 +285,7 @@ impl Estimator {
             jac_slip: vec![(0.0, 0.0); m],
             rot: vec![(0.0, 0.0); m],
             work: vec![0.0; cfg.max_samples.max(3 * (cfg.modes + 1)).max(16)],
-            speed: speed_mps,
+            speed: crate::kmh_to_mps(speed_kmh),
             warm: None,
             cost_tol: 0.0,
         })
@@ -484,7 +485,7 @@ impl Estimator {
         &mut self,
         signal: &[f64],
         sample_rate_hz: f64,
-        speed_mps: f64,
+        speed_kmh: f64,
     ) -> Result<Baseline> {
         let n = signal.len();
         if n > self.work.len() {
@@ -495,7 +496,7 @@ impl Estimator {
             });
         }
         let dt = 1.0 / sample_rate_hz;
-        let omega = speed_mps / self.params.radius;
+        let omega = crate::kmh_to_mps(speed_kmh) / self.params.radius;
         let t = &mut self.work[..n];
         for (j, x) in t.iter_mut().enumerate() {
             *x = j as f64 * dt;
@@ -522,15 +523,15 @@ impl Estimator {
 
     /// Estimates one revolution: `signal` holds N uniformly spaced samples at `sample_rate_hz`
     /// covering one revolution (the patch passage anywhere inside, best near the middle);
-    /// `speed_mps` is the rolling speed, or None to take it from the revolution's length
+    /// `speed_kmh` is the rolling speed, or None to take it from the revolution's length
     /// (`V = 2πR f_s / N`). Allocation-free, cold or warm.
     pub fn estimate(
         &mut self,
         signal: &[f64],
         sample_rate_hz: f64,
-        speed_mps: Option<f64>,
+        speed_kmh: Option<f64>,
     ) -> Result<Estimate> {
-        let speed = self.check_revolution(signal, sample_rate_hz, speed_mps)?;
+        let speed = self.check_revolution(signal, sample_rate_hz, speed_kmh)?;
         self.speed = speed;
         let n = signal.len();
         let dphi = speed / self.params.radius / sample_rate_hz;
@@ -561,12 +562,12 @@ impl Estimator {
         Ok(est)
     }
 
-    /// Checks one revolution's input and returns the rolling speed \[m/s\] to use.
+    /// Checks one revolution's input and returns the Rolling speed \[km/h\] to use.
     fn check_revolution(
         &self,
         signal: &[f64],
         sample_rate_hz: f64,
-        speed_mps: Option<f64>,
+        speed_kmh: Option<f64>,
     ) -> Result<f64> {
         let n = signal.len();
         if n < 32 {
@@ -598,12 +599,13 @@ impl Estimator {
             });
         }
         let r = self.params.radius;
-        let speed =
-            speed_mps.unwrap_or(2.0 * core::f64::consts::PI * r * sample_rate_hz / n as f64);
+        let speed = speed_kmh
+            .map(crate::kmh_to_mps)
+            .unwrap_or(2.0 * core::f64::consts::PI * r * sample_rate_hz / n as f64);
         if !speed.is_finite() || speed <= 0.0 {
             return Err(Error::InvalidInput {
-                name: "speed_mps",
-                value: speed,
+                name: "speed_kmh",
+                value: crate::mps_to_kmh(speed),
                 reason: "speed must be finite and positive",
             });
         }
@@ -714,10 +716,11 @@ impl Estimator {
         {
             // The baseline gives the load and, from the middle of the patch passage, the
             // offset between the signal's peak and the patch centre (slip moves the peak).
-            let (fz0, delta0) = match self.baseline(signal, sample_rate_hz, self.speed) {
-                Ok(b) => (b.fz_n, -(b.centre_t_s * sample_rate_hz - peak) * dphi),
-                Err(_) => (1000.0, 0.0),
-            };
+            let (fz0, delta0) =
+                match self.baseline(signal, sample_rate_hz, crate::mps_to_kmh(self.speed)) {
+                    Ok(b) => (b.fz_n, -(b.centre_t_s * sample_rate_hz - peak) * dphi),
+                    Err(_) => (1000.0, 0.0),
+                };
             let fz0 = fz0.clamp(self.cfg.fz_min_n, self.cfg.fz_max_n);
             // All three: the cost has local minima in slip (the stick/slip transition moves
             // cell by cell), so a fit that looks good need not be the best.
@@ -772,7 +775,7 @@ impl Estimator {
             rms: sqrt(fit.cost),
             noise,
             offset_rad: fit.delta,
-            speed_mps: self.speed,
+            speed_kmh: crate::mps_to_kmh(self.speed),
             iterations: fit.iterations,
             flags,
         })

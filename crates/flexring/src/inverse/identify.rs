@@ -65,8 +65,8 @@ pub struct Record {
     pub name: String,
     /// Vertical load Fz \[N\].
     pub fz_n: f64,
-    /// Rolling speed V \[m/s\] (needed for time records and with damping).
-    pub speed_mps: f64,
+    /// Rolling speed \[km/h\] (needed for time records and with damping).
+    pub speed_kmh: f64,
     /// Slip or measured Fx.
     pub longitudinal: Longitudinal,
     /// Inflation pressure of this test \[Pa\], overriding the parameter set's `p0`.
@@ -259,7 +259,7 @@ impl<'a> FitProblem<'a> {
             models.push(Model::new(
                 &p,
                 ModelConfig {
-                    speed_mps: r.speed_mps,
+                    speed_kmh: r.speed_kmh,
                     modes: cfg.modes,
                     load_steps: cfg.load_steps,
                 },
@@ -375,7 +375,7 @@ impl<'a> FitProblem<'a> {
                 Some(i) => theta[i],
                 None => self.offsets0[r],
             };
-            let omega = rec.speed_mps / p.radius;
+            let omega = crate::kmh_to_mps(rec.speed_kmh) / p.radius;
             for (phi, x) in self.phi[r].iter_mut().zip(&rec.x) {
                 *phi = wrap_angle(if rec.x_is_time {
                     offset + omega * x
@@ -449,7 +449,7 @@ fn initial_offset(r: &Record, radius: f64) -> f64 {
             best = i;
         }
     }
-    -(r.speed_mps / radius) * r.x[best]
+    -(crate::kmh_to_mps(r.speed_kmh) / radius) * r.x[best]
 }
 
 fn check_record(r: &Record, base: &Params) -> Result<()> {
@@ -474,17 +474,17 @@ fn check_record(r: &Record, base: &Params) -> Result<()> {
             "vertical load must be finite and positive",
         ));
     }
-    if !r.speed_mps.is_finite() || r.speed_mps < 0.0 {
+    if !r.speed_kmh.is_finite() || r.speed_kmh < 0.0 {
         return Err(invalid(
-            "speed_mps",
-            r.speed_mps,
+            "speed_kmh",
+            r.speed_kmh,
             "speed must be finite and not negative",
         ));
     }
-    if r.x_is_time && r.speed_mps <= 0.0 {
+    if r.x_is_time && r.speed_kmh <= 0.0 {
         return Err(invalid(
-            "speed_mps",
-            r.speed_mps,
+            "speed_kmh",
+            r.speed_kmh,
             "a record against time needs a positive speed",
         ));
     }

@@ -46,7 +46,7 @@ impl Sampling {
 pub struct SensorPlan {
     kind: SensorKind,
     at: Placement,
-    speed_mps: f64,
+    speed_kmh: f64,
     gravity: bool,
     sample_rate_hz: f64,
     n: usize,
@@ -58,20 +58,20 @@ pub struct SensorPlan {
 }
 
 impl SensorPlan {
-    /// Plans the sampling of `kind` for a tire `params` rolling at `speed_mps` \[m/s\] > 0 with
+    /// Plans the sampling of `kind` for a tire `params` rolling at `speed_kmh` \[km/h\] > 0 with
     /// modes `0..=modes` (as the [`crate::Model`] that makes the response). Allocates.
     pub fn new(
         params: &Params,
-        speed_mps: f64,
+        speed_kmh: f64,
         modes: usize,
         kind: SensorKind,
         sampling: &Sampling,
     ) -> Result<SensorPlan> {
         params.validate()?;
-        if !speed_mps.is_finite() || speed_mps <= 0.0 {
+        if !speed_kmh.is_finite() || speed_kmh <= 0.0 {
             return Err(Error::InvalidInput {
-                name: "speed_mps",
-                value: speed_mps,
+                name: "speed_kmh",
+                value: speed_kmh,
                 reason: "a sensor signal needs a positive rolling speed",
             });
         }
@@ -99,7 +99,7 @@ impl SensorPlan {
             });
         }
         params.check_sensor_offset(sampling.sensor_offset_m)?;
-        let omega = speed_mps / params.radius;
+        let omega = crate::kmh_to_mps(speed_kmh) / params.radius;
         let per_rev = fs * 2.0 * PI / omega;
         let total = revs * per_rev;
         if total > 5e7 {
@@ -119,7 +119,7 @@ impl SensorPlan {
                 sensor_offset_m: sampling.sensor_offset_m,
                 omega_rad_per_s: omega,
             },
-            speed_mps,
+            speed_kmh,
             gravity: sampling.gravity,
             sample_rate_hz: fs,
             n,
@@ -146,9 +146,9 @@ impl SensorPlan {
         false
     }
 
-    /// Rolling speed \[m/s\].
-    pub fn speed_mps(&self) -> f64 {
-        self.speed_mps
+    /// Rolling speed \[km/h\].
+    pub fn speed_kmh(&self) -> f64 {
+        self.speed_kmh
     }
 
     /// Ω = V/R \[rad/s\].
@@ -246,11 +246,11 @@ impl SensorPlan {
                 reason: "the sensor plan was made for another number of modes",
             });
         }
-        let v = model.basis().speed_mps();
-        if (self.speed_mps - v).abs() > 1e-12 * self.speed_mps {
+        let v = model.basis().speed_kmh();
+        if (self.speed_kmh - v).abs() > 1e-12 * self.speed_kmh {
             return Err(Error::InvalidInput {
-                name: "speed_mps",
-                value: self.speed_mps,
+                name: "speed_kmh",
+                value: self.speed_kmh,
                 reason: "the sensor plan was made for another speed than the model",
             });
         }
@@ -516,11 +516,11 @@ mod chirp_tests {
     #[test]
     fn chirp_matches_direct_sums() {
         let p = Preset::Int2.params();
-        let v = 50.0 / 3.6;
+        let v = 50.0;
         let mut m = Model::new(
             &p,
             ModelConfig {
-                speed_mps: v,
+                speed_kmh: v,
                 modes: 45,
                 load_steps: 80,
             },

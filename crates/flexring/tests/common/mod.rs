@@ -16,11 +16,11 @@ pub fn table2() -> Params {
     Params::preset(Preset::Table2)
 }
 
-pub fn model(params: &Params, speed_mps: f64, modes: usize, steps: usize) -> Model {
+pub fn model(params: &Params, speed_kmh: f64, modes: usize, steps: usize) -> Model {
     Model::new(
         params,
         ModelConfig {
-            speed_mps,
+            speed_kmh,
             modes,
             load_steps: steps,
         },
