@@ -78,18 +78,17 @@ impl Output<'_> {
                 "{rev},{t:.6},,,,,,,,,error: {}",
                 error.unwrap_or("?").replace(',', ";")
             )?,
-            (true, Some(e)) => writeln!(
-                self.w,
-                "{}",
-                serde_json::json!({
-                    "rev": rev, "t_s": t, "fz_n": e.fz_n, "fz_se_n": e.fz_se_n, "fx_n": e.fx_n,
-                    "fx_se_n": e.fx_se_n, "slip": e.slip, "slip_se": e.slip_se,
-                    "contact_length_m": e.contact_length_m, "contact_length_se_m": e.contact_length_se_m,
-                    "rim_lowering_m": e.rim_lowering_m, "rim_lowering_se_m": e.rim_lowering_se_m,
-                    "rms": e.rms, "noise": e.noise, "speed_kmh": e.speed_kmh,
-                    "iterations": e.iterations, "flags": flag_text(e.flags),
-                })
-            )?,
+            (true, Some(e)) => {
+                // The core's Estimate in its serde form (flags as a list of names), after the
+                // revolution's number and time.
+                let mut v = serde_json::json!({"rev": rev, "t_s": t});
+                if let (Some(o), serde_json::Value::Object(fields)) =
+                    (v.as_object_mut(), serde_json::to_value(e)?)
+                {
+                    o.extend(fields);
+                }
+                writeln!(self.w, "{v}")?
+            }
             (true, None) => writeln!(
                 self.w,
                 "{}",

@@ -4,7 +4,6 @@
 use crate::FeaturesArgs;
 use anyhow::{Context, Result, bail};
 use flexring::sensor;
-use flexring_io::FeaturesRecord;
 
 pub fn run(a: FeaturesArgs) -> Result<()> {
     let (params, _) = a.source.load()?;
@@ -61,7 +60,7 @@ pub fn run(a: FeaturesArgs) -> Result<()> {
         f.entry_angle_rad = -half;
         f.exit_angle_rad = half;
     }
-    let out = serde_json::to_string_pretty(&FeaturesRecord::from(&f))?;
+    let out = serde_json::to_string_pretty(&f)?;
     flexring_io::write_output(a.out.as_deref(), &format!("{out}\n"))?;
     Ok(())
 }

@@ -306,8 +306,13 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
                 }
                 Kind::Shape(scale) => {
                     let r = &runs[0];
-                    let mut f =
-                        plots::shape_figure("", &r.params, &curves, r.record.rim_lowering_m, scale);
+                    let mut f = plots::shape_figure(
+                        "",
+                        &r.params,
+                        &curves,
+                        r.record.summary.rim_lowering_m,
+                        scale,
+                    );
                     f.title = format!("{} (displacements x{scale})", def.title);
                     f
                 }
@@ -317,7 +322,7 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
         Kind::Traction => {
             let r = solve(&def.curves[0])?;
             let loads = r.model.loads();
-            let sign = r.record.slip.signum();
+            let sign = r.record.summary.slip.signum();
             csv.push_str("phi_rad,tau_x_n_per_m,mu_s_q_z_n_per_m,mu_d_q_z_n_per_m\n");
             let (mut deg, mut tau, mut st, mut dy) = (vec![], vec![], vec![], vec![]);
             for ((phi, t), q) in loads.phi().iter().zip(loads.tau_x()).zip(loads.pressure()) {
@@ -363,8 +368,8 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
                         color: c.color,
                         style: c.style,
                     })?;
-                    let _ = writeln!(csv, "{},{slip:?},{:?}", c.label, r.record.fx_n);
-                    fx.push(r.record.fx_n);
+                    let _ = writeln!(csv, "{},{slip:?},{:?}", c.label, r.record.summary.fx_n);
+                    fx.push(r.record.summary.fx_n);
                 }
                 series.push(Series {
                     label: c.label.clone(),

@@ -119,47 +119,11 @@ fn toml_report(r: &FitReport, source: &str, time_ms: f64) -> String {
     flexring_io::params_to_toml(&r.params, &h)
 }
 
+/// The JSON report: the core's [`FitReport`] in its serde form, and the time taken.
 fn json_report(r: &FitReport, time_ms: f64) -> Result<String> {
-    let params: serde_json::Map<String, serde_json::Value> = r
-        .params
-        .values()
-        .iter()
-        .map(|(k, v)| (k.to_string(), serde_json::json!(v)))
-        .collect();
-    let se: serde_json::Map<String, serde_json::Value> = r
-        .keys
-        .iter()
-        .zip(&r.std_errors)
-        .map(|(k, v)| (k.to_string(), serde_json::json!(v)))
-        .collect();
-    let records: Vec<serde_json::Value> = r
-        .records
-        .iter()
-        .map(|x| {
-            serde_json::json!({
-                "file": x.name,
-                "rmse": x.rmse,
-                "samples": x.samples,
-                "offset_rad": x.offset_rad,
-                "patch_half_angle_rad": x.patch_half_angle_rad,
-                "slip": x.slip,
-            })
-        })
-        .collect();
-    Ok(serde_json::to_string_pretty(&serde_json::json!({
-        "params": params,
-        "fitted": r.keys,
-        "std_errors": se,
-        "correlation": r.correlation,
-        "rmse": r.rmse,
-        "rmse_normalised": r.rmse_normalised,
-        "records": records,
-        "iterations": r.iterations,
-        "evaluations": r.evaluations,
-        "time_ms": time_ms,
-        "stop_reason": r.stop_reason.to_string(),
-        "warnings": r.warnings,
-    }))?)
+    let mut v = serde_json::to_value(r)?;
+    v["time_ms"] = serde_json::json!(time_ms);
+    Ok(serde_json::to_string_pretty(&v)?)
 }
 
 fn figure(r: &FitReport, records: &[Record]) -> Figure {

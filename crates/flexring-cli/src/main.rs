@@ -13,7 +13,7 @@ mod signal;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use flexring::{LoadCase, LoadModel, Model, ModelConfig, Params, PatchSpec, Preset};
-use flexring_io::SummaryRecord;
+use flexring_io::RunSummary;
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -396,7 +396,7 @@ fn main() {
 struct Run {
     params: Params,
     model: Model,
-    record: SummaryRecord,
+    record: RunSummary,
     curves: flexring::Curves,
 }
 
@@ -447,14 +447,7 @@ fn run_case(a: &SimulateArgs) -> Result<Run> {
     let s = a.model.setup(30)?;
     let mut model = Model::new(&s.params, s.config)?;
     let (summary, curves) = model.simulate(&s.case, a.points, s.y)?;
-    let record = SummaryRecord::new(
-        &summary,
-        a.model.speed_kmh,
-        s.case.patch,
-        s.y,
-        &s.params,
-        &s.source,
-    );
+    let record = RunSummary::new(&summary, s.y, &s.params, &s.source);
     Ok(Run {
         params: s.params,
         model,
@@ -498,7 +491,7 @@ fn simulate(a: SimulateArgs) -> Result<()> {
             &title,
             &run.params,
             &[plots::Curve::new("deformed", &run.curves, 0)],
-            run.record.rim_lowering_m,
+            run.record.summary.rim_lowering_m,
             a.shape_scale,
         );
         flexring_plot::render(&fig, path)?;

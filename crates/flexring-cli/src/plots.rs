@@ -1,7 +1,7 @@
 //! Turning simulation results into [`flexring_plot::Figure`]s.
 
 use flexring::{Curves, Params};
-use flexring_io::SummaryRecord;
+use flexring_io::RunSummary;
 use flexring_plot::{Figure, LineStyle, Panel, Series};
 
 /// One curve of a figure: a label, the simulated curves, a colour and a stroke.
@@ -29,15 +29,15 @@ impl<'a> Curve<'a> {
 }
 
 /// The case in words: parameter source, pressure, load model, Fz, slip, speed.
-pub fn case_title(r: &SummaryRecord, params: &Params) -> String {
+pub fn case_title(r: &RunSummary, params: &Params) -> String {
     format!(
         "{}, p0 {:.2} bar, {} load, Fz {:.0} N, slip {}, {:.0} km/h",
         r.params_source,
         params.p0 / 1e5,
-        r.load,
-        r.fz_n,
-        r.slip,
-        r.speed_kmh
+        r.summary.load.name(),
+        r.summary.fz_n,
+        r.summary.slip,
+        r.summary.speed_kmh
     )
 }
 

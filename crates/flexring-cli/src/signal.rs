@@ -4,7 +4,7 @@ use crate::{DataFormat, SensorArg, SignalArgs};
 use anyhow::{Context, Result};
 use flexring::sensor::{self, Features, Sampling, SensorKind, SensorPlan};
 use flexring::{Model, Params};
-use flexring_io::{FeaturesRecord, SignalTable, SummaryRecord};
+use flexring_io::{RunSummary, SignalTable};
 use flexring_plot::{Figure, Panel, Series};
 
 /// A sampled record with its summary.
@@ -12,7 +12,7 @@ pub struct SignalRun {
     pub kind: SensorKind,
     pub params: Params,
     pub plan: SensorPlan,
-    pub record: SummaryRecord,
+    pub record: RunSummary,
     pub t: Vec<f64>,
     pub phi: Vec<f64>,
     pub ch1: Vec<f64>,
@@ -63,14 +63,7 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
     };
     let summary = plan.signal(&mut model, &s.case, &mut ch1, &mut ch2)?;
     sensor::degrade(&mut ch1, &mut ch2, a.noise, a.seed, a.quantize)?;
-    let record = SummaryRecord::new(
-        &summary,
-        a.model.speed_kmh,
-        s.case.patch,
-        s.y,
-        &s.params,
-        &s.source,
-    );
+    let record = RunSummary::new(&summary, s.y, &s.params, &s.source);
     Ok(SignalRun {
         kind,
         params: s.params,
@@ -99,11 +92,11 @@ impl SignalRun {
             conditions: vec![
                 ("signal".into(), self.kind.channels()[0].column.into()),
                 ("sensor".into(), self.kind.name().into()),
-                ("fz_n".into(), format!("{:?}", r.fz_n)),
-                ("speed_kmh".into(), format!("{:?}", r.speed_kmh)),
-                ("slip".into(), format!("{:?}", r.slip)),
+                ("fz_n".into(), format!("{:?}", r.summary.fz_n)),
+                ("speed_kmh".into(), format!("{:?}", r.summary.speed_kmh)),
+                ("slip".into(), format!("{:?}", r.summary.slip)),
                 ("p0".into(), format!("{:?}", self.params.p0)),
-                ("fx_n".into(), format!("{:?}", r.fx_n)),
+                ("fx_n".into(), format!("{:?}", r.summary.fx_n)),
                 ("sensor_offset_m".into(), format!("{:?}", r.sensor_offset_m)),
                 ("params".into(), r.params_source.clone()),
             ],
@@ -135,7 +128,7 @@ pub fn run(a: SignalArgs) -> Result<()> {
     }
     let run = record(&a)?;
     let features = if a.features || a.format == DataFormat::Json {
-        Some(FeaturesRecord::from(&run.features()?))
+        Some(run.features()?)
     } else {
         None
     };

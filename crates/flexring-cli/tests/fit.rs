@@ -120,7 +120,7 @@ fn fit_recovers_int1_from_signal_records_and_writes_loadable_toml() {
     }
     assert_eq!(j["params"].as_object().unwrap().len(), 13);
     assert!(j["std_errors"]["k_w"].is_number());
-    assert_eq!(j["records"][0]["file"], r1.to_str().unwrap());
+    assert_eq!(j["records"][0]["name"], r1.to_str().unwrap());
     assert!(j["records"][0]["rmse"].as_f64().unwrap() < 1e-9);
     std::fs::remove_dir_all(&d).ok();
 }

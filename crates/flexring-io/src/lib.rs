@@ -5,7 +5,8 @@
 
 use flexring::modes::ModeCoefficients;
 use flexring::params::{KEYS, UNITS};
-use flexring::{Curves, LoadModel, Params, PatchSpec, Preset, Summary};
+use flexring::sensor::Features;
+use flexring::{Curves, Params, Preset, Summary};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -190,98 +191,56 @@ fn toml_float(x: f64) -> String {
     }
 }
 
-/// The `summary` object of `flexring simulate --format json`.
+/// The `summary` object of `flexring simulate --format json` and `flexring signal --format
+/// json`: the core's [`Summary`] (its fields are the keys), with the context of the run.
 #[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct SummaryRecord {
-    /// Requested vertical load \[N\].
-    pub fz_n: f64,
-    /// Vertical resultant of the applied loads \[N\].
-    pub fz_integrated_n: f64,
-    /// Longitudinal force \[N\], positive forward.
-    pub fx_n: f64,
-    /// Slip ratio (SAE/ISO sign).
-    pub slip: f64,
-    /// Patch half-angle \[rad\].
-    pub patch_half_angle_rad: f64,
-    /// Contact length on the road \[m\].
-    pub contact_length_m: f64,
-    /// Radial deflection at the patch centre \[m\].
-    pub rim_lowering_m: f64,
-    /// Highest mode number.
-    pub modes: usize,
-    /// Load steps (1 for the concentrated model).
-    pub load_steps: usize,
-    /// Rolling speed \[km/h\].
-    pub speed_kmh: f64,
-    /// `distributed` or `concentrated`.
-    pub load: &'static str,
-    /// `geometric`, `half_angle` or `length`.
-    pub patch_rule: &'static str,
-    /// Iterations of the geometric patch solve.
-    pub patch_iterations: usize,
-    /// Strain sensor offset from the mid-surface, outward \[m\].
+pub struct RunSummary {
+    /// The solve.
+    #[serde(flatten)]
+    pub summary: Summary,
+    /// Strain or sensor offset from the mid-surface, outward \[m\].
     pub sensor_offset_m: f64,
-    /// Where the parameters came from (preset name or file).
+    /// Where the parameters came from (preset name or file, with `--set` overrides).
     pub params_source: String,
     /// The parameters used, by key.
-    pub params: std::collections::BTreeMap<&'static str, f64>,
+    pub params: Params,
 }
 
-impl SummaryRecord {
-    /// Builds the record from a core [`Summary`]; `speed_kmh` is the speed as the user gave
-    /// it (the summary holds it in m/s).
+impl RunSummary {
+    /// The summary of a solve of `params` (from `params_source`), evaluated at the sensor
+    /// offset `sensor_offset_m` \[m\].
     pub fn new(
         summary: &Summary,
-        speed_kmh: f64,
-        patch: PatchSpec,
         sensor_offset_m: f64,
         params: &Params,
         params_source: &str,
-    ) -> SummaryRecord {
-        SummaryRecord {
-            fz_n: summary.fz_n,
-            fz_integrated_n: summary.fz_integrated_n,
-            fx_n: summary.fx_n,
-            slip: summary.slip,
-            patch_half_angle_rad: summary.patch_half_angle_rad,
-            contact_length_m: summary.contact_length_m,
-            rim_lowering_m: summary.rim_lowering_m,
-            modes: summary.modes,
-            load_steps: summary.load_steps,
-            speed_kmh,
-            load: match summary.load {
-                LoadModel::Distributed => "distributed",
-                LoadModel::Concentrated => "concentrated",
-            },
-            patch_rule: match patch {
-                PatchSpec::Geometric => "geometric",
-                PatchSpec::HalfAngle(_) => "half_angle",
-                PatchSpec::Length(_) => "length",
-            },
-            patch_iterations: summary.patch_iterations,
+    ) -> RunSummary {
+        RunSummary {
+            summary: *summary,
             sensor_offset_m,
             params_source: params_source.to_string(),
-            params: params.values().into_iter().collect(),
+            params: *params,
         }
     }
 
     /// The one-line human summary `flexring simulate` prints to stderr.
     pub fn one_line(&self) -> String {
+        let s = &self.summary;
         format!(
             "{} {} load, Fz {:.1} N, slip {:+.4}, {:.1} km/h: Fx {:.1} N, patch half-angle {:.4} rad \
              ({} rule), contact length {:.1} mm, rim lowering {:.2} mm ({} modes, {} load steps)",
             self.params_source,
-            self.load,
-            self.fz_n,
-            self.slip,
-            self.speed_kmh,
-            self.fx_n,
-            self.patch_half_angle_rad,
-            self.patch_rule,
-            self.contact_length_m * 1e3,
-            self.rim_lowering_m * 1e3,
-            self.modes,
-            self.load_steps,
+            s.load.name(),
+            s.fz_n,
+            s.slip,
+            s.speed_kmh,
+            s.fx_n,
+            s.patch_half_angle_rad,
+            s.patch_rule.name(),
+            s.contact_length_m * 1e3,
+            s.rim_lowering_m * 1e3,
+            s.modes,
+            s.load_steps,
         )
     }
 }
@@ -323,12 +282,12 @@ struct CurvesJson<'a> {
     strain: &'a [f64],
     x_m: &'a [f64],
     z_m: &'a [f64],
-    summary: &'a SummaryRecord,
+    summary: &'a RunSummary,
 }
 
 /// The curves and summary as a JSON object (arrays named like the CSV columns, plus
 /// `summary`).
-pub fn curves_to_json(c: &Curves, summary: &SummaryRecord) -> String {
+pub fn curves_to_json(c: &Curves, summary: &RunSummary) -> String {
     let j = CurvesJson {
         phi_rad: &c.phi,
         w_m: &c.w,
@@ -379,55 +338,12 @@ pub fn signal_to_csv(s: &SignalTable) -> String {
     out
 }
 
-/// The `features` object of `flexring signal --format json`.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct FeaturesRecord {
-    /// Entry time \[s\].
-    pub entry_t_s: f64,
-    /// Exit time \[s\].
-    pub exit_t_s: f64,
-    /// Entry angle \[rad\].
-    pub entry_angle_rad: f64,
-    /// Exit angle \[rad\].
-    pub exit_angle_rad: f64,
-    /// Contact length \[m\].
-    pub contact_length_m: f64,
-    /// Tensile strain peak (strain gauge).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub peak_strain: Option<f64>,
-    /// Compressive strain peak before the patch (strain gauge).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub compressive_peak_entry: Option<f64>,
-    /// Compressive strain peak after the patch (strain gauge).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub compressive_peak_exit: Option<f64>,
-    /// Radial acceleration peak-to-peak \[m/s²\] (accelerometer).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub peak_to_peak_a_r_mps2: Option<f64>,
-}
-
-impl From<&flexring::sensor::Features> for FeaturesRecord {
-    fn from(f: &flexring::sensor::Features) -> Self {
-        FeaturesRecord {
-            entry_t_s: f.entry_t_s,
-            exit_t_s: f.exit_t_s,
-            entry_angle_rad: f.entry_angle_rad,
-            exit_angle_rad: f.exit_angle_rad,
-            contact_length_m: f.contact_length_m,
-            peak_strain: f.peak_strain,
-            compressive_peak_entry: f.compressive_peaks.map(|p| p.0),
-            compressive_peak_exit: f.compressive_peaks.map(|p| p.1),
-            peak_to_peak_a_r_mps2: f.peak_to_peak_a_r_mps2,
-        }
-    }
-}
-
 /// The record, summary and features as one JSON object: `t_s`, `phi_rad`, the channels by
 /// name, `summary` and `features` (null when none were extracted).
 pub fn signal_to_json(
     s: &SignalTable,
-    summary: &SummaryRecord,
-    features: Option<&FeaturesRecord>,
+    summary: &RunSummary,
+    features: Option<&Features>,
 ) -> String {
     let mut map = serde_json::Map::new();
     map.insert("t_s".into(), serde_json::json!(s.t_s));
@@ -700,82 +616,15 @@ pub fn parse_record(
     })
 }
 
-/// One row of `flexring modes`.
-#[derive(Debug, Clone, Serialize)]
-pub struct ModeRecord {
-    /// Mode number.
-    pub n: usize,
-    /// k_n \[N/m²\].
-    pub k_n: f64,
-    /// m_n \[kg/m\].
-    pub m_n: f64,
-    /// g_n \[kg/(m s)\].
-    pub g_n: f64,
-    /// c_n \[N s/m²\].
-    pub c_n: f64,
-    /// M_n \[N/m²\].
-    pub big_m_n: f64,
-    /// G_n \[N/m²\].
-    pub big_g_n: f64,
-    /// C_n \[N/m²\].
-    pub big_c_n: f64,
-    /// A_n1 \[m²/N\].
-    pub a_n1: f64,
-    /// A_n2 \[m²/N\].
-    pub a_n2: f64,
-    /// n γ_n \[rad\].
-    pub n_gamma_n: f64,
-    /// Natural frequency at rest \[Hz\].
-    pub natural_frequency_hz: f64,
-}
-
-impl From<&ModeCoefficients> for ModeRecord {
-    fn from(c: &ModeCoefficients) -> Self {
-        ModeRecord {
-            n: c.n,
-            k_n: c.k_n,
-            m_n: c.m_n,
-            g_n: c.g_n,
-            c_n: c.c_n,
-            big_m_n: c.big_m_n,
-            big_g_n: c.big_g_n,
-            big_c_n: c.big_c_n,
-            a_n1: c.a_n1,
-            a_n2: c.a_n2,
-            n_gamma_n: c.n_gamma_n,
-            natural_frequency_hz: c.natural_frequency_hz,
-        }
-    }
-}
-
-/// Column names of the modes table, with units.
-pub const MODES_HEADER: &str = "n,k_n_n_per_m2,m_n_kg_per_m,g_n_kg_per_m_s,c_n_n_s_per_m2,\
-M_n_n_per_m2,G_n_n_per_m2,C_n_n_per_m2,A_n1_m2_per_n,A_n2_m2_per_n,n_gamma_n_rad,f_n_hz";
-
-/// The modes as CSV.
+/// The modes as CSV: one row per mode, the columns named as [`ModeCoefficients`]
+/// serialises them (with units; the same keys as [`modes_to_json`]).
 pub fn modes_to_csv(modes: &[ModeCoefficients]) -> String {
-    let mut out = String::new();
-    out.push_str(MODES_HEADER);
-    out.push('\n');
+    let mut w = csv::Writer::from_writer(vec![]);
     for c in modes {
-        let _ = writeln!(
-            out,
-            "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-            c.n,
-            c.k_n,
-            c.m_n,
-            c.g_n,
-            c.c_n,
-            c.big_m_n,
-            c.big_g_n,
-            c.big_c_n,
-            c.a_n1,
-            c.a_n2,
-            c.n_gamma_n,
-            c.natural_frequency_hz
-        );
+        w.serialize(c).expect("numbers serialise to CSV");
     }
-    out
+    String::from_utf8(w.into_inner().expect("a Vec does not fail"))
+        .expect("CSV of numbers is UTF-8")
 }
 
 /// The modes as an aligned text table for people.
@@ -823,10 +672,9 @@ pub fn modes_to_table(modes: &[ModeCoefficients]) -> String {
     out
 }
 
-/// The modes as JSON (an array of objects).
+/// The modes as JSON (an array of objects, keys as the CSV columns).
 pub fn modes_to_json(modes: &[ModeCoefficients]) -> String {
-    let rows: Vec<ModeRecord> = modes.iter().map(ModeRecord::from).collect();
-    serde_json::to_string_pretty(&rows).expect("plain numbers serialise")
+    serde_json::to_string_pretty(modes).expect("plain numbers serialise")
 }
 
 /// Writes `text` to `path`, or to stdout when `path` is `None`.

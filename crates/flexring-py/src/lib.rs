@@ -162,31 +162,44 @@ impl SimResult {
     }
 }
 
-fn summary_dict<'py>(
-    py: Python<'py>,
-    s: &flexring::Summary,
-    speed_kmh: f64,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("fz_n", s.fz_n)?;
-    d.set_item("fz_integrated_n", s.fz_integrated_n)?;
-    d.set_item("fx_n", s.fx_n)?;
-    d.set_item("slip", s.slip)?;
-    d.set_item("patch_half_angle_rad", s.patch_half_angle_rad)?;
-    d.set_item("contact_length_m", s.contact_length_m)?;
-    d.set_item("rim_lowering_m", s.rim_lowering_m)?;
-    d.set_item("patch_iterations", s.patch_iterations)?;
-    d.set_item("modes", s.modes)?;
-    d.set_item("load_steps", s.load_steps)?;
-    d.set_item("speed_kmh", speed_kmh)?;
-    d.set_item(
-        "load",
-        match s.load {
-            LoadModel::Distributed => "distributed",
-            LoadModel::Concentrated => "concentrated",
+/// A Python object of a record of the core, through its serde form: the dict keys are the
+/// JSON keys of the CLI's output, from the one definition of the record.
+fn to_py<'py>(py: Python<'py>, record: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
+    let v = serde_json::to_value(record).map_err(value_error)?;
+    json_to_py(py, &v)
+}
+
+fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use serde_json::Value;
+    Ok(match v {
+        // serde_json writes a non-finite number as null; a standard error that is not
+        // defined reads as NaN, as in numpy.
+        Value::Null => f64::NAN.into_pyobject(py)?.into_any(),
+        Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        Value::Number(n) => match n.as_i64() {
+            Some(i) if !n.is_f64() => i.into_pyobject(py)?.into_any(),
+            _ => n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any(),
         },
-    )?;
-    Ok(d)
+        Value::String(t) => t.into_pyobject(py)?.into_any(),
+        Value::Array(a) => {
+            let l = PyList::empty(py);
+            for x in a {
+                l.append(json_to_py(py, x)?)?;
+            }
+            l.into_any()
+        }
+        Value::Object(o) => {
+            let d = PyDict::new(py);
+            for (k, x) in o {
+                d.set_item(k, json_to_py(py, x)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
+fn summary_dict<'py>(py: Python<'py>, s: &flexring::Summary) -> PyResult<Bound<'py, PyAny>> {
+    to_py(py, s)
 }
 
 fn patch_spec(patch: Option<f64>, patch_length: Option<f64>) -> PatchSpec {
@@ -319,28 +332,29 @@ impl Model {
             strain: array(py, e).unbind(),
             x: array(py, x).unbind(),
             z: array(py, z).unbind(),
-            summary: summary_dict(py, &s, self.speed_kmh)?.unbind(),
+            summary: summary_dict(py, &s)?.cast_into::<PyDict>()?.unbind(),
         })
     }
 
     /// The modal coefficients of eq. (5) as a dict of arrays (n, k_n, m_n, ..., natural
     /// frequency at rest in Hz).
+    /// The modal coefficients as a dict of arrays, one per column of `flexring modes` (the
+    /// same names, with units: `n`, `k_n_n_per_m2`, ..., `natural_frequency_hz`).
     fn modes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let c = self.inner.basis().coefficients();
+        let mut columns: std::collections::BTreeMap<String, Vec<f64>> = Default::default();
+        for c in self.inner.basis().coefficients() {
+            let row = serde_json::to_value(c).map_err(value_error)?;
+            for (k, v) in row.as_object().into_iter().flatten() {
+                columns
+                    .entry(k.clone())
+                    .or_default()
+                    .push(v.as_f64().unwrap_or(f64::NAN));
+            }
+        }
         let d = PyDict::new(py);
-        let col = |f: fn(&flexring::modes::ModeCoefficients) -> f64| {
-            c.iter().map(f).collect::<Vec<f64>>()
-        };
-        d.set_item("n", array(py, col(|m| m.n as f64)))?;
-        d.set_item("k_n", array(py, col(|m| m.k_n)))?;
-        d.set_item("m_n", array(py, col(|m| m.m_n)))?;
-        d.set_item("A_n1", array(py, col(|m| m.a_n1)))?;
-        d.set_item("A_n2", array(py, col(|m| m.a_n2)))?;
-        d.set_item("n_gamma_n", array(py, col(|m| m.n_gamma_n)))?;
-        d.set_item(
-            "natural_frequency_hz",
-            array(py, col(|m| m.natural_frequency_hz)),
-        )?;
+        for (k, v) in columns {
+            d.set_item(k, array(py, v))?;
+        }
         Ok(d)
     }
 
@@ -437,25 +451,7 @@ fn signal<'py>(
         phi[w.start],
     );
     match features {
-        Ok(f) => {
-            let fd = PyDict::new(py);
-            fd.set_item("entry_t_s", f.entry_t_s)?;
-            fd.set_item("exit_t_s", f.exit_t_s)?;
-            fd.set_item("entry_angle_rad", f.entry_angle_rad)?;
-            fd.set_item("exit_angle_rad", f.exit_angle_rad)?;
-            fd.set_item("contact_length_m", f.contact_length_m)?;
-            if let Some(x) = f.peak_strain {
-                fd.set_item("peak_strain", x)?;
-            }
-            if let Some((c1, c2)) = f.compressive_peaks {
-                fd.set_item("compressive_peak_entry", c1)?;
-                fd.set_item("compressive_peak_exit", c2)?;
-            }
-            if let Some(x) = f.peak_to_peak_a_r_mps2 {
-                fd.set_item("peak_to_peak_a_r_mps2", x)?;
-            }
-            d.set_item("features", fd)?;
-        }
+        Ok(f) => d.set_item("features", to_py(py, &f)?)?,
         Err(_) => d.set_item("features", py.None())?,
     }
     let names = kind.channels();
@@ -465,7 +461,7 @@ fn signal<'py>(
     if names.len() > 1 {
         d.set_item(names[1].column, array(py, b))?;
     }
-    d.set_item("summary", summary_dict(py, &s, speed_kmh)?)?;
+    d.set_item("summary", summary_dict(py, &s)?)?;
     Ok(d)
 }
 
@@ -577,36 +573,16 @@ fn fit<'py>(
     };
     let r =
         flexring::inverse::identify::fit(&params.inner, &keys, &recs, &cfg).map_err(value_error)?;
-    let d = PyDict::new(py);
+    // The report's serde form (the CLI's JSON report), with the parameters as a Params and
+    // each record's fitted signal as an array.
+    let d = to_py(py, &r)?.cast_into::<PyDict>()?;
     d.set_item("params", Params { inner: r.params })?;
-    let values = PyDict::new(py);
-    let se = PyDict::new(py);
-    for ((k, v), s) in r.keys.iter().zip(&r.values).zip(&r.std_errors) {
-        values.set_item(k, v)?;
-        se.set_item(k, s)?;
+    let recs_out = d.get_item("records")?.expect("serialised above");
+    for (i, x) in r.records.iter().enumerate() {
+        recs_out
+            .get_item(i)?
+            .set_item("fitted", array(py, x.fitted.clone()))?;
     }
-    d.set_item("values", values)?;
-    d.set_item("std_errors", se)?;
-    d.set_item("correlation", r.correlation.clone())?;
-    d.set_item("rmse", r.rmse)?;
-    d.set_item("rmse_normalised", r.rmse_normalised)?;
-    let recs_out = PyList::empty(py);
-    for x in &r.records {
-        let rd = PyDict::new(py);
-        rd.set_item("name", &x.name)?;
-        rd.set_item("rmse", x.rmse)?;
-        rd.set_item("samples", x.samples)?;
-        rd.set_item("offset_rad", x.offset_rad)?;
-        rd.set_item("patch_half_angle_rad", x.patch_half_angle_rad)?;
-        rd.set_item("slip", x.slip)?;
-        rd.set_item("fitted", array(py, x.fitted.clone()))?;
-        recs_out.append(rd)?;
-    }
-    d.set_item("records", recs_out)?;
-    d.set_item("iterations", r.iterations)?;
-    d.set_item("evaluations", r.evaluations)?;
-    d.set_item("stop_reason", r.stop_reason.to_string())?;
-    d.set_item("warnings", r.warnings.clone())?;
     Ok(d)
 }
 
@@ -618,10 +594,6 @@ fn fit<'py>(
 #[pyclass(name = "Estimator", module = "flexring")]
 struct Estimator {
     inner: flexring::inverse::estimate::Estimator,
-}
-
-fn flag_names(f: u32) -> Vec<&'static str> {
-    flexring::inverse::estimate::flags::names(f).collect()
 }
 
 #[pymethods]
@@ -651,27 +623,7 @@ impl Estimator {
             .inner
             .estimate(&y, sample_rate, speed_kmh)
             .map_err(value_error)?;
-        let d = PyDict::new(py);
-        for (k, v) in [
-            ("fz_n", e.fz_n),
-            ("fz_se_n", e.fz_se_n),
-            ("slip", e.slip),
-            ("slip_se", e.slip_se),
-            ("fx_n", e.fx_n),
-            ("fx_se_n", e.fx_se_n),
-            ("contact_length_m", e.contact_length_m),
-            ("contact_length_se_m", e.contact_length_se_m),
-            ("rim_lowering_m", e.rim_lowering_m),
-            ("rim_lowering_se_m", e.rim_lowering_se_m),
-            ("rms", e.rms),
-            ("noise", e.noise),
-            ("offset_rad", e.offset_rad),
-            ("speed_kmh", e.speed_kmh),
-        ] {
-            d.set_item(k, v)?;
-        }
-        d.set_item("iterations", e.iterations)?;
-        d.set_item("flags", flag_names(e.flags))?;
+        let d = to_py(py, &e)?.cast_into::<PyDict>()?;
         Ok(d)
     }
 
@@ -688,10 +640,7 @@ impl Estimator {
             .inner
             .baseline(&y, sample_rate, speed_kmh)
             .map_err(value_error)?;
-        let d = PyDict::new(py);
-        d.set_item("fz_n", b.fz_n)?;
-        d.set_item("contact_length_m", b.contact_length_m)?;
-        Ok(d)
+        to_py(py, &b)?.cast_into::<PyDict>().map_err(Into::into)
     }
 
     fn reset(&mut self) {

@@ -95,7 +95,7 @@ pub mod sensor;
 
 pub use contact::PatchSpec;
 pub use error::Error;
-pub use model::{Curves, LoadCase, LoadModel, Model, ModelConfig, Summary};
+pub use model::{Curves, LoadCase, LoadModel, Model, ModelConfig, PatchRule, Summary};
 pub use params::{Params, Preset};
 
 /// Result type of this crate.

@@ -9,6 +9,8 @@ use crate::{Error, Params, Result};
 
 /// How the contact force is applied.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum LoadModel {
     /// The parabolic pressure and brush stress over the patch, in N_φ load steps (eqs. 8-14).
     #[default]
@@ -65,8 +67,53 @@ impl Default for LoadCase {
     }
 }
 
-/// What a solve reports.
+/// How the patch of a solve was set (the kind of [`PatchSpec`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum PatchRule {
+    /// The self-consistent geometric rule.
+    Geometric,
+    /// A given half-angle.
+    HalfAngle,
+    /// A given contact length.
+    Length,
+}
+
+impl PatchRule {
+    /// The rule of a patch specification.
+    pub fn of(spec: PatchSpec) -> PatchRule {
+        match spec {
+            PatchSpec::Geometric => PatchRule::Geometric,
+            PatchSpec::HalfAngle(_) => PatchRule::HalfAngle,
+            PatchSpec::Length(_) => PatchRule::Length,
+        }
+    }
+
+    /// Its name in files: `geometric`, `half_angle`, `length`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PatchRule::Geometric => "geometric",
+            PatchRule::HalfAngle => "half_angle",
+            PatchRule::Length => "length",
+        }
+    }
+}
+
+impl LoadModel {
+    /// Its name on the command line and in files: `distributed`, `concentrated`.
+    pub fn name(self) -> &'static str {
+        match self {
+            LoadModel::Distributed => "distributed",
+            LoadModel::Concentrated => "concentrated",
+        }
+    }
+}
+
+/// What a solve reports. With the `serde` feature its field names are the JSON keys of
+/// `flexring simulate --format json` (the `summary` object).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Summary {
     /// Requested vertical load Fz \[N\].
     pub fz_n: f64,
@@ -92,6 +139,8 @@ pub struct Summary {
     pub speed_kmh: f64,
     /// Load model used.
     pub load: LoadModel,
+    /// How the patch was set.
+    pub patch_rule: PatchRule,
 }
 
 /// A tire model ready to solve load cases: the modal basis for one parameter set, speed and
@@ -211,6 +260,7 @@ impl Model {
             },
             speed_kmh: self.basis.speed_kmh(),
             load: case.load,
+            patch_rule: PatchRule::of(case.patch),
         })
     }
 }

@@ -34,29 +34,44 @@ pub const MAX_MODES: usize = 20_000;
 ///
 /// The Ω² terms cancel in `M_n − G_n` (CORRECTIONS.md, facts), so without damping the
 /// deformation does not depend on speed.
+///
+/// With the `serde` feature the fields serialise under their column names with units
+/// (`k_n_n_per_m2`, ..., `natural_frequency_hz`), the names of `flexring modes` in CSV and
+/// JSON alike.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ModeCoefficients {
     /// Mode number n \[-\].
     pub n: usize,
     /// Generalised stiffness k_n \[N/m²\].
+    #[cfg_attr(feature = "serde", serde(rename = "k_n_n_per_m2"))]
     pub k_n: f64,
     /// Generalised mass m_n \[kg/m\].
+    #[cfg_attr(feature = "serde", serde(rename = "m_n_kg_per_m"))]
     pub m_n: f64,
     /// Gyroscopic coefficient g_n \[kg/(m s)\].
+    #[cfg_attr(feature = "serde", serde(rename = "g_n_kg_per_m_s"))]
     pub g_n: f64,
     /// Generalised damping c_n \[N s/m²\].
+    #[cfg_attr(feature = "serde", serde(rename = "c_n_n_s_per_m2"))]
     pub c_n: f64,
     /// Dynamic stiffness M_n \[N/m²\].
+    #[cfg_attr(feature = "serde", serde(rename = "big_m_n_n_per_m2"))]
     pub big_m_n: f64,
     /// Gyroscopic term G_n \[N/m²\].
+    #[cfg_attr(feature = "serde", serde(rename = "big_g_n_n_per_m2"))]
     pub big_g_n: f64,
     /// Damping term C_n \[N/m²\].
+    #[cfg_attr(feature = "serde", serde(rename = "big_c_n_n_per_m2"))]
     pub big_c_n: f64,
     /// Modal compliance A_n1 \[m²/N\].
+    #[cfg_attr(feature = "serde", serde(rename = "a_n1_m2_per_n"))]
     pub a_n1: f64,
     /// Modal compliance A_n2 = n A_n1 \[m²/N\].
+    #[cfg_attr(feature = "serde", serde(rename = "a_n2_m2_per_n"))]
     pub a_n2: f64,
     /// Phase n γ_n \[rad\].
+    #[cfg_attr(feature = "serde", serde(rename = "n_gamma_n_rad"))]
     pub n_gamma_n: f64,
     /// Natural frequency at rest `√(k_n/m_n)/(2π)` with Ω = 0 \[Hz\].
     pub natural_frequency_hz: f64,

@@ -9,6 +9,7 @@ use alloc::string::ToString;
 /// overrides. Construct one from a [`Preset`], then change fields directly or by key with
 /// [`Params::set`]; every consumer calls [`Params::validate`] before use.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Params {
     /// `b`: ring (tread band) width \[m\].
     pub b: f64,
@@ -50,6 +51,8 @@ pub struct Params {
 /// - Tables 3 and 4 print ρ in kg/m; it is a density in kg/m³ (CORRECTIONS.md item 6), and
 ///   `rho_a = ρ·b·h`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Preset {
     /// Table 2: the simulation parameters of section 3 (from the paper's ref. \[28\]).
     Table2,

@@ -466,7 +466,10 @@ fn strain_features_report_the_peaks() {
         plan.angle(0),
     )
     .unwrap();
-    let (c1, c2) = f.compressive_peaks.unwrap();
+    let (c1, c2) = (
+        f.compressive_peak_entry.unwrap(),
+        f.compressive_peak_exit.unwrap(),
+    );
     assert!(f.peak_strain.unwrap() > 0.0 && c1 < 0.0 && c2 < 0.0);
     assert_relative_eq!(
         f.peak_strain.unwrap(),

@@ -111,10 +111,25 @@ pub mod flags {
             .filter(move |(b, _)| bits & b != 0)
             .map(|(_, n)| n)
     }
+
+    /// The name of one flag bit, None for a value that is not a single known flag.
+    pub fn name(bit: u32) -> Option<&'static str> {
+        NAMES.into_iter().find(|(b, _)| *b == bit).map(|(_, n)| n)
+    }
+
+    /// Serialises a flag set as the list of its names (`[]` when none is set), the form of
+    /// every JSON file and Python dict.
+    #[cfg(feature = "serde")]
+    pub fn serialize<S: serde::Serializer>(bits: &u32, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(names(*bits))
+    }
 }
 
-/// One revolution's estimate. Standard errors are one sigma.
+/// One revolution's estimate. Standard errors are one sigma. With the `serde` feature the
+/// field names are the JSON keys (and Python dict keys) of an estimate; `flags` serialises
+/// as the list of its names.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Estimate {
     /// Vertical load \[N\].
     pub fz_n: f64,
@@ -147,11 +162,13 @@ pub struct Estimate {
     /// LM iterations.
     pub iterations: usize,
     /// A bit set of [`flags`].
+    #[cfg_attr(feature = "serde", serde(serialize_with = "flags::serialize"))]
     pub flags: u32,
 }
 
 /// The feature-based estimate.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Baseline {
     /// Vertical load \[N\] from the contact length.
     pub fz_n: f64,

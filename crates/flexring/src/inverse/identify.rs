@@ -118,8 +118,10 @@ impl Default for FitConfig {
     }
 }
 
-/// Per-record outcome.
+/// Per-record outcome. With the `serde` feature it serialises without `fitted` (the signal
+/// is for plots).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct RecordFit {
     /// The record's name.
     pub name: String,
@@ -134,10 +136,15 @@ pub struct RecordFit {
     /// The slip of the final solve (given, or solved from Fx).
     pub slip: f64,
     /// The model's signal at the record's samples, at the optimum.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub fitted: Vec<f64>,
 }
 
-/// The result of a fit.
+/// The result of a fit. With the `serde` feature it serialises as the JSON report of
+/// `flexring fit --format json` and the dict of Python's `fit`: `params` (every key),
+/// `fitted` (the keys), `values` and `std_errors` (maps by key), `correlation`, `rmse`,
+/// `rmse_normalised`, `records`, `iterations`, `evaluations`, `stop_reason`, `converged` and
+/// `warnings`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FitReport {
     /// The full parameter set with the fitted values.
@@ -694,4 +701,36 @@ pub fn fit(
         stop_reason: best.stop,
         warnings,
     })
+}
+
+#[cfg(feature = "serde")]
+impl serde::Serialize for FitReport {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> core::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        /// `key: value` pairs as a map.
+        struct ByKey<'a>(&'a [&'static str], &'a [f64]);
+        impl serde::Serialize for ByKey<'_> {
+            fn serialize<S: serde::Serializer>(
+                &self,
+                s: S,
+            ) -> core::result::Result<S::Ok, S::Error> {
+                s.collect_map(self.0.iter().zip(self.1))
+            }
+        }
+        let mut m = s.serialize_map(Some(12))?;
+        m.serialize_entry("params", &self.params)?;
+        m.serialize_entry("fitted", &self.keys)?;
+        m.serialize_entry("values", &ByKey(&self.keys, &self.values))?;
+        m.serialize_entry("std_errors", &ByKey(&self.keys, &self.std_errors))?;
+        m.serialize_entry("correlation", &self.correlation)?;
+        m.serialize_entry("rmse", &self.rmse)?;
+        m.serialize_entry("rmse_normalised", &self.rmse_normalised)?;
+        m.serialize_entry("records", &self.records)?;
+        m.serialize_entry("iterations", &self.iterations)?;
+        m.serialize_entry("evaluations", &self.evaluations)?;
+        m.serialize_entry("stop_reason", self.stop_reason.describe())?;
+        m.serialize_entry("converged", &self.stop_reason.converged())?;
+        m.serialize_entry("warnings", &self.warnings)?;
+        m.end()
+    }
 }

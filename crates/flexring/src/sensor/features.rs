@@ -19,10 +19,28 @@ pub struct Features {
     /// Contact length `2R sin(Ω (t_exit − t_entry)/2)` \[m\].
     pub contact_length_m: f64,
     /// Strain: the tensile peak in the patch \[-\].
+    #[cfg_attr(
+        feature = "serde",
+        serde(skip_serializing_if = "Option::is_none", default)
+    )]
     pub peak_strain: Option<f64>,
-    /// Strain: the compressive peaks before and after the patch \[-\].
-    pub compressive_peaks: Option<(f64, f64)>,
+    /// Strain: the compressive peak before the patch \[-\].
+    #[cfg_attr(
+        feature = "serde",
+        serde(skip_serializing_if = "Option::is_none", default)
+    )]
+    pub compressive_peak_entry: Option<f64>,
+    /// Strain: the compressive peak after the patch \[-\].
+    #[cfg_attr(
+        feature = "serde",
+        serde(skip_serializing_if = "Option::is_none", default)
+    )]
+    pub compressive_peak_exit: Option<f64>,
     /// Accelerometer: the peak-to-peak of the radial reading \[m/s²\].
+    #[cfg_attr(
+        feature = "serde",
+        serde(skip_serializing_if = "Option::is_none", default)
+    )]
     pub peak_to_peak_a_r_mps2: Option<f64>,
 }
 
@@ -209,7 +227,8 @@ pub fn extract_features(
     match kind {
         SensorKind::Strain => {
             f.peak_strain = Some(signal[peak]);
-            f.compressive_peaks = Some((signal[left], signal[right]));
+            f.compressive_peak_entry = Some(signal[left]);
+            f.compressive_peak_exit = Some(signal[right]);
         }
         SensorKind::Accelerometer => {
             let max = signal.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v));
