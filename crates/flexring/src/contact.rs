@@ -34,7 +34,7 @@ pub enum PatchSpec {
 ///
 /// `fz` Fz \[N\], `radius` R \[m\], `phi_r` φ_r \[rad\], `phi` φ \[rad\]; returns q_z \[N/m\]
 /// per unit arc length, pointing up (from the road into the tire). It integrates to Fz:
-/// `∫ q_z R dφ = Fz` (CORRECTIONS.md item 5).
+/// `∫ q_z R dφ = Fz` (docs/corrections.md, C5).
 #[inline]
 pub fn pressure(fz: f64, radius: f64, phi_r: f64, phi: f64) -> f64 {
     if phi.abs() > phi_r {
@@ -327,7 +327,7 @@ impl Loads {
 
     /// Fills a single concentrated force at φ = 0 (eq. 3 with φ_0 = 0): the vertical load Fz
     /// \[N\] and the longitudinal force Fx \[N\] (positive forward) as line loads
-    /// `Q_w = −Fz/R`, `Q_v = −Fx/R` \[N/m\] (CORRECTIONS.md item 5; at φ = 0, `e_r` points down
+    /// `Q_w = −Fz/R`, `Q_v = −Fx/R` \[N/m\] (docs/corrections.md, C5; at φ = 0, `e_r` points down
     /// and `e_φ` rearward).
     pub fn fill_concentrated(&mut self, params: &Params, fz: f64, fx: f64) {
         let r = params.radius;

@@ -2,10 +2,11 @@
 //!
 //! This crate is the physics core of flexring. It implements the flexible ring tire model
 //! (FRTM) of *"Development and experimental validation of a real-time analytical model for
-//! different intelligent tire concepts"* (the paper; our copy and reading notes live in
-//! `shared/paper/flexible-ring-tire-model.md` and `shared/paper/CORRECTIONS.md`). The tread
-//! band is a thin inextensible ring of radius `R` on a viscoelastic foundation; its steady
-//! rolling response to the contact loads is found by modal expansion in closed form.
+//! different intelligent tire concepts"* (the paper). `docs/corrections.md` in the
+//! repository says what flexring takes from it and where it departs, item by item (C1-C13),
+//! each with its reason and the test that pins it. The tread band is a thin inextensible ring
+//! of radius `R` on a viscoelastic foundation; its steady rolling response to the contact
+//! loads is found by modal expansion in closed form.
 //!
 //! The crate has no I/O. It builds without `std` (`--no-default-features`, using `libm` for
 //! all maths and `alloc` for the buffers made at set-up); the `std` feature (on by default)
@@ -26,8 +27,27 @@
 //!
 //! Beyond the paper: [`sensor`] turns a solved response into the time signals of a strain
 //! gauge, a rim laser or an accelerometer on the inner liner (and extracts contact-patch
-//! features), [`identify`] fits a tire's parameters to measured records, and [`estimate`]
-//! estimates Fz, slip and Fx from one revolution of a signal, in real time.
+//! features), [`inverse::identify`] fits a tire's parameters to measured records, and
+//! [`inverse::estimate`] estimates Fz, slip and Fx from one revolution of a signal, in real
+//! time.
+//!
+//! ## Layout
+//! The modules depend on each other one way only, in this order (each uses only those
+//! above it; the test `module_graph_has_no_cycle` checks it):
+//!
+//! | module | physics |
+//! |---|---|
+//! | [`error`] | the one error type |
+//! | [`params`] | the tire (Table 1), presets, validation |
+//! | [`modes`] | the modal basis, eq. (5) |
+//! | [`brush`] | the brush model's stress, eq. (10) |
+//! | [`contact`] | contact loads, eqs. (3), (8)-(14); the patch specification |
+//! | [`response`] | modal projection and evaluation, eqs. (4), (15), (16) |
+//! | [`patch`] | the self-consistent geometric patch (C12) and Brent's root finder |
+//! | [`model`] | plan once, solve many: [`Model`] |
+//! | [`mod@reference`] | the slow, obviously correct triple sum of eq. (15) |
+//! | [`sensor`] | virtual sensors: [`sensor::SensorKind`], sampling, features, noise |
+//! | [`inverse`] | dense algebra, Levenberg–Marquardt, identification, estimation |
 //!
 //! ## Frames and sign conventions
 //! These hold everywhere in flexring; other docs link here.
@@ -45,7 +65,7 @@
 //! - **w** \[m\], radial displacement, positive outward: the patch centre has `w < 0`.
 //! - **v** \[m\], tangential displacement, positive towards increasing φ.
 //! - **Loads** `q_w`, `q_v` \[N/m, per unit arc length\] and their discrete line loads
-//!   `Q_w`, `Q_v` \[N/m\] (CORRECTIONS.md item 5) are positive along `e_r` and `e_φ`. The road
+//!   `Q_w`, `Q_v` \[N/m\] (docs/corrections.md, C5) are positive along `e_r` and `e_φ`. The road
 //!   pushes the ring inward, so the normal contact load is negative in this frame.
 //! - **Strain** ε \[-\] is circumferential, positive in tension, at the offset `y` \[m\]
 //!   measured outward from the ring's mid-surface (`y = −h/2` is the inner liner).
@@ -61,20 +81,20 @@
 //! Each is documented at the item that implements it; in short:
 //!
 //! 1. Eq. (5): the pretension term uses `σ_A = p0 b R + ρA R² Ω²` \[N\] (a force, not a
-//!    stress) and the phase uses `atan2` (CORRECTIONS.md items 1-2).
-//! 2. Mode n = 0 (rigid rotation, normalised by `1/(2π)`) is kept in v (item 3).
-//! 3. Eq. (16): the modal strain factor is `n³ − n`, not `n³` (item 4), and, with w and the
+//!    stress) and the phase uses `atan2` (C1, C2).
+//! 2. Mode n = 0 (rigid rotation, normalised by `1/(2π)`) is kept in v (C3).
+//! 3. Eq. (16): the modal strain factor is `n³ − n`, not `n³` (C4), and, with w and the
 //!    loads positive *outward* as above, the strain is `ε = −(y/R²)(w + ∂²w/∂φ²)`. This is
 //!    eq. (2) with the sign that makes flattening stretch the inner liner; the paper's
-//!    printed sign corresponds to loads and displacements counted positive inward.
+//!    printed sign corresponds to loads and displacements counted positive inward (C7).
 //! 4. Eq. (11): with τ_x positive forward, the loads on the ring are
 //!    `q_w^TI = −τ_x sin φ` and `q_v^TI = −τ_x cos φ` (the projections of a forward force on
-//!    `e_r` and `e_φ`); eq. (9) enters as `q_w^NI = −q_z / cos φ`.
+//!    `e_r` and `e_φ`); eq. (9) enters as `q_w^NI = −q_z / cos φ` (C8, C9).
 //! 5. Eq. (14): the midpoint-rule pressure values are rescaled so that the discrete vertical
-//!    load sums to Fz exactly (the unscaled sum is `Fz·(1 + 1/(2N_φ²))`).
+//!    load sums to Fz exactly (the unscaled sum is `Fz·(1 + 1/(2N_φ²))`; C11).
 //! 6. The contact patch, which the paper takes as known, is by default the self-consistent
-//!    geometric rule of CORRECTIONS.md ([`contact::solve_geometric_patch`]).
-//! 7. μ_s, μ_d (all presets) and INT1's k_x are not in the paper: see [`Preset`].
+//!    geometric rule ([`patch::solve_geometric_patch`], C12).
+//! 7. μ_s, μ_d (all presets) and INT1's k_x are not in the paper: see [`Preset`] (C13).
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 

@@ -11,10 +11,10 @@ use alloc::vec::Vec;
 use core::f64::consts::PI;
 
 /// Highest mode number accepted by [`ModalBasis::new`]: far above what a smooth contact load
-/// needs (30), and enough for the point-load convergence studies of CORRECTIONS.md (≈ 2000).
+/// needs (30), and enough for the point-load convergence studies (≈ 2000).
 pub const MAX_MODES: usize = 20_000;
 
-/// The coefficients of one mode n, eq. (5) with CORRECTIONS.md items 1-3.
+/// The coefficients of one mode n, eq. (5) with docs/corrections.md, C1-C3.
 ///
 /// With `Ω = V/R` \[rad/s\], `ρA` \[kg/m\], `EI` \[N m²\], `R` \[m\], `b` \[m\], `p0` \[Pa\],
 /// `k_w, k_v` \[N/m²\] and `c_w, c_v` \[N s/m²\]:
@@ -32,7 +32,7 @@ pub const MAX_MODES: usize = 20_000;
 /// nγ_n = atan2(C_n, M_n − G_n)                              [rad]   (item 2: atan2)
 /// ```
 ///
-/// The Ω² terms cancel in `M_n − G_n` (CORRECTIONS.md, facts), so without damping the
+/// The Ω² terms cancel in `M_n − G_n` (docs/corrections.md, "Facts"), so without damping the
 /// deformation does not depend on speed.
 ///
 /// With the `serde` feature the fields serialise under their column names with units
@@ -134,7 +134,7 @@ impl ModeCoefficients {
 /// modes `n = 0..=modes` (eq. 5), stored as arrays for the fast path.
 ///
 /// `modes` is the highest mode number kept (the paper's "number of modes"); mode 0, the
-/// rigid rotation of the belt against the rim, is always kept (CORRECTIONS.md item 3).
+/// rigid rotation of the belt against the rim, is always kept (docs/corrections.md, C3).
 #[derive(Debug, Clone)]
 pub struct ModalBasis {
     params: Params,

@@ -48,7 +48,7 @@ pub struct Params {
 ///   flexring uses Table 2's bristle stiffness.
 /// - `p0`: Table 2 gives 1.2 bar; INT1 is at 1 bar and INT2 at 2.6 bar, the pressures of the
 ///   paper's tests (section 4).
-/// - Tables 3 and 4 print ρ in kg/m; it is a density in kg/m³ (CORRECTIONS.md item 6), and
+/// - Tables 3 and 4 print ρ in kg/m; it is a density in kg/m³ (docs/corrections.md, C6), and
 ///   `rho_a = ρ·b·h`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

@@ -24,7 +24,7 @@ pub struct GeometricPatch {
     pub iterations: usize,
 }
 
-/// The self-consistent geometric contact patch (CORRECTIONS.md, "Gaps"): the root of
+/// The self-consistent geometric contact patch (docs/corrections.md, C12): the root of
 ///
 /// ```text
 /// f(φ_r) = φ_r − arccos(1 − δ(φ_r)/R) = 0,    δ(φ_r) = −w(0) under q_w^NI of that patch

@@ -63,7 +63,7 @@ pub struct Derivatives {
 /// ```
 ///
 /// with y \[m\] the offset from the mid-surface (outward) and R \[m\] the radius. This is
-/// eq. (16) with the factor `n³ − n` of CORRECTIONS.md item 4; its overall sign is the one
+/// eq. (16) with the factor `n³ − n` of docs/corrections.md, C4; its overall sign is the one
 /// that makes flattening stretch the inner liner (y < 0) in our outward-positive frame, the
 /// opposite of the paper's printed sign, which counts loads and displacements inward. The
 /// n = 1 mode (a rigid translation) gives no strain and n = 0 (a rigid rotation) neither w

@@ -9,7 +9,7 @@ use flexring::{LoadCase, LoadModel, PatchSpec, Preset};
 
 #[test]
 fn natural_frequencies_of_table2_match_corrections() {
-    // CORRECTIONS.md item 1: about 57, 74, 90, 108 Hz for n = 1..4 on Table 2.
+    // docs/corrections.md, C1: about 57, 74, 90, 108 Hz for n = 1..4 on Table 2.
     let m = model(&table2(), 0.0, 30, 100);
     let f: Vec<f64> = m.basis().coefficients()[1..5]
         .iter()
@@ -25,7 +25,7 @@ fn natural_frequencies_of_table2_match_corrections() {
 
 #[test]
 fn geometric_patch_of_table2_at_3000n() {
-    // CORRECTIONS.md, "Gaps": phi_r = 0.3173 rad on Table 2 at 3000 N, 30 modes, 100 steps.
+    // docs/corrections.md, C12: phi_r = 0.3173 rad on Table 2 at 3000 N, 30 modes, 100 steps.
     let mut m = model(&table2(), 0.0, 30, 100);
     let s = solve(&mut m, LoadCase::default());
     assert_relative_eq!(s.patch_half_angle_rad, 0.3173, epsilon = 5e-5);
@@ -40,7 +40,7 @@ fn geometric_patch_of_table2_at_3000n() {
 
 #[test]
 fn geometric_patch_has_a_root_from_100_to_8000_n_on_all_presets() {
-    // CORRECTIONS.md: one root for loads of 100-8000 N on all three parameter sets.
+    // docs/corrections.md, C12: one root for loads of 100-8000 N on all three parameter sets.
     for preset in Preset::ALL {
         let mut m = model(&preset.params(), 0.0, 30, 100);
         let mut last = 0.0;
