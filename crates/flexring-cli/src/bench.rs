@@ -1,7 +1,7 @@
 //! `flexring bench`: times the reference case in-process on the user's machine.
 
 use anyhow::Result;
-use flexring::reference::ReferenceCase;
+use flexring_bench::ReferenceCase;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::hint::black_box;
 use std::time::Instant;

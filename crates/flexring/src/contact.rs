@@ -253,13 +253,13 @@ impl Loads {
         let r = params.radius;
         let n = steps as f64;
         let dphi = 2.0 * phi_r / n;
+        // The midpoint rule's sum of the parabola is Fz·(1 + 1/(2N²)): rescale to Fz (C11).
         let scale = 1.0 / (1.0 + 1.0 / (2.0 * n * n));
-        let amp = 0.75 * fz / (r * phi_r * phi_r * phi_r) * scale;
         let phi_f = -phi_r;
-        // cos/sin of the midpoints by rotation (error ~ N·eps), two libm calls in all.
         // φ_0,i = (i + ½ − N/2)·Δφ: exactly antisymmetric about the patch centre. The points
         // are made in mirror pairs (i, N−1−i), leading point first; cos/sin come from a
-        // rotation recurrence (error ~ N·eps), four libm calls in all.
+        // rotation recurrence (error ~ N·eps), four libm calls in all (cos and sin of the
+        // first point and of the step).
         let phi0 = (0.5 - 0.5 * n) * dphi;
         let (mut c, mut s) = (cos(phi0), sin(phi0));
         let (cd, sd) = (cos(dphi), sin(dphi));
@@ -269,7 +269,7 @@ impl Loads {
         for k in 0..half {
             let (lo, hi) = (k, steps - 1 - k);
             let phi_lo = (k as f64 + 0.5 - 0.5 * n) * dphi;
-            let qz = amp * (phi_r * phi_r - phi_lo * phi_lo);
+            let qz = pressure(fz, r, phi_r, phi_lo) * scale;
             let normal = radial_normal_load(qz, c) * dphi;
             let tau_lo = tangential_stress(kx, mu_s, mu_d, slip, phi_lo, phi_f, qz);
             let tau_hi = tangential_stress(kx, mu_s, mu_d, slip, -phi_lo, phi_f, qz);
@@ -305,7 +305,7 @@ impl Loads {
         }
         let mut pairs = half;
         if steps % 2 == 1 {
-            let qz = amp * phi_r * phi_r;
+            let qz = pressure(fz, r, phi_r, 0.0) * scale;
             let tau = tangential_stress(kx, mu_s, mu_d, slip, 0.0, phi_f, qz);
             tangential |= tau != 0.0;
             self.phi[half] = 0.0;

@@ -1,17 +1,24 @@
-//! The hot path does not allocate once set up: solve (with the geometric patch solve) and
-//! evaluate, counted by a global allocator.
+//! Once set up, the hot paths do not allocate, counted by a global allocator (per thread, so
+//! that tests running in parallel do not count each other): the solve (with the geometric
+//! patch solve) and evaluation, sensor sampling, and the estimator, cold and warm.
 
+use flexring::inverse::estimate::{Estimator, EstimatorConfig};
 use flexring::response::GridEvaluator;
+use flexring::sensor::{Sampling, SensorKind, SensorPlan, add_noise};
 use flexring::{LoadCase, LoadModel, Model, ModelConfig, PatchSpec, Preset};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // A const-initialised thread-local without a destructor does not allocate.
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -22,6 +29,18 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// Allocations made by `f` on this thread.
+fn allocations(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.with(Cell::get);
+    f();
+    ALLOCATIONS.with(Cell::get) - before
+}
+
+#[test]
+fn the_counter_counts() {
+    assert!(allocations(|| drop(std::hint::black_box(vec![1.0f64; 8]))) >= 1);
+}
+
 #[test]
 fn solve_and_evaluate_do_not_allocate() {
     let params = Preset::Int2.params();
@@ -30,31 +49,116 @@ fn solve_and_evaluate_do_not_allocate() {
     let (mut w, mut v, mut e) = (vec![0.0; 360], vec![0.0; 360], vec![0.0; 360]);
     let phi: Vec<f64> = (0..50).map(|j| j as f64 * 0.1).collect();
     let (mut w2, mut v2, mut e2) = (vec![0.0; 50], vec![0.0; 50], vec![0.0; 50]);
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    for (fz, slip, load, patch) in [
-        (3000.0, 0.0, LoadModel::Distributed, PatchSpec::Geometric),
-        (1000.0, -0.2, LoadModel::Distributed, PatchSpec::Length(0.1)),
-        (
-            5000.0,
-            0.1,
-            LoadModel::Concentrated,
-            PatchSpec::HalfAngle(0.3),
-        ),
+    let mut series = vec![0.0; 50];
+    let n = allocations(|| {
+        for (fz, slip, load, patch) in [
+            (3000.0, 0.0, LoadModel::Distributed, PatchSpec::Geometric),
+            (1000.0, -0.2, LoadModel::Distributed, PatchSpec::Length(0.1)),
+            (
+                5000.0,
+                0.1,
+                LoadModel::Concentrated,
+                PatchSpec::HalfAngle(0.3),
+            ),
+        ] {
+            model
+                .solve(&LoadCase {
+                    fz_n: fz,
+                    slip,
+                    load,
+                    patch,
+                })
+                .unwrap();
+            grid.evaluate(model.response(), -0.0005, &mut w, &mut v, &mut e)
+                .unwrap();
+            model
+                .response()
+                .evaluate(&phi, 0.0, &mut w2, &mut v2, &mut e2)
+                .unwrap();
+            model
+                .response()
+                .evaluate_series(&phi, |n| (0.0, n as f64), 0.0, &mut series)
+                .unwrap();
+        }
+    });
+    assert_eq!(n, 0);
+}
+
+#[test]
+fn sensor_sampling_does_not_allocate() {
+    let p = Preset::Table2.params();
+    for (kind, gravity) in [
+        (SensorKind::Strain, false),
+        (SensorKind::Laser, false),
+        (SensorKind::Accelerometer, true),
     ] {
-        model
-            .solve(&LoadCase {
-                fz_n: fz,
-                slip,
-                load,
-                patch,
-            })
-            .unwrap();
-        grid.evaluate(model.response(), -0.0005, &mut w, &mut v, &mut e)
-            .unwrap();
-        model
-            .response()
-            .evaluate(&phi, 0.0, &mut w2, &mut v2, &mut e2)
-            .unwrap();
+        let mut model = Model::new(
+            &p,
+            ModelConfig {
+                speed_kmh: 60.0,
+                modes: 120,
+                load_steps: 100,
+            },
+        )
+        .unwrap();
+        let s = Sampling {
+            gravity,
+            revolutions: 1.5,
+            ..Sampling::new(&p, 10_000.0)
+        };
+        let mut plan = SensorPlan::new(&p, 60.0, 120, kind, &s).unwrap();
+        let (mut a, mut b) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
+        let n = allocations(|| {
+            for (fz, slip) in [(3000.0, 0.0), (1500.0, -0.1)] {
+                let case = LoadCase {
+                    fz_n: fz,
+                    slip,
+                    ..LoadCase::default()
+                };
+                plan.signal(&mut model, &case, &mut a, &mut b).unwrap();
+            }
+        });
+        assert_eq!(n, 0, "{kind:?}");
     }
-    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst) - before, 0);
+}
+
+#[test]
+fn estimator_cold_and_warm_do_not_allocate() {
+    let p = Preset::Int1.params();
+    for kind in [
+        SensorKind::Strain,
+        SensorKind::Laser,
+        SensorKind::Accelerometer,
+    ] {
+        let mut model = Model::new(
+            &p,
+            ModelConfig {
+                speed_kmh: 60.0,
+                modes: 120,
+                load_steps: 100,
+            },
+        )
+        .unwrap();
+        let fs = 10_000.0;
+        let mut plan = SensorPlan::new(&p, 60.0, 120, kind, &Sampling::new(&p, fs)).unwrap();
+        let (mut a, mut b) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
+        let case = LoadCase {
+            fz_n: 1500.0,
+            slip: -0.05,
+            ..LoadCase::default()
+        };
+        plan.signal(&mut model, &case, &mut a, &mut b).unwrap();
+        let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        add_noise(&mut a, 0.005 * scale, 7).unwrap();
+        let mut est = Estimator::new(&p, 60.0, EstimatorConfig::new(kind)).unwrap();
+        let n = allocations(|| {
+            // Cold (features, baseline and three starts), then warm.
+            let cold = est.estimate(&a, fs, Some(60.0)).unwrap();
+            let warm = est.estimate(&a, fs, None).unwrap();
+            est.reset();
+            let baseline = est.baseline(&a, fs, 60.0).unwrap();
+            std::hint::black_box((cold, warm, baseline));
+        });
+        assert_eq!(n, 0, "{kind:?}");
+    }
 }

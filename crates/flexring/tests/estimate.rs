@@ -161,17 +161,13 @@ fn flags_and_bad_input() {
     let mut noise = vec![0.0; sig.len()];
     add_noise(&mut noise, 1e-5, 3).unwrap();
     est.reset();
-    let e = est.estimate(&noise, 1e4, Some(v));
-    assert!(
-        e.map(|e| e.flags & (flags::NO_PATCH | flags::MISFIT) != 0)
-            .unwrap_or(true)
-    );
-    // A signal of another tire (scaled by 3) does not fit.
+    // An estimate of pure noise succeeds (the input is valid) and says it found no patch.
+    let e = est.estimate(&noise, 1e4, Some(v)).unwrap();
+    assert_ne!(e.flags & flags::NO_PATCH, 0, "{e:?}");
+    // A signal of another shape, 3|ε| (the compressive dips folded into tension), does not
+    // fit.
     est.reset();
-    let wrong: Vec<f64> = sig
-        .iter()
-        .map(|x| 3.0 * x * x.signum() * x.abs().sqrt() / x.abs().sqrt().max(1e-300))
-        .collect();
+    let wrong: Vec<f64> = sig.iter().map(|x| 3.0 * x.abs()).collect();
     let e = est.estimate(&wrong, 1e4, Some(v)).unwrap();
     assert_ne!(e.flags & flags::MISFIT, 0, "{e:?}");
     assert!(est.estimate(&sig[..10], 1e4, Some(v)).is_err());

@@ -2,7 +2,7 @@
 //! of eq. (15), and the geometric patch solve. Run with `cargo bench -p flexring`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use flexring::reference::ReferenceCase;
+use flexring_bench::ReferenceCase;
 use std::hint::black_box;
 
 fn reference_case(c: &mut Criterion) {

@@ -1,5 +1,5 @@
 //! Runs the reference case's fast path N times (for profiling with callgrind).
-use flexring::reference::ReferenceCase;
+use flexring_bench::ReferenceCase;
 fn main() {
     let mut c = ReferenceCase::new().unwrap();
     let n: usize = std::env::args()

@@ -1,0 +1,85 @@
+//! Benchmark fixtures of flexring, shared by the criterion benches (`cargo bench -p
+//! flexring-bench`) and `flexring bench`, so that both time the same cases. Not part of the
+//! library's API (`publish = false`).
+
+use flexring::response::GridEvaluator;
+use flexring::{LoadCase, Model, ModelConfig, PatchSpec, Preset, Result};
+
+/// The speed reference case of BENCHMARKS.md, set up once: Table 2, 3000 N, no slip,
+/// distributed load, 100 load steps, 30 modes, w/v/strain at 360 grid points on the
+/// inner liner. The patch is the geometric one, solved at set-up, then held fixed, so
+/// [`ReferenceCase::run_fast`] times the load build, projection and evaluation only.
+#[derive(Debug)]
+pub struct ReferenceCase {
+    /// The model.
+    pub model: Model,
+    /// The load case (with the patch fixed at the geometric half-angle).
+    pub case: LoadCase,
+    /// The grid evaluator (360 points).
+    pub grid: GridEvaluator,
+    /// Output buffers: w, v, strain.
+    pub w: Vec<f64>,
+    /// v \[m\].
+    pub v: Vec<f64>,
+    /// strain \[-\].
+    pub strain: Vec<f64>,
+    /// Sensor offset y = −h/2 \[m\].
+    pub y: f64,
+}
+
+impl ReferenceCase {
+    /// Number of evaluation points.
+    pub const POINTS: usize = 360;
+
+    /// Sets the case up (allocates).
+    pub fn new() -> Result<ReferenceCase> {
+        let params = Preset::Table2.params();
+        let mut model = Model::new(&params, ModelConfig::default())?;
+        let phi_r = model.geometric_patch(3000.0)?.phi_r;
+        let case = LoadCase {
+            patch: PatchSpec::HalfAngle(phi_r),
+            ..LoadCase::default()
+        };
+        Ok(ReferenceCase {
+            model,
+            case,
+            grid: GridEvaluator::new(Self::POINTS)?,
+            w: vec![0.0; Self::POINTS],
+            v: vec![0.0; Self::POINTS],
+            strain: vec![0.0; Self::POINTS],
+            y: -params.h / 2.0,
+        })
+    }
+
+    /// The fast path: solve the load case and evaluate w, v, strain on the grid.
+    pub fn run_fast(&mut self) -> Result<()> {
+        self.model.solve(&self.case)?;
+        self.grid.evaluate(
+            self.model.response(),
+            self.y,
+            &mut self.w,
+            &mut self.v,
+            &mut self.strain,
+        )
+    }
+
+    /// The direct triple sum of eq. (15) for the same outputs (after one solve for the
+    /// loads).
+    pub fn run_direct(&mut self) {
+        let phi = self.grid.phi();
+        flexring::reference::direct_many(
+            self.model.basis(),
+            self.model.loads(),
+            phi,
+            self.y,
+            &mut self.w,
+            &mut self.v,
+            &mut self.strain,
+        );
+    }
+
+    /// The geometric patch solve at 3000 N.
+    pub fn run_patch_solve(&mut self) -> Result<f64> {
+        Ok(self.model.geometric_patch(self.case.fz_n)?.phi_r)
+    }
+}

@@ -1,0 +1,136 @@
+//! The C ABI's hot calls do not allocate once their objects exist, as the header promises:
+//! `flexring_solve`, `flexring_evaluate`, `flexring_sensor_sample` and `flexring_estimate`
+//! (cold and warm), counted by a per-thread global allocator.
+
+use flexring_capi::*;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::ptr;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.with(Cell::get);
+    f();
+    ALLOCATIONS.with(Cell::get) - before
+}
+
+#[test]
+fn hot_calls_do_not_allocate() {
+    unsafe {
+        let mut p = FlexringParams {
+            b: 0.0,
+            h: 0.0,
+            ei: 0.0,
+            radius: 0.0,
+            rho_a: 0.0,
+            k_w: 0.0,
+            k_v: 0.0,
+            c_w: 0.0,
+            c_v: 0.0,
+            k_x: 0.0,
+            p0: 0.0,
+            mu_s: 0.0,
+            mu_d: 0.0,
+        };
+        assert_eq!(
+            flexring_params_preset(c"int1".as_ptr(), &mut p),
+            FlexringStatus::Ok
+        );
+        let (mut model, mut sensor, mut est) = (ptr::null_mut(), ptr::null_mut(), ptr::null_mut());
+        assert_eq!(
+            flexring_model_new(&p, 60.0, 120, 100, &mut model),
+            FlexringStatus::Ok
+        );
+        assert_eq!(
+            flexring_sensor_new(
+                FlexringSensorKind::Strain as i32,
+                &p,
+                60.0,
+                120,
+                10_000.0,
+                1.0,
+                -std::f64::consts::PI,
+                -p.h / 2.0,
+                0,
+                &mut sensor
+            ),
+            FlexringStatus::Ok
+        );
+        assert_eq!(
+            flexring_estimator_new(&p, FlexringSensorKind::Strain as i32, 30, 120, &mut est),
+            FlexringStatus::Ok
+        );
+        let n = flexring_sensor_len(sensor);
+        let mut signal = vec![0.0; n];
+        let phi = [0.0, 0.1, 0.2];
+        let (mut w, mut v, mut e) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+        let case = FlexringLoadCase {
+            fz_n: 1500.0,
+            slip: -0.05,
+            concentrated: 0,
+            patch_half_angle_rad: 0.0,
+        };
+        let mut summary = FlexringSummary::default();
+        let mut out = FlexringEstimate::default();
+        let count = allocations(|| {
+            assert_eq!(
+                flexring_solve(model, &case, &mut summary),
+                FlexringStatus::Ok
+            );
+            assert_eq!(
+                flexring_evaluate(
+                    model,
+                    phi.as_ptr(),
+                    3,
+                    -p.h / 2.0,
+                    w.as_mut_ptr(),
+                    v.as_mut_ptr(),
+                    e.as_mut_ptr()
+                ),
+                FlexringStatus::Ok
+            );
+            assert_eq!(
+                flexring_sensor_sample(
+                    sensor,
+                    model,
+                    &case,
+                    signal.as_mut_ptr(),
+                    ptr::null_mut(),
+                    n,
+                    &mut summary
+                ),
+                FlexringStatus::Ok
+            );
+            // Cold, then warm.
+            for _ in 0..2 {
+                assert_eq!(
+                    flexring_estimate(est, signal.as_ptr(), n, 10_000.0, 60.0, &mut out),
+                    FlexringStatus::Ok
+                );
+            }
+        });
+        assert_eq!(count, 0);
+        assert!((out.fz_n - 1500.0).abs() < 15.0, "{out:?}");
+        flexring_estimator_free(est);
+        flexring_sensor_free(sensor);
+        flexring_model_free(model);
+    }
+}
