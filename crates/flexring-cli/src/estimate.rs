@@ -111,7 +111,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     let name = a.input.clone().unwrap_or_else(|| "<stdin>".into());
     let mut header: Option<(usize, usize, SensorKind)> = None;
     let mut t_prev = f64::NAN;
-    let mut fs = a.sample_rate;
+    let mut fs = a.sample_rate_hz;
     let speed = a.speed_kmh.map(flexring::kmh_to_mps);
     let mut stream: Option<Stream> = None;
     let mut out = Output {

@@ -1,7 +1,7 @@
 //! `flexring features`: contact-patch features of one revolution of a measured or simulated
 //! signal file.
 
-use crate::FeaturesArgs;
+use crate::{DataFormat, FeaturesArgs};
 use anyhow::{Context, Result, bail};
 use flexring::sensor;
 
@@ -60,7 +60,16 @@ pub fn run(a: FeaturesArgs) -> Result<()> {
         f.entry_angle_rad = -half;
         f.exit_angle_rad = half;
     }
-    let out = serde_json::to_string_pretty(&f)?;
-    flexring_io::write_output(a.out.as_deref(), &format!("{out}\n"))?;
+    let text = match a.format {
+        DataFormat::Json => format!("{}\n", serde_json::to_string_pretty(&f)?),
+        DataFormat::Csv => {
+            let v = serde_json::to_value(f)?;
+            let o = v.as_object().expect("features serialise as an object");
+            let keys: Vec<&str> = o.keys().map(String::as_str).collect();
+            let vals: Vec<String> = o.values().map(|x| x.to_string()).collect();
+            format!("{}\n{}\n", keys.join(","), vals.join(","))
+        }
+    };
+    flexring_io::write_output(a.out.as_deref(), &text)?;
     Ok(())
 }

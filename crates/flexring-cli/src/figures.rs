@@ -394,7 +394,7 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
 }
 
 /// Writes every figure into `out`.
-pub fn run(out: &Path) -> Result<()> {
+pub fn run(out: &Path, json_stdout: bool) -> Result<()> {
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the output folder {}", out.display()))?;
     let defs = definitions();
@@ -480,10 +480,12 @@ pub fn run(out: &Path) -> Result<()> {
     }
     bar.finish_and_clear();
     flexring_io::write_output(Some(&out.join("index.md")), &index)?;
-    flexring_io::write_output(
-        Some(&out.join("figures.json")),
-        &serde_json::to_string_pretty(&entries)?,
-    )?;
+    let json = serde_json::to_string_pretty(&entries)?;
+    flexring_io::write_output(Some(&out.join("figures.json")), &json)?;
+    if json_stdout {
+        // The index of what was written, as in figures.json.
+        flexring_io::write_output(None, &format!("{json}\n"))?;
+    }
     eprintln!(
         "wrote {} figures (SVG, PNG, CSV) and index.md to {}",
         entries.len(),

@@ -36,14 +36,35 @@ enum Command {
     Simulate(SimulateArgs),
     /// Sample what a strain gauge, rim laser or accelerometer on the inner liner records.
     Signal(SignalArgs),
-    /// Print a parameter preset as TOML, to start a parameter file from.
+    /// Print a parameter preset as TOML (or JSON), to start a parameter file from.
     Params(ParamsArgs),
-    /// Print the modal coefficients of eq. (5) and the natural frequencies.
+    /// List the built-in parameter sets, one line each.
+    Presets(PresetsArgs),
+    /// Print the modal coefficients of eq. (5) at a rolling speed, and the natural frequencies
+    /// at rest.
     Modes(ModesArgs),
     /// Time the reference case on this machine (fast path, direct triple sum, patch solve).
     Bench(BenchArgs),
     /// Estimate Fz, slip, Fx, the contact patch and the rim lowering, once per revolution of a
     /// sensor record (a file, or streamed on standard input).
+    #[command(
+        long_about = "Estimate Fz, slip, Fx, the contact patch and the rim lowering, once \
+per revolution of a sensor record: a file, or a stream on standard input.\n\n\
+Input: CSV with `# key=value` lines (ignored), a header with `t_s` and one signal column \
+(strain, dz_m, w_m or a_r_mps2; the sensor follows from it), one sample per line. The \
+sample rate comes from --sample-rate-hz or the first two `t_s`.\n\n\
+Revolutions are cut at the patch passages found in the signal (a detection level halfway \
+between the median and the highest peak of the first two revolutions, or of the first 2 s \
+of samples when --speed-kmh is not given, fixed after that). Each revolution spans one \
+period centred on its passage; the period is the one of --speed-kmh, or else the mean \
+spacing of the regular passages seen so far (one period for the whole buffer: a record \
+whose speed changes is estimated with that mean). A missing passage is filled in at the \
+period. Nothing is printed until the detection level is set.\n\n\
+Output, one line per revolution: CSV (rev,t_s,fz_n,fz_se_n,fx_n,fx_se_n,slip,\
+contact_length_m,rim_lowering_m,rms,flags; flags `ok` or names joined by `|`) or JSON \
+lines (every field of the estimate; flags a list of names). Flags: clipped, no_patch, \
+misfit, not_converged, out_of_range."
+    )]
     Estimate(EstimateArgs),
     /// Contact-patch features (entry, exit, contact length, peaks) of a signal file, measured
     /// or simulated: one revolution around the first patch passage. Angles are fixed-frame
@@ -114,23 +135,28 @@ struct ModelArgs {
     #[command(flatten)]
     source: ParamSource,
     /// Vertical load Fz [N].
-    #[arg(long, default_value_t = 3000.0)]
-    fz: f64,
+    #[arg(long, alias = "fz", default_value_t = 3000.0)]
+    fz_n: f64,
     /// Slip ratio, SAE/ISO sign: traction positive, braking negative [-].
     #[arg(long, default_value_t = 0.0)]
     slip: f64,
-    /// Rolling speed [km/h].
-    #[arg(long, default_value_t = 0.0)]
-    speed_kmh: f64,
+    /// Rolling speed [km/h] (simulate: default 0, at rest; signal: required, > 0).
+    #[arg(long, value_name = "KMH")]
+    speed_kmh: Option<f64>,
     /// Contact load model.
     #[arg(long, value_enum, default_value = "distributed")]
     load: LoadArg,
     /// Contact patch half-angle phi_r [rad] (default: self-consistent geometric rule).
-    #[arg(long, value_name = "RAD", conflicts_with = "patch_length")]
-    patch_half_angle: Option<f64>,
+    #[arg(
+        long,
+        alias = "patch-half-angle",
+        value_name = "RAD",
+        conflicts_with = "patch_length_m"
+    )]
+    patch_half_angle_rad: Option<f64>,
     /// Contact patch length on the road [m] (default: geometric rule).
-    #[arg(long, value_name = "M")]
-    patch_length: Option<f64>,
+    #[arg(long, alias = "patch-length", value_name = "M")]
+    patch_length_m: Option<f64>,
     /// Highest mode number kept (default 30 for simulate, 120 for signal).
     #[arg(long)]
     modes: Option<usize>,
@@ -139,8 +165,8 @@ struct ModelArgs {
     load_steps: usize,
     /// Strain/accelerometer offset y from the ring mid-surface, outward [m] (default -h/2,
     /// the inner liner).
-    #[arg(long, value_name = "M")]
-    sensor_offset: Option<f64>,
+    #[arg(long, alias = "sensor-offset", value_name = "M")]
+    sensor_offset_m: Option<f64>,
 }
 
 #[derive(Args, Clone)]
@@ -184,15 +210,15 @@ struct SignalArgs {
     #[command(flatten)]
     model: ModelArgs,
     /// Sample rate [Hz].
-    #[arg(long, value_name = "HZ")]
-    sample_rate: f64,
+    #[arg(long, alias = "sample-rate", value_name = "HZ")]
+    sample_rate_hz: f64,
     /// Record length in revolutions (need not be whole).
     #[arg(long, default_value_t = 1.0)]
     revolutions: f64,
     /// Fixed-frame angle of the sensor at t = 0 [rad] (default -pi: the top, so the patch
     /// passes mid-revolution).
-    #[arg(long, value_name = "RAD", default_value_t = -std::f64::consts::PI)]
-    mount_angle: f64,
+    #[arg(long, alias = "mount-angle", value_name = "RAD", default_value_t = -std::f64::consts::PI)]
+    mount_angle_rad: f64,
     /// Standard deviation of added Gaussian noise, in the signal's unit.
     #[arg(long, value_name = "STD")]
     noise: Option<f64>,
@@ -232,8 +258,8 @@ struct EstimateArgs {
     #[arg(long, value_name = "FILE")]
     input: Option<String>,
     /// Sample rate [Hz] (default: from the first two `t_s`).
-    #[arg(long, value_name = "HZ")]
-    sample_rate: Option<f64>,
+    #[arg(long, alias = "sample-rate", value_name = "HZ")]
+    sample_rate_hz: Option<f64>,
     /// Rolling speed [km/h] (default: from each revolution's length).
     #[arg(long)]
     speed_kmh: Option<f64>,
@@ -259,6 +285,9 @@ struct FeaturesArgs {
     /// Rolling speed [km/h], when the file has no `# speed_kmh=` line.
     #[arg(long)]
     speed_kmh: Option<f64>,
+    /// Output format: a JSON object, or CSV (a header of the keys and one row).
+    #[arg(long, value_enum, default_value = "json")]
+    format: DataFormat,
     /// Output file (default: standard output).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
@@ -312,15 +341,41 @@ struct FiguresArgs {
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR", default_value = "figures")]
     out: PathBuf,
+    /// `json` also prints the index of the figures (figures.json) to standard output.
+    #[arg(long, value_enum, default_value = "text")]
+    format: TextFormat,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum TextFormat {
+    Text,
+    Json,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum ParamsFormat {
+    Toml,
+    Json,
 }
 
 #[derive(Args)]
 struct ParamsArgs {
     #[command(flatten)]
     source: ParamSource,
+    /// Output format: a TOML parameter file (loadable by --params), or JSON (the keys of
+    /// every interface, SI units).
+    #[arg(long, value_enum, default_value = "toml")]
+    format: ParamsFormat,
     /// Output file (default: standard output).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct PresetsArgs {
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    format: TextFormat,
 }
 
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -335,7 +390,8 @@ enum TableFormat {
 struct ModesArgs {
     #[command(flatten)]
     source: ParamSource,
-    /// Rolling speed [km/h].
+    /// Rolling speed [km/h] of the coefficients k_n, M_n, G_n, C_n, A_n and n*gamma_n (they
+    /// depend on it); the natural frequencies are always those at rest (Omega = 0).
     #[arg(long, default_value_t = 0.0)]
     speed_kmh: f64,
     /// Highest mode number.
@@ -371,9 +427,10 @@ fn main() {
         Command::Simulate(a) => simulate(a),
         Command::Signal(a) => signal::run(a),
         Command::Params(a) => params(a),
+        Command::Presets(a) => presets(a),
         Command::Modes(a) => modes(a),
         Command::Bench(a) => bench::run(a.format == BenchFormat::Json, a.samples),
-        Command::Figures(a) => figures::run(&a.out),
+        Command::Figures(a) => figures::run(&a.out, a.format == TextFormat::Json),
         Command::Fit(a) => fit::run(a),
         Command::Features(a) => features::run(a),
         Command::Estimate(a) => estimate::run(a),
@@ -412,13 +469,13 @@ struct Setup {
 impl ModelArgs {
     fn setup(&self, default_modes: usize) -> Result<Setup> {
         let (params, source) = self.source.load()?;
-        let patch = match (self.patch_half_angle, self.patch_length) {
+        let patch = match (self.patch_half_angle_rad, self.patch_length_m) {
             (Some(phi), _) => PatchSpec::HalfAngle(phi),
             (None, Some(l)) => PatchSpec::Length(l),
             (None, None) => PatchSpec::Geometric,
         };
         let case = LoadCase {
-            fz_n: self.fz,
+            fz_n: self.fz_n,
             slip: self.slip,
             load: match self.load {
                 LoadArg::Distributed => LoadModel::Distributed,
@@ -427,11 +484,11 @@ impl ModelArgs {
             patch,
         };
         let config = ModelConfig {
-            speed_kmh: self.speed_kmh,
+            speed_kmh: self.speed_kmh.unwrap_or(0.0),
             modes: self.modes.unwrap_or(default_modes),
             load_steps: self.load_steps,
         };
-        let y = self.sensor_offset.unwrap_or(-params.h / 2.0);
+        let y = self.sensor_offset_m.unwrap_or(params.inner_liner_offset());
         Ok(Setup {
             params,
             source,
@@ -513,10 +570,35 @@ fn params(a: ParamsArgs) -> Result<()> {
         "All values in SI units. Load with `flexring simulate --params FILE`.".to_string(),
     ];
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    flexring_io::write_output(
-        a.out.as_deref(),
-        &flexring_io::params_to_toml(&params, &header),
-    )?;
+    let text = match a.format {
+        ParamsFormat::Toml => flexring_io::params_to_toml(&params, &header),
+        ParamsFormat::Json => format!("{}\n", serde_json::to_string_pretty(&params)?),
+    };
+    flexring_io::write_output(a.out.as_deref(), &text)?;
+    Ok(())
+}
+
+fn presets(a: PresetsArgs) -> Result<()> {
+    let text = match a.format {
+        TextFormat::Text => Preset::ALL
+            .iter()
+            .map(|p| format!("{:<8} {}\n", p.name(), p.description()))
+            .collect::<String>(),
+        TextFormat::Json => {
+            let list: Vec<serde_json::Value> = Preset::ALL
+                .iter()
+                .map(|p| {
+                    serde_json::json!({
+                        "name": p.name(),
+                        "description": p.description(),
+                        "params": p.params(),
+                    })
+                })
+                .collect();
+            format!("{}\n", serde_json::to_string_pretty(&list)?)
+        }
+    };
+    flexring_io::write_output(None, &text)?;
     Ok(())
 }
 
@@ -525,7 +607,11 @@ fn modes(a: ModesArgs) -> Result<()> {
     let basis = flexring::modes::ModalBasis::new(&params, a.speed_kmh, a.modes)?;
     let c = basis.coefficients();
     let text = match a.format {
-        TableFormat::Table => flexring_io::modes_to_table(c),
+        TableFormat::Table => format!(
+            "{}coefficients at {} km/h; natural frequencies f_n at rest (Omega = 0)\n",
+            flexring_io::modes_to_table(c),
+            a.speed_kmh
+        ),
         TableFormat::Csv => flexring_io::modes_to_csv(c),
         TableFormat::Json => flexring_io::modes_to_json(c),
     };

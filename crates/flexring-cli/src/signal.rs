@@ -31,18 +31,21 @@ impl SensorArg {
 
 /// Solves the case and samples the sensor (noise and quantisation included).
 pub fn record(a: &SignalArgs) -> Result<SignalRun> {
-    if a.model.speed_kmh.is_nan() || a.model.speed_kmh <= 0.0 {
-        anyhow::bail!(
-            "--speed-kmh {}: a sensor signal needs a positive rolling speed",
-            a.model.speed_kmh
-        );
+    match a.model.speed_kmh {
+        None => {
+            anyhow::bail!("a sensor signal needs the rolling speed: give --speed-kmh KMH (> 0)")
+        }
+        Some(v) if v.is_nan() || v <= 0.0 => {
+            anyhow::bail!("--speed-kmh {v}: a sensor signal needs a positive rolling speed")
+        }
+        Some(_) => {}
     }
     let s = a.model.setup(120)?;
     let kind = a.sensor.kind();
     let sampling = Sampling {
-        sample_rate_hz: a.sample_rate,
+        sample_rate_hz: a.sample_rate_hz,
         revolutions: a.revolutions,
-        mount_angle_rad: a.mount_angle,
+        mount_angle_rad: a.mount_angle_rad,
         gravity: a.gravity,
         sensor_offset_m: s.y,
     };
@@ -145,7 +148,7 @@ pub fn run(a: SignalArgs) -> Result<()> {
         "{} sensor, {} samples at {} Hz ({:.1} per revolution): {}",
         run.kind.name(),
         run.t.len(),
-        a.sample_rate,
+        a.sample_rate_hz,
         run.plan.samples_per_revolution(),
         run.record.one_line()
     );

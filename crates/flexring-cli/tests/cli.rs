@@ -175,7 +175,9 @@ fn params_file_round_trips_through_simulate() {
 fn modes_prints_the_coefficient_table() {
     let text = ok(&["modes", "--preset", "table2"]);
     assert!(text.contains("k_n") && text.contains("[Hz]"));
-    assert_eq!(text.lines().count(), 2 + 31);
+    // Header, units, 31 modes and the line that says at which speed.
+    assert_eq!(text.lines().count(), 2 + 31 + 1);
+    assert!(text.lines().last().unwrap().contains("at rest"), "{text}");
     let csv = ok(&[
         "modes", "--preset", "table2", "--format", "csv", "--modes", "4",
     ]);
@@ -189,6 +191,76 @@ fn modes_prints_the_coefficient_table() {
     assert_eq!(row1[0], 1.0);
     assert!((row1[11] - 57.4).abs() < 0.1, "f_1 = {}", row1[11]);
     assert!(!text.contains("-0.0000e0"), "no negative zeros:\n{text}");
+    // One vocabulary: the CSV columns are the JSON keys.
+    let json: serde_json::Value = serde_json::from_str(&ok(&[
+        "modes", "--preset", "table2", "--format", "json", "--modes", "4",
+    ]))
+    .unwrap();
+    let mut keys: Vec<&str> = json[0]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    let mut header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    keys.sort_unstable();
+    header.sort_unstable();
+    assert_eq!(keys, header);
+    assert!(header.contains(&"natural_frequency_hz"));
+}
+
+#[test]
+fn presets_lists_one_line_each_and_json() {
+    let text = ok(&["presets"]);
+    assert_eq!(text.lines().count(), 3);
+    for name in ["table2", "int1", "int2"] {
+        assert!(text.lines().any(|l| l.starts_with(name)), "{text}");
+    }
+    let j: serde_json::Value = serde_json::from_str(&ok(&["presets", "--format", "json"])).unwrap();
+    assert_eq!(j[1]["name"], "int1");
+    assert_eq!(j[1]["params"]["p0"], 1e5);
+}
+
+#[test]
+fn every_command_takes_format_json() {
+    for args in [
+        vec!["simulate", "--points", "8"],
+        vec!["params", "--preset", "int1"],
+        vec!["presets"],
+        vec!["modes", "--modes", "3"],
+        vec!["bench", "--samples", "1"],
+    ] {
+        let mut a = args.clone();
+        a.extend(["--format", "json"]);
+        let text = ok(&a);
+        let v: serde_json::Value = serde_json::from_str(&text)
+            .unwrap_or_else(|e| panic!("{args:?}: not JSON ({e}):\n{text}"));
+        assert!(v.is_object() || v.is_array(), "{args:?}");
+    }
+}
+
+#[test]
+fn old_flag_names_still_work() {
+    // The names before the one-vocabulary change are hidden aliases.
+    let new = ok(&[
+        "simulate",
+        "--fz-n",
+        "1500",
+        "--patch-half-angle-rad",
+        "0.2",
+        "--points",
+        "8",
+    ]);
+    let old = ok(&[
+        "simulate",
+        "--fz",
+        "1500",
+        "--patch-half-angle",
+        "0.2",
+        "--points",
+        "8",
+    ]);
+    assert_eq!(new, old);
 }
 
 #[test]

@@ -225,7 +225,23 @@ fn plot_and_bad_input() {
             "{a:?}: {err}"
         );
     }
-    let out = flexring(&["signal", "--sensor", "laser", "--sample-rate", "1e4"]);
+    // Without a speed, the error says which option gives it; with speed 0, that it must be
+    // positive.
+    let out = flexring(&["signal", "--sensor", "laser", "--sample-rate-hz", "1e4"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("give --speed-kmh"),
+        "{err}"
+    );
+    let out = flexring(&[
+        "signal",
+        "--sensor",
+        "laser",
+        "--sample-rate-hz",
+        "1e4",
+        "--speed-kmh",
+        "0",
+    ]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
         !out.status.success() && err.contains("positive rolling speed"),
