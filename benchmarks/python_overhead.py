@@ -1,6 +1,6 @@
 """Python call overhead of the reference simulate case (BENCHMARKS.md).
 
-Times `Model.simulate(3000, patch=phi_r)` (Table 2, distributed load, 100 load steps,
+Times `Model.simulate(3000, patch_half_angle_rad=phi_r)` (Table 2, distributed load, 100 load steps,
 30 modes, w/v/strain/x/z at 360 points; patch fixed as in the Rust reference case) and
 compares it with the Rust fast path timed in the same run by `flexring bench`.
 
@@ -23,7 +23,7 @@ phi_r = model.simulate(3000.0).summary["patch_half_angle_rad"]
 def sample(batch=2000):
     t = time.perf_counter_ns()
     for _ in range(batch):
-        model.simulate(3000.0, patch=phi_r)
+        model.simulate(3000.0, patch_half_angle_rad=phi_r)
     return (time.perf_counter_ns() - t) / batch
 
 for _ in range(3):

@@ -23,7 +23,7 @@ int main(void) {
     FlexringModel *model = NULL;
     if (check(flexring_model_new_preset("table2", 0.0, 30, 100, &model), "model")) return 1;
 
-    FlexringLoadCase load = {.fz_n = 3000.0, .slip = 0.0, .concentrated = 0, .patch_half_angle_rad = 0.0};
+    FlexringLoadCase load = {.fz_n = 3000.0, .slip = 0.0, .load = FLEXRING_LOAD_MODEL_DISTRIBUTED, .patch_half_angle_rad = 0.0};
     FlexringSummary summary;
     if (check(flexring_solve(model, &load, &summary), "solve")) return 1;
 

@@ -19,7 +19,7 @@ print(r)
 print("peak strain on the inner liner:", r.strain.max())
 
 # %% What a strain gauge records over two revolutions at 10 kHz, with noise
-s = flexring.signal(params, "strain", fz=1000.0, speed_kmh=30.0, sample_rate=10_000.0,
+s = flexring.signal(params, "strain", fz_n=1000.0, speed_kmh=30.0, sample_rate_hz=10_000.0,
                     revolutions=2.0, noise=2e-5, seed=1)
 print("contact length from the signal:", s["features"]["contact_length_m"], "m;",
       "model:", s["summary"]["contact_length_m"], "m")
@@ -41,7 +41,7 @@ except ImportError:
     plt = None
 if plt is not None:
     fig, ax = plt.subplots(2, 1, figsize=(8, 6))
-    ax[0].plot(np.degrees(r.phi), r.strain * 1e6)
+    ax[0].plot(np.degrees(r.phi_rad), r.strain * 1e6)
     ax[0].set_xlabel("phi [deg]")
     ax[0].set_ylabel("strain [µm/m]")
     ax[1].plot(s["t_s"] * 1e3, s["strain"] * 1e6, lw=0.6)

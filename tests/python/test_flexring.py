@@ -28,22 +28,25 @@ def test_simulate_matches_the_cli():
     cases = [
         ([], {}),
         (["--slip", "-0.15", "--speed-kmh", "60"], {"slip": -0.15}),
-        (["--preset", "int1", "--fz", "1000", "--load", "concentrated"], {"fz": 1000.0, "load": "concentrated"}),
+        (["--preset", "int1", "--fz-n", "1000", "--load", "concentrated"], {"fz_n": 1000.0, "load": "concentrated"}),
     ]
     for args, kw in cases:
         j = json.loads(cli("simulate", "--format", "json", *args))
         preset = "int1" if "int1" in args else "table2"
         speed = 60.0 if "60" in args else 0.0
         model = flexring.Model(flexring.Params.preset(preset), speed_kmh=speed)
-        r = model.simulate(kw.pop("fz", 3000.0), **kw)
-        for key, col in [("w", "w_m"), ("v", "v_m"), ("strain", "strain"), ("x", "x_m"), ("z", "z_m"), ("phi", "phi_rad")]:
-            np.testing.assert_allclose(getattr(r, key), j[col], rtol=1e-12, atol=1e-18, err_msg=f"{args} {key}")
+        r = model.simulate(kw.pop("fz_n", 3000.0), **kw)
+        for col in ["w_m", "v_m", "strain", "x_m", "z_m", "phi_rad"]:
+            np.testing.assert_allclose(getattr(r, col), j[col], rtol=1e-12, atol=1e-18, err_msg=f"{args} {col}")
+        for key in j["summary"]:
+            if key not in ("sensor_offset_m", "params_source", "params"):
+                assert key in r.summary, key
         for key in ["fz_n", "fx_n", "patch_half_angle_rad", "contact_length_m", "rim_lowering_m", "modes", "load_steps"]:
             assert r.summary[key] == pytest.approx(j["summary"][key], rel=1e-12, abs=1e-12), key
 
 
 def test_signal_matches_the_cli():
-    csv = cli("signal", "--sensor", "accel", "--speed-kmh", "60", "--sample-rate", "10000", "--modes", "30")
+    csv = cli("signal", "--sensor", "accel", "--speed-kmh", "60", "--sample-rate-hz", "10000", "--modes", "30")
     rows = [l for l in csv.splitlines() if not l.startswith("#")]
     assert rows[0] == "t_s,phi_rad,a_r_mps2,a_t_mps2"
     data = np.array([[float(x) for x in r.split(",")] for r in rows[1:]])
@@ -80,9 +83,9 @@ def test_params_round_trip_and_repr(tmp_path):
         (lambda: flexring.Model(flexring.Params.preset("table2"), modes=0), "modes"),
         (lambda: flexring.Model(flexring.Params.preset("table2")).simulate(-5.0), "fz_n"),
         (lambda: flexring.Model(flexring.Params.preset("table2")).simulate(3000.0, slip=2.0), "slip"),
-        (lambda: flexring.Model(flexring.Params.preset("table2")).simulate(3000.0, patch=2.0), "patch"),
+        (lambda: flexring.Model(flexring.Params.preset("table2")).simulate(3000.0, patch_half_angle_rad=2.0), "patch"),
         (lambda: flexring.Model(flexring.Params.preset("table2")).simulate(3000.0, load="spread"), "load"),
-        (lambda: flexring.Model(flexring.Params.preset("table2")).simulate(3000.0, phi=np.zeros((3, 3))), "1-D"),
+        (lambda: flexring.Model(flexring.Params.preset("table2")).simulate(3000.0, phi_rad=np.zeros((3, 3))), "1-D"),
         (lambda: flexring.signal(flexring.Params.preset("table2"), "radar", 3000.0, 60.0, 1e4), "sensor"),
         (lambda: flexring.signal(flexring.Params.preset("table2"), "strain", 3000.0, 60.0, 300.0), "at least"),
         (lambda: flexring.Params.from_toml("/nonexistent.toml"), "nonexistent"),
@@ -95,18 +98,18 @@ def test_errors_are_value_errors_with_the_rust_message(make, needle):
 
 def test_dtype_and_shape_handling():
     model = flexring.Model(flexring.Params.preset("table2"))
-    ref = model.simulate(3000.0, phi=np.linspace(-1.0, 1.0, 21))
+    ref = model.simulate(3000.0, phi_rad=np.linspace(-1.0, 1.0, 21))
     for phi in [
         np.linspace(-1.0, 1.0, 21).astype(np.float32),  # other dtype
         np.linspace(-1.0, 1.0, 41)[::2],  # non-contiguous view
         list(np.linspace(-1.0, 1.0, 21)),  # a list
     ]:
-        r = model.simulate(3000.0, phi=phi)
-        assert r.w.dtype == np.float64 and r.w.shape == (21,)
-        np.testing.assert_allclose(r.w, ref.w, rtol=1e-6 if getattr(phi, "dtype", None) == np.float32 else 1e-15)
-    r = model.simulate(3000.0, phi=[0, 1, 2])  # integers
+        r = model.simulate(3000.0, phi_rad=phi)
+        assert r.w_m.dtype == np.float64 and r.w_m.shape == (21,)
+        np.testing.assert_allclose(r.w_m, ref.w_m, rtol=1e-6 if getattr(phi, "dtype", None) == np.float32 else 1e-15)
+    r = model.simulate(3000.0, phi_rad=[0, 1, 2])  # integers
     assert r.strain.shape == (3,)
-    assert model.simulate(3000.0, phi=[]).w.shape == (0,)
+    assert model.simulate(3000.0, phi_rad=[]).w_m.shape == (0,)
 
 
 def test_fit_recovers_parameters_from_dict_records():
@@ -114,8 +117,8 @@ def test_fit_recovers_parameters_from_dict_records():
     phi = np.linspace(-math.pi, math.pi, 720, endpoint=False)
     recs = []
     for fz, v in [(500.0, 10.0), (1000.0, 30.0)]:
-        r = flexring.Model(truth, speed_kmh=v).simulate(fz, phi=phi)
-        recs.append({"phi_rad": r.phi, "strain": r.strain, "fz_n": fz, "speed_kmh": v, "name": f"{fz} N"})
+        r = flexring.Model(truth, speed_kmh=v).simulate(fz, phi_rad=phi)
+        recs.append({"phi_rad": r.phi_rad, "strain": r.strain, "fz_n": fz, "speed_kmh": v, "name": f"{fz} N"})
     start = flexring.Params(preset="int1", ei=0.039, k_w=3.5e5, k_v=1.3e5)
     report = flexring.fit(recs, ["ei", "k_w", "k_v"], start)
     for key, want in [("ei", 0.03), ("k_w", 5e5), ("k_v", 1e5)]:
@@ -136,3 +139,48 @@ def test_estimator_recovers_the_load_from_a_signal():
     assert est.baseline(s["strain"][:n], 10_000.0, 60.0)["fz_n"] > 0
     with pytest.raises(ValueError, match="samples"):
         est.estimate([1.0, 2.0], 10_000.0)
+
+
+def test_old_keyword_names_warn_and_give_the_same_result():
+    model = flexring.Model(flexring.Params.preset("table2"))
+    new = model.simulate(fz_n=2000.0, patch_half_angle_rad=0.25, phi_rad=[0.0, 0.1])
+    with pytest.warns(DeprecationWarning, match="fz_n"):
+        old = model.simulate(fz=2000.0, patch=0.25, phi=[0.0, 0.1])
+    np.testing.assert_array_equal(new.w_m, old.w_m)
+    with pytest.warns(DeprecationWarning, match="w_m"):
+        np.testing.assert_array_equal(old.w, new.w_m)
+    with pytest.raises(TypeError, match="not both"):
+        model.simulate(fz_n=1.0, fz=1.0)
+    with pytest.raises(TypeError, match="fz_n"):
+        model.simulate()
+    p = flexring.Params.preset("table2")
+    with pytest.warns(DeprecationWarning, match="sample_rate_hz"):
+        s_old = flexring.signal(p, "strain", fz=1000.0, speed_kmh=60.0, sample_rate=5000.0, modes=30)
+    s_new = flexring.signal(p, "strain", fz_n=1000.0, speed_kmh=60.0, sample_rate_hz=5000.0, modes=30)
+    np.testing.assert_array_equal(s_old["strain"], s_new["strain"])
+
+
+def test_params_attributes_are_settable_and_validated():
+    p = flexring.Params.preset("int1")
+    p.p0 = 1.3e5
+    assert p.p0 == 1.3e5 and p.to_dict()["p0"] == 1.3e5
+    with pytest.raises(ValueError, match="k_w"):
+        p.k_w = -1.0
+    assert p.k_w == flexring.Params.preset("int1").k_w  # unchanged after a refusal
+    with pytest.raises(AttributeError, match="k_q"):
+        p.k_q = 1.0
+    with pytest.raises(AttributeError):
+        _ = p.k_q
+
+
+def test_dicts_use_the_cli_keys():
+    # The estimate dict has the keys of the CLI's JSON lines; flags are names.
+    params = flexring.Params.preset("int1")
+    s = flexring.signal(params, "strain", 1500.0, 60.0, 10_000.0)
+    n = int(round(2 * math.pi * params.radius / (60 / 3.6) * 10_000))
+    e = flexring.Estimator(params).estimate(s["strain"][:n], 10_000.0, speed_kmh=60.0)
+    for key in ["fz_n", "fz_se_n", "fx_n", "fx_se_n", "slip", "contact_length_m", "rim_lowering_m", "rms", "speed_kmh", "flags"]:
+        assert key in e, key
+    assert isinstance(e["flags"], list)
+    modes = flexring.Model(params).modes()
+    assert "natural_frequency_hz" in modes and "k_n_n_per_m2" in modes

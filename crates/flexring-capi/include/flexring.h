@@ -59,6 +59,39 @@ typedef enum FlexringSensorKind {
 } FlexringSensorKind;
 
 /*
+ Contact load models of `FlexringLoadCase::load` (the JSON key `load`).
+ */
+typedef enum FlexringLoadModel {
+  /*
+   The parabolic pressure and brush stress (eqs. 8-14).
+   */
+  FLEXRING_LOAD_MODEL_DISTRIBUTED = 0,
+  /*
+   A concentrated force at the patch centre (eq. 3).
+   */
+  FLEXRING_LOAD_MODEL_CONCENTRATED = 1,
+} FlexringLoadModel;
+
+/*
+ How the patch of a solve was set (`FlexringSummary::patch_rule`, the JSON key
+ `patch_rule`).
+ */
+typedef enum FlexringPatchRule {
+  /*
+   The self-consistent geometric rule.
+   */
+  FLEXRING_PATCH_RULE_GEOMETRIC = 0,
+  /*
+   A given half-angle.
+   */
+  FLEXRING_PATCH_RULE_HALF_ANGLE = 1,
+  /*
+   A given contact length.
+   */
+  FLEXRING_PATCH_RULE_LENGTH = 2,
+} FlexringPatchRule;
+
+/*
  A real-time estimator (see `flexring::inverse::estimate`).
  */
 typedef struct FlexringEstimator FlexringEstimator;
@@ -132,7 +165,7 @@ typedef struct FlexringParams {
 } FlexringParams;
 
 /*
- One load case.
+ One load case. The fields are the JSON keys of a load case.
  */
 typedef struct FlexringLoadCase {
   /*
@@ -144,9 +177,9 @@ typedef struct FlexringLoadCase {
    */
   double slip;
   /*
-   0: distributed load (eqs. 8-14); 1: concentrated force (eq. 3).
+   A `FlexringLoadModel` value; any other value is refused.
    */
-  int32_t concentrated;
+  int32_t load;
   /*
    Patch half-angle \[rad\]; 0 selects the self-consistent geometric patch.
    */
@@ -154,7 +187,7 @@ typedef struct FlexringLoadCase {
 } FlexringLoadCase;
 
 /*
- What a solve reports.
+ What a solve reports: the `summary` of `flexring simulate --format json`, field by field.
  */
 typedef struct FlexringSummary {
   /*
@@ -189,6 +222,26 @@ typedef struct FlexringSummary {
    Iterations of the geometric patch solve.
    */
   uint32_t patch_iterations;
+  /*
+   Highest mode number.
+   */
+  uint32_t modes;
+  /*
+   Load steps (1 for the concentrated model).
+   */
+  uint32_t load_steps;
+  /*
+   Rolling speed \[km/h\].
+   */
+  double speed_kmh;
+  /*
+   The load model, a `FlexringLoadModel` value.
+   */
+  int32_t load;
+  /*
+   How the patch was set, a `FlexringPatchRule` value.
+   */
+  int32_t patch_rule;
 } FlexringSummary;
 
 /*
@@ -252,7 +305,8 @@ typedef struct FlexringEstimate {
    */
   uint32_t iterations;
   /*
-   Bit set: 1 clipped, 2 no patch, 4 misfit, 8 not converged, 16 load out of range.
+   Bit set of flags; `flexring_flag_name` gives each bit's name, the one that JSON files
+   and Python list: 1 clipped, 2 no_patch, 4 misfit, 8 not_converged, 16 out_of_range.
    */
   uint32_t flags;
 } FlexringEstimate;
@@ -378,6 +432,13 @@ enum FlexringStatus flexring_estimate(struct FlexringEstimator *estimator,
                                       double sample_rate_hz,
                                       double speed_kmh,
                                       struct FlexringEstimate *out);
+
+/*
+ The name of one estimator flag bit (`"clipped"`, `"no_patch"`, `"misfit"`,
+ `"not_converged"`, `"out_of_range"`: the names of JSON files and Python), or NULL for a
+ value that is not a single known flag. The string is static.
+ */
+const char *flexring_flag_name(uint32_t bit);
 
 /*
  Frees an estimator (NULL is ignored).

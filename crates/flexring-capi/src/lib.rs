@@ -106,7 +106,30 @@ impl From<FlexringParams> for Params {
     }
 }
 
-/// One load case.
+/// Contact load models of `FlexringLoadCase::load` (the JSON key `load`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlexringLoadModel {
+    /// The parabolic pressure and brush stress (eqs. 8-14).
+    Distributed = 0,
+    /// A concentrated force at the patch centre (eq. 3).
+    Concentrated = 1,
+}
+
+/// How the patch of a solve was set (`FlexringSummary::patch_rule`, the JSON key
+/// `patch_rule`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlexringPatchRule {
+    /// The self-consistent geometric rule.
+    Geometric = 0,
+    /// A given half-angle.
+    HalfAngle = 1,
+    /// A given contact length.
+    Length = 2,
+}
+
+/// One load case. The fields are the JSON keys of a load case.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlexringLoadCase {
@@ -114,13 +137,13 @@ pub struct FlexringLoadCase {
     pub fz_n: f64,
     /// Slip ratio, SAE/ISO sign (traction positive), in \[-1, 1\].
     pub slip: f64,
-    /// 0: distributed load (eqs. 8-14); 1: concentrated force (eq. 3).
-    pub concentrated: i32,
+    /// A `FlexringLoadModel` value; any other value is refused.
+    pub load: i32,
     /// Patch half-angle \[rad\]; 0 selects the self-consistent geometric patch.
     pub patch_half_angle_rad: f64,
 }
 
-/// What a solve reports.
+/// What a solve reports: the `summary` of `flexring simulate --format json`, field by field.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FlexringSummary {
@@ -140,6 +163,16 @@ pub struct FlexringSummary {
     pub rim_lowering_m: f64,
     /// Iterations of the geometric patch solve.
     pub patch_iterations: u32,
+    /// Highest mode number.
+    pub modes: u32,
+    /// Load steps (1 for the concentrated model).
+    pub load_steps: u32,
+    /// Rolling speed \[km/h\].
+    pub speed_kmh: f64,
+    /// The load model, a `FlexringLoadModel` value.
+    pub load: i32,
+    /// How the patch was set, a `FlexringPatchRule` value.
+    pub patch_rule: i32,
 }
 
 /// A model: modal basis and buffers for one parameter set, speed and number of modes.
@@ -254,21 +287,27 @@ fn sensor_kind(kind: i32) -> Result<SensorKind, (FlexringStatus, String)> {
     }
 }
 
-fn case_of(c: &FlexringLoadCase) -> LoadCase {
-    LoadCase {
+fn case_of(c: &FlexringLoadCase) -> Result<LoadCase, (FlexringStatus, String)> {
+    let load = match c.load {
+        l if l == FlexringLoadModel::Distributed as i32 => LoadModel::Distributed,
+        l if l == FlexringLoadModel::Concentrated as i32 => LoadModel::Concentrated,
+        l => {
+            return Err((
+                FlexringStatus::InvalidArgument,
+                format!("load {l} is none of FLEXRING_LOAD_MODEL_*"),
+            ));
+        }
+    };
+    Ok(LoadCase {
         fz_n: c.fz_n,
         slip: c.slip,
-        load: if c.concentrated != 0 {
-            LoadModel::Concentrated
-        } else {
-            LoadModel::Distributed
-        },
+        load,
         patch: if c.patch_half_angle_rad == 0.0 {
             PatchSpec::Geometric
         } else {
             PatchSpec::HalfAngle(c.patch_half_angle_rad)
         },
-    }
+    })
 }
 
 fn summary_of(s: &flexring::Summary) -> FlexringSummary {
@@ -281,6 +320,18 @@ fn summary_of(s: &flexring::Summary) -> FlexringSummary {
         contact_length_m: s.contact_length_m,
         rim_lowering_m: s.rim_lowering_m,
         patch_iterations: s.patch_iterations as u32,
+        modes: s.modes as u32,
+        load_steps: s.load_steps as u32,
+        speed_kmh: s.speed_kmh,
+        load: match s.load {
+            LoadModel::Distributed => FlexringLoadModel::Distributed as i32,
+            LoadModel::Concentrated => FlexringLoadModel::Concentrated as i32,
+        },
+        patch_rule: match s.patch_rule {
+            flexring::PatchRule::Geometric => FlexringPatchRule::Geometric as i32,
+            flexring::PatchRule::HalfAngle => FlexringPatchRule::HalfAngle as i32,
+            flexring::PatchRule::Length => FlexringPatchRule::Length as i32,
+        },
     }
 }
 
@@ -385,7 +436,7 @@ pub unsafe extern "C" fn flexring_solve(
         non_null(case, "case")?;
         // SAFETY: checked non-null; the caller owns both.
         let (m, c) = unsafe { (&mut (*model).model, &*case) };
-        let s = m.solve(&case_of(c)).map_err(invalid)?;
+        let s = m.solve(&case_of(c)?).map_err(invalid)?;
         if !out.is_null() {
             // SAFETY: checked non-null.
             unsafe { *out = summary_of(&s) };
@@ -515,7 +566,7 @@ pub unsafe extern "C" fn flexring_sensor_sample(
         } else {
             &mut []
         };
-        let s = plan.signal(m, &case_of(c), a, b).map_err(invalid)?;
+        let s = plan.signal(m, &case_of(c)?, a, b).map_err(invalid)?;
         if !out.is_null() {
             // SAFETY: checked non-null.
             unsafe { *out = summary_of(&s) };
@@ -570,7 +621,8 @@ pub struct FlexringEstimate {
     pub speed_kmh: f64,
     /// Solver iterations.
     pub iterations: u32,
-    /// Bit set: 1 clipped, 2 no patch, 4 misfit, 8 not converged, 16 load out of range.
+    /// Bit set of flags; `flexring_flag_name` gives each bit's name, the one that JSON files
+    /// and Python list: 1 clipped, 2 no_patch, 4 misfit, 8 not_converged, 16 out_of_range.
     pub flags: u32,
 }
 
@@ -644,6 +696,14 @@ pub unsafe extern "C" fn flexring_estimate(
     })
 }
 
+/// The name of one estimator flag bit (`"clipped"`, `"no_patch"`, `"misfit"`,
+/// `"not_converged"`, `"out_of_range"`: the names of JSON files and Python), or NULL for a
+/// value that is not a single known flag. The string is static.
+#[unsafe(no_mangle)]
+pub extern "C" fn flexring_flag_name(bit: u32) -> *const c_char {
+    flexring::inverse::estimate::flags::c_name(bit).map_or(std::ptr::null(), CStr::as_ptr)
+}
+
 /// Frees an estimator (NULL is ignored).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_estimator_free(estimator: *mut FlexringEstimator) {
@@ -677,7 +737,7 @@ mod tests {
             let case = FlexringLoadCase {
                 fz_n: 3000.0,
                 slip: 0.0,
-                concentrated: 0,
+                load: FlexringLoadModel::Distributed as i32,
                 patch_half_angle_rad: 0.0,
             };
             let mut s = FlexringSummary::default();
@@ -731,7 +791,7 @@ mod tests {
             let bad = FlexringLoadCase {
                 fz_n: -1.0,
                 slip: 0.0,
-                concentrated: 0,
+                load: FlexringLoadModel::Distributed as i32,
                 patch_half_angle_rad: 0.0,
             };
             assert_eq!(
@@ -762,7 +822,7 @@ mod tests {
             let good = FlexringLoadCase {
                 fz_n: 800.0,
                 slip: 0.0,
-                concentrated: 0,
+                load: FlexringLoadModel::Distributed as i32,
                 patch_half_angle_rad: 0.0,
             };
             assert_eq!(
@@ -816,6 +876,40 @@ mod tests {
                 FlexringStatus::InvalidArgument
             );
             flexring_model_free(m);
+        }
+    }
+
+    #[test]
+    fn load_model_is_checked_and_flags_have_the_json_names() {
+        let mut m = ptr::null_mut();
+        unsafe {
+            assert_eq!(
+                flexring_model_new_preset(c"table2".as_ptr(), 0.0, 30, 100, &mut m),
+                FlexringStatus::Ok
+            );
+            let mut case = FlexringLoadCase {
+                fz_n: 3000.0,
+                slip: 0.0,
+                load: 7,
+                patch_half_angle_rad: 0.0,
+            };
+            let mut s = FlexringSummary::default();
+            assert_eq!(
+                flexring_solve(m, &case, &mut s),
+                FlexringStatus::InvalidArgument
+            );
+            assert!(message().contains("load 7"), "{}", message());
+            case.load = FlexringLoadModel::Concentrated as i32;
+            assert_eq!(flexring_solve(m, &case, &mut s), FlexringStatus::Ok);
+            assert_eq!(s.load, FlexringLoadModel::Concentrated as i32);
+            assert_eq!(s.patch_rule, FlexringPatchRule::Geometric as i32);
+            assert_eq!((s.modes, s.load_steps, s.speed_kmh), (30, 1, 0.0));
+            flexring_model_free(m);
+            for (bit, name) in flexring::inverse::estimate::flags::NAMES {
+                assert_eq!(CStr::from_ptr(flexring_flag_name(bit)), name);
+            }
+            assert!(flexring_flag_name(3).is_null());
+            assert!(flexring_flag_name(0).is_null());
         }
     }
 }

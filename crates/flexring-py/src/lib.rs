@@ -6,7 +6,7 @@ use flexring::params::{KEYS, UNITS};
 use flexring::sensor::{self, Sampling, SensorKind, SensorPlan};
 use flexring::{LoadCase, LoadModel, Model as CoreModel, ModelConfig, PatchSpec, Preset};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
-use pyo3::exceptions::{PyKeyError, PyValueError};
+use pyo3::exceptions::{PyAttributeError, PyDeprecationWarning, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -31,6 +31,43 @@ fn to_vec(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
 
 fn array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
     v.into_pyarray(py)
+}
+
+/// A keyword given by its name, or by the short name it had before the one vocabulary (the
+/// JSON key with its unit) with a `DeprecationWarning`. Both at once is a `TypeError`.
+fn renamed<T>(
+    py: Python<'_>,
+    new: Option<T>,
+    old: Option<T>,
+    new_name: &str,
+    old_name: &str,
+) -> PyResult<Option<T>> {
+    match (new, old) {
+        (Some(_), Some(_)) => Err(PyTypeError::new_err(format!(
+            "give `{new_name}` or its old name `{old_name}`, not both"
+        ))),
+        (None, Some(v)) => {
+            let msg = std::ffi::CString::new(format!(
+                "`{old_name}` is deprecated: use `{new_name}` (the name of the JSON key)"
+            ))
+            .expect("no NUL in a keyword name");
+            PyErr::warn(py, py.get_type::<PyDeprecationWarning>().as_any(), &msg, 1)?;
+            Ok(Some(v))
+        }
+        (n, None) => Ok(n),
+    }
+}
+
+/// A required keyword that may come by its old name.
+fn required<T>(
+    py: Python<'_>,
+    new: Option<T>,
+    old: Option<T>,
+    new_name: &str,
+    old_name: &str,
+) -> PyResult<T> {
+    renamed(py, new, old, new_name, old_name)?
+        .ok_or_else(|| PyTypeError::new_err(format!("missing required argument `{new_name}`")))
 }
 
 /// A tire's parameters (Table 1 of the paper), SI units. Build from a preset
@@ -112,7 +149,21 @@ impl Params {
     fn __getattr__(&self, key: &str) -> PyResult<f64> {
         self.inner
             .get(key)
-            .map_err(|_| PyKeyError::new_err(format!("no parameter `{key}`")))
+            .map_err(|_| PyAttributeError::new_err(format!("no parameter `{key}`")))
+    }
+
+    /// Sets a parameter, `p.p0 = 1.3e5`: the whole set is validated, and an invalid value
+    /// is refused (`ValueError`) with the parameters left as they were.
+    fn __setattr__(&mut self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let v: f64 = value
+            .extract()
+            .map_err(|_| PyValueError::new_err(format!("`{key}` must be a number in SI units")))?;
+        let mut p = self.inner;
+        p.set(key, v)
+            .map_err(|_| PyAttributeError::new_err(format!("no parameter `{key}`")))?;
+        p.validate().map_err(value_error)?;
+        self.inner = p;
+        Ok(())
     }
 
     fn __repr__(&self) -> String {
@@ -131,21 +182,53 @@ impl Params {
     }
 }
 
-/// The result of `Model.simulate`: arrays `phi`, `w`, `v`, `strain`, `x`, `z` (SI units:
-/// rad, m, m, -, m, m) and the `summary` dict.
+/// The result of `Model.simulate`: arrays `phi_rad`, `w_m`, `v_m`, `strain`, `x_m`, `z_m`
+/// (the columns of `flexring simulate`) and the `summary` dict (its JSON `summary`). The old
+/// attribute names `phi`, `w`, `v`, `x`, `z` still work, with a DeprecationWarning.
 #[pyclass(name = "Result", module = "flexring", get_all)]
 struct SimResult {
-    phi: Py<PyArray1<f64>>,
-    w: Py<PyArray1<f64>>,
-    v: Py<PyArray1<f64>>,
+    phi_rad: Py<PyArray1<f64>>,
+    w_m: Py<PyArray1<f64>>,
+    v_m: Py<PyArray1<f64>>,
     strain: Py<PyArray1<f64>>,
-    x: Py<PyArray1<f64>>,
-    z: Py<PyArray1<f64>>,
+    x_m: Py<PyArray1<f64>>,
+    z_m: Py<PyArray1<f64>>,
     summary: Py<PyDict>,
+}
+
+/// A result array under its deprecated name.
+fn deprecated_array(
+    py: Python<'_>,
+    a: &Py<PyArray1<f64>>,
+    new_name: &str,
+    old_name: &str,
+) -> PyResult<Py<PyArray1<f64>>> {
+    renamed(py, None, Some(a.clone_ref(py)), new_name, old_name).map(|v| v.expect("given"))
 }
 
 #[pymethods]
 impl SimResult {
+    #[getter]
+    fn phi(&self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        deprecated_array(py, &self.phi_rad, "phi_rad", "phi")
+    }
+    #[getter]
+    fn w(&self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        deprecated_array(py, &self.w_m, "w_m", "w")
+    }
+    #[getter]
+    fn v(&self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        deprecated_array(py, &self.v_m, "v_m", "v")
+    }
+    #[getter]
+    fn x(&self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        deprecated_array(py, &self.x_m, "x_m", "x")
+    }
+    #[getter]
+    fn z(&self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        deprecated_array(py, &self.z_m, "z_m", "z")
+    }
+
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let s = self.summary.bind(py);
         let get =
@@ -157,7 +240,7 @@ impl SimResult {
             get("patch_half_angle_rad")?,
             get("contact_length_m")?,
             get("rim_lowering_m")?,
-            self.phi.bind(py).len()?
+            self.phi_rad.bind(py).len()?
         ))
     }
 }
@@ -265,23 +348,54 @@ impl Model {
 
     /// Solves one load case and evaluates the response.
     ///
-    /// - `fz` [N], `slip` [-] (SAE sign), `patch`: the half-angle [rad] (None: the geometric
-    ///   patch), or `patch_length` [m];
-    /// - `phi` [rad]: the angles (default: 360 uniform angles over [-pi, pi));
-    /// - `load`: "distributed" or "concentrated"; `sensor_offset` [m] (default -h/2).
-    #[pyo3(signature = (fz, slip=0.0, patch=None, phi=None, load="distributed", sensor_offset=None, patch_length=None))]
+    /// - `fz_n` [N], `slip` [-] (SAE sign), `patch_half_angle_rad` [rad] (None: the
+    ///   geometric patch), or `patch_length_m` [m];
+    /// - `phi_rad` [rad]: the angles (default: 360 uniform angles over [-pi, pi));
+    /// - `load`: "distributed" or "concentrated"; `sensor_offset_m` [m] (default -h/2).
+    ///
+    /// The old names `fz`, `patch`, `phi`, `sensor_offset`, `patch_length` still work, with a
+    /// DeprecationWarning.
+    #[pyo3(signature = (fz_n=None, slip=0.0, patch_half_angle_rad=None, phi_rad=None, load="distributed", sensor_offset_m=None, patch_length_m=None, *, fz=None, patch=None, phi=None, sensor_offset=None, patch_length=None))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &mut self,
         py: Python<'py>,
-        fz: f64,
+        fz_n: Option<f64>,
         slip: f64,
+        patch_half_angle_rad: Option<f64>,
+        phi_rad: Option<&Bound<'py, PyAny>>,
+        load: &str,
+        sensor_offset_m: Option<f64>,
+        patch_length_m: Option<f64>,
+        fz: Option<f64>,
         patch: Option<f64>,
         phi: Option<&Bound<'py, PyAny>>,
-        load: &str,
         sensor_offset: Option<f64>,
         patch_length: Option<f64>,
     ) -> PyResult<SimResult> {
+        let fz = required(py, fz_n, fz, "fz_n", "fz")?;
+        let patch = renamed(
+            py,
+            patch_half_angle_rad,
+            patch,
+            "patch_half_angle_rad",
+            "patch",
+        )?;
+        let phi = renamed(py, phi_rad, phi, "phi_rad", "phi")?;
+        let sensor_offset = renamed(
+            py,
+            sensor_offset_m,
+            sensor_offset,
+            "sensor_offset_m",
+            "sensor_offset",
+        )?;
+        let patch_length = renamed(
+            py,
+            patch_length_m,
+            patch_length,
+            "patch_length_m",
+            "patch_length",
+        )?;
         let p = *self.inner.params();
         let y = p
             .check_sensor_offset(sensor_offset.unwrap_or(p.inner_liner_offset()))
@@ -302,7 +416,7 @@ impl Model {
                 (s, self.curves.clone())
             }
             Some(obj) => {
-                let angles = to_vec(obj, "phi")?;
+                let angles = to_vec(obj, "phi_rad")?;
                 let s = self.inner.solve(&case).map_err(value_error)?;
                 let n = angles.len();
                 let mut c = flexring::Curves {
@@ -326,12 +440,12 @@ impl Model {
         };
         let (angles, w, v, e, x, z) = (c.phi, c.w, c.v, c.strain, c.x, c.z);
         Ok(SimResult {
-            phi: array(py, angles).unbind(),
-            w: array(py, w).unbind(),
-            v: array(py, v).unbind(),
+            phi_rad: array(py, angles).unbind(),
+            w_m: array(py, w).unbind(),
+            v_m: array(py, v).unbind(),
             strain: array(py, e).unbind(),
-            x: array(py, x).unbind(),
-            z: array(py, z).unbind(),
+            x_m: array(py, x).unbind(),
+            z_m: array(py, z).unbind(),
             summary: summary_dict(py, &s)?.cast_into::<PyDict>()?.unbind(),
         })
     }
@@ -379,28 +493,69 @@ fn sensor_kind(name: &str) -> PyResult<SensorKind> {
 
 /// What a sensor records: returns a dict with `t_s`, `phi_rad`, the signal arrays (`strain`,
 /// `dz_m`, or `a_r_mps2` and `a_t_mps2`), `summary` and `features` (first revolution).
+/// Keywords as the CLI's flags: `fz_n` [N], `speed_kmh`, `sample_rate_hz` [Hz],
+/// `mount_angle_rad` (default −π), `sensor_offset_m`, `patch_half_angle_rad`; the old names
+/// `fz`, `sample_rate`, `mount_angle`, `sensor_offset`, `patch` still work, with a
+/// DeprecationWarning.
 #[pyfunction]
-#[pyo3(signature = (params, sensor, fz, speed_kmh, sample_rate, revolutions=1.0, slip=0.0, mount_angle=-std::f64::consts::PI, noise=None, seed=0, quantize=None, gravity=false, modes=120, load_steps=100, sensor_offset=None, patch=None))]
+#[pyo3(signature = (params, sensor, fz_n=None, speed_kmh=None, sample_rate_hz=None, revolutions=1.0, slip=0.0, mount_angle_rad=None, noise=None, seed=0, quantize=None, gravity=false, modes=120, load_steps=100, sensor_offset_m=None, patch_half_angle_rad=None, *, fz=None, sample_rate=None, mount_angle=None, sensor_offset=None, patch=None))]
 #[allow(clippy::too_many_arguments)]
 fn signal<'py>(
     py: Python<'py>,
     params: &Params,
     sensor: &str,
-    fz: f64,
-    speed_kmh: f64,
-    sample_rate: f64,
+    fz_n: Option<f64>,
+    speed_kmh: Option<f64>,
+    sample_rate_hz: Option<f64>,
     revolutions: f64,
     slip: f64,
-    mount_angle: f64,
+    mount_angle_rad: Option<f64>,
     noise: Option<f64>,
     seed: u64,
     quantize: Option<f64>,
     gravity: bool,
     modes: usize,
     load_steps: usize,
+    sensor_offset_m: Option<f64>,
+    patch_half_angle_rad: Option<f64>,
+    fz: Option<f64>,
+    sample_rate: Option<f64>,
+    mount_angle: Option<f64>,
     sensor_offset: Option<f64>,
     patch: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let fz = required(py, fz_n, fz, "fz_n", "fz")?;
+    let speed_kmh =
+        speed_kmh.ok_or_else(|| PyTypeError::new_err("missing required argument `speed_kmh`"))?;
+    let sample_rate = required(
+        py,
+        sample_rate_hz,
+        sample_rate,
+        "sample_rate_hz",
+        "sample_rate",
+    )?;
+    let mount_angle = renamed(
+        py,
+        mount_angle_rad,
+        mount_angle,
+        "mount_angle_rad",
+        "mount_angle",
+    )?
+    .unwrap_or(-std::f64::consts::PI);
+    let sensor_offset = renamed(
+        py,
+        sensor_offset_m,
+        sensor_offset,
+        "sensor_offset_m",
+        "sensor_offset",
+    )?;
+    let patch = renamed(
+        py,
+        patch_half_angle_rad,
+        patch,
+        "patch_half_angle_rad",
+        "patch",
+    )?;
     let p = params.inner;
     let kind = sensor_kind(sensor)?;
     let v = speed_kmh;
@@ -409,7 +564,7 @@ fn signal<'py>(
         revolutions,
         mount_angle_rad: mount_angle,
         gravity,
-        sensor_offset_m: sensor_offset.unwrap_or(-p.h / 2.0),
+        sensor_offset_m: sensor_offset.unwrap_or(p.inner_liner_offset()),
     };
     let mut model = CoreModel::new(
         &p,
@@ -587,7 +742,7 @@ fn fit<'py>(
 }
 
 /// A real-time estimator: `Estimator(params, sensor="strain", modes=30, patch_modes=120)`.
-/// `.estimate(signal, sample_rate, speed_kmh=None)` takes one revolution of samples and returns
+/// `.estimate(signal, sample_rate_hz, speed_kmh=None)` takes one revolution of samples and returns
 /// a dict: fz_n, slip, fx_n, contact_length_m, rim_lowering_m (each with a `_se` standard
 /// error), rms, noise, speed_kmh, iterations and flags (a list of names). It warm-starts from
 /// the previous call; `.reset()` forgets that. `.baseline(...)` is the feature-based estimate.
@@ -610,14 +765,22 @@ impl Estimator {
         })
     }
 
-    #[pyo3(signature = (signal, sample_rate, speed_kmh=None))]
+    #[pyo3(signature = (signal, sample_rate_hz=None, speed_kmh=None, *, sample_rate=None))]
     fn estimate<'py>(
         &mut self,
         py: Python<'py>,
         signal: &Bound<'py, PyAny>,
-        sample_rate: f64,
+        sample_rate_hz: Option<f64>,
         speed_kmh: Option<f64>,
+        sample_rate: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let sample_rate = required(
+            py,
+            sample_rate_hz,
+            sample_rate,
+            "sample_rate_hz",
+            "sample_rate",
+        )?;
         let y = to_vec(signal, "signal")?;
         let e = self
             .inner
@@ -628,13 +791,24 @@ impl Estimator {
     }
 
     /// The feature-based estimate: Fz from the contact length.
+    #[pyo3(signature = (signal, sample_rate_hz=None, speed_kmh=None, *, sample_rate=None))]
     fn baseline<'py>(
         &mut self,
         py: Python<'py>,
         signal: &Bound<'py, PyAny>,
-        sample_rate: f64,
-        speed_kmh: f64,
+        sample_rate_hz: Option<f64>,
+        speed_kmh: Option<f64>,
+        sample_rate: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let sample_rate = required(
+            py,
+            sample_rate_hz,
+            sample_rate,
+            "sample_rate_hz",
+            "sample_rate",
+        )?;
+        let speed_kmh = speed_kmh
+            .ok_or_else(|| PyTypeError::new_err("missing required argument `speed_kmh`"))?;
         let y = to_vec(signal, "signal")?;
         let b = self
             .inner

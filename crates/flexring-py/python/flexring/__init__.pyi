@@ -26,25 +26,29 @@ class Params:
     def to_dict(self) -> dict[str, float]: ...
     def to_toml(self) -> str: ...
     def __getattr__(self, key: str) -> float: ...
+    def __setattr__(self, key: str, value: float) -> None:
+        """Sets a key; the whole set is validated and an invalid value refused (ValueError)."""
 
 class Result:
-    """The response of one load case."""
+    """The response of one load case, named as the columns of `flexring simulate`. The old
+    names phi, w, v, x, z still work, with a DeprecationWarning."""
 
-    phi: npt.NDArray[np.float64]
+    phi_rad: npt.NDArray[np.float64]
     """Angles [rad]."""
-    w: npt.NDArray[np.float64]
+    w_m: npt.NDArray[np.float64]
     """Radial displacement [m], positive outward."""
-    v: npt.NDArray[np.float64]
+    v_m: npt.NDArray[np.float64]
     """Tangential displacement [m], positive towards increasing phi."""
     strain: npt.NDArray[np.float64]
     """Circumferential strain [-] at the sensor offset, positive in tension."""
-    x: npt.NDArray[np.float64]
+    x_m: npt.NDArray[np.float64]
     """Deformed shape, wheel-fixed x [m] (forward)."""
-    z: npt.NDArray[np.float64]
+    z_m: npt.NDArray[np.float64]
     """Deformed shape, wheel-fixed z [m] (up)."""
     summary: dict[str, Any]
-    """fz_n, fz_integrated_n, fx_n [N], slip, patch_half_angle_rad, contact_length_m,
-    rim_lowering_m, patch_iterations, modes, load_steps, speed_kmh, load."""
+    """The `summary` of `flexring simulate --format json`: fz_n, fz_integrated_n, fx_n [N],
+    slip, patch_half_angle_rad, contact_length_m, rim_lowering_m, patch_iterations, modes,
+    load_steps, speed_kmh, load, patch_rule."""
 
 class Model:
     """The modal basis for a parameter set, speed and number of modes, built once."""
@@ -52,38 +56,41 @@ class Model:
     def __init__(self, params: Params, modes: int = 30, speed_kmh: float = 0.0, load_steps: int = 100) -> None: ...
     def simulate(
         self,
-        fz: float,
+        fz_n: float,
         slip: float = 0.0,
-        patch: Optional[float] = None,
-        phi: Optional[ArrayLike] = None,
+        patch_half_angle_rad: Optional[float] = None,
+        phi_rad: Optional[ArrayLike] = None,
         load: str = "distributed",
-        sensor_offset: Optional[float] = None,
-        patch_length: Optional[float] = None,
+        sensor_offset_m: Optional[float] = None,
+        patch_length_m: Optional[float] = None,
     ) -> Result:
-        """Solve one load case (fz [N], SAE slip, patch half-angle [rad] or None for the
-        geometric patch) and evaluate w, v, strain at phi [rad] (default: 360 angles)."""
-    def modes(self) -> dict[str, npt.NDArray[np.float64]]: ...
+        """Solve one load case (fz_n [N], SAE slip, patch half-angle [rad] or None for the
+        geometric patch) and evaluate w, v, strain at phi_rad [rad] (default: 360 angles).
+        The old keywords fz, patch, phi, sensor_offset, patch_length warn and still work."""
+    def modes(self) -> dict[str, npt.NDArray[np.float64]]:
+        """The columns of `flexring modes`: n, k_n_n_per_m2, ..., natural_frequency_hz."""
 
 def signal(
     params: Params,
     sensor: str,
-    fz: float,
+    fz_n: float,
     speed_kmh: float,
-    sample_rate: float,
+    sample_rate_hz: float,
     revolutions: float = 1.0,
     slip: float = 0.0,
-    mount_angle: float = ...,
+    mount_angle_rad: float = ...,
     noise: Optional[float] = None,
     seed: int = 0,
     quantize: Optional[float] = None,
     gravity: bool = False,
     modes: int = 120,
     load_steps: int = 100,
-    sensor_offset: Optional[float] = None,
-    patch: Optional[float] = None,
+    sensor_offset_m: Optional[float] = None,
+    patch_half_angle_rad: Optional[float] = None,
 ) -> dict[str, Any]:
     """The signal of a "strain", "laser" or "accel" sensor: t_s [s], phi_rad [rad], the
-    channel arrays, summary and features."""
+    channel arrays, summary and features. The old keywords fz, sample_rate, mount_angle,
+    sensor_offset, patch warn and still work."""
 
 def fit(
     records: Sequence[Union[str, Mapping[str, Any]]],
@@ -100,11 +107,11 @@ class Estimator:
     from one revolution of a "strain", "laser" or "accel" signal."""
 
     def __init__(self, params: Params, sensor: str = "strain", modes: int = 30, patch_modes: int = 120) -> None: ...
-    def estimate(self, signal: ArrayLike, sample_rate: float, speed_kmh: Optional[float] = None) -> dict[str, Any]:
-        """One revolution of samples at sample_rate [Hz]; speed from the revolution's length
+    def estimate(self, signal: ArrayLike, sample_rate_hz: float, speed_kmh: Optional[float] = None) -> dict[str, Any]:
+        """One revolution of samples at sample_rate_hz [Hz]; speed from the revolution's length
         when speed_kmh is None. Keys: fz_n, fz_se_n, slip, slip_se, fx_n, fx_se_n,
         contact_length_m, contact_length_se_m, rim_lowering_m, rim_lowering_se_m, rms, noise,
-        offset_rad, speed_kmh, iterations, flags."""
-    def baseline(self, signal: ArrayLike, sample_rate: float, speed_kmh: float) -> dict[str, float]:
-        """The feature-based estimate: fz_n from the contact length."""
+        offset_rad, speed_kmh, iterations, flags (a list of names)."""
+    def baseline(self, signal: ArrayLike, sample_rate_hz: float, speed_kmh: float) -> dict[str, float]:
+        """The feature-based estimate: fz_n, contact_length_m, centre_t_s."""
     def reset(self) -> None: ...

@@ -95,25 +95,38 @@ pub mod flags {
     /// The load reached the end of the patch table.
     pub const OUT_OF_RANGE: u32 = 16;
 
-    /// The flags with their names, for reports.
-    pub const NAMES: [(u32, &str); 5] = [
-        (CLIPPED, "clipped"),
-        (NO_PATCH, "no_patch"),
-        (MISFIT, "misfit"),
-        (NOT_CONVERGED, "not_converged"),
-        (OUT_OF_RANGE, "out_of_range"),
+    use core::ffi::CStr;
+
+    /// The flags with their names, for reports: the one table of the names that JSON files,
+    /// Python and the C ABI (`flexring_flag_name`, hence NUL-terminated) use.
+    pub const NAMES: [(u32, &CStr); 5] = [
+        (CLIPPED, c"clipped"),
+        (NO_PATCH, c"no_patch"),
+        (MISFIT, c"misfit"),
+        (NOT_CONVERGED, c"not_converged"),
+        (OUT_OF_RANGE, c"out_of_range"),
     ];
+
+    fn text(name: &'static CStr) -> &'static str {
+        // The names above are ASCII.
+        name.to_str().unwrap_or("")
+    }
 
     /// The names of the flags set in `bits`.
     pub fn names(bits: u32) -> impl Iterator<Item = &'static str> {
         NAMES
             .into_iter()
             .filter(move |(b, _)| bits & b != 0)
-            .map(|(_, n)| n)
+            .map(|(_, n)| text(n))
     }
 
     /// The name of one flag bit, None for a value that is not a single known flag.
     pub fn name(bit: u32) -> Option<&'static str> {
+        c_name(bit).map(text)
+    }
+
+    /// The NUL-terminated name of one flag bit (for the C ABI).
+    pub fn c_name(bit: u32) -> Option<&'static CStr> {
         NAMES.into_iter().find(|(b, _)| *b == bit).map(|(_, n)| n)
     }
 
