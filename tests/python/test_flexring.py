@@ -144,8 +144,11 @@ def test_estimator_recovers_the_load_from_a_signal():
 def test_old_keyword_names_warn_and_give_the_same_result():
     model = flexring.Model(flexring.Params.preset("table2"))
     new = model.simulate(fz_n=2000.0, patch_half_angle_rad=0.25, phi_rad=[0.0, 0.1])
-    with pytest.warns(DeprecationWarning, match="fz_n"):
+    with pytest.warns(DeprecationWarning) as seen:
         old = model.simulate(fz=2000.0, patch=0.25, phi=[0.0, 0.1])
+    told = " ".join(str(w.message) for w in seen)
+    for new_name in ("fz_n", "patch_half_angle_rad", "phi_rad"):
+        assert f"use `{new_name}`" in told, told
     np.testing.assert_array_equal(new.w_m, old.w_m)
     with pytest.warns(DeprecationWarning, match="w_m"):
         np.testing.assert_array_equal(old.w, new.w_m)
@@ -154,8 +157,9 @@ def test_old_keyword_names_warn_and_give_the_same_result():
     with pytest.raises(TypeError, match="fz_n"):
         model.simulate()
     p = flexring.Params.preset("table2")
-    with pytest.warns(DeprecationWarning, match="sample_rate_hz"):
+    with pytest.warns(DeprecationWarning) as seen:
         s_old = flexring.signal(p, "strain", fz=1000.0, speed_kmh=60.0, sample_rate=5000.0, modes=30)
+    assert {str(w.message).split("`")[3] for w in seen} == {"fz_n", "sample_rate_hz"}
     s_new = flexring.signal(p, "strain", fz_n=1000.0, speed_kmh=60.0, sample_rate_hz=5000.0, modes=30)
     np.testing.assert_array_equal(s_old["strain"], s_new["strain"])
 

@@ -1,6 +1,6 @@
 //! Speed of the real-time estimator (BENCHMARKS.md): one INT1 strain revolution at 10 kHz and
 //! 60 km/h (1 % noise, 1500 N, slip -0.08), warm-started from the previous revolution, against
-//! the feature-based baseline. Run with `cargo bench -p flexring --bench estimate`.
+//! the feature-based baseline. Run with `cargo bench -p flexring-bench --bench estimate`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use flexring::inverse::estimate::{Estimator, EstimatorConfig};

@@ -1,6 +1,6 @@
 //! Speed of parameter identification (BENCHMARKS.md): the noise-free 3-parameter fit of INT1
 //! strain records with 720 samples each, from a start 30 % off, for 1, 2, 4 and 16 records.
-//! Run with `cargo bench -p flexring --bench identify`.
+//! Run with `cargo bench -p flexring-bench --bench identify`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use flexring::inverse::identify::{FitConfig, Longitudinal, Record, fit};

@@ -1,6 +1,6 @@
 //! Speed of the virtual sensors (BENCHMARKS.md): one revolution at 10 kHz and 60 km/h on
 //! Table 2 (1131 samples), strain gauge and accelerometer, from a solved response. Run with
-//! `cargo bench -p flexring --bench sensor`.
+//! `cargo bench -p flexring-bench --bench sensor`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use flexring::sensor::{Sampling, SensorKind, SensorPlan};

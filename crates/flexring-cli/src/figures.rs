@@ -97,7 +97,7 @@ fn definitions() -> Vec<FigureDef> {
             for (fz, color) in [("1000", 0), ("3000", 1), ("5000", 2)] {
                 curves.push(curve(
                     &format!("{bar} bar {fz} N"),
-                    &["--set", p0, "--fz", fz, "--points", POINTS],
+                    &["--set", p0, "--fz-n", fz, "--points", POINTS],
                     color,
                     style,
                 ));
@@ -138,11 +138,11 @@ fn definitions() -> Vec<FigureDef> {
                 curves: vec![
                     curve(
                         "concentrated",
-                        &["--fz", fz, "--load", "concentrated", "--points", POINTS],
+                        &["--fz-n", fz, "--load", "concentrated", "--points", POINTS],
                         1,
                         Solid,
                     ),
-                    curve("distributed", &["--fz", fz, "--points", POINTS], 0, Solid),
+                    curve("distributed", &["--fz-n", fz, "--points", POINTS], 0, Solid),
                 ],
             });
         }
@@ -164,7 +164,7 @@ fn definitions() -> Vec<FigureDef> {
             kind: Kind::Shape(3.0),
             curves: vec![curve(
                 load,
-                &["--fz", "5000", "--load", load, "--points", POINTS],
+                &["--fz-n", "5000", "--load", load, "--points", POINTS],
                 color,
                 Solid,
             )],
@@ -184,7 +184,7 @@ fn definitions() -> Vec<FigureDef> {
         kind: Kind::Traction,
         curves: vec![curve(
             "tau_x",
-            &["--fz", "3000", "--slip", "-0.15", "--points", POINTS],
+            &["--fz-n", "3000", "--slip", "-0.15", "--points", POINTS],
             0,
             Solid,
         )],
@@ -207,11 +207,11 @@ fn definitions() -> Vec<FigureDef> {
             curves: vec![
                 curve(
                     "slip -0.15",
-                    &["--fz", "3000", "--slip", "-0.15", "--points", POINTS],
+                    &["--fz-n", "3000", "--slip", "-0.15", "--points", POINTS],
                     0,
                     Solid,
                 ),
-                curve("slip 0", &["--fz", "3000", "--points", POINTS], 2, Dashed),
+                curve("slip 0", &["--fz-n", "3000", "--points", POINTS], 2, Dashed),
             ],
         });
     }
@@ -228,7 +228,7 @@ fn definitions() -> Vec<FigureDef> {
             &[
                 "--preset",
                 "int1",
-                "--fz",
+                "--fz-n",
                 "1000",
                 "--speed-kmh",
                 "30",
@@ -251,19 +251,19 @@ fn definitions() -> Vec<FigureDef> {
         curves: vec![
             curve(
                 "1000 N",
-                &["--fz", "1000", "--load-steps", "1000", "--points", "8"],
+                &["--fz-n", "1000", "--load-steps", "1000", "--points", "8"],
                 0,
                 Solid,
             ),
             curve(
                 "3000 N",
-                &["--fz", "3000", "--load-steps", "1000", "--points", "8"],
+                &["--fz-n", "3000", "--load-steps", "1000", "--points", "8"],
                 1,
                 Solid,
             ),
             curve(
                 "5000 N",
-                &["--fz", "5000", "--load-steps", "1000", "--points", "8"],
+                &["--fz-n", "5000", "--load-steps", "1000", "--points", "8"],
                 2,
                 Solid,
             ),

@@ -41,11 +41,25 @@ fn fit_recovers_int1_from_signal_records_and_writes_loadable_toml() {
     let (r1, r2) = (d.join("r1.csv"), d.join("r2.csv"));
     signal(
         &r1,
-        &["--fz", "500", "--speed-kmh", "10", "--sample-rate", "2000"],
+        &[
+            "--fz-n",
+            "500",
+            "--speed-kmh",
+            "10",
+            "--sample-rate-hz",
+            "2000",
+        ],
     );
     signal(
         &r2,
-        &["--fz", "1000", "--speed-kmh", "30", "--sample-rate", "6000"],
+        &[
+            "--fz-n",
+            "1000",
+            "--speed-kmh",
+            "30",
+            "--sample-rate-hz",
+            "6000",
+        ],
     );
     let toml = d.join("fitted.toml");
     let plot = d.join("fit.svg");
@@ -131,7 +145,14 @@ fn conditions_can_be_given_on_the_command_line() {
     let r = d.join("bare.csv");
     signal(
         &r,
-        &["--fz", "800", "--speed-kmh", "20", "--sample-rate", "3000"],
+        &[
+            "--fz-n",
+            "800",
+            "--speed-kmh",
+            "20",
+            "--sample-rate-hz",
+            "3000",
+        ],
     );
     // Strip the condition lines: the file alone no longer says Fz.
     let text = std::fs::read_to_string(&r).unwrap();
