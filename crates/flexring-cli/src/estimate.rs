@@ -105,7 +105,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     let reader: Box<dyn BufRead> = match a.input.as_deref() {
         None | Some("-") => Box::new(std::io::stdin().lock()),
         Some(path) => Box::new(std::io::BufReader::new(
-            std::fs::File::open(path).with_context(|| format!("cannot open {path}"))?,
+            std::fs::File::open(path).with_context(|| format!("{path}: cannot read"))?,
         )),
     };
     let name = a.input.clone().unwrap_or_else(|| "<stdin>".into());

@@ -8,7 +8,7 @@ use flexring::sensor;
 pub fn run(a: FeaturesArgs) -> Result<()> {
     let (params, _) = a.source.load()?;
     let text = std::fs::read_to_string(&a.input)
-        .with_context(|| format!("cannot read {}", a.input.display()))?;
+        .with_context(|| format!("{}: cannot read", a.input.display()))?;
     let name = a.input.display().to_string();
     // The features do not depend on the load: a record without `# fz_n=` is read with a
     // placeholder load, which nothing below uses.

@@ -308,3 +308,36 @@ fn bad_input_gives_a_clear_error() {
         );
     }
 }
+
+#[test]
+fn a_missing_file_is_reported_once() {
+    for args in [
+        vec!["simulate", "--params", "/nonexistent/p.toml"],
+        vec!["features", "--input", "/nonexistent/r.csv"],
+        vec![
+            "estimate",
+            "--preset",
+            "int1",
+            "--input",
+            "/nonexistent/r.csv",
+        ],
+        vec![
+            "fit",
+            "--preset",
+            "int1",
+            "--data",
+            "/nonexistent/r.csv",
+            "--fit",
+            "ei",
+        ],
+    ] {
+        let out = flexring(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?}");
+        assert!(
+            err.contains("/nonexistent/") && err.contains("cannot read"),
+            "{args:?}: {err}"
+        );
+        assert_eq!(err.matches("No such file").count(), 1, "{args:?}: {err}");
+    }
+}

@@ -71,11 +71,14 @@ pub enum IoError {
         /// What is wrong.
         message: String,
     },
-    /// Reading or writing a file failed.
-    #[error("{path}: {source}")]
+    /// Reading or writing a file failed. The message says which; the OS's reason is the
+    /// source (printed once, after it, by an error chain).
+    #[error("{path}: cannot {action}")]
     File {
         /// The path.
         path: String,
+        /// `read` or `write`.
+        action: &'static str,
         /// The OS error.
         #[source]
         source: std::io::Error,
@@ -163,6 +166,7 @@ pub fn params_from_toml(text: &str, source_name: &str) -> Result<Params> {
 pub fn read_params(path: &Path) -> Result<Params> {
     let text = std::fs::read_to_string(path).map_err(|source| IoError::File {
         path: path.display().to_string(),
+        action: "read",
         source,
     })?;
     params_from_toml(&text, &path.display().to_string())
@@ -400,6 +404,7 @@ pub fn read_record(
 ) -> Result<flexring::inverse::identify::Record> {
     let text = std::fs::read_to_string(path).map_err(|source| IoError::File {
         path: path.display().to_string(),
+        action: "read",
         source,
     })?;
     parse_record(&text, &path.display().to_string(), overrides)
@@ -420,14 +425,69 @@ pub fn parse_record(
     overrides: &[(String, String)],
 ) -> Result<flexring::inverse::identify::Record> {
     use flexring::inverse::identify::{Longitudinal, Record};
-    use flexring::sensor::{SIGNAL_COLUMNS, SensorKind};
-    let err = |line: usize, message: String| IoError::Record {
-        path: name.to_string(),
+    let err = |line: usize, message: String| record_error(name, line, message);
+    let table = scan_record(text, name)?;
+    let cond = Conditions::new(&table.conditions, overrides, name)?;
+    let (sig_col, sensor) = signal_column(&table.columns, &cond, name)?;
+    let (x_col, x_is_time) = abscissa(&table, name)?;
+    if table.rows.len() < 16 {
+        return Err(err(
+            0,
+            format!(
+                "record too short: {} samples, at least 16 needed",
+                table.rows.len()
+            ),
+        ));
+    }
+    let fz_n = cond.number("fz_n")?.ok_or_else(|| {
+        err(
+            0,
+            "missing condition `fz_n` (a `# fz_n=...` line or `FILE:fz_n=...`)".into(),
+        )
+    })?;
+    let longitudinal = match (cond.number("slip")?, cond.number("fx_n")?) {
+        (Some(s), _) => Longitudinal::Slip(s),
+        (None, Some(f)) => Longitudinal::Force(f),
+        (None, None) => Longitudinal::Slip(0.0),
+    };
+    Ok(Record {
+        name: name.to_string(),
+        fz_n,
+        speed_kmh: cond.number("speed_kmh")?.unwrap_or(0.0),
+        longitudinal,
+        p0: cond.number("p0")?,
+        sensor,
+        sensor_offset_m: cond.number("sensor_offset_m")?,
+        x_is_time,
+        x: table.rows.iter().map(|r| r.1[x_col]).collect(),
+        y: table.rows.iter().map(|r| r.1[sig_col]).collect(),
+        fit_offset: cond.flag("fit_offset", x_is_time)?,
+        fit_patch: cond.flag("fit_patch", false)?,
+    })
+}
+
+fn record_error(path: &str, line: usize, message: String) -> IoError {
+    IoError::Record {
+        path: path.to_string(),
         line,
         message,
-    };
-    let mut cond: Vec<(String, String, usize)> = vec![];
-    let mut header: Option<(usize, Vec<String>)> = None;
+    }
+}
+
+/// A record file split into its parts: the `# key=value` lines (with their line numbers),
+/// the header's columns, and the numeric rows (with their line numbers).
+struct RecordTable {
+    conditions: Vec<(String, String, usize)>,
+    columns: Vec<String>,
+    rows: Vec<(usize, Vec<f64>)>,
+}
+
+/// Reads the lines of a record: conditions, one header of known columns, rows of finite
+/// numbers with as many fields as the header.
+fn scan_record(text: &str, name: &str) -> Result<RecordTable> {
+    let err = |line: usize, message: String| record_error(name, line, message);
+    let mut conditions = vec![];
+    let mut header: Option<Vec<String>> = None;
     let mut rows: Vec<(usize, Vec<f64>)> = vec![];
     for (i, raw) in text.lines().enumerate() {
         let ln = i + 1;
@@ -443,93 +503,141 @@ pub fn parse_record(
             let (k, v) = c
                 .split_once('=')
                 .ok_or_else(|| err(ln, format!("condition line `{line}` is not `# key=value`")))?;
-            cond.push((k.trim().to_string(), v.trim().to_string(), ln));
+            conditions.push((k.trim().to_string(), v.trim().to_string(), ln));
             continue;
         }
-        match &header {
-            None => {
-                let cols: Vec<String> = line.split(',').map(|c| c.trim().to_string()).collect();
-                for c in &cols {
-                    if !RECORD_COLUMNS.contains(&c.as_str()) {
-                        return Err(err(
-                            ln,
-                            format!(
-                                "unknown column `{c}` (known: {})",
-                                RECORD_COLUMNS.join(", ")
-                            ),
-                        ));
-                    }
-                }
-                header = Some((ln, cols));
+        let Some(cols) = &header else {
+            let cols: Vec<String> = line.split(',').map(|c| c.trim().to_string()).collect();
+            if let Some(c) = cols.iter().find(|c| !RECORD_COLUMNS.contains(&c.as_str())) {
+                return Err(err(
+                    ln,
+                    format!(
+                        "unknown column `{c}` (known: {})",
+                        RECORD_COLUMNS.join(", ")
+                    ),
+                ));
             }
-            Some((_, cols)) => {
-                let fields: Vec<&str> = line.split(',').collect();
-                if fields.len() != cols.len() {
-                    return Err(err(
-                        ln,
-                        format!("{} fields, the header has {}", fields.len(), cols.len()),
-                    ));
-                }
-                let mut vals = Vec::with_capacity(fields.len());
-                for (f, c) in fields.iter().zip(cols) {
-                    let v: f64 = f.trim().parse().map_err(|_| {
-                        err(
-                            ln,
-                            format!("`{}` in column `{c}` is not a number", f.trim()),
-                        )
-                    })?;
-                    if !v.is_finite() {
-                        return Err(err(
-                            ln,
-                            format!("non-finite value `{}` in column `{c}`", f.trim()),
-                        ));
-                    }
-                    vals.push(v);
-                }
-                rows.push((ln, vals));
-            }
+            header = Some(cols);
+            continue;
+        };
+        let fields: Vec<&str> = line.split(',').collect();
+        if fields.len() != cols.len() {
+            return Err(err(
+                ln,
+                format!("{} fields, the header has {}", fields.len(), cols.len()),
+            ));
         }
+        let mut vals = Vec::with_capacity(fields.len());
+        for (f, c) in fields.iter().zip(cols) {
+            let v: f64 = f.trim().parse().map_err(|_| {
+                err(
+                    ln,
+                    format!("`{}` in column `{c}` is not a number", f.trim()),
+                )
+            })?;
+            if !v.is_finite() {
+                return Err(err(
+                    ln,
+                    format!("non-finite value `{}` in column `{c}`", f.trim()),
+                ));
+            }
+            vals.push(v);
+        }
+        rows.push((ln, vals));
     }
-    let (_, cols) = header.ok_or_else(|| err(0, "empty record: no header line".into()))?;
+    let columns = header.ok_or_else(|| err(0, "empty record: no header line".into()))?;
     if rows.is_empty() {
         return Err(err(0, "empty record: a header but no samples".into()));
     }
-    for (k, v) in overrides {
-        cond.push((k.clone(), v.clone(), 0));
-    }
-    let mut get = std::collections::BTreeMap::new();
-    for (k, v, ln) in &cond {
-        if !RECORD_CONDITIONS.contains(&k.as_str()) {
-            return Err(err(
-                *ln,
-                format!(
-                    "unknown condition `{k}` (known: {})",
-                    RECORD_CONDITIONS.join(", ")
-                ),
-            ));
+    Ok(RecordTable {
+        conditions,
+        columns,
+        rows,
+    })
+}
+
+/// The record's conditions by key: its `# key=value` lines, then the overrides (which win),
+/// each with the line it came from (0 for an override). Unknown keys are errors.
+struct Conditions<'a> {
+    by_key: std::collections::BTreeMap<String, (String, usize)>,
+    name: &'a str,
+}
+
+impl<'a> Conditions<'a> {
+    fn new(
+        lines: &[(String, String, usize)],
+        overrides: &[(String, String)],
+        name: &'a str,
+    ) -> Result<Conditions<'a>> {
+        let mut by_key = std::collections::BTreeMap::new();
+        let given = lines
+            .iter()
+            .cloned()
+            .chain(overrides.iter().map(|(k, v)| (k.clone(), v.clone(), 0)));
+        for (k, v, ln) in given {
+            if !RECORD_CONDITIONS.contains(&k.as_str()) {
+                return Err(record_error(
+                    name,
+                    ln,
+                    format!(
+                        "unknown condition `{k}` (known: {})",
+                        RECORD_CONDITIONS.join(", ")
+                    ),
+                ));
+            }
+            by_key.insert(k, (v, ln));
         }
-        get.insert(k.clone(), (v.clone(), *ln));
+        Ok(Conditions { by_key, name })
     }
-    let number = |key: &str| -> Result<Option<f64>> {
-        match get.get(key) {
+
+    fn get(&self, key: &str) -> Option<&(String, usize)> {
+        self.by_key.get(key)
+    }
+
+    /// A finite number, if the key is given.
+    fn number(&self, key: &str) -> Result<Option<f64>> {
+        match self.get(key) {
             None => Ok(None),
             Some((v, ln)) => v
                 .parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite())
                 .map(Some)
-                .ok_or_else(|| err(*ln, format!("condition `{key}={v}` is not a finite number"))),
+                .ok_or_else(|| {
+                    record_error(
+                        self.name,
+                        *ln,
+                        format!("condition `{key}={v}` is not a finite number"),
+                    )
+                }),
         }
-    };
-    let flag = |key: &str, default: bool| -> Result<bool> {
-        match get.get(key) {
+    }
+
+    /// A boolean, or `default` when the key is not given.
+    fn flag(&self, key: &str, default: bool) -> Result<bool> {
+        match self.get(key) {
             None => Ok(default),
-            Some((v, ln)) => v
-                .parse::<bool>()
-                .map_err(|_| err(*ln, format!("condition `{key}={v}` must be true or false"))),
+            Some((v, ln)) => v.parse::<bool>().map_err(|_| {
+                record_error(
+                    self.name,
+                    *ln,
+                    format!("condition `{key}={v}` must be true or false"),
+                )
+            }),
         }
-    };
-    let col = |c: &str| cols.iter().position(|x| x == c);
+    }
+}
+
+/// The one signal column ([`flexring::sensor::SIGNAL_COLUMNS`]) and its sensor, checked
+/// against a `signal=` condition.
+fn signal_column(
+    columns: &[String],
+    cond: &Conditions,
+    name: &str,
+) -> Result<(usize, flexring::sensor::SensorKind)> {
+    use flexring::sensor::{SIGNAL_COLUMNS, SensorKind};
+    let err = |line: usize, message: String| record_error(name, line, message);
+    let col = |c: &str| columns.iter().position(|x| x == c);
     let signals: Vec<(usize, SensorKind, &str)> = SIGNAL_COLUMNS
         .iter()
         .filter_map(|(c, s)| col(c).map(|i| (i, *s, *c)))
@@ -544,15 +652,26 @@ pub fn parse_record(
         }
         _ => return Err(err(0, "more than one signal column".into())),
     };
-    if let Some((v, ln)) = get.get("signal")
-        && v != sig_name
-        && !(v == "dz_m" && sig_name == "w_m" || v == "w_m" && sig_name == "dz_m")
-    {
-        return Err(err(
-            *ln,
-            format!("`signal={v}` but the signal column is `{sig_name}`"),
-        ));
+    if let Some((v, ln)) = cond.get("signal") {
+        // `w_m` and `dz_m` are the same reading.
+        let same = SensorKind::from_signal_column(v) == Some(sensor)
+            && (v == sig_name || sensor == SensorKind::Laser);
+        if !same {
+            return Err(err(
+                *ln,
+                format!("`signal={v}` but the signal column is `{sig_name}`"),
+            ));
+        }
     }
+    Ok((sig_col, sensor))
+}
+
+/// The abscissa column and whether it holds times: `phi_rad` when present and increasing,
+/// else `t_s`; it must increase strictly.
+fn abscissa(table: &RecordTable, name: &str) -> Result<(usize, bool)> {
+    let err = |line: usize, message: String| record_error(name, line, message);
+    let rows = &table.rows;
+    let col = |c: &str| table.columns.iter().position(|x| x == c);
     let increasing = |c: usize| -> std::result::Result<(), usize> {
         for w in rows.windows(2) {
             if w[1].1[c] <= w[0].1[c] {
@@ -575,45 +694,11 @@ pub fn parse_record(
             ln,
             format!(
                 "unsorted or duplicated `{}`: values must increase strictly",
-                cols[x_col]
+                table.columns[x_col]
             ),
         ));
     }
-    if rows.len() < 16 {
-        return Err(err(
-            0,
-            format!(
-                "record too short: {} samples, at least 16 needed",
-                rows.len()
-            ),
-        ));
-    }
-    let fz_n = number("fz_n")?.ok_or_else(|| {
-        err(
-            0,
-            "missing condition `fz_n` (a `# fz_n=...` line or `FILE:fz_n=...`)".into(),
-        )
-    })?;
-    let speed_kmh = number("speed_kmh")?.unwrap_or(0.0);
-    let longitudinal = match (number("slip")?, number("fx_n")?) {
-        (Some(s), _) => Longitudinal::Slip(s),
-        (None, Some(f)) => Longitudinal::Force(f),
-        (None, None) => Longitudinal::Slip(0.0),
-    };
-    Ok(Record {
-        name: name.to_string(),
-        fz_n,
-        speed_kmh,
-        longitudinal,
-        p0: number("p0")?,
-        sensor,
-        sensor_offset_m: number("sensor_offset_m")?,
-        x_is_time,
-        x: rows.iter().map(|r| r.1[x_col]).collect(),
-        y: rows.iter().map(|r| r.1[sig_col]).collect(),
-        fit_offset: flag("fit_offset", x_is_time)?,
-        fit_patch: flag("fit_patch", false)?,
-    })
+    Ok((x_col, x_is_time))
 }
 
 /// The modes as CSV: one row per mode, the columns named as [`ModeCoefficients`]
@@ -682,6 +767,7 @@ pub fn write_output(path: Option<&Path>, text: &str) -> Result<()> {
     match path {
         Some(p) => std::fs::write(p, text).map_err(|source| IoError::File {
             path: p.display().to_string(),
+            action: "write",
             source,
         }),
         None => {
@@ -692,6 +778,7 @@ pub fn write_output(path: Option<&Path>, text: &str) -> Result<()> {
                 Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
                 r => r.map_err(|source| IoError::File {
                     path: "<stdout>".into(),
+                    action: "write",
                     source,
                 }),
             }

@@ -400,3 +400,101 @@ fn accelerometer_records_round_trip() {
         assert!(((val - t) / t).abs() < 5e-3, "{k}: {val} vs {t}");
     }
 }
+
+/// The report describes the solution, not a state left over from the Jacobian: each
+/// record's fitted signal equals an independent solve at the reported parameters, patch and
+/// slip, and its RMSE is that of the fitted signal against the measurement.
+#[test]
+fn the_report_holds_the_optimum() {
+    let truth = Preset::Int1.params();
+    let recs = vec![
+        simulated(
+            &truth,
+            "a",
+            800.0,
+            20.0,
+            -0.05,
+            SensorKind::Strain,
+            360,
+            0.02,
+            5,
+        ),
+        simulated(
+            &truth,
+            "b",
+            1500.0,
+            40.0,
+            0.0,
+            SensorKind::Strain,
+            360,
+            0.02,
+            6,
+        ),
+    ];
+    let keys = ["ei", "k_w"];
+    let start = off(&truth, &keys, &[1.2, 0.8]);
+    let r = fit(&start, &keys, &recs, &FitConfig::default()).unwrap();
+    assert!(r.stop_reason.converged(), "{}", r.stop_reason);
+    for (rec, out) in recs.iter().zip(&r.records) {
+        let mut m = Model::new(
+            &r.params,
+            ModelConfig {
+                speed_kmh: rec.speed_kmh,
+                ..ModelConfig::default()
+            },
+        )
+        .unwrap();
+        m.solve(&LoadCase {
+            fz_n: rec.fz_n,
+            slip: out.slip,
+            patch: PatchSpec::HalfAngle(out.patch_half_angle_rad),
+            ..LoadCase::default()
+        })
+        .unwrap();
+        // The patch and slip reported are those of the geometric rule at the optimum.
+        let geometric = m.geometric_patch(rec.fz_n).unwrap().phi_r;
+        assert!(
+            (out.patch_half_angle_rad - geometric).abs() < 1e-12,
+            "{}",
+            rec.name
+        );
+        m.solve(&LoadCase {
+            fz_n: rec.fz_n,
+            slip: out.slip,
+            patch: PatchSpec::HalfAngle(out.patch_half_angle_rad),
+            ..LoadCase::default()
+        })
+        .unwrap();
+        let phi: Vec<f64> = rec
+            .x
+            .iter()
+            .map(|x| wrap_angle(out.offset_rad + x))
+            .collect();
+        let n = phi.len();
+        let (mut w, mut v, mut e) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        m.response()
+            .evaluate(&phi, -r.params.h / 2.0, &mut w, &mut v, &mut e)
+            .unwrap();
+        let scale = e.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        for (j, (f, s)) in out.fitted.iter().zip(&e).enumerate() {
+            assert!(
+                (f - s).abs() < 1e-9 * scale,
+                "{} sample {j}: {f} vs {s}",
+                rec.name
+            );
+        }
+        let rmse = (out
+            .fitted
+            .iter()
+            .zip(&rec.y)
+            .map(|(f, y)| (f - y) * (f - y))
+            .sum::<f64>()
+            / n as f64)
+            .sqrt();
+        assert!(
+            (rmse - out.rmse).abs() < 1e-9 * out.rmse,
+            "{rmse} vs {}",
+            out.rmse
+        );
+    }
+}
