@@ -245,7 +245,8 @@ typedef struct FlexringSummary {
 } FlexringSummary;
 
 /*
- One revolution's estimate; standard errors are one sigma.
+ One revolution's estimate; standard errors are one sigma. The C layout of the core's
+ `Estimate`, field for field (the JSON keys), with the flags as bits.
  */
 typedef struct FlexringEstimate {
   /*
@@ -296,6 +297,10 @@ typedef struct FlexringEstimate {
    Sample noise estimated from the signal, in its unit.
    */
   double noise;
+  /*
+   Angle between the signal's peak and the model's patch centre \[rad\].
+   */
+  double offset_rad;
   /*
    Rolling speed used \[km/h\].
    */

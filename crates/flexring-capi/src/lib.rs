@@ -589,7 +589,8 @@ pub struct FlexringEstimator {
     est: flexring::inverse::estimate::Estimator,
 }
 
-/// One revolution's estimate; standard errors are one sigma.
+/// One revolution's estimate; standard errors are one sigma. The C layout of the core's
+/// `Estimate`, field for field (the JSON keys), with the flags as bits.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FlexringEstimate {
@@ -617,6 +618,8 @@ pub struct FlexringEstimate {
     pub rms: f64,
     /// Sample noise estimated from the signal, in its unit.
     pub noise: f64,
+    /// Angle between the signal's peak and the model's patch centre \[rad\].
+    pub offset_rad: f64,
     /// Rolling speed used \[km/h\].
     pub speed_kmh: f64,
     /// Solver iterations.
@@ -687,6 +690,7 @@ pub unsafe extern "C" fn flexring_estimate(
                 rim_lowering_se_m: r.rim_lowering_se_m,
                 rms: r.rms,
                 noise: r.noise,
+                offset_rad: r.offset_rad,
                 speed_kmh: r.speed_kmh,
                 iterations: r.iterations as u32,
                 flags: r.flags,
