@@ -494,7 +494,7 @@ mod chirp {
 impl SensorPlan {
     /// The sample range of one revolution centred on the first patch passage (where the
     /// sensor comes nearest φ = 0 in the first revolution), clamped to the record: the
-    /// window [`extract_features`] wants.
+    /// window [`super::extract_features`] wants.
     pub fn first_revolution(&self) -> core::ops::Range<usize> {
         let n = self.n;
         let per = (libm::round(self.samples_per_revolution()) as usize).clamp(1, n);
