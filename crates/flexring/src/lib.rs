@@ -38,6 +38,7 @@
 //! | module | physics |
 //! |---|---|
 //! | [`error`] | the one error type |
+//! | [`linalg`] | small dense linear algebra (QR, LU, Cholesky, 3×3) |
 //! | [`params`] | the tire (Table 1), presets, validation |
 //! | [`modes`] | the modal basis, eq. (5) |
 //! | [`brush`] | the brush model's stress, eq. (10) |
@@ -47,7 +48,7 @@
 //! | [`model`] | plan once, solve many: [`Model`] |
 //! | [`mod@reference`] | the slow, obviously correct triple sum of eq. (15) |
 //! | [`sensor`] | virtual sensors: [`sensor::SensorKind`], sampling, features, noise |
-//! | [`inverse`] | dense algebra, Levenberg–Marquardt, identification, estimation |
+//! | [`inverse`] | Levenberg–Marquardt, identification, estimation |
 //!
 //! ## Frames and sign conventions
 //! These hold everywhere in flexring; other docs link here.
@@ -104,6 +105,7 @@ pub mod brush;
 pub mod contact;
 pub mod error;
 pub mod inverse;
+pub mod linalg;
 mod math;
 pub mod model;
 pub mod modes;

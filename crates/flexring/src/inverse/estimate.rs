@@ -30,13 +30,13 @@
 //! The solver is a three-unknown Levenberg–Marquardt of its own rather than the general
 //! [`super::lm`]: its unknowns are fixed (so its buffers are arrays), the δ column of its
 //! Jacobian is analytic, and it stops when the decrease it predicts falls below the noise's
-//! own cost. Its 3×3 systems are solved by [`super::dense::solve3`].
+//! own cost. Its 3×3 systems are solved by [`crate::linalg::solve3`].
 //!
 //! Everything is allocated in [`Estimator::new`]; [`Estimator::estimate`], cold or warm, does
 //! not allocate (checked by the counting-allocator test).
 
-use super::dense::{invert3, solve3};
 use crate::contact::PatchSpec;
+use crate::linalg::{invert3, solve3};
 use crate::math::{cos, sin, sqrt};
 use crate::sensor::{Placement, SensorKind, extract_features, patch_peak};
 use crate::{Error, LoadCase, LoadModel, Model, ModelConfig, Params, Result, Summary};

@@ -10,7 +10,7 @@
 //! ```
 //!
 //! as the least-squares problem of the *scaled* Jacobian `J D⁻¹` stacked on `√λ I`, by
-//! Householder QR ([`super::dense::Qr`]), in the variable `z = D δ`. The normal equations
+//! Householder QR ([`crate::linalg::Qr`]), in the variable `z = D δ`. The normal equations
 //! `(JᵀJ + λD²) δ = −Jᵀr` give the same step in exact arithmetic but square the condition
 //! number: where two parameters correlate at 0.98 or more (the case a fit report warns about)
 //! they lose half the digits. After a trial `x + δ` (clamped into the bounds), λ falls ×1/3
@@ -27,7 +27,7 @@
 //! Every buffer is allocated by [`Lm::new`]; [`Lm::minimize`] and [`Lm::covariance`] do not
 //! allocate (the problem's own residual function may).
 
-use super::dense::Qr;
+use crate::linalg::Qr;
 use crate::math::sqrt;
 use crate::{Error, Result};
 use alloc::vec;

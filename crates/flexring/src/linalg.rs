@@ -1,10 +1,12 @@
-//! Small dense linear algebra for the inverse solvers. Nothing here allocates: every routine
-//! works in buffers the caller made once.
+//! Small dense linear algebra for the contact and inverse solvers. Nothing here allocates:
+//! every routine works in buffers the caller made once.
 //!
 //! - [`Qr`]: Householder QR of an m×n matrix (m ≥ n), least squares `min ‖A x − b‖` and the
 //!   unscaled covariance `(AᵀA)⁻¹ = R⁻¹R⁻ᵀ`, without forming `AᵀA` (which squares the
 //!   condition number and loses half the digits where parameters correlate).
 //! - [`cholesky_solve`], [`spd_inverse`]: for symmetric positive definite systems.
+//! - [`lu_factor`], [`lu_solve`]: Gaussian elimination with partial pivoting, for general
+//!   square systems (the unilateral contact's active set).
 //! - [`invert3`], [`solve3`]: the 3×3 inverse by cofactors, for the estimator.
 
 use crate::math::sqrt;
@@ -208,6 +210,73 @@ pub fn spd_inverse(a: &[f64], n: usize, out: &mut [f64], work: &mut [f64]) -> bo
     true
 }
 
+/// LU factorisation with partial pivoting of the n×n row-major matrix `a`, in place
+/// (`PA = LU`, L unit lower triangular below the diagonal, U on and above it), the row
+/// permutation in `perm` (n values). Returns false when a pivot is below `rtol` times the
+/// largest entry of `a` (singular to working precision). Golub & Van Loan, §3.4.
+pub fn lu_factor(a: &mut [f64], n: usize, perm: &mut [usize], rtol: f64) -> bool {
+    if a.len() < n * n || perm.len() < n {
+        return false;
+    }
+    let scale = a[..n * n].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if scale == 0.0 || !scale.is_finite() {
+        return false;
+    }
+    for (i, p) in perm.iter_mut().enumerate().take(n) {
+        *p = i;
+    }
+    for k in 0..n {
+        let (mut piv, mut best) = (k, a[k * n + k].abs());
+        for i in k + 1..n {
+            let v = a[i * n + k].abs();
+            if v > best {
+                piv = i;
+                best = v;
+            }
+        }
+        if best <= rtol * scale {
+            return false;
+        }
+        if piv != k {
+            for j in 0..n {
+                a.swap(k * n + j, piv * n + j);
+            }
+            perm.swap(k, piv);
+        }
+        let d = a[k * n + k];
+        let (top, bottom) = a.split_at_mut((k + 1) * n);
+        let row_k = &top[k * n..];
+        for row in bottom.chunks_exact_mut(n).take(n - k - 1) {
+            let f = row[k] / d;
+            row[k] = f;
+            if f != 0.0 {
+                for (x, u) in row[k + 1..n].iter_mut().zip(&row_k[k + 1..n]) {
+                    *x -= f * u;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Solves `A x = b` with the factors of [`lu_factor`]: `b` (n values) is overwritten by x.
+/// `work` holds n values.
+pub fn lu_solve(lu: &[f64], n: usize, perm: &[usize], b: &mut [f64], work: &mut [f64]) {
+    let y = &mut work[..n];
+    for i in 0..n {
+        y[i] = b[perm[i]];
+    }
+    for i in 0..n {
+        let s: f64 = (0..i).map(|j| lu[i * n + j] * y[j]).sum();
+        y[i] -= s;
+    }
+    for i in (0..n).rev() {
+        let s: f64 = (i + 1..n).map(|j| lu[i * n + j] * y[j]).sum();
+        y[i] = (y[i] - s) / lu[i * n + i];
+    }
+    b[..n].copy_from_slice(y);
+}
+
 /// The inverse of a 3×3 matrix by cofactors; None when it is singular or not finite.
 pub fn invert3(m: [[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
     let c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
@@ -342,6 +411,25 @@ mod tests {
         }
         let mut neg = [1.0, 2.0, 2.0, 1.0];
         assert!(!cholesky_solve(&mut neg, &mut [1.0, 1.0], 2));
+    }
+
+    #[test]
+    fn lu_solves_a_nonsymmetric_system_and_refuses_singular() {
+        // A x = b with a pivot needed in the first column.
+        let a0 = [0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, -1.0, 2.0];
+        let x0 = [1.0, -2.0, 0.5];
+        let mut b = [0.0; 3];
+        for i in 0..3 {
+            b[i] = (0..3).map(|j| a0[i * 3 + j] * x0[j]).sum();
+        }
+        let (mut a, mut perm, mut work) = (a0, [0usize; 3], [0.0; 3]);
+        assert!(lu_factor(&mut a, 3, &mut perm, 1e-14));
+        lu_solve(&a, 3, &perm, &mut b, &mut work);
+        for k in 0..3 {
+            assert!((b[k] - x0[k]).abs() < 1e-14, "{b:?}");
+        }
+        let mut s = [1.0, 2.0, 2.0, 4.0];
+        assert!(!lu_factor(&mut s, 2, &mut perm, 1e-14));
     }
 
     #[test]
