@@ -60,7 +60,7 @@ def test_signal_matches_the_cli():
 def test_params_round_trip_and_repr(tmp_path):
     p = flexring.Params.preset("int2")
     d = p.to_dict()
-    assert d["p0"] == 2.6e5 and len(d) == 13
+    assert d["p0"] == 2.6e5 and len(d) == 14
     assert flexring.Params(**d) == p
     f = tmp_path / "p.toml"
     f.write_text(p.to_toml())

@@ -162,6 +162,10 @@ typedef struct FlexringParams {
    Dynamic friction coefficient.
    */
   double mu_d;
+  /*
+   Tread stiffness of the unilateral contact \[N/m^2\] (`INFINITY`: a rigid tread).
+   */
+  double k_t;
 } FlexringParams;
 
 /*

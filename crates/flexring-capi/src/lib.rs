@@ -64,6 +64,8 @@ pub struct FlexringParams {
     pub mu_s: f64,
     /// Dynamic friction coefficient.
     pub mu_d: f64,
+    /// Tread stiffness of the unilateral contact \[N/m^2\] (`INFINITY`: a rigid tread).
+    pub k_t: f64,
 }
 
 impl From<Params> for FlexringParams {
@@ -82,6 +84,7 @@ impl From<Params> for FlexringParams {
             p0: p.p0,
             mu_s: p.mu_s,
             mu_d: p.mu_d,
+            k_t: p.k_t,
         }
     }
 }
@@ -102,6 +105,7 @@ impl From<FlexringParams> for Params {
             p0: p.p0,
             mu_s: p.mu_s,
             mu_d: p.mu_d,
+            k_t: p.k_t,
         }
     }
 }

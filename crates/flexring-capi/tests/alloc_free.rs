@@ -26,6 +26,7 @@ fn hot_calls_do_not_allocate() {
             p0: 0.0,
             mu_s: 0.0,
             mu_d: 0.0,
+            k_t: 0.0,
         };
         assert_eq!(
             flexring_params_preset(c"int1".as_ptr(), &mut p),

@@ -132,7 +132,10 @@ fn fit_recovers_int1_from_signal_records_and_writes_loadable_toml() {
     ] {
         assert!(!j[key].is_null(), "{key}");
     }
-    assert_eq!(j["params"].as_object().unwrap().len(), 13);
+    assert_eq!(
+        j["params"].as_object().unwrap().len(),
+        flexring::params::KEYS.len()
+    );
     assert!(j["std_errors"]["k_w"].is_number());
     assert_eq!(j["records"][0]["name"], r1.to_str().unwrap());
     assert!(j["records"][0]["rmse"].as_f64().unwrap() < 1e-9);

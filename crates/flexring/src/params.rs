@@ -37,7 +37,33 @@ pub struct Params {
     pub mu_s: f64,
     /// `mu_d`: dynamic (sliding) friction coefficient \[-\].
     pub mu_d: f64,
+    /// `k_t`: radial stiffness of the tread between the belt and the road, per unit arc length
+    /// and per metre of compression \[N/m²\] (a Winkler layer; `inf` is a rigid tread). Used
+    /// by the unilateral contact model only ([`crate::unilateral`]); the paper has no tread.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "serialize_stiffness"))]
+    pub k_t: f64,
 }
+
+/// `k_t` may be infinite (a rigid tread); JSON has no infinity, so it is written `"inf"`.
+#[cfg(feature = "serde")]
+fn serialize_stiffness<S: serde::Serializer>(
+    v: &f64,
+    s: S,
+) -> core::result::Result<S::Ok, S::Error> {
+    if v.is_infinite() && *v > 0.0 {
+        s.serialize_str("inf")
+    } else {
+        s.serialize_f64(*v)
+    }
+}
+
+/// The effective compression modulus of a passenger-car tread \[Pa\]: a rubber of Young's
+/// modulus about 6 MPa (Shore A 60-65), with about 30 % groove void, which leaves some 4 MPa
+/// over the whole footprint. Used for the presets' `k_t`.
+pub const TREAD_MODULUS_PA: f64 = 4.0e6;
+
+/// The non-skid depth of a new passenger-car tread \[m\], used for the presets' `k_t`.
+pub const TREAD_THICKNESS_M: f64 = 0.008;
 
 /// The built-in parameter sets.
 ///
@@ -50,6 +76,10 @@ pub struct Params {
 ///   paper's tests (section 4).
 /// - Tables 3 and 4 print ρ in kg/m; it is a density in kg/m³ (docs/corrections.md, C6), and
 ///   `rho_a = ρ·b·h`.
+/// - `k_t`, the tread of the unilateral contact model (the paper has none):
+///   `E_t·b/t` with the effective tread modulus [`TREAD_MODULUS_PA`] = 4 MPa and the tread
+///   depth [`TREAD_THICKNESS_M`] = 8 mm: 7.0·10⁷ (table2), 8.75·10⁷ (int1), 8.0·10⁷ (int2)
+///   N/m², some 150 times the radial foundation stiffness k_w.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
@@ -63,13 +93,15 @@ pub enum Preset {
 }
 
 /// The parameter keys, in the order of Table 1.
-pub const KEYS: [&str; 13] = [
+pub const KEYS: [&str; 14] = [
     "b", "h", "ei", "radius", "rho_a", "k_w", "k_v", "c_w", "c_v", "k_x", "p0", "mu_s", "mu_d",
+    "k_t",
 ];
 
 /// The unit of each key in [`KEYS`], for tables and docs.
-pub const UNITS: [&str; 13] = [
+pub const UNITS: [&str; 14] = [
     "m", "m", "N m^2", "m", "kg/m", "N/m^2", "N/m^2", "N s/m^2", "N s/m^2", "N/m", "Pa", "-", "-",
+    "N/m^2",
 ];
 
 impl Preset {
@@ -106,6 +138,13 @@ impl Preset {
 
     /// The preset's parameters.
     pub fn params(self) -> Params {
+        let mut p = self.paper_params();
+        p.k_t = TREAD_MODULUS_PA * p.b / TREAD_THICKNESS_M;
+        p
+    }
+
+    /// The tables' values, with the friction coefficients, before the tread.
+    fn paper_params(self) -> Params {
         const MU_S: f64 = 1.0;
         const MU_D: f64 = 0.8;
         match self {
@@ -123,6 +162,7 @@ impl Preset {
                 p0: 1.2e5,
                 mu_s: MU_S,
                 mu_d: MU_D,
+                k_t: 0.0,
             },
             Preset::Int1 => Params {
                 b: 0.175,
@@ -138,6 +178,7 @@ impl Preset {
                 p0: 1.0e5,
                 mu_s: MU_S,
                 mu_d: MU_D,
+                k_t: 0.0,
             },
             Preset::Int2 => Params {
                 b: 0.16,
@@ -153,6 +194,7 @@ impl Preset {
                 p0: 2.6e5,
                 mu_s: MU_S,
                 mu_d: MU_D,
+                k_t: 0.0,
             },
         }
     }
@@ -184,7 +226,7 @@ impl Params {
     }
 
     /// All keys with their values, in the order of [`KEYS`].
-    pub fn values(&self) -> [(&'static str, f64); 13] {
+    pub fn values(&self) -> [(&'static str, f64); 14] {
         let v = [
             self.b,
             self.h,
@@ -199,6 +241,7 @@ impl Params {
             self.p0,
             self.mu_s,
             self.mu_d,
+            self.k_t,
         ];
         core::array::from_fn(|i| (KEYS[i], v[i]))
     }
@@ -217,7 +260,8 @@ impl Params {
             9 => &mut self.k_x,
             10 => &mut self.p0,
             11 => &mut self.mu_s,
-            _ => &mut self.mu_d,
+            12 => &mut self.mu_d,
+            _ => &mut self.k_t,
         })
     }
 
@@ -232,21 +276,28 @@ impl Params {
 
     /// Checks that every value is finite and physically possible.
     ///
-    /// Rules: `b, h, ei, radius, rho_a, k_w, k_v, k_x` > 0; `h < radius` (a thin ring);
+    /// Rules: `b, h, ei, radius, rho_a, k_w, k_v, k_x, k_t` > 0 (`k_t` may be `inf`);
+    /// `h < radius` (a thin ring);
     /// `c_w, c_v, p0` ≥ 0; `mu_s` > 0 and `0 ≤ mu_d ≤ mu_s` (sliding friction cannot exceed
     /// static friction). The error names the first offending key.
     pub fn validate(&self) -> Result<()> {
         for (name, value) in self.values() {
-            if !value.is_finite() {
+            // The tread may be rigid: k_t = +inf.
+            let rigid = name == "k_t" && value == f64::INFINITY;
+            if !value.is_finite() && !rigid {
                 return Err(Error::InvalidParameter {
                     name,
                     value,
-                    reason: "must be a finite number",
+                    reason: if name == "k_t" {
+                        "must be a positive number, or inf for a rigid tread"
+                    } else {
+                        "must be a finite number"
+                    },
                 });
             }
             let positive = matches!(
                 name,
-                "b" | "h" | "ei" | "radius" | "rho_a" | "k_w" | "k_v" | "k_x" | "mu_s"
+                "b" | "h" | "ei" | "radius" | "rho_a" | "k_w" | "k_v" | "k_x" | "mu_s" | "k_t"
             );
             if positive && value <= 0.0 {
                 return Err(Error::InvalidParameter {

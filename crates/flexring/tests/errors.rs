@@ -16,12 +16,27 @@ fn param_error(key: &str, value: f64) -> Error {
 fn non_finite_parameters_name_the_key() {
     for key in flexring::params::KEYS {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            if key == "k_t" && bad == f64::INFINITY {
+                continue; // a rigid tread, tested below
+            }
             match param_error(key, bad) {
                 Error::InvalidParameter { name, .. } => assert_eq!(name, key),
                 e => panic!("{key}: {e}"),
             }
         }
     }
+}
+
+#[test]
+fn an_infinite_tread_stiffness_is_a_rigid_tread() {
+    let mut p = table2();
+    p.k_t = f64::INFINITY;
+    assert!(p.validate().is_ok());
+    p.k_t = 0.0;
+    assert!(matches!(
+        p.validate(),
+        Err(Error::InvalidParameter { name: "k_t", .. })
+    ));
 }
 
 #[test]
