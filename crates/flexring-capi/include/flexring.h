@@ -70,6 +70,11 @@ typedef enum FlexringLoadModel {
    A concentrated force at the patch centre (eq. 3).
    */
   FLEXRING_LOAD_MODEL_CONCENTRATED = 1,
+  /*
+   The pressure of a patch that sits on the road through the tread `k_t`; the patch is
+   found (give `patch_half_angle_rad` = 0).
+   */
+  FLEXRING_LOAD_MODEL_UNILATERAL = 2,
 } FlexringLoadModel;
 
 /*
@@ -89,6 +94,10 @@ typedef enum FlexringPatchRule {
    A given contact length.
    */
   FLEXRING_PATCH_RULE_LENGTH = 2,
+  /*
+   Found by the unilateral contact.
+   */
+  FLEXRING_PATCH_RULE_CONTACT = 3,
 } FlexringPatchRule;
 
 /*
@@ -214,6 +223,14 @@ typedef struct FlexringSummary {
    Patch half-angle \[rad\].
    */
   double patch_half_angle_rad;
+  /*
+   Leading edge of the patch \[rad\].
+   */
+  double patch_lead_rad;
+  /*
+   Trailing edge of the patch \[rad\].
+   */
+  double patch_trail_rad;
   /*
    Contact length \[m\].
    */

@@ -118,6 +118,9 @@ pub enum FlexringLoadModel {
     Distributed = 0,
     /// A concentrated force at the patch centre (eq. 3).
     Concentrated = 1,
+    /// The pressure of a patch that sits on the road through the tread `k_t`; the patch is
+    /// found (give `patch_half_angle_rad` = 0).
+    Unilateral = 2,
 }
 
 /// How the patch of a solve was set (`FlexringSummary::patch_rule`, the JSON key
@@ -131,6 +134,8 @@ pub enum FlexringPatchRule {
     HalfAngle = 1,
     /// A given contact length.
     Length = 2,
+    /// Found by the unilateral contact.
+    Contact = 3,
 }
 
 /// One load case. The fields are the JSON keys of a load case.
@@ -161,6 +166,10 @@ pub struct FlexringSummary {
     pub slip: f64,
     /// Patch half-angle \[rad\].
     pub patch_half_angle_rad: f64,
+    /// Leading edge of the patch \[rad\].
+    pub patch_lead_rad: f64,
+    /// Trailing edge of the patch \[rad\].
+    pub patch_trail_rad: f64,
     /// Contact length \[m\].
     pub contact_length_m: f64,
     /// Rim lowering -w(0) \[m\].
@@ -295,6 +304,7 @@ fn case_of(c: &FlexringLoadCase) -> Result<LoadCase, (FlexringStatus, String)> {
     let load = match c.load {
         l if l == FlexringLoadModel::Distributed as i32 => LoadModel::Distributed,
         l if l == FlexringLoadModel::Concentrated as i32 => LoadModel::Concentrated,
+        l if l == FlexringLoadModel::Unilateral as i32 => LoadModel::Unilateral,
         l => {
             return Err((
                 FlexringStatus::InvalidArgument,
@@ -321,6 +331,8 @@ fn summary_of(s: &flexring::Summary) -> FlexringSummary {
         fx_n: s.fx_n,
         slip: s.slip,
         patch_half_angle_rad: s.patch_half_angle_rad,
+        patch_lead_rad: s.patch_lead_rad,
+        patch_trail_rad: s.patch_trail_rad,
         contact_length_m: s.contact_length_m,
         rim_lowering_m: s.rim_lowering_m,
         patch_iterations: s.patch_iterations as u32,
@@ -330,11 +342,13 @@ fn summary_of(s: &flexring::Summary) -> FlexringSummary {
         load: match s.load {
             LoadModel::Distributed => FlexringLoadModel::Distributed as i32,
             LoadModel::Concentrated => FlexringLoadModel::Concentrated as i32,
+            LoadModel::Unilateral => FlexringLoadModel::Unilateral as i32,
         },
         patch_rule: match s.patch_rule {
             flexring::PatchRule::Geometric => FlexringPatchRule::Geometric as i32,
             flexring::PatchRule::HalfAngle => FlexringPatchRule::HalfAngle as i32,
             flexring::PatchRule::Length => FlexringPatchRule::Length as i32,
+            flexring::PatchRule::Contact => FlexringPatchRule::Contact as i32,
         },
     }
 }

@@ -117,10 +117,11 @@ impl ParamSource {
     }
 }
 
-#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
-enum LoadArg {
-    Distributed,
-    Concentrated,
+/// The load model from its name (`LoadModel::ALL`'s names, listed by `--help`).
+fn load_model_parser() -> impl clap::builder::TypedValueParser<Value = LoadModel> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(LoadModel::ALL.map(LoadModel::name))
+        .map(|name: String| LoadModel::from_name(&name).expect("one of the possible values"))
 }
 
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -143,9 +144,10 @@ struct ModelArgs {
     /// Rolling speed [km/h] (simulate: default 0, at rest; signal: required, > 0).
     #[arg(long, value_name = "KMH")]
     speed_kmh: Option<f64>,
-    /// Contact load model.
-    #[arg(long, value_enum, default_value = "distributed")]
-    load: LoadArg,
+    /// Contact load model: the paper's parabola (distributed), a point force (concentrated),
+    /// or the pressure of a patch that sits on the road through the tread k_t (unilateral).
+    #[arg(long, value_parser = load_model_parser(), default_value = "distributed")]
+    load: LoadModel,
     /// Contact patch half-angle phi_r [rad] (default: self-consistent geometric rule).
     #[arg(
         long,
@@ -477,10 +479,7 @@ impl ModelArgs {
         let case = LoadCase {
             fz_n: self.fz_n,
             slip: self.slip,
-            load: match self.load {
-                LoadArg::Distributed => LoadModel::Distributed,
-                LoadArg::Concentrated => LoadModel::Concentrated,
-            },
+            load: self.load,
             patch,
         };
         let config = ModelConfig {
@@ -504,7 +503,7 @@ fn run_case(a: &SimulateArgs) -> Result<Run> {
     let s = a.model.setup(30)?;
     let mut model = Model::new(&s.params, s.config)?;
     let (summary, curves) = model.simulate(&s.case, a.points, s.y)?;
-    let record = RunSummary::new(&summary, s.y, &s.params, &s.source);
+    let record = RunSummary::new(&summary, &model.contact_check(), s.y, &s.params, &s.source);
     Ok(Run {
         params: s.params,
         model,
@@ -535,7 +534,15 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     let run = run_case(&a)?;
     let text = match a.format {
         DataFormat::Csv => flexring_io::curves_to_csv(&run.curves),
-        DataFormat::Json => flexring_io::curves_to_json(&run.curves, &run.record),
+        DataFormat::Json => {
+            let pressure: Vec<f64> = run
+                .curves
+                .phi
+                .iter()
+                .map(|p| run.model.pressure_at(*p))
+                .collect();
+            flexring_io::curves_to_json(&run.curves, &pressure, &run.record)
+        }
     };
     flexring_io::write_output(a.out.as_deref(), &text)?;
     let title = plots::case_title(&run.record, &run.params);

@@ -66,7 +66,7 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
     };
     let summary = plan.signal(&mut model, &s.case, &mut ch1, &mut ch2)?;
     sensor::degrade(&mut ch1, &mut ch2, a.noise, a.seed, a.quantize)?;
-    let record = RunSummary::new(&summary, s.y, &s.params, &s.source);
+    let record = RunSummary::new(&summary, &model.contact_check(), s.y, &s.params, &s.source);
     Ok(SignalRun {
         kind,
         params: s.params,

@@ -202,6 +202,9 @@ pub struct RunSummary {
     /// The solve.
     #[serde(flatten)]
     pub summary: Summary,
+    /// How the ring sits on the road (gap and penetration).
+    #[serde(flatten)]
+    pub contact: flexring::unilateral::ContactCheck,
     /// Strain or sensor offset from the mid-surface, outward \[m\].
     pub sensor_offset_m: f64,
     /// Where the parameters came from (preset name or file, with `--set` overrides).
@@ -215,12 +218,14 @@ impl RunSummary {
     /// offset `sensor_offset_m` \[m\].
     pub fn new(
         summary: &Summary,
+        contact: &flexring::unilateral::ContactCheck,
         sensor_offset_m: f64,
         params: &Params,
         params_source: &str,
     ) -> RunSummary {
         RunSummary {
             summary: *summary,
+            contact: *contact,
             sensor_offset_m,
             params_source: params_source.to_string(),
             params: *params,
@@ -286,13 +291,15 @@ struct CurvesJson<'a> {
     strain: &'a [f64],
     x_m: &'a [f64],
     z_m: &'a [f64],
+    pressure_n_per_m: &'a [f64],
     summary: &'a RunSummary,
 }
 
-/// The curves and summary as a JSON object (arrays named like the CSV columns, plus
-/// `summary`).
-pub fn curves_to_json(c: &Curves, summary: &RunSummary) -> String {
+/// The curves and summary as a JSON object (arrays named like the CSV columns, the road's
+/// vertical pressure `pressure_n_per_m` \[N/m\] at the same angles, and `summary`).
+pub fn curves_to_json(c: &Curves, pressure_n_per_m: &[f64], summary: &RunSummary) -> String {
     let j = CurvesJson {
+        pressure_n_per_m,
         phi_rad: &c.phi,
         w_m: &c.w,
         v_m: &c.v,

@@ -193,6 +193,7 @@ struct SimResult {
     strain: Py<PyArray1<f64>>,
     x_m: Py<PyArray1<f64>>,
     z_m: Py<PyArray1<f64>>,
+    pressure_n_per_m: Py<PyArray1<f64>>,
     summary: Py<PyDict>,
 }
 
@@ -294,13 +295,11 @@ fn patch_spec(patch: Option<f64>, patch_length: Option<f64>) -> PatchSpec {
 }
 
 fn load_model(load: &str) -> PyResult<LoadModel> {
-    match load {
-        "distributed" => Ok(LoadModel::Distributed),
-        "concentrated" => Ok(LoadModel::Concentrated),
-        other => Err(PyValueError::new_err(format!(
-            "load must be \"distributed\" or \"concentrated\", not {other:?}"
-        ))),
-    }
+    LoadModel::from_name(load).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "load must be \"distributed\", \"concentrated\" or \"unilateral\", not {load:?}"
+        ))
+    })
 }
 
 /// A tire model: the modal basis for a parameter set, speed and number of modes, built once.
@@ -438,6 +437,10 @@ impl Model {
                 (s, c)
             }
         };
+        let pressure: Vec<f64> = c.phi.iter().map(|p| self.inner.pressure_at(*p)).collect();
+        let summary = summary_dict(py, &s)?.cast_into::<PyDict>()?;
+        summary
+            .update(to_py(py, &self.inner.contact_check())?.cast::<pyo3::types::PyMapping>()?)?;
         let (angles, w, v, e, x, z) = (c.phi, c.w, c.v, c.strain, c.x, c.z);
         Ok(SimResult {
             phi_rad: array(py, angles).unbind(),
@@ -446,7 +449,8 @@ impl Model {
             strain: array(py, e).unbind(),
             x_m: array(py, x).unbind(),
             z_m: array(py, z).unbind(),
-            summary: summary_dict(py, &s)?.cast_into::<PyDict>()?.unbind(),
+            pressure_n_per_m: array(py, pressure).unbind(),
+            summary: summary.unbind(),
         })
     }
 

@@ -131,6 +131,18 @@ pub struct Loads {
     pub(crate) odd_v: Vec<f64>,
 }
 
+/// Checks a number of load steps N_φ: between 1 and 10⁶.
+pub fn check_load_steps(steps: usize) -> Result<usize> {
+    if steps == 0 || steps > 1_000_000 {
+        return Err(Error::InvalidInput {
+            name: "load_steps",
+            value: steps as f64,
+            reason: "number of load steps must be between 1 and 1000000",
+        });
+    }
+    Ok(steps)
+}
+
 /// Rounds a pair count up to the SIMD block of the projection kernel.
 pub(crate) fn padded_pairs(steps: usize) -> usize {
     steps.div_ceil(2).div_ceil(4) * 4
@@ -139,13 +151,7 @@ pub(crate) fn padded_pairs(steps: usize) -> usize {
 impl Loads {
     /// Empty loads with room for `steps` load points (N_φ ≥ 1).
     pub fn new(steps: usize) -> Result<Loads> {
-        if steps == 0 || steps > 1_000_000 {
-            return Err(Error::InvalidInput {
-                name: "load_steps",
-                value: steps as f64,
-                reason: "number of load steps must be between 1 and 1000000",
-            });
-        }
+        check_load_steps(steps)?;
         let p = padded_pairs(steps);
         Ok(Loads {
             capacity: steps,
@@ -252,14 +258,61 @@ impl Loads {
         self.check_steps(steps)?;
         let r = params.radius;
         let n = steps as f64;
-        let dphi = 2.0 * phi_r / n;
         // The midpoint rule's sum of the parabola is Fz·(1 + 1/(2N²)): rescale to Fz (C11).
         let scale = 1.0 / (1.0 + 1.0 / (2.0 * n * n));
-        let phi_f = -phi_r;
-        // φ_0,i = (i + ½ − N/2)·Δφ: exactly antisymmetric about the patch centre. The points
-        // are made in mirror pairs (i, N−1−i), leading point first; cos/sin come from a
-        // rotation recurrence (error ~ N·eps), four libm calls in all (cos and sin of the
-        // first point and of the step).
+        self.fill_mirror_pairs(params, slip, steps, 2.0 * phi_r / n, -phi_r, |_, phi| {
+            pressure(fz, r, phi_r, phi) * scale
+        });
+        Ok(())
+    }
+
+    /// Fills the loads of a tabulated vertical pressure on the uniform grid
+    /// `φ_i = (i + ½ − N/2)·Δφ`, i = 0..N (`pressure[i]` \[N/m\] at `φ_i`, N = its length),
+    /// with the same eqs. (9)-(11) and brush model (eq. 10, leading edge `phi_f` \[rad\]) as
+    /// [`Loads::fill_distributed`]: the unilateral contact's pressure. N must be even, and at
+    /// most the capacity.
+    pub fn fill_pressure(
+        &mut self,
+        params: &Params,
+        slip: f64,
+        dphi: f64,
+        phi_f: f64,
+        pressure: &[f64],
+    ) -> Result<()> {
+        let steps = pressure.len();
+        self.check_steps(steps)?;
+        if !steps.is_multiple_of(2) || !dphi.is_finite() || dphi <= 0.0 {
+            return Err(Error::InvalidChoice {
+                name: "pressure",
+                reason: "a tabulated pressure needs an even number of points and a positive step",
+            });
+        }
+        self.fill_mirror_pairs(params, slip, steps, dphi, phi_f, |i, _| pressure[i]);
+        Ok(())
+    }
+
+    /// The discrete loads of a vertical pressure `q(i, φ_i)` \[N/m\] at the midpoints
+    /// `φ_i = (i + ½ − N/2)·Δφ` (eqs. 9-14):
+    ///
+    /// ```text
+    /// τ_i   = τ_x(φ_i; q_i)                                  eq. (10), leading edge φ_f
+    /// Q_w,i = (−q_i / cos φ_i − τ_i sin φ_i) Δφ             eqs. (9), (11)-(14)
+    /// Q_v,i = (−τ_i cos φ_i) Δφ
+    /// ```
+    ///
+    /// φ_i is exactly antisymmetric about the patch centre. The points are made in mirror
+    /// pairs (i, N−1−i), leading point first; cos/sin come from a rotation recurrence (error
+    /// ~ N·eps), four libm calls in all (cos and sin of the first point and of the step).
+    fn fill_mirror_pairs(
+        &mut self,
+        params: &Params,
+        slip: f64,
+        steps: usize,
+        dphi: f64,
+        phi_f: f64,
+        q: impl Fn(usize, f64) -> f64,
+    ) {
+        let n = steps as f64;
         let phi0 = (0.5 - 0.5 * n) * dphi;
         let (mut c, mut s) = (cos(phi0), sin(phi0));
         let (cd, sd) = (cos(dphi), sin(dphi));
@@ -269,19 +322,19 @@ impl Loads {
         for k in 0..half {
             let (lo, hi) = (k, steps - 1 - k);
             let phi_lo = (k as f64 + 0.5 - 0.5 * n) * dphi;
-            let qz = pressure(fz, r, phi_r, phi_lo) * scale;
-            let normal = radial_normal_load(qz, c) * dphi;
-            let tau_lo = tangential_stress(kx, mu_s, mu_d, slip, phi_lo, phi_f, qz);
-            let tau_hi = tangential_stress(kx, mu_s, mu_d, slip, -phi_lo, phi_f, qz);
-            tangential |= tau_lo != 0.0 || tau_hi != 0.0;
+            let (qz_lo, qz_hi) = (q(lo, phi_lo), q(hi, -phi_lo));
+            let tau_lo = tangential_stress(kx, mu_s, mu_d, slip, phi_lo, phi_f, qz_lo);
+            let tau_hi = tangential_stress(kx, mu_s, mu_d, slip, -phi_lo, phi_f, qz_hi);
+            tangential |= tau_lo != 0.0 || tau_hi != 0.0 || qz_lo != qz_hi;
             let (qw_lo, qv_lo) = tangential_loads(tau_lo, c, s);
             let (qw_hi, qv_hi) = tangential_loads(tau_hi, c, -s);
-            let (w_lo, v_lo) = (normal + qw_lo * dphi, qv_lo * dphi);
-            let (w_hi, v_hi) = (normal + qw_hi * dphi, qv_hi * dphi);
+            let w_lo = (radial_normal_load(qz_lo, c) + qw_lo) * dphi;
+            let w_hi = (radial_normal_load(qz_hi, c) + qw_hi) * dphi;
+            let (v_lo, v_hi) = (qv_lo * dphi, qv_hi * dphi);
             self.phi[lo] = phi_lo;
             self.phi[hi] = -phi_lo;
-            self.q_z[lo] = qz;
-            self.q_z[hi] = qz;
+            self.q_z[lo] = qz_lo;
+            self.q_z[hi] = qz_hi;
             self.tau[lo] = tau_lo;
             self.tau[hi] = tau_hi;
             self.cos_phi[lo] = c;
@@ -305,7 +358,7 @@ impl Loads {
         }
         let mut pairs = half;
         if steps % 2 == 1 {
-            let qz = pressure(fz, r, phi_r, 0.0) * scale;
+            let qz = q(half, 0.0);
             let tau = tangential_stress(kx, mu_s, mu_d, slip, 0.0, phi_f, qz);
             tangential |= tau != 0.0;
             self.phi[half] = 0.0;
@@ -322,7 +375,6 @@ impl Loads {
         self.len = steps;
         self.dphi = dphi;
         self.finish_pairs(pairs, tangential);
-        Ok(())
     }
 
     /// Fills a single concentrated force at φ = 0 (eq. 3 with φ_0 = 0): the vertical load Fz

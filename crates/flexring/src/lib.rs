@@ -45,6 +45,7 @@
 //! | [`contact`] | contact loads, eqs. (3), (8)-(14); the patch specification |
 //! | [`response`] | modal projection and evaluation, eqs. (4), (15), (16) |
 //! | [`patch`] | the self-consistent geometric patch (C12) and Brent's root finder |
+//! | [`unilateral`] | the unilateral contact: the pressure of a patch that sits on the road |
 //! | [`model`] | plan once, solve many: [`Model`] |
 //! | [`mod@reference`] | the slow, obviously correct triple sum of eq. (15) |
 //! | [`sensor`] | virtual sensors: [`sensor::SensorKind`], sampling, features, noise |
@@ -114,6 +115,7 @@ pub mod patch;
 pub mod reference;
 pub mod response;
 pub mod sensor;
+pub mod unilateral;
 
 pub use contact::PatchSpec;
 pub use error::Error;

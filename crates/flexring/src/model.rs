@@ -2,10 +2,13 @@
 //! solve. Plan once with [`Model::new`], then [`Model::solve`] many load cases.
 
 use crate::contact::{self, Loads, PatchSpec, check_half_angle, half_angle_from_length};
+use crate::math::{cos, sin};
 use crate::modes::ModalBasis;
 use crate::patch::{self, GeometricPatch};
 use crate::response::ModalResponse;
+use crate::unilateral::{self, ContactCheck, UnilateralContact};
 use crate::{Error, Params, Result};
+use alloc::boxed::Box;
 
 /// How the contact force is applied.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -18,6 +21,9 @@ pub enum LoadModel {
     /// A single concentrated force at φ = 0 (eqs. 3-4): Fz and the brush Fx of the same
     /// patch, lumped.
     Concentrated,
+    /// The pressure of a patch that sits on the road through a tread of stiffness `k_t`
+    /// ([`crate::unilateral`]), with the brush stress on it; the patch is found, not set.
+    Unilateral,
 }
 
 /// Set-up of a [`Model`].
@@ -78,6 +84,8 @@ pub enum PatchRule {
     HalfAngle,
     /// A given contact length.
     Length,
+    /// Found by the unilateral contact (where the pressure is positive).
+    Contact,
 }
 
 impl PatchRule {
@@ -96,16 +104,31 @@ impl PatchRule {
             PatchRule::Geometric => "geometric",
             PatchRule::HalfAngle => "half_angle",
             PatchRule::Length => "length",
+            PatchRule::Contact => "contact",
         }
     }
 }
 
 impl LoadModel {
-    /// Its name on the command line and in files: `distributed`, `concentrated`.
+    /// Every load model.
+    pub const ALL: [LoadModel; 3] = [
+        LoadModel::Distributed,
+        LoadModel::Concentrated,
+        LoadModel::Unilateral,
+    ];
+
+    /// The load model of a name (see [`LoadModel::name`]).
+    pub fn from_name(name: &str) -> Option<LoadModel> {
+        LoadModel::ALL.into_iter().find(|l| l.name() == name)
+    }
+
+    /// Its name on the command line and in files: `distributed`, `concentrated`,
+    /// `unilateral`.
     pub fn name(self) -> &'static str {
         match self {
             LoadModel::Distributed => "distributed",
             LoadModel::Concentrated => "concentrated",
+            LoadModel::Unilateral => "unilateral",
         }
     }
 }
@@ -123,11 +146,19 @@ pub struct Summary {
     pub fx_n: f64,
     /// Slip ratio \[-\].
     pub slip: f64,
-    /// Patch half-angle φ_r \[rad\].
+    /// Patch half-angle φ_r \[rad\]: half the angle between the edges.
     pub patch_half_angle_rad: f64,
-    /// Contact length on the road `2 R sin φ_r` \[m\].
+    /// Leading edge of the patch \[rad\] (< 0): `−φ_r` for the paper's models, where the
+    /// pressure starts for the unilateral one.
+    pub patch_lead_rad: f64,
+    /// Trailing edge of the patch \[rad\] (> 0).
+    pub patch_trail_rad: f64,
+    /// Contact length on the road \[m\]: `2 R sin φ_r` for the paper's models (the chord of the
+    /// undeformed circle), the road-plane extent of the deformed edges for the unilateral one.
     pub contact_length_m: f64,
-    /// Rim lowering: radial deflection at the patch centre, `−w(0)` \[m\].
+    /// Rim lowering \[m\]: the radial deflection at the patch centre `−w(0)` for the paper's
+    /// models, the road's position δ for the unilateral one (deflection plus tread
+    /// compression).
     pub rim_lowering_m: f64,
     /// Iterations of the geometric patch solve (0 when the patch was given).
     pub patch_iterations: usize,
@@ -151,19 +182,37 @@ pub struct Model {
     config: ModelConfig,
     loads: Loads,
     response: ModalResponse,
+    contact: Option<Box<UnilateralContact>>,
+    last: Option<Last>,
+}
+
+/// What [`Model::pressure_at`] and [`Model::contact_check`] need of the last solve.
+#[derive(Debug, Clone, Copy)]
+struct Last {
+    load: LoadModel,
+    fz_n: f64,
+    lead: f64,
+    trail: f64,
+    delta: f64,
+    steps: usize,
 }
 
 impl Model {
     /// Validates `params` and `config` and builds the modal basis (eq. 5) and buffers.
     pub fn new(params: &Params, config: ModelConfig) -> Result<Model> {
         let basis = ModalBasis::new(params, config.speed_kmh, config.modes)?;
-        let loads = Loads::new(config.load_steps)?;
-        let response = ModalResponse::new(&basis, config.load_steps);
+        contact::check_load_steps(config.load_steps)?;
+        // Room for the unilateral contact's grid too (a few kB; its solver is made on first use).
+        let capacity = config.load_steps.max(2 * unilateral::CONTACT_HALF_POINTS);
+        let loads = Loads::new(capacity)?;
+        let response = ModalResponse::new(&basis, capacity);
         Ok(Model {
             basis,
             config,
             loads,
             response,
+            contact: None,
+            last: None,
         })
     }
 
@@ -171,7 +220,23 @@ impl Model {
     /// basis in place without allocating. The radius must stay the same if a
     /// sensor plan or evaluator made for it is to be reused.
     pub fn set_params(&mut self, params: &Params) -> Result<()> {
+        if let Some(c) = self.contact.as_mut() {
+            c.invalidate();
+        }
         self.basis.set_params(params)
+    }
+
+    /// Makes the unilateral contact solver (about 0.7 MB) now rather than at the first
+    /// unilateral solve, so that no load case allocates.
+    pub fn prepare_unilateral(&mut self) {
+        self.contact
+            .get_or_insert_with(|| Box::new(UnilateralContact::new()));
+    }
+
+    /// The unilateral contact of the last solve with `LoadModel::Unilateral` (its grid and
+    /// pressure), if one was made.
+    pub fn unilateral(&self) -> Option<&UnilateralContact> {
+        self.contact.as_deref()
     }
 
     /// The modal basis.
@@ -225,6 +290,74 @@ impl Model {
                 reason: "slip ratio must be finite and within [-1, 1]",
             });
         }
+        let summary = if case.load == LoadModel::Unilateral {
+            self.solve_unilateral(case)
+        } else {
+            self.solve_paper(case)
+        }?;
+        self.last = Some(Last {
+            load: summary.load,
+            fz_n: summary.fz_n,
+            lead: summary.patch_lead_rad,
+            trail: summary.patch_trail_rad,
+            delta: summary.rim_lowering_m,
+            steps: self.config.load_steps,
+        });
+        Ok(summary)
+    }
+
+    /// The road's vertical pressure q(φ) \[N/m, per unit arc length\] of the last solve at
+    /// `phi` \[rad\]: the rescaled parabola of eq. (8) for the distributed load, the solved
+    /// pressure for the unilateral one, zero for a concentrated force (a point load has no
+    /// pressure) and before any solve.
+    pub fn pressure_at(&self, phi: f64) -> f64 {
+        let Some(last) = self.last else {
+            return 0.0;
+        };
+        match last.load {
+            LoadModel::Distributed => {
+                let n = last.steps as f64;
+                contact::pressure(last.fz_n, self.params().radius, last.trail, phi)
+                    / (1.0 + 1.0 / (2.0 * n * n))
+            }
+            LoadModel::Concentrated => 0.0,
+            LoadModel::Unilateral => self.contact.as_ref().map_or(0.0, |c| c.pressure_at(phi)),
+        }
+    }
+
+    /// How the ring of the last solve sits on the road `z = −R + δ` (δ its rim lowering):
+    /// the largest gap inside the patch and the largest penetration (beyond the tread's
+    /// compression `q/k_t`) around it, on 401 points over the patch and half its width on
+    /// either side ([`unilateral::penetration`]). For the paper's models the gap is large:
+    /// their prescribed pressure does not flatten the belt. Allocation-free.
+    pub fn contact_check(&self) -> ContactCheck {
+        let Some(last) = self.last else {
+            return ContactCheck::default();
+        };
+        let params = self.params();
+        let (lead, trail) = (last.lead, last.trail);
+        let width = trail - lead;
+        let (from, to) = (lead - 0.5 * width, trail + 0.5 * width);
+        let mut check = ContactCheck::default();
+        for j in 0..=400 {
+            let phi = from + (to - from) * j as f64 / 400.0;
+            let p = self.response.at(phi, 0.0);
+            let pen = unilateral::penetration(params.radius, last.delta, phi, p.w, p.v);
+            let tread = if last.load == LoadModel::Unilateral && params.k_t.is_finite() {
+                self.pressure_at(phi) / params.k_t
+            } else {
+                0.0
+            };
+            if phi >= lead && phi <= trail {
+                check.patch_gap_max_m = check.patch_gap_max_m.max(-pen);
+            }
+            check.patch_penetration_max_m = check.patch_penetration_max_m.max(pen - tread);
+        }
+        check
+    }
+
+    /// A distributed or concentrated load case (the paper's models).
+    fn solve_paper(&mut self, case: &LoadCase) -> Result<Summary> {
         let (phi_r, iterations) = match case.patch {
             PatchSpec::Geometric => {
                 let g = self.geometric_patch(case.fz_n)?;
@@ -249,6 +382,8 @@ impl Model {
             fx_n: fx,
             slip: case.slip,
             patch_half_angle_rad: phi_r,
+            patch_lead_rad: -phi_r,
+            patch_trail_rad: phi_r,
             contact_length_m: contact::contact_length(phi_r, params.radius),
             rim_lowering_m: -self.response.at(0.0, 0.0).w,
             patch_iterations: iterations,
@@ -261,6 +396,56 @@ impl Model {
             speed_kmh: self.basis.speed_kmh(),
             load: case.load,
             patch_rule: PatchRule::of(case.patch),
+        })
+    }
+
+    /// The unilateral load case: the normal contact (its pressure and the rim lowering), then
+    /// the loads of that pressure with the brush stress on it, projected. Allocation-free
+    /// after [`Model::prepare_unilateral`] (or the first unilateral solve).
+    fn solve_unilateral(&mut self, case: &LoadCase) -> Result<Summary> {
+        if case.patch != PatchSpec::Geometric {
+            return Err(Error::InvalidChoice {
+                name: "patch",
+                reason: "the unilateral contact finds its own patch: give no patch half-angle or length",
+            });
+        }
+        let params = *self.params();
+        let contact = self
+            .contact
+            .get_or_insert_with(|| Box::new(UnilateralContact::new()));
+        let c = contact.solve(&self.basis, &mut self.loads, &mut self.response, case.fz_n)?;
+        self.loads.fill_pressure(
+            &params,
+            case.slip,
+            unilateral::CONTACT_STEP_RAD,
+            c.lead_rad,
+            contact.pressure(),
+        )?;
+        let fx = self.loads.brush_force(params.radius);
+        self.response.project(&self.basis, &self.loads)?;
+        let (_, fz_integrated) = self.loads.resultant(params.radius);
+        // The road-plane extent: the wheel-fixed x of the deformed edges,
+        // x = −(R + w) sin φ − v cos φ.
+        let x = |phi: f64| {
+            let p = self.response.at(phi, 0.0);
+            -(params.radius + p.w) * sin(phi) - p.v * cos(phi)
+        };
+        Ok(Summary {
+            fz_n: case.fz_n,
+            fz_integrated_n: fz_integrated,
+            fx_n: fx,
+            slip: case.slip,
+            patch_half_angle_rad: 0.5 * (c.trail_rad - c.lead_rad),
+            patch_lead_rad: c.lead_rad,
+            patch_trail_rad: c.trail_rad,
+            contact_length_m: x(c.lead_rad) - x(c.trail_rad),
+            rim_lowering_m: c.rim_lowering_m,
+            patch_iterations: c.iterations,
+            modes: self.basis.modes(),
+            load_steps: c.points,
+            speed_kmh: self.basis.speed_kmh(),
+            load: case.load,
+            patch_rule: PatchRule::Contact,
         })
     }
 }

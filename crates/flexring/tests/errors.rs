@@ -232,8 +232,7 @@ fn wrong_buffer_lengths_are_reported() {
         Err(Error::BufferLength { name: "w", .. })
     ));
     // A response built for other loads refuses a projection it has no scratch for.
-    let small = model(&table2(), 0.0, 30, 10);
-    let mut r = small.response().clone();
+    let mut r = flexring::response::ModalResponse::new(m.basis(), 10);
     assert!(matches!(
         r.project(m.basis(), m.loads()),
         Err(Error::BufferLength { .. })

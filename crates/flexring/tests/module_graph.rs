@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The documented order: a module may use only those before it.
-const ORDER: [&str; 13] = [
+const ORDER: [&str; 14] = [
     "error",
     "math",
     "linalg",
@@ -17,6 +17,7 @@ const ORDER: [&str; 13] = [
     "contact",
     "response",
     "patch",
+    "unilateral",
     "model",
     "reference",
     "sensor",
