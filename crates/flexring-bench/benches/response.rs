@@ -2,7 +2,7 @@
 //! of eq. (15), and the geometric patch solve. Run with `cargo bench -p flexring`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use flexring_bench::ReferenceCase;
+use flexring_bench::{ReferenceCase, UnilateralCase};
 use std::hint::black_box;
 
 fn reference_case(c: &mut Criterion) {
@@ -36,7 +36,15 @@ fn reference_case(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, reference_case);
+/// One unilateral load case with more than 100 points in contact (BENCHMARKS.md).
+fn unilateral_case(c: &mut Criterion) {
+    let mut case = UnilateralCase::new().expect("unilateral case");
+    c.bench_function("unilateral load case (int1, 4500-5500 N, 120 modes)", |b| {
+        b.iter(|| black_box(case.run().expect("solves")))
+    });
+}
+
+criterion_group!(benches, reference_case, unilateral_case);
 criterion_main!(benches, parts);
 
 fn components(c: &mut Criterion) {

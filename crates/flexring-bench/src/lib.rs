@@ -114,3 +114,49 @@ pub fn allocations(f: impl FnOnce()) -> usize {
     f();
     ALLOCATIONS.with(std::cell::Cell::get) - before
 }
+
+/// The unilateral reference case of BENCHMARKS.md: INT1 (its preset tread), 120 modes, free
+/// rolling, loads of 4500, 5000 and 5500 N in turn (110-140 points in contact each), so that
+/// every solve starts from another load's active set. The solver and its influence kernel
+/// are made at set-up; [`UnilateralCase::run`] times one load case.
+#[derive(Debug)]
+pub struct UnilateralCase {
+    /// The model.
+    pub model: Model,
+    next: usize,
+}
+
+impl UnilateralCase {
+    /// Modes of the case.
+    pub const MODES: usize = 120;
+    /// The loads cycled through \[N\].
+    pub const LOADS_N: [f64; 3] = [4500.0, 5000.0, 5500.0];
+
+    /// Sets the case up and solves it once (which builds the kernel).
+    pub fn new() -> Result<UnilateralCase> {
+        let params = Preset::Int1.params();
+        let mut model = Model::new(
+            &params,
+            ModelConfig {
+                modes: Self::MODES,
+                ..ModelConfig::default()
+            },
+        )?;
+        model.prepare_unilateral();
+        let mut case = UnilateralCase { model, next: 0 };
+        case.run()?;
+        Ok(case)
+    }
+
+    /// One load case (the next load of the cycle); returns the points in contact.
+    pub fn run(&mut self) -> Result<usize> {
+        let fz_n = Self::LOADS_N[self.next % Self::LOADS_N.len()];
+        self.next += 1;
+        let case = LoadCase {
+            fz_n,
+            load: flexring::LoadModel::Unilateral,
+            ..LoadCase::default()
+        };
+        Ok(self.model.solve(&case)?.load_steps)
+    }
+}

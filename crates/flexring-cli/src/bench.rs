@@ -1,7 +1,7 @@
 //! `flexring bench`: times the reference case in-process on the user's machine.
 
 use anyhow::Result;
-use flexring_bench::ReferenceCase;
+use flexring_bench::{ReferenceCase, UnilateralCase};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::hint::black_box;
 use std::time::Instant;
@@ -31,7 +31,9 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     let samples = samples.max(1);
     let direct_samples = samples.div_ceil(10).max(3);
     let mut case = ReferenceCase::new()?;
-    let bar = ProgressBar::new((2 * samples + direct_samples) as u64);
+    let mut unilateral = UnilateralCase::new()?;
+    let mut points = usize::MAX;
+    let bar = ProgressBar::new((3 * samples + direct_samples) as u64);
     bar.set_style(
         ProgressStyle::with_template("{msg:>18} [{bar:40}] {pos}/{len} samples")
             .expect("static template")
@@ -45,6 +47,10 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     bar.set_message("patch solve");
     let patch = median_ns(samples, 100, &bar, || {
         black_box(case.run_patch_solve().expect("reference patch solves"));
+    });
+    bar.set_message("unilateral case");
+    let uni = median_ns(samples, 10, &bar, || {
+        points = points.min(unilateral.run().expect("unilateral case solves"));
     });
     case.run_fast()?;
     bar.set_message("direct triple sum");
@@ -63,6 +69,9 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
                 "direct_ns": direct,
                 "ratio": ratio,
                 "patch_solve_ns": patch,
+                "unilateral_solve_ns": uni,
+                "unilateral_case": "int1, 4500/5000/5500 N in turn, free rolling, 120 modes",
+                "unilateral_contact_points_min": points,
             })
         );
     } else {
@@ -74,6 +83,9 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
         println!("direct triple sum  {direct:>14.0} ns");
         println!("ratio              {ratio:>14.0} x");
         println!("patch solve        {patch:>14.0} ns");
+        println!(
+            "unilateral case    {uni:>14.0} ns  (int1, 4500-5500 N, 120 modes, >= {points} points in contact)"
+        );
     }
     Ok(())
 }

@@ -267,7 +267,13 @@ fn old_flag_names_still_work() {
 fn bench_reports_the_documented_keys() {
     let text = ok(&["bench", "--format", "json", "--samples", "3"]);
     let j: serde_json::Value = serde_json::from_str(&text).unwrap();
-    for key in ["fast_ns", "direct_ns", "ratio", "patch_solve_ns"] {
+    for key in [
+        "fast_ns",
+        "direct_ns",
+        "ratio",
+        "patch_solve_ns",
+        "unilateral_solve_ns",
+    ] {
         assert!(j[key].as_f64().unwrap() > 0.0, "{key}");
     }
 }

@@ -40,7 +40,14 @@ pub fn pressure(fz: f64, radius: f64, phi_r: f64, phi: f64) -> f64 {
     if phi.abs() > phi_r {
         return 0.0;
     }
-    0.75 * fz / (radius * phi_r * phi_r * phi_r) * (phi_r * phi_r - phi * phi)
+    pressure_amplitude(fz, radius, phi_r) * (phi_r * phi_r - phi * phi)
+}
+
+/// The amplitude of eq. (8), `(3/4) Fz / (R φ_r³)` \[N/m per rad²\]: [`pressure`] is it times
+/// `φ_r² − φ²` inside the patch (split out so that a loop over a patch computes it once).
+#[inline]
+pub fn pressure_amplitude(fz: f64, radius: f64, phi_r: f64) -> f64 {
+    0.75 * fz / (radius * phi_r * phi_r * phi_r)
 }
 
 /// The radial load of the normal interaction, eq. (9), in this crate's outward-positive
@@ -260,8 +267,12 @@ impl Loads {
         let n = steps as f64;
         // The midpoint rule's sum of the parabola is Fz·(1 + 1/(2N²)): rescale to Fz (C11).
         let scale = 1.0 / (1.0 + 1.0 / (2.0 * n * n));
-        self.fill_mirror_pairs(params, slip, steps, 2.0 * phi_r / n, -phi_r, |_, phi| {
-            pressure(fz, r, phi_r, phi) * scale
+        // The parabola is even: one evaluation serves a mirror pair.
+        // Eq. (8) inside the patch, its amplitude once for all points.
+        let amp = pressure_amplitude(fz, r, phi_r) * scale;
+        self.fill_mirror_pairs(params, slip, steps, 2.0 * phi_r / n, -phi_r, |_, _, phi| {
+            let q = amp * (phi_r * phi_r - phi * phi);
+            (q, q)
         });
         Ok(())
     }
@@ -287,11 +298,13 @@ impl Loads {
                 reason: "a tabulated pressure needs an even number of points and a positive step",
             });
         }
-        self.fill_mirror_pairs(params, slip, steps, dphi, phi_f, |i, _| pressure[i]);
+        self.fill_mirror_pairs(params, slip, steps, dphi, phi_f, |lo, hi, _| {
+            (pressure[lo], pressure[hi])
+        });
         Ok(())
     }
 
-    /// The discrete loads of a vertical pressure `q(i, φ_i)` \[N/m\] at the midpoints
+    /// The discrete loads of a vertical pressure \[N/m\] at the midpoints
     /// `φ_i = (i + ½ − N/2)·Δφ` (eqs. 9-14):
     ///
     /// ```text
@@ -303,6 +316,8 @@ impl Loads {
     /// φ_i is exactly antisymmetric about the patch centre. The points are made in mirror
     /// pairs (i, N−1−i), leading point first; cos/sin come from a rotation recurrence (error
     /// ~ N·eps), four libm calls in all (cos and sin of the first point and of the step).
+    /// `q(lo, hi, φ_lo)` gives the pressures `(q_lo, q_hi)` of the pair at indices `lo`, `hi`
+    /// (at `φ_lo < 0` and `−φ_lo`; `lo = hi` at the centre of an odd count).
     fn fill_mirror_pairs(
         &mut self,
         params: &Params,
@@ -310,7 +325,7 @@ impl Loads {
         steps: usize,
         dphi: f64,
         phi_f: f64,
-        q: impl Fn(usize, f64) -> f64,
+        q: impl Fn(usize, usize, f64) -> (f64, f64),
     ) {
         let n = steps as f64;
         let phi0 = (0.5 - 0.5 * n) * dphi;
@@ -322,7 +337,7 @@ impl Loads {
         for k in 0..half {
             let (lo, hi) = (k, steps - 1 - k);
             let phi_lo = (k as f64 + 0.5 - 0.5 * n) * dphi;
-            let (qz_lo, qz_hi) = (q(lo, phi_lo), q(hi, -phi_lo));
+            let (qz_lo, qz_hi) = q(lo, hi, phi_lo);
             let tau_lo = tangential_stress(kx, mu_s, mu_d, slip, phi_lo, phi_f, qz_lo);
             let tau_hi = tangential_stress(kx, mu_s, mu_d, slip, -phi_lo, phi_f, qz_hi);
             tangential |= tau_lo != 0.0 || tau_hi != 0.0 || qz_lo != qz_hi;
@@ -358,7 +373,7 @@ impl Loads {
         }
         let mut pairs = half;
         if steps % 2 == 1 {
-            let qz = q(half, 0.0);
+            let qz = q(half, half, 0.0).0;
             let tau = tangential_stress(kx, mu_s, mu_d, slip, 0.0, phi_f, qz);
             tangential |= tau != 0.0;
             self.phi[half] = 0.0;

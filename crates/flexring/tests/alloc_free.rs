@@ -137,3 +137,31 @@ fn estimator_cold_and_warm_do_not_allocate() {
         assert_eq!(n, 0, "{kind:?}");
     }
 }
+
+#[test]
+fn the_unilateral_contact_does_not_allocate_once_prepared() {
+    let p = Preset::Table2.params();
+    let mut model = Model::new(
+        &p,
+        ModelConfig {
+            modes: 60,
+            ..ModelConfig::default()
+        },
+    )
+    .unwrap();
+    model.prepare_unilateral();
+    let n = allocations(|| {
+        for (fz, slip) in [(3000.0, 0.0), (1000.0, -0.1), (5000.0, 0.05)] {
+            model
+                .solve(&LoadCase {
+                    fz_n: fz,
+                    slip,
+                    load: LoadModel::Unilateral,
+                    ..LoadCase::default()
+                })
+                .unwrap();
+            std::hint::black_box(model.contact_check());
+        }
+    });
+    assert_eq!(n, 0);
+}

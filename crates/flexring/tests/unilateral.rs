@@ -1,0 +1,238 @@
+//! The unilateral contact (`LoadModel::Unilateral`): the pressure is non-negative and carries
+//! Fz, the belt neither penetrates the road where there is no pressure nor lifts off where
+//! there is, the rigid road holds, the patch grows with the load and shrinks with the tread
+//! stiffness, the symmetric and general solvers agree, and the paper's parabola is shown not
+//! to sit on the road.
+
+use flexring::unilateral::{CONTACT_STEP_RAD, penetration};
+use flexring::{LoadCase, LoadModel, Model, ModelConfig, Params, Preset, Summary};
+
+const LOADS: [f64; 4] = [300.0, 1000.0, 3000.0, 5000.0];
+
+fn model(p: &Params, modes: usize) -> Model {
+    Model::new(
+        p,
+        ModelConfig {
+            modes,
+            ..ModelConfig::default()
+        },
+    )
+    .unwrap()
+}
+
+fn unilateral(m: &mut Model, fz: f64, slip: f64) -> Summary {
+    m.solve(&LoadCase {
+        fz_n: fz,
+        slip,
+        load: LoadModel::Unilateral,
+        ..LoadCase::default()
+    })
+    .unwrap()
+}
+
+/// The penetration of the belt at `phi` after a solve with rim lowering `delta`.
+fn pen(m: &Model, delta: f64, phi: f64) -> f64 {
+    let p = m.response().at(phi, 0.0);
+    penetration(m.params().radius, delta, phi, p.w, p.v)
+}
+
+#[test]
+fn pressure_is_non_negative_and_carries_fz() {
+    for preset in Preset::ALL {
+        let p = preset.params();
+        let mut m = model(&p, 120);
+        for fz in LOADS {
+            let s = unilateral(&mut m, fz, 0.0);
+            let c = m.unilateral().unwrap();
+            assert!(c.pressure().iter().all(|q| *q >= 0.0), "{preset:?} {fz}");
+            let integral: f64 = c.pressure().iter().sum::<f64>() * p.radius * CONTACT_STEP_RAD;
+            assert!(
+                (integral - fz).abs() < 1e-9 * fz,
+                "{preset:?} {fz}: {integral}"
+            );
+            assert!(
+                (s.fz_integrated_n - fz).abs() < 1e-9 * fz,
+                "{preset:?} {fz}"
+            );
+            assert!(s.patch_lead_rad < 0.0 && s.patch_trail_rad > 0.0);
+            assert!(
+                s.load_steps >= 10,
+                "{preset:?} {fz}: {} points",
+                s.load_steps
+            );
+        }
+    }
+}
+
+/// On the contact grid: penetration = q/k_t where q > 0 (to the solver's precision), and no
+/// penetration beyond 0.1 % of δ where q = 0. On a fine grid between the points the same
+/// hold to the grid's interpolation, 0.5 % of δ (the edges are resolved to a grid step).
+#[test]
+fn complementarity_holds_on_the_grid_and_between_its_points() {
+    for preset in Preset::ALL {
+        let p = preset.params();
+        let mut m = model(&p, 120);
+        for fz in LOADS {
+            let s = unilateral(&mut m, fz, 0.0);
+            let d = s.rim_lowering_m;
+            let c = m.unilateral().unwrap();
+            for (phi, q) in c.grid().iter().zip(c.pressure()) {
+                let e = pen(&m, d, *phi);
+                if *q > 0.0 {
+                    assert!(
+                        (e - q / p.k_t).abs() < 1e-8 * d,
+                        "{preset:?} {fz} N at {phi}: penetration {e}, q/k_t {}",
+                        q / p.k_t
+                    );
+                } else {
+                    assert!(
+                        e < 1e-3 * d,
+                        "{preset:?} {fz} N at {phi}: penetration {e} of {d}"
+                    );
+                }
+            }
+            for j in 0..=2000 {
+                let phi = -0.7 + 1.4 * j as f64 / 2000.0;
+                let q = m.pressure_at(phi);
+                let e = pen(&m, d, phi) - q / p.k_t;
+                assert!(e < 5e-3 * d, "{preset:?} {fz} N at {phi}: {e} of {d}");
+                // The edges are resolved to the grid: half a step either side of the
+                // outermost points in contact is where the pressure's interpolation ends.
+                let half = 0.5 * CONTACT_STEP_RAD;
+                if phi > s.patch_lead_rad + half && phi < s.patch_trail_rad - half {
+                    assert!(e > -5e-3 * d, "{preset:?} {fz} N at {phi}: gap {e} of {d}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_rigid_road_is_not_penetrated() {
+    for preset in Preset::ALL {
+        let mut p = preset.params();
+        p.k_t = f64::INFINITY;
+        let mut m = model(&p, 150);
+        for fz in LOADS {
+            let s = unilateral(&mut m, fz, 0.0);
+            let d = s.rim_lowering_m;
+            let worst = (0..=2000)
+                .map(|j| pen(&m, d, -0.7 + 1.4 * j as f64 / 2000.0))
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert!(worst <= 5e-3 * d, "{preset:?} {fz} N: {worst} of {d}");
+            let check = m.contact_check();
+            assert!(check.patch_penetration_max_m <= 5e-3 * d, "{check:?}");
+        }
+    }
+}
+
+#[test]
+fn the_patch_grows_with_the_load_and_shrinks_with_the_tread_stiffness() {
+    for preset in Preset::ALL {
+        let p = preset.params();
+        let mut m = model(&p, 120);
+        let lengths: Vec<f64> = LOADS
+            .iter()
+            .map(|fz| unilateral(&mut m, *fz, 0.0).contact_length_m)
+            .collect();
+        assert!(
+            lengths.windows(2).all(|w| w[1] > w[0]),
+            "{preset:?}: {lengths:?}"
+        );
+        let by_tread: Vec<f64> = [0.1, 1.0, 10.0]
+            .iter()
+            .map(|f| {
+                let mut q = p;
+                q.k_t *= f;
+                let mut m = model(&q, 120);
+                unilateral(&mut m, 3000.0, 0.0).contact_length_m
+            })
+            .collect();
+        assert!(
+            by_tread.windows(2).all(|w| w[1] < w[0]),
+            "{preset:?}: {by_tread:?}"
+        );
+    }
+}
+
+/// A tire with a whisper of damping takes the general (non-symmetric) solver; it agrees with
+/// the symmetric one of the undamped tire.
+#[test]
+fn the_symmetric_and_general_solvers_agree() {
+    let p = Preset::Int1.params();
+    let mut damped = p;
+    damped.c_w = 1e-9;
+    let a = unilateral(&mut model(&p, 60), 2000.0, 0.0);
+    let b = unilateral(&mut model(&damped, 60), 2000.0, 0.0);
+    assert!((a.rim_lowering_m - b.rim_lowering_m).abs() < 1e-9 * a.rim_lowering_m);
+    assert_eq!(a.load_steps, b.load_steps);
+    assert!((a.contact_length_m - b.contact_length_m).abs() < 1e-9);
+}
+
+/// The brush model on the solved pressure: Fx has the sign of the slip and grows with it
+/// towards μ_d Fz. Unlike the parabola's, this pressure is not zero at the leading edge, so
+/// the first bristles stick at any slip and Fx approaches μ_d Fz as the slip grows (sticking
+/// bristles may carry up to μ_s q, so μ_s Fz is the bound).
+#[test]
+fn the_brush_runs_on_the_solved_pressure() {
+    let p = Preset::Table2.params();
+    let mut m = model(&p, 60);
+    let fz = 3000.0;
+    let fx: Vec<f64> = [0.01, 0.05, 0.5, 1.0]
+        .iter()
+        .map(|s| unilateral(&mut m, fz, *s).fx_n)
+        .collect();
+    assert!(fx.windows(2).all(|w| w[1] > w[0]) && fx[0] > 0.0, "{fx:?}");
+    // Sticking bristles may carry up to μ_s q, so μ_s Fz bounds Fx.
+    assert!(fx[3] <= p.mu_s * fz && fx[3] > 0.95 * p.mu_d * fz, "{fx:?}");
+    let braking = unilateral(&mut m, fz, -0.05).fx_n;
+    assert!((braking + fx[1]).abs() < 1e-9 * fz);
+}
+
+/// The paper's parabola leaves the belt far from the road inside its patch; the unilateral
+/// contact sits on it. (The figures are in BENCHMARKS.md, made by the example
+/// `contact_table`.)
+#[test]
+fn the_parabola_does_not_sit_on_the_road_and_the_unilateral_contact_does() {
+    for preset in Preset::ALL {
+        let p = preset.params();
+        let mut m = model(&p, 120);
+        for fz in [1000.0, 3000.0] {
+            let s = m
+                .solve(&LoadCase {
+                    fz_n: fz,
+                    ..LoadCase::default()
+                })
+                .unwrap();
+            let parabola = m.contact_check();
+            assert!(
+                parabola.patch_gap_max_m > 0.3 * s.rim_lowering_m,
+                "{preset:?} {fz}: {parabola:?}"
+            );
+            let u = unilateral(&mut m, fz, 0.0);
+            let contact = m.contact_check();
+            assert!(
+                contact.patch_gap_max_m < 5e-3 * u.rim_lowering_m,
+                "{contact:?}"
+            );
+            assert!(
+                contact.patch_penetration_max_m < 5e-3 * u.rim_lowering_m,
+                "{contact:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_given_patch_is_refused() {
+    let mut m = model(&Preset::Table2.params(), 30);
+    let e = m.solve(&LoadCase {
+        load: LoadModel::Unilateral,
+        patch: flexring::PatchSpec::HalfAngle(0.2),
+        ..LoadCase::default()
+    });
+    assert!(matches!(
+        e,
+        Err(flexring::Error::InvalidChoice { name: "patch", .. })
+    ));
+}
