@@ -192,29 +192,28 @@ fn trajectory(r: &ModalResponse, radius: f64, y: f64, phi: f64) -> (f64, f64, f6
     (rr * er.0 + t * ep.0, rr * er.1 + t * ep.1, beta)
 }
 
-/// The largest difference between the accelerometer readings and a finite-difference second
-/// derivative of the exact sensor trajectory, projected on the turned sensor axes, and the
-/// largest departure of the reading from the free-rolling level.
-fn fd_check(preset: Preset, fz: f64, gravity: bool) -> (f64, f64) {
+/// The largest differences, radial and tangential, between the accelerometer readings and a
+/// finite-difference second derivative of the exact sensor trajectory projected on the turned
+/// sensor axes, and the range of each reading.
+fn fd_check(preset: Preset, speed: f64, gravity: bool) -> [(f64, f64); 2] {
     let p = preset.params();
-    let speed = 40.0; // km/h
-    let mut s = Sampling::new(&p, 5_000.0);
+    let mut s = Sampling::new(&p, 20_000.0);
     s.gravity = gravity;
-    let (mut m, mut plan) = setup(&p, speed, 30, SensorKind::Accelerometer, &s);
-    // A fixed patch, so that the displacements are proportional to the load.
+    let (mut m, mut plan) = setup(&p, speed, 60, SensorKind::Accelerometer, &s);
     let case = LoadCase {
-        fz_n: fz,
-        patch: flexring::PatchSpec::HalfAngle(0.2),
+        fz_n: 3000.0,
+        slip: -0.05,
         ..LoadCase::default()
     };
     let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
     plan.signal(&mut m, &case, &mut ar, &mut at).unwrap();
     let om = flexring::kmh_to_mps(speed) / p.radius;
     let y = s.sensor_offset_m;
-    let h = 2e-5; // seconds
-    let level = om * om * (p.radius + y);
+    // A step of 1/4000 rad of rotation: truncation ~ (n Ω h)²/12 ≈ 2·10⁻⁵ at n = 60.
+    let h = 2.5e-4 / om;
     let g = if gravity { STANDARD_GRAVITY } else { 0.0 };
-    let (mut worst, mut signal): (f64, f64) = (0.0, 0.0);
+    let mut worst = [0.0f64; 2];
+    let mut range = [(f64::INFINITY, f64::NEG_INFINITY); 2];
     for j in (0..plan.len()).step_by(3) {
         let t = plan.time(j);
         let pos = |tt: f64| trajectory(m.response(), p.radius, y, -PI + om * tt);
@@ -233,39 +232,97 @@ fn fd_check(preset: Preset, fz: f64, gravity: bool) -> (f64, f64) {
         let (cb, sb) = (beta.cos(), beta.sin());
         let n = (cb * er.0 + sb * ep.0, cb * er.1 + sb * ep.1);
         let tt = (-sb * er.0 + cb * ep.0, -sb * er.1 + cb * ep.1);
-        let fd_r = -(fx * n.0 + fz_ * n.1);
-        let fd_t = fx * tt.0 + fz_ * tt.1;
-        worst = worst.max((fd_r - ar[j]).abs()).max((fd_t - at[j]).abs());
-        let grav_r = g * cs;
-        signal = signal.max((ar[j] - level - grav_r).abs());
+        let fd = [-(fx * n.0 + fz_ * n.1), fx * tt.0 + fz_ * tt.1];
+        for (c, (read, want)) in [(ar[j], fd[0]), (at[j], fd[1])].into_iter().enumerate() {
+            worst[c] = worst[c].max((read - want).abs());
+            range[c] = (range[c].0.min(want), range[c].1.max(want));
+        }
     }
-    (worst, signal)
+    [
+        (worst[0], range[0].1 - range[0].0),
+        (worst[1], range[1].1 - range[1].0),
+    ]
 }
 
+/// The accelerometer's readings are those of the exact kinematics of its point: each channel
+/// within 1 % of its own range of a finite-difference second derivative of the trajectory
+/// `P_y = (R + y + w) e_r + (v + yβ) e_φ`, projected on the axes turned by β, on every preset
+/// at 60 and 120 km/h, braking, with and without gravity.
 #[test]
 fn accelerometer_matches_a_finite_difference_of_the_trajectory() {
-    for (preset, gravity) in [
-        (Preset::Table2, false),
-        (Preset::Int1, true),
-        (Preset::Int2, false),
-    ] {
-        // The reading is first order in the displacements, like the model: against the exact
-        // kinematics it may differ by a remainder of second order. At a light load that
-        // remainder is a small fraction of the load's own signal...
-        let (e1, s1) = fd_check(preset, 200.0, gravity);
-        assert!(
-            e1 < 0.03 * s1,
-            "{preset:?}: difference {e1} against a signal of {s1}"
-        );
-        // ...and it grows with the square of the load (a first-order slip would grow
-        // linearly): doubling the load multiplies it by about 4.
-        let (e2, _) = fd_check(preset, 400.0, gravity);
-        let ratio = e2 / e1;
-        assert!(
-            (3.0..5.0).contains(&ratio),
-            "{preset:?}: remainder ratio {ratio}"
-        );
+    for preset in Preset::ALL {
+        for speed in [60.0, 120.0] {
+            for gravity in [false, true] {
+                let [(er, rr), (et, rt)] = fd_check(preset, speed, gravity);
+                assert!(
+                    er < 0.01 * rr,
+                    "{preset:?} {speed} km/h: a_r off by {er} of {rr}"
+                );
+                assert!(
+                    et < 0.01 * rt,
+                    "{preset:?} {speed} km/h: a_t off by {et} of {rt}"
+                );
+            }
+        }
     }
+}
+
+/// The first-order tangential reading misses a term of its own size: the product of the
+/// section rotation β with the first-order part of a·e_r (a_t's first-order part carries the
+/// factor y/R). The exact reading differs from the first-order one by much more than 1 % of
+/// its range, while a_r's first order is good to 1 %.
+#[test]
+fn the_first_order_tangential_reading_is_not_enough() {
+    use flexring::sensor::Placement;
+    let p = Preset::Int1.params();
+    let s = Sampling::new(&p, 10_000.0);
+    let (mut m, mut plan) = setup(&p, 60.0, 60, SensorKind::Accelerometer, &s);
+    let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
+    plan.signal(&mut m, &LoadCase::default(), &mut ar, &mut at)
+        .unwrap();
+    let at_place = Placement {
+        radius_m: p.radius,
+        sensor_offset_m: s.sensor_offset_m,
+        omega_rad_per_s: flexring::kmh_to_mps(60.0) / p.radius,
+    };
+    let phi: Vec<f64> = (0..plan.len())
+        .map(|j| -PI + plan.omega() / 10_000.0 * j as f64)
+        .collect();
+    let kind = SensorKind::Accelerometer;
+    let linear = |c: usize| {
+        let mut out = vec![0.0; phi.len()];
+        m.response()
+            .evaluate_series(
+                &phi,
+                |n| kind.weights(c, n, &at_place),
+                kind.constant(c, &at_place),
+                &mut out,
+            )
+            .unwrap();
+        out
+    };
+    let range = |x: &[f64]| {
+        x.iter().fold(f64::NEG_INFINITY, |a, b| a.max(*b))
+            - x.iter().fold(f64::INFINITY, |a, b| a.min(*b))
+    };
+    let diff = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+    };
+    let (lr, lt) = (linear(0), linear(1));
+    assert!(
+        diff(&ar, &lr) < 0.01 * range(&ar),
+        "a_r: {} of {}",
+        diff(&ar, &lr),
+        range(&ar)
+    );
+    assert!(
+        diff(&at, &lt) > 0.3 * range(&at),
+        "a_t: {} of {}",
+        diff(&at, &lt),
+        range(&at)
+    );
 }
 
 #[test]

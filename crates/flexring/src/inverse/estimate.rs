@@ -11,7 +11,10 @@
 //!    patch passage found on the signal (its peak, sub-sample), the measured coefficients
 //!    `C_n = (1/N) Σ_j y_j e^{−i n φ_j}`, n = 0..M, with `φ_j = (j − j_peak) Δ`: `O(N·M)` once per
 //!    revolution. (With `NΔ` within half a sample of 2π, the leakage is below `1/(2N)`.)
-//! 2. The model's coefficients of the same signal for a load case (Fz, slip): the load case is
+//! 2. The model's coefficients of the same signal for a load case (Fz, slip), from the
+//!    sensor's first-order reading ([`SensorKind::coefficient`]: exact for the strain gauge
+//!    and the laser; for the accelerometer's radial reading its second-order terms are below
+//!    1 % of its range, and the estimator does not use the tangential one). The load case is
 //!    solved with the patch half-angle read from a table of the geometric patch φ_r(Fz), made at
 //!    set-up with `patch_modes` modes (the same rule, and modes, that made the signal), so a
 //!    load case costs one load fill and projection (1-3 µs), no root solve.

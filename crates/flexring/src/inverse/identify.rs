@@ -9,8 +9,9 @@
 //! Each [`Record`] is one test condition (Fz, speed, slip or measured Fx, optional pressure)
 //! with samples of one sensor's first channel ([`SensorKind`]): the strain at the sensor
 //! offset, the rim laser's `dz` (which is w) or the accelerometer's radial reading, against
-//! the fixed-frame angle or against time. The model's reading is the sensor's modal series
-//! ([`SensorKind::weights`]), the same the sampler and the estimator use. The residual of sample i of record r is
+//! the fixed-frame angle or against time. The model's reading is the one the sampler makes:
+//! the sensor's modal fields ([`SensorKind::field_weights`]) turned into its reading
+//! ([`SensorKind::readings`], exact for the accelerometer). The residual of sample i of record r is
 //! `(model_i − measured_i) / s_r`, with `s_r` the RMS of the record's measured signal, so that
 //! records of different units and sizes weigh alike. The model for a sample at time t is
 //! taken at `φ = φ_r0 + Ω t`.
@@ -191,6 +192,8 @@ struct FitProblem<'a> {
     u: Unknowns,
     phi: Vec<Vec<f64>>,
     out: Vec<Vec<f64>>,
+    /// The accelerometer's second and third fields at each record's samples.
+    fields: Vec<[Vec<f64>; 2]>,
     evaluations: usize,
     last_patch: Vec<f64>,
     last_slip: Vec<f64>,
@@ -294,6 +297,17 @@ impl<'a> FitProblem<'a> {
             records,
             phi: records.iter().map(|r| vec![0.0; r.y.len()]).collect(),
             out: records.iter().map(|r| vec![0.0; r.y.len()]).collect(),
+            fields: records
+                .iter()
+                .map(|r| {
+                    let n = if r.sensor.field_count() > 1 {
+                        r.y.len()
+                    } else {
+                        0
+                    };
+                    [vec![0.0; n], vec![0.0; n]]
+                })
+                .collect(),
             models,
             scales,
             offsets0,
@@ -395,13 +409,29 @@ impl<'a> FitProblem<'a> {
                 sensor_offset_m: rec.sensor_offset_m.unwrap_or(p.inner_liner_offset()),
                 omega_rad_per_s: omega,
             };
+            // The sensor's reading as the sampler makes it: its fields, then the readings
+            // (exact for the accelerometer; the record has no gravity).
             let kind = rec.sensor;
             model.response().evaluate_series(
                 &self.phi[r],
-                |n| kind.weights(0, n, &place),
-                kind.constant(0, &place),
+                |n| kind.field_weights(0, n, &place),
+                kind.field_constant(0, &place),
                 &mut self.out[r],
             )?;
+            if kind.field_count() > 1 {
+                let [f1, f2] = &mut self.fields[r];
+                for (f, buf) in [(1, &mut *f1), (2, &mut *f2)] {
+                    model.response().evaluate_series(
+                        &self.phi[r],
+                        |n| kind.field_weights(f, n, &place),
+                        kind.field_constant(f, &place),
+                        buf,
+                    )?;
+                }
+                for (i, o) in self.out[r].iter_mut().enumerate() {
+                    *o = kind.readings([*o, f1[i], f2[i]], self.phi[r][i], false).0;
+                }
+            }
             let s = self.scales[r];
             for (i, (m, v)) in self.out[r].iter().zip(&rec.y).enumerate() {
                 res[at + i] = (m - v) / s;

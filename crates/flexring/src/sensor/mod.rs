@@ -13,8 +13,9 @@
 //!
 //! ## The three sensors
 //! Write `G = w + ∂²w/∂φ²` \[m\] (the curvature change, `Δκ = −G/R²`) and `β = (v − ∂w/∂φ)/R`
-//! \[rad\] (the rotation of the belt's cross-section). All three readings are first order in
-//! the displacements, like the model itself.
+//! \[rad\] (the rotation of the belt's cross-section). The strain and laser readings are first
+//! order in the displacements, like the model itself; the accelerometer's is exact for its
+//! trajectory.
 //!
 //! - **Strain gauge**: `ε = −(y/R²) G` at the offset y \[m\] (eq. 2; see
 //!   [`crate::response::ModalResponse`]).
@@ -24,29 +25,35 @@
 //!   along the ray's foot (a second-order change of length).
 //! - **Tri-axial accelerometer** at offset y: the material point sits at
 //!   `P_y = (R + y + w) e_r + (v + yβ) e_φ` (the mid-surface point plus y along the rotated
-//!   normal `n = e_r + β e_φ`). With `φ = φ_s(t)` and constant Ω, its acceleration is
-//!   `a = Ω² d²P_y/dφ²`, using `de_r/dφ = e_φ`, `de_φ/dφ = −e_r` and `∂v/∂φ = −w` (eq. 1):
+//!   normal). With `φ = φ_s(t)` and constant Ω, its acceleration is `a = Ω² d²P_y/dφ²`. With
+//!   `de_r/dφ = e_φ`, `de_φ/dφ = −e_r`, `∂v/∂φ = −w` (eq. 1) and `∂β/∂φ = −G/R`, the two
+//!   components are, *exactly* for this trajectory (they are linear in the displacements):
 //!
 //!   ```text
-//!   a·e_r = Ω² [ −(R + y) + (1 + 2y/R) G ] + O(u²)
-//!   a·e_φ = Ω² [ (∂w/∂φ − v) − (y/R)(v + ∂³w/∂φ³) ]
+//!   a·e_r = Ω² [ −(R + y) + (1 + 2y/R) G ]
+//!   a·e_φ = Ω² [ (1 + y/R)(∂w/∂φ − v) − (y/R) ∂G/∂φ ]
 //!   ```
 //!
-//!   The sensor's axes turn with the cross-section: radial `n = e_r + β e_φ`, tangential
-//!   `t = e_φ − β e_r`. It reads the specific force `f = a − g` (g the gravity vector, `(0, −g)`
-//!   in wheel-fixed x/z, when gravity is on). To first order:
+//!   The sensor's axes turn with the cross-section by β: radial `n = cos β e_r + sin β e_φ`,
+//!   tangential `t = −sin β e_r + cos β e_φ`. It reads the specific force `f = a − g` (g the
+//!   gravity vector `(0, −g)` in wheel-fixed x/z when gravity is on, so `g·n = g cos(φ + β)`
+//!   and `g·t = −g sin(φ + β)`):
 //!
 //!   ```text
-//!   a_r = −f·n = Ω² (R + y) − Ω² (1 + 2y/R) G + g (cos φ − β sin φ)      [m/s²]
-//!   a_t =  f·t = −Ω² (y/R) ∂G/∂φ            + g (sin φ + β cos φ)      [m/s²]
+//!   a_r = −f·n = −(a·e_r) cos β − (a·e_φ) sin β + g cos(φ + β)      [m/s²]
+//!   a_t =  f·t = −(a·e_r) sin β + (a·e_φ) cos β + g sin(φ + β)      [m/s²]
 //!   ```
 //!
-//!   `a_r` is counted positive towards the wheel centre, the way tire accelerometers are
-//!   plotted: free rolling reads `+Ω²(R + y)`, the "centrifugal" level, and in the patch, where
-//!   the belt flattens (G ≈ R), it drops to about zero. `a_t` is positive towards increasing
-//!   φ (the sensor's direction of travel); without gravity it is `Ω² R ∂ε/∂φ`, the stretching
-//!   of the liner fibre at offset y (the mid-surface is inextensible and reads none). The
-//!   centripetal term `−β a·e_r` cancels the `(∂w/∂φ − v)` part of `a·e_φ` exactly.
+//!   flexring samples a·e_r, a·e_φ and β as modal series and combines them point by point,
+//!   so no term is dropped ([`SensorKind::readings`]). The terms that matter beyond first
+//!   order are in `a_t`: its first-order part, `−Ω² (y/R) ∂G/∂φ` (the stretching of the liner
+//!   fibre at y; the centripetal `−β a·e_r` cancels the `(∂w/∂φ − v)` part of `a·e_φ`), carries
+//!   the small factor y/R, so the product of β with the first-order part of `a·e_r`,
+//!   `−β Ω² (1 + 2y/R) G`, is as large. `a_r` is counted positive towards the wheel centre, the
+//!   way tire accelerometers are plotted: free rolling reads `+Ω²(R + y)`, and in the patch,
+//!   where the belt flattens (G ≈ R), it drops towards zero; its second-order terms are below
+//!   0.3 % of its range. The first-order readings ([`SensorKind::weights`]) are what the
+//!   linear fit and estimator use.
 //!
 //! The tests check these expressions against a finite-difference second derivative of the
 //! trajectory `P_y(φ_s(t))` projected on the turned axes.
@@ -212,23 +219,26 @@ impl SensorKind {
         }
     }
 
-    /// The modal weights `(α_n, γ_n)` of a channel: the reading is
-    /// `c + Σ_n α_n P_n + γ_n Q_n` with `P_n = a_n cos nφ + b_n sin nφ` and
-    /// `Q_n = a_n sin nφ − b_n cos nφ` (the modal series of v, see
-    /// [`crate::response::ModalResponse`]), and the constant `c` of
-    /// [`SensorKind::constant`]. From the readings of the module docs, with
-    /// `G = w + ∂²w/∂φ²` (weights `(0, n − n³)`) and y, R, Ω of `at`:
+    /// The number of modal fields the sensor's readings are made of: one (the reading itself)
+    /// for the strain gauge and the laser, three for the accelerometer (`a·e_r`, `a·e_φ`, β).
+    pub fn field_count(self) -> usize {
+        match self {
+            SensorKind::Strain | SensorKind::Laser => 1,
+            SensorKind::Accelerometer => 3,
+        }
+    }
+
+    /// The modal weights `(α_n, γ_n)` of a field (see [`SensorKind::field_count`]), as
+    /// [`SensorKind::weights`] describes them; with [`SensorKind::field_constant`]. The
+    /// accelerometer's fields, from the module docs, with `G` of weights `(0, n − n³)`,
+    /// `∂w/∂φ − v` of `(n² − 1, 0)` and `∂G/∂φ` of `(n² − n⁴, 0)`:
     ///
     /// ```text
-    /// strain      ε   = −(y/R²) G                    (0, −(y/R²)(n − n³))
-    /// laser       dz  = w                            (0, n)
-    /// accel, a_r      = Ω²(R + y) − Ω²(1 + 2y/R) G   (0, −Ω²(1 + 2y/R)(n − n³))
-    /// accel, a_t      = −Ω²(y/R) ∂G/∂φ               (−Ω²(y/R)(n² − n⁴), 0)
+    /// 0: a·e_r = −Ω²(R + y) + Ω²(1 + 2y/R) G                 (0, Ω²(1 + 2y/R)(n − n³))
+    /// 1: a·e_φ = Ω²[(1 + y/R)(∂w/∂φ − v) − (y/R) ∂G/∂φ]      (Ω²[(1 + y/R)(n² − 1) − (y/R)(n² − n⁴)], 0)
+    /// 2: β     = (v − ∂w/∂φ)/R                               ((1 − n²)/R, 0)
     /// ```
-    ///
-    /// Gravity is not modal and is added by the sampler. A channel the sensor does not have
-    /// weighs zero.
-    pub fn weights(self, channel: usize, n: usize, at: &Placement) -> (f64, f64) {
+    pub fn field_weights(self, field: usize, n: usize, at: &Placement) -> (f64, f64) {
         let nf = n as f64;
         let n2 = nf * nf;
         let (r, y, om2) = (
@@ -237,28 +247,103 @@ impl SensorKind {
             at.omega_rad_per_s * at.omega_rad_per_s,
         );
         let curvature = nf - n2 * nf;
-        match (self, channel) {
+        match (self, field) {
             (SensorKind::Strain, 0) => (0.0, -y / (r * r) * curvature),
             (SensorKind::Laser, 0) => (0.0, nf),
-            (SensorKind::Accelerometer, 0) => (0.0, -om2 * (1.0 + 2.0 * y / r) * curvature),
-            (SensorKind::Accelerometer, 1) => (-om2 * y / r * (n2 - n2 * n2), 0.0),
+            (SensorKind::Accelerometer, 0) => (0.0, om2 * (1.0 + 2.0 * y / r) * curvature),
+            (SensorKind::Accelerometer, 1) => (
+                om2 * ((1.0 + y / r) * (n2 - 1.0) - y / r * (n2 - n2 * n2)),
+                0.0,
+            ),
+            (SensorKind::Accelerometer, 2) => {
+                let (a, g) = rotation_weights(n);
+                (a / r, g / r)
+            }
             _ => (0.0, 0.0),
         }
     }
 
-    /// The constant part of a channel's reading (in its SI unit): the accelerometer's
-    /// free-rolling radial level `Ω²(R + y)`, zero otherwise.
-    pub fn constant(self, channel: usize, at: &Placement) -> f64 {
-        match (self, channel) {
+    /// The constant part of a field: `−Ω²(R + y)` for the accelerometer's `a·e_r`, zero
+    /// otherwise.
+    pub fn field_constant(self, field: usize, at: &Placement) -> f64 {
+        match (self, field) {
             (SensorKind::Accelerometer, 0) => {
-                at.omega_rad_per_s * at.omega_rad_per_s * (at.radius_m + at.sensor_offset_m)
+                -at.omega_rad_per_s * at.omega_rad_per_s * (at.radius_m + at.sensor_offset_m)
             }
             _ => 0.0,
         }
     }
 
-    /// The complex Fourier coefficient `d_n` of a channel, such that the reading is
-    /// `Re Σ_{n≥0} d_n e^{inφ}`, from the modal coefficients `(a_n, b_n)`:
+    /// The readings `(channel 1, channel 2)` at the fixed-frame angle `phi` \[rad\] from the
+    /// fields there ([`SensorKind::field_weights`]; unused fields are ignored): the field
+    /// itself for the strain gauge and the laser (channel 2 is 0), and for the accelerometer
+    /// the exact projection of the module docs, with gravity when `gravity` is on.
+    #[inline]
+    pub fn readings(self, fields: [f64; 3], phi: f64, gravity: bool) -> (f64, f64) {
+        match self {
+            SensorKind::Strain | SensorKind::Laser => (fields[0], 0.0),
+            SensorKind::Accelerometer => {
+                let [er, ep, beta] = fields;
+                let (sb, cb) = (crate::math::sin(beta), crate::math::cos(beta));
+                let (mut ar, mut at) = (-er * cb - ep * sb, -er * sb + ep * cb);
+                if gravity {
+                    let psi = phi + beta;
+                    ar += STANDARD_GRAVITY * crate::math::cos(psi);
+                    at += STANDARD_GRAVITY * crate::math::sin(psi);
+                }
+                (ar, at)
+            }
+        }
+    }
+
+    /// The modal weights `(α_n, γ_n)` of a channel's first-order reading: the reading is
+    /// `c + Σ_n α_n P_n + γ_n Q_n` with `P_n = a_n cos nφ + b_n sin nφ` and
+    /// `Q_n = a_n sin nφ − b_n cos nφ` (the modal series of v, see
+    /// [`crate::response::ModalResponse`]), and the constant `c` of
+    /// [`SensorKind::constant`]. With `G = w + ∂²w/∂φ²` (weights `(0, n − n³)`) and y, R, Ω of
+    /// `at`:
+    ///
+    /// ```text
+    /// strain      ε   = −(y/R²) G                    (0, −(y/R²)(n − n³))
+    /// laser       dz  = w                            (0, n)
+    /// accel, a_r      ≈ Ω²(R + y) − Ω²(1 + 2y/R) G   (0, −Ω²(1 + 2y/R)(n − n³))
+    /// accel, a_t      ≈ −Ω²(y/R) ∂G/∂φ               (−Ω²(y/R)(n² − n⁴), 0)
+    /// ```
+    ///
+    /// They are derived from the fields of [`SensorKind::field_weights`]; the strain and
+    /// laser are exact, the accelerometer's are its first order (the sampler uses the exact
+    /// [`SensorKind::readings`]; the linear fit and estimator these). Gravity is not modal.
+    /// A channel the sensor does not have weighs zero.
+    pub fn weights(self, channel: usize, n: usize, at: &Placement) -> (f64, f64) {
+        match (self, channel) {
+            (SensorKind::Strain | SensorKind::Laser, 0) => self.field_weights(0, n, at),
+            // a_r ≈ −a·e_r.
+            (SensorKind::Accelerometer, 0) => {
+                let (a, g) = self.field_weights(0, n, at);
+                (-a, -g)
+            }
+            // a_t ≈ a·e_φ − β·(−Ω²(R + y)), the zeroth-order a·e_r.
+            (SensorKind::Accelerometer, 1) => {
+                let (a1, g1) = self.field_weights(1, n, at);
+                let (a2, g2) = self.field_weights(2, n, at);
+                let c = -self.field_constant(0, at);
+                (a1 + c * a2, g1 + c * g2)
+            }
+            _ => (0.0, 0.0),
+        }
+    }
+
+    /// The constant part of a channel's first-order reading (in its SI unit): the
+    /// accelerometer's free-rolling radial level `Ω²(R + y)`, zero otherwise.
+    pub fn constant(self, channel: usize, at: &Placement) -> f64 {
+        match (self, channel) {
+            (SensorKind::Accelerometer, 0) => -self.field_constant(0, at),
+            _ => 0.0,
+        }
+    }
+
+    /// The complex Fourier coefficient `d_n` of a channel's first-order reading, such that
+    /// the reading is `Re Σ_{n≥0} d_n e^{inφ}`, from the modal coefficients `(a_n, b_n)`:
     /// `d_n = (α_n − iγ_n)(a_n − i b_n)`, plus the constant at n = 0. Returns `(re, im)`.
     pub fn coefficient(
         self,
@@ -268,13 +353,43 @@ impl SensorKind {
         b: f64,
         at: &Placement,
     ) -> (f64, f64) {
-        let (al, ga) = self.weights(channel, n, at);
-        let mut d = (al * a - ga * b, -(al * b + ga * a));
-        if n == 0 {
-            d.0 += self.constant(channel, at);
-        }
-        d
+        fourier(
+            self.weights(channel, n, at),
+            self.constant(channel, at),
+            n,
+            a,
+            b,
+        )
     }
+
+    /// The same for a field ([`SensorKind::field_weights`]), for the sampler.
+    pub fn field_coefficient(
+        self,
+        field: usize,
+        n: usize,
+        a: f64,
+        b: f64,
+        at: &Placement,
+    ) -> (f64, f64) {
+        fourier(
+            self.field_weights(field, n, at),
+            self.field_constant(field, at),
+            n,
+            a,
+            b,
+        )
+    }
+}
+
+/// `d_n = (α − iγ)(a − ib)` of a series `c + Σ α P_n + γ Q_n`, plus `c` at n = 0, as
+/// `(re, im)`.
+#[inline]
+fn fourier((al, ga): (f64, f64), constant: f64, n: usize, a: f64, b: f64) -> (f64, f64) {
+    let mut d = (al * a - ga * b, -(al * b + ga * a));
+    if n == 0 {
+        d.0 += constant;
+    }
+    d
 }
 
 /// The weights `(α_n, γ_n)` of the cross-section rotation times the radius,

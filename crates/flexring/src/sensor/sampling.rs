@@ -2,10 +2,7 @@
 //!
 //! See the [module docs](super) for the readings and the fast sampling.
 
-use super::{
-    MIN_SAMPLES_PER_PATCH, Placement, STANDARD_GRAVITY, SensorKind, rotation_weights, wrap_angle,
-};
-use crate::math::{cos, sin};
+use super::{MIN_SAMPLES_PER_PATCH, Placement, SensorKind, wrap_angle};
 use crate::response::ModalResponse;
 use crate::{Error, LoadCase, Model, Params, Result, Summary};
 use core::f64::consts::PI;
@@ -53,6 +50,8 @@ pub struct SensorPlan {
     mount: f64,
     dphi: f64,
     modes: usize,
+    /// The accelerometer's third field (β) at the samples.
+    third: alloc::vec::Vec<f64>,
     #[cfg(feature = "std")]
     chirp: chirp::Chirp,
 }
@@ -126,6 +125,11 @@ impl SensorPlan {
             mount,
             dphi,
             modes,
+            third: if kind.field_count() > 2 {
+                alloc::vec![0.0; n]
+            } else {
+                alloc::vec::Vec::new()
+            },
             #[cfg(feature = "std")]
             chirp: chirp::Chirp::new(n, modes, mount, dphi),
         })
@@ -223,9 +227,6 @@ impl SensorPlan {
             check(ch2, self.n, "tangential signal")?;
         }
         self.channels(response, ch1, ch2);
-        if self.gravity && self.kind == SensorKind::Accelerometer {
-            self.add_gravity(response, ch1, ch2)?;
-        }
         Ok(())
     }
 
@@ -260,76 +261,54 @@ impl SensorPlan {
         Ok(summary)
     }
 
-    /// Adds `g (cos φ − β sin φ)` to the radial and `g (sin φ + β cos φ)` to the tangential
-    /// reading, with β = (v − ∂w/∂φ)/R summed from the modal series at each sample (off the
-    /// fast path: gravity is optional).
-    fn add_gravity(&self, response: &ModalResponse, ar: &mut [f64], at: &mut [f64]) -> Result<()> {
-        let g = STANDARD_GRAVITY;
-        let mut start = 0;
-        while start < self.n {
-            let end = (start + 4).min(self.n);
-            let mut phi = [0.0; 4];
-            let mut beta_r = [0.0; 4];
-            for (l, p) in phi[..end - start].iter_mut().enumerate() {
-                *p = self.mount + self.dphi * (start + l) as f64;
-            }
-            response.evaluate_series(
-                &phi[..end - start],
-                rotation_weights,
-                0.0,
-                &mut beta_r[..end - start],
-            )?;
-            for l in 0..end - start {
-                let beta = beta_r[l] / self.at.radius_m;
-                let (s, c) = (sin(phi[l]), cos(phi[l]));
-                ar[start + l] += g * (c - beta * s);
-                at[start + l] += g * (s + beta * c);
-            }
-            start = end;
-        }
-        Ok(())
-    }
-
-    /// Evaluates the sensor's channels at every sample angle: by chirp-z with `std`, by the
-    /// modal series sample by sample without.
+    /// Evaluates the sensor's fields at every sample angle (by chirp-z with `std`, two
+    /// fields per pass; by the modal series sample by sample without) and turns them into
+    /// the readings ([`SensorKind::readings`]). The accelerometer's three fields go into
+    /// `out1`, `out2` and the plan's own buffer, then become its two channels.
     fn channels(&mut self, response: &ModalResponse, out1: &mut [f64], out2: &mut [f64]) {
         let (kind, at) = (self.kind, self.at);
-        let two = kind.channels().len() > 1;
+        let fields = kind.field_count();
         #[cfg(feature = "std")]
         {
             let (a, b) = response.coefficients();
-            self.chirp.evaluate(
-                |n| {
-                    let d1 = kind.coefficient(0, n, a[n], b[n], &at);
-                    let d2 = if two {
-                        kind.coefficient(1, n, a[n], b[n], &at)
-                    } else {
-                        (0.0, 0.0)
-                    };
-                    (d1, d2)
-                },
-                out1,
-                if two { out2 } else { &mut [] },
-            );
+            let d = |f: usize, n: usize| kind.field_coefficient(f, n, a[n], b[n], &at);
+            if fields == 1 {
+                self.chirp
+                    .evaluate(|n| (d(0, n), (0.0, 0.0)), out1, &mut []);
+            } else {
+                self.chirp.evaluate(|n| (d(0, n), d(1, n)), out1, out2);
+                let third = &mut self.third[..self.n];
+                self.chirp
+                    .evaluate(|n| (d(2, n), (0.0, 0.0)), third, &mut []);
+            }
         }
         #[cfg(not(feature = "std"))]
         {
             for j in 0..self.n {
                 let phi = [self.mount + self.dphi * j as f64];
-                for (c, out) in [(0usize, &mut *out1), (1, &mut *out2)] {
-                    if c == 1 && !two {
-                        continue;
-                    }
+                for f in 0..fields {
                     let mut u = [0.0];
                     // Lengths match by construction: one angle, one output.
                     let _ = response.evaluate_series(
                         &phi,
-                        |n| kind.weights(c, n, &at),
-                        kind.constant(c, &at),
+                        |n| kind.field_weights(f, n, &at),
+                        kind.field_constant(f, &at),
                         &mut u,
                     );
-                    out[j] = u[0];
+                    match f {
+                        0 => out1[j] = u[0],
+                        1 => out2[j] = u[0],
+                        _ => self.third[j] = u[0],
+                    }
                 }
+            }
+        }
+        if fields > 1 {
+            for j in 0..self.n {
+                let phi = self.mount + self.dphi * j as f64;
+                let (ar, at) = kind.readings([out1[j], out2[j], self.third[j]], phi, self.gravity);
+                out1[j] = ar;
+                out2[j] = at;
             }
         }
     }
@@ -512,7 +491,7 @@ mod chirp_tests {
     use crate::{LoadCase, Model, ModelConfig, Preset};
 
     /// The chirp-z evaluation equals the modal series summed at each angle (the `no_std`
-    /// path), for every channel of every sensor.
+    /// path), field by field and through the readings, for every channel of every sensor.
     #[test]
     fn chirp_matches_direct_sums() {
         let p = Preset::Int2.params();
@@ -543,32 +522,41 @@ mod chirp_tests {
             let phi: Vec<f64> = (0..plan.len())
                 .map(|j| 0.4 + plan.dphi * j as f64)
                 .collect();
-            for (c, out) in [&o1, &o2].iter().enumerate().take(kind.channels().len()) {
-                let mut direct = vec![0.0; phi.len()];
+            // The fields summed directly at each angle, and turned into readings.
+            let (a, b) = m.response().coefficients();
+            let mut direct = vec![vec![0.0; phi.len()]; 3];
+            let mut scale = 0.0f64;
+            for (f, out) in direct.iter_mut().enumerate().take(kind.field_count()) {
                 m.response()
                     .evaluate_series(
                         &phi,
-                        |n| kind.weights(c, n, &plan.at),
-                        kind.constant(c, &plan.at),
-                        &mut direct,
+                        |n| kind.field_weights(f, n, &plan.at),
+                        kind.field_constant(f, &plan.at),
+                        out,
                     )
                     .unwrap();
-                // The transform's error scales with the ℓ1 norm of the coefficients (large for
-                // a_t, whose weights grow as n⁴) times the rounding of the chirp phases Δk²/2,
-                // which reach ~10⁴ rad at N ≈ 1300 samples (ulp ~10⁻¹²): ~10⁻¹⁰ in all.
-                let (a, b) = m.response().coefficients();
-                let scale: f64 = (0..a.len())
+                // The transform's error scales with the ℓ1 norm of the coefficients (large
+                // for a·e_φ, whose weights grow as n⁴) times the rounding of the chirp phases
+                // Δk²/2, which reach ~10⁴ rad at N ≈ 1300 samples (ulp ~10⁻¹²): ~10⁻¹⁰ in all.
+                let l1: f64 = (0..a.len())
                     .map(|n| {
-                        let d = kind.coefficient(c, n, a[n], b[n], &plan.at);
+                        let d = kind.field_coefficient(f, n, a[n], b[n], &plan.at);
                         d.0.abs() + d.1.abs()
                     })
                     .sum();
-                for j in 0..phi.len() {
+                scale = scale.max(l1);
+            }
+            for j in 0..phi.len() {
+                let fields = [direct[0][j], direct[1][j], direct[2][j]];
+                let (r1, r2) = kind.readings(fields, phi[j], false);
+                for (c, (got, want)) in [(o1[j], r1), (o2[j], r2)]
+                    .into_iter()
+                    .enumerate()
+                    .take(kind.channels().len())
+                {
                     assert!(
-                        (out[j] - direct[j]).abs() < 2e-10 * scale,
-                        "{kind:?} channel {c} sample {j}: {} vs {} (scale {scale})",
-                        out[j],
-                        direct[j]
+                        (got - want).abs() < 2e-10 * scale,
+                        "{kind:?} channel {c} sample {j}: {got} vs {want} (scale {scale})"
                     );
                 }
             }
