@@ -17,7 +17,7 @@ import flexring
 
 BIN = sys.argv[1] if len(sys.argv) > 1 else "target/release/flexring"
 
-model = flexring.Model(flexring.Params.preset("table2"))
+model = flexring.Model(flexring.Params.preset("table2"), modes=30, load_steps=100)  # the reference case
 phi_r = model.simulate(3000.0).summary["patch_half_angle_rad"]
 
 def sample(batch=2000):

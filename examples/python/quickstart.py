@@ -13,7 +13,7 @@ params = flexring.Params.preset("int1")  # the strain-gauge tire of the paper, 1
 print(params)
 
 # %% The ring's response at 1000 N and 30 km/h
-model = flexring.Model(params, modes=30, speed_kmh=30.0)
+model = flexring.Model(params, speed_kmh=30.0)  # the converged modes (674 for int1)
 r = model.simulate(1000.0)
 print(r)
 print("peak strain on the inner liner:", r.strain.max())
@@ -27,7 +27,7 @@ print("contact length from the signal:", s["features"]["contact_length_m"], "m;"
 # %% Fit EI, k_w and k_v back from that record
 record = {"t_s": s["t_s"], "strain": s["strain"], "fz_n": 1000.0, "speed_kmh": 30.0}
 start = flexring.Params(preset="int1", ei=0.04, k_w=4e5, k_v=1.2e5)
-report = flexring.fit([record], ["ei", "k_w", "k_v"], start, modes=120)  # as the signal
+report = flexring.fit([record], ["ei", "k_w", "k_v"], start)  # the same modes as the signal
 for key, value in report["values"].items():
     print(f"{key} = {value:.4g} ± {report['std_errors'][key]:.2g}")
 

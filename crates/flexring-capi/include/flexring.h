@@ -342,6 +342,13 @@ extern "C" {
 #endif // __cplusplus
 
 /*
+ The number of modes that converges the strain of a tire (`max(120, 8·√(p0·b·R³/EI))`:
+ strain within 0.5 % of a 2000-mode result, peak angles within 2 mrad), the default of
+ every interface; 0 for a NULL `params`.
+ */
+uint32_t flexring_converged_modes(const struct FlexringParams *params);
+
+/*
  The text of the last error on this thread (empty after a successful call). The pointer
  stays valid until the next flexring call on this thread.
  */
@@ -354,7 +361,8 @@ enum FlexringStatus flexring_params_preset(const char *name, struct FlexringPara
 
 /*
  Creates a model for `params`, rolling speed `speed_kmh` \[km/h\], modes 0..=`modes` and
- `load_steps` load steps. Free it with `flexring_model_free`.
+ `load_steps` load steps; `modes` = 0 takes the converged rule of `flexring_converged_modes`,
+ `load_steps` = 0 the steps for the modes. Free it with `flexring_model_free`.
  */
 enum FlexringStatus flexring_model_new(const struct FlexringParams *params,
                                        double speed_kmh,
@@ -399,7 +407,7 @@ enum FlexringStatus flexring_evaluate(const struct FlexringModel *model,
 
 /*
  Plans a sensor: `kind` (a `FlexringSensorKind` value), tire `params`, speed `speed_kmh` \[km/h\] > 0, modes 0..=`modes`
- (as the model it will sample), sample rate \[Hz\], record length in revolutions, the
+ (as the model it will sample; 0: the converged rule), sample rate \[Hz\], record length in revolutions, the
  sensor's fixed-frame angle at t = 0 \[rad\], its offset from the mid-surface \[m\], and
  gravity (0/1) for the accelerometer.
  */
@@ -440,7 +448,7 @@ void flexring_sensor_free(struct FlexringSensor *sensor);
 /*
  Creates an estimator for `kind` (a `FlexringSensorKind` value) on a tire, comparing
  `modes` harmonics, with a geometric patch table of `patch_modes` modes (as the model of
- the signal).
+ the signal; 0: the converged rule).
  */
 enum FlexringStatus flexring_estimator_new(const struct FlexringParams *params,
                                            int32_t kind,

@@ -353,6 +353,27 @@ fn summary_of(s: &flexring::Summary) -> FlexringSummary {
     }
 }
 
+/// The modes of a call: the given number, or the converged rule for 0.
+fn resolve_modes(p: &Params, modes: u32) -> usize {
+    match modes {
+        0 => flexring::modes::converged_modes(p).0,
+        n => n as usize,
+    }
+}
+
+/// The number of modes that converges the strain of a tire (`max(120, 8·√(p0·b·R³/EI))`:
+/// strain within 0.5 % of a 2000-mode result, peak angles within 2 mrad), the default of
+/// every interface; 0 for a NULL `params`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_converged_modes(params: *const FlexringParams) -> u32 {
+    if params.is_null() {
+        return 0;
+    }
+    // SAFETY: checked non-null.
+    let p: Params = unsafe { *params }.into();
+    flexring::modes::converged_modes(&p).0 as u32
+}
+
 /// The text of the last error on this thread (empty after a successful call). The pointer
 /// stays valid until the next flexring call on this thread.
 #[unsafe(no_mangle)]
@@ -384,7 +405,8 @@ pub unsafe extern "C" fn flexring_params_preset(
 }
 
 /// Creates a model for `params`, rolling speed `speed_kmh` \[km/h\], modes 0..=`modes` and
-/// `load_steps` load steps. Free it with `flexring_model_free`.
+/// `load_steps` load steps; `modes` = 0 takes the converged rule of `flexring_converged_modes`,
+/// `load_steps` = 0 the steps for the modes. Free it with `flexring_model_free`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_model_new(
     params: *const FlexringParams,
@@ -398,12 +420,17 @@ pub unsafe extern "C" fn flexring_model_new(
         non_null(out, "out")?;
         // SAFETY: checked non-null.
         let p: Params = unsafe { *params }.into();
+        let modes = resolve_modes(&p, modes);
+        let load_steps = match load_steps {
+            0 => flexring::modes::load_steps_for(modes),
+            n => n as usize,
+        };
         let model = Model::new(
             &p,
             ModelConfig {
                 speed_kmh,
-                modes: modes as usize,
-                load_steps: load_steps as usize,
+                modes,
+                load_steps,
             },
         )
         .map_err(invalid)?;
@@ -497,7 +524,7 @@ pub unsafe extern "C" fn flexring_evaluate(
 }
 
 /// Plans a sensor: `kind` (a `FlexringSensorKind` value), tire `params`, speed `speed_kmh` \[km/h\] > 0, modes 0..=`modes`
-/// (as the model it will sample), sample rate \[Hz\], record length in revolutions, the
+/// (as the model it will sample; 0: the converged rule), sample rate \[Hz\], record length in revolutions, the
 /// sensor's fixed-frame angle at t = 0 \[rad\], its offset from the mid-surface \[m\], and
 /// gravity (0/1) for the accelerometer.
 #[unsafe(no_mangle)]
@@ -527,8 +554,8 @@ pub unsafe extern "C" fn flexring_sensor_new(
             gravity: gravity != 0,
             sensor_offset_m,
         };
-        let plan =
-            SensorPlan::new(&p, speed_kmh, modes as usize, kind, &sampling).map_err(invalid)?;
+        let plan = SensorPlan::new(&p, speed_kmh, resolve_modes(&p, modes), kind, &sampling)
+            .map_err(invalid)?;
         // SAFETY: checked non-null.
         unsafe { *out = Box::into_raw(Box::new(FlexringSensor { plan })) };
         Ok(())
@@ -649,7 +676,7 @@ pub struct FlexringEstimate {
 
 /// Creates an estimator for `kind` (a `FlexringSensorKind` value) on a tire, comparing
 /// `modes` harmonics, with a geometric patch table of `patch_modes` modes (as the model of
-/// the signal).
+/// the signal; 0: the converged rule).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_estimator_new(
     params: *const FlexringParams,
@@ -666,7 +693,7 @@ pub unsafe extern "C" fn flexring_estimator_new(
         let p: Params = unsafe { *params }.into();
         let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(kind);
         cfg.modes = modes as usize;
-        cfg.patch_modes = patch_modes as usize;
+        cfg.patch_modes = resolve_modes(&p, patch_modes);
         let est = flexring::inverse::estimate::Estimator::new(&p, 0.0, cfg).map_err(invalid)?;
         // SAFETY: checked non-null.
         unsafe { *out = Box::into_raw(Box::new(FlexringEstimator { est })) };

@@ -152,7 +152,9 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             header = Some((t_col, y_col, kind));
             let mut cfg = EstimatorConfig::new(kind);
             cfg.modes = a.modes;
-            cfg.patch_modes = a.patch_modes;
+            cfg.patch_modes = a
+                .patch_modes
+                .unwrap_or(flexring::modes::converged_modes(&params).0);
             stream = Some(Stream {
                 est: Estimator::new(&params, a.speed_kmh.unwrap_or(0.0), cfg)?,
                 sign: kind.patch_sign(),

@@ -37,9 +37,14 @@ struct CurveDef {
 
 fn curve(label: &str, args: &[&str], color: usize, style: LineStyle) -> CurveDef {
     debug_assert!(!label.contains(','), "labels go into a CSV column");
+    // The paper's section 3 settings: 30 modes (the commands say so).
+    let mut args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+    if !args.iter().any(|a| a == "--modes") {
+        args.extend(["--modes".to_string(), "30".to_string()]);
+    }
     CurveDef {
         label: label.to_string(),
-        args: args.iter().map(|s| s.to_string()).collect(),
+        args,
         color,
         style,
     }

@@ -50,9 +50,10 @@ pub fn run(a: FitArgs) -> Result<()> {
         }
         records.push(r);
     }
+    let model = crate::converged_config(&params, 0.0, a.modes, a.load_steps);
     let cfg = FitConfig {
-        modes: a.modes,
-        load_steps: a.load_steps,
+        modes: model.modes,
+        load_steps: model.load_steps,
         starts: a.starts,
         ..FitConfig::default()
     };

@@ -159,12 +159,14 @@ struct ModelArgs {
     /// Contact patch length on the road [m] (default: geometric rule).
     #[arg(long, alias = "patch-length", value_name = "M")]
     patch_length_m: Option<f64>,
-    /// Highest mode number kept (default 30 for simulate, 120 for signal).
+    /// Highest mode number kept (default: the converged rule, max(120, 8*sqrt(p0 b R^3/EI)),
+    /// e.g. 121 for table2, 674 for int1; the paper's figures use 30).
     #[arg(long)]
     modes: Option<usize>,
-    /// Load steps N_phi of the discrete approach.
-    #[arg(long, default_value_t = 100)]
-    load_steps: usize,
+    /// Load steps N_phi of the discrete approach (default: max(100, 2*modes*0.6/pi), so that
+    /// the discrete load does not show through).
+    #[arg(long)]
+    load_steps: Option<usize>,
     /// Strain/accelerometer offset y from the ring mid-surface, outward [m] (default -h/2,
     /// the inner liner).
     #[arg(long, alias = "sensor-offset", value_name = "M")]
@@ -271,9 +273,10 @@ struct EstimateArgs {
     /// Harmonics compared by the estimator.
     #[arg(long, default_value_t = 30)]
     modes: usize,
-    /// Modes of the geometric patch table (as the model of the signal; `signal` uses 120).
-    #[arg(long, default_value_t = 120)]
-    patch_modes: usize,
+    /// Modes of the geometric patch table, as the model of the signal (default: the converged
+    /// rule, as `signal`).
+    #[arg(long)]
+    patch_modes: Option<usize>,
 }
 
 #[derive(Args)]
@@ -318,12 +321,12 @@ struct FitArgs {
     /// Also fit every record's contact patch half-angle.
     #[arg(long)]
     fit_patch: bool,
-    /// Highest mode number of the model.
-    #[arg(long, default_value_t = 30)]
-    modes: usize,
-    /// Load steps of the model.
-    #[arg(long, default_value_t = 100)]
-    load_steps: usize,
+    /// Highest mode number of the model (default: the converged rule, as `signal`).
+    #[arg(long)]
+    modes: Option<usize>,
+    /// Load steps of the model (default: from the modes).
+    #[arg(long)]
+    load_steps: Option<usize>,
     /// Number of starts of the multi-start (1 to 3).
     #[arg(long, default_value_t = 3)]
     starts: usize,
@@ -469,7 +472,7 @@ struct Setup {
 }
 
 impl ModelArgs {
-    fn setup(&self, default_modes: usize) -> Result<Setup> {
+    fn setup(&self) -> Result<Setup> {
         let (params, source) = self.source.load()?;
         let patch = match (self.patch_half_angle_rad, self.patch_length_m) {
             (Some(phi), _) => PatchSpec::HalfAngle(phi),
@@ -482,11 +485,12 @@ impl ModelArgs {
             load: self.load,
             patch,
         };
-        let config = ModelConfig {
-            speed_kmh: self.speed_kmh.unwrap_or(0.0),
-            modes: self.modes.unwrap_or(default_modes),
-            load_steps: self.load_steps,
-        };
+        let config = converged_config(
+            &params,
+            self.speed_kmh.unwrap_or(0.0),
+            self.modes,
+            self.load_steps,
+        );
         let y = self.sensor_offset_m.unwrap_or(params.inner_liner_offset());
         Ok(Setup {
             params,
@@ -498,9 +502,26 @@ impl ModelArgs {
     }
 }
 
+/// The model set-up: the given modes and load steps, or the converged rule
+/// ([`ModelConfig::converged`]).
+pub(crate) fn converged_config(
+    params: &Params,
+    speed_kmh: f64,
+    modes: Option<usize>,
+    load_steps: Option<usize>,
+) -> ModelConfig {
+    let rule = ModelConfig::converged(params, speed_kmh);
+    let modes = modes.unwrap_or(rule.modes);
+    ModelConfig {
+        speed_kmh,
+        modes,
+        load_steps: load_steps.unwrap_or(flexring::modes::load_steps_for(modes)),
+    }
+}
+
 /// Solves the case that `simulate` arguments describe (shared by `simulate` and `figures`).
 fn run_case(a: &SimulateArgs) -> Result<Run> {
-    let s = a.model.setup(30)?;
+    let s = a.model.setup()?;
     let mut model = Model::new(&s.params, s.config)?;
     let (summary, curves) = model.simulate(&s.case, a.points, s.y)?;
     let record = RunSummary::new(&summary, &model.contact_check(), s.y, &s.params, &s.source);

@@ -40,7 +40,7 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
         }
         Some(_) => {}
     }
-    let s = a.model.setup(120)?;
+    let s = a.model.setup()?;
     let kind = a.sensor.kind();
     let sampling = Sampling {
         sample_rate_hz: a.sample_rate_hz,

@@ -93,8 +93,11 @@ fn simulate_json_has_arrays_and_summary() {
     assert_eq!(s["fz_n"], 3000.0);
     assert!(s["fx_n"].as_f64().unwrap() < 0.0, "braking gives Fx < 0");
     approx::assert_relative_eq!(s["speed_kmh"].as_f64().unwrap(), 30.0, max_relative = 1e-12);
-    assert_eq!(s["modes"], 30);
-    assert_eq!(s["load_steps"], 100);
+    // The default set-up is the converged rule (121 modes for table2), not the paper's 30.
+    let rule = flexring::ModelConfig::converged(&flexring::Preset::Table2.params(), 30.0);
+    assert_eq!(s["modes"], rule.modes);
+    assert_eq!(s["modes"], 121);
+    assert_eq!(s["load_steps"], rule.load_steps);
 }
 
 #[test]

@@ -65,6 +65,8 @@ fn fit_recovers_int1_from_signal_records_and_writes_loadable_toml() {
     let plot = d.join("fit.svg");
     let o = flexring(&[
         "fit",
+        "--modes",
+        "30",
         "--preset",
         "int1",
         "--set",
@@ -106,6 +108,8 @@ fn fit_recovers_int1_from_signal_records_and_writes_loadable_toml() {
     // The JSON report has the documented keys.
     let o = flexring(&[
         "fit",
+        "--modes",
+        "30",
         "--preset",
         "int1",
         "--set",
@@ -167,6 +171,8 @@ fn conditions_can_be_given_on_the_command_line() {
     std::fs::write(&r, bare).unwrap();
     let o = flexring(&[
         "fit",
+        "--modes",
+        "30",
         "--preset",
         "int1",
         "--data",
@@ -179,6 +185,8 @@ fn conditions_can_be_given_on_the_command_line() {
     let arg = format!("{}:fz_n=800,speed_kmh=20", r.display());
     let o = flexring(&[
         "fit",
+        "--modes",
+        "30",
         "--preset",
         "int1",
         "--set",
@@ -268,6 +276,8 @@ fn bad_data_names_the_file_and_the_line() {
         std::fs::write(&p, text).unwrap();
         let o = flexring(&[
             "fit",
+            "--modes",
+            "30",
             "--preset",
             "int1",
             "--data",
@@ -285,6 +295,8 @@ fn bad_data_names_the_file_and_the_line() {
     std::fs::write(&p, format!("# fz_n=500\nphi_rad,strain\n{good}")).unwrap();
     let o = flexring(&[
         "fit",
+        "--modes",
+        "30",
         "--preset",
         "int1",
         "--data",
@@ -297,6 +309,8 @@ fn bad_data_names_the_file_and_the_line() {
     // A file that does not exist.
     let o = flexring(&[
         "fit",
+        "--modes",
+        "30",
         "--preset",
         "int1",
         "--data",

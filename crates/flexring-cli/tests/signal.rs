@@ -72,9 +72,8 @@ fn strain_signal_matches_simulate_at_the_same_angles() {
         &speed_kmh.to_string(),
         "--sample-rate-hz",
         &fs.to_string(),
-        "--modes",
-        "30",
     ]);
+    // Both take the same default modes (the converged rule).
     let (sim, _) = ok(&["simulate", "--speed-kmh", "36"]);
     let (_, s) = rows(&sig);
     let (_, m) = rows(&sim);

@@ -33,6 +33,21 @@ fn array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
     v.into_pyarray(py)
 }
 
+/// The model set-up: the given modes and load steps, or the converged rule.
+fn config(
+    p: &flexring::Params,
+    speed_kmh: f64,
+    modes: Option<usize>,
+    load_steps: Option<usize>,
+) -> ModelConfig {
+    let modes = modes.unwrap_or(flexring::modes::converged_modes(p).0);
+    ModelConfig {
+        speed_kmh,
+        modes,
+        load_steps: load_steps.unwrap_or(flexring::modes::load_steps_for(modes)),
+    }
+}
+
 /// A keyword given by its name, or by the short name it had before the one vocabulary (the
 /// JSON key with its unit) with a `DeprecationWarning`. Both at once is a `TypeError`.
 fn renamed<T>(
@@ -303,7 +318,8 @@ fn load_model(load: &str) -> PyResult<LoadModel> {
 }
 
 /// A tire model: the modal basis for a parameter set, speed and number of modes, built once.
-/// `Model(params, modes=30, speed_kmh=0, load_steps=100)`.
+/// `Model(params, modes=None, speed_kmh=0, load_steps=None)`: `modes` and `load_steps` default
+/// to the converged rule (as the CLI's).
 #[pyclass(name = "Model", module = "flexring")]
 struct Model {
     inner: CoreModel,
@@ -318,15 +334,16 @@ const DEFAULT_POINTS: usize = 360;
 #[pymethods]
 impl Model {
     #[new]
-    #[pyo3(signature = (params, modes=30, speed_kmh=0.0, load_steps=100))]
-    fn new(params: &Params, modes: usize, speed_kmh: f64, load_steps: usize) -> PyResult<Self> {
+    #[pyo3(signature = (params, modes=None, speed_kmh=0.0, load_steps=None))]
+    fn new(
+        params: &Params,
+        modes: Option<usize>,
+        speed_kmh: f64,
+        load_steps: Option<usize>,
+    ) -> PyResult<Self> {
         let inner = CoreModel::new(
             &params.inner,
-            ModelConfig {
-                speed_kmh,
-                modes,
-                load_steps,
-            },
+            config(&params.inner, speed_kmh, modes, load_steps),
         )
         .map_err(value_error)?;
         let zeros = || vec![0.0; DEFAULT_POINTS];
@@ -502,7 +519,7 @@ fn sensor_kind(name: &str) -> PyResult<SensorKind> {
 /// `fz`, `sample_rate`, `mount_angle`, `sensor_offset`, `patch` still work, with a
 /// DeprecationWarning.
 #[pyfunction]
-#[pyo3(signature = (params, sensor, fz_n=None, speed_kmh=None, sample_rate_hz=None, revolutions=1.0, slip=0.0, mount_angle_rad=None, noise=None, seed=0, quantize=None, gravity=false, modes=120, load_steps=100, sensor_offset_m=None, patch_half_angle_rad=None, *, fz=None, sample_rate=None, mount_angle=None, sensor_offset=None, patch=None))]
+#[pyo3(signature = (params, sensor, fz_n=None, speed_kmh=None, sample_rate_hz=None, revolutions=1.0, slip=0.0, mount_angle_rad=None, noise=None, seed=0, quantize=None, gravity=false, modes=None, load_steps=None, sensor_offset_m=None, patch_half_angle_rad=None, *, fz=None, sample_rate=None, mount_angle=None, sensor_offset=None, patch=None))]
 #[allow(clippy::too_many_arguments)]
 fn signal<'py>(
     py: Python<'py>,
@@ -518,8 +535,8 @@ fn signal<'py>(
     seed: u64,
     quantize: Option<f64>,
     gravity: bool,
-    modes: usize,
-    load_steps: usize,
+    modes: Option<usize>,
+    load_steps: Option<usize>,
     sensor_offset_m: Option<f64>,
     patch_half_angle_rad: Option<f64>,
     fz: Option<f64>,
@@ -570,16 +587,9 @@ fn signal<'py>(
         gravity,
         sensor_offset_m: sensor_offset.unwrap_or(p.inner_liner_offset()),
     };
-    let mut model = CoreModel::new(
-        &p,
-        ModelConfig {
-            speed_kmh: v,
-            modes,
-            load_steps,
-        },
-    )
-    .map_err(value_error)?;
-    let mut plan = SensorPlan::new(&p, v, modes, kind, &sampling).map_err(value_error)?;
+    let cfg = config(&p, v, modes, load_steps);
+    let mut model = CoreModel::new(&p, cfg).map_err(value_error)?;
+    let mut plan = SensorPlan::new(&p, v, cfg.modes, kind, &sampling).map_err(value_error)?;
     let n = plan.len();
     let mut a = vec![0.0; n];
     let mut b = if kind == SensorKind::Accelerometer {
@@ -708,14 +718,14 @@ fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> {
 /// condition (`fz_n`, `speed_kmh`, `slip` or `fx_n`, optional `p0`). Returns a dict report
 /// with `params` (a Params), `values`, `std_errors`, `correlation`, `rmse`, `records`, ...
 #[pyfunction]
-#[pyo3(signature = (records, fit, params, modes=30, load_steps=100, starts=3))]
+#[pyo3(signature = (records, fit, params, modes=None, load_steps=None, starts=3))]
 fn fit<'py>(
     py: Python<'py>,
     records: &Bound<'py, PyList>,
     fit: Vec<String>,
     params: &Params,
-    modes: usize,
-    load_steps: usize,
+    modes: Option<usize>,
+    load_steps: Option<usize>,
     starts: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let recs: Vec<Record> = records
@@ -724,9 +734,10 @@ fn fit<'py>(
         .map(|(i, r)| record_from(&r, i))
         .collect::<PyResult<_>>()?;
     let keys: Vec<&str> = fit.iter().map(String::as_str).collect();
+    let model = config(&params.inner, 0.0, modes, load_steps);
     let cfg = FitConfig {
-        modes,
-        load_steps,
+        modes: model.modes,
+        load_steps: model.load_steps,
         starts,
         ..FitConfig::default()
     };
@@ -745,7 +756,9 @@ fn fit<'py>(
     Ok(d)
 }
 
-/// A real-time estimator: `Estimator(params, sensor="strain", modes=30, patch_modes=120)`.
+/// A real-time estimator: `Estimator(params, sensor="strain", modes=30, patch_modes=None)`
+/// (`modes` harmonics compared; the patch table with `patch_modes` modes, by default the
+/// converged rule, as the signal's).
 /// `.estimate(signal, sample_rate_hz, speed_kmh=None)` takes one revolution of samples and returns
 /// a dict: fz_n, slip, fx_n, contact_length_m, rim_lowering_m (each with a `_se` standard
 /// error), rms, noise, speed_kmh, iterations and flags (a list of names). It warm-starts from
@@ -758,11 +771,16 @@ struct Estimator {
 #[pymethods]
 impl Estimator {
     #[new]
-    #[pyo3(signature = (params, sensor="strain", modes=30, patch_modes=120))]
-    fn new(params: &Params, sensor: &str, modes: usize, patch_modes: usize) -> PyResult<Self> {
+    #[pyo3(signature = (params, sensor="strain", modes=30, patch_modes=None))]
+    fn new(
+        params: &Params,
+        sensor: &str,
+        modes: usize,
+        patch_modes: Option<usize>,
+    ) -> PyResult<Self> {
         let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
         cfg.modes = modes;
-        cfg.patch_modes = patch_modes;
+        cfg.patch_modes = patch_modes.unwrap_or(flexring::modes::converged_modes(&params.inner).0);
         Ok(Estimator {
             inner: flexring::inverse::estimate::Estimator::new(&params.inner, 0.0, cfg)
                 .map_err(value_error)?,

@@ -37,6 +37,22 @@ pub struct ModelConfig {
     pub load_steps: usize,
 }
 
+impl ModelConfig {
+    /// The converged set-up for a tire at `speed_kmh`: the modes of
+    /// [`crate::modes::converged_modes`] and the load steps of
+    /// [`crate::modes::load_steps_for`] (strain within 0.5 % of a 2000-mode result, peak
+    /// angles within 2 mrad). The default of every command and binding; [`ModelConfig::default`]
+    /// keeps the paper's 30 modes.
+    pub fn converged(params: &Params, speed_kmh: f64) -> ModelConfig {
+        let modes = crate::modes::converged_modes(params).0;
+        ModelConfig {
+            speed_kmh,
+            modes,
+            load_steps: crate::modes::load_steps_for(modes),
+        }
+    }
+}
+
 impl Default for ModelConfig {
     /// At rest, 30 modes, 100 load steps: the paper's section 3 settings.
     fn default() -> Self {

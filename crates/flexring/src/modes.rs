@@ -237,3 +237,29 @@ impl ModalBasis {
         &self.coeffs
     }
 }
+
+/// The number of modes that converges the strain, from the ring's parameters: the mode at
+/// which bending overtakes the pretension, `n* = √(p0·b·R³/EI)` (above it k_n grows as n⁶
+/// and the strain's modal terms decay as n⁻⁴, below it only as n⁻²), times 8, and at least
+/// 120: `M = max(120, ⌈8 n*⌉)`, at most [`MAX_MODES`]. Returns `(M, n*)`. The study that fixes
+/// the factor (strain within 0.5 % of a 2000-mode result over the whole ring, peak angles
+/// within 2 mrad, every preset from 300 to 6000 N) is in BENCHMARKS.md
+/// (`cargo run --release -p flexring --example convergence`).
+pub fn converged_modes(params: &Params) -> (usize, usize) {
+    let n_star = sqrt(params.p0 * params.b * params.radius.powi(3) / params.ei);
+    let n_star = if n_star.is_finite() { n_star } else { 0.0 };
+    let m = libm::ceil(CONVERGED_FACTOR * n_star).max(CONVERGED_MIN as f64);
+    ((m as usize).min(MAX_MODES), libm::ceil(n_star) as usize)
+}
+
+/// The factor of [`converged_modes`] over the bending-pretension mode n*.
+pub const CONVERGED_FACTOR: f64 = 8.0;
+/// The least number of modes of [`converged_modes`].
+pub const CONVERGED_MIN: usize = 120;
+
+/// The load steps N_φ for M modes, so that the discrete load does not show through: its
+/// first alias sits at `n ≈ π N_φ/φ_r`, kept above 2M for patches up to φ_r = 0.6 rad:
+/// `N_φ = max(100, ⌈2M·0.6/π⌉)`.
+pub fn load_steps_for(modes: usize) -> usize {
+    (libm::ceil(2.0 * modes as f64 * 0.6 / PI) as usize).max(100)
+}
