@@ -14,7 +14,7 @@ cargo build --release -p flexring-capi -p flexring-cli
 cc -O2 -Wall -Werror -Icrates/flexring-capi/include examples/c/simulate.c \
     target/release/libflexring_capi.a -lm -lpthread -ldl -o target/simulate_c
 ./target/simulate_c | tee target/simulate_c.out
-./target/release/flexring simulate --format json --out target/simulate_cli.json
+./target/release/flexring simulate --modes 30 --load-steps 100 --format json --out target/simulate_cli.json
 python3 - <<'PY'
 import json
 c = dict(l.split("=", 1) for l in open("target/simulate_c.out").read().split() if "=" in l)

@@ -117,10 +117,10 @@ def test_fit_recovers_parameters_from_dict_records():
     phi = np.linspace(-math.pi, math.pi, 720, endpoint=False)
     recs = []
     for fz, v in [(500.0, 10.0), (1000.0, 30.0)]:
-        r = flexring.Model(truth, speed_kmh=v).simulate(fz, phi_rad=phi)
+        r = flexring.Model(truth, modes=30, speed_kmh=v).simulate(fz, phi_rad=phi)
         recs.append({"phi_rad": r.phi_rad, "strain": r.strain, "fz_n": fz, "speed_kmh": v, "name": f"{fz} N"})
     start = flexring.Params(preset="int1", ei=0.039, k_w=3.5e5, k_v=1.3e5)
-    report = flexring.fit(recs, ["ei", "k_w", "k_v"], start)
+    report = flexring.fit(recs, ["ei", "k_w", "k_v"], start, modes=30)  # the records' modes
     for key, want in [("ei", 0.03), ("k_w", 5e5), ("k_v", 1e5)]:
         assert report["values"][key] == pytest.approx(want, rel=5e-3)
     assert report["params"].ei == pytest.approx(0.03, rel=5e-3)

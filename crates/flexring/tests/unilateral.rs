@@ -236,3 +236,47 @@ fn a_given_patch_is_refused() {
         Err(flexring::Error::InvalidChoice { name: "patch", .. })
     ));
 }
+
+/// With the unilateral contact the belt flattens in the patch and the radial accelerometer
+/// reading falls towards zero there; under the parabola it stays at 40-60 % of its free
+/// level Ω²(R + y). Checked where the patch is long enough for a belt to flatten (3000 and
+/// 5000 N on table2 and int1): the mean over the central half of the patch is below 15 % of
+/// the free level. (At 1000 N, and on INT2's stiff belt, the short patch does not flatten
+/// the belt; BENCHMARKS.md gives the figures.)
+#[test]
+fn the_radial_acceleration_falls_in_the_patch() {
+    use flexring::sensor::{Sampling, SensorKind, SensorPlan};
+    for preset in [Preset::Table2, Preset::Int1] {
+        let p = preset.params();
+        let config = ModelConfig::converged(&p, 60.0);
+        let mut m = Model::new(&p, config).unwrap();
+        let s = Sampling::new(&p, 20_000.0);
+        let mut plan =
+            SensorPlan::new(&p, 60.0, config.modes, SensorKind::Accelerometer, &s).unwrap();
+        let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
+        let om = flexring::kmh_to_mps(60.0) / p.radius;
+        let free = om * om * (p.radius + s.sensor_offset_m);
+        for fz in [3000.0, 5000.0] {
+            let mut mean_in_centre = |m: &mut Model, plan: &mut SensorPlan, load| {
+                let case = LoadCase {
+                    fz_n: fz,
+                    load,
+                    ..LoadCase::default()
+                };
+                let sum = plan.signal(m, &case, &mut ar, &mut at).unwrap();
+                let centre: Vec<f64> = (0..plan.len())
+                    .filter(|&j| {
+                        let phi = plan.angle(j);
+                        phi > 0.5 * sum.patch_lead_rad && phi < 0.5 * sum.patch_trail_rad
+                    })
+                    .map(|j| ar[j])
+                    .collect();
+                centre.iter().sum::<f64>() / centre.len() as f64 / free
+            };
+            let parabola = mean_in_centre(&mut m, &mut plan, LoadModel::Distributed);
+            let contact = mean_in_centre(&mut m, &mut plan, LoadModel::Unilateral);
+            assert!(parabola > 0.35, "{preset:?} {fz} N: parabola {parabola}");
+            assert!(contact < 0.15, "{preset:?} {fz} N: unilateral {contact}");
+        }
+    }
+}
