@@ -176,3 +176,29 @@ fn flags_and_bad_input() {
     nan[4] = f64::NAN;
     assert!(est.estimate(&nan, 1e4, Some(v)).is_err());
 }
+
+/// With damping (which shifts the deformation towards the trailing edge, more at speed), an
+/// estimator made at the signal's speed still recovers Fz and Fx.
+#[test]
+fn the_estimator_recovers_the_load_of_a_damped_tire() {
+    let mut p = Preset::Int1.params();
+    p.c_w = 250.0;
+    p.c_v = 120.0;
+    for (kmh, fz, slip, seed) in [(40.0, 1500.0, -0.05, 3), (90.0, 3000.0, 0.03, 4)] {
+        let (sig, truth, v) = revolution(&p, SensorKind::Strain, fz, slip, kmh, 0.01, seed);
+        let mut est = Estimator::new(&p, kmh, EstimatorConfig::new(SensorKind::Strain)).unwrap();
+        let e = est.estimate(&sig, 10_000.0, Some(v)).unwrap();
+        assert!(
+            (e.fz_n - fz).abs() < 0.02 * fz,
+            "{kmh} km/h: Fz {} vs {fz}",
+            e.fz_n
+        );
+        assert!(
+            (e.fx_n - truth.fx_n).abs() < 0.03 * fz,
+            "{kmh} km/h: Fx {} vs {}",
+            e.fx_n,
+            truth.fx_n
+        );
+        assert_eq!(e.flags & flags::NOT_CONVERGED, 0, "{e:?}");
+    }
+}

@@ -384,3 +384,74 @@ fn paper_section3_distributed_shape_is_flat_bottomed_concentrated_has_a_cusp() {
         "concentrated bottom departs only {cusp} from flat"
     );
 }
+
+/// With damping the speed changes the response as the modal solution says: a radial point
+/// force Q at φ = 0 gives `w(φ) = Q Σ_n n A_n2 cos(nφ − nγ_n)`, with eq. (5) written out here
+/// again, independently, at 0, 50 and 100 km/h (and the response does change with speed).
+#[test]
+fn damped_response_follows_the_modal_solution_at_every_speed() {
+    let mut p = Preset::Int1.params();
+    p.c_w = 250.0;
+    p.c_v = 120.0;
+    let fz = 2000.0;
+    let modes = 60;
+    let mut previous: Option<Vec<f64>> = None;
+    for speed_kmh in [0.0, 50.0, 100.0] {
+        let mut m = model(&p, speed_kmh, modes, 100);
+        solve(
+            &mut m,
+            LoadCase {
+                fz_n: fz,
+                load: LoadModel::Concentrated,
+                patch: PatchSpec::HalfAngle(0.2),
+                ..LoadCase::default()
+            },
+        );
+        let om = speed_kmh / 3.6 / p.radius;
+        let (r, ra) = (p.radius, p.rho_a);
+        let sigma = p.p0 * p.b * r + ra * r * r * om * om;
+        let q = -fz / r;
+        let phis: Vec<f64> = (0..73)
+            .map(|j| -std::f64::consts::PI + j as f64 * 0.086)
+            .collect();
+        let mut got = vec![];
+        for &phi in &phis {
+            let mut w = 0.0;
+            for n in 1..=modes {
+                let nf = n as f64;
+                let one = 1.0 - nf * nf;
+                let k = (p.ei * nf * nf / r.powi(4) + sigma / (r * r)) * one * one
+                    - p.p0 * p.b / r * one
+                    + p.k_v
+                    + p.k_w * nf * nf
+                    - ra * (1.0 + nf * nf) * om * om;
+                let (mn, gn, cn) = (
+                    ra * (1.0 + nf * nf),
+                    -4.0 * ra * nf * om,
+                    p.c_v + p.c_w * nf * nf,
+                );
+                let (big_m, big_g, big_c) =
+                    (k - (nf * om).powi(2) * mn, nf * om * gn, nf * om * cn);
+                let a1 =
+                    1.0 / (std::f64::consts::PI * ((big_m - big_g).powi(2) + big_c.powi(2)).sqrt());
+                let n_gamma = big_c.atan2(big_m - big_g);
+                w += q * nf * (nf * a1) * (nf * phi - n_gamma).cos();
+            }
+            let model_w = m.response().at(phi, 0.0).w;
+            assert_relative_eq!(model_w, w, epsilon = 1e-12, max_relative = 1e-9);
+            got.push(model_w);
+        }
+        if let Some(prev) = previous {
+            let change = got
+                .iter()
+                .zip(&prev)
+                .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+            let scale = got.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            assert!(
+                change > 1e-3 * scale,
+                "{speed_kmh} km/h: the speed changed nothing"
+            );
+        }
+        previous = Some(got);
+    }
+}
