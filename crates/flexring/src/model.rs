@@ -180,7 +180,8 @@ pub struct Summary {
     pub patch_iterations: usize,
     /// Highest mode number.
     pub modes: usize,
-    /// Load steps N_φ (1 for the concentrated model).
+    /// Load steps N_φ (1 for the concentrated model; for the unilateral one, the points of
+    /// its grid in contact).
     pub load_steps: usize,
     /// Rolling speed \[km/h\].
     pub speed_kmh: f64,

@@ -280,3 +280,47 @@ fn the_radial_acceleration_falls_in_the_patch() {
         }
     }
 }
+
+/// A very soft belt (EI → 0): the unilateral pressure tends to a limit (EI = 0.002 and 0.0002
+/// N m² on table2 give the same pressure), and that limit is not the paper's parabola. Its
+/// mean over the patch is 0.82 of its peak, between the parabola's 2/3 and the uniform
+/// pressure p0·b of a membrane (1), and it exceeds p0·b by about half. What is left is the
+/// ring's own coupling: without bending the belt is a pretensioned membrane, but an
+/// inextensible one on a foundation. Flattening it onto the road moves material along the
+/// ring (w = −∂v/∂φ), which the tangential springs k_v resist, and lowers it, which the radial
+/// springs k_w resist; both loads come back through the patch on top of the membrane's p0·b,
+/// most at its centre, where the deflection is largest.
+#[test]
+fn a_soft_belt_tends_to_a_limit_that_is_not_the_parabola() {
+    let fz = 3000.0;
+    let mut shapes = vec![];
+    for ei in [0.002, 0.0002] {
+        let mut p = Preset::Table2.params();
+        p.ei = ei;
+        let mut m = model(&p, 1200);
+        let s = unilateral(&mut m, fz, 0.0);
+        let c = m.unilateral().unwrap();
+        let peak = c.pressure().iter().fold(0.0f64, |a, b| a.max(*b));
+        let inside: Vec<f64> = c.pressure().iter().copied().filter(|q| *q > 0.0).collect();
+        let mean = inside.iter().sum::<f64>() / inside.len() as f64;
+        let membrane = p.p0 * p.b;
+        assert!(
+            mean / peak > 0.75 && mean / peak < 0.9,
+            "EI {ei}: mean/peak {}",
+            mean / peak
+        );
+        assert!(
+            mean > 1.3 * membrane,
+            "EI {ei}: mean {mean} vs p0 b {membrane}"
+        );
+        shapes.push((s.contact_length_m, c.pressure().to_vec()));
+    }
+    let (a, b) = (&shapes[0], &shapes[1]);
+    assert!((a.0 - b.0).abs() < 1e-4 * a.0, "patch {} vs {}", a.0, b.0);
+    let peak = a.1.iter().fold(0.0f64, |m, q| m.max(*q));
+    let diff =
+        a.1.iter()
+            .zip(&b.1)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    assert!(diff < 0.01 * peak, "{diff} of {peak}");
+}
