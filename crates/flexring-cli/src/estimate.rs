@@ -152,6 +152,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             header = Some((t_col, y_col, kind));
             let mut cfg = EstimatorConfig::new(kind);
             cfg.modes = a.modes;
+            cfg.load = a.load;
             cfg.patch_modes = a
                 .patch_modes
                 .unwrap_or(flexring::modes::converged_modes(&params).0);

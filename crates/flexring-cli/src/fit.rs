@@ -55,6 +55,7 @@ pub fn run(a: FitArgs) -> Result<()> {
         modes: model.modes,
         load_steps: model.load_steps,
         starts: a.starts,
+        load: a.load,
         ..FitConfig::default()
     };
     let t0 = Instant::now();

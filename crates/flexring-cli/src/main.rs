@@ -277,6 +277,10 @@ struct EstimateArgs {
     /// rule, as `signal`).
     #[arg(long)]
     patch_modes: Option<usize>,
+    /// Contact load model of the estimator's solves (as `simulate --load`; unilateral costs
+    /// milliseconds per revolution).
+    #[arg(long, value_parser = load_model_parser(), default_value = "distributed")]
+    load: LoadModel,
 }
 
 #[derive(Args)]
@@ -327,6 +331,9 @@ struct FitArgs {
     /// Load steps of the model (default: from the modes).
     #[arg(long)]
     load_steps: Option<usize>,
+    /// Contact load model of the fit's solves (as `simulate --load`).
+    #[arg(long, value_parser = load_model_parser(), default_value = "distributed")]
+    load: LoadModel,
     /// Number of starts of the multi-start (1 to 3).
     #[arg(long, default_value_t = 3)]
     starts: usize,

@@ -519,7 +519,7 @@ fn sensor_kind(name: &str) -> PyResult<SensorKind> {
 /// `fz`, `sample_rate`, `mount_angle`, `sensor_offset`, `patch` still work, with a
 /// DeprecationWarning.
 #[pyfunction]
-#[pyo3(signature = (params, sensor, fz_n=None, speed_kmh=None, sample_rate_hz=None, revolutions=1.0, slip=0.0, mount_angle_rad=None, noise=None, seed=0, quantize=None, gravity=false, modes=None, load_steps=None, sensor_offset_m=None, patch_half_angle_rad=None, *, fz=None, sample_rate=None, mount_angle=None, sensor_offset=None, patch=None))]
+#[pyo3(signature = (params, sensor, fz_n=None, speed_kmh=None, sample_rate_hz=None, revolutions=1.0, slip=0.0, mount_angle_rad=None, noise=None, seed=0, quantize=None, gravity=false, modes=None, load_steps=None, sensor_offset_m=None, patch_half_angle_rad=None, load="distributed", *, fz=None, sample_rate=None, mount_angle=None, sensor_offset=None, patch=None))]
 #[allow(clippy::too_many_arguments)]
 fn signal<'py>(
     py: Python<'py>,
@@ -539,6 +539,7 @@ fn signal<'py>(
     load_steps: Option<usize>,
     sensor_offset_m: Option<f64>,
     patch_half_angle_rad: Option<f64>,
+    load: &str,
     fz: Option<f64>,
     sample_rate: Option<f64>,
     mount_angle: Option<f64>,
@@ -600,7 +601,7 @@ fn signal<'py>(
     let case = LoadCase {
         fz_n: fz,
         slip,
-        load: LoadModel::Distributed,
+        load: load_model(load)?,
         patch: patch_spec(patch, None),
     };
     let s = plan
@@ -718,7 +719,8 @@ fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> {
 /// condition (`fz_n`, `speed_kmh`, `slip` or `fx_n`, optional `p0`). Returns a dict report
 /// with `params` (a Params), `values`, `std_errors`, `correlation`, `rmse`, `records`, ...
 #[pyfunction]
-#[pyo3(signature = (records, fit, params, modes=None, load_steps=None, starts=3))]
+#[pyo3(signature = (records, fit, params, modes=None, load_steps=None, starts=3, load="distributed"))]
+#[allow(clippy::too_many_arguments)]
 fn fit<'py>(
     py: Python<'py>,
     records: &Bound<'py, PyList>,
@@ -727,6 +729,7 @@ fn fit<'py>(
     modes: Option<usize>,
     load_steps: Option<usize>,
     starts: usize,
+    load: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let recs: Vec<Record> = records
         .iter()
@@ -739,6 +742,7 @@ fn fit<'py>(
         modes: model.modes,
         load_steps: model.load_steps,
         starts,
+        load: load_model(load)?,
         ..FitConfig::default()
     };
     let r =
@@ -771,16 +775,18 @@ struct Estimator {
 #[pymethods]
 impl Estimator {
     #[new]
-    #[pyo3(signature = (params, sensor="strain", modes=30, patch_modes=None))]
+    #[pyo3(signature = (params, sensor="strain", modes=30, patch_modes=None, load="distributed"))]
     fn new(
         params: &Params,
         sensor: &str,
         modes: usize,
         patch_modes: Option<usize>,
+        load: &str,
     ) -> PyResult<Self> {
         let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
         cfg.modes = modes;
         cfg.patch_modes = patch_modes.unwrap_or(flexring::modes::converged_modes(&params.inner).0);
+        cfg.load = load_model(load)?;
         Ok(Estimator {
             inner: flexring::inverse::estimate::Estimator::new(&params.inner, 0.0, cfg)
                 .map_err(value_error)?,

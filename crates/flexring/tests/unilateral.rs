@@ -324,3 +324,82 @@ fn a_soft_belt_tends_to_a_limit_that_is_not_the_parabola() {
             .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
     assert!(diff < 0.01 * peak, "{diff} of {peak}");
 }
+
+/// The fit and the estimator take the load model: records of the unilateral contact fit back
+/// their parameters with it, and the estimator with it recovers the load of its signal.
+#[test]
+fn fit_and_estimate_take_the_unilateral_contact() {
+    use flexring::inverse::estimate::{Estimator, EstimatorConfig};
+    use flexring::inverse::identify::{FitConfig, Longitudinal, Record, fit};
+    use flexring::sensor::{Sampling, SensorKind, SensorPlan};
+    let truth = Preset::Int1.params();
+    let config = ModelConfig {
+        speed_kmh: 30.0,
+        modes: 60,
+        load_steps: 100,
+    };
+    let mut m = Model::new(&truth, config).unwrap();
+    let mut records = vec![];
+    let mut revolution = vec![];
+    for fz in [800.0, 1600.0] {
+        let mut plan = SensorPlan::new(
+            &truth,
+            30.0,
+            60,
+            SensorKind::Strain,
+            &Sampling::new(&truth, 6000.0),
+        )
+        .unwrap();
+        let (mut a, mut b) = (vec![0.0; plan.len()], vec![]);
+        let case = LoadCase {
+            fz_n: fz,
+            load: LoadModel::Unilateral,
+            ..LoadCase::default()
+        };
+        plan.signal(&mut m, &case, &mut a, &mut b).unwrap();
+        let phi: Vec<f64> = (0..plan.len()).map(|j| plan.angle(j)).collect();
+        // Sort by angle: a record's abscissae increase.
+        let mut pairs: Vec<(f64, f64)> = phi.into_iter().zip(a.iter().copied()).collect();
+        pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+        pairs.dedup_by(|x, y| x.0 == y.0);
+        revolution = a.clone();
+        records.push(Record {
+            name: format!("{fz} N"),
+            fz_n: fz,
+            speed_kmh: 30.0,
+            longitudinal: Longitudinal::Slip(0.0),
+            p0: None,
+            sensor: SensorKind::Strain,
+            sensor_offset_m: None,
+            x_is_time: false,
+            x: pairs.iter().map(|p| p.0).collect(),
+            y: pairs.iter().map(|p| p.1).collect(),
+            fit_offset: false,
+            fit_patch: false,
+        });
+    }
+    let mut start = truth;
+    start.k_w *= 0.8;
+    let cfg = FitConfig {
+        modes: 60,
+        load_steps: 100,
+        starts: 1,
+        load: LoadModel::Unilateral,
+        ..FitConfig::default()
+    };
+    let r = fit(&start, &["k_w"], &records, &cfg).unwrap();
+    assert!(
+        (r.values[0] - truth.k_w).abs() < 5e-3 * truth.k_w,
+        "{:?}",
+        r.values
+    );
+    let mut ecfg = EstimatorConfig::new(SensorKind::Strain);
+    ecfg.load = LoadModel::Unilateral;
+    ecfg.patch_modes = 60;
+    let mut est = Estimator::new(&truth, 30.0, ecfg).unwrap();
+    let n = (6000.0 * 2.0 * std::f64::consts::PI * truth.radius / (30.0 / 3.6)).round() as usize;
+    let e = est
+        .estimate(&revolution[..n.min(revolution.len())], 6000.0, Some(30.0))
+        .unwrap();
+    assert!((e.fz_n - 1600.0).abs() < 0.02 * 1600.0, "{e:?}");
+}

@@ -66,6 +66,10 @@ pub struct EstimatorConfig {
     pub fz_max_n: f64,
     /// Longest revolution, in samples (buffers are sized for it).
     pub max_samples: usize,
+    /// The contact load model of the model's solves: the paper's parabola (the default; the
+    /// patch read from the table), or the unilateral contact, which finds its own patch at
+    /// every solve (some 0.2 ms each, so a revolution costs milliseconds, not microseconds).
+    pub load: LoadModel,
 }
 
 impl EstimatorConfig {
@@ -81,6 +85,7 @@ impl EstimatorConfig {
             fz_min_n: 100.0,
             fz_max_n: 10_000.0,
             max_samples: 200_000,
+            load: LoadModel::Distributed,
         }
     }
 }
@@ -298,7 +303,7 @@ impl Estimator {
             phi_r[i] = table_model.geometric_patch(libm::exp(ln_fz[i]))?.phi_r;
         }
         let m = cfg.modes + 1;
-        Ok(Estimator {
+        let mut est = Estimator {
             params: *params,
             cfg,
             y,
@@ -321,7 +326,11 @@ impl Estimator {
             speed: crate::kmh_to_mps(speed_kmh),
             warm: None,
             cost_tol: 0.0,
-        })
+        };
+        if cfg.load == LoadModel::Unilateral {
+            est.model.prepare_unilateral();
+        }
+        Ok(est)
     }
 
     /// The geometric patch half-angle at `fz` \[N\], from the table \[rad\].
@@ -337,12 +346,15 @@ impl Estimator {
     /// Solves the load case (Fz, slip) on the tabulated patch and puts the model's Fourier
     /// coefficients `d_n` of the signal ([`SensorKind::coefficient`]) into `target`'s buffer.
     fn model_coefficients(&mut self, fz: f64, slip: f64, target: Target) -> Result<Summary> {
-        let phi_r = self.patch_half_angle(fz);
+        let patch = match self.cfg.load {
+            LoadModel::Unilateral => PatchSpec::Geometric,
+            _ => PatchSpec::HalfAngle(self.patch_half_angle(fz)),
+        };
         let s = self.model.solve(&LoadCase {
             fz_n: fz,
             slip: slip.clamp(-1.0, 1.0),
-            load: LoadModel::Distributed,
-            patch: PatchSpec::HalfAngle(phi_r),
+            load: self.cfg.load,
+            patch,
         })?;
         let at = Placement {
             radius_m: self.params.radius,

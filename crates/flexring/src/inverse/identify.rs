@@ -104,6 +104,9 @@ pub struct FitConfig {
     pub max_iterations: usize,
     /// Number of starts (1 to 3).
     pub starts: usize,
+    /// The contact load model of every record's solve (the paper's parabola by default; the
+    /// unilateral contact finds its own patch, so `fit_patch` does not go with it).
+    pub load: LoadModel,
 }
 
 impl Default for FitConfig {
@@ -115,6 +118,7 @@ impl Default for FitConfig {
             xtol: 1e-10,
             max_iterations: 100,
             starts: 3,
+            load: LoadModel::Distributed,
         }
     }
 }
@@ -195,6 +199,7 @@ struct FitProblem<'a> {
     /// The accelerometer's second and third fields at each record's samples.
     fields: Vec<[Vec<f64>; 2]>,
     evaluations: usize,
+    load: LoadModel,
     last_patch: Vec<f64>,
     last_slip: Vec<f64>,
 }
@@ -246,6 +251,12 @@ impl<'a> FitProblem<'a> {
                 reason: "p0 cannot be fitted when records give their own pressure",
             });
         }
+        if cfg.load == LoadModel::Unilateral && records.iter().any(|r| r.fit_patch) {
+            return Err(Error::InvalidChoice {
+                name: "fit_patch",
+                reason: "the unilateral contact finds its own patch: it cannot be fitted",
+            });
+        }
         let mut n = fit_keys.len();
         let mut offsets = vec![];
         let mut patches = vec![];
@@ -266,14 +277,18 @@ impl<'a> FitProblem<'a> {
             if let Some(p0) = r.p0 {
                 p.p0 = p0;
             }
-            models.push(Model::new(
+            let mut model = Model::new(
                 &p,
                 ModelConfig {
                     speed_kmh: r.speed_kmh,
                     modes: cfg.modes,
                     load_steps: cfg.load_steps,
                 },
-            )?);
+            )?;
+            if cfg.load == LoadModel::Unilateral {
+                model.prepare_unilateral();
+            }
+            models.push(model);
             let rms = sqrt(r.y.iter().map(|v| v * v).sum::<f64>() / r.y.len() as f64);
             if rms <= 0.0 {
                 return Err(Error::InvalidChoice {
@@ -318,6 +333,7 @@ impl<'a> FitProblem<'a> {
                 n,
             },
             evaluations: 0,
+            load: cfg.load,
             last_patch: vec![0.0; records.len()],
             last_slip: vec![0.0; records.len()],
         })
@@ -370,27 +386,25 @@ impl<'a> FitProblem<'a> {
             }
             let model = &mut self.models[r];
             model.set_params(&p)?;
-            let patch = match self.u.patches[r] {
-                Some(i) => {
+            let load = self.load;
+            // The patch: fitted, the geometric rule, or (unilateral) found by the solve.
+            let patch = match (self.u.patches[r], load) {
+                (Some(i), _) => {
                     let a = libm::exp(theta[i]);
                     if a >= core::f64::consts::FRAC_PI_2 {
                         return Err(invalid("patch_half_angle_rad", a, "above pi/2"));
                     }
                     a
                 }
-                None => model.geometric_patch(rec.fz_n)?.phi_r,
+                (None, LoadModel::Unilateral) => 0.0,
+                (None, _) => model.geometric_patch(rec.fz_n)?.phi_r,
             };
             let slip = match rec.longitudinal {
                 Longitudinal::Slip(s) => s,
-                Longitudinal::Force(fx) => slip_for_force(model, rec.fz_n, fx, patch)?,
+                Longitudinal::Force(fx) => slip_for_force(model, load, rec.fz_n, fx, patch)?,
             };
-            model.solve(&LoadCase {
-                fz_n: rec.fz_n,
-                slip,
-                load: LoadModel::Distributed,
-                patch: PatchSpec::HalfAngle(patch),
-            })?;
-            self.last_patch[r] = patch;
+            let summary = model.solve(&load_case(load, rec.fz_n, slip, patch))?;
+            self.last_patch[r] = summary.patch_half_angle_rad;
             self.last_slip[r] = slip;
             let offset = match self.u.offsets[r] {
                 Some(i) => theta[i],
@@ -442,17 +456,26 @@ impl<'a> FitProblem<'a> {
     }
 }
 
+/// The load case of a record: the patch half-angle `phi_r` for the paper's models, none (the
+/// solve finds it) for the unilateral contact.
+fn load_case(load: LoadModel, fz_n: f64, slip: f64, phi_r: f64) -> LoadCase {
+    LoadCase {
+        fz_n,
+        slip,
+        load,
+        patch: if load == LoadModel::Unilateral {
+            PatchSpec::Geometric
+        } else {
+            PatchSpec::HalfAngle(phi_r)
+        },
+    }
+}
+
 /// The slip whose brush force is `fx` \[N\] on the patch `phi_r`, by bisection on \[−1, 1\]
 /// (the brush force is monotone in slip).
-fn slip_for_force(model: &mut Model, fz: f64, fx: f64, phi_r: f64) -> Result<f64> {
+fn slip_for_force(model: &mut Model, load: LoadModel, fz: f64, fx: f64, phi_r: f64) -> Result<f64> {
     let force = |m: &mut Model, s: f64| -> Result<f64> {
-        m.solve(&LoadCase {
-            fz_n: fz,
-            slip: s,
-            load: LoadModel::Distributed,
-            patch: PatchSpec::HalfAngle(phi_r),
-        })
-        .map(|x| x.fx_n)
+        m.solve(&load_case(load, fz, s, phi_r)).map(|x| x.fx_n)
     };
     let (mut lo, mut hi) = (-1.0, 1.0);
     if fx <= force(model, lo)? || fx >= force(model, hi)? {
