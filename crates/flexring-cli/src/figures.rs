@@ -26,6 +26,8 @@ enum Kind {
     Traction,
     /// Fx against slip.
     FxSlip,
+    /// The road's pressure and the belt's gap to the road near the patch, at true scale.
+    Contact,
 }
 
 struct CurveDef {
@@ -161,10 +163,12 @@ fn definitions() -> Vec<FigureDef> {
             ),
             caption: format!(
                 "Deformed shape at 5000 N, {load} load model, at true aspect ratio with the \
-                 displacements scaled by 3 (Table 2). The concentrated force gives a cusp, the \
-                 distributed load a flat contact. The model prescribes the contact pressure, \
-                 not the contact itself, so the ring may dip slightly below the road line near \
-                 the patch edges; the scaling magnifies that too."
+                 displacements scaled by 3 (Table 2). The concentrated force gives a cusp. The \
+                 paper's models prescribe the contact pressure, not the contact: the ring \
+                 touches the road at the patch centre only and lifts off towards the patch \
+                 edges (up to half the rim lowering inside the patch), and may dip below the \
+                 road line beside them; the scaling magnifies both. Fig. 'contact' shows the \
+                 unilateral contact, which sits on the road."
             ),
             kind: Kind::Shape(3.0),
             curves: vec![curve(
@@ -225,7 +229,10 @@ fn definitions() -> Vec<FigureDef> {
         id: "fig13",
         title: "Fig. 13: int1, p0 1.00 bar, distributed load, Fz 1000 N, slip 0, 30 km/h".into(),
         caption: "Carcass contour of the INT1 strain-gauge tire (Table 3, 1 bar) at 30 km/h and \
-                  1000 N, displacements scaled by 5."
+                  1000 N, displacements scaled by 5. The paper's parabolic pressure does not \
+                  flatten the belt on the road: it touches it at the patch centre and lifts \
+                  off towards the edges (a gap of two thirds of the rim lowering inside the \
+                  patch); see fig. 'contact' for the unilateral contact."
             .into(),
         kind: Kind::Shape(5.0),
         curves: vec![curve(
@@ -243,6 +250,41 @@ fn definitions() -> Vec<FigureDef> {
             0,
             Solid,
         )],
+    });
+    // Beyond the paper: the contact that sits on the road.
+    let stiff = format!("k_t={}", flexring::Preset::Table2.params().k_t * 10.0);
+    defs.push(FigureDef {
+        id: "contact",
+        title: "Not in the paper: contact pressure and gap, table2, p0 1.20 bar, Fz 3000 N, slip 0, 0 km/h".into(),
+        caption: "Not in the paper: the road's vertical pressure (top) and the gap between the \
+                  belt and the road (bottom, true scale) near the patch, Table 2 at 3000 N: the \
+                  paper's parabola (black), under which the belt touches the road at the \
+                  centre only and lifts off by up to 8 mm inside the patch, against the \
+                  unilateral contact on the preset tread k_t = 7e7 N/m^2 (red) and a tread ten \
+                  times stiffer (blue, dashed), which sit on the road (gap 0 where there is \
+                  pressure, their compression q/k_t under it). The unilateral patch is shorter \
+                  and its pressure highest near the edges; the stiffer tread concentrates it \
+                  more."
+            .into(),
+        kind: Kind::Contact,
+        curves: vec![
+            curve("parabola", &["--fz-n", "3000", "--points", POINTS, "--modes", "121"], 0, Solid),
+            curve(
+                "unilateral",
+                &["--fz-n", "3000", "--load", "unilateral", "--points", POINTS, "--modes", "121"],
+                1,
+                Solid,
+            ),
+            curve(
+                "unilateral 10 k_t",
+                &[
+                    "--fz-n", "3000", "--load", "unilateral", "--set", leak(stiff), "--points",
+                    POINTS, "--modes", "121",
+                ],
+                2,
+                Dashed,
+            ),
+        ],
     });
     // Beyond the paper: the longitudinal force curve.
     defs.push(FigureDef {
@@ -323,6 +365,67 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
                 }
                 _ => unreachable!(),
             }
+        }
+        Kind::Contact => {
+            let runs: Vec<Run> = def.curves.iter().map(solve).collect::<Result<_>>()?;
+            csv.push_str("curve,phi_rad,pressure_n_per_m,gap_m\n");
+            let window = 0.45;
+            let mut pressure = vec![];
+            let mut gap = vec![];
+            for (c, r) in def.curves.iter().zip(&runs) {
+                let radius = r.params.radius;
+                let delta = r.record.summary.rim_lowering_m;
+                let (mut px, mut py, mut gy) = (vec![], vec![], vec![]);
+                for j in 0..r.curves.phi.len() {
+                    let phi = r.curves.phi[j];
+                    if phi.abs() > window {
+                        continue;
+                    }
+                    let q = r.model.pressure_at(phi);
+                    let pen = flexring::unilateral::penetration(
+                        radius,
+                        delta,
+                        phi,
+                        r.curves.w[j],
+                        r.curves.v[j],
+                    );
+                    // The gap between belt and road beyond the tread's compression (the
+                    // unilateral model has a tread; the paper's models do not).
+                    let unilateral = r.record.summary.load == flexring::LoadModel::Unilateral;
+                    let compression = if unilateral && r.params.k_t.is_finite() {
+                        q / r.params.k_t
+                    } else {
+                        0.0
+                    };
+                    let g = compression - pen;
+                    let _ = writeln!(csv, "{},{phi:?},{q:?},{g:?}", c.label);
+                    px.push(phi.to_degrees());
+                    py.push(q * 1e-3);
+                    gy.push(g * 1e3);
+                }
+                let series = |y: Vec<f64>| Series {
+                    label: c.label.clone(),
+                    x: px.clone(),
+                    y,
+                    color: c.color,
+                    style: c.style,
+                };
+                pressure.push(series(py));
+                gap.push(series(gy));
+            }
+            let panel = |y_label: &str, series| Panel {
+                x_label: "phi [deg]".into(),
+                y_label: y_label.into(),
+                series,
+                equal_aspect: false,
+            };
+            Figure::new(
+                &def.title,
+                vec![
+                    panel("pressure q [kN/m]", pressure),
+                    panel("gap to the road [mm]", gap),
+                ],
+            )
         }
         Kind::Traction => {
             let r = solve(&def.curves[0])?;
@@ -469,6 +572,7 @@ pub fn run(out: &Path, json_stdout: bool) -> Result<()> {
                 Kind::Shape(_) => "shape",
                 Kind::Traction => "traction",
                 Kind::FxSlip => "fx_slip",
+                Kind::Contact => "contact",
             },
             svg,
             png,

@@ -77,7 +77,7 @@ fn figures_writes_every_panel_with_data_that_simulate_reproduces() {
     let ids: Vec<&str> = entries.iter().map(|e| e["id"].as_str().unwrap()).collect();
     for want in [
         "fig02a", "fig02b", "fig03a", "fig03b", "fig04a", "fig04b", "fig05a", "fig05b", "fig06a",
-        "fig06b", "fig07", "fig08a", "fig08b", "fig09", "fig13", "fx_slip",
+        "fig06b", "fig07", "fig08a", "fig08b", "fig09", "fig13", "fx_slip", "contact",
     ] {
         assert!(ids.contains(&want), "{want} missing from {ids:?}");
     }
@@ -147,6 +147,51 @@ fn figures_writes_every_panel_with_data_that_simulate_reproduces() {
                         s["fx_n"].as_f64().unwrap(),
                         "{row}"
                     );
+                }
+            }
+            "contact" => {
+                // The pressure is simulate's `pressure_n_per_m` at the same angles; the
+                // unilateral belts have no gap where there is pressure.
+                assert_eq!(header, "curve,phi_rad,pressure_n_per_m,gap_m");
+                for c in curves {
+                    let label = c["label"].as_str().unwrap();
+                    let mut argv: Vec<String> =
+                        vec!["simulate".into(), "--format".into(), "json".into()];
+                    argv.extend(args(c));
+                    let argv: Vec<&str> = argv.iter().map(String::as_str).collect();
+                    let out = flexring(&argv);
+                    assert!(out.status.success());
+                    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+                    let phi = j["phi_rad"].as_array().unwrap();
+                    let q = j["pressure_n_per_m"].as_array().unwrap();
+                    let delta = j["summary"]["rim_lowering_m"].as_f64().unwrap();
+                    let ours: Vec<Vec<f64>> = rows
+                        .iter()
+                        .filter_map(|r| r.strip_prefix(label).and_then(|r| r.strip_prefix(',')))
+                        .map(|r| r.split(',').map(|x| x.parse().unwrap()).collect())
+                        .collect();
+                    assert!(ours.len() > 20, "{label}");
+                    for row in &ours {
+                        // (serde_json may parse a float one ulp off: compare to 1e-12.)
+                        let k = phi
+                            .iter()
+                            .position(|p| (p.as_f64().unwrap() - row[0]).abs() < 1e-12)
+                            .unwrap();
+                        let want = q[k].as_f64().unwrap();
+                        assert!(
+                            (row[1] - want).abs() <= 1e-12 * want.abs(),
+                            "{label} at {}",
+                            row[0]
+                        );
+                        if label.starts_with("unilateral") && row[1] > 0.0 {
+                            assert!(
+                                row[2].abs() < 5e-3 * delta,
+                                "{label}: gap {} at {}",
+                                row[2],
+                                row[0]
+                            );
+                        }
+                    }
                 }
             }
             k => panic!("unknown kind {k}"),
