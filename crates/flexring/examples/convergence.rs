@@ -3,70 +3,29 @@
 //! every preset from 300 to 6000 N; and the angles of the tensile and compressive peaks.
 //!
 //! `cargo run --release -p flexring --example convergence [M ...]`
-use flexring::response::GridEvaluator;
+#[path = "../tests/support/peaks.rs"]
+mod support;
+
 use flexring::{Curves, LoadCase, Model, ModelConfig, Preset};
+use support::peaks;
 
 const POINTS: usize = 8192;
 
 fn curves(p: &flexring::Params, modes: usize, steps: usize, fz: f64) -> Curves {
-    let mut m = Model::new(
-        p,
-        ModelConfig {
-            modes,
-            load_steps: steps,
-            ..ModelConfig::default()
-        },
-    )
-    .unwrap();
-    let mut grid = GridEvaluator::new(POINTS).unwrap();
-    let z = || vec![0.0; POINTS];
-    let mut c = Curves {
-        phi: z(),
-        w: z(),
-        v: z(),
-        strain: z(),
-        x: z(),
-        z: z(),
+    let config = ModelConfig {
+        modes,
+        load_steps: steps,
+        ..ModelConfig::default()
     };
-    m.simulate_into(
-        &LoadCase {
-            fz_n: fz,
-            ..LoadCase::default()
-        },
-        &mut grid,
-        p.inner_liner_offset(),
-        &mut c,
-    )
-    .unwrap();
-    c
-}
-
-/// Angles of the tensile peak (near φ = 0) and the compressive peaks on either side.
-fn peaks(c: &Curves) -> [f64; 3] {
-    let n = c.phi.len();
-    let near = |lo: f64, hi: f64, sign: f64| {
-        let mut best = None::<usize>;
-        for j in 0..n {
-            if c.phi[j] > lo
-                && c.phi[j] < hi
-                && best.is_none_or(|b| sign * c.strain[j] > sign * c.strain[b])
-            {
-                best = Some(j);
-            }
-        }
-        // The vertex of the parabola through the extreme sample and its neighbours.
-        let j = best.unwrap();
-        let (ym, y0, yp) = (c.strain[j - 1], c.strain[j], c.strain[j + 1]);
-        let den = ym - 2.0 * y0 + yp;
-        let off = if den != 0.0 {
-            (0.5 * (ym - yp) / den).clamp(-0.5, 0.5)
-        } else {
-            0.0
-        };
-        c.phi[j] + off * (c.phi[1] - c.phi[0])
+    let case = LoadCase {
+        fz_n: fz,
+        ..LoadCase::default()
     };
-    let centre = near(-0.2, 0.2, 1.0);
-    [near(-1.2, centre, -1.0), centre, near(centre, 1.2, -1.0)]
+    Model::new(p, config)
+        .unwrap()
+        .simulate(&case, POINTS, p.inner_liner_offset())
+        .unwrap()
+        .1
 }
 
 fn main() {

@@ -4,52 +4,21 @@
 //! on every preset at both ends of the load range. (The full study, 300-6000 N, is the
 //! example `convergence`; its table is in BENCHMARKS.md.)
 
-use flexring::response::GridEvaluator;
+#[path = "support/peaks.rs"]
+mod support;
+
 use flexring::{Curves, LoadCase, Model, ModelConfig, Params, Preset};
+use support::peaks;
 
 const POINTS: usize = 8192;
 
 fn strain(p: &Params, config: ModelConfig, fz: f64) -> Curves {
-    let mut m = Model::new(p, config).unwrap();
-    let mut grid = GridEvaluator::new(POINTS).unwrap();
-    let z = || vec![0.0; POINTS];
-    let mut c = Curves {
-        phi: z(),
-        w: z(),
-        v: z(),
-        strain: z(),
-        x: z(),
-        z: z(),
-    };
     let case = LoadCase {
         fz_n: fz,
         ..LoadCase::default()
     };
-    m.simulate_into(&case, &mut grid, p.inner_liner_offset(), &mut c)
-        .unwrap();
-    c
-}
-
-/// The angles of the tensile peak near φ = 0 and of the compressive peaks on either side,
-/// each refined by the vertex of the parabola through its neighbours.
-fn peaks(c: &Curves) -> [f64; 3] {
-    let step = c.phi[1] - c.phi[0];
-    let find = |lo: f64, hi: f64, sign: f64| {
-        let j = (1..c.phi.len() - 1)
-            .filter(|&j| c.phi[j] > lo && c.phi[j] < hi)
-            .max_by(|&a, &b| (sign * c.strain[a]).total_cmp(&(sign * c.strain[b])))
-            .unwrap();
-        let (ym, y0, yp) = (c.strain[j - 1], c.strain[j], c.strain[j + 1]);
-        let den = ym - 2.0 * y0 + yp;
-        let off = if den != 0.0 {
-            (0.5 * (ym - yp) / den).clamp(-0.5, 0.5)
-        } else {
-            0.0
-        };
-        c.phi[j] + off * step
-    };
-    let centre = find(-0.2, 0.2, 1.0);
-    [find(-1.2, centre, -1.0), centre, find(centre, 1.2, -1.0)]
+    let mut m = Model::new(p, config).unwrap();
+    m.simulate(&case, POINTS, p.inner_liner_offset()).unwrap().1
 }
 
 #[test]
