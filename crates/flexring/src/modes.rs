@@ -246,7 +246,8 @@ impl ModalBasis {
 /// within 2 mrad, every preset from 300 to 6000 N) is in BENCHMARKS.md
 /// (`cargo run --release -p flexring --example convergence`).
 pub fn converged_modes(params: &Params) -> (usize, usize) {
-    let n_star = sqrt(params.p0 * params.b * params.radius.powi(3) / params.ei);
+    let r = params.radius;
+    let n_star = sqrt(params.p0 * params.b * r * r * r / params.ei);
     let n_star = if n_star.is_finite() { n_star } else { 0.0 };
     let m = libm::ceil(CONVERGED_FACTOR * n_star).max(CONVERGED_MIN as f64);
     ((m as usize).min(MAX_MODES), libm::ceil(n_star) as usize)
