@@ -36,3 +36,46 @@ pub(crate) fn parabolic_vertex(ym: f64, y0: f64, yp: f64) -> f64 {
         (0.5 * (ym - yp) / den).clamp(-0.5, 0.5)
     }
 }
+
+/// `(sin x, cos x)` for the small angles of a belt's rotation: the Taylor series to x¹¹ and
+/// x¹² in Horner form when |x| < 0.25 (truncation below 2·10⁻¹⁵ there, a dozen multiply-adds),
+/// `libm` beyond.
+#[inline]
+pub(crate) fn sin_cos_small(x: f64) -> (f64, f64) {
+    if x.abs() >= 0.25 {
+        return (libm::sin(x), libm::cos(x));
+    }
+    // 1/n! for n = 2..12.
+    const F: [f64; 11] = [
+        1.0 / 2.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5040.0,
+        1.0 / 40320.0,
+        1.0 / 362880.0,
+        1.0 / 3628800.0,
+        1.0 / 39916800.0,
+        1.0 / 479001600.0,
+    ];
+    let x2 = x * x;
+    let s = x * (1.0 - x2 * (F[1] - x2 * (F[3] - x2 * (F[5] - x2 * (F[7] - x2 * F[9])))));
+    let c = 1.0 - x2 * (F[0] - x2 * (F[2] - x2 * (F[4] - x2 * (F[6] - x2 * (F[8] - x2 * F[10])))));
+    (s, c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_angle_sine_and_cosine_match_libm() {
+        for i in -1000..=1000 {
+            let x = 0.3 * i as f64 / 1000.0;
+            let (s, c) = sin_cos_small(x);
+            assert!((s - libm::sin(x)).abs() < 3e-16, "sin {x}");
+            assert!((c - libm::cos(x)).abs() < 3e-16, "cos {x}");
+        }
+    }
+}

@@ -278,13 +278,13 @@ impl SensorKind {
     /// fields there ([`SensorKind::field_weights`]; unused fields are ignored): the field
     /// itself for the strain gauge and the laser (channel 2 is 0), and for the accelerometer
     /// the exact projection of the module docs, with gravity when `gravity` is on.
-    #[inline]
+    #[inline(always)]
     pub fn readings(self, fields: [f64; 3], phi: f64, gravity: bool) -> (f64, f64) {
         match self {
             SensorKind::Strain | SensorKind::Laser => (fields[0], 0.0),
             SensorKind::Accelerometer => {
                 let [er, ep, beta] = fields;
-                let (sb, cb) = (crate::math::sin(beta), crate::math::cos(beta));
+                let (sb, cb) = crate::math::sin_cos_small(beta);
                 let (mut ar, mut at) = (-er * cb - ep * sb, -er * sb + ep * cb);
                 if gravity {
                     let psi = phi + beta;
