@@ -101,7 +101,6 @@ impl Output<'_> {
 }
 
 pub fn run(a: EstimateArgs) -> Result<()> {
-    let (params, _) = a.source.load()?;
     let reader: Box<dyn BufRead> = match a.input.as_deref() {
         None | Some("-") => Box::new(std::io::stdin().lock()),
         Some(path) => Box::new(std::io::BufReader::new(
@@ -110,6 +109,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     };
     let name = a.input.clone().unwrap_or_else(|| "<stdin>".into());
     let mut header: Option<(usize, usize, SensorKind)> = None;
+    let mut tires: Vec<crate::TireLine> = vec![];
     let mut t_prev = f64::NAN;
     let mut fs = a.sample_rate_hz;
     let speed = a.speed_kmh.map(flexring::kmh_to_mps);
@@ -125,6 +125,18 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         let ln = i + 1;
         let line = line.with_context(|| format!("{name}:{ln}: cannot read"))?;
         let l = line.trim();
+        if let Some(source) = flexring_io::tire_line(l) {
+            if header.is_some() {
+                bail!("{name}:{ln}: a tire line after the header: put it before the header");
+            }
+            if let Some(first) = tires.first() {
+                bail!(
+                    "{name}:{ln}: a second tire line (the first is {})",
+                    first.at
+                );
+            }
+            tires.push(crate::TireLine::at(source, &name, ln));
+        }
         if l.is_empty() || l.starts_with('#') {
             continue;
         }
@@ -150,6 +162,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
                 );
             }
             header = Some((t_col, y_col, kind));
+            let (params, _) = a.source.resolve(&tires, &[])?;
             let mut cfg = EstimatorConfig::new(kind);
             cfg.modes = a.modes;
             cfg.load = a.load;

@@ -6,9 +6,9 @@ use anyhow::{Context, Result, bail};
 use flexring::sensor;
 
 pub fn run(a: FeaturesArgs) -> Result<()> {
-    let (params, _) = a.source.load()?;
-    let text = std::fs::read_to_string(&a.input)
-        .with_context(|| format!("{}: cannot read", a.input.display()))?;
+    let text = flexring_io::read_text(&a.input)?;
+    let tires: Vec<_> = crate::TireLine::of(&text, &a.input)?.into_iter().collect();
+    let (params, _) = a.source.resolve(&tires, &[])?;
     let name = a.input.display().to_string();
     // The features do not depend on the load: a record without `# fz_n=` is read with a
     // placeholder load, which nothing below uses.

@@ -28,7 +28,6 @@ pub fn run(a: FitArgs) -> Result<()> {
     if let Some(p) = &a.plot {
         flexring_plot::check_path(p)?;
     }
-    let (params, source) = a.source.load()?;
     let keys: Vec<&str> = a
         .fit
         .split(',')
@@ -39,9 +38,12 @@ pub fn run(a: FitArgs) -> Result<()> {
         bail!("--fit: give the parameters to fit, e.g. --fit ei,k_w,k_v");
     }
     let mut records: Vec<Record> = vec![];
+    let mut tires = vec![];
     for d in &a.data {
         let (path, overrides) = split_data(d)?;
-        let mut r = flexring_io::read_record(&path, &overrides)?;
+        let text = flexring_io::read_text(&path)?;
+        tires.extend(crate::TireLine::of(&text, &path)?);
+        let mut r = flexring_io::parse_record(&text, &path.display().to_string(), &overrides)?;
         if a.fit_offset {
             r.fit_offset = true;
         }
@@ -50,6 +52,7 @@ pub fn run(a: FitArgs) -> Result<()> {
         }
         records.push(r);
     }
+    let (params, source) = a.source.resolve(&tires, &keys)?;
     let model = crate::converged_config(&params, 0.0, a.modes, a.load_steps);
     let cfg = FitConfig {
         modes: model.modes,

@@ -91,16 +91,29 @@ struct ParamSource {
 }
 
 impl ParamSource {
-    /// The parameters and a short name of their source.
+    /// The parameters and a short name of their source: `--preset` or `--params` (table2
+    /// when neither), then the `--set` overrides.
     fn load(&self) -> Result<(Params, String)> {
-        let (mut params, mut name) = match (&self.preset, &self.params) {
-            (_, Some(path)) => (flexring_io::read_params(path)?, path.display().to_string()),
+        let (params, name) = self
+            .base()?
+            .unwrap_or_else(|| (Preset::Table2.params(), "table2".to_string()));
+        self.apply_sets(params, name)
+    }
+
+    /// `--preset` or `--params`, if given.
+    fn base(&self) -> Result<Option<(Params, String)>> {
+        Ok(match (&self.preset, &self.params) {
+            (_, Some(path)) => Some((flexring_io::read_params(path)?, path.display().to_string())),
             (Some(p), None) => {
                 let preset = Preset::from_name(p)?;
-                (preset.params(), preset.name().to_string())
+                Some((preset.params(), preset.name().to_string()))
             }
-            (None, None) => (Preset::Table2.params(), "table2".to_string()),
-        };
+            (None, None) => None,
+        })
+    }
+
+    /// The `--set` overrides applied to `params`, each appended to `name`; validated.
+    fn apply_sets(&self, mut params: Params, mut name: String) -> Result<(Params, String)> {
         for kv in &self.set {
             let (key, value) = kv
                 .split_once('=')
@@ -115,6 +128,104 @@ impl ParamSource {
         params.validate()?;
         Ok((params, name))
     }
+
+    /// The tire of a command that reads records (`fit`, `estimate`, `features`): `--preset`
+    /// or `--params`, else the records' `# params=` (or `# preset=`) lines, then `--set`.
+    /// `tires` holds each record's tire line: its source string, where it is (`file:line`)
+    /// and the record's folder. It is an error when no tire is given, when records name
+    /// different tires, and when the command line's tire disagrees with a record's on a key
+    /// not in `free` (the keys a fit changes, whose given values are only a start).
+    fn resolve(&self, tires: &[TireLine], free: &[&str]) -> Result<(Params, String)> {
+        let mut named: Option<(Params, &TireLine)> = None;
+        for tire in tires {
+            let p = flexring_io::params_from_source(&tire.source, tire.dir.as_deref())
+                .with_context(|| format!("{}: the record's tire", tire.at))?;
+            match &named {
+                None => named = Some((p, tire)),
+                Some((first, at)) => {
+                    let keys = differing(first, &p, free);
+                    if !keys.is_empty() {
+                        bail!(
+                            "{} names the tire `{}` but {} names `{}` (they differ on {keys}): \
+                             fit records of one tire together",
+                            at.at,
+                            at.source,
+                            tire.at,
+                            tire.source
+                        );
+                    }
+                }
+            }
+        }
+        match (self.base()?, named) {
+            (None, None) => bail!(
+                "no tire given: pass --preset NAME ({}) or --params FILE, or give the record \
+                 a `# params=NAME` line (as `flexring signal` writes)",
+                Preset::ALL.map(Preset::name).join(", ")
+            ),
+            (None, Some((p, tire))) => self.apply_sets(p, tire.source.clone()),
+            (Some((base, name)), named) => {
+                let (params, name) = self.apply_sets(base, name)?;
+                if let Some((p, tire)) = named {
+                    let keys = differing(&params, &p, free);
+                    if !keys.is_empty() {
+                        bail!(
+                            "{}: the record's tire `{}` disagrees with the command line's \
+                             `{name}` on {keys}: drop --preset/--params to use the record's \
+                             tire (--set KEY=VALUE still changes it), or correct the record's \
+                             tire line",
+                            tire.at,
+                            tire.source
+                        );
+                    }
+                }
+                Ok((params, name))
+            }
+        }
+    }
+}
+
+/// A record's tire line: its source string, where it is (`file:line`), the record's folder.
+pub(crate) struct TireLine {
+    source: String,
+    at: String,
+    dir: Option<PathBuf>,
+}
+
+impl TireLine {
+    /// The tire line `source` at line `line` of the record `name`.
+    pub(crate) fn at(source: &str, name: &str, line: usize) -> TireLine {
+        TireLine {
+            source: source.to_string(),
+            at: format!("{name}:{line}"),
+            dir: std::path::Path::new(name)
+                .parent()
+                .map(std::path::Path::to_path_buf),
+        }
+    }
+
+    /// The tire line of a record's text, if it has one.
+    pub(crate) fn of(text: &str, path: &std::path::Path) -> Result<Option<TireLine>> {
+        let name = path.display().to_string();
+        Ok(flexring_io::record_tire(text, &name)?
+            .map(|(source, line)| TireLine::at(&source, &name, line)))
+    }
+}
+
+/// The keys (not in `free`) on which two tires differ by more than 1e-9 relative, with both
+/// values, comma separated; empty when they agree.
+fn differing(a: &Params, b: &Params, free: &[&str]) -> String {
+    a.values()
+        .iter()
+        .zip(b.values())
+        .filter(|((k, x), (_, y))| {
+            !free.contains(k)
+                && x != y
+                && (!x.is_finite() || !y.is_finite() || (x - y).abs() > 1e-9 * x.abs().max(*y))
+        })
+        .map(|((k, x), (_, y))| format!("{k} ({x} vs {y})"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The load model from its name (`LoadModel::ALL`'s names, listed by `--help`).

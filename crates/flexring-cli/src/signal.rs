@@ -17,6 +17,8 @@ pub struct SignalRun {
     pub phi: Vec<f64>,
     pub ch1: Vec<f64>,
     pub ch2: Vec<f64>,
+    /// The rest of what made the record (sampling, noise, model), as `# key=value` lines.
+    pub made_with: Vec<(String, String)>,
 }
 
 impl SensorArg {
@@ -67,7 +69,31 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
     let summary = plan.signal(&mut model, &s.case, &mut ch1, &mut ch2)?;
     sensor::degrade(&mut ch1, &mut ch2, a.noise, a.seed, a.quantize)?;
     let record = RunSummary::new(&summary, &model.contact_check(), s.y, &s.params, &s.source);
+    let mut made_with = vec![
+        ("sample_rate_hz", format!("{:?}", a.sample_rate_hz)),
+        ("revolutions", format!("{:?}", a.revolutions)),
+        ("mount_angle_rad", format!("{:?}", a.mount_angle_rad)),
+        ("gravity", a.gravity.to_string()),
+        ("noise", format!("{:?}", a.noise.unwrap_or(0.0))),
+        ("seed", a.seed.to_string()),
+        ("quantize", format!("{:?}", a.quantize.unwrap_or(0.0))),
+        ("modes", s.config.modes.to_string()),
+        ("load_steps", s.config.load_steps.to_string()),
+        ("load", s.case.load.name().to_string()),
+    ];
+    match s.case.patch {
+        flexring::PatchSpec::HalfAngle(v) => {
+            made_with.push(("patch_half_angle_rad", format!("{v:?}")))
+        }
+        flexring::PatchSpec::Length(v) => made_with.push(("patch_length_m", format!("{v:?}"))),
+        flexring::PatchSpec::Geometric => {}
+    }
+    let made_with = made_with
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect();
     Ok(SignalRun {
+        made_with,
         kind,
         params: s.params,
         t: (0..n).map(|j| plan.time(j)).collect(),
@@ -102,7 +128,10 @@ impl SignalRun {
                 ("fx_n".into(), format!("{:?}", r.summary.fx_n)),
                 ("sensor_offset_m".into(), format!("{:?}", r.sensor_offset_m)),
                 ("params".into(), r.params_source.clone()),
-            ],
+            ]
+            .into_iter()
+            .chain(self.made_with.iter().cloned())
+            .collect(),
             t_s: &self.t,
             phi_rad: &self.phi,
             channels: self.channels(),

@@ -164,12 +164,80 @@ pub fn params_from_toml(text: &str, source_name: &str) -> Result<Params> {
 
 /// Reads and parses a parameter file ([`params_from_toml`]).
 pub fn read_params(path: &Path) -> Result<Params> {
-    let text = std::fs::read_to_string(path).map_err(|source| IoError::File {
-        path: path.display().to_string(),
-        action: "read",
+    params_from_toml(&read_text(path)?, &path.display().to_string())
+}
+
+/// A tire named by a source string, as `flexring signal` writes it in a record's
+/// `# params=` line: a preset name (`table2`, `int1`, `int2`) or a TOML parameter file,
+/// then any `key=value` overrides, space separated, e.g. `int1 p0=200000`. A relative file
+/// is looked for as given, then beside the record (`base_dir`). The result is validated.
+pub fn params_from_source(source: &str, base_dir: Option<&Path>) -> Result<Params> {
+    let name = format!("params={source}");
+    let mut tokens = source.split_whitespace();
+    let first = tokens.next().ok_or_else(|| IoError::Record {
+        path: name.clone(),
+        line: 0,
+        message: "empty tire source: give a preset name or a parameter file".into(),
+    })?;
+    let mut params = match Preset::from_name(first) {
+        Ok(p) => p.params(),
+        Err(_) => {
+            let given = Path::new(first);
+            let path = match base_dir {
+                Some(dir) if given.is_relative() && !given.exists() => dir.join(given),
+                _ => given.to_path_buf(),
+            };
+            read_params(&path)?
+        }
+    };
+    for kv in tokens {
+        let (key, value) = kv.split_once('=').ok_or_else(|| IoError::Record {
+            path: name.clone(),
+            line: 0,
+            message: format!("`{kv}` is not key=value"),
+        })?;
+        let number: f64 = value.parse().map_err(|_| IoError::NotANumber {
+            source_name: name.clone(),
+            key: key.to_string(),
+            found: value.to_string(),
+        })?;
+        params.set(key, number).map_err(|source| IoError::Core {
+            source_name: name.clone(),
+            source,
+        })?;
+    }
+    params.validate().map_err(|source| IoError::Core {
+        source_name: name,
         source,
     })?;
-    params_from_toml(&text, &path.display().to_string())
+    Ok(params)
+}
+
+/// The tire source of one record line, if it is a `# params=SOURCE` or `# preset=SOURCE`
+/// line (see [`params_from_source`]).
+pub fn tire_line(line: &str) -> Option<&str> {
+    let (k, v) = line.trim().strip_prefix('#')?.split_once('=')?;
+    matches!(k.trim(), "params" | "preset").then(|| v.trim())
+}
+
+/// The tire a record names in its `# params=` or `# preset=` line ([`tire_line`]) and that
+/// line's number, if it names one. Two such lines are an error.
+pub fn record_tire(text: &str, name: &str) -> Result<Option<(String, usize)>> {
+    let mut found: Option<(String, usize)> = None;
+    for (i, line) in text.lines().enumerate() {
+        let Some(source) = tire_line(line) else {
+            continue;
+        };
+        if let Some((_, first)) = &found {
+            return Err(record_error(
+                name,
+                i + 1,
+                format!("a second tire line (the first is line {first})"),
+            ));
+        }
+        found = Some((source.to_string(), i + 1));
+    }
+    Ok(found)
 }
 
 /// Writes parameters as a TOML file with every key, commented with units; loadable by
@@ -390,7 +458,7 @@ pub const RECORD_COLUMNS: [&str; 7] = [
 ];
 
 /// The condition keys a record may give as `# key=value` lines or overrides.
-pub const RECORD_CONDITIONS: [&str; 11] = [
+pub const RECORD_CONDITIONS: [&str; 24] = [
     "fz_n",
     "speed_kmh",
     "p0",
@@ -400,8 +468,23 @@ pub const RECORD_CONDITIONS: [&str; 11] = [
     "sensor",
     "sensor_offset_m",
     "params",
+    "preset",
     "fit_offset",
     "fit_patch",
+    // Written by `flexring signal` so that a record says how to make it again; read by
+    // nothing but the tire line's check.
+    "sample_rate_hz",
+    "revolutions",
+    "mount_angle_rad",
+    "gravity",
+    "noise",
+    "seed",
+    "quantize",
+    "modes",
+    "load_steps",
+    "load",
+    "patch_half_angle_rad",
+    "patch_length_m",
 ];
 
 /// Reads a measurement record (see [`parse_record`]).
@@ -409,12 +492,16 @@ pub fn read_record(
     path: &Path,
     overrides: &[(String, String)],
 ) -> Result<flexring::inverse::identify::Record> {
-    let text = std::fs::read_to_string(path).map_err(|source| IoError::File {
+    parse_record(&read_text(path)?, &path.display().to_string(), overrides)
+}
+
+/// A text file's contents; the error names the file.
+pub fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|source| IoError::File {
         path: path.display().to_string(),
         action: "read",
         source,
-    })?;
-    parse_record(&text, &path.display().to_string(), overrides)
+    })
 }
 
 /// Parses a measurement record: a CSV with a header, preceded by optional `# key=value`
@@ -853,5 +940,44 @@ mod tests {
         assert_eq!(lines.next(), Some("phi_rad,w_m,v_m,strain,x_m,z_m"));
         assert_eq!(lines.next(), Some("0.0,0.001,0.0,0.0,0.0,0.0"));
         assert_eq!(lines.count(), 1);
+    }
+
+    #[test]
+    fn a_tire_source_names_a_preset_or_a_file_then_overrides() {
+        let p = params_from_source("int1 p0=200000 k_t=inf", None).unwrap();
+        let mut want = Preset::Int1.params();
+        want.p0 = 200000.0;
+        want.k_t = f64::INFINITY;
+        assert_eq!(p, want);
+        // A relative file is found beside the record.
+        let dir = std::env::temp_dir().join(format!("flexring-io-src-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("mine.toml"), "preset = \"int2\"\nk_w = 5e5\n").unwrap();
+        let q = params_from_source("mine.toml ei=0.05", Some(&dir)).unwrap();
+        assert_eq!((q.k_w, q.ei), (5e5, 0.05));
+        assert!(params_from_source("", None).is_err());
+        assert!(params_from_source("int1 k_w", None).is_err());
+        assert!(params_from_source("int1 k_w=soft", None).is_err());
+        assert!(params_from_source("int1 nope=1", None).is_err());
+        assert!(params_from_source("no-such-file.toml", Some(&dir)).is_err());
+    }
+
+    #[test]
+    fn a_record_names_at_most_one_tire() {
+        let one = "# fz_n=1\n# params=int1 p0=2e5\nt_s,strain\n0,0\n";
+        assert_eq!(
+            record_tire(one, "r").unwrap(),
+            Some(("int1 p0=2e5".to_string(), 2))
+        );
+        assert_eq!(
+            record_tire("# preset = int2\nt_s,strain\n", "r")
+                .unwrap()
+                .unwrap()
+                .0,
+            "int2"
+        );
+        assert_eq!(record_tire("# fz_n=1\nt_s,strain\n", "r").unwrap(), None);
+        let e = record_tire("# params=int1\n# preset=int2\n", "r").unwrap_err();
+        assert!(e.to_string().contains("r:2"), "{e}");
     }
 }

@@ -1,0 +1,291 @@
+//! No silent tire: `fit`, `estimate` and `features` take the tire from the command line or
+//! from the record's `# params=` line, fail when there is none, and fail when the two
+//! disagree. And a record written by `signal` says everything needed to make it again.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn flexring(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_flexring"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn ok(o: &Output) -> String {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn err(o: &Output) -> String {
+    assert!(!o.status.success(), "expected a failure");
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("flexring-tire-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// An INT1 strain record at 1500 N, 60 km/h, 6.3 revolutions.
+fn int1_record(d: &Path) -> PathBuf {
+    let p = d.join("int1.csv");
+    ok(&flexring(&[
+        "signal",
+        "--sensor",
+        "strain",
+        "--preset",
+        "int1",
+        "--fz-n",
+        "1500",
+        "--speed-kmh",
+        "60",
+        "--sample-rate-hz",
+        "10000",
+        "--revolutions",
+        "6.3",
+        "--noise",
+        "2e-5",
+        "--seed",
+        "3",
+        "--out",
+        p.to_str().unwrap(),
+    ]));
+    p
+}
+
+/// The Fz column of `estimate`'s CSV output.
+fn fz(out: &str) -> Vec<f64> {
+    let mut lines = out.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let c = head
+        .iter()
+        .position(|h| *h == "fz_n")
+        .expect("an fz_n column");
+    lines
+        .filter_map(|l| l.split(',').nth(c)?.parse().ok())
+        .collect()
+}
+
+#[test]
+fn estimate_takes_the_records_tire() {
+    let d = dir("est");
+    let p = int1_record(&d);
+    let out = ok(&flexring(&["estimate", "--input", p.to_str().unwrap()]));
+    let fz = fz(&out);
+    assert!(fz.len() >= 4, "{out}");
+    for f in fz {
+        assert!(
+            (f - 1500.0).abs() < 0.05 * 1500.0,
+            "Fz {f} N for a 1500 N record"
+        );
+    }
+}
+
+#[test]
+fn a_tire_that_disagrees_with_the_record_is_an_error() {
+    let d = dir("disagree");
+    let p = int1_record(&d);
+    let p = p.to_str().unwrap();
+    for cmd in [
+        vec!["estimate", "--input", p, "--preset", "table2"],
+        vec!["features", "--input", p, "--preset", "table2"],
+        vec!["fit", "--data", p, "--fit", "k_w", "--preset", "table2"],
+    ] {
+        let e = err(&flexring(&cmd));
+        assert!(
+            e.contains("disagrees") && e.contains("int1") && e.contains("table2"),
+            "{cmd:?}: {e}"
+        );
+    }
+    // The same tire named twice is fine, and so is changing the record's tire by --set.
+    ok(&flexring(&["features", "--input", p, "--preset", "int1"]));
+    ok(&flexring(&["features", "--input", p, "--set", "k_w=5e5"]));
+}
+
+#[test]
+fn a_fit_may_start_elsewhere_on_the_fitted_keys_only() {
+    let d = dir("fit");
+    let p = int1_record(&d);
+    let p = p.to_str().unwrap();
+    let (_, int1) = preset_value("int1", "k_w");
+    let start = format!("k_w={}", 1.3 * int1);
+    let o = flexring(&[
+        "fit", "--data", p, "--fit", "k_w", "--preset", "int1", "--set", &start,
+    ]);
+    let toml = ok(&o);
+    let k_w: f64 = toml
+        .lines()
+        .find_map(|l| l.strip_prefix("k_w = "))
+        .and_then(|v| v.split_whitespace().next()?.parse().ok())
+        .expect("k_w in the report");
+    assert!((k_w - int1).abs() < 0.02 * int1, "k_w {k_w} vs {int1}");
+    let e = err(&flexring(&[
+        "fit", "--data", p, "--fit", "ei", "--preset", "int1", "--set", &start,
+    ]));
+    assert!(e.contains("k_w"), "{e}");
+}
+
+fn preset_value(preset: &str, key: &str) -> (String, f64) {
+    let toml = ok(&flexring(&["params", "--preset", preset]));
+    let v = toml
+        .lines()
+        .find_map(|l| l.strip_prefix(&format!("{key} = ")))
+        .and_then(|v| v.split_whitespace().next()?.parse().ok())
+        .expect("the key");
+    (toml, v)
+}
+
+#[test]
+fn no_tire_anywhere_is_an_error_that_says_how_to_give_one() {
+    let d = dir("none");
+    let p = int1_record(&d);
+    let text = std::fs::read_to_string(&p).unwrap();
+    let bare: String = text
+        .lines()
+        .filter(|l| !l.starts_with("# params="))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let q = d.join("bare.csv");
+    std::fs::write(&q, bare).unwrap();
+    let q = q.to_str().unwrap();
+    for cmd in [
+        vec!["estimate", "--input", q],
+        vec!["features", "--input", q],
+        vec!["fit", "--data", q, "--fit", "k_w"],
+    ] {
+        let e = err(&flexring(&cmd));
+        assert!(
+            e.contains("no tire") && e.contains("--preset") && e.contains("--params"),
+            "{cmd:?}: {e}"
+        );
+    }
+    ok(&flexring(&["features", "--input", q, "--preset", "int1"]));
+}
+
+#[test]
+fn records_of_two_tires_are_not_fitted_together() {
+    let d = dir("two");
+    let a = int1_record(&d);
+    let b = d.join("int2.csv");
+    ok(&flexring(&[
+        "signal",
+        "--sensor",
+        "strain",
+        "--preset",
+        "int2",
+        "--fz-n",
+        "1500",
+        "--speed-kmh",
+        "60",
+        "--sample-rate-hz",
+        "10000",
+        "--out",
+        b.to_str().unwrap(),
+    ]));
+    let e = err(&flexring(&[
+        "fit",
+        "--data",
+        a.to_str().unwrap(),
+        "--data",
+        b.to_str().unwrap(),
+        "--fit",
+        "k_w",
+    ]));
+    assert!(e.contains("int1") && e.contains("int2"), "{e}");
+}
+
+/// The CLI flags that make a record again from its `# key=value` lines.
+fn flags_of(header: &[(String, String)]) -> Vec<String> {
+    let mut a = vec!["signal".to_string()];
+    for (k, v) in header {
+        let flag = |f: &str| vec![format!("--{f}"), v.clone()];
+        a.extend(match k.as_str() {
+            "params" => {
+                let mut t = v.split_whitespace();
+                let mut f = vec!["--preset".into(), t.next().unwrap().into()];
+                for kv in t {
+                    f.extend(["--set".into(), kv.into()]);
+                }
+                f
+            }
+            "gravity" if v == "true" => vec!["--gravity".into()],
+            "noise" | "quantize" if v.parse::<f64>().unwrap() == 0.0 => vec![],
+            "gravity" | "signal" | "p0" | "fx_n" => vec![],
+            "sensor" => flag("sensor"),
+            other => flag(&other.replace('_', "-")),
+        });
+    }
+    a
+}
+
+#[test]
+fn a_signal_record_says_how_to_make_it_again() {
+    let d = dir("again");
+    let first = d.join("first.csv");
+    ok(&flexring(&[
+        "signal",
+        "--sensor",
+        "accel",
+        "--preset",
+        "int2",
+        "--set",
+        "p0=210000",
+        "--fz-n",
+        "2500",
+        "--slip",
+        "0.03",
+        "--speed-kmh",
+        "45",
+        "--sample-rate-hz",
+        "8000",
+        "--revolutions",
+        "1.5",
+        "--mount-angle-rad",
+        "0.4",
+        "--gravity",
+        "--noise",
+        "0.5",
+        "--seed",
+        "11",
+        "--load",
+        "unilateral",
+        "--modes",
+        "150",
+        "--out",
+        first.to_str().unwrap(),
+    ]));
+    let text = std::fs::read_to_string(&first).unwrap();
+    let header: Vec<(String, String)> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("# ")?.split_once('='))
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    for key in [
+        "params",
+        "sample_rate_hz",
+        "noise",
+        "seed",
+        "mount_angle_rad",
+        "modes",
+        "load_steps",
+        "load",
+        "gravity",
+    ] {
+        assert!(
+            header.iter().any(|(k, _)| k == key),
+            "no `{key}` in {header:?}"
+        );
+    }
+    let again = d.join("again.csv");
+    let mut args = flags_of(&header);
+    args.extend(["--out".into(), again.to_str().unwrap().into()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    ok(&flexring(&args));
+    assert_eq!(
+        std::fs::read_to_string(&again).unwrap(),
+        text,
+        "made again with {args:?}"
+    );
+}
