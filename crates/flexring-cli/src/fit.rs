@@ -52,7 +52,12 @@ pub fn run(a: FitArgs) -> Result<()> {
         }
         records.push(r);
     }
-    let (params, source) = a.source.resolve(&tires, &keys)?;
+    // The records' own pressures win over the tire's p0, so p0 may differ there too.
+    let mut free = keys.clone();
+    if records.iter().all(|r| r.p0.is_some()) {
+        free.push("p0");
+    }
+    let (params, source) = a.source.resolve(&tires, &free)?;
     let model = crate::converged_config(&params, 0.0, a.modes, a.load_steps);
     let cfg = FitConfig {
         modes: model.modes,
@@ -65,7 +70,7 @@ pub fn run(a: FitArgs) -> Result<()> {
     let report = identify::fit(&params, &keys, &records, &cfg)?;
     let time_ms = t0.elapsed().as_secs_f64() * 1e3;
     let text = match a.format {
-        ReportFormat::Toml => toml_report(&report, &source, time_ms),
+        ReportFormat::Toml => toml_report(&report, &records, &source, time_ms),
         ReportFormat::Json => json_report(&report, time_ms)?,
     };
     flexring_io::write_output(a.out.as_deref(), &text)?;
@@ -76,8 +81,26 @@ pub fn run(a: FitArgs) -> Result<()> {
     for w in &report.warnings {
         eprintln!("warning: {w}");
     }
+    if !report.converged {
+        return Err(NotConverged.into());
+    }
     Ok(())
 }
+
+/// A fit whose result is written but not to be trusted: `flexring fit` exits with status 3.
+#[derive(Debug)]
+pub struct NotConverged;
+
+impl std::fmt::Display for NotConverged {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(
+            "the fit did not converge (the warnings above say why): its result is written, \
+             but do not trust it",
+        )
+    }
+}
+
+impl std::error::Error for NotConverged {}
 
 fn human(r: &FitReport, time_ms: f64) -> String {
     let mut s = format!(
@@ -103,7 +126,10 @@ fn human(r: &FitReport, time_ms: f64) -> String {
     s
 }
 
-fn toml_report(r: &FitReport, source: &str, time_ms: f64) -> String {
+/// The fitted set as TOML, its outcome as comments. The records' own pressures (their
+/// `# p0=` lines, which the fit used instead of the start set's) are said in a comment, and
+/// one pressure shared by all records is written as the file's `p0`.
+fn toml_report(r: &FitReport, records: &[Record], source: &str, time_ms: f64) -> String {
     let mut header = vec![
         format!(
             "flexring fit: {} fitted from the start set {source}",
@@ -114,14 +140,43 @@ fn toml_report(r: &FitReport, source: &str, time_ms: f64) -> String {
             r.rmse, r.rmse_normalised, r.iterations, r.evaluations, r.stop_reason
         ),
     ];
+    if !r.converged {
+        header.push("NOT CONVERGED: see the warnings".into());
+    }
     for ((k, v), se) in r.keys.iter().zip(&r.values).zip(&r.std_errors) {
         header.push(format!("{k} = {v:e} +/- {se:e}"));
     }
     for w in &r.warnings {
         header.push(format!("warning: {w}"));
     }
+    let mut params = r.params;
+    let pressures: Vec<(&str, f64)> = records
+        .iter()
+        .filter_map(|rec| Some((rec.name.as_str(), rec.p0?)))
+        .collect();
+    if let Some(&(_, first)) = pressures.first() {
+        let all_same = pressures.len() == records.len() && pressures.iter().all(|p| p.1 == first);
+        if all_same {
+            header.push(format!(
+                "p0 = {first} Pa is the records' own pressure (their `# p0=` lines), used by \
+                 the fit instead of the start set's {} Pa",
+                r.params.p0
+            ));
+            params.p0 = first;
+        } else {
+            header.push(format!(
+                "the records have their own pressures, used by the fit: {}; p0 below is the \
+                 start set's",
+                pressures
+                    .iter()
+                    .map(|(n, p)| format!("{n} {p} Pa"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+        }
+    }
     let h: Vec<&str> = header.iter().map(String::as_str).collect();
-    flexring_io::params_to_toml(&r.params, &h)
+    flexring_io::params_to_toml(&params, &h)
 }
 
 /// The JSON report: the core's [`FitReport`] in its serde form, and the time taken.

@@ -568,7 +568,12 @@ fn main() {
             std::process::exit(0);
         }
         eprintln!("error: {e:#}");
-        std::process::exit(1);
+        let status = if e.downcast_ref::<fit::NotConverged>().is_some() {
+            3
+        } else {
+            1
+        };
+        std::process::exit(status);
     }
 }
 

@@ -307,3 +307,52 @@ fn bounds_are_respected() {
     assert!(out.cost.is_finite());
     assert!(lm.set_bounds(&[1.0, 0.0], &[0.0, 1.0]).is_err());
 }
+
+/// A linear model `r_i = a + b t_i + 0·c − y_i`: the unknown c has no information.
+struct DeadColumn {
+    t: Vec<f64>,
+    y: Vec<f64>,
+}
+
+impl Problem for DeadColumn {
+    fn residuals(&mut self, x: &[f64], r: &mut [f64]) -> flexring::Result<()> {
+        for (i, ri) in r.iter_mut().enumerate() {
+            *ri = x[0] + x[1] * self.t[i] - self.y[i];
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn an_unknown_without_information_gets_nan_alone_and_the_others_their_own_covariance() {
+    let t: Vec<f64> = (0..20).map(|i| i as f64 * 0.1).collect();
+    let y: Vec<f64> = t
+        .iter()
+        .map(|t| 1.0 + 2.0 * t + 0.01 * (7.0 * t).sin())
+        .collect();
+    // The same residuals, seen with the dead unknown c and without it.
+    let mut three = DeadColumn {
+        t: t.clone(),
+        y: y.clone(),
+    };
+    let mut two = DeadColumn { t, y };
+    let mut lm3 = Lm::new(20, 3).unwrap();
+    let mut c3 = vec![0.0; 9];
+    assert!(
+        lm3.covariance(&mut three, &[1.0, 2.0, 5.0], &mut c3)
+            .unwrap()
+    );
+    let mut lm2 = Lm::new(20, 2).unwrap();
+    let mut c2 = vec![0.0; 4];
+    assert!(lm2.covariance(&mut two, &[1.0, 2.0], &mut c2).unwrap());
+    for a in 0..3 {
+        for b in 0..3 {
+            let v = c3[a * 3 + b];
+            if a == 2 || b == 2 {
+                assert!(v.is_nan(), "({a},{b}) = {v}");
+            } else {
+                approx::assert_relative_eq!(v, c2[a * 2 + b], max_relative = 1e-9);
+            }
+        }
+    }
+}

@@ -32,8 +32,11 @@
 //!   with `s² = SSR / (N − n_unknowns)`, the standard
 //!   error of `p` is `p·σ_θ` (delta method), and the correlation matrix follows; parameters
 //!   correlated beyond 0.98, or a J whose scaled R factor is singular to 10⁻¹², are reported
-//!   as not identifiable. The report's per-record signals, patches and slips are those of a
-//!   final evaluation at the optimum.
+//!   as not identifiable; a parameter whose Jacobian column vanishes (10⁻¹⁰ of the largest)
+//!   has no information and no standard error, and the others keep theirs. The report's
+//!   per-record signals, patches and slips are those of a final evaluation at the optimum.
+//! - `converged` only when the solver met a test, no fitted key ended on its bound and every
+//!   standard error is finite; each failure is a warning.
 
 use super::lm::{self, Lm, StopReason};
 use crate::contact::PatchSpec;
@@ -175,7 +178,11 @@ pub struct FitReport {
     pub evaluations: usize,
     /// Why the best start stopped.
     pub stop_reason: StopReason,
-    /// Identifiability warnings.
+    /// Whether the fit can be trusted as a minimum: the solver met a convergence test, no
+    /// fitted key ended on its bound, and every standard error is finite.
+    pub converged: bool,
+    /// Why not, and identifiability: the iteration limit, a key on its bound, a key with no
+    /// information, correlations above 0.98.
     pub warnings: Vec<String>,
 }
 
@@ -248,7 +255,9 @@ impl<'a> FitProblem<'a> {
         if fit_keys.contains(&"p0") && records.iter().any(|r| r.p0.is_some()) {
             return Err(Error::InvalidChoice {
                 name: "p0",
-                reason: "p0 cannot be fitted when records give their own pressure",
+                reason: "p0 cannot be fitted when records give their own pressure: remove \
+                         their `# p0=` lines (or the `p0=` of --data FILE:...) to fit one \
+                         pressure to them all",
             });
         }
         if cfg.load == LoadModel::Unilateral && records.iter().any(|r| r.fit_patch) {
@@ -660,9 +669,22 @@ impl FitProblem<'_> {
             return Ok((vec![f64::NAN; nk], vec![vec![f64::NAN; nk]; nk]));
         }
         let s2 = cost / (m - n) as f64;
+        // A NaN diagonal: the key does not affect the records (`Lm::covariance`).
         let se: Vec<f64> = (0..nk)
-            .map(|k| values[k] * sqrt((s2 * inv[k * n + k]).max(0.0)))
+            .map(|k| match inv[k * n + k] {
+                v if v.is_nan() => f64::NAN,
+                v => values[k] * sqrt((s2 * v).max(0.0)),
+            })
             .collect();
+        for (k, e) in se.iter().enumerate() {
+            if e.is_nan() {
+                warnings.push(alloc::format!(
+                    "`{}` does not affect the records: it has no information (no standard \
+                     error); fix it, or add records that excite it",
+                    self.u.keys[k]
+                ));
+            }
+        }
         let corr: Vec<Vec<f64>> = (0..nk)
             .map(|a| {
                 (0..nk)
@@ -735,8 +757,29 @@ pub fn fit(
             .map(|k| params.get(k))
             .collect::<Result<_>>()?;
     let mut warnings = vec![];
+    if best.stop == StopReason::IterationLimit {
+        warnings.push(alloc::format!(
+            "stopped at the iteration limit ({} iterations) before converging",
+            cfg.max_iterations
+        ));
+    }
+    let mut on_bound = false;
+    for (k, key) in p.u.keys.iter().enumerate() {
+        let side = if theta[k] <= lo[k] + 1e-9 {
+            "lower (1/1000 of its start)"
+        } else if theta[k] >= hi[k] - 1e-9 {
+            "upper (1000 times its start)"
+        } else {
+            continue;
+        };
+        on_bound = true;
+        warnings.push(alloc::format!(
+            "`{key}` ended on its {side} bound: the records push it out of range"
+        ));
+    }
     let (std_errors, correlation) =
         p.statistics(&mut lm, &theta, best.cost, &values, &mut warnings)?;
+    let converged = best.stop.converged() && !on_bound && std_errors.iter().all(|e| e.is_finite());
     // `statistics` ends with an evaluation at the optimum: the residuals, signals, patches
     // and slips below are those of the solution, not of a Jacobian column.
     let (records_out, rmse) = p.record_fits(&theta, lm.residuals());
@@ -752,6 +795,7 @@ pub fn fit(
         iterations,
         evaluations: p.evaluations,
         stop_reason: best.stop,
+        converged,
         warnings,
     })
 }
@@ -782,7 +826,7 @@ impl serde::Serialize for FitReport {
         m.serialize_entry("iterations", &self.iterations)?;
         m.serialize_entry("evaluations", &self.evaluations)?;
         m.serialize_entry("stop_reason", self.stop_reason.describe())?;
-        m.serialize_entry("converged", &self.stop_reason.converged())?;
+        m.serialize_entry("converged", &self.converged)?;
         m.serialize_entry("warnings", &self.warnings)?;
         m.end()
     }

@@ -185,6 +185,7 @@ pub struct Lm {
     hi: Vec<f64>,
     scratch: Vec<f64>,
     gram: Vec<f64>,
+    cov_work: Vec<f64>,
 }
 
 impl Lm {
@@ -214,6 +215,7 @@ impl Lm {
             hi: vec![f64::INFINITY; n],
             scratch: vec![0.0; 2 * m + n],
             gram: vec![0.0; n * n],
+            cov_work: vec![0.0; n * n],
         })
     }
 
@@ -390,8 +392,14 @@ impl Lm {
 
     /// The unscaled covariance `(JᵀJ)⁻¹` at `x` into `out` (n×n, row-major), with J from
     /// the problem at x (its residuals are left in [`Lm::residuals`], its Jacobian in
-    /// [`Lm::jacobian`]). Returns `Ok(false)` when J is rank-deficient (a column of R below
-    /// 10⁻¹² of the largest, after scaling the columns to unit norm). Allocation-free.
+    /// [`Lm::jacobian`]).
+    ///
+    /// An unknown whose Jacobian column is below 10⁻¹⁰ of the largest column (in norm) does
+    /// not affect the residuals: it has no information, its row and column of `out` are NaN,
+    /// and the others get the covariance of the problem without it. Returns `Ok(false)` when
+    /// the remaining columns are still rank-deficient (a column of R below 10⁻¹² of the
+    /// largest, after scaling the columns to unit norm): unknowns that the data cannot tell
+    /// apart. Allocation-free.
     pub fn covariance<P: Problem + ?Sized>(
         &mut self,
         p: &mut P,
@@ -416,22 +424,50 @@ impl Lm {
             let ss: f64 = (0..m)
                 .map(|i| self.jac[i * n + k] * self.jac[i * n + k])
                 .sum();
-            self.d[k] = if ss > 0.0 { sqrt(ss) } else { 1.0 };
-            let col = &mut self.aug[k * m..(k + 1) * m];
-            for (i, c) in col.iter_mut().enumerate() {
-                *c = self.jac[i * n + k] / self.d[k];
+            self.d[k] = sqrt(ss);
+        }
+        let largest = self.d.iter().fold(0.0f64, |a, &b| a.max(b));
+        if !largest.is_finite() {
+            return Ok(false);
+        }
+        // The live columns, scaled to unit norm and packed; `z[k]` marks column k live.
+        let mut live = 0;
+        for k in 0..n {
+            let alive = self.d[k] > 1e-10 * largest;
+            self.z[k] = if alive { 1.0 } else { 0.0 };
+            if alive {
+                let col = &mut self.aug[live * m..(live + 1) * m];
+                for (i, c) in col.iter_mut().enumerate() {
+                    *c = self.jac[i * n + k] / self.d[k];
+                }
+                live += 1;
             }
         }
-        let Some(qr) = Qr::new(&mut self.aug[..m * n], &mut self.rdiag, m, n) else {
+        out[..n * n].fill(f64::NAN);
+        if live == 0 {
+            return Ok(true);
+        }
+        let Some(qr) = Qr::new(&mut self.aug[..m * live], &mut self.rdiag[..live], m, live) else {
             return Ok(false);
         };
-        if !qr.is_full_rank(1e-12) || !qr.inverse_gram(out, &mut self.gram) {
+        if !qr.is_full_rank(1e-12) || !qr.inverse_gram(&mut self.gram, &mut self.cov_work) {
             return Ok(false);
         }
+        // Scatter the live covariance (live×live in `gram`) into out, unscaling.
+        let (mut a_live, z, d) = (0, &self.z, &self.d);
         for a in 0..n {
-            for b in 0..n {
-                out[a * n + b] /= self.d[a] * self.d[b];
+            if z[a] == 0.0 {
+                continue;
             }
+            let mut b_live = 0;
+            for b in 0..n {
+                if z[b] == 0.0 {
+                    continue;
+                }
+                out[a * n + b] = self.gram[a_live * live + b_live] / (d[a] * d[b]);
+                b_live += 1;
+            }
+            a_live += 1;
         }
         Ok(true)
     }
