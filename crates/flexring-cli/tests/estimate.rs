@@ -1,14 +1,10 @@
 //! `flexring estimate` end to end, on records made by `flexring signal`.
 
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
+mod common;
+use common::flexring;
 
-fn flexring(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_flexring"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+use std::io::Write;
+use std::process::{Command, Stdio};
 
 fn record(dir: &std::path::Path, name: &str, extra: &[&str]) -> std::path::PathBuf {
     let p = dir.join(name);

@@ -1,15 +1,10 @@
 //! `flexring fit` end to end: round trip through `flexring signal` records, outputs, and bad
 //! data that must name the file and the line.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::flexring;
 
-fn flexring(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_flexring"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use std::path::{Path, PathBuf};
 
 fn dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("flexring-fit-{name}-{}", std::process::id()));

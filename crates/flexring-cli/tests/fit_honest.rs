@@ -2,26 +2,10 @@
 //! the records do not inform gets no standard error, alone; the records' pressures reach
 //! the output file.
 
+mod common;
+use common::{flexring, stdout_of as ok, temp_dir};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn flexring(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_flexring"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn ok(o: &Output) -> String {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    String::from_utf8(o.stdout.clone()).unwrap()
-}
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("flexring-honest-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// A table2 strain record against angle, 3000 N at 10 km/h, with extra `signal` flags.
 fn record(d: &Path, name: &str, extra: &[&str]) -> PathBuf {
@@ -48,7 +32,7 @@ fn record(d: &Path, name: &str, extra: &[&str]) -> PathBuf {
 
 #[test]
 fn a_fit_to_pure_noise_exits_3_with_warnings() {
-    let d = dir("noise");
+    let d = temp_dir("honest-noise");
     let p = record(&d, "r.csv", &[]);
     // Keep the header and the angles, replace the strain by noise of the signal's size.
     let text = std::fs::read_to_string(&p).unwrap();
@@ -95,7 +79,7 @@ fn a_fit_to_pure_noise_exits_3_with_warnings() {
 
 #[test]
 fn an_uninformed_parameter_alone_has_no_standard_error() {
-    let d = dir("kx");
+    let d = temp_dir("honest-kx");
     // Free rolling: the longitudinal tread stiffness does nothing.
     let p = record(&d, "free.csv", &["--slip", "0"]);
     let o = flexring(&[
@@ -124,7 +108,7 @@ fn an_uninformed_parameter_alone_has_no_standard_error() {
 
 #[test]
 fn the_records_pressure_is_written_into_the_fitted_file() {
-    let d = dir("p0");
+    let d = temp_dir("honest-p0");
     let p = record(&d, "p.csv", &["--set", "p0=210000"]);
     let toml = ok(&flexring(&[
         "fit",

@@ -1,13 +1,7 @@
 //! `flexring signal` end to end.
 
-use std::process::{Command, Output};
-
-fn flexring(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_flexring"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
+use common::flexring;
 
 fn ok(args: &[&str]) -> (String, String) {
     let out = flexring(args);

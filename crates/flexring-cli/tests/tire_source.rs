@@ -2,31 +2,10 @@
 //! from the record's `# params=` line, fail when there is none, and fail when the two
 //! disagree. And a record written by `signal` says everything needed to make it again.
 
+mod common;
+use common::{flexring, stderr_of_failure as err, stdout_of as ok, temp_dir};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn flexring(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_flexring"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn ok(o: &Output) -> String {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    String::from_utf8(o.stdout.clone()).unwrap()
-}
-
-fn err(o: &Output) -> String {
-    assert!(!o.status.success(), "expected a failure");
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("flexring-tire-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// An INT1 strain record at 1500 N, 60 km/h, 6.3 revolutions.
 fn int1_record(d: &Path) -> PathBuf {
@@ -70,7 +49,7 @@ fn fz(out: &str) -> Vec<f64> {
 
 #[test]
 fn estimate_takes_the_records_tire() {
-    let d = dir("est");
+    let d = temp_dir("tire-est");
     let p = int1_record(&d);
     let out = ok(&flexring(&["estimate", "--input", p.to_str().unwrap()]));
     let fz = fz(&out);
@@ -85,7 +64,7 @@ fn estimate_takes_the_records_tire() {
 
 #[test]
 fn a_tire_that_disagrees_with_the_record_is_an_error() {
-    let d = dir("disagree");
+    let d = temp_dir("tire-disagree");
     let p = int1_record(&d);
     let p = p.to_str().unwrap();
     for cmd in [
@@ -106,7 +85,7 @@ fn a_tire_that_disagrees_with_the_record_is_an_error() {
 
 #[test]
 fn a_fit_may_start_elsewhere_on_the_fitted_keys_only() {
-    let d = dir("fit");
+    let d = temp_dir("tire-fit");
     let p = int1_record(&d);
     let p = p.to_str().unwrap();
     let (_, int1) = preset_value("int1", "k_w");
@@ -139,7 +118,7 @@ fn preset_value(preset: &str, key: &str) -> (String, f64) {
 
 #[test]
 fn no_tire_anywhere_is_an_error_that_says_how_to_give_one() {
-    let d = dir("none");
+    let d = temp_dir("tire-none");
     let p = int1_record(&d);
     let text = std::fs::read_to_string(&p).unwrap();
     let bare: String = text
@@ -166,7 +145,7 @@ fn no_tire_anywhere_is_an_error_that_says_how_to_give_one() {
 
 #[test]
 fn records_of_two_tires_are_not_fitted_together() {
-    let d = dir("two");
+    let d = temp_dir("tire-two");
     let a = int1_record(&d);
     let b = d.join("int2.csv");
     ok(&flexring(&[
@@ -222,7 +201,7 @@ fn flags_of(header: &[(String, String)]) -> Vec<String> {
 
 #[test]
 fn a_signal_record_says_how_to_make_it_again() {
-    let d = dir("again");
+    let d = temp_dir("tire-again");
     let first = d.join("first.csv");
     ok(&flexring(&[
         "signal",

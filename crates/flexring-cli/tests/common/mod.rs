@@ -1,0 +1,33 @@
+//! What the end-to-end tests of the `flexring` binary share.
+#![allow(dead_code)] // each test crate uses its part
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+/// Runs the binary with `args`.
+pub fn flexring(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_flexring"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+/// The standard output of a run that must succeed (its standard error otherwise).
+pub fn stdout_of(o: &Output) -> String {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8(o.stdout.clone()).expect("UTF-8 output")
+}
+
+/// The standard error of a run that must fail.
+pub fn stderr_of_failure(o: &Output) -> String {
+    assert!(!o.status.success(), "expected a failure");
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh, empty folder for one test: `flexring-<name>-<pid>` in the system's temp folder.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("flexring-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
