@@ -279,11 +279,12 @@ typedef struct FlexringEstimate {
    */
   double fz_se_n;
   /*
-   Slip ratio (SAE sign).
+   Slip ratio (SAE sign); NaN when the tire slides (the `sliding` flag): the slip is
+   then not identifiable.
    */
   double slip;
   /*
-   Standard error of the slip (infinite in full sliding).
+   Standard error of the slip; NaN when sliding.
    */
   double slip_se;
   /*
@@ -332,7 +333,8 @@ typedef struct FlexringEstimate {
   uint32_t iterations;
   /*
    Bit set of flags; `flexring_flag_name` gives each bit's name, the one that JSON files
-   and Python list: 1 clipped, 2 no_patch, 4 misfit, 8 not_converged, 16 out_of_range.
+   and Python list: 1 clipped, 2 no_patch, 4 misfit, 8 not_converged, 16 out_of_range,
+   32 sliding.
    */
   uint32_t flags;
 } FlexringEstimate;
@@ -469,7 +471,7 @@ enum FlexringStatus flexring_estimate(struct FlexringEstimator *estimator,
 
 /*
  The name of one estimator flag bit (`"clipped"`, `"no_patch"`, `"misfit"`,
- `"not_converged"`, `"out_of_range"`: the names of JSON files and Python), or NULL for a
+ `"not_converged"`, `"out_of_range"`, `"sliding"`: the names of JSON files and Python), or NULL for a
  value that is not a single known flag. The string is static.
  */
 const char *flexring_flag_name(uint32_t bit);

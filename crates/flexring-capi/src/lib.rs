@@ -643,9 +643,10 @@ pub struct FlexringEstimate {
     pub fz_n: f64,
     /// Standard error of Fz \[N\].
     pub fz_se_n: f64,
-    /// Slip ratio (SAE sign).
+    /// Slip ratio (SAE sign); NaN when the tire slides (the `sliding` flag): the slip is
+    /// then not identifiable.
     pub slip: f64,
-    /// Standard error of the slip (infinite in full sliding).
+    /// Standard error of the slip; NaN when sliding.
     pub slip_se: f64,
     /// Longitudinal force \[N\], positive forward.
     pub fx_n: f64,
@@ -670,7 +671,8 @@ pub struct FlexringEstimate {
     /// Solver iterations.
     pub iterations: u32,
     /// Bit set of flags; `flexring_flag_name` gives each bit's name, the one that JSON files
-    /// and Python list: 1 clipped, 2 no_patch, 4 misfit, 8 not_converged, 16 out_of_range.
+    /// and Python list: 1 clipped, 2 no_patch, 4 misfit, 8 not_converged, 16 out_of_range,
+    /// 32 sliding.
     pub flags: u32,
 }
 
@@ -725,8 +727,8 @@ pub unsafe extern "C" fn flexring_estimate(
             *out = FlexringEstimate {
                 fz_n: r.fz_n,
                 fz_se_n: r.fz_se_n,
-                slip: r.slip,
-                slip_se: r.slip_se,
+                slip: r.slip.unwrap_or(f64::NAN),
+                slip_se: r.slip_se.unwrap_or(f64::NAN),
                 fx_n: r.fx_n,
                 fx_se_n: r.fx_se_n,
                 contact_length_m: r.contact_length_m,
@@ -746,7 +748,7 @@ pub unsafe extern "C" fn flexring_estimate(
 }
 
 /// The name of one estimator flag bit (`"clipped"`, `"no_patch"`, `"misfit"`,
-/// `"not_converged"`, `"out_of_range"`: the names of JSON files and Python), or NULL for a
+/// `"not_converged"`, `"out_of_range"`, `"sliding"`: the names of JSON files and Python), or NULL for a
 /// value that is not a single known flag. The string is static.
 #[unsafe(no_mangle)]
 pub extern "C" fn flexring_flag_name(bit: u32) -> *const c_char {

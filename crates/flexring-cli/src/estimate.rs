@@ -62,12 +62,13 @@ impl Output<'_> {
         match (self.json, e) {
             (false, Some(e)) => writeln!(
                 self.w,
-                "{rev},{t:.6},{:.3},{:.3},{:.3},{:.3},{:.6},{:.6},{:.7},{:.6e},{}",
+                "{rev},{t:.6},{:.3},{:.3},{:.3},{:.3},{},{:.6},{:.7},{:.6e},{}",
                 e.fz_n,
                 e.fz_se_n,
                 e.fx_n,
                 e.fx_se_n,
-                e.slip,
+                // Empty when sliding (the slip is not identifiable).
+                e.slip.map_or(String::new(), |s| format!("{s:.6}")),
                 e.contact_length_m,
                 e.rim_lowering_m,
                 e.rms,

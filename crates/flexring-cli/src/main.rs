@@ -63,7 +63,7 @@ period. Nothing is printed until the detection level is set.\n\n\
 Output, one line per revolution: CSV (rev,t_s,fz_n,fz_se_n,fx_n,fx_se_n,slip,\
 contact_length_m,rim_lowering_m,rms,flags; flags `ok` or names joined by `|`) or JSON \
 lines (every field of the estimate; flags a list of names). Flags: clipped, no_patch, \
-misfit, not_converged, out_of_range."
+misfit, not_converged, out_of_range, sliding (the slip is then empty: not identifiable)."
     )]
     Estimate(EstimateArgs),
     /// Contact-patch features (entry, exit, contact length, peaks) of a signal file, measured

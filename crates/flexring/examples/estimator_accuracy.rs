@@ -74,7 +74,7 @@ fn run(truth: &Params, model_params: &Params, kind: SensorKind, noise: f64) -> S
                         && 100.0 * (e.fx_n - s.fx_n).abs() / fz > 3.0
                     {
                         eprintln!(
-                            "{fz} N slip {slip} {kmh} km/h noise {noise} kw {}: Fx {} vs {} (se {:.1}) slip {} flags {} it {}",
+                            "{fz} N slip {slip} {kmh} km/h noise {noise} kw {}: Fx {} vs {} (se {:.1}) slip {:?} flags {} it {}",
                             model_params.k_w / truth.k_w,
                             e.fx_n,
                             s.fx_n,

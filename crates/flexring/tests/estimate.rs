@@ -202,3 +202,34 @@ fn the_estimator_recovers_the_load_of_a_damped_tire() {
         assert_eq!(e.flags & flags::NOT_CONVERGED, 0, "{e:?}");
     }
 }
+
+#[test]
+fn a_sliding_tire_has_no_slip_but_keeps_its_force() {
+    let p = Preset::Int1.params();
+    let kind = SensorKind::Strain;
+    let mut est = Estimator::new(&p, 0.0, EstimatorConfig::new(kind)).unwrap();
+    for (k, slip) in [-0.3, 0.3].into_iter().enumerate() {
+        let (sig, truth, v) = revolution(&p, kind, 1500.0, slip, 60.0, 0.01, 40 + k as u64);
+        est.reset();
+        let e = est.estimate(&sig, 10_000.0, Some(v)).unwrap();
+        assert!(e.flags & flags::SLIDING != 0, "slip {slip}: {e:?}");
+        assert_eq!((e.slip, e.slip_se), (None, None), "slip {slip}");
+        assert!(
+            (e.fx_n - truth.fx_n).abs() < 0.03 * 1500.0,
+            "slip {slip}: Fx {} vs {}",
+            e.fx_n,
+            truth.fx_n
+        );
+        assert!(
+            e.fx_se_n.is_finite() && e.rim_lowering_se_m.is_finite(),
+            "{e:?}"
+        );
+    }
+    // In adhesion the slip is reported, with its error.
+    let (sig, _, v) = revolution(&p, kind, 1500.0, -0.02, 60.0, 0.01, 42);
+    est.reset();
+    let e = est.estimate(&sig, 10_000.0, Some(v)).unwrap();
+    assert_eq!(e.flags & flags::SLIDING, 0, "{e:?}");
+    let (s, se) = (e.slip.unwrap(), e.slip_se.unwrap());
+    assert!((s + 0.02).abs() < 0.005 && se.is_finite(), "{e:?}");
+}

@@ -102,17 +102,22 @@ pub mod flags {
     pub const NOT_CONVERGED: u32 = 8;
     /// The load reached the end of the patch table.
     pub const OUT_OF_RANGE: u32 = 16;
+    /// The tire slides: `|∂Fx/∂s|` is below [`super::SLIDING_SLOPE`] of the brush's
+    /// zero-slip stiffness, or `|Fx|` is within [`super::SLIDING_FORCE`] of `μ_d Fz`, so
+    /// the slip is not identifiable (reported as None) while Fx is.
+    pub const SLIDING: u32 = 32;
 
     use core::ffi::CStr;
 
     /// The flags with their names, for reports: the one table of the names that JSON files,
     /// Python and the C ABI (`flexring_flag_name`, hence NUL-terminated) use.
-    pub const NAMES: [(u32, &CStr); 5] = [
+    pub const NAMES: [(u32, &CStr); 6] = [
         (CLIPPED, c"clipped"),
         (NO_PATCH, c"no_patch"),
         (MISFIT, c"misfit"),
         (NOT_CONVERGED, c"not_converged"),
         (OUT_OF_RANGE, c"out_of_range"),
+        (SLIDING, c"sliding"),
     ];
 
     fn text(name: &'static CStr) -> &'static str {
@@ -146,6 +151,17 @@ pub mod flags {
     }
 }
 
+/// The fraction of the zero-slip brush stiffness `C₀ = 2 k_x R φ_r²` \[N\] (the slope of
+/// [`crate::brush::parabolic_brush_force`] at s = 0, φ_r the patch half-angle) below which
+/// `|∂Fx/∂s|` means sliding. In the brush closed form `∂Fx/∂s = C₀ (1 − θ|s|)²`, so 0.01 is
+/// the last tenth of the way to full sliding, where a slip error of 1 moves Fx by 1 % of C₀.
+pub const SLIDING_SLOPE: f64 = 0.01;
+
+/// The relative distance to the full-sliding force `μ_d Fz` within which `|Fx|` means
+/// sliding: full sliding gives that force for every slip beyond the sliding limit, and with
+/// μ_s > μ_d a slip of partial sliding gives it too, so the signal cannot tell them apart.
+pub const SLIDING_FORCE: f64 = 0.03;
+
 /// One revolution's estimate. Standard errors are one sigma. With the `serde` feature the
 /// field names are the JSON keys (and Python dict keys) of an estimate; `flags` serialises
 /// as the list of its names.
@@ -156,13 +172,14 @@ pub struct Estimate {
     pub fz_n: f64,
     /// Its standard error \[N\].
     pub fz_se_n: f64,
-    /// Slip ratio (SAE sign).
-    pub slip: f64,
-    /// Its standard error.
-    pub slip_se: f64,
+    /// Slip ratio (SAE sign); None when the tire slides ([`flags::SLIDING`]): Fx no longer
+    /// depends on the slip, so the signal cannot tell it.
+    pub slip: Option<f64>,
+    /// Its standard error; None when sliding.
+    pub slip_se: Option<f64>,
     /// Longitudinal force \[N\], positive forward.
     pub fx_n: f64,
-    /// Its standard error \[N\].
+    /// Its standard error \[N\] (through Fz alone when sliding).
     pub fx_se_n: f64,
     /// Contact length \[m\].
     pub contact_length_m: f64,
@@ -795,6 +812,23 @@ impl Estimator {
         // Last, so that the model holds the solution.
         let s0 = self.model_coefficients(fz, slip, Target::Model)?;
         let cov = covariance(fit.jtj);
+        let dfx_ds = (ss.fx_n - s0.fx_n) / d;
+        let phi_r = interp(&self.ln_fz, &self.phi_r, lnf);
+        let c0 = 2.0 * self.params.k_x * self.params.radius * phi_r * phi_r;
+        let slip_se = sqrt((var * cov[1][1]).max(0.0));
+        // Full sliding gives Fx = μ_d Fz for every slip beyond the sliding limit, so an Fx
+        // that close to it does not tell the slip either, whatever the local slope.
+        let full = self.params.mu_d * fz;
+        let sliding = dfx_ds.abs() < SLIDING_SLOPE * c0
+            || s0.fx_n.abs() >= (1.0 - SLIDING_FORCE) * full
+            || !slip_se.is_finite();
+        // Sliding: Fx and the rim lowering through Fz alone, the slip's variance left out.
+        let gs_fx = if sliding { 0.0 } else { dfx_ds };
+        let flags = if sliding {
+            flags | flags::SLIDING
+        } else {
+            flags
+        };
         let se = |gf: f64, gs: f64| {
             let mut v = gf * gf * cov[0][0];
             if gs != 0.0 {
@@ -805,16 +839,20 @@ impl Estimator {
         Ok(Estimate {
             fz_n: fz,
             fz_se_n: fz * sqrt((var * cov[0][0]).max(0.0)),
-            slip,
-            slip_se: sqrt((var * cov[1][1]).max(0.0)),
+            slip: (!sliding).then_some(slip),
+            slip_se: (!sliding).then_some(slip_se),
             fx_n: s0.fx_n,
-            fx_se_n: se((sf.fx_n - s0.fx_n) / d, (ss.fx_n - s0.fx_n) / d),
+            fx_se_n: se((sf.fx_n - s0.fx_n) / d, gs_fx),
             contact_length_m: s0.contact_length_m,
             contact_length_se_m: se((sf.contact_length_m - s0.contact_length_m) / d, 0.0),
             rim_lowering_m: s0.rim_lowering_m,
             rim_lowering_se_m: se(
                 (sf.rim_lowering_m - s0.rim_lowering_m) / d,
-                (ss.rim_lowering_m - s0.rim_lowering_m) / d,
+                if sliding {
+                    0.0
+                } else {
+                    (ss.rim_lowering_m - s0.rim_lowering_m) / d
+                },
             ),
             // Parseval: the cost is the mean squared misfit of the band ≤ M over the revolution.
             rms: sqrt(fit.cost),
