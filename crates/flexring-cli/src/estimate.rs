@@ -111,6 +111,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     let name = a.input.clone().unwrap_or_else(|| "<stdin>".into());
     let mut header: Option<(usize, usize, SensorKind)> = None;
     let mut tires: Vec<crate::TireLine> = vec![];
+    let mut gravity = a.gravity;
     let mut t_prev = f64::NAN;
     let mut fs = a.sample_rate_hz;
     let speed = a.speed_kmh.map(flexring::kmh_to_mps);
@@ -137,6 +138,18 @@ pub fn run(a: EstimateArgs) -> Result<()> {
                 );
             }
             tires.push(crate::TireLine::at(source, &name, ln));
+        }
+        if let Some(v) = l
+            .strip_prefix('#')
+            .and_then(|c| c.split_once('='))
+            .filter(|(k, _)| k.trim() == "gravity")
+            .map(|(_, v)| v.trim())
+            && header.is_none()
+        {
+            // The record says it was made with gravity (as `signal --gravity` writes).
+            gravity |= v
+                .parse::<bool>()
+                .with_context(|| format!("{name}:{ln}: `gravity={v}` must be true or false"))?;
         }
         if l.is_empty() || l.starts_with('#') {
             continue;
@@ -167,6 +180,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             let mut cfg = EstimatorConfig::new(kind);
             cfg.modes = a.modes;
             cfg.load = a.load;
+            cfg.gravity = gravity;
             cfg.patch_modes = a
                 .patch_modes
                 .unwrap_or(flexring::modes::converged_modes(&params).0);

@@ -392,6 +392,10 @@ struct EstimateArgs {
     /// milliseconds per revolution).
     #[arg(long, value_parser = load_model_parser(), default_value = "distributed")]
     load: LoadModel,
+    /// The accelerometer's record includes gravity (as `signal --gravity`, whose `# gravity=true`
+    /// line also turns this on): the model adds its once-per-revolution `g cos(phi)`.
+    #[arg(long)]
+    gravity: bool,
 }
 
 #[derive(Args)]

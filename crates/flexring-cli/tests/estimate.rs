@@ -154,3 +154,56 @@ fn a_bad_revolution_is_flagged_and_the_stream_goes_on() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_record_made_with_gravity_is_estimated_with_it() {
+    let dir = common::temp_dir("est-gravity");
+    let p = dir.join("accel.csv");
+    let o = flexring(&[
+        "signal",
+        "--sensor",
+        "accel",
+        "--preset",
+        "int1",
+        "--fz-n",
+        "1500",
+        "--speed-kmh",
+        "30",
+        "--sample-rate-hz",
+        "10000",
+        "--revolutions",
+        "4.3",
+        "--gravity",
+        "--noise",
+        "0.5",
+        "--out",
+        p.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Its `# gravity=true` line turns gravity on; without the line, --gravity does.
+    let text = std::fs::read_to_string(&p).unwrap();
+    let q = dir.join("bare.csv");
+    std::fs::write(
+        &q,
+        text.lines()
+            .filter(|l| !l.starts_with("# gravity"))
+            .map(|l| format!("{l}\n"))
+            .collect::<String>(),
+    )
+    .unwrap();
+    let (p, q) = (p.to_str().unwrap(), q.to_str().unwrap());
+    for (args, misfit) in [
+        (vec!["estimate", "--input", p], false),
+        (vec!["estimate", "--input", q, "--gravity"], false),
+        (vec!["estimate", "--input", q], true),
+    ] {
+        let out = common::stdout_of(&flexring(&args));
+        let rows = rows(&out);
+        assert!(rows.len() >= 3, "{out}");
+        for r in rows {
+            let fz: f64 = r[2].parse().unwrap();
+            assert!((fz - 1500.0).abs() < 0.03 * 1500.0, "{args:?}: {r:?}");
+            assert_eq!(r[10].contains("misfit"), misfit, "{args:?}: {r:?}");
+        }
+    }
+}

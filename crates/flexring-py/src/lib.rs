@@ -775,18 +775,20 @@ struct Estimator {
 #[pymethods]
 impl Estimator {
     #[new]
-    #[pyo3(signature = (params, sensor="strain", modes=30, patch_modes=None, load="distributed"))]
+    #[pyo3(signature = (params, sensor="strain", modes=30, patch_modes=None, load="distributed", gravity=false))]
     fn new(
         params: &Params,
         sensor: &str,
         modes: usize,
         patch_modes: Option<usize>,
         load: &str,
+        gravity: bool,
     ) -> PyResult<Self> {
         let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
         cfg.modes = modes;
         cfg.patch_modes = patch_modes.unwrap_or(flexring::modes::converged_modes(&params.inner).0);
         cfg.load = load_model(load)?;
+        cfg.gravity = gravity;
         Ok(Estimator {
             inner: flexring::inverse::estimate::Estimator::new(&params.inner, 0.0, cfg)
                 .map_err(value_error)?,

@@ -233,3 +233,42 @@ fn a_sliding_tire_has_no_slip_but_keeps_its_force() {
     let (s, se) = (e.slip.unwrap(), e.slip_se.unwrap());
     assert!((s + 0.02).abs() < 0.005 && se.is_finite(), "{e:?}");
 }
+
+#[test]
+fn gravity_on_both_sides_is_no_misfit() {
+    let p = Preset::Int1.params();
+    let kind = SensorKind::Accelerometer;
+    let (v, fs) = (60.0, 10_000.0);
+    let mut m = Model::new(&p, ModelConfig::converged(&p, v)).unwrap();
+    let mut sampling = Sampling::new(&p, fs);
+    sampling.gravity = true;
+    let mut plan = SensorPlan::new(&p, v, m.config().modes, kind, &sampling).unwrap();
+    let (mut a, mut b) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
+    let case = LoadCase {
+        fz_n: 1500.0,
+        slip: -0.03,
+        ..LoadCase::default()
+    };
+    plan.signal(&mut m, &case, &mut a, &mut b).unwrap();
+    let peak = a.iter().fold(0.0f64, |x, y| x.max(y.abs()));
+    add_noise(&mut a, 0.01 * peak, 5).unwrap();
+    a.truncate(plan.samples_per_revolution().round() as usize);
+    let mut with = EstimatorConfig::new(kind);
+    with.gravity = true;
+    let mut est = Estimator::new(&p, v, with).unwrap();
+    let e = est.estimate(&a, fs, Some(v)).unwrap();
+    assert!((e.fz_n - 1500.0).abs() < 0.03 * 1500.0, "{e:?}");
+    assert_eq!(e.flags & flags::MISFIT, 0, "{e:?}");
+    // Without it, the once-per-revolution g cos φ is left in the residual.
+    let mut est = Estimator::new(&p, v, EstimatorConfig::new(kind)).unwrap();
+    let without = est.estimate(&a, fs, Some(v)).unwrap();
+    eprintln!(
+        "gravity: Fz {:.1} N rms {:.3} m/s2 flags {}; ignored: Fz {:.1} N rms {:.3} m/s2 flags {}",
+        e.fz_n, e.rms, e.flags, without.fz_n, without.rms, without.flags
+    );
+    assert!(without.rms > 2.0 * e.rms, "{} vs {}", without.rms, e.rms);
+    // Gravity is the accelerometer's alone.
+    let mut strain = EstimatorConfig::new(SensorKind::Strain);
+    strain.gravity = true;
+    assert!(Estimator::new(&p, v, strain).is_err());
+}

@@ -106,7 +106,8 @@ class Estimator:
     """Real-time estimation of Fz [N], slip, Fx [N], contact length [m] and rim lowering [m]
     from one revolution of a "strain", "laser" or "accel" signal."""
 
-    def __init__(self, params: Params, sensor: str = "strain", modes: int = 30, patch_modes: int = 120) -> None: ...
+    def __init__(self, params: Params, sensor: str = "strain", modes: int = 30, patch_modes: Optional[int] = None, load: str = "distributed", gravity: bool = False) -> None:
+        """gravity: the accelerometer's record includes gravity (as signal(gravity=True))."""
     def estimate(self, signal: ArrayLike, sample_rate_hz: float, speed_kmh: Optional[float] = None) -> dict[str, Any]:
         """One revolution of samples at sample_rate_hz [Hz]; speed from the revolution's length
         when speed_kmh is None. Keys: fz_n, fz_se_n, slip, slip_se, fx_n, fx_se_n,

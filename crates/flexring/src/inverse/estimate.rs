@@ -70,6 +70,11 @@ pub struct EstimatorConfig {
     /// patch read from the table), or the unilateral contact, which finds its own patch at
     /// every solve (some 0.2 ms each, so a revolution costs milliseconds, not microseconds).
     pub load: LoadModel,
+    /// The accelerometer's reading includes gravity (as `flexring signal --gravity`): the
+    /// model then adds `g cos φ`, the radial component that turns once per revolution with
+    /// the patch at φ = 0, and its first-order change with the section's tilt β
+    /// (`− g β sin φ`). Accelerometer only.
+    pub gravity: bool,
 }
 
 impl EstimatorConfig {
@@ -86,6 +91,7 @@ impl EstimatorConfig {
             fz_max_n: 10_000.0,
             max_samples: 200_000,
             load: LoadModel::Distributed,
+            gravity: false,
         }
     }
 }
@@ -295,6 +301,12 @@ impl Estimator {
     /// patch table. Allocates.
     pub fn new(params: &Params, speed_kmh: f64, cfg: EstimatorConfig) -> Result<Estimator> {
         params.validate()?;
+        if cfg.gravity && cfg.kind != SensorKind::Accelerometer {
+            return Err(Error::InvalidChoice {
+                name: "gravity",
+                reason: "gravity is read by the accelerometer only",
+            });
+        }
         if !(cfg.fz_min_n > 0.0 && cfg.fz_max_n > cfg.fz_min_n && cfg.fz_max_n.is_finite()) {
             return Err(Error::InvalidInput {
                 name: "fz_range",
@@ -387,6 +399,9 @@ impl Estimator {
         let kind = self.cfg.kind;
         for (n, d) in out.iter_mut().enumerate().take(a.len()) {
             *d = kind.coefficient(0, n, a[n], b[n], &at);
+        }
+        if self.cfg.gravity && a.len() > 1 {
+            gravity_terms(a, b, self.params.radius, &mut out[..a.len()]);
         }
         Ok(s)
     }
@@ -863,6 +878,48 @@ impl Estimator {
             flags,
         })
     }
+}
+
+/// Adds the accelerometer's gravity reading to the coefficients `d` (`y = Re Σ d_k e^{ikφ}`)
+/// of a radial reading, to first order in the section's tilt β
+/// ([`crate::sensor::SensorKind::readings`]):
+///
+/// ```text
+/// g cos(φ + β) ≈ g cos φ − g β sin φ,    β = (1/R) Re Σ B_n e^{inφ},  B_n = (1 − n²)(a_n − i b_n)
+/// ```
+///
+/// (`g` \[m/s²\], `R` the ring radius \[m\], `a_n, b_n` the modal coefficients \[m\]). With
+/// the two-sided spectrum `c_0 = B_0`, `c_{±n} = B_n/2, B̄_n/2` of β R, multiplying by
+/// `sin φ` gives `c'_k = (c_{k−1} − c_{k+1}) / 2i`, so `d_k −= (g/R) · 2c'_k` (`c'_0` for k = 0)
+/// and `d_1 += g`. The last harmonic misses its `c_{M+1}` (beyond the compared band).
+fn gravity_terms(a: &[f64], b: &[f64], radius: f64, d: &mut [(f64, f64)]) {
+    let g = crate::sensor::STANDARD_GRAVITY;
+    let m = a.len();
+    let big_b = |j: usize| -> (f64, f64) {
+        if j < m {
+            let w = crate::sensor::rotation_weights(j).0;
+            (w * a[j], -w * b[j])
+        } else {
+            (0.0, 0.0)
+        }
+    };
+    let c = |j: isize| -> (f64, f64) {
+        let (x, y) = big_b(j.unsigned_abs());
+        match j {
+            0 => (x, y),
+            j if j > 0 => (0.5 * x, 0.5 * y),
+            _ => (0.5 * x, -0.5 * y),
+        }
+    };
+    for (k, dk) in d.iter_mut().enumerate() {
+        let (p, q) = (c(k as isize - 1), c(k as isize + 1));
+        let (dr, di) = (p.0 - q.0, p.1 - q.1);
+        // 2c'_k = −i (c_{k−1} − c_{k+1}); c'_0 for k = 0.
+        let half = if k == 0 { 0.5 } else { 1.0 };
+        dk.0 -= g / radius * half * di;
+        dk.1 -= g / radius * half * (-dr);
+    }
+    d[1].0 += g;
 }
 
 /// `(JᵀJ)⁻¹` for (ln Fz, slip, δ). In full sliding the loads do not depend on slip (its
