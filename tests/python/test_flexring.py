@@ -188,3 +188,21 @@ def test_dicts_use_the_cli_keys():
     assert isinstance(e["flags"], list)
     modes = flexring.Model(params).modes()
     assert "natural_frequency_hz" in modes and "k_n_n_per_m2" in modes
+
+
+def test_sliding_slip_is_none_and_gravity_is_an_accelerometer_option():
+    params = flexring.Params.preset("int1")
+    n = int(round(2 * math.pi * params.radius / (60 / 3.6) * 10_000))
+    s = flexring.signal(params, "strain", 1500.0, 60.0, 10_000.0, slip=0.3, noise=2e-5, seed=2)
+    e = flexring.Estimator(params).estimate(s["strain"][:n], 10_000.0, speed_kmh=60.0)
+    # Not identifiable: null in JSON, NaN in Python (as every undefined number there).
+    assert math.isnan(e["slip"]) and math.isnan(e["slip_se"])
+    assert "sliding" in e["flags"]
+    assert abs(e["fx_n"] - s["summary"]["fx_n"]) < 0.03 * 1500.0, (e, s["summary"])
+    a = flexring.signal(params, "accel", 1500.0, 60.0, 10_000.0, gravity=True, noise=20.0, seed=3)
+    e = flexring.Estimator(params, "accel", gravity=True).estimate(a["a_r_mps2"][:n], 10_000.0, speed_kmh=60.0)
+    assert abs(e["fz_n"] - 1500.0) < 0.03 * 1500.0 and "misfit" not in e["flags"], e
+    ignored = flexring.Estimator(params, "accel").estimate(a["a_r_mps2"][:n], 10_000.0, speed_kmh=60.0)
+    assert ignored["rms"] > 1.1 * e["rms"], (ignored["rms"], e["rms"])
+    with pytest.raises(ValueError, match="gravity"):
+        flexring.Estimator(params, "strain", gravity=True)

@@ -112,7 +112,7 @@ class Estimator:
         """One revolution of samples at sample_rate_hz [Hz]; speed from the revolution's length
         when speed_kmh is None. Keys: fz_n, fz_se_n, slip, slip_se, fx_n, fx_se_n,
         contact_length_m, contact_length_se_m, rim_lowering_m, rim_lowering_se_m, rms, noise,
-        offset_rad, speed_kmh, iterations, flags (a list of names). slip and slip_se are None
+        offset_rad, speed_kmh, iterations, flags (a list of names). slip and slip_se are NaN
         when the tire slides (flag "sliding"): Fx then no longer tells the slip."""
     def baseline(self, signal: ArrayLike, sample_rate_hz: float, speed_kmh: float) -> dict[str, float]:
         """The feature-based estimate: fz_n, contact_length_m, centre_t_s."""
