@@ -46,6 +46,38 @@ fn passages(s: &[f64], threshold: f64, min_gap: usize, out: &mut Vec<usize>) {
     }
 }
 
+/// The centroid of the passage around `p`: the mean sample index weighted by `s − level`
+/// over the samples at or above `level` connected to `p` \[samples\].
+fn centroid(s: &[f64], p: usize, level: f64) -> f64 {
+    let (mut lo, mut hi) = (p, p);
+    while lo > 0 && s[lo - 1] >= level {
+        lo -= 1;
+    }
+    while hi + 1 < s.len() && s[hi + 1] >= level {
+        hi += 1;
+    }
+    let (mut w, mut wi) = (0.0, 0.0);
+    for (i, v) in s.iter().enumerate().take(hi + 1).skip(lo) {
+        w += v - level;
+        wi += (v - level) * i as f64;
+    }
+    if w > 0.0 { wi / w } else { p as f64 }
+}
+
+/// Whether `s` holds two complete patch passages above `level` whose peaks both reach 80 %
+/// of the way from the median `med` to the highest sample `max`: then the level can be fixed
+/// (and the period measured) after two revolutions instead of waiting for more data.
+/// A passage touching the start or the end of `s` does not count (it may be cut).
+fn two_passages(s: &[f64], level: f64, med: f64, max: f64, scratch: &mut Vec<usize>) -> bool {
+    const GAP: usize = 32;
+    passages(s, level, GAP, scratch);
+    let strong = scratch
+        .iter()
+        .filter(|&&p| p >= GAP && p + GAP < s.len() && s[p] >= med + 0.8 * (max - med))
+        .count();
+    strong >= 2
+}
+
 struct Output<'a> {
     w: Box<dyn Write + 'a>,
     json: bool,
@@ -270,12 +302,10 @@ impl Stream {
         let known_rev = self
             .speed
             .map(|v| (2.0 * std::f64::consts::PI * self.radius / v * self.fs).round() as usize);
-        // Enough data for a few passages: two revolutions, or two seconds when the speed is unknown.
+        // Enough data for a few passages: two revolutions; when the speed is unknown, two
+        // complete passages of similar height (at most two seconds).
         let need = known_rev.map_or((2.0 * self.fs) as usize, |n| 2 * n);
         if self.level.is_none() {
-            if s.len() < need && !last {
-                return Ok(());
-            }
             let mut sorted: Vec<f64> = s.iter().copied().filter(|v| v.is_finite()).collect();
             if sorted.is_empty() {
                 return Ok(());
@@ -283,7 +313,14 @@ impl Stream {
             sorted.sort_by(f64::total_cmp);
             let med = sorted[sorted.len() / 2];
             let max = sorted[sorted.len() - 1];
-            self.level = Some(med + 0.5 * (max - med));
+            let level = med + 0.5 * (max - med);
+            let enough = s.len() >= need
+                || last
+                || (known_rev.is_none() && two_passages(&s, level, med, max, &mut self.found));
+            if !enough {
+                return Ok(());
+            }
+            self.level = Some(level);
         }
         let level = self.level.expect("set above");
         let min_gap = known_rev.map_or(32, |n| n / 4);
@@ -293,15 +330,18 @@ impl Stream {
         let period_f = match (self.speed, known_rev) {
             (Some(v), Some(_)) => 2.0 * std::f64::consts::PI * self.radius / v * self.fs,
             _ => {
-                if self.found.len() < 3 {
+                if self.found.len() < 2 {
                     return Ok(());
                 }
-                let mut gaps: Vec<usize> = self.found.windows(2).map(|w| w[1] - w[0]).collect();
-                gaps.sort_unstable();
-                let med = gaps[gaps.len() / 2] as f64;
+                // Gaps between the passages' centroids above the level (the noise averages
+                // out there, not at the highest sample), so that one gap is already precise.
+                let peaks: Vec<f64> = self.found.iter().map(|&p| centroid(&s, p, level)).collect();
+                let mut gaps: Vec<f64> = peaks.windows(2).map(|w| w[1] - w[0]).collect();
+                gaps.sort_by(f64::total_cmp);
+                let med = gaps[gaps.len() / 2];
                 let regular: Vec<f64> = gaps
                     .iter()
-                    .map(|g| *g as f64)
+                    .copied()
                     .filter(|g| (g - med).abs() < 0.3 * med)
                     .collect();
                 regular.iter().sum::<f64>() / regular.len() as f64

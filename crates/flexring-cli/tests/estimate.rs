@@ -207,3 +207,58 @@ fn a_record_made_with_gravity_is_estimated_with_it() {
         }
     }
 }
+
+/// The first estimate of a stream comes out after two revolutions of samples (and one
+/// block of 256 more), with or without the speed: the samples after that are not sent
+/// until it has.
+#[test]
+fn the_first_estimate_comes_after_two_revolutions() {
+    use std::io::{BufRead, BufReader};
+    let dir = common::temp_dir("est-first");
+    let p = record(&dir, "long.csv", &[]);
+    let text = std::fs::read_to_string(&p).unwrap();
+    // 60 km/h at 10 kHz: 867 samples per revolution.
+    let per_rev = (2.0 * std::f64::consts::PI * 0.23 / (60.0 / 3.6) * 10_000.0) as usize;
+    let (head, samples): (Vec<&str>, Vec<&str>) = text
+        .lines()
+        .partition(|l| l.starts_with('#') || l.starts_with('t'));
+    for speed in [None, Some("60")] {
+        let mut args = vec!["estimate"];
+        if let Some(v) = speed {
+            args.extend(["--speed-kmh", v]);
+        }
+        let mut child = Command::new(env!("CARGO_BIN_EXE_flexring"))
+            .args(&args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut stdin = child.stdin.take().unwrap();
+        let (tx, rx) = std::sync::mpsc::channel();
+        let stdout = child.stdout.take().unwrap();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stdout).lines() {
+                if tx.send(line.unwrap()).is_err() {
+                    break;
+                }
+            }
+        });
+        let sent = 2 * per_rev + 256;
+        let mut chunk = head.join("\n") + "\n";
+        for l in &samples[..sent] {
+            chunk.push_str(l);
+            chunk.push('\n');
+        }
+        stdin.write_all(chunk.as_bytes()).unwrap();
+        stdin.flush().unwrap();
+        let wait = std::time::Duration::from_secs(30);
+        assert!(rx.recv_timeout(wait).unwrap().starts_with("rev,"));
+        let first = rx.recv_timeout(wait).unwrap_or_else(|_| {
+            panic!("speed {speed:?}: no estimate after {sent} samples ({per_rev} per revolution)")
+        });
+        let fz: f64 = first.split(',').nth(2).unwrap().parse().unwrap();
+        assert!((fz - 1500.0).abs() < 0.02 * 1500.0, "{first}");
+        drop(stdin);
+        child.wait().unwrap();
+    }
+}
