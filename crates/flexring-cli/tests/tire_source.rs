@@ -268,3 +268,65 @@ fn a_signal_record_says_how_to_make_it_again() {
         "made again with {args:?}"
     );
 }
+
+/// A tire at 1.3 bar, estimated with int1's parameters at their 1.0 bar and the pressure
+/// given: by the record's own tire line, or by `--set p0=` on a record without one. Without
+/// the pressure the estimate is off; with it, within 2 %.
+#[test]
+fn the_pressure_reaches_the_estimate() {
+    let d = temp_dir("tire-p0");
+    let p = d.join("p13.csv");
+    ok(&flexring(&[
+        "signal",
+        "--sensor",
+        "strain",
+        "--preset",
+        "int1",
+        "--set",
+        "p0=130000",
+        "--fz-n",
+        "1500",
+        "--speed-kmh",
+        "60",
+        "--sample-rate-hz",
+        "10000",
+        "--revolutions",
+        "4.3",
+        "--noise",
+        "2e-5",
+        "--out",
+        p.to_str().unwrap(),
+    ]));
+    let text = std::fs::read_to_string(&p).unwrap();
+    let q = d.join("bare.csv");
+    std::fs::write(
+        &q,
+        text.lines()
+            .filter(|l| !l.starts_with("# params="))
+            .map(|l| format!("{l}\n"))
+            .collect::<String>(),
+    )
+    .unwrap();
+    let (p, q) = (p.to_str().unwrap(), q.to_str().unwrap());
+    for args in [
+        vec!["estimate", "--input", p],
+        vec![
+            "estimate", "--input", q, "--preset", "int1", "--set", "p0=1.3e5",
+        ],
+    ] {
+        let f = fz(&ok(&flexring(&args)));
+        assert!(f.len() >= 3);
+        for v in f {
+            assert!((v - 1500.0).abs() < 0.02 * 1500.0, "{args:?}: Fz {v}");
+        }
+    }
+    let wrong = fz(&ok(&flexring(&[
+        "estimate", "--input", q, "--preset", "int1",
+    ])));
+    let worst = wrong.iter().map(|v| (v - 1500.0).abs()).fold(0.0, f64::max);
+    eprintln!(
+        "at int1's own 1.0 bar: worst Fz error {:.1} %",
+        100.0 * worst / 1500.0
+    );
+    assert!(worst > 0.02 * 1500.0, "{wrong:?}");
+}
