@@ -221,7 +221,7 @@ fn differing(a: &Params, b: &Params, free: &[&str]) -> String {
         .filter(|((k, x), (_, y))| {
             !free.contains(k)
                 && x != y
-                && (!x.is_finite() || !y.is_finite() || (x - y).abs() > 1e-9 * x.abs().max(*y))
+                && (!x.is_finite() || !y.is_finite() || (x - y).abs() > 1e-9 * x.abs().max(y.abs()))
         })
         .map(|((k, x), (_, y))| format!("{k} ({x} vs {y})"))
         .collect::<Vec<_>>()

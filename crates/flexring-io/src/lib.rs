@@ -471,8 +471,8 @@ pub const RECORD_CONDITIONS: [&str; 24] = [
     "preset",
     "fit_offset",
     "fit_patch",
-    // Written by `flexring signal` so that a record says how to make it again; read by
-    // nothing but the tire line's check.
+    // Written by `flexring signal` so that a record says how to make it again; of these only
+    // `gravity` is read back (by `flexring estimate`).
     "sample_rate_hz",
     "revolutions",
     "mount_angle_rad",
@@ -495,13 +495,32 @@ pub fn read_record(
     parse_record(&read_text(path)?, &path.display().to_string(), overrides)
 }
 
-/// A text file's contents; the error names the file.
+/// The largest text file flexring reads whole \[bytes\] (1 GiB): a record at 10 kHz is some
+/// 300 kB per second, so this is about an hour; longer ones go through `estimate`'s stream.
+pub const MAX_TEXT_BYTES: u64 = 1 << 30;
+
+/// A text file's contents, at most [`MAX_TEXT_BYTES`]; the error names the file.
 pub fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|source| IoError::File {
+    use std::io::Read as _;
+    let file_error = |source| IoError::File {
         path: path.display().to_string(),
         action: "read",
         source,
-    })
+    };
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .map_err(file_error)?
+        .take(MAX_TEXT_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(file_error)?;
+    if text.len() as u64 > MAX_TEXT_BYTES {
+        return Err(record_error(
+            &path.display().to_string(),
+            0,
+            format!("larger than the {MAX_TEXT_BYTES} bytes read whole"),
+        ));
+    }
+    Ok(text)
 }
 
 /// Parses a measurement record: a CSV with a header, preceded by optional `# key=value`
