@@ -39,10 +39,14 @@ pub fn run(a: FitArgs) -> Result<()> {
     }
     let mut records: Vec<Record> = vec![];
     let mut tires = vec![];
+    // The model the records were made with (`# modes=`, `# load_steps=`): the fit's default.
+    let (mut modes, mut load_steps) = (Made::default(), Made::default());
     for d in &a.data {
         let (path, overrides) = split_data(d)?;
         let text = flexring_io::read_text(&path)?;
         tires.extend(crate::TireLine::of(&text, &path)?);
+        modes.add(&text, "modes", &path)?;
+        load_steps.add(&text, "load_steps", &path)?;
         let mut r = flexring_io::parse_record(&text, &path.display().to_string(), &overrides)?;
         if a.fit_offset {
             r.fit_offset = true;
@@ -58,7 +62,12 @@ pub fn run(a: FitArgs) -> Result<()> {
         free.push("p0");
     }
     let (params, source) = a.source.resolve(&tires, &free)?;
-    let model = crate::converged_config(&params, 0.0, a.modes, a.load_steps);
+    let model = crate::converged_config(
+        &params,
+        0.0,
+        a.modes.or(modes.agreed()),
+        a.load_steps.or(load_steps.agreed()),
+    );
     let cfg = FitConfig {
         modes: model.modes,
         load_steps: model.load_steps,
@@ -85,6 +94,30 @@ pub fn run(a: FitArgs) -> Result<()> {
         return Err(NotConverged.into());
     }
     Ok(())
+}
+
+/// A count the records say they were made with (`# modes=`): the value when every record
+/// that gives it gives the same, None when none does or they differ.
+#[derive(Default)]
+struct Made {
+    values: Vec<usize>,
+}
+
+impl Made {
+    fn add(&mut self, text: &str, key: &str, path: &std::path::Path) -> Result<()> {
+        if let Some((v, line)) = flexring_io::record_condition(text, key) {
+            let n = v.parse::<usize>().with_context(|| {
+                format!("{}:{line}: `{key}={v}` is not a count", path.display())
+            })?;
+            self.values.push(n);
+        }
+        Ok(())
+    }
+
+    fn agreed(&self) -> Option<usize> {
+        let first = *self.values.first()?;
+        self.values.iter().all(|&v| v == first).then_some(first)
+    }
 }
 
 /// A fit whose result is written but not to be trusted: `flexring fit` exits with status 3.

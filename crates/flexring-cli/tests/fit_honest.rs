@@ -125,3 +125,23 @@ fn the_records_pressure_is_written_into_the_fitted_file() {
     let e = String::from_utf8_lossy(&e.stderr);
     assert!(e.contains("p0") && e.contains("own pressure"), "{e}");
 }
+
+#[test]
+fn a_fit_uses_the_modes_the_records_were_made_with() {
+    let d = temp_dir("honest-modes");
+    let p = record(&d, "m30.csv", &["--modes", "30"]);
+    let p = p.to_str().unwrap();
+    let rmse = |extra: &[&str]| -> f64 {
+        let mut a = vec![
+            "fit", "--data", p, "--preset", "table2", "--set", "k_w=7e5", "--fit", "k_w",
+            "--format", "json",
+        ];
+        a.extend_from_slice(extra);
+        let v: serde_json::Value = serde_json::from_str(&ok(&flexring(&a))).unwrap();
+        v["rmse"].as_f64().unwrap()
+    };
+    // Its `# modes=30` line: the fit's model is the signal's, to rounding.
+    let own = rmse(&[]);
+    let other = rmse(&["--modes", "121"]);
+    assert!(own < 1e-12 && other > 1e-7, "{own} vs {other}");
+}

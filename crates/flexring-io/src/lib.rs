@@ -220,6 +220,18 @@ pub fn tire_line(line: &str) -> Option<&str> {
     matches!(k.trim(), "params" | "preset").then(|| v.trim())
 }
 
+/// The value of a record's `# key=value` line for `key` and that line's number, if there is
+/// one (the last, if several).
+pub fn record_condition(text: &str, key: &str) -> Option<(String, usize)> {
+    text.lines()
+        .enumerate()
+        .filter_map(|(i, l)| {
+            let (k, v) = l.trim().strip_prefix('#')?.split_once('=')?;
+            (k.trim() == key).then(|| (v.trim().to_string(), i + 1))
+        })
+        .last()
+}
+
 /// The tire a record names in its `# params=` or `# preset=` line ([`tire_line`]) and that
 /// line's number, if it names one. Two such lines are an error.
 pub fn record_tire(text: &str, name: &str) -> Result<Option<(String, usize)>> {
@@ -471,8 +483,8 @@ pub const RECORD_CONDITIONS: [&str; 24] = [
     "preset",
     "fit_offset",
     "fit_patch",
-    // Written by `flexring signal` so that a record says how to make it again; of these only
-    // `gravity` is read back (by `flexring estimate`).
+    // Written by `flexring signal` so that a record says how to make it again; of these
+    // `gravity` is read back by `flexring estimate`, `modes` and `load_steps` by `flexring fit`.
     "sample_rate_hz",
     "revolutions",
     "mount_angle_rad",
