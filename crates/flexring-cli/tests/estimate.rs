@@ -181,16 +181,8 @@ fn a_record_made_with_gravity_is_estimated_with_it() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // Its `# gravity=true` line turns gravity on; without the line, --gravity does.
-    let text = std::fs::read_to_string(&p).unwrap();
     let q = dir.join("bare.csv");
-    std::fs::write(
-        &q,
-        text.lines()
-            .filter(|l| !l.starts_with("# gravity"))
-            .map(|l| format!("{l}\n"))
-            .collect::<String>(),
-    )
-    .unwrap();
+    common::copy_without(&p, &q, "# gravity");
     let (p, q) = (p.to_str().unwrap(), q.to_str().unwrap());
     for (args, misfit) in [
         (vec!["estimate", "--input", p], false),

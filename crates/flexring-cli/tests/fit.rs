@@ -157,13 +157,7 @@ fn conditions_can_be_given_on_the_command_line() {
         ],
     );
     // Strip the condition lines: the file alone no longer says Fz.
-    let text = std::fs::read_to_string(&r).unwrap();
-    let bare: String = text
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| format!("{l}\n"))
-        .collect();
-    std::fs::write(&r, bare).unwrap();
+    common::copy_without(&r, &r, "#");
     let o = flexring(&[
         "fit",
         "--modes",

@@ -3,7 +3,7 @@
 //! disagree. And a record written by `signal` says everything needed to make it again.
 
 mod common;
-use common::{flexring, stderr_of_failure as err, stdout_of as ok, temp_dir};
+use common::{copy_without, flexring, stderr_of_failure as err, stdout_of as ok, temp_dir};
 
 use std::path::{Path, PathBuf};
 
@@ -120,14 +120,8 @@ fn preset_value(preset: &str, key: &str) -> (String, f64) {
 fn no_tire_anywhere_is_an_error_that_says_how_to_give_one() {
     let d = temp_dir("tire-none");
     let p = int1_record(&d);
-    let text = std::fs::read_to_string(&p).unwrap();
-    let bare: String = text
-        .lines()
-        .filter(|l| !l.starts_with("# params="))
-        .map(|l| format!("{l}\n"))
-        .collect();
     let q = d.join("bare.csv");
-    std::fs::write(&q, bare).unwrap();
+    copy_without(&p, &q, "# params=");
     let q = q.to_str().unwrap();
     for cmd in [
         vec!["estimate", "--input", q],
@@ -297,16 +291,8 @@ fn the_pressure_reaches_the_estimate() {
         "--out",
         p.to_str().unwrap(),
     ]));
-    let text = std::fs::read_to_string(&p).unwrap();
     let q = d.join("bare.csv");
-    std::fs::write(
-        &q,
-        text.lines()
-            .filter(|l| !l.starts_with("# params="))
-            .map(|l| format!("{l}\n"))
-            .collect::<String>(),
-    )
-    .unwrap();
+    copy_without(&p, &q, "# params=");
     let (p, q) = (p.to_str().unwrap(), q.to_str().unwrap());
     for args in [
         vec!["estimate", "--input", p],

@@ -31,3 +31,15 @@ pub fn temp_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// A copy of the record `src` without its lines that start with `prefix`, written to
+/// `dst` (what a record looks like without some of its header).
+pub fn copy_without(src: &std::path::Path, dst: &std::path::Path, prefix: &str) {
+    let text = std::fs::read_to_string(src).unwrap();
+    let kept: String = text
+        .lines()
+        .filter(|l| !l.starts_with(prefix))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(dst, kept).unwrap();
+}
