@@ -826,7 +826,7 @@ impl Estimator {
         let ss = self.model_coefficients(fz, slip + d, Target::StepSlip)?;
         // Last, so that the model holds the solution.
         let s0 = self.model_coefficients(fz, slip, Target::Model)?;
-        let cov = covariance(fit.jtj);
+        let mut cov = covariance(fit.jtj);
         let dfx_ds = (ss.fx_n - s0.fx_n) / d;
         let phi_r = interp(&self.ln_fz, &self.phi_r, lnf);
         let c0 = 2.0 * self.params.k_x * self.params.radius * phi_r * phi_r;
@@ -837,18 +837,19 @@ impl Estimator {
         let sliding = dfx_ds.abs() < SLIDING_SLOPE * c0
             || s0.fx_n.abs() >= (1.0 - SLIDING_FORCE) * full
             || !slip_se.is_finite();
-        // Sliding: Fx and the rim lowering through Fz alone, the slip's variance left out.
-        let gs_fx = if sliding { 0.0 } else { dfx_ds };
         let flags = if sliding {
+            // The slip is then no unknown of the errors: the derived quantities' errors
+            // come through Fz alone.
+            cov[1] = [0.0; 3];
+            for row in &mut cov {
+                row[1] = 0.0;
+            }
             flags | flags::SLIDING
         } else {
             flags
         };
         let se = |gf: f64, gs: f64| {
-            let mut v = gf * gf * cov[0][0];
-            if gs != 0.0 {
-                v += 2.0 * gf * gs * cov[0][1] + gs * gs * cov[1][1];
-            }
+            let v = gf * gf * cov[0][0] + 2.0 * gf * gs * cov[0][1] + gs * gs * cov[1][1];
             sqrt((var * v).max(0.0))
         };
         Ok(Estimate {
@@ -857,17 +858,13 @@ impl Estimator {
             slip: (!sliding).then_some(slip),
             slip_se: (!sliding).then_some(slip_se),
             fx_n: s0.fx_n,
-            fx_se_n: se((sf.fx_n - s0.fx_n) / d, gs_fx),
+            fx_se_n: se((sf.fx_n - s0.fx_n) / d, dfx_ds),
             contact_length_m: s0.contact_length_m,
             contact_length_se_m: se((sf.contact_length_m - s0.contact_length_m) / d, 0.0),
             rim_lowering_m: s0.rim_lowering_m,
             rim_lowering_se_m: se(
                 (sf.rim_lowering_m - s0.rim_lowering_m) / d,
-                if sliding {
-                    0.0
-                } else {
-                    (ss.rim_lowering_m - s0.rim_lowering_m) / d
-                },
+                (ss.rim_lowering_m - s0.rim_lowering_m) / d,
             ),
             // Parseval: the cost is the mean squared misfit of the band ≤ M over the revolution.
             rms: sqrt(fit.cost),
