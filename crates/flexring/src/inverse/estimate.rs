@@ -401,7 +401,7 @@ impl Estimator {
             *d = kind.coefficient(0, n, a[n], b[n], &at);
         }
         if self.cfg.gravity && a.len() > 1 {
-            gravity_terms(a, b, self.params.radius, &mut out[..a.len()]);
+            gravity_terms(a, b, &at, &mut out[..a.len()]);
         }
         Ok(s)
     }
@@ -882,26 +882,26 @@ impl Estimator {
 /// ([`crate::sensor::SensorKind::readings`]):
 ///
 /// ```text
-/// g cos(φ + β) ≈ g cos φ − g β sin φ,    β = (1/R) Re Σ B_n e^{inφ},  B_n = (1 − n²)(a_n − i b_n)
+/// g cos(φ + β) ≈ g cos φ − g β sin φ,    β = Re Σ β_n e^{inφ}
 /// ```
 ///
-/// (`g` \[m/s²\], `R` the ring radius \[m\], `a_n, b_n` the modal coefficients \[m\]). With
-/// the two-sided spectrum `c_0 = B_0`, `c_{±n} = B_n/2, B̄_n/2` of β R, multiplying by
-/// `sin φ` gives `c'_k = (c_{k−1} − c_{k+1}) / 2i`, so `d_k −= (g/R) · 2c'_k` (`c'_0` for k = 0)
-/// and `d_1 += g`. The last harmonic misses its `c_{M+1}` (beyond the compared band).
-fn gravity_terms(a: &[f64], b: &[f64], radius: f64, d: &mut [(f64, f64)]) {
+/// (`g` \[m/s²\]; `β_n` the tilt's coefficients \[rad\], the accelerometer's field 2 of
+/// [`crate::sensor::SensorKind::field_coefficient`], the sampler's own). With the two-sided
+/// spectrum `c_0 = β_0`, `c_{±n} = β_n/2, β̄_n/2`, multiplying by `sin φ` gives
+/// `c'_k = (c_{k−1} − c_{k+1}) / 2i`, so `d_k −= g · 2c'_k` (`c'_0` for k = 0) and
+/// `d_1 += g`. The last harmonic misses its `c_{M+1}` (beyond the compared band).
+fn gravity_terms(a: &[f64], b: &[f64], at: &Placement, d: &mut [(f64, f64)]) {
     let g = crate::sensor::STANDARD_GRAVITY;
     let m = a.len();
-    let big_b = |j: usize| -> (f64, f64) {
+    let beta = |j: usize| -> (f64, f64) {
         if j < m {
-            let w = crate::sensor::rotation_weights(j).0;
-            (w * a[j], -w * b[j])
+            SensorKind::Accelerometer.field_coefficient(2, j, a[j], b[j], at)
         } else {
             (0.0, 0.0)
         }
     };
     let c = |j: isize| -> (f64, f64) {
-        let (x, y) = big_b(j.unsigned_abs());
+        let (x, y) = beta(j.unsigned_abs());
         match j {
             0 => (x, y),
             j if j > 0 => (0.5 * x, 0.5 * y),
@@ -913,8 +913,8 @@ fn gravity_terms(a: &[f64], b: &[f64], radius: f64, d: &mut [(f64, f64)]) {
         let (dr, di) = (p.0 - q.0, p.1 - q.1);
         // 2c'_k = −i (c_{k−1} − c_{k+1}); c'_0 for k = 0.
         let half = if k == 0 { 0.5 } else { 1.0 };
-        dk.0 -= g / radius * half * di;
-        dk.1 -= g / radius * half * (-dr);
+        dk.0 -= g * half * di;
+        dk.1 -= g * half * (-dr);
     }
     d[1].0 += g;
 }
