@@ -165,3 +165,50 @@ fn the_unilateral_contact_does_not_allocate_once_prepared() {
     });
     assert_eq!(n, 0);
 }
+
+#[test]
+fn the_stream_does_not_allocate_once_made() {
+    use flexring::inverse::stream::{StreamConfig, StreamEstimator};
+    let p = Preset::Int1.params();
+    let mut model = Model::new(
+        &p,
+        ModelConfig {
+            speed_kmh: 60.0,
+            modes: 120,
+            load_steps: 100,
+        },
+    )
+    .unwrap();
+    let fs = 10_000.0;
+    let mut plan =
+        SensorPlan::new(&p, 60.0, 120, SensorKind::Strain, &Sampling::new(&p, fs)).unwrap();
+    let (mut a, mut b) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
+    let case = LoadCase {
+        fz_n: 1500.0,
+        ..LoadCase::default()
+    };
+    plan.signal(&mut model, &case, &mut a, &mut b).unwrap();
+    a.truncate(plan.samples_per_revolution().round() as usize);
+    // Twelve revolutions, with noise.
+    let mut y: Vec<f64> = (0..12).flat_map(|_| a.iter().copied()).collect();
+    let scale = y.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    add_noise(&mut y, 0.005 * scale, 7).unwrap();
+    for speed in [None, Some(60.0)] {
+        let mut cfg = StreamConfig::new(fs);
+        cfg.speed_kmh = speed;
+        let mut st =
+            StreamEstimator::new(&p, EstimatorConfig::new(SensorKind::Strain), cfg).unwrap();
+        let mut revs = 0;
+        let n = allocations(|| {
+            for c in y.chunks(333) {
+                st.push(c, &mut |r| {
+                    assert!(r.estimate.is_ok());
+                    revs += 1;
+                });
+            }
+            st.finish(&mut |_| revs += 1);
+        });
+        assert!(revs >= 9, "{speed:?}: {revs} revolutions");
+        assert_eq!(n, 0, "{speed:?}");
+    }
+}

@@ -112,18 +112,23 @@ pub mod flags {
     /// zero-slip stiffness, or `|Fx|` is within [`super::SLIDING_FORCE`] of `μ_d Fz`, so
     /// the slip is not identifiable (reported as None) while Fx is.
     pub const SLIDING: u32 = 32;
+    /// In a stream ([`crate::inverse::stream`]): the revolution's length differs from its
+    /// neighbours' by more than the stream's largest acceleration allows (a speed step, a
+    /// missed or false passage), so its angle map is not to be trusted.
+    pub const SPEED_CHANGE: u32 = 64;
 
     use core::ffi::CStr;
 
     /// The flags with their names, for reports: the one table of the names that JSON files,
     /// Python and the C ABI (`flexring_flag_name`, hence NUL-terminated) use.
-    pub const NAMES: [(u32, &CStr); 6] = [
+    pub const NAMES: [(u32, &CStr); 7] = [
         (CLIPPED, c"clipped"),
         (NO_PATCH, c"no_patch"),
         (MISFIT, c"misfit"),
         (NOT_CONVERGED, c"not_converged"),
         (OUT_OF_RANGE, c"out_of_range"),
         (SLIDING, c"sliding"),
+        (SPEED_CHANGE, c"speed_change"),
     ];
 
     fn text(name: &'static CStr) -> &'static str {
@@ -262,6 +267,24 @@ pub struct Estimator {
     warm: Option<(f64, f64, f64)>,
     /// Cost decrease below which the solver stops: a hundredth of the noise's own cost.
     cost_tol: f64,
+}
+
+/// The sample noise σ of a signal \[its unit\], from the median absolute second difference
+/// `|y_{j+2} − 2y_{j+1} + y_j|`, robust to the signal itself: for white noise the second
+/// difference has standard deviation `√6 σ`, and the median of its absolute value is
+/// `0.6745` of that (hence `1.4826/√6`). `work` holds at least `signal.len()` values; a
+/// signal of fewer than 3 samples has noise 0. Allocation-free.
+pub fn sample_noise(signal: &[f64], work: &mut [f64]) -> f64 {
+    let n = signal.len().min(work.len() + 2);
+    if n < 3 {
+        return 0.0;
+    }
+    let work = &mut work[..n - 2];
+    for j in 0..n - 2 {
+        work[j] = (signal[j + 2] - 2.0 * signal[j + 1] + signal[j]).abs();
+    }
+    let mid = work.len() / 2;
+    1.4826 * *work.select_nth_unstable_by(mid, f64::total_cmp).1 / sqrt(6.0)
 }
 
 const TABLE: usize = 160;
@@ -608,11 +631,36 @@ impl Estimator {
         sample_rate_hz: f64,
         speed_kmh: Option<f64>,
     ) -> Result<Estimate> {
+        self.estimate_with_noise(signal, sample_rate_hz, speed_kmh, None)
+    }
+
+    /// [`Self::estimate`] with the sample noise given (in the signal's unit) instead of
+    /// estimated from `signal`: for a revolution resampled to uniform angle
+    /// ([`super::stream`]), whose interpolation smooths the noise, the noise of the raw
+    /// samples. None estimates it from `signal`. Allocation-free.
+    pub fn estimate_with_noise(
+        &mut self,
+        signal: &[f64],
+        sample_rate_hz: f64,
+        speed_kmh: Option<f64>,
+        noise: Option<f64>,
+    ) -> Result<Estimate> {
         let speed = self.check_revolution(signal, sample_rate_hz, speed_kmh)?;
         self.speed = speed;
         let n = signal.len();
         let dphi = speed / self.params.radius / sample_rate_hz;
-        let (noise, mut flags) = self.noise_and_flags(signal);
+        let noise = match noise {
+            Some(v) if v.is_finite() && v >= 0.0 => v,
+            Some(v) => {
+                return Err(Error::InvalidInput {
+                    name: "noise",
+                    value: v,
+                    reason: "the sample noise must be finite and non-negative",
+                });
+            }
+            None => sample_noise(signal, &mut self.work),
+        };
+        let mut flags = self.signal_flags(signal, noise);
         let (jp, off) = patch_peak(signal, self.cfg.kind.patch_sign());
         self.measure(signal, jp as f64 + off, dphi);
         let m = self.cfg.modes + 1;
@@ -689,16 +737,9 @@ impl Estimator {
         Ok(speed)
     }
 
-    /// The sample noise, from the median absolute second difference of the samples (robust
-    /// to the signal), and the `CLIPPED` and `NO_PATCH` flags.
-    fn noise_and_flags(&mut self, signal: &[f64]) -> (f64, u32) {
+    /// The `CLIPPED` and `NO_PATCH` flags of a revolution with sample noise `noise`.
+    fn signal_flags(&mut self, signal: &[f64], noise: f64) -> u32 {
         let n = signal.len();
-        let work = &mut self.work[..n - 2];
-        for j in 0..n - 2 {
-            work[j] = (signal[j + 2] - 2.0 * signal[j + 1] + signal[j]).abs();
-        }
-        let mid = work.len() / 2;
-        let noise = 1.4826 * *work.select_nth_unstable_by(mid, f64::total_cmp).1 / sqrt(6.0);
         let mut flags = 0u32;
         let (max, min) = signal
             .iter()
@@ -729,7 +770,7 @@ impl Estimator {
         if peak - sign * median_level < 8.0 * noise.max(1e-300) {
             flags |= flags::NO_PATCH;
         }
-        (noise, flags)
+        flags
     }
 
     /// The measured coefficients `C_n = (1/N) Σ_j y_j e^{−inφ_j}`, `φ_j = (j − peak)Δ`, into

@@ -5,10 +5,13 @@
 //!   [`lm::StopReason`];
 //! - [`identify`]: fit a tire's ring parameters to measured records (uses [`lm`]);
 //! - [`estimate`]: estimate Fz, slip and Fx from one revolution in real time (a specialised
-//!   three-unknown solver, allocation-free).
+//!   three-unknown solver, allocation-free);
+//! - [`stream`]: cut a continuous stream into revolutions at the patch passages, map each to
+//!   the angle domain with its own speed, and estimate it (uses [`estimate`]).
 //!
 //! Their dense linear algebra is [`crate::linalg`].
 
 pub mod estimate;
 pub mod identify;
 pub mod lm;
+pub mod stream;

@@ -1,0 +1,612 @@
+//! Streaming estimation: a continuous sensor stream cut into revolutions at the patch
+//! passages, each revolution mapped to the angle domain with its own speed, and estimated
+//! ([`super::estimate`]).
+//!
+//! The one implementation behind `flexring estimate`, Python's `StreamEstimator` and C's
+//! `flexring_stream_*`: the same samples give the same estimates in every interface,
+//! whatever the sizes of the chunks they are pushed in (the stream works on fixed blocks of
+//! [`BLOCK`] samples counted from the first).
+//!
+//! ## Method
+//! 1. **Passages.** The signal oriented so that the patch is a peak
+//!    ([`SensorKind::patch_sign`]); a detection level halfway between the median and the
+//!    highest sample, fixed once two passages of similar height (or two revolutions at a
+//!    known speed, or two seconds) have arrived; each run above the level is a passage,
+//!    located at its **centroid** `c = Σ j (s_j − level) / Σ (s_j − level)` over the run (the
+//!    noise averages out there, not at the highest sample). Passages missing from a run of
+//!    regular ones (a lost patch) are filled in evenly between their neighbours.
+//! 2. **Angle map.** The wheel turns 2π between passages. Revolution k, centred on `c_k`,
+//!    takes its angle `θ(j)` (sample index j) from the quadratic through `(c_{k−1}, −2π)`,
+//!    `(c_k, 0)` and `(c_{k+1}, 2π)`: constant angular acceleration over the revolution,
+//!    exact for a linear speed ramp. So a revolution is estimated once the passage after it
+//!    is in, and the first passage of the stream (or after a gap) is a neighbour only: one
+//!    gap cannot tell the acceleration (taking the gap before as the period errs by
+//!    `αT/2ω`, 4 % of the speed and 5 % of Fz on a 40→100 km/h ramp in 3 s). The first
+//!    estimate therefore comes out after at most 2.5 revolutions (and a block) when the
+//!    speed is unknown. At a known constant speed V, `θ = (j − c_k) V/(R f_s)`, every
+//!    passage makes a revolution, and the first estimate is out within two.
+//! 3. **Resampling.** `N = round(2π/θ'(c_k))` samples uniform in angle over
+//!    `θ ∈ [−π, π)` (θ' the angular step per sample at the passage), each by cubic
+//!    (Catmull–Rom) interpolation of the raw samples at `j = θ⁻¹(θ_i)`. The estimator then
+//!    sees a revolution at the constant speed `V = θ'(c_k) R f_s`, of exactly 2π, and the
+//!    sample noise of the raw samples ([`super::estimate::sample_noise`]; interpolation
+//!    smooths it).
+//! 4. **Speed check.** From the two gaps `T₁ = c_k − c_{k−1}`, `T₂ = c_{k+1} − c_k`
+//!    \[samples\], the mean angular acceleration `α = (2π/T₂ − 2π/T₁) f_s² / ((T₁+T₂)/2)`
+//!    \[rad/s²\]; a revolution with `|α| R` above [`StreamConfig::max_acceleration_mps2`]
+//!    is flagged [`flags::SPEED_CHANGE`] (a speed step, or a missed or false passage).
+//!
+//! ## Memory
+//! Every buffer is sized in [`StreamEstimator::new`] for the longest revolution, at
+//! [`StreamConfig::min_speed_kmh`]: pushing samples and estimating revolutions does not
+//! allocate (checked by the counting-allocator test), and the stream keeps at most a few
+//! such revolutions of samples, whatever the input (samples that cannot belong to a
+//! revolution any more are dropped).
+
+use super::estimate::{Estimate, Estimator, EstimatorConfig, flags, sample_noise};
+use crate::math::sqrt;
+use crate::{Error, Params, Result};
+use alloc::vec;
+use alloc::vec::Vec;
+use core::f64::consts::PI;
+
+/// The stream works on blocks of this many samples, counted from the first: a block is
+/// processed when it is complete, so the estimates do not depend on how the samples were
+/// chunked when pushed.
+pub const BLOCK: usize = 64;
+
+/// Stream set-up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StreamConfig {
+    /// Sample rate \[Hz\].
+    pub sample_rate_hz: f64,
+    /// The rolling speed when it is known and constant \[km/h\]; None: every revolution's
+    /// own, from its passages.
+    pub speed_kmh: Option<f64>,
+    /// The lowest speed the stream follows \[km/h\]: it sizes the buffers (the longest
+    /// revolution is `2πR/V_min`).
+    pub min_speed_kmh: f64,
+    /// The largest longitudinal acceleration of the wheel centre, braking or driving
+    /// \[m/s²\]: a revolution whose length implies more is flagged `speed_change`.
+    pub max_acceleration_mps2: f64,
+}
+
+impl StreamConfig {
+    /// Defaults: unknown speed, down to 10 km/h, up to 15 m/s² (1.5 g).
+    pub fn new(sample_rate_hz: f64) -> StreamConfig {
+        StreamConfig {
+            sample_rate_hz,
+            speed_kmh: None,
+            min_speed_kmh: 10.0,
+            max_acceleration_mps2: 15.0,
+        }
+    }
+}
+
+/// One revolution of the stream.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Revolution {
+    /// Its number: 1 for the first estimated.
+    pub rev: usize,
+    /// Time of its patch passage (the centroid) from the stream's first sample \[s\].
+    pub t_s: f64,
+    /// Index of its first raw sample from the stream's first.
+    pub first_sample: usize,
+    /// Raw samples it spans.
+    pub samples: usize,
+    /// The estimate, or why there is none (e.g. a non-finite sample).
+    pub estimate: Result<Estimate>,
+}
+
+/// A streaming estimator: push samples, get one [`Revolution`] per revolution.
+#[derive(Debug)]
+pub struct StreamEstimator {
+    est: Estimator,
+    cfg: StreamConfig,
+    sign: f64,
+    radius: f64,
+    /// The known constant period \[samples\].
+    known_period: Option<f64>,
+    /// The longest revolution \[samples\].
+    max_period: usize,
+    /// Raw samples not yet dropped (NaN for a non-finite one); capacity `cap`.
+    buf: Vec<f64>,
+    cap: usize,
+    /// The oriented signal of `buf`, and a copy for the median.
+    s: Vec<f64>,
+    sorted: Vec<f64>,
+    /// Passages of the current pass: the highest sample's index, whether its run is complete.
+    found: Vec<(usize, bool)>,
+    /// Their centroids (buffer indices), with the missing ones filled in.
+    cents: Vec<f64>,
+    /// The revolution resampled to uniform angle.
+    window: Vec<f64>,
+    /// Stream index of `buf[0]`.
+    offset: usize,
+    /// Samples pushed.
+    total: usize,
+    level: Option<f64>,
+    /// Stream index of the centroid of the last passage handled (estimated or skipped),
+    /// while the samples after it are continuous.
+    last_centroid: Option<f64>,
+    /// Stream index below which every passage has been handled.
+    done_until: f64,
+    rev: usize,
+}
+
+/// The angle map of one revolution: `θ(j) = a x + b x²`, `x = j − c` \[rad, samples\].
+#[derive(Debug, Clone, Copy)]
+struct AngleMap {
+    c: f64,
+    a: f64,
+    b: f64,
+}
+
+impl AngleMap {
+    /// The quadratic through `(p, −2π)`, `(c, 0)`, `(n, 2π)`.
+    fn through(p: f64, c: f64, n: f64) -> AngleMap {
+        let (x1, x2) = (p - c, n - c);
+        // a x1 + b x1² = −2π, a x2 + b x2² = 2π.
+        let det = x1 * x2 * x2 - x2 * x1 * x1;
+        let a = (-2.0 * PI * x2 * x2 - 2.0 * PI * x1 * x1) / det;
+        let b = (2.0 * PI * x1 + 2.0 * PI * x2) / det;
+        AngleMap { c, a, b }
+    }
+
+    /// The constant-speed map with `period` samples per revolution.
+    fn linear(c: f64, period: f64) -> AngleMap {
+        AngleMap {
+            c,
+            a: 2.0 * PI / period,
+            b: 0.0,
+        }
+    }
+
+    /// The sample index at angle θ (the root of `b x² + a x − θ` nearest 0), None where the
+    /// map is not monotonic.
+    fn index(&self, theta: f64) -> Option<f64> {
+        let disc = self.a * self.a + 4.0 * self.b * theta;
+        if disc < 0.0 || self.a <= 0.0 {
+            return None;
+        }
+        // x = 2θ / (a + √disc): the stable form of (−a + √disc) / (2b), also for b = 0.
+        Some(self.c + 2.0 * theta / (self.a + sqrt(disc)))
+    }
+}
+
+/// Catmull–Rom cubic interpolation of `y` at the fractional index `x` (1 ≤ x ≤ len − 3).
+fn cubic(y: &[f64], x: f64) -> f64 {
+    let i = libm::floor(x) as usize;
+    let t = x - i as f64;
+    let (p0, p1, p2, p3) = (y[i - 1], y[i], y[i + 1], y[i + 2]);
+    0.5 * ((2.0 * p1)
+        + (-p0 + p2) * t
+        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t * t
+        + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t * t * t)
+}
+
+/// The passages in `s`: the highest sample of every run above `level` (runs closer than
+/// `min_gap` samples merge), and whether the run is complete (ends `min_gap` samples before
+/// the end of `s`, or `last`). Within the capacity of `out`.
+fn passages(s: &[f64], level: f64, min_gap: usize, last: bool, out: &mut Vec<(usize, bool)>) {
+    out.clear();
+    let mut i = 0;
+    while i < s.len() && out.len() < out.capacity() {
+        if s[i] >= level {
+            let mut best = i;
+            let mut j = i;
+            let mut last_above = i;
+            while j < s.len() && j <= last_above + min_gap {
+                if s[j] >= level {
+                    last_above = j;
+                    if s[j] > s[best] {
+                        best = j;
+                    }
+                }
+                j += 1;
+            }
+            out.push((best, last || j < s.len()));
+            i = j;
+        } else {
+            i += 1;
+        }
+    }
+}
+
+/// The centroid of the passage around `p`: the mean sample index weighted by `s − level`
+/// over the samples at or above `level` connected to `p` \[samples\].
+fn centroid(s: &[f64], p: usize, level: f64) -> f64 {
+    let (mut lo, mut hi) = (p, p);
+    while lo > 0 && s[lo - 1] >= level {
+        lo -= 1;
+    }
+    while hi + 1 < s.len() && s[hi + 1] >= level {
+        hi += 1;
+    }
+    let (mut w, mut wi) = (0.0, 0.0);
+    for (i, v) in s.iter().enumerate().take(hi + 1).skip(lo) {
+        w += v - level;
+        wi += (v - level) * i as f64;
+    }
+    if w > 0.0 { wi / w } else { p as f64 }
+}
+
+impl StreamEstimator {
+    /// A stream on a tire: the estimator is made with `cfg` (its model rolling at the
+    /// stream's known speed, or at rest) and every buffer sized for the longest revolution.
+    /// Allocates.
+    pub fn new(params: &Params, cfg: EstimatorConfig, stream: StreamConfig) -> Result<Self> {
+        let fs = stream.sample_rate_hz;
+        if !fs.is_finite() || fs <= 0.0 {
+            return Err(Error::InvalidInput {
+                name: "sample_rate_hz",
+                value: fs,
+                reason: "sample rate must be finite and positive",
+            });
+        }
+        if !(stream.min_speed_kmh.is_finite() && stream.min_speed_kmh > 0.0) {
+            return Err(Error::InvalidInput {
+                name: "min_speed_kmh",
+                value: stream.min_speed_kmh,
+                reason: "the lowest speed must be finite and positive",
+            });
+        }
+        if !(stream.max_acceleration_mps2.is_finite() && stream.max_acceleration_mps2 > 0.0) {
+            return Err(Error::InvalidInput {
+                name: "max_acceleration_mps2",
+                value: stream.max_acceleration_mps2,
+                reason: "the largest acceleration must be finite and positive",
+            });
+        }
+        if let Some(v) = stream.speed_kmh
+            && !(v.is_finite() && v >= stream.min_speed_kmh)
+        {
+            return Err(Error::InvalidInput {
+                name: "speed_kmh",
+                value: v,
+                reason: "the known speed must be finite and at least the stream's lowest speed",
+            });
+        }
+        params.validate()?;
+        let r = params.radius;
+        let period = |kmh: f64| 2.0 * PI * r * fs / crate::kmh_to_mps(kmh);
+        let max_period = libm::ceil(period(stream.min_speed_kmh)) as usize;
+        if max_period > 4_000_000 {
+            return Err(Error::InvalidInput {
+                name: "sample_rate_hz",
+                value: fs,
+                reason: "a revolution at the lowest speed would exceed 4 million samples",
+            });
+        }
+        if max_period < 64 {
+            return Err(Error::InvalidInput {
+                name: "sample_rate_hz",
+                value: fs,
+                reason: "a revolution needs at least 64 samples at the lowest speed",
+            });
+        }
+        let mut ecfg = cfg;
+        ecfg.max_samples = ecfg.max_samples.max(max_period + 8);
+        let est = Estimator::new(params, stream.speed_kmh.unwrap_or(0.0), ecfg)?;
+        // Four longest revolutions and a block: room for the detection (two revolutions, or
+        // two seconds, whichever the level needs) and a revolution waiting for its next
+        // passage.
+        let cap = (4 * max_period).max(libm::ceil(2.0 * fs) as usize + 2 * max_period) + BLOCK;
+        let passages_cap = cap / 16 + 4;
+        Ok(StreamEstimator {
+            est,
+            cfg: stream,
+            sign: cfg.kind.patch_sign(),
+            radius: r,
+            known_period: stream.speed_kmh.map(period),
+            max_period,
+            buf: Vec::with_capacity(cap),
+            cap,
+            s: vec![0.0; cap],
+            sorted: vec![0.0; cap],
+            found: Vec::with_capacity(passages_cap),
+            cents: Vec::with_capacity(2 * passages_cap),
+            window: vec![0.0; max_period + 8],
+            offset: 0,
+            total: 0,
+            level: None,
+            last_centroid: None,
+            done_until: f64::NEG_INFINITY,
+            rev: 0,
+        })
+    }
+
+    /// The stream's configuration.
+    pub fn config(&self) -> &StreamConfig {
+        &self.cfg
+    }
+
+    /// Samples pushed so far.
+    pub fn samples(&self) -> usize {
+        self.total
+    }
+
+    /// Revolutions reported so far.
+    pub fn revolutions(&self) -> usize {
+        self.rev
+    }
+
+    /// Pushes samples (a non-finite one is kept as NaN: the revolution that holds it gets an
+    /// error) and calls `out` for every revolution completed. Allocation-free.
+    pub fn push(&mut self, samples: &[f64], out: &mut dyn FnMut(Revolution)) {
+        let mut rest = samples;
+        while !rest.is_empty() {
+            let room = BLOCK - self.total % BLOCK;
+            let take = room.min(rest.len());
+            self.buf.extend(
+                rest[..take]
+                    .iter()
+                    .map(|v| if v.is_finite() { *v } else { f64::NAN }),
+            );
+            self.total += take;
+            rest = &rest[take..];
+            if self.total.is_multiple_of(BLOCK) {
+                self.process(false, out);
+            }
+        }
+    }
+
+    /// Ends the stream: estimates what the last samples complete. Allocation-free.
+    pub fn finish(&mut self, out: &mut dyn FnMut(Revolution)) {
+        self.process(true, out);
+    }
+
+    /// Drops the oldest samples so that `keep` remain, forgetting the last passage (the
+    /// next revolution cannot use it).
+    fn trim(&mut self, keep: usize) {
+        if self.buf.len() > keep {
+            let drop = self.buf.len() - keep;
+            self.buf.drain(..drop);
+            self.offset += drop;
+            self.last_centroid = None;
+        }
+    }
+
+    /// Cuts the buffered samples into revolutions and estimates each complete one; `last`
+    /// at the end of the stream.
+    fn process(&mut self, last: bool, out: &mut dyn FnMut(Revolution)) {
+        self.find_passages(last);
+        self.estimate_revolutions(out);
+        // Bounded memory: what is left when the buffer is nearly full cannot become a
+        // revolution (no passage in it has a complete revolution around it).
+        if self.buf.len() + BLOCK > self.cap {
+            self.trim(2 * self.max_period);
+        }
+    }
+
+    /// The detection level once enough has arrived, then the passages' centroids (complete
+    /// runs only) into `self.cents`, with the missing ones filled in.
+    fn find_passages(&mut self, last: bool) {
+        self.cents.clear();
+        let n = self.buf.len();
+        if n < 64 {
+            return;
+        }
+        for (o, v) in self.s[..n].iter_mut().zip(&self.buf) {
+            *o = self.sign * v;
+        }
+        let fs = self.cfg.sample_rate_hz;
+        let min_gap = self.known_period.map_or(32, |p| (p / 4.0) as usize);
+        if self.level.is_none() {
+            let m = {
+                let mut k = 0;
+                for v in self.s[..n].iter().filter(|v| v.is_finite()) {
+                    self.sorted[k] = *v;
+                    k += 1;
+                }
+                k
+            };
+            if m < 64 {
+                return;
+            }
+            let sorted = &mut self.sorted[..m];
+            let med = *sorted.select_nth_unstable_by(m / 2, f64::total_cmp).1;
+            let max = sorted.iter().fold(f64::NEG_INFINITY, |a, v| a.max(*v));
+            if !(max > med) {
+                return;
+            }
+            let level = med + 0.5 * (max - med);
+            // Enough: a revolution and a quarter at a known speed (a whole passage is in);
+            // else two complete passages of similar height, or two seconds.
+            let enough = last
+                || match self.known_period {
+                    Some(p) => n as f64 >= 1.25 * p,
+                    None => n as f64 >= 2.0 * fs || self.two_strong(level, med, max),
+                };
+            if !enough {
+                return;
+            }
+            self.level = Some(level);
+        }
+        let Some(level) = self.level else { return };
+        let s = &self.s[..n];
+        passages(s, level, min_gap, last, &mut self.found);
+        for &(p, complete) in &self.found {
+            if !complete {
+                break;
+            }
+            self.cents.push(centroid(s, p, level));
+        }
+        self.fill_missing();
+    }
+
+    /// Whether the buffer holds two complete passages above `level` whose peaks both reach
+    /// 80 % of the way from the median to the highest sample (the level can then be fixed
+    /// after two revolutions).
+    fn two_strong(&mut self, level: f64, med: f64, max: f64) -> bool {
+        const GAP: usize = 32;
+        let s = &self.s[..self.buf.len()];
+        passages(s, level, GAP, false, &mut self.found);
+        self.found
+            .iter()
+            .filter(|&&(p, done)| {
+                done && p >= GAP && p + GAP < s.len() && s[p] >= med + 0.8 * (max - med)
+            })
+            .count()
+            >= 2
+    }
+
+    /// Fills in passages missing from `self.cents` (a gap over 1.5 times the typical one),
+    /// evenly between their neighbours. The typical gap is the known period, or the median
+    /// gap.
+    fn fill_missing(&mut self) {
+        let k = self.cents.len();
+        if k < 2 {
+            return;
+        }
+        let typical = match self.known_period {
+            Some(p) => p,
+            None => {
+                // The median gap, by selection in the scratch buffer.
+                let g = &mut self.sorted[..k - 1];
+                for (i, w) in self.cents.windows(2).enumerate() {
+                    g[i] = w[1] - w[0];
+                }
+                *g.select_nth_unstable_by((k - 1) / 2, f64::total_cmp).1
+            }
+        };
+        if !(typical > 0.0) {
+            return;
+        }
+        // From the back, so that inserting does not move what is still to be looked at.
+        let mut i = k - 1;
+        while i > 0 {
+            let gap = self.cents[i] - self.cents[i - 1];
+            if gap > 1.5 * typical {
+                let parts = libm::round(gap / typical).max(2.0) as usize;
+                for m in (1..parts).rev() {
+                    if self.cents.len() == self.cents.capacity() {
+                        return;
+                    }
+                    let c = self.cents[i - 1] + gap * m as f64 / parts as f64;
+                    self.cents.insert(i, c);
+                }
+            }
+            i -= 1;
+        }
+    }
+
+    /// Estimates every revolution whose samples (and next passage) are in.
+    fn estimate_revolutions(&mut self, out: &mut dyn FnMut(Revolution)) {
+        let fs = self.cfg.sample_rate_hz;
+        let mut drop_to = 0usize;
+        let mut k = 0;
+        while k < self.cents.len() {
+            let c = self.cents[k];
+            let abs = c + self.offset as f64;
+            if abs < self.done_until {
+                k += 1;
+                continue; // handled in an earlier pass
+            }
+            let prev = if k > 0 {
+                Some(self.cents[k - 1])
+            } else {
+                self.last_centroid.map(|l| l - self.offset as f64)
+            };
+            let next = self.cents.get(k + 1).copied();
+            let map = match (self.known_period, prev, next) {
+                (Some(p), _, _) => AngleMap::linear(c, p),
+                (None, Some(p), Some(n)) => AngleMap::through(p, c, n),
+                // Wait for the passage after it.
+                (None, Some(_), None) => break,
+                (None, None, _) => {
+                    // The first passage after a start or a gap: a neighbour only (one gap
+                    // cannot tell the acceleration).
+                    self.handled(abs);
+                    k += 1;
+                    continue;
+                }
+            };
+            let (Some(j0), Some(j1)) = (map.index(-PI), map.index(PI)) else {
+                // Not monotonic over the revolution: no revolution there.
+                self.handled(abs);
+                k += 1;
+                continue;
+            };
+            let n_out = libm::round(2.0 * PI / map.a) as usize;
+            if j0 < 1.0 || n_out < 32 || n_out > self.window.len() {
+                // The stream starts inside this revolution (or it is out of range).
+                self.handled(abs);
+                k += 1;
+                continue;
+            }
+            if j1 + 3.0 > self.buf.len() as f64 {
+                break; // not all of it has arrived
+            }
+            let speed_change = match (prev, next) {
+                (Some(p), Some(n)) if self.known_period.is_none() => {
+                    let (t1, t2) = (c - p, n - c);
+                    let alpha = (2.0 * PI / t2 - 2.0 * PI / t1) * fs * fs / (0.5 * (t1 + t2));
+                    alpha.abs() * self.radius > self.cfg.max_acceleration_mps2
+                }
+                _ => false,
+            };
+            let mut broken = false;
+            for i in 0..n_out {
+                let theta = (i as f64 - (n_out / 2) as f64) * 2.0 * PI / n_out as f64;
+                self.window[i] = match map.index(theta) {
+                    Some(x) if x >= 1.0 && x + 2.0 < self.buf.len() as f64 => cubic(&self.buf, x),
+                    _ => {
+                        broken = true;
+                        f64::NAN
+                    }
+                };
+            }
+            let (first, end) = (libm::floor(j0) as usize, libm::ceil(j1) as usize + 1);
+            let raw = &self.buf[first..end.min(self.buf.len())];
+            let estimate = if broken {
+                Err(Error::InvalidChoice {
+                    name: "revolution",
+                    reason: "its angle map leaves the samples",
+                })
+            } else {
+                // `s` is free now: scratch for the noise.
+                let noise = sample_noise(raw, &mut self.s);
+                let speed_mps = map.a * fs * self.radius;
+                let fs_eq = n_out as f64 * map.a * fs / (2.0 * PI);
+                self.est
+                    .estimate_with_noise(
+                        &self.window[..n_out],
+                        fs_eq,
+                        Some(crate::mps_to_kmh(speed_mps)),
+                        Some(noise),
+                    )
+                    .map(|mut e| {
+                        if speed_change {
+                            e.flags |= flags::SPEED_CHANGE;
+                        }
+                        e
+                    })
+            };
+            self.rev += 1;
+            out(Revolution {
+                rev: self.rev,
+                t_s: abs / fs,
+                first_sample: first + self.offset,
+                samples: raw.len(),
+                estimate,
+            });
+            self.handled(abs);
+            // Keep from a quarter revolution after this passage: the next revolution's
+            // samples start about half a revolution after it.
+            drop_to = libm::floor(c + 0.25 * 2.0 * PI / map.a).max(0.0) as usize;
+            k += 1;
+        }
+        let drop_to = drop_to.min(self.buf.len());
+        if drop_to > 0 {
+            self.buf.drain(..drop_to);
+            self.offset += drop_to;
+        }
+    }
+
+    /// Marks the passage at stream index `abs` handled.
+    fn handled(&mut self, abs: f64) {
+        self.last_centroid = Some(abs);
+        self.done_until = abs + 0.5 * self.known_period.map_or(32.0, |p| p / 4.0);
+    }
+}

@@ -1,0 +1,223 @@
+//! The streaming estimator on signals at constant and varying speed, made here by evaluating
+//! the model at the sensor's angle sample by sample (not by the stream's own resampling).
+
+use flexring::inverse::estimate::{EstimatorConfig, flags};
+use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator};
+use flexring::sensor::{Placement, SensorKind, add_noise};
+use flexring::{LoadCase, Model, ModelConfig, Params, Preset};
+use proptest::prelude::*;
+use std::f64::consts::PI;
+
+/// A strain record of `seconds` at `fs`, the wheel's speed `kmh(t)`: the wheel angle is
+/// integrated from the speed, and every revolution's samples (from half a revolution
+/// before its patch passage to half after) are the model's strain at the sensor's angle,
+/// solved at the speed of that passage. Noise of `noise` times the record's range.
+fn record(
+    p: &Params,
+    fz: f64,
+    kmh: impl Fn(f64) -> f64,
+    seconds: f64,
+    fs: f64,
+    noise: f64,
+) -> Vec<f64> {
+    let n = (seconds * fs) as usize;
+    let r = p.radius;
+    // Wheel angle at each sample, by the trapezoidal rule on 16 sub-steps; it starts 0.3
+    // revolutions before a passage.
+    let mut theta = vec![0.0; n];
+    let mut th = -0.3 * 2.0 * PI;
+    let sub = 16;
+    let h = 1.0 / fs / sub as f64;
+    for (j, t) in theta.iter_mut().enumerate() {
+        *t = th;
+        for s in 0..sub {
+            let t0 = j as f64 / fs + s as f64 * h;
+            let w0 = flexring::kmh_to_mps(kmh(t0)) / r;
+            let w1 = flexring::kmh_to_mps(kmh(t0 + h)) / r;
+            th += 0.5 * (w0 + w1) * h;
+        }
+    }
+    let at = |v_kmh: f64| Placement {
+        radius_m: r,
+        sensor_offset_m: p.inner_liner_offset(),
+        omega_rad_per_s: flexring::kmh_to_mps(v_kmh) / r,
+    };
+    let kind = SensorKind::Strain;
+    let mut y = vec![0.0; n];
+    let mut j = 0;
+    while j < n {
+        let k = (theta[j] / (2.0 * PI)).round();
+        let end = (j..n)
+            .find(|&i| (theta[i] / (2.0 * PI)).round() != k)
+            .unwrap_or(n);
+        // The speed at this revolution's passage (θ = 2πk), or at its nearest sample.
+        let jp = (j..end)
+            .min_by(|&a, &b| {
+                (theta[a] - 2.0 * PI * k)
+                    .abs()
+                    .total_cmp(&(theta[b] - 2.0 * PI * k).abs())
+            })
+            .unwrap();
+        let v = kmh(jp as f64 / fs);
+        let mut m = Model::new(
+            p,
+            ModelConfig {
+                speed_kmh: v,
+                modes: 120,
+                load_steps: 100,
+            },
+        )
+        .unwrap();
+        m.solve(&LoadCase {
+            fz_n: fz,
+            ..LoadCase::default()
+        })
+        .unwrap();
+        let phi: Vec<f64> = theta[j..end].iter().map(|t| t - 2.0 * PI * k).collect();
+        let a = at(v);
+        m.response()
+            .evaluate_series(
+                &phi,
+                |n| kind.field_weights(0, n, &a),
+                kind.field_constant(0, &a),
+                &mut y[j..end],
+            )
+            .unwrap();
+        j = end;
+    }
+    let (lo, hi) = y
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    add_noise(&mut y, noise * (hi - lo), 7).unwrap();
+    y
+}
+
+fn stream(p: &Params, fs: f64, speed_kmh: Option<f64>) -> StreamEstimator {
+    let mut cfg = EstimatorConfig::new(SensorKind::Strain);
+    cfg.patch_modes = 120;
+    let mut s = StreamConfig::new(fs);
+    s.speed_kmh = speed_kmh;
+    StreamEstimator::new(p, cfg, s).unwrap()
+}
+
+fn run(st: &mut StreamEstimator, y: &[f64], chunk: usize) -> Vec<Revolution> {
+    let mut out = vec![];
+    for c in y.chunks(chunk.max(1)) {
+        st.push(c, &mut |r| out.push(r));
+    }
+    st.finish(&mut |r| out.push(r));
+    out
+}
+
+fn fz_error(r: &Revolution, fz: f64) -> f64 {
+    let e = r.estimate.as_ref().expect("an estimate");
+    (e.fz_n - fz) / fz
+}
+
+#[test]
+fn constant_speed_every_revolution_within_one_percent() {
+    let p = Preset::Int1.params();
+    let y = record(&p, 1500.0, |_| 60.0, 2.0, 10_000.0, 0.01);
+    for speed in [None, Some(60.0)] {
+        let revs = run(&mut stream(&p, 10_000.0, speed), &y, 1000);
+        assert!(revs.len() >= 15, "{speed:?}: {} revolutions", revs.len());
+        for r in &revs {
+            let e = r.estimate.as_ref().unwrap();
+            assert!(fz_error(r, 1500.0).abs() < 0.01, "{speed:?} {r:?}");
+            assert_eq!(e.flags, 0, "{speed:?} {r:?}");
+            assert!((e.speed_kmh - 60.0).abs() < 0.1, "{speed:?} {r:?}");
+        }
+    }
+}
+
+#[test]
+fn speed_ramp_40_to_100_kmh_in_3_s_every_revolution_within_2_percent_none_flagged() {
+    let p = Preset::Int1.params();
+    let kmh = |t: f64| 40.0 + 20.0 * t.clamp(0.0, 3.0);
+    let y = record(&p, 1500.0, kmh, 3.0, 10_000.0, 0.01);
+    let revs = run(&mut stream(&p, 10_000.0, None), &y, 4096);
+    assert!(revs.len() >= 30, "{} revolutions", revs.len());
+    let mut worst = 0.0f64;
+    for r in &revs {
+        let e = r.estimate.as_ref().unwrap();
+        let err = fz_error(r, 1500.0);
+        worst = worst.max(err.abs());
+        assert!(err.abs() < 0.02, "{r:?}");
+        assert_eq!(e.flags, 0, "{r:?}");
+        // The speed at the passage.
+        assert!((e.speed_kmh - kmh(r.t_s)).abs() < 0.01 * kmh(r.t_s), "{r:?}");
+    }
+    eprintln!("ramp: {} revolutions, worst Fz error {:.3} %", revs.len(), 100.0 * worst);
+}
+
+#[test]
+fn speed_step_60_to_80_kmh_straddling_revolution_flagged_or_within_3_percent() {
+    let p = Preset::Int1.params();
+    let kmh = |t: f64| if t < 1.0 { 60.0 } else { 80.0 };
+    let y = record(&p, 1500.0, kmh, 2.0, 10_000.0, 0.01);
+    let revs = run(&mut stream(&p, 10_000.0, None), &y, 4096);
+    assert!(revs.len() >= 20, "{} revolutions", revs.len());
+    let mut flagged = 0;
+    for r in &revs {
+        let ok = match &r.estimate {
+            Ok(e) => {
+                if e.flags & flags::SPEED_CHANGE != 0 {
+                    flagged += 1;
+                    true
+                } else {
+                    fz_error(r, 1500.0).abs() < 0.03
+                }
+            }
+            Err(_) => false,
+        };
+        assert!(ok, "{r:?}");
+    }
+    assert!(flagged >= 1, "the step is flagged");
+}
+
+#[test]
+fn first_estimate_within_two_revolutions() {
+    let p = Preset::Int1.params();
+    let fs = 10_000.0;
+    let y = record(&p, 1500.0, |_| 60.0, 1.0, fs, 0.01);
+    let per_rev = 2.0 * PI * p.radius / flexring::kmh_to_mps(60.0) * fs;
+    for speed in [None, Some(60.0)] {
+        let mut st = stream(&p, fs, speed);
+        let mut first = None;
+        for (i, c) in y.chunks(64).enumerate() {
+            st.push(c, &mut |r| {
+                first.get_or_insert((i + 1) * 64);
+                assert!(fz_error(&r, 1500.0).abs() < 0.02, "{r:?}");
+            });
+        }
+        // Within two revolutions at a known speed; else once the passage after the first
+        // revolution with a passage before it is in (the record starts 0.3 revolutions
+        // before a passage: that one is a neighbour only, so 2.3 revolutions and the patch).
+        let at = first.expect("an estimate") as f64;
+        let most = if speed.is_some() { 2.0 } else { 2.5 };
+        assert!(
+            at <= most * per_rev,
+            "{speed:?}: first after {at} samples ({:.2} revolutions)",
+            at / per_rev
+        );
+        eprintln!("{speed:?}: first estimate after {:.2} revolutions", at / per_rev);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 8, rng_seed: proptest::test_runner::RngSeed::Fixed(11), ..ProptestConfig::default() })]
+
+    /// The estimates do not depend on how the samples are chunked.
+    #[test]
+    fn estimates_do_not_depend_on_the_chunks(chunk in 1usize..5000) {
+        let p = Preset::Int1.params();
+        let kmh = |t: f64| 50.0 + 10.0 * t;
+        let y = record(&p, 1200.0, kmh, 1.0, 5_000.0, 0.01);
+        let a = run(&mut stream(&p, 5_000.0, None), &y, 5_000);
+        let b = run(&mut stream(&p, 5_000.0, None), &y, chunk);
+        prop_assert!(a.len() >= 5);
+        prop_assert_eq!(a, b);
+    }
+}
