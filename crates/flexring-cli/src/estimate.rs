@@ -3,7 +3,8 @@
 
 use crate::{DataFormat, EstimateArgs};
 use anyhow::{Context, Result, bail};
-use flexring::inverse::estimate::{Estimate, Estimator, EstimatorConfig, flags};
+use flexring::inverse::estimate::{Estimate, EstimatorConfig, flags};
+use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator};
 use flexring::sensor::SensorKind;
 use std::io::{BufRead, Write};
 
@@ -19,71 +20,35 @@ fn flag_text(f: u32) -> String {
 pub const HEADER: &str =
     "rev,t_s,fz_n,fz_se_n,fx_n,fx_se_n,slip,contact_length_m,rim_lowering_m,rms,flags";
 
-/// Finds the patch passages in `s` (the signal oriented so that the patch is a peak): the
-/// argmax of every run above `threshold` (runs closer than `min_gap` samples merge).
-fn passages(s: &[f64], threshold: f64, min_gap: usize, out: &mut Vec<usize>) {
-    out.clear();
-    let mut i = 0;
-    while i < s.len() {
-        if s[i] >= threshold {
-            let mut best = i;
-            let mut j = i;
-            let mut last_above = i;
-            while j < s.len() && j <= last_above + min_gap {
-                if s[j] >= threshold {
-                    last_above = j;
-                    if s[j] > s[best] {
-                        best = j;
-                    }
-                }
-                j += 1;
-            }
-            out.push(best);
-            i = j;
-        } else {
-            i += 1;
-        }
-    }
-}
-
-/// The centroid of the passage around `p`: the mean sample index weighted by `s − level`
-/// over the samples at or above `level` connected to `p` \[samples\].
-fn centroid(s: &[f64], p: usize, level: f64) -> f64 {
-    let (mut lo, mut hi) = (p, p);
-    while lo > 0 && s[lo - 1] >= level {
-        lo -= 1;
-    }
-    while hi + 1 < s.len() && s[hi + 1] >= level {
-        hi += 1;
-    }
-    let (mut w, mut wi) = (0.0, 0.0);
-    for (i, v) in s.iter().enumerate().take(hi + 1).skip(lo) {
-        w += v - level;
-        wi += (v - level) * i as f64;
-    }
-    if w > 0.0 { wi / w } else { p as f64 }
-}
-
-/// Whether `s` holds two complete patch passages above `level` whose peaks both reach 80 %
-/// of the way from the median `med` to the highest sample `max`: then the level can be fixed
-/// (and the period measured) after two revolutions instead of waiting for more data.
-/// A passage touching the start or the end of `s` does not count (it may be cut).
-fn two_passages(s: &[f64], level: f64, med: f64, max: f64, scratch: &mut Vec<usize>) -> bool {
-    const GAP: usize = 32;
-    passages(s, level, GAP, scratch);
-    let strong = scratch
-        .iter()
-        .filter(|&&p| p >= GAP && p + GAP < s.len() && s[p] >= med + 0.8 * (max - med))
-        .count();
-    strong >= 2
-}
-
 struct Output<'a> {
     w: Box<dyn Write + 'a>,
     json: bool,
+    /// The first write error, kept until [`Output::result`] (the stream's callback cannot
+    /// return it).
+    error: Option<anyhow::Error>,
 }
 
 impl Output<'_> {
+    /// Writes one revolution of the stream (times from `t0`, the first sample's `t_s`).
+    fn revolution(&mut self, t0: f64, r: &Revolution) {
+        if self.error.is_some() {
+            return;
+        }
+        let t = t0 + r.t_s;
+        let res = match &r.estimate {
+            Ok(e) => self.line(r.rev, t, Some(e), None),
+            Err(e) => self.line(r.rev, t, None, Some(&e.to_string())),
+        };
+        if let Err(e) = res {
+            self.error = Some(e);
+        }
+    }
+
+    /// The first write error, if any.
+    fn result(&mut self) -> Result<()> {
+        self.error.take().map_or(Ok(()), Err)
+    }
+
     fn line(
         &mut self,
         rev: usize,
@@ -145,12 +110,13 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     let mut tires: Vec<crate::TireLine> = vec![];
     let mut gravity = a.gravity;
     let mut t_prev = f64::NAN;
-    let mut fs = a.sample_rate_hz;
-    let speed = a.speed_kmh.map(flexring::kmh_to_mps);
-    let mut stream: Option<Stream> = None;
+    let mut made: Option<Made> = None;
+    let mut pending: Vec<(f64, f64)> = Vec::with_capacity(FIRST_STEPS + 1);
+    let mut stream: Option<StreamEstimator> = None;
     let mut out = Output {
         w: Box::new(std::io::stdout().lock()),
         json: a.format == DataFormat::Json,
+        error: None,
     };
     if !out.json {
         writeln!(out.w, "{HEADER}")?;
@@ -216,19 +182,14 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             cfg.patch_modes = a
                 .patch_modes
                 .unwrap_or(flexring::modes::converged_modes(&params).0);
-            stream = Some(Stream {
-                est: Estimator::new(&params, a.speed_kmh.unwrap_or(0.0), cfg)?,
-                sign: kind.patch_sign(),
-                radius: params.radius,
-                speed,
-                fs: f64::NAN,
-                t0: f64::NAN,
-                buf: vec![],
-                offset: 0,
-                level: None,
-                found: vec![],
-                next_from: 0,
-                rev: 0,
+            let mut stream = StreamConfig::new(f64::NAN);
+            stream.speed_kmh = a.speed_kmh;
+            stream.min_speed_kmh = a.min_speed_kmh;
+            stream.max_acceleration_mps2 = a.max_acceleration_mps2;
+            made = Some(Made {
+                params,
+                cfg,
+                stream,
             });
             continue;
         };
@@ -244,154 +205,80 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             Ok(v)
         };
         let (t, y) = (parse(t_col)?, parse(y_col)?);
-        let st = stream.as_mut().expect("made with the header");
-        if st.t0.is_nan() {
-            st.t0 = t;
-        } else if fs.is_none() {
-            fs = Some(1.0 / (t - t_prev));
-        }
-        st.fs = fs.unwrap_or(f64::NAN);
         if !t_prev.is_nan() && t <= t_prev {
             bail!("{name}:{ln}: `t_s` must increase");
         }
         t_prev = t;
-        st.buf.push(if y.is_finite() { y } else { f64::NAN });
-        // Look for complete revolutions every 256 samples.
-        if st.buf.len().is_multiple_of(256) {
-            st.process(&mut out, false)?;
+        match stream.as_mut() {
+            Some(st) => {
+                let t0 = pending[0].0;
+                st.push(&[y], &mut |r| out.revolution(t0, &r))
+            }
+            None => {
+                pending.push((t, y));
+                if pending.len() > FIRST_STEPS
+                    && let Some(m) = &made
+                {
+                    stream = Some(start(m, &pending, a.sample_rate_hz, &mut out)?);
+                }
+            }
         }
+        out.result()?;
     }
-    let Some(mut st) = stream else {
+    let Some(made) = made else {
         bail!("{name}: empty input: no header line");
     };
-    st.process(&mut out, true)?;
-    if st.rev == 0 {
+    let mut st = match stream {
+        Some(st) => st,
+        None if pending.len() >= 2 || a.sample_rate_hz.is_some() => {
+            start(&made, &pending, a.sample_rate_hz, &mut out)?
+        }
+        None => bail!(
+            "{name}: {} sample(s): too few for a revolution",
+            pending.len()
+        ),
+    };
+    let t0 = pending.first().map_or(0.0, |p| p.0);
+    st.finish(&mut |r| out.revolution(t0, &r));
+    out.result()?;
+    if st.revolutions() == 0 {
         eprintln!("{name}: no complete revolution found");
     }
     Ok(())
 }
 
-/// The state of a stream: the estimator, the samples not yet used, the detection level.
-struct Stream {
-    est: Estimator,
-    sign: f64,
-    radius: f64,
-    speed: Option<f64>,
-    fs: f64,
-    t0: f64,
-    buf: Vec<f64>,
-    /// Samples dropped from the front of `buf`.
-    offset: usize,
-    level: Option<f64>,
-    found: Vec<usize>,
-    /// Absolute index after the last passage estimated.
-    next_from: usize,
-    rev: usize,
+/// Rows read before the stream starts: the sample rate is the median of their steps.
+const FIRST_STEPS: usize = 16;
+
+/// What the header line makes: the estimator's set-up, waiting for the sample rate.
+struct Made {
+    params: flexring::Params,
+    cfg: EstimatorConfig,
+    stream: StreamConfig,
 }
 
-impl Stream {
-    /// Cuts the buffered samples into revolutions centred on patch passages and estimates
-    /// each; `last` at the end of the input.
-    fn process(&mut self, out: &mut Output, last: bool) -> Result<()> {
-        if !self.fs.is_finite() || self.fs <= 0.0 || self.buf.len() < 64 {
-            return Ok(());
+/// Starts the stream on the first rows: the sample rate given, or the median of their time
+/// steps; pushes them.
+fn start(
+    made: &Made,
+    pending: &[(f64, f64)],
+    sample_rate_hz: Option<f64>,
+    out: &mut Output,
+) -> Result<StreamEstimator> {
+    let fs = match sample_rate_hz {
+        Some(fs) => fs,
+        None => {
+            let mut steps: Vec<f64> = pending.windows(2).map(|w| w[1].0 - w[0].0).collect();
+            steps.sort_by(f64::total_cmp);
+            1.0 / steps[steps.len() / 2]
         }
-        // Oriented signal and a detection level: halfway between the median and the highest
-        // peak seen (fixed once enough data has been seen, so it does not drift).
-        let s: Vec<f64> = self.buf.iter().map(|v| self.sign * v).collect();
-        let known_rev = self
-            .speed
-            .map(|v| (2.0 * std::f64::consts::PI * self.radius / v * self.fs).round() as usize);
-        // Enough data for a few passages: two revolutions; when the speed is unknown, two
-        // complete passages of similar height (at most two seconds).
-        let need = known_rev.map_or((2.0 * self.fs) as usize, |n| 2 * n);
-        if self.level.is_none() {
-            let mut sorted: Vec<f64> = s.iter().copied().filter(|v| v.is_finite()).collect();
-            if sorted.is_empty() {
-                return Ok(());
-            }
-            sorted.sort_by(f64::total_cmp);
-            let med = sorted[sorted.len() / 2];
-            let max = sorted[sorted.len() - 1];
-            let level = med + 0.5 * (max - med);
-            let enough = s.len() >= need
-                || last
-                || (known_rev.is_none() && two_passages(&s, level, med, max, &mut self.found));
-            if !enough {
-                return Ok(());
-            }
-            self.level = Some(level);
-        }
-        let level = self.level.expect("set above");
-        let min_gap = known_rev.map_or(32, |n| n / 4);
-        passages(&s, level, min_gap, &mut self.found);
-        // Period [samples]: the known speed, or the mean spacing of the regular passages (those
-        // within ±30 % of the median gap).
-        let period_f = match (self.speed, known_rev) {
-            (Some(v), Some(_)) => 2.0 * std::f64::consts::PI * self.radius / v * self.fs,
-            _ => {
-                if self.found.len() < 2 {
-                    return Ok(());
-                }
-                // Gaps between the passages' centroids above the level (the noise averages
-                // out there, not at the highest sample), so that one gap is already precise.
-                let peaks: Vec<f64> = self.found.iter().map(|&p| centroid(&s, p, level)).collect();
-                let mut gaps: Vec<f64> = peaks.windows(2).map(|w| w[1] - w[0]).collect();
-                gaps.sort_by(f64::total_cmp);
-                let med = gaps[gaps.len() / 2];
-                let regular: Vec<f64> = gaps
-                    .iter()
-                    .copied()
-                    .filter(|g| (g - med).abs() < 0.3 * med)
-                    .collect();
-                regular.iter().sum::<f64>() / regular.len() as f64
-            }
-        };
-        let period = period_f.round() as usize;
-        let speed = 2.0 * std::f64::consts::PI * self.radius * self.fs / period_f;
-        let half = period / 2;
-        // Passages, with the missing ones (a clipped or lost patch) filled in at the period.
-        let mut expected: Vec<usize> = vec![];
-        for (k, &p) in self.found.iter().enumerate() {
-            if k > 0 {
-                let prev = *expected.last().expect("pushed below");
-                let mut next = prev as f64 + period_f;
-                while (p as f64) - next > 0.5 * period_f {
-                    expected.push(next.round() as usize);
-                    next += period_f;
-                }
-            }
-            expected.push(p);
-        }
-        let mut drop_to = 0;
-        for &p in expected.iter() {
-            let abs = p + self.offset;
-            if abs < self.next_from {
-                continue;
-            }
-            if p < half {
-                // The record starts inside this revolution: skip it.
-                self.next_from = abs + 1;
-                continue;
-            }
-            if p - half + period > self.buf.len() {
-                break; // not all of it has arrived
-            }
-            let rev_samples = &self.buf[p - half..p - half + period];
-            self.rev += 1;
-            let t = self.t0 + abs as f64 / self.fs;
-            let speed_kmh = flexring::mps_to_kmh(speed);
-            match self.est.estimate(rev_samples, self.fs, Some(speed_kmh)) {
-                Ok(e) => out.line(self.rev, t, Some(&e), None)?,
-                Err(e) => out.line(self.rev, t, None, Some(&e.to_string()))?,
-            }
-            self.next_from = abs + 1;
-            drop_to = p.saturating_sub(half);
-        }
-        if drop_to > 0 {
-            self.buf.drain(..drop_to);
-            self.offset += drop_to;
-        }
-        Ok(())
-    }
+    };
+    let mut cfg = made.stream;
+    cfg.sample_rate_hz = fs;
+    let mut st = StreamEstimator::new(&made.params, made.cfg, cfg)?;
+    let t0 = pending.first().map_or(0.0, |p| p.0);
+    let ys: Vec<f64> = pending.iter().map(|p| p.1).collect();
+    st.push(&ys, &mut |r| out.revolution(t0, &r));
+    out.result()?;
+    Ok(st)
 }

@@ -372,12 +372,20 @@ struct EstimateArgs {
     /// `a_r_mps2`; `phi_rad` and `a_t_mps2` are ignored). `-` or none: standard input.
     #[arg(long, value_name = "FILE")]
     input: Option<String>,
-    /// Sample rate [Hz] (default: from the first two `t_s`).
+    /// Sample rate [Hz] (default: from the median step of the first 16 `t_s`).
     #[arg(long, alias = "sample-rate", value_name = "HZ")]
     sample_rate_hz: Option<f64>,
-    /// Rolling speed [km/h] (default: from each revolution's length).
+    /// Rolling speed [km/h], when known and constant (default: each revolution's own, from
+    /// its patch passages and its neighbours').
     #[arg(long)]
     speed_kmh: Option<f64>,
+    /// The lowest speed followed [km/h]: it sizes the buffers (the longest revolution).
+    #[arg(long, default_value_t = 10.0)]
+    min_speed_kmh: f64,
+    /// The largest acceleration of the wheel [m/s^2]: a revolution whose length implies more
+    /// is flagged `speed_change`.
+    #[arg(long, default_value_t = 15.0)]
+    max_acceleration_mps2: f64,
     /// Output: CSV lines, or JSON lines.
     #[arg(long, value_enum, default_value = "csv")]
     format: DataFormat,

@@ -23,7 +23,7 @@ fn record(dir: &std::path::Path, name: &str, extra: &[&str]) -> std::path::PathB
         "--sample-rate-hz",
         "10000",
         "--revolutions",
-        "6.3",
+        "7.3",
         "--mount-angle-rad",
         "0.7",
         "--noise",
@@ -172,7 +172,7 @@ fn a_record_made_with_gravity_is_estimated_with_it() {
         "--sample-rate-hz",
         "10000",
         "--revolutions",
-        "4.3",
+        "5.3",
         "--gravity",
         "--noise",
         "0.5",
@@ -200,11 +200,11 @@ fn a_record_made_with_gravity_is_estimated_with_it() {
     }
 }
 
-/// The first estimate of a stream comes out after two revolutions of samples (and one
-/// block of 256 more), with or without the speed: the samples after that are not sent
-/// until it has.
+/// The first estimate of a stream comes out after two revolutions of samples at a known
+/// speed, and once the passage after the first revolution is in without (and one block of
+/// 64 more): the samples after that are not sent until it has.
 #[test]
-fn the_first_estimate_comes_after_two_revolutions() {
+fn the_first_estimate_comes_early() {
     use std::io::{BufRead, BufReader};
     let dir = common::temp_dir("est-first");
     let p = record(&dir, "long.csv", &[]);
@@ -235,7 +235,15 @@ fn the_first_estimate_comes_after_two_revolutions() {
                 }
             }
         });
-        let sent = 2 * per_rev + 256;
+        // Within two revolutions (and a block of 64 samples) at a known speed. Without, a
+        // revolution's angle map needs the passages on both sides of it, and the first
+        // passage is a neighbour only: this record's is 0.88 revolutions in, so the first
+        // estimate (the revolution around 1.88) needs the passage at 2.88 revolutions.
+        let sent = if speed.is_some() {
+            2 * per_rev
+        } else {
+            3 * per_rev
+        } + 64;
         let mut chunk = head.join("\n") + "\n";
         for l in &samples[..sent] {
             chunk.push_str(l);

@@ -285,7 +285,7 @@ fn the_pressure_reaches_the_estimate() {
         "--sample-rate-hz",
         "10000",
         "--revolutions",
-        "4.3",
+        "5.3",
         "--noise",
         "2e-5",
         "--out",

@@ -147,9 +147,16 @@ fn speed_ramp_40_to_100_kmh_in_3_s_every_revolution_within_2_percent_none_flagge
         assert!(err.abs() < 0.02, "{r:?}");
         assert_eq!(e.flags, 0, "{r:?}");
         // The speed at the passage.
-        assert!((e.speed_kmh - kmh(r.t_s)).abs() < 0.01 * kmh(r.t_s), "{r:?}");
+        assert!(
+            (e.speed_kmh - kmh(r.t_s)).abs() < 0.01 * kmh(r.t_s),
+            "{r:?}"
+        );
     }
-    eprintln!("ramp: {} revolutions, worst Fz error {:.3} %", revs.len(), 100.0 * worst);
+    eprintln!(
+        "ramp: {} revolutions, worst Fz error {:.3} %",
+        revs.len(),
+        100.0 * worst
+    );
 }
 
 #[test]
@@ -202,7 +209,10 @@ fn first_estimate_within_two_revolutions() {
             "{speed:?}: first after {at} samples ({:.2} revolutions)",
             at / per_rev
         );
-        eprintln!("{speed:?}: first estimate after {:.2} revolutions", at / per_rev);
+        eprintln!(
+            "{speed:?}: first estimate after {:.2} revolutions",
+            at / per_rev
+        );
     }
 }
 

@@ -269,6 +269,26 @@ pub struct Estimator {
     cost_tol: f64,
 }
 
+/// Whether a revolution is clipped: a run of at least 3 samples stuck at its highest or its
+/// lowest value (a saturated sensor) ([`flags::CLIPPED`]).
+pub fn clipped(signal: &[f64]) -> bool {
+    let (max, min) = signal
+        .iter()
+        .fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), v| {
+            (a.max(*v), b.min(*v))
+        });
+    let stuck = |level: f64| {
+        let mut run = 0;
+        let mut best = 0;
+        for v in signal {
+            run = if *v == level { run + 1 } else { 0 };
+            best = best.max(run);
+        }
+        best >= 3
+    };
+    stuck(max) || stuck(min)
+}
+
 /// The sample noise σ of a signal \[its unit\], from the median absolute second difference
 /// `|y_{j+2} − 2y_{j+1} + y_j|`, robust to the signal itself: for white noise the second
 /// difference has standard deviation `√6 σ`, and the median of its absolute value is
@@ -741,21 +761,7 @@ impl Estimator {
     fn signal_flags(&mut self, signal: &[f64], noise: f64) -> u32 {
         let n = signal.len();
         let mut flags = 0u32;
-        let (max, min) = signal
-            .iter()
-            .fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), v| {
-                (a.max(*v), b.min(*v))
-            });
-        let stuck = |level: f64| {
-            let mut run = 0;
-            let mut best = 0;
-            for v in signal {
-                run = if *v == level { run + 1 } else { 0 };
-                best = best.max(run);
-            }
-            best >= 3
-        };
-        if stuck(max) || stuck(min) {
+        if clipped(signal) {
             flags |= flags::CLIPPED;
         }
         let median_level = {

@@ -30,7 +30,8 @@
 //!    (Catmull–Rom) interpolation of the raw samples at `j = θ⁻¹(θ_i)`. The estimator then
 //!    sees a revolution at the constant speed `V = θ'(c_k) R f_s`, of exactly 2π, and the
 //!    sample noise of the raw samples ([`super::estimate::sample_noise`]; interpolation
-//!    smooths it).
+//!    smooths it); the `clipped` flag is also read on the raw samples (interpolation
+//!    overshoots a clipped plateau).
 //! 4. **Speed check.** From the two gaps `T₁ = c_k − c_{k−1}`, `T₂ = c_{k+1} − c_k`
 //!    \[samples\], the mean angular acceleration `α = (2π/T₂ − 2π/T₁) f_s² / ((T₁+T₂)/2)`
 //!    \[rad/s²\]; a revolution with `|α| R` above [`StreamConfig::max_acceleration_mps2`]
@@ -43,7 +44,7 @@
 //! such revolutions of samples, whatever the input (samples that cannot belong to a
 //! revolution any more are dropped).
 
-use super::estimate::{Estimate, Estimator, EstimatorConfig, flags, sample_noise};
+use super::estimate::{Estimate, Estimator, EstimatorConfig, clipped, flags, sample_noise};
 use crate::math::sqrt;
 use crate::{Error, Params, Result};
 use alloc::vec;
@@ -407,7 +408,7 @@ impl StreamEstimator {
             let sorted = &mut self.sorted[..m];
             let med = *sorted.select_nth_unstable_by(m / 2, f64::total_cmp).1;
             let max = sorted.iter().fold(f64::NEG_INFINITY, |a, v| a.max(*v));
-            if !(max > med) {
+            if max.partial_cmp(&med) != Some(core::cmp::Ordering::Greater) {
                 return;
             }
             let level = med + 0.5 * (max - med);
@@ -455,6 +456,23 @@ impl StreamEstimator {
     /// evenly between their neighbours. The typical gap is the known period, or the median
     /// gap.
     fn fill_missing(&mut self) {
+        // The last passage handled, before this pass's first, so that a passage missing
+        // right after it is filled in too.
+        let before = self
+            .last_centroid
+            .map(|l| l - self.offset as f64)
+            .filter(|l| self.cents.first().is_some_and(|c| c > l))
+            .filter(|_| self.cents.len() < self.cents.capacity());
+        if let Some(l) = before {
+            self.cents.insert(0, l);
+        }
+        self.fill_gaps();
+        if before.is_some() {
+            self.cents.remove(0);
+        }
+    }
+
+    fn fill_gaps(&mut self) {
         let k = self.cents.len();
         if k < 2 {
             return;
@@ -470,7 +488,7 @@ impl StreamEstimator {
                 *g.select_nth_unstable_by((k - 1) / 2, f64::total_cmp).1
             }
         };
-        if !(typical > 0.0) {
+        if typical.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
             return;
         }
         // From the back, so that inserting does not move what is still to be looked at.
@@ -579,6 +597,10 @@ impl StreamEstimator {
                     .map(|mut e| {
                         if speed_change {
                             e.flags |= flags::SPEED_CHANGE;
+                        }
+                        // On the raw samples: interpolation overshoots a clipped plateau.
+                        if clipped(raw) {
+                            e.flags |= flags::CLIPPED;
                         }
                         e
                     })
