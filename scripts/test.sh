@@ -25,6 +25,29 @@ for key in ("rim_lowering_m", "patch_half_angle_rad"):
     print(f"{key}: C {a!r} == CLI {b!r}")
 PY
 
+step "C ABI: the streaming estimator equals the CLI's on the same record"
+cc -O2 -Wall -Werror -Icrates/flexring-capi/include examples/c/stream.c \
+    target/release/libflexring_capi.a -lm -lpthread -ldl -o target/stream_c
+./target/release/flexring signal --sensor strain --preset int1 --fz-n 1500 --slip -0.05 \
+    --speed-kmh 60 --sample-rate-hz 10000 --revolutions 8.3 --noise 2e-5 --seed 5 \
+    --out target/stream_record.csv
+./target/stream_c target/stream_record.csv int1 10000 > target/stream_c.out
+./target/release/flexring estimate --input target/stream_record.csv --format json > target/stream_cli.jsonl
+python3 - <<'PY'
+import json
+names = {1: "clipped", 2: "no_patch", 4: "misfit", 8: "not_converged", 16: "out_of_range",
+         32: "sliding", 64: "speed_change"}
+c = [dict(kv.split("=", 1) for kv in l.split()) for l in open("target/stream_c.out")]
+cli = [json.loads(l) for l in open("target/stream_cli.jsonl")]
+assert len(c) == len(cli) >= 6, (len(c), len(cli))
+for a, b in zip(c, cli):
+    assert int(a["rev"]) == b["rev"]
+    for key in ("t_s", "fz_n", "fx_n"):
+        assert float(a[key]) == b[key], f"rev {b['rev']} {key}: C {a[key]} vs CLI {b[key]}"
+    assert [n for bit, n in names.items() if int(a["flags"]) & bit] == b["flags"]
+print(f"{len(c)} revolutions: C stream == CLI (t_s, fz_n, fx_n, flags)")
+PY
+
 step "Python package: build the wheel with maturin, install it in a venv, run pytest"
 python3 -m venv target/test-venv
 target/test-venv/bin/pip install --quiet --disable-pip-version-check "maturin>=1.16,<2" numpy pytest

@@ -206,3 +206,53 @@ def test_sliding_slip_is_none_and_gravity_is_an_accelerometer_option():
     assert ignored["rms"] > 1.1 * e["rms"], (ignored["rms"], e["rms"])
     with pytest.raises(ValueError, match="gravity"):
         flexring.Estimator(params, "strain", gravity=True)
+
+
+def read_record(path):
+    """The t_s and signal columns of a `flexring signal` CSV, and its header."""
+    lines = [l for l in pathlib.Path(path).read_text().splitlines() if not l.startswith("#")]
+    cols = lines[0].split(",")
+    data = np.array([[float(x) for x in l.split(",")] for l in lines[1:]])
+    return cols, data
+
+
+def same(a, b):
+    """CLI JSON (null for non-finite) against a Python dict (NaN)."""
+    if a is None:
+        return isinstance(b, float) and math.isnan(b)
+    return a == b
+
+
+def test_stream_estimator_equals_the_cli_whatever_the_chunks(tmp_path):
+    rec = tmp_path / "rec.csv"
+    cli("signal", "--sensor", "strain", "--preset", "int1", "--fz-n", "1500", "--slip", "-0.05",
+        "--speed-kmh", "60", "--sample-rate-hz", "10000", "--revolutions", "8.3",
+        "--noise", "2e-5", "--seed", "5", "--out", str(rec))
+    cols, data = read_record(rec)
+    assert data[0, 0] == 0.0
+    y = data[:, cols.index("strain")]
+    want = [json.loads(l) for l in cli("estimate", "--input", str(rec), "--format", "json").splitlines()]
+    assert len(want) >= 6
+    p = flexring.Params.preset("int1")
+    for chunk in [1, 333, 5000, len(y)]:
+        s = flexring.StreamEstimator(p, 10000.0)
+        got = []
+        for i in range(0, len(y), chunk):
+            got += s.push(y[i:i + chunk])
+        got += s.finish()
+        assert len(got) == len(want), chunk
+        for g, w in zip(got, want):
+            assert set(g) == set(w)
+            for k in w:
+                assert same(w[k], g[k]), (chunk, k, w[k], g[k])
+    assert abs(got[0]["fz_n"] - 1500.0) < 0.02 * 1500.0
+    assert s.samples == len(y)
+
+
+def test_stream_estimator_refuses_what_the_cli_refuses():
+    p = flexring.Params.preset("int1")
+    for bad in [float("nan"), 0.0, -1.0]:
+        with pytest.raises(ValueError, match="sample_rate_hz"):
+            flexring.StreamEstimator(p, bad)
+    with pytest.raises(ValueError, match="speed_kmh"):
+        flexring.StreamEstimator(p, 10000.0, speed_kmh=float("nan"))

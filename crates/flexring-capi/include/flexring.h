@@ -116,6 +116,12 @@ typedef struct FlexringModel FlexringModel;
 typedef struct FlexringSensor FlexringSensor;
 
 /*
+ A streaming estimator (see `flexring::inverse::stream`): the one behind `flexring
+ estimate` and Python's `StreamEstimator`, with the same numbers on the same samples.
+ */
+typedef struct FlexringStream FlexringStream;
+
+/*
  Tire parameters (Table 1 of the paper), SI units; the fields are the TOML keys.
  */
 typedef struct FlexringParams {
@@ -334,10 +340,42 @@ typedef struct FlexringEstimate {
   /*
    Bit set of flags; `flexring_flag_name` gives each bit's name, the one that JSON files
    and Python list: 1 clipped, 2 no_patch, 4 misfit, 8 not_converged, 16 out_of_range,
-   32 sliding.
+   32 sliding, 64 speed_change (streams only).
    */
   uint32_t flags;
 } FlexringEstimate;
+
+/*
+ One revolution of a stream.
+ */
+typedef struct FlexringRevolution {
+  /*
+   Its number: 1 for the first.
+   */
+  uint64_t rev;
+  /*
+   Time of its patch passage from the stream's first sample \[s\].
+   */
+  double t_s;
+  /*
+   Index of its first raw sample from the stream's first.
+   */
+  uint64_t first_sample;
+  /*
+   Raw samples it spans.
+   */
+  uint64_t samples;
+  /*
+   `FLEXRING_STATUS_OK` with an estimate, or why there is none (then `estimate` is all
+   NaN; `flexring_last_error_message` does not hold the reason: a later call may have
+   replaced it).
+   */
+  enum FlexringStatus status;
+  /*
+   The estimate.
+   */
+  struct FlexringEstimate estimate;
+} FlexringRevolution;
 
 #ifdef __cplusplus
 extern "C" {
@@ -471,7 +509,7 @@ enum FlexringStatus flexring_estimate(struct FlexringEstimator *estimator,
 
 /*
  The name of one estimator flag bit (`"clipped"`, `"no_patch"`, `"misfit"`,
- `"not_converged"`, `"out_of_range"`, `"sliding"`: the names of JSON files and Python), or NULL for a
+ `"not_converged"`, `"out_of_range"`, `"sliding"`, `"speed_change"`: the names of JSON files and Python), or NULL for a
  value that is not a single known flag. The string is static.
  */
 const char *flexring_flag_name(uint32_t bit);
@@ -480,6 +518,51 @@ const char *flexring_flag_name(uint32_t bit);
  Frees an estimator (NULL is ignored).
  */
 void flexring_estimator_free(struct FlexringEstimator *estimator);
+
+/*
+ Creates a stream for `kind` (a `FlexringSensorKind` value) on a tire, at
+ `sample_rate_hz`: `speed_kmh` > 0 is the known constant speed, ≤ 0 takes each
+ revolution's own from its passages; `modes` harmonics compared (0: 30), a patch table
+ of `patch_modes` modes (0: the converged rule); `gravity` non-zero for an accelerometer
+ record with gravity. The lowest speed followed is 10 km/h, the largest acceleration
+ 15 m/s^2 (as the CLI's defaults). Free it with `flexring_stream_free`.
+ */
+enum FlexringStatus flexring_stream_new(const struct FlexringParams *params,
+                                        int32_t kind,
+                                        double sample_rate_hz,
+                                        double speed_kmh,
+                                        uint32_t modes,
+                                        uint32_t patch_modes,
+                                        int32_t gravity,
+                                        struct FlexringStream **out);
+
+/*
+ Pushes `n` samples and writes the revolutions completed so far (up to `capacity`) into
+ `out`, their number into `*written`. Revolutions beyond `capacity` stay queued for the
+ next call (`n` may be 0 to take them): none is lost. `out` may be NULL when `capacity`
+ is 0.
+ */
+enum FlexringStatus flexring_stream_push(struct FlexringStream *stream,
+                                         const double *samples,
+                                         size_t n,
+                                         struct FlexringRevolution *out,
+                                         size_t capacity,
+                                         size_t *written);
+
+/*
+ Ends the stream (the revolutions its last samples complete) and writes the queued
+ revolutions as `flexring_stream_push` does; call it again while `*written ==
+ capacity` to take the rest.
+ */
+enum FlexringStatus flexring_stream_finish(struct FlexringStream *stream,
+                                           struct FlexringRevolution *out,
+                                           size_t capacity,
+                                           size_t *written);
+
+/*
+ Frees a stream (NULL is ignored). Freeing it twice is undefined behaviour.
+ */
+void flexring_stream_free(struct FlexringStream *stream);
 
 #ifdef __cplusplus
 }  // extern "C"

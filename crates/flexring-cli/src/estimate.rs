@@ -34,10 +34,16 @@ impl Output<'_> {
         if self.error.is_some() {
             return;
         }
-        let t = t0 + r.t_s;
-        let res = match &r.estimate {
-            Ok(e) => self.line(r.rev, t, Some(e), None),
-            Err(e) => self.line(r.rev, t, None, Some(&e.to_string())),
+        let mut r = r.clone();
+        r.t_s += t0;
+        let res = if self.json {
+            // The core's one serialised form of a revolution.
+            serde_json::to_string(&r)
+                .map_err(anyhow::Error::from)
+                .and_then(|l| Ok(writeln!(self.w, "{l}")?))
+                .and_then(|()| Ok(self.w.flush()?))
+        } else {
+            self.csv_line(r.rev, r.t_s, &r.estimate)
         };
         if let Err(e) = res {
             self.error = Some(e);
@@ -49,15 +55,10 @@ impl Output<'_> {
         self.error.take().map_or(Ok(()), Err)
     }
 
-    fn line(
-        &mut self,
-        rev: usize,
-        t: f64,
-        e: Option<&Estimate>,
-        error: Option<&str>,
-    ) -> Result<()> {
-        match (self.json, e) {
-            (false, Some(e)) => writeln!(
+    /// One CSV line (the columns of [`HEADER`]).
+    fn csv_line(&mut self, rev: usize, t: f64, e: &flexring::Result<Estimate>) -> Result<()> {
+        match e {
+            Ok(e) => writeln!(
                 self.w,
                 "{rev},{t:.6},{:.3},{:.3},{:.3},{:.3},{},{:.6},{:.7},{:.6e},{}",
                 e.fz_n,
@@ -71,26 +72,10 @@ impl Output<'_> {
                 e.rms,
                 flag_text(e.flags)
             )?,
-            (false, None) => writeln!(
+            Err(e) => writeln!(
                 self.w,
                 "{rev},{t:.6},,,,,,,,,error: {}",
-                error.unwrap_or("?").replace(',', ";")
-            )?,
-            (true, Some(e)) => {
-                // The core's Estimate in its serde form (flags as a list of names), after the
-                // revolution's number and time.
-                let mut v = serde_json::json!({"rev": rev, "t_s": t});
-                if let (Some(o), serde_json::Value::Object(fields)) =
-                    (v.as_object_mut(), serde_json::to_value(e)?)
-                {
-                    o.extend(fields);
-                }
-                writeln!(self.w, "{v}")?
-            }
-            (true, None) => writeln!(
-                self.w,
-                "{}",
-                serde_json::json!({"rev": rev, "t_s": t, "error": error.unwrap_or("?")})
+                e.to_string().replace(',', ";")
             )?,
         }
         self.w.flush()?;
@@ -113,6 +98,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     let mut made: Option<Made> = None;
     let mut pending: Vec<(f64, f64)> = Vec::with_capacity(FIRST_STEPS + 1);
     let mut stream: Option<StreamEstimator> = None;
+    let mut sample_rate_hz = a.sample_rate_hz;
     let mut out = Output {
         w: Box::new(std::io::stdout().lock()),
         json: a.format == DataFormat::Json,
@@ -137,17 +123,30 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             }
             tires.push(crate::TireLine::at(source, &name, ln));
         }
-        if let Some(v) = l
+        let condition = l
             .strip_prefix('#')
             .and_then(|c| c.split_once('='))
-            .filter(|(k, _)| k.trim() == "gravity")
-            .map(|(_, v)| v.trim())
-            && header.is_none()
-        {
+            .map(|(k, v)| (k.trim(), v.trim()))
+            .filter(|_| header.is_none());
+        match condition {
             // The record says it was made with gravity (as `signal --gravity` writes).
-            gravity |= v
-                .parse::<bool>()
-                .with_context(|| format!("{name}:{ln}: `gravity={v}` must be true or false"))?;
+            Some(("gravity", v)) => {
+                gravity |= v
+                    .parse::<bool>()
+                    .with_context(|| format!("{name}:{ln}: `gravity={v}` must be true or false"))?;
+            }
+            // The rate it was sampled at (as `signal` writes), unless --sample-rate-hz.
+            Some(("sample_rate_hz", v)) if sample_rate_hz.is_none() => {
+                let fs: f64 = v
+                    .parse()
+                    .ok()
+                    .filter(|f: &f64| f.is_finite() && *f > 0.0)
+                    .with_context(|| {
+                        format!("{name}:{ln}: `sample_rate_hz={v}` must be a positive number")
+                    })?;
+                sample_rate_hz = Some(fs);
+            }
+            _ => {}
         }
         if l.is_empty() || l.starts_with('#') {
             continue;
@@ -219,7 +218,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
                 if pending.len() > FIRST_STEPS
                     && let Some(m) = &made
                 {
-                    stream = Some(start(m, &pending, a.sample_rate_hz, &mut out)?);
+                    stream = Some(start(m, &pending, sample_rate_hz, &mut out)?);
                 }
             }
         }
@@ -230,8 +229,8 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     };
     let mut st = match stream {
         Some(st) => st,
-        None if pending.len() >= 2 || a.sample_rate_hz.is_some() => {
-            start(&made, &pending, a.sample_rate_hz, &mut out)?
+        None if pending.len() >= 2 || sample_rate_hz.is_some() => {
+            start(&made, &pending, sample_rate_hz, &mut out)?
         }
         None => bail!(
             "{name}: {} sample(s): too few for a revolution",

@@ -372,7 +372,8 @@ struct EstimateArgs {
     /// `a_r_mps2`; `phi_rad` and `a_t_mps2` are ignored). `-` or none: standard input.
     #[arg(long, value_name = "FILE")]
     input: Option<String>,
-    /// Sample rate [Hz] (default: from the median step of the first 16 `t_s`).
+    /// Sample rate [Hz] (default: the record's `# sample_rate_hz=` line, as `signal` writes
+    /// it, or else the median step of the first 16 `t_s`).
     #[arg(long, alias = "sample-rate", value_name = "HZ")]
     sample_rate_hz: Option<f64>,
     /// Rolling speed [km/h], when known and constant (default: each revolution's own, from

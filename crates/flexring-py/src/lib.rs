@@ -856,12 +856,103 @@ impl Estimator {
     }
 }
 
+/// The streaming estimator, the CLI's `estimate`: `StreamEstimator(params, sample_rate_hz,
+/// sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load="distributed",
+/// gravity=False, min_speed_kmh=10, max_acceleration_mps2=15)`. `.push(samples)` takes any
+/// number of samples and returns the revolutions they complete, each a dict with the keys of
+/// `flexring estimate --format json` (`rev`, `t_s` from the first sample, `first_sample`,
+/// `samples`, then the estimate's keys, or `error`); `.finish()` ends the stream. The same
+/// samples give the same revolutions whatever the chunks.
+#[pyclass(name = "StreamEstimator", module = "flexring")]
+struct StreamEstimator {
+    inner: flexring::inverse::stream::StreamEstimator,
+}
+
+#[pymethods]
+impl StreamEstimator {
+    #[new]
+    #[pyo3(signature = (params, sample_rate_hz, sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load="distributed", gravity=false, min_speed_kmh=10.0, max_acceleration_mps2=15.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        params: &Params,
+        sample_rate_hz: f64,
+        sensor: &str,
+        speed_kmh: Option<f64>,
+        modes: usize,
+        patch_modes: Option<usize>,
+        load: &str,
+        gravity: bool,
+        min_speed_kmh: f64,
+        max_acceleration_mps2: f64,
+    ) -> PyResult<Self> {
+        let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
+        cfg.modes = modes;
+        cfg.patch_modes = patch_modes.unwrap_or(flexring::modes::converged_modes(&params.inner).0);
+        cfg.load = load_model(load)?;
+        cfg.gravity = gravity;
+        let mut stream = flexring::inverse::stream::StreamConfig::new(sample_rate_hz);
+        stream.speed_kmh = speed_kmh;
+        stream.min_speed_kmh = min_speed_kmh;
+        stream.max_acceleration_mps2 = max_acceleration_mps2;
+        Ok(StreamEstimator {
+            inner: flexring::inverse::stream::StreamEstimator::new(&params.inner, cfg, stream)
+                .map_err(value_error)?,
+        })
+    }
+
+    /// Pushes samples; returns the revolutions they complete (a list of dicts).
+    fn push<'py>(
+        &mut self,
+        py: Python<'py>,
+        samples: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyList>> {
+        let y = to_vec(samples, "samples")?;
+        let mut revs = vec![];
+        self.inner.push(&y, &mut |r| revs.push(r));
+        revolutions(py, &revs)
+    }
+
+    /// Ends the stream; returns the revolutions the last samples complete.
+    fn finish<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let mut revs = vec![];
+        self.inner.finish(&mut |r| revs.push(r));
+        revolutions(py, &revs)
+    }
+
+    /// Samples pushed so far.
+    #[getter]
+    fn samples(&self) -> usize {
+        self.inner.samples()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "StreamEstimator({} samples at {} Hz, {} revolutions)",
+            self.inner.samples(),
+            self.inner.config().sample_rate_hz,
+            self.inner.revolutions()
+        )
+    }
+}
+
+fn revolutions<'py>(
+    py: Python<'py>,
+    revs: &[flexring::inverse::stream::Revolution],
+) -> PyResult<Bound<'py, PyList>> {
+    let list = PyList::empty(py);
+    for r in revs {
+        list.append(to_py(py, r)?)?;
+    }
+    Ok(list)
+}
+
 #[pymodule]
 fn _flexring(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Params>()?;
     m.add_class::<Model>()?;
     m.add_class::<SimResult>()?;
     m.add_class::<Estimator>()?;
+    m.add_class::<StreamEstimator>()?;
     m.add_function(wrap_pyfunction!(signal, m)?)?;
     m.add_function(wrap_pyfunction!(fit, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

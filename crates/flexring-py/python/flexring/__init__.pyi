@@ -102,6 +102,20 @@ def fit(
 ) -> dict[str, Any]:
     """Fit the parameters `fit` (e.g. ["ei", "k_w", "k_v"]) of `params` to the records."""
 
+class StreamEstimator:
+    """The streaming estimator of `flexring estimate`: push samples in any chunks, get one
+    dict per revolution (the keys of `flexring estimate --format json`: rev, t_s from the
+    first sample, first_sample, samples, then Estimator.estimate's keys, or error)."""
+
+    def __init__(self, params: Params, sample_rate_hz: float, sensor: str = "strain", speed_kmh: Optional[float] = None, modes: int = 30, patch_modes: Optional[int] = None, load: str = "distributed", gravity: bool = False, min_speed_kmh: float = 10.0, max_acceleration_mps2: float = 15.0) -> None:
+        """speed_kmh: the known constant speed, or None for each revolution's own."""
+    def push(self, samples: ArrayLike) -> list[dict[str, Any]]:
+        """The revolutions these samples complete."""
+    def finish(self) -> list[dict[str, Any]]:
+        """Ends the stream: the revolutions the last samples complete."""
+    @property
+    def samples(self) -> int: ...
+
 class Estimator:
     """Real-time estimation of Fz [N], slip, Fx [N], contact length [m] and rim lowering [m]
     from one revolution of a "strain", "laser" or "accel" signal."""

@@ -99,6 +99,36 @@ pub struct Revolution {
     pub estimate: Result<Estimate>,
 }
 
+/// The one serialised form of a revolution (with the `serde` feature): `rev`, `t_s`,
+/// `first_sample`, `samples`, then the [`Estimate`]'s keys, or `error` (its message) when
+/// there is no estimate. The JSON lines of `flexring estimate` and Python's dicts.
+#[cfg(feature = "serde")]
+impl serde::Serialize for Revolution {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> core::result::Result<S::Ok, S::Error> {
+        use alloc::string::{String, ToString};
+        #[derive(serde::Serialize)]
+        struct Repr<'a> {
+            rev: usize,
+            t_s: f64,
+            first_sample: usize,
+            samples: usize,
+            #[serde(flatten)]
+            estimate: Option<&'a Estimate>,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            error: Option<String>,
+        }
+        Repr {
+            rev: self.rev,
+            t_s: self.t_s,
+            first_sample: self.first_sample,
+            samples: self.samples,
+            estimate: self.estimate.as_ref().ok(),
+            error: self.estimate.as_ref().err().map(ToString::to_string),
+        }
+        .serialize(s)
+    }
+}
+
 /// A streaming estimator: push samples, get one [`Revolution`] per revolution.
 #[derive(Debug)]
 pub struct StreamEstimator {
