@@ -160,3 +160,200 @@ impl UnilateralCase {
         Ok(self.model.solve(&case)?.load_steps)
     }
 }
+
+/// The estimator case of BENCHMARKS.md, set up once: sixteen INT1 strain revolutions at
+/// 10 kHz and 60 km/h (1500 N, slip −0.08, 120 modes, 1 % noise of the peak, seeds 0-15)
+/// and an estimator on them.
+#[derive(Debug)]
+pub struct EstimateCase {
+    /// The revolutions.
+    pub revs: Vec<Vec<f64>>,
+    /// The estimator.
+    pub est: flexring::inverse::estimate::Estimator,
+    /// Sample rate \[Hz\].
+    pub fs: f64,
+    /// Speed \[km/h\].
+    pub speed_kmh: f64,
+    next: usize,
+}
+
+impl EstimateCase {
+    /// Sets the case up (allocates).
+    pub fn new() -> Result<EstimateCase> {
+        use flexring::inverse::estimate::{Estimator, EstimatorConfig};
+        use flexring::sensor::{Sampling, SensorKind, SensorPlan, add_noise};
+        let p = Preset::Int1.params();
+        let (v, fs) = (60.0, 10_000.0);
+        let mut m = Model::new(
+            &p,
+            ModelConfig {
+                speed_kmh: v,
+                modes: 120,
+                load_steps: 100,
+            },
+        )?;
+        let mut plan = SensorPlan::new(&p, v, 120, SensorKind::Strain, &Sampling::new(&p, fs))?;
+        let (mut a, mut b) = (vec![0.0; plan.len()], vec![]);
+        plan.signal(
+            &mut m,
+            &LoadCase {
+                fz_n: 1500.0,
+                slip: -0.08,
+                ..LoadCase::default()
+            },
+            &mut a,
+            &mut b,
+        )?;
+        let n = plan.samples_per_revolution().round() as usize;
+        let peak = a.iter().fold(0.0f64, |x, y| x.max(y.abs()));
+        let mut revs = vec![];
+        for s in 0..16 {
+            let mut r = a[..n].to_vec();
+            add_noise(&mut r, 0.01 * peak, s)?;
+            revs.push(r);
+        }
+        Ok(EstimateCase {
+            revs,
+            est: Estimator::new(&p, 0.0, EstimatorConfig::new(SensorKind::Strain))?,
+            fs,
+            speed_kmh: v,
+            next: 0,
+        })
+    }
+
+    /// Estimates the next revolution, warm (from the previous) or cold (after a reset).
+    pub fn run(&mut self, cold: bool) -> Result<flexring::inverse::estimate::Estimate> {
+        self.next = (self.next + 1) % self.revs.len();
+        if cold {
+            self.est.reset();
+        }
+        self.est
+            .estimate(&self.revs[self.next], self.fs, Some(self.speed_kmh))
+    }
+}
+
+/// A strain record of `seconds` at `fs` \[Hz\] with the wheel's speed `kmh(t)` \[km/h\]: the
+/// wheel angle integrated from the speed (trapezoidal rule, 16 steps per sample, starting
+/// 0.3 revolutions before a passage), every revolution's samples (half a revolution either
+/// side of its patch passage) the model's strain at the sensor's angle (120 modes, the
+/// modal series evaluated at each sample's own angle, not resampled), solved at the speed of
+/// that passage; Gaussian noise of `noise` times the record's range (seed 7). The test and
+/// bench signal at varying speed.
+pub fn strain_record(
+    p: &flexring::Params,
+    fz: f64,
+    kmh: impl Fn(f64) -> f64,
+    seconds: f64,
+    fs: f64,
+    noise: f64,
+) -> Result<Vec<f64>> {
+    use flexring::sensor::{Placement, SensorKind, add_noise};
+    use std::f64::consts::PI;
+    let n = (seconds * fs) as usize;
+    let r = p.radius;
+    let mut theta = vec![0.0; n];
+    let mut th = -0.3 * 2.0 * PI;
+    let sub = 16;
+    let h = 1.0 / fs / sub as f64;
+    for (j, t) in theta.iter_mut().enumerate() {
+        *t = th;
+        for s in 0..sub {
+            let t0 = j as f64 / fs + s as f64 * h;
+            let w0 = flexring::kmh_to_mps(kmh(t0)) / r;
+            let w1 = flexring::kmh_to_mps(kmh(t0 + h)) / r;
+            th += 0.5 * (w0 + w1) * h;
+        }
+    }
+    let kind = SensorKind::Strain;
+    let mut y = vec![0.0; n];
+    let mut j = 0;
+    while j < n {
+        let k = (theta[j] / (2.0 * PI)).round();
+        let end = (j..n)
+            .find(|&i| (theta[i] / (2.0 * PI)).round() != k)
+            .unwrap_or(n);
+        // The speed at this revolution's passage (θ = 2πk), at its nearest sample.
+        let jp = (j..end)
+            .min_by(|&a, &b| {
+                (theta[a] - 2.0 * PI * k)
+                    .abs()
+                    .total_cmp(&(theta[b] - 2.0 * PI * k).abs())
+            })
+            .unwrap_or(j);
+        let v = kmh(jp as f64 / fs);
+        let mut m = Model::new(
+            p,
+            ModelConfig {
+                speed_kmh: v,
+                modes: 120,
+                load_steps: 100,
+            },
+        )?;
+        m.solve(&LoadCase {
+            fz_n: fz,
+            ..LoadCase::default()
+        })?;
+        let phi: Vec<f64> = theta[j..end].iter().map(|t| t - 2.0 * PI * k).collect();
+        let at = Placement {
+            radius_m: r,
+            sensor_offset_m: p.inner_liner_offset(),
+            omega_rad_per_s: flexring::kmh_to_mps(v) / r,
+        };
+        m.response().evaluate_series(
+            &phi,
+            |n| kind.field_weights(0, n, &at),
+            kind.field_constant(0, &at),
+            &mut y[j..end],
+        )?;
+        j = end;
+    }
+    let (lo, hi) = y
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    add_noise(&mut y, noise * (hi - lo), 7)?;
+    Ok(y)
+}
+
+/// The stream case of BENCHMARKS.md: INT1 strain at 1500 N, 10 kHz, 1 % noise, the speed
+/// going 40 → 100 → 40 km/h over 6 s (±5.6 m/s²), pushed in chunks of 4096 samples through
+/// one stream whose every revolution has its own speed.
+#[derive(Debug)]
+pub struct StreamCase {
+    /// The record.
+    pub record: Vec<f64>,
+    /// The stream.
+    pub stream: flexring::inverse::stream::StreamEstimator,
+}
+
+impl StreamCase {
+    /// Sets the case up (allocates).
+    pub fn new() -> Result<StreamCase> {
+        use flexring::inverse::estimate::EstimatorConfig;
+        use flexring::inverse::stream::{StreamConfig, StreamEstimator};
+        let p = Preset::Int1.params();
+        let fs = 10_000.0;
+        let kmh = |t: f64| 40.0 + 60.0 * (1.0 - (t / 3.0 - 1.0).abs()).clamp(0.0, 1.0);
+        let record = strain_record(&p, 1500.0, kmh, 6.0, fs, 0.01)?;
+        let mut cfg = EstimatorConfig::new(flexring::sensor::SensorKind::Strain);
+        cfg.patch_modes = 120;
+        let stream = StreamEstimator::new(&p, cfg, StreamConfig::new(fs))?;
+        Ok(StreamCase { record, stream })
+    }
+
+    /// Pushes the whole record once more; returns the revolutions it completed, and how
+    /// many of them had an estimate without flags.
+    pub fn run(&mut self) -> (usize, usize) {
+        let (mut revs, mut ok) = (0, 0);
+        for c in self.record.chunks(4096) {
+            self.stream.push(c, &mut |r| {
+                revs += 1;
+                if r.estimate.is_ok_and(|e| e.flags == 0) {
+                    ok += 1;
+                }
+            });
+        }
+        (revs, ok)
+    }
+}

@@ -1,7 +1,7 @@
 //! `flexring bench`: times the reference case in-process on the user's machine.
 
 use anyhow::Result;
-use flexring_bench::{ReferenceCase, UnilateralCase};
+use flexring_bench::{EstimateCase, ReferenceCase, StreamCase, UnilateralCase};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::hint::black_box;
 use std::time::Instant;
@@ -26,14 +26,17 @@ fn median_ns(samples: usize, batch: usize, bar: &ProgressBar, mut f: impl FnMut(
     t[t.len() / 2]
 }
 
-/// Runs the three measurements and prints them.
+/// Runs the measurements and prints them.
 pub fn run(json: bool, samples: usize) -> Result<()> {
     let samples = samples.max(1);
     let direct_samples = samples.div_ceil(10).max(3);
     let mut case = ReferenceCase::new()?;
     let mut unilateral = UnilateralCase::new()?;
     let mut points = usize::MAX;
-    let bar = ProgressBar::new((3 * samples + direct_samples) as u64);
+    let mut estimate = EstimateCase::new()?;
+    let mut stream = StreamCase::new()?;
+    let stream_samples = samples.div_ceil(20).max(3);
+    let bar = ProgressBar::new((5 * samples + direct_samples + stream_samples) as u64);
     bar.set_style(
         ProgressStyle::with_template("{msg:>18} [{bar:40}] {pos}/{len} samples")
             .expect("static template")
@@ -52,6 +55,34 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     let uni = median_ns(samples, 10, &bar, || {
         points = points.min(unilateral.run().expect("unilateral case solves"));
     });
+    bar.set_message("estimate, warm");
+    let mut failed = None;
+    let warm = median_ns(samples, 20, &bar, || {
+        if let Err(e) = estimate.run(false) {
+            failed.get_or_insert(e);
+        }
+    });
+    bar.set_message("estimate, cold");
+    let cold = median_ns(samples, 5, &bar, || {
+        if let Err(e) = estimate.run(true) {
+            failed.get_or_insert(e);
+        }
+    });
+    if let Some(e) = failed {
+        anyhow::bail!("the estimator's bench case failed: {e}");
+    }
+    // The stream: per revolution, over whole passes of the record.
+    bar.set_message("stream, 40-100 km/h");
+    let (mut revs, mut ok) = (0, 0);
+    let pass = median_ns(stream_samples, 1, &bar, || {
+        let (r, o) = stream.run();
+        revs = r;
+        ok = o;
+    });
+    if revs == 0 {
+        anyhow::bail!("the stream's bench case gave no revolution");
+    }
+    let varying = pass / revs as f64;
     case.run_fast()?;
     bar.set_message("direct triple sum");
     let direct = median_ns(direct_samples, 1, &bar, || {
@@ -72,6 +103,13 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
                 "unilateral_solve_ns": uni,
                 "unilateral_case": "int1, 4500/5000/5500 N in turn, free rolling, 120 modes",
                 "unilateral_contact_points_min": points,
+                "estimate_warm_ns": warm,
+                "estimate_cold_ns": cold,
+                "estimate_varying_speed_ns": varying,
+                "estimate_case": "int1 strain, 1500 N, slip -0.08, 10 kHz, 60 km/h, 1 % noise, 30 harmonics, per revolution",
+                "stream_case": "int1 strain, 1500 N, 10 kHz, 40-100-40 km/h in 6 s, 1 % noise, per revolution (cut, resampled, estimated)",
+                "stream_revolutions": revs,
+                "stream_revolutions_unflagged": ok,
             })
         );
     } else {
@@ -85,6 +123,13 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
         println!("patch solve        {patch:>14.0} ns");
         println!(
             "unilateral case    {uni:>14.0} ns  (int1, 4500-5500 N, 120 modes, >= {points} points in contact)"
+        );
+        println!(
+            "estimate, warm     {warm:>14.0} ns  per revolution (int1 strain, 10 kHz, 60 km/h)"
+        );
+        println!("estimate, cold     {cold:>14.0} ns  per revolution");
+        println!(
+            "stream, varying    {varying:>14.0} ns  per revolution (40-100-40 km/h; {ok} of {revs} unflagged)"
         );
     }
     Ok(())

@@ -3,15 +3,13 @@
 
 use flexring::inverse::estimate::{EstimatorConfig, flags};
 use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator};
-use flexring::sensor::{Placement, SensorKind, add_noise};
-use flexring::{LoadCase, Model, ModelConfig, Params, Preset};
+use flexring::sensor::SensorKind;
+use flexring::{Params, Preset};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 
-/// A strain record of `seconds` at `fs`, the wheel's speed `kmh(t)`: the wheel angle is
-/// integrated from the speed, and every revolution's samples (from half a revolution
-/// before its patch passage to half after) are the model's strain at the sensor's angle,
-/// solved at the speed of that passage. Noise of `noise` times the record's range.
+/// The record at varying speed, made by the model at each sample's own angle
+/// ([`flexring_bench::strain_record`]).
 fn record(
     p: &Params,
     fz: f64,
@@ -20,78 +18,7 @@ fn record(
     fs: f64,
     noise: f64,
 ) -> Vec<f64> {
-    let n = (seconds * fs) as usize;
-    let r = p.radius;
-    // Wheel angle at each sample, by the trapezoidal rule on 16 sub-steps; it starts 0.3
-    // revolutions before a passage.
-    let mut theta = vec![0.0; n];
-    let mut th = -0.3 * 2.0 * PI;
-    let sub = 16;
-    let h = 1.0 / fs / sub as f64;
-    for (j, t) in theta.iter_mut().enumerate() {
-        *t = th;
-        for s in 0..sub {
-            let t0 = j as f64 / fs + s as f64 * h;
-            let w0 = flexring::kmh_to_mps(kmh(t0)) / r;
-            let w1 = flexring::kmh_to_mps(kmh(t0 + h)) / r;
-            th += 0.5 * (w0 + w1) * h;
-        }
-    }
-    let at = |v_kmh: f64| Placement {
-        radius_m: r,
-        sensor_offset_m: p.inner_liner_offset(),
-        omega_rad_per_s: flexring::kmh_to_mps(v_kmh) / r,
-    };
-    let kind = SensorKind::Strain;
-    let mut y = vec![0.0; n];
-    let mut j = 0;
-    while j < n {
-        let k = (theta[j] / (2.0 * PI)).round();
-        let end = (j..n)
-            .find(|&i| (theta[i] / (2.0 * PI)).round() != k)
-            .unwrap_or(n);
-        // The speed at this revolution's passage (θ = 2πk), or at its nearest sample.
-        let jp = (j..end)
-            .min_by(|&a, &b| {
-                (theta[a] - 2.0 * PI * k)
-                    .abs()
-                    .total_cmp(&(theta[b] - 2.0 * PI * k).abs())
-            })
-            .unwrap();
-        let v = kmh(jp as f64 / fs);
-        let mut m = Model::new(
-            p,
-            ModelConfig {
-                speed_kmh: v,
-                modes: 120,
-                load_steps: 100,
-            },
-        )
-        .unwrap();
-        m.solve(&LoadCase {
-            fz_n: fz,
-            ..LoadCase::default()
-        })
-        .unwrap();
-        let phi: Vec<f64> = theta[j..end].iter().map(|t| t - 2.0 * PI * k).collect();
-        let a = at(v);
-        m.response()
-            .evaluate_series(
-                &phi,
-                |n| kind.field_weights(0, n, &a),
-                kind.field_constant(0, &a),
-                &mut y[j..end],
-            )
-            .unwrap();
-        j = end;
-    }
-    let (lo, hi) = y
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(*v), b.max(*v))
-        });
-    add_noise(&mut y, noise * (hi - lo), 7).unwrap();
-    y
+    flexring_bench::strain_record(p, fz, kmh, seconds, fs, noise).unwrap()
 }
 
 fn stream(p: &Params, fs: f64, speed_kmh: Option<f64>) -> StreamEstimator {
