@@ -272,3 +272,58 @@ fn gravity_on_both_sides_is_no_misfit() {
     strain.gravity = true;
     assert!(Estimator::new(&p, v, strain).is_err());
 }
+
+/// The misfit test's false alarms on signals the model matches (each sensor, 0.1-3 % noise
+/// of the range, two loads and slips, 30 seeds each: 720 revolutions): at most 1 % flagged,
+/// and for the strain gauge (read exactly) the statistic `cost N/(ν σ̂²)` near its χ²/ν
+/// mean of 1.
+#[test]
+fn misfit_false_alarms_on_matched_data() {
+    let mut total = 0;
+    let mut alarms = 0;
+    for (preset, kind) in [
+        (Preset::Int1, SensorKind::Strain),
+        (Preset::Int2, SensorKind::Laser),
+        (Preset::Int1, SensorKind::Accelerometer),
+    ] {
+        let p = preset.params();
+        let mut est = Estimator::new(&p, 60.0, EstimatorConfig::new(kind)).unwrap();
+        for (fz, slip) in [(800.0, 0.0), (2500.0, -0.05)] {
+            let (clean, _, v) = revolution(&p, kind, fz, slip, 60.0, 0.0, 0);
+            let (lo, hi) = clean
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                    (a.min(*x), b.max(*x))
+                });
+            for noise in [0.001, 0.003, 0.01, 0.03] {
+                let mut stat = vec![];
+                for seed in 0..30 {
+                    let mut y = clean.clone();
+                    add_noise(&mut y, noise * (hi - lo), 100 + seed).unwrap();
+                    let e = est.estimate(&y, 10_000.0, Some(v)).unwrap();
+                    total += 1;
+                    if e.flags & flags::MISFIT != 0 {
+                        alarms += 1;
+                    }
+                    let nu = (2 * 31 - 1 - 3) as f64;
+                    stat.push(e.rms * e.rms * y.len() as f64 / (e.noise * e.noise) / nu);
+                }
+                stat.sort_by(f64::total_cmp);
+                // The strain gauge is read exactly: there the noise alone makes the residual.
+                if noise >= 0.01 && kind == SensorKind::Strain {
+                    let median = stat[stat.len() / 2];
+                    assert!(
+                        (0.8..1.3).contains(&median),
+                        "{kind:?} {fz} {noise}: {median}"
+                    );
+                }
+            }
+        }
+    }
+    let rate = alarms as f64 / total as f64;
+    eprintln!(
+        "misfit false alarms: {alarms} of {total} ({:.2} %)",
+        100.0 * rate
+    );
+    assert!(rate <= 0.01, "{alarms} of {total}");
+}

@@ -267,6 +267,47 @@ pub struct Estimator {
     warm: Option<(f64, f64, f64)>,
     /// Cost decrease below which the solver stops: a hundredth of the noise's own cost.
     cost_tol: f64,
+    /// The cost above which a revolution is a misfit ([`misfit_cost`]).
+    misfit_cost: f64,
+}
+
+/// The nominal false-alarm rate of the misfit test on a revolution the model matches, with
+/// white noise: 0.1 % (its normal quantile [`MISFIT_Z`]). Measured on matched signals (the
+/// test `misfit_false_alarms_on_matched_data`), the rate is below 1 %.
+pub const MISFIT_ALPHA: f64 = 1e-3;
+
+/// The standard normal quantile of `1 − MISFIT_ALPHA`.
+pub const MISFIT_Z: f64 = 3.090_232;
+
+/// The estimator's own model error, RMS over a revolution, as a fraction of the signal's
+/// range: the floor below which a residual is not noise's but not a misfit either. The
+/// strain gauge and the laser are read exactly to first order; the accelerometer's radial
+/// reading drops second-order terms. Measured on matched INT1/INT2 signals at 0.1 % noise
+/// (1500 N, 60 km/h; the residual's excess over the noise: strain below 1e-4, laser
+/// 4.3e-4, accelerometer 1.35e-3), with a margin of about 1.5.
+pub fn model_error_floor(kind: SensorKind) -> f64 {
+    match kind {
+        SensorKind::Strain => 2e-4,
+        SensorKind::Laser => 7e-4,
+        SensorKind::Accelerometer => 2e-3,
+    }
+}
+
+/// The misfit test's threshold on the cost (the mean squared misfit of the compared band).
+///
+/// On a revolution the model matches, with white noise of standard deviation σ, each of the
+/// `len` weighted residuals has variance `σ²/N` (N samples), so `cost·N/σ²` follows χ² with
+/// `ν = len − 3` degrees of freedom (three unknowns fitted), and `F = cost·N/(ν σ̂²)` with
+/// the estimated σ̂ is near an F distribution. Its log is near normal with variance
+/// `2/ν + 2/ν_σ`, `ν_σ ≈ N/4` the degrees of freedom of σ̂ (the median absolute second
+/// difference; measured), so the threshold is `F* = exp(z √(2/ν + 8/N))` with
+/// `z` = [`MISFIT_Z`], and a revolution is a misfit when
+/// `cost > F* (ν σ̂²/N + (ε range)²)`, ε the sensor's [`model_error_floor`].
+pub fn misfit_cost(kind: SensorKind, nu: usize, n: usize, var: f64, range: f64) -> f64 {
+    let nu = nu.max(1) as f64;
+    let f = libm::exp(MISFIT_Z * sqrt(2.0 / nu + 8.0 / n.max(1) as f64));
+    let floor = model_error_floor(kind) * range;
+    f * (nu * var + floor * floor)
 }
 
 /// Whether a revolution is clipped: a run of at least 3 samples stuck at its highest or its
@@ -398,6 +439,7 @@ impl Estimator {
             speed: crate::kmh_to_mps(speed_kmh),
             warm: None,
             cost_tol: 0.0,
+            misfit_cost: f64::INFINITY,
         };
         if cfg.load == LoadModel::Unilateral {
             est.model.prepare_unilateral();
@@ -687,7 +729,13 @@ impl Estimator {
         let var = noise * noise / n as f64;
         let len = 2 * m - 1;
         self.cost_tol = 1e-2 * len as f64 * var;
-        let fit = self.solve(signal, sample_rate_hz, jp as f64 + off, dphi, var)?;
+        let (max, min) = signal
+            .iter()
+            .fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), v| {
+                (a.max(*v), b.min(*v))
+            });
+        self.misfit_cost = misfit_cost(self.cfg.kind, len - 3, n, var, max - min);
+        let fit = self.solve(signal, sample_rate_hz, jp as f64 + off, dphi)?;
         let (lmin, lmax) = (self.ln_fz[0], self.ln_fz[TABLE - 1]);
         if !fit.converged {
             flags |= flags::NOT_CONVERGED;
@@ -695,7 +743,7 @@ impl Estimator {
         if fit.lnf <= lmin + 1e-9 || fit.lnf >= lmax - 1e-9 {
             flags |= flags::OUT_OF_RANGE;
         }
-        if Self::misfit(fit.cost, len, var) {
+        if fit.cost > self.misfit_cost {
             flags |= flags::MISFIT;
         }
         let est = self.report(&fit, noise, var, flags)?;
@@ -813,30 +861,16 @@ impl Estimator {
         }
     }
 
-    /// Whether a cost is far above what the noise explains: the mean squared misfit per
-    /// compared value above 25 times the noise variance of a coefficient.
-    fn misfit(cost: f64, len: usize, var: f64) -> bool {
-        cost / (len as f64) > 25.0 * var
-    }
-
     /// The fit: warm from the previous revolution; when that fits badly (or there is no warm
     /// start), from the baseline load and offset with slips of 0 and ±0.1, keeping the best.
-    fn solve(
-        &mut self,
-        signal: &[f64],
-        sample_rate_hz: f64,
-        peak: f64,
-        dphi: f64,
-        var: f64,
-    ) -> Result<Fit> {
-        let len = 2 * self.cfg.modes + 1;
+    fn solve(&mut self, signal: &[f64], sample_rate_hz: f64, peak: f64, dphi: f64) -> Result<Fit> {
         let mut best: Option<Fit> = None;
         if let Some(w) = self.warm {
             best = Some(self.lm(w)?);
         }
         if best
             .as_ref()
-            .is_none_or(|b| Self::misfit(b.cost, len, var) || !b.converged)
+            .is_none_or(|b| b.cost > self.misfit_cost || !b.converged)
         {
             // The baseline gives the load and, from the middle of the patch passage, the
             // offset between the signal's peak and the patch centre (slip moves the peak).
