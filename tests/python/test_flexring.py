@@ -256,3 +256,23 @@ def test_stream_estimator_refuses_what_the_cli_refuses():
             flexring.StreamEstimator(p, bad)
     with pytest.raises(ValueError, match="speed_kmh"):
         flexring.StreamEstimator(p, 10000.0, speed_kmh=float("nan"))
+
+
+def test_stream_estimator_takes_a_pressure_per_sample(tmp_path):
+    rec = tmp_path / "p13.csv"
+    cli("signal", "--sensor", "strain", "--preset", "int1", "--set", "p0=130000", "--fz-n", "1500",
+        "--speed-kmh", "60", "--sample-rate-hz", "10000", "--revolutions", "6.3", "--noise", "2e-5",
+        "--out", str(rec))
+    cols, data = read_record(rec)
+    y = data[:, cols.index("strain")]
+    p = flexring.Params.preset("int1")  # 1.0 bar
+    s = flexring.StreamEstimator(p, 10000.0, p0_range_pa=(0.7e5, 1.5e5))
+    revs = s.push(y, p0_pa=np.full(len(y), 1.3e5)) + s.finish()
+    assert len(revs) >= 3
+    for r in revs:
+        assert r["p0_pa"] == 1.3e5
+        assert abs(r["fz_n"] - 1500.0) < 0.02 * 1500.0, r
+    off = flexring.StreamEstimator(p, 10000.0).push(y)
+    assert all(abs(r["fz_n"] - 1500.0) > 0.05 * 1500.0 for r in off)
+    with pytest.raises(ValueError, match="p0_pa"):
+        flexring.StreamEstimator(p, 10000.0).push(y[:100], p0_pa=np.full(99, 1e5))

@@ -334,6 +334,10 @@ typedef struct FlexringEstimate {
    */
   double speed_kmh;
   /*
+   Inflation pressure modelled \[Pa\].
+   */
+  double p0_pa;
+  /*
    Solver iterations.
    */
   uint32_t iterations;

@@ -668,6 +668,8 @@ pub struct FlexringEstimate {
     pub offset_rad: f64,
     /// Rolling speed used \[km/h\].
     pub speed_kmh: f64,
+    /// Inflation pressure modelled \[Pa\].
+    pub p0_pa: f64,
     /// Solver iterations.
     pub iterations: u32,
     /// Bit set of flags; `flexring_flag_name` gives each bit's name, the one that JSON files
@@ -789,6 +791,7 @@ fn c_estimate(r: &flexring::inverse::estimate::Estimate) -> FlexringEstimate {
         noise: r.noise,
         offset_rad: r.offset_rad,
         speed_kmh: r.speed_kmh,
+        p0_pa: r.p0_pa,
         iterations: r.iterations as u32,
         flags: r.flags,
     }
@@ -814,6 +817,7 @@ fn c_revolution(r: flexring::inverse::stream::Revolution) -> FlexringRevolution 
                 noise: f64::NAN,
                 offset_rad: f64::NAN,
                 speed_kmh: f64::NAN,
+                p0_pa: f64::NAN,
                 iterations: 0,
                 flags: 0,
             },

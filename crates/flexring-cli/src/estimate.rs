@@ -5,7 +5,6 @@ use crate::{DataFormat, EstimateArgs};
 use anyhow::{Context, Result, bail};
 use flexring::inverse::estimate::{Estimate, EstimatorConfig, flags};
 use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator};
-use flexring::sensor::SensorKind;
 use std::io::{BufRead, Write};
 
 fn flag_text(f: u32) -> String {
@@ -91,12 +90,13 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         )),
     };
     let name = a.input.clone().unwrap_or_else(|| "<stdin>".into());
-    let mut header: Option<(usize, usize, SensorKind)> = None;
+    // The columns of time, signal and pressure (if any).
+    let mut header: Option<(usize, usize, Option<usize>)> = None;
     let mut tires: Vec<crate::TireLine> = vec![];
     let mut gravity = a.gravity;
     let mut t_prev = f64::NAN;
     let mut made: Option<Made> = None;
-    let mut pending: Vec<(f64, f64)> = Vec::with_capacity(FIRST_STEPS + 1);
+    let mut pending: Vec<(f64, f64, Option<f64>)> = Vec::with_capacity(FIRST_STEPS + 1);
     let mut stream: Option<StreamEstimator> = None;
     let mut sample_rate_hz = a.sample_rate_hz;
     let mut out = Output {
@@ -151,7 +151,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         if l.is_empty() || l.starts_with('#') {
             continue;
         }
-        let Some((t_col, y_col, _)) = header else {
+        let Some((t_col, y_col, p_col)) = header else {
             let cols: Vec<&str> = l.split(',').map(str::trim).collect();
             let t_col = cols
                 .iter()
@@ -172,12 +172,22 @@ pub fn run(a: EstimateArgs) -> Result<()> {
                     cols[y_col]
                 );
             }
-            header = Some((t_col, y_col, kind));
-            let (params, _) = a.source.resolve(&tires, &[])?;
+            let p_col = cols.iter().position(|c| *c == "p0_pa");
+            header = Some((t_col, y_col, p_col));
+            let (mut params, _) = a.source.resolve(&tires, &[])?;
+            if let Some(p0) = a.p0_pa {
+                params
+                    .set("p0", p0)
+                    .with_context(|| format!("--p0-pa {p0}"))?;
+            }
             let mut cfg = EstimatorConfig::new(kind);
             cfg.modes = a.modes;
             cfg.load = a.load;
             cfg.gravity = gravity;
+            if p_col.is_some() {
+                // A TPMS column: tables over half to one and a half times the tire's p0.
+                cfg.p0_range_pa = Some([0.5 * params.p0, 1.5 * params.p0]);
+            }
             cfg.patch_modes = a
                 .patch_modes
                 .unwrap_or(flexring::modes::converged_modes(&params).0);
@@ -204,6 +214,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             Ok(v)
         };
         let (t, y) = (parse(t_col)?, parse(y_col)?);
+        let p0 = p_col.map(parse).transpose()?;
         if !t_prev.is_nan() && t <= t_prev {
             bail!("{name}:{ln}: `t_s` must increase");
         }
@@ -211,10 +222,10 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         match stream.as_mut() {
             Some(st) => {
                 let t0 = pending[0].0;
-                st.push(&[y], &mut |r| out.revolution(t0, &r))
+                push(st, y, p0, &mut |r| out.revolution(t0, &r))?;
             }
             None => {
-                pending.push((t, y));
+                pending.push((t, y, p0));
                 if pending.len() > FIRST_STEPS
                     && let Some(m) = &made
                 {
@@ -260,7 +271,7 @@ struct Made {
 /// steps; pushes them.
 fn start(
     made: &Made,
-    pending: &[(f64, f64)],
+    pending: &[(f64, f64, Option<f64>)],
     sample_rate_hz: Option<f64>,
     out: &mut Output,
 ) -> Result<StreamEstimator> {
@@ -276,8 +287,23 @@ fn start(
     cfg.sample_rate_hz = fs;
     let mut st = StreamEstimator::new(&made.params, made.cfg, cfg)?;
     let t0 = pending.first().map_or(0.0, |p| p.0);
-    let ys: Vec<f64> = pending.iter().map(|p| p.1).collect();
-    st.push(&ys, &mut |r| out.revolution(t0, &r));
+    for &(_, y, p0) in pending {
+        push(&mut st, y, p0, &mut |r| out.revolution(t0, &r))?;
+    }
     out.result()?;
     Ok(st)
+}
+
+/// Pushes one sample, with its pressure when the record has a `p0_pa` column.
+fn push(
+    st: &mut StreamEstimator,
+    y: f64,
+    p0: Option<f64>,
+    out: &mut dyn FnMut(Revolution),
+) -> Result<()> {
+    match p0 {
+        Some(p) => st.push_with_pressure(&[y], &[p], out)?,
+        None => st.push(&[y], out),
+    }
+    Ok(())
 }

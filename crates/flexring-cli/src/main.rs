@@ -369,7 +369,8 @@ struct EstimateArgs {
     #[arg(long, value_enum)]
     sensor: Option<SensorArg>,
     /// The record: a CSV with `t_s` and one signal column (`strain`, `dz_m`, `w_m` or
-    /// `a_r_mps2`; `phi_rad` and `a_t_mps2` are ignored). `-` or none: standard input.
+    /// `a_r_mps2`), and optionally `p0_pa` (the pressure per sample); `phi_rad` and
+    /// `a_t_mps2` are ignored. `-` or none: standard input.
     #[arg(long, value_name = "FILE")]
     input: Option<String>,
     /// Sample rate [Hz] (default: the record's `# sample_rate_hz=` line, as `signal` writes
@@ -380,6 +381,11 @@ struct EstimateArgs {
     /// its patch passages and its neighbours').
     #[arg(long)]
     speed_kmh: Option<f64>,
+    /// Inflation pressure [Pa] of the whole record (overrides the tire's `p0`). A `p0_pa`
+    /// column (a TPMS reading) instead gives it per sample: each revolution is estimated at
+    /// its passage's pressure, within half to one and a half times the tire's `p0`.
+    #[arg(long, alias = "p0", value_name = "PA")]
+    p0_pa: Option<f64>,
     /// The lowest speed followed [km/h]: it sizes the buffers (the longest revolution).
     #[arg(long, default_value_t = 10.0)]
     min_speed_kmh: f64,

@@ -299,6 +299,9 @@ fn the_pressure_reaches_the_estimate() {
         vec![
             "estimate", "--input", q, "--preset", "int1", "--set", "p0=1.3e5",
         ],
+        vec![
+            "estimate", "--input", q, "--preset", "int1", "--p0", "1.3e5",
+        ],
     ] {
         let f = fz(&ok(&flexring(&args)));
         assert!(f.len() >= 3);
@@ -315,4 +318,87 @@ fn the_pressure_reaches_the_estimate() {
         100.0 * worst / 1500.0
     );
     assert!(worst > 0.02 * 1500.0, "{wrong:?}");
+}
+
+/// A TPMS `p0_pa` column: a record at 1.0 bar followed by one at 1.3 bar, estimated with
+/// int1's parameters at 1.0 bar: with the column, every revolution away from the join within
+/// 2 %; without it, those at 1.3 bar are off.
+#[test]
+fn a_pressure_column_reaches_each_revolution() {
+    let d = temp_dir("tire-p0-column");
+    let mut rows: Vec<String> = vec![];
+    let mut t_end = 0.0;
+    for (k, p0) in ["100000", "130000"].iter().enumerate() {
+        let f = d.join(format!("part{k}.csv"));
+        ok(&flexring(&[
+            "signal",
+            "--sensor",
+            "strain",
+            "--preset",
+            "int1",
+            "--set",
+            &format!("p0={p0}"),
+            "--fz-n",
+            "1500",
+            "--speed-kmh",
+            "60",
+            "--sample-rate-hz",
+            "10000",
+            "--revolutions",
+            "8",
+            "--noise",
+            "2e-5",
+            "--out",
+            f.to_str().unwrap(),
+        ]));
+        let text = std::fs::read_to_string(&f).unwrap();
+        let mut last = 0.0;
+        for l in text
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
+        {
+            let c: Vec<&str> = l.split(',').collect();
+            let t: f64 = c[0].parse::<f64>().unwrap() + t_end;
+            last = t;
+            rows.push(format!("{t},{},{p0}", c[2]));
+        }
+        t_end = last + 1e-4;
+    }
+    let join_t = t_end / 2.0;
+    let with = d.join("tpms.csv");
+    std::fs::write(&with, format!("t_s,strain,p0_pa\n{}\n", rows.join("\n"))).unwrap();
+    let without = d.join("bare.csv");
+    let bare: Vec<String> = rows
+        .iter()
+        .map(|r| r.rsplit_once(',').unwrap().0.to_string())
+        .collect();
+    std::fs::write(&without, format!("t_s,strain\n{}\n", bare.join("\n"))).unwrap();
+    for (file, matched) in [(&with, true), (&without, false)] {
+        let out = ok(&flexring(&[
+            "estimate",
+            "--preset",
+            "int1",
+            "--sample-rate-hz",
+            "10000",
+            "--input",
+            file.to_str().unwrap(),
+        ]));
+        let (mut low, mut high) = (0, 0);
+        for l in out.lines().skip(1) {
+            let c: Vec<&str> = l.split(',').collect();
+            let (t, fz): (f64, f64) = (c[1].parse().unwrap(), c[2].parse().unwrap());
+            if (t - join_t).abs() < 0.15 {
+                continue; // the revolutions around the join (a jump in phase)
+            }
+            let err = (fz - 1500.0).abs() / 1500.0;
+            if t < join_t {
+                low += 1;
+                assert!(err < 0.02, "{l}");
+            } else {
+                high += 1;
+                assert_eq!(err < 0.02, matched, "{matched}: {l}");
+            }
+        }
+        assert!(low >= 4 && high >= 4, "{out}");
+    }
 }

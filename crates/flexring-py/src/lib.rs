@@ -858,8 +858,10 @@ impl Estimator {
 
 /// The streaming estimator, the CLI's `estimate`: `StreamEstimator(params, sample_rate_hz,
 /// sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load="distributed",
-/// gravity=False, min_speed_kmh=10, max_acceleration_mps2=15)`. `.push(samples)` takes any
-/// number of samples and returns the revolutions they complete, each a dict with the keys of
+/// gravity=False, min_speed_kmh=10, max_acceleration_mps2=15, p0_range_pa=None)`.
+/// `.push(samples, p0_pa=None)` takes any number of samples (and, with `p0_range_pa=(lo,
+/// hi)`, the pressure at each, a TPMS reading) and returns the revolutions they complete,
+/// each a dict with the keys of
 /// `flexring estimate --format json` (`rev`, `t_s` from the first sample, `first_sample`,
 /// `samples`, then the estimate's keys, or `error`); `.finish()` ends the stream. The same
 /// samples give the same revolutions whatever the chunks.
@@ -871,7 +873,7 @@ struct StreamEstimator {
 #[pymethods]
 impl StreamEstimator {
     #[new]
-    #[pyo3(signature = (params, sample_rate_hz, sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load="distributed", gravity=false, min_speed_kmh=10.0, max_acceleration_mps2=15.0))]
+    #[pyo3(signature = (params, sample_rate_hz, sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load="distributed", gravity=false, min_speed_kmh=10.0, max_acceleration_mps2=15.0, p0_range_pa=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         params: &Params,
@@ -884,12 +886,14 @@ impl StreamEstimator {
         gravity: bool,
         min_speed_kmh: f64,
         max_acceleration_mps2: f64,
+        p0_range_pa: Option<(f64, f64)>,
     ) -> PyResult<Self> {
         let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
         cfg.modes = modes;
         cfg.patch_modes = patch_modes.unwrap_or(flexring::modes::converged_modes(&params.inner).0);
         cfg.load = load_model(load)?;
         cfg.gravity = gravity;
+        cfg.p0_range_pa = p0_range_pa.map(|(lo, hi)| [lo, hi]);
         let mut stream = flexring::inverse::stream::StreamConfig::new(sample_rate_hz);
         stream.speed_kmh = speed_kmh;
         stream.min_speed_kmh = min_speed_kmh;
@@ -900,15 +904,26 @@ impl StreamEstimator {
         })
     }
 
-    /// Pushes samples; returns the revolutions they complete (a list of dicts).
+    /// Pushes samples, and optionally the pressure at each [Pa] (within `p0_range_pa`);
+    /// returns the revolutions they complete (a list of dicts).
+    #[pyo3(signature = (samples, p0_pa=None))]
     fn push<'py>(
         &mut self,
         py: Python<'py>,
         samples: &Bound<'py, PyAny>,
+        p0_pa: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyList>> {
         let y = to_vec(samples, "samples")?;
         let mut revs = vec![];
-        self.inner.push(&y, &mut |r| revs.push(r));
+        match p0_pa {
+            Some(p) => {
+                let p = to_vec(p, "p0_pa")?;
+                self.inner
+                    .push_with_pressure(&y, &p, &mut |r| revs.push(r))
+                    .map_err(value_error)?;
+            }
+            None => self.inner.push(&y, &mut |r| revs.push(r)),
+        }
         revolutions(py, &revs)
     }
 

@@ -125,14 +125,18 @@ fn estimator_cold_and_warm_do_not_allocate() {
         plan.signal(&mut model, &case, &mut a, &mut b).unwrap();
         let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         add_noise(&mut a, 0.005 * scale, 7).unwrap();
-        let mut est = Estimator::new(&p, 60.0, EstimatorConfig::new(kind)).unwrap();
+        let mut cfg = EstimatorConfig::new(kind);
+        cfg.p0_range_pa = Some([0.8 * p.p0, 1.2 * p.p0]);
+        let mut est = Estimator::new(&p, 60.0, cfg).unwrap();
         let n = allocations(|| {
-            // Cold (features, baseline and three starts), then warm.
+            // Cold (features, baseline and three starts), then warm, then at a new pressure.
             let cold = est.estimate(&a, fs, Some(60.0)).unwrap();
             let warm = est.estimate(&a, fs, None).unwrap();
             est.reset();
             let baseline = est.baseline(&a, fs, 60.0).unwrap();
-            std::hint::black_box((cold, warm, baseline));
+            est.set_pressure(1.1 * p.p0).unwrap();
+            let other = est.estimate(&a, fs, None).unwrap();
+            std::hint::black_box((cold, warm, baseline, other));
         });
         assert_eq!(n, 0, "{kind:?}");
     }

@@ -158,3 +158,69 @@ proptest! {
         prop_assert_eq!(a, b);
     }
 }
+
+/// A TPMS pressure per sample: a record at 1.0 bar then one at 1.3 bar (INT1's parameters
+/// at 1.0 bar), estimated with the pressure at each sample: every revolution away from the
+/// join within 2 %; without the pressure, those at 1.3 bar are far off.
+#[test]
+fn the_pressure_per_sample_reaches_each_revolution() {
+    let p = Preset::Int1.params();
+    let fs = 10_000.0;
+    let mut high = p;
+    high.p0 = 1.3e5;
+    let mut y = record(&p, 1500.0, |_| 60.0, 1.0, fs, 0.01);
+    let join = y.len();
+    y.extend(record(&high, 1500.0, |_| 60.0, 1.0, fs, 0.01));
+    let p0: Vec<f64> = (0..y.len())
+        .map(|j| if j < join { 1.0e5 } else { 1.3e5 })
+        .collect();
+    let mut cfg = EstimatorConfig::new(SensorKind::Strain);
+    cfg.patch_modes = 120;
+    cfg.p0_range_pa = Some([0.7e5, 1.5e5]);
+    let per_rev = 2.0 * PI * p.radius / flexring::kmh_to_mps(60.0) * fs;
+    let away = |r: &Revolution| {
+        let (a, b) = (r.first_sample as f64, (r.first_sample + r.samples) as f64);
+        b < join as f64 - per_rev || a > join as f64 + per_rev
+    };
+    for with in [true, false] {
+        let mut st = StreamEstimator::new(&p, cfg, StreamConfig::new(fs)).unwrap();
+        let mut revs = vec![];
+        for (c, q) in y.chunks(1000).zip(p0.chunks(1000)) {
+            if with {
+                st.push_with_pressure(c, q, &mut |r| revs.push(r)).unwrap();
+            } else {
+                st.push(c, &mut |r| revs.push(r));
+            }
+        }
+        let (mut low_n, mut high_n) = (0, 0);
+        for r in revs.iter().filter(|r| away(r)) {
+            let e = r.estimate.as_ref().unwrap();
+            let err = fz_error(r, 1500.0).abs();
+            if (r.first_sample as f64) < join as f64 {
+                low_n += 1;
+                assert!(err < 0.02, "{with}: {r:?}");
+            } else {
+                high_n += 1;
+                if with {
+                    assert!(err < 0.02, "{r:?}");
+                    assert_eq!(e.p0_pa, 1.3e5);
+                    assert_eq!(e.flags, 0, "{r:?}");
+                } else {
+                    assert!(err > 0.05, "{r:?}");
+                }
+            }
+        }
+        assert!(low_n >= 7 && high_n >= 7, "{low_n} {high_n}");
+    }
+    // Outside the range, and lengths that differ, are errors.
+    let mut st = StreamEstimator::new(&p, cfg, StreamConfig::new(fs)).unwrap();
+    assert!(
+        st.push_with_pressure(&y[..10], &p0[..9], &mut |_| {})
+            .is_err()
+    );
+    let mut errs = 0;
+    let q = vec![2.0e5; y.len()];
+    st.push_with_pressure(&y, &q, &mut |r| errs += r.estimate.is_err() as usize)
+        .unwrap();
+    assert!(errs >= 10);
+}

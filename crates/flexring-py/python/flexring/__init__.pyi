@@ -107,10 +107,11 @@ class StreamEstimator:
     dict per revolution (the keys of `flexring estimate --format json`: rev, t_s from the
     first sample, first_sample, samples, then Estimator.estimate's keys, or error)."""
 
-    def __init__(self, params: Params, sample_rate_hz: float, sensor: str = "strain", speed_kmh: Optional[float] = None, modes: int = 30, patch_modes: Optional[int] = None, load: str = "distributed", gravity: bool = False, min_speed_kmh: float = 10.0, max_acceleration_mps2: float = 15.0) -> None:
-        """speed_kmh: the known constant speed, or None for each revolution's own."""
-    def push(self, samples: ArrayLike) -> list[dict[str, Any]]:
-        """The revolutions these samples complete."""
+    def __init__(self, params: Params, sample_rate_hz: float, sensor: str = "strain", speed_kmh: Optional[float] = None, modes: int = 30, patch_modes: Optional[int] = None, load: str = "distributed", gravity: bool = False, min_speed_kmh: float = 10.0, max_acceleration_mps2: float = 15.0, p0_range_pa: Optional[tuple[float, float]] = None) -> None:
+        """speed_kmh: the known constant speed, or None for each revolution's own.
+        p0_range_pa: the pressures [Pa] push's p0_pa may take (tables made over it)."""
+    def push(self, samples: ArrayLike, p0_pa: Optional[ArrayLike] = None) -> list[dict[str, Any]]:
+        """The revolutions these samples complete; p0_pa: the pressure at each sample [Pa]."""
     def finish(self) -> list[dict[str, Any]]:
         """Ends the stream: the revolutions the last samples complete."""
     @property
@@ -126,7 +127,7 @@ class Estimator:
         """One revolution of samples at sample_rate_hz [Hz]; speed from the revolution's length
         when speed_kmh is None. Keys: fz_n, fz_se_n, slip, slip_se, fx_n, fx_se_n,
         contact_length_m, contact_length_se_m, rim_lowering_m, rim_lowering_se_m, rms, noise,
-        offset_rad, speed_kmh, iterations, flags (a list of names). slip and slip_se are NaN
+        offset_rad, speed_kmh, p0_pa, iterations, flags (a list of names). slip and slip_se are NaN
         when the tire slides (flag "sliding"): Fx then no longer tells the slip."""
     def baseline(self, signal: ArrayLike, sample_rate_hz: float, speed_kmh: float) -> dict[str, float]:
         """The feature-based estimate: fz_n, contact_length_m, centre_t_s."""

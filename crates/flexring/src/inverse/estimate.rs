@@ -75,7 +75,15 @@ pub struct EstimatorConfig {
     /// the patch at φ = 0, and its first-order change with the section's tilt β
     /// (`− g β sin φ`). Accelerometer only.
     pub gravity: bool,
+    /// The inflation pressures \[Pa\] the estimator may be set to
+    /// ([`Estimator::set_pressure`], e.g. a TPMS reading per revolution): the patch tables are
+    /// made at set-up at [`PRESSURES`] pressures evenly over this range (which must hold the
+    /// tire's own `p0`). None: the tire's `p0` only.
+    pub p0_range_pa: Option<[f64; 2]>,
 }
+
+/// Pressures of the patch tables over [`EstimatorConfig::p0_range_pa`].
+pub const PRESSURES: usize = 9;
 
 impl EstimatorConfig {
     /// Defaults for a sensor: 30 harmonics, 100 load steps, a 120-mode patch table over
@@ -92,6 +100,7 @@ impl EstimatorConfig {
             max_samples: 200_000,
             load: LoadModel::Distributed,
             gravity: false,
+            p0_range_pa: None,
         }
     }
 }
@@ -208,6 +217,8 @@ pub struct Estimate {
     pub offset_rad: f64,
     /// Rolling speed used \[km/h\].
     pub speed_kmh: f64,
+    /// Inflation pressure modelled \[Pa\] (the tire's, or [`Estimator::set_pressure`]'s).
+    pub p0_pa: f64,
     /// LM iterations.
     pub iterations: usize,
     /// A bit set of [`flags`].
@@ -255,7 +266,12 @@ pub struct Estimator {
     y: f64,
     model: Model,
     ln_fz: Vec<f64>,
+    /// The patch table at the current pressure.
     phi_r: Vec<f64>,
+    /// The patch tables at the pressures of `p0s` (row-major, [`TABLE`] per pressure); empty
+    /// without a pressure range.
+    phi_r_p: Vec<f64>,
+    p0s: Vec<f64>,
     meas: Vec<(f64, f64)>,
     model_d: Vec<(f64, f64)>,
     jac_fz: Vec<(f64, f64)>,
@@ -415,6 +431,29 @@ impl Estimator {
             ln_fz[i] = l0 + (l1 - l0) * i as f64 / (TABLE - 1) as f64;
             phi_r[i] = table_model.geometric_patch(libm::exp(ln_fz[i]))?.phi_r;
         }
+        let (mut p0s, mut phi_r_p) = (vec![], vec![]);
+        if let Some([lo, hi]) = cfg.p0_range_pa {
+            if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo)
+                || params.p0 < lo
+                || params.p0 > hi
+            {
+                return Err(Error::InvalidInput {
+                    name: "p0_range_pa",
+                    value: lo,
+                    reason: "the pressure range must be positive, increasing and hold the tire's p0",
+                });
+            }
+            for k in 0..PRESSURES {
+                let p0 = lo + (hi - lo) * k as f64 / (PRESSURES - 1) as f64;
+                let mut q = *params;
+                q.p0 = p0;
+                table_model.set_params(&q)?;
+                p0s.push(p0);
+                for &l in &ln_fz {
+                    phi_r_p.push(table_model.geometric_patch(libm::exp(l))?.phi_r);
+                }
+            }
+        }
         let m = cfg.modes + 1;
         let mut est = Estimator {
             params: *params,
@@ -430,6 +469,8 @@ impl Estimator {
             )?,
             ln_fz,
             phi_r,
+            phi_r_p,
+            p0s,
             meas: vec![(0.0, 0.0); m],
             model_d: vec![(0.0, 0.0); m],
             jac_fz: vec![(0.0, 0.0); m],
@@ -445,6 +486,57 @@ impl Estimator {
             est.model.prepare_unilateral();
         }
         Ok(est)
+    }
+
+    /// The inflation pressure the estimator models \[Pa\].
+    pub fn pressure(&self) -> f64 {
+        self.params.p0
+    }
+
+    /// Sets the inflation pressure \[Pa\] for the revolutions that follow, within the
+    /// configuration's [`EstimatorConfig::p0_range_pa`]: the model's basis is rebuilt in place
+    /// (`O(modes)`) and the patch table interpolated between the tables made at set-up
+    /// (Catmull–Rom in p0 over [`PRESSURES`] pressures). Allocation-free.
+    pub fn set_pressure(&mut self, p0_pa: f64) -> Result<()> {
+        if p0_pa == self.params.p0 {
+            return Ok(());
+        }
+        let (Some(&lo), Some(&hi)) = (self.p0s.first(), self.p0s.last()) else {
+            return Err(Error::InvalidInput {
+                name: "p0_pa",
+                value: p0_pa,
+                reason: "the estimator was made for its tire's pressure only: give a pressure \
+                         range (p0_range_pa) to follow a measured pressure",
+            });
+        };
+        if !(p0_pa >= lo && p0_pa <= hi) {
+            return Err(Error::InvalidInput {
+                name: "p0_pa",
+                value: p0_pa,
+                reason: "the pressure is outside the estimator's pressure range (p0_range_pa)",
+            });
+        }
+        let mut q = self.params;
+        q.p0 = p0_pa;
+        self.model.set_params(&q)?;
+        self.params = q;
+        // Catmull–Rom in p0 on the uniform pressure grid, per load.
+        let h = (hi - lo) / (PRESSURES - 1) as f64;
+        let x = (p0_pa - lo) / h;
+        let k = (libm::floor(x) as usize).min(PRESSURES - 2);
+        let t = x - k as f64;
+        for i in 0..TABLE {
+            let y =
+                |j: isize| self.phi_r_p[(j.clamp(0, PRESSURES as isize - 1)) as usize * TABLE + i];
+            let j = k as isize;
+            let (p0, p1, p2, p3) = (y(j - 1), y(j), y(j + 1), y(j + 2));
+            self.phi_r[i] = 0.5
+                * ((2.0 * p1)
+                    + (-p0 + p2) * t
+                    + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t * t
+                    + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t * t * t);
+        }
+        Ok(())
     }
 
     /// The geometric patch half-angle at `fz` \[N\], from the table \[rad\].
@@ -952,6 +1044,7 @@ impl Estimator {
             noise,
             offset_rad: fit.delta,
             speed_kmh: crate::mps_to_kmh(self.speed),
+            p0_pa: self.params.p0,
             iterations: fit.iterations,
             flags,
         })

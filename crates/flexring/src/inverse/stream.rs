@@ -142,6 +142,8 @@ pub struct StreamEstimator {
     max_period: usize,
     /// Raw samples not yet dropped (NaN for a non-finite one); capacity `cap`.
     buf: Vec<f64>,
+    /// The inflation pressure at each sample of `buf` \[Pa\] (NaN: not given).
+    pbuf: Vec<f64>,
     cap: usize,
     /// The oriented signal of `buf`, and a copy for the median.
     s: Vec<f64>,
@@ -332,6 +334,7 @@ impl StreamEstimator {
             known_period: stream.speed_kmh.map(period),
             max_period,
             buf: Vec::with_capacity(cap),
+            pbuf: Vec::with_capacity(cap),
             cap,
             s: vec![0.0; cap],
             sorted: vec![0.0; cap],
@@ -365,17 +368,49 @@ impl StreamEstimator {
     /// Pushes samples (a non-finite one is kept as NaN: the revolution that holds it gets an
     /// error) and calls `out` for every revolution completed. Allocation-free.
     pub fn push(&mut self, samples: &[f64], out: &mut dyn FnMut(Revolution)) {
-        let mut rest = samples;
-        while !rest.is_empty() {
+        self.push_inner(samples, None, out);
+    }
+
+    /// [`Self::push`] with the inflation pressure at each sample \[Pa\] (a TPMS reading; a
+    /// non-finite one: not known there): each revolution is estimated at the pressure of its
+    /// patch passage ([`Estimator::set_pressure`], within the estimator's
+    /// [`EstimatorConfig::p0_range_pa`]; outside it the revolution gets an error).
+    /// `p0_pa` has the length of `samples`. Allocation-free.
+    pub fn push_with_pressure(
+        &mut self,
+        samples: &[f64],
+        p0_pa: &[f64],
+        out: &mut dyn FnMut(Revolution),
+    ) -> Result<()> {
+        if p0_pa.len() != samples.len() {
+            return Err(Error::BufferLength {
+                name: "p0_pa",
+                expected: samples.len(),
+                got: p0_pa.len(),
+            });
+        }
+        self.push_inner(samples, Some(p0_pa), out);
+        Ok(())
+    }
+
+    fn push_inner(
+        &mut self,
+        samples: &[f64],
+        p0_pa: Option<&[f64]>,
+        out: &mut dyn FnMut(Revolution),
+    ) {
+        let finite = |v: &f64| if v.is_finite() { *v } else { f64::NAN };
+        let mut at = 0;
+        while at < samples.len() {
             let room = BLOCK - self.total % BLOCK;
-            let take = room.min(rest.len());
-            self.buf.extend(
-                rest[..take]
-                    .iter()
-                    .map(|v| if v.is_finite() { *v } else { f64::NAN }),
-            );
+            let take = room.min(samples.len() - at);
+            self.buf.extend(samples[at..at + take].iter().map(finite));
+            match p0_pa {
+                Some(p) => self.pbuf.extend(p[at..at + take].iter().map(finite)),
+                None => self.pbuf.extend((0..take).map(|_| f64::NAN)),
+            }
             self.total += take;
-            rest = &rest[take..];
+            at += take;
             if self.total.is_multiple_of(BLOCK) {
                 self.process(false, out);
             }
@@ -393,6 +428,7 @@ impl StreamEstimator {
         if self.buf.len() > keep {
             let drop = self.buf.len() - keep;
             self.buf.drain(..drop);
+            self.pbuf.drain(..drop);
             self.offset += drop;
             self.last_centroid = None;
         }
@@ -607,6 +643,8 @@ impl StreamEstimator {
             }
             let (first, end) = (libm::floor(j0) as usize, libm::ceil(j1) as usize + 1);
             let raw = &self.buf[first..end.min(self.buf.len())];
+            // The pressure at the passage, when the stream gives one.
+            let pressure = self.pbuf[(libm::round(c).max(0.0) as usize).min(self.pbuf.len() - 1)];
             let estimate = if broken {
                 Err(Error::InvalidChoice {
                     name: "revolution",
@@ -617,23 +655,30 @@ impl StreamEstimator {
                 let noise = sample_noise(raw, &mut self.s);
                 let speed_mps = map.a * fs * self.radius;
                 let fs_eq = n_out as f64 * map.a * fs / (2.0 * PI);
-                self.est
-                    .estimate_with_noise(
-                        &self.window[..n_out],
-                        fs_eq,
-                        Some(crate::mps_to_kmh(speed_mps)),
-                        Some(noise),
-                    )
-                    .map(|mut e| {
-                        if speed_change {
-                            e.flags |= flags::SPEED_CHANGE;
-                        }
-                        // On the raw samples: interpolation overshoots a clipped plateau.
-                        if clipped(raw) {
-                            e.flags |= flags::CLIPPED;
-                        }
-                        e
-                    })
+                let set = if pressure.is_finite() {
+                    self.est.set_pressure(pressure)
+                } else {
+                    Ok(())
+                };
+                set.and_then(|()| {
+                    self.est
+                        .estimate_with_noise(
+                            &self.window[..n_out],
+                            fs_eq,
+                            Some(crate::mps_to_kmh(speed_mps)),
+                            Some(noise),
+                        )
+                        .map(|mut e| {
+                            if speed_change {
+                                e.flags |= flags::SPEED_CHANGE;
+                            }
+                            // On the raw samples: interpolation overshoots a clipped plateau.
+                            if clipped(raw) {
+                                e.flags |= flags::CLIPPED;
+                            }
+                            e
+                        })
+                })
             };
             self.rev += 1;
             out(Revolution {
@@ -652,6 +697,7 @@ impl StreamEstimator {
         let drop_to = drop_to.min(self.buf.len());
         if drop_to > 0 {
             self.buf.drain(..drop_to);
+            self.pbuf.drain(..drop_to);
             self.offset += drop_to;
         }
     }
