@@ -276,3 +276,22 @@ def test_stream_estimator_takes_a_pressure_per_sample(tmp_path):
     assert all(abs(r["fz_n"] - 1500.0) > 0.05 * 1500.0 for r in off)
     with pytest.raises(ValueError, match="p0_pa"):
         flexring.StreamEstimator(p, 10000.0).push(y[:100], p0_pa=np.full(99, 1e5))
+
+
+def test_read_record_reads_odd_files_like_the_cli(tmp_path):
+    plain = tmp_path / "plain.csv"
+    plain.write_text("# fz_n=1500\nt_s,strain\n0.0,1.5e-4\n0.001,2.5e-4\n")
+    odd = tmp_path / "odd.csv"
+    odd.write_bytes("\ufeff# fz_n=1500\r\n\"Time [ms]\";\"Strain [ue]\";extra\r\n0;150;1\r\n1;250;2\r\n".encode())
+    a, b = flexring.read_record(str(plain)), flexring.read_record(str(odd))
+    assert np.allclose(a["t_s"], b["t_s"]) and np.allclose(a["strain"], b["strain"], rtol=1e-12)
+    assert b["conditions"] == {"fz_n": "1500"} and b["ignored"] == ["extra"]
+    named = tmp_path / "named.csv"
+    named.write_text("zeit,dehnung\n0,150\n1,250\n")
+    c = flexring.read_record(str(named), time_column="zeit", time_unit="ms",
+                             signal_column="dehnung", signal_unit="ue", sensor="strain")
+    assert np.allclose(c["strain"], a["strain"], rtol=1e-12)
+    with pytest.raises(ValueError, match="two signal columns"):
+        bad = tmp_path / "bad.csv"
+        bad.write_text("t_s,strain,dz_m\n0,1,1\n")
+        flexring.read_record(str(bad))

@@ -5,7 +5,7 @@ use crate::{DataFormat, EstimateArgs};
 use anyhow::{Context, Result, bail};
 use flexring::inverse::estimate::{Estimate, EstimatorConfig, flags};
 use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator};
-use std::io::{BufRead, Write};
+use std::io::Write;
 
 fn flag_text(f: u32) -> String {
     let set: Vec<&str> = flags::names(f).collect();
@@ -83,22 +83,61 @@ impl Output<'_> {
 }
 
 pub fn run(a: EstimateArgs) -> Result<()> {
-    let reader: Box<dyn BufRead> = match a.input.as_deref() {
-        None | Some("-") => Box::new(std::io::stdin().lock()),
-        Some(path) => Box::new(std::io::BufReader::new(
-            std::fs::File::open(path).with_context(|| format!("{path}: cannot read"))?,
-        )),
-    };
-    let name = a.input.clone().unwrap_or_else(|| "<stdin>".into());
-    // The columns of time, signal and pressure (if any).
-    let mut header: Option<(usize, usize, Option<usize>)> = None;
-    let mut tires: Vec<crate::TireLine> = vec![];
+    let path = a.input.clone().unwrap_or_else(|| "-".into());
+    let mut reader = a.columns.open(&path)?;
+    let name = reader.name().to_string();
+    let kind = reader.header.kind;
+    let tires: Vec<crate::TireLine> = crate::TireLine::of(&reader)?.into_iter().collect();
     let mut gravity = a.gravity;
-    let mut t_prev = f64::NAN;
-    let mut made: Option<Made> = None;
-    let mut pending: Vec<(f64, f64, Option<f64>)> = Vec::with_capacity(FIRST_STEPS + 1);
-    let mut stream: Option<StreamEstimator> = None;
+    // The record says it was made with gravity (as `signal --gravity` writes).
+    if let Some((v, ln)) = reader.condition("gravity") {
+        gravity |= v
+            .parse::<bool>()
+            .with_context(|| format!("{name}:{ln}: `gravity={v}` must be true or false"))?;
+    }
+    // The rate it was sampled at (as `signal` writes), unless --sample-rate-hz.
     let mut sample_rate_hz = a.sample_rate_hz;
+    if sample_rate_hz.is_none()
+        && let Some((v, ln)) = reader.condition("sample_rate_hz")
+    {
+        let fs = v
+            .parse::<f64>()
+            .ok()
+            .filter(|f| f.is_finite() && *f > 0.0)
+            .with_context(|| {
+                format!("{name}:{ln}: `sample_rate_hz={v}` must be a positive number")
+            })?;
+        sample_rate_hz = Some(fs);
+    }
+    if reader.header.time.is_none() {
+        bail!("{name}: `estimate` needs a time column (t_s, or --time-column)");
+    }
+    let (mut params, _) = a.source.resolve(&tires, &[])?;
+    if let Some(p0) = a.p0_pa {
+        params
+            .set("p0", p0)
+            .with_context(|| format!("--p0-pa {p0}"))?;
+    }
+    let mut cfg = EstimatorConfig::new(kind);
+    cfg.modes = a.modes;
+    cfg.load = a.load;
+    cfg.gravity = gravity;
+    if reader.header.p0.is_some() {
+        // A TPMS column: tables over half to one and a half times the tire's p0.
+        cfg.p0_range_pa = Some([0.5 * params.p0, 1.5 * params.p0]);
+    }
+    cfg.patch_modes = a
+        .patch_modes
+        .unwrap_or(flexring::modes::converged_modes(&params).0);
+    let mut stream_cfg = StreamConfig::new(f64::NAN);
+    stream_cfg.speed_kmh = a.speed_kmh;
+    stream_cfg.min_speed_kmh = a.min_speed_kmh;
+    stream_cfg.max_acceleration_mps2 = a.max_acceleration_mps2;
+    let made = Made {
+        params,
+        cfg,
+        stream: stream_cfg,
+    };
     let mut out = Output {
         w: Box::new(std::io::stdout().lock()),
         json: a.format == DataFormat::Json,
@@ -107,137 +146,29 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     if !out.json {
         writeln!(out.w, "{HEADER}")?;
     }
-    for (i, line) in reader.lines().enumerate() {
-        let ln = i + 1;
-        let line = line.with_context(|| format!("{name}:{ln}: cannot read"))?;
-        let l = line.trim();
-        if let Some(source) = flexring_io::tire_line(l) {
-            if header.is_some() {
-                bail!("{name}:{ln}: a tire line after the header: put it before the header");
-            }
-            if let Some(first) = tires.first() {
-                bail!(
-                    "{name}:{ln}: a second tire line (the first is {})",
-                    first.at
-                );
-            }
-            tires.push(crate::TireLine::at(source, &name, ln));
-        }
-        let condition = l
-            .strip_prefix('#')
-            .and_then(|c| c.split_once('='))
-            .map(|(k, v)| (k.trim(), v.trim()))
-            .filter(|_| header.is_none());
-        match condition {
-            // The record says it was made with gravity (as `signal --gravity` writes).
-            Some(("gravity", v)) => {
-                gravity |= v
-                    .parse::<bool>()
-                    .with_context(|| format!("{name}:{ln}: `gravity={v}` must be true or false"))?;
-            }
-            // The rate it was sampled at (as `signal` writes), unless --sample-rate-hz.
-            Some(("sample_rate_hz", v)) if sample_rate_hz.is_none() => {
-                let fs: f64 = v
-                    .parse()
-                    .ok()
-                    .filter(|f: &f64| f.is_finite() && *f > 0.0)
-                    .with_context(|| {
-                        format!("{name}:{ln}: `sample_rate_hz={v}` must be a positive number")
-                    })?;
-                sample_rate_hz = Some(fs);
-            }
-            _ => {}
-        }
-        if l.is_empty() || l.starts_with('#') {
-            continue;
-        }
-        let Some((t_col, y_col, p_col)) = header else {
-            let cols: Vec<&str> = l.split(',').map(str::trim).collect();
-            let t_col = cols
-                .iter()
-                .position(|c| *c == "t_s")
-                .with_context(|| format!("{name}:{ln}: no `t_s` column in the header `{l}`"))?;
-            let (y_col, kind) = flexring::sensor::SIGNAL_COLUMNS
-                .iter()
-                .find_map(|(c, k)| cols.iter().position(|x| x == c).map(|i| (i, *k)))
-                .with_context(|| {
-                    format!("{name}:{ln}: no signal column (strain, dz_m, w_m or a_r_mps2)")
-                })?;
-            if let Some(want) = a.sensor.map(|s| s.kind())
-                && want != kind
-            {
-                bail!(
-                    "{name}:{ln}: --sensor {} but the signal column is `{}`",
-                    want.name(),
-                    cols[y_col]
-                );
-            }
-            let p_col = cols.iter().position(|c| *c == "p0_pa");
-            header = Some((t_col, y_col, p_col));
-            let (mut params, _) = a.source.resolve(&tires, &[])?;
-            if let Some(p0) = a.p0_pa {
-                params
-                    .set("p0", p0)
-                    .with_context(|| format!("--p0-pa {p0}"))?;
-            }
-            let mut cfg = EstimatorConfig::new(kind);
-            cfg.modes = a.modes;
-            cfg.load = a.load;
-            cfg.gravity = gravity;
-            if p_col.is_some() {
-                // A TPMS column: tables over half to one and a half times the tire's p0.
-                cfg.p0_range_pa = Some([0.5 * params.p0, 1.5 * params.p0]);
-            }
-            cfg.patch_modes = a
-                .patch_modes
-                .unwrap_or(flexring::modes::converged_modes(&params).0);
-            let mut stream = StreamConfig::new(f64::NAN);
-            stream.speed_kmh = a.speed_kmh;
-            stream.min_speed_kmh = a.min_speed_kmh;
-            stream.max_acceleration_mps2 = a.max_acceleration_mps2;
-            made = Some(Made {
-                params,
-                cfg,
-                stream,
-            });
-            continue;
-        };
-        let fields: Vec<&str> = l.split(',').collect();
-        let parse = |c: usize| -> Result<f64> {
-            let f = fields
-                .get(c)
-                .with_context(|| format!("{name}:{ln}: missing field {}", c + 1))?;
-            let v: f64 = f
-                .trim()
-                .parse()
-                .with_context(|| format!("{name}:{ln}: `{}` is not a number", f.trim()))?;
-            Ok(v)
-        };
-        let (t, y) = (parse(t_col)?, parse(y_col)?);
-        let p0 = p_col.map(parse).transpose()?;
-        if !t_prev.is_nan() && t <= t_prev {
-            bail!("{name}:{ln}: `t_s` must increase");
+    let mut t_prev = f64::NAN;
+    let mut pending: Vec<(f64, f64, Option<f64>)> = Vec::with_capacity(FIRST_STEPS + 1);
+    let mut stream: Option<StreamEstimator> = None;
+    while let Some(row) = reader.next_row()? {
+        let t = row.t_s.unwrap_or(f64::NAN);
+        if !t.is_finite() || (!t_prev.is_nan() && t <= t_prev) {
+            bail!("{name}:{}: the time must be finite and increase", row.line);
         }
         t_prev = t;
         match stream.as_mut() {
             Some(st) => {
                 let t0 = pending[0].0;
-                push(st, y, p0, &mut |r| out.revolution(t0, &r))?;
+                push(st, row.y, row.p0_pa, &mut |r| out.revolution(t0, &r))?;
             }
             None => {
-                pending.push((t, y, p0));
-                if pending.len() > FIRST_STEPS
-                    && let Some(m) = &made
-                {
-                    stream = Some(start(m, &pending, sample_rate_hz, &mut out)?);
+                pending.push((t, row.y, row.p0_pa));
+                if pending.len() > FIRST_STEPS {
+                    stream = Some(start(&made, &pending, sample_rate_hz, &mut out)?);
                 }
             }
         }
         out.result()?;
     }
-    let Some(made) = made else {
-        bail!("{name}: empty input: no header line");
-    };
     let mut st = match stream {
         Some(st) => st,
         None if pending.len() >= 2 || sample_rate_hz.is_some() => {

@@ -6,23 +6,20 @@ use anyhow::{Context, Result, bail};
 use flexring::sensor;
 
 pub fn run(a: FeaturesArgs) -> Result<()> {
-    let text = flexring_io::read_text(&a.input)?;
-    let tires: Vec<_> = crate::TireLine::of(&text, &a.input)?.into_iter().collect();
-    let (params, _) = a.source.resolve(&tires, &[])?;
     let name = a.input.display().to_string();
+    let mut reader = a.columns.open(&name)?;
+    let tires: Vec<_> = crate::TireLine::of(&reader)?.into_iter().collect();
+    let (params, _) = a.source.resolve(&tires, &[])?;
     // The features do not depend on the load: a record without `# fz_n=` is read with a
     // placeholder load, which nothing below uses.
     let mut overrides = vec![];
-    if !text
-        .lines()
-        .any(|l| l.trim_start().starts_with('#') && l.contains("fz_n="))
-    {
+    if reader.condition("fz_n").is_none() {
         overrides.push(("fz_n".to_string(), "1".to_string()));
     }
     if let Some(v) = a.speed_kmh {
         overrides.push(("speed_kmh".to_string(), v.to_string()));
     }
-    let rec = flexring_io::parse_record(&text, &name, &overrides)?;
+    let rec = flexring_io::record_from_reader(&mut reader, &overrides)?;
     if rec.speed_kmh <= 0.0 {
         bail!("{name}: the speed is unknown: give --speed-kmh or a `# speed_kmh=` line");
     }

@@ -43,11 +43,11 @@ pub fn run(a: FitArgs) -> Result<()> {
     let (mut modes, mut load_steps) = (Made::default(), Made::default());
     for d in &a.data {
         let (path, overrides) = split_data(d)?;
-        let text = flexring_io::read_text(&path)?;
-        tires.extend(crate::TireLine::of(&text, &path)?);
-        modes.add(&text, "modes", &path)?;
-        load_steps.add(&text, "load_steps", &path)?;
-        let mut r = flexring_io::parse_record(&text, &path.display().to_string(), &overrides)?;
+        let mut reader = a.columns.open(&path.display().to_string())?;
+        tires.extend(crate::TireLine::of(&reader)?);
+        modes.add(&reader, "modes")?;
+        load_steps.add(&reader, "load_steps")?;
+        let mut r = flexring_io::record_from_reader(&mut reader, &overrides)?;
         if a.fit_offset {
             r.fit_offset = true;
         }
@@ -104,11 +104,15 @@ struct Made {
 }
 
 impl Made {
-    fn add(&mut self, text: &str, key: &str, path: &std::path::Path) -> Result<()> {
-        if let Some((v, line)) = flexring_io::record_condition(text, key) {
-            let n = v.parse::<usize>().with_context(|| {
-                format!("{}:{line}: `{key}={v}` is not a count", path.display())
-            })?;
+    fn add<R: std::io::BufRead>(
+        &mut self,
+        r: &flexring_io::reader::RecordReader<R>,
+        key: &str,
+    ) -> Result<()> {
+        if let Some((v, line)) = r.condition(key) {
+            let n = v
+                .parse::<usize>()
+                .with_context(|| format!("{}:{line}: `{key}={v}` is not a count", r.name()))?;
             self.values.push(n);
         }
         Ok(())

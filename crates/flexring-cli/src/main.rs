@@ -76,6 +76,50 @@ misfit, not_converged, out_of_range, sliding (the slip is then empty: not identi
     Figures(FiguresArgs),
 }
 
+/// How a record's columns are read: by name and unit (`fit`, `features`, `estimate`).
+#[derive(Args, Clone, Default)]
+struct ColumnArgs {
+    /// The time column (default: `t_s`, or a `Time [unit]` column).
+    #[arg(long, value_name = "NAME")]
+    time_column: Option<String>,
+    /// The signal column (default: `strain`, `dz_m`, `w_m`, `a_r_mps2`, or e.g. a
+    /// `Strain [unit]` column).
+    #[arg(long, value_name = "NAME")]
+    signal_column: Option<String>,
+    /// The time column's unit: s, ms or us (default: from the column's `[unit]`, else s).
+    #[arg(long, value_name = "UNIT")]
+    time_unit: Option<String>,
+    /// The signal column's unit: strain 1, ue or um/m; laser m, mm or um; accelerometer
+    /// mps2 or g (default: from the column's `[unit]`, else SI).
+    #[arg(long, value_name = "UNIT")]
+    signal_unit: Option<String>,
+    /// The sensor (default: from the signal column's name).
+    #[arg(long, value_enum)]
+    sensor: Option<SensorArg>,
+}
+
+impl ColumnArgs {
+    fn options(&self) -> flexring_io::reader::ColumnOptions {
+        flexring_io::reader::ColumnOptions {
+            time_column: self.time_column.clone(),
+            signal_column: self.signal_column.clone(),
+            time_unit: self.time_unit.clone(),
+            signal_unit: self.signal_unit.clone(),
+            sensor: self.sensor.map(SensorArg::kind),
+        }
+    }
+
+    /// Opens a record (CSV or Parquet; `-` is standard input) and prints the note on the
+    /// columns it does not read, if any.
+    fn open(&self, path: &str) -> Result<flexring_io::reader::FileReader> {
+        let r = flexring_io::reader::open_record(path, &self.options())?;
+        if let Some(n) = r.note() {
+            eprintln!("note: {n}");
+        }
+        Ok(r)
+    }
+}
+
 /// Where the tire parameters come from.
 #[derive(Args, Clone)]
 struct ParamSource {
@@ -204,11 +248,12 @@ impl TireLine {
         }
     }
 
-    /// The tire line of a record's text, if it has one.
-    pub(crate) fn of(text: &str, path: &std::path::Path) -> Result<Option<TireLine>> {
-        let name = path.display().to_string();
-        Ok(flexring_io::record_tire(text, &name)?
-            .map(|(source, line)| TireLine::at(&source, &name, line)))
+    /// The tire line among a record's conditions, if it has one.
+    pub(crate) fn of<R: std::io::BufRead>(
+        r: &flexring_io::reader::RecordReader<R>,
+    ) -> Result<Option<TireLine>> {
+        Ok(flexring_io::tire_of(&r.conditions, r.name())?
+            .map(|(source, line)| TireLine::at(&source, r.name(), line)))
     }
 }
 
@@ -365,9 +410,8 @@ struct SignalArgs {
 struct EstimateArgs {
     #[command(flatten)]
     source: ParamSource,
-    /// The sensor (default: from the signal column).
-    #[arg(long, value_enum)]
-    sensor: Option<SensorArg>,
+    #[command(flatten)]
+    columns: ColumnArgs,
     /// The record: a CSV with `t_s` and one signal column (`strain`, `dz_m`, `w_m` or
     /// `a_r_mps2`), and optionally `p0_pa` (the pressure per sample); `phi_rad` and
     /// `a_t_mps2` are ignored. `-` or none: standard input.
@@ -417,6 +461,8 @@ struct EstimateArgs {
 struct FeaturesArgs {
     #[command(flatten)]
     source: ParamSource,
+    #[command(flatten)]
+    columns: ColumnArgs,
     /// The signal: a CSV with `t_s` or `phi_rad` and one of `strain`, `dz_m`/`w_m`,
     /// `a_r_mps2` (as `flexring signal` writes it, or measured).
     #[arg(long, value_name = "FILE")]
@@ -442,6 +488,8 @@ enum ReportFormat {
 struct FitArgs {
     #[command(flatten)]
     source: ParamSource,
+    #[command(flatten)]
+    columns: ColumnArgs,
     /// A record: a CSV as `flexring signal` writes it. Conditions missing from its `# key=value`
     /// lines can follow the name: `FILE:fz_n=500,speed_kmh=10,slip=0`. Repeatable.
     #[arg(long, value_name = "FILE", required = true)]

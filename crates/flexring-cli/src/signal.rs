@@ -165,11 +165,26 @@ pub fn run(a: SignalArgs) -> Result<()> {
         None
     };
     let table = run.table();
-    let text = match a.format {
-        DataFormat::Csv => flexring_io::signal_to_csv(&table),
-        DataFormat::Json => flexring_io::signal_to_json(&table, &run.record, features.as_ref()),
-    };
-    flexring_io::write_output(a.out.as_deref(), &text)?;
+    let parquet = a
+        .out
+        .as_deref()
+        .filter(|p| p.extension().is_some_and(|e| e == "parquet"));
+    if let Some(p) = parquet {
+        // A Parquet record: the CSV's columns, the condition lines as metadata.
+        #[cfg(feature = "parquet")]
+        flexring_io::signal_to_parquet(&table, p)?;
+        #[cfg(not(feature = "parquet"))]
+        anyhow::bail!(
+            "{}: this build of flexring has no Parquet (the `parquet` feature)",
+            p.display()
+        );
+    } else {
+        let text = match a.format {
+            DataFormat::Csv => flexring_io::signal_to_csv(&table),
+            DataFormat::Json => flexring_io::signal_to_json(&table, &run.record, features.as_ref()),
+        };
+        flexring_io::write_output(a.out.as_deref(), &text)?;
+    }
     if let Some(path) = &a.plot {
         flexring_plot::render(&figure(&run), path)?;
     }

@@ -235,11 +235,6 @@ fn bad_data_names_the_file_and_the_line() {
             "dup.csv:4: unsorted or duplicated".into(),
         ),
         (
-            "column.csv",
-            format!("# fz_n=500\nphi_rad,strain,temperature\n{good}"),
-            "column.csv:2: unknown column `temperature`".into(),
-        ),
-        (
             "short.csv",
             "# fz_n=500\nphi_rad,strain\n0.1,1e-4\n0.2,1e-4\n0.3,2e-4\n".into(),
             "short.csv:0: record too short".into(),

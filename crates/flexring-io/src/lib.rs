@@ -11,6 +11,12 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
+#[cfg(feature = "parquet")]
+mod parquet_io;
+pub mod reader;
+#[cfg(feature = "parquet")]
+pub use parquet_io::write_parquet;
+
 /// Errors of the file-format layer.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -220,34 +226,39 @@ pub fn tire_line(line: &str) -> Option<&str> {
     matches!(k.trim(), "params" | "preset").then(|| v.trim())
 }
 
-/// The value of a record's `# key=value` line for `key` and that line's number, if there is
-/// one (the last, if several).
-pub fn record_condition(text: &str, key: &str) -> Option<(String, usize)> {
-    text.lines()
-        .enumerate()
-        .filter_map(|(i, l)| {
-            let (k, v) = l.trim().strip_prefix('#')?.split_once('=')?;
-            (k.trim() == key).then(|| (v.trim().to_string(), i + 1))
-        })
-        .last()
-}
-
 /// The tire a record names in its `# params=` or `# preset=` line ([`tire_line`]) and that
 /// line's number, if it names one. Two such lines are an error.
 pub fn record_tire(text: &str, name: &str) -> Result<Option<(String, usize)>> {
+    let lines: Vec<(String, String, usize)> = text
+        .lines()
+        .enumerate()
+        .filter_map(|(i, l)| {
+            let (k, v) = l.trim().strip_prefix('#')?.split_once('=')?;
+            Some((k.trim().to_string(), v.trim().to_string(), i + 1))
+        })
+        .collect();
+    tire_of(&lines, name)
+}
+
+/// The tire among a record's conditions (`params` or `preset`, see [`params_from_source`])
+/// with its line, if there is one. Two are an error.
+pub fn tire_of(
+    conditions: &[(String, String, usize)],
+    name: &str,
+) -> Result<Option<(String, usize)>> {
     let mut found: Option<(String, usize)> = None;
-    for (i, line) in text.lines().enumerate() {
-        let Some(source) = tire_line(line) else {
+    for (k, v, line) in conditions {
+        if !matches!(k.as_str(), "params" | "preset") {
             continue;
-        };
+        }
         if let Some((_, first)) = &found {
             return Err(record_error(
                 name,
-                i + 1,
+                *line,
                 format!("a second tire line (the first is line {first})"),
             ));
         }
-        found = Some((source.to_string(), i + 1));
+        found = Some((v.clone(), *line));
     }
     Ok(found)
 }
@@ -429,6 +440,15 @@ pub fn signal_to_csv(s: &SignalTable) -> String {
     out
 }
 
+/// The record as Apache Parquet (feature `parquet`): the columns of [`signal_to_csv`] as
+/// float64 columns, the condition lines as the file's key–value metadata. Atomic.
+#[cfg(feature = "parquet")]
+pub fn signal_to_parquet(s: &SignalTable, path: &Path) -> Result<()> {
+    let mut columns: Vec<(&str, &[f64])> = vec![("t_s", s.t_s), ("phi_rad", s.phi_rad)];
+    columns.extend(s.channels.iter().map(|(n, c)| (*n, *c)));
+    write_parquet(path, &s.conditions, &columns)
+}
+
 /// The record, summary and features as one JSON object: `t_s`, `phi_rad`, the channels by
 /// name, `summary` and `features` (null when none were extracted).
 pub fn signal_to_json(
@@ -499,12 +519,17 @@ pub const RECORD_CONDITIONS: [&str; 24] = [
     "patch_length_m",
 ];
 
-/// Reads a measurement record (see [`parse_record`]).
+/// Reads a measurement record file ([`reader::open_record`]: CSV, or Parquet with the
+/// `parquet` feature) with the default column options (see [`record_from_reader`]).
 pub fn read_record(
     path: &Path,
     overrides: &[(String, String)],
 ) -> Result<flexring::inverse::identify::Record> {
-    parse_record(&read_text(path)?, &path.display().to_string(), overrides)
+    let mut r = reader::open_record(
+        &path.display().to_string(),
+        &reader::ColumnOptions::default(),
+    )?;
+    record_from_reader(&mut r, overrides)
 }
 
 /// The largest text file flexring reads whole \[bytes\] (1 GiB): a record at 10 kHz is some
@@ -538,29 +563,106 @@ pub fn read_text(path: &Path) -> Result<String> {
 /// Parses a measurement record: a CSV with a header, preceded by optional `# key=value`
 /// condition lines (what `flexring signal` writes), e.g. `# fz_n=500`, `# speed_kmh=10`,
 /// `# p0=1e5`, `# slip=0` or `# fx_n=-510`, `# signal=strain`. `overrides` (from the command
-/// line) win over the file's lines.
-///
-/// Columns: `phi_rad` (used when present and increasing) or `t_s`, then exactly one signal
-/// column: `strain`, `w_m` or `dz_m` (radial displacement), or `a_r_mps2` (`a_t_mps2` may be
-/// present and is ignored). Records against time fit their angular offset unless
-/// `fit_offset=false`. Every error names the file and the line.
+/// line) win over the file's lines. Read by [`reader::RecordReader`] with the default
+/// column options (see [`record_from_reader`]).
 pub fn parse_record(
     text: &str,
     name: &str,
     overrides: &[(String, String)],
 ) -> Result<flexring::inverse::identify::Record> {
+    let mut r =
+        reader::RecordReader::csv(text.as_bytes(), name, &reader::ColumnOptions::default())?;
+    record_from_reader(&mut r, overrides)
+}
+
+/// Reads a whole record for a fit or the features from `reader` ([`reader`]: CSV or
+/// Parquet, any column names and units). The abscissa is `phi_rad` when present and
+/// increasing, else the time; it must increase strictly. Records against time fit their
+/// angular offset unless `fit_offset=false`. Every value must be finite, and at least 16
+/// rows are needed. Every error names the file and the line.
+pub fn record_from_reader<R: std::io::BufRead>(
+    reader: &mut reader::RecordReader<R>,
+    overrides: &[(String, String)],
+) -> Result<flexring::inverse::identify::Record> {
     use flexring::inverse::identify::{Longitudinal, Record};
-    let err = |line: usize, message: String| record_error(name, line, message);
-    let table = scan_record(text, name)?;
-    let cond = Conditions::new(&table.conditions, overrides, name)?;
-    let (sig_col, sensor) = signal_column(&table.columns, &cond, name)?;
-    let (x_col, x_is_time) = abscissa(&table, name)?;
-    if table.rows.len() < 16 {
+    let name = reader.name().to_string();
+    let err = |line: usize, message: String| record_error(&name, line, message);
+    let cond = Conditions::new(&reader.conditions, overrides, &name)?;
+    let h = reader.header.clone();
+    let sensor = h.kind;
+    if let Some((v, ln)) = cond.get("signal") {
+        // `w_m` and `dz_m` are the same reading.
+        let col = h.columns[h.signal].trim();
+        let same = flexring::sensor::SensorKind::from_signal_column(v) == Some(sensor)
+            && (v == col
+                || sensor == flexring::sensor::SensorKind::Laser
+                || !flexring::sensor::SIGNAL_COLUMNS
+                    .iter()
+                    .any(|(c, _)| *c == col));
+        if !same {
+            return Err(err(
+                *ln,
+                format!(
+                    "`signal={v}` but the signal column is `{}`",
+                    reader::quote(col)
+                ),
+            ));
+        }
+    }
+    let mut rows = vec![];
+    while let Some(row) = reader.next_row()? {
+        for (v, what) in [
+            (row.t_s, "time"),
+            (row.phi_rad, "phi_rad"),
+            (Some(row.y), "signal"),
+        ] {
+            if let Some(v) = v
+                && !v.is_finite()
+            {
+                return Err(err(row.line, format!("non-finite {what} value {v}")));
+            }
+        }
+        rows.push(row);
+    }
+    if rows.is_empty() {
+        return Err(err(0, "empty record: a header but no samples".into()));
+    }
+    let increasing = |f: &Abscissa| -> std::result::Result<(), usize> {
+        for w in rows.windows(2) {
+            match (f(&w[0]), f(&w[1])) {
+                (Some(a), Some(b)) if b > a => {}
+                _ => return Err(w[1].line),
+            }
+        }
+        Ok(())
+    };
+    let angle = |r: &reader::Row| r.phi_rad;
+    let time = |r: &reader::Row| r.t_s;
+    let x_is_time = match (h.angle, h.time) {
+        (Some(_), Some(_)) => increasing(&angle).is_err(),
+        (Some(_), None) => false,
+        _ => true,
+    };
+    let (x_name, x_of): (&str, &Abscissa) = if x_is_time {
+        (h.time.map_or("t_s", |t| h.columns[t].as_str()), &time)
+    } else {
+        ("phi_rad", &angle)
+    };
+    if let Err(ln) = increasing(x_of) {
+        return Err(err(
+            ln,
+            format!(
+                "unsorted or duplicated `{}`: values must increase strictly",
+                reader::quote(x_name)
+            ),
+        ));
+    }
+    if rows.len() < 16 {
         return Err(err(
             0,
             format!(
                 "record too short: {} samples, at least 16 needed",
-                table.rows.len()
+                rows.len()
             ),
         ));
     }
@@ -576,7 +678,7 @@ pub fn parse_record(
         (None, None) => Longitudinal::Slip(0.0),
     };
     Ok(Record {
-        name: name.to_string(),
+        name: name.clone(),
         fz_n,
         speed_kmh: cond.number("speed_kmh")?.unwrap_or(0.0),
         longitudinal,
@@ -584,101 +686,22 @@ pub fn parse_record(
         sensor,
         sensor_offset_m: cond.number("sensor_offset_m")?,
         x_is_time,
-        x: table.rows.iter().map(|r| r.1[x_col]).collect(),
-        y: table.rows.iter().map(|r| r.1[sig_col]).collect(),
+        x: rows.iter().map(|r| x_of(r).unwrap_or(f64::NAN)).collect(),
+        y: rows.iter().map(|r| r.y).collect(),
         fit_offset: cond.flag("fit_offset", x_is_time)?,
         fit_patch: cond.flag("fit_patch", false)?,
     })
 }
 
-fn record_error(path: &str, line: usize, message: String) -> IoError {
+/// Which value of a row is the abscissa.
+type Abscissa = dyn Fn(&reader::Row) -> Option<f64>;
+
+pub(crate) fn record_error(path: &str, line: usize, message: String) -> IoError {
     IoError::Record {
         path: path.to_string(),
         line,
         message,
     }
-}
-
-/// A record file split into its parts: the `# key=value` lines (with their line numbers),
-/// the header's columns, and the numeric rows (with their line numbers).
-struct RecordTable {
-    conditions: Vec<(String, String, usize)>,
-    columns: Vec<String>,
-    rows: Vec<(usize, Vec<f64>)>,
-}
-
-/// Reads the lines of a record: conditions, one header of known columns, rows of finite
-/// numbers with as many fields as the header.
-fn scan_record(text: &str, name: &str) -> Result<RecordTable> {
-    let err = |line: usize, message: String| record_error(name, line, message);
-    let mut conditions = vec![];
-    let mut header: Option<Vec<String>> = None;
-    let mut rows: Vec<(usize, Vec<f64>)> = vec![];
-    for (i, raw) in text.lines().enumerate() {
-        let ln = i + 1;
-        let line = raw.trim();
-        if line.is_empty() {
-            continue;
-        }
-        if let Some(c) = line.strip_prefix('#') {
-            let c = c.trim();
-            if c.is_empty() {
-                continue;
-            }
-            let (k, v) = c
-                .split_once('=')
-                .ok_or_else(|| err(ln, format!("condition line `{line}` is not `# key=value`")))?;
-            conditions.push((k.trim().to_string(), v.trim().to_string(), ln));
-            continue;
-        }
-        let Some(cols) = &header else {
-            let cols: Vec<String> = line.split(',').map(|c| c.trim().to_string()).collect();
-            if let Some(c) = cols.iter().find(|c| !RECORD_COLUMNS.contains(&c.as_str())) {
-                return Err(err(
-                    ln,
-                    format!(
-                        "unknown column `{c}` (known: {})",
-                        RECORD_COLUMNS.join(", ")
-                    ),
-                ));
-            }
-            header = Some(cols);
-            continue;
-        };
-        let fields: Vec<&str> = line.split(',').collect();
-        if fields.len() != cols.len() {
-            return Err(err(
-                ln,
-                format!("{} fields, the header has {}", fields.len(), cols.len()),
-            ));
-        }
-        let mut vals = Vec::with_capacity(fields.len());
-        for (f, c) in fields.iter().zip(cols) {
-            let v: f64 = f.trim().parse().map_err(|_| {
-                err(
-                    ln,
-                    format!("`{}` in column `{c}` is not a number", f.trim()),
-                )
-            })?;
-            if !v.is_finite() {
-                return Err(err(
-                    ln,
-                    format!("non-finite value `{}` in column `{c}`", f.trim()),
-                ));
-            }
-            vals.push(v);
-        }
-        rows.push((ln, vals));
-    }
-    let columns = header.ok_or_else(|| err(0, "empty record: no header line".into()))?;
-    if rows.is_empty() {
-        return Err(err(0, "empty record: a header but no samples".into()));
-    }
-    Ok(RecordTable {
-        conditions,
-        columns,
-        rows,
-    })
 }
 
 /// The record's conditions by key: its `# key=value` lines, then the overrides (which win),
@@ -753,79 +776,6 @@ impl<'a> Conditions<'a> {
     }
 }
 
-/// The one signal column ([`flexring::sensor::SIGNAL_COLUMNS`]) and its sensor, checked
-/// against a `signal=` condition.
-fn signal_column(
-    columns: &[String],
-    cond: &Conditions,
-    name: &str,
-) -> Result<(usize, flexring::sensor::SensorKind)> {
-    use flexring::sensor::{SIGNAL_COLUMNS, SensorKind};
-    let err = |line: usize, message: String| record_error(name, line, message);
-    let col = |c: &str| columns.iter().position(|x| x == c);
-    let signals: Vec<(usize, SensorKind, &str)> = SIGNAL_COLUMNS
-        .iter()
-        .filter_map(|(c, s)| col(c).map(|i| (i, *s, *c)))
-        .collect();
-    let (sig_col, sensor, sig_name) = match signals.as_slice() {
-        [one] => *one,
-        [] => {
-            return Err(err(
-                0,
-                "no signal column (strain, w_m, dz_m or a_r_mps2)".into(),
-            ));
-        }
-        _ => return Err(err(0, "more than one signal column".into())),
-    };
-    if let Some((v, ln)) = cond.get("signal") {
-        // `w_m` and `dz_m` are the same reading.
-        let same = SensorKind::from_signal_column(v) == Some(sensor)
-            && (v == sig_name || sensor == SensorKind::Laser);
-        if !same {
-            return Err(err(
-                *ln,
-                format!("`signal={v}` but the signal column is `{sig_name}`"),
-            ));
-        }
-    }
-    Ok((sig_col, sensor))
-}
-
-/// The abscissa column and whether it holds times: `phi_rad` when present and increasing,
-/// else `t_s`; it must increase strictly.
-fn abscissa(table: &RecordTable, name: &str) -> Result<(usize, bool)> {
-    let err = |line: usize, message: String| record_error(name, line, message);
-    let rows = &table.rows;
-    let col = |c: &str| table.columns.iter().position(|x| x == c);
-    let increasing = |c: usize| -> std::result::Result<(), usize> {
-        for w in rows.windows(2) {
-            if w[1].1[c] <= w[0].1[c] {
-                return Err(w[1].0);
-            }
-        }
-        Ok(())
-    };
-    let (x_col, x_is_time) = match (col("phi_rad"), col("t_s")) {
-        (Some(p), Some(t)) => match increasing(p) {
-            Ok(()) => (p, false),
-            Err(_) => (t, true),
-        },
-        (Some(p), None) => (p, false),
-        (None, Some(t)) => (t, true),
-        (None, None) => return Err(err(0, "no abscissa column (phi_rad or t_s)".into())),
-    };
-    if let Err(ln) = increasing(x_col) {
-        return Err(err(
-            ln,
-            format!(
-                "unsorted or duplicated `{}`: values must increase strictly",
-                table.columns[x_col]
-            ),
-        ));
-    }
-    Ok((x_col, x_is_time))
-}
-
 /// The modes as CSV: one row per mode, the columns named as [`ModeCoefficients`]
 /// serialises them (with units; the same keys as [`modes_to_json`]).
 pub fn modes_to_csv(modes: &[ModeCoefficients]) -> String {
@@ -890,10 +840,9 @@ pub fn modes_to_json(modes: &[ModeCoefficients]) -> String {
 /// Writes `text` to `path`, or to stdout when `path` is `None`.
 pub fn write_output(path: Option<&Path>, text: &str) -> Result<()> {
     match path {
-        Some(p) => std::fs::write(p, text).map_err(|source| IoError::File {
-            path: p.display().to_string(),
-            action: "write",
-            source,
+        Some(p) => write_atomically(p, |mut f| {
+            use std::io::Write;
+            f.write_all(text.as_bytes())
         }),
         None => {
             use std::io::Write;
@@ -909,6 +858,40 @@ pub fn write_output(path: Option<&Path>, text: &str) -> Result<()> {
             }
         }
     }
+}
+
+/// Writes a file atomically: `write` fills a temporary file in the same folder, which is
+/// synced and then renamed over `path`; on any failure it is removed, so `path` keeps its old
+/// content (or stays absent).
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(std::fs::File) -> std::io::Result<()>,
+) -> Result<()> {
+    let file_error = |source| IoError::File {
+        path: path.display().to_string(),
+        action: "write",
+        source,
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    let base = path
+        .file_name()
+        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = dir.join(format!(".{base}.{}.tmp", std::process::id()));
+    let result = std::fs::File::create(&tmp)
+        .and_then(|f| {
+            let keep = f.try_clone()?;
+            write(f)?;
+            keep.sync_all()
+        })
+        .and_then(|()| std::fs::rename(&tmp, path));
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(file_error(e));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

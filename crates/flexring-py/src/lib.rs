@@ -635,6 +635,58 @@ fn signal<'py>(
     Ok(d)
 }
 
+/// Reads a record file as `flexring fit`, `features` and `estimate` do (the same reader:
+/// delimiter, BOM, units, named columns): `read_record(path, time_column=None,
+/// signal_column=None, time_unit=None, signal_unit=None, sensor=None)` returns a dict with
+/// `t_s` (or NaN where the file has none), `phi_rad` (if any), the signal under its column
+/// name (`strain`, `dz_m` or `a_r_mps2`) in SI, `p0_pa` (if any), `sensor`, `conditions`
+/// (the `# key=value` lines, a dict) and `ignored` (columns not read).
+#[pyfunction]
+#[pyo3(signature = (path, time_column=None, signal_column=None, time_unit=None, signal_unit=None, sensor=None))]
+fn read_record<'py>(
+    py: Python<'py>,
+    path: &str,
+    time_column: Option<String>,
+    signal_column: Option<String>,
+    time_unit: Option<String>,
+    signal_unit: Option<String>,
+    sensor: Option<&str>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let opts = flexring_io::reader::ColumnOptions {
+        time_column,
+        signal_column,
+        time_unit,
+        signal_unit,
+        sensor: sensor.map(sensor_kind).transpose()?,
+    };
+    let mut r = flexring_io::reader::open_record(path, &opts).map_err(value_error)?;
+    let (mut t, mut phi, mut y, mut p0) = (vec![], vec![], vec![], vec![]);
+    while let Some(row) = r.next_row().map_err(value_error)? {
+        t.push(row.t_s.unwrap_or(f64::NAN));
+        phi.extend(row.phi_rad);
+        y.push(row.y);
+        p0.extend(row.p0_pa);
+    }
+    let h = &r.header;
+    let d = PyDict::new(py);
+    d.set_item("t_s", array(py, t))?;
+    if h.angle.is_some() {
+        d.set_item("phi_rad", array(py, phi))?;
+    }
+    d.set_item(h.kind.channels()[0].column, array(py, y))?;
+    if h.p0.is_some() {
+        d.set_item("p0_pa", array(py, p0))?;
+    }
+    d.set_item("sensor", h.kind.name())?;
+    let cond = PyDict::new(py);
+    for (k, v, _) in &r.conditions {
+        cond.set_item(k, v)?;
+    }
+    d.set_item("conditions", cond)?;
+    d.set_item("ignored", h.ignored.clone())?;
+    Ok(d)
+}
+
 fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> {
     if let Ok(path) = obj.extract::<String>() {
         return flexring_io::read_record(std::path::Path::new(&path), &[]).map_err(value_error);
@@ -970,6 +1022,7 @@ fn _flexring(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<StreamEstimator>()?;
     m.add_function(wrap_pyfunction!(signal, m)?)?;
     m.add_function(wrap_pyfunction!(fit, m)?)?;
+    m.add_function(wrap_pyfunction!(read_record, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

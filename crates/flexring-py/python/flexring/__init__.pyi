@@ -102,6 +102,11 @@ def fit(
 ) -> dict[str, Any]:
     """Fit the parameters `fit` (e.g. ["ei", "k_w", "k_v"]) of `params` to the records."""
 
+def read_record(path: str, time_column: Optional[str] = None, signal_column: Optional[str] = None, time_unit: Optional[str] = None, signal_unit: Optional[str] = None, sensor: Optional[str] = None) -> dict[str, Any]:
+    """Reads a record file with the CLI's reader (delimiter, BOM, units, named columns):
+    t_s, phi_rad (if any), the signal under strain/dz_m/a_r_mps2 in SI, p0_pa (if any),
+    sensor, conditions (a dict of the # key=value lines) and ignored (columns not read)."""
+
 class StreamEstimator:
     """The streaming estimator of `flexring estimate`: push samples in any chunks, get one
     dict per revolution (the keys of `flexring estimate --format json`: rev, t_s from the

@@ -9,7 +9,7 @@
 //!
 //! ## Method
 //! 1. **Passages.** The signal oriented so that the patch is a peak
-//!    ([`SensorKind::patch_sign`]); a detection level halfway between the median and the
+//!    ([`crate::sensor::SensorKind::patch_sign`]); a detection level halfway between the median and the
 //!    highest sample, fixed once two passages of similar height (or two revolutions at a
 //!    known speed, or two seconds) have arrived; each run above the level is a passage,
 //!    located at its **centroid** `c = Σ j (s_j − level) / Σ (s_j − level)` over the run (the

@@ -1,0 +1,153 @@
+//! Files as people have them: a semicolon CSV with a byte-order mark, CRLF, quoted headers,
+//! `Time [ms]` and `Strain [ue]` columns and an extra column, and a Parquet copy, give the
+//! same estimates and features as the plain file `flexring signal` writes.
+
+mod common;
+use common::{flexring, stdout_of, temp_dir};
+
+fn numbers(text: &str) -> Vec<Vec<f64>> {
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').filter_map(|f| f.parse::<f64>().ok()).collect())
+        .collect()
+}
+
+fn close(a: &[Vec<f64>], b: &[Vec<f64>], what: &str) {
+    assert_eq!(a.len(), b.len(), "{what}");
+    assert!(!a.is_empty(), "{what}");
+    for (x, y) in a.iter().zip(b) {
+        assert_eq!(x.len(), y.len(), "{what}");
+        for (u, v) in x.iter().zip(y) {
+            assert!(
+                (u - v).abs() <= 1e-6 * u.abs().max(1e-9),
+                "{what}: {x:?} vs {y:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn odd_csv_and_parquet_give_the_plain_files_estimates_and_features() {
+    let d = temp_dir("files");
+    let plain = d.join("plain.csv");
+    let pq = d.join("copy.parquet");
+    for out in [&plain, &pq] {
+        let o = flexring(&[
+            "signal",
+            "--sensor",
+            "strain",
+            "--preset",
+            "int1",
+            "--fz-n",
+            "1500",
+            "--slip",
+            "-0.05",
+            "--speed-kmh",
+            "60",
+            "--sample-rate-hz",
+            "10000",
+            "--revolutions",
+            "6.3",
+            "--noise",
+            "2e-5",
+            "--seed",
+            "9",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    // The odd copy: BOM, CRLF, semicolons, quoted headers with units, ms and µε, a
+    // decimal comma, an extra column.
+    let text = std::fs::read_to_string(&plain).unwrap();
+    let mut odd = String::from("\u{feff}");
+    for l in text.lines() {
+        if l.starts_with('#') {
+            odd.push_str(l);
+        } else if l.starts_with("t_s") {
+            odd.push_str("\"Time [ms]\";\"Strain [ue]\";\"Temperature [C]\"");
+        } else {
+            let f: Vec<&str> = l.split(',').collect();
+            let t: f64 = f[0].parse().unwrap();
+            let y: f64 = f[2].parse().unwrap();
+            odd.push_str(&format!("{};{};21,5", t * 1e3, y * 1e6).replace('.', ","));
+        }
+        odd.push_str("\r\n");
+    }
+    let oddp = d.join("odd.csv");
+    std::fs::write(&oddp, odd).unwrap();
+    let est = |p: &std::path::Path| {
+        let o = flexring(&["estimate", "--input", p.to_str().unwrap()]);
+        (
+            stdout_of(&o),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let (a, _) = est(&plain);
+    let (b, note) = est(&oddp);
+    let (c, _) = est(&pq);
+    assert!(
+        note.contains("ignoring column(s) Temperature [C]"),
+        "{note}"
+    );
+    let (a, b, c) = (numbers(&a), numbers(&b), numbers(&c));
+    assert!(a.len() >= 4);
+    close(&a, &b, "odd CSV");
+    close(&a, &c, "Parquet");
+    // The features read the same.
+    let feat = |p: &std::path::Path| {
+        stdout_of(&flexring(&[
+            "features",
+            "--input",
+            p.to_str().unwrap(),
+            "--format",
+            "csv",
+        ]))
+    };
+    close(
+        &numbers(&feat(&plain)),
+        &numbers(&feat(&oddp)),
+        "features, odd CSV",
+    );
+    close(
+        &numbers(&feat(&plain)),
+        &numbers(&feat(&pq)),
+        "features, Parquet",
+    );
+    // Units and columns given on the command line instead of in brackets.
+    let named = d.join("named.csv");
+    let text = std::fs::read_to_string(&oddp)
+        .unwrap()
+        .replace("\"Time [ms]\";\"Strain [ue]\"", "zeit;dehnung");
+    std::fs::write(&named, text).unwrap();
+    let o = flexring(&[
+        "estimate",
+        "--input",
+        named.to_str().unwrap(),
+        "--time-column",
+        "zeit",
+        "--time-unit",
+        "ms",
+        "--signal-column",
+        "dehnung",
+        "--signal-unit",
+        "ue",
+        "--sensor",
+        "strain",
+    ]);
+    close(&a, &numbers(&stdout_of(&o)), "named columns");
+    // Without the sensor, a custom column is an error that says what to give.
+    let o = flexring(&[
+        "estimate",
+        "--input",
+        named.to_str().unwrap(),
+        "--time-column",
+        "zeit",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("--signal-column"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -1,0 +1,181 @@
+//! Apache Parquet records (feature `parquet`): read into a [`RecordReader`] with the same
+//! column options as CSV, and written (by `flexring signal --out FILE.parquet`), with the
+//! condition lines as the file's key–value metadata.
+
+use crate::reader::{ColumnOptions, FileReader, Header, RecordReader, Row};
+use crate::{IoError, MAX_TEXT_BYTES, Result, record_error};
+use arrow_array::{Array, Float32Array, Float64Array, Int32Array, Int64Array, RecordBatch};
+use arrow_schema::{DataType, Field, Schema};
+use parquet::arrow::ArrowWriter;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterProperties;
+use std::sync::Arc;
+
+fn parquet_error(path: &str, e: impl std::fmt::Display) -> IoError {
+    record_error(path, 0, format!("not a readable Parquet file: {e}"))
+}
+
+/// A column's values as f64 (float or integer columns; a null is NaN).
+fn values(a: &dyn Array, path: &str, name: &str) -> Result<Vec<f64>> {
+    let any = a.as_any();
+    let get = |i: usize, v: f64| if a.is_null(i) { f64::NAN } else { v };
+    if let Some(x) = any.downcast_ref::<Float64Array>() {
+        return Ok((0..x.len()).map(|i| get(i, x.value(i))).collect());
+    }
+    if let Some(x) = any.downcast_ref::<Float32Array>() {
+        return Ok((0..x.len())
+            .map(|i| get(i, f64::from(x.value(i))))
+            .collect());
+    }
+    if let Some(x) = any.downcast_ref::<Int64Array>() {
+        return Ok((0..x.len()).map(|i| get(i, x.value(i) as f64)).collect());
+    }
+    if let Some(x) = any.downcast_ref::<Int32Array>() {
+        return Ok((0..x.len())
+            .map(|i| get(i, f64::from(x.value(i))))
+            .collect());
+    }
+    Err(record_error(
+        path,
+        0,
+        format!(
+            "column `{}` is {:?}, not a float or integer column",
+            crate::reader::quote(name),
+            a.data_type()
+        ),
+    ))
+}
+
+/// Reads a Parquet record (at most [`MAX_TEXT_BYTES`]).
+pub(crate) fn read(path: &str, opts: &ColumnOptions) -> Result<FileReader> {
+    let file = std::fs::File::open(path).map_err(|source| IoError::File {
+        path: path.to_string(),
+        action: "read",
+        source,
+    })?;
+    let len = file.metadata().map(|m| m.len()).unwrap_or(0);
+    if len > MAX_TEXT_BYTES {
+        return Err(record_error(
+            path,
+            0,
+            format!("larger than the {MAX_TEXT_BYTES} bytes read whole"),
+        ));
+    }
+    let builder =
+        ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| parquet_error(path, e))?;
+    let conditions: Vec<(String, String, usize)> = builder
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .map(|kv| {
+            kv.iter()
+                .filter(|k| !k.key.starts_with("ARROW:"))
+                .filter_map(|k| Some((k.key.clone(), k.value.clone()?, 0)))
+                .collect()
+        })
+        .unwrap_or_default();
+    let columns: Vec<String> = builder
+        .schema()
+        .fields()
+        .iter()
+        .map(|f| f.name().clone())
+        .collect();
+    let header = Header::resolve(columns, opts, path, 0)?;
+    let wanted: Vec<Option<usize>> =
+        vec![header.time, header.angle, Some(header.signal), header.p0];
+    let mut cols: Vec<Vec<f64>> = vec![vec![]; 4];
+    for batch in builder.build().map_err(|e| parquet_error(path, e))? {
+        let batch = batch.map_err(|e| parquet_error(path, e))?;
+        for (k, w) in wanted.iter().enumerate() {
+            if let Some(i) = w {
+                cols[k].extend(values(
+                    batch.column(*i).as_ref(),
+                    path,
+                    &header.columns[*i],
+                )?);
+            }
+        }
+    }
+    let n = cols[2].len();
+    let rows = (0..n)
+        .map(|j| Row {
+            line: j + 1,
+            t_s: header.time.map(|_| cols[0][j] * header.time_factor),
+            phi_rad: header.angle.map(|_| cols[1][j]),
+            y: cols[2][j] * header.signal_factor,
+            p0_pa: header.p0.map(|_| cols[3][j]),
+        })
+        .collect();
+    Ok(RecordReader::table(path, conditions, header, rows))
+}
+
+/// Writes a record as Parquet: float64 columns, the conditions as key–value metadata;
+/// atomically (a temporary file in the same folder, then renamed).
+pub fn write_parquet(
+    path: &std::path::Path,
+    conditions: &[(String, String)],
+    columns: &[(&str, &[f64])],
+) -> Result<()> {
+    let name = path.display().to_string();
+    let schema = Arc::new(Schema::new(
+        columns
+            .iter()
+            .map(|(c, _)| Field::new(*c, DataType::Float64, false))
+            .collect::<Vec<_>>(),
+    ));
+    let arrays: Vec<Arc<dyn Array>> = columns
+        .iter()
+        .map(|(_, v)| Arc::new(Float64Array::from(v.to_vec())) as Arc<dyn Array>)
+        .collect();
+    let batch = RecordBatch::try_new(schema.clone(), arrays)
+        .map_err(|e| record_error(&name, 0, format!("cannot make the table: {e}")))?;
+    let props = WriterProperties::builder()
+        .set_key_value_metadata(Some(
+            conditions
+                .iter()
+                .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+                .collect(),
+        ))
+        .build();
+    crate::write_atomically(path, |file| {
+        let mut w = ArrowWriter::try_new(file, schema, Some(props))
+            .map_err(|e| std::io::Error::other(e.to_string()))?;
+        w.write(&batch)
+            .map_err(|e| std::io::Error::other(e.to_string()))?;
+        w.close()
+            .map_err(|e| std::io::Error::other(e.to_string()))?;
+        Ok(())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_parquet_copy_reads_as_the_csv() {
+        let dir = std::env::temp_dir().join(format!("flexring-pq-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("r.parquet");
+        let t: Vec<f64> = (0..20).map(|j| j as f64 * 1e-4).collect();
+        let y: Vec<f64> = (0..20).map(|j| 1e-4 * j as f64).collect();
+        write_parquet(
+            &p,
+            &[("fz_n".into(), "1500".into())],
+            &[("t_s", &t), ("strain", &y)],
+        )
+        .unwrap();
+        let mut r =
+            crate::reader::open_record(p.to_str().unwrap(), &ColumnOptions::default()).unwrap();
+        assert_eq!(r.condition("fz_n").map(|c| c.0), Some("1500"));
+        let mut n = 0;
+        while let Some(row) = r.next_row().unwrap() {
+            assert_eq!(row.t_s, Some(t[n]));
+            assert_eq!(row.y, y[n]);
+            n += 1;
+        }
+        assert_eq!(n, 20);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}

@@ -1,0 +1,707 @@
+//! The one reader of measurement records, shared by `flexring fit`, `features`, `estimate`
+//! and Python: CSV files as people have them, and Apache Parquet (feature `parquet`).
+//!
+//! **CSV.** Optional `# key=value` condition lines (what `flexring signal` writes), then a
+//! header, then rows. The delimiter is detected from the header (comma, semicolon or tab);
+//! a UTF-8 byte-order mark, CRLF line ends and quoted fields are accepted (the `csv`
+//! crate); with a semicolon or tab delimiter a decimal comma (`0,5`) reads as a point.
+//! `#` lines after the header are skipped.
+//!
+//! **Parquet.** The same columns, as float or integer columns; the file's key–value
+//! metadata are the condition lines.
+//!
+//! **Columns.** The time is `t_s`, or the column named by `--time-column`, or one whose name
+//! is `time` or `t` with a unit in brackets (`Time [ms]`); the signal is one of
+//! [`flexring::sensor::SIGNAL_COLUMNS`], or the column named by `--signal-column`, or one
+//! whose name is `strain`, `dz`, `w` or `a_r` with a unit in brackets (`Strain [ue]`). Units
+//! come from `--time-unit`/`--signal-unit`, else from the brackets, else SI; values are
+//! converted to SI (s, strain, m, m/s²) as they are read. `phi_rad` (the angle), `p0_pa`
+//! (a pressure per sample, e.g. TPMS) and `a_t_mps2` (the accelerometer's other axis) are
+//! known; any other column is ignored and listed in [`Header::ignored`] (the commands print
+//! a note).
+
+use crate::{IoError, Result, record_error};
+use flexring::sensor::{SIGNAL_COLUMNS, SensorKind};
+use std::io::{BufRead, Read};
+
+/// The longest line read before the header, and the longest row \[bytes\].
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// How a record's columns are found and scaled: the `--time-column`, `--signal-column`,
+/// `--time-unit`, `--signal-unit` and `--sensor` options (Python's keywords of the same
+/// names). The defaults find the columns by name.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ColumnOptions {
+    /// The time column's name.
+    pub time_column: Option<String>,
+    /// The signal column's name.
+    pub signal_column: Option<String>,
+    /// The time column's unit: `s`, `ms` or `us`.
+    pub time_unit: Option<String>,
+    /// The signal column's unit: strain `1`, `ue` or `um/m`; laser `m`, `mm` or `um`;
+    /// accelerometer `mps2` or `g`.
+    pub signal_unit: Option<String>,
+    /// The sensor (needed when the signal column's name does not tell it).
+    pub sensor: Option<SensorKind>,
+}
+
+/// The factor to seconds of a time unit.
+pub fn time_unit_factor(unit: &str) -> Option<f64> {
+    match unit.trim() {
+        "s" => Some(1.0),
+        "ms" => Some(1e-3),
+        "us" | "µs" => Some(1e-6),
+        _ => None,
+    }
+}
+
+/// The units a sensor's signal may be given in, with their factors to SI.
+pub fn signal_units(kind: SensorKind) -> &'static [(&'static str, f64)] {
+    match kind {
+        SensorKind::Strain => &[
+            ("1", 1.0),
+            ("-", 1.0),
+            ("ue", 1e-6),
+            ("µε", 1e-6),
+            ("um/m", 1e-6),
+            ("µm/m", 1e-6),
+        ],
+        SensorKind::Laser => &[("m", 1.0), ("mm", 1e-3), ("um", 1e-6), ("µm", 1e-6)],
+        SensorKind::Accelerometer => &[
+            ("mps2", 1.0),
+            ("m/s2", 1.0),
+            ("m/s^2", 1.0),
+            ("g", 9.806_65),
+        ],
+    }
+}
+
+/// A column name's base and bracketed unit: `Time [ms]` → (`time`, Some(`ms`)).
+fn base_and_unit(name: &str) -> (String, Option<String>) {
+    let name = name.trim();
+    let (base, unit) = match name.find(['[', '(']) {
+        Some(i) => {
+            let close = if name[i..].starts_with('[') { ']' } else { ')' };
+            let unit = name[i + 1..]
+                .split(close)
+                .next()
+                .map(|u| u.trim().to_string());
+            (&name[..i], unit)
+        }
+        None => (name, None),
+    };
+    (base.trim().to_lowercase().replace(' ', "_"), unit)
+}
+
+/// The columns that are read silently besides the time and the signal.
+const KNOWN_EXTRA: [&str; 3] = ["phi_rad", "a_t_mps2", "p0_pa"];
+
+/// A record's header, resolved: which column is what, and the factors to SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Header {
+    /// The column names, as written.
+    pub columns: Vec<String>,
+    /// The time column.
+    pub time: Option<usize>,
+    /// The `phi_rad` column.
+    pub angle: Option<usize>,
+    /// The signal column.
+    pub signal: usize,
+    /// The sensor.
+    pub kind: SensorKind,
+    /// The `p0_pa` column.
+    pub p0: Option<usize>,
+    /// Columns that are not read (for a note).
+    pub ignored: Vec<String>,
+    /// Factor of the time column to seconds.
+    pub time_factor: f64,
+    /// Factor of the signal column to SI.
+    pub signal_factor: f64,
+    /// The header's line (1-based; 0 for Parquet).
+    pub line: usize,
+}
+
+impl Header {
+    /// Resolves the columns of a header (see the module docs).
+    pub fn resolve(
+        columns: Vec<String>,
+        opts: &ColumnOptions,
+        name: &str,
+        line: usize,
+    ) -> Result<Header> {
+        let err = |m: String| record_error(name, line, m);
+        let find = |want: &str| {
+            columns.iter().position(|c| c.trim() == want).or_else(|| {
+                columns
+                    .iter()
+                    .position(|c| c.trim().eq_ignore_ascii_case(want))
+            })
+        };
+        let mut seen = std::collections::BTreeSet::new();
+        for c in &columns {
+            if !seen.insert(c.trim()) {
+                return Err(err(format!("the column `{}` appears twice", quote(c))));
+            }
+        }
+        // Time.
+        let time = match &opts.time_column {
+            Some(t) => Some(find(t).ok_or_else(|| {
+                err(format!(
+                    "no column `{}` (--time-column); the columns: {}",
+                    quote(t),
+                    list(&columns)
+                ))
+            })?),
+            None => find("t_s").or_else(|| {
+                columns.iter().position(|c| {
+                    let (b, u) = base_and_unit(c);
+                    (b == "time" || b == "t") && u.is_some()
+                })
+            }),
+        };
+        let angle = find("phi_rad");
+        // Signal.
+        let by_base = |c: &str| -> Option<SensorKind> {
+            let (b, u) = base_and_unit(c);
+            u.as_ref()?;
+            match b.as_str() {
+                "strain" => Some(SensorKind::Strain),
+                "dz" | "w" => Some(SensorKind::Laser),
+                "a_r" => Some(SensorKind::Accelerometer),
+                _ => None,
+            }
+        };
+        let (signal, named_kind) = match &opts.signal_column {
+            Some(s) => {
+                let i = find(s).ok_or_else(|| {
+                    err(format!(
+                        "no column `{}` (--signal-column); the columns: {}",
+                        quote(s),
+                        list(&columns)
+                    ))
+                })?;
+                (
+                    i,
+                    SensorKind::from_signal_column(columns[i].trim())
+                        .or_else(|| by_base(&columns[i])),
+                )
+            }
+            None => {
+                let found: Vec<(usize, SensorKind)> = columns
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, c)| {
+                        SIGNAL_COLUMNS
+                            .iter()
+                            .find(|(n, _)| *n == c.trim())
+                            .map(|(_, k)| (i, *k))
+                            .or_else(|| by_base(c).map(|k| (i, k)))
+                    })
+                    .collect();
+                match found.as_slice() {
+                    [one] => (one.0, Some(one.1)),
+                    [] => {
+                        return Err(err(format!(
+                            "no signal column (strain, dz_m, w_m or a_r_mps2, or give --signal-column); the columns: {}",
+                            list(&columns)
+                        )));
+                    }
+                    [a, b, ..] => {
+                        return Err(err(format!(
+                            "two signal columns, `{}` and `{}`: choose one with --signal-column",
+                            quote(&columns[a.0]),
+                            quote(&columns[b.0])
+                        )));
+                    }
+                }
+            }
+        };
+        let kind = match (named_kind, opts.sensor) {
+            (Some(k), Some(s)) if k != s => {
+                return Err(err(format!(
+                    "--sensor {} but the signal column `{}` is a {} signal",
+                    s.name(),
+                    quote(&columns[signal]),
+                    k.name()
+                )));
+            }
+            (Some(k), _) | (None, Some(k)) => k,
+            (None, None) => {
+                return Err(err(format!(
+                    "the signal column `{}` does not say its sensor: give --sensor",
+                    quote(&columns[signal])
+                )));
+            }
+        };
+        // Units.
+        let time_factor = match time {
+            None => 1.0,
+            Some(t) => {
+                let unit = opts
+                    .time_unit
+                    .clone()
+                    .or_else(|| base_and_unit(&columns[t]).1);
+                match unit {
+                    None => 1.0,
+                    Some(u) => time_unit_factor(&u).ok_or_else(|| {
+                        err(format!("time unit `{}`: use s, ms or us", quote(&u)))
+                    })?,
+                }
+            }
+        };
+        let signal_factor = {
+            let exact = SIGNAL_COLUMNS
+                .iter()
+                .any(|(n, _)| *n == columns[signal].trim());
+            let unit = opts.signal_unit.clone().or_else(|| {
+                (!exact)
+                    .then(|| base_and_unit(&columns[signal]).1)
+                    .flatten()
+            });
+            match unit {
+                None => 1.0,
+                Some(u) => signal_units(kind)
+                    .iter()
+                    .find(|(n, _)| *n == u.trim())
+                    .map(|(_, f)| *f)
+                    .ok_or_else(|| {
+                        let allowed: Vec<&str> =
+                            signal_units(kind).iter().map(|(n, _)| *n).collect();
+                        err(format!(
+                            "{} signal unit `{}`: use {}",
+                            kind.name(),
+                            quote(&u),
+                            allowed.join(", ")
+                        ))
+                    })?,
+            }
+        };
+        let p0 = find("p0_pa");
+        let ignored = columns
+            .iter()
+            .enumerate()
+            .filter(|(i, c)| {
+                Some(*i) != time
+                    && *i != signal
+                    && Some(*i) != angle
+                    && Some(*i) != p0
+                    && !KNOWN_EXTRA.contains(&c.trim())
+                    && !(SIGNAL_COLUMNS.iter().any(|(n, _)| *n == c.trim())
+                        && opts.signal_column.is_some())
+            })
+            .map(|(_, c)| c.trim().to_string())
+            .collect();
+        if time.is_none() && angle.is_none() {
+            return Err(err(format!(
+                "no time column (t_s, a `Time [unit]` column, or give --time-column) and no phi_rad; the columns: {}",
+                list(&columns)
+            )));
+        }
+        Ok(Header {
+            columns,
+            time,
+            angle,
+            signal,
+            kind,
+            p0,
+            ignored,
+            time_factor,
+            signal_factor,
+            line,
+        })
+    }
+}
+
+/// A value quoted in a message: at most 80 characters.
+pub fn quote(s: &str) -> String {
+    let s = s.trim();
+    if s.chars().count() <= 80 {
+        s.to_string()
+    } else {
+        format!("{}…", s.chars().take(77).collect::<String>())
+    }
+}
+
+fn list(columns: &[String]) -> String {
+    quote(
+        &columns
+            .iter()
+            .map(|c| c.trim())
+            .collect::<Vec<_>>()
+            .join(", "),
+    )
+}
+
+/// One row, in SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Row {
+    /// Its line (1-based; the row number for Parquet).
+    pub line: usize,
+    /// Time \[s\].
+    pub t_s: Option<f64>,
+    /// Angle \[rad\].
+    pub phi_rad: Option<f64>,
+    /// The signal (SI).
+    pub y: f64,
+    /// Pressure \[Pa\].
+    pub p0_pa: Option<f64>,
+}
+
+/// Where rows come from: a CSV stream or a Parquet table.
+enum Rows<R: BufRead> {
+    Csv {
+        rdr: Box<csv::Reader<std::io::Chain<std::io::Cursor<Vec<u8>>, R>>>,
+        record: csv::StringRecord,
+        /// File line of the csv reader's line 1.
+        first_line: usize,
+        delimiter: u8,
+    },
+    #[cfg_attr(not(feature = "parquet"), allow(dead_code))]
+    Table { rows: std::vec::IntoIter<Row> },
+}
+
+/// A record being read: its conditions and header, then its rows one by one (a stream:
+/// memory does not grow with the file).
+pub struct RecordReader<R: BufRead> {
+    name: String,
+    /// The `# key=value` lines before the header, with their line numbers (Parquet: the
+    /// key–value metadata, line 0).
+    pub conditions: Vec<(String, String, usize)>,
+    /// The header.
+    pub header: Header,
+    rows: Rows<R>,
+}
+
+/// A file's reader: a CSV stream or a Parquet table.
+pub type FileReader = RecordReader<std::io::BufReader<Box<dyn Read>>>;
+
+/// Opens a record: Parquet when the file starts with `PAR1` (with the `parquet` feature),
+/// else CSV; `-` is standard input (CSV).
+pub fn open_record(path: &str, opts: &ColumnOptions) -> Result<FileReader> {
+    let file_error = |source| IoError::File {
+        path: path.to_string(),
+        action: "read",
+        source,
+    };
+    if path == "-" {
+        let r: Box<dyn Read> = Box::new(std::io::stdin());
+        return RecordReader::csv(std::io::BufReader::new(r), "<stdin>", opts);
+    }
+    let mut f = std::fs::File::open(path).map_err(file_error)?;
+    let mut magic = [0u8; 4];
+    let n = f.read(&mut magic).map_err(file_error)?;
+    let head = std::io::Cursor::new(magic[..n].to_vec());
+    if &magic[..n] == b"PAR1" {
+        #[cfg(feature = "parquet")]
+        return crate::parquet_io::read(path, opts);
+        #[cfg(not(feature = "parquet"))]
+        return Err(record_error(
+            path,
+            0,
+            "a Parquet file: this build of flexring was made without the `parquet` feature".into(),
+        ));
+    }
+    let r: Box<dyn Read> = Box::new(head.chain(f));
+    RecordReader::csv(std::io::BufReader::new(r), path, opts)
+}
+
+/// Reads one line (at most [`MAX_LINE_BYTES`]); None at the end.
+fn read_line<R: BufRead>(
+    r: &mut R,
+    name: &str,
+    ln: usize,
+    buf: &mut Vec<u8>,
+) -> Result<Option<()>> {
+    buf.clear();
+    let n = r
+        .by_ref()
+        .take(MAX_LINE_BYTES as u64 + 1)
+        .read_until(b'\n', buf)
+        .map_err(|source| IoError::File {
+            path: name.to_string(),
+            action: "read",
+            source,
+        })?;
+    if n == 0 {
+        return Ok(None);
+    }
+    if buf.len() > MAX_LINE_BYTES {
+        return Err(record_error(
+            name,
+            ln,
+            format!("a line longer than {MAX_LINE_BYTES} bytes"),
+        ));
+    }
+    Ok(Some(()))
+}
+
+/// The delimiter of a header line: the most frequent of comma, semicolon and tab outside
+/// quotes (comma when none).
+fn detect_delimiter(line: &str) -> u8 {
+    let (mut counts, mut quoted) = ([0usize; 3], false);
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => counts[0] += 1,
+            ';' if !quoted => counts[1] += 1,
+            '\t' if !quoted => counts[2] += 1,
+            _ => {}
+        }
+    }
+    let best = (0..3).max_by_key(|&i| (counts[i], 3 - i)).unwrap_or(0);
+    if counts[best] == 0 {
+        b','
+    } else {
+        [b',', b';', b'\t'][best]
+    }
+}
+
+impl<R: BufRead> RecordReader<R> {
+    /// Reads a CSV record's condition lines and header from `r`.
+    pub fn csv(mut r: R, name: &str, opts: &ColumnOptions) -> Result<RecordReader<R>> {
+        let mut conditions = vec![];
+        let mut buf = vec![];
+        let mut ln = 0;
+        let header_line = loop {
+            ln += 1;
+            if read_line(&mut r, name, ln, &mut buf)?.is_none() {
+                return Err(record_error(name, 0, "empty record: no header line".into()));
+            }
+            let text = String::from_utf8_lossy(&buf).into_owned();
+            let text = if ln == 1 {
+                text.trim_start_matches('\u{feff}').to_string()
+            } else {
+                text
+            };
+            let t = text.trim();
+            if t.is_empty() {
+                continue;
+            }
+            if let Some(c) = t.strip_prefix('#') {
+                if let Some((k, v)) = c.split_once('=') {
+                    conditions.push((k.trim().to_string(), v.trim().to_string(), ln));
+                }
+                continue;
+            }
+            break text;
+        };
+        let delimiter = detect_delimiter(&header_line);
+        let columns: Vec<String> = {
+            let mut h = csv::ReaderBuilder::new()
+                .delimiter(delimiter)
+                .has_headers(false)
+                .from_reader(header_line.as_bytes());
+            let mut rec = csv::StringRecord::new();
+            h.read_record(&mut rec)
+                .map_err(|e| record_error(name, ln, format!("the header does not parse: {e}")))?;
+            rec.iter().map(|c| c.trim().to_string()).collect()
+        };
+        let header = Header::resolve(columns, opts, name, ln)?;
+        let rdr = csv::ReaderBuilder::new()
+            .delimiter(delimiter)
+            .has_headers(false)
+            .flexible(true)
+            .comment(Some(b'#'))
+            .from_reader(std::io::Cursor::new(Vec::new()).chain(r));
+        Ok(RecordReader {
+            name: name.to_string(),
+            conditions,
+            header,
+            rows: Rows::Csv {
+                rdr: Box::new(rdr),
+                record: csv::StringRecord::new(),
+                first_line: ln + 1,
+                delimiter,
+            },
+        })
+    }
+
+    /// A reader over rows already read (Parquet).
+    #[cfg_attr(not(feature = "parquet"), allow(dead_code))]
+    pub(crate) fn table(
+        name: &str,
+        conditions: Vec<(String, String, usize)>,
+        header: Header,
+        rows: Vec<Row>,
+    ) -> RecordReader<R> {
+        RecordReader {
+            name: name.to_string(),
+            conditions,
+            header,
+            rows: Rows::Table {
+                rows: rows.into_iter(),
+            },
+        }
+    }
+
+    /// The record's name (its path).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The value of a condition line, with its line (the last, if several).
+    pub fn condition(&self, key: &str) -> Option<(&str, usize)> {
+        self.conditions
+            .iter()
+            .rev()
+            .find(|(k, _, _)| k == key)
+            .map(|(_, v, l)| (v.as_str(), *l))
+    }
+
+    /// A note on the columns that are not read, if any (the commands print it on stderr).
+    pub fn note(&self) -> Option<String> {
+        (!self.header.ignored.is_empty()).then(|| {
+            format!(
+                "{}: ignoring column(s) {}",
+                self.name,
+                quote(&self.header.ignored.join(", "))
+            )
+        })
+    }
+
+    /// The next row, in SI; None at the end. A row with a field that is not a number, or
+    /// another number of fields than the header, is an error naming the file, the line and the column.
+    pub fn next_row(&mut self) -> Result<Option<Row>> {
+        let (rdr, record, first_line, delimiter) = match &mut self.rows {
+            Rows::Table { rows } => return Ok(rows.next()),
+            Rows::Csv {
+                rdr,
+                record,
+                first_line,
+                delimiter,
+            } => (rdr, record, *first_line, *delimiter),
+        };
+        let name = &self.name;
+        let more = rdr.read_record(record).map_err(|e| {
+            let line = e
+                .position()
+                .map_or(0, |p| first_line + p.line() as usize - 1);
+            record_error(name, line, format!("unreadable row: {e}"))
+        })?;
+        if !more {
+            return Ok(None);
+        }
+        let line = record
+            .position()
+            .map_or(0, |p| first_line + p.line() as usize - 1);
+        let h = &self.header;
+        if record.len() == 1 && record.get(0).is_some_and(|f| f.trim().is_empty()) {
+            return self.next_row(); // a blank line
+        }
+        if record.len() != h.columns.len() {
+            return Err(record_error(
+                name,
+                line,
+                format!(
+                    "{} fields, the header has {}",
+                    record.len(),
+                    h.columns.len()
+                ),
+            ));
+        }
+        let value = |c: usize| -> Result<f64> {
+            let f = record.get(c).unwrap_or("").trim();
+            let v = f.parse::<f64>().ok().or_else(|| {
+                // A decimal comma, in a file whose delimiter is not the comma.
+                (delimiter != b',' && f.matches(',').count() == 1)
+                    .then(|| f.replace(',', ".").parse::<f64>().ok())
+                    .flatten()
+            });
+            v.ok_or_else(|| {
+                record_error(
+                    name,
+                    line,
+                    format!(
+                        "`{}` in column `{}` is not a number",
+                        quote(f),
+                        quote(&h.columns[c])
+                    ),
+                )
+            })
+        };
+        Ok(Some(Row {
+            line,
+            t_s: h.time.map(&value).transpose()?.map(|t| t * h.time_factor),
+            phi_rad: h.angle.map(&value).transpose()?,
+            y: value(h.signal)? * h.signal_factor,
+            p0_pa: h.p0.map(&value).transpose()?,
+        }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(text: &str, opts: &ColumnOptions) -> Result<(Header, Vec<Row>)> {
+        let mut r = RecordReader::csv(text.as_bytes(), "t.csv", opts)?;
+        let mut rows = vec![];
+        while let Some(row) = r.next_row()? {
+            rows.push(row);
+        }
+        Ok((r.header, rows))
+    }
+
+    #[test]
+    fn a_semicolon_file_with_a_bom_crlf_units_and_quotes_reads_as_the_plain_one() {
+        let plain = "# fz_n=1500\nt_s,strain\n0.000,1.5e-4\n0.001,2.5e-4\n";
+        let odd = "\u{feff}# fz_n=1500\r\n\"Time [ms]\";\"Strain [ue]\"\r\n0;150\r\n1;250\r\n";
+        let (h1, a) = read(plain, &ColumnOptions::default()).unwrap();
+        let (h2, b) = read(odd, &ColumnOptions::default()).unwrap();
+        assert_eq!(h1.kind, h2.kind);
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x.t_s.unwrap() - y.t_s.unwrap()).abs() < 1e-15);
+            assert!((x.y - y.y).abs() < 1e-15, "{x:?} {y:?}");
+        }
+        // Tabs, a decimal comma, named columns and units given.
+        let tabs = "zeit\tdehnung\tother\n0,000\t150\t1\n0,001\t250\t2\n";
+        let opts = ColumnOptions {
+            time_column: Some("zeit".into()),
+            signal_column: Some("dehnung".into()),
+            time_unit: Some("s".into()),
+            signal_unit: Some("ue".into()),
+            sensor: Some(SensorKind::Strain),
+        };
+        let (h3, c) = read(tabs, &opts).unwrap();
+        assert_eq!(h3.ignored, vec!["other".to_string()]);
+        for (x, y) in a.iter().zip(&c) {
+            assert!((x.t_s.unwrap() - y.t_s.unwrap()).abs() < 1e-15);
+            assert!((x.y - y.y).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn bad_headers_and_rows_are_errors_that_name_the_line() {
+        let o = ColumnOptions::default();
+        for (text, needle) in [
+            ("t_s,strain,strain\n0,1,1\n", "appears twice"),
+            ("t_s,strain,dz_m\n0,1,1\n", "two signal columns"),
+            ("t_s,temperature\n0,1\n", "no signal column"),
+            ("x,strain\n0,1\n", "no time column"),
+            ("Time [h],strain\n0,1\n", "time unit `h`"),
+            ("t_s,Strain [kg]\n0,1\n", "signal unit `kg`"),
+        ] {
+            let e = read(text, &o).unwrap_err().to_string();
+            assert!(e.contains("t.csv:1") && e.contains(needle), "{text:?}: {e}");
+        }
+        let e = read("t_s,strain\n0,1\n0.1,x\n", &o)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("t.csv:3") && e.contains("`x`"), "{e}");
+        let e = read("# a=1\n\nt_s,strain\n0,1\n0.1\n", &o)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("t.csv:5") && e.contains("1 fields"), "{e}");
+        let e = read(
+            "t_s,sig\n0,1\n",
+            &ColumnOptions {
+                signal_column: Some("sig".into()),
+                ..o.clone()
+            },
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("give --sensor"), "{e}");
+    }
+}
