@@ -109,6 +109,16 @@ fn speed_step_60_to_80_kmh_straddling_revolution_flagged_or_within_3_percent() {
         assert!(ok, "{r:?}");
     }
     assert!(flagged >= 1, "the step is flagged");
+    let worst = revs
+        .iter()
+        .filter(|r| r.estimate.as_ref().is_ok_and(|e| e.flags == 0))
+        .map(|r| fz_error(r, 1500.0).abs())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "step: {} revolutions, {flagged} flagged speed_change, worst unflagged Fz error {:.3} %",
+        revs.len(),
+        100.0 * worst
+    );
 }
 
 #[test]
@@ -193,9 +203,12 @@ fn the_pressure_per_sample_reaches_each_revolution() {
             }
         }
         let (mut low_n, mut high_n) = (0, 0);
+        let mut worst = [0.0f64; 2];
         for r in revs.iter().filter(|r| away(r)) {
             let e = r.estimate.as_ref().unwrap();
             let err = fz_error(r, 1500.0).abs();
+            let half = usize::from(r.first_sample >= join);
+            worst[half] = worst[half].max(err);
             if (r.first_sample as f64) < join as f64 {
                 low_n += 1;
                 assert!(err < 0.02, "{with}: {r:?}");
@@ -211,6 +224,11 @@ fn the_pressure_per_sample_reaches_each_revolution() {
             }
         }
         assert!(low_n >= 7 && high_n >= 7, "{low_n} {high_n}");
+        eprintln!(
+            "pressure given: {with}: worst Fz error at 1.0 bar {:.2} %, at 1.3 bar {:.2} %",
+            100.0 * worst[0],
+            100.0 * worst[1]
+        );
     }
     // Outside the range, and lengths that differ, are errors.
     let mut st = StreamEstimator::new(&p, cfg, StreamConfig::new(fs)).unwrap();
@@ -223,4 +241,20 @@ fn the_pressure_per_sample_reaches_each_revolution() {
     st.push_with_pressure(&y, &q, &mut |r| errs += r.estimate.is_err() as usize)
         .unwrap();
     assert!(errs >= 10);
+}
+
+/// The bench's record, 40 → 100 → 40 km/h over 6 s (acceleration, then braking at
+/// 5.6 m/s²): on its first pass every revolution is within 2 % and none is flagged.
+#[test]
+fn up_and_down_again_every_revolution_within_2_percent() {
+    let mut case = flexring_bench::StreamCase::new().unwrap();
+    let mut revs = vec![];
+    for c in case.record.chunks(4096) {
+        case.stream.push(c, &mut |r| revs.push(r));
+    }
+    assert!(revs.len() >= 70, "{}", revs.len());
+    for r in &revs {
+        assert!(fz_error(r, 1500.0).abs() < 0.02, "{r:?}");
+        assert_eq!(r.estimate.as_ref().unwrap().flags, 0, "{r:?}");
+    }
 }
