@@ -45,8 +45,8 @@ int main(int argc, char **argv) {
     FlexringParams params;
     if (check(flexring_params_preset(argv[2], &params), "params")) return 1;
     FlexringStream *stream = NULL;
-    if (check(flexring_stream_new(&params, FLEXRING_SENSOR_KIND_STRAIN, atof(argv[3]), 0.0, 30, 0, 0,
-                                  &stream), "stream")) return 1;
+    if (check(flexring_stream_new(&params, FLEXRING_SENSOR_KIND_STRAIN, atof(argv[3]), 0.0, 30, 0, 0, 0.0,
+                                  0.0, &stream), "stream")) return 1;
     char line[4096];
     int column = -1;
     double chunk[500];

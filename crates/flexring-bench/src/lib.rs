@@ -232,6 +232,28 @@ impl EstimateCase {
     }
 }
 
+/// The wheel angle of [`strain_record`] at each sample \[rad\]: the speed `kmh(t)` \[km/h\]
+/// integrated (trapezoidal rule, 16 steps per sample) for a radius `r` \[m\], from 0.3
+/// revolutions before a passage (the passages are at multiples of 2π).
+pub fn wheel_angle(r: f64, kmh: &impl Fn(f64) -> f64, seconds: f64, fs: f64) -> Vec<f64> {
+    use std::f64::consts::PI;
+    let n = (seconds * fs) as usize;
+    let mut theta = vec![0.0; n];
+    let mut th = -0.3 * 2.0 * PI;
+    let sub = 16;
+    let h = 1.0 / fs / sub as f64;
+    for (j, t) in theta.iter_mut().enumerate() {
+        *t = th;
+        for s in 0..sub {
+            let t0 = j as f64 / fs + s as f64 * h;
+            let w0 = flexring::kmh_to_mps(kmh(t0)) / r;
+            let w1 = flexring::kmh_to_mps(kmh(t0 + h)) / r;
+            th += 0.5 * (w0 + w1) * h;
+        }
+    }
+    theta
+}
+
 /// A strain record of `seconds` at `fs` \[Hz\] with the wheel's speed `kmh(t)` \[km/h\]: the
 /// wheel angle integrated from the speed (trapezoidal rule, 16 steps per sample, starting
 /// 0.3 revolutions before a passage), every revolution's samples (half a revolution either
@@ -251,19 +273,7 @@ pub fn strain_record(
     use std::f64::consts::PI;
     let n = (seconds * fs) as usize;
     let r = p.radius;
-    let mut theta = vec![0.0; n];
-    let mut th = -0.3 * 2.0 * PI;
-    let sub = 16;
-    let h = 1.0 / fs / sub as f64;
-    for (j, t) in theta.iter_mut().enumerate() {
-        *t = th;
-        for s in 0..sub {
-            let t0 = j as f64 / fs + s as f64 * h;
-            let w0 = flexring::kmh_to_mps(kmh(t0)) / r;
-            let w1 = flexring::kmh_to_mps(kmh(t0 + h)) / r;
-            th += 0.5 * (w0 + w1) * h;
-        }
-    }
+    let theta = wheel_angle(r, &kmh, seconds, fs);
     let kind = SensorKind::Strain;
     let mut y = vec![0.0; n];
     let mut j = 0;

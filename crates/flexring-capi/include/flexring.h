@@ -501,6 +501,27 @@ enum FlexringStatus flexring_estimator_new(const struct FlexringParams *params,
                                            struct FlexringEstimator **out);
 
 /*
+ `flexring_estimator_new` with the options of the CLI's `estimate`: `gravity` non-zero
+ for an accelerometer record with gravity, and `p0_min_pa` < `p0_max_pa` (both > 0) the
+ pressures `flexring_estimator_set_pressure` may set (0 and 0: the tire's only).
+ */
+enum FlexringStatus flexring_estimator_new_with(const struct FlexringParams *params,
+                                                int32_t kind,
+                                                uint32_t modes,
+                                                uint32_t patch_modes,
+                                                int32_t gravity,
+                                                double p0_min_pa,
+                                                double p0_max_pa,
+                                                struct FlexringEstimator **out);
+
+/*
+ Sets the inflation pressure \[Pa\] of the revolutions estimated next (within the range
+ given to `flexring_estimator_new_with`). Allocation-free.
+ */
+enum FlexringStatus flexring_estimator_set_pressure(struct FlexringEstimator *estimator,
+                                                    double p0_pa);
+
+/*
  Estimates one revolution of `n` samples at `sample_rate_hz`; `speed_kmh` ≤ 0 takes the
  speed from the revolution's length. Warm-starts from the previous call. Allocation-free.
  */
@@ -528,7 +549,9 @@ void flexring_estimator_free(struct FlexringEstimator *estimator);
  `sample_rate_hz`: `speed_kmh` > 0 is the known constant speed, ≤ 0 takes each
  revolution's own from its passages; `modes` harmonics compared (0: 30), a patch table
  of `patch_modes` modes (0: the converged rule); `gravity` non-zero for an accelerometer
- record with gravity. The lowest speed followed is 10 km/h, the largest acceleration
+ record with gravity; `p0_min_pa` < `p0_max_pa` (both > 0) the pressures that
+ `flexring_stream_push_with` may give (patch tables are made over them at set-up; 0 and 0:
+ the tire's pressure only). The lowest speed followed is 10 km/h, the largest acceleration
  15 m/s^2 (as the CLI's defaults). Free it with `flexring_stream_free`.
  */
 enum FlexringStatus flexring_stream_new(const struct FlexringParams *params,
@@ -538,6 +561,8 @@ enum FlexringStatus flexring_stream_new(const struct FlexringParams *params,
                                         uint32_t modes,
                                         uint32_t patch_modes,
                                         int32_t gravity,
+                                        double p0_min_pa,
+                                        double p0_max_pa,
                                         struct FlexringStream **out);
 
 /*
@@ -552,6 +577,21 @@ enum FlexringStatus flexring_stream_push(struct FlexringStream *stream,
                                          struct FlexringRevolution *out,
                                          size_t capacity,
                                          size_t *written);
+
+/*
+ `flexring_stream_push` with, optionally, the inflation pressure \[Pa\] and the wheel
+ angle \[rad\] at each of the `n` samples (each NULL when not known): each revolution is
+ then estimated at its passage's pressure (within the stream's `p0_min_pa..p0_max_pa`;
+ outside, that revolution gets an error status) and takes its angle from the wheel angle.
+ */
+enum FlexringStatus flexring_stream_push_with(struct FlexringStream *stream,
+                                              const double *samples,
+                                              const double *p0_pa,
+                                              const double *wheel_angle_rad,
+                                              size_t n,
+                                              struct FlexringRevolution *out,
+                                              size_t capacity,
+                                              size_t *written);
 
 /*
  Ends the stream (the revolutions its last samples complete) and writes the queued

@@ -705,6 +705,57 @@ pub unsafe extern "C" fn flexring_estimator_new(
     })
 }
 
+/// `flexring_estimator_new` with the options of the CLI's `estimate`: `gravity` non-zero
+/// for an accelerometer record with gravity, and `p0_min_pa` < `p0_max_pa` (both > 0) the
+/// pressures `flexring_estimator_set_pressure` may set (0 and 0: the tire's only).
+#[unsafe(no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn flexring_estimator_new_with(
+    params: *const FlexringParams,
+    kind: i32,
+    modes: u32,
+    patch_modes: u32,
+    gravity: i32,
+    p0_min_pa: f64,
+    p0_max_pa: f64,
+    out: *mut *mut FlexringEstimator,
+) -> FlexringStatus {
+    guard(|| {
+        non_null(params, "params")?;
+        non_null(out, "out")?;
+        let kind = sensor_kind(kind)?;
+        // SAFETY: checked non-null.
+        let p: Params = unsafe { *params }.into();
+        let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(kind);
+        cfg.modes = modes as usize;
+        cfg.patch_modes = resolve_modes(&p, patch_modes);
+        cfg.gravity = gravity != 0;
+        if p0_min_pa != 0.0 || p0_max_pa != 0.0 {
+            cfg.p0_range_pa = Some([p0_min_pa, p0_max_pa]);
+        }
+        let est = flexring::inverse::estimate::Estimator::new(&p, 0.0, cfg).map_err(invalid)?;
+        // SAFETY: checked non-null.
+        unsafe { *out = Box::into_raw(Box::new(FlexringEstimator { est })) };
+        Ok(())
+    })
+}
+
+/// Sets the inflation pressure \[Pa\] of the revolutions estimated next (within the range
+/// given to `flexring_estimator_new_with`). Allocation-free.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_estimator_set_pressure(
+    estimator: *mut FlexringEstimator,
+    p0_pa: f64,
+) -> FlexringStatus {
+    guard(|| {
+        non_null(estimator, "estimator")?;
+        // SAFETY: checked non-null.
+        unsafe { &mut (*estimator).est }
+            .set_pressure(p0_pa)
+            .map_err(invalid)
+    })
+}
+
 /// Estimates one revolution of `n` samples at `sample_rate_hz`; `speed_kmh` ≤ 0 takes the
 /// speed from the revolution's length. Warm-starts from the previous call. Allocation-free.
 #[unsafe(no_mangle)]
@@ -837,7 +888,9 @@ fn c_revolution(r: flexring::inverse::stream::Revolution) -> FlexringRevolution 
 /// `sample_rate_hz`: `speed_kmh` > 0 is the known constant speed, ≤ 0 takes each
 /// revolution's own from its passages; `modes` harmonics compared (0: 30), a patch table
 /// of `patch_modes` modes (0: the converged rule); `gravity` non-zero for an accelerometer
-/// record with gravity. The lowest speed followed is 10 km/h, the largest acceleration
+/// record with gravity; `p0_min_pa` < `p0_max_pa` (both > 0) the pressures that
+/// `flexring_stream_push_with` may give (patch tables are made over them at set-up; 0 and 0:
+/// the tire's pressure only). The lowest speed followed is 10 km/h, the largest acceleration
 /// 15 m/s^2 (as the CLI's defaults). Free it with `flexring_stream_free`.
 #[unsafe(no_mangle)]
 #[allow(clippy::too_many_arguments)]
@@ -849,6 +902,8 @@ pub unsafe extern "C" fn flexring_stream_new(
     modes: u32,
     patch_modes: u32,
     gravity: i32,
+    p0_min_pa: f64,
+    p0_max_pa: f64,
     out: *mut *mut FlexringStream,
 ) -> FlexringStatus {
     guard(|| {
@@ -869,6 +924,9 @@ pub unsafe extern "C" fn flexring_stream_new(
         }
         cfg.patch_modes = resolve_modes(&p, patch_modes);
         cfg.gravity = gravity != 0;
+        if p0_min_pa != 0.0 || p0_max_pa != 0.0 {
+            cfg.p0_range_pa = Some([p0_min_pa, p0_max_pa]);
+        }
         let mut sc = flexring::inverse::stream::StreamConfig::new(sample_rate_hz);
         sc.speed_kmh = (speed_kmh > 0.0).then_some(speed_kmh);
         let stream =
@@ -934,6 +992,51 @@ pub unsafe extern "C" fn flexring_stream_push(
     })
 }
 
+/// `flexring_stream_push` with, optionally, the inflation pressure \[Pa\] and the wheel
+/// angle \[rad\] at each of the `n` samples (each NULL when not known): each revolution is
+/// then estimated at its passage's pressure (within the stream's `p0_min_pa..p0_max_pa`;
+/// outside, that revolution gets an error status) and takes its angle from the wheel angle.
+#[unsafe(no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn flexring_stream_push_with(
+    stream: *mut FlexringStream,
+    samples: *const f64,
+    p0_pa: *const f64,
+    wheel_angle_rad: *const f64,
+    n: usize,
+    out: *mut FlexringRevolution,
+    capacity: usize,
+    written: *mut usize,
+) -> FlexringStatus {
+    guard(|| {
+        non_null(stream, "stream")?;
+        non_null(written, "written")?;
+        if n > 0 {
+            non_null(samples, "samples")?;
+        }
+        if capacity > 0 {
+            non_null(out, "out")?;
+        }
+        // SAFETY: checked non-null; the caller guarantees n values behind each non-NULL.
+        let s = unsafe { &mut *stream };
+        let slice = |p: *const f64| {
+            (!p.is_null() && n > 0).then(|| unsafe { std::slice::from_raw_parts(p, n) })
+        };
+        if n > 0 {
+            let y = unsafe { std::slice::from_raw_parts(samples, n) };
+            let queue = &mut s.queue;
+            s.stream
+                .push_with(y, slice(p0_pa), slice(wheel_angle_rad), &mut |r| {
+                    queue.push_back(c_revolution(r))
+                })
+                .map_err(invalid)?;
+        }
+        // SAFETY: checked non-null.
+        drain(s, out, capacity, unsafe { &mut *written });
+        Ok(())
+    })
+}
+
 /// Ends the stream (the revolutions its last samples complete) and writes the queued
 /// revolutions as `flexring_stream_push` does; call it again while `*written ==
 /// capacity` to take the rest.
@@ -982,27 +1085,57 @@ mod tests {
     }
 
     #[test]
+    fn the_estimator_takes_gravity_and_a_pressure_range() {
+        let p = FlexringParams::from(Params::preset(flexring::Preset::Int1));
+        let mut e: *mut FlexringEstimator = ptr::null_mut();
+        unsafe {
+            assert_eq!(
+                flexring_estimator_new_with(&p, 0, 30, 30, 1, 0.0, 0.0, &mut e),
+                FlexringStatus::InvalidArgument,
+                "gravity on a strain gauge"
+            );
+            assert_eq!(
+                flexring_estimator_new_with(&p, 0, 30, 30, 0, 0.8e5, 1.2e5, &mut e),
+                FlexringStatus::Ok
+            );
+            assert_eq!(
+                flexring_estimator_set_pressure(e, 1.1e5),
+                FlexringStatus::Ok
+            );
+            assert_eq!(
+                flexring_estimator_set_pressure(e, 2e5),
+                FlexringStatus::InvalidArgument
+            );
+            assert_eq!(
+                flexring_estimator_set_pressure(ptr::null_mut(), 1e5),
+                FlexringStatus::NullPointer
+            );
+            flexring_estimator_free(e);
+        }
+    }
+
+    #[test]
     fn a_stream_refuses_bad_inputs_and_keeps_what_does_not_fit() {
         let mut p = FlexringParams::from(Params::preset(flexring::Preset::Int1));
         let mut st: *mut FlexringStream = ptr::null_mut();
         unsafe {
             for (fs, v) in [(f64::NAN, 0.0), (0.0, 0.0), (10_000.0, f64::NAN)] {
-                let s = flexring_stream_new(&p, 0, fs, v, 30, 0, 0, &mut st);
+                let s = flexring_stream_new(&p, 0, fs, v, 30, 0, 0, 0.0, 0.0, &mut st);
                 assert_eq!(s, FlexringStatus::InvalidArgument, "{fs} {v}");
                 assert!(st.is_null());
             }
             assert_eq!(
-                flexring_stream_new(&p, 9, 10_000.0, 0.0, 30, 0, 0, &mut st),
+                flexring_stream_new(&p, 9, 10_000.0, 0.0, 30, 0, 0, 0.0, 0.0, &mut st),
                 FlexringStatus::InvalidArgument
             );
             p.ei = -1.0;
             assert_eq!(
-                flexring_stream_new(&p, 0, 10_000.0, 0.0, 30, 0, 0, &mut st),
+                flexring_stream_new(&p, 0, 10_000.0, 0.0, 30, 0, 0, 0.0, 0.0, &mut st),
                 FlexringStatus::InvalidArgument
             );
             p = FlexringParams::from(Params::preset(flexring::Preset::Int1));
             assert_eq!(
-                flexring_stream_new(&p, 0, 10_000.0, 60.0, 30, 0, 0, &mut st),
+                flexring_stream_new(&p, 0, 10_000.0, 60.0, 30, 0, 0, 0.0, 0.0, &mut st),
                 FlexringStatus::Ok
             );
             // A strain-like signal: a patch bump once per revolution (867 samples).

@@ -147,21 +147,44 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         writeln!(out.w, "{HEADER}")?;
     }
     let mut t_prev = f64::NAN;
-    let mut pending: Vec<(f64, f64, Option<f64>)> = Vec::with_capacity(FIRST_STEPS + 1);
+    let mut pending: Vec<Sample> = Vec::with_capacity(FIRST_STEPS + 1);
+    // The wheel angle: a `wheel_angle_rad` column, or a `speed_kmh` column integrated
+    // (trapezoidal rule) [rad].
+    let radius = made.params.radius;
+    let mut angle: Option<(f64, f64)> = None; // (angle, speed [m/s]) at the previous row
     let mut stream: Option<StreamEstimator> = None;
     while let Some(row) = reader.next_row()? {
         let t = row.t_s.unwrap_or(f64::NAN);
         if !t.is_finite() || (!t_prev.is_nan() && t <= t_prev) {
             bail!("{name}:{}: the time must be finite and increase", row.line);
         }
+        let wheel = match (row.wheel_angle_rad, row.speed_kmh) {
+            (Some(a), _) => Some(a),
+            (None, Some(v)) => {
+                let v = flexring::kmh_to_mps(v);
+                let a = match angle {
+                    Some((a, v0)) => a + 0.5 * (v0 + v) / radius * (t - t_prev),
+                    None => 0.0,
+                };
+                angle = Some((a, v));
+                Some(a)
+            }
+            (None, None) => None,
+        };
         t_prev = t;
+        let sample = Sample {
+            t,
+            y: row.y,
+            p0: row.p0_pa,
+            wheel,
+        };
         match stream.as_mut() {
             Some(st) => {
-                let t0 = pending[0].0;
-                push(st, row.y, row.p0_pa, &mut |r| out.revolution(t0, &r))?;
+                let t0 = pending[0].t;
+                push(st, &sample, &mut |r| out.revolution(t0, &r))?;
             }
             None => {
-                pending.push((t, row.y, row.p0_pa));
+                pending.push(sample);
                 if pending.len() > FIRST_STEPS {
                     stream = Some(start(&made, &pending, sample_rate_hz, &mut out)?);
                 }
@@ -179,7 +202,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             pending.len()
         ),
     };
-    let t0 = pending.first().map_or(0.0, |p| p.0);
+    let t0 = pending.first().map_or(0.0, |p| p.t);
     st.finish(&mut |r| out.revolution(t0, &r));
     out.result()?;
     if st.revolutions() == 0 {
@@ -202,14 +225,14 @@ struct Made {
 /// steps; pushes them.
 fn start(
     made: &Made,
-    pending: &[(f64, f64, Option<f64>)],
+    pending: &[Sample],
     sample_rate_hz: Option<f64>,
     out: &mut Output,
 ) -> Result<StreamEstimator> {
     let fs = match sample_rate_hz {
         Some(fs) => fs,
         None => {
-            let mut steps: Vec<f64> = pending.windows(2).map(|w| w[1].0 - w[0].0).collect();
+            let mut steps: Vec<f64> = pending.windows(2).map(|w| w[1].t - w[0].t).collect();
             steps.sort_by(f64::total_cmp);
             1.0 / steps[steps.len() / 2]
         }
@@ -217,24 +240,31 @@ fn start(
     let mut cfg = made.stream;
     cfg.sample_rate_hz = fs;
     let mut st = StreamEstimator::new(&made.params, made.cfg, cfg)?;
-    let t0 = pending.first().map_or(0.0, |p| p.0);
-    for &(_, y, p0) in pending {
-        push(&mut st, y, p0, &mut |r| out.revolution(t0, &r))?;
+    let t0 = pending.first().map_or(0.0, |p| p.t);
+    for p in pending {
+        push(&mut st, p, &mut |r| out.revolution(t0, &r))?;
     }
     out.result()?;
     Ok(st)
 }
 
-/// Pushes one sample, with its pressure when the record has a `p0_pa` column.
-fn push(
-    st: &mut StreamEstimator,
+/// One row for the stream.
+struct Sample {
+    t: f64,
     y: f64,
     p0: Option<f64>,
-    out: &mut dyn FnMut(Revolution),
-) -> Result<()> {
-    match p0 {
-        Some(p) => st.push_with_pressure(&[y], &[p], out)?,
-        None => st.push(&[y], out),
-    }
+    wheel: Option<f64>,
+}
+
+/// Pushes one sample, with its pressure and wheel angle when the record has them.
+fn push(st: &mut StreamEstimator, s: &Sample, out: &mut dyn FnMut(Revolution)) -> Result<()> {
+    let p0 = s.p0.map(|p| [p]);
+    let wheel = s.wheel.map(|a| [a]);
+    st.push_with(
+        &[s.y],
+        p0.as_ref().map(|p| p.as_slice()),
+        wheel.as_ref().map(|a| a.as_slice()),
+        out,
+    )?;
     Ok(())
 }

@@ -412,9 +412,11 @@ struct EstimateArgs {
     source: ParamSource,
     #[command(flatten)]
     columns: ColumnArgs,
-    /// The record: a CSV with `t_s` and one signal column (`strain`, `dz_m`, `w_m` or
-    /// `a_r_mps2`), and optionally `p0_pa` (the pressure per sample); `phi_rad` and
-    /// `a_t_mps2` are ignored. `-` or none: standard input.
+    /// The record (CSV or Parquet): a time and one signal column (`t_s`, `strain`, `dz_m`,
+    /// `w_m` or `a_r_mps2`, or see --time-column), and optionally `p0_pa` (the pressure per
+    /// sample) and `wheel_angle_rad` or `speed_kmh` (the wheel's angle or speed per sample:
+    /// each revolution then takes its angle from it); `phi_rad` and `a_t_mps2` are not used.
+    /// `-` or none: standard input.
     #[arg(long, value_name = "FILE")]
     input: Option<String>,
     /// Sample rate [Hz] (default: the record's `# sample_rate_hz=` line, as `signal` writes

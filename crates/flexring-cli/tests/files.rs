@@ -151,3 +151,44 @@ fn odd_csv_and_parquet_give_the_plain_files_estimates_and_features() {
     );
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// A record with the wheel's speed (`speed_kmh`) or angle (`wheel_angle_rad`) per sample: on
+/// a 40 → 100 km/h ramp every revolution within 2 %, unflagged, the first revolution (whose
+/// window starts at the record's first passage) estimated too.
+#[test]
+fn a_speed_or_wheel_angle_column_gives_the_revolutions_their_angle() {
+    let d = temp_dir("files-speed");
+    let p = flexring::Preset::Int1.params();
+    let fs = 10_000.0;
+    let kmh = |t: f64| 40.0 + 20.0 * t.clamp(0.0, 3.0);
+    let y = flexring_bench::strain_record(&p, 1500.0, kmh, 3.0, fs, 0.01).unwrap();
+    let angle = flexring_bench::wheel_angle(p.radius, &kmh, 3.0, fs);
+    for column in ["speed_kmh", "wheel_angle_rad"] {
+        let mut text = format!("# params=int1\n# sample_rate_hz=10000\nt_s,strain,{column}\n");
+        for (j, v) in y.iter().enumerate() {
+            let t = j as f64 / fs;
+            let extra = if column == "speed_kmh" {
+                kmh(t)
+            } else {
+                angle[j]
+            };
+            text.push_str(&format!("{t:?},{v:?},{extra:?}\n"));
+        }
+        let f = d.join(format!("{column}.csv"));
+        std::fs::write(&f, text).unwrap();
+        let out = stdout_of(&flexring(&[
+            "estimate",
+            "--input",
+            f.to_str().unwrap(),
+            "--patch-modes",
+            "120",
+        ]));
+        let rows = numbers(&out);
+        assert!(rows.len() >= 38, "{column}: {out}");
+        for (r, line) in rows.iter().zip(out.lines().skip(1)) {
+            assert!((r[2] - 1500.0).abs() < 0.02 * 1500.0, "{column}: {line}");
+            assert!(line.ends_with(",ok"), "{column}: {line}");
+        }
+    }
+    std::fs::remove_dir_all(&d).ok();
+}

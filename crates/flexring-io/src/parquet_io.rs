@@ -105,6 +105,8 @@ pub(crate) fn read(path: &str, opts: &ColumnOptions) -> Result<FileReader> {
             phi_rad: header.angle.map(|_| cols[1][j]),
             y: cols[2][j] * header.signal_factor,
             p0_pa: header.p0.map(|_| cols[3][j]),
+            wheel_angle_rad: header.wheel_angle.map(|_| cols[4][j]),
+            speed_kmh: header.speed.map(|_| cols[5][j]),
         })
         .collect();
     Ok(RecordReader::table(path, conditions, header, rows))

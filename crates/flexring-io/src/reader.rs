@@ -16,8 +16,8 @@
 //! whose name is `strain`, `dz`, `w` or `a_r` with a unit in brackets (`Strain [ue]`). Units
 //! come from `--time-unit`/`--signal-unit`, else from the brackets, else SI; values are
 //! converted to SI (s, strain, m, m/s²) as they are read. `phi_rad` (the angle), `p0_pa`
-//! (a pressure per sample, e.g. TPMS) and `a_t_mps2` (the accelerometer's other axis) are
-//! known; any other column is ignored and listed in [`Header::ignored`] (the commands print
+//! (a pressure per sample, e.g. TPMS), `wheel_angle_rad` (an encoder), `speed_kmh` (the
+//! wheel's speed) and `a_t_mps2` (the accelerometer's other axis) are known; any other column is ignored and listed in [`Header::ignored`] (the commands print
 //! a note).
 
 use crate::{IoError, Result, record_error};
@@ -94,7 +94,13 @@ fn base_and_unit(name: &str) -> (String, Option<String>) {
 }
 
 /// The columns that are read silently besides the time and the signal.
-const KNOWN_EXTRA: [&str; 3] = ["phi_rad", "a_t_mps2", "p0_pa"];
+const KNOWN_EXTRA: [&str; 5] = [
+    "phi_rad",
+    "a_t_mps2",
+    "p0_pa",
+    "wheel_angle_rad",
+    "speed_kmh",
+];
 
 /// A record's header, resolved: which column is what, and the factors to SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -111,6 +117,10 @@ pub struct Header {
     pub kind: SensorKind,
     /// The `p0_pa` column.
     pub p0: Option<usize>,
+    /// The `wheel_angle_rad` column (an encoder).
+    pub wheel_angle: Option<usize>,
+    /// The `speed_kmh` column (the wheel's speed).
+    pub speed: Option<usize>,
     /// Columns that are not read (for a note).
     pub ignored: Vec<String>,
     /// Factor of the time column to seconds.
@@ -277,6 +287,7 @@ impl Header {
             }
         };
         let p0 = find("p0_pa");
+        let (wheel_angle, speed) = (find("wheel_angle_rad"), find("speed_kmh"));
         let ignored = columns
             .iter()
             .enumerate()
@@ -304,6 +315,8 @@ impl Header {
             signal,
             kind,
             p0,
+            wheel_angle,
+            speed,
             ignored,
             time_factor,
             signal_factor,
@@ -345,6 +358,10 @@ pub struct Row {
     pub y: f64,
     /// Pressure \[Pa\].
     pub p0_pa: Option<f64>,
+    /// Wheel angle \[rad\].
+    pub wheel_angle_rad: Option<f64>,
+    /// Wheel speed \[km/h\].
+    pub speed_kmh: Option<f64>,
 }
 
 /// Where rows come from: a CSV stream or a Parquet table.
@@ -625,6 +642,8 @@ impl<R: BufRead> RecordReader<R> {
             phi_rad: h.angle.map(&value).transpose()?,
             y: value(h.signal)? * h.signal_factor,
             p0_pa: h.p0.map(&value).transpose()?,
+            wheel_angle_rad: h.wheel_angle.map(&value).transpose()?,
+            speed_kmh: h.speed.map(&value).transpose()?,
         }))
     }
 }

@@ -911,8 +911,9 @@ impl Estimator {
 /// The streaming estimator, the CLI's `estimate`: `StreamEstimator(params, sample_rate_hz,
 /// sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load="distributed",
 /// gravity=False, min_speed_kmh=10, max_acceleration_mps2=15, p0_range_pa=None)`.
-/// `.push(samples, p0_pa=None)` takes any number of samples (and, with `p0_range_pa=(lo,
-/// hi)`, the pressure at each, a TPMS reading) and returns the revolutions they complete,
+/// `.push(samples, p0_pa=None, wheel_angle_rad=None)` takes any number of samples (and,
+/// with `p0_range_pa=(lo, hi)`, the pressure at each, a TPMS reading; and the wheel angle at
+/// each, an encoder) and returns the revolutions they complete,
 /// each a dict with the keys of
 /// `flexring estimate --format json` (`rev`, `t_s` from the first sample, `first_sample`,
 /// `samples`, then the estimate's keys, or `error`); `.finish()` ends the stream. The same
@@ -958,24 +959,23 @@ impl StreamEstimator {
 
     /// Pushes samples, and optionally the pressure at each [Pa] (within `p0_range_pa`);
     /// returns the revolutions they complete (a list of dicts).
-    #[pyo3(signature = (samples, p0_pa=None))]
+    #[pyo3(signature = (samples, p0_pa=None, wheel_angle_rad=None))]
     fn push<'py>(
         &mut self,
         py: Python<'py>,
         samples: &Bound<'py, PyAny>,
         p0_pa: Option<&Bound<'py, PyAny>>,
+        wheel_angle_rad: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyList>> {
         let y = to_vec(samples, "samples")?;
+        let p = p0_pa.map(|p| to_vec(p, "p0_pa")).transpose()?;
+        let a = wheel_angle_rad
+            .map(|a| to_vec(a, "wheel_angle_rad"))
+            .transpose()?;
         let mut revs = vec![];
-        match p0_pa {
-            Some(p) => {
-                let p = to_vec(p, "p0_pa")?;
-                self.inner
-                    .push_with_pressure(&y, &p, &mut |r| revs.push(r))
-                    .map_err(value_error)?;
-            }
-            None => self.inner.push(&y, &mut |r| revs.push(r)),
-        }
+        self.inner
+            .push_with(&y, p.as_deref(), a.as_deref(), &mut |r| revs.push(r))
+            .map_err(value_error)?;
         revolutions(py, &revs)
     }
 

@@ -258,3 +258,60 @@ fn up_and_down_again_every_revolution_within_2_percent() {
         assert_eq!(r.estimate.as_ref().unwrap().flags, 0, "{r:?}");
     }
 }
+
+/// With the wheel angle at each sample (an encoder), a revolution needs no neighbouring
+/// passage: the ramp is estimated as well, and the first estimate is out within two
+/// revolutions without the speed.
+#[test]
+fn a_wheel_angle_column_gives_each_revolution_its_angle() {
+    let p = Preset::Int1.params();
+    let fs = 10_000.0;
+    let kmh = |t: f64| 40.0 + 20.0 * t.clamp(0.0, 3.0);
+    let y = record(&p, 1500.0, kmh, 3.0, fs, 0.01);
+    let angle = flexring_bench::wheel_angle(p.radius, &kmh, 3.0, fs);
+    let mut st = stream(&p, fs, None);
+    let mut revs = vec![];
+    let mut first = None;
+    for (i, (c, a)) in y.chunks(64).zip(angle.chunks(64)).enumerate() {
+        st.push_with(c, None, Some(a), &mut |r| {
+            first.get_or_insert((i + 1) * 64);
+            revs.push(r)
+        })
+        .unwrap();
+    }
+    st.finish(&mut |r| revs.push(r));
+    assert!(revs.len() >= 30, "{}", revs.len());
+    let mut worst = 0.0f64;
+    for r in &revs {
+        let e = r.estimate.as_ref().unwrap();
+        worst = worst.max(fz_error(r, 1500.0).abs());
+        assert!(fz_error(r, 1500.0).abs() < 0.02, "{r:?}");
+        assert_eq!(e.flags, 0, "{r:?}");
+        assert!(
+            (e.speed_kmh - kmh(r.t_s)).abs() < 0.005 * kmh(r.t_s),
+            "{r:?}"
+        );
+    }
+    // The first revolution with a whole window (the record starts 0.3 revolutions before a
+    // passage, so the second passage, at 1.3), out when its last sample is in.
+    let per_rev = 2.0 * PI * p.radius / flexring::kmh_to_mps(40.0) * fs;
+    let at = first.unwrap() as f64 / per_rev;
+    assert!(at <= 2.0, "first after {at:.2} revolutions");
+    eprintln!(
+        "wheel angle: {} revolutions, worst Fz error {:.3} %, first after {at:.2} revolutions",
+        revs.len(),
+        100.0 * worst
+    );
+    // An angle that does not increase is an error of that revolution, not a panic.
+    let mut st = stream(&p, fs, None);
+    let flat = vec![1.0; y.len()];
+    let mut errs = 0;
+    st.push_with(&y, None, Some(&flat), &mut |r| {
+        errs += r.estimate.is_err() as usize
+    })
+    .unwrap();
+    assert!(
+        st.push_with(&y[..5], None, Some(&flat[..4]), &mut |_| {})
+            .is_err()
+    );
+}

@@ -115,8 +115,9 @@ class StreamEstimator:
     def __init__(self, params: Params, sample_rate_hz: float, sensor: str = "strain", speed_kmh: Optional[float] = None, modes: int = 30, patch_modes: Optional[int] = None, load: str = "distributed", gravity: bool = False, min_speed_kmh: float = 10.0, max_acceleration_mps2: float = 15.0, p0_range_pa: Optional[tuple[float, float]] = None) -> None:
         """speed_kmh: the known constant speed, or None for each revolution's own.
         p0_range_pa: the pressures [Pa] push's p0_pa may take (tables made over it)."""
-    def push(self, samples: ArrayLike, p0_pa: Optional[ArrayLike] = None) -> list[dict[str, Any]]:
-        """The revolutions these samples complete; p0_pa: the pressure at each sample [Pa]."""
+    def push(self, samples: ArrayLike, p0_pa: Optional[ArrayLike] = None, wheel_angle_rad: Optional[ArrayLike] = None) -> list[dict[str, Any]]:
+        """The revolutions these samples complete; p0_pa: the pressure at each sample [Pa];
+        wheel_angle_rad: the wheel angle at each sample (increasing) [rad]."""
     def finish(self) -> list[dict[str, Any]]:
         """Ends the stream: the revolutions the last samples complete."""
     @property

@@ -144,6 +144,8 @@ pub struct StreamEstimator {
     buf: Vec<f64>,
     /// The inflation pressure at each sample of `buf` \[Pa\] (NaN: not given).
     pbuf: Vec<f64>,
+    /// The wheel angle at each sample of `buf` \[rad\] (NaN: not given).
+    abuf: Vec<f64>,
     cap: usize,
     /// The oriented signal of `buf`, and a copy for the median.
     s: Vec<f64>,
@@ -167,12 +169,15 @@ pub struct StreamEstimator {
     rev: usize,
 }
 
-/// The angle map of one revolution: `θ(j) = a x + b x²`, `x = j − c` \[rad, samples\].
+/// The angle map of one revolution: `θ(j) = a x + b x²`, `x = j − c` \[rad, samples\]; or,
+/// when the stream gives the wheel angle (`column`: its value at the passage), that angle
+/// less the passage's (`a` then its slope at the passage).
 #[derive(Debug, Clone, Copy)]
 struct AngleMap {
     c: f64,
     a: f64,
     b: f64,
+    column: Option<f64>,
 }
 
 impl AngleMap {
@@ -183,7 +188,12 @@ impl AngleMap {
         let det = x1 * x2 * x2 - x2 * x1 * x1;
         let a = (-2.0 * PI * x2 * x2 - 2.0 * PI * x1 * x1) / det;
         let b = (2.0 * PI * x1 + 2.0 * PI * x2) / det;
-        AngleMap { c, a, b }
+        AngleMap {
+            c,
+            a,
+            b,
+            column: None,
+        }
     }
 
     /// The constant-speed map with `period` samples per revolution.
@@ -192,12 +202,49 @@ impl AngleMap {
             c,
             a: 2.0 * PI / period,
             b: 0.0,
+            column: None,
         }
     }
 
-    /// The sample index at angle θ (the root of `b x² + a x − θ` nearest 0), None where the
-    /// map is not monotonic.
-    fn index(&self, theta: f64) -> Option<f64> {
+    /// The map of a wheel-angle column `angle` at the passage `c`, if the column is
+    /// finite and increasing around it.
+    fn of_column(c: f64, angle: &[f64]) -> Option<AngleMap> {
+        let i = libm::floor(c) as usize;
+        if i == 0 || i + 2 >= angle.len() {
+            return None;
+        }
+        let (a0, a1, a2) = (angle[i - 1], angle[i], angle[i + 1]);
+        let theta_c = a1 + (c - i as f64) * (a2 - a1);
+        let slope = 0.5 * (a2 - a0);
+        (theta_c.is_finite() && slope > 0.0).then_some(AngleMap {
+            c,
+            a: slope,
+            b: 0.0,
+            column: Some(theta_c),
+        })
+    }
+
+    /// The sample index at angle θ from the passage: the root of `b x² + a x − θ` nearest
+    /// 0, or the column's fractional index; None where the map is not monotonic.
+    fn index(&self, theta: f64, angle: &[f64]) -> Option<f64> {
+        if let Some(tc) = self.column {
+            let target = tc + theta;
+            // The last sample at or below the target, by bisection (the column increases).
+            let (mut lo, mut hi) = (0usize, angle.len().checked_sub(1)?);
+            if !(angle[lo] <= target && angle[hi] > target) {
+                return None;
+            }
+            while hi - lo > 1 {
+                let mid = (lo + hi) / 2;
+                if angle[mid] <= target {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let d = angle[hi] - angle[lo];
+            return (d > 0.0).then(|| lo as f64 + (target - angle[lo]) / d);
+        }
         let disc = self.a * self.a + 4.0 * self.b * theta;
         if disc < 0.0 || self.a <= 0.0 {
             return None;
@@ -335,6 +382,7 @@ impl StreamEstimator {
             max_period,
             buf: Vec::with_capacity(cap),
             pbuf: Vec::with_capacity(cap),
+            abuf: Vec::with_capacity(cap),
             cap,
             s: vec![0.0; cap],
             sorted: vec![0.0; cap],
@@ -368,7 +416,7 @@ impl StreamEstimator {
     /// Pushes samples (a non-finite one is kept as NaN: the revolution that holds it gets an
     /// error) and calls `out` for every revolution completed. Allocation-free.
     pub fn push(&mut self, samples: &[f64], out: &mut dyn FnMut(Revolution)) {
-        self.push_inner(samples, None, out);
+        self.push_inner(samples, None, None, out);
     }
 
     /// [`Self::push`] with the inflation pressure at each sample \[Pa\] (a TPMS reading; a
@@ -382,14 +430,36 @@ impl StreamEstimator {
         p0_pa: &[f64],
         out: &mut dyn FnMut(Revolution),
     ) -> Result<()> {
-        if p0_pa.len() != samples.len() {
-            return Err(Error::BufferLength {
-                name: "p0_pa",
-                expected: samples.len(),
-                got: p0_pa.len(),
-            });
+        self.push_with(samples, Some(p0_pa), None, out)
+    }
+
+    /// [`Self::push`] with, optionally, the pressure at each sample (as
+    /// [`Self::push_with_pressure`]) and the wheel angle at each sample \[rad\] (an encoder,
+    /// or the speed integrated; increasing). With the angle, a revolution is the samples
+    /// within ±π of its passage's angle and is resampled on that angle: it needs no
+    /// neighbouring passage (the first estimate is out within two revolutions), and a
+    /// passage whose angle is not 2π ± π/4 from the one before is flagged `speed_change`
+    /// (a false or missed passage). Each slice has the length of `samples`.
+    /// Allocation-free.
+    pub fn push_with(
+        &mut self,
+        samples: &[f64],
+        p0_pa: Option<&[f64]>,
+        wheel_angle_rad: Option<&[f64]>,
+        out: &mut dyn FnMut(Revolution),
+    ) -> Result<()> {
+        for (name, v) in [("p0_pa", p0_pa), ("wheel_angle_rad", wheel_angle_rad)] {
+            if let Some(v) = v
+                && v.len() != samples.len()
+            {
+                return Err(Error::BufferLength {
+                    name,
+                    expected: samples.len(),
+                    got: v.len(),
+                });
+            }
         }
-        self.push_inner(samples, Some(p0_pa), out);
+        self.push_inner(samples, p0_pa, wheel_angle_rad, out);
         Ok(())
     }
 
@@ -397,6 +467,7 @@ impl StreamEstimator {
         &mut self,
         samples: &[f64],
         p0_pa: Option<&[f64]>,
+        wheel_angle_rad: Option<&[f64]>,
         out: &mut dyn FnMut(Revolution),
     ) {
         let finite = |v: &f64| if v.is_finite() { *v } else { f64::NAN };
@@ -405,9 +476,11 @@ impl StreamEstimator {
             let room = BLOCK - self.total % BLOCK;
             let take = room.min(samples.len() - at);
             self.buf.extend(samples[at..at + take].iter().map(finite));
-            match p0_pa {
-                Some(p) => self.pbuf.extend(p[at..at + take].iter().map(finite)),
-                None => self.pbuf.extend((0..take).map(|_| f64::NAN)),
+            for (buf, given) in [(&mut self.pbuf, p0_pa), (&mut self.abuf, wheel_angle_rad)] {
+                match given {
+                    Some(p) => buf.extend(p[at..at + take].iter().map(finite)),
+                    None => buf.extend((0..take).map(|_| f64::NAN)),
+                }
             }
             self.total += take;
             at += take;
@@ -429,6 +502,7 @@ impl StreamEstimator {
             let drop = self.buf.len() - keep;
             self.buf.drain(..drop);
             self.pbuf.drain(..drop);
+            self.abuf.drain(..drop);
             self.offset += drop;
             self.last_centroid = None;
         }
@@ -593,12 +667,14 @@ impl StreamEstimator {
                 self.last_centroid.map(|l| l - self.offset as f64)
             };
             let next = self.cents.get(k + 1).copied();
-            let map = match (self.known_period, prev, next) {
-                (Some(p), _, _) => AngleMap::linear(c, p),
-                (None, Some(p), Some(n)) => AngleMap::through(p, c, n),
+            let column = AngleMap::of_column(c, &self.abuf);
+            let map = match (column, self.known_period, prev, next) {
+                (Some(m), _, _, _) => m,
+                (None, Some(p), _, _) => AngleMap::linear(c, p),
+                (None, None, Some(p), Some(n)) => AngleMap::through(p, c, n),
                 // Wait for the passage after it.
-                (None, Some(_), None) => break,
-                (None, None, _) => {
+                (None, None, Some(_), None) => break,
+                (None, None, None, _) => {
                     // The first passage after a start or a gap: a neighbour only (one gap
                     // cannot tell the acceleration).
                     self.handled(abs);
@@ -606,7 +682,13 @@ impl StreamEstimator {
                     continue;
                 }
             };
-            let (Some(j0), Some(j1)) = (map.index(-PI), map.index(PI)) else {
+            if let Some(tc) = map.column
+                && self.abuf.last().is_some_and(|l| *l <= tc + PI)
+            {
+                break; // the wheel has not turned half a revolution past it yet
+            }
+            let (Some(j0), Some(j1)) = (map.index(-PI, &self.abuf), map.index(PI, &self.abuf))
+            else {
                 // Not monotonic over the revolution: no revolution there.
                 self.handled(abs);
                 k += 1;
@@ -623,6 +705,11 @@ impl StreamEstimator {
                 break; // not all of it has arrived
             }
             let speed_change = match (prev, next) {
+                // With the wheel angle: the passage is a revolution after the one before.
+                (Some(p), _) if map.column.is_some() => AngleMap::of_column(p, &self.abuf)
+                    .and_then(|m| m.column)
+                    .zip(map.column)
+                    .is_some_and(|(a, b)| (b - a - 2.0 * PI).abs() > 0.25 * PI),
                 (Some(p), Some(n)) if self.known_period.is_none() => {
                     let (t1, t2) = (c - p, n - c);
                     let alpha = (2.0 * PI / t2 - 2.0 * PI / t1) * fs * fs / (0.5 * (t1 + t2));
@@ -630,11 +717,20 @@ impl StreamEstimator {
                 }
                 _ => false,
             };
-            let mut broken = false;
+            // A wheel-angle column must be finite and increase over the revolution.
+            let mut broken = map.column.is_some() && {
+                let (lo, hi) = (
+                    libm::floor(j0) as usize,
+                    (libm::ceil(j1) as usize + 1).min(self.abuf.len()),
+                );
+                !self.abuf[lo..hi].windows(2).all(|w| w[1] > w[0])
+            };
             for i in 0..n_out {
                 let theta = (i as f64 - (n_out / 2) as f64) * 2.0 * PI / n_out as f64;
-                self.window[i] = match map.index(theta) {
-                    Some(x) if x >= 1.0 && x + 2.0 < self.buf.len() as f64 => cubic(&self.buf, x),
+                self.window[i] = match map.index(theta, &self.abuf) {
+                    Some(x) if !broken && x >= 1.0 && x + 2.0 < self.buf.len() as f64 => {
+                        cubic(&self.buf, x)
+                    }
                     _ => {
                         broken = true;
                         f64::NAN
@@ -648,7 +744,7 @@ impl StreamEstimator {
             let estimate = if broken {
                 Err(Error::InvalidChoice {
                     name: "revolution",
-                    reason: "its angle map leaves the samples",
+                    reason: "its angle map leaves the samples (or the wheel angle does not increase)",
                 })
             } else {
                 // `s` is free now: scratch for the noise.
@@ -698,6 +794,7 @@ impl StreamEstimator {
         if drop_to > 0 {
             self.buf.drain(..drop_to);
             self.pbuf.drain(..drop_to);
+            self.abuf.drain(..drop_to);
             self.offset += drop_to;
         }
     }
