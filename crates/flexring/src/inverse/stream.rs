@@ -22,9 +22,13 @@
 //!    is in, and the first passage of the stream (or after a gap) is a neighbour only: one
 //!    gap cannot tell the acceleration (taking the gap before as the period errs by
 //!    `αT/2ω`, 4 % of the speed and 5 % of Fz on a 40→100 km/h ramp in 3 s). The first
-//!    estimate therefore comes out after at most 2.5 revolutions (and a block) when the
-//!    speed is unknown. At a known constant speed V, `θ = (j − c_k) V/(R f_s)`, every
-//!    passage makes a revolution, and the first estimate is out within two.
+//!    estimate therefore comes out two to three revolutions in (and a block) when the
+//!    speed is unknown: the passage at `a` revolutions (0 < a ≤ 1) is a neighbour only, and
+//!    the revolution at `1 + a` waits for the passage at `2 + a`. At a known constant speed
+//!    V, `θ = (j − c_k) V/(R f_s)`; with a wheel angle per sample
+//!    ([`StreamEstimator::push_with`]), θ is that angle less the passage's. Either way every
+//!    passage with a whole revolution around it makes one, and the first estimate is out
+//!    within two revolutions.
 //! 3. **Resampling.** `N = round(2π/θ'(c_k))` samples uniform in angle over
 //!    `θ ∈ [−π, π)` (θ' the angular step per sample at the passage), each by cubic
 //!    (Catmull–Rom) interpolation of the raw samples at `j = θ⁻¹(θ_i)`. The estimator then
