@@ -344,7 +344,8 @@ typedef struct FlexringEstimate {
   /*
    Bit set of flags; `flexring_flag_name` gives each bit's name, the one that JSON files
    and Python list: 1 clipped, 2 no_patch, 4 misfit, 8 not_converged, 16 out_of_range,
-   32 sliding, 64 speed_change (streams only).
+   32 sliding; in streams 64 speed_change, 128 glitch, 256 dropout, 512 standstill,
+   1024 parse_error.
    */
   uint32_t flags;
 } FlexringEstimate;
@@ -534,7 +535,8 @@ enum FlexringStatus flexring_estimate(struct FlexringEstimator *estimator,
 
 /*
  The name of one estimator flag bit (`"clipped"`, `"no_patch"`, `"misfit"`,
- `"not_converged"`, `"out_of_range"`, `"sliding"`, `"speed_change"`: the names of JSON files and Python), or NULL for a
+ `"not_converged"`, `"out_of_range"`, `"sliding"`, `"speed_change"`, `"glitch"`, `"dropout"`,
+ `"standstill"`, `"parse_error"`: the names of JSON files and Python), or NULL for a
  value that is not a single known flag. The string is static.
  */
 const char *flexring_flag_name(uint32_t bit);

@@ -3,7 +3,7 @@
 
 use crate::{DataFormat, EstimateArgs};
 use anyhow::{Context, Result, bail};
-use flexring::inverse::estimate::{Estimate, EstimatorConfig, flags};
+use flexring::inverse::estimate::{EstimatorConfig, flags};
 use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator};
 use std::io::Write;
 
@@ -25,16 +25,66 @@ struct Output<'a> {
     /// The first write error, kept until [`Output::result`] (the stream's callback cannot
     /// return it).
     error: Option<anyhow::Error>,
+    /// Stream indices of the samples whose line did not parse (not yet reported).
+    unparsed: std::collections::VecDeque<usize>,
+    /// Revolutions written, those estimated without a flag, and each flag's count.
+    revolutions: usize,
+    ok: usize,
+    errors: usize,
+    by_flag: Vec<(u32, usize)>,
 }
 
 impl Output<'_> {
-    /// Writes one revolution of the stream (times from `t0`, the first sample's `t_s`).
+    fn new<'a>(w: Box<dyn Write + 'a>, json: bool) -> Output<'a> {
+        Output {
+            w,
+            json,
+            error: None,
+            unparsed: std::collections::VecDeque::new(),
+            revolutions: 0,
+            ok: 0,
+            errors: 0,
+            by_flag: flags::NAMES.iter().map(|(b, _)| (*b, 0)).collect(),
+        }
+    }
+
+    /// Writes one revolution of the stream (times from `t0`, the first sample's `t_s`),
+    /// with the `parse_error` flag when one of its lines did not parse.
     fn revolution(&mut self, t0: f64, r: &Revolution) {
         if self.error.is_some() {
             return;
         }
         let mut r = r.clone();
         r.t_s += t0;
+        while self.unparsed.front().is_some_and(|&i| i < r.first_sample) {
+            self.unparsed.pop_front();
+        }
+        if self
+            .unparsed
+            .front()
+            .is_some_and(|&i| i < r.first_sample + r.samples)
+        {
+            r.faults |= flags::PARSE_ERROR;
+            if let Ok(e) = &mut r.estimate {
+                e.flags |= flags::PARSE_ERROR;
+            }
+        }
+        self.revolutions += 1;
+        let set = match &r.estimate {
+            Ok(e) => e.flags,
+            Err(_) => {
+                self.errors += 1;
+                r.faults
+            }
+        };
+        if set == 0 && r.estimate.is_ok() {
+            self.ok += 1;
+        }
+        for (bit, n) in &mut self.by_flag {
+            if set & *bit != 0 {
+                *n += 1;
+            }
+        }
         let res = if self.json {
             // The core's one serialised form of a revolution.
             serde_json::to_string(&r)
@@ -42,11 +92,32 @@ impl Output<'_> {
                 .and_then(|l| Ok(writeln!(self.w, "{l}")?))
                 .and_then(|()| Ok(self.w.flush()?))
         } else {
-            self.csv_line(r.rev, r.t_s, &r.estimate)
+            self.csv_line(&r)
         };
         if let Err(e) = res {
             self.error = Some(e);
         }
+    }
+
+    /// The summary line: revolutions in, ok, flagged by reason.
+    fn summary(&self, name: &str, unreadable: usize) -> String {
+        let flagged: Vec<String> = self
+            .by_flag
+            .iter()
+            .filter(|(_, n)| *n > 0)
+            .map(|(b, n)| format!("{} {n}", flags::name(*b).unwrap_or("?")))
+            .collect();
+        let mut s = format!(
+            "{name}: {} revolutions, {} ok, {} without an estimate",
+            self.revolutions, self.ok, self.errors
+        );
+        if !flagged.is_empty() {
+            s.push_str(&format!("; flagged: {}", flagged.join(", ")));
+        }
+        if unreadable > 0 {
+            s.push_str(&format!("; {unreadable} unreadable line(s)"));
+        }
+        s
     }
 
     /// The first write error, if any.
@@ -55,8 +126,9 @@ impl Output<'_> {
     }
 
     /// One CSV line (the columns of [`HEADER`]).
-    fn csv_line(&mut self, rev: usize, t: f64, e: &flexring::Result<Estimate>) -> Result<()> {
-        match e {
+    fn csv_line(&mut self, r: &Revolution) -> Result<()> {
+        let (rev, t) = (r.rev, r.t_s);
+        match &r.estimate {
             Ok(e) => writeln!(
                 self.w,
                 "{rev},{t:.6},{:.3},{:.3},{:.3},{:.3},{},{:.6},{:.7},{:.6e},{}",
@@ -71,11 +143,19 @@ impl Output<'_> {
                 e.rms,
                 flag_text(e.flags)
             )?,
-            Err(e) => writeln!(
-                self.w,
-                "{rev},{t:.6},,,,,,,,,error: {}",
-                e.to_string().replace(',', ";")
-            )?,
+            Err(e) => {
+                let faults: Vec<&str> = flags::names(r.faults).collect();
+                let prefix = if faults.is_empty() {
+                    String::new()
+                } else {
+                    format!("{}|", faults.join("|"))
+                };
+                writeln!(
+                    self.w,
+                    "{rev},{t:.6},,,,,,,,,{prefix}error: {}",
+                    e.to_string().replace(',', ";")
+                )?
+            }
         }
         self.w.flush()?;
         Ok(())
@@ -138,11 +218,10 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         cfg,
         stream: stream_cfg,
     };
-    let mut out = Output {
-        w: Box::new(std::io::stdout().lock()),
-        json: a.format == DataFormat::Json,
-        error: None,
-    };
+    let mut out = Output::new(
+        Box::new(std::io::stdout().lock()),
+        a.format == DataFormat::Json,
+    );
     if !out.json {
         writeln!(out.w, "{HEADER}")?;
     }
@@ -153,10 +232,35 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     let radius = made.params.radius;
     let mut angle: Option<(f64, f64)> = None; // (angle, speed [m/s]) at the previous row
     let mut stream: Option<StreamEstimator> = None;
-    while let Some(row) = reader.next_row()? {
+    // Lines that do not parse count as missing samples, flagged `parse_error` (the first
+    // few are named on stderr).
+    let (mut pushed, mut unreadable) = (0usize, 0usize);
+    loop {
+        let row = match reader.next_row() {
+            Ok(Some(row)) => row,
+            Ok(None) => break,
+            Err(flexring_io::IoError::Record { line, message, .. }) => {
+                unreadable += 1;
+                if unreadable <= 10 {
+                    eprintln!("{name}:{line}: {message}: counted as a missing sample");
+                }
+                out.unparsed.push_back(pushed);
+                flexring_io::reader::Row {
+                    line,
+                    t_s: None,
+                    phi_rad: None,
+                    y: f64::NAN,
+                    p0_pa: None,
+                    wheel_angle_rad: None,
+                    speed_kmh: None,
+                }
+            }
+            Err(e) => return Err(e.into()),
+        };
+        pushed += 1;
         let t = row.t_s.unwrap_or(f64::NAN);
-        if !t.is_finite() || (!t_prev.is_nan() && t <= t_prev) {
-            bail!("{name}:{}: the time must be finite and increase", row.line);
+        if t.is_finite() && !t_prev.is_nan() && t <= t_prev {
+            bail!("{name}:{}: the time must increase", row.line);
         }
         let wheel = match (row.wheel_angle_rad, row.speed_kmh) {
             (Some(a), _) => Some(a),
@@ -180,7 +284,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         };
         match stream.as_mut() {
             Some(st) => {
-                let t0 = pending[0].t;
+                let t0 = first_time(&pending, st.config().sample_rate_hz);
                 push(st, &sample, &mut |r| out.revolution(t0, &r))?;
             }
             None => {
@@ -202,11 +306,12 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             pending.len()
         ),
     };
-    let t0 = pending.first().map_or(0.0, |p| p.t);
+    let t0 = first_time(&pending, st.config().sample_rate_hz);
     st.finish(&mut |r| out.revolution(t0, &r));
     out.result()?;
-    if st.revolutions() == 0 {
-        eprintln!("{name}: no complete revolution found");
+    eprintln!("{}", out.summary(&name, unreadable));
+    if out.revolutions == out.errors {
+        bail!("{name}: no revolution estimated");
     }
     Ok(())
 }
@@ -229,23 +334,45 @@ fn start(
     sample_rate_hz: Option<f64>,
     out: &mut Output,
 ) -> Result<StreamEstimator> {
-    let fs = match sample_rate_hz {
-        Some(fs) => fs,
-        None => {
-            let mut steps: Vec<f64> = pending.windows(2).map(|w| w[1].t - w[0].t).collect();
-            steps.sort_by(f64::total_cmp);
-            1.0 / steps[steps.len() / 2]
+    // The median time step of the first rows.
+    let mut steps: Vec<f64> = pending
+        .windows(2)
+        .map(|w| w[1].t - w[0].t)
+        .filter(|d| d.is_finite() && *d > 0.0)
+        .collect();
+    steps.sort_by(f64::total_cmp);
+    let step = steps.get(steps.len() / 2).copied();
+    let fs = match (sample_rate_hz, step) {
+        (Some(fs), Some(dt)) if (fs * dt - 1.0).abs() > 0.01 => bail!(
+            "a sample rate of {fs} Hz (--sample-rate-hz or the record's line), but the times \
+             step by {dt:e} s ({:.6e} Hz): correct one of them",
+            1.0 / dt
+        ),
+        (Some(fs), _) => fs,
+        (None, Some(dt)) => 1.0 / dt,
+        (None, None) => {
+            bail!("the first rows' times do not give a sample rate: give --sample-rate-hz")
         }
     };
     let mut cfg = made.stream;
     cfg.sample_rate_hz = fs;
     let mut st = StreamEstimator::new(&made.params, made.cfg, cfg)?;
-    let t0 = pending.first().map_or(0.0, |p| p.t);
+    let t0 = first_time(pending, fs);
     for p in pending {
         push(&mut st, p, &mut |r| out.revolution(t0, &r))?;
     }
     out.result()?;
     Ok(st)
+}
+
+/// The time of the first sample: from the first row whose time parsed, less its index over
+/// the sample rate.
+fn first_time(pending: &[Sample], fs: f64) -> f64 {
+    pending
+        .iter()
+        .enumerate()
+        .find(|(_, p)| p.t.is_finite())
+        .map_or(0.0, |(i, p)| p.t - i as f64 / fs)
 }
 
 /// One row for the stream.

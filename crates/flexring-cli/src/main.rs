@@ -167,7 +167,7 @@ impl ParamSource {
                 .parse()
                 .with_context(|| format!("--set {kv}: `{}` is not a number", value.trim()))?;
             params.set(key.trim(), value)?;
-            name.push_str(&format!(" {}={value}", key.trim()));
+            name.push_str(&format!(" {}={}", key.trim(), flexring_io::number(value)));
         }
         params.validate()?;
         Ok((params, name))

@@ -94,6 +94,17 @@ pub enum IoError {
 /// Result type of this crate.
 pub type Result<T> = std::result::Result<T, IoError>;
 
+/// A number for a message or a name: as written when it is moderate, in `{:e}` form when it
+/// is very large or very small (so that 1e-170 is not printed as 170 digits).
+pub fn number(x: f64) -> String {
+    let a = x.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e7).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// Parses a parameter file. Keys are those of [`flexring::params::KEYS`], values numbers in
 /// SI units. An optional `preset = "NAME"` supplies every key not given; without it all keys
 /// are required. The result is validated.

@@ -87,6 +87,19 @@ pub enum Error {
         /// Samples across the patch at the requested rate.
         samples_per_patch: f64,
     },
+    /// A mode's compliance is not a finite number: a stiffness (`k_w`, `k_v`, `ei`, `p0`)
+    /// so small or so large that the mode's response overflows.
+    #[error(
+        "mode n = {n} is singular: its stiffness k_n = {k_n:e} N/m^2 gives a compliance A_n1 = {a_n1:e} m^2/N; a stiffness parameter (k_w, k_v, ei or p0) is too small or too large"
+    )]
+    SingularMode {
+        /// Mode number.
+        n: usize,
+        /// Its static stiffness \[N/m²\].
+        k_n: f64,
+        /// Its compliance \[m²/N\].
+        a_n1: f64,
+    },
     /// A mode's static stiffness is not positive: the ring would buckle.
     #[error(
         "mode n = {n} has non-positive static stiffness k_n = {k_n} N/m^2: the ring is unstable"

@@ -312,6 +312,25 @@ impl Model {
         } else {
             self.solve_paper(case)
         }?;
+        // No non-finite number leaves a solve with success: the summary and the modal
+        // coefficients every evaluation is made from.
+        let (a, b) = self.response.coefficients();
+        let values = [
+            summary.fz_integrated_n,
+            summary.fx_n,
+            summary.patch_half_angle_rad,
+            summary.patch_lead_rad,
+            summary.patch_trail_rad,
+            summary.contact_length_m,
+            summary.rim_lowering_m,
+        ];
+        if let Some(bad) = values.iter().chain(a).chain(b).find(|v| !v.is_finite()) {
+            return Err(Error::InvalidInput {
+                name: "load case",
+                value: *bad,
+                reason: "the solve gave a non-finite result: the parameters or the load are out of the model's range",
+            });
+        }
         self.last = Some(Last {
             load: summary.load,
             fz_n: summary.fz_n,

@@ -194,9 +194,19 @@ impl ModalBasis {
         params.validate()?;
         let omega = crate::kmh_to_mps(self.speed_kmh) / params.radius;
         for n in 0..self.coeffs.len() {
-            let k = ModeCoefficients::new(params, omega, n).static_stiffness();
+            let c = ModeCoefficients::new(params, omega, n);
+            let k = c.static_stiffness();
             if k.is_nan() || k <= 0.0 {
                 return Err(Error::UnstableMode { n, k_n: k });
+            }
+            // A stiffness so small (or large) that the mode's compliance is not a finite
+            // number would give NaN displacements: refuse it here, naming the mode.
+            if !(c.a_n1.is_finite() && c.a_n2.is_finite() && c.n_gamma_n.is_finite()) {
+                return Err(Error::SingularMode {
+                    n,
+                    k_n: k,
+                    a_n1: c.a_n1,
+                });
             }
         }
         self.params = *params;

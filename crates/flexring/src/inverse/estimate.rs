@@ -125,12 +125,24 @@ pub mod flags {
     /// neighbours' by more than the stream's largest acceleration allows (a speed step, a
     /// missed or false passage), so its angle map is not to be trusted.
     pub const SPEED_CHANGE: u32 = 64;
+    /// In a stream: a spike (a sample more than 10 noise deviations off the median of its
+    /// four neighbours) was replaced by that median before the estimate.
+    pub const GLITCH: u32 = 128;
+    /// In a stream: the revolution holds missing (non-finite) samples, so it has no
+    /// estimate.
+    pub const DROPOUT: u32 = 256;
+    /// In a stream: a neighbouring passage is more than twice the usual gap away with no
+    /// passage or missing sample between (the wheel stood still, or the patch was lost).
+    pub const STANDSTILL: u32 = 512;
+    /// Set by the readers (`flexring estimate`): a line of the revolution did not parse
+    /// (its sample counts as missing).
+    pub const PARSE_ERROR: u32 = 1024;
 
     use core::ffi::CStr;
 
     /// The flags with their names, for reports: the one table of the names that JSON files,
     /// Python and the C ABI (`flexring_flag_name`, hence NUL-terminated) use.
-    pub const NAMES: [(u32, &CStr); 7] = [
+    pub const NAMES: [(u32, &CStr); 11] = [
         (CLIPPED, c"clipped"),
         (NO_PATCH, c"no_patch"),
         (MISFIT, c"misfit"),
@@ -138,6 +150,10 @@ pub mod flags {
         (OUT_OF_RANGE, c"out_of_range"),
         (SLIDING, c"sliding"),
         (SPEED_CHANGE, c"speed_change"),
+        (GLITCH, c"glitch"),
+        (DROPOUT, c"dropout"),
+        (STANDSTILL, c"standstill"),
+        (PARSE_ERROR, c"parse_error"),
     ];
 
     fn text(name: &'static CStr) -> &'static str {
@@ -405,6 +421,13 @@ impl Estimator {
             return Err(Error::InvalidChoice {
                 name: "gravity",
                 reason: "gravity is read by the accelerometer only",
+            });
+        }
+        if cfg.modes < 4 {
+            return Err(Error::InvalidInput {
+                name: "modes",
+                value: cfg.modes as f64,
+                reason: "the estimator compares at least 4 harmonics (3 unknowns are fitted)",
             });
         }
         if !(cfg.fz_min_n > 0.0 && cfg.fz_max_n > cfg.fz_min_n && cfg.fz_max_n.is_finite()) {
@@ -1025,7 +1048,7 @@ impl Estimator {
             let v = gf * gf * cov[0][0] + 2.0 * gf * gs * cov[0][1] + gs * gs * cov[1][1];
             sqrt((var * v).max(0.0))
         };
-        Ok(Estimate {
+        let e = Estimate {
             fz_n: fz,
             fz_se_n: fz * sqrt((var * cov[0][0]).max(0.0)),
             slip: (!sliding).then_some(slip),
@@ -1047,7 +1070,34 @@ impl Estimator {
             p0_pa: self.params.p0,
             iterations: fit.iterations,
             flags,
-        })
+        };
+        // No non-finite number leaves with success (a degenerate fit, an overflowing signal).
+        let values = [
+            e.fz_n,
+            e.fz_se_n,
+            e.fx_n,
+            e.fx_se_n,
+            e.contact_length_m,
+            e.contact_length_se_m,
+            e.rim_lowering_m,
+            e.rim_lowering_se_m,
+            e.rms,
+            e.noise,
+            e.offset_rad,
+        ];
+        if let Some(bad) = values
+            .iter()
+            .chain(e.slip.iter())
+            .chain(e.slip_se.iter())
+            .find(|v| !v.is_finite())
+        {
+            return Err(Error::InvalidInput {
+                name: "signal",
+                value: *bad,
+                reason: "the estimate is not finite (a degenerate fit, or a signal out of range)",
+            });
+        }
+        Ok(e)
     }
 }
 

@@ -99,7 +99,11 @@ pub struct Revolution {
     pub first_sample: usize,
     /// Raw samples it spans.
     pub samples: usize,
-    /// The estimate, or why there is none (e.g. a non-finite sample).
+    /// The stream's faults in it ([`flags::GLITCH`], [`flags::DROPOUT`],
+    /// [`flags::STANDSTILL`], [`flags::SPEED_CHANGE`]; also in the estimate's flags when
+    /// there is one).
+    pub faults: u32,
+    /// The estimate, or why there is none (e.g. a dropout).
     pub estimate: Result<Estimate>,
 }
 
@@ -118,6 +122,8 @@ impl serde::Serialize for Revolution {
             samples: usize,
             #[serde(flatten)]
             estimate: Option<&'a Estimate>,
+            #[serde(serialize_with = "flags::serialize", skip_serializing_if = "no_faults")]
+            faults: u32,
             #[serde(skip_serializing_if = "Option::is_none")]
             error: Option<String>,
         }
@@ -127,10 +133,21 @@ impl serde::Serialize for Revolution {
             first_sample: self.first_sample,
             samples: self.samples,
             estimate: self.estimate.as_ref().ok(),
+            // With an estimate its flags hold the faults.
+            faults: if self.estimate.is_ok() {
+                0
+            } else {
+                self.faults
+            },
             error: self.estimate.as_ref().err().map(ToString::to_string),
         }
         .serialize(s)
     }
+}
+
+#[cfg(feature = "serde")]
+fn no_faults(f: &u32) -> bool {
+    *f == 0
 }
 
 /// A streaming estimator: push samples, get one [`Revolution`] per revolution.
@@ -170,6 +187,10 @@ pub struct StreamEstimator {
     last_centroid: Option<f64>,
     /// Stream index below which every passage has been handled.
     done_until: f64,
+    /// Samples pushed when the last revolution was estimated (or the level set).
+    last_estimated: usize,
+    /// The usual gap between passages \[samples\] (the median of the last pass).
+    typical: f64,
     rev: usize,
 }
 
@@ -269,6 +290,31 @@ fn cubic(y: &[f64], x: f64) -> f64 {
         + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t * t * t)
 }
 
+/// Replaces spikes in `y`: a sample more than 10 noise deviations (the sample noise of `y`)
+/// off the median of itself and its four neighbours takes that median. Returns whether any
+/// did. `work` holds at least `y.len()` values. Allocation-free.
+fn despike(y: &mut [f64], work: &mut [f64]) -> bool {
+    let n = y.len();
+    if n < 8 {
+        return false;
+    }
+    let noise = sample_noise(y, work);
+    let tol = 10.0 * noise;
+    if tol.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
+        return false;
+    }
+    let mut any = false;
+    for j in 2..n - 2 {
+        let mut w = [y[j - 2], y[j - 1], y[j], y[j + 1], y[j + 2]];
+        w.sort_unstable_by(f64::total_cmp);
+        if (y[j] - w[2]).abs() > tol {
+            y[j] = w[2];
+            any = true;
+        }
+    }
+    any
+}
+
 /// The passages in `s`: the highest sample of every run above `level` (runs closer than
 /// `min_gap` samples merge), and whether the run is complete (ends `min_gap` samples before
 /// the end of `s`, or `last`). Within the capacity of `out`.
@@ -289,7 +335,11 @@ fn passages(s: &[f64], level: f64, min_gap: usize, last: bool, out: &mut Vec<(us
                 }
                 j += 1;
             }
-            out.push((best, last || j < s.len()));
+            // A run of fewer than three samples above the level is a glitch, not a patch.
+            let wide = (i..=last_above).filter(|&k| s[k] >= level).count() >= 3;
+            if wide {
+                out.push((best, last || j < s.len()));
+            }
             i = j;
         } else {
             i += 1;
@@ -389,7 +439,8 @@ impl StreamEstimator {
             abuf: Vec::with_capacity(cap),
             cap,
             s: vec![0.0; cap],
-            sorted: vec![0.0; cap],
+            // Twice the buffer: the finite samples, and the noise's scratch after them.
+            sorted: vec![0.0; 2 * cap],
             found: Vec::with_capacity(passages_cap),
             cents: Vec::with_capacity(2 * passages_cap),
             window: vec![0.0; max_period + 8],
@@ -398,6 +449,8 @@ impl StreamEstimator {
             level: None,
             last_centroid: None,
             done_until: f64::NEG_INFINITY,
+            last_estimated: 0,
+            typical: f64::NAN,
             rev: 0,
         })
     }
@@ -537,36 +590,38 @@ impl StreamEstimator {
         }
         let fs = self.cfg.sample_rate_hz;
         let min_gap = self.known_period.map_or(32, |p| (p / 4.0) as usize);
+        // Without an estimate for four of the longest revolutions (a standstill, a change of
+        // load that the level misses), detect afresh.
+        if self.level.is_some() && self.total > self.last_estimated + 4 * self.max_period {
+            self.level = None;
+            self.last_estimated = self.total;
+        }
         if self.level.is_none() {
-            let m = {
-                let mut k = 0;
-                for v in self.s[..n].iter().filter(|v| v.is_finite()) {
-                    self.sorted[k] = *v;
-                    k += 1;
-                }
-                k
+            // The level's statistics over the buffer, every 256 samples (each an O(n)
+            // selection over up to the whole buffer), or at the end.
+            if !(last || self.total.is_multiple_of(256)) {
+                return;
+            }
+            let Some(level) = self.detection_level(n) else {
+                return;
             };
-            if m < 64 {
-                return;
-            }
-            let sorted = &mut self.sorted[..m];
-            let med = *sorted.select_nth_unstable_by(m / 2, f64::total_cmp).1;
-            let max = sorted.iter().fold(f64::NEG_INFINITY, |a, v| a.max(*v));
-            if max.partial_cmp(&med) != Some(core::cmp::Ordering::Greater) {
-                return;
-            }
-            let level = med + 0.5 * (max - med);
+            let (level, med, high) = level;
             // Enough: a revolution and a quarter at a known speed (a whole passage is in);
-            // else two complete passages of similar height, or two seconds.
+            // else two complete passages of similar height a revolution apart, or after two
+            // seconds two of any height.
             let enough = last
                 || match self.known_period {
                     Some(p) => n as f64 >= 1.25 * p,
-                    None => n as f64 >= 2.0 * fs || self.two_strong(level, med, max),
+                    None => {
+                        self.two_passages(level, med, high, true)
+                            || (n as f64 >= 2.0 * fs && self.two_passages(level, med, high, false))
+                    }
                 };
             if !enough {
                 return;
             }
             self.level = Some(level);
+            self.last_estimated = self.total;
         }
         let Some(level) = self.level else { return };
         let s = &self.s[..n];
@@ -580,20 +635,67 @@ impl StreamEstimator {
         self.fill_missing();
     }
 
-    /// Whether the buffer holds two complete passages above `level` whose peaks both reach
-    /// 80 % of the way from the median to the highest sample (the level can then be fixed
-    /// after two revolutions).
-    fn two_strong(&mut self, level: f64, med: f64, max: f64) -> bool {
+    /// The detection level of the first `n` samples of `self.s`, with the median and the
+    /// robust high: the median `med`, the `k`-th highest sample `high` (k = max(8, n/500):
+    /// a few glitch samples cannot move it, the tops of the passages do), and the level
+    /// halfway between. None when the passages do not stand out of the noise (`high − med`
+    /// under 8 noise deviations: a standstill, a flat or a pure-noise signal).
+    fn detection_level(&mut self, n: usize) -> Option<(f64, f64, f64)> {
+        let mut m = 0;
+        for v in self.s[..n].iter().filter(|v| v.is_finite()) {
+            self.sorted[m] = *v;
+            m += 1;
+        }
+        if m < 64 {
+            return None;
+        }
+        // The noise of the finite samples in order, before the selections reorder them (its
+        // scratch: the second half of `sorted`).
+        let noise = {
+            let (head, tail) = self.sorted.split_at_mut(m);
+            sample_noise(head, tail)
+        };
+        let sorted = &mut self.sorted[..m];
+        let med = *sorted.select_nth_unstable_by(m / 2, f64::total_cmp).1;
+        let k = (m / 500).max(8).min(m - 1);
+        let high = *sorted.select_nth_unstable_by(m - 1 - k, f64::total_cmp).1;
+        if high.partial_cmp(&(med + 8.0 * noise)) != Some(core::cmp::Ordering::Greater) {
+            return None;
+        }
+        Some((med + 0.5 * (high - med), med, high))
+    }
+
+    /// Whether the buffer holds two consecutive complete passages above `level`, a
+    /// plausible revolution apart (the speed between the stream's lowest and 400 km/h):
+    /// with `strict`, both peaks reaching 80 % of the way from the median to the high (the
+    /// level can then be fixed after two revolutions); else of any height (after two
+    /// seconds). A standstill, a drift or noise has no such pair.
+    fn two_passages(&mut self, level: f64, med: f64, high: f64, strict: bool) -> bool {
         const GAP: usize = 32;
         let s = &self.s[..self.buf.len()];
         passages(s, level, GAP, false, &mut self.found);
-        self.found
-            .iter()
-            .filter(|&&(p, done)| {
-                done && p >= GAP && p + GAP < s.len() && s[p] >= med + 0.8 * (max - med)
-            })
-            .count()
-            >= 2
+        let fs = self.cfg.sample_rate_hz;
+        let shortest = 2.0 * PI * self.radius * fs / crate::kmh_to_mps(400.0);
+        let longest = self.max_period as f64;
+        let mut prev: Option<usize> = None;
+        for &(p, done) in &self.found {
+            let good = done
+                && p >= GAP
+                && p + GAP < s.len()
+                && (!strict || s[p] >= med + 0.8 * (high - med));
+            if !good {
+                prev = None;
+                continue;
+            }
+            if let Some(q) = prev {
+                let gap = (p - q) as f64;
+                if gap >= shortest && gap <= longest {
+                    return true;
+                }
+            }
+            prev = Some(p);
+        }
+        false
     }
 
     /// Fills in passages missing from `self.cents` (a gap over 1.5 times the typical one),
@@ -635,11 +737,19 @@ impl StreamEstimator {
         if typical.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
             return;
         }
+        self.typical = typical;
         // From the back, so that inserting does not move what is still to be looked at.
         let mut i = k - 1;
         while i > 0 {
             let gap = self.cents[i] - self.cents[i - 1];
-            if gap > 1.5 * typical {
+            // Fill a gap of one or two lost passages, or one over missing samples (a
+            // dropout); a longer gap without is a standstill, not lost passages.
+            let (a, b) = (
+                (libm::floor(self.cents[i - 1]).max(0.0) as usize).min(self.buf.len()),
+                (libm::ceil(self.cents[i]).max(0.0) as usize).min(self.buf.len()),
+            );
+            let missing = self.buf[a..b].iter().any(|v| !v.is_finite());
+            if gap > 1.5 * typical && (gap < 3.5 * typical || missing) {
                 let parts = libm::round(gap / typical).max(2.0) as usize;
                 for m in (1..parts).rev() {
                     if self.cents.len() == self.cents.capacity() {
@@ -721,13 +831,29 @@ impl StreamEstimator {
                 }
                 _ => false,
             };
+            let mut faults = if speed_change { flags::SPEED_CHANGE } else { 0 };
+            // A neighbour far away with nothing between: the wheel stood still.
+            let typical = self.known_period.unwrap_or(self.typical);
+            let far = |g: f64| typical.is_finite() && g > 2.0 * typical;
+            if prev.is_some_and(|p| far(c - p)) || next.is_some_and(|n| far(n - c)) {
+                faults |= flags::STANDSTILL;
+            }
+            let (first, end) = (
+                libm::floor(j0) as usize,
+                (libm::ceil(j1) as usize + 1).min(self.buf.len()),
+            );
+            // Missing samples (with the interpolation's reach): a dropout. Else spikes are
+            // replaced by the median of their neighbours.
+            let reach = (first.saturating_sub(1), (end + 2).min(self.buf.len()));
+            if self.buf[reach.0..reach.1].iter().any(|v| !v.is_finite()) {
+                faults |= flags::DROPOUT;
+            } else if despike(&mut self.buf[first..end], &mut self.s) {
+                faults |= flags::GLITCH;
+            }
             // A wheel-angle column must be finite and increase over the revolution.
             let mut broken = map.column.is_some() && {
-                let (lo, hi) = (
-                    libm::floor(j0) as usize,
-                    (libm::ceil(j1) as usize + 1).min(self.abuf.len()),
-                );
-                !self.abuf[lo..hi].windows(2).all(|w| w[1] > w[0])
+                let hi = (libm::ceil(j1) as usize + 1).min(self.abuf.len());
+                !self.abuf[first..hi].windows(2).all(|w| w[1] > w[0])
             };
             for i in 0..n_out {
                 let theta = (i as f64 - (n_out / 2) as f64) * 2.0 * PI / n_out as f64;
@@ -741,11 +867,15 @@ impl StreamEstimator {
                     }
                 };
             }
-            let (first, end) = (libm::floor(j0) as usize, libm::ceil(j1) as usize + 1);
-            let raw = &self.buf[first..end.min(self.buf.len())];
+            let raw = &self.buf[first..end];
             // The pressure at the passage, when the stream gives one.
             let pressure = self.pbuf[(libm::round(c).max(0.0) as usize).min(self.pbuf.len() - 1)];
-            let estimate = if broken {
+            let estimate = if faults & flags::DROPOUT != 0 {
+                Err(Error::InvalidChoice {
+                    name: "revolution",
+                    reason: "dropout: it holds missing samples",
+                })
+            } else if broken {
                 Err(Error::InvalidChoice {
                     name: "revolution",
                     reason: "its angle map leaves the samples (or the wheel angle does not increase)",
@@ -769,9 +899,7 @@ impl StreamEstimator {
                             Some(noise),
                         )
                         .map(|mut e| {
-                            if speed_change {
-                                e.flags |= flags::SPEED_CHANGE;
-                            }
+                            e.flags |= faults;
                             // On the raw samples: interpolation overshoots a clipped plateau.
                             if clipped(raw) {
                                 e.flags |= flags::CLIPPED;
@@ -780,12 +908,16 @@ impl StreamEstimator {
                         })
                 })
             };
+            if estimate.as_ref().is_ok_and(|e| e.flags == 0) {
+                self.last_estimated = self.total;
+            }
             self.rev += 1;
             out(Revolution {
                 rev: self.rev,
                 t_s: abs / fs,
                 first_sample: first + self.offset,
                 samples: raw.len(),
+                faults,
                 estimate,
             });
             self.handled(abs);

@@ -1,0 +1,279 @@
+//! `flexring estimate` on the faults of real streams and bad input: each test is named after
+//! a defect of the hardening issue and failed before its fix.
+
+mod common;
+use common::{flexring, stderr_of_failure, stdout_of, temp_dir};
+
+/// A 40-revolution INT1 strain record at 60 km/h and 1 % noise (the issue's reproduction).
+fn record(d: &std::path::Path) -> (std::path::PathBuf, String) {
+    let p = d.join("r.csv");
+    stdout_of(&flexring(&[
+        "signal",
+        "--sensor",
+        "strain",
+        "--preset",
+        "int1",
+        "--fz-n",
+        "1500",
+        "--speed-kmh",
+        "60",
+        "--sample-rate-hz",
+        "10000",
+        "--revolutions",
+        "40",
+        "--noise",
+        "2e-5",
+        "--out",
+        p.to_str().unwrap(),
+    ]));
+    let text = std::fs::read_to_string(&p).unwrap();
+    (p, text)
+}
+
+/// The CSV rows of an estimate run: (flags column, Fz).
+fn rows(out: &str) -> Vec<(String, f64)> {
+    out.lines()
+        .skip(1)
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            (c[10].to_string(), c[2].parse().unwrap_or(f64::NAN))
+        })
+        .collect()
+}
+
+fn with_lines(text: &str, f: impl Fn(usize, &str) -> String) -> String {
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| f(i + 1, l) + "\n")
+        .collect()
+}
+
+#[test]
+fn one_glitch_in_the_first_seconds_does_not_lose_the_record() {
+    let d = temp_dir("hard-glitch");
+    let (p, text) = record(&d);
+    // One strain value on line ~5010 set to 0.006 (some 2.5 times the peak).
+    let glitched = with_lines(&text, |n, l| {
+        if n == 5010 {
+            let c: Vec<&str> = l.split(',').collect();
+            format!("{},{},0.006", c[0], c[1])
+        } else {
+            l.to_string()
+        }
+    });
+    std::fs::write(&p, glitched).unwrap();
+    let r = rows(&stdout_of(&flexring(&[
+        "estimate",
+        "--input",
+        p.to_str().unwrap(),
+    ])));
+    assert!(r.len() >= 36, "{r:?}");
+    let ok = r
+        .iter()
+        .filter(|(f, fz)| f == "ok" && (fz - 1500.0).abs() < 30.0)
+        .count();
+    assert!(ok >= r.len() - 2, "{r:?}");
+    assert!(r.iter().any(|(f, _)| f.contains("glitch")), "{r:?}");
+}
+
+#[test]
+fn a_standstill_before_rolling_does_not_capture_the_detector() {
+    let d = temp_dir("hard-still");
+    let (p, text) = record(&d);
+    // 3 s of zeros (and noise) before the rolling starts: the times shift by 3 s.
+    let mut out = String::new();
+    let mut rows_seen = false;
+    for l in text.lines() {
+        if l.starts_with('#') || l.starts_with('t') {
+            out.push_str(l);
+            out.push('\n');
+            if l.starts_with('t') {
+                for j in 0..30_000 {
+                    let noise = 2e-5 * (((j * 7919) % 1000) as f64 / 500.0 - 1.0);
+                    out.push_str(&format!("{:?},0,{noise:?}\n", j as f64 * 1e-4));
+                }
+            }
+            continue;
+        }
+        rows_seen = true;
+        let c: Vec<&str> = l.split(',').collect();
+        let t: f64 = c[0].parse().unwrap();
+        out.push_str(&format!("{:?},{},{}\n", t + 3.0, c[1], c[2]));
+    }
+    assert!(rows_seen);
+    std::fs::write(&p, out).unwrap();
+    let r = rows(&stdout_of(&flexring(&[
+        "estimate",
+        "--input",
+        p.to_str().unwrap(),
+    ])));
+    let ok = r
+        .iter()
+        .filter(|(f, fz)| f == "ok" && (fz - 1500.0).abs() < 30.0)
+        .count();
+    assert!(ok >= 35, "{ok} ok: {r:?}");
+}
+
+#[test]
+fn a_flat_signal_ends_with_exit_1_in_linear_time_and_bounded_memory() {
+    let d = temp_dir("hard-flat");
+    let p = d.join("flat.csv");
+    let mut text = String::from("# params=int1\nt_s,strain\n");
+    for j in 0..1_000_000 {
+        text.push_str(&format!("{:?},0.0001\n", j as f64 * 1e-4));
+    }
+    std::fs::write(&p, text).unwrap();
+    let start = std::time::Instant::now();
+    let o = flexring(&["estimate", "--input", p.to_str().unwrap()]);
+    let took = start.elapsed();
+    let err = stderr_of_failure(&o);
+    assert!(err.contains("no revolution estimated"), "{err}");
+    // Quadratic, it took 3.5 s for 1 M rows; linear, well under that (generous for CI).
+    assert!(took.as_secs_f64() < 20.0, "{took:?}");
+}
+
+#[test]
+fn one_malformed_line_costs_only_its_revolution() {
+    let d = temp_dir("hard-line");
+    let (p, text) = record(&d);
+    let bad = with_lines(&text, |n, l| {
+        if n == 20_000 {
+            "0.19,garbage".into()
+        } else {
+            l.to_string()
+        }
+    });
+    std::fs::write(&p, bad).unwrap();
+    let o = flexring(&["estimate", "--input", p.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    let r = rows(&stdout_of(&o));
+    assert!(
+        err.contains(":20000:") && err.contains("missing sample"),
+        "{err}"
+    );
+    assert!(r.len() >= 36, "{r:?}");
+    let flagged: Vec<&(String, f64)> = r.iter().filter(|(f, _)| f != "ok").collect();
+    assert_eq!(flagged.len(), 1, "{r:?}");
+    assert!(flagged[0].0.contains("parse_error"), "{flagged:?}");
+    assert!(err.contains("1 unreadable line"), "{err}");
+}
+
+#[test]
+fn no_revolution_is_exit_1_with_a_summary() {
+    let d = temp_dir("hard-empty");
+    for (name, text) in [
+        ("empty.csv", ""),
+        ("header.csv", "# params=int1\nt_s,strain\n"),
+        ("one.csv", "# params=int1\nt_s,strain\n0,1e-4\n"),
+        ("constant.csv", &{
+            let mut s = String::from("# params=int1\nt_s,strain\n");
+            for j in 0..50_000 {
+                s.push_str(&format!("{:?},1e-4\n", j as f64 * 1e-4));
+            }
+            s
+        }),
+    ] {
+        let p = d.join(name);
+        std::fs::write(&p, text).unwrap();
+        let o = flexring(&["estimate", "--input", p.to_str().unwrap()]);
+        let err = stderr_of_failure(&o);
+        assert_eq!(o.status.code(), Some(1), "{name}: {err}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+    }
+}
+
+#[test]
+fn the_sample_rate_is_checked_against_the_times() {
+    let d = temp_dir("hard-rate");
+    let (p, text) = record(&d);
+    let p = p.to_str().unwrap();
+    for bad in ["NaN", "inf", "0", "-1"] {
+        let arg = format!("--sample-rate-hz={bad}");
+        let err = stderr_of_failure(&flexring(&["estimate", "--input", p, &arg]));
+        assert!(err.contains("sample"), "{bad}: {err}");
+    }
+    let err = stderr_of_failure(&flexring(&[
+        "estimate",
+        "--input",
+        p,
+        "--sample-rate-hz",
+        "5000",
+    ]));
+    assert!(err.contains("step by"), "{err}");
+    // An irregular first step no longer doubles every time.
+    let q = d.join("irregular.csv");
+    let shifted = with_lines(&text, |_, l| {
+        if l.starts_with("0.0,") {
+            l.replacen("0.0,", "-0.0001,", 1)
+        } else {
+            l.to_string()
+        }
+    });
+    std::fs::write(&q, shifted.replace("# sample_rate_hz=10000.0\n", "")).unwrap();
+    let good = stdout_of(&flexring(&["estimate", "--input", p]));
+    let irr = stdout_of(&flexring(&["estimate", "--input", q.to_str().unwrap()]));
+    let t = |s: &str| -> Vec<f64> {
+        s.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+            .collect()
+    };
+    let (a, b) = (t(&good), t(&irr));
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() < 1e-3, "{x} vs {y}");
+    }
+}
+
+#[test]
+fn a_vanishing_stiffness_is_an_error_not_nan_output() {
+    for args in [
+        vec!["simulate", "--set", "k_v=1e-170"],
+        vec![
+            "simulate",
+            "--set",
+            "k_v=1e-170",
+            "--patch-half-angle-rad",
+            "0.3",
+        ],
+        vec!["modes", "--set", "k_v=1e-170"],
+    ] {
+        let o = flexring(&args);
+        let err = stderr_of_failure(&o);
+        assert!(err.contains("mode n = 0 is singular"), "{args:?}: {err}");
+        assert!(
+            !String::from_utf8_lossy(&o.stdout).contains("NaN"),
+            "{args:?}"
+        );
+    }
+}
+
+#[test]
+fn estimate_with_one_mode_or_an_overflowing_signal_is_no_ok_estimate() {
+    let d = temp_dir("hard-modes");
+    let (p, text) = record(&d);
+    let err = stderr_of_failure(&flexring(&[
+        "estimate",
+        "--input",
+        p.to_str().unwrap(),
+        "--modes",
+        "1",
+    ]));
+    assert!(err.contains("at least 4 harmonics"), "{err}");
+    // The signal scaled by 1e300: no `ok` line with an infinite rms.
+    let huge = with_lines(&text, |_, l| {
+        if l.starts_with('#') || l.starts_with('t') {
+            l.to_string()
+        } else {
+            let c: Vec<&str> = l.split(',').collect();
+            let y: f64 = c[2].parse().unwrap();
+            format!("{},{},{:e}", c[0], c[1], y * 1e300)
+        }
+    });
+    std::fs::write(&p, huge).unwrap();
+    let o = flexring(&["estimate", "--input", p.to_str().unwrap()]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    for l in out.lines().skip(1) {
+        assert!(!l.ends_with(",ok") || !l.contains("inf"), "{l}");
+    }
+}

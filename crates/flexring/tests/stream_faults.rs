@@ -1,0 +1,90 @@
+//! The streaming estimator on a long record with the faults every real sensor stream has:
+//! a glitch, a standstill, a dropout and a NaN block, at known places.
+
+use flexring::inverse::estimate::EstimatorConfig;
+use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator};
+use flexring::sensor::SensorKind;
+use flexring::{Params, Preset};
+use std::f64::consts::PI;
+
+const FS: f64 = 10_000.0;
+
+struct Faulty {
+    y: Vec<f64>,
+    /// Sample ranges touched by a fault.
+    faults: Vec<(usize, usize, &'static str)>,
+}
+
+fn faulty(p: &Params, seconds: f64) -> Faulty {
+    let clean = flexring_bench::strain_record(p, 1500.0, |_| 60.0, seconds, FS, 0.01).unwrap();
+    let peak = clean.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut y = clean.clone();
+    let mut faults = vec![];
+    // A glitch of three times the peak in the first second.
+    y[5010] = 3.0 * peak;
+    faults.push((5010, 5011, "glitch"));
+    // A NaN block of 100 samples.
+    for v in &mut y[40_000..40_100] {
+        *v = f64::NAN;
+    }
+    faults.push((40_000, 40_100, "nan"));
+    // A dropout of 0.5 s (the samples lost are NaN in the stream).
+    for v in &mut y[100_000..105_000] {
+        *v = f64::NAN;
+    }
+    faults.push((100_000, 105_000, "dropout"));
+    // A 3 s standstill inserted at 20 s: the strain of the sensor where it stopped, and noise.
+    let at = 200_000;
+    let still: Vec<f64> = (0..30_000)
+        .map(|j| y[at] + 2e-7 * ((j * 7919 % 1000) as f64 / 500.0 - 1.0))
+        .collect();
+    y.splice(at..at, still);
+    faults.push((at, at + 30_000, "standstill"));
+    Faulty { y, faults }
+}
+
+fn run(p: &Params, y: &[f64]) -> Vec<Revolution> {
+    let mut cfg = EstimatorConfig::new(SensorKind::Strain);
+    cfg.patch_modes = 120;
+    let mut st = StreamEstimator::new(p, cfg, StreamConfig::new(FS)).unwrap();
+    let mut out = vec![];
+    for c in y.chunks(1000) {
+        st.push(c, &mut |r| out.push(r));
+    }
+    st.finish(&mut |r| out.push(r));
+    out
+}
+
+#[test]
+fn faults_cost_only_the_revolutions_they_touch() {
+    let p = Preset::Int1.params();
+    let f = faulty(&p, 40.0);
+    let revs = run(&p, &f.y);
+    let per_rev = 2.0 * PI * p.radius / flexring::kmh_to_mps(60.0) * FS;
+    let (mut clean, mut touched) = (0, 0);
+    for r in &revs {
+        let (a, b) = (r.first_sample, r.first_sample + r.samples);
+        let touches = f.faults.iter().any(|&(s, e, _)| a < e && s < b);
+        let near = f.faults.iter().any(|&(s, e, _)| {
+            (a as f64) < e as f64 + 2.0 * per_rev && (s as f64) < b as f64 + 2.0 * per_rev
+        });
+        let ok = r
+            .estimate
+            .as_ref()
+            .is_ok_and(|e| e.flags == 0 && r.faults == 0);
+        if touches {
+            touched += 1;
+            assert!(!ok, "a revolution touching a fault is flagged: {r:?}");
+        } else if !near {
+            clean += 1;
+            let e = r.estimate.as_ref().unwrap_or_else(|e| panic!("{e} {r:?}"));
+            assert!(ok, "{r:?}");
+            assert!((e.fz_n - 1500.0).abs() < 0.02 * 1500.0, "{r:?}");
+        }
+    }
+    eprintln!(
+        "{} revolutions: {clean} clean and ok, {touched} touching a fault",
+        revs.len()
+    );
+    assert!(clean >= 380, "{clean}");
+}
