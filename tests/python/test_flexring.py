@@ -295,3 +295,20 @@ def test_read_record_reads_odd_files_like_the_cli(tmp_path):
         bad = tmp_path / "bad.csv"
         bad.write_text("t_s,strain,dz_m\n0,1,1\n")
         flexring.read_record(str(bad))
+
+
+def test_python_refuses_what_the_cli_refuses():
+    p = flexring.Params.preset("int1")
+    m = flexring.Model(p, modes=30)
+    with pytest.raises(ValueError, match="phi_rad"):
+        m.simulate(fz_n=1000.0, phi_rad=[0.0, float("nan")])
+    with pytest.raises(ValueError, match="not both"):
+        m.simulate(fz_n=1000.0, patch_half_angle_rad=0.2, patch_length_m=0.1)
+    e = flexring.Estimator(p)
+    s = flexring.signal(p, "strain", fz_n=1000, speed_kmh=30, sample_rate_hz=10_000)
+    for bad in [0.0, float("nan")]:
+        with pytest.raises(ValueError, match="speed_kmh"):
+            e.baseline(s["strain"], 10_000.0, bad)
+    p.k_v = 1e-170
+    with pytest.raises(ValueError, match="singular"):
+        flexring.Model(p, modes=30)

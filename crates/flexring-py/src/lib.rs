@@ -301,11 +301,16 @@ fn summary_dict<'py>(py: Python<'py>, s: &flexring::Summary) -> PyResult<Bound<'
     to_py(py, s)
 }
 
-fn patch_spec(patch: Option<f64>, patch_length: Option<f64>) -> PatchSpec {
+/// The patch of the keywords: a half-angle or a length, not both (as the CLI refuses
+/// `--patch-half-angle-rad` with `--patch-length-m`).
+fn patch_spec(patch: Option<f64>, patch_length: Option<f64>) -> PyResult<PatchSpec> {
     match (patch, patch_length) {
-        (Some(a), _) => PatchSpec::HalfAngle(a),
-        (None, Some(l)) => PatchSpec::Length(l),
-        (None, None) => PatchSpec::Geometric,
+        (Some(_), Some(_)) => Err(PyValueError::new_err(
+            "give patch_half_angle_rad or patch_length_m, not both",
+        )),
+        (Some(a), None) => Ok(PatchSpec::HalfAngle(a)),
+        (None, Some(l)) => Ok(PatchSpec::Length(l)),
+        (None, None) => Ok(PatchSpec::Geometric),
     }
 }
 
@@ -420,7 +425,7 @@ impl Model {
             fz_n: fz,
             slip,
             load: load_model(load)?,
-            patch: patch_spec(patch, patch_length),
+            patch: patch_spec(patch, patch_length)?,
         };
         let (s, c) = match phi {
             // The default grid goes through the same FFT path as `flexring simulate`.
@@ -602,7 +607,7 @@ fn signal<'py>(
         fz_n: fz,
         slip,
         load: load_model(load)?,
-        patch: patch_spec(patch, None),
+        patch: patch_spec(patch, None)?,
     };
     let s = plan
         .signal(&mut model, &case, &mut a, &mut b)

@@ -254,6 +254,14 @@ impl ModalResponse {
         check_len("w", phi.len(), w.len())?;
         check_len("v", phi.len(), v.len())?;
         check_len("strain", phi.len(), strain.len())?;
+        if !(y.is_finite() && y.abs() < self.radius()) {
+            return Err(Error::InvalidInput {
+                name: "sensor_offset_m",
+                value: y,
+                reason: "the offset from the mid-surface must be finite and inside the ring",
+            });
+        }
+        check_angles(phi)?;
         let mut block = [Point::default(); LANES];
         let mut start = 0;
         while start < phi.len() {
@@ -288,6 +296,7 @@ impl ModalResponse {
         out: &mut [f64],
     ) -> Result<()> {
         check_len("series", phi.len(), out.len())?;
+        check_angles(phi)?;
         let mut start = 0;
         while start < phi.len() {
             let end = (start + LANES).min(phi.len());
@@ -398,6 +407,18 @@ fn chebyshev_sums<const K: usize>(
             }
         }
         n += 2;
+    }
+}
+
+/// Every angle finite.
+fn check_angles(phi: &[f64]) -> Result<()> {
+    match phi.iter().find(|p| !p.is_finite()) {
+        Some(bad) => Err(Error::InvalidInput {
+            name: "phi_rad",
+            value: *bad,
+            reason: "angles must be finite",
+        }),
+        None => Ok(()),
     }
 }
 

@@ -88,3 +88,108 @@ fn faults_cost_only_the_revolutions_they_touch() {
     );
     assert!(clean >= 380, "{clean}");
 }
+
+mod fuzz {
+    use super::*;
+    use proptest::prelude::*;
+    use std::sync::OnceLock;
+
+    /// A 1.6 s INT1 record at 60 km/h (some 18 revolutions), made once.
+    fn base() -> &'static Vec<f64> {
+        static BASE: OnceLock<Vec<f64>> = OnceLock::new();
+        BASE.get_or_init(|| {
+            flexring_bench::strain_record(&Preset::Int1.params(), 1500.0, |_| 60.0, 1.6, FS, 0.01)
+                .unwrap()
+        })
+    }
+
+    #[derive(Debug, Clone)]
+    enum Fault {
+        Glitch(usize, f64),
+        Nan(usize, usize),
+        Still(usize, usize),
+        Garbage(usize, usize),
+    }
+
+    fn fault() -> impl Strategy<Value = Fault> {
+        prop_oneof![
+            (0usize..16_000, -10.0f64..10.0).prop_map(|(a, k)| Fault::Glitch(a, k)),
+            (0usize..16_000, 1usize..3000).prop_map(|(a, n)| Fault::Nan(a, n)),
+            (0usize..16_000, 1usize..8000).prop_map(|(a, n)| Fault::Still(a, n)),
+            (0usize..16_000, 1usize..50).prop_map(|(a, n)| Fault::Garbage(a, n)),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig {
+            cases: std::env::var("FLEXRING_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(16),
+            rng_seed: proptest::test_runner::RngSeed::Fixed(7),
+            failure_persistence: None,
+            ..ProptestConfig::default()
+        })]
+
+        /// Random glitches, NaN blocks, standstills and garbage (huge values) in a good
+        /// signal: no panic, and every revolution two revolutions away from every fault is
+        /// `ok` within 2 %.
+        #[test]
+        fn random_faults_cost_only_the_revolutions_near_them(
+            faults in proptest::collection::vec(fault(), 1..4)
+        ) {
+            let p = Preset::Int1.params();
+            let mut y = base().clone();
+            let peak = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let mut touched: Vec<(usize, usize)> = vec![];
+            for f in &faults {
+                match *f {
+                    Fault::Glitch(a, k) => {
+                        let a = a.min(y.len() - 1);
+                        y[a] = k * peak;
+                        touched.push((a, a + 1));
+                    }
+                    Fault::Nan(a, n) => {
+                        let a = a.min(y.len() - 1);
+                        let e = (a + n).min(y.len());
+                        y[a..e].iter_mut().for_each(|v| *v = f64::NAN);
+                        touched.push((a, e));
+                    }
+                    Fault::Still(a, n) => {
+                        let a = a.min(y.len() - 1);
+                        let v = y[a];
+                        y.splice(a..a, std::iter::repeat_n(v, n));
+                        // Later faults' places shift; mark the insert and what follows it.
+                        touched = touched
+                            .into_iter()
+                            .map(|(s, e)| {
+                                (if s >= a { s + n } else { s }, if e > a { e + n } else { e })
+                            })
+                            .collect();
+                        touched.push((a, a + n));
+                    }
+                    Fault::Garbage(a, n) => {
+                        let a = a.min(y.len() - 1);
+                        let e = (a + n).min(y.len());
+                        y[a..e].iter_mut().for_each(|v| *v = 1e300);
+                        touched.push((a, e));
+                    }
+                }
+            }
+            let revs = run(&p, &y);
+            let per_rev = 2.0 * PI * p.radius / flexring::kmh_to_mps(60.0) * FS;
+            for r in &revs {
+                let (a, b) = (r.first_sample as f64, (r.first_sample + r.samples) as f64);
+                let near = touched
+                    .iter()
+                    .any(|&(s, e)| a < e as f64 + 2.0 * per_rev && (s as f64) < b + 2.0 * per_rev);
+                if let Ok(e) = &r.estimate {
+                    prop_assert!(e.fz_n.is_finite() && e.fx_n.is_finite() && e.rms.is_finite());
+                }
+                if !near {
+                    let e = r.estimate.as_ref();
+                    prop_assert!(e.is_ok_and(|e| e.flags == 0), "{r:?} faults {faults:?}");
+                    let fz = e.map(|e| e.fz_n).unwrap_or(f64::NAN);
+                    prop_assert!((fz - 1500.0).abs() < 0.02 * 1500.0, "{r:?}");
+                }
+            }
+        }
+    }
+}

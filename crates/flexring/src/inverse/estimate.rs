@@ -772,6 +772,20 @@ impl Estimator {
                 got: n,
             });
         }
+        if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
+            return Err(Error::InvalidInput {
+                name: "sample_rate_hz",
+                value: sample_rate_hz,
+                reason: "sample rate must be finite and positive",
+            });
+        }
+        if !(speed_kmh.is_finite() && speed_kmh > 0.0) {
+            return Err(Error::InvalidInput {
+                name: "speed_kmh",
+                value: speed_kmh,
+                reason: "speed must be finite and positive",
+            });
+        }
         let dt = 1.0 / sample_rate_hz;
         let omega = crate::kmh_to_mps(speed_kmh) / self.params.radius;
         let t = &mut self.work[..n];
