@@ -425,7 +425,8 @@ enum FlexringStatus flexring_model_new_preset(const char *name,
                                               struct FlexringModel **out);
 
 /*
- Frees a model (NULL is ignored).
+ Frees a model (NULL is ignored). Freeing it twice, or using it after, is undefined
+ behaviour.
  */
 void flexring_model_free(struct FlexringModel *model);
 
@@ -486,7 +487,8 @@ enum FlexringStatus flexring_sensor_sample(struct FlexringSensor *sensor,
                                            struct FlexringSummary *out);
 
 /*
- Frees a sensor plan (NULL is ignored).
+ Frees a sensor plan (NULL is ignored). Freeing it twice, or using it after, is
+ undefined behaviour.
  */
 void flexring_sensor_free(struct FlexringSensor *sensor);
 
@@ -542,7 +544,8 @@ enum FlexringStatus flexring_estimate(struct FlexringEstimator *estimator,
 const char *flexring_flag_name(uint32_t bit);
 
 /*
- Frees an estimator (NULL is ignored).
+ Frees an estimator (NULL is ignored). Freeing it twice, or using it after, is undefined
+ behaviour.
  */
 void flexring_estimator_free(struct FlexringEstimator *estimator);
 
@@ -606,7 +609,8 @@ enum FlexringStatus flexring_stream_finish(struct FlexringStream *stream,
                                            size_t *written);
 
 /*
- Frees a stream (NULL is ignored). Freeing it twice is undefined behaviour.
+ Frees a stream (NULL is ignored). Freeing it twice, or using it after, is undefined
+ behaviour.
  */
 void flexring_stream_free(struct FlexringStream *stream);
 

@@ -459,7 +459,8 @@ pub unsafe extern "C" fn flexring_model_new_preset(
     unsafe { flexring_model_new(&p, speed_kmh, modes, load_steps, out) }
 }
 
-/// Frees a model (NULL is ignored).
+/// Frees a model (NULL is ignored). Freeing it twice, or using it after, is undefined
+/// behaviour.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_model_free(model: *mut FlexringModel) {
     if !model.is_null() {
@@ -620,7 +621,8 @@ pub unsafe extern "C" fn flexring_sensor_sample(
     })
 }
 
-/// Frees a sensor plan (NULL is ignored).
+/// Frees a sensor plan (NULL is ignored). Freeing it twice, or using it after, is
+/// undefined behaviour.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_sensor_free(sensor: *mut FlexringSensor) {
     if !sensor.is_null() {
@@ -791,7 +793,8 @@ pub extern "C" fn flexring_flag_name(bit: u32) -> *const c_char {
     flexring::inverse::estimate::flags::c_name(bit).map_or(std::ptr::null(), CStr::as_ptr)
 }
 
-/// Frees an estimator (NULL is ignored).
+/// Frees an estimator (NULL is ignored). Freeing it twice, or using it after, is undefined
+/// behaviour.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_estimator_free(estimator: *mut FlexringEstimator) {
     if !estimator.is_null() {
@@ -1065,7 +1068,8 @@ pub unsafe extern "C" fn flexring_stream_finish(
     })
 }
 
-/// Frees a stream (NULL is ignored). Freeing it twice is undefined behaviour.
+/// Frees a stream (NULL is ignored). Freeing it twice, or using it after, is undefined
+/// behaviour.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_stream_free(stream: *mut FlexringStream) {
     if !stream.is_null() {

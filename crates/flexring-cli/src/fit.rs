@@ -28,6 +28,7 @@ pub fn run(a: FitArgs) -> Result<()> {
     if let Some(p) = &a.plot {
         flexring_plot::check_path(p)?;
     }
+    crate::distinct_outputs(&[a.out.as_deref(), a.plot.as_deref()])?;
     let keys: Vec<&str> = a
         .fit
         .split(',')
@@ -71,7 +72,7 @@ pub fn run(a: FitArgs) -> Result<()> {
     let cfg = FitConfig {
         modes: model.modes,
         load_steps: model.load_steps,
-        starts: a.starts,
+        starts: usize::from(a.starts),
         load: a.load,
         ..FitConfig::default()
     };

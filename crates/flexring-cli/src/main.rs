@@ -515,8 +515,8 @@ struct FitArgs {
     #[arg(long, value_parser = load_model_parser(), default_value = "distributed")]
     load: LoadModel,
     /// Number of starts of the multi-start (1 to 3).
-    #[arg(long, default_value_t = 3)]
-    starts: usize,
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(1..=3))]
+    starts: u8,
     /// Output: the fitted parameter set as TOML (loadable by --params), or a JSON report.
     #[arg(long, value_enum, default_value = "toml")]
     format: ReportFormat,
@@ -608,9 +608,9 @@ struct BenchArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: BenchFormat,
-    /// Timing samples per measurement (the median is reported).
-    #[arg(long, default_value_t = 101)]
-    samples: usize,
+    /// Timing samples per measurement (the median is reported), 1 to 10000.
+    #[arg(long, default_value_t = 101, value_parser = clap::value_parser!(u16).range(1..=10_000))]
+    samples: u16,
 }
 
 fn main() {
@@ -621,7 +621,7 @@ fn main() {
         Command::Params(a) => params(a),
         Command::Presets(a) => presets(a),
         Command::Modes(a) => modes(a),
-        Command::Bench(a) => bench::run(a.format == BenchFormat::Json, a.samples),
+        Command::Bench(a) => bench::run(a.format == BenchFormat::Json, usize::from(a.samples)),
         Command::Figures(a) => figures::run(&a.out, a.format == TextFormat::Json),
         Command::Fit(a) => fit::run(a),
         Command::Features(a) => features::run(a),
@@ -737,6 +737,26 @@ fn parse_simulate(args: &[String]) -> Result<SimulateArgs> {
     }
 }
 
+/// Output paths of one run must differ: two would overwrite each other.
+pub(crate) fn distinct_outputs(paths: &[Option<&std::path::Path>]) -> Result<()> {
+    let given: Vec<&std::path::Path> = paths.iter().flatten().copied().collect();
+    for (i, a) in given.iter().enumerate() {
+        for b in &given[i + 1..] {
+            let same = a == b
+                || (a.exists()
+                    && b.exists()
+                    && std::fs::canonicalize(a).ok() == std::fs::canonicalize(b).ok());
+            if same {
+                bail!(
+                    "{}: given for two outputs (--out and --plot): give each its own file",
+                    a.display()
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 fn simulate(a: SimulateArgs) -> Result<()> {
     if !a.shape_scale.is_finite() || a.shape_scale <= 0.0 {
         bail!("--shape-scale {}: must be a positive number", a.shape_scale);
@@ -744,6 +764,7 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     for path in a.plot.iter().chain(&a.plot_shape) {
         flexring_plot::check_path(path)?;
     }
+    distinct_outputs(&[a.out.as_deref(), a.plot.as_deref(), a.plot_shape.as_deref()])?;
     let run = run_case(&a)?;
     let text = match a.format {
         DataFormat::Csv => flexring_io::curves_to_csv(&run.curves),

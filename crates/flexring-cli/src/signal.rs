@@ -158,6 +158,7 @@ pub fn run(a: SignalArgs) -> Result<()> {
     if let Some(p) = &a.plot {
         flexring_plot::check_path(p)?;
     }
+    crate::distinct_outputs(&[a.out.as_deref(), a.plot.as_deref()])?;
     let run = record(&a)?;
     let features = if a.features || a.format == DataFormat::Json {
         Some(run.features()?)

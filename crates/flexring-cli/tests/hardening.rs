@@ -277,3 +277,83 @@ fn estimate_with_one_mode_or_an_overflowing_signal_is_no_ok_estimate() {
         assert!(!l.ends_with(",ok") || !l.contains("inf"), "{l}");
     }
 }
+
+#[test]
+fn reads_are_bounded_and_errors_name_the_place() {
+    // A parameter file without end, and a record without line ends.
+    let err = stderr_of_failure(&flexring(&["simulate", "--params", "/dev/zero"]));
+    assert!(err.contains("larger than the 1048576 bytes"), "{err}");
+    let err = stderr_of_failure(&flexring(&[
+        "estimate",
+        "--preset",
+        "int1",
+        "--input",
+        "/dev/zero",
+    ]));
+    assert!(err.contains("a line longer than 1048576 bytes"), "{err}");
+    // A condition given twice.
+    let d = temp_dir("hard-cond");
+    let p = d.join("twice.csv");
+    let mut text = String::from("# fz_n=500\n# fz_n=600\nt_s,strain\n");
+    for j in 0..20 {
+        text.push_str(&format!("{},1e-4\n", j as f64 * 1e-3));
+    }
+    std::fs::write(&p, text).unwrap();
+    let err = stderr_of_failure(&flexring(&[
+        "features",
+        "--preset",
+        "int1",
+        "--speed-kmh",
+        "30",
+        "--input",
+        p.to_str().unwrap(),
+    ]));
+    assert!(
+        err.contains("twice.csv:2") && err.contains("given twice"),
+        "{err}"
+    );
+}
+
+#[test]
+fn options_out_of_range_and_clashing_outputs_are_refused() {
+    for args in [
+        vec!["bench", "--samples", "18446744073709551615"],
+        vec!["bench", "--samples", "0"],
+        vec!["fit", "--starts", "0", "--data", "x.csv", "--fit", "ei"],
+        vec!["fit", "--starts", "1000", "--data", "x.csv", "--fit", "ei"],
+        vec!["simulate", "--out", "same.png", "--plot", "same.png"],
+    ] {
+        let o = flexring(&args);
+        let err = stderr_of_failure(&o);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_eq!(
+            o.status.code(),
+            if args[0] == "simulate" {
+                Some(1)
+            } else {
+                Some(2)
+            },
+            "{args:?}: {err}"
+        );
+    }
+}
+
+#[test]
+fn a_failed_plot_leaves_the_old_file() {
+    let d = temp_dir("hard-atomic");
+    let p = d.join("plot.png");
+    std::fs::write(&p, b"old").unwrap();
+    // A plot into a folder that does not exist fails before anything is written; a plot of
+    // a run that fails leaves the old file too.
+    let o = flexring(&["simulate", "--fz-n", "-5", "--plot", p.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert_eq!(std::fs::read(&p).unwrap(), b"old");
+    // A good plot replaces it whole, and no temporary file is left.
+    stdout_of(&flexring(&["simulate", "--plot", p.to_str().unwrap()]));
+    assert!(std::fs::read(&p).unwrap().starts_with(b"\x89PNG"));
+    let left: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left.len(), 1, "{left:?}");
+}

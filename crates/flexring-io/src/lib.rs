@@ -181,7 +181,10 @@ pub fn params_from_toml(text: &str, source_name: &str) -> Result<Params> {
 
 /// Reads and parses a parameter file ([`params_from_toml`]).
 pub fn read_params(path: &Path) -> Result<Params> {
-    params_from_toml(&read_text(path)?, &path.display().to_string())
+    params_from_toml(
+        &read_text_at_most(path, MAX_PARAMS_BYTES)?,
+        &path.display().to_string(),
+    )
 }
 
 /// A tire named by a source string, as `flexring signal` writes it in a record's
@@ -549,26 +552,41 @@ pub const MAX_TEXT_BYTES: u64 = 1 << 30;
 
 /// A text file's contents, at most [`MAX_TEXT_BYTES`]; the error names the file.
 pub fn read_text(path: &Path) -> Result<String> {
+    read_text_at_most(path, MAX_TEXT_BYTES)
+}
+
+/// The largest parameter file read \[bytes\] (1 MB; a parameter file is some 500 bytes).
+pub const MAX_PARAMS_BYTES: u64 = 1 << 20;
+
+/// A text file's contents, at most `max` bytes (a larger file is an error, read no
+/// further); the error names the file.
+pub fn read_text_at_most(path: &Path, max: u64) -> Result<String> {
     use std::io::Read as _;
     let file_error = |source| IoError::File {
         path: path.display().to_string(),
         action: "read",
         source,
     };
-    let mut text = String::new();
+    let mut bytes = vec![];
     std::fs::File::open(path)
         .map_err(file_error)?
-        .take(MAX_TEXT_BYTES + 1)
-        .read_to_string(&mut text)
+        .take(max + 1)
+        .read_to_end(&mut bytes)
         .map_err(file_error)?;
-    if text.len() as u64 > MAX_TEXT_BYTES {
+    if bytes.len() as u64 > max {
         return Err(record_error(
             &path.display().to_string(),
             0,
-            format!("larger than the {MAX_TEXT_BYTES} bytes read whole"),
+            format!("larger than the {max} bytes read"),
         ));
     }
-    Ok(text)
+    String::from_utf8(bytes).map_err(|e| {
+        record_error(
+            &path.display().to_string(),
+            0,
+            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        )
+    })
 }
 
 /// Parses a measurement record: a CSV with a header, preceded by optional `# key=value`
@@ -729,6 +747,17 @@ impl<'a> Conditions<'a> {
         name: &'a str,
     ) -> Result<Conditions<'a>> {
         let mut by_key = std::collections::BTreeMap::new();
+        // A key given twice in the file is ambiguous (an override may replace it).
+        let mut seen: std::collections::BTreeMap<&str, usize> = std::collections::BTreeMap::new();
+        for (k, _, ln) in lines {
+            if let Some(first) = seen.insert(k.as_str(), *ln) {
+                return Err(record_error(
+                    name,
+                    *ln,
+                    format!("condition `{k}` given twice (first on line {first})"),
+                ));
+            }
+        }
         let given = lines
             .iter()
             .cloned()

@@ -364,10 +364,37 @@ pub struct Row {
     pub speed_kmh: Option<f64>,
 }
 
+/// A reader that fails on a line longer than [`MAX_LINE_BYTES`]: a file without line ends
+/// (`/dev/zero`) costs a bounded read, not all memory.
+pub struct LineLimit<R> {
+    inner: R,
+    since_newline: usize,
+}
+
+impl<R: Read> Read for LineLimit<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for &b in &buf[..n] {
+            if b == b'\n' {
+                self.since_newline = 0;
+            } else {
+                self.since_newline += 1;
+                if self.since_newline > MAX_LINE_BYTES {
+                    return Err(std::io::Error::new(
+                        std::io::ErrorKind::InvalidData,
+                        format!("a line longer than {MAX_LINE_BYTES} bytes"),
+                    ));
+                }
+            }
+        }
+        Ok(n)
+    }
+}
+
 /// Where rows come from: a CSV stream or a Parquet table.
 enum Rows<R: BufRead> {
     Csv {
-        rdr: Box<csv::Reader<std::io::Chain<std::io::Cursor<Vec<u8>>, R>>>,
+        rdr: Box<csv::Reader<LineLimit<R>>>,
         record: csv::StringRecord,
         /// File line of the csv reader's line 1.
         first_line: usize,
@@ -519,7 +546,10 @@ impl<R: BufRead> RecordReader<R> {
             .has_headers(false)
             .flexible(true)
             .comment(Some(b'#'))
-            .from_reader(std::io::Cursor::new(Vec::new()).chain(r));
+            .from_reader(LineLimit {
+                inner: r,
+                since_newline: 0,
+            });
         Ok(RecordReader {
             name: name.to_string(),
             conditions,
@@ -593,7 +623,16 @@ impl<R: BufRead> RecordReader<R> {
             let line = e
                 .position()
                 .map_or(0, |p| first_line + p.line() as usize - 1);
-            record_error(name, line, format!("unreadable row: {e}"))
+            let message = format!("unreadable row: {e}");
+            match e.into_kind() {
+                // Reading failed (or a line is too long): the stream cannot go on.
+                csv::ErrorKind::Io(source) => IoError::File {
+                    path: name.to_string(),
+                    action: "read",
+                    source,
+                },
+                _ => record_error(name, line, message),
+            }
         })?;
         if !more {
             return Ok(None);

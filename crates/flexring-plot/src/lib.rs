@@ -182,19 +182,37 @@ pub fn render(figure: &Figure, path: &Path) -> Result<()> {
         path: p.clone(),
         message: e,
     };
-    match format_of(path) {
-        Some(Format::Svg) => {
-            let root = SVGBackend::new(path, size).into_drawing_area();
-            draw(figure, &root, title_h).map_err(draw_err)?;
-            root.present().map_err(|e| draw_err(e.to_string()))
+    let format = format_of(path).ok_or_else(|| PlotError::Format { path: p.clone() })?;
+    // Atomically: drawn into a temporary file beside the target (with its extension, which
+    // the PNG encoder reads), then renamed over it; on failure the old file stays.
+    let ext = path
+        .extension()
+        .map_or(String::new(), |e| e.to_string_lossy().into_owned());
+    let base = path
+        .file_name()
+        .map_or("plot".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = path.with_file_name(format!(".{base}.{}.tmp.{ext}", std::process::id()));
+    let drawn = match format {
+        Format::Svg => {
+            let root = SVGBackend::new(&tmp, size).into_drawing_area();
+            draw(figure, &root, title_h)
+                .map_err(draw_err)
+                .and_then(|()| root.present().map_err(|e| draw_err(e.to_string())))
         }
-        Some(Format::Png) => {
-            let root = BitMapBackend::new(path, size).into_drawing_area();
-            draw(figure, &root, title_h).map_err(draw_err)?;
-            root.present().map_err(|e| draw_err(e.to_string()))
+        Format::Png => {
+            let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+            draw(figure, &root, title_h)
+                .map_err(draw_err)
+                .and_then(|()| root.present().map_err(|e| draw_err(e.to_string())))
         }
-        None => Err(PlotError::Format { path: p }),
+    };
+    let done = drawn.and_then(|()| {
+        std::fs::rename(&tmp, path).map_err(|e| draw_err(format!("cannot write: {e}")))
+    });
+    if done.is_err() {
+        let _ = std::fs::remove_file(&tmp);
     }
+    done
 }
 
 fn check(figure: &Figure, path: &str) -> Result<()> {
