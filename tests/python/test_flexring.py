@@ -312,3 +312,43 @@ def test_python_refuses_what_the_cli_refuses():
     p.k_v = 1e-170
     with pytest.raises(ValueError, match="singular"):
         flexring.Model(p, modes=30)
+
+
+def outside(rule):
+    """Values each rule refuses: non-finite, and just outside each bound."""
+    lo = rule["min"] if not rule["min_allowed"] else rule["min"] - max(1.0, abs(rule["min"])) * 1e-3
+    hi = rule["max"] * 2.0 + 1.0
+    return [float("nan"), float("inf"), lo, hi]
+
+
+def test_python_and_the_cli_refuse_by_the_one_table():
+    p = flexring.Params.preset("int1")
+    rules = {r["id"]: r for r in flexring.limits()}
+    # Where each rule's input enters, in Python and in the CLI.
+    py = {
+        "fz_n": lambda v: flexring.Model(p, modes=30).simulate(fz_n=v),
+        "slip": lambda v: flexring.Model(p, modes=30).simulate(fz_n=1000.0, slip=v),
+        "speed_kmh": lambda v: flexring.Model(p, modes=30, speed_kmh=v),
+        "rolling_speed_kmh": lambda v: flexring.signal(p, "strain", fz_n=1000, speed_kmh=v, sample_rate_hz=10_000),
+        "sample_rate_hz": lambda v: flexring.StreamEstimator(p, v),
+        "min_speed_kmh": lambda v: flexring.StreamEstimator(p, 10_000.0, min_speed_kmh=v),
+        "max_acceleration_mps2": lambda v: flexring.StreamEstimator(p, 10_000.0, max_acceleration_mps2=v),
+    }
+    cli_args = {
+        "fz_n": lambda v: ["simulate", "--modes", "30", f"--fz-n={v}"],
+        "slip": lambda v: ["simulate", "--modes", "30", f"--slip={v}"],
+        "speed_kmh": lambda v: ["simulate", "--modes", "30", f"--speed-kmh={v}"],
+        "revolutions": lambda v: ["signal", "--sensor", "strain", "--speed-kmh", "30", "--sample-rate-hz", "10000", f"--revolutions={v}"],
+        "mount_angle_rad": lambda v: ["signal", "--sensor", "strain", "--speed-kmh", "30", "--sample-rate-hz", "10000", f"--mount-angle-rad={v}"],
+    }
+    for rid, make in py.items():
+        r = rules[rid]
+        for v in outside(r):
+            with pytest.raises(ValueError, match=r["name"]):
+                make(v)
+    for rid, args in cli_args.items():
+        r = rules[rid]
+        for v in outside(r):
+            out = subprocess.run([BIN, *args(v)], capture_output=True, text=True)
+            assert out.returncode != 0, (rid, v)
+            assert r["reason"] in out.stderr or "invalid value" in out.stderr, (rid, v, out.stderr)

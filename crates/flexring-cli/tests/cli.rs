@@ -300,7 +300,8 @@ fn bad_input_gives_a_clear_error() {
             &["simulate", "--params", "/nonexistent/file.toml"],
             "/nonexistent/file.toml",
         ),
-        (&["simulate", "--fz", "1e9"], "patch"),
+        (&["simulate", "--fz", "1e6"], "patch"),
+        (&["simulate", "--fz", "1e9"], "at most 1e7 N"),
         (&["params"], "--preset"),
     ];
     for (args, needle) in cases {

@@ -1018,6 +1018,26 @@ fn revolutions<'py>(
     Ok(list)
 }
 
+/// The rules every numeric input is checked against, in every interface
+/// (`flexring::limits::RULES`): a list of dicts with `id`, `name` (the keyword), `min`,
+/// `min_allowed`, `max`, `max_allowed` and `reason`.
+#[pyfunction]
+fn limits<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+    let list = PyList::empty(py);
+    for r in flexring::limits::RULES {
+        let d = PyDict::new(py);
+        d.set_item("id", r.id)?;
+        d.set_item("name", r.name)?;
+        d.set_item("min", r.min)?;
+        d.set_item("min_allowed", r.min_allowed)?;
+        d.set_item("max", r.max)?;
+        d.set_item("max_allowed", r.max_allowed)?;
+        d.set_item("reason", r.reason)?;
+        list.append(d)?;
+    }
+    Ok(list)
+}
+
 #[pymodule]
 fn _flexring(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Params>()?;
@@ -1028,6 +1048,7 @@ fn _flexring(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(signal, m)?)?;
     m.add_function(wrap_pyfunction!(fit, m)?)?;
     m.add_function(wrap_pyfunction!(read_record, m)?)?;
+    m.add_function(wrap_pyfunction!(limits, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -106,6 +106,7 @@ pub mod brush;
 pub mod contact;
 pub mod error;
 pub mod inverse;
+pub mod limits;
 pub mod linalg;
 mod math;
 pub mod model;

@@ -300,13 +300,7 @@ impl Model {
     /// Allocation-free. The response is then in [`Model::response`].
     pub fn solve(&mut self, case: &LoadCase) -> Result<Summary> {
         check_fz(case.fz_n)?;
-        if !case.slip.is_finite() || case.slip.abs() > 1.0 {
-            return Err(Error::InvalidInput {
-                name: "slip",
-                value: case.slip,
-                reason: "slip ratio must be finite and within [-1, 1]",
-            });
-        }
+        crate::limits::check("slip", case.slip)?;
         let summary = if case.load == LoadModel::Unilateral {
             self.solve_unilateral(case)
         } else {
@@ -487,14 +481,7 @@ impl Model {
 }
 
 fn check_fz(fz: f64) -> Result<()> {
-    if !fz.is_finite() || fz <= 0.0 {
-        return Err(Error::InvalidInput {
-            name: "fz_n",
-            value: fz,
-            reason: "vertical load must be finite and positive",
-        });
-    }
-    Ok(())
+    crate::limits::check("fz_n", fz).map(|_| ())
 }
 
 /// A whole simulation on the uniform grid `φ_j = −π + 2πj/N`: the response curves and the

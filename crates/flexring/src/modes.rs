@@ -153,13 +153,7 @@ impl ModalBasis {
     /// modes `0..=modes` (1 ≤ `modes` ≤ [`MAX_MODES`]).
     pub fn new(params: &Params, speed_kmh: f64, modes: usize) -> Result<ModalBasis> {
         params.validate()?;
-        if !speed_kmh.is_finite() || speed_kmh < 0.0 {
-            return Err(Error::InvalidInput {
-                name: "speed_kmh",
-                value: speed_kmh,
-                reason: "rolling speed must be finite and not negative",
-            });
-        }
+        crate::limits::check("speed_kmh", speed_kmh)?;
         if modes == 0 || modes > MAX_MODES {
             return Err(Error::InvalidInput {
                 name: "modes",

@@ -205,11 +205,19 @@ fn impossible_patch_is_reported() {
     let mut m = model(&table2(), 0.0, 30, 100);
     let e = m
         .solve(&LoadCase {
-            fz_n: 1e9,
+            fz_n: 1e6,
             ..LoadCase::default()
         })
         .unwrap_err();
     assert!(matches!(e, Error::PatchNotFound { .. }), "{e}");
+    // Beyond the load's rule (flexring::limits), refused before the patch solve.
+    let e = m
+        .solve(&LoadCase {
+            fz_n: 1e9,
+            ..LoadCase::default()
+        })
+        .unwrap_err();
+    assert!(matches!(e, Error::InvalidInput { name: "fz_n", .. }), "{e}");
 }
 
 #[test]

@@ -10,6 +10,6 @@ Arrays are numpy float64; any 1-D array-like is accepted as input.
 0.3173
 """
 
-from ._flexring import Estimator, Model, Params, Result, StreamEstimator, __version__, fit, read_record, signal
+from ._flexring import Estimator, Model, Params, Result, StreamEstimator, __version__, fit, limits, read_record, signal
 
-__all__ = ["Estimator", "Model", "Params", "Result", "StreamEstimator", "fit", "read_record", "signal", "__version__"]
+__all__ = ["Estimator", "Model", "Params", "Result", "StreamEstimator", "fit", "limits", "read_record", "signal", "__version__"]

@@ -102,6 +102,10 @@ def fit(
 ) -> dict[str, Any]:
     """Fit the parameters `fit` (e.g. ["ei", "k_w", "k_v"]) of `params` to the records."""
 
+def limits() -> list[dict[str, Any]]:
+    """The rules every numeric input is checked against (flexring::limits::RULES): id, name,
+    min, min_allowed, max, max_allowed, reason."""
+
 def read_record(path: str, time_column: Optional[str] = None, signal_column: Optional[str] = None, time_unit: Optional[str] = None, signal_unit: Optional[str] = None, sensor: Optional[str] = None) -> dict[str, Any]:
     """Reads a record file with the CLI's reader (delimiter, BOM, units, named columns):
     t_s, phi_rad (if any), the signal under strain/dz_m/a_r_mps2 in SI, p0_pa (if any),

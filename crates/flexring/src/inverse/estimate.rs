@@ -772,20 +772,8 @@ impl Estimator {
                 got: n,
             });
         }
-        if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
-            return Err(Error::InvalidInput {
-                name: "sample_rate_hz",
-                value: sample_rate_hz,
-                reason: "sample rate must be finite and positive",
-            });
-        }
-        if !(speed_kmh.is_finite() && speed_kmh > 0.0) {
-            return Err(Error::InvalidInput {
-                name: "speed_kmh",
-                value: speed_kmh,
-                reason: "speed must be finite and positive",
-            });
-        }
+        crate::limits::check("sample_rate_hz", sample_rate_hz)?;
+        crate::limits::check("rolling_speed_kmh", speed_kmh)?;
         let dt = 1.0 / sample_rate_hz;
         let omega = crate::kmh_to_mps(speed_kmh) / self.params.radius;
         let t = &mut self.work[..n];
@@ -906,13 +894,7 @@ impl Estimator {
                 got: n,
             });
         }
-        if !sample_rate_hz.is_finite() || sample_rate_hz <= 0.0 {
-            return Err(Error::InvalidInput {
-                name: "sample_rate_hz",
-                value: sample_rate_hz,
-                reason: "sample rate must be finite and positive",
-            });
-        }
+        crate::limits::check("sample_rate_hz", sample_rate_hz)?;
         if let Some(bad) = signal.iter().find(|v| !v.is_finite()) {
             return Err(Error::InvalidInput {
                 name: "signal",
@@ -924,13 +906,7 @@ impl Estimator {
         let speed = speed_kmh
             .map(crate::kmh_to_mps)
             .unwrap_or(2.0 * core::f64::consts::PI * r * sample_rate_hz / n as f64);
-        if !speed.is_finite() || speed <= 0.0 {
-            return Err(Error::InvalidInput {
-                name: "speed_kmh",
-                value: crate::mps_to_kmh(speed),
-                reason: "speed must be finite and positive",
-            });
-        }
+        crate::limits::check("rolling_speed_kmh", crate::mps_to_kmh(speed))?;
         Ok(speed)
     }
 

@@ -370,28 +370,9 @@ impl StreamEstimator {
     /// stream's known speed, or at rest) and every buffer sized for the longest revolution.
     /// Allocates.
     pub fn new(params: &Params, cfg: EstimatorConfig, stream: StreamConfig) -> Result<Self> {
-        let fs = stream.sample_rate_hz;
-        if !fs.is_finite() || fs <= 0.0 {
-            return Err(Error::InvalidInput {
-                name: "sample_rate_hz",
-                value: fs,
-                reason: "sample rate must be finite and positive",
-            });
-        }
-        if !(stream.min_speed_kmh.is_finite() && stream.min_speed_kmh > 0.0) {
-            return Err(Error::InvalidInput {
-                name: "min_speed_kmh",
-                value: stream.min_speed_kmh,
-                reason: "the lowest speed must be finite and positive",
-            });
-        }
-        if !(stream.max_acceleration_mps2.is_finite() && stream.max_acceleration_mps2 > 0.0) {
-            return Err(Error::InvalidInput {
-                name: "max_acceleration_mps2",
-                value: stream.max_acceleration_mps2,
-                reason: "the largest acceleration must be finite and positive",
-            });
-        }
+        let fs = crate::limits::check("sample_rate_hz", stream.sample_rate_hz)?;
+        crate::limits::check("min_speed_kmh", stream.min_speed_kmh)?;
+        crate::limits::check("max_acceleration_mps2", stream.max_acceleration_mps2)?;
         if let Some(v) = stream.speed_kmh
             && !(v.is_finite() && v >= stream.min_speed_kmh)
         {

@@ -67,36 +67,10 @@ impl SensorPlan {
         sampling: &Sampling,
     ) -> Result<SensorPlan> {
         params.validate()?;
-        if !speed_kmh.is_finite() || speed_kmh <= 0.0 {
-            return Err(Error::InvalidInput {
-                name: "speed_kmh",
-                value: speed_kmh,
-                reason: "a sensor signal needs a positive rolling speed",
-            });
-        }
-        let fs = sampling.sample_rate_hz;
-        if !fs.is_finite() || fs <= 0.0 {
-            return Err(Error::InvalidInput {
-                name: "sample_rate_hz",
-                value: fs,
-                reason: "sample rate must be finite and positive",
-            });
-        }
-        let revs = sampling.revolutions;
-        if !revs.is_finite() || revs <= 0.0 || revs > 1e4 {
-            return Err(Error::InvalidInput {
-                name: "revolutions",
-                value: revs,
-                reason: "number of revolutions must be positive and at most 10000",
-            });
-        }
-        if !sampling.mount_angle_rad.is_finite() {
-            return Err(Error::InvalidInput {
-                name: "mount_angle_rad",
-                value: sampling.mount_angle_rad,
-                reason: "mount angle must be finite",
-            });
-        }
+        crate::limits::check("rolling_speed_kmh", speed_kmh)?;
+        let fs = crate::limits::check("sample_rate_hz", sampling.sample_rate_hz)?;
+        let revs = crate::limits::check("revolutions", sampling.revolutions)?;
+        crate::limits::check("mount_angle_rad", sampling.mount_angle_rad)?;
         params.check_sensor_offset(sampling.sensor_offset_m)?;
         let omega = crate::kmh_to_mps(speed_kmh) / params.radius;
         let per_rev = fs * 2.0 * PI / omega;

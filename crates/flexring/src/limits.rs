@@ -1,0 +1,174 @@
+//! The one table of the rules every numeric input of the model, the sensors and the
+//! estimators is checked against, whichever interface it comes from (Rust, the CLI, Python,
+//! C: they all reach these checks). A value outside its rule is an
+//! [`Error::InvalidInput`] naming the input (its JSON key), the value and the rule.
+//!
+//! Parameters ([`crate::Params`]) have their own table, [`crate::params::KEYS`] with
+//! [`crate::Params::validate`].
+
+use crate::{Error, Result};
+
+/// A rule: the input's key, its bounds, whether each bound is allowed, and the reason a
+/// value outside is refused. Non-finite values are always refused.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rule {
+    /// What the rule is for (one key may have several rules, e.g. a rolling speed where a
+    /// sensor needs it to be positive).
+    pub id: &'static str,
+    /// The input's key (the JSON key, CLI flag and Python keyword).
+    pub name: &'static str,
+    /// Lower bound.
+    pub min: f64,
+    /// Whether the lower bound itself is allowed.
+    pub min_allowed: bool,
+    /// Upper bound.
+    pub max: f64,
+    /// Whether the upper bound itself is allowed.
+    pub max_allowed: bool,
+    /// Why a value outside is refused.
+    pub reason: &'static str,
+}
+
+const fn rule(
+    id: &'static str,
+    name: &'static str,
+    (min, min_allowed): (f64, bool),
+    (max, max_allowed): (f64, bool),
+    reason: &'static str,
+) -> Rule {
+    Rule {
+        id,
+        name,
+        min,
+        min_allowed,
+        max,
+        max_allowed,
+        reason,
+    }
+}
+
+/// Every rule.
+pub const RULES: [Rule; 9] = [
+    rule(
+        "fz_n",
+        "fz_n",
+        (0.0, false),
+        (1e7, true),
+        "vertical load must be finite, positive and at most 1e7 N",
+    ),
+    rule(
+        "slip",
+        "slip",
+        (-1.0, true),
+        (1.0, true),
+        "slip ratio must be finite and within [-1, 1]",
+    ),
+    rule(
+        "speed_kmh",
+        "speed_kmh",
+        (0.0, true),
+        (1000.0, true),
+        "rolling speed must be finite, not negative and at most 1000 km/h",
+    ),
+    rule(
+        "rolling_speed_kmh",
+        "speed_kmh",
+        (0.0, false),
+        (1000.0, true),
+        "a sensor signal needs a positive rolling speed, at most 1000 km/h",
+    ),
+    rule(
+        "sample_rate_hz",
+        "sample_rate_hz",
+        (0.0, false),
+        (1e9, true),
+        "sample rate must be finite, positive and at most 1e9 Hz",
+    ),
+    rule(
+        "revolutions",
+        "revolutions",
+        (0.0, false),
+        (1e4, true),
+        "number of revolutions must be positive and at most 10000",
+    ),
+    rule(
+        "mount_angle_rad",
+        "mount_angle_rad",
+        (-1e6, true),
+        (1e6, true),
+        "mount angle must be finite (and within ±1e6 rad)",
+    ),
+    rule(
+        "min_speed_kmh",
+        "min_speed_kmh",
+        (0.0, false),
+        (1000.0, true),
+        "the lowest speed must be finite, positive and at most 1000 km/h",
+    ),
+    rule(
+        "max_acceleration_mps2",
+        "max_acceleration_mps2",
+        (0.0, false),
+        (1e3, true),
+        "the largest acceleration must be finite, positive and at most 1000 m/s^2",
+    ),
+];
+
+/// The rule `id`.
+pub fn rule_of(id: &str) -> Option<&'static Rule> {
+    RULES.iter().find(|r| r.id == id)
+}
+
+impl Rule {
+    /// Whether `value` obeys the rule.
+    pub fn allows(&self, value: f64) -> bool {
+        value.is_finite()
+            && (value > self.min || (self.min_allowed && value == self.min))
+            && (value < self.max || (self.max_allowed && value == self.max))
+    }
+
+    /// `value` if the rule allows it, else the error naming it.
+    pub fn check(&self, value: f64) -> Result<f64> {
+        if self.allows(value) {
+            Ok(value)
+        } else {
+            Err(Error::InvalidInput {
+                name: self.name,
+                value,
+                reason: self.reason,
+            })
+        }
+    }
+}
+
+/// Checks `value` against the rule `id` (one of [`RULES`]).
+pub fn check(id: &str, value: f64) -> Result<f64> {
+    match rule_of(id) {
+        Some(r) => r.check(value),
+        None => Err(Error::InvalidChoice {
+            name: "rule",
+            reason: "no such rule in flexring::limits::RULES",
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_rule_refuses_non_finite_values_and_its_bounds_as_stated() {
+        for r in RULES {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                assert!(r.check(bad).is_err(), "{}", r.id);
+            }
+            assert_eq!(r.allows(r.min), r.min_allowed, "{}", r.id);
+            assert_eq!(r.allows(r.max), r.max_allowed, "{}", r.id);
+            let mid = 0.5 * (r.min + r.max);
+            assert!(r.allows(mid), "{}", r.id);
+            assert!(!r.allows(r.max * 2.0 + 1.0), "{}", r.id);
+            assert!(check(r.id, mid).is_ok());
+        }
+        assert!(check("no such", 1.0).is_err());
+    }
+}
