@@ -159,15 +159,21 @@ impl ParamSource {
     /// The `--set` overrides applied to `params`, each appended to `name`; validated.
     fn apply_sets(&self, mut params: Params, mut name: String) -> Result<(Params, String)> {
         for kv in &self.set {
-            let (key, value) = kv
-                .split_once('=')
-                .with_context(|| format!("--set {kv}: expected KEY=VALUE"))?;
-            let value: f64 = value
-                .trim()
-                .parse()
-                .with_context(|| format!("--set {kv}: `{}` is not a number", value.trim()))?;
+            let (key, value) = kv.split_once('=').with_context(|| {
+                format!(
+                    "--set {}: expected KEY=VALUE",
+                    flexring_io::reader::quote(kv)
+                )
+            })?;
+            let value: f64 = value.trim().parse().with_context(|| {
+                format!(
+                    "--set {}: `{}` is not a number",
+                    flexring_io::reader::quote(kv),
+                    flexring_io::reader::quote(value)
+                )
+            })?;
             params.set(key.trim(), value)?;
-            name.push_str(&format!(" {}={}", key.trim(), flexring_io::number(value)));
+            name.push_str(&format!(" {}={}", key.trim(), flexring::error::Num(value)));
         }
         params.validate()?;
         Ok((params, name))

@@ -357,3 +357,40 @@ fn a_failed_plot_leaves_the_old_file() {
         .collect();
     assert_eq!(left.len(), 1, "{left:?}");
 }
+
+#[test]
+fn record_conditions_out_of_range_name_the_file_and_line_and_long_values_are_quoted() {
+    let d = temp_dir("hard-cond-range");
+    for (cond, needle) in [
+        ("# fz_n=0", ":1: condition `fz_n`"),
+        ("# speed_kmh=1e300", ":1: condition `speed_kmh`"),
+    ] {
+        let p = d.join("c.csv");
+        let mut text = format!("{cond}\n# fz_n_placeholder=1\nt_s,strain\n").replace(
+            "# fz_n_placeholder=1\n",
+            if cond.contains("fz_n") {
+                ""
+            } else {
+                "# fz_n=500\n"
+            },
+        );
+        for j in 0..20 {
+            text.push_str(&format!("{},1e-4\n", j as f64 * 1e-3));
+        }
+        std::fs::write(&p, text).unwrap();
+        let err = stderr_of_failure(&flexring(&[
+            "fit",
+            "--preset",
+            "int1",
+            "--data",
+            p.to_str().unwrap(),
+            "--fit",
+            "ei",
+        ]));
+        assert!(err.contains(needle), "{cond}: {err}");
+        assert!(!err.contains("000000000000"), "{cond}: {err}");
+    }
+    let long = format!("k_w={}", "x".repeat(100_000));
+    let err = stderr_of_failure(&flexring(&["simulate", "--set", &long]));
+    assert!(err.len() < 1000, "{} bytes", err.len());
+}

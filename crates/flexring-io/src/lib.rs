@@ -94,17 +94,6 @@ pub enum IoError {
 /// Result type of this crate.
 pub type Result<T> = std::result::Result<T, IoError>;
 
-/// A number for a message or a name: as written when it is moderate, in `{:e}` form when it
-/// is very large or very small (so that 1e-170 is not printed as 170 digits).
-pub fn number(x: f64) -> String {
-    let a = x.abs();
-    if a != 0.0 && a.is_finite() && !(1e-4..1e7).contains(&a) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
-}
-
 /// Parses a parameter file. Keys are those of [`flexring::params::KEYS`], values numbers in
 /// SI units. An optional `preset = "NAME"` supplies every key not given; without it all keys
 /// are required. The result is validated.
@@ -695,13 +684,13 @@ pub fn record_from_reader<R: std::io::BufRead>(
             ),
         ));
     }
-    let fz_n = cond.number("fz_n")?.ok_or_else(|| {
+    let fz_n = cond.checked("fz_n", "fz_n")?.ok_or_else(|| {
         err(
             0,
             "missing condition `fz_n` (a `# fz_n=...` line or `FILE:fz_n=...`)".into(),
         )
     })?;
-    let longitudinal = match (cond.number("slip")?, cond.number("fx_n")?) {
+    let longitudinal = match (cond.checked("slip", "slip")?, cond.number("fx_n")?) {
         (Some(s), _) => Longitudinal::Slip(s),
         (None, Some(f)) => Longitudinal::Force(f),
         (None, None) => Longitudinal::Slip(0.0),
@@ -709,7 +698,7 @@ pub fn record_from_reader<R: std::io::BufRead>(
     Ok(Record {
         name: name.clone(),
         fz_n,
-        speed_kmh: cond.number("speed_kmh")?.unwrap_or(0.0),
+        speed_kmh: cond.checked("speed_kmh", "speed_kmh")?.unwrap_or(0.0),
         longitudinal,
         p0: cond.number("p0")?,
         sensor,
@@ -795,10 +784,25 @@ impl<'a> Conditions<'a> {
                     record_error(
                         self.name,
                         *ln,
-                        format!("condition `{key}={v}` is not a finite number"),
+                        format!(
+                            "condition `{key}={}` is not a finite number",
+                            reader::quote(v)
+                        ),
                     )
                 }),
         }
+    }
+
+    /// A finite number within its rule ([`flexring::limits`]), if the key is given; the
+    /// error names the file and the line.
+    fn checked(&self, key: &str, rule: &str) -> Result<Option<f64>> {
+        let Some(v) = self.number(key)? else {
+            return Ok(None);
+        };
+        let ln = self.get(key).map_or(0, |(_, l)| *l);
+        flexring::limits::check(rule, v)
+            .map(Some)
+            .map_err(|e| record_error(self.name, ln, format!("condition `{key}`: {e}")))
     }
 
     /// A boolean, or `default` when the key is not given.

@@ -8,7 +8,7 @@ use alloc::string::String;
 #[non_exhaustive]
 pub enum Error {
     /// A tire parameter ([`crate::Params`]) is non-finite or physically impossible.
-    #[error("invalid parameter `{name}` = {value}: {reason}")]
+    #[error("invalid parameter `{name}` = {}: {reason}", Num(*.value))]
     InvalidParameter {
         /// The parameter key, as in TOML files (`k_w`, `p0`, ...).
         name: &'static str,
@@ -18,7 +18,7 @@ pub enum Error {
         reason: &'static str,
     },
     /// A load-case or configuration input (Fz, slip, speed, modes, patch, ...) is invalid.
-    #[error("invalid input `{name}` = {value}: {reason}")]
+    #[error("invalid input `{name}` = {}: {reason}", Num(*.value))]
     InvalidInput {
         /// The input's name (`fz_n`, `slip`, `modes`, ...).
         name: &'static str,
@@ -68,7 +68,7 @@ pub enum Error {
         got: usize,
     },
     /// The self-consistent geometric contact patch has no solution.
-    #[error("no self-consistent contact patch for Fz = {fz_n} N: {reason}")]
+    #[error("no self-consistent contact patch for Fz = {} N: {reason}", Num(*.fz_n))]
     PatchNotFound {
         /// The vertical load \[N\].
         fz_n: f64,
@@ -110,4 +110,19 @@ pub enum Error {
         /// Its stiffness \[N/m²\].
         k_n: f64,
     },
+}
+
+/// A number in a message: as written when moderate, in `{:e}` form when very large or very
+/// small (1e300 is not printed as 301 digits).
+pub struct Num(pub f64);
+
+impl core::fmt::Display for Num {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let a = self.0.abs();
+        if a != 0.0 && a.is_finite() && !(1e-4..1e7).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
 }
