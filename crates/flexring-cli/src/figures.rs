@@ -501,10 +501,57 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
     Ok((figure, csv))
 }
 
-/// Writes every figure into `out`.
+/// Writes every figure into `out`, atomically: into a temporary folder beside it, which
+/// then replaces `out` (a failure leaves the old folder, or none).
 pub fn run(out: &Path, json_stdout: bool) -> Result<()> {
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("cannot create the output folder {}", out.display()))?;
+    let name = out
+        .file_name()
+        .map_or("figures".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = out.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    std::fs::create_dir_all(&tmp).with_context(|| {
+        format!(
+            "cannot create the output folder {} (written first as {})",
+            out.display(),
+            tmp.display()
+        )
+    })?;
+    let written = write_all(&tmp, json_stdout);
+    let swapped = written.and_then(|n| {
+        let old = out.with_file_name(format!(".{name}.{}.old", std::process::id()));
+        let had = out.exists();
+        if had {
+            std::fs::rename(out, &old)
+                .with_context(|| format!("cannot replace {}", out.display()))?;
+        }
+        if let Err(e) = std::fs::rename(&tmp, out) {
+            if had {
+                let _ = std::fs::rename(&old, out);
+            }
+            return Err(e).with_context(|| format!("cannot write {}", out.display()));
+        }
+        if had {
+            let _ = std::fs::remove_dir_all(&old);
+        }
+        Ok(n)
+    });
+    match swapped {
+        Ok(n) => {
+            eprintln!(
+                "wrote {n} figures (SVG, PNG, CSV) and index.md to {}",
+                out.display()
+            );
+            Ok(())
+        }
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&tmp);
+            Err(e)
+        }
+    }
+}
+
+/// Writes every figure into `out`; returns how many.
+fn write_all(out: &Path, json_stdout: bool) -> Result<usize> {
     let defs = definitions();
     let bar = ProgressBar::new(defs.len() as u64);
     bar.set_style(
@@ -595,10 +642,5 @@ pub fn run(out: &Path, json_stdout: bool) -> Result<()> {
         // The index of what was written, as in figures.json.
         flexring_io::write_output(None, &format!("{json}\n"))?;
     }
-    eprintln!(
-        "wrote {} figures (SVG, PNG, CSV) and index.md to {}",
-        entries.len(),
-        out.display()
-    );
-    Ok(())
+    Ok(entries.len())
 }
