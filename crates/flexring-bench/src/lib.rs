@@ -367,3 +367,40 @@ impl StreamCase {
         (revs, ok)
     }
 }
+
+/// One noiseless revolution of `kind` as `flexring signal` makes it (120 modes, 100 load
+/// steps, 10 kHz, mounted at −π so the patch passes mid-revolution) for the tire `p` at `fz`
+/// \[N\], `slip` and `kmh` \[km/h\], with the true summary. The accuracy example, the
+/// mismatch example and the estimator's tests share it.
+pub fn revolution(
+    p: &flexring::Params,
+    kind: flexring::sensor::SensorKind,
+    fz: f64,
+    slip: f64,
+    kmh: f64,
+) -> Result<(Vec<f64>, flexring::Summary)> {
+    use flexring::sensor::{Sampling, SensorPlan};
+    let fs = 10_000.0;
+    let mut m = Model::new(
+        p,
+        ModelConfig {
+            speed_kmh: kmh,
+            modes: 120,
+            load_steps: 100,
+        },
+    )?;
+    let mut plan = SensorPlan::new(p, kmh, 120, kind, &Sampling::new(p, fs))?;
+    let (mut a, mut b) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
+    let s = plan.signal(
+        &mut m,
+        &LoadCase {
+            fz_n: fz,
+            slip,
+            ..LoadCase::default()
+        },
+        &mut a,
+        &mut b,
+    )?;
+    a.truncate(plan.samples_per_revolution().round() as usize);
+    Ok((a, s))
+}

@@ -692,20 +692,8 @@ pub unsafe extern "C" fn flexring_estimator_new(
     patch_modes: u32,
     out: *mut *mut FlexringEstimator,
 ) -> FlexringStatus {
-    guard(|| {
-        non_null(params, "params")?;
-        non_null(out, "out")?;
-        let kind = sensor_kind(kind)?;
-        // SAFETY: checked non-null.
-        let p: Params = unsafe { *params }.into();
-        let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(kind);
-        cfg.modes = modes as usize;
-        cfg.patch_modes = resolve_modes(&p, patch_modes);
-        let est = flexring::inverse::estimate::Estimator::new(&p, 0.0, cfg).map_err(invalid)?;
-        // SAFETY: checked non-null.
-        unsafe { *out = Box::into_raw(Box::new(FlexringEstimator { est })) };
-        Ok(())
-    })
+    // SAFETY: the caller's guarantees, passed on; no gravity, the tire's pressure only.
+    unsafe { flexring_estimator_new_with(params, kind, modes, patch_modes, 0, 0.0, 0.0, out) }
 }
 
 /// `flexring_estimator_new` with the options of the CLI's `estimate`: `gravity` non-zero
@@ -975,26 +963,19 @@ pub unsafe extern "C" fn flexring_stream_push(
     capacity: usize,
     written: *mut usize,
 ) -> FlexringStatus {
-    guard(|| {
-        non_null(stream, "stream")?;
-        non_null(written, "written")?;
-        if n > 0 {
-            non_null(samples, "samples")?;
-        }
-        if capacity > 0 {
-            non_null(out, "out")?;
-        }
-        // SAFETY: checked non-null; the caller guarantees n samples.
-        let s = unsafe { &mut *stream };
-        if n > 0 {
-            let y = unsafe { std::slice::from_raw_parts(samples, n) };
-            let queue = &mut s.queue;
-            s.stream.push(y, &mut |r| queue.push_back(c_revolution(r)));
-        }
-        // SAFETY: checked non-null.
-        drain(s, out, capacity, unsafe { &mut *written });
-        Ok(())
-    })
+    // SAFETY: the caller's guarantees, passed on; no pressure, no wheel angle.
+    unsafe {
+        flexring_stream_push_with(
+            stream,
+            samples,
+            std::ptr::null(),
+            std::ptr::null(),
+            n,
+            out,
+            capacity,
+            written,
+        )
+    }
 }
 
 /// `flexring_stream_push` with, optionally, the inflation pressure \[Pa\] and the wheel

@@ -7,38 +7,15 @@
 //!     cargo run --release -p flexring --example mismatch
 
 use flexring::inverse::estimate::{Estimator, EstimatorConfig, flags};
-use flexring::sensor::{Sampling, SensorKind, SensorPlan, add_noise};
-use flexring::{LoadCase, Model, ModelConfig, Params, Preset};
+use flexring::sensor::{SensorKind, add_noise};
+use flexring::{Params, Preset};
 
 const SEEDS: u64 = 20;
 
 /// Flagged fraction, mean Fz error [%], mean Fx error [% of Fz].
 fn row(truth: &Params, nominal: &Params, kind: SensorKind) -> (f64, f64, f64) {
     let (v, fs, fz, slip) = (60.0, 10_000.0, 1500.0, -0.03);
-    let mut m = Model::new(
-        truth,
-        ModelConfig {
-            speed_kmh: v,
-            modes: 120,
-            load_steps: 100,
-        },
-    )
-    .unwrap();
-    let mut plan = SensorPlan::new(truth, v, 120, kind, &Sampling::new(truth, fs)).unwrap();
-    let (mut a, mut b) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
-    let s = plan
-        .signal(
-            &mut m,
-            &LoadCase {
-                fz_n: fz,
-                slip,
-                ..LoadCase::default()
-            },
-            &mut a,
-            &mut b,
-        )
-        .unwrap();
-    a.truncate(plan.samples_per_revolution().round() as usize);
+    let (a, s) = flexring_bench::revolution(truth, kind, fz, slip, v).unwrap();
     let (lo, hi) = a
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(x, y), w| {

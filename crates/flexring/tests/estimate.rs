@@ -16,33 +16,9 @@ fn revolution(
     seed: u64,
 ) -> (Vec<f64>, flexring::Summary, f64) {
     let v = kmh;
-    let fs = 10_000.0;
-    let mut m = Model::new(
-        p,
-        ModelConfig {
-            speed_kmh: v,
-            modes: 120,
-            load_steps: 100,
-        },
-    )
-    .unwrap();
-    let mut plan = SensorPlan::new(p, v, 120, kind, &Sampling::new(p, fs)).unwrap();
-    let (mut a, mut b) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
-    let s = plan
-        .signal(
-            &mut m,
-            &LoadCase {
-                fz_n: fz,
-                slip,
-                ..LoadCase::default()
-            },
-            &mut a,
-            &mut b,
-        )
-        .unwrap();
+    let (mut a, s) = flexring_bench::revolution(p, kind, fz, slip, v).unwrap();
     let peak = a.iter().fold(0.0f64, |x, y| x.max(y.abs()));
     add_noise(&mut a, noise * peak, seed).unwrap();
-    a.truncate(plan.samples_per_revolution().round() as usize);
     (a, s, v)
 }
 
