@@ -32,30 +32,10 @@ fn odd_csv_and_parquet_give_the_plain_files_estimates_and_features() {
     let plain = d.join("plain.csv");
     let pq = d.join("copy.parquet");
     for out in [&plain, &pq] {
-        let o = flexring(&[
-            "signal",
-            "--sensor",
-            "strain",
-            "--preset",
-            "int1",
-            "--fz-n",
-            "1500",
-            "--slip",
-            "-0.05",
-            "--speed-kmh",
-            "60",
-            "--sample-rate-hz",
-            "10000",
-            "--revolutions",
-            "6.3",
-            "--noise",
-            "2e-5",
-            "--seed",
-            "9",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        common::int1_strain_record(
+            out,
+            &["--slip", "-0.05", "--revolutions", "6.3", "--seed", "9"],
+        );
     }
     // The odd copy: BOM, CRLF, semicolons, quoted headers with units, ms and µε, a
     // decimal comma, an extra column.

@@ -7,25 +7,7 @@ use common::{flexring, stderr_of_failure, stdout_of, temp_dir};
 /// A 40-revolution INT1 strain record at 60 km/h and 1 % noise (the reproduction).
 fn record(d: &std::path::Path) -> (std::path::PathBuf, String) {
     let p = d.join("r.csv");
-    stdout_of(&flexring(&[
-        "signal",
-        "--sensor",
-        "strain",
-        "--preset",
-        "int1",
-        "--fz-n",
-        "1500",
-        "--speed-kmh",
-        "60",
-        "--sample-rate-hz",
-        "10000",
-        "--revolutions",
-        "40",
-        "--noise",
-        "2e-5",
-        "--out",
-        p.to_str().unwrap(),
-    ]));
+    common::int1_strain_record(&p, &["--revolutions", "40"]);
     let text = std::fs::read_to_string(&p).unwrap();
     (p, text)
 }

@@ -43,3 +43,27 @@ pub fn copy_without(src: &std::path::Path, dst: &std::path::Path, prefix: &str) 
         .collect();
     std::fs::write(dst, kept).unwrap();
 }
+
+/// Makes an INT1 strain record with `flexring signal` (1500 N, 60 km/h, 10 kHz, noise
+/// 2e-5) into `out`, with `extra` arguments (revolutions, slip, seed, ...).
+pub fn int1_strain_record(out: &std::path::Path, extra: &[&str]) {
+    let mut args = vec![
+        "signal",
+        "--sensor",
+        "strain",
+        "--preset",
+        "int1",
+        "--fz-n",
+        "1500",
+        "--speed-kmh",
+        "60",
+        "--sample-rate-hz",
+        "10000",
+        "--noise",
+        "2e-5",
+        "--out",
+        out.to_str().expect("a UTF-8 path"),
+    ];
+    args.extend_from_slice(extra);
+    stdout_of(&flexring(&args));
+}
