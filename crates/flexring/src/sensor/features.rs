@@ -44,6 +44,49 @@ pub struct Features {
     pub peak_to_peak_a_r_mps2: Option<f64>,
 }
 
+/// The sums `S_p = Σ_{j=−k..k} j^p x_{i+j}` (p = 0, 1, 2) of the quadratic Savitzky–Golay
+/// filter around sample i.
+#[derive(Default, Clone, Copy)]
+struct SgSums {
+    s0: f64,
+    s1: f64,
+    s2: f64,
+}
+
+impl SgSums {
+    /// The sums around `i`, exactly (O(k)).
+    fn at(x: &[f64], i: usize, k: usize) -> SgSums {
+        let mut s = SgSums::default();
+        for j in 0..=2 * k {
+            let jf = j as f64 - k as f64;
+            let v = x[i + j - k];
+            s.s0 += v;
+            s.s1 += jf * v;
+            s.s2 += jf * jf * v;
+        }
+        s
+    }
+
+    /// From the sums around `i` to those around `i + 1` (O(1)): the sample `i − k` leaves,
+    /// `i + k + 1` enters, and the offsets shift by one.
+    fn slide(&mut self, x: &[f64], i: usize, k: usize) {
+        let kf = k as f64;
+        let (out, inn) = (x[i - k], x[i + k + 1]);
+        let s0 = self.s0 - out + inn;
+        // Σ (m − i) x_m and Σ (m − i)² x_m over the new window.
+        let a = self.s1 + kf * out + (kf + 1.0) * inn;
+        let b = self.s2 - kf * kf * out + (kf + 1.0) * (kf + 1.0) * inn;
+        self.s0 = s0;
+        self.s1 = a - s0;
+        self.s2 = b - 2.0 * a + s0;
+    }
+
+    /// The second difference: `S_2 − (k(k+1)/3) S_0` (as [`sg_second`]).
+    fn second(&self, k: usize) -> f64 {
+        self.s2 - (k * (k + 1)) as f64 / 3.0 * self.s0
+    }
+}
+
 /// Savitzky–Golay (quadratic, half-width k) second difference of `sign · x` at sample i, up
 /// to a positive constant factor.
 fn sg_second(x: &[f64], sign: f64, i: usize, k: usize) -> f64 {
@@ -162,10 +205,24 @@ fn edge_time(
             _ => sg_second(signal, sign, i, k),
         }
     };
+    // The detector's maximum over lo..hi: the Savitzky–Golay sums slide in O(1) per sample
+    // (so a revolution costs O(n), not O(n k)), re-summed exactly every 256 samples so that
+    // rounding cannot drift; the laser's difference is O(1) already.
     let mut best = lo;
     let mut bv = f64::NEG_INFINITY;
+    let mut sums = SgSums::default();
     for i in lo..hi {
-        let v = detector(i);
+        let v = match kind {
+            SensorKind::Laser => detector(i),
+            _ => {
+                if (i - lo).is_multiple_of(256) {
+                    sums = SgSums::at(signal, i, k);
+                } else {
+                    sums.slide(signal, i - 1, k);
+                }
+                flip * sign * sums.second(k)
+            }
+        };
         if v > bv {
             bv = v;
             best = i;
@@ -238,4 +295,31 @@ pub fn extract_features(
         SensorKind::Laser => {}
     }
     Ok(f)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sliding_savitzky_golay_sums_equal_the_direct_ones() {
+        let x: Vec<f64> = (0..3000)
+            .map(|j| libm::sin(j as f64 * 0.013) + 1e-3 * (j % 7) as f64)
+            .collect();
+        for k in [1usize, 5, 40] {
+            let mut s = SgSums::at(&x, k, k);
+            for i in k + 1..x.len() - k - 1 {
+                // As edge_time does: re-summed every 256 samples (the sliding error grows
+                // with the square of the slides).
+                if (i - k).is_multiple_of(256) {
+                    s = SgSums::at(&x, i, k);
+                } else {
+                    s.slide(&x, i - 1, k);
+                }
+                let direct = sg_second(&x, 1.0, i, k);
+                let tol = 1e-9 * (1.0 + direct.abs()) * (k * k) as f64;
+                assert!((s.second(k) - direct).abs() <= tol, "{k} {i}");
+            }
+        }
+    }
 }
