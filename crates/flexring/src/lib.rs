@@ -29,7 +29,8 @@
 //! gauge, a rim laser or an accelerometer on the inner liner (and extracts contact-patch
 //! features), [`inverse::identify`] fits a tire's parameters to measured records, and
 //! [`inverse::estimate`] estimates Fz, slip and Fx from one revolution of a signal, in real
-//! time.
+//! time, and [`inverse::stream`] from a continuous stream at any speed (the revolutions cut
+//! at the patch passages, each mapped to angle with its own speed, faults flagged).
 //!
 //! ## Layout
 //! The modules depend on each other one way only, in this order (each uses only those
@@ -38,6 +39,7 @@
 //! | module | physics |
 //! |---|---|
 //! | [`error`] | the one error type |
+//! | [`limits`] | the one table of input rules, used by every interface |
 //! | [`linalg`] | small dense linear algebra (QR, LU, Cholesky, 3×3) |
 //! | [`params`] | the tire (Table 1), presets, validation |
 //! | [`modes`] | the modal basis, eq. (5) |
@@ -49,7 +51,7 @@
 //! | [`model`] | plan once, solve many: [`Model`] |
 //! | [`mod@reference`] | the slow, obviously correct triple sum of eq. (15) |
 //! | [`sensor`] | virtual sensors: [`sensor::SensorKind`], sampling, features, noise |
-//! | [`inverse`] | Levenberg–Marquardt, identification, estimation |
+//! | [`inverse`] | Levenberg–Marquardt, identification, estimation, streams |
 //!
 //! ## Frames and sign conventions
 //! These hold everywhere in flexring; other docs link here.
