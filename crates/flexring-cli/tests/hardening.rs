@@ -376,3 +376,24 @@ fn record_conditions_out_of_range_name_the_file_and_line_and_long_values_are_quo
     let err = stderr_of_failure(&flexring(&["simulate", "--set", &long]));
     assert!(err.len() < 1000, "{} bytes", err.len());
 }
+
+#[test]
+fn a_zero_signal_names_its_file() {
+    let d = temp_dir("hard-zero");
+    let p = d.join("z.csv");
+    let mut text = String::from("# fz_n=500\n# speed_kmh=30\nt_s,strain\n");
+    for j in 0..2000 {
+        text.push_str(&format!("{},0\n", j as f64 * 1e-4));
+    }
+    std::fs::write(&p, text).unwrap();
+    let err = stderr_of_failure(&flexring(&[
+        "fit",
+        "--preset",
+        "int1",
+        "--data",
+        p.to_str().unwrap(),
+        "--fit",
+        "ei",
+    ]));
+    assert!(err.contains("z.csv") && err.contains("constant"), "{err}");
+}

@@ -695,10 +695,21 @@ pub fn record_from_reader<R: std::io::BufRead>(
         (None, Some(f)) => Longitudinal::Force(f),
         (None, None) => Longitudinal::Slip(0.0),
     };
+    let speed_kmh = cond.checked("speed_kmh", "speed_kmh")?.unwrap_or(0.0);
+    if rows.iter().all(|r| r.y == rows[0].y) {
+        return Err(err(
+            0,
+            format!(
+                "the signal `{}` is constant ({}): nothing to fit",
+                reader::quote(&h.columns[h.signal]),
+                rows[0].y
+            ),
+        ));
+    }
     Ok(Record {
         name: name.clone(),
         fz_n,
-        speed_kmh: cond.checked("speed_kmh", "speed_kmh")?.unwrap_or(0.0),
+        speed_kmh,
         longitudinal,
         p0: cond.number("p0")?,
         sensor,
