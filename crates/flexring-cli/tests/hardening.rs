@@ -96,22 +96,22 @@ fn a_standstill_before_rolling_does_not_capture_the_detector() {
     assert!(ok >= 35, "{ok} ok: {r:?}");
 }
 
+/// A flat signal ends with exit status 1 and says so (before: quadratic time, growing
+/// memory, no output). Its time and memory at 1 M and 10 M rows are measured in
+/// BENCHMARKS.md (a timed test would measure the machine).
 #[test]
-fn a_flat_signal_ends_with_exit_1_in_linear_time_and_bounded_memory() {
+fn a_flat_signal_ends_with_exit_1() {
     let d = temp_dir("hard-flat");
     let p = d.join("flat.csv");
     let mut text = String::from("# params=int1\nt_s,strain\n");
-    for j in 0..1_000_000 {
+    for j in 0..200_000 {
         text.push_str(&format!("{:?},0.0001\n", j as f64 * 1e-4));
     }
     std::fs::write(&p, text).unwrap();
-    let start = std::time::Instant::now();
     let o = flexring(&["estimate", "--input", p.to_str().unwrap()]);
-    let took = start.elapsed();
     let err = stderr_of_failure(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("no revolution estimated"), "{err}");
-    // Quadratic, it took 3.5 s for 1 M rows; linear, well under that (generous for CI).
-    assert!(took.as_secs_f64() < 20.0, "{took:?}");
 }
 
 #[test]

@@ -579,8 +579,10 @@ impl StreamEstimator {
         }
         if self.level.is_none() {
             // The level's statistics over the buffer, every 256 samples (each an O(n)
-            // selection over up to the whole buffer), or at the end.
-            if !(last || self.total.is_multiple_of(256)) {
+            // selection over up to the whole buffer), every 2048 once the buffer holds two
+            // of the longest revolutions (a flat or noisy signal), or at the end.
+            let every = if n > 2 * self.max_period { 2048 } else { 256 };
+            if !(last || self.total.is_multiple_of(every)) {
                 return;
             }
             let Some(level) = self.detection_level(n) else {
