@@ -218,6 +218,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         cfg,
         stream: stream_cfg,
     };
+    flexring_io::check_stdout()?;
     let mut out = Output::new(
         Box::new(std::io::stdout().lock()),
         a.format == DataFormat::Json,

@@ -397,3 +397,31 @@ fn a_zero_signal_names_its_file() {
     ]));
     assert!(err.contains("z.csv") && err.contains("constant"), "{err}");
 }
+
+/// A closed standard output (`>&-`) is an error; a redirection to /dev/null and a reader
+/// that stops early (`| head`) are not.
+#[test]
+fn a_closed_stdout_is_an_error() {
+    let bin = env!("CARGO_BIN_EXE_flexring");
+    let run = |script: &str| {
+        std::process::Command::new("sh")
+            .args(["-c", script, "sh", bin])
+            .output()
+            .unwrap()
+    };
+    let o = run("\"$1\" simulate --modes 30 >&-");
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("standard output is closed"));
+    assert!(
+        run("\"$1\" simulate --modes 30 > /dev/null")
+            .status
+            .success()
+    );
+    let o = run("\"$1\" simulate --modes 30 | head -1 > /dev/null; exit ${PIPESTATUS:-0}");
+    assert!(o.status.success());
+}

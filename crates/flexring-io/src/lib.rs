@@ -901,6 +901,7 @@ pub fn write_output(path: Option<&Path>, text: &str) -> Result<()> {
         }),
         None => {
             use std::io::Write;
+            check_stdout()?;
             let mut out = std::io::stdout().lock();
             match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
                 // A reader that stops early (`| head`) is not an error of ours.
@@ -913,6 +914,35 @@ pub fn write_output(path: Option<&Path>, text: &str) -> Result<()> {
             }
         }
     }
+}
+
+/// Fails when standard output was closed (`>&-`). Rust's runtime then opens `/dev/null` in
+/// its place, read-write, so every write would succeed and a run report success with
+/// nothing written; a shell's `> /dev/null` opens it write-only, and stays allowed.
+pub fn check_stdout() -> Result<()> {
+    #[cfg(unix)]
+    {
+        // SAFETY: fcntl and fstat on descriptor 1 only read its state.
+        let closed = unsafe {
+            let flags = libc::fcntl(1, libc::F_GETFL);
+            let mut st: libc::stat = std::mem::zeroed();
+            let mut null: libc::stat = std::mem::zeroed();
+            flags >= 0
+                && flags & libc::O_ACCMODE == libc::O_RDWR
+                && libc::fstat(1, &mut st) == 0
+                && libc::stat(c"/dev/null".as_ptr(), &mut null) == 0
+                && st.st_rdev == null.st_rdev
+                && (st.st_mode & libc::S_IFMT) == libc::S_IFCHR
+        };
+        if closed {
+            return Err(IoError::File {
+                path: "<stdout>".into(),
+                action: "write",
+                source: std::io::Error::other("standard output is closed"),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Writes a file atomically: `write` fills a temporary file in the same folder, which is
