@@ -1350,6 +1350,14 @@ mod tests {
             assert_eq!(s.load, FlexringLoadModel::Concentrated as i32);
             assert_eq!(s.patch_rule, FlexringPatchRule::Geometric as i32);
             assert_eq!((s.modes, s.load_steps, s.speed_kmh), (30, 1, 0.0));
+            // A NaN offset or angle is refused, not evaluated to NaN.
+            let (mut w, mut v, mut e) = (0.0, 0.0, 0.0);
+            for (phi, y) in [(0.0, f64::NAN), (f64::NAN, -0.005)] {
+                assert_eq!(
+                    flexring_evaluate(m, &phi, 1, y, &mut w, &mut v, &mut e),
+                    FlexringStatus::InvalidArgument
+                );
+            }
             flexring_model_free(m);
             for (bit, name) in flexring::inverse::estimate::flags::NAMES {
                 assert_eq!(CStr::from_ptr(flexring_flag_name(bit)), name);
