@@ -232,7 +232,8 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     // (trapezoidal rule) [rad].
     let radius = made.params.radius;
     let mut angle: Option<(f64, f64)> = None; // (angle, speed [m/s]) at the previous row
-    let mut stream: Option<StreamEstimator> = None;
+    // The stream, once started, and the time of its first sample.
+    let mut stream: Option<(StreamEstimator, f64)> = None;
     // Lines that do not parse count as missing samples, flagged `parse_error` (the first
     // few are named on stderr).
     let (mut pushed, mut unreadable) = (0usize, 0usize);
@@ -284,8 +285,8 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             wheel,
         };
         match stream.as_mut() {
-            Some(st) => {
-                let t0 = first_time(&pending, st.config().sample_rate_hz);
+            Some((st, t0)) => {
+                let t0 = *t0;
                 push(st, &sample, &mut |r| out.revolution(t0, &r))?;
             }
             None => {
@@ -297,8 +298,8 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         }
         out.result()?;
     }
-    let mut st = match stream {
-        Some(st) => st,
+    let (mut st, t0) = match stream {
+        Some(started) => started,
         None if pending.len() >= 2 || sample_rate_hz.is_some() => {
             start(&made, &pending, sample_rate_hz, &mut out)?
         }
@@ -307,7 +308,6 @@ pub fn run(a: EstimateArgs) -> Result<()> {
             pending.len()
         ),
     };
-    let t0 = first_time(&pending, st.config().sample_rate_hz);
     st.finish(&mut |r| out.revolution(t0, &r));
     out.result()?;
     eprintln!("{}", out.summary(&name, unreadable));
@@ -328,13 +328,14 @@ struct Made {
 }
 
 /// Starts the stream on the first rows: the sample rate given, or the median of their time
-/// steps; pushes them.
+/// steps; pushes them. Returns the stream and the time of its first sample [s] (every
+/// revolution's `t_s` is counted from it).
 fn start(
     made: &Made,
     pending: &[Sample],
     sample_rate_hz: Option<f64>,
     out: &mut Output,
-) -> Result<StreamEstimator> {
+) -> Result<(StreamEstimator, f64)> {
     // The median time step of the first rows.
     let mut steps: Vec<f64> = pending
         .windows(2)
@@ -363,7 +364,7 @@ fn start(
         push(&mut st, p, &mut |r| out.revolution(t0, &r))?;
     }
     out.result()?;
-    Ok(st)
+    Ok((st, t0))
 }
 
 /// The time of the first sample: from the first row whose time parsed, less its index over
