@@ -5,8 +5,8 @@
 //!     cargo run --release -p flexring --example estimator_accuracy
 
 use flexring::inverse::estimate::{Estimator, EstimatorConfig};
-use flexring::sensor::{Sampling, SensorKind, SensorPlan, add_noise};
-use flexring::{LoadCase, Model, ModelConfig, Params, Preset};
+use flexring::sensor::{SensorKind, add_noise};
+use flexring::{Params, Preset};
 
 struct Stats {
     fz: Vec<f64>,
@@ -38,34 +38,10 @@ fn run(truth: &Params, model_params: &Params, kind: SensorKind, noise: f64) -> S
             for kmh in [20.0, 60.0, 100.0] {
                 let v: f64 = kmh;
                 let fs = 10_000.0;
-                let mut m = Model::new(
-                    truth,
-                    ModelConfig {
-                        speed_kmh: v,
-                        modes: 120,
-                        load_steps: 100,
-                    },
-                )
-                .unwrap();
-                let mut plan =
-                    SensorPlan::new(truth, v, 120, kind, &Sampling::new(truth, fs)).unwrap();
-                let (mut a, mut b) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
-                let s = plan
-                    .signal(
-                        &mut m,
-                        &LoadCase {
-                            fz_n: fz,
-                            slip,
-                            ..LoadCase::default()
-                        },
-                        &mut a,
-                        &mut b,
-                    )
-                    .unwrap();
+                let (mut a, s) = flexring_bench::revolution(truth, kind, fz, slip, v).unwrap();
                 let peak = a.iter().fold(0.0f64, |x, y| x.max(y.abs()));
                 seed += 1;
                 add_noise(&mut a, noise * peak, seed).unwrap();
-                a.truncate(plan.samples_per_revolution().round() as usize);
                 est.reset();
                 if let Ok(e) = est.estimate(&a, fs, Some(v)) {
                     st.fz.push(100.0 * (e.fz_n - fz).abs() / fz);

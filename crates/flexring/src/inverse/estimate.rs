@@ -40,7 +40,7 @@
 
 use crate::contact::PatchSpec;
 use crate::linalg::{invert3, solve3};
-use crate::math::{cos, sin, sqrt};
+use crate::math::{catmull_rom, cos, sin, sqrt};
 use crate::sensor::{Placement, SensorKind, extract_features, patch_peak};
 use crate::{Error, LoadCase, LoadModel, Model, ModelConfig, Params, Result, Summary};
 use alloc::vec;
@@ -342,14 +342,19 @@ pub fn misfit_cost(kind: SensorKind, nu: usize, n: usize, var: f64, range: f64) 
     f * (nu * var + floor * floor)
 }
 
-/// Whether a revolution is clipped: a run of at least 3 samples stuck at its highest or its
-/// lowest value (a saturated sensor) ([`flags::CLIPPED`]).
-pub fn clipped(signal: &[f64]) -> bool {
-    let (max, min) = signal
+/// The highest and the lowest sample.
+fn extremes(signal: &[f64]) -> (f64, f64) {
+    signal
         .iter()
         .fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), v| {
             (a.max(*v), b.min(*v))
-        });
+        })
+}
+
+/// Whether a revolution is clipped: a run of at least 3 samples stuck at its highest or its
+/// lowest value (a saturated sensor) ([`flags::CLIPPED`]).
+pub fn clipped(signal: &[f64]) -> bool {
+    let (max, min) = extremes(signal);
     let stuck = |level: f64| {
         let mut run = 0;
         let mut best = 0;
@@ -405,11 +410,7 @@ fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     let t = (x - xs[lo]) / h;
     let y = |i: isize| ys[(i.clamp(0, n as isize - 1)) as usize];
     let i = lo as isize;
-    let (p0, p1, p2, p3) = (y(i - 1), y(i), y(i + 1), y(i + 2));
-    0.5 * ((2.0 * p1)
-        + (-p0 + p2) * t
-        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t * t
-        + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t * t * t)
+    catmull_rom(y(i - 1), y(i), y(i + 1), y(i + 2), t)
 }
 
 impl Estimator {
@@ -552,12 +553,7 @@ impl Estimator {
             let y =
                 |j: isize| self.phi_r_p[(j.clamp(0, PRESSURES as isize - 1)) as usize * TABLE + i];
             let j = k as isize;
-            let (p0, p1, p2, p3) = (y(j - 1), y(j), y(j + 1), y(j + 2));
-            self.phi_r[i] = 0.5
-                * ((2.0 * p1)
-                    + (-p0 + p2) * t
-                    + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t * t
-                    + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t * t * t);
+            self.phi_r[i] = catmull_rom(y(j - 1), y(j), y(j + 1), y(j + 2), t);
         }
         Ok(())
     }
@@ -846,11 +842,7 @@ impl Estimator {
         let var = noise * noise / n as f64;
         let len = 2 * m - 1;
         self.cost_tol = 1e-2 * len as f64 * var;
-        let (max, min) = signal
-            .iter()
-            .fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), v| {
-                (a.max(*v), b.min(*v))
-            });
+        let (max, min) = extremes(signal);
         self.misfit_cost = misfit_cost(self.cfg.kind, len - 3, n, var, max - min);
         let fit = self.solve(signal, sample_rate_hz, jp as f64 + off, dphi)?;
         let (lmin, lmax) = (self.ln_fz[0], self.ln_fz[TABLE - 1]);

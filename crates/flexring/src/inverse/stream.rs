@@ -49,7 +49,7 @@
 //! revolution any more are dropped).
 
 use super::estimate::{Estimate, Estimator, EstimatorConfig, clipped, flags, sample_noise};
-use crate::math::sqrt;
+use crate::math::{catmull_rom, sqrt};
 use crate::{Error, Params, Result};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -283,11 +283,7 @@ impl AngleMap {
 fn cubic(y: &[f64], x: f64) -> f64 {
     let i = libm::floor(x) as usize;
     let t = x - i as f64;
-    let (p0, p1, p2, p3) = (y[i - 1], y[i], y[i + 1], y[i + 2]);
-    0.5 * ((2.0 * p1)
-        + (-p0 + p2) * t
-        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t * t
-        + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t * t * t)
+    catmull_rom(y[i - 1], y[i], y[i + 1], y[i + 2], t)
 }
 
 /// Replaces spikes in `y`: a sample more than 10 noise deviations (the sample noise of `y`)
@@ -570,7 +566,7 @@ impl StreamEstimator {
             *o = self.sign * v;
         }
         let fs = self.cfg.sample_rate_hz;
-        let min_gap = self.known_period.map_or(32, |p| (p / 4.0) as usize);
+        let min_gap = self.min_gap() as usize;
         // Without an estimate for four of the longest revolutions (a standstill, a change of
         // load that the level misses), detect afresh.
         if self.level.is_some() && self.total > self.last_estimated + 4 * self.max_period {
@@ -921,6 +917,12 @@ impl StreamEstimator {
     /// Marks the passage at stream index `abs` handled.
     fn handled(&mut self, abs: f64) {
         self.last_centroid = Some(abs);
-        self.done_until = abs + 0.5 * self.known_period.map_or(32.0, |p| p / 4.0);
+        self.done_until = abs + 0.5 * self.min_gap();
+    }
+
+    /// Runs above the level closer than this merge into one passage \[samples\]: a quarter of
+    /// the known period, else 32.
+    fn min_gap(&self) -> f64 {
+        self.known_period.map_or(32.0, |p| p / 4.0)
     }
 }
