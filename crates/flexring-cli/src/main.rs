@@ -9,6 +9,7 @@ mod figures;
 mod fit;
 mod plots;
 mod signal;
+mod sweep;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -72,6 +73,9 @@ misfit, not_converged, out_of_range, sliding (the slip is then empty: not identi
     Features(FeaturesArgs),
     /// Fit ring parameters (EI, k_w, k_v, k_x, ...) to measured records.
     Fit(FitArgs),
+    /// Solve many cases (a grid or a case table: tire x load x slip or force x speed) into one
+    /// table, Parquet or CSV, one row per case: the pre-calibration data set.
+    Sweep(sweep::SweepArgs),
     /// Regenerate the figures of the paper's section 3 (SVG, PNG and CSV per panel, index.md).
     Figures(FiguresArgs),
 }
@@ -632,6 +636,7 @@ fn main() {
         Command::Fit(a) => fit::run(a),
         Command::Features(a) => features::run(a),
         Command::Estimate(a) => estimate::run(a),
+        Command::Sweep(a) => sweep::run(a),
     };
     if let Err(e) = result {
         // A reader that stops early (`| head`) is not an error of ours.
@@ -708,13 +713,7 @@ pub(crate) fn converged_config(
     modes: Option<usize>,
     load_steps: Option<usize>,
 ) -> ModelConfig {
-    let rule = ModelConfig::converged(params, speed_kmh);
-    let modes = modes.unwrap_or(rule.modes);
-    ModelConfig {
-        speed_kmh,
-        modes,
-        load_steps: load_steps.unwrap_or(flexring::modes::load_steps_for(modes)),
-    }
+    ModelConfig::converged_with(params, speed_kmh, modes, load_steps)
 }
 
 /// Solves the case that `simulate` arguments describe (shared by `simulate` and `figures`).

@@ -14,8 +14,9 @@ use std::path::Path;
 #[cfg(feature = "parquet")]
 mod parquet_io;
 pub mod reader;
+pub mod sweep;
 #[cfg(feature = "parquet")]
-pub use parquet_io::write_parquet;
+pub use parquet_io::{TableWriter, write_parquet};
 
 /// Errors of the file-format layer.
 #[derive(Debug, thiserror::Error)]

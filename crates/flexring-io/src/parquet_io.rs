@@ -151,6 +151,156 @@ pub fn write_parquet(
     })
 }
 
+/// Every column of a Parquet table as text cells (numbers in shortest round-trip notation,
+/// so they read back exactly; a null is empty), with the row numbers; at most `max_rows`.
+pub(crate) fn read_cells(
+    path: &str,
+    max_rows: usize,
+) -> Result<(Vec<String>, Vec<(usize, Vec<String>)>)> {
+    use arrow_array::StringArray;
+    let file = std::fs::File::open(path).map_err(|source| IoError::File {
+        path: path.to_string(),
+        action: "read",
+        source,
+    })?;
+    let builder =
+        ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| parquet_error(path, e))?;
+    let names: Vec<String> = builder
+        .schema()
+        .fields()
+        .iter()
+        .map(|f| f.name().clone())
+        .collect();
+    let mut rows: Vec<(usize, Vec<String>)> = Vec::new();
+    for batch in builder.build().map_err(|e| parquet_error(path, e))? {
+        let batch = batch.map_err(|e| parquet_error(path, e))?;
+        let first = rows.len();
+        if first + batch.num_rows() > max_rows {
+            return Err(record_error(path, 0, format!("more than {max_rows} cases")));
+        }
+        rows.extend(
+            (0..batch.num_rows()).map(|i| (first + i + 1, Vec::with_capacity(names.len()))),
+        );
+        for (c, name) in names.iter().enumerate() {
+            let col = batch.column(c);
+            if let Some(s) = col.as_any().downcast_ref::<StringArray>() {
+                for i in 0..s.len() {
+                    let cell = if s.is_null(i) {
+                        String::new()
+                    } else {
+                        s.value(i).to_string()
+                    };
+                    rows[first + i].1.push(cell);
+                }
+            } else {
+                for (i, v) in values(col.as_ref(), path, name)?.into_iter().enumerate() {
+                    rows[first + i].1.push(if v.is_nan() {
+                        String::new()
+                    } else {
+                        format!("{v:?}")
+                    });
+                }
+            }
+        }
+    }
+    Ok((names, rows))
+}
+
+/// Writes sweep tables as Parquet, one row group per table: floats (NaN → null), integers,
+/// text and lists of floats, the sweep's description as the file's key–value metadata.
+pub struct TableWriter<W: std::io::Write + Send> {
+    writer: ArrowWriter<W>,
+    schema: Arc<Schema>,
+}
+
+fn data_type(c: &crate::sweep::Column) -> DataType {
+    use crate::sweep::Column;
+    match c {
+        Column::F64(_) => DataType::Float64,
+        Column::I64(_) => DataType::Int64,
+        Column::Str(_) => DataType::Utf8,
+        Column::List { .. } => {
+            DataType::List(Arc::new(Field::new("item", DataType::Float64, false)))
+        }
+    }
+}
+
+impl<W: std::io::Write + Send> TableWriter<W> {
+    /// A writer of tables with the columns of `first` into `out`.
+    pub fn new(
+        out: W,
+        first: &crate::sweep::Table,
+        metadata: &[(String, String)],
+    ) -> std::io::Result<TableWriter<W>> {
+        let schema = Arc::new(Schema::new(
+            first
+                .columns
+                .iter()
+                .map(|(name, c)| Field::new(name, data_type(c), true))
+                .collect::<Vec<_>>(),
+        ));
+        let props = WriterProperties::builder()
+            .set_key_value_metadata(Some(
+                metadata
+                    .iter()
+                    .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+                    .collect(),
+            ))
+            .set_max_row_group_size(usize::MAX)
+            .build();
+        let writer = ArrowWriter::try_new(out, schema.clone(), Some(props))
+            .map_err(|e| std::io::Error::other(e.to_string()))?;
+        Ok(TableWriter { writer, schema })
+    }
+
+    /// Writes `t` as one row group.
+    pub fn write(&mut self, t: &crate::sweep::Table) -> std::io::Result<()> {
+        use crate::sweep::Column;
+        use arrow_array::builder::{Float64Builder, ListBuilder};
+        use arrow_array::{Int64Array, StringArray};
+        let arrays: Vec<Arc<dyn Array>> = t
+            .columns
+            .iter()
+            .map(|(_, c)| -> Arc<dyn Array> {
+                match c {
+                    Column::F64(v) => Arc::new(Float64Array::from_iter(
+                        v.iter().map(|x| x.is_finite().then_some(*x)),
+                    )),
+                    Column::I64(v) => Arc::new(Int64Array::from(v.clone())),
+                    Column::Str(v) => {
+                        Arc::new(StringArray::from_iter(v.iter().map(|s| s.as_deref())))
+                    }
+                    Column::List { offsets, values } => {
+                        let mut b = ListBuilder::new(Float64Builder::with_capacity(values.len()))
+                            .with_field(Arc::new(Field::new("item", DataType::Float64, false)));
+                        for w in offsets.windows(2) {
+                            b.values().append_slice(&values[w[0]..w[1]]);
+                            b.append(true);
+                        }
+                        Arc::new(b.finish())
+                    }
+                }
+            })
+            .collect();
+        let batch = RecordBatch::try_new(self.schema.clone(), arrays)
+            .map_err(|e| std::io::Error::other(e.to_string()))?;
+        self.writer
+            .write(&batch)
+            .map_err(|e| std::io::Error::other(e.to_string()))?;
+        self.writer
+            .flush()
+            .map_err(|e| std::io::Error::other(e.to_string()))
+    }
+
+    /// Writes the footer: the file is complete.
+    pub fn close(self) -> std::io::Result<()> {
+        self.writer
+            .close()
+            .map(|_| ())
+            .map_err(|e| std::io::Error::other(e.to_string()))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

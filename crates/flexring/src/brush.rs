@@ -41,6 +41,27 @@ pub fn tangential_stress(
     }
 }
 
+/// The slip derivative `∂τ_x/∂s` of [`tangential_stress`] at `phi` \[N/m\]: `k_x (φ − φ_f)` where
+/// the bristle adheres (`|k_x s (φ − φ_f)| ≤ μ_s q_z`), 0 where it slides (the sliding stress
+/// `μ_d q_z sgn(s)` does not depend on |s|). At a point that just starts sliding this is the
+/// derivative from the adhesion side. Symbols and units as [`tangential_stress`].
+#[inline]
+pub fn tangential_stress_slip_derivative(
+    k_x: f64,
+    mu_s: f64,
+    slip: f64,
+    phi: f64,
+    phi_f: f64,
+    q_z: f64,
+) -> f64 {
+    let lever = k_x * (phi - phi_f);
+    if (lever * slip).abs() <= mu_s * q_z {
+        lever
+    } else {
+        0.0
+    }
+}
+
 /// The textbook brush-model force for a parabolic pressure with one friction coefficient
 /// (μ_s = μ_d = μ), used to check the discrete model.
 ///

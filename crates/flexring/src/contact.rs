@@ -237,6 +237,25 @@ impl Loads {
         self.tau[..self.len].iter().sum::<f64>() * radius * self.dphi
     }
 
+    /// The slip stiffness `∂Fx/∂s = Σ (∂τ_x,i/∂s) R Δφ` \[N\] of the last distributed or
+    /// tabulated fill at slip `slip` \[-\] with leading edge `phi_f` \[rad\]: the exact
+    /// derivative of [`Loads::brush_force`]
+    /// ([`crate::brush::tangential_stress_slip_derivative`] at each point).
+    pub fn brush_slip_stiffness(&self, params: &Params, slip: f64, phi_f: f64) -> f64 {
+        let mut sum = 0.0;
+        for i in 0..self.len {
+            sum += crate::brush::tangential_stress_slip_derivative(
+                params.k_x,
+                params.mu_s,
+                slip,
+                self.phi[i],
+                phi_f,
+                self.q_z[i],
+            );
+        }
+        sum * params.radius * self.dphi
+    }
+
     /// Fills the discrete distributed contact load, eqs. (8)-(14), with `steps` ≤ capacity
     /// points (the midpoint rule on `[−φ_r, φ_r]`):
     ///

@@ -48,7 +48,7 @@ const fn rule(
 }
 
 /// Every rule.
-pub const RULES: [Rule; 9] = [
+pub const RULES: [Rule; 10] = [
     rule(
         "fz_n",
         "fz_n",
@@ -104,6 +104,13 @@ pub const RULES: [Rule; 9] = [
         (0.0, false),
         (1000.0, true),
         "the lowest speed must be finite, positive and at most 1000 km/h",
+    ),
+    rule(
+        "fx_n",
+        "fx_n",
+        (-1e7, true),
+        (1e7, true),
+        "longitudinal force must be finite and within ±1e7 N",
     ),
     rule(
         "max_acceleration_mps2",

@@ -4,7 +4,7 @@
 use crate::contact::{self, Loads, PatchSpec, check_half_angle, half_angle_from_length};
 use crate::math::{cos, sin};
 use crate::modes::ModalBasis;
-use crate::patch::{self, GeometricPatch};
+use crate::patch::{self, GeometricPatch, PatchHint};
 use crate::response::ModalResponse;
 use crate::unilateral::{self, ContactCheck, UnilateralContact};
 use crate::{Error, Params, Result};
@@ -49,6 +49,25 @@ impl ModelConfig {
             speed_kmh,
             modes,
             load_steps: crate::modes::load_steps_for(modes),
+        }
+    }
+}
+
+impl ModelConfig {
+    /// The set-up of every command and binding: `modes` and `load_steps` if given, else the
+    /// converged rule ([`ModelConfig::converged`]) and [`crate::modes::load_steps_for`] of the
+    /// modes.
+    pub fn converged_with(
+        params: &Params,
+        speed_kmh: f64,
+        modes: Option<usize>,
+        load_steps: Option<usize>,
+    ) -> ModelConfig {
+        let modes = modes.unwrap_or_else(|| crate::modes::converged_modes(params).0);
+        ModelConfig {
+            speed_kmh,
+            modes,
+            load_steps: load_steps.unwrap_or(crate::modes::load_steps_for(modes)),
         }
     }
 }
@@ -243,6 +262,19 @@ impl Model {
         self.basis.set_params(params)
     }
 
+    /// Changes the tire parameters and the rolling speed `speed_kmh` \[km/h\] (same modes and
+    /// load steps), rebuilding the modal basis in place without allocating
+    /// ([`ModalBasis::set_params_at`]): the model then solves as `Model::new` with those
+    /// parameters and speed would.
+    pub fn set_params_at(&mut self, params: &Params, speed_kmh: f64) -> Result<()> {
+        if let Some(c) = self.contact.as_mut() {
+            c.invalidate();
+        }
+        self.basis.set_params_at(params, speed_kmh)?;
+        self.config.speed_kmh = speed_kmh;
+        Ok(())
+    }
+
     /// Makes the unilateral contact solver (about 0.7 MB) now rather than at the first
     /// unilateral solve, so that no load case allocates.
     pub fn prepare_unilateral(&mut self) {
@@ -299,12 +331,21 @@ impl Model {
     /// Solves one load case: sets the patch, builds the loads, projects them onto the modes.
     /// Allocation-free. The response is then in [`Model::response`].
     pub fn solve(&mut self, case: &LoadCase) -> Result<Summary> {
+        self.solve_near(case, None)
+    }
+
+    /// [`Model::solve`] with a geometric patch started from `hint`, the patch of a solve at
+    /// another load on the same basis ([`patch::solve_geometric_patch_near`]; at the same
+    /// load its half-angle is used as it is, since the patch does not depend on slip). The
+    /// result equals the cold solve's to the root's tolerance, [`patch::PATCH_XTOL_RAD`].
+    /// Given patches and the unilateral contact ignore the hint. Allocation-free.
+    pub fn solve_near(&mut self, case: &LoadCase, hint: Option<PatchHint>) -> Result<Summary> {
         check_fz(case.fz_n)?;
         crate::limits::check("slip", case.slip)?;
         let summary = if case.load == LoadModel::Unilateral {
             self.solve_unilateral(case)
         } else {
-            self.solve_paper(case)
+            self.solve_paper(case, hint)
         }?;
         // No non-finite number leaves a solve with success: the summary and the modal
         // coefficients every evaluation is made from.
@@ -387,14 +428,22 @@ impl Model {
     }
 
     /// A distributed or concentrated load case (the paper's models).
-    fn solve_paper(&mut self, case: &LoadCase) -> Result<Summary> {
-        let (phi_r, iterations) = match case.patch {
-            PatchSpec::Geometric => {
-                let g = self.geometric_patch(case.fz_n)?;
+    fn solve_paper(&mut self, case: &LoadCase, hint: Option<PatchHint>) -> Result<Summary> {
+        let (phi_r, iterations) = match (case.patch, hint) {
+            (PatchSpec::Geometric, Some(h)) if h.fz_n == case.fz_n => (h.phi_r, 0),
+            (PatchSpec::Geometric, hint) => {
+                let g = patch::solve_geometric_patch_near(
+                    &self.basis,
+                    &mut self.loads,
+                    &mut self.response,
+                    case.fz_n,
+                    self.config.load_steps,
+                    hint,
+                )?;
                 (g.phi_r, g.iterations)
             }
-            PatchSpec::HalfAngle(a) => (check_half_angle(a)?, 0),
-            PatchSpec::Length(l) => (half_angle_from_length(l, self.params().radius)?, 0),
+            (PatchSpec::HalfAngle(a), _) => (check_half_angle(a)?, 0),
+            (PatchSpec::Length(l), _) => (half_angle_from_length(l, self.params().radius)?, 0),
         };
         let params = *self.params();
         let steps = self.config.load_steps;

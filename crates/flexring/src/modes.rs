@@ -185,8 +185,18 @@ impl ModalBasis {
     /// allocating: what a parameter fit does at every evaluation. On error the basis is left
     /// unchanged.
     pub fn set_params(&mut self, params: &Params) -> Result<()> {
+        self.set_params_at(params, self.speed_kmh)
+    }
+
+    /// Rebuilds the basis in place for new parameters and a new rolling speed `speed_kmh`
+    /// \[km/h\] (same modes), without allocating: what a sweep does when its cases change
+    /// tire or speed. The result is the one [`ModalBasis::new`] gives (the coefficients are
+    /// a function of the parameters, the speed and n only). On error the basis is left
+    /// unchanged.
+    pub fn set_params_at(&mut self, params: &Params, speed_kmh: f64) -> Result<()> {
         params.validate()?;
-        let omega = crate::kmh_to_mps(self.speed_kmh) / params.radius;
+        crate::limits::check("speed_kmh", speed_kmh)?;
+        let omega = crate::kmh_to_mps(speed_kmh) / params.radius;
         for n in 0..self.coeffs.len() {
             let c = ModeCoefficients::new(params, omega, n);
             let k = c.static_stiffness();
@@ -204,6 +214,7 @@ impl ModalBasis {
             }
         }
         self.params = *params;
+        self.speed_kmh = speed_kmh;
         self.omega = omega;
         for n in 0..self.coeffs.len() {
             let c = ModeCoefficients::new(params, omega, n);

@@ -551,6 +551,47 @@ mod grid {
             false
         }
 
+        /// The strain \[-\] alone at offset `y` \[m\] on the grid (as [`GridEvaluator::evaluate`]'s
+        /// strain, by the real inverse FFT only), into `strain` (length N). Allocation-free.
+        pub fn evaluate_strain(
+            &mut self,
+            response: &ModalResponse,
+            y: f64,
+            strain: &mut [f64],
+        ) -> Result<()> {
+            check_len("strain", self.n, strain.len())?;
+            let modes = response.modes();
+            if 2 * modes >= self.n {
+                let s = response.evaluate_series(
+                    &self.phi,
+                    |n| {
+                        let nf = n as f64;
+                        (
+                            0.0,
+                            y / (response.radius * response.radius) * (nf * nf * nf - nf),
+                        )
+                    },
+                    0.0,
+                    strain,
+                );
+                return s;
+            }
+            let zero = Complex64::new(0.0, 0.0);
+            self.spectrum.fill(zero);
+            let k = y / (response.radius * response.radius);
+            for m in 1..=modes {
+                let sign = if m % 2 == 0 { 0.5 } else { -0.5 };
+                self.spectrum[m] = Complex64::new(-response.eb[m], -response.ea[m]) * (sign * k);
+            }
+            self.c2r
+                .process_with_scratch(&mut self.spectrum, strain, &mut self.real_scratch)
+                .map_err(|_| Error::BufferLength {
+                    name: "strain",
+                    expected: self.n,
+                    got: strain.len(),
+                })
+        }
+
         /// w \[m\], v \[m\] and strain \[-\] at offset `y` \[m\] on the grid, into the caller's
         /// buffers (each of length N).
         pub fn evaluate(

@@ -1,0 +1,367 @@
+//! `flexring sweep`: a design of experiments, one row per case, into Parquet or CSV.
+
+use crate::{ParamSource, SensorArg};
+use anyhow::{Context, Result, bail};
+use clap::{Args, ValueEnum};
+use flexring::LoadModel;
+use flexring::sweep::{Axis, Base, Cases, SweepOptions, WARM_BLOCK};
+use flexring_io::sweep::{Sweep, Table};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::atomic::Ordering;
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum SweepFormat {
+    Parquet,
+    Csv,
+}
+
+#[derive(Args)]
+#[command(allow_negative_numbers = true)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    source: ParamSource,
+    /// An axis of the grid, KEY=SPEC (repeatable): SPEC is start:stop:count (both ends
+    /// included) or v1,v2,...; KEY is fz_n, slip, fx_n (a target force: the slip is solved
+    /// for), speed_kmh, preset (names) or a parameter key (p0, k_w, ...). The cases are the
+    /// Cartesian product, the first axis varying slowest: put the tire and speed axes first
+    /// and fz_n, slip last.
+    #[arg(long = "grid", value_name = "KEY=SPEC")]
+    grid: Vec<String>,
+    /// A case table instead of a grid (CSV or Parquet): one case per row, columns named as
+    /// the grid's keys.
+    #[arg(long, value_name = "FILE", conflicts_with = "grid")]
+    cases: Option<String>,
+    /// Vertical load [N] of the cases whose axes do not give it.
+    #[arg(long, default_value_t = 3000.0)]
+    fz_n: f64,
+    /// Slip ratio [-] of the cases whose axes give neither slip nor fx_n.
+    #[arg(long, default_value_t = 0.0)]
+    slip: f64,
+    /// Rolling speed [km/h] of the cases whose axes do not give it.
+    #[arg(long, default_value_t = 0.0)]
+    speed_kmh: f64,
+    /// Contact load model (as `simulate --load`).
+    #[arg(long, value_parser = crate::load_model_parser(), default_value = "distributed")]
+    load: LoadModel,
+    /// Highest mode number (default: the converged rule of each case's tire, as `simulate`).
+    #[arg(long)]
+    modes: Option<usize>,
+    /// Load steps (default: from the modes, as `simulate`).
+    #[arg(long)]
+    load_steps: Option<usize>,
+    /// Strain and sensor offset from the mid-surface, outward [m] (default -h/2).
+    #[arg(long, value_name = "M")]
+    sensor_offset_m: Option<f64>,
+    /// Add one sampled revolution of this sensor as list columns (as `flexring signal`,
+    /// mounted at -pi; Parquet only) and its contact-patch features.
+    #[arg(long, value_enum)]
+    signal: Option<SensorArg>,
+    /// The contact-patch features (as `signal --features`) of a strain revolution, or of the
+    /// --signal one.
+    #[arg(long)]
+    features: bool,
+    /// Sample rate of the signal and features [Hz].
+    #[arg(
+        long,
+        alias = "sample-rate",
+        value_name = "HZ",
+        default_value_t = 10_000.0
+    )]
+    sample_rate_hz: f64,
+    /// Add w, v and strain on --points angles as list columns (Parquet only).
+    #[arg(long)]
+    curves: bool,
+    /// Points of the curves, uniform over [-pi, pi) from -pi (as `simulate --points`).
+    #[arg(long, default_value_t = 360)]
+    points: usize,
+    /// Output format (default: parquet for an --out ending in .parquet, else csv).
+    #[arg(long, value_enum)]
+    format: Option<SweepFormat>,
+    /// Output file (default: standard output, CSV only). Written atomically; on Ctrl-C it
+    /// holds the chunks done.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Threads (default: every core). The rows are the same whatever the number.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    threads: Option<u16>,
+    /// Cases per chunk (a Parquet row group; memory is bounded by it). Default: 65536, or
+    /// 4096 with signals or curves.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
+    chunk_size: Option<u32>,
+}
+
+impl SweepArgs {
+    /// The sweep the arguments describe, with where its tire came from and its axes' text.
+    fn sweep(&self) -> Result<(Sweep, String, Vec<String>)> {
+        let (params, source) = self.source.load()?;
+        let mut sets = Vec::new();
+        for kv in &self.source.set {
+            if let Some((k, v)) = kv.split_once('=') {
+                let key = flexring::params::KEYS
+                    .iter()
+                    .find(|x| **x == k.trim())
+                    .with_context(|| format!("--set {kv}: unknown key"))?;
+                sets.push((*key, v.trim().parse::<f64>()?));
+            }
+        }
+        let (cases, axes_text) = match &self.cases {
+            Some(path) => (
+                flexring_io::sweep::read_cases(path)?,
+                vec![format!("cases={path}")],
+            ),
+            None => {
+                let axes = self
+                    .grid
+                    .iter()
+                    .map(|g| Axis::parse(g).with_context(|| format!("--grid {g}")))
+                    .collect::<Result<Vec<_>>>()?;
+                (Cases::grid(axes)?, self.grid.clone())
+            }
+        };
+        let options = SweepOptions {
+            load: self.load,
+            modes: self.modes,
+            load_steps: self.load_steps,
+            sensor_offset_m: self.sensor_offset_m,
+            signal: self.signal.map(SensorArg::kind),
+            features: self.features || self.signal.is_some(),
+            sample_rate_hz: self.sample_rate_hz,
+            curves_points: if self.curves { self.points } else { 0 },
+        };
+        // The options are checked once here (a worker refuses bad ones).
+        flexring::sweep::SweepWorker::new(options)?;
+        let base = Base {
+            params,
+            sets,
+            fz_n: self.fz_n,
+            slip: self.slip,
+            speed_kmh: self.speed_kmh,
+        };
+        Ok((
+            Sweep {
+                cases,
+                base,
+                options,
+            },
+            source,
+            axes_text,
+        ))
+    }
+}
+
+/// Counts the error rows of a table.
+fn errors_in(t: &Table) -> usize {
+    match t.column("error") {
+        Some(flexring_io::sweep::Column::Str(v)) => v.iter().filter(|e| e.is_some()).count(),
+        _ => 0,
+    }
+}
+
+pub fn run(a: SweepArgs) -> Result<()> {
+    let format = match (a.format, &a.out) {
+        (Some(f), _) => f,
+        (None, Some(p)) if p.extension().is_some_and(|e| e == "parquet") => SweepFormat::Parquet,
+        (None, _) => SweepFormat::Csv,
+    };
+    if format == SweepFormat::Parquet && a.out.is_none() {
+        bail!("--format parquet writes a file: give --out FILE.parquet");
+    }
+    let lists = a.signal.is_some() || a.curves;
+    if format == SweepFormat::Csv && lists {
+        bail!("--signal and --curves add list columns: write them with --format parquet");
+    }
+    #[cfg(not(feature = "parquet"))]
+    if format == SweepFormat::Parquet {
+        bail!("this build of flexring has no Parquet (the `parquet` feature)");
+    }
+    let (sweep, source, axes) = a.sweep()?;
+    let n = sweep.cases.len();
+    let chunk = a.chunk_size.map(|c| c as usize).unwrap_or(if lists {
+        64 * WARM_BLOCK
+    } else {
+        1024 * WARM_BLOCK
+    });
+    let threads = a.threads.map(usize::from);
+    let stop = flexring_io::sweep::interrupt_flag();
+    let bar = ProgressBar::new(n as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} cases, {per_sec}, {elapsed_precise} (eta {eta})",
+        )
+        .expect("static template")
+        .progress_chars("=> "),
+    );
+    let meta = sweep.metadata(&source, &axes);
+    let started = std::time::Instant::now();
+    let mut errors = 0;
+    let progress = |d: usize| bar.set_position(d as u64);
+    let done = match (format, &a.out) {
+        (SweepFormat::Csv, None) => {
+            let stdout = std::io::stdout();
+            let mut out = std::io::BufWriter::new(stdout.lock());
+            for (k, v) in &meta {
+                writeln!(out, "# {k}={v}")?;
+            }
+            let mut first = true;
+            let mut buf = Vec::new();
+            let done = sweep.run(
+                0..n,
+                chunk,
+                threads,
+                Some(stop),
+                |t| {
+                    errors += errors_in(&t);
+                    buf.clear();
+                    flexring_io::sweep::table_to_csv(&t, first, &mut buf)?;
+                    first = false;
+                    out.write_all(&buf)
+                        .map_err(|source| flexring_io::IoError::File {
+                            path: "<stdout>".into(),
+                            action: "write",
+                            source,
+                        })
+                },
+                progress,
+            )?;
+            out.flush()?;
+            done
+        }
+        (SweepFormat::Csv, Some(path)) => {
+            let mut result = Ok(0);
+            flexring_io::write_atomically(path, |file| {
+                let mut out = std::io::BufWriter::new(file);
+                for (k, v) in &meta {
+                    writeln!(out, "# {k}={v}")?;
+                }
+                let mut first = true;
+                let mut buf = Vec::new();
+                result = sweep.run(
+                    0..n,
+                    chunk,
+                    threads,
+                    Some(stop),
+                    |t| {
+                        errors += errors_in(&t);
+                        buf.clear();
+                        flexring_io::sweep::table_to_csv(&t, first, &mut buf)?;
+                        first = false;
+                        out.write_all(&buf)
+                            .map_err(|source| flexring_io::IoError::File {
+                                path: path.display().to_string(),
+                                action: "write",
+                                source,
+                            })
+                    },
+                    progress,
+                );
+                if result.is_err() {
+                    return Err(std::io::Error::other("the sweep failed"));
+                }
+                out.flush()
+            })
+            .or_else(|e| result.as_ref().map(|_| ()).map_err(|_| e))?;
+            result?
+        }
+        (SweepFormat::Parquet, Some(path)) => {
+            parquet(&sweep, path, &meta, chunk, threads, &mut errors, &progress)?
+        }
+        (SweepFormat::Parquet, None) => unreachable!("checked above"),
+    };
+    bar.finish_and_clear();
+    let secs = started.elapsed().as_secs_f64();
+    let to = a
+        .out
+        .as_ref()
+        .map_or("standard output".to_string(), |p| p.display().to_string());
+    if stop.load(Ordering::Relaxed) && done < n {
+        eprintln!(
+            "interrupted: {done} of {n} cases ({errors} error rows) in {secs:.2} s; {to} holds them"
+        );
+        std::process::exit(130);
+    }
+    eprintln!(
+        "sweep: {done} cases ({errors} error rows) in {secs:.2} s, {:.0} cases/s, on {} threads -> {to}",
+        done as f64 / secs.max(1e-9),
+        threads.map_or_else(
+            || std::thread::available_parallelism().map_or(1, |n| n.get()),
+            |t| t
+        ),
+    );
+    Ok(())
+}
+
+#[cfg(feature = "parquet")]
+fn parquet(
+    sweep: &Sweep,
+    path: &std::path::Path,
+    meta: &[(String, String)],
+    chunk: usize,
+    threads: Option<usize>,
+    errors: &mut usize,
+    progress: &dyn Fn(usize),
+) -> Result<usize> {
+    let n = sweep.cases.len();
+    let stop = flexring_io::sweep::interrupt_flag();
+    let mut result = Ok(0);
+    let written = flexring_io::write_atomically(path, |file| {
+        let out = std::io::BufWriter::new(file);
+        let mut writer: Option<flexring_io::TableWriter<_>> = None;
+        let mut out = Some(out);
+        let mut io_error: Option<std::io::Error> = None;
+        result = sweep.run(
+            0..n,
+            chunk,
+            threads,
+            Some(stop),
+            |t| {
+                *errors += errors_in(&t);
+                let fail = |e: std::io::Error| flexring_io::IoError::File {
+                    path: path.display().to_string(),
+                    action: "write",
+                    source: e,
+                };
+                if writer.is_none() {
+                    let o = out.take().expect("one writer");
+                    writer = Some(flexring_io::TableWriter::new(o, &t, meta).map_err(fail)?);
+                }
+                let w = writer.as_mut().expect("made above");
+                w.write(&t).map_err(|e| {
+                    let msg = e.to_string();
+                    io_error = Some(e);
+                    fail(std::io::Error::other(msg))
+                })
+            },
+            progress,
+        );
+        if result.is_err() {
+            return Err(io_error.unwrap_or_else(|| std::io::Error::other("the sweep failed")));
+        }
+        match writer {
+            Some(w) => w.close(),
+            None => {
+                // Interrupted before the first chunk: an empty file with the columns.
+                let empty = sweep.empty_table();
+                let w = flexring_io::TableWriter::new(out.take().expect("unused"), &empty, meta)?;
+                w.close()
+            }
+        }
+    });
+    let done = result?;
+    written?;
+    Ok(done)
+}
+
+#[cfg(not(feature = "parquet"))]
+fn parquet(
+    _: &Sweep,
+    _: &std::path::Path,
+    _: &[(String, String)],
+    _: usize,
+    _: Option<usize>,
+    _: &mut usize,
+    _: &dyn Fn(usize),
+) -> Result<usize> {
+    bail!("this build of flexring has no Parquet (the `parquet` feature)")
+}

@@ -1,0 +1,645 @@
+//! Sweeps at scale: the cases of a [`flexring::sweep::Cases`] solved in parallel (rayon, one
+//! [`SweepWorker`] per thread) chunk by chunk into column [`Table`]s, written as CSV or
+//! Parquet (one row group per chunk) by `flexring sweep`, or handed to Python.
+//!
+//! The rows do not depend on the number of threads: the cases are cut into blocks of
+//! [`WARM_BLOCK`] aligned on the case index, each block runs in order on one worker from a
+//! cold start, and the blocks are put back in order.
+
+use crate::{IoError, Result};
+use flexring::sensor::SensorKind;
+use flexring::sweep::{
+    Base, Cases, FEATURE_COLUMNS, ROW_COLUMNS, SweepCase, SweepKey, SweepOptions, SweepRow,
+    SweepWorker, Values, WARM_BLOCK,
+};
+use rayon::prelude::*;
+use std::ops::Range;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// A sweep: its cases, what they take from outside their axes, and what to compute.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The cases.
+    pub cases: Cases,
+    /// The base tire and load case.
+    pub base: Base,
+    /// What to compute.
+    pub options: SweepOptions,
+}
+
+/// One column of a [`Table`]. A missing value (an error row's outputs, a feature the sensor
+/// does not have) is NaN in a float column and `None` elsewhere; no output is NaN otherwise.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Column {
+    /// Floats.
+    F64(Vec<f64>),
+    /// Integers (the case index, the modes).
+    I64(Vec<Option<i64>>),
+    /// Text (the preset, the error).
+    Str(Vec<Option<String>>),
+    /// A list of floats per row: row `i` is `values[offsets[i]..offsets[i + 1]]`.
+    List {
+        /// N + 1 offsets.
+        offsets: Vec<usize>,
+        /// The values.
+        values: Vec<f64>,
+    },
+}
+
+impl Column {
+    fn len(&self) -> usize {
+        match self {
+            Column::F64(v) => v.len(),
+            Column::I64(v) => v.len(),
+            Column::Str(v) => v.len(),
+            Column::List { offsets, .. } => offsets.len().saturating_sub(1),
+        }
+    }
+}
+
+/// The rows of some cases, by column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// Index of the first row's case.
+    pub start: usize,
+    /// `(name, column)`, in the documented order ([`Sweep::columns`]).
+    pub columns: Vec<(String, Column)>,
+}
+
+impl Table {
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.columns.first().map_or(0, |c| c.1.len())
+    }
+
+    /// Whether it has no rows.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The column `name`.
+    pub fn column(&self, name: &str) -> Option<&Column> {
+        self.columns.iter().find(|c| c.0 == name).map(|c| &c.1)
+    }
+
+    /// Appends the rows of `other` (with the same columns).
+    pub fn append(&mut self, other: Table) {
+        for ((_, a), (_, b)) in self.columns.iter_mut().zip(other.columns) {
+            match (a, b) {
+                (Column::F64(a), Column::F64(b)) => a.extend(b),
+                (Column::I64(a), Column::I64(b)) => a.extend(b),
+                (Column::Str(a), Column::Str(b)) => a.extend(b),
+                (
+                    Column::List { offsets, values },
+                    Column::List {
+                        offsets: o,
+                        values: v,
+                    },
+                ) => {
+                    let base = values.len();
+                    offsets.extend(o.iter().skip(1).map(|x| x + base));
+                    values.extend(v);
+                }
+                _ => {}
+            }
+        }
+    }
+}
+
+/// What one block of cases gave.
+struct Block {
+    cases: Vec<SweepCase>,
+    rows: Vec<std::result::Result<SweepRow, String>>,
+    signal: [Vec<f64>; 2],
+    signal_len: Vec<usize>,
+    curves: [Vec<f64>; 3],
+}
+
+impl Sweep {
+    /// The names of the output columns, in order: `case` (the index), `preset` (if an axis),
+    /// the parameter axes' keys, [`ROW_COLUMNS`], with features [`FEATURE_COLUMNS`], with a
+    /// signal `signal_` and its channels' columns (`signal_strain`, `signal_dz_m`,
+    /// `signal_a_r_mps2` and `signal_a_t_mps2`), with curves `curve_w_m`, `curve_v_m`,
+    /// `curve_strain`, and last `error`.
+    pub fn columns(&self) -> Vec<String> {
+        let mut c = vec!["case".to_string()];
+        for a in self.cases.axes() {
+            if matches!(a.key, SweepKey::Preset | SweepKey::Param(_)) {
+                c.push(a.key.name().to_string());
+            }
+        }
+        c.extend(ROW_COLUMNS.iter().map(|s| s.to_string()));
+        if self.options.features {
+            c.extend(FEATURE_COLUMNS.iter().map(|s| s.to_string()));
+        }
+        if let Some(kind) = self.options.signal {
+            for ch in kind.channels() {
+                c.push(format!("signal_{}", ch.column));
+            }
+        }
+        if self.options.curves_points > 0 {
+            c.extend(["curve_w_m", "curve_v_m", "curve_strain"].map(String::from));
+        }
+        c.push("error".to_string());
+        c
+    }
+
+    fn run_block(&self, worker: &mut SweepWorker, range: Range<usize>) -> Block {
+        let n = range.len();
+        let mut b = Block {
+            cases: Vec::with_capacity(n),
+            rows: Vec::with_capacity(n),
+            signal: [Vec::new(), Vec::new()],
+            signal_len: Vec::with_capacity(n),
+            curves: [Vec::new(), Vec::new(), Vec::new()],
+        };
+        worker.reset();
+        for i in range {
+            let (case, row) = match self.cases.case(i, &self.base) {
+                Ok(case) => (
+                    case,
+                    worker.run_indexed(i, &case).map_err(|e| e.to_string()),
+                ),
+                Err(e) => (
+                    SweepCase {
+                        params: self.base.params,
+                        fz_n: self.base.fz_n,
+                        slip: self.base.slip,
+                        fx_n: None,
+                        speed_kmh: self.base.speed_kmh,
+                    },
+                    Err(e.to_string()),
+                ),
+            };
+            let ok = row.is_ok();
+            b.cases.push(case);
+            b.rows.push(row);
+            let s = if ok { worker.signal() } else { &[] };
+            b.signal_len.push(s.len());
+            b.signal[0].extend_from_slice(s);
+            if ok {
+                b.signal[1].extend_from_slice(worker.signal_tangential());
+            }
+            if self.options.curves_points > 0 {
+                let (w, v, e) = worker.curves();
+                let m = self.options.curves_points;
+                for (k, c) in [w, v, e].into_iter().enumerate() {
+                    if ok {
+                        b.curves[k].extend_from_slice(c);
+                    } else {
+                        b.curves[k].extend(std::iter::repeat_n(f64::NAN, m));
+                    }
+                }
+            }
+        }
+        b
+    }
+
+    fn table(&self, start: usize, blocks: Vec<Block>) -> Table {
+        let names = self.columns();
+        let n: usize = blocks.iter().map(|b| b.rows.len()).sum();
+        let mut cols: Vec<Column> = Vec::with_capacity(names.len());
+        cols.push(Column::I64(
+            (start..start + n).map(|i| Some(i as i64)).collect(),
+        ));
+        let cases = || blocks.iter().flat_map(|b| b.cases.iter());
+        let rows = || blocks.iter().flat_map(|b| b.rows.iter());
+        for a in self.cases.axes() {
+            match a.key {
+                SweepKey::Preset => {
+                    let Values::Presets(p) = &a.values else {
+                        continue;
+                    };
+                    let ai = self.cases.axes().iter().position(|x| x.key == a.key);
+                    let ai = ai.unwrap_or(0);
+                    cols.push(Column::Str(
+                        (start..start + n)
+                            .map(|i| Some(p[self.cases.value_index(ai, i)].name().to_string()))
+                            .collect(),
+                    ));
+                }
+                SweepKey::Param(k) => cols.push(Column::F64(
+                    cases()
+                        .map(|c| c.params.get(k).unwrap_or(f64::NAN))
+                        .collect(),
+                )),
+                _ => {}
+            }
+        }
+        // The row's columns; an error row keeps its inputs (load, slip or force, speed).
+        for (j, name) in ROW_COLUMNS.iter().enumerate() {
+            let integer = matches!(*name, "modes" | "load_steps");
+            let value = |c: &SweepCase, r: &std::result::Result<SweepRow, String>| match r {
+                Ok(row) => row.values()[j],
+                Err(_) => match *name {
+                    "fz_n" => c.fz_n,
+                    "slip" if c.fx_n.is_none() => c.slip,
+                    "fx_n" => c.fx_n.unwrap_or(f64::NAN),
+                    "speed_kmh" => c.speed_kmh,
+                    _ => f64::NAN,
+                },
+            };
+            let it = cases().zip(rows()).map(|(c, r)| value(c, r));
+            cols.push(if integer {
+                Column::I64(it.map(|v| v.is_finite().then_some(v as i64)).collect())
+            } else {
+                Column::F64(it.collect())
+            });
+        }
+        if self.options.features {
+            for j in 0..FEATURE_COLUMNS.len() {
+                cols.push(Column::F64(
+                    rows()
+                        .map(|r| match r {
+                            Ok(row) => row.feature_values()[j].unwrap_or(f64::NAN),
+                            Err(_) => f64::NAN,
+                        })
+                        .collect(),
+                ));
+            }
+        }
+        if let Some(kind) = self.options.signal {
+            let lens: Vec<usize> = blocks
+                .iter()
+                .flat_map(|b| b.signal_len.iter().copied())
+                .collect();
+            let offsets: Vec<usize> = std::iter::once(0)
+                .chain(lens.iter().scan(0, |acc, l| {
+                    *acc += l;
+                    Some(*acc)
+                }))
+                .collect();
+            for k in 0..kind.channels().len() {
+                let values: Vec<f64> = blocks
+                    .iter()
+                    .flat_map(|b| b.signal[k].iter().copied())
+                    .collect();
+                cols.push(Column::List {
+                    offsets: offsets.clone(),
+                    values,
+                });
+            }
+        }
+        if self.options.curves_points > 0 {
+            let m = self.options.curves_points;
+            for k in 0..3 {
+                cols.push(Column::List {
+                    offsets: (0..=n).map(|i| i * m).collect(),
+                    values: blocks
+                        .iter()
+                        .flat_map(|b| b.curves[k].iter().copied())
+                        .collect(),
+                });
+            }
+        }
+        cols.push(Column::Str(
+            rows().map(|r| r.as_ref().err().cloned()).collect(),
+        ));
+        Table {
+            start,
+            columns: names.into_iter().zip(cols).collect(),
+        }
+    }
+
+    /// Solves the cases `range` on `threads` threads (all cores when `None`), `chunk` cases
+    /// at a time (a multiple of [`WARM_BLOCK`] is best; at least 1), handing each chunk's
+    /// table to `sink` in order and the cases done so far to `progress`. Stops after the
+    /// chunk in progress when `stop` becomes true. Returns the cases done.
+    pub fn run(
+        &self,
+        range: Range<usize>,
+        chunk: usize,
+        threads: Option<usize>,
+        stop: Option<&AtomicBool>,
+        mut sink: impl FnMut(Table) -> Result<()>,
+        mut progress: impl FnMut(usize),
+    ) -> Result<usize> {
+        if range.end > self.cases.len() || range.start > range.end {
+            return Err(IoError::Core {
+                source_name: "sweep".into(),
+                source: flexring::Error::InvalidInput {
+                    name: "cases",
+                    value: range.end as f64,
+                    reason: "the range is outside the sweep's cases",
+                },
+            });
+        }
+        let core = |e| IoError::Core {
+            source_name: "sweep".into(),
+            source: e,
+        };
+        let mut builder = rayon::ThreadPoolBuilder::new();
+        if let Some(t) = threads {
+            builder = builder.num_threads(t.max(1));
+        }
+        let pool = builder.build().map_err(|e| IoError::Record {
+            path: "sweep".into(),
+            line: 0,
+            message: format!("cannot start the threads: {e}"),
+        })?;
+        let workers: Vec<Mutex<SweepWorker>> = (0..pool.current_num_threads())
+            .map(|_| SweepWorker::new(self.options).map(Mutex::new))
+            .collect::<flexring::Result<_>>()
+            .map_err(core)?;
+        let chunk = chunk.max(1);
+        let mut done = 0;
+        let mut at = range.start;
+        while at < range.end {
+            if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                break;
+            }
+            let end = (at + chunk).min(range.end);
+            // Blocks aligned on WARM_BLOCK.
+            let mut blocks = Vec::new();
+            let mut lo = at;
+            while lo < end {
+                let hi = ((lo / WARM_BLOCK + 1) * WARM_BLOCK).min(end);
+                blocks.push(lo..hi);
+                lo = hi;
+            }
+            let out: Vec<Block> = pool.install(|| {
+                blocks
+                    .into_par_iter()
+                    .map(|r| {
+                        let i = rayon::current_thread_index().unwrap_or(0) % workers.len();
+                        let mut w = workers[i].lock().unwrap_or_else(|p| p.into_inner());
+                        self.run_block(&mut w, r)
+                    })
+                    .collect()
+            });
+            sink(self.table(at, out))?;
+            done += end - at;
+            progress(done);
+            at = end;
+        }
+        Ok(done)
+    }
+
+    /// A table with the sweep's columns and no rows.
+    pub fn empty_table(&self) -> Table {
+        self.table(0, Vec::new())
+    }
+
+    /// Solves the cases `range` into one table (as [`Sweep::run`]).
+    pub fn table_of(&self, range: Range<usize>, threads: Option<usize>) -> Result<Table> {
+        let mut all: Option<Table> = None;
+        self.run(
+            range.clone(),
+            16 * WARM_BLOCK,
+            threads,
+            None,
+            |t| {
+                match all.as_mut() {
+                    Some(a) => a.append(t),
+                    None => all = Some(t),
+                }
+                Ok(())
+            },
+            |_| {},
+        )?;
+        Ok(all.unwrap_or_else(|| self.empty_table()))
+    }
+
+    /// The sweep's description as key–value pairs (the Parquet file's metadata, the CSV's
+    /// `# key=value` lines): the flexring version, the base tire (JSON, every key), where
+    /// it came from, the load case's defaults, the options and the axes.
+    pub fn metadata(&self, params_source: &str, axes: &[String]) -> Vec<(String, String)> {
+        let o = &self.options;
+        let mut m = vec![
+            (
+                "flexring_version".to_string(),
+                env!("CARGO_PKG_VERSION").to_string(),
+            ),
+            (
+                "params".to_string(),
+                serde_json::to_string(&self.base.params).unwrap_or_default(),
+            ),
+            ("params_source".to_string(), params_source.to_string()),
+            ("fz_n".to_string(), format!("{:?}", self.base.fz_n)),
+            ("slip".to_string(), format!("{:?}", self.base.slip)),
+            (
+                "speed_kmh".to_string(),
+                format!("{:?}", self.base.speed_kmh),
+            ),
+            ("load".to_string(), o.load.name().to_string()),
+            (
+                "modes".to_string(),
+                o.modes.map_or("converged".to_string(), |m| m.to_string()),
+            ),
+            (
+                "sensor_offset_m".to_string(),
+                o.sensor_offset_m
+                    .map_or("inner_liner".to_string(), |y| format!("{y:?}")),
+            ),
+            ("cases".to_string(), self.cases.len().to_string()),
+            (
+                "order".to_string(),
+                "row-major: the first axis varies slowest, the last fastest".to_string(),
+            ),
+            ("axes".to_string(), axes.join(" ")),
+        ];
+        if let Some(kind) = o.sampled() {
+            m.push(("sensor".to_string(), kind.name().to_string()));
+            m.push((
+                "sample_rate_hz".to_string(),
+                format!("{:?}", o.sample_rate_hz),
+            ));
+            m.push((
+                "sampling".to_string(),
+                "one revolution from t = 0 at the mount angle -pi, t_j = j / sample_rate_hz"
+                    .to_string(),
+            ));
+        }
+        if o.curves_points > 0 {
+            m.push(("curves_points".to_string(), o.curves_points.to_string()));
+            m.push((
+                "curves_phi_rad".to_string(),
+                "phi_j = -pi + 2 pi j / curves_points".to_string(),
+            ));
+        }
+        m
+    }
+}
+
+/// The sensor of a signal column's name (`strain`, `laser`, `accel`).
+pub fn sensor_of(name: &str) -> Option<SensorKind> {
+    match name {
+        "strain" => Some(SensorKind::Strain),
+        "laser" => Some(SensorKind::Laser),
+        "accel" | "accelerometer" => Some(SensorKind::Accelerometer),
+        _ => None,
+    }
+}
+
+/// A table as CSV (without its list columns): a header, then one line per row, floats in
+/// shortest round-trip notation, missing values empty.
+pub fn table_to_csv(t: &Table, header: bool, out: &mut Vec<u8>) -> Result<()> {
+    let mut w = csv::WriterBuilder::new().from_writer(out);
+    let cols: Vec<&(String, Column)> = t
+        .columns
+        .iter()
+        .filter(|c| !matches!(c.1, Column::List { .. }))
+        .collect();
+    let err = |e: csv::Error| IoError::Record {
+        path: "csv".into(),
+        line: 0,
+        message: e.to_string(),
+    };
+    if header {
+        w.write_record(cols.iter().map(|c| c.0.as_str()))
+            .map_err(err)?;
+    }
+    let mut cells: Vec<String> = Vec::with_capacity(cols.len());
+    for i in 0..t.len() {
+        cells.clear();
+        for (_, c) in &cols {
+            cells.push(match c {
+                Column::F64(v) if v[i].is_finite() => format!("{:?}", v[i]),
+                Column::F64(_) => String::new(),
+                Column::I64(v) => v[i].map_or(String::new(), |x| x.to_string()),
+                Column::Str(v) => v[i].clone().unwrap_or_default(),
+                Column::List { .. } => String::new(),
+            });
+        }
+        w.write_record(&cells).map_err(err)?;
+    }
+    w.flush().map_err(|e| IoError::Record {
+        path: "csv".into(),
+        line: 0,
+        message: e.to_string(),
+    })?;
+    Ok(())
+}
+
+/// The flag that SIGINT (Ctrl-C) sets, once [`interrupt_flag`] has installed the handler; a
+/// second Ctrl-C ends the process as usual.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+#[cfg(unix)]
+extern "C" fn on_interrupt(_: libc::c_int) {
+    INTERRUPTED.store(true, Ordering::SeqCst);
+    // SAFETY: signal() is async-signal-safe; back to the default action for a second Ctrl-C.
+    unsafe {
+        libc::signal(libc::SIGINT, libc::SIG_DFL);
+    }
+}
+
+/// Installs a Ctrl-C handler that sets the returned flag (on Unix; elsewhere the flag is
+/// never set and Ctrl-C ends the process).
+pub fn interrupt_flag() -> &'static AtomicBool {
+    #[cfg(unix)]
+    // SAFETY: the handler only stores an atomic and calls signal(), both async-signal-safe.
+    unsafe {
+        libc::signal(
+            libc::SIGINT,
+            on_interrupt as extern "C" fn(libc::c_int) as libc::sighandler_t,
+        );
+    }
+    &INTERRUPTED
+}
+
+/// The most rows a case table may have.
+pub const MAX_CASE_ROWS: usize = 10_000_000;
+
+/// Columns of a case table: each a key ([`flexring::sweep::SWEEP_KEYS`]) and its values as
+/// text cells, with the line of each row (for the errors).
+fn cases_from_cells(path: &str, names: &[String], rows: &[(usize, Vec<String>)]) -> Result<Cases> {
+    let mut axes = Vec::with_capacity(names.len());
+    for (c, name) in names.iter().enumerate() {
+        let key = SweepKey::from_name(name.trim()).map_err(|e| {
+            crate::record_error(
+                path,
+                1,
+                format!("column `{}`: {e}", crate::reader::quote(name)),
+            )
+        })?;
+        let values = if key == SweepKey::Preset {
+            let mut v = Vec::with_capacity(rows.len());
+            for (line, r) in rows {
+                v.push(flexring::Preset::from_name(r[c].trim()).map_err(|e| {
+                    crate::record_error(path, *line, format!("column `preset`: {e}"))
+                })?);
+            }
+            Values::Presets(v)
+        } else {
+            let mut v = Vec::with_capacity(rows.len());
+            for (line, r) in rows {
+                let x = r[c]
+                    .trim()
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| {
+                        crate::record_error(
+                            path,
+                            *line,
+                            format!(
+                                "column `{name}`: `{}` is not a finite number",
+                                crate::reader::quote(&r[c])
+                            ),
+                        )
+                    })?;
+                v.push(x);
+            }
+            Values::Numbers(v)
+        };
+        axes.push(flexring::sweep::Axis { key, values });
+    }
+    Cases::table(axes).map_err(|e| IoError::Core {
+        source_name: path.to_string(),
+        source: e,
+    })
+}
+
+/// Reads a case table: CSV (a header of keys, one case per line; `#` lines skipped) or
+/// Parquet (`.parquet`: float or integer columns, `preset` as text), at most
+/// [`MAX_CASE_ROWS`] rows. Every column must be a sweep key.
+pub fn read_cases(path: &str) -> Result<Cases> {
+    if path.ends_with(".parquet") {
+        #[cfg(feature = "parquet")]
+        {
+            let (names, rows) = crate::parquet_io::read_cells(path, MAX_CASE_ROWS)?;
+            return cases_from_cells(path, &names, &rows);
+        }
+        #[cfg(not(feature = "parquet"))]
+        return Err(crate::record_error(
+            path,
+            0,
+            "this build of flexring has no Parquet (the `parquet` feature)".into(),
+        ));
+    }
+    let file = std::fs::File::open(path).map_err(|source| IoError::File {
+        path: path.to_string(),
+        action: "read",
+        source,
+    })?;
+    let mut r = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_reader(std::io::BufReader::new(std::io::Read::take(
+            file,
+            crate::MAX_TEXT_BYTES,
+        )));
+    let bad = |line: usize, e: csv::Error| crate::record_error(path, line, e.to_string());
+    let names: Vec<String> = r
+        .headers()
+        .map_err(|e| bad(1, e))?
+        .iter()
+        .map(|h| h.trim_start_matches('\u{feff}').to_string())
+        .collect();
+    let mut rows = Vec::new();
+    for rec in r.records() {
+        let rec = rec.map_err(|e| bad(0, e))?;
+        let line = rec.position().map_or(0, |p| p.line() as usize);
+        if rows.len() >= MAX_CASE_ROWS {
+            return Err(crate::record_error(
+                path,
+                line,
+                format!("more than {MAX_CASE_ROWS} cases"),
+            ));
+        }
+        rows.push((line, rec.iter().map(String::from).collect::<Vec<_>>()));
+    }
+    cases_from_cells(path, &names, &rows)
+}
