@@ -14,6 +14,15 @@ fn reference_case(c: &mut Criterion) {
             black_box(case.strain[180])
         })
     });
+    // The same case on the baseline (SSE2) build of the projection, in the same run.
+    flexring::simd::set_dispatch(false);
+    g.bench_function("fast_path_sse2", |b| {
+        b.iter(|| {
+            case.run_fast().unwrap();
+            black_box(case.strain[180])
+        })
+    });
+    flexring::simd::set_dispatch(true);
     let mut braking = ReferenceCase::new().expect("reference case");
     braking.case.slip = -0.15;
     g.bench_function("fast_path_slip_-0.15", |b| {
@@ -44,8 +53,50 @@ fn unilateral_case(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, reference_case, unilateral_case);
+criterion_group!(benches, reference_case, unilateral_case, sweep_case);
 criterion_main!(benches, parts);
+
+/// Sweep cases on one worker: table2, 3000-3100 N, slips -0.2 to 0.2 (a summary row each),
+/// and the same with a strain revolution at 10 kHz and 60 km/h.
+fn sweep_case(c: &mut Criterion) {
+    use flexring::sweep::{Axis, Base, Cases, SweepOptions, SweepWorker};
+    let cases = Cases::grid(vec![
+        Axis::parse("fz_n=3000:3100:4").unwrap(),
+        Axis::parse("slip=-0.2:0.2:16").unwrap(),
+    ])
+    .unwrap();
+    let mut g = c.benchmark_group("sweep");
+    for (name, speed, signal) in [
+        ("summary_row_64_cases", 0.0, None),
+        (
+            "strain_signal_64_cases",
+            60.0,
+            Some(flexring::sensor::SensorKind::Strain),
+        ),
+    ] {
+        let base = Base {
+            speed_kmh: speed,
+            ..Base::new(flexring::Preset::Table2.params())
+        };
+        let all: Vec<_> = (0..cases.len())
+            .map(|i| cases.case(i, &base).unwrap())
+            .collect();
+        let mut worker = SweepWorker::new(SweepOptions {
+            signal,
+            features: signal.is_some(),
+            ..SweepOptions::default()
+        })
+        .unwrap();
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                for (i, case) in all.iter().enumerate() {
+                    black_box(worker.run_indexed(i, case).unwrap());
+                }
+            })
+        });
+    }
+    g.finish();
+}
 
 fn components(c: &mut Criterion) {
     let mut case = ReferenceCase::new().expect("reference case");

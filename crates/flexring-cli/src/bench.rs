@@ -26,6 +26,32 @@ fn median_ns(samples: usize, batch: usize, bar: &ProgressBar, mut f: impl FnMut(
     t[t.len() / 2]
 }
 
+const SWEEP_CASE: &str =
+    "table2, distributed load, summary rows, fz_n=500:5000:256 x slip=-0.2:0.2:64, in memory";
+const SWEEP_SIGNAL_CASE: &str = "table2, strain revolution at 10 kHz and 60 km/h with its features, fz_n=500:5000:64 x slip=-0.2:0.2:32, in memory";
+
+/// The bench sweeps: summary rows, or with a strain revolution.
+fn sweep_fixture(signal: bool) -> Result<flexring_io::sweep::Sweep> {
+    use flexring::sweep::{Axis, Base, Cases, SweepOptions};
+    let (fz, slip, speed) = if signal {
+        ("fz_n=500:5000:64", "slip=-0.2:0.2:32", 60.0)
+    } else {
+        ("fz_n=500:5000:256", "slip=-0.2:0.2:64", 0.0)
+    };
+    Ok(flexring_io::sweep::Sweep {
+        cases: Cases::grid(vec![Axis::parse(fz)?, Axis::parse(slip)?])?,
+        base: Base {
+            speed_kmh: speed,
+            ..Base::new(flexring::Preset::Table2.params())
+        },
+        options: SweepOptions {
+            signal: signal.then_some(flexring::sensor::SensorKind::Strain),
+            features: signal,
+            ..SweepOptions::default()
+        },
+    })
+}
+
 /// Runs the measurements and prints them.
 pub fn run(json: bool, samples: usize) -> Result<()> {
     let samples = samples.max(1);
@@ -36,7 +62,10 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     let mut estimate = EstimateCase::new()?;
     let mut stream = StreamCase::new()?;
     let stream_samples = samples.div_ceil(20).max(3);
-    let bar = ProgressBar::new((5 * samples + direct_samples + stream_samples) as u64);
+    let sweep_samples = samples.div_ceil(20).max(3);
+    let bar = ProgressBar::new(
+        (6 * samples + direct_samples + stream_samples + 3 * sweep_samples) as u64,
+    );
     bar.set_style(
         ProgressStyle::with_template("{msg:>18} [{bar:40}] {pos}/{len} samples")
             .expect("static template")
@@ -47,6 +76,13 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
         case.run_fast().expect("reference case solves");
         black_box(case.strain[180]);
     });
+    bar.set_message("fast path, SSE2");
+    flexring::simd::set_dispatch(false);
+    let fast_sse2 = median_ns(samples, 2000, &bar, || {
+        case.run_fast().expect("reference case solves");
+        black_box(case.strain[180]);
+    });
+    flexring::simd::set_dispatch(true);
     bar.set_message("patch solve");
     let patch = median_ns(samples, 100, &bar, || {
         black_box(case.run_patch_solve().expect("reference patch solves"));
@@ -83,6 +119,39 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
         anyhow::bail!("the stream's bench case gave no revolution");
     }
     let varying = pass / revs as f64;
+    // Sweeps: whole runs of the in-memory sweep (no file), the median run.
+    bar.set_message("sweep, 2 threads");
+    let summary = sweep_fixture(false)?;
+    let run = |s: &flexring_io::sweep::Sweep, threads: usize| {
+        s.run(
+            0..s.cases.len(),
+            4096,
+            Some(threads),
+            None,
+            |t| {
+                black_box(t);
+                Ok(())
+            },
+            |_| {},
+        )
+        .expect("the bench sweep runs");
+    };
+    let per_case = |ns: f64, s: &flexring_io::sweep::Sweep| ns / s.cases.len() as f64;
+    let sweep2 = per_case(
+        median_ns(sweep_samples, 1, &bar, || run(&summary, 2)),
+        &summary,
+    );
+    bar.set_message("sweep, 1 thread");
+    let sweep1 = per_case(
+        median_ns(sweep_samples, 1, &bar, || run(&summary, 1)),
+        &summary,
+    );
+    bar.set_message("sweep with signals");
+    let signals = sweep_fixture(true)?;
+    let sweep_sig = per_case(
+        median_ns(sweep_samples, 1, &bar, || run(&signals, 2)),
+        &signals,
+    );
     case.run_fast()?;
     bar.set_message("direct triple sum");
     let direct = median_ns(direct_samples, 1, &bar, || {
@@ -97,6 +166,8 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
             serde_json::json!({
                 "case": "table2, 3000 N, no slip, distributed, 100 load steps, 30 modes, 360 points",
                 "fast_ns": fast,
+                "fast_sse2_ns": fast_sse2,
+                "simd": flexring::simd::level(),
                 "direct_ns": direct,
                 "ratio": ratio,
                 "patch_solve_ns": patch,
@@ -110,6 +181,11 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
                 "stream_case": "int1 strain, 1500 N, 10 kHz, 40-100-40 km/h in 6 s, 1 % noise, per revolution (cut, resampled, estimated)",
                 "stream_revolutions": revs,
                 "stream_revolutions_unflagged": ok,
+                "sweep_cases_per_s": 1e9 / sweep2,
+                "sweep_signal_cases_per_s": 1e9 / sweep_sig,
+                "sweep_scaling": sweep1 / sweep2,
+                "sweep_case": SWEEP_CASE,
+                "sweep_signal_case": SWEEP_SIGNAL_CASE,
             })
         );
     } else {
@@ -118,6 +194,10 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
             "                30 modes, w/v/strain at 360 points (median of {samples} samples)"
         );
         println!("fast path          {fast:>14.0} ns");
+        println!(
+            "fast path, SSE2    {fast_sse2:>14.0} ns  (dispatched build: {})",
+            flexring::simd::level()
+        );
         println!("direct triple sum  {direct:>14.0} ns");
         println!("ratio              {ratio:>14.0} x");
         println!("patch solve        {patch:>14.0} ns");
@@ -130,6 +210,15 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
         println!("estimate, cold     {cold:>14.0} ns  per revolution");
         println!(
             "stream, varying    {varying:>14.0} ns  per revolution (40-100-40 km/h; {ok} of {revs} unflagged)"
+        );
+        println!(
+            "sweep              {:>14.0} cases/s on 2 threads ({SWEEP_CASE}); scaling {:.2}",
+            1e9 / sweep2,
+            sweep1 / sweep2
+        );
+        println!(
+            "sweep, signals     {:>14.0} cases/s on 2 threads ({SWEEP_SIGNAL_CASE})",
+            1e9 / sweep_sig
         );
     }
     Ok(())

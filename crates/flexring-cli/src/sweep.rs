@@ -284,10 +284,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
     eprintln!(
         "sweep: {done} cases ({errors} error rows) in {secs:.2} s, {:.0} cases/s, on {} threads -> {to}",
         done as f64 / secs.max(1e-9),
-        threads.map_or_else(
-            || std::thread::available_parallelism().map_or(1, |n| n.get()),
-            |t| t
-        ),
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
     );
     Ok(())
 }

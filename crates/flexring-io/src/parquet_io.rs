@@ -156,7 +156,7 @@ pub fn write_parquet(
 pub(crate) fn read_cells(
     path: &str,
     max_rows: usize,
-) -> Result<(Vec<String>, Vec<(usize, Vec<String>)>)> {
+) -> Result<(Vec<String>, Vec<crate::sweep::CellRow>)> {
     use arrow_array::StringArray;
     let file = std::fs::File::open(path).map_err(|source| IoError::File {
         path: path.to_string(),
@@ -171,7 +171,7 @@ pub(crate) fn read_cells(
         .iter()
         .map(|f| f.name().clone())
         .collect();
-    let mut rows: Vec<(usize, Vec<String>)> = Vec::new();
+    let mut rows: Vec<crate::sweep::CellRow> = Vec::new();
     for batch in builder.build().map_err(|e| parquet_error(path, e))? {
         let batch = batch.map_err(|e| parquet_error(path, e))?;
         let first = rows.len();

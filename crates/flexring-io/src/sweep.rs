@@ -542,9 +542,12 @@ pub fn interrupt_flag() -> &'static AtomicBool {
 /// The most rows a case table may have.
 pub const MAX_CASE_ROWS: usize = 10_000_000;
 
+/// A row of text cells and its line (or row number) in the file.
+pub(crate) type CellRow = (usize, Vec<String>);
+
 /// Columns of a case table: each a key ([`flexring::sweep::SWEEP_KEYS`]) and its values as
 /// text cells, with the line of each row (for the errors).
-fn cases_from_cells(path: &str, names: &[String], rows: &[(usize, Vec<String>)]) -> Result<Cases> {
+fn cases_from_cells(path: &str, names: &[String], rows: &[CellRow]) -> Result<Cases> {
     let mut axes = Vec::with_capacity(names.len());
     for (c, name) in names.iter().enumerate() {
         let key = SweepKey::from_name(name.trim()).map_err(|e| {

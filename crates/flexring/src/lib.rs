@@ -118,6 +118,7 @@ pub mod patch;
 pub mod reference;
 pub mod response;
 pub mod sensor;
+pub mod simd;
 pub mod sweep;
 pub mod unilateral;
 

@@ -367,7 +367,40 @@ impl ModalResponse {
 /// `x2 = 2 cos φ_k`: 2 flops per entry, rounding error growing like n²·eps (1e-13 relative at
 /// n = 30). Two modes per pass keep the rows in registers between them. The sum of weight row
 /// j goes to `out[n][first + j]`.
+///
+/// Dispatched at run time ([`crate::simd`]): the AVX-512 or AVX2+FMA build of the same code
+/// when the CPU has them and dispatch is on, else the baseline (SSE2 on x86-64). The
+/// operations and their order are the same in every build (Rust does not contract `a·b + c`
+/// into an FMA), so the results are too.
 fn chebyshev_sums<const K: usize>(
+    x2: &[[f64; LANES]],
+    prev: &mut [[f64; LANES]],
+    cur: &mut [[f64; LANES]],
+    weights: [&[[f64; LANES]]; K],
+    out: &mut [[f64; 4]],
+    first: usize,
+) {
+    if crate::simd::dispatch() {
+        chebyshev_sums_dispatched::<K>(x2, prev, cur, weights, out, first);
+    } else {
+        chebyshev_sums_body::<K>(x2, prev, cur, weights, out, first);
+    }
+}
+
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn chebyshev_sums_dispatched<const K: usize>(
+    x2: &[[f64; LANES]],
+    prev: &mut [[f64; LANES]],
+    cur: &mut [[f64; LANES]],
+    weights: [&[[f64; LANES]]; K],
+    out: &mut [[f64; 4]],
+    first: usize,
+) {
+    chebyshev_sums_body::<K>(x2, prev, cur, weights, out, first);
+}
+
+#[inline(always)]
+fn chebyshev_sums_body<const K: usize>(
     x2: &[[f64; LANES]],
     prev: &mut [[f64; LANES]],
     cur: &mut [[f64; LANES]],

@@ -1072,6 +1072,37 @@ fn slip_for_force(
     }
 }
 
+/// The strain `ε = k Σ (n³−n) Q_n`, its slope `∂ε/∂φ = k Σ n(n³−n) P_n` and curvature
+/// `∂²ε/∂φ² = −k Σ n²(n³−n) Q_n` at three angles in one pass over the modes (k = y/R²;
+/// `P_n = a_n cos nφ + b_n sin nφ`, `Q_n = a_n sin nφ − b_n cos nφ`, eq. 16 of
+/// [`crate::response::ModalResponse`]), cos nφ and sin nφ by rotation.
+fn strain_series(a: &[f64], b: &[f64], k: f64, phi: &[f64; 3]) -> [[f64; 3]; 3] {
+    // Four lanes (the last a copy) so that the loop vectorises.
+    let mut acc = [[0.0; 4]; 3];
+    let (mut cp, mut sp) = ([0.0; 4], [0.0; 4]);
+    for l in 0..4 {
+        cp[l] = libm::cos(phi[l.min(2)]);
+        sp[l] = libm::sin(phi[l.min(2)]);
+    }
+    let (mut c, mut s) = ([1.0; 4], [0.0; 4]);
+    for (n, (an, bn)) in a.iter().zip(b).enumerate() {
+        let nf = n as f64;
+        let e = nf * nf * nf - nf;
+        let (w0, w1, w2) = (e, nf * e, -nf * nf * e);
+        for l in 0..4 {
+            let p = an * c[l] + bn * s[l];
+            let q = an * s[l] - bn * c[l];
+            acc[0][l] += w0 * q;
+            acc[1][l] += w1 * p;
+            acc[2][l] += w2 * q;
+            let cn = c[l] * cp[l] - s[l] * sp[l];
+            s[l] = s[l] * cp[l] + c[l] * sp[l];
+            c[l] = cn;
+        }
+    }
+    acc.map(|row| [k * row[0], k * row[1], k * row[2]])
+}
+
 /// The strain on a uniform grid of the whole ring, fine enough for the peak search: N the
 /// power of two ≥ 4 (modes + 1), a quarter of the shortest modal wavelength.
 struct PeakGrid {
@@ -1100,9 +1131,9 @@ impl PeakGrid {
 /// The tensile peak and the compressive peaks before and after the patch centre of the
 /// strain at offset `y`, as `(angle, value)`: the extremes of the strain on the
 /// [`PeakGrid`] from one patch width before the leading edge to one after the trailing
-/// edge, each refined by Brent's method on `∂ε/∂φ = (y/R²) Σ n(n³−n) P_n = 0` within one grid
-/// step either side (to 1e-13 rad; the grid value when the slope does not change sign
-/// there). Allocation-free.
+/// edge, each refined by Newton's method on `∂ε/∂φ = 0` ([`strain_series`]) within one grid
+/// step either side (to 1e-13 rad; the grid point when the refined one is no better).
+/// Allocation-free.
 fn strain_peaks(
     r: &crate::response::ModalResponse,
     y: f64,
@@ -1149,20 +1180,9 @@ fn strain_peaks(
         }
         best
     };
-    let e3 = |n: usize| {
-        let nf = n as f64;
-        nf * nf * nf - nf
-    };
-    let series = |phi: f64, slope: bool| -> Result<f64> {
-        let mut out = [0.0];
-        if slope {
-            r.evaluate_series(&[phi], |n| (k * n as f64 * e3(n), 0.0), 0.0, &mut out)?;
-        } else {
-            r.evaluate_series(&[phi], |n| (0.0, k * e3(n)), 0.0, &mut out)?;
-        }
-        Ok(out[0])
-    };
-    let mut peaks = [(0.0, 0.0); 3];
+    let mut x = [0.0; 3];
+    let mut v0 = [0.0; 3];
+    let signs = [1.0, -1.0, -1.0];
     for (i, (sign, lo, hi)) in [(1.0, from, to), (-1.0, from, centre), (-1.0, centre, to)]
         .into_iter()
         .enumerate()
@@ -1173,19 +1193,40 @@ fn strain_peaks(
                 reason: "the patch is narrower than the peak grid's step",
             });
         };
-        let (x0, v0) = (angle(j), e[j]);
-        let (a, b) = (x0 - h, x0 + h);
-        let (ga, gb) = (series(a, true)?, series(b, true)?);
-        peaks[i] = (x0, v0);
-        if (ga > 0.0) != (gb > 0.0) && ga != 0.0 && gb != 0.0 {
-            let root = crate::patch::brent(&mut |x| series(x, true), a, b, ga, gb, 1e-13, 100)?;
-            if let Some((x, _)) = root {
-                let v = series(x, false)?;
-                if sign * v >= sign * v0 {
-                    peaks[i] = (x, v);
-                }
+        x[i] = angle(j);
+        v0[i] = e[j];
+    }
+    // Newton's method on the slope, the three peaks at once, each kept within one grid step
+    // of its grid point.
+    let x0 = x;
+    let (a, b) = r.coefficients();
+    let mut at = x;
+    let mut v = v0;
+    for _ in 0..8 {
+        let [e, d1, d2] = strain_series(a, b, k, &x);
+        (at, v) = (x, e);
+        let mut moved = 0.0f64;
+        for i in 0..3 {
+            if d2[i] != 0.0 && signs[i] * d2[i] < 0.0 {
+                let next = (x[i] - d1[i] / d2[i]).clamp(x0[i] - h, x0[i] + h);
+                moved = moved.max((next - x[i]).abs());
+                x[i] = next;
             }
         }
+        // Converged: the value at the last point evaluated (the step left is below 1e-13
+        // rad, where the slope is zero to rounding).
+        if moved < 1e-13 {
+            break;
+        }
+    }
+    let mut peaks = [(0.0, 0.0); 3];
+    for i in 0..3 {
+        // The refined point, unless it is no better than the grid's.
+        peaks[i] = if signs[i] * v[i] >= signs[i] * v0[i] {
+            (at[i], v[i])
+        } else {
+            (x0[i], v0[i])
+        };
     }
     Ok(peaks)
 }
