@@ -250,8 +250,9 @@ fn a_row_depends_only_on_its_case_and_its_warm_block() {
         let ids: Vec<usize> = order.collect();
         // Blocks in the given order, cases in order within a block (as the sweep runs them).
         for b in ids {
-            for i in b * WARM_BLOCK..((b + 1) * WARM_BLOCK).min(cases.len()) {
-                rows[i] = Some(
+            let (lo, hi) = (b * WARM_BLOCK, ((b + 1) * WARM_BLOCK).min(cases.len()));
+            for (i, row) in rows.iter_mut().enumerate().take(hi).skip(lo) {
+                *row = Some(
                     worker
                         .run_indexed(i, &cases.case(i, &base).unwrap())
                         .unwrap(),
