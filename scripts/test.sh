@@ -50,7 +50,9 @@ PY
 
 step "Python package: build the wheel with maturin, install it in a venv, run pytest"
 python3 -m venv target/test-venv
-target/test-venv/bin/pip install --quiet --disable-pip-version-check "maturin>=1.16,<2" numpy pytest
+# pyarrow and dask are the optional extras (flexring[dask]) that the sweep tests check against.
+target/test-venv/bin/pip install --quiet --disable-pip-version-check "maturin>=1.16,<2" numpy pytest \
+    "pyarrow>=26" "dask[distributed,dataframe]>=2026.11"
 rm -rf target/wheels
 target/test-venv/bin/maturin build --release --quiet -m crates/flexring-py/Cargo.toml -o target/wheels
 target/test-venv/bin/pip install --quiet --force-reinstall --no-deps target/wheels/flexring-*.whl

@@ -86,8 +86,8 @@ pub struct SweepArgs {
     /// Threads (default: every core). The rows are the same whatever the number.
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
     threads: Option<u16>,
-    /// Cases per chunk (a Parquet row group; memory is bounded by it). Default: 65536, or
-    /// 4096 with signals or curves.
+    /// Cases per chunk (a Parquet row group; memory is bounded by it), rounded up to a
+    /// multiple of 64. Default: 65536, or 4096 with signals or curves.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
     chunk_size: Option<u32>,
 }

@@ -232,13 +232,18 @@ impl<W: std::io::Write + Send> TableWriter<W> {
         first: &crate::sweep::Table,
         metadata: &[(String, String)],
     ) -> std::io::Result<TableWriter<W>> {
-        let schema = Arc::new(Schema::new(
-            first
-                .columns
-                .iter()
-                .map(|(name, c)| Field::new(name, data_type(c), true))
-                .collect::<Vec<_>>(),
-        ));
+        // The description goes in the Arrow schema (pyarrow's `schema.metadata`) and in the
+        // file's key-value metadata (Parquet readers without Arrow).
+        let schema = Arc::new(
+            Schema::new(
+                first
+                    .columns
+                    .iter()
+                    .map(|(name, c)| Field::new(name, data_type(c), true))
+                    .collect::<Vec<_>>(),
+            )
+            .with_metadata(metadata.iter().cloned().collect()),
+        );
         let props = WriterProperties::builder()
             .set_key_value_metadata(Some(
                 metadata

@@ -303,7 +303,8 @@ impl Sweep {
     }
 
     /// Solves the cases `range` on `threads` threads (all cores when `None`), `chunk` cases
-    /// at a time (a multiple of [`WARM_BLOCK`] is best; at least 1), handing each chunk's
+    /// at a time (rounded up to a multiple of [`WARM_BLOCK`], so that the rows do not depend
+    /// on it), handing each chunk's
     /// table to `sink` in order and the cases done so far to `progress`. Stops after the
     /// chunk in progress when `stop` becomes true. Returns the cases done.
     pub fn run(
@@ -342,7 +343,7 @@ impl Sweep {
             .map(|_| SweepWorker::new(self.options).map(Mutex::new))
             .collect::<flexring::Result<_>>()
             .map_err(core)?;
-        let chunk = chunk.max(1);
+        let chunk = chunk.max(1).div_ceil(WARM_BLOCK) * WARM_BLOCK;
         let mut done = 0;
         let mut at = range.start;
         while at < range.end {

@@ -142,3 +142,10 @@ class Estimator:
     def baseline(self, signal: ArrayLike, sample_rate_hz: float, speed_kmh: float) -> dict[str, float]:
         """The feature-based estimate: fz_n, contact_length_m, centre_t_s."""
     def reset(self) -> None: ...
+
+def sweep_len(grid: Optional[dict[str, Any]] = None, cases: Optional[dict[str, Any]] = None) -> int:
+    """The number of cases of a sweep's grid or case table."""
+
+def sweep(params: Params, grid: Optional[dict[str, Any]] = None, *, cases: Optional[dict[str, Any]] = None, signal: Optional[str] = None, sample_rate_hz: float = 10000.0, features: bool = False, curves_points: int = 0, fz_n: float = 3000.0, slip: float = 0.0, speed_kmh: float = 0.0, load: str = "distributed", modes: Optional[int] = None, load_steps: Optional[int] = None, sensor_offset_m: Optional[float] = None, threads: Optional[int] = None, start: int = 0, stop: Optional[int] = None, arrow: Optional[bool] = None) -> Any:
+    """Many cases, one row each (as `flexring sweep`): a pyarrow.Table, or a dict of numpy
+    arrays without pyarrow (or with arrow=False)."""
