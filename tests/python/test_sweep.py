@@ -177,3 +177,28 @@ def test_dask_sweep_and_estimate_equal_the_local_runs(tmp_path):
         mine = est[est.file == rec]
         assert len(mine) == len(revs) >= 3
         np.testing.assert_array_equal(mine.fz_n.to_numpy(), [r["fz_n"] for r in revs])
+
+
+def test_ctrl_c_leaves_a_valid_file_of_the_chunks_done(tmp_path):
+    import signal
+    import time
+
+    for fmt in ("parquet", "csv"):
+        out = tmp_path / f"big.{fmt}"
+        p = subprocess.Popen([BIN, "sweep", "--grid", "fz_n=500:5000:10000", "--grid", "slip=-0.2:0.2:1000",
+                              "--chunk-size", "640", "--threads", "2", "--out", str(out)],
+                             stderr=subprocess.PIPE, text=True)
+        time.sleep(1.0)
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=120)
+        assert p.returncode == 130, err
+        assert "interrupted" in err
+        if fmt == "parquet":
+            t = pq.read_table(out)
+            n = t.num_rows
+            assert t.column("case").to_pylist() == list(range(n))
+        else:
+            lines = [l for l in out.read_text().splitlines() if not l.startswith("#")]
+            n = len(lines) - 1
+            assert lines[-1].split(",")[0] == str(n - 1)
+        assert 0 < n < 10_000_000 and n % 640 == 0, n

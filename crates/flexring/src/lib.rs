@@ -31,6 +31,8 @@
 //! [`inverse::estimate`] estimates Fz, slip and Fx from one revolution of a signal, in real
 //! time, and [`inverse::stream`] from a continuous stream at any speed (the revolutions cut
 //! at the patch passages, each mapped to angle with its own speed, faults flagged).
+//! [`sweep`] solves the many cases of a design of experiments (tire × load × slip or force ×
+//! speed) one row each, the pre-calibration data of the paper's last section.
 //!
 //! ## Layout
 //! The modules depend on each other one way only, in this order (each uses only those
@@ -40,6 +42,7 @@
 //! |---|---|
 //! | [`error`] | the one error type |
 //! | [`limits`] | the one table of input rules, used by every interface |
+//! | [`simd`] | runtime CPU dispatch of the hot kernels (AVX-512, AVX2+FMA, SSE2) |
 //! | [`linalg`] | small dense linear algebra (QR, LU, Cholesky, 3×3) |
 //! | [`params`] | the tire (Table 1), presets, validation |
 //! | [`modes`] | the modal basis, eq. (5) |
@@ -52,6 +55,7 @@
 //! | [`mod@reference`] | the slow, obviously correct triple sum of eq. (15) |
 //! | [`sensor`] | virtual sensors: [`sensor::SensorKind`], sampling, features, noise |
 //! | [`inverse`] | Levenberg–Marquardt, identification, estimation, streams |
+//! | [`sweep`] | sweeps: one row per case of a design of experiments (pre-calibration) |
 //!
 //! ## Frames and sign conventions
 //! These hold everywhere in flexring; other docs link here.

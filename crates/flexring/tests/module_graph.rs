@@ -7,10 +7,11 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The documented order: a module may use only those before it.
-const ORDER: [&str; 15] = [
+const ORDER: [&str; 17] = [
     "error",
     "limits",
     "math",
+    "simd",
     "linalg",
     "params",
     "modes",
@@ -23,6 +24,7 @@ const ORDER: [&str; 15] = [
     "reference",
     "sensor",
     "inverse",
+    "sweep",
 ];
 
 /// The crate root's re-exports and items, by the module they come from (None: the root's

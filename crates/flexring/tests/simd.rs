@@ -1,0 +1,63 @@
+//! The dispatched projection kernel (AVX-512 or AVX2+FMA where the CPU has them) equals the
+//! baseline (SSE2) build on the reference test's 48 seeded cases, to 1e-12 of the
+//! coefficients' scale (in practice bit for bit: the builds do the same operations in the same
+//! order). Its own test binary, since the switch is process-wide.
+
+mod common;
+
+use common::*;
+use flexring::{LoadCase, LoadModel, PatchSpec, Preset};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed};
+
+fn config() -> Config {
+    Config {
+        cases: 48,
+        rng_seed: RngSeed::Fixed(0x5EED_F1E7),
+        failure_persistence: None,
+        ..Config::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn dispatched_kernel_equals_the_baseline(
+        preset in 0usize..3,
+        fz in 200.0f64..6000.0,
+        slip in -0.4f64..0.4,
+        speed in 0.0f64..144.0,
+        modes in 1usize..400,
+        steps in 1usize..400,
+        concentrated in any::<bool>(),
+    ) {
+        let p = Preset::ALL[preset].params();
+        let case = LoadCase {
+            fz_n: fz,
+            slip,
+            load: if concentrated { LoadModel::Concentrated } else { LoadModel::Distributed },
+            patch: PatchSpec::Geometric,
+        };
+        let mut coefficients = vec![];
+        for on in [true, false] {
+            flexring::simd::set_dispatch(on);
+            let mut m = model(&p, speed, modes, steps);
+            let s = m.solve(&case).unwrap();
+            let (a, b) = m.response().coefficients();
+            coefficients.push((s, a.to_vec(), b.to_vec()));
+        }
+        flexring::simd::set_dispatch(true);
+        let (fast, base) = (&coefficients[0], &coefficients[1]);
+        prop_assert_eq!(fast.0.patch_half_angle_rad, base.0.patch_half_angle_rad);
+        let scale = base.1.iter().chain(&base.2).fold(0.0f64, |m, x| m.max(x.abs()));
+        for (x, y) in fast.1.iter().chain(&fast.2).zip(base.1.iter().chain(&base.2)) {
+            prop_assert!((x - y).abs() <= 1e-12 * scale, "{} vs {}", x, y);
+        }
+    }
+}
+
+#[test]
+fn the_level_is_named() {
+    assert!(["avx512", "avx2+fma", "baseline"].contains(&flexring::simd::level()));
+}
