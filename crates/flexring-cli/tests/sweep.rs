@@ -1,0 +1,132 @@
+//! `flexring sweep` end to end: CSV rows against `flexring simulate` for their case, the
+//! documented order, a case table, and clean refusals of bad arguments and tables. (The
+//! Parquet files, signals, thread counts, Ctrl-C and Dask are checked from Python with
+//! pyarrow: tests/python/test_sweep.py.)
+
+mod common;
+use common::flexring;
+
+fn run(args: &[&str]) -> (String, String) {
+    let out = flexring(args);
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(out.status.success(), "flexring {args:?} failed: {err}");
+    (String::from_utf8(out.stdout).unwrap(), err)
+}
+
+fn fails(args: &[&str]) -> String {
+    let out = flexring(args);
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!out.status.success(), "flexring {args:?} should fail");
+    assert!(!err.contains("panicked"), "{err}");
+    err
+}
+
+/// The CSV's rows as maps of column to cell.
+fn rows(csv: &str) -> Vec<std::collections::HashMap<String, String>> {
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .cloned()
+                .zip(l.splitn(header.len(), ',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn csv_rows_equal_simulate_in_the_documented_order() {
+    let (out, err) = run(&[
+        "sweep",
+        "--grid",
+        "fz_n=1000,4000",
+        "--grid",
+        "slip=-0.1,0.05",
+        "--modes",
+        "40",
+    ]);
+    assert!(err.contains("4 cases (0 error rows)"), "{err}");
+    let r = rows(&out);
+    let order: Vec<(&str, &str)> = r
+        .iter()
+        .map(|m| (m["fz_n"].as_str(), m["slip"].as_str()))
+        .collect();
+    assert_eq!(
+        order,
+        [
+            ("1000.0", "-0.1"),
+            ("1000.0", "0.05"),
+            ("4000.0", "-0.1"),
+            ("4000.0", "0.05")
+        ]
+    );
+    for m in &r {
+        let (json, _) = run(&[
+            "simulate", "--fz-n", &m["fz_n"], "--slip", &m["slip"], "--modes", "40", "--format",
+            "json",
+        ]);
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        for key in [
+            "fx_n",
+            "rim_lowering_m",
+            "contact_length_m",
+            "patch_trail_rad",
+        ] {
+            let a: f64 = m[key].parse().unwrap();
+            let b = v["summary"][key].as_f64().unwrap();
+            assert!((a - b).abs() <= 1e-12 * b.abs(), "{key}: {a} vs {b}");
+        }
+        assert_eq!(m["modes"], "40");
+    }
+}
+
+#[test]
+fn a_case_table_and_a_target_force() {
+    let dir = std::env::temp_dir().join(format!("flexring-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases = dir.join("cases.csv");
+    std::fs::write(
+        &cases,
+        "preset,fz_n,fx_n\ntable2,3000,-800\nint2,2000,500\n",
+    )
+    .unwrap();
+    let (out, _) = run(&["sweep", "--cases", cases.to_str().unwrap(), "--modes", "30"]);
+    let r = rows(&out);
+    assert_eq!(r.len(), 2);
+    assert_eq!(r[1]["preset"], "int2");
+    for (m, target) in r.iter().zip([-800.0, 500.0]) {
+        let fx: f64 = m["fx_n"].parse().unwrap();
+        assert!((fx - target).abs() < 1e-6 * target.abs(), "{fx}");
+        assert!(m["slip"].parse::<f64>().unwrap() * target > 0.0);
+    }
+    std::fs::write(&cases, "fz_n,nope\n3000,1\n").unwrap();
+    let err = fails(&["sweep", "--cases", cases.to_str().unwrap()]);
+    assert!(err.contains("nope") && err.contains("cases.csv"), "{err}");
+    std::fs::write(&cases, "fz_n\n3000\nabc\n").unwrap();
+    let err = fails(&["sweep", "--cases", cases.to_str().unwrap()]);
+    assert!(err.contains("cases.csv:3") && err.contains("abc"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_arguments_are_refused_cleanly() {
+    for (args, says) in [
+        (vec!["--grid", "fz_n=1:2"], "start:stop:count"),
+        (vec!["--grid", "k_q=1"], "k_q"),
+        (vec!["--grid", "slip=0", "--grid", "fx_n=0"], "not both"),
+        (vec!["--grid", "fz_n=1", "--grid", "fz_n=2"], "twice"),
+        (vec!["--format", "parquet"], "--out"),
+        (vec!["--signal", "strain"], "--format parquet"),
+        (
+            vec!["--sample-rate-hz", "-1", "--features"],
+            "sample_rate_hz",
+        ),
+    ] {
+        let mut a = vec!["sweep"];
+        a.extend(args);
+        let err = fails(&a);
+        assert!(err.contains(says), "{a:?}: {err}");
+    }
+}
