@@ -127,7 +127,7 @@ pub struct Loads {
     tau: Vec<f64>,
     cos_phi: Vec<f64>,
     sin_phi: Vec<f64>,
-    // Folded pairs, padded with zeros to a multiple of 4.
+    // Folded pairs, padded with zeros to a multiple of PAIR_BLOCK.
     tangential: bool,
     pub(crate) pairs: usize,
     pub(crate) pair_cos: Vec<f64>,
@@ -150,9 +150,12 @@ pub fn check_load_steps(steps: usize) -> Result<usize> {
     Ok(steps)
 }
 
+/// Load pairs per SIMD block of the projection kernel (one AVX-512 register of f64).
+pub(crate) const PAIR_BLOCK: usize = 4;
+
 /// Rounds a pair count up to the SIMD block of the projection kernel.
 pub(crate) fn padded_pairs(steps: usize) -> usize {
-    steps.div_ceil(2).div_ceil(4) * 4
+    steps.div_ceil(2).div_ceil(PAIR_BLOCK) * PAIR_BLOCK
 }
 
 impl Loads {
@@ -455,7 +458,7 @@ impl Loads {
     fn finish_pairs(&mut self, pairs: usize, tangential: bool) {
         self.pairs = pairs;
         self.tangential = tangential;
-        let padded = pairs.div_ceil(4) * 4;
+        let padded = pairs.div_ceil(PAIR_BLOCK) * PAIR_BLOCK;
         for k in pairs..padded {
             self.set_centre_pair(k, 0.0, 0.0);
         }

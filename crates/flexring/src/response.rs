@@ -132,7 +132,7 @@ impl ModalResponse {
             });
         }
         self.radius = basis.params().radius;
-        let p = loads.pairs.div_ceil(LANES) * LANES;
+        let p = loads.pairs.div_ceil(PB) * PB;
         if 3 * p > self.rows.len() {
             return Err(Error::BufferLength {
                 name: "projection scratch (load steps)",
@@ -140,9 +140,9 @@ impl ModalResponse {
                 got: self.rows.len(),
             });
         }
-        let nb = p / LANES;
-        fn blocks(x: &[f64], p: usize) -> &[[f64; LANES]] {
-            x[..p].as_chunks::<LANES>().0
+        let nb = p / PB;
+        fn blocks(x: &[f64], p: usize) -> &[[f64; PB]] {
+            x[..p].as_chunks::<PB>().0
         }
         let pc = blocks(&loads.pair_cos, p);
         let ps = blocks(&loads.pair_sin, p);
@@ -154,31 +154,31 @@ impl ModalResponse {
         // X_{n+1} = 2 cos φ_k · X_n − X_{n−1} (see `chebyshev_sums`).
         let (x2, rest) = self.rows.split_at_mut(p);
         let (prev, cur) = rest.split_at_mut(p);
-        let x2 = &mut x2.as_chunks_mut::<LANES>().0[..nb];
-        let prev = &mut prev.as_chunks_mut::<LANES>().0[..nb];
-        let cur = &mut cur[..p].as_chunks_mut::<LANES>().0[..nb];
+        let x2 = &mut x2.as_chunks_mut::<PB>().0[..nb];
+        let prev = &mut prev.as_chunks_mut::<PB>().0[..nb];
+        let cur = &mut cur[..p].as_chunks_mut::<PB>().0[..nb];
         for b in 0..nb {
-            for l in 0..LANES {
+            for l in 0..PB {
                 x2[b][l] = 2.0 * pc[b][l];
             }
         }
         let x2 = &*x2;
         let sums = &mut self.sums[..m];
         // Cosine rows start at n = 0 with cos 0 = 1 and the row n = −1, cos(−φ) = cos φ.
-        let start_cos = |prev: &mut [[f64; LANES]], cur: &mut [[f64; LANES]]| {
+        let start_cos = |prev: &mut [[f64; PB]], cur: &mut [[f64; PB]]| {
             prev.copy_from_slice(pc);
-            cur.fill([1.0; LANES]);
+            cur.fill([1.0; PB]);
         };
         if loads.has_tangential() {
             start_cos(prev, cur);
             chebyshev_sums(x2, prev, cur, [ev, ew], sums, 0);
             // Sine rows: sin 0 = 0, sin(−φ) = −sin φ.
             for b in 0..nb {
-                for l in 0..LANES {
+                for l in 0..PB {
                     prev[b][l] = -ps[b][l];
                 }
             }
-            cur.fill([0.0; LANES]);
+            cur.fill([0.0; PB]);
             chebyshev_sums(x2, prev, cur, [ov, ow], sums, 2);
             for (k, t) in sums.iter().enumerate() {
                 let [cv, cw, sv, sw] = *t;
@@ -361,6 +361,8 @@ impl ModalResponse {
     }
 }
 
+const PB: usize = crate::contact::PAIR_BLOCK;
+
 /// The load sums `Σ_k w_k X_n(φ_k)` for every mode n and each of the K weight rows, where the
 /// rows X_n (cos nφ_k or sin nφ_k, both satisfy the same recurrence) start from `prev` = X_{−1}
 /// and `cur` = X_0 and advance by the Chebyshev recurrence `X_{n+1} = x2 · X_n − X_{n−1}`,
@@ -373,10 +375,10 @@ impl ModalResponse {
 /// operations and their order are the same in every build (Rust does not contract `a·b + c`
 /// into an FMA), so the results are too.
 fn chebyshev_sums<const K: usize>(
-    x2: &[[f64; LANES]],
-    prev: &mut [[f64; LANES]],
-    cur: &mut [[f64; LANES]],
-    weights: [&[[f64; LANES]]; K],
+    x2: &[[f64; PB]],
+    prev: &mut [[f64; PB]],
+    cur: &mut [[f64; PB]],
+    weights: [&[[f64; PB]]; K],
     out: &mut [[f64; 4]],
     first: usize,
 ) {
@@ -389,10 +391,10 @@ fn chebyshev_sums<const K: usize>(
 
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 fn chebyshev_sums_dispatched<const K: usize>(
-    x2: &[[f64; LANES]],
-    prev: &mut [[f64; LANES]],
-    cur: &mut [[f64; LANES]],
-    weights: [&[[f64; LANES]]; K],
+    x2: &[[f64; PB]],
+    prev: &mut [[f64; PB]],
+    cur: &mut [[f64; PB]],
+    weights: [&[[f64; PB]]; K],
     out: &mut [[f64; 4]],
     first: usize,
 ) {
@@ -401,46 +403,54 @@ fn chebyshev_sums_dispatched<const K: usize>(
 
 #[inline(always)]
 fn chebyshev_sums_body<const K: usize>(
-    x2: &[[f64; LANES]],
-    prev: &mut [[f64; LANES]],
-    cur: &mut [[f64; LANES]],
-    weights: [&[[f64; LANES]]; K],
+    x2: &[[f64; PB]],
+    prev: &mut [[f64; PB]],
+    cur: &mut [[f64; PB]],
+    weights: [&[[f64; PB]]; K],
     out: &mut [[f64; 4]],
     first: usize,
 ) {
     let nb = x2.len();
     let (prev, cur) = (&mut prev[..nb], &mut cur[..nb]);
     let weights = weights.map(|w| &w[..nb]);
-    let sum = |x: [f64; LANES]| (x[0] + x[1]) + (x[2] + x[3]);
+    let sum = |x: [f64; PB]| (x[0] + x[1]) + (x[2] + x[3]);
     let m = out.len();
     let mut n = 0;
     while n < m {
-        let mut acc = [[[0.0f64; LANES]; K]; 2];
+        let mut acc0 = [[0.0f64; PB]; K];
+        let mut acc1 = [[0.0f64; PB]; K];
         for b in 0..nb {
             let (x0, xm, x) = (cur[b], prev[b], x2[b]);
-            let mut x1 = [0.0; LANES];
-            let mut xn2 = [0.0; LANES];
-            for l in 0..LANES {
-                x1[l] = x[l] * x0[l] - xm[l];
-                xn2[l] = x[l] * x1[l] - x0[l];
-            }
+            let x1 = mul_sub(x, x0, xm);
+            let xn2 = mul_sub(x, x1, x0);
             for j in 0..K {
                 let w = weights[j][b];
-                for l in 0..LANES {
-                    acc[0][j][l] += w[l] * x0[l];
-                    acc[1][j][l] += w[l] * x1[l];
-                }
+                acc0[j] = mul_add(w, x0, acc0[j]);
+                acc1[j] = mul_add(w, x1, acc1[j]);
             }
             prev[b] = x1;
             cur[b] = xn2;
         }
-        for (i, a) in acc.iter().enumerate().take(m - n) {
-            for j in 0..K {
-                out[n + i][first + j] = sum(a[j]);
+        for j in 0..K {
+            out[n][first + j] = sum(acc0[j]);
+            if n + 1 < m {
+                out[n + 1][first + j] = sum(acc1[j]);
             }
         }
         n += 2;
     }
+}
+
+/// `a·b − c` lane by lane (a multiply, then a subtraction: no fused rounding).
+#[inline(always)]
+fn mul_sub(a: [f64; PB], b: [f64; PB], c: [f64; PB]) -> [f64; PB] {
+    core::array::from_fn(|l| a[l] * b[l] - c[l])
+}
+
+/// `a·b + c` lane by lane (no fused rounding).
+#[inline(always)]
+fn mul_add(a: [f64; PB], b: [f64; PB], c: [f64; PB]) -> [f64; PB] {
+    core::array::from_fn(|l| a[l] * b[l] + c[l])
 }
 
 /// Every angle finite.

@@ -1131,8 +1131,9 @@ impl PeakGrid {
 /// The tensile peak and the compressive peaks before and after the patch centre of the
 /// strain at offset `y`, as `(angle, value)`: the extremes of the strain on the
 /// [`PeakGrid`] from one patch width before the leading edge to one after the trailing
-/// edge, each refined by Newton's method on `∂ε/∂φ = 0` ([`strain_series`]) within one grid
-/// step either side (to 1e-13 rad; the grid point when the refined one is no better).
+/// edge, each refined by Newton's method on `∂ε/∂φ = 0` ([`strain_series`]) from the
+/// parabola through the grid point and its neighbours, within one grid step either side
+/// (to about 1e-13 rad; the grid point when the refined one is no better).
 /// Allocation-free.
 fn strain_peaks(
     r: &crate::response::ModalResponse,
@@ -1182,6 +1183,7 @@ fn strain_peaks(
     };
     let mut x = [0.0; 3];
     let mut v0 = [0.0; 3];
+    let mut start = [0.0; 3];
     let signs = [1.0, -1.0, -1.0];
     for (i, (sign, lo, hi)) in [(1.0, from, to), (-1.0, from, centre), (-1.0, centre, to)]
         .into_iter()
@@ -1195,28 +1197,41 @@ fn strain_peaks(
         };
         x[i] = angle(j);
         v0[i] = e[j];
+        // Newton starts from the vertex of the parabola through the grid point and its
+        // neighbours (the grid covers the whole ring: indices wrap).
+        let (jm, jp) = ((j + n - 1) % n, (j + 1) % n);
+        start[i] = x[i] + h * crate::math::parabolic_vertex(e[jm], e[j], e[jp]);
     }
     // Newton's method on the slope, the three peaks at once, each kept within one grid step
     // of its grid point.
     let x0 = x;
+    let mut x = start;
     let (a, b) = r.coefficients();
-    let mut at = x;
+    let mut at = x0;
     let mut v = v0;
     for _ in 0..8 {
         let [e, d1, d2] = strain_series(a, b, k, &x);
-        (at, v) = (x, e);
-        let mut moved = 0.0f64;
+        let mut step = [0.0; 3];
         for i in 0..3 {
             if d2[i] != 0.0 && signs[i] * d2[i] < 0.0 {
-                let next = (x[i] - d1[i] / d2[i]).clamp(x0[i] - h, x0[i] + h);
-                moved = moved.max((next - x[i]).abs());
-                x[i] = next;
+                step[i] = (x[i] - d1[i] / d2[i]).clamp(x0[i] - h, x0[i] + h) - x[i];
             }
         }
-        // Converged: the value at the last point evaluated (the step left is below 1e-13
-        // rad, where the slope is zero to rounding).
-        if moved < 1e-13 {
+        let largest = step.iter().fold(0.0f64, |m, s| m.max(s.abs()));
+        if largest < 1e-8 {
+            // After a step d, Newton's error is about (third / second derivative) d^2 / 2,
+            // below 1e-13 rad here: take the step, and the value at it from the Taylor
+            // series e + e' d + e'' d^2 / 2 (exact to O(d^3)).
+            for i in 0..3 {
+                let d = step[i];
+                at[i] = x[i] + d;
+                v[i] = e[i] + d1[i] * d + 0.5 * d2[i] * d * d;
+            }
             break;
+        }
+        (at, v) = (x, e);
+        for i in 0..3 {
+            x[i] += step[i];
         }
     }
     let mut peaks = [(0.0, 0.0); 3];
