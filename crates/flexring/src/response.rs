@@ -370,10 +370,10 @@ const PB: usize = crate::contact::PAIR_BLOCK;
 /// n = 30). Two modes per pass keep the rows in registers between them. The sum of weight row
 /// j goes to `out[n][first + j]`.
 ///
-/// Dispatched at run time ([`crate::simd`]): the AVX-512 or AVX2+FMA build of the same code
-/// when the CPU has them and dispatch is on, else the baseline (SSE2 on x86-64). The
-/// operations and their order are the same in every build (Rust does not contract `a·b + c`
-/// into an FMA), so the results are too.
+/// Dispatched at run time ([`crate::simd`]): the AVX2 build (`std::arch` intrinsics) when the
+/// CPU has AVX2 and FMA and dispatch is on, else the portable code (SSE2 on x86-64). The
+/// operations and their order are the same in both (no fused multiply-add), so the results
+/// are too.
 fn chebyshev_sums<const K: usize>(
     x2: &[[f64; PB]],
     prev: &mut [[f64; PB]],
@@ -382,14 +382,9 @@ fn chebyshev_sums<const K: usize>(
     out: &mut [[f64; 4]],
     first: usize,
 ) {
-    if crate::simd::dispatch() {
-        chebyshev_sums_dispatched::<K>(x2, prev, cur, weights, out, first);
-    } else {
-        chebyshev_sums_body::<K>(x2, prev, cur, weights, out, first);
-    }
+    chebyshev_sums_dispatched::<K>(x2, prev, cur, weights, out, first);
 }
 
-#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 fn chebyshev_sums_dispatched<const K: usize>(
     x2: &[[f64; PB]],
     prev: &mut [[f64; PB]],
@@ -398,7 +393,71 @@ fn chebyshev_sums_dispatched<const K: usize>(
     out: &mut [[f64; 4]],
     first: usize,
 ) {
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if crate::simd::avx2() {
+        // SAFETY: the CPU has AVX2 and FMA (checked at run time by `simd::avx2`).
+        unsafe { avx2::chebyshev_sums::<K>(x2, prev, cur, weights, out, first) };
+        return;
+    }
     chebyshev_sums_body::<K>(x2, prev, cur, weights, out, first);
+}
+
+/// The AVX2 build of [`chebyshev_sums_body`]: the same multiplications, additions and
+/// horizontal sums in the same order (no fused multiply-add), four lanes per register.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+mod avx2 {
+    use super::PB;
+    use core::arch::x86_64::*;
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn chebyshev_sums<const K: usize>(
+        x2: &[[f64; PB]],
+        prev: &mut [[f64; PB]],
+        cur: &mut [[f64; PB]],
+        weights: [&[[f64; PB]]; K],
+        out: &mut [[f64; 4]],
+        first: usize,
+    ) {
+        let nb = x2.len();
+        let (prev, cur) = (&mut prev[..nb], &mut cur[..nb]);
+        let weights = weights.map(|w| &w[..nb]);
+        let m = out.len();
+        let sum = |v: __m256d| {
+            let mut x = [0.0; 4];
+            // SAFETY: `x` holds four f64.
+            unsafe { _mm256_storeu_pd(x.as_mut_ptr(), v) };
+            (x[0] + x[1]) + (x[2] + x[3])
+        };
+        let mut n = 0;
+        while n < m {
+            let mut acc0 = [_mm256_setzero_pd(); K];
+            let mut acc1 = [_mm256_setzero_pd(); K];
+            for b in 0..nb {
+                // SAFETY: every pointer is to a [f64; 4] of the slices (b < nb).
+                unsafe {
+                    let x0 = _mm256_loadu_pd(cur[b].as_ptr());
+                    let xm = _mm256_loadu_pd(prev[b].as_ptr());
+                    let x = _mm256_loadu_pd(x2[b].as_ptr());
+                    let x1 = _mm256_sub_pd(_mm256_mul_pd(x, x0), xm);
+                    let xn2 = _mm256_sub_pd(_mm256_mul_pd(x, x1), x0);
+                    for j in 0..K {
+                        let w = _mm256_loadu_pd(weights[j][b].as_ptr());
+                        acc0[j] = _mm256_add_pd(_mm256_mul_pd(w, x0), acc0[j]);
+                        acc1[j] = _mm256_add_pd(_mm256_mul_pd(w, x1), acc1[j]);
+                    }
+                    _mm256_storeu_pd(prev[b].as_mut_ptr(), x1);
+                    _mm256_storeu_pd(cur[b].as_mut_ptr(), xn2);
+                }
+            }
+            for j in 0..K {
+                out[n][first + j] = sum(acc0[j]);
+                if n + 1 < m {
+                    out[n + 1][first + j] = sum(acc1[j]);
+                }
+            }
+            n += 2;
+        }
+    }
 }
 
 #[inline(always)]

@@ -1,44 +1,59 @@
 //! Runtime CPU dispatch of the hot kernels (the projection's load sums,
 //! [`crate::response::ModalResponse::project`]).
 //!
-//! The default x86-64 target is SSE2. With `std`, the kernels are also compiled for
-//! AVX2+FMA and AVX-512 (the `multiversion` crate) and the best one the CPU has is picked at
-//! run time; without `std` the build's own target features decide. Every build performs the
-//! same operations in the same order, so they give the same numbers (checked against the
-//! baseline on the reference test's 48 seeded cases). [`set_dispatch`]`(false)` forces the
-//! baseline, for benchmarks that compare the two in one run.
+//! The default x86-64 target is SSE2. With `std`, the projection kernel also has an AVX2
+//! build (`std::arch` intrinsics, four f64 lanes per register), used when
+//! `is_x86_feature_detected!` finds AVX2 and FMA; without `std`, or on other CPUs, the
+//! portable code. Both perform the same operations in the same order (no fused
+//! multiply-add), so they give the same numbers: checked on the reference test's 48 seeded
+//! cases. [`set_dispatch`]`(false)` forces the portable code, for benchmarks that compare the
+//! two in one run.
 
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+use core::sync::atomic::AtomicU8;
 use core::sync::atomic::{AtomicBool, Ordering};
 
 static DISPATCH: AtomicBool = AtomicBool::new(true);
 
-/// Whether the kernels use the best build for this CPU (true unless [`set_dispatch`] turned
-/// it off).
+/// 0: not yet detected, 1: no AVX2+FMA, 2: AVX2+FMA.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+static AVX2: AtomicU8 = AtomicU8::new(0);
+
+/// Whether the kernels may use the best build for this CPU (true unless [`set_dispatch`]
+/// turned it off).
 #[inline]
 pub fn dispatch() -> bool {
     DISPATCH.load(Ordering::Relaxed)
 }
 
-/// Turns the dispatch on (the default) or off (the baseline build, SSE2 on x86-64), for the
+/// Turns the dispatch on (the default) or off (the portable build, SSE2 on x86-64), for the
 /// whole process.
 pub fn set_dispatch(on: bool) {
     DISPATCH.store(on, Ordering::Relaxed);
 }
 
-/// The build the dispatched kernels use on this CPU: `avx512`, `avx2+fma` or `baseline`.
+/// Whether the AVX2 kernels run: dispatch on and the CPU has AVX2 and FMA (detected once).
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[inline]
+pub(crate) fn avx2() -> bool {
+    if !dispatch() {
+        return false;
+    }
+    match AVX2.load(Ordering::Relaxed) {
+        0 => {
+            let has = std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
+            AVX2.store(if has { 2 } else { 1 }, Ordering::Relaxed);
+            has
+        }
+        v => v == 2,
+    }
+}
+
+/// The build the kernels use now: `avx2+fma` or `baseline`.
 pub fn level() -> &'static str {
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    {
-        if std::is_x86_feature_detected!("avx512f")
-            && std::is_x86_feature_detected!("avx512vl")
-            && std::is_x86_feature_detected!("avx2")
-            && std::is_x86_feature_detected!("fma")
-        {
-            return "avx512";
-        }
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            return "avx2+fma";
-        }
+    if avx2() {
+        return "avx2+fma";
     }
     "baseline"
 }

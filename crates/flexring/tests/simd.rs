@@ -59,5 +59,5 @@ proptest! {
 
 #[test]
 fn the_level_is_named() {
-    assert!(["avx512", "avx2+fma", "baseline"].contains(&flexring::simd::level()));
+    assert!(["avx2+fma", "baseline"].contains(&flexring::simd::level()));
 }
