@@ -356,6 +356,18 @@ impl Loads {
         let (kx, mu_s, mu_d) = (params.k_x, params.mu_s, params.mu_d);
         let half = steps / 2;
         let mut tangential = false;
+        // The buffers as local slices of known length, so that the stores below are not
+        // each preceded by a reload of the Vec's length (they might alias `self` otherwise).
+        let (phi_s, qz_s, tau_s) = (
+            &mut self.phi[..steps],
+            &mut self.q_z[..steps],
+            &mut self.tau[..steps],
+        );
+        let (cos_s, sin_s) = (&mut self.cos_phi[..steps], &mut self.sin_phi[..steps]);
+        let (qw_s, qv_s) = (&mut self.q_w[..steps], &mut self.q_v[..steps]);
+        let (pc, ps) = (&mut self.pair_cos[..half], &mut self.pair_sin[..half]);
+        let (ew, ow) = (&mut self.even_w[..half], &mut self.odd_w[..half]);
+        let (ev, ov) = (&mut self.even_v[..half], &mut self.odd_v[..half]);
         for k in 0..half {
             let (lo, hi) = (k, steps - 1 - k);
             let phi_lo = (k as f64 + 0.5 - 0.5 * n) * dphi;
@@ -368,27 +380,27 @@ impl Loads {
             let w_lo = (radial_normal_load(qz_lo, c) + qw_lo) * dphi;
             let w_hi = (radial_normal_load(qz_hi, c) + qw_hi) * dphi;
             let (v_lo, v_hi) = (qv_lo * dphi, qv_hi * dphi);
-            self.phi[lo] = phi_lo;
-            self.phi[hi] = -phi_lo;
-            self.q_z[lo] = qz_lo;
-            self.q_z[hi] = qz_hi;
-            self.tau[lo] = tau_lo;
-            self.tau[hi] = tau_hi;
-            self.cos_phi[lo] = c;
-            self.cos_phi[hi] = c;
-            self.sin_phi[lo] = s;
-            self.sin_phi[hi] = -s;
-            self.q_w[lo] = w_lo;
-            self.q_w[hi] = w_hi;
-            self.q_v[lo] = v_lo;
-            self.q_v[hi] = v_hi;
+            phi_s[lo] = phi_lo;
+            phi_s[hi] = -phi_lo;
+            qz_s[lo] = qz_lo;
+            qz_s[hi] = qz_hi;
+            tau_s[lo] = tau_lo;
+            tau_s[hi] = tau_hi;
+            cos_s[lo] = c;
+            cos_s[hi] = c;
+            sin_s[lo] = s;
+            sin_s[hi] = -s;
+            qw_s[lo] = w_lo;
+            qw_s[hi] = w_hi;
+            qv_s[lo] = v_lo;
+            qv_s[hi] = v_hi;
             // Pair k: the trailing point φ_k = −φ_lo > 0 and its mirror.
-            self.pair_cos[k] = c;
-            self.pair_sin[k] = -s;
-            self.even_w[k] = w_hi + w_lo;
-            self.odd_w[k] = w_hi - w_lo;
-            self.even_v[k] = v_hi + v_lo;
-            self.odd_v[k] = v_hi - v_lo;
+            pc[k] = c;
+            ps[k] = -s;
+            ew[k] = w_hi + w_lo;
+            ow[k] = w_hi - w_lo;
+            ev[k] = v_hi + v_lo;
+            ov[k] = v_hi - v_lo;
             let c_next = c * cd - s * sd;
             s = s * cd + c * sd;
             c = c_next;
