@@ -87,7 +87,7 @@ pub struct SweepArgs {
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
     threads: Option<u16>,
     /// Cases per chunk (a Parquet row group; memory is bounded by it), rounded up to a
-    /// multiple of 64. Default: 65536, or 4096 with signals or curves.
+    /// multiple of 64. Default: 65536, or 1024 with signals or curves.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
     chunk_size: Option<u32>,
 }
@@ -179,7 +179,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let (sweep, source, axes) = a.sweep()?;
     let n = sweep.cases.len();
     let chunk = a.chunk_size.map(|c| c as usize).unwrap_or(if lists {
-        64 * WARM_BLOCK
+        16 * WARM_BLOCK
     } else {
         1024 * WARM_BLOCK
     });
