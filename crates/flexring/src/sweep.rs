@@ -510,7 +510,7 @@ pub struct SweepRow {
     /// Trailing edge \[rad\].
     pub patch_trail_rad: f64,
     /// The tensile peak of the strain at the sensor offset \[-\] (a maximum of the modal
-    /// series, found to 1e-12 rad).
+    /// series, found to about 1e-13 rad).
     pub strain_peak: f64,
     /// Its angle \[rad\].
     pub strain_peak_rad: f64,
