@@ -160,8 +160,9 @@ impl ParamSource {
         })
     }
 
-    /// The `--set` overrides applied to `params`, each appended to `name`; validated.
-    fn apply_sets(&self, mut params: Params, mut name: String) -> Result<(Params, String)> {
+    /// The `--set` overrides, parsed: each key (one of [`flexring::params::KEYS`]) and value.
+    fn sets(&self) -> Result<Vec<(&'static str, f64)>> {
+        let mut out = Vec::with_capacity(self.set.len());
         for kv in &self.set {
             let (key, value) = kv.split_once('=').with_context(|| {
                 format!(
@@ -176,8 +177,23 @@ impl ParamSource {
                     flexring_io::reader::quote(value)
                 )
             })?;
-            params.set(key.trim(), value)?;
-            name.push_str(&format!(" {}={}", key.trim(), flexring::error::Num(value)));
+            let Some(key) = flexring::params::KEYS.iter().find(|k| **k == key.trim()) else {
+                return Err(flexring::Error::UnknownKey {
+                    key: key.trim().to_string(),
+                    known: &flexring::params::KEYS,
+                }
+                .into());
+            };
+            out.push((*key, value));
+        }
+        Ok(out)
+    }
+
+    /// The `--set` overrides applied to `params`, each appended to `name`; validated.
+    fn apply_sets(&self, mut params: Params, mut name: String) -> Result<(Params, String)> {
+        for (key, value) in self.sets()? {
+            params.set(key, value)?;
+            name.push_str(&format!(" {key}={}", flexring::error::Num(value)));
         }
         params.validate()?;
         Ok((params, name))

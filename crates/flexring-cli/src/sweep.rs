@@ -96,16 +96,7 @@ impl SweepArgs {
     /// The sweep the arguments describe, with where its tire came from and its axes' text.
     fn sweep(&self) -> Result<(Sweep, String, Vec<String>)> {
         let (params, source) = self.source.load()?;
-        let mut sets = Vec::new();
-        for kv in &self.source.set {
-            if let Some((k, v)) = kv.split_once('=') {
-                let key = flexring::params::KEYS
-                    .iter()
-                    .find(|x| **x == k.trim())
-                    .with_context(|| format!("--set {kv}: unknown key"))?;
-                sets.push((*key, v.trim().parse::<f64>()?));
-            }
-        }
+        let sets = self.source.sets()?;
         let (cases, axes_text) = match &self.cases {
             Some(path) => (
                 flexring_io::sweep::read_cases(path)?,
