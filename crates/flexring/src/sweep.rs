@@ -638,6 +638,8 @@ struct Plan {
     sample_rate_hz: f64,
     plan: SensorPlan,
     t: Vec<f64>,
+    /// The revolution around the first patch passage ([`SensorPlan::first_revolution`]).
+    first: core::ops::Range<usize>,
 }
 
 /// Solves sweep cases: one per thread. See the [module docs](self).
@@ -939,7 +941,9 @@ impl SweepWorker {
                 let plan =
                     SensorPlan::new(&params, case.speed_kmh, slot.config.modes, kind, &sampling)?;
                 let t = (0..plan.len()).map(|j| plan.time(j)).collect();
+                let first = plan.first_revolution();
                 slot.plan = Some(Plan {
+                    first,
                     radius: params.radius,
                     speed_kmh: case.speed_kmh,
                     y,
@@ -972,8 +976,7 @@ impl SweepWorker {
                 &mut self.ch2[..n2],
             )?;
             if o.features {
-                let range = p.plan.first_revolution();
-                let (lo, hi) = (range.start, range.end);
+                let (lo, hi) = (p.first.start, p.first.end);
                 row.features = Some(sensor::extract_features(
                     kind,
                     &p.t[lo..hi],
