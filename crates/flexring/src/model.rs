@@ -464,7 +464,7 @@ impl Model {
             patch_lead_rad: -phi_r,
             patch_trail_rad: phi_r,
             contact_length_m: contact::contact_length(phi_r, params.radius),
-            rim_lowering_m: -self.response.at(0.0, 0.0).w,
+            rim_lowering_m: -self.response.w_at_centre(),
             patch_iterations: iterations,
             modes: self.basis.modes(),
             load_steps: if case.load == LoadModel::Concentrated {

@@ -79,7 +79,7 @@ pub fn solve_geometric_patch_near(
     let mut f = |phi_r: f64| -> Result<(f64, f64)> {
         loads.fill_distributed(&params, fz, 0.0, phi_r, steps)?;
         response.project(basis, loads)?;
-        let delta = -response.at(0.0, 0.0).w;
+        let delta = -response.w_at_centre();
         let arg = (1.0 - delta / r).clamp(-1.0, 1.0);
         Ok((phi_r - acos(arg), delta))
     };

@@ -219,6 +219,17 @@ impl ModalResponse {
         out[0]
     }
 
+    /// The radial displacement at the patch centre, `w(0) = −Σ_n n b_n` \[m\] (the series at
+    /// φ = 0, where every sine is 0 and every cosine 1): the same number as
+    /// `self.at(0.0, y).w`, summed in the same order, without the rotation. `O(N_modes)`.
+    pub fn w_at_centre(&self) -> f64 {
+        let mut w = 0.0;
+        for wb in &self.wb {
+            w -= wb;
+        }
+        w
+    }
+
     /// v, w and the derivatives of w up to the third at one angle, summed term by term from
     /// the modal series (exact, `O(N_modes)`, for checks and slow paths): with
     /// `P_n = a_n cos nφ + b_n sin nφ` and `Q_n = a_n sin nφ − b_n cos nφ`,

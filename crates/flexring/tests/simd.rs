@@ -61,3 +61,21 @@ proptest! {
 fn the_level_is_named() {
     assert!(["avx2+fma", "baseline"].contains(&flexring::simd::level()));
 }
+
+#[test]
+fn the_centre_deflection_is_the_series_at_zero_bit_for_bit() {
+    for (preset, slip) in [
+        (Preset::Table2, 0.0),
+        (Preset::Int1, -0.1),
+        (Preset::Int2, 0.2),
+    ] {
+        let p = preset.params();
+        let mut m = model(&p, 40.0, 80, 120);
+        m.solve(&LoadCase {
+            slip,
+            ..LoadCase::default()
+        })
+        .unwrap();
+        assert_eq!(m.response().w_at_centre(), m.response().at(0.0, 0.0).w);
+    }
+}
