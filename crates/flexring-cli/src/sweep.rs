@@ -192,68 +192,43 @@ pub fn run(a: SweepArgs) -> Result<()> {
         (SweepFormat::Csv, None) => {
             let stdout = std::io::stdout();
             let mut out = std::io::BufWriter::new(stdout.lock());
-            for (k, v) in &meta {
-                writeln!(out, "# {k}={v}")?;
-            }
-            let mut first = true;
-            let mut buf = Vec::new();
-            let done = sweep.run(
-                0..n,
+            let done = csv_into(
+                &sweep,
+                &mut out,
+                "<stdout>",
+                &meta,
                 chunk,
                 threads,
-                Some(stop),
-                |t| {
-                    errors += errors_in(&t);
-                    buf.clear();
-                    flexring_io::sweep::table_to_csv(&t, first, &mut buf)?;
-                    first = false;
-                    out.write_all(&buf)
-                        .map_err(|source| flexring_io::IoError::File {
-                            path: "<stdout>".into(),
-                            action: "write",
-                            source,
-                        })
-                },
-                progress,
+                &mut errors,
+                &progress,
             )?;
             out.flush()?;
             done
         }
         (SweepFormat::Csv, Some(path)) => {
             let mut result = Ok(0);
-            flexring_io::write_atomically(path, |file| {
+            let name = path.display().to_string();
+            let written = flexring_io::write_atomically(path, |file| {
                 let mut out = std::io::BufWriter::new(file);
-                for (k, v) in &meta {
-                    writeln!(out, "# {k}={v}")?;
-                }
-                let mut first = true;
-                let mut buf = Vec::new();
-                result = sweep.run(
-                    0..n,
+                result = csv_into(
+                    &sweep,
+                    &mut out,
+                    &name,
+                    &meta,
                     chunk,
                     threads,
-                    Some(stop),
-                    |t| {
-                        errors += errors_in(&t);
-                        buf.clear();
-                        flexring_io::sweep::table_to_csv(&t, first, &mut buf)?;
-                        first = false;
-                        out.write_all(&buf)
-                            .map_err(|source| flexring_io::IoError::File {
-                                path: path.display().to_string(),
-                                action: "write",
-                                source,
-                            })
-                    },
-                    progress,
+                    &mut errors,
+                    &progress,
                 );
-                if result.is_err() {
-                    return Err(std::io::Error::other("the sweep failed"));
+                match &result {
+                    Ok(_) => out.flush(),
+                    Err(_) => Err(std::io::Error::other("the sweep failed")),
                 }
-                out.flush()
-            })
-            .or_else(|e| result.as_ref().map(|_| ()).map_err(|_| e))?;
-            result?
+            });
+            // The sweep's own error first (it says more), then the file's.
+            let done = result?;
+            written?;
+            done
         }
         (SweepFormat::Parquet, Some(path)) => {
             parquet(&sweep, path, &meta, chunk, threads, &mut errors, &progress)?
@@ -278,6 +253,45 @@ pub fn run(a: SweepArgs) -> Result<()> {
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
     );
     Ok(())
+}
+
+/// Runs the sweep into `out` (called `name` in errors) as CSV: the description as
+/// `# key=value` lines, then a header and the rows, chunk by chunk. Returns the cases done.
+#[allow(clippy::too_many_arguments)]
+fn csv_into(
+    sweep: &Sweep,
+    out: &mut impl Write,
+    name: &str,
+    meta: &[(String, String)],
+    chunk: usize,
+    threads: Option<usize>,
+    errors: &mut usize,
+    progress: &dyn Fn(usize),
+) -> Result<usize> {
+    let io = |source| flexring_io::IoError::File {
+        path: name.to_string(),
+        action: "write",
+        source,
+    };
+    for (k, v) in meta {
+        writeln!(out, "# {k}={v}").map_err(io)?;
+    }
+    let (mut first, mut buf) = (true, Vec::new());
+    let stop = flexring_io::sweep::interrupt_flag();
+    Ok(sweep.run(
+        0..sweep.cases.len(),
+        chunk,
+        threads,
+        Some(stop),
+        |t| {
+            *errors += errors_in(&t);
+            buf.clear();
+            flexring_io::sweep::table_to_csv(&t, first, &mut buf)?;
+            first = false;
+            out.write_all(&buf).map_err(io)
+        },
+        progress,
+    )?)
 }
 
 #[cfg(feature = "parquet")]

@@ -7,16 +7,6 @@ use flexring::reference::direct;
 use flexring::response::GridEvaluator;
 use flexring::{LoadCase, LoadModel, PatchSpec, Preset};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
-
-fn config() -> Config {
-    Config {
-        cases: 48,
-        rng_seed: RngSeed::Fixed(0x5EED_F1E7),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
 
 /// |fast − ref| ≤ 1e-10 · max|ref| for each output (relative to the curve's scale, since a
 /// pointwise relative error is meaningless at a zero crossing).
@@ -31,7 +21,7 @@ fn assert_close(name: &str, fast: &[f64], reference: &[f64]) {
 }
 
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(seeded_48())]
 
     #[test]
     fn fast_path_matches_direct_triple_sum(

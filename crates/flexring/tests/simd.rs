@@ -1,26 +1,16 @@
-//! The dispatched projection kernel (AVX-512 or AVX2+FMA where the CPU has them) equals the
-//! baseline (SSE2) build on the reference test's 48 seeded cases, to 1e-12 of the
-//! coefficients' scale (in practice bit for bit: the builds do the same operations in the same
-//! order). Its own test binary, since the switch is process-wide.
+//! The dispatched projection kernel (AVX2 where the CPU has it) equals the baseline (SSE2)
+//! build on the reference test's 48 seeded cases, to 1e-12 of the coefficients' scale (in
+//! practice bit for bit: the builds do the same operations in the same order). Its own test
+//! binary, since the switch is process-wide.
 
 mod common;
 
 use common::*;
 use flexring::{LoadCase, LoadModel, PatchSpec, Preset};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
-
-fn config() -> Config {
-    Config {
-        cases: 48,
-        rng_seed: RngSeed::Fixed(0x5EED_F1E7),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
 
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(seeded_48())]
 
     #[test]
     fn dispatched_kernel_equals_the_baseline(

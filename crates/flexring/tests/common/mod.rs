@@ -52,3 +52,14 @@ pub fn solve(model: &mut Model, case: LoadCase) -> flexring::Summary {
 pub fn max_abs(x: &[f64]) -> f64 {
     x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
+
+/// The seeded configuration of the 48-case property tests (the reference test's, shared by
+/// the dispatch test so that both see the same cases).
+pub fn seeded_48() -> proptest::test_runner::Config {
+    proptest::test_runner::Config {
+        cases: 48,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5EED_F1E7),
+        failure_persistence: None,
+        ..proptest::test_runner::Config::default()
+    }
+}
