@@ -129,6 +129,19 @@ def test_a_case_table_gives_the_grids_rows(tmp_path):
     assert b["slip"] == [0.05, -0.1]
 
 
+def test_a_parquet_case_table_with_presets(tmp_path):
+    cases = tmp_path / "cases.parquet"
+    pq.write_table(pa.table({"preset": ["int2", "table2"], "fz_n": [2000.0, 3500.0],
+                             "k_w": [5e5, 6.3e5]}), cases)
+    out = tmp_path / "out.parquet"
+    cli("sweep", "--cases", str(cases), "--out", str(out))
+    d = pq.read_table(out).to_pydict()
+    assert d["preset"] == ["int2", "table2"] and d["k_w"] == [5e5, 6.3e5]
+    sim = json.loads(cli("simulate", "--preset", "int2", "--set", "k_w=5e5", "--fz-n", "2000",
+                         "--format", "json").stdout)["summary"]
+    assert abs(d["rim_lowering_m"][0] - sim["rim_lowering_m"]) <= 1e-12 * sim["rim_lowering_m"]
+
+
 def test_python_sweep_equals_the_cli_file(swept):
     t = flexring.sweep(flexring.Params.preset("table2"), {"preset": ["table2", "int2"], "fz_n": "800:4800:3",
                        "slip": [-0.1, 0.0, 0.06]}, speed_kmh=60.0, signal="strain", curves_points=90)
