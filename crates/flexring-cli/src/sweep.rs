@@ -83,6 +83,16 @@ pub struct SweepArgs {
     /// holds the chunks done.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Also plot one output column against one axis (.svg or .png): one curve per
+    /// combination of the other axes (at most 12), e.g. Fx against slip at each load.
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+    /// The plot's x axis: a grid axis (default: the last one, the fastest).
+    #[arg(long, value_name = "KEY")]
+    plot_x: Option<String>,
+    /// The plot's y axis: an output column (default: fx_n).
+    #[arg(long, value_name = "COLUMN", default_value = "fx_n")]
+    plot_y: String,
     /// Threads (default: every core). The rows are the same whatever the number.
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
     threads: Option<u16>,
@@ -169,6 +179,11 @@ pub fn run(a: SweepArgs) -> Result<()> {
     }
     let (sweep, source, axes) = a.sweep()?;
     let n = sweep.cases.len();
+    let mut plot = match &a.plot {
+        Some(path) => Some(PlotData::new(&sweep, path, a.plot_x.as_deref(), &a.plot_y)?),
+        None => None,
+    };
+    crate::distinct_outputs(&[a.out.as_deref(), a.plot.as_deref()])?;
     let chunk = a.chunk_size.map(|c| c as usize).unwrap_or(if lists {
         16 * WARM_BLOCK
     } else {
@@ -188,6 +203,12 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let started = std::time::Instant::now();
     let mut errors = 0;
     let progress = |d: usize| bar.set_position(d as u64);
+    let mut seen = |t: &Table| {
+        if let Some(p) = plot.as_mut() {
+            p.add(t);
+        }
+        errors_in(t)
+    };
     let done = match (format, &a.out) {
         (SweepFormat::Csv, None) => {
             let stdout = std::io::stdout();
@@ -200,6 +221,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
                 chunk,
                 threads,
                 &mut errors,
+                &mut seen,
                 &progress,
             )?;
             out.flush()?;
@@ -218,6 +240,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
                     chunk,
                     threads,
                     &mut errors,
+                    &mut seen,
                     &progress,
                 );
                 match &result {
@@ -230,12 +253,22 @@ pub fn run(a: SweepArgs) -> Result<()> {
             written?;
             done
         }
-        (SweepFormat::Parquet, Some(path)) => {
-            parquet(&sweep, path, &meta, chunk, threads, &mut errors, &progress)?
-        }
+        (SweepFormat::Parquet, Some(path)) => parquet(
+            &sweep,
+            path,
+            &meta,
+            chunk,
+            threads,
+            &mut errors,
+            &mut seen,
+            &progress,
+        )?,
         (SweepFormat::Parquet, None) => unreachable!("checked above"),
     };
     bar.finish_and_clear();
+    if let (Some(p), Some(path)) = (plot, &a.plot) {
+        flexring_plot::render(&p.figure(&source), path)?;
+    }
     let secs = started.elapsed().as_secs_f64();
     let to = a
         .out
@@ -266,6 +299,7 @@ fn csv_into(
     chunk: usize,
     threads: Option<usize>,
     errors: &mut usize,
+    seen: &mut dyn FnMut(&Table) -> usize,
     progress: &dyn Fn(usize),
 ) -> Result<usize> {
     let io = |source| flexring_io::IoError::File {
@@ -284,7 +318,7 @@ fn csv_into(
         threads,
         Some(stop),
         |t| {
-            *errors += errors_in(&t);
+            *errors += seen(&t);
             buf.clear();
             flexring_io::sweep::table_to_csv(&t, first, &mut buf)?;
             first = false;
@@ -295,6 +329,7 @@ fn csv_into(
 }
 
 #[cfg(feature = "parquet")]
+#[allow(clippy::too_many_arguments)]
 fn parquet(
     sweep: &Sweep,
     path: &std::path::Path,
@@ -302,6 +337,7 @@ fn parquet(
     chunk: usize,
     threads: Option<usize>,
     errors: &mut usize,
+    seen: &mut dyn FnMut(&Table) -> usize,
     progress: &dyn Fn(usize),
 ) -> Result<usize> {
     let n = sweep.cases.len();
@@ -318,7 +354,7 @@ fn parquet(
             threads,
             Some(stop),
             |t| {
-                *errors += errors_in(&t);
+                *errors += seen(&t);
                 let fail = |e: std::io::Error| flexring_io::IoError::File {
                     path: path.display().to_string(),
                     action: "write",
@@ -356,6 +392,7 @@ fn parquet(
 }
 
 #[cfg(not(feature = "parquet"))]
+#[allow(clippy::too_many_arguments)]
 fn parquet(
     _: &Sweep,
     _: &std::path::Path,
@@ -363,7 +400,134 @@ fn parquet(
     _: usize,
     _: Option<usize>,
     _: &mut usize,
+    _: &mut dyn FnMut(&Table) -> usize,
     _: &dyn Fn(usize),
 ) -> Result<usize> {
     bail!("this build of flexring has no Parquet (the `parquet` feature)")
+}
+
+/// The curves of `--plot`: one output column against one axis, a curve per combination of
+/// the other axes.
+struct PlotData {
+    x_key: String,
+    y_key: String,
+    /// The product of the lengths of the axes after the x axis, and the x axis' length.
+    stride: usize,
+    len: usize,
+    labels: Vec<String>,
+    curves: Vec<(Vec<f64>, Vec<f64>)>,
+}
+
+/// The most curves a plot shows.
+const MAX_CURVES: usize = 12;
+
+impl PlotData {
+    fn new(sweep: &Sweep, path: &std::path::Path, x: Option<&str>, y: &str) -> Result<PlotData> {
+        flexring_plot::check_path(path)?;
+        let cases = &sweep.cases;
+        if !cases.is_grid() {
+            bail!("--plot needs a grid (--grid), not a case table");
+        }
+        let axes = cases.axes();
+        let axis = match x {
+            Some(k) => axes
+                .iter()
+                .position(|a| a.key.name() == k)
+                .with_context(|| format!("--plot-x {k}: not one of the grid's axes"))?,
+            None => axes
+                .len()
+                .checked_sub(1)
+                .context("--plot needs at least one --grid axis")?,
+        };
+        if matches!(axes[axis].values, flexring::sweep::Values::Presets(_)) {
+            bail!("--plot-x preset: the x axis must be a number");
+        }
+        if !sweep.columns().iter().any(|c| c == y) || y == "error" || y == "case" {
+            bail!("--plot-y {y}: not one of the output's number columns");
+        }
+        let len = axes[axis].values.len();
+        let stride: usize = axes[axis + 1..].iter().map(|a| a.values.len()).product();
+        let groups = cases.len() / len;
+        if groups > MAX_CURVES {
+            bail!(
+                "--plot: {groups} curves (one per combination of the other axes); at most \
+                 {MAX_CURVES}: narrow the grid, or plot from the file"
+            );
+        }
+        // A curve's label: the other axes' values at its first case.
+        let labels = (0..groups)
+            .map(|g| {
+                let first = (g / stride) * stride * len + g % stride;
+                axes.iter()
+                    .enumerate()
+                    .filter(|(i, _)| *i != axis)
+                    .map(|(i, a)| {
+                        let j = cases.value_index(i, first);
+                        match &a.values {
+                            flexring::sweep::Values::Numbers(v) => {
+                                format!("{}={}", a.key.name(), flexring::error::Num(v[j]))
+                            }
+                            flexring::sweep::Values::Presets(p) => p[j].name().to_string(),
+                        }
+                    })
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            })
+            .collect();
+        Ok(PlotData {
+            x_key: axes[axis].key.name().to_string(),
+            y_key: y.to_string(),
+            stride,
+            len,
+            labels,
+            curves: vec![(Vec::new(), Vec::new()); groups],
+        })
+    }
+
+    /// Adds a chunk's points (error rows and missing values are left out).
+    fn add(&mut self, t: &Table) {
+        use flexring_io::sweep::Column;
+        let value = |c: Option<&Column>, i: usize| match c {
+            Some(Column::F64(v)) => Some(v[i]).filter(|x| x.is_finite()),
+            Some(Column::I64(v)) => v[i].map(|x| x as f64),
+            _ => None,
+        };
+        let (x, y) = (t.column(&self.x_key), t.column(&self.y_key));
+        for i in 0..t.len() {
+            let case = t.start + i;
+            let g = (case / (self.stride * self.len)) * self.stride + case % self.stride;
+            if let (Some(xv), Some(yv)) = (value(x, i), value(y, i)) {
+                self.curves[g].0.push(xv);
+                self.curves[g].1.push(yv);
+            }
+        }
+    }
+
+    fn figure(self, source: &str) -> flexring_plot::Figure {
+        let series = self
+            .curves
+            .into_iter()
+            .zip(self.labels)
+            .enumerate()
+            .map(|(i, ((x, y), label))| flexring_plot::Series {
+                label,
+                x,
+                y,
+                color: i,
+                ..flexring_plot::Series::default()
+            })
+            .collect();
+        flexring_plot::Figure::new(
+            format!(
+                "flexring sweep, {source}: {} against {}",
+                self.y_key, self.x_key
+            ),
+            vec![flexring_plot::Panel {
+                x_label: self.x_key,
+                y_label: self.y_key,
+                series,
+                equal_aspect: false,
+            }],
+        )
+    }
 }

@@ -130,3 +130,52 @@ fn bad_arguments_are_refused_cleanly() {
         assert!(err.contains(says), "{a:?}: {err}");
     }
 }
+
+#[test]
+fn a_plot_has_one_curve_per_combination_of_the_other_axes() {
+    let dir = std::env::temp_dir().join(format!("flexring-sweep-plot-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("fx.svg");
+    run(&[
+        "sweep",
+        "--grid",
+        "fz_n=1000,3000",
+        "--grid",
+        "slip=-0.2:0.2:9",
+        "--modes",
+        "30",
+        "--plot",
+        svg.to_str().unwrap(),
+        "--out",
+        dir.join("fx.csv").to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg") && text.contains("fz_n=1000") && text.contains("fz_n=3000"));
+    let png = dir.join("x.png");
+    let p = png.to_str().unwrap();
+    for (args, says) in [
+        (
+            vec![
+                "--grid",
+                "fz_n=1:4:4",
+                "--grid",
+                "slip=0:1:13",
+                "--plot-x",
+                "fz_n",
+            ],
+            "13 curves",
+        ),
+        (vec!["--grid", "slip=0,1", "--plot-x", "p0"], "--plot-x p0"),
+        (
+            vec!["--grid", "slip=0,1", "--plot-y", "nope"],
+            "--plot-y nope",
+        ),
+    ] {
+        let mut a = vec!["sweep", "--plot", p];
+        a.extend(args);
+        let err = fails(&a);
+        assert!(err.contains(says), "{a:?}: {err}");
+    }
+    assert!(!png.exists());
+    std::fs::remove_dir_all(&dir).ok();
+}

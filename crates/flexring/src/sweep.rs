@@ -348,6 +348,11 @@ impl Cases {
         self.len
     }
 
+    /// Whether the cases are a Cartesian product of axes ([`Cases::grid`]), not a table.
+    pub fn is_grid(&self) -> bool {
+        self.product
+    }
+
     /// Always false: there is at least one case.
     pub fn is_empty(&self) -> bool {
         self.len == 0
