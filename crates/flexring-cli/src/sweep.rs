@@ -90,7 +90,7 @@ pub struct SweepArgs {
     /// The plot's x axis: a grid axis (default: the last one, the fastest).
     #[arg(long, value_name = "KEY")]
     plot_x: Option<String>,
-    /// The plot's y axis: an output column (default: fx_n).
+    /// The plot's y axis: an output column.
     #[arg(long, value_name = "COLUMN", default_value = "fx_n")]
     plot_y: String,
     /// Threads (default: every core). The rows are the same whatever the number.
