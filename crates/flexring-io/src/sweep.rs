@@ -205,14 +205,12 @@ impl Sweep {
         ));
         let cases = || blocks.iter().flat_map(|b| b.cases.iter());
         let rows = || blocks.iter().flat_map(|b| b.rows.iter());
-        for a in self.cases.axes() {
+        for (ai, a) in self.cases.axes().iter().enumerate() {
             match a.key {
                 SweepKey::Preset => {
                     let Values::Presets(p) = &a.values else {
                         continue;
                     };
-                    let ai = self.cases.axes().iter().position(|x| x.key == a.key);
-                    let ai = ai.unwrap_or(0);
                     cols.push(Column::Str(
                         (start..start + n)
                             .map(|i| Some(p[self.cases.value_index(ai, i)].name().to_string()))
