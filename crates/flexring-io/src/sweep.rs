@@ -616,13 +616,15 @@ pub fn read_cases(path: &str) -> Result<Cases> {
         action: "read",
         source,
     })?;
+    cases_from_csv(std::io::Read::take(file, crate::MAX_TEXT_BYTES), path)
+}
+
+/// A CSV case table from `reader` (called `path` in errors), as [`read_cases`] reads it.
+pub fn cases_from_csv(reader: impl std::io::Read, path: &str) -> Result<Cases> {
     let mut r = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
-        .from_reader(std::io::BufReader::new(std::io::Read::take(
-            file,
-            crate::MAX_TEXT_BYTES,
-        )));
+        .from_reader(std::io::BufReader::new(reader));
     let bad = |line: usize, e: csv::Error| crate::record_error(path, line, e.to_string());
     let names: Vec<String> = r
         .headers()

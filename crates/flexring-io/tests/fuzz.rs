@@ -1,6 +1,6 @@
 //! Property-based fuzzing of the readers (seeded proptest, stable Rust): the TOML parameter
-//! reader and the record reader, on random text and on random mutations of good files.
-//! No panic; what is accepted is finite and valid.
+//! reader, the record reader, the sweep's case tables and its `KEY=SPEC` axes, on random text
+//! and on random mutations of good inputs. No panic; what is accepted is finite and valid.
 
 use flexring_io::reader::{ColumnOptions, RecordReader};
 use proptest::prelude::*;
@@ -85,5 +85,52 @@ proptest! {
     fn record_reader_on_random_text(text in "[\\PC\\r\\n;,\\t\"#=]{0,300}") {
         let _ = read_all(&text);
         let _ = flexring_io::parse_record(&text, "fuzz.csv", &[]);
+    }
+}
+
+const GOOD_CASES: &str =
+    "preset,fz_n,slip,k_w\n# a comment\ntable2,1000,0.05,6e5\nint2,3000,-0.1,4e5\n";
+
+proptest! {
+    #![proptest_config(config(std::env::var("FLEXRING_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(400)))]
+
+    #[test]
+    fn case_tables_never_panic_and_give_finite_cases(
+        edits in proptest::collection::vec((0usize..200, any::<u8>(), any::<u8>()), 0..8)
+    ) {
+        let text = mutate(GOOD_CASES, &edits);
+        if let Ok(cases) = flexring_io::sweep::cases_from_csv(text.as_bytes(), "fuzz.csv") {
+            prop_assert!(!cases.is_empty());
+            let base = flexring::sweep::Base::new(flexring::Preset::Table2.params());
+            for i in 0..cases.len() {
+                let c = cases.case(i, &base).unwrap();
+                prop_assert!(c.fz_n.is_finite() && c.slip.is_finite() && c.speed_kmh.is_finite());
+            }
+        }
+    }
+
+    #[test]
+    fn case_tables_on_random_text(text in "[\\PC\\r\\n;,\\t\"#=]{0,300}") {
+        let _ = flexring_io::sweep::cases_from_csv(text.as_bytes(), "fuzz.csv");
+    }
+
+    #[test]
+    fn sweep_axes_never_panic_and_give_finite_values(
+        key in prop_oneof![
+            Just("fz_n".to_string()),
+            Just("slip".to_string()),
+            Just("preset".to_string()),
+            Just("p0".to_string()),
+            "[a-z_]{0,6}",
+        ],
+        spec in "[0-9eE+\\-.,:a-z ]{0,24}",
+    ) {
+        if let Ok(axis) = flexring::sweep::Axis::of(&key, &spec) {
+            prop_assert!(!axis.values.is_empty());
+            if let flexring::sweep::Values::Numbers(v) = &axis.values {
+                prop_assert!(v.iter().all(|x| x.is_finite()));
+                prop_assert!(v.len() <= 1_000_000);
+            }
+        }
     }
 }
