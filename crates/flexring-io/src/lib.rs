@@ -59,13 +59,13 @@ pub enum IoError {
         missing: String,
     },
     /// The physics core rejected a value.
-    #[error("{source_name}: {source}")]
+    #[error("{source_name}: {error}")]
     Core {
         /// File name.
         source_name: String,
-        /// The core's error.
-        #[source]
-        source: flexring::Error,
+        /// The core's error (in the message, not as a `source()`, so that a chain of causes
+        /// does not print it twice).
+        error: flexring::Error,
     },
     /// A measurement record is malformed: the file, the line (1-based; 0 for the file as a
     /// whole) and what is wrong.
@@ -108,7 +108,7 @@ pub fn params_from_toml(text: &str, source_name: &str) -> Result<Params> {
         Some(toml::Value::String(name)) => {
             let p = Preset::from_name(name).map_err(|source| IoError::Core {
                 source_name: source_name.to_string(),
-                source,
+                error: source,
             })?;
             params = p.params();
             true
@@ -146,7 +146,7 @@ pub fn params_from_toml(text: &str, source_name: &str) -> Result<Params> {
         };
         params.set(key, number).map_err(|source| IoError::Core {
             source_name: source_name.to_string(),
-            source,
+            error: source,
         })?;
     }
     if !base {
@@ -164,7 +164,7 @@ pub fn params_from_toml(text: &str, source_name: &str) -> Result<Params> {
     }
     params.validate().map_err(|source| IoError::Core {
         source_name: source_name.to_string(),
-        source,
+        error: source,
     })?;
     Ok(params)
 }
@@ -213,12 +213,12 @@ pub fn params_from_source(source: &str, base_dir: Option<&Path>) -> Result<Param
         })?;
         params.set(key, number).map_err(|source| IoError::Core {
             source_name: name.clone(),
-            source,
+            error: source,
         })?;
     }
     params.validate().map_err(|source| IoError::Core {
         source_name: name,
-        source,
+        error: source,
     })?;
     Ok(params)
 }

@@ -317,7 +317,7 @@ impl Sweep {
         if range.end > self.cases.len() || range.start > range.end {
             return Err(IoError::Core {
                 source_name: "sweep".into(),
-                source: flexring::Error::InvalidInput {
+                error: flexring::Error::InvalidInput {
                     name: "cases",
                     value: range.end as f64,
                     reason: "the range is outside the sweep's cases",
@@ -326,7 +326,7 @@ impl Sweep {
         }
         let core = |e| IoError::Core {
             source_name: "sweep".into(),
-            source: e,
+            error: e,
         };
         let mut builder = rayon::ThreadPoolBuilder::new();
         if let Some(t) = threads {
@@ -590,7 +590,7 @@ fn cases_from_cells(path: &str, names: &[String], rows: &[CellRow]) -> Result<Ca
     }
     Cases::table(axes).map_err(|e| IoError::Core {
         source_name: path.to_string(),
-        source: e,
+        error: e,
     })
 }
 
