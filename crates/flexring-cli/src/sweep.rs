@@ -261,23 +261,21 @@ pub fn run(a: SweepArgs) -> Result<()> {
         if let Some(p) = plot.as_mut() {
             p.add(t);
         }
-        errors_in(t)
+        errors += errors_in(t);
+    };
+    let mut run = Run {
+        sweep: &sweep,
+        meta: &meta,
+        chunk,
+        threads,
+        seen: &mut seen,
+        progress: &progress,
     };
     let done = match (format, &a.out) {
         (SweepFormat::Csv, None) => {
             let stdout = std::io::stdout();
             let mut out = std::io::BufWriter::new(stdout.lock());
-            let done = csv_into(
-                &sweep,
-                &mut out,
-                "<stdout>",
-                &meta,
-                chunk,
-                threads,
-                &mut errors,
-                &mut seen,
-                &progress,
-            )?;
+            let done = run.csv_into(&mut out, "<stdout>")?;
             out.flush()?;
             done
         }
@@ -286,17 +284,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
             let name = path.display().to_string();
             let written = flexring_io::write_atomically(path, |file| {
                 let mut out = std::io::BufWriter::new(file);
-                result = csv_into(
-                    &sweep,
-                    &mut out,
-                    &name,
-                    &meta,
-                    chunk,
-                    threads,
-                    &mut errors,
-                    &mut seen,
-                    &progress,
-                );
+                result = run.csv_into(&mut out, &name);
                 match &result {
                     Ok(_) => out.flush(),
                     Err(_) => Err(std::io::Error::other("the sweep failed")),
@@ -307,16 +295,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
             written?;
             done
         }
-        (SweepFormat::Parquet, Some(path)) => parquet(
-            &sweep,
-            path,
-            &meta,
-            chunk,
-            threads,
-            &mut errors,
-            &mut seen,
-            &progress,
-        )?,
+        (SweepFormat::Parquet, Some(path)) => run.parquet(path)?,
         (SweepFormat::Parquet, None) => unreachable!("checked above"),
     };
     bar.finish_and_clear();
@@ -342,122 +321,111 @@ pub fn run(a: SweepArgs) -> Result<()> {
     Ok(())
 }
 
-/// Runs the sweep into `out` (called `name` in errors) as CSV: the description as
-/// `# key=value` lines, then a header and the rows, chunk by chunk. Returns the cases done.
-#[allow(clippy::too_many_arguments)]
-fn csv_into(
-    sweep: &Sweep,
-    out: &mut impl Write,
-    name: &str,
-    meta: &[(String, String)],
+/// A sweep's run to a file: its description, chunks and threads, and what sees each chunk
+/// (the plot, the error count) and the progress.
+struct Run<'a> {
+    sweep: &'a Sweep,
+    meta: &'a [(String, String)],
     chunk: usize,
     threads: Option<usize>,
-    errors: &mut usize,
-    seen: &mut dyn FnMut(&Table) -> usize,
-    progress: &dyn Fn(usize),
-) -> Result<usize> {
-    let io = |source| flexring_io::IoError::File {
-        path: name.to_string(),
-        action: "write",
-        source,
-    };
-    for (k, v) in meta {
-        writeln!(out, "# {k}={v}").map_err(io)?;
-    }
-    let (mut first, mut buf) = (true, Vec::new());
-    let stop = flexring_io::sweep::interrupt_flag();
-    Ok(sweep.run(
-        0..sweep.cases.len(),
-        chunk,
-        threads,
-        Some(stop),
-        |t| {
-            *errors += seen(&t);
-            buf.clear();
-            flexring_io::sweep::table_to_csv(&t, first, &mut buf)?;
-            first = false;
-            out.write_all(&buf).map_err(io)
-        },
-        progress,
-    )?)
+    seen: &'a mut dyn FnMut(&Table),
+    progress: &'a dyn Fn(usize),
 }
 
-#[cfg(feature = "parquet")]
-#[allow(clippy::too_many_arguments)]
-fn parquet(
-    sweep: &Sweep,
-    path: &std::path::Path,
-    meta: &[(String, String)],
-    chunk: usize,
-    threads: Option<usize>,
-    errors: &mut usize,
-    seen: &mut dyn FnMut(&Table) -> usize,
-    progress: &dyn Fn(usize),
-) -> Result<usize> {
-    let n = sweep.cases.len();
-    let stop = flexring_io::sweep::interrupt_flag();
-    let mut result = Ok(0);
-    let written = flexring_io::write_atomically(path, |file| {
-        let out = std::io::BufWriter::new(file);
-        let mut writer: Option<flexring_io::TableWriter<_>> = None;
-        let mut out = Some(out);
-        let mut io_error: Option<std::io::Error> = None;
-        result = sweep.run(
-            0..n,
-            chunk,
-            threads,
+impl Run<'_> {
+    /// Runs the sweep into `out` (called `name` in errors) as CSV: the description as
+    /// `# key=value` lines, then a header and the rows, chunk by chunk. Returns the cases
+    /// done.
+    fn csv_into(&mut self, out: &mut impl Write, name: &str) -> Result<usize> {
+        let io = |source| flexring_io::IoError::File {
+            path: name.to_string(),
+            action: "write",
+            source,
+        };
+        for (k, v) in self.meta {
+            writeln!(out, "# {k}={v}").map_err(io)?;
+        }
+        let (mut first, mut buf) = (true, Vec::new());
+        let stop = flexring_io::sweep::interrupt_flag();
+        let seen = &mut *self.seen;
+        Ok(self.sweep.run(
+            0..self.sweep.cases.len(),
+            self.chunk,
+            self.threads,
             Some(stop),
             |t| {
-                *errors += seen(&t);
-                let fail = |e: std::io::Error| flexring_io::IoError::File {
-                    path: path.display().to_string(),
-                    action: "write",
-                    source: e,
-                };
-                if writer.is_none() {
-                    let o = out.take().expect("one writer");
-                    writer = Some(flexring_io::TableWriter::new(o, &t, meta).map_err(fail)?);
-                }
-                let w = writer.as_mut().expect("made above");
-                w.write(&t).map_err(|e| {
-                    let msg = e.to_string();
-                    io_error = Some(e);
-                    fail(std::io::Error::other(msg))
-                })
+                seen(&t);
+                buf.clear();
+                flexring_io::sweep::table_to_csv(&t, first, &mut buf)?;
+                first = false;
+                out.write_all(&buf).map_err(io)
             },
-            progress,
-        );
-        if result.is_err() {
-            return Err(io_error.unwrap_or_else(|| std::io::Error::other("the sweep failed")));
-        }
-        match writer {
-            Some(w) => w.close(),
-            None => {
-                // Interrupted before the first chunk: an empty file with the columns.
-                let empty = sweep.empty_table();
-                let w = flexring_io::TableWriter::new(out.take().expect("unused"), &empty, meta)?;
-                w.close()
-            }
-        }
-    });
-    let done = result?;
-    written?;
-    Ok(done)
-}
+            self.progress,
+        )?)
+    }
 
-#[cfg(not(feature = "parquet"))]
-#[allow(clippy::too_many_arguments)]
-fn parquet(
-    _: &Sweep,
-    _: &std::path::Path,
-    _: &[(String, String)],
-    _: usize,
-    _: Option<usize>,
-    _: &mut usize,
-    _: &mut dyn FnMut(&Table) -> usize,
-    _: &dyn Fn(usize),
-) -> Result<usize> {
-    bail!("this build of flexring has no Parquet (the `parquet` feature)")
+    /// Runs the sweep into the Parquet file `path`, atomically: one row group per chunk.
+    #[cfg(feature = "parquet")]
+    fn parquet(&mut self, path: &std::path::Path) -> Result<usize> {
+        let stop = flexring_io::sweep::interrupt_flag();
+        let (sweep, meta) = (self.sweep, self.meta);
+        let seen = &mut *self.seen;
+        let mut result = Ok(0);
+        let written = flexring_io::write_atomically(path, |file| {
+            // The writer is made at the first chunk, from its columns.
+            let mut out = Some(std::io::BufWriter::new(file));
+            let mut writer: Option<flexring_io::TableWriter<_>> = None;
+            let mut io_error: Option<std::io::Error> = None;
+            let fail = |e: std::io::Error| flexring_io::IoError::File {
+                path: path.display().to_string(),
+                action: "write",
+                source: e,
+            };
+            result = sweep.run(
+                0..sweep.cases.len(),
+                self.chunk,
+                self.threads,
+                Some(stop),
+                |t| {
+                    seen(&t);
+                    let w = match (writer.as_mut(), out.take()) {
+                        (Some(w), _) => w,
+                        (None, Some(o)) => {
+                            writer.insert(flexring_io::TableWriter::new(o, &t, meta).map_err(fail)?)
+                        }
+                        (None, None) => {
+                            return Err(fail(std::io::Error::other("the writer was lost")));
+                        }
+                    };
+                    w.write(&t).map_err(|e| {
+                        let msg = e.to_string();
+                        io_error = Some(e);
+                        fail(std::io::Error::other(msg))
+                    })
+                },
+                self.progress,
+            );
+            if result.is_err() {
+                return Err(io_error.unwrap_or_else(|| std::io::Error::other("the sweep failed")));
+            }
+            match (writer, out) {
+                (Some(w), _) => w.close(),
+                // Interrupted before the first chunk: an empty file with the columns.
+                (None, Some(o)) => {
+                    flexring_io::TableWriter::new(o, &sweep.empty_table(), meta)?.close()
+                }
+                (None, None) => Err(std::io::Error::other("the writer was lost")),
+            }
+        });
+        let done = result?;
+        written?;
+        Ok(done)
+    }
+
+    #[cfg(not(feature = "parquet"))]
+    fn parquet(&mut self, _: &std::path::Path) -> Result<usize> {
+        bail!("this build of flexring has no Parquet (the `parquet` feature)")
+    }
 }
 
 /// The curves of `--plot`: one output column against one axis, a curve per combination of
