@@ -9,33 +9,17 @@ use std::process::{Command, Stdio};
 fn record(dir: &std::path::Path, name: &str, extra: &[&str]) -> std::path::PathBuf {
     let p = dir.join(name);
     let mut a = vec![
-        "signal",
-        "--sensor",
-        "strain",
-        "--preset",
-        "int1",
-        "--fz-n",
-        "1500",
         "--slip",
         "-0.08",
-        "--speed-kmh",
-        "60",
-        "--sample-rate-hz",
-        "10000",
         "--revolutions",
         "7.3",
         "--mount-angle-rad",
         "0.7",
-        "--noise",
-        "2e-5",
         "--seed",
         "3",
-        "--out",
-        p.to_str().unwrap(),
     ];
     a.extend_from_slice(extra);
-    let o = flexring(&a);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    common::int1_strain_record(&p, &a);
     p
 }
 

@@ -4,19 +4,20 @@
 //! pyarrow: tests/python/test_sweep.py.)
 
 mod common;
-use common::flexring;
+use common::{flexring, stderr_of_failure, stdout_of, temp_dir};
 
+/// Standard output and error of a run that must succeed.
 fn run(args: &[&str]) -> (String, String) {
     let out = flexring(args);
-    let err = String::from_utf8_lossy(&out.stderr).to_string();
-    assert!(out.status.success(), "flexring {args:?} failed: {err}");
-    (String::from_utf8(out.stdout).unwrap(), err)
+    (
+        stdout_of(&out),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
+/// Standard error of a run that must fail cleanly (no panic).
 fn fails(args: &[&str]) -> String {
-    let out = flexring(args);
-    let err = String::from_utf8_lossy(&out.stderr).to_string();
-    assert!(!out.status.success(), "flexring {args:?} should fail");
+    let err = stderr_of_failure(&flexring(args));
     assert!(!err.contains("panicked"), "{err}");
     err
 }
@@ -84,8 +85,7 @@ fn csv_rows_equal_simulate_in_the_documented_order() {
 
 #[test]
 fn a_case_table_and_a_target_force() {
-    let dir = std::env::temp_dir().join(format!("flexring-sweep-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("sweep-cases");
     let cases = dir.join("cases.csv");
     std::fs::write(
         &cases,
@@ -133,8 +133,7 @@ fn bad_arguments_are_refused_cleanly() {
 
 #[test]
 fn a_plot_has_one_curve_per_combination_of_the_other_axes() {
-    let dir = std::env::temp_dir().join(format!("flexring-sweep-plot-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("sweep-plot");
     let svg = dir.join("fx.svg");
     run(&[
         "sweep",

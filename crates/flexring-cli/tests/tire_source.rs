@@ -3,34 +3,16 @@
 //! disagree. And a record written by `signal` says everything needed to make it again.
 
 mod common;
-use common::{copy_without, flexring, stderr_of_failure as err, stdout_of as ok, temp_dir};
+use common::{
+    copy_without, flexring, int1_strain_record, stderr_of_failure as err, stdout_of as ok, temp_dir,
+};
 
 use std::path::{Path, PathBuf};
 
 /// An INT1 strain record at 1500 N, 60 km/h, 6.3 revolutions.
 fn int1_record(d: &Path) -> PathBuf {
     let p = d.join("int1.csv");
-    ok(&flexring(&[
-        "signal",
-        "--sensor",
-        "strain",
-        "--preset",
-        "int1",
-        "--fz-n",
-        "1500",
-        "--speed-kmh",
-        "60",
-        "--sample-rate-hz",
-        "10000",
-        "--revolutions",
-        "6.3",
-        "--noise",
-        "2e-5",
-        "--seed",
-        "3",
-        "--out",
-        p.to_str().unwrap(),
-    ]));
+    int1_strain_record(&p, &["--revolutions", "6.3", "--seed", "3"]);
     p
 }
 
