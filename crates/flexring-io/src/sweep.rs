@@ -7,7 +7,6 @@
 //! cold start, and the blocks are put back in order.
 
 use crate::{IoError, Result};
-use flexring::sensor::SensorKind;
 use flexring::sweep::{
     Base, Cases, FEATURE_COLUMNS, ROW_COLUMNS, SweepCase, SweepKey, SweepOptions, SweepRow,
     SweepWorker, Values, WARM_BLOCK,
@@ -458,16 +457,6 @@ impl Sweep {
             ));
         }
         m
-    }
-}
-
-/// The sensor of a signal column's name (`strain`, `laser`, `accel`).
-pub fn sensor_of(name: &str) -> Option<SensorKind> {
-    match name {
-        "strain" => Some(SensorKind::Strain),
-        "laser" => Some(SensorKind::Laser),
-        "accel" | "accelerometer" => Some(SensorKind::Accelerometer),
-        _ => None,
     }
 }
 

@@ -1048,6 +1048,26 @@ fn axis_of(key: &str, v: &Bound<'_, PyAny>) -> PyResult<flexring::sweep::Axis> {
     Ok(Axis { key: k, values })
 }
 
+/// The cases of a sweep: the Cartesian product of `grid` (a dict of axes, in its order) or
+/// the rows of `cases` (a dict of equal-length columns); one case, the base, with neither.
+fn cases_of(
+    grid: Option<&Bound<'_, PyDict>>,
+    cases: Option<&Bound<'_, PyDict>>,
+) -> PyResult<flexring::sweep::Cases> {
+    use flexring::sweep::Cases;
+    let axes = |d: &Bound<'_, PyDict>| -> PyResult<Vec<flexring::sweep::Axis>> {
+        d.iter()
+            .map(|(k, v)| axis_of(&k.extract::<String>()?, &v))
+            .collect()
+    };
+    match (grid, cases) {
+        (Some(_), Some(_)) => Err(PyTypeError::new_err("give grid or cases, not both")),
+        (Some(g), None) => Cases::grid(axes(g)?).map_err(value_error),
+        (None, Some(c)) => Cases::table(axes(c)?).map_err(value_error),
+        (None, None) => Cases::grid(vec![]).map_err(value_error),
+    }
+}
+
 /// The Rust half of `flexring.sweep` (see its docstring in `__init__.py`): the cases of
 /// `grid` (a dict of axes, the first varying slowest) or `cases` (a dict of equal-length
 /// columns), `start:stop` of them, solved with the GIL released. Returns a list of
@@ -1076,20 +1096,9 @@ fn _sweep<'py>(
     start: usize,
     stop: Option<usize>,
 ) -> PyResult<(Bound<'py, PyList>, Bound<'py, PyDict>)> {
-    use flexring::sweep::{Base, Cases, SweepOptions};
+    use flexring::sweep::{Base, SweepOptions};
     use flexring_io::sweep::{Column, Sweep};
-    let axes = |d: &Bound<'py, PyDict>| -> PyResult<Vec<flexring::sweep::Axis>> {
-        d.iter()
-            .map(|(k, v)| axis_of(&k.extract::<String>()?, &v))
-            .collect()
-    };
-    let cases = match (grid, cases) {
-        (Some(_), Some(_)) => return Err(PyTypeError::new_err("give grid or cases, not both")),
-        (Some(g), None) => Cases::grid(axes(g)?),
-        (None, Some(c)) => Cases::table(axes(c)?),
-        (None, None) => Cases::grid(vec![]),
-    }
-    .map_err(value_error)?;
+    let cases = cases_of(grid, cases)?;
     let options = SweepOptions {
         load: load_model(load)?,
         modes,
@@ -1163,20 +1172,7 @@ fn _sweep_len(
     grid: Option<&Bound<'_, PyDict>>,
     cases: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<usize> {
-    use flexring::sweep::Cases;
-    let axes = |d: &Bound<'_, PyDict>| -> PyResult<Vec<flexring::sweep::Axis>> {
-        d.iter()
-            .map(|(k, v)| axis_of(&k.extract::<String>()?, &v))
-            .collect()
-    };
-    let c = match (grid, cases) {
-        (Some(g), None) => Cases::grid(axes(g)?),
-        (None, Some(c)) => Cases::table(axes(c)?),
-        (None, None) => Cases::grid(vec![]),
-        (Some(_), Some(_)) => return Err(PyTypeError::new_err("give grid or cases, not both")),
-    }
-    .map_err(value_error)?;
-    Ok(c.len())
+    Ok(cases_of(grid, cases)?.len())
 }
 
 #[pyfunction]

@@ -1089,8 +1089,8 @@ fn strain_series(a: &[f64], b: &[f64], k: f64, phi: &[f64; 3]) -> [[f64; 3]; 3] 
     let mut acc = [[0.0; 4]; 3];
     let (mut cp, mut sp) = ([0.0; 4], [0.0; 4]);
     for l in 0..4 {
-        cp[l] = libm::cos(phi[l.min(2)]);
-        sp[l] = libm::sin(phi[l.min(2)]);
+        cp[l] = crate::math::cos(phi[l.min(2)]);
+        sp[l] = crate::math::sin(phi[l.min(2)]);
     }
     let (mut c, mut s) = ([1.0; 4], [0.0; 4]);
     for (n, (an, bn)) in a.iter().zip(b).enumerate() {
