@@ -275,7 +275,7 @@ struct Fit {
 }
 
 /// The estimator: a model, the patch table and every buffer, made once.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Estimator {
     params: Params,
     cfg: EstimatorConfig,

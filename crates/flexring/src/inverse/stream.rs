@@ -151,7 +151,7 @@ fn no_faults(f: &u32) -> bool {
 }
 
 /// A streaming estimator: push samples, get one [`Revolution`] per revolution.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct StreamEstimator {
     est: Estimator,
     cfg: StreamConfig,
@@ -286,9 +286,15 @@ fn cubic(y: &[f64], x: f64) -> f64 {
     catmull_rom(y[i - 1], y[i], y[i + 1], y[i + 2], t)
 }
 
-/// Replaces spikes in `y`: a sample more than 10 noise deviations (the sample noise of `y`)
-/// off the median of itself and its four neighbours takes that median. Returns whether any
-/// did. `work` holds at least `y.len()` values. Allocation-free.
+/// Replaces spikes in `y`. A spike is a sample that stands off the smooth course of its
+/// neighbours: its residual against the cubic through the four neighbours,
+/// `r_j = y_j − (−y_{j−2} + 4y_{j−1} + 4y_{j+1} − y_{j+2})/6` (zero on any cubic, of the
+/// order of `h⁴ y⁗` on a smooth signal), is more than 10 noise deviations (the sample
+/// noise of `y`) and the largest of its own and its two neighbours' (a spike's neighbours
+/// see −2/3 of it). Such a sample takes the median of itself and its four neighbours. (A
+/// test on the median alone flagged the sharp patch of a noiseless signal: its peak stands
+/// off the median by far more than a noise that is nearly zero.) Returns whether any was
+/// replaced. `work` holds at least `y.len()` values. Allocation-free.
 fn despike(y: &mut [f64], work: &mut [f64]) -> bool {
     let n = y.len();
     if n < 8 {
@@ -299,11 +305,18 @@ fn despike(y: &mut [f64], work: &mut [f64]) -> bool {
     if tol.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
         return false;
     }
+    let residual = |y: &[f64], j: usize| -> f64 {
+        if j < 2 || j + 2 >= y.len() {
+            return 0.0;
+        }
+        y[j] - (-y[j - 2] + 4.0 * y[j - 1] + 4.0 * y[j + 1] - y[j + 2]) / 6.0
+    };
     let mut any = false;
     for j in 2..n - 2 {
-        let mut w = [y[j - 2], y[j - 1], y[j], y[j + 1], y[j + 2]];
-        w.sort_unstable_by(f64::total_cmp);
-        if (y[j] - w[2]).abs() > tol {
+        let r = residual(y, j).abs();
+        if r > tol && r >= residual(y, j - 1).abs() && r >= residual(y, j + 1).abs() {
+            let mut w = [y[j - 2], y[j - 1], y[j], y[j + 1], y[j + 2]];
+            w.sort_unstable_by(f64::total_cmp);
             y[j] = w[2];
             any = true;
         }

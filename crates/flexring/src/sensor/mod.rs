@@ -296,6 +296,33 @@ impl SensorKind {
         }
     }
 
+    /// The readings `(channel 1, channel 2)` of this sensor at the one fixed-frame angle
+    /// `phi` \[rad\] on the solved `response`: its fields summed directly as modal series
+    /// ([`ModalResponse::evaluate_series`] with [`SensorKind::field_weights`]), then
+    /// [`SensorKind::readings`]. The same numbers as the sampled signal
+    /// ([`SensorPlan`]) to rounding; for one sensor position at a time (an FMU's
+    /// communication point). `O(N_modes)`, allocation-free.
+    pub fn read_at(
+        self,
+        response: &crate::response::ModalResponse,
+        phi: f64,
+        at: &Placement,
+        gravity: bool,
+    ) -> crate::Result<(f64, f64)> {
+        let mut fields = [0.0; 3];
+        for (f, out) in fields.iter_mut().enumerate().take(self.field_count()) {
+            let mut u = [0.0];
+            response.evaluate_series(
+                &[phi],
+                |n| self.field_weights(f, n, at),
+                self.field_constant(f, at),
+                &mut u,
+            )?;
+            *out = u[0];
+        }
+        Ok(self.readings(fields, phi, gravity))
+    }
+
     /// The modal weights `(α_n, γ_n)` of a channel's first-order reading: the reading is
     /// `c + Σ_n α_n P_n + γ_n Q_n` with `P_n = a_n cos nφ + b_n sin nφ` and
     /// `Q_n = a_n sin nφ − b_n cos nφ` (the modal series of v, see

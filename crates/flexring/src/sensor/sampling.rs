@@ -50,7 +50,8 @@ pub struct SensorPlan {
     mount: f64,
     dphi: f64,
     modes: usize,
-    /// The accelerometer's third field (β) at the samples.
+    /// The accelerometer's third field (β) at the samples (the chirp-z path's).
+    #[cfg(feature = "std")]
     third: alloc::vec::Vec<f64>,
     #[cfg(feature = "std")]
     chirp: chirp::Chirp,
@@ -99,6 +100,7 @@ impl SensorPlan {
             mount,
             dphi,
             modes,
+            #[cfg(feature = "std")]
             third: if kind.field_count() > 2 {
                 alloc::vec![0.0; n]
             } else {
@@ -259,24 +261,18 @@ impl SensorPlan {
         #[cfg(not(feature = "std"))]
         {
             for j in 0..self.n {
-                let phi = [self.mount + self.dphi * j as f64];
-                for f in 0..fields {
-                    let mut u = [0.0];
-                    // Lengths match by construction: one angle, one output.
-                    let _ = response.evaluate_series(
-                        &phi,
-                        |n| kind.field_weights(f, n, &at),
-                        kind.field_constant(f, &at),
-                        &mut u,
-                    );
-                    match f {
-                        0 => out1[j] = u[0],
-                        1 => out2[j] = u[0],
-                        _ => self.third[j] = u[0],
-                    }
+                let phi = self.mount + self.dphi * j as f64;
+                // The angles are finite by construction: read_at cannot fail here.
+                let (c1, c2) = kind
+                    .read_at(response, phi, &at, self.gravity)
+                    .unwrap_or((f64::NAN, f64::NAN));
+                out1[j] = c1;
+                if fields > 1 {
+                    out2[j] = c2;
                 }
             }
         }
+        #[cfg(feature = "std")]
         if fields > 1 {
             for j in 0..self.n {
                 let phi = self.mount + self.dphi * j as f64;

@@ -1,0 +1,923 @@
+//! The FMI 2.0 co-simulation functions, `extern "C"`, with the names and argument types of
+//! `fmi2Functions.h` (the FMI headers that ship with fmpy, `fmpy/c-code/`; `scripts/test.sh`
+//! compiles the header cbindgen makes of this file against them).
+//!
+//! Every function checks its pointers and its component (a live instance of this library,
+//! looked up in a registry, so a freed or foreign pointer is refused, not dereferenced),
+//! runs inside `catch_unwind` so that no panic crosses the boundary, and reports a failure
+//! as `fmi2Error` with the message through the logger callback. Instances share nothing:
+//! several may live in one process.
+
+#![allow(non_snake_case, non_camel_case_types)]
+
+use crate::error::{FmuError, Result};
+use crate::unit::Instance;
+use crate::variables::{FmuKind, Value};
+use std::collections::HashSet;
+use std::ffi::{CStr, CString, c_char, c_int, c_uint, c_void};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Mutex;
+
+/// `fmi2Component`.
+pub type fmi2Component = *mut c_void;
+/// `fmi2ComponentEnvironment`.
+pub type fmi2ComponentEnvironment = *mut c_void;
+/// `fmi2FMUstate`.
+pub type fmi2FMUstate = *mut c_void;
+/// `fmi2ValueReference`.
+pub type fmi2ValueReference = c_uint;
+/// `fmi2Real`.
+pub type fmi2Real = f64;
+/// `fmi2Integer`.
+pub type fmi2Integer = c_int;
+/// `fmi2Boolean`.
+pub type fmi2Boolean = c_int;
+/// `fmi2Char`.
+pub type fmi2Char = c_char;
+/// `fmi2String`.
+pub type fmi2String = *const c_char;
+/// `fmi2Byte`.
+pub type fmi2Byte = c_char;
+/// `fmi2Status` (an enum of int size on every platform FMI supports).
+pub type fmi2Status = c_int;
+/// `fmi2Type`.
+pub type fmi2Type = c_int;
+/// `fmi2StatusKind`.
+pub type fmi2StatusKind = c_int;
+
+const OK: fmi2Status = 0;
+const WARNING: fmi2Status = 1;
+const DISCARD: fmi2Status = 2;
+const ERROR: fmi2Status = 3;
+const CO_SIMULATION: fmi2Type = 1;
+
+/// `fmi2CallbackLogger`.
+pub type fmi2CallbackLogger = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    ...
+);
+
+/// `fmi2CallbackFunctions`.
+#[repr(C)]
+pub struct fmi2CallbackFunctions {
+    /// The logger.
+    pub logger: Option<fmi2CallbackLogger>,
+    /// Not used (the FMU allocates with Rust's allocator: canNotUseMemoryManagementFunctions).
+    pub allocateMemory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    /// Not used.
+    pub freeMemory: Option<unsafe extern "C" fn(*mut c_void)>,
+    /// Not used (no asynchronous steps).
+    pub stepFinished: Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>,
+    /// Passed back to the logger.
+    pub componentEnvironment: fmi2ComponentEnvironment,
+}
+
+struct Component {
+    inst: Instance,
+    name: CString,
+    logger: Option<fmi2CallbackLogger>,
+    env: fmi2ComponentEnvironment,
+    logging_on: bool,
+    /// The strings of the last fmi2GetString, alive until the next.
+    strings: Vec<CString>,
+}
+
+impl Component {
+    fn log(&self, status: fmi2Status, category: &CStr, message: &str) {
+        if status == OK && !self.logging_on {
+            return;
+        }
+        if let Some(logger) = self.logger {
+            // The message is the format (with its '%' doubled), as FMUs commonly pass it: a
+            // logger that formats its arguments prints it unchanged, and one that does not
+            // still gets the text.
+            let msg =
+                CString::new(message.replace('\0', " ").replace('%', "%%")).unwrap_or_default();
+            // SAFETY: the logger was given by the master with this environment; the format
+            // has no conversion, so no argument is read.
+            unsafe {
+                logger(
+                    self.env,
+                    self.name.as_ptr(),
+                    status,
+                    category.as_ptr(),
+                    msg.as_ptr(),
+                )
+            };
+        }
+    }
+}
+
+/// The live components and states (addresses), so that a stale pointer is refused.
+static LIVE: Mutex<Option<HashSet<usize>>> = Mutex::new(None);
+static STATES: Mutex<Option<HashSet<usize>>> = Mutex::new(None);
+
+fn registry(
+    set: &Mutex<Option<HashSet<usize>>>,
+    f: impl FnOnce(&mut HashSet<usize>) -> bool,
+) -> bool {
+    let mut g = set.lock().unwrap_or_else(|e| e.into_inner());
+    f(g.get_or_insert_with(HashSet::new))
+}
+
+/// Runs `f` on the component `c` of `function`, logs its error, returns the status.
+fn with(
+    c: fmi2Component,
+    function: &'static str,
+    f: impl FnOnce(&mut Component) -> Result<()>,
+) -> fmi2Status {
+    if c.is_null() || !registry(&LIVE, |s| s.contains(&(c as usize))) {
+        return ERROR;
+    }
+    // SAFETY: `c` is a live component made by fmi2Instantiate (checked in the registry).
+    let comp = unsafe { &mut *(c as *mut Component) };
+    let result = catch_unwind(AssertUnwindSafe(|| f(comp)));
+    match result {
+        Ok(Ok(())) => OK,
+        Ok(Err(e)) => {
+            comp.log(ERROR, c"logStatusError", &format!("{function}: {e}"));
+            ERROR
+        }
+        Err(_) => {
+            comp.log(
+                ERROR,
+                c"logStatusError",
+                &format!("{function}: internal error (a panic was caught); please report it"),
+            );
+            ERROR
+        }
+    }
+}
+
+fn null(function: &'static str, argument: &'static str) -> FmuError {
+    FmuError::NullPointer { function, argument }
+}
+
+/// `fmi2GetTypesPlatform`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+/// `fmi2GetVersion`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// `fmi2SetDebugLogging`: turns the info messages on or off (errors are always logged).
+///
+/// # Safety
+/// `categories` holds `nCategories` C strings (unused).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    let _ = (nCategories, categories);
+    with(c, "fmi2SetDebugLogging", |comp| {
+        comp.logging_on = loggingOn != 0;
+        Ok(())
+    })
+}
+
+/// `fmi2Instantiate`: a co-simulation instance of the FMU whose GUID is `fmuGUID`; null on
+/// failure (logged when there is a logger).
+///
+/// # Safety
+/// The strings are NUL-terminated or null; `functions` points to the callbacks or is null.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    visible: fmi2Boolean,
+    loggingOn: fmi2Boolean,
+) -> fmi2Component {
+    let _ = (fmuResourceLocation, visible);
+    let made = catch_unwind(|| {
+        // SAFETY: the master passes valid callbacks or null.
+        let (logger, env) = match unsafe { functions.as_ref() } {
+            Some(f) => (f.logger, f.componentEnvironment),
+            None => (None, std::ptr::null_mut()),
+        };
+        let name = if instanceName.is_null() {
+            CString::from(c"flexring")
+        } else {
+            // SAFETY: NUL-terminated by the caller.
+            unsafe { CStr::from_ptr(instanceName) }.to_owned()
+        };
+        let mut comp = Component {
+            inst: Instance::new(FmuKind::Sensor),
+            name,
+            logger,
+            env,
+            logging_on: loggingOn != 0,
+            strings: Vec::new(),
+        };
+        let kind = (|| -> Result<FmuKind> {
+            if fmuType != CO_SIMULATION {
+                return Err(FmuError::Instantiate {
+                    reason: "flexring's FMUs are co-simulation FMUs (fmi2CoSimulation)".into(),
+                });
+            }
+            if fmuGUID.is_null() {
+                return Err(null("fmi2Instantiate", "fmuGUID"));
+            }
+            // SAFETY: NUL-terminated by the caller.
+            let guid = unsafe { CStr::from_ptr(fmuGUID) }.to_string_lossy();
+            FmuKind::from_guid(&guid).ok_or_else(|| FmuError::Instantiate {
+                reason: format!(
+                    "GUID {guid} is neither {} nor {}: the modelDescription.xml is not this \
+                     library's",
+                    FmuKind::Sensor.guid(),
+                    FmuKind::Estimator.guid()
+                ),
+            })
+        })();
+        match kind {
+            Ok(kind) => {
+                comp.inst = Instance::new(kind);
+                comp.log(
+                    OK,
+                    c"logAll",
+                    &format!("instantiated {}", kind.model_identifier()),
+                );
+                let p = Box::into_raw(Box::new(comp));
+                registry(&LIVE, |s| s.insert(p as usize));
+                p as fmi2Component
+            }
+            Err(e) => {
+                comp.log(ERROR, c"logStatusError", &e.to_string());
+                std::ptr::null_mut()
+            }
+        }
+    });
+    made.unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi2FreeInstance`.
+///
+/// # Safety
+/// `c` is a component of this library or null.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    if !c.is_null() && registry(&LIVE, |s| s.remove(&(c as usize))) {
+        // SAFETY: made by Box::into_raw in fmi2Instantiate and removed from the registry,
+        // so freed once.
+        let _ = catch_unwind(|| drop(unsafe { Box::from_raw(c as *mut Component) }));
+    }
+}
+
+/// `fmi2SetupExperiment`: the start time (tolerance and stop time are not used).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    toleranceDefined: fmi2Boolean,
+    tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> fmi2Status {
+    let _ = (toleranceDefined, tolerance, stopTimeDefined, stopTime);
+    with(c, "fmi2SetupExperiment", |comp| {
+        comp.inst.setup_experiment(startTime)
+    })
+}
+
+/// `fmi2EnterInitializationMode`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    with(c, "fmi2EnterInitializationMode", |comp| {
+        comp.inst.enter_initialization()
+    })
+}
+
+/// `fmi2ExitInitializationMode`: builds the model from the parameters and computes the
+/// outputs at the start time.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    with(c, "fmi2ExitInitializationMode", |comp| {
+        comp.inst.exit_initialization()
+    })
+}
+
+/// `fmi2Terminate`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    with(c, "fmi2Terminate", |comp| comp.inst.terminate())
+}
+
+/// `fmi2Reset`: back to the instantiated state, every variable at its start value.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    with(c, "fmi2Reset", |comp| {
+        comp.inst.reset();
+        Ok(())
+    })
+}
+
+/// Reads `n` values of type `ty` into `out` by `get`.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements (or are null with `nvr = 0`).
+unsafe fn get_values<T>(
+    c: fmi2Component,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    ty: &'static str,
+    mut convert: impl FnMut(&Value, &mut T),
+) -> fmi2Status {
+    with(c, function, |comp| {
+        if nvr == 0 {
+            return Ok(());
+        }
+        if vr.is_null() {
+            return Err(null(function, "vr"));
+        }
+        if value.is_null() {
+            return Err(null(function, "value"));
+        }
+        // SAFETY: the caller passes arrays of nvr elements.
+        let (vrs, out) = unsafe {
+            (
+                std::slice::from_raw_parts(vr, nvr),
+                std::slice::from_raw_parts_mut(value, nvr),
+            )
+        };
+        for (r, o) in vrs.iter().zip(out.iter_mut()) {
+            convert(comp.inst.get(*r, ty)?, o);
+        }
+        Ok(())
+    })
+}
+
+/// Sets `n` values built by `make`.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements (or are null with `nvr = 0`).
+unsafe fn set_values<T>(
+    c: fmi2Component,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    mut make: impl FnMut(&T) -> Result<Value>,
+) -> fmi2Status {
+    with(c, function, |comp| {
+        if nvr == 0 {
+            return Ok(());
+        }
+        if vr.is_null() {
+            return Err(null(function, "vr"));
+        }
+        if value.is_null() {
+            return Err(null(function, "value"));
+        }
+        // SAFETY: the caller passes arrays of nvr elements.
+        let (vrs, vals) = unsafe {
+            (
+                std::slice::from_raw_parts(vr, nvr),
+                std::slice::from_raw_parts(value, nvr),
+            )
+        };
+        for (r, v) in vrs.iter().zip(vals) {
+            comp.inst.set(*r, make(v)?)?;
+        }
+        Ok(())
+    })
+}
+
+/// `fmi2GetReal`.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        get_values(c, "fmi2GetReal", vr, nvr, value, "Real", |v, o| {
+            if let Value::Real(x) = v {
+                *o = *x;
+            }
+        })
+    }
+}
+
+/// `fmi2GetInteger`.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        get_values(c, "fmi2GetInteger", vr, nvr, value, "Integer", |v, o| {
+            if let Value::Integer(x) = v {
+                *o = *x;
+            }
+        })
+    }
+}
+
+/// `fmi2GetBoolean`.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        get_values(c, "fmi2GetBoolean", vr, nvr, value, "Boolean", |v, o| {
+            if let Value::Boolean(x) = v {
+                *o = *x as fmi2Boolean;
+            }
+        })
+    }
+}
+
+/// `fmi2GetString`: the strings stay valid until the next call on the component that
+/// changes them (`fmi2SetString`, `fmi2Reset`, `fmi2SetFMUstate`, `fmi2FreeInstance`).
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    with(c, "fmi2GetString", |comp| {
+        if nvr == 0 {
+            return Ok(());
+        }
+        if vr.is_null() || value.is_null() {
+            return Err(null("fmi2GetString", "vr or value"));
+        }
+        // SAFETY: arrays of nvr elements.
+        let (vrs, out) = unsafe {
+            (
+                std::slice::from_raw_parts(vr, nvr),
+                std::slice::from_raw_parts_mut(value, nvr),
+            )
+        };
+        comp.strings.clear();
+        for (r, o) in vrs.iter().zip(out.iter_mut()) {
+            let s = match comp.inst.get(*r, "String")? {
+                Value::String(s) => CString::new(s.as_str()).unwrap_or_default(),
+                _ => CString::default(),
+            };
+            // A CString's bytes do not move when the Vec grows.
+            *o = s.as_ptr();
+            comp.strings.push(s);
+        }
+        Ok(())
+    })
+}
+
+/// `fmi2SetReal`.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded from the caller.
+    unsafe { set_values(c, "fmi2SetReal", vr, nvr, value, |x| Ok(Value::Real(*x))) }
+}
+
+/// `fmi2SetInteger`.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        set_values(c, "fmi2SetInteger", vr, nvr, value, |x| {
+            Ok(Value::Integer(*x))
+        })
+    }
+}
+
+/// `fmi2SetBoolean`.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        set_values(c, "fmi2SetBoolean", vr, nvr, value, |x| {
+            Ok(Value::Boolean(*x != 0))
+        })
+    }
+}
+
+/// `fmi2SetString`.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements; the strings are NUL-terminated.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        set_values(c, "fmi2SetString", vr, nvr, value, |s| {
+            if s.is_null() {
+                return Err(null("fmi2SetString", "value[i]"));
+            }
+            // NUL-terminated by the caller (this closure runs inside the caller's unsafe block).
+            let s = CStr::from_ptr(*s);
+            Ok(Value::String(s.to_string_lossy().into_owned()))
+        })
+    }
+}
+
+/// `fmi2GetFMUstate`: a copy of the instance (`*FMUstate` reused if it is one).
+///
+/// # Safety
+/// `FMUstate` points to a state slot.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    with(c, "fmi2GetFMUstate", |comp| {
+        if FMUstate.is_null() {
+            return Err(null("fmi2GetFMUstate", "FMUstate"));
+        }
+        let copy = Box::new(comp.inst.clone());
+        // SAFETY: the slot is valid; a previous state of ours in it is freed first.
+        unsafe {
+            let old = *FMUstate;
+            if !old.is_null() && registry(&STATES, |s| s.remove(&(old as usize))) {
+                drop(Box::from_raw(old as *mut Instance));
+            }
+            let p = Box::into_raw(copy);
+            registry(&STATES, |s| s.insert(p as usize));
+            *FMUstate = p as fmi2FMUstate;
+        }
+        Ok(())
+    })
+}
+
+fn state_ref<'a>(state: fmi2FMUstate, function: &'static str) -> Result<&'a Instance> {
+    if state.is_null() || !registry(&STATES, |s| s.contains(&(state as usize))) {
+        return Err(FmuError::BadState {
+            reason: match function {
+                "fmi2SetFMUstate" => "fmi2SetFMUstate: not a state of this FMU",
+                _ => "not a state of this FMU",
+            },
+        });
+    }
+    // SAFETY: a live state made by fmi2GetFMUstate or fmi2DeSerializeFMUstate.
+    Ok(unsafe { &*(state as *const Instance) })
+}
+
+/// `fmi2SetFMUstate`: the instance becomes the copy.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    with(c, "fmi2SetFMUstate", |comp| {
+        let s = state_ref(FMUstate, "fmi2SetFMUstate")?;
+        if s.kind() != comp.inst.kind() {
+            return Err(FmuError::BadState {
+                reason: "the state is of the other FMU",
+            });
+        }
+        comp.inst = s.clone();
+        Ok(())
+    })
+}
+
+/// `fmi2FreeFMUstate`.
+///
+/// # Safety
+/// `FMUstate` points to a state slot.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    with(c, "fmi2FreeFMUstate", |_| {
+        if FMUstate.is_null() {
+            return Ok(());
+        }
+        // SAFETY: the slot is valid.
+        unsafe {
+            let p = *FMUstate;
+            if !p.is_null() && registry(&STATES, |s| s.remove(&(p as usize))) {
+                drop(Box::from_raw(p as *mut Instance));
+            }
+            *FMUstate = std::ptr::null_mut();
+        }
+        Ok(())
+    })
+}
+
+/// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// `size` points to a `size_t`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    with(c, "fmi2SerializedFMUstateSize", |_| {
+        if size.is_null() {
+            return Err(null("fmi2SerializedFMUstateSize", "size"));
+        }
+        let s = state_ref(FMUstate, "fmi2SerializedFMUstateSize")?;
+        // SAFETY: checked non-null.
+        unsafe { *size = crate::state::serialize(s).len() };
+        Ok(())
+    })
+}
+
+/// `fmi2SerializeFMUstate`.
+///
+/// # Safety
+/// `serializedState` holds `size` bytes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    with(c, "fmi2SerializeFMUstate", |_| {
+        if serializedState.is_null() {
+            return Err(null("fmi2SerializeFMUstate", "serializedState"));
+        }
+        let bytes = crate::state::serialize(state_ref(FMUstate, "fmi2SerializeFMUstate")?);
+        if bytes.len() != size {
+            return Err(FmuError::BadState {
+                reason: "the buffer is not of fmi2SerializedFMUstateSize's size",
+            });
+        }
+        // SAFETY: the caller's buffer holds `size` bytes.
+        unsafe { std::ptr::copy_nonoverlapping(bytes.as_ptr(), serializedState as *mut u8, size) };
+        Ok(())
+    })
+}
+
+/// `fmi2DeSerializeFMUstate`: a state read back (the unit rebuilt and brought to its time).
+///
+/// # Safety
+/// `serializedState` holds `size` bytes; `FMUstate` points to a state slot.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    with(c, "fmi2DeSerializeFMUstate", |comp| {
+        if serializedState.is_null() || FMUstate.is_null() {
+            return Err(null(
+                "fmi2DeSerializeFMUstate",
+                "serializedState or FMUstate",
+            ));
+        }
+        // SAFETY: the caller's buffer holds `size` bytes.
+        let bytes = unsafe { std::slice::from_raw_parts(serializedState as *const u8, size) };
+        let inst = crate::state::deserialize(bytes)?;
+        if inst.kind() != comp.inst.kind() {
+            return Err(FmuError::BadState {
+                reason: "the state is of the other FMU",
+            });
+        }
+        let p = Box::into_raw(Box::new(inst));
+        registry(&STATES, |s| s.insert(p as usize));
+        // SAFETY: the slot is valid.
+        unsafe { *FMUstate = p as fmi2FMUstate };
+        Ok(())
+    })
+}
+
+fn unsupported(c: fmi2Component, function: &'static str, why: &'static str) -> fmi2Status {
+    with(c, function, |_| {
+        Err(FmuError::Unsupported { function, why })
+    })
+}
+
+/// `fmi2GetDirectionalDerivative`: not provided (providesDirectionalDerivative="false").
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetDirectionalDerivative(
+    c: fmi2Component,
+    vUnknown_ref: *const fmi2ValueReference,
+    nUnknown: usize,
+    vKnown_ref: *const fmi2ValueReference,
+    nKnown: usize,
+    dvKnown: *const fmi2Real,
+    dvUnknown: *mut fmi2Real,
+) -> fmi2Status {
+    let _ = (
+        vUnknown_ref,
+        nUnknown,
+        vKnown_ref,
+        nKnown,
+        dvKnown,
+        dvUnknown,
+    );
+    unsupported(
+        c,
+        "fmi2GetDirectionalDerivative",
+        "providesDirectionalDerivative is false",
+    )
+}
+
+/// `fmi2SetRealInputDerivatives`: not provided (canInterpolateInputs="false").
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    let _ = (vr, nvr, order, value);
+    unsupported(
+        c,
+        "fmi2SetRealInputDerivatives",
+        "canInterpolateInputs is false",
+    )
+}
+
+/// `fmi2GetRealOutputDerivatives`: not provided (maxOutputDerivativeOrder is 0).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    let _ = (vr, nvr, order, value);
+    unsupported(
+        c,
+        "fmi2GetRealOutputDerivatives",
+        "maxOutputDerivativeOrder is 0",
+    )
+}
+
+/// `fmi2DoStep`: the inputs held over the step, the outputs at its end.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
+    let _ = noSetFMUStatePriorToCurrentPoint;
+    with(c, "fmi2DoStep", |comp| {
+        comp.inst
+            .do_step(currentCommunicationPoint, communicationStepSize)
+    })
+}
+
+/// `fmi2CancelStep`: steps are synchronous; there is nothing to cancel.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    unsupported(c, "fmi2CancelStep", "fmi2DoStep never returns fmi2Pending")
+}
+
+/// `fmi2GetStatus`: not provided (no asynchronous steps).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
+    let _ = (s, value);
+    let _ = (WARNING, DISCARD);
+    unsupported(c, "fmi2GetStatus", "fmi2DoStep never returns fmi2Pending")
+}
+
+/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` (2) gives the FMU's time.
+///
+/// # Safety
+/// `value` points to a double.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    with(c, "fmi2GetRealStatus", |comp| {
+        if value.is_null() {
+            return Err(null("fmi2GetRealStatus", "value"));
+        }
+        if s != 2 {
+            return Err(FmuError::Unsupported {
+                function: "fmi2GetRealStatus",
+                why: "only fmi2LastSuccessfulTime is a real status",
+            });
+        }
+        // SAFETY: checked non-null.
+        unsafe { *value = comp.inst.time_s() };
+        Ok(())
+    })
+}
+
+/// `fmi2GetIntegerStatus`: not provided.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    let _ = (s, value);
+    unsupported(
+        c,
+        "fmi2GetIntegerStatus",
+        "FMI 2.0 defines no integer status",
+    )
+}
+
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` (3) is false: the FMU never ends a run.
+///
+/// # Safety
+/// `value` points to an int.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    with(c, "fmi2GetBooleanStatus", |_| {
+        if value.is_null() {
+            return Err(null("fmi2GetBooleanStatus", "value"));
+        }
+        if s != 3 {
+            return Err(FmuError::Unsupported {
+                function: "fmi2GetBooleanStatus",
+                why: "only fmi2Terminated is a boolean status",
+            });
+        }
+        // SAFETY: checked non-null.
+        unsafe { *value = 0 };
+        Ok(())
+    })
+}
+
+/// `fmi2GetStringStatus`: not provided.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    let _ = (s, value);
+    unsupported(
+        c,
+        "fmi2GetStringStatus",
+        "fmi2DoStep never returns fmi2Pending",
+    )
+}

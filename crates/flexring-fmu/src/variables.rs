@@ -1,0 +1,433 @@
+//! The FMUs' variables, and the `modelDescription.xml` made from them.
+//!
+//! One table per FMU ([`variables`]); a variable's value reference is its index in the table,
+//! so the XML and the library cannot disagree. The tire's parameters are the keys of
+//! [`flexring::params::KEYS`] (the CLI's `--set` keys and the TOML keys), with the default
+//! preset's values as start values; `p0` is not among them: the inflation pressure is the
+//! input `p0_pa` (the name of the estimator's TPMS column), so that one concept has one name.
+
+use flexring::Preset;
+use flexring::params::{KEYS, UNITS};
+use std::fmt::Write;
+
+/// Which of the two FMUs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FmuKind {
+    /// `flexring_sensor`: the virtual intelligent tire (what the sensors read).
+    Sensor,
+    /// `flexring_estimator`: the real-time estimator on the sensor's sample stream.
+    Estimator,
+}
+
+/// The default preset: the start values of the tire's parameters.
+pub const DEFAULT_PRESET: Preset = Preset::Table2;
+
+impl FmuKind {
+    /// Both FMUs.
+    pub const ALL: [FmuKind; 2] = [FmuKind::Sensor, FmuKind::Estimator];
+
+    /// The FMI model identifier: the FMU's file stem and its library's name.
+    pub fn model_identifier(self) -> &'static str {
+        match self {
+            FmuKind::Sensor => "flexring_sensor",
+            FmuKind::Estimator => "flexring_estimator",
+        }
+    }
+
+    /// The FMU's one-line description.
+    pub fn description(self) -> &'static str {
+        match self {
+            FmuKind::Sensor => {
+                "flexring virtual intelligent tire: strain gauge, rim laser and accelerometer \
+                 readings of the flexible ring tire model at the sensor's current angle"
+            }
+            FmuKind::Estimator => {
+                "flexring real-time estimator: Fz, Fx, slip and the contact patch, revolution by \
+                 revolution, from an inner-liner sensor's sample stream"
+            }
+        }
+    }
+
+    /// The GUID: the kind, the crate version and a hash of the variable table, so that an
+    /// FMU whose XML does not match its library is refused at instantiation.
+    pub fn guid(self) -> String {
+        // FNV-1a over the names, types and causalities.
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut eat = |s: &str| {
+            for b in s.bytes().chain([0u8]) {
+                h ^= b as u64;
+                h = h.wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        };
+        for v in variables(self) {
+            eat(v.name);
+            eat(v.start.type_name());
+            eat(v.causality.name());
+        }
+        format!(
+            "{{{}-{}-{:016x}}}",
+            self.model_identifier(),
+            env!("CARGO_PKG_VERSION"),
+            h
+        )
+    }
+
+    /// The kind whose GUID is `guid`.
+    pub fn from_guid(guid: &str) -> Option<FmuKind> {
+        FmuKind::ALL.into_iter().find(|k| k.guid() == guid)
+    }
+}
+
+/// A variable's type and value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    /// fmi2Real.
+    Real(f64),
+    /// fmi2Integer.
+    Integer(i32),
+    /// fmi2Boolean.
+    Boolean(bool),
+    /// fmi2String.
+    String(String),
+}
+
+impl Value {
+    /// The FMI type name: `Real`, `Integer`, `Boolean`, `String`.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Value::Real(_) => "Real",
+            Value::Integer(_) => "Integer",
+            Value::Boolean(_) => "Boolean",
+            Value::String(_) => "String",
+        }
+    }
+}
+
+/// FMI causality.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// Set before initialisation, fixed during the run.
+    Parameter,
+    /// Set by the master at every communication point.
+    Input,
+    /// Computed at every communication point.
+    Output,
+}
+
+impl Causality {
+    /// The XML name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+}
+
+/// One variable of an FMU.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable {
+    /// Name (SI unit in the name where it has one, as everywhere in flexring).
+    pub name: &'static str,
+    /// Causality.
+    pub causality: Causality,
+    /// The start value (parameters and inputs) or the value before the first computation
+    /// (outputs); its variant is the variable's type.
+    pub start: Value,
+    /// The description in the XML.
+    pub description: String,
+}
+
+/// The tire parameters that are FMU parameters: [`KEYS`] less `p0` (the input `p0_pa`).
+pub fn tire_keys() -> impl Iterator<Item = (&'static str, &'static str)> {
+    KEYS.iter()
+        .copied()
+        .zip(UNITS.iter().copied())
+        .filter(|(k, _)| *k != "p0")
+}
+
+fn var(name: &'static str, causality: Causality, start: Value, description: &str) -> Variable {
+    Variable {
+        name,
+        causality,
+        start,
+        description: description.to_string(),
+    }
+}
+
+/// The variable table of `kind`, in value-reference order.
+pub fn variables(kind: FmuKind) -> Vec<Variable> {
+    use Causality::*;
+    let p = DEFAULT_PRESET.params();
+    let mut v = vec![var(
+        "preset",
+        Parameter,
+        Value::String(DEFAULT_PRESET.name().to_string()),
+        "Built-in parameter set (table2, int1, int2): the value of every tire parameter not set \
+         explicitly",
+    )];
+    for (key, unit) in tire_keys() {
+        // The table is built from KEYS: every key has a value.
+        let start = p.get(key).unwrap_or(f64::NAN);
+        v.push(var(
+            key,
+            Parameter,
+            Value::Real(start),
+            &format!("Tire parameter {key} [{unit}] (flexring params); start: the table2 preset"),
+        ));
+    }
+    v.push(var(
+        "sensor_offset_m",
+        Parameter,
+        Value::Real(p.inner_liner_offset()),
+        "Sensor offset y from the ring mid-surface, outward [m]; not set: -h/2 (the inner liner)",
+    ));
+    v.push(var(
+        "load_model",
+        Parameter,
+        Value::Integer(0),
+        "Contact load model: 0 the paper's parabola (distributed), 1 a point force \
+         (concentrated), 2 the unilateral contact (the C ABI's FlexringLoadModel)",
+    ));
+    v.push(var(
+        "gravity",
+        Parameter,
+        Value::Boolean(false),
+        "The accelerometer reading includes gravity",
+    ));
+    match kind {
+        FmuKind::Sensor => {
+            v.push(var(
+                "modes",
+                Parameter,
+                Value::Integer(0),
+                "Highest mode number kept; 0: the converged rule max(120, 8 sqrt(p0 b R^3/EI)) at \
+                 the initial pressure",
+            ));
+            v.push(var(
+                "mount_angle_rad",
+                Parameter,
+                Value::Real(-std::f64::consts::PI),
+                "Fixed-frame angle of the sensor at the start time [rad] (-pi: the top)",
+            ));
+            v.push(var(
+                "fz_n",
+                Input,
+                Value::Real(3000.0),
+                "Vertical load Fz [N]",
+            ));
+            v.push(var(
+                "slip",
+                Input,
+                Value::Real(0.0),
+                "Slip ratio [-], SAE/ISO sign: traction positive, braking negative",
+            ));
+            v.push(var(
+                "speed_kmh",
+                Input,
+                Value::Real(60.0),
+                "Rolling speed [km/h] > 0; the sensor angle integrates it",
+            ));
+            v.push(var(
+                "p0_pa",
+                Input,
+                Value::Real(p.p0),
+                "Inflation pressure [Pa]; until set: the preset's p0",
+            ));
+            for (name, description) in [
+                ("strain", "Circumferential strain at the sensor offset [-]"),
+                ("dz_m", "Rim laser: change of the rim-to-liner distance [m]"),
+                (
+                    "a_r_mps2",
+                    "Accelerometer, radial axis (towards the wheel centre) [m/s^2]",
+                ),
+                ("a_t_mps2", "Accelerometer, tangential axis [m/s^2]"),
+                (
+                    "sensor_angle_rad",
+                    "Fixed-frame angle of the sensor, in [-pi, pi) (0: the patch centre) [rad]",
+                ),
+                ("rim_lowering_m", "Rim lowering [m]"),
+                ("contact_length_m", "Contact length on the road [m]"),
+                ("fx_n", "Longitudinal force Fx of the brush model [N]"),
+            ] {
+                v.push(var(name, Output, Value::Real(0.0), description));
+            }
+        }
+        FmuKind::Estimator => {
+            v.push(var(
+                "sensor",
+                Parameter,
+                Value::Integer(0),
+                "The sensor whose input is read: 0 strain, 1 laser (dz_m), 2 accelerometer \
+                 (a_r_mps2) (the C ABI's FlexringSensorKind)",
+            ));
+            for (name, description) in [
+                ("strain", "Strain gauge sample [-] (sensor = 0)"),
+                ("dz_m", "Rim laser sample [m] (sensor = 1)"),
+                (
+                    "a_r_mps2",
+                    "Accelerometer radial sample [m/s^2] (sensor = 2)",
+                ),
+            ] {
+                v.push(var(name, Input, Value::Real(0.0), description));
+            }
+            v.push(var(
+                "speed_kmh",
+                Input,
+                Value::Real(0.0),
+                "Rolling speed [km/h] when known (integrated to the wheel angle); 0: not known, \
+                 each revolution's speed comes from its passages",
+            ));
+            v.push(var(
+                "p0_pa",
+                Input,
+                Value::Real(p.p0),
+                "Inflation pressure [Pa] (a TPMS reading), within 0.5-1.5 times its value at \
+                 initialisation; until set: the preset's p0",
+            ));
+            for (name, description) in [
+                (
+                    "fz_n",
+                    "Vertical load Fz of the latest revolution [N] (NaN until the first, or when it has no estimate)",
+                ),
+                ("fz_se_n", "Standard error of Fz [N]"),
+                ("fx_n", "Longitudinal force Fx [N]"),
+                (
+                    "slip",
+                    "Slip ratio [-] (NaN when the tire slides and the slip is not identifiable)",
+                ),
+                ("contact_length_m", "Contact length [m]"),
+                ("rim_lowering_m", "Rim lowering [m]"),
+                (
+                    "revolution_t_s",
+                    "Time of the latest estimated revolution's patch passage [s]",
+                ),
+            ] {
+                v.push(var(name, Output, Value::Real(0.0), description));
+            }
+            v.push(var(
+                "valid",
+                Output,
+                Value::Boolean(false),
+                "The outputs hold an estimate without error flags",
+            ));
+            v.push(var(
+                "flags",
+                Output,
+                Value::Integer(0),
+                "The latest revolution's flags (bits of flexring::inverse::estimate::flags: 1 \
+                 clipped, 2 no_patch, 4 misfit, 8 not_converged, 16 out_of_range, 32 sliding, 64 \
+                 speed_change, and the stream's faults)",
+            ));
+            v.push(var(
+                "revolutions",
+                Output,
+                Value::Integer(0),
+                "Revolutions completed so far",
+            ));
+        }
+    }
+    v
+}
+
+/// The value reference of `name` in `table`.
+pub fn index_of(table: &[Variable], name: &str) -> Option<usize> {
+    table.iter().position(|v| v.name == name)
+}
+
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Formats a Real start value so that it reads back exactly (`INF` is xs:double's infinity).
+fn real(x: f64) -> String {
+    if x == f64::INFINITY {
+        "INF".to_string()
+    } else {
+        format!("{x:?}")
+    }
+}
+
+/// The FMI 2.0 `modelDescription.xml` of `kind`.
+pub fn model_description(kind: FmuKind) -> String {
+    let table = variables(kind);
+    let mut x = String::new();
+    // Writing to a String cannot fail.
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{d}" author="flexring" version="{ver}" generationTool="flexring-fmu {ver}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
+        id = kind.model_identifier(),
+        guid = kind.guid(),
+        d = xml_escape(kind.description()),
+        ver = env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="{}" canInterpolateInputs="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
+        kind.model_identifier(),
+        kind == FmuKind::Sensor,
+    );
+    let _ = writeln!(
+        x,
+        "  <DefaultExperiment startTime=\"0.0\" stopTime=\"1.0\" stepSize=\"0.0001\"/>"
+    );
+    let _ = writeln!(x, "  <ModelVariables>");
+    for (vr, v) in table.iter().enumerate() {
+        let variability = match (&v.causality, &v.start) {
+            (Causality::Parameter, _) => "fixed",
+            (_, Value::Real(_)) => "continuous",
+            _ => "discrete",
+        };
+        let initial = match v.causality {
+            Causality::Parameter => " initial=\"exact\"",
+            Causality::Input => "",
+            Causality::Output => " initial=\"calculated\"",
+        };
+        let _ = writeln!(
+            x,
+            r#"    <!-- {index} --><ScalarVariable name="{name}" valueReference="{vr}" description="{d}" causality="{c}" variability="{variability}"{initial}>"#,
+            index = vr + 1,
+            name = v.name,
+            d = xml_escape(&v.description),
+            c = v.causality.name(),
+        );
+        let start = if v.causality == Causality::Output {
+            String::new()
+        } else {
+            match &v.start {
+                Value::Real(s) => format!(" start=\"{}\"", real(*s)),
+                Value::Integer(s) => format!(" start=\"{s}\""),
+                Value::Boolean(s) => format!(" start=\"{s}\""),
+                Value::String(s) => format!(" start=\"{}\"", xml_escape(s)),
+            }
+        };
+        let _ = writeln!(x, "      <{}{start}/>", v.start.type_name());
+        let _ = writeln!(x, "    </ScalarVariable>");
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+    let _ = writeln!(x, "  <ModelStructure>");
+    let outputs: Vec<usize> = table
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| i + 1)
+        .collect();
+    let _ = writeln!(x, "    <Outputs>");
+    for i in &outputs {
+        let _ = writeln!(x, "      <Unknown index=\"{i}\"/>");
+    }
+    let _ = writeln!(x, "    </Outputs>");
+    let _ = writeln!(x, "    <InitialUnknowns>");
+    for i in &outputs {
+        let _ = writeln!(x, "      <Unknown index=\"{i}\"/>");
+    }
+    let _ = writeln!(x, "    </InitialUnknowns>");
+    let _ = writeln!(x, "  </ModelStructure>");
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}

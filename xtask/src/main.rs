@@ -1,0 +1,90 @@
+//! Project tasks.
+//!
+//! ```text
+//! cargo run -p xtask -- fmu --out DIR [--lib PATH]
+//! ```
+//!
+//! builds the FMU library (`cargo build --release -p flexring-fmu`, unless `--lib` names a
+//! built one) and writes `DIR/flexring_sensor.fmu` and `DIR/flexring_estimator.fmu`: zips
+//! with the `modelDescription.xml` made from the variable tables of `flexring_fmu::variables`
+//! and the library under `binaries/linux64/<model identifier>.so`.
+
+mod zip;
+
+use anyhow::{Context, Result, bail};
+use flexring_fmu::{FmuKind, model_description};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn main() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match args.first().map(String::as_str) {
+        Some("fmu") => fmu(&args[1..]),
+        _ => bail!("usage: cargo run -p xtask -- fmu --out DIR [--lib PATH]"),
+    }
+}
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."))
+}
+
+fn fmu(args: &[String]) -> Result<()> {
+    let (mut out, mut lib) = (None, None);
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--out" => out = it.next().map(PathBuf::from),
+            "--lib" => lib = it.next().map(PathBuf::from),
+            other => bail!("fmu: unknown argument `{other}` (--out DIR, --lib PATH)"),
+        }
+    }
+    let out = out.context("fmu: give --out DIR")?;
+    if !cfg!(all(target_os = "linux", target_arch = "x86_64")) {
+        bail!("fmu: only the linux64 platform is packed so far (binaries/linux64)");
+    }
+    let lib = match lib {
+        Some(l) => l,
+        None => {
+            let root = workspace_root();
+            let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+            let status = Command::new(cargo)
+                .args(["build", "--release", "-p", "flexring-fmu"])
+                .current_dir(&root)
+                .status()
+                .context("run cargo build -p flexring-fmu")?;
+            if !status.success() {
+                bail!("cargo build --release -p flexring-fmu failed");
+            }
+            let target = std::env::var_os("CARGO_TARGET_DIR")
+                .map(PathBuf::from)
+                .unwrap_or_else(|| root.join("target"));
+            target.join("release/libflexring_fmu.so")
+        }
+    };
+    let binary = std::fs::read(&lib).with_context(|| format!("read {}", lib.display()))?;
+    std::fs::create_dir_all(&out).with_context(|| format!("create {}", out.display()))?;
+    for kind in FmuKind::ALL {
+        let id = kind.model_identifier();
+        let xml = model_description(kind);
+        let entries = [
+            ("modelDescription.xml".to_string(), xml.as_bytes()),
+            (format!("binaries/linux64/{id}.so"), binary.as_slice()),
+        ];
+        let bytes = zip::stored(&entries);
+        let path = out.join(format!("{id}.fmu"));
+        // Atomically: a temporary file in the same folder, then a rename.
+        let tmp = out.join(format!(".{id}.fmu.tmp"));
+        std::fs::write(&tmp, &bytes).with_context(|| format!("write {}", tmp.display()))?;
+        std::fs::rename(&tmp, &path).with_context(|| format!("rename to {}", path.display()))?;
+        println!(
+            "{} ({} bytes, GUID {})",
+            path.display(),
+            bytes.len(),
+            kind.guid()
+        );
+    }
+    Ok(())
+}
