@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The whole test suite: the Rust tests, the C ABI example against the CLI, and the Python
-# package (built with maturin into a venv under target/). The README's test command.
+# The whole test suite: the Rust tests, the C ABI example against the CLI, the Python
+# package (built with maturin into a venv under target/) and the FMUs (through fmpy). The
+# README's test command.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -52,10 +53,17 @@ step "Python package: build the wheel with maturin, install it in a venv, run py
 python3 -m venv target/test-venv
 # pyarrow and dask are the optional extras (flexring[dask]) that the sweep tests check against.
 target/test-venv/bin/pip install --quiet --disable-pip-version-check "maturin>=1.16,<2" numpy pytest \
-    "pyarrow>=26" "dask[distributed,dataframe]>=2026.11"
+    "pyarrow>=26" "dask[distributed,dataframe]>=2026.11" "fmpy>=0.3.32,<0.4"
 rm -rf target/wheels
 target/test-venv/bin/maturin build --release --quiet -m crates/flexring-py/Cargo.toml -o target/wheels
 target/test-venv/bin/pip install --quiet --force-reinstall --no-deps target/wheels/flexring-*.whl
 (cd target && test-venv/bin/python ../examples/python/quickstart.py)
+
+step "FMUs: pack them; the FMI functions against the standard's headers (fmpy's c-code/)"
+cargo run --release --quiet -p xtask -- fmu --out target/fmu
+FMI_C="$(target/test-venv/bin/python -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')"
+cc -fsyntax-only -Wall -Werror -I"$FMI_C" -Icrates/flexring-fmu/include crates/flexring-fmu/tests/fmi2_check.c
+echo "flexring_fmu.h agrees with $FMI_C/fmi2Functions.h"
 target/test-venv/bin/python benchmarks/python_overhead.py target/release/flexring
-FLEXRING_BIN="$PWD/target/release/flexring" target/test-venv/bin/python -m pytest -q tests/python
+FLEXRING_BIN="$PWD/target/release/flexring" FLEXRING_FMU_DIR="$PWD/target/fmu" \
+    target/test-venv/bin/python -m pytest -q tests/python

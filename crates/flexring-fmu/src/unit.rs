@@ -513,6 +513,18 @@ impl Instance {
                 reason: "the state's variables are not this FMU's",
             });
         }
+        // The values by the same rules as when they are set (a damaged state must not, say,
+        // ask for a billion modes).
+        for (v, value) in inst.table.clone().iter().zip(&p.values) {
+            if v.causality != Causality::Output {
+                inst.check(v.name, value)?;
+            }
+        }
+        if p.explicit.len() != p.values.len() {
+            return Err(FmuError::BadState {
+                reason: "the state's flags do not match its values",
+            });
+        }
         inst.values = p.values;
         inst.explicit = p.explicit;
         inst.start_time_s = p.start_time_s;

@@ -193,3 +193,27 @@ mod fuzz {
         }
     }
 }
+
+/// A record without noise (a simulation's, an FMU's) is not a clipped one: the sharp patch
+/// of a noiseless strain once stood off the median of its neighbours by more than the
+/// near-zero noise allows, was "repaired" into a flat top, and every revolution was flagged
+/// `clipped`. Spikes are now told by their residual against the local cubic.
+#[test]
+fn a_noiseless_record_is_not_flagged_clipped() {
+    use flexring::inverse::estimate::flags;
+    let p = Preset::Int1.params();
+    let clean = flexring_bench::strain_record(&p, 1500.0, |_| 60.0, 1.0, FS, 0.0).unwrap();
+    let revs = run(&p, &clean);
+    assert!(revs.len() >= 6, "{}", revs.len());
+    for r in &revs {
+        let e = r.estimate.as_ref().unwrap();
+        assert_eq!(
+            e.flags & flags::CLIPPED,
+            0,
+            "rev {}: flags {}",
+            r.rev,
+            e.flags
+        );
+        assert!((e.fz_n - 1500.0).abs() < 1.5, "rev {}: {}", r.rev, e.fz_n);
+    }
+}

@@ -1,0 +1,304 @@
+//! The FMUs from Rust: the variable tables and the XML, the state machine and the value
+//! rules, serialised states (round trip and fuzzing of the reader), and the C functions'
+//! guards against null and stale pointers. fmpy checks the same FMUs from outside
+//! (tests/python/test_fmu.py).
+
+use flexring_fmu::fmi2::*;
+use flexring_fmu::variables::{Causality, index_of, tire_keys, variables};
+use flexring_fmu::{FmuError, FmuKind, Instance, Phase, Value, model_description, state};
+use proptest::prelude::*;
+use std::ffi::CString;
+
+fn vr(kind: FmuKind, name: &str) -> u32 {
+    index_of(&variables(kind), name).unwrap_or_else(|| panic!("{name}")) as u32
+}
+
+fn started(kind: FmuKind, params: &[(&str, Value)]) -> Instance {
+    let mut i = Instance::new(kind);
+    i.setup_experiment(0.0).unwrap();
+    i.enter_initialization().unwrap();
+    for (name, v) in params {
+        i.set(vr(kind, name), v.clone()).unwrap();
+    }
+    i.exit_initialization().unwrap();
+    i
+}
+
+fn real(i: &Instance, name: &str) -> f64 {
+    match i.get(vr(i.kind(), name), "Real").unwrap() {
+        Value::Real(x) => *x,
+        v => panic!("{v:?}"),
+    }
+}
+
+#[test]
+fn the_tables_name_each_variable_once_and_hold_every_tire_key_but_p0() {
+    for kind in FmuKind::ALL {
+        let t = variables(kind);
+        let mut names: Vec<_> = t.iter().map(|v| v.name).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), t.len(), "{kind:?}");
+        for (key, _) in tire_keys() {
+            let v = &t[index_of(&t, key).unwrap()];
+            assert_eq!(v.causality, Causality::Parameter);
+        }
+        assert!(index_of(&t, "p0").is_none());
+        assert_eq!(
+            t[index_of(&t, "p0_pa").unwrap()].causality,
+            Causality::Input
+        );
+        let xml = model_description(kind);
+        // Each variable once, with its index as value reference, each output in the
+        // model structure.
+        for (i, v) in t.iter().enumerate() {
+            let tag = format!("name=\"{}\" valueReference=\"{i}\"", v.name);
+            assert_eq!(xml.matches(&tag).count(), 1, "{tag}");
+            if v.causality == Causality::Output {
+                assert!(xml.contains(&format!("<Unknown index=\"{}\"/>", i + 1)));
+            }
+        }
+        assert!(xml.contains(&kind.guid()));
+        assert_ne!(FmuKind::Sensor.guid(), FmuKind::Estimator.guid());
+    }
+}
+
+#[test]
+fn outputs_before_the_first_step_are_the_start_time_readings() {
+    let i = started(FmuKind::Sensor, &[]);
+    assert_eq!(i.phase(), Phase::StepComplete);
+    // The sensor starts at the top (-pi) of the table2 tire at 3000 N, 60 km/h.
+    assert!((real(&i, "sensor_angle_rad") + std::f64::consts::PI).abs() < 1e-12);
+    assert!(real(&i, "rim_lowering_m") > 0.005 && real(&i, "rim_lowering_m") < 0.05);
+    assert!(real(&i, "a_r_mps2") > 500.0);
+    // The resolved parameters are readable: the preset's, and -h/2 for the offset.
+    assert_eq!(real(&i, "k_w"), 6.3e5);
+    assert_eq!(real(&i, "sensor_offset_m"), -0.005);
+    assert_eq!(real(&i, "p0_pa"), 1.2e5);
+}
+
+#[test]
+fn a_preset_sets_every_parameter_not_set_explicitly() {
+    let i = started(
+        FmuKind::Sensor,
+        &[
+            ("preset", Value::String("int1".into())),
+            ("k_w", Value::Real(6e5)),
+        ],
+    );
+    assert_eq!(real(&i, "radius"), 0.23);
+    assert_eq!(real(&i, "k_w"), 6e5);
+    assert_eq!(real(&i, "p0_pa"), 1.0e5);
+    assert_eq!(real(&i, "sensor_offset_m"), -0.001);
+}
+
+#[test]
+fn bad_values_are_refused_with_the_variable_named_and_the_instance_kept() {
+    let mut i = Instance::new(FmuKind::Sensor);
+    i.enter_initialization().unwrap();
+    for (name, v) in [
+        ("k_w", Value::Real(-1.0)),
+        ("radius", Value::Real(f64::NAN)),
+        ("ei", Value::Real(f64::INFINITY)),
+        ("fz_n", Value::Real(-3.0)),
+        ("speed_kmh", Value::Real(0.0)),
+        ("preset", Value::String("int9".into())),
+        ("load_model", Value::Integer(3)),
+        ("modes", Value::Integer(-1)),
+    ] {
+        let e = i.set(vr(FmuKind::Sensor, name), v).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains(name) || msg.contains("int9"), "{msg}");
+    }
+    // Wrong type, unknown reference, an output.
+    assert!(matches!(
+        i.set(vr(FmuKind::Sensor, "k_w"), Value::Integer(1)),
+        Err(FmuError::ValueReference { .. })
+    ));
+    assert!(i.set(10_000, Value::Real(1.0)).is_err());
+    assert!(matches!(
+        i.set(vr(FmuKind::Sensor, "fx_n"), Value::Real(1.0)),
+        Err(FmuError::NotSettable { .. })
+    ));
+    // Nothing was changed: the instance initialises on the start values.
+    i.exit_initialization().unwrap();
+    assert_eq!(real(&i, "k_w"), 6.3e5);
+    // After initialisation a parameter is fixed; a step off the FMU's time is refused.
+    assert!(i.set(vr(FmuKind::Sensor, "k_w"), Value::Real(7e5)).is_err());
+    assert!(i.do_step(1.0, 1e-4).is_err());
+    assert!(i.do_step(0.0, -1e-4).is_err());
+    i.reset();
+    assert_eq!(i.phase(), Phase::Instantiated);
+}
+
+#[test]
+fn a_failed_step_stops_the_instance_until_a_reset() {
+    // The estimator samples at one rate: a second step of another size fails.
+    let mut i = started(FmuKind::Estimator, &[]);
+    i.do_step(0.0, 1e-4).unwrap();
+    let e = i.do_step(1e-4, 2e-4).unwrap_err();
+    assert!(e.to_string().contains("one rate"), "{e}");
+    assert_eq!(i.phase(), Phase::Failed);
+    assert!(i.do_step(1e-4, 1e-4).is_err());
+    // Its outputs are still readable: no estimate yet.
+    assert!(real(&i, "fz_n").is_nan());
+    i.reset();
+    assert_eq!(i.phase(), Phase::Instantiated);
+}
+
+fn step_ramp(i: &mut Instance, k0: usize, n: usize) -> Vec<[f64; 3]> {
+    let h = 1e-4;
+    (k0..k0 + n)
+        .map(|k| {
+            let t = k as f64 * h;
+            let s = FmuKind::Sensor;
+            i.set(vr(s, "fz_n"), Value::Real(2000.0 + 1e5 * t)).unwrap();
+            i.set(vr(s, "speed_kmh"), Value::Real(60.0 - 50.0 * t))
+                .unwrap();
+            i.do_step(t, h).unwrap();
+            [
+                real(i, "strain"),
+                real(i, "a_t_mps2"),
+                real(i, "sensor_angle_rad"),
+            ]
+        })
+        .collect()
+}
+
+#[test]
+fn a_state_copy_and_a_serialised_state_reproduce_the_run() {
+    let mut i = started(FmuKind::Sensor, &[("preset", Value::String("int2".into()))]);
+    step_ramp(&mut i, 0, 15);
+    let copy = i.clone();
+    let bytes = state::serialize(&i);
+    let later = step_ramp(&mut i, 15, 15);
+    let mut back = copy;
+    assert_eq!(step_ramp(&mut back, 15, 15), later);
+    let mut read = state::deserialize(&bytes).unwrap();
+    assert_eq!(read.time_s(), 15e-4);
+    for (a, b) in step_ramp(&mut read, 15, 15).iter().zip(&later) {
+        for (x, y) in a.iter().zip(b) {
+            assert!((x - y).abs() <= 1e-12 * y.abs().max(1e-30), "{x} vs {y}");
+        }
+    }
+}
+
+#[test]
+fn a_truncated_or_foreign_state_is_an_error() {
+    let i = started(FmuKind::Estimator, &[]);
+    let bytes = state::serialize(&i);
+    assert!(state::deserialize(&bytes).is_ok());
+    for n in [0, 7, 8, 20, bytes.len() - 1] {
+        assert!(state::deserialize(&bytes[..n]).is_err(), "{n}");
+    }
+    let mut longer = bytes.clone();
+    longer.push(0);
+    assert!(state::deserialize(&longer).is_err());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, rng_seed: proptest::test_runner::RngSeed::Fixed(48), ..ProptestConfig::default() })]
+
+    /// Any bytes: an error or a state, never a panic.
+    #[test]
+    fn the_state_reader_takes_any_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        let _ = state::deserialize(&bytes);
+    }
+
+    /// A valid state with bytes changed: an error or a state, never a panic.
+    #[test]
+    fn the_state_reader_takes_a_damaged_state(at in 0usize..4096, byte in any::<u8>()) {
+        let i = started(FmuKind::Sensor, &[]);
+        let mut bytes = state::serialize(&i);
+        let n = bytes.len();
+        bytes[at % n] = byte;
+        let _ = state::deserialize(&bytes);
+    }
+}
+
+#[test]
+fn the_c_functions_refuse_null_stale_and_foreign_pointers() {
+    let guid = CString::new(FmuKind::Sensor.guid()).unwrap();
+    let name = c"t";
+    // SAFETY: valid strings; no callbacks (null is allowed: no logger).
+    let c = unsafe {
+        fmi2Instantiate(
+            name.as_ptr(),
+            1,
+            guid.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0,
+        )
+    };
+    assert!(!c.is_null());
+    // Model exchange and a foreign GUID are refused.
+    let wrong = c"{nope}";
+    // SAFETY: as above.
+    unsafe {
+        assert!(
+            fmi2Instantiate(
+                name.as_ptr(),
+                0,
+                guid.as_ptr(),
+                std::ptr::null(),
+                std::ptr::null(),
+                0,
+                0
+            )
+            .is_null()
+        );
+        assert!(
+            fmi2Instantiate(
+                name.as_ptr(),
+                1,
+                wrong.as_ptr(),
+                std::ptr::null(),
+                std::ptr::null(),
+                0,
+                0
+            )
+            .is_null()
+        );
+        assert!(
+            fmi2Instantiate(
+                name.as_ptr(),
+                1,
+                std::ptr::null(),
+                std::ptr::null(),
+                std::ptr::null(),
+                0,
+                0
+            )
+            .is_null()
+        );
+    }
+    assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
+    assert_eq!(fmi2EnterInitializationMode(c), 0);
+    let vrs = [vr(FmuKind::Sensor, "fz_n")];
+    // SAFETY: null arrays with n = 1 are refused before use; valid ones are read.
+    unsafe {
+        assert_eq!(fmi2SetReal(c, vrs.as_ptr(), 1, std::ptr::null()), 3);
+        assert_eq!(fmi2SetReal(c, std::ptr::null(), 1, [1.0].as_ptr()), 3);
+        assert_eq!(fmi2SetReal(c, vrs.as_ptr(), 1, [2500.0].as_ptr()), 0);
+    }
+    assert_eq!(fmi2ExitInitializationMode(c), 0);
+    assert_eq!(fmi2DoStep(c, 0.0, 1e-4, 1), 0);
+    let mut out = [0.0];
+    let rl = [vr(FmuKind::Sensor, "rim_lowering_m")];
+    // SAFETY: one value reference, one output.
+    unsafe { assert_eq!(fmi2GetReal(c, rl.as_ptr(), 1, out.as_mut_ptr()), 0) };
+    assert!(out[0] > 0.0);
+    // A garbage pointer and null are refused without being read.
+    let mut junk = 0u64;
+    let foreign = &mut junk as *mut u64 as fmi2Component;
+    assert_eq!(fmi2DoStep(foreign, 0.0, 1e-4, 1), 3);
+    assert_eq!(fmi2DoStep(std::ptr::null_mut(), 0.0, 1e-4, 1), 3);
+    assert_eq!(fmi2Terminate(c), 0);
+    // SAFETY: c is live; after the free it is stale and refused.
+    unsafe { fmi2FreeInstance(c) };
+    assert_eq!(fmi2DoStep(c, 1e-4, 1e-4, 1), 3);
+    // SAFETY: freeing a stale pointer is a no-op.
+    unsafe { fmi2FreeInstance(c) };
+}
