@@ -134,6 +134,13 @@ def main():
             f"t {r[0]:.4f} s  Fz {r[1]:8.1f} N (true {fz[i]:7.1f})  Fx {r[2]:8.1f} N "
             f"(true {fx[i]:7.1f})  valid {bool(r[4])}  flags {int(r[5])}"
         )
+    fz_true = np.interp(revs[:, 0], t, fz)
+    fx_true = np.interp(revs[:, 0], t, fx)
+    print(
+        f"{len(revs)} revolutions, {int(valid.sum())} valid; largest errors: Fz "
+        f"{100 * np.max(np.abs(revs[:, 1] - fz_true) / fz_true):.3f} % of Fz, Fx "
+        f"{100 * np.max(np.abs(revs[:, 2] - fx_true) / fz_true):.3f} % of Fz"
+    )
     import matplotlib
 
     matplotlib.use("Agg")
@@ -141,14 +148,18 @@ def main():
 
     fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     ax[0].plot(t, fz, "k-", label="true Fz (sensor FMU input)")
-    ax[0].plot(revs[valid, 0], revs[valid, 1], "o", color="tab:blue", label="estimator FMU")
+    ax[0].plot(revs[valid, 0], revs[valid, 1], "o", color="tab:blue", label="estimator FMU, valid")
+    ax[0].plot(revs[~valid, 0], revs[~valid, 1], "o", mfc="none", color="tab:blue",
+               label="estimator FMU, flagged (misfit: the load ramps within the revolution)")
     ax[0].set_ylabel("Fz [N]")
-    ax[0].legend()
+    ax[0].legend(fontsize=8)
     ax[1].plot(t, fx, "k-", label="true Fx (sensor FMU output)")
-    ax[1].plot(revs[valid, 0], revs[valid, 2], "o", color="tab:red", label="estimator FMU")
+    ax[1].plot(revs[valid, 0], revs[valid, 2], "o", color="tab:red", label="estimator FMU, valid")
+    ax[1].plot(revs[~valid, 0], revs[~valid, 2], "o", mfc="none", color="tab:red",
+               label="estimator FMU, flagged")
     ax[1].set_ylabel("Fx [N]")
     ax[1].set_xlabel("time [s]")
-    ax[1].legend()
+    ax[1].legend(fontsize=8)
     fig.suptitle("Braking, INT1 tire, strain gauge at 10 kHz: flexring_sensor.fmu -> flexring_estimator.fmu")
     fig.tight_layout()
     fig.savefig(out, dpi=110)

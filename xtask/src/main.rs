@@ -7,7 +7,8 @@
 //! builds the FMU library (`cargo build --release -p flexring-fmu`, unless `--lib` names a
 //! built one) and writes `DIR/flexring_sensor.fmu` and `DIR/flexring_estimator.fmu`: zips
 //! with the `modelDescription.xml` made from the variable tables of `flexring_fmu::variables`
-//! and the library under `binaries/linux64/<model identifier>.so`.
+//! and the library under `binaries/<platform>/<model identifier>.<so|dll|dylib>` for the host
+//! it runs on (linux64, win64 or darwin64; only linux64 is built and tested by CI).
 
 mod zip;
 
@@ -42,9 +43,16 @@ fn fmu(args: &[String]) -> Result<()> {
         }
     }
     let out = out.context("fmu: give --out DIR")?;
-    if !cfg!(all(target_os = "linux", target_arch = "x86_64")) {
-        bail!("fmu: only the linux64 platform is packed so far (binaries/linux64)");
-    }
+    // The FMI platform folder and the library's file names on this host.
+    let (platform, built, ext) = if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
+        ("linux64", "libflexring_fmu.so", "so")
+    } else if cfg!(all(target_os = "windows", target_arch = "x86_64")) {
+        ("win64", "flexring_fmu.dll", "dll")
+    } else if cfg!(target_os = "macos") {
+        ("darwin64", "libflexring_fmu.dylib", "dylib")
+    } else {
+        bail!("fmu: no FMI 2.0 platform folder for this host (linux64, win64, darwin64)");
+    };
     let lib = match lib {
         Some(l) => l,
         None => {
@@ -61,7 +69,7 @@ fn fmu(args: &[String]) -> Result<()> {
             let target = std::env::var_os("CARGO_TARGET_DIR")
                 .map(PathBuf::from)
                 .unwrap_or_else(|| root.join("target"));
-            target.join("release/libflexring_fmu.so")
+            target.join("release").join(built)
         }
     };
     let binary = std::fs::read(&lib).with_context(|| format!("read {}", lib.display()))?;
@@ -71,7 +79,7 @@ fn fmu(args: &[String]) -> Result<()> {
         let xml = model_description(kind);
         let entries = [
             ("modelDescription.xml".to_string(), xml.as_bytes()),
-            (format!("binaries/linux64/{id}.so"), binary.as_slice()),
+            (format!("binaries/{platform}/{id}.{ext}"), binary.as_slice()),
         ];
         let bytes = zip::stored(&entries);
         let path = out.join(format!("{id}.fmu"));

@@ -19,7 +19,7 @@
 //! description. The variable tables ([`variables`]) make both the XML and the value
 //! references. `cargo run -p xtask -- fmu --out DIR` packs the FMUs.
 //!
-//! Layout: [`variables`] (tables, `modelDescription.xml`), [`unit`] (the instances in safe
+//! Layout: [`variables`] (tables, `modelDescription.xml`), [`mod@unit`] (the instances in safe
 //! Rust), [`state`] (serialised states), [`fmi2`] (the C functions), [`error`].
 
 pub mod error;

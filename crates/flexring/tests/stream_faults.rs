@@ -194,26 +194,44 @@ mod fuzz {
     }
 }
 
-/// A record without noise (a simulation's, an FMU's) is not a clipped one: the sharp patch
-/// of a noiseless strain once stood off the median of its neighbours by more than the
-/// near-zero noise allows, was "repaired" into a flat top, and every revolution was flagged
-/// `clipped`. Spikes are now told by their residual against the local cubic.
+/// A record without noise (a simulation's, an FMU's) is clean: the sharp patch of a
+/// noiseless strain once stood off the median of its neighbours by more than the near-zero
+/// noise allows, was "repaired" into a flat top, and every revolution was flagged `clipped`
+/// and `glitch`. A spike is now a sample whose neighbours are smooth once it is put back on
+/// the local cubic; a kink (the patch edge) keeps its neighbours' residuals.
 #[test]
-fn a_noiseless_record_is_not_flagged_clipped() {
-    use flexring::inverse::estimate::flags;
+fn a_noiseless_record_is_not_flagged() {
     let p = Preset::Int1.params();
     let clean = flexring_bench::strain_record(&p, 1500.0, |_| 60.0, 1.0, FS, 0.0).unwrap();
     let revs = run(&p, &clean);
     assert!(revs.len() >= 6, "{}", revs.len());
     for r in &revs {
         let e = r.estimate.as_ref().unwrap();
-        assert_eq!(
-            e.flags & flags::CLIPPED,
-            0,
-            "rev {}: flags {}",
-            r.rev,
-            e.flags
-        );
+        assert_eq!(e.flags, 0, "rev {}: flags {}", r.rev, e.flags);
         assert!((e.fz_n - 1500.0).abs() < 1.5, "rev {}: {}", r.rev, e.fz_n);
     }
+}
+
+/// A small lone spike (40 noise deviations, about 1 % of the range) is still found and repaired,
+/// in the revolution that holds it only.
+#[test]
+fn a_small_lone_spike_is_repaired() {
+    use flexring::inverse::estimate::flags;
+    let p = Preset::Int1.params();
+    let noise = 1e-6;
+    let mut y = flexring_bench::strain_record(&p, 1500.0, |_| 60.0, 1.0, FS, noise).unwrap();
+    let at = 3000;
+    y[at] += 40.0 * noise;
+    let revs = run(&p, &y);
+    let hit: Vec<_> = revs
+        .iter()
+        .filter(|r| {
+            r.estimate
+                .as_ref()
+                .is_ok_and(|e| e.flags & flags::GLITCH != 0)
+        })
+        .map(|r| (r.first_sample, r.samples))
+        .collect();
+    assert_eq!(hit.len(), 1, "{hit:?}");
+    assert!(hit[0].0 <= at && at < hit[0].0 + hit[0].1, "{hit:?}");
 }

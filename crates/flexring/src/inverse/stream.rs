@@ -286,15 +286,23 @@ fn cubic(y: &[f64], x: f64) -> f64 {
     catmull_rom(y[i - 1], y[i], y[i + 1], y[i + 2], t)
 }
 
-/// Replaces spikes in `y`. A spike is a sample that stands off the smooth course of its
-/// neighbours: its residual against the cubic through the four neighbours,
-/// `r_j = y_j − (−y_{j−2} + 4y_{j−1} + 4y_{j+1} − y_{j+2})/6` (zero on any cubic, of the
-/// order of `h⁴ y⁗` on a smooth signal), is more than 10 noise deviations (the sample
-/// noise of `y`) and the largest of its own and its two neighbours' (a spike's neighbours
-/// see −2/3 of it). Such a sample takes the median of itself and its four neighbours. (A
-/// test on the median alone flagged the sharp patch of a noiseless signal: its peak stands
-/// off the median by far more than a noise that is nearly zero.) Returns whether any was
-/// replaced. `work` holds at least `y.len()` values. Allocation-free.
+/// Replaces spikes in `y`; returns whether any was replaced. `work` holds at least `y.len()`
+/// values. Allocation-free.
+///
+/// A sample's residual against the cubic through its four neighbours is
+/// `r_j = y_j − p_j`, `p_j = (−y_{j−2} + 4y_{j−1} + 4y_{j+1} − y_{j+2})/6`: zero on any
+/// cubic, small on a smooth signal. A candidate has `|r_j|` above 10 noise deviations (the
+/// sample noise of `y`) and the largest of its own and its two neighbours'. It is a spike
+///
+/// - if, with `y_j` put at `p_j`, its neighbours' residuals fall within the tolerance (the
+///   neighbours of a lone spike see −2/3 of it, and nothing once it is gone): it takes `p_j`;
+/// - or if `|r_j|` exceeds a fifth of the range of `y` (a gross outlier, maybe of several
+///   samples): it takes the median of itself and its four neighbours.
+///
+/// A kink of a smooth signal (the edge of a sharply sampled patch) has a large residual
+/// too, but its neighbours keep theirs: it is left alone. (A test on the median alone
+/// "repaired" the sharp patch of a noiseless signal, whose noise is nearly zero, into a
+/// flat top that then read as `clipped`.)
 fn despike(y: &mut [f64], work: &mut [f64]) -> bool {
     let n = y.len();
     if n < 8 {
@@ -305,20 +313,38 @@ fn despike(y: &mut [f64], work: &mut [f64]) -> bool {
     if tol.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
         return false;
     }
+    let (lo, hi) = y
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    let gross = 0.2 * (hi - lo);
+    let predicted =
+        |y: &[f64], j: usize| (-y[j - 2] + 4.0 * y[j - 1] + 4.0 * y[j + 1] - y[j + 2]) / 6.0;
     let residual = |y: &[f64], j: usize| -> f64 {
         if j < 2 || j + 2 >= y.len() {
-            return 0.0;
+            0.0
+        } else {
+            y[j] - predicted(y, j)
         }
-        y[j] - (-y[j - 2] + 4.0 * y[j - 1] + 4.0 * y[j + 1] - y[j + 2]) / 6.0
     };
     let mut any = false;
     for j in 2..n - 2 {
         let r = residual(y, j).abs();
-        if r > tol && r >= residual(y, j - 1).abs() && r >= residual(y, j + 1).abs() {
-            let mut w = [y[j - 2], y[j - 1], y[j], y[j + 1], y[j + 2]];
+        if !(r > tol && r >= residual(y, j - 1).abs() && r >= residual(y, j + 1).abs()) {
+            continue;
+        }
+        let (old, p) = (y[j], predicted(y, j));
+        y[j] = p;
+        if residual(y, j - 1).abs() <= tol && residual(y, j + 1).abs() <= tol {
+            any = true;
+        } else if r > gross {
+            let mut w = [y[j - 2], y[j - 1], old, y[j + 1], y[j + 2]];
             w.sort_unstable_by(f64::total_cmp);
             y[j] = w[2];
             any = true;
+        } else {
+            y[j] = old;
         }
     }
     any

@@ -298,7 +298,7 @@ impl SensorKind {
 
     /// The readings `(channel 1, channel 2)` of this sensor at the one fixed-frame angle
     /// `phi` \[rad\] on the solved `response`: its fields summed directly as modal series
-    /// ([`ModalResponse::evaluate_series`] with [`SensorKind::field_weights`]), then
+    /// ([`crate::response::ModalResponse::evaluate_series`] with [`SensorKind::field_weights`]), then
     /// [`SensorKind::readings`]. The same numbers as the sampled signal
     /// ([`SensorPlan`]) to rounding; for one sensor position at a time (an FMU's
     /// communication point). `O(N_modes)`, allocation-free.
