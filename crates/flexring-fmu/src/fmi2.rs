@@ -674,8 +674,9 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
             return Err(null("fmi2SerializedFMUstateSize", "size"));
         }
         let s = state_ref(FMUstate, "fmi2SerializedFMUstateSize")?;
+        let n = crate::state::serialize(s)?.len();
         // SAFETY: checked non-null.
-        unsafe { *size = crate::state::serialize(s).len() };
+        unsafe { *size = n };
         Ok(())
     })
 }
@@ -695,7 +696,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
         if serializedState.is_null() {
             return Err(null("fmi2SerializeFMUstate", "serializedState"));
         }
-        let bytes = crate::state::serialize(state_ref(FMUstate, "fmi2SerializeFMUstate")?);
+        let bytes = crate::state::serialize(state_ref(FMUstate, "fmi2SerializeFMUstate")?)?;
         if bytes.len() != size {
             return Err(FmuError::BadState {
                 reason: "the buffer is not of fmi2SerializedFMUstateSize's size",

@@ -24,9 +24,17 @@ fn phase_code(p: Phase) -> u8 {
     }
 }
 
-/// The serialised state of `inst`.
-pub fn serialize(inst: &Instance) -> Vec<u8> {
+/// The serialised state of `inst`; an error for an estimator that ran past
+/// [`crate::unit::MAX_HISTORY_STEPS`].
+pub fn serialize(inst: &Instance) -> Result<Vec<u8>> {
     let p = inst.parts();
+    if p.history_full {
+        return Err(FmuError::BadState {
+            reason: "the estimator ran more than 1048576 steps, whose inputs its serialised state \
+                     would replay: it is too long to serialise (fmi2GetFMUstate and \
+                     fmi2SetFMUstate still work)",
+        });
+    }
     let mut b = Vec::with_capacity(256);
     b.extend_from_slice(MAGIC);
     b.push(match p.kind {
@@ -78,7 +86,7 @@ pub fn serialize(inst: &Instance) -> Vec<u8> {
         }
         (None, None) => b.push(0),
     }
-    b
+    Ok(b)
 }
 
 struct Reader<'a> {

@@ -478,6 +478,15 @@ impl Instance {
         Ok(())
     }
 
+    /// Lowers the estimator's history limit ([`MAX_HISTORY_STEPS`]) to `steps`, so that a test
+    /// can reach it. No effect before initialisation or on the sensor FMU.
+    #[doc(hidden)]
+    pub fn limit_history(&mut self, steps: usize) {
+        if let Some(Unit::Estimator(u)) = &mut self.unit {
+            u.history_limit = steps.min(MAX_HISTORY_STEPS);
+        }
+    }
+
     /// The unit's state for serialisation (see [`crate::state`]).
     pub(crate) fn parts(&self) -> Parts<'_> {
         Parts {
@@ -495,6 +504,7 @@ impl Instance {
                 Some(Unit::Estimator(u)) => Some((u.step_s, &u.history)),
                 _ => None,
             },
+            history_full: matches!(&self.unit, Some(Unit::Estimator(u)) if u.history_full),
         }
     }
 
@@ -564,6 +574,8 @@ pub(crate) struct Parts<'a> {
     pub time_s: f64,
     pub sensor: Option<SensorReplay>,
     pub history: Option<(f64, &'a [[f64; 4]])>,
+    /// The estimator ran past [`MAX_HISTORY_STEPS`]: its state cannot be serialised.
+    pub history_full: bool,
 }
 
 /// The parts read back.
@@ -730,6 +742,11 @@ impl SensorUnit {
     }
 }
 
+/// The most steps whose inputs the estimator keeps for a serialised state (32 MB; 105 s at
+/// 10 kHz). Past them `fmi2SerializeFMUstate` fails with a message, while the in-memory
+/// `fmi2GetFMUstate`/`fmi2SetFMUstate` go on working.
+pub const MAX_HISTORY_STEPS: usize = 1 << 20;
+
 /// The estimator on the sample stream: made at the first step (the sample rate is
 /// 1/step), fed one sample a step, its outputs held from revolution to revolution.
 #[derive(Debug, Clone)]
@@ -744,8 +761,12 @@ pub struct EstimatorUnit {
     /// of the sample before \[m/s\].
     angle: Option<(f64, f64)>,
     /// Every input so far (time, sample, speed, p0): what a serialised state replays
-    /// (32 bytes a step).
+    /// (32 bytes a step), up to [`MAX_HISTORY_STEPS`].
     history: Vec<[f64; 4]>,
+    /// More steps than [`MAX_HISTORY_STEPS`] were taken: the history stopped growing.
+    history_full: bool,
+    /// [`MAX_HISTORY_STEPS`], lower in tests.
+    history_limit: usize,
     last: Option<Revolution>,
     revolutions: usize,
 }
@@ -760,6 +781,8 @@ impl EstimatorUnit {
             t_first_s: 0.0,
             angle: None,
             history: Vec::new(),
+            history_full: false,
+            history_limit: MAX_HISTORY_STEPS,
             last: None,
             revolutions: 0,
         })
@@ -804,7 +827,11 @@ impl EstimatorUnit {
                 ),
             });
         }
-        self.history.push([t_s, sample, speed_kmh, p0_pa]);
+        if self.history.len() < self.history_limit {
+            self.history.push([t_s, sample, speed_kmh, p0_pa]);
+        } else {
+            self.history_full = true;
+        }
         let v = if speed_kmh > 0.0 {
             flexring::kmh_to_mps(speed_kmh)
         } else {

@@ -170,7 +170,7 @@ fn a_state_copy_and_a_serialised_state_reproduce_the_run() {
     let mut i = started(FmuKind::Sensor, &[("preset", Value::String("int2".into()))]);
     step_ramp(&mut i, 0, 15);
     let copy = i.clone();
-    let bytes = state::serialize(&i);
+    let bytes = state::serialize(&i).unwrap();
     let later = step_ramp(&mut i, 15, 15);
     let mut back = copy;
     assert_eq!(step_ramp(&mut back, 15, 15), later);
@@ -184,9 +184,24 @@ fn a_state_copy_and_a_serialised_state_reproduce_the_run() {
 }
 
 #[test]
+fn an_estimator_past_its_history_limit_cannot_be_serialised_but_can_be_copied() {
+    let mut i = started(FmuKind::Estimator, &[]);
+    i.limit_history(10);
+    for k in 0..10 {
+        i.do_step(k as f64 * 1e-4, 1e-4).unwrap();
+    }
+    assert!(state::serialize(&i).is_ok());
+    i.do_step(10e-4, 1e-4).unwrap();
+    let e = state::serialize(&i).unwrap_err();
+    assert!(e.to_string().contains("too long to serialise"), "{e}");
+    let mut copy = i.clone();
+    copy.do_step(11e-4, 1e-4).unwrap();
+}
+
+#[test]
 fn a_truncated_or_foreign_state_is_an_error() {
     let i = started(FmuKind::Estimator, &[]);
-    let bytes = state::serialize(&i);
+    let bytes = state::serialize(&i).unwrap();
     assert!(state::deserialize(&bytes).is_ok());
     for n in [0, 7, 8, 20, bytes.len() - 1] {
         assert!(state::deserialize(&bytes[..n]).is_err(), "{n}");
@@ -209,7 +224,7 @@ proptest! {
     #[test]
     fn the_state_reader_takes_a_damaged_state(at in 0usize..4096, byte in any::<u8>()) {
         let i = started(FmuKind::Sensor, &[]);
-        let mut bytes = state::serialize(&i);
+        let mut bytes = state::serialize(&i).unwrap();
         let n = bytes.len();
         bytes[at % n] = byte;
         let _ = state::deserialize(&bytes);

@@ -125,8 +125,9 @@ pub mod flags {
     /// neighbours' by more than the stream's largest acceleration allows (a speed step, a
     /// missed or false passage), so its angle map is not to be trusted.
     pub const SPEED_CHANGE: u32 = 64;
-    /// In a stream: a spike (a sample more than 10 noise deviations off the median of its
-    /// four neighbours) was replaced by that median before the estimate.
+    /// In a stream: a spike (a sample more than 10 noise deviations off the cubic through its
+    /// four neighbours, which are smooth once it is put back on it; or a gross outlier) was
+    /// replaced before the estimate.
     pub const GLITCH: u32 = 128;
     /// In a stream: the revolution holds missing (non-finite) samples, so it has no
     /// estimate.

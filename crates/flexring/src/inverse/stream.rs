@@ -861,7 +861,7 @@ impl StreamEstimator {
                 (libm::ceil(j1) as usize + 1).min(self.buf.len()),
             );
             // Missing samples (with the interpolation's reach): a dropout. Else spikes are
-            // replaced by the median of their neighbours.
+            // replaced (`despike`).
             let reach = (first.saturating_sub(1), (end + 2).min(self.buf.len()));
             if self.buf[reach.0..reach.1].iter().any(|v| !v.is_finite()) {
                 faults |= flags::DROPOUT;
