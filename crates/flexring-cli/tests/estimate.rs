@@ -184,9 +184,9 @@ fn a_record_made_with_gravity_is_estimated_with_it() {
     }
 }
 
-/// The first estimate of a stream comes out after two revolutions of samples at a known
-/// speed, and once the passage after the first revolution is in without (and one block of
-/// 64 more): the samples after that are not sent until it has.
+/// The first estimate of a stream comes out after two revolutions of samples (and one block
+/// of 64 more), with or without a known speed: the samples after that are not sent until it
+/// has.
 #[test]
 fn the_first_estimate_comes_early() {
     use std::io::{BufRead, BufReader};
@@ -219,15 +219,11 @@ fn the_first_estimate_comes_early() {
                 }
             }
         });
-        // Within two revolutions (and a block of 64 samples) at a known speed. Without, a
-        // revolution's angle map needs the passages on both sides of it, and the first
-        // passage is a neighbour only: this record's is 0.88 revolutions in, so the first
-        // estimate (the revolution around 1.88) needs the passage at 2.88 revolutions.
-        let sent = if speed.is_some() {
-            2 * per_rev
-        } else {
-            3 * per_rev
-        } + 64;
+        // Within two revolutions (and a block of 64 samples), with or without the speed.
+        // Without, the first revolution's angle map comes from two passages and their widths:
+        // this record's first passage is 0.88 revolutions in, its revolution (0.38-1.38) is
+        // whole, and the passage at 1.88 closes it.
+        let sent = 2 * per_rev + 64;
         let mut chunk = head.join("\n") + "\n";
         for l in &samples[..sent] {
             chunk.push_str(l);

@@ -140,7 +140,7 @@ fn first_estimate_within_two_revolutions() {
         // revolution with a passage before it is in (the record starts 0.3 revolutions
         // before a passage: that one is a neighbour only, so 2.3 revolutions and the patch).
         let at = first.expect("an estimate") as f64;
-        let most = if speed.is_some() { 2.0 } else { 2.5 };
+        let most = 2.0;
         assert!(
             at <= most * per_rev,
             "{speed:?}: first after {at} samples ({:.2} revolutions)",
@@ -313,5 +313,58 @@ fn a_wheel_angle_column_gives_each_revolution_its_angle() {
     assert!(
         st.push_with(&y[..5], None, Some(&flat[..4]), &mut |_| {})
             .is_err()
+    );
+}
+
+/// Without the speed, at any start phase of the record: the first estimate is out within two
+/// revolutions and the end of the passage that completes them (its half-width, the 32
+/// samples that close it and a 64-sample block), unflagged and within 2 % of Fz, on a
+/// 40 → 100 km/h ramp and at constant speed. The first revolution's angle map comes from two
+/// passages and the ratio of their widths (a passage lasts the less the faster the wheel
+/// turns). At the phases 0.8-0.95 the first revolution's feature baseline is far off (543 N
+/// for 1500 N) and every start of the fit from it ended in a wrong minimum, flagged `misfit`;
+/// the fit now also starts from loads over the table's range when the others misfit.
+#[test]
+fn first_estimate_at_any_start_phase() {
+    let p = Preset::Int1.params();
+    let fs = 10_000.0;
+    let ramp = |t: f64| 40.0 + 20.0 * t.clamp(0.0, 3.0);
+    let (mut worst_at, mut worst_err) = (0.0f64, 0.0f64);
+    for (name, kmh) in [
+        ("ramp", &ramp as &dyn Fn(f64) -> f64),
+        ("constant", &|_| 60.0),
+    ] {
+        let y = record(&p, 1500.0, kmh, 1.2, fs, 0.01);
+        for skip in [0.0, 0.1, 0.2, 0.35, 0.5, 0.6, 0.7, 0.8, 0.85, 0.9, 0.95] {
+            let t0 = skip * 2.0 * PI * p.radius / flexring::kmh_to_mps(kmh(0.0));
+            let k0 = (t0 * fs) as usize;
+            let mut st = stream(&p, fs, None);
+            let mut first = None;
+            for (i, c) in y[k0..].chunks(64).enumerate() {
+                st.push(c, &mut |r| {
+                    first.get_or_insert(((i + 1) * 64, r));
+                });
+            }
+            let (at, r) = first.expect("an estimate");
+            let e = r.estimate.as_ref().unwrap();
+            let err = fz_error(&r, 1500.0);
+            assert!(err.abs() < 0.02, "{name} skip {skip}: {r:?}");
+            assert_eq!(e.flags, 0, "{name} skip {skip}: {r:?}");
+            // Revolutions of samples, at the speed of the slice's start.
+            let per_rev = 2.0 * PI * p.radius / flexring::kmh_to_mps(kmh(t0)) * fs;
+            let revs = at as f64 / per_rev;
+            let tail = (32.0 + 64.0) / per_rev + 0.06;
+            assert!(
+                revs <= 2.0 + tail,
+                "{name} skip {skip}: {revs:.2} revolutions ({r:?})"
+            );
+            worst_at = worst_at.max(revs);
+            worst_err = worst_err.max(err.abs());
+        }
+    }
+    eprintln!(
+        "first estimate without the speed, 11 start phases, ramp and constant: at most \
+         {worst_at:.2} revolutions, worst Fz error {:.3} %",
+        100.0 * worst_err
     );
 }

@@ -82,6 +82,10 @@ pub struct EstimatorConfig {
     pub p0_range_pa: Option<[f64; 2]>,
 }
 
+/// The starts of the fit's last resort, loads evenly in ln Fz over the patch table's range
+/// (see `Estimator::solve`).
+const RESCUE_STARTS: usize = 5;
+
 /// Pressures of the patch tables over [`EstimatorConfig::p0_range_pa`].
 pub const PRESSURES: usize = 9;
 
@@ -984,6 +988,22 @@ impl Estimator {
                 let f = self.lm((libm::log(fz0), slip0, delta0))?;
                 if best.as_ref().is_none_or(|b| f.cost < b.cost) {
                     best = Some(f);
+                }
+            }
+            // The baseline can be far off (a revolution whose features mislead it): then the
+            // starts above all end in a wrong minimum. Loads over the table's range, free
+            // rolling, the patch centred on the peak, as a last resort.
+            if best
+                .as_ref()
+                .is_none_or(|b| b.cost > self.misfit_cost || !b.converged)
+            {
+                let (lo, hi) = (libm::log(self.cfg.fz_min_n), libm::log(self.cfg.fz_max_n));
+                for k in 1..=RESCUE_STARTS {
+                    let lnf = lo + (hi - lo) * k as f64 / (RESCUE_STARTS + 1) as f64;
+                    let f = self.lm((lnf, 0.0, 0.0))?;
+                    if best.as_ref().is_none_or(|b| f.cost < b.cost) {
+                        best = Some(f);
+                    }
                 }
             }
         }

@@ -19,12 +19,21 @@
 //!    takes its angle `θ(j)` (sample index j) from the quadratic through `(c_{k−1}, −2π)`,
 //!    `(c_k, 0)` and `(c_{k+1}, 2π)`: constant angular acceleration over the revolution,
 //!    exact for a linear speed ramp. So a revolution is estimated once the passage after it
-//!    is in, and the first passage of the stream (or after a gap) is a neighbour only: one
-//!    gap cannot tell the acceleration (taking the gap before as the period errs by
-//!    `αT/2ω`, 4 % of the speed and 5 % of Fz on a 40→100 km/h ramp in 3 s). The first
-//!    estimate therefore comes out two to three revolutions in (and a block) when the
-//!    speed is unknown: the passage at `a` revolutions (0 < a ≤ 1) is a neighbour only, and
-//!    the revolution at `1 + a` waits for the passage at `2 + a`. At a known constant speed
+//!    is in. The stream's **first** revolution does not wait: with two passages only, one gap
+//!    cannot tell the acceleration (taking it as the period errs by `αT/2ω`, 4 % of the
+//!    speed and 5 % of Fz on a 40→100 km/h ramp in 3 s), but the passages' widths can: a
+//!    passage lasts the less the faster the wheel turns, so the ratio `r` of the widths
+//!    (the standard deviation of the sample index weighted by `s − level` over the run)
+//!    is the ratio of the angular speeds at the two passages, and the map is the quadratic
+//!    through both passages with those speeds (`AngleMap::backward` from the passage
+//!    before, or `forward` to the passage after when the first passage's own revolution is
+//!    in the stream). A ratio outside 0.8-1.25, or a fit on the early map that misfits (a
+//!    load that changed between the passages), waits for the next passage. The first
+//!    estimate is then out within two revolutions and the end of the passage that completes
+//!    them (at most 2.07 revolutions over eleven start phases, on a ramp and at constant
+//!    speed; `tests/stream.rs`). (Should the load change between the two passages, their
+//!    widths change with the patch too; from the next revolution on the map no longer uses
+//!    them.) At a known constant speed
 //!    V, `θ = (j − c_k) V/(R f_s)`; with a wheel angle per sample
 //!    ([`StreamEstimator::push_with`]), θ is that angle less the passage's. Either way every
 //!    passage with a whole revolution around it makes one, and the first estimate is out
@@ -192,6 +201,9 @@ pub struct StreamEstimator {
     /// The usual gap between passages \[samples\] (the median of the last pass).
     typical: f64,
     rev: usize,
+    /// The passage (absolute centroid) whose early map (from two passages and their widths)
+    /// misfit: it waits for the passage after it instead.
+    early_failed: f64,
 }
 
 /// The angle map of one revolution: `θ(j) = a x + b x²`, `x = j − c` \[rad, samples\]; or,
@@ -217,6 +229,34 @@ impl AngleMap {
             c,
             a,
             b,
+            column: None,
+        }
+    }
+
+    /// The quadratic through `(p, −2π)` and `(c, 0)` whose angular speeds at `p` and `c` are
+    /// in the ratio `1 : r`: constant angular acceleration from one passage to the next,
+    /// with the ratio of the speeds read from the passages' widths (`r = σ_p/σ_c`, a passage
+    /// lasts the less the faster the wheel turns). `θ(x) = a x + b x²`, x = j − c, with
+    /// `a = 4πr/((1+r)T)`, `b = 2π(r−1)/((1+r)T²)`, `T = c − p`.
+    fn backward(p: f64, c: f64, r: f64) -> AngleMap {
+        let t = c - p;
+        AngleMap {
+            c,
+            a: 4.0 * PI * r / ((1.0 + r) * t),
+            b: 2.0 * PI * (r - 1.0) / ((1.0 + r) * t * t),
+            column: None,
+        }
+    }
+
+    /// The quadratic through `(c, 0)` and `(n, 2π)` whose angular speeds at `c` and `n` are
+    /// in the ratio `1 : r` (`r = σ_c/σ_n`, as [`AngleMap::backward`]):
+    /// `a = 4π/((1+r)T)`, `b = 2π(r−1)/((1+r)T²)`, `T = n − c`.
+    fn forward(c: f64, n: f64, r: f64) -> AngleMap {
+        let t = n - c;
+        AngleMap {
+            c,
+            a: 4.0 * PI / ((1.0 + r) * t),
+            b: 2.0 * PI * (r - 1.0) / ((1.0 + r) * t * t),
             column: None,
         }
     }
@@ -400,6 +440,39 @@ fn centroid(s: &[f64], p: usize, level: f64) -> f64 {
     if w > 0.0 { wi / w } else { p as f64 }
 }
 
+/// The width of the passage around `c`: the standard deviation of the sample index weighted
+/// by `s − level` over the samples at or above `level` connected to `c` \[samples\], with
+/// `s = sign · y`. None when the run is empty or not inside `y`.
+fn spread(y: &[f64], sign: f64, c: f64, level: f64) -> Option<f64> {
+    let p = libm::round(c);
+    if !(p >= 1.0 && p + 1.0 < y.len() as f64) {
+        return None;
+    }
+    let p = p as usize;
+    let s = |i: usize| sign * y[i];
+    if s(p).is_nan() || s(p) < level || level.is_nan() {
+        return None;
+    }
+    let (mut lo, mut hi) = (p, p);
+    while lo > 0 && s(lo - 1) >= level {
+        lo -= 1;
+    }
+    while hi + 1 < y.len() && s(hi + 1) >= level {
+        hi += 1;
+    }
+    if lo == 0 || hi + 1 == y.len() {
+        return None; // the run may go on beyond the buffer
+    }
+    let (mut w, mut m2) = (0.0, 0.0);
+    for i in lo..=hi {
+        let d = i as f64 - c;
+        w += s(i) - level;
+        m2 += (s(i) - level) * d * d;
+    }
+    let sd = sqrt(m2 / w);
+    (w > 0.0 && sd.is_finite() && sd > 0.0).then_some(sd)
+}
+
 impl StreamEstimator {
     /// A stream on a tire: the estimator is made with `cfg` (its model rolling at the
     /// stream's known speed, or at rest) and every buffer sized for the longest revolution.
@@ -468,6 +541,7 @@ impl StreamEstimator {
             last_estimated: 0,
             typical: f64::NAN,
             rev: 0,
+            early_failed: f64::NAN,
         })
     }
 
@@ -804,8 +878,23 @@ impl StreamEstimator {
                 (Some(m), _, _, _) => m,
                 (None, Some(p), _, _) => AngleMap::linear(c, p),
                 (None, None, Some(p), Some(n)) => AngleMap::through(p, c, n),
+                // The stream's first revolution need not wait for the passage after it: the
+                // ratio of its passage's width to the one before gives the acceleration.
+                (None, None, Some(p), None) if self.rev == 0 && abs != self.early_failed => {
+                    match self.width_ratio(p, c) {
+                        Some(r) => AngleMap::backward(p, c, r),
+                        None => break,
+                    }
+                }
                 // Wait for the passage after it.
                 (None, None, Some(_), None) => break,
+                // The first passage, when its whole revolution is in the stream: from it and
+                // the next one, their widths giving the acceleration.
+                (None, None, None, Some(n))
+                    if self.rev == 0 && self.width_ratio(c, n).is_some() =>
+                {
+                    AngleMap::forward(c, n, self.width_ratio(c, n).unwrap_or(1.0))
+                }
                 (None, None, None, _) => {
                     // The first passage after a start or a gap: a neighbour only (one gap
                     // cannot tell the acceleration).
@@ -846,6 +935,10 @@ impl StreamEstimator {
                     let (t1, t2) = (c - p, n - c);
                     let alpha = (2.0 * PI / t2 - 2.0 * PI / t1) * fs * fs / (0.5 * (t1 + t2));
                     alpha.abs() * self.radius > self.cfg.max_acceleration_mps2
+                }
+                // The first revolution, by the widths: θ'' = 2b per sample².
+                (Some(_), None) | (None, Some(_)) if self.known_period.is_none() => {
+                    (2.0 * map.b * fs * fs).abs() * self.radius > self.cfg.max_acceleration_mps2
                 }
                 _ => false,
             };
@@ -926,6 +1019,27 @@ impl StreamEstimator {
                         })
                 })
             };
+            // An early map (the first revolution, from two passages and their widths) that
+            // does not fit is not reported: the passage waits for the one after it (or, the
+            // first passage, stays a neighbour only), and the fit forgets it.
+            let early = self.rev == 0
+                && map.column.is_none()
+                && self.known_period.is_none()
+                && next.is_none() != prev.is_none();
+            if early
+                && !estimate
+                    .as_ref()
+                    .is_ok_and(|e| e.flags & (flags::MISFIT | flags::NOT_CONVERGED) == 0)
+            {
+                self.est.reset();
+                self.early_failed = abs;
+                if next.is_none() {
+                    break;
+                }
+                self.handled(abs);
+                k += 1;
+                continue;
+            }
             if estimate.as_ref().is_ok_and(|e| e.flags == 0) {
                 self.last_estimated = self.total;
             }
@@ -954,6 +1068,17 @@ impl StreamEstimator {
     }
 
     /// Marks the passage at stream index `abs` handled.
+    /// The ratio `σ_a/σ_b` of the widths of the passages at `a` and `b` ([`spread`]), when
+    /// both are real passages in the buffer and the ratio is plausible (0.8 to 1.25: a
+    /// speed change of at most a quarter over a revolution).
+    fn width_ratio(&self, a: f64, b: f64) -> Option<f64> {
+        let level = self.level?;
+        let wa = spread(&self.buf, self.sign, a, level)?;
+        let wb = spread(&self.buf, self.sign, b, level)?;
+        let r = wa / wb;
+        (0.8..=1.25).contains(&r).then_some(r)
+    }
+
     fn handled(&mut self, abs: f64) {
         self.last_centroid = Some(abs);
         self.done_until = abs + 0.5 * self.min_gap();
