@@ -7,23 +7,16 @@
 //! `cargo bench -p flexring-bench --bench fmu`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use flexring_fmu::variables::{index_of, variables};
+use flexring_fmu::variables::value_reference;
 use flexring_fmu::{FmuKind, Instance, Value};
 use std::hint::black_box;
 
 fn vr(kind: FmuKind, name: &str) -> u32 {
-    index_of(&variables(kind), name).expect("a variable of the table") as u32
+    value_reference(kind, name).expect("a variable of the table")
 }
 
 fn started(kind: FmuKind, params: &[(&str, Value)]) -> Instance {
-    let mut i = Instance::new(kind);
-    i.setup_experiment(0.0).unwrap();
-    i.enter_initialization().unwrap();
-    for (n, v) in params {
-        i.set(vr(kind, n), v.clone()).unwrap();
-    }
-    i.exit_initialization().unwrap();
-    i
+    Instance::initialised(kind, params).expect("the FMU initialises")
 }
 
 fn fmu_steps(c: &mut Criterion) {

@@ -4,7 +4,9 @@
 //! pointers and statuses.
 
 use crate::error::{FmuError, Result};
-use crate::variables::{Causality, FmuKind, Value, Variable, index_of, tire_keys, variables};
+use crate::variables::{
+    Causality, FmuKind, Value, Variable, index_of, tire_keys, value_reference, variables,
+};
 use flexring::inverse::estimate::{EstimatorConfig, flags};
 use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator};
 use flexring::sensor::{Placement, SensorKind, wrap_angle};
@@ -93,6 +95,24 @@ impl Instance {
             time_s: 0.0,
             unit: None,
         }
+    }
+
+    /// An instance of `kind` set up at time 0 and initialised with the named `values` (the
+    /// FMI calls a master makes, for Rust callers, tests and benches).
+    pub fn initialised(kind: FmuKind, values: &[(&str, Value)]) -> Result<Instance> {
+        let mut i = Instance::new(kind);
+        i.setup_experiment(0.0)?;
+        i.enter_initialization()?;
+        for (name, v) in values {
+            let vr = value_reference(kind, name).ok_or_else(|| FmuError::InvalidValue {
+                name: "variable",
+                value: (*name).to_string(),
+                reason: format!("no such variable of {}", kind.model_identifier()),
+            })?;
+            i.set(vr, v.clone())?;
+        }
+        i.exit_initialization()?;
+        Ok(i)
     }
 
     /// The FMU this is an instance of.

@@ -331,6 +331,11 @@ pub fn variables(kind: FmuKind) -> Vec<Variable> {
     v
 }
 
+/// The value reference of the variable `name` of `kind`.
+pub fn value_reference(kind: FmuKind, name: &str) -> Option<u32> {
+    index_of(&variables(kind), name).map(|i| i as u32)
+}
+
 /// The value reference of `name` in `table`.
 pub fn index_of(table: &[Variable], name: &str) -> Option<usize> {
     table.iter().position(|v| v.name == name)

@@ -4,24 +4,17 @@
 //! (tests/python/test_fmu.py).
 
 use flexring_fmu::fmi2::*;
-use flexring_fmu::variables::{Causality, index_of, tire_keys, variables};
+use flexring_fmu::variables::{Causality, index_of, tire_keys, value_reference, variables};
 use flexring_fmu::{FmuError, FmuKind, Instance, Phase, Value, model_description, state};
 use proptest::prelude::*;
 use std::ffi::CString;
 
 fn vr(kind: FmuKind, name: &str) -> u32 {
-    index_of(&variables(kind), name).unwrap_or_else(|| panic!("{name}")) as u32
+    value_reference(kind, name).unwrap_or_else(|| panic!("{name}"))
 }
 
 fn started(kind: FmuKind, params: &[(&str, Value)]) -> Instance {
-    let mut i = Instance::new(kind);
-    i.setup_experiment(0.0).unwrap();
-    i.enter_initialization().unwrap();
-    for (name, v) in params {
-        i.set(vr(kind, name), v.clone()).unwrap();
-    }
-    i.exit_initialization().unwrap();
-    i
+    Instance::initialised(kind, params).unwrap()
 }
 
 fn real(i: &Instance, name: &str) -> f64 {
