@@ -71,6 +71,12 @@ pub struct Instance {
     start_time_s: f64,
     time_s: f64,
     unit: Option<Unit>,
+    /// The value references of the inputs `fz_n`, `slip`, `speed_kmh`, `p0_pa` (None where
+    /// the FMU has no such input), found once.
+    inputs: [Option<usize>; 4],
+    /// The value references of the outputs, in the table's order (the order the units give
+    /// them in), found once.
+    outputs: Vec<usize>,
 }
 
 #[derive(Debug, Clone)]
@@ -85,6 +91,17 @@ impl Instance {
         let table = std::sync::Arc::new(variables(kind));
         let values = table.iter().map(|v| v.start.clone()).collect();
         let explicit = vec![false; table.len()];
+        let input =
+            |name: &str| index_of(&table, name).filter(|&i| table[i].causality == Causality::Input);
+        let inputs = [
+            input("fz_n"),
+            input("slip"),
+            input("speed_kmh"),
+            input("p0_pa"),
+        ];
+        let outputs = (0..table.len())
+            .filter(|&i| table[i].causality == Causality::Output)
+            .collect();
         Instance {
             kind,
             table,
@@ -94,6 +111,8 @@ impl Instance {
             start_time_s: 0.0,
             time_s: 0.0,
             unit: None,
+            inputs,
+            outputs,
         }
     }
 
@@ -305,30 +324,44 @@ impl Instance {
                         });
                     }
                 };
-                Unit::Estimator(Box::new(EstimatorUnit::new(setup, kind)?))
+                let column = kind.channels()[0].column;
+                let sample_input = index_of(&self.table, column).ok_or(FmuError::NotSettable {
+                    name: "sensor",
+                    reason: "the estimator has no input for this sensor's samples",
+                })?;
+                Unit::Estimator(Box::new(EstimatorUnit::new(setup, kind, sample_input)?))
             }
         })
     }
 
+    /// The inputs `fz_n`, `slip`, `speed_kmh`, `p0_pa` (NaN where the FMU has none).
     fn sensor_inputs(&self) -> [f64; 4] {
-        [
-            self.real("fz_n"),
-            self.real("slip"),
-            self.real("speed_kmh"),
-            self.real("p0_pa"),
-        ]
+        self.inputs.map(|i| match i.map(|i| &self.values[i]) {
+            Some(Value::Real(x)) => *x,
+            _ => f64::NAN,
+        })
     }
 
     /// Recomputes the outputs at the current time from the unit.
     fn refresh_outputs(&mut self) -> Result<()> {
         let t = self.time_s;
-        let outputs: Vec<(&'static str, Value)> = match &mut self.unit {
-            Some(Unit::Sensor(u)) => u.outputs(t)?,
-            Some(Unit::Estimator(u)) => u.outputs(),
-            None => return Ok(()),
+        let mut put = |k: usize, name: &str, v: Value| {
+            let i = self.outputs[k];
+            debug_assert_eq!(self.table[i].name, name);
+            self.values[i] = v;
         };
-        for (name, v) in outputs {
-            self.set_output(name, v);
+        match &mut self.unit {
+            Some(Unit::Sensor(u)) => {
+                for (k, (name, v)) in u.outputs(t)?.into_iter().enumerate() {
+                    put(k, name, Value::Real(v));
+                }
+            }
+            Some(Unit::Estimator(u)) => {
+                for (k, (name, v)) in u.outputs().into_iter().enumerate() {
+                    put(k, name, v);
+                }
+            }
+            None => {}
         }
         Ok(())
     }
@@ -360,8 +393,8 @@ impl Instance {
         let result = match &mut self.unit {
             Some(Unit::Sensor(u)) => u.step(t_s, inputs),
             Some(Unit::Estimator(u)) => {
-                let sample = match index_of(&self.table, u.input_name()).map(|i| &self.values[i]) {
-                    Some(Value::Real(x)) => *x,
+                let sample = match &self.values[u.sample_input] {
+                    Value::Real(x) => *x,
                     _ => f64::NAN,
                 };
                 u.step(t_s, step_s, sample, inputs[2], inputs[3])
@@ -721,7 +754,8 @@ impl SensorUnit {
         Ok(())
     }
 
-    fn outputs(&mut self, t: f64) -> Result<Vec<(&'static str, Value)>> {
+    /// The outputs at `t`, in the table's order. Allocation-free.
+    fn outputs(&mut self, t: f64) -> Result<[(&'static str, f64); 8]> {
         let phi = self.angle_base_rad + self.omega() * (t - self.t_base_s);
         let at = Placement {
             radius_m: self.setup.params.radius,
@@ -734,15 +768,15 @@ impl SensorUnit {
         let (dz, _) = SensorKind::Laser.read_at(response, phi, &at, g)?;
         let (ar, at_) = SensorKind::Accelerometer.read_at(response, phi, &at, g)?;
         let s = &self.summary;
-        Ok(vec![
-            ("strain", Value::Real(strain)),
-            ("dz_m", Value::Real(dz)),
-            ("a_r_mps2", Value::Real(ar)),
-            ("a_t_mps2", Value::Real(at_)),
-            ("sensor_angle_rad", Value::Real(wrap_angle(phi))),
-            ("rim_lowering_m", Value::Real(s.rim_lowering_m)),
-            ("contact_length_m", Value::Real(s.contact_length_m)),
-            ("fx_n", Value::Real(s.fx_n)),
+        Ok([
+            ("strain", strain),
+            ("dz_m", dz),
+            ("a_r_mps2", ar),
+            ("a_t_mps2", at_),
+            ("sensor_angle_rad", wrap_angle(phi)),
+            ("rim_lowering_m", s.rim_lowering_m),
+            ("contact_length_m", s.contact_length_m),
+            ("fx_n", s.fx_n),
         ])
     }
 
@@ -773,6 +807,9 @@ pub const MAX_HISTORY_STEPS: usize = 1 << 20;
 pub struct EstimatorUnit {
     setup: Setup,
     kind: SensorKind,
+    /// The value reference of the input its samples come in (`strain`, `dz_m` or
+    /// `a_r_mps2`).
+    sample_input: usize,
     stream: Option<StreamEstimator>,
     step_s: f64,
     /// The time of the first sample \[s\]: the stream's times count from it.
@@ -792,10 +829,11 @@ pub struct EstimatorUnit {
 }
 
 impl EstimatorUnit {
-    fn new(setup: Setup, kind: SensorKind) -> Result<EstimatorUnit> {
+    fn new(setup: Setup, kind: SensorKind, sample_input: usize) -> Result<EstimatorUnit> {
         Ok(EstimatorUnit {
             setup,
             kind,
+            sample_input,
             stream: None,
             step_s: f64::NAN,
             t_first_s: 0.0,
@@ -806,11 +844,6 @@ impl EstimatorUnit {
             last: None,
             revolutions: 0,
         })
-    }
-
-    /// The input variable of the sensor: its first channel's column.
-    fn input_name(&self) -> &'static str {
-        self.kind.channels()[0].column
     }
 
     fn make_stream(&self, step_s: f64) -> Result<StreamEstimator> {
@@ -888,7 +921,8 @@ impl EstimatorUnit {
         Ok(())
     }
 
-    fn outputs(&self) -> Vec<(&'static str, Value)> {
+    /// The outputs, in the table's order. Allocation-free.
+    fn outputs(&self) -> [(&'static str, Value); 10] {
         let nan = f64::NAN;
         let (fz, fz_se, fx, slip, len, low, t, valid, fl) = match &self.last {
             Some(Revolution {
@@ -920,7 +954,7 @@ impl EstimatorUnit {
             // Before the first revolution: no estimate (NaN), not valid.
             None => (nan, nan, nan, nan, nan, nan, nan, false, 0),
         };
-        vec![
+        [
             ("fz_n", Value::Real(fz)),
             ("fz_se_n", Value::Real(fz_se)),
             ("fx_n", Value::Real(fx)),
