@@ -331,6 +331,97 @@ pub fn variables(kind: FmuKind) -> Vec<Variable> {
     v
 }
 
+/// An FMI unit: its name in the XML and its SI base-unit exponents (kg, m, s, rad) and
+/// factor (value in SI = factor × value).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unit {
+    /// The name (`unit="…"` of the variables).
+    pub name: &'static str,
+    /// Exponents of kg, m, s, rad.
+    pub base: [i32; 4],
+    /// The factor to SI.
+    pub factor: f64,
+}
+
+const fn unit(name: &'static str, base: [i32; 4], factor: f64) -> Unit {
+    Unit { name, base, factor }
+}
+
+/// The units the FMUs' variables use.
+pub const UNITS_USED: [Unit; 13] = [
+    unit("N", [1, 1, -2, 0], 1.0),
+    unit("m", [0, 1, 0, 0], 1.0),
+    unit("s", [0, 0, 1, 0], 1.0),
+    unit("rad", [0, 0, 0, 1], 1.0),
+    unit("Pa", [1, -1, -2, 0], 1.0),
+    unit("m/s2", [0, 1, -2, 0], 1.0),
+    unit("km/h", [0, 1, -1, 0], 1.0 / 3.6),
+    unit("N.m2", [1, 3, -2, 0], 1.0),
+    unit("kg/m", [1, -1, 0, 0], 1.0),
+    unit("N/m2", [1, -1, -2, 0], 1.0),
+    unit("N.s/m2", [1, -1, -1, 0], 1.0),
+    unit("N/m", [1, 0, -2, 0], 1.0),
+    unit("1", [0, 0, 0, 0], 1.0),
+];
+
+/// The unit of a variable: a tire key's from `params::UNITS`, else from the SI suffix of its
+/// name (`_n` N, `_m` m, `_s` s, `_rad` rad, `_pa` Pa, `_mps2` m/s², `_kmh` km/h), `1` for the
+/// strain and the slip; None for the rest (integers, booleans, strings).
+pub fn unit_of(name: &str) -> Option<&'static str> {
+    if let Some((_, u)) = tire_keys().find(|(k, _)| *k == name) {
+        return Some(match u {
+            "N m^2" => "N.m2",
+            "N/m^2" => "N/m2",
+            "N s/m^2" => "N.s/m2",
+            "m" => "m",
+            "kg/m" => "kg/m",
+            "N/m" => "N/m",
+            "Pa" => "Pa",
+            _ => "1",
+        });
+    }
+    const SUFFIXES: [(&str, &str); 7] = [
+        ("_mps2", "m/s2"),
+        ("_kmh", "km/h"),
+        ("_rad", "rad"),
+        ("_pa", "Pa"),
+        ("_n", "N"),
+        ("_m", "m"),
+        ("_s", "s"),
+    ];
+    if let Some((_, u)) = SUFFIXES.iter().find(|(s, _)| name.ends_with(s)) {
+        return Some(u);
+    }
+    matches!(name, "strain" | "slip").then_some("1")
+}
+
+/// The `<UnitDefinitions>` of the units `table`'s Real variables use.
+fn unit_definitions(table: &[Variable]) -> String {
+    let mut x = String::from("  <UnitDefinitions>\n");
+    for u in UNITS_USED.iter().filter(|u| {
+        table
+            .iter()
+            .any(|v| matches!(v.start, Value::Real(_)) && unit_of(v.name) == Some(u.name))
+    }) {
+        let mut attrs = String::new();
+        for (e, n) in u.base.iter().zip(["kg", "m", "s", "rad"]) {
+            if *e != 0 {
+                let _ = write!(attrs, " {n}=\"{e}\"");
+            }
+        }
+        if u.factor != 1.0 {
+            let _ = write!(attrs, " factor=\"{:?}\"", u.factor);
+        }
+        let _ = writeln!(
+            x,
+            "    <Unit name=\"{}\"><BaseUnit{attrs}/></Unit>",
+            xml_escape(u.name)
+        );
+    }
+    x.push_str("  </UnitDefinitions>\n");
+    x
+}
+
 /// The value reference of the variable `name` of `kind`.
 pub fn value_reference(kind: FmuKind, name: &str) -> Option<u32> {
     index_of(&variables(kind), name).map(|i| i as u32)
@@ -377,6 +468,7 @@ pub fn model_description(kind: FmuKind) -> String {
         kind.model_identifier(),
         kind == FmuKind::Sensor,
     );
+    x.push_str(&unit_definitions(&table));
     let _ = writeln!(
         x,
         "  <DefaultExperiment startTime=\"0.0\" stopTime=\"1.0\" stepSize=\"0.0001\"/>"
@@ -411,7 +503,11 @@ pub fn model_description(kind: FmuKind) -> String {
                 Value::String(s) => format!(" start=\"{}\"", xml_escape(s)),
             }
         };
-        let _ = writeln!(x, "      <{}{start}/>", v.start.type_name());
+        let unit = match (&v.start, unit_of(v.name)) {
+            (Value::Real(_), Some(u)) => format!(" unit=\"{}\"", xml_escape(u)),
+            _ => String::new(),
+        };
+        let _ = writeln!(x, "      <{}{start}{unit}/>", v.start.type_name());
         let _ = writeln!(x, "    </ScalarVariable>");
     }
     let _ = writeln!(x, "  </ModelVariables>");

@@ -4,7 +4,9 @@
 //! (tests/python/test_fmu.py).
 
 use flexring_fmu::fmi2::*;
-use flexring_fmu::variables::{Causality, index_of, tire_keys, value_reference, variables};
+use flexring_fmu::variables::{
+    Causality, index_of, tire_keys, unit_of, value_reference, variables,
+};
 use flexring_fmu::{FmuError, FmuKind, Instance, Phase, Value, model_description, state};
 use proptest::prelude::*;
 use std::ffi::CString;
@@ -52,6 +54,11 @@ fn the_tables_name_each_variable_once_and_hold_every_tire_key_but_p0() {
             }
         }
         assert!(xml.contains(&kind.guid()));
+        // Every Real with an SI unit has it, and every unit used is defined.
+        for v in t.iter().filter(|v| matches!(v.start, Value::Real(_))) {
+            let u = unit_of(v.name).unwrap_or_else(|| panic!("{} has no unit", v.name));
+            assert!(xml.contains(&format!("<Unit name=\"{u}\">")), "{u}");
+        }
         assert_ne!(FmuKind::Sensor.guid(), FmuKind::Estimator.guid());
     }
 }
