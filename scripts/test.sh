@@ -63,7 +63,25 @@ step "FMUs: pack them; the FMI functions against the standard's headers (fmpy's 
 cargo run --release --quiet -p xtask -- fmu --out target/fmu
 FMI_C="$(target/test-venv/bin/python -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')"
 cc -fsyntax-only -Wall -Werror -I"$FMI_C" -Icrates/flexring-fmu/include crates/flexring-fmu/tests/fmi2_check.c
-echo "flexring_fmu.h agrees with $FMI_C/fmi2Functions.h"
+cc -fsyntax-only -Wall -Werror -I"$FMI_C" -Icrates/flexring-fmu/include crates/flexring-fmu/tests/fmi3_check.c
+echo "flexring_fmu.h and flexring_fmu3.h agree with $FMI_C/fmi2Functions.h and fmi3Functions.h"
+# Every function of the standards' headers is exported (FMI 2: all but model exchange's).
+python3 - "$FMI_C" target/release/libflexring_fmu.so <<'PY'
+import re, subprocess, sys
+c, lib = sys.argv[1], sys.argv[2]
+exported = set(subprocess.run(["nm", "-D", "--defined-only", lib], capture_output=True,
+                              text=True, check=True).stdout.split())
+me2 = {"fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode",
+       "fmi2CompletedIntegratorStep", "fmi2SetTime", "fmi2SetContinuousStates",
+       "fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetContinuousStates",
+       "fmi2GetNominalsOfContinuousStates"}
+for v in ("2", "3"):
+    text = open(f"{c}/fmi{v}FunctionTypes.h").read()
+    names = set(re.findall(rf"(fmi{v}\w+)TYPE", text)) - me2
+    missing = sorted(names - exported)
+    assert not missing, f"FMI {v}: not exported: {missing}"
+    print(f"FMI {v}: all {len(names)} functions exported")
+PY
 target/test-venv/bin/python benchmarks/python_overhead.py target/release/flexring
 FLEXRING_BIN="$PWD/target/release/flexring" FLEXRING_FMU_DIR="$PWD/target/fmu" \
     target/test-venv/bin/python -m pytest -q tests/python

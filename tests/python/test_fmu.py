@@ -333,3 +333,148 @@ def test_a_wrong_guid_is_refused():
     with pytest.raises(Exception, match="instantiate"):
         fmu.instantiate()
     fmu.freeLibrary()
+
+
+# FMI 3.0: the same library and instances behind the FMI 3 functions.
+
+SENSOR3 = FMU_DIR / "fmi3" / "flexring_sensor.fmu"
+ESTIMATOR3 = FMU_DIR / "fmi3" / "flexring_estimator.fmu"
+
+
+@pytest.mark.parametrize("path", [SENSOR3, ESTIMATOR3], ids=["sensor", "estimator"])
+def test_fmpy_validation_accepts_the_fmi3_fmu(path):
+    problems = validate_fmu(str(path))
+    assert problems == [], problems
+    md = read_model_description(str(path), validate=True)
+    assert md.fmiVersion == "3.0"
+    # fmpy reads FMI 3's capability flags under their FMI 2 names.
+    assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
+
+
+def test_the_fmi3_sensor_equals_the_fmi2_one():
+    """Bit for bit: the same instance behind both interfaces."""
+    kw = dict(start_time=0.0, stop_time=0.2, step_size=1e-4, output_interval=1e-4,
+              start_values={"preset": "int2", "fz_n": 3500.0, "slip": -0.04,
+                            "speed_kmh": 90.0, "load_model": 2, "gravity": True},
+              output=["strain", "dz_m", "a_r_mps2", "a_t_mps2", "sensor_angle_rad",
+                      "rim_lowering_m", "contact_length_m", "fx_n"])
+    r2 = simulate_fmu(str(SENSOR), **kw)
+    r3 = simulate_fmu(str(SENSOR3), **kw)
+    assert len(r2) == len(r3) == 2001
+    for name in r2.dtype.names:
+        np.testing.assert_array_equal(r3[name], r2[name], err_msg=name)
+
+
+class Slave3:
+    """An FMI 3 instance with named variables."""
+
+    def __init__(self, path, name="x", logger=None):
+        from fmpy.fmi3 import FMU3Slave
+        self.md = read_model_description(str(path))
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.fmu = FMU3Slave(guid=self.md.guid, unzipDirectory=extract(str(path)),
+                             modelIdentifier=self.md.coSimulation.modelIdentifier,
+                             instanceName=name)
+        self.fmu.instantiate(logMessage=logger)
+
+    def start(self, **params):
+        self.fmu.enterInitializationMode(startTime=0.0)
+        for k, v in params.items():
+            if isinstance(v, str):
+                self.fmu.setString([self.vr[k]], [v])
+            elif isinstance(v, int) and not isinstance(v, bool):
+                self.fmu.setInt32([self.vr[k]], [v])
+            else:
+                self.fmu.setFloat64([self.vr[k]], [v])
+        self.fmu.exitInitializationMode()
+
+    def run(self, k0, steps, h=1e-4):
+        rows = []
+        for k in range(k0, k0 + steps):
+            t = k * h
+            self.fmu.setFloat64([self.vr["fz_n"], self.vr["slip"]], [2000.0 + 2e5 * t, -0.5 * t])
+            self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            rows.append(self.fmu.getFloat64([self.vr[n] for n in SENSOR_OUT + ("time",)]))
+        return np.array(rows)
+
+
+def test_fmi3_reset_and_state_rollback_reproduce_a_run():
+    s = Slave3(SENSOR3)
+    s.start(preset="table2")
+    first = s.run(0, 30)
+    np.testing.assert_allclose(first[:, -1], (np.arange(30) + 1) * 1e-4, rtol=0, atol=1e-15)
+    s.fmu.reset()
+    s.start(preset="table2")
+    a = s.run(0, 15)
+    state = s.fmu.getFMUState()
+    b = s.run(15, 15)
+    np.testing.assert_array_equal(np.vstack([a, b]), first)
+    s.fmu.setFMUState(state)
+    np.testing.assert_array_equal(s.run(15, 15), b)
+    blob = s.fmu.serializeFMUState(state)
+    s.fmu.freeFMUState(state)
+    restored = s.fmu.deserializeFMUState(blob)
+    s.fmu.setFMUState(restored)
+    np.testing.assert_allclose(s.run(15, 15), b, rtol=1e-12, atol=1e-18)
+    s.fmu.freeFMUState(restored)
+    s.fmu.terminate()
+    s.fmu.freeInstance()
+
+
+def test_fmi3_bad_values_and_unsupported_calls_give_errors_with_messages():
+    messages = []
+
+    def logger(env, status, category, message):
+        messages.append((status, message.decode()))
+
+    s = Slave3(SENSOR3, "bad3", logger=logger)
+    s.fmu.enterInitializationMode(startTime=0.0)
+    with pytest.raises(FMICallException):
+        s.fmu.setFloat64([s.vr["k_w"]], [-1.0])
+    assert messages[-1][0] == 3 and "k_w" in messages[-1][1], messages[-1:]
+    with pytest.raises(FMICallException):
+        s.fmu.setString([s.vr["preset"]], ["int9"])
+    assert "int9" in messages[-1][1]
+    with pytest.raises(FMICallException):
+        s.fmu.setFloat32([s.vr["fz_n"]], [1.0])
+    assert "no variable of this type" in messages[-1][1]
+    s.fmu.exitInitializationMode()
+    with pytest.raises(FMICallException):
+        s.fmu.enterEventMode()
+    assert "no event mode" in messages[-1][1]
+    s.fmu.terminate()
+    s.fmu.freeInstance()
+
+
+def test_the_fmi3_estimator_equals_the_fmi2_one():
+    """The estimator behind both interfaces on the same strain samples: the same outputs."""
+    tire = Slave(SENSOR, "tire")
+    tire.start(preset="int1", fz_n=1500.0, speed_kmh=60.0)
+    h = 1e-4
+    strain = []
+    for k in range(4000):
+        strain.append(tire.real("strain")[0])
+        tire.fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+    e2 = Slave(ESTIMATOR, "e2")
+    e2.start(preset="int1")
+    e3 = Slave3(ESTIMATOR3, "e3")
+    e3.start(preset="int1")
+    names = ["fz_n", "fx_n", "contact_length_m", "revolution_t_s"]
+    out2, out3 = [], []
+    for k, x in enumerate(strain):
+        e2.fmu.setReal([e2.vr["strain"], e2.vr["speed_kmh"]], [x, 60.0])
+        e2.fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+        out2.append(e2.real(*names))
+        e3.fmu.setFloat64([e3.vr["strain"], e3.vr["speed_kmh"]], [x, 60.0])
+        e3.fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+        out3.append(e3.fmu.getFloat64([e3.vr[n] for n in names]))
+    out2, out3 = np.array(out2), np.array(out3)
+    np.testing.assert_array_equal(out3, out2)
+    assert abs(out3[-1, 0] - 1500.0) < 15.0
+    assert e3.fmu.getInt32([e3.vr["revolutions"]])[0] >= 2
+    assert e3.fmu.getBoolean([e3.vr["valid"]])[0]
+    for s in (tire, e2):
+        s.fmu.terminate()
+        s.fmu.freeInstance()
+    e3.fmu.terminate()
+    e3.fmu.freeInstance()

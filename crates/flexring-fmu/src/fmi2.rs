@@ -76,38 +76,87 @@ pub struct fmi2CallbackFunctions {
     pub componentEnvironment: fmi2ComponentEnvironment,
 }
 
-struct Component {
-    inst: Instance,
-    name: CString,
-    logger: Option<fmi2CallbackLogger>,
-    env: fmi2ComponentEnvironment,
-    logging_on: bool,
-    /// The strings of the last fmi2GetString, alive until the next.
-    strings: Vec<CString>,
+/// How a component reports: FMI 2's variadic logger or FMI 3's message callback.
+#[derive(Clone, Copy)]
+pub(crate) enum Logger {
+    /// `fmi2CallbackLogger`.
+    V2(Option<fmi2CallbackLogger>),
+    /// `fmi3LogMessageCallback`.
+    V3(crate::fmi3::fmi3LogMessageCallback),
+}
+
+/// An instance with what the C side gave it: its name, logger and environment.
+pub(crate) struct Component {
+    pub(crate) inst: Instance,
+    pub(crate) name: CString,
+    pub(crate) logger: Logger,
+    pub(crate) env: *mut c_void,
+    pub(crate) logging_on: bool,
+    /// The strings of the last get-string call, alive until the next.
+    pub(crate) strings: Vec<CString>,
 }
 
 impl Component {
-    fn log(&self, status: fmi2Status, category: &CStr, message: &str) {
+    pub(crate) fn log(&self, status: c_int, category: &CStr, message: &str) {
         if status == OK && !self.logging_on {
             return;
         }
-        if let Some(logger) = self.logger {
-            // The message is the format (with its '%' doubled), as FMUs commonly pass it: a
-            // logger that formats its arguments prints it unchanged, and one that does not
-            // still gets the text.
-            let msg =
-                CString::new(message.replace('\0', " ").replace('%', "%%")).unwrap_or_default();
-            // SAFETY: the logger was given by the master with this environment; the format
-            // has no conversion, so no argument is read.
-            unsafe {
-                logger(
-                    self.env,
-                    self.name.as_ptr(),
-                    status,
-                    category.as_ptr(),
-                    msg.as_ptr(),
-                )
-            };
+        match self.logger {
+            Logger::V2(Some(logger)) => {
+                // The message is the format (with its '%' doubled), as FMUs commonly pass
+                // it: a logger that formats its arguments prints it unchanged, and one that
+                // does not still gets the text.
+                let msg =
+                    CString::new(message.replace('\0', " ").replace('%', "%%")).unwrap_or_default();
+                // SAFETY: the logger was given by the master with this environment; the
+                // format has no conversion, so no argument is read.
+                unsafe {
+                    logger(
+                        self.env,
+                        self.name.as_ptr(),
+                        status,
+                        category.as_ptr(),
+                        msg.as_ptr(),
+                    )
+                };
+            }
+            Logger::V3(Some(logger)) => {
+                let msg = CString::new(message.replace('\0', " ")).unwrap_or_default();
+                // SAFETY: the callback was given by the importer with this environment.
+                unsafe { logger(self.env, status, category.as_ptr(), msg.as_ptr()) };
+            }
+            Logger::V2(None) | Logger::V3(None) => {}
+        }
+    }
+
+    /// A live component of FMI `version` (2 or 3) from its pointer, else None.
+    fn live<'a>(c: *mut c_void, version: u8) -> Option<&'a mut Component> {
+        if c.is_null() || !registry(&LIVE, |s| s.contains(&(c as usize))) {
+            return None;
+        }
+        // SAFETY: `c` is a live component made by an instantiate function (checked in the
+        // registry); the FMI standard forbids calling one instance from two threads at once.
+        let comp = unsafe { &mut *(c as *mut Component) };
+        let v = match comp.logger {
+            Logger::V2(_) => 2,
+            Logger::V3(_) => 3,
+        };
+        (v == version).then_some(comp)
+    }
+
+    /// Boxes the component, registers it and returns its pointer.
+    pub(crate) fn register(self) -> *mut c_void {
+        let p = Box::into_raw(Box::new(self));
+        registry(&LIVE, |s| s.insert(p as usize));
+        p as *mut c_void
+    }
+
+    /// Frees a registered component of `version` (a stale or foreign pointer is ignored).
+    pub(crate) fn free(c: *mut c_void, version: u8) {
+        if Component::live(c, version).is_some() && registry(&LIVE, |s| s.remove(&(c as usize))) {
+            // SAFETY: made by Box::into_raw in `register` and removed from the registry, so
+            // freed once.
+            let _ = catch_unwind(|| drop(unsafe { Box::from_raw(c as *mut Component) }));
         }
     }
 }
@@ -124,17 +173,17 @@ fn registry(
     f(g.get_or_insert_with(HashSet::new))
 }
 
-/// Runs `f` on the component `c` of `function`, logs its error, returns the status.
-fn with(
-    c: fmi2Component,
+/// Runs `f` on the FMI-`version` component `c` of `function`, logs its error, returns the
+/// status (the same codes in FMI 2 and 3).
+pub(crate) fn with_version(
+    version: u8,
+    c: *mut c_void,
     function: &'static str,
     f: impl FnOnce(&mut Component) -> Result<()>,
-) -> fmi2Status {
-    if c.is_null() || !registry(&LIVE, |s| s.contains(&(c as usize))) {
+) -> c_int {
+    let Some(comp) = Component::live(c, version) else {
         return ERROR;
-    }
-    // SAFETY: `c` is a live component made by fmi2Instantiate (checked in the registry).
-    let comp = unsafe { &mut *(c as *mut Component) };
+    };
     let result = catch_unwind(AssertUnwindSafe(|| f(comp)));
     match result {
         Ok(Ok(())) => OK,
@@ -153,7 +202,139 @@ fn with(
     }
 }
 
-fn null(function: &'static str, argument: &'static str) -> FmuError {
+/// Runs `f` on the FMI 2 component `c`.
+fn with(
+    c: fmi2Component,
+    function: &'static str,
+    f: impl FnOnce(&mut Component) -> Result<()>,
+) -> fmi2Status {
+    with_version(2, c, function, f)
+}
+
+/// The copy of the instance into the state slot `slot` (a previous state of ours in it is
+/// freed first). `slot` is checked non-null.
+pub(crate) fn get_state(
+    comp: &Component,
+    slot: *mut *mut c_void,
+    function: &'static str,
+) -> Result<()> {
+    if slot.is_null() {
+        return Err(null(function, "FMUstate"));
+    }
+    let copy = Box::new(comp.inst.clone());
+    // SAFETY: the slot is valid (non-null, given by the caller).
+    unsafe {
+        let old = *slot;
+        if !old.is_null() && registry(&STATES, |s| s.remove(&(old as usize))) {
+            drop(Box::from_raw(old as *mut Instance));
+        }
+        let p = Box::into_raw(copy);
+        registry(&STATES, |s| s.insert(p as usize));
+        *slot = p as *mut c_void;
+    }
+    Ok(())
+}
+
+fn state_ref<'a>(state: *mut c_void) -> Result<&'a Instance> {
+    if state.is_null() || !registry(&STATES, |s| s.contains(&(state as usize))) {
+        return Err(FmuError::BadState {
+            reason: "not a state of this FMU",
+        });
+    }
+    // SAFETY: a live state made by get_state or deserialize_state.
+    Ok(unsafe { &*(state as *const Instance) })
+}
+
+/// The instance becomes the copy in `state`.
+pub(crate) fn set_state(comp: &mut Component, state: *mut c_void) -> Result<()> {
+    let s = state_ref(state)?;
+    if s.kind() != comp.inst.kind() {
+        return Err(FmuError::BadState {
+            reason: "the state is of the other FMU",
+        });
+    }
+    comp.inst = s.clone();
+    Ok(())
+}
+
+/// Frees the state in the slot (a null slot or a foreign state is left alone).
+pub(crate) fn free_state(slot: *mut *mut c_void) {
+    if slot.is_null() {
+        return;
+    }
+    // SAFETY: the slot is valid.
+    unsafe {
+        let p = *slot;
+        if !p.is_null() && registry(&STATES, |s| s.remove(&(p as usize))) {
+            drop(Box::from_raw(p as *mut Instance));
+        }
+        *slot = std::ptr::null_mut();
+    }
+}
+
+/// The serialised size of `state` into `size`.
+pub(crate) fn state_size(
+    state: *mut c_void,
+    size: *mut usize,
+    function: &'static str,
+) -> Result<()> {
+    if size.is_null() {
+        return Err(null(function, "size"));
+    }
+    let n = crate::state::serialize(state_ref(state)?)?.len();
+    // SAFETY: checked non-null.
+    unsafe { *size = n };
+    Ok(())
+}
+
+/// `state` serialised into the caller's `size` bytes at `out`.
+pub(crate) fn serialize_state(
+    state: *mut c_void,
+    out: *mut u8,
+    size: usize,
+    function: &'static str,
+) -> Result<()> {
+    if out.is_null() {
+        return Err(null(function, "serializedState"));
+    }
+    let bytes = crate::state::serialize(state_ref(state)?)?;
+    if bytes.len() != size {
+        return Err(FmuError::BadState {
+            reason: "the buffer is not of the serialised state's size",
+        });
+    }
+    // SAFETY: the caller's buffer holds `size` bytes.
+    unsafe { std::ptr::copy_nonoverlapping(bytes.as_ptr(), out, size) };
+    Ok(())
+}
+
+/// A state read back from the caller's `size` bytes at `bytes` into the slot.
+pub(crate) fn deserialize_state(
+    comp: &Component,
+    bytes: *const u8,
+    size: usize,
+    slot: *mut *mut c_void,
+    function: &'static str,
+) -> Result<()> {
+    if bytes.is_null() || slot.is_null() {
+        return Err(null(function, "serializedState or FMUstate"));
+    }
+    // SAFETY: the caller's buffer holds `size` bytes.
+    let bytes = unsafe { std::slice::from_raw_parts(bytes, size) };
+    let inst = crate::state::deserialize(bytes)?;
+    if inst.kind() != comp.inst.kind() {
+        return Err(FmuError::BadState {
+            reason: "the state is of the other FMU",
+        });
+    }
+    let p = Box::into_raw(Box::new(inst));
+    registry(&STATES, |s| s.insert(p as usize));
+    // SAFETY: the slot is valid.
+    unsafe { *slot = p as *mut c_void };
+    Ok(())
+}
+
+pub(crate) fn null(function: &'static str, argument: &'static str) -> FmuError {
     FmuError::NullPointer { function, argument }
 }
 
@@ -218,7 +399,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let mut comp = Component {
             inst: Instance::new(FmuKind::Sensor),
             name,
-            logger,
+            logger: Logger::V2(logger),
             env,
             logging_on: loggingOn != 0,
             strings: Vec::new(),
@@ -251,9 +432,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
                     c"logAll",
                     &format!("instantiated {}", kind.model_identifier()),
                 );
-                let p = Box::into_raw(Box::new(comp));
-                registry(&LIVE, |s| s.insert(p as usize));
-                p as fmi2Component
+                comp.register()
             }
             Err(e) => {
                 comp.log(ERROR, c"logStatusError", &e.to_string());
@@ -270,11 +449,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// `c` is a component of this library or null.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    if !c.is_null() && registry(&LIVE, |s| s.remove(&(c as usize))) {
-        // SAFETY: made by Box::into_raw in fmi2Instantiate and removed from the registry,
-        // so freed once.
-        let _ = catch_unwind(|| drop(unsafe { Box::from_raw(c as *mut Component) }));
-    }
+    Component::free(c, 2);
 }
 
 /// `fmi2SetupExperiment`: the start time (tolerance and stop time are not used).
@@ -588,50 +763,14 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     with(c, "fmi2GetFMUstate", |comp| {
-        if FMUstate.is_null() {
-            return Err(null("fmi2GetFMUstate", "FMUstate"));
-        }
-        let copy = Box::new(comp.inst.clone());
-        // SAFETY: the slot is valid; a previous state of ours in it is freed first.
-        unsafe {
-            let old = *FMUstate;
-            if !old.is_null() && registry(&STATES, |s| s.remove(&(old as usize))) {
-                drop(Box::from_raw(old as *mut Instance));
-            }
-            let p = Box::into_raw(copy);
-            registry(&STATES, |s| s.insert(p as usize));
-            *FMUstate = p as fmi2FMUstate;
-        }
-        Ok(())
+        get_state(comp, FMUstate, "fmi2GetFMUstate")
     })
-}
-
-fn state_ref<'a>(state: fmi2FMUstate, function: &'static str) -> Result<&'a Instance> {
-    if state.is_null() || !registry(&STATES, |s| s.contains(&(state as usize))) {
-        return Err(FmuError::BadState {
-            reason: match function {
-                "fmi2SetFMUstate" => "fmi2SetFMUstate: not a state of this FMU",
-                _ => "not a state of this FMU",
-            },
-        });
-    }
-    // SAFETY: a live state made by fmi2GetFMUstate or fmi2DeSerializeFMUstate.
-    Ok(unsafe { &*(state as *const Instance) })
 }
 
 /// `fmi2SetFMUstate`: the instance becomes the copy.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    with(c, "fmi2SetFMUstate", |comp| {
-        let s = state_ref(FMUstate, "fmi2SetFMUstate")?;
-        if s.kind() != comp.inst.kind() {
-            return Err(FmuError::BadState {
-                reason: "the state is of the other FMU",
-            });
-        }
-        comp.inst = s.clone();
-        Ok(())
-    })
+    with(c, "fmi2SetFMUstate", |comp| set_state(comp, FMUstate))
 }
 
 /// `fmi2FreeFMUstate`.
@@ -644,17 +783,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     with(c, "fmi2FreeFMUstate", |_| {
-        if FMUstate.is_null() {
-            return Ok(());
-        }
-        // SAFETY: the slot is valid.
-        unsafe {
-            let p = *FMUstate;
-            if !p.is_null() && registry(&STATES, |s| s.remove(&(p as usize))) {
-                drop(Box::from_raw(p as *mut Instance));
-            }
-            *FMUstate = std::ptr::null_mut();
-        }
+        free_state(FMUstate);
         Ok(())
     })
 }
@@ -670,14 +799,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut usize,
 ) -> fmi2Status {
     with(c, "fmi2SerializedFMUstateSize", |_| {
-        if size.is_null() {
-            return Err(null("fmi2SerializedFMUstateSize", "size"));
-        }
-        let s = state_ref(FMUstate, "fmi2SerializedFMUstateSize")?;
-        let n = crate::state::serialize(s)?.len();
-        // SAFETY: checked non-null.
-        unsafe { *size = n };
-        Ok(())
+        state_size(FMUstate, size, "fmi2SerializedFMUstateSize")
     })
 }
 
@@ -693,18 +815,12 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> fmi2Status {
     with(c, "fmi2SerializeFMUstate", |_| {
-        if serializedState.is_null() {
-            return Err(null("fmi2SerializeFMUstate", "serializedState"));
-        }
-        let bytes = crate::state::serialize(state_ref(FMUstate, "fmi2SerializeFMUstate")?)?;
-        if bytes.len() != size {
-            return Err(FmuError::BadState {
-                reason: "the buffer is not of fmi2SerializedFMUstateSize's size",
-            });
-        }
-        // SAFETY: the caller's buffer holds `size` bytes.
-        unsafe { std::ptr::copy_nonoverlapping(bytes.as_ptr(), serializedState as *mut u8, size) };
-        Ok(())
+        serialize_state(
+            FMUstate,
+            serializedState as *mut u8,
+            size,
+            "fmi2SerializeFMUstate",
+        )
     })
 }
 
@@ -720,25 +836,13 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     with(c, "fmi2DeSerializeFMUstate", |comp| {
-        if serializedState.is_null() || FMUstate.is_null() {
-            return Err(null(
-                "fmi2DeSerializeFMUstate",
-                "serializedState or FMUstate",
-            ));
-        }
-        // SAFETY: the caller's buffer holds `size` bytes.
-        let bytes = unsafe { std::slice::from_raw_parts(serializedState as *const u8, size) };
-        let inst = crate::state::deserialize(bytes)?;
-        if inst.kind() != comp.inst.kind() {
-            return Err(FmuError::BadState {
-                reason: "the state is of the other FMU",
-            });
-        }
-        let p = Box::into_raw(Box::new(inst));
-        registry(&STATES, |s| s.insert(p as usize));
-        // SAFETY: the slot is valid.
-        unsafe { *FMUstate = p as fmi2FMUstate };
-        Ok(())
+        deserialize_state(
+            comp,
+            serializedState as *const u8,
+            size,
+            FMUstate,
+            "fmi2DeSerializeFMUstate",
+        )
     })
 }
 

@@ -15,19 +15,21 @@
 //!   revolution's `fz_n`, `fz_se_n`, `fx_n`, `slip`, `contact_length_m`, `rim_lowering_m`,
 //!   `revolution_t_s`, `valid`, `flags`, `revolutions`, held until the next revolution.
 //!
-//! One library serves both: `fmi2Instantiate` tells them apart by the GUID of the model
-//! description. The variable tables ([`variables`]) make both the XML and the value
+//! One library serves both, through FMI 2.0 ([`fmi2`]) and FMI 3.0 ([`fmi3`]):
+//! `fmi2Instantiate` and `fmi3InstantiateCoSimulation` tell them apart by the GUID
+//! (instantiation token) of the model description. The variable tables ([`variables`]) make both the XML and the value
 //! references. `cargo run -p xtask -- fmu --out DIR` packs the FMUs.
 //!
 //! Layout: [`variables`] (tables, `modelDescription.xml`), [`mod@unit`] (the instances in safe
-//! Rust), [`state`] (serialised states), [`fmi2`] (the C functions), [`error`].
+//! Rust), [`state`] (serialised states), [`fmi2`] and [`fmi3`] (the C functions), [`error`].
 
 pub mod error;
 pub mod fmi2;
+pub mod fmi3;
 pub mod state;
 pub mod unit;
 pub mod variables;
 
 pub use error::{FmuError, Result};
 pub use unit::{Instance, Phase};
-pub use variables::{FmuKind, Value, model_description};
+pub use variables::{FmuKind, Value, model_description, model_description_fmi3};

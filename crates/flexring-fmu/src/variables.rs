@@ -395,13 +395,14 @@ pub fn unit_of(name: &str) -> Option<&'static str> {
     matches!(name, "strain" | "slip").then_some("1")
 }
 
-/// The `<UnitDefinitions>` of the units `table`'s Real variables use.
-fn unit_definitions(table: &[Variable]) -> String {
+/// The `<UnitDefinitions>` of the units `table`'s Real variables use, and `extra`.
+fn unit_definitions(table: &[Variable], extra: &[&str]) -> String {
     let mut x = String::from("  <UnitDefinitions>\n");
     for u in UNITS_USED.iter().filter(|u| {
-        table
-            .iter()
-            .any(|v| matches!(v.start, Value::Real(_)) && unit_of(v.name) == Some(u.name))
+        extra.contains(&u.name)
+            || table
+                .iter()
+                .any(|v| matches!(v.start, Value::Real(_)) && unit_of(v.name) == Some(u.name))
     }) {
         let mut attrs = String::new();
         for (e, n) in u.base.iter().zip(["kg", "m", "s", "rad"]) {
@@ -468,7 +469,7 @@ pub fn model_description(kind: FmuKind) -> String {
         kind.model_identifier(),
         kind == FmuKind::Sensor,
     );
-    x.push_str(&unit_definitions(&table));
+    x.push_str(&unit_definitions(&table, &[]));
     let _ = writeln!(
         x,
         "  <DefaultExperiment startTime=\"0.0\" stopTime=\"1.0\" stepSize=\"0.0001\"/>"
@@ -528,6 +529,95 @@ pub fn model_description(kind: FmuKind) -> String {
         let _ = writeln!(x, "      <Unknown index=\"{i}\"/>");
     }
     let _ = writeln!(x, "    </InitialUnknowns>");
+    let _ = writeln!(x, "  </ModelStructure>");
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}
+
+/// The FMI 3.0 `modelDescription.xml` of `kind`: the same variables and value references
+/// as FMI 2's ([`model_description`]), their FMI 3 types (`Float64`, `Int32`, `Boolean`,
+/// `String`), and the independent variable `time` after them
+/// ([`crate::fmi3::time_value_reference`]).
+pub fn model_description_fmi3(kind: FmuKind) -> String {
+    let table = variables(kind);
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="{id}" instantiationToken="{guid}" description="{d}" author="flexring" version="{ver}" generationTool="flexring-fmu {ver}" variableNamingConvention="flat">"#,
+        id = kind.model_identifier(),
+        guid = kind.guid(),
+        d = xml_escape(kind.description()),
+        ver = env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="{}" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="false"/>"#,
+        kind.model_identifier(),
+        kind == FmuKind::Sensor,
+    );
+    x.push_str(&unit_definitions(&table, &["s"]));
+    let _ = writeln!(
+        x,
+        "  <DefaultExperiment startTime=\"0.0\" stopTime=\"1.0\" stepSize=\"0.0001\"/>"
+    );
+    let _ = writeln!(x, "  <ModelVariables>");
+    for (vr, v) in table.iter().enumerate() {
+        let (ty, start) = match &v.start {
+            Value::Real(s) => ("Float64", format!(" start=\"{}\"", real(*s))),
+            Value::Integer(s) => ("Int32", format!(" start=\"{s}\"")),
+            Value::Boolean(s) => ("Boolean", format!(" start=\"{s}\"")),
+            Value::String(_) => ("String", String::new()),
+        };
+        let variability = match (&v.causality, &v.start) {
+            (Causality::Parameter, _) => "fixed",
+            (_, Value::Real(_)) => "continuous",
+            _ => "discrete",
+        };
+        let (start, initial) = match v.causality {
+            Causality::Parameter => (start, " initial=\"exact\""),
+            Causality::Input => (start, ""),
+            Causality::Output => (String::new(), " initial=\"calculated\""),
+        };
+        let unit = match (&v.start, unit_of(v.name)) {
+            (Value::Real(_), Some(u)) => format!(" unit=\"{}\"", xml_escape(u)),
+            _ => String::new(),
+        };
+        let head = format!(
+            "    <{ty} name=\"{name}\" valueReference=\"{vr}\" description=\"{d}\" causality=\"{c}\" variability=\"{variability}\"{initial}{start}{unit}",
+            name = v.name,
+            d = xml_escape(&v.description),
+            c = v.causality.name(),
+        );
+        match &v.start {
+            Value::String(s) if v.causality != Causality::Output => {
+                let _ = writeln!(
+                    x,
+                    "{head}>\n      <Start value=\"{}\"/>\n    </{ty}>",
+                    xml_escape(s)
+                );
+            }
+            _ => {
+                let _ = writeln!(x, "{head}/>");
+            }
+        }
+    }
+    let _ = writeln!(
+        x,
+        "    <Float64 name=\"time\" valueReference=\"{}\" description=\"Simulation time\" causality=\"independent\" variability=\"continuous\" unit=\"s\"/>",
+        table.len()
+    );
+    let _ = writeln!(x, "  </ModelVariables>");
+    let _ = writeln!(x, "  <ModelStructure>");
+    let outputs: Vec<usize> = (0..table.len())
+        .filter(|&i| table[i].causality == Causality::Output)
+        .collect();
+    for i in &outputs {
+        let _ = writeln!(x, "    <Output valueReference=\"{i}\"/>");
+    }
+    for i in &outputs {
+        let _ = writeln!(x, "    <InitialUnknown valueReference=\"{i}\"/>");
+    }
     let _ = writeln!(x, "  </ModelStructure>");
     let _ = writeln!(x, "</fmiModelDescription>");
     x

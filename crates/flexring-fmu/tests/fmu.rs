@@ -317,3 +317,124 @@ fn the_c_functions_refuse_null_stale_and_foreign_pointers() {
     // SAFETY: freeing a stale pointer is a no-op.
     unsafe { fmi2FreeInstance(c) };
 }
+
+#[test]
+fn the_fmi3_description_has_the_same_variables_and_the_independent_time() {
+    use flexring_fmu::fmi3::time_value_reference;
+    use flexring_fmu::model_description_fmi3;
+    for kind in FmuKind::ALL {
+        let t = variables(kind);
+        let xml = model_description_fmi3(kind);
+        assert!(xml.contains("fmiVersion=\"3.0\""));
+        assert!(xml.contains(&format!("instantiationToken=\"{}\"", kind.guid())));
+        for (i, v) in t.iter().enumerate() {
+            let tag = format!("name=\"{}\" valueReference=\"{i}\"", v.name);
+            assert_eq!(xml.matches(&tag).count(), 1, "{tag}");
+            if v.causality == Causality::Output {
+                assert!(xml.contains(&format!("<Output valueReference=\"{i}\"/>")));
+            }
+            if let Some(u) = unit_of(v.name).filter(|_| matches!(v.start, Value::Real(_))) {
+                assert!(xml.contains(&format!("<Unit name=\"{u}\">")), "{u}");
+            }
+        }
+        let time = time_value_reference(kind);
+        assert_eq!(time as usize, t.len());
+        assert!(xml.contains(&format!(
+            "<Float64 name=\"time\" valueReference=\"{time}\" description=\"Simulation time\" causality=\"independent\""
+        )));
+        assert!(xml.contains("<Unit name=\"s\">"));
+    }
+}
+
+#[test]
+fn the_fmi3_functions_refuse_null_stale_and_fmi2_pointers() {
+    use flexring_fmu::fmi3::*;
+    let token = CString::new(FmuKind::Sensor.guid()).unwrap();
+    let none = std::ptr::null_mut();
+    // SAFETY: valid strings; no callbacks.
+    let c = unsafe {
+        fmi3InstantiateCoSimulation(
+            c"t3".as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            std::ptr::null(),
+            0,
+            none,
+            None,
+            None,
+        )
+    };
+    assert!(!c.is_null());
+    // Event mode is refused at instantiation.
+    // SAFETY: as above.
+    let e = unsafe {
+        fmi3InstantiateCoSimulation(
+            c"t3".as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            false,
+            false,
+            true,
+            false,
+            std::ptr::null(),
+            0,
+            none,
+            None,
+            None,
+        )
+    };
+    assert!(e.is_null());
+    assert_eq!(
+        fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+        0
+    );
+    assert_eq!(fmi3ExitInitializationMode(c), 0);
+    let (mut ev, mut term, mut early, mut last) = (true, true, true, 0.0);
+    // SAFETY: valid flag pointers.
+    let status = unsafe {
+        fmi3DoStep(
+            c, 0.0, 1e-4, true, &mut ev, &mut term, &mut early, &mut last,
+        )
+    };
+    assert_eq!(status, 0);
+    assert!(!ev && !term && !early && last == 1e-4);
+    // A component of FMI 2 is not one of FMI 3, nor the other way round.
+    let guid = CString::new(FmuKind::Sensor.guid()).unwrap();
+    // SAFETY: valid strings, no callbacks.
+    let c2 = unsafe {
+        fmi2Instantiate(
+            c"t2".as_ptr(),
+            1,
+            guid.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0,
+        )
+    };
+    assert_eq!(fmi3Terminate(c2), 3);
+    assert_eq!(fmi2Terminate(c), 3);
+    // SAFETY: a live FMI 2 component, freed once.
+    unsafe { fmi2FreeInstance(c2) };
+    assert_eq!(fmi3Terminate(c), 0);
+    fmi3FreeInstance(c);
+    // SAFETY: flag pointers null are allowed.
+    let stale = unsafe {
+        fmi3DoStep(
+            c,
+            1e-4,
+            1e-4,
+            true,
+            std::ptr::null_mut(),
+            std::ptr::null_mut(),
+            std::ptr::null_mut(),
+            std::ptr::null_mut(),
+        )
+    };
+    assert_eq!(stale, 3);
+    assert_eq!(fmi3Reset(std::ptr::null_mut()), 3);
+}

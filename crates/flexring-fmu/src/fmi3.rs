@@ -1,0 +1,1559 @@
+//! The FMI 3.0 co-simulation functions, `extern "C"`, with the names and types of
+//! `fmi3Functions.h` (fmpy's `c-code/`; `scripts/test.sh` compiles the header cbindgen makes
+//! of this file against it). The same instances as FMI 2 ([`crate::unit::Instance`]) behind
+//! the same guards ([`crate::fmi2`]): a live-instance registry, `catch_unwind`, errors as
+//! `fmi3Error` with the message through the log callback.
+//!
+//! Provided: instantiation for co-simulation (without event mode or early return), the
+//! Float64, Int32, Boolean and String getters and setters (the FMUs' only types; the
+//! independent variable `time` reads the FMU's time), initialisation, `fmi3DoStep`,
+//! terminate, reset, get/set/free, serialise and deserialise state. Everything else returns
+//! `fmi3Error` with a message saying why, and the other two instantiate functions return
+//! null: model exchange, scheduled execution, event and configuration mode, clocks,
+//! derivatives, dependencies and the types the FMUs do not use.
+
+#![allow(non_snake_case, non_camel_case_types)]
+
+use crate::error::{FmuError, Result};
+use crate::fmi2::{
+    Component, Logger, deserialize_state, free_state, get_state, null, serialize_state, set_state,
+    state_size, with_version,
+};
+use crate::unit::Instance;
+use crate::variables::{FmuKind, Value, variables};
+use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::panic::catch_unwind;
+
+/// `fmi3Instance`.
+pub type fmi3Instance = *mut c_void;
+/// `fmi3InstanceEnvironment`.
+pub type fmi3InstanceEnvironment = *mut c_void;
+/// `fmi3FMUState`.
+pub type fmi3FMUState = *mut c_void;
+/// `fmi3ValueReference`.
+pub type fmi3ValueReference = u32;
+/// `fmi3Float32`.
+pub type fmi3Float32 = f32;
+/// `fmi3Float64`.
+pub type fmi3Float64 = f64;
+/// `fmi3Int8`.
+pub type fmi3Int8 = i8;
+/// `fmi3UInt8`.
+pub type fmi3UInt8 = u8;
+/// `fmi3Int16`.
+pub type fmi3Int16 = i16;
+/// `fmi3UInt16`.
+pub type fmi3UInt16 = u16;
+/// `fmi3Int32`.
+pub type fmi3Int32 = i32;
+/// `fmi3UInt32`.
+pub type fmi3UInt32 = u32;
+/// `fmi3Int64`.
+pub type fmi3Int64 = i64;
+/// `fmi3UInt64`.
+pub type fmi3UInt64 = u64;
+/// `fmi3Boolean` (C `bool`).
+pub type fmi3Boolean = bool;
+/// `fmi3Char`.
+pub type fmi3Char = c_char;
+/// `fmi3String`.
+pub type fmi3String = *const c_char;
+/// `fmi3Byte`.
+pub type fmi3Byte = u8;
+/// `fmi3Binary`.
+pub type fmi3Binary = *const u8;
+/// `fmi3Clock` (C `bool`).
+pub type fmi3Clock = bool;
+/// `fmi3Status` (an enum of int size).
+pub type fmi3Status = c_int;
+/// `fmi3DependencyKind`.
+pub type fmi3DependencyKind = c_int;
+/// `fmi3IntervalQualifier`.
+pub type fmi3IntervalQualifier = c_int;
+/// `fmi3LogMessageCallback`.
+pub type fmi3LogMessageCallback =
+    Option<unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String)>;
+/// `fmi3IntermediateUpdateCallback` (not used: no intermediate updates).
+pub type fmi3IntermediateUpdateCallback = Option<
+    unsafe extern "C" fn(
+        fmi3InstanceEnvironment,
+        fmi3Float64,
+        fmi3Boolean,
+        fmi3Boolean,
+        fmi3Boolean,
+        fmi3Boolean,
+        *mut fmi3Boolean,
+        *mut fmi3Float64,
+    ),
+>;
+/// `fmi3ClockUpdateCallback` (not used).
+pub type fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(fmi3InstanceEnvironment)>;
+/// `fmi3LockPreemptionCallback` (not used).
+pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
+/// `fmi3UnlockPreemptionCallback` (not used).
+pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
+
+const ERROR: fmi3Status = 3;
+
+fn with(
+    c: fmi3Instance,
+    function: &'static str,
+    f: impl FnOnce(&mut Component) -> Result<()>,
+) -> fmi3Status {
+    with_version(3, c, function, f)
+}
+
+fn unsupported(c: fmi3Instance, function: &'static str, why: &'static str) -> fmi3Status {
+    with(c, function, |_| {
+        Err(FmuError::Unsupported { function, why })
+    })
+}
+
+/// The value reference of the independent variable `time` of `kind`: after the table's.
+pub fn time_value_reference(kind: FmuKind) -> u32 {
+    variables(kind).len() as u32
+}
+
+/// `fmi3GetVersion`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetVersion() -> *const c_char {
+    c"3.0".as_ptr()
+}
+
+/// `fmi3SetDebugLogging`: info messages on or off (errors are always logged).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetDebugLogging(
+    instance: fmi3Instance,
+    loggingOn: fmi3Boolean,
+    nCategories: usize,
+    categories: *const fmi3String,
+) -> fmi3Status {
+    let _ = (nCategories, categories);
+    with(instance, "fmi3SetDebugLogging", |comp| {
+        comp.logging_on = loggingOn;
+        Ok(())
+    })
+}
+
+/// `fmi3InstantiateModelExchange`: not provided (co-simulation only); null.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3InstantiateModelExchange(
+    instanceName: fmi3String,
+    instantiationToken: fmi3String,
+    resourcePath: fmi3String,
+    visible: fmi3Boolean,
+    loggingOn: fmi3Boolean,
+    instanceEnvironment: fmi3InstanceEnvironment,
+    logMessage: fmi3LogMessageCallback,
+) -> fmi3Instance {
+    let _ = (
+        instanceName,
+        instantiationToken,
+        resourcePath,
+        visible,
+        loggingOn,
+    );
+    refuse(
+        instanceEnvironment,
+        logMessage,
+        "flexring's FMUs are co-simulation FMUs: no model exchange",
+    );
+    std::ptr::null_mut()
+}
+
+/// `fmi3InstantiateScheduledExecution`: not provided (co-simulation only); null.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3InstantiateScheduledExecution(
+    instanceName: fmi3String,
+    instantiationToken: fmi3String,
+    resourcePath: fmi3String,
+    visible: fmi3Boolean,
+    loggingOn: fmi3Boolean,
+    instanceEnvironment: fmi3InstanceEnvironment,
+    logMessage: fmi3LogMessageCallback,
+    clockUpdate: fmi3ClockUpdateCallback,
+    lockPreemption: fmi3LockPreemptionCallback,
+    unlockPreemption: fmi3UnlockPreemptionCallback,
+) -> fmi3Instance {
+    let _ = (
+        instanceName,
+        instantiationToken,
+        resourcePath,
+        visible,
+        loggingOn,
+    );
+    let _ = (clockUpdate, lockPreemption, unlockPreemption);
+    refuse(
+        instanceEnvironment,
+        logMessage,
+        "flexring's FMUs are co-simulation FMUs: no scheduled execution",
+    );
+    std::ptr::null_mut()
+}
+
+/// Logs `message` as an error through `log` before there is an instance.
+fn refuse(env: fmi3InstanceEnvironment, log: fmi3LogMessageCallback, message: &str) {
+    if let Some(log) = log {
+        let msg = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        // SAFETY: the importer's callback with its environment.
+        unsafe { log(env, ERROR, c"logStatusError".as_ptr(), msg.as_ptr()) };
+    }
+}
+
+/// `fmi3InstantiateCoSimulation`: an instance of the FMU whose instantiation token is
+/// `instantiationToken`, without event mode; null on failure (logged).
+///
+/// # Safety
+/// The strings are NUL-terminated or null.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
+    instanceName: fmi3String,
+    instantiationToken: fmi3String,
+    resourcePath: fmi3String,
+    visible: fmi3Boolean,
+    loggingOn: fmi3Boolean,
+    eventModeUsed: fmi3Boolean,
+    earlyReturnAllowed: fmi3Boolean,
+    requiredIntermediateVariables: *const fmi3ValueReference,
+    nRequiredIntermediateVariables: usize,
+    instanceEnvironment: fmi3InstanceEnvironment,
+    logMessage: fmi3LogMessageCallback,
+    intermediateUpdate: fmi3IntermediateUpdateCallback,
+) -> fmi3Instance {
+    let _ = (
+        resourcePath,
+        visible,
+        earlyReturnAllowed,
+        intermediateUpdate,
+    );
+    let _ = (
+        requiredIntermediateVariables,
+        nRequiredIntermediateVariables,
+    );
+    let made = catch_unwind(|| {
+        let kind = (|| -> Result<FmuKind> {
+            if eventModeUsed {
+                return Err(FmuError::Instantiate {
+                    reason: "flexring's FMUs have no event mode (hasEventMode is false)".into(),
+                });
+            }
+            if instantiationToken.is_null() {
+                return Err(null("fmi3InstantiateCoSimulation", "instantiationToken"));
+            }
+            // SAFETY: NUL-terminated by the caller.
+            let token = unsafe { CStr::from_ptr(instantiationToken) }.to_string_lossy();
+            FmuKind::from_guid(&token).ok_or_else(|| FmuError::Instantiate {
+                reason: format!(
+                    "instantiation token {token} is neither {} nor {}: the modelDescription.xml \
+                     is not this library's",
+                    FmuKind::Sensor.guid(),
+                    FmuKind::Estimator.guid()
+                ),
+            })
+        })();
+        match kind {
+            Ok(kind) => {
+                let name = if instanceName.is_null() {
+                    CString::from(c"flexring")
+                } else {
+                    // SAFETY: NUL-terminated by the caller.
+                    unsafe { CStr::from_ptr(instanceName) }.to_owned()
+                };
+                Component {
+                    inst: Instance::new(kind),
+                    name,
+                    logger: Logger::V3(logMessage),
+                    env: instanceEnvironment,
+                    logging_on: loggingOn,
+                    strings: Vec::new(),
+                }
+                .register()
+            }
+            Err(e) => {
+                refuse(instanceEnvironment, logMessage, &e.to_string());
+                std::ptr::null_mut()
+            }
+        }
+    });
+    made.unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi3FreeInstance`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
+    Component::free(instance, 3);
+}
+
+/// `fmi3EnterInitializationMode`: the start time (tolerance and stop time are not used).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3EnterInitializationMode(
+    instance: fmi3Instance,
+    toleranceDefined: fmi3Boolean,
+    tolerance: fmi3Float64,
+    startTime: fmi3Float64,
+    stopTimeDefined: fmi3Boolean,
+    stopTime: fmi3Float64,
+) -> fmi3Status {
+    let _ = (toleranceDefined, tolerance, stopTimeDefined, stopTime);
+    with(instance, "fmi3EnterInitializationMode", |comp| {
+        comp.inst.setup_experiment(startTime)?;
+        comp.inst.enter_initialization()
+    })
+}
+
+/// `fmi3ExitInitializationMode`: the model built, the outputs at the start time; the FMU is
+/// then in step mode.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
+    with(instance, "fmi3ExitInitializationMode", |comp| {
+        comp.inst.exit_initialization()
+    })
+}
+
+/// `fmi3Terminate`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
+    with(instance, "fmi3Terminate", |comp| comp.inst.terminate())
+}
+
+/// `fmi3Reset`: back to the instantiated state.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
+    with(instance, "fmi3Reset", |comp| {
+        comp.inst.reset();
+        Ok(())
+    })
+}
+
+/// Checks the arrays of a getter or setter: scalar variables only, so `nValues` equals
+/// `nValueReferences`, and no null array when there is something to read.
+fn arrays(
+    function: &'static str,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values_null: bool,
+    nvalues: usize,
+) -> Result<usize> {
+    if nvalues != nvr {
+        return Err(FmuError::InvalidValue {
+            name: "nValues",
+            value: nvalues.to_string(),
+            reason: format!(
+                "the variables are scalars: nValues must equal nValueReferences ({nvr})"
+            ),
+        });
+    }
+    if nvr > 0 && (vr.is_null() || values_null) {
+        return Err(null(function, "valueReferences or values"));
+    }
+    Ok(nvr)
+}
+
+/// `fmi3GetFloat64`; the value reference after the table's is the independent `time`.
+///
+/// # Safety
+/// The arrays hold `nValueReferences` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetFloat64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3Float64,
+    nValues: usize,
+) -> fmi3Status {
+    with(instance, "fmi3GetFloat64", |comp| {
+        let n = arrays(
+            "fmi3GetFloat64",
+            valueReferences,
+            nValueReferences,
+            values.is_null(),
+            nValues,
+        )?;
+        if n == 0 {
+            return Ok(());
+        }
+        // SAFETY: arrays of n elements.
+        let (vrs, out) = unsafe {
+            (
+                std::slice::from_raw_parts(valueReferences, n),
+                std::slice::from_raw_parts_mut(values, n),
+            )
+        };
+        let time = time_value_reference(comp.inst.kind());
+        for (r, o) in vrs.iter().zip(out.iter_mut()) {
+            *o = if *r == time {
+                comp.inst.time_s()
+            } else {
+                match comp.inst.get(*r, "Real")? {
+                    Value::Real(x) => *x,
+                    _ => f64::NAN,
+                }
+            };
+        }
+        Ok(())
+    })
+}
+
+/// `fmi3SetFloat64`.
+///
+/// # Safety
+/// The arrays hold `nValueReferences` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetFloat64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3Float64,
+    nValues: usize,
+) -> fmi3Status {
+    with(instance, "fmi3SetFloat64", |comp| {
+        let n = arrays(
+            "fmi3SetFloat64",
+            valueReferences,
+            nValueReferences,
+            values.is_null(),
+            nValues,
+        )?;
+        for k in 0..n {
+            // SAFETY: arrays of n elements.
+            let (r, v) = unsafe { (*valueReferences.add(k), *values.add(k)) };
+            if r == time_value_reference(comp.inst.kind()) {
+                return Err(FmuError::NotSettable {
+                    name: "time",
+                    reason: "the independent variable is set by fmi3DoStep",
+                });
+            }
+            comp.inst.set(r, Value::Real(v))?;
+        }
+        Ok(())
+    })
+}
+
+/// `fmi3GetInt32`.
+///
+/// # Safety
+/// The arrays hold `nValueReferences` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetInt32(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3Int32,
+    nValues: usize,
+) -> fmi3Status {
+    with(instance, "fmi3GetInt32", |comp| {
+        let n = arrays(
+            "fmi3GetInt32",
+            valueReferences,
+            nValueReferences,
+            values.is_null(),
+            nValues,
+        )?;
+        for k in 0..n {
+            // SAFETY: arrays of n elements.
+            let r = unsafe { *valueReferences.add(k) };
+            if let Value::Integer(x) = comp.inst.get(r, "Integer")? {
+                // SAFETY: as above.
+                unsafe { *values.add(k) = *x };
+            }
+        }
+        Ok(())
+    })
+}
+
+/// `fmi3SetInt32`.
+///
+/// # Safety
+/// The arrays hold `nValueReferences` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetInt32(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3Int32,
+    nValues: usize,
+) -> fmi3Status {
+    with(instance, "fmi3SetInt32", |comp| {
+        let n = arrays(
+            "fmi3SetInt32",
+            valueReferences,
+            nValueReferences,
+            values.is_null(),
+            nValues,
+        )?;
+        for k in 0..n {
+            // SAFETY: arrays of n elements.
+            let (r, v) = unsafe { (*valueReferences.add(k), *values.add(k)) };
+            comp.inst.set(r, Value::Integer(v))?;
+        }
+        Ok(())
+    })
+}
+
+/// `fmi3GetBoolean`.
+///
+/// # Safety
+/// The arrays hold `nValueReferences` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetBoolean(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3Boolean,
+    nValues: usize,
+) -> fmi3Status {
+    with(instance, "fmi3GetBoolean", |comp| {
+        let n = arrays(
+            "fmi3GetBoolean",
+            valueReferences,
+            nValueReferences,
+            values.is_null(),
+            nValues,
+        )?;
+        for k in 0..n {
+            // SAFETY: arrays of n elements.
+            let r = unsafe { *valueReferences.add(k) };
+            if let Value::Boolean(x) = comp.inst.get(r, "Boolean")? {
+                // SAFETY: as above.
+                unsafe { *values.add(k) = *x };
+            }
+        }
+        Ok(())
+    })
+}
+
+/// `fmi3SetBoolean`.
+///
+/// # Safety
+/// The arrays hold `nValueReferences` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetBoolean(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3Boolean,
+    nValues: usize,
+) -> fmi3Status {
+    with(instance, "fmi3SetBoolean", |comp| {
+        let n = arrays(
+            "fmi3SetBoolean",
+            valueReferences,
+            nValueReferences,
+            values.is_null(),
+            nValues,
+        )?;
+        for k in 0..n {
+            // SAFETY: arrays of n elements (C `bool`, 0 or 1).
+            let (r, v) = unsafe { (*valueReferences.add(k), *values.add(k)) };
+            comp.inst.set(r, Value::Boolean(v))?;
+        }
+        Ok(())
+    })
+}
+
+/// `fmi3GetString`: the strings stay valid until the next call on the instance that changes
+/// them.
+///
+/// # Safety
+/// The arrays hold `nValueReferences` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetString(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3String,
+    nValues: usize,
+) -> fmi3Status {
+    with(instance, "fmi3GetString", |comp| {
+        let n = arrays(
+            "fmi3GetString",
+            valueReferences,
+            nValueReferences,
+            values.is_null(),
+            nValues,
+        )?;
+        comp.strings.clear();
+        for k in 0..n {
+            // SAFETY: arrays of n elements.
+            let r = unsafe { *valueReferences.add(k) };
+            let s = match comp.inst.get(r, "String")? {
+                Value::String(s) => CString::new(s.as_str()).unwrap_or_default(),
+                _ => CString::default(),
+            };
+            // SAFETY: as above; a CString's bytes do not move when the Vec grows.
+            unsafe { *values.add(k) = s.as_ptr() };
+            comp.strings.push(s);
+        }
+        Ok(())
+    })
+}
+
+/// `fmi3SetString`.
+///
+/// # Safety
+/// The arrays hold `nValueReferences` elements; the strings are NUL-terminated.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetString(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3String,
+    nValues: usize,
+) -> fmi3Status {
+    with(instance, "fmi3SetString", |comp| {
+        let n = arrays(
+            "fmi3SetString",
+            valueReferences,
+            nValueReferences,
+            values.is_null(),
+            nValues,
+        )?;
+        for k in 0..n {
+            // SAFETY: arrays of n elements.
+            let (r, p) = unsafe { (*valueReferences.add(k), *values.add(k)) };
+            if p.is_null() {
+                return Err(null("fmi3SetString", "values[i]"));
+            }
+            // SAFETY: NUL-terminated by the caller.
+            let s = unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
+            comp.inst.set(r, Value::String(s))?;
+        }
+        Ok(())
+    })
+}
+
+/// `fmi3DoStep`: the inputs held over the step, the outputs at its end; never an event, an
+/// early return or the end of the simulation.
+///
+/// # Safety
+/// The flag pointers are valid or null.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3DoStep(
+    instance: fmi3Instance,
+    currentCommunicationPoint: fmi3Float64,
+    communicationStepSize: fmi3Float64,
+    noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+    eventHandlingNeeded: *mut fmi3Boolean,
+    terminateSimulation: *mut fmi3Boolean,
+    earlyReturn: *mut fmi3Boolean,
+    lastSuccessfulTime: *mut fmi3Float64,
+) -> fmi3Status {
+    let _ = noSetFMUStatePriorToCurrentPoint;
+    with(instance, "fmi3DoStep", |comp| {
+        let result = comp
+            .inst
+            .do_step(currentCommunicationPoint, communicationStepSize);
+        // SAFETY: the caller's flags, when given.
+        unsafe {
+            for p in [eventHandlingNeeded, terminateSimulation, earlyReturn] {
+                if !p.is_null() {
+                    *p = false;
+                }
+            }
+            if !lastSuccessfulTime.is_null() {
+                *lastSuccessfulTime = comp.inst.time_s();
+            }
+        }
+        result
+    })
+}
+
+/// `fmi3GetFMUState`: a copy of the instance.
+///
+/// # Safety
+/// `FMUState` points to a state slot.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetFMUState(
+    instance: fmi3Instance,
+    FMUState: *mut fmi3FMUState,
+) -> fmi3Status {
+    with(instance, "fmi3GetFMUState", |comp| {
+        get_state(comp, FMUState, "fmi3GetFMUState")
+    })
+}
+
+/// `fmi3SetFMUState`: the instance becomes the copy.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetFMUState(instance: fmi3Instance, FMUState: fmi3FMUState) -> fmi3Status {
+    with(instance, "fmi3SetFMUState", |comp| {
+        set_state(comp, FMUState)
+    })
+}
+
+/// `fmi3FreeFMUState`.
+///
+/// # Safety
+/// `FMUState` points to a state slot.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3FreeFMUState(
+    instance: fmi3Instance,
+    FMUState: *mut fmi3FMUState,
+) -> fmi3Status {
+    with(instance, "fmi3FreeFMUState", |_| {
+        free_state(FMUState);
+        Ok(())
+    })
+}
+
+/// `fmi3SerializedFMUStateSize`.
+///
+/// # Safety
+/// `size` points to a `size_t`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
+    instance: fmi3Instance,
+    FMUState: fmi3FMUState,
+    size: *mut usize,
+) -> fmi3Status {
+    with(instance, "fmi3SerializedFMUStateSize", |_| {
+        state_size(FMUState, size, "fmi3SerializedFMUStateSize")
+    })
+}
+
+/// `fmi3SerializeFMUState`.
+///
+/// # Safety
+/// `serializedState` holds `size` bytes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SerializeFMUState(
+    instance: fmi3Instance,
+    FMUState: fmi3FMUState,
+    serializedState: *mut fmi3Byte,
+    size: usize,
+) -> fmi3Status {
+    with(instance, "fmi3SerializeFMUState", |_| {
+        serialize_state(FMUState, serializedState, size, "fmi3SerializeFMUState")
+    })
+}
+
+/// `fmi3DeserializeFMUState`.
+///
+/// # Safety
+/// `serializedState` holds `size` bytes; `FMUState` points to a state slot.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3DeserializeFMUState(
+    instance: fmi3Instance,
+    serializedState: *const fmi3Byte,
+    size: usize,
+    FMUState: *mut fmi3FMUState,
+) -> fmi3Status {
+    with(instance, "fmi3DeserializeFMUState", |comp| {
+        deserialize_state(
+            comp,
+            serializedState,
+            size,
+            FMUState,
+            "fmi3DeserializeFMUState",
+        )
+    })
+}
+
+/// `fmi3GetFloat32`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetFloat32(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3Float32,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3GetFloat32",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3GetInt8`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetInt8(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3Int8,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3GetInt8",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3GetUInt8`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetUInt8(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3UInt8,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3GetUInt8",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3GetInt16`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetInt16(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3Int16,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3GetInt16",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3GetUInt16`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetUInt16(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3UInt16,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3GetUInt16",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3GetUInt32`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetUInt32(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3UInt32,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3GetUInt32",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3GetInt64`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetInt64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3Int64,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3GetInt64",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3GetUInt64`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetUInt64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3UInt64,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3GetUInt64",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3GetBinary`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetBinary(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    valueSizes: *mut usize,
+    values: *mut fmi3Binary,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (
+        valueReferences,
+        nValueReferences,
+        valueSizes,
+        values,
+        nValues,
+    );
+    unsupported(
+        instance,
+        "fmi3GetBinary",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3GetClock`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetClock(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *mut fmi3Clock,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values);
+    unsupported(
+        instance,
+        "fmi3GetClock",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3SetFloat32`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetFloat32(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3Float32,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3SetFloat32",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3SetInt8`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetInt8(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3Int8,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3SetInt8",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3SetUInt8`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetUInt8(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3UInt8,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3SetUInt8",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3SetInt16`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetInt16(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3Int16,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3SetInt16",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3SetUInt16`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetUInt16(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3UInt16,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3SetUInt16",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3SetUInt32`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetUInt32(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3UInt32,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3SetUInt32",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3SetInt64`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetInt64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3Int64,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3SetInt64",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3SetUInt64`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetUInt64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3UInt64,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values, nValues);
+    unsupported(
+        instance,
+        "fmi3SetUInt64",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3SetBinary`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetBinary(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    valueSizes: *const usize,
+    values: *const fmi3Binary,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (
+        valueReferences,
+        nValueReferences,
+        valueSizes,
+        values,
+        nValues,
+    );
+    unsupported(
+        instance,
+        "fmi3SetBinary",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3SetClock`: not provided (the FMU has no variable of this type).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetClock(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3Clock,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, values);
+    unsupported(
+        instance,
+        "fmi3SetClock",
+        "the FMU has no variable of this type",
+    )
+}
+
+/// `fmi3GetNumberOfVariableDependencies`: not provided (the model structure lists no dependencies).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetNumberOfVariableDependencies(
+    instance: fmi3Instance,
+    valueReference: fmi3ValueReference,
+    nDependencies: *mut usize,
+) -> fmi3Status {
+    let _ = (valueReference, nDependencies);
+    unsupported(
+        instance,
+        "fmi3GetNumberOfVariableDependencies",
+        "the model structure lists no dependencies",
+    )
+}
+
+/// `fmi3GetVariableDependencies`: not provided (the model structure lists no dependencies).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetVariableDependencies(
+    instance: fmi3Instance,
+    dependent: fmi3ValueReference,
+    elementIndicesOfDependent: *mut usize,
+    independents: *mut fmi3ValueReference,
+    elementIndicesOfIndependents: *mut usize,
+    dependencyKinds: *mut fmi3DependencyKind,
+    nDependencies: usize,
+) -> fmi3Status {
+    let _ = (
+        dependent,
+        elementIndicesOfDependent,
+        independents,
+        elementIndicesOfIndependents,
+        dependencyKinds,
+        nDependencies,
+    );
+    unsupported(
+        instance,
+        "fmi3GetVariableDependencies",
+        "the model structure lists no dependencies",
+    )
+}
+
+/// `fmi3GetDirectionalDerivative`: not provided (the model description declares no derivatives).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetDirectionalDerivative(
+    instance: fmi3Instance,
+    unknowns: *const fmi3ValueReference,
+    nUnknowns: usize,
+    knowns: *const fmi3ValueReference,
+    nKnowns: usize,
+    seed: *const fmi3Float64,
+    nSeed: usize,
+    sensitivity: *mut fmi3Float64,
+    nSensitivity: usize,
+) -> fmi3Status {
+    let _ = (
+        unknowns,
+        nUnknowns,
+        knowns,
+        nKnowns,
+        seed,
+        nSeed,
+        sensitivity,
+        nSensitivity,
+    );
+    unsupported(
+        instance,
+        "fmi3GetDirectionalDerivative",
+        "the model description declares no derivatives",
+    )
+}
+
+/// `fmi3GetAdjointDerivative`: not provided (the model description declares no derivatives).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetAdjointDerivative(
+    instance: fmi3Instance,
+    unknowns: *const fmi3ValueReference,
+    nUnknowns: usize,
+    knowns: *const fmi3ValueReference,
+    nKnowns: usize,
+    seed: *const fmi3Float64,
+    nSeed: usize,
+    sensitivity: *mut fmi3Float64,
+    nSensitivity: usize,
+) -> fmi3Status {
+    let _ = (
+        unknowns,
+        nUnknowns,
+        knowns,
+        nKnowns,
+        seed,
+        nSeed,
+        sensitivity,
+        nSensitivity,
+    );
+    unsupported(
+        instance,
+        "fmi3GetAdjointDerivative",
+        "the model description declares no derivatives",
+    )
+}
+
+/// `fmi3EnterConfigurationMode`: not provided (the FMU has no structural parameters).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3EnterConfigurationMode",
+        "the FMU has no structural parameters",
+    )
+}
+
+/// `fmi3ExitConfigurationMode`: not provided (the FMU has no structural parameters).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3ExitConfigurationMode",
+        "the FMU has no structural parameters",
+    )
+}
+
+/// `fmi3GetIntervalDecimal`: not provided (the FMU has no clocks).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetIntervalDecimal(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    intervals: *mut fmi3Float64,
+    qualifiers: *mut fmi3IntervalQualifier,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, intervals, qualifiers);
+    unsupported(instance, "fmi3GetIntervalDecimal", "the FMU has no clocks")
+}
+
+/// `fmi3GetIntervalFraction`: not provided (the FMU has no clocks).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetIntervalFraction(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    counters: *mut fmi3UInt64,
+    resolutions: *mut fmi3UInt64,
+    qualifiers: *mut fmi3IntervalQualifier,
+) -> fmi3Status {
+    let _ = (
+        valueReferences,
+        nValueReferences,
+        counters,
+        resolutions,
+        qualifiers,
+    );
+    unsupported(instance, "fmi3GetIntervalFraction", "the FMU has no clocks")
+}
+
+/// `fmi3GetShiftDecimal`: not provided (the FMU has no clocks).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetShiftDecimal(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    shifts: *mut fmi3Float64,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, shifts);
+    unsupported(instance, "fmi3GetShiftDecimal", "the FMU has no clocks")
+}
+
+/// `fmi3GetShiftFraction`: not provided (the FMU has no clocks).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetShiftFraction(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    counters: *mut fmi3UInt64,
+    resolutions: *mut fmi3UInt64,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, counters, resolutions);
+    unsupported(instance, "fmi3GetShiftFraction", "the FMU has no clocks")
+}
+
+/// `fmi3SetIntervalDecimal`: not provided (the FMU has no clocks).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetIntervalDecimal(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    intervals: *const fmi3Float64,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, intervals);
+    unsupported(instance, "fmi3SetIntervalDecimal", "the FMU has no clocks")
+}
+
+/// `fmi3SetIntervalFraction`: not provided (the FMU has no clocks).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetIntervalFraction(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    counters: *const fmi3UInt64,
+    resolutions: *const fmi3UInt64,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, counters, resolutions);
+    unsupported(instance, "fmi3SetIntervalFraction", "the FMU has no clocks")
+}
+
+/// `fmi3SetShiftDecimal`: not provided (the FMU has no clocks).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetShiftDecimal(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    shifts: *const fmi3Float64,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, shifts);
+    unsupported(instance, "fmi3SetShiftDecimal", "the FMU has no clocks")
+}
+
+/// `fmi3SetShiftFraction`: not provided (the FMU has no clocks).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetShiftFraction(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    counters: *const fmi3UInt64,
+    resolutions: *const fmi3UInt64,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, counters, resolutions);
+    unsupported(instance, "fmi3SetShiftFraction", "the FMU has no clocks")
+}
+
+/// `fmi3EvaluateDiscreteStates`: not provided (the FMU has no event mode (hasEventMode is false)).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3EvaluateDiscreteStates",
+        "the FMU has no event mode (hasEventMode is false)",
+    )
+}
+
+/// `fmi3UpdateDiscreteStates`: not provided (the FMU has no event mode (hasEventMode is false)).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3UpdateDiscreteStates(
+    instance: fmi3Instance,
+    discreteStatesNeedUpdate: *mut fmi3Boolean,
+    terminateSimulation: *mut fmi3Boolean,
+    nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+    valuesOfContinuousStatesChanged: *mut fmi3Boolean,
+    nextEventTimeDefined: *mut fmi3Boolean,
+    nextEventTime: *mut fmi3Float64,
+) -> fmi3Status {
+    let _ = (
+        discreteStatesNeedUpdate,
+        terminateSimulation,
+        nominalsOfContinuousStatesChanged,
+        valuesOfContinuousStatesChanged,
+        nextEventTimeDefined,
+        nextEventTime,
+    );
+    unsupported(
+        instance,
+        "fmi3UpdateDiscreteStates",
+        "the FMU has no event mode (hasEventMode is false)",
+    )
+}
+
+/// `fmi3EnterEventMode`: not provided (the FMU has no event mode (hasEventMode is false)).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3EnterEventMode",
+        "the FMU has no event mode (hasEventMode is false)",
+    )
+}
+
+/// `fmi3EnterContinuousTimeMode`: not provided (the FMU is co-simulation only).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3EnterContinuousTimeMode",
+        "the FMU is co-simulation only",
+    )
+}
+
+/// `fmi3CompletedIntegratorStep`: not provided (the FMU is co-simulation only).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3CompletedIntegratorStep(
+    instance: fmi3Instance,
+    noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+    enterEventMode: *mut fmi3Boolean,
+    terminateSimulation: *mut fmi3Boolean,
+) -> fmi3Status {
+    let _ = (
+        noSetFMUStatePriorToCurrentPoint,
+        enterEventMode,
+        terminateSimulation,
+    );
+    unsupported(
+        instance,
+        "fmi3CompletedIntegratorStep",
+        "the FMU is co-simulation only",
+    )
+}
+
+/// `fmi3SetTime`: not provided (the FMU is co-simulation only).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
+    let _ = (time,);
+    unsupported(instance, "fmi3SetTime", "the FMU is co-simulation only")
+}
+
+/// `fmi3SetContinuousStates`: not provided (the FMU is co-simulation only).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetContinuousStates(
+    instance: fmi3Instance,
+    continuousStates: *const fmi3Float64,
+    nContinuousStates: usize,
+) -> fmi3Status {
+    let _ = (continuousStates, nContinuousStates);
+    unsupported(
+        instance,
+        "fmi3SetContinuousStates",
+        "the FMU is co-simulation only",
+    )
+}
+
+/// `fmi3GetContinuousStateDerivatives`: not provided (the model description declares no derivatives).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetContinuousStateDerivatives(
+    instance: fmi3Instance,
+    derivatives: *mut fmi3Float64,
+    nContinuousStates: usize,
+) -> fmi3Status {
+    let _ = (derivatives, nContinuousStates);
+    unsupported(
+        instance,
+        "fmi3GetContinuousStateDerivatives",
+        "the model description declares no derivatives",
+    )
+}
+
+/// `fmi3GetEventIndicators`: not provided (the FMU is co-simulation only).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetEventIndicators(
+    instance: fmi3Instance,
+    eventIndicators: *mut fmi3Float64,
+    nEventIndicators: usize,
+) -> fmi3Status {
+    let _ = (eventIndicators, nEventIndicators);
+    unsupported(
+        instance,
+        "fmi3GetEventIndicators",
+        "the FMU is co-simulation only",
+    )
+}
+
+/// `fmi3GetContinuousStates`: not provided (the FMU is co-simulation only).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetContinuousStates(
+    instance: fmi3Instance,
+    continuousStates: *mut fmi3Float64,
+    nContinuousStates: usize,
+) -> fmi3Status {
+    let _ = (continuousStates, nContinuousStates);
+    unsupported(
+        instance,
+        "fmi3GetContinuousStates",
+        "the FMU is co-simulation only",
+    )
+}
+
+/// `fmi3GetNominalsOfContinuousStates`: not provided (the FMU is co-simulation only).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetNominalsOfContinuousStates(
+    instance: fmi3Instance,
+    nominals: *mut fmi3Float64,
+    nContinuousStates: usize,
+) -> fmi3Status {
+    let _ = (nominals, nContinuousStates);
+    unsupported(
+        instance,
+        "fmi3GetNominalsOfContinuousStates",
+        "the FMU is co-simulation only",
+    )
+}
+
+/// `fmi3GetNumberOfEventIndicators`: not provided (the FMU is co-simulation only).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetNumberOfEventIndicators(
+    instance: fmi3Instance,
+    nEventIndicators: *mut usize,
+) -> fmi3Status {
+    let _ = (nEventIndicators,);
+    unsupported(
+        instance,
+        "fmi3GetNumberOfEventIndicators",
+        "the FMU is co-simulation only",
+    )
+}
+
+/// `fmi3GetNumberOfContinuousStates`: not provided (the FMU is co-simulation only).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetNumberOfContinuousStates(
+    instance: fmi3Instance,
+    nContinuousStates: *mut usize,
+) -> fmi3Status {
+    let _ = (nContinuousStates,);
+    unsupported(
+        instance,
+        "fmi3GetNumberOfContinuousStates",
+        "the FMU is co-simulation only",
+    )
+}
+
+/// `fmi3EnterStepMode`: not provided (the FMU has no event mode (hasEventMode is false)).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3EnterStepMode(instance: fmi3Instance) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3EnterStepMode",
+        "the FMU has no event mode (hasEventMode is false)",
+    )
+}
+
+/// `fmi3GetOutputDerivatives`: not provided (the model description declares no derivatives).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetOutputDerivatives(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    orders: *const fmi3Int32,
+    values: *mut fmi3Float64,
+    nValues: usize,
+) -> fmi3Status {
+    let _ = (valueReferences, nValueReferences, orders, values, nValues);
+    unsupported(
+        instance,
+        "fmi3GetOutputDerivatives",
+        "the model description declares no derivatives",
+    )
+}
+
+/// `fmi3ActivateModelPartition`: not provided (the FMU has no clocks).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3ActivateModelPartition(
+    instance: fmi3Instance,
+    clockReference: fmi3ValueReference,
+    activationTime: fmi3Float64,
+) -> fmi3Status {
+    let _ = (clockReference, activationTime);
+    unsupported(
+        instance,
+        "fmi3ActivateModelPartition",
+        "the FMU has no clocks",
+    )
+}

@@ -1,0 +1,2 @@
+#include "fmi3Functions.h"
+#include "flexring_fmu3.h"
