@@ -12,7 +12,8 @@ use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator};
 use flexring::sensor::{Placement, SensorKind, wrap_angle};
 use flexring::{LoadCase, LoadModel, Model, ModelConfig, Params, PatchSpec, Preset};
 
-/// Where an instance is in the FMI 2.0 co-simulation state machine.
+/// Where an instance is in the co-simulation state machine (named after FMI 2.0's calls;
+/// FMI 3.0's co-simulation without event mode has the same steps).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Phase {
     /// After `fmi2Instantiate` or `fmi2Reset`: parameters and inputs may be set.

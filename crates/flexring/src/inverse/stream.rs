@@ -880,7 +880,7 @@ impl StreamEstimator {
                 (None, None, Some(p), Some(n)) => AngleMap::through(p, c, n),
                 // The stream's first revolution need not wait for the passage after it: the
                 // ratio of its passage's width to the one before gives the acceleration.
-                (None, None, Some(p), None) if self.rev == 0 && abs != self.early_failed => {
+                (None, None, Some(p), None) if self.rev == 0 && !self.early_failed_at(abs) => {
                     match self.width_ratio(p, c) {
                         Some(r) => AngleMap::backward(p, c, r),
                         None => break,
@@ -1077,6 +1077,12 @@ impl StreamEstimator {
         let wb = spread(&self.buf, self.sign, b, level)?;
         let r = wa / wb;
         (0.8..=1.25).contains(&r).then_some(r)
+    }
+
+    /// Whether the early map of the passage at `abs` (absolute samples) misfit before (the
+    /// centroid is recomputed each pass: within half a sample).
+    fn early_failed_at(&self, abs: f64) -> bool {
+        (abs - self.early_failed).abs() < 0.5
     }
 
     fn handled(&mut self, abs: f64) {
