@@ -349,6 +349,53 @@ fn arrays(
     Ok(nvr)
 }
 
+/// Reads `n` scalars by `read` into the caller's array (checked by [`arrays`]).
+///
+/// # Safety
+/// `vr` and `values` hold `nvr` elements when `nvr > 0`.
+unsafe fn get_scalars<T>(
+    instance: fmi3Instance,
+    function: &'static str,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *mut T,
+    nvalues: usize,
+    read: impl Fn(&Instance, u32) -> Result<T>,
+) -> fmi3Status {
+    with(instance, function, |comp| {
+        let n = arrays(function, vr, nvr, values.is_null(), nvalues)?;
+        for k in 0..n {
+            // SAFETY: arrays of n elements (checked non-null when n > 0).
+            unsafe { *values.add(k) = read(&comp.inst, *vr.add(k))? };
+        }
+        Ok(())
+    })
+}
+
+/// Sets `n` scalars from the caller's array by `write` (checked by [`arrays`]).
+///
+/// # Safety
+/// `vr` and `values` hold `nvr` elements when `nvr > 0`.
+unsafe fn set_scalars<T: Copy>(
+    instance: fmi3Instance,
+    function: &'static str,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *const T,
+    nvalues: usize,
+    write: impl Fn(&mut Instance, u32, T) -> Result<()>,
+) -> fmi3Status {
+    with(instance, function, |comp| {
+        let n = arrays(function, vr, nvr, values.is_null(), nvalues)?;
+        for k in 0..n {
+            // SAFETY: arrays of n elements (checked non-null when n > 0).
+            let (r, v) = unsafe { (*vr.add(k), *values.add(k)) };
+            write(&mut comp.inst, r, v)?;
+        }
+        Ok(())
+    })
+}
+
 /// `fmi3GetFloat64`; the value reference after the table's is the independent `time`.
 ///
 /// # Safety
@@ -361,40 +408,29 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     values: *mut fmi3Float64,
     nValues: usize,
 ) -> fmi3Status {
-    with(instance, "fmi3GetFloat64", |comp| {
-        let n = arrays(
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        get_scalars(
+            instance,
             "fmi3GetFloat64",
             valueReferences,
             nValueReferences,
-            values.is_null(),
+            values,
             nValues,
-        )?;
-        if n == 0 {
-            return Ok(());
-        }
-        // SAFETY: arrays of n elements.
-        let (vrs, out) = unsafe {
-            (
-                std::slice::from_raw_parts(valueReferences, n),
-                std::slice::from_raw_parts_mut(values, n),
-            )
-        };
-        let time = time_value_reference(comp.inst.kind());
-        for (r, o) in vrs.iter().zip(out.iter_mut()) {
-            *o = if *r == time {
-                comp.inst.time_s()
-            } else {
-                match comp.inst.get(*r, "Real")? {
-                    Value::Real(x) => *x,
-                    _ => f64::NAN,
+            |i, r| {
+                if r == time_value_reference(i.kind()) {
+                    return Ok(i.time_s());
                 }
-            };
-        }
-        Ok(())
-    })
+                match i.get(r, "Real")? {
+                    Value::Real(x) => Ok(*x),
+                    _ => Ok(f64::NAN),
+                }
+            },
+        )
+    }
 }
 
-/// `fmi3SetFloat64`.
+/// `fmi3SetFloat64` (the independent `time` is not settable).
 ///
 /// # Safety
 /// The arrays hold `nValueReferences` elements.
@@ -406,27 +442,26 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     values: *const fmi3Float64,
     nValues: usize,
 ) -> fmi3Status {
-    with(instance, "fmi3SetFloat64", |comp| {
-        let n = arrays(
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        set_scalars(
+            instance,
             "fmi3SetFloat64",
             valueReferences,
             nValueReferences,
-            values.is_null(),
+            values,
             nValues,
-        )?;
-        for k in 0..n {
-            // SAFETY: arrays of n elements.
-            let (r, v) = unsafe { (*valueReferences.add(k), *values.add(k)) };
-            if r == time_value_reference(comp.inst.kind()) {
-                return Err(FmuError::NotSettable {
-                    name: "time",
-                    reason: "the independent variable is set by fmi3DoStep",
-                });
-            }
-            comp.inst.set(r, Value::Real(v))?;
-        }
-        Ok(())
-    })
+            |i, r, v| {
+                if r == time_value_reference(i.kind()) {
+                    return Err(FmuError::NotSettable {
+                        name: "time",
+                        reason: "the independent variable is set by fmi3DoStep",
+                    });
+                }
+                i.set(r, Value::Real(v))
+            },
+        )
+    }
 }
 
 /// `fmi3GetInt32`.
@@ -441,24 +476,21 @@ pub unsafe extern "C" fn fmi3GetInt32(
     values: *mut fmi3Int32,
     nValues: usize,
 ) -> fmi3Status {
-    with(instance, "fmi3GetInt32", |comp| {
-        let n = arrays(
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        get_scalars(
+            instance,
             "fmi3GetInt32",
             valueReferences,
             nValueReferences,
-            values.is_null(),
+            values,
             nValues,
-        )?;
-        for k in 0..n {
-            // SAFETY: arrays of n elements.
-            let r = unsafe { *valueReferences.add(k) };
-            if let Value::Integer(x) = comp.inst.get(r, "Integer")? {
-                // SAFETY: as above.
-                unsafe { *values.add(k) = *x };
-            }
-        }
-        Ok(())
-    })
+            |i, r| match i.get(r, "Integer")? {
+                Value::Integer(x) => Ok(*x),
+                _ => Ok(0),
+            },
+        )
+    }
 }
 
 /// `fmi3SetInt32`.
@@ -473,21 +505,18 @@ pub unsafe extern "C" fn fmi3SetInt32(
     values: *const fmi3Int32,
     nValues: usize,
 ) -> fmi3Status {
-    with(instance, "fmi3SetInt32", |comp| {
-        let n = arrays(
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        set_scalars(
+            instance,
             "fmi3SetInt32",
             valueReferences,
             nValueReferences,
-            values.is_null(),
+            values,
             nValues,
-        )?;
-        for k in 0..n {
-            // SAFETY: arrays of n elements.
-            let (r, v) = unsafe { (*valueReferences.add(k), *values.add(k)) };
-            comp.inst.set(r, Value::Integer(v))?;
-        }
-        Ok(())
-    })
+            |i, r, v| i.set(r, Value::Integer(v)),
+        )
+    }
 }
 
 /// `fmi3GetBoolean`.
@@ -502,30 +531,24 @@ pub unsafe extern "C" fn fmi3GetBoolean(
     values: *mut fmi3Boolean,
     nValues: usize,
 ) -> fmi3Status {
-    with(instance, "fmi3GetBoolean", |comp| {
-        let n = arrays(
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        get_scalars(
+            instance,
             "fmi3GetBoolean",
             valueReferences,
             nValueReferences,
-            values.is_null(),
+            values,
             nValues,
-        )?;
-        for k in 0..n {
-            // SAFETY: arrays of n elements.
-            let r = unsafe { *valueReferences.add(k) };
-            if let Value::Boolean(x) = comp.inst.get(r, "Boolean")? {
-                // SAFETY: as above.
-                unsafe { *values.add(k) = *x };
-            }
-        }
-        Ok(())
-    })
+            |i, r| Ok(matches!(i.get(r, "Boolean")?, Value::Boolean(true))),
+        )
+    }
 }
 
 /// `fmi3SetBoolean`.
 ///
 /// # Safety
-/// The arrays hold `nValueReferences` elements.
+/// The arrays hold `nValueReferences` elements (C `bool`, 0 or 1).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetBoolean(
     instance: fmi3Instance,
@@ -534,21 +557,18 @@ pub unsafe extern "C" fn fmi3SetBoolean(
     values: *const fmi3Boolean,
     nValues: usize,
 ) -> fmi3Status {
-    with(instance, "fmi3SetBoolean", |comp| {
-        let n = arrays(
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        set_scalars(
+            instance,
             "fmi3SetBoolean",
             valueReferences,
             nValueReferences,
-            values.is_null(),
+            values,
             nValues,
-        )?;
-        for k in 0..n {
-            // SAFETY: arrays of n elements (C `bool`, 0 or 1).
-            let (r, v) = unsafe { (*valueReferences.add(k), *values.add(k)) };
-            comp.inst.set(r, Value::Boolean(v))?;
-        }
-        Ok(())
-    })
+            |i, r, v| i.set(r, Value::Boolean(v)),
+        )
+    }
 }
 
 /// `fmi3GetString`: the strings stay valid until the next call on the instance that changes
