@@ -422,16 +422,23 @@ fn passages(s: &[f64], level: f64, min_gap: usize, last: bool, out: &mut Vec<(us
     }
 }
 
+/// The run of samples at or above `level` connected to `p` in the `len` samples `s(i)`:
+/// its first and last indices.
+fn run_around(s: impl Fn(usize) -> f64, len: usize, p: usize, level: f64) -> (usize, usize) {
+    let (mut lo, mut hi) = (p, p);
+    while lo > 0 && s(lo - 1) >= level {
+        lo -= 1;
+    }
+    while hi + 1 < len && s(hi + 1) >= level {
+        hi += 1;
+    }
+    (lo, hi)
+}
+
 /// The centroid of the passage around `p`: the mean sample index weighted by `s − level`
 /// over the samples at or above `level` connected to `p` \[samples\].
 fn centroid(s: &[f64], p: usize, level: f64) -> f64 {
-    let (mut lo, mut hi) = (p, p);
-    while lo > 0 && s[lo - 1] >= level {
-        lo -= 1;
-    }
-    while hi + 1 < s.len() && s[hi + 1] >= level {
-        hi += 1;
-    }
+    let (lo, hi) = run_around(|i| s[i], s.len(), p, level);
     let (mut w, mut wi) = (0.0, 0.0);
     for (i, v) in s.iter().enumerate().take(hi + 1).skip(lo) {
         w += v - level;
@@ -453,13 +460,7 @@ fn spread(y: &[f64], sign: f64, c: f64, level: f64) -> Option<f64> {
     if s(p).is_nan() || s(p) < level || level.is_nan() {
         return None;
     }
-    let (mut lo, mut hi) = (p, p);
-    while lo > 0 && s(lo - 1) >= level {
-        lo -= 1;
-    }
-    while hi + 1 < y.len() && s(hi + 1) >= level {
-        hi += 1;
-    }
+    let (lo, hi) = run_around(s, y.len(), p, level);
     if lo == 0 || hi + 1 == y.len() {
         return None; // the run may go on beyond the buffer
     }
@@ -874,28 +875,27 @@ impl StreamEstimator {
             };
             let next = self.cents.get(k + 1).copied();
             let column = AngleMap::of_column(c, &self.abuf);
-            let map = match (column, self.known_period, prev, next) {
-                (Some(m), _, _, _) => m,
-                (None, Some(p), _, _) => AngleMap::linear(c, p),
-                (None, None, Some(p), Some(n)) => AngleMap::through(p, c, n),
-                // The stream's first revolution need not wait for the passage after it: the
-                // ratio of its passage's width to the one before gives the acceleration.
+            // The stream's first revolution need not wait for a passage on each side: with
+            // one neighbour, the ratio of the two passages' widths gives the acceleration
+            // (from the passage before; or, for the first passage when its whole revolution
+            // is in the stream, to the passage after).
+            let early = match (column, self.known_period, prev, next) {
                 (None, None, Some(p), None) if self.rev == 0 && !self.early_failed_at(abs) => {
-                    match self.width_ratio(p, c) {
-                        Some(r) => AngleMap::backward(p, c, r),
-                        None => break,
-                    }
+                    self.width_ratio(p, c).map(|r| AngleMap::backward(p, c, r))
                 }
+                (None, None, None, Some(n)) if self.rev == 0 => {
+                    self.width_ratio(c, n).map(|r| AngleMap::forward(c, n, r))
+                }
+                _ => None,
+            };
+            let map = match (column, self.known_period, prev, next, early) {
+                (Some(m), _, _, _, _) => m,
+                (None, Some(p), _, _, _) => AngleMap::linear(c, p),
+                (None, None, Some(p), Some(n), _) => AngleMap::through(p, c, n),
+                (_, _, _, _, Some(m)) => m,
                 // Wait for the passage after it.
-                (None, None, Some(_), None) => break,
-                // The first passage, when its whole revolution is in the stream: from it and
-                // the next one, their widths giving the acceleration.
-                (None, None, None, Some(n))
-                    if self.rev == 0 && self.width_ratio(c, n).is_some() =>
-                {
-                    AngleMap::forward(c, n, self.width_ratio(c, n).unwrap_or(1.0))
-                }
-                (None, None, None, _) => {
+                (None, None, Some(_), None, None) => break,
+                (None, None, None, _, None) => {
                     // The first passage after a start or a gap: a neighbour only (one gap
                     // cannot tell the acceleration).
                     self.handled(abs);
@@ -937,7 +937,7 @@ impl StreamEstimator {
                     alpha.abs() * self.radius > self.cfg.max_acceleration_mps2
                 }
                 // The first revolution, by the widths: θ'' = 2b per sample².
-                (Some(_), None) | (None, Some(_)) if self.known_period.is_none() => {
+                _ if early.is_some() => {
                     (2.0 * map.b * fs * fs).abs() * self.radius > self.cfg.max_acceleration_mps2
                 }
                 _ => false,
@@ -1022,11 +1022,7 @@ impl StreamEstimator {
             // An early map (the first revolution, from two passages and their widths) that
             // does not fit is not reported: the passage waits for the one after it (or, the
             // first passage, stays a neighbour only), and the fit forgets it.
-            let early = self.rev == 0
-                && map.column.is_none()
-                && self.known_period.is_none()
-                && next.is_none() != prev.is_none();
-            if early
+            if early.is_some()
                 && !estimate
                     .as_ref()
                     .is_ok_and(|e| e.flags & (flags::MISFIT | flags::NOT_CONVERGED) == 0)
