@@ -4,7 +4,7 @@
 use crate::{DataFormat, EstimateArgs};
 use anyhow::{Context, Result, bail};
 use flexring::inverse::estimate::{EstimatorConfig, flags};
-use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator};
+use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator, WheelAngle};
 use std::io::Write;
 
 fn flag_text(f: u32) -> String {
@@ -230,8 +230,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     let mut pending: Vec<Sample> = Vec::with_capacity(FIRST_STEPS + 1);
     // The wheel angle: a `wheel_angle_rad` column, or a `speed_kmh` column integrated
     // (trapezoidal rule) [rad].
-    let radius = made.params.radius;
-    let mut angle: Option<(f64, f64)> = None; // (angle, speed [m/s]) at the previous row
+    let mut angle = WheelAngle::new(made.params.radius);
     // The stream, once started, and the time of its first sample.
     let mut stream: Option<(StreamEstimator, f64)> = None;
     // Lines that do not parse count as missing samples, flagged `parse_error` (the first
@@ -266,15 +265,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         }
         let wheel = match (row.wheel_angle_rad, row.speed_kmh) {
             (Some(a), _) => Some(a),
-            (None, Some(v)) => {
-                let v = flexring::kmh_to_mps(v);
-                let a = match angle {
-                    Some((a, v0)) => a + 0.5 * (v0 + v) / radius * (t - t_prev),
-                    None => 0.0,
-                };
-                angle = Some((a, v));
-                Some(a)
-            }
+            (None, Some(v)) => angle.advance(flexring::kmh_to_mps(v), t - t_prev),
             (None, None) => None,
         };
         t_prev = t;

@@ -8,7 +8,7 @@ use crate::variables::{
     Causality, FmuKind, Value, Variable, index_of, tire_keys, value_reference, variables,
 };
 use flexring::inverse::estimate::{EstimatorConfig, flags};
-use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator};
+use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator, WheelAngle};
 use flexring::sensor::{Placement, SensorKind, wrap_angle};
 use flexring::{LoadCase, LoadModel, Model, ModelConfig, Params, PatchSpec, Preset};
 
@@ -330,7 +330,7 @@ impl Instance {
                     name: "sensor",
                     reason: "the estimator has no input for this sensor's samples",
                 })?;
-                Unit::Estimator(Box::new(EstimatorUnit::new(setup, kind, sample_input)?))
+                Unit::Estimator(Box::new(EstimatorUnit::new(setup, kind, sample_input)))
             }
         })
     }
@@ -815,9 +815,8 @@ pub struct EstimatorUnit {
     step_s: f64,
     /// The time of the first sample \[s\]: the stream's times count from it.
     t_first_s: f64,
-    /// The wheel angle integrated from the known speed (trapezoidal) \[rad\], and the speed
-    /// of the sample before \[m/s\].
-    angle: Option<(f64, f64)>,
+    /// The wheel angle integrated from the known speed.
+    angle: WheelAngle,
     /// Every input so far (time, sample, speed, p0): what a serialised state replays
     /// (32 bytes a step), up to [`MAX_HISTORY_STEPS`].
     history: Vec<[f64; 4]>,
@@ -830,21 +829,21 @@ pub struct EstimatorUnit {
 }
 
 impl EstimatorUnit {
-    fn new(setup: Setup, kind: SensorKind, sample_input: usize) -> Result<EstimatorUnit> {
-        Ok(EstimatorUnit {
+    fn new(setup: Setup, kind: SensorKind, sample_input: usize) -> EstimatorUnit {
+        EstimatorUnit {
+            angle: WheelAngle::new(setup.params.radius),
             setup,
             kind,
             sample_input,
             stream: None,
             step_s: f64::NAN,
             t_first_s: 0.0,
-            angle: None,
             history: Vec::new(),
             history_full: false,
             history_limit: MAX_HISTORY_STEPS,
             last: None,
             revolutions: 0,
-        })
+        }
     }
 
     fn make_stream(&self, step_s: f64) -> Result<StreamEstimator> {
@@ -886,21 +885,13 @@ impl EstimatorUnit {
         } else {
             self.history_full = true;
         }
+        // A speed of 0 is "not known": no angle for this sample.
         let v = if speed_kmh > 0.0 {
             flexring::kmh_to_mps(speed_kmh)
         } else {
             f64::NAN
         };
-        let theta = match (self.angle, v.is_finite()) {
-            (Some((a, v0)), true) => a + 0.5 * (v0 + v) * step_s / self.setup.params.radius,
-            (None, true) => 0.0,
-            (_, false) => f64::NAN,
-        };
-        self.angle = if v.is_finite() {
-            Some((theta, v))
-        } else {
-            None
-        };
+        let theta = self.angle.advance(v, step_s).unwrap_or(f64::NAN);
         let (mut last, mut count) = (None, 0);
         let stream = self.stream.as_mut().ok_or(FmuError::NotSettable {
             name: "stream",

@@ -368,3 +368,19 @@ fn first_estimate_at_any_start_phase() {
         100.0 * worst_err
     );
 }
+
+/// The wheel angle from a speed signal: the trapezoidal rule from 0 at the first known
+/// speed; a sample without a speed gives no angle and leaves the integration where it was.
+#[test]
+fn the_wheel_angle_integrates_the_speed() {
+    use flexring::inverse::stream::WheelAngle;
+    let mut a = WheelAngle::new(0.25);
+    assert_eq!(a.advance(f64::NAN, 0.1), None);
+    assert_eq!(a.advance(10.0, 0.1), Some(0.0));
+    // A ramp 10 → 12 m/s over 0.1 s: the mean speed 11 m/s over R = 0.25 m.
+    let th = a.advance(12.0, 0.1).unwrap();
+    assert!((th - 11.0 * 0.1 / 0.25).abs() < 1e-12, "{th}");
+    assert_eq!(a.advance(f64::NAN, 0.1), None);
+    let th2 = a.advance(12.0, 0.1).unwrap();
+    assert!((th2 - th - 12.0 * 0.1 / 0.25).abs() < 1e-12, "{th2}");
+}

@@ -159,6 +159,42 @@ fn no_faults(f: &u32) -> bool {
     *f == 0
 }
 
+/// The wheel angle integrated from a speed signal by the trapezoidal rule, for
+/// [`StreamEstimator::push_with`] when a record gives the speed rather than the angle (a
+/// vehicle-bus speed column, an FMU's speed input).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelAngle {
+    radius_m: f64,
+    /// The angle \[rad\] and the speed \[m/s\] at the last sample with a speed.
+    last: Option<(f64, f64)>,
+}
+
+impl WheelAngle {
+    /// An integrator for a wheel of rolling radius `radius_m` \[m\]; its first sample with a
+    /// speed is at angle 0.
+    pub fn new(radius_m: f64) -> WheelAngle {
+        WheelAngle {
+            radius_m,
+            last: None,
+        }
+    }
+
+    /// The angle \[rad\] at a sample `dt_s` \[s\] after the previous one, at `speed_mps`
+    /// \[m/s\]: `θ + (v₀ + v) dt / 2R`. A non-finite speed (not known there) gives None and
+    /// leaves the integration at its last sample with a speed.
+    pub fn advance(&mut self, speed_mps: f64, dt_s: f64) -> Option<f64> {
+        if !speed_mps.is_finite() {
+            return None;
+        }
+        let a = match self.last {
+            Some((a, v0)) => a + 0.5 * (v0 + speed_mps) / self.radius_m * dt_s,
+            None => 0.0,
+        };
+        self.last = Some((a, speed_mps));
+        Some(a)
+    }
+}
+
 /// A streaming estimator: push samples, get one [`Revolution`] per revolution.
 #[derive(Debug, Clone)]
 pub struct StreamEstimator {
