@@ -500,77 +500,165 @@ pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     })
 }
 
-/// Reads `n` values of type `ty` into `out` by `get`.
+/// Checks the arrays of a getter or setter: the variables are scalars, so `nvalues` equals
+/// `nvr` (FMI 2 passes `nvr` for both), and no array is null when there is something to
+/// read.
+fn check_arrays(
+    function: &'static str,
+    vr: *const u32,
+    nvr: usize,
+    values_null: bool,
+    nvalues: usize,
+) -> Result<usize> {
+    if nvalues != nvr {
+        return Err(FmuError::InvalidValue {
+            name: "nValues",
+            value: nvalues.to_string(),
+            reason: format!(
+                "the variables are scalars: nValues must equal nValueReferences ({nvr})"
+            ),
+        });
+    }
+    if nvr > 0 && (vr.is_null() || values_null) {
+        return Err(null(function, "the value references or the values"));
+    }
+    Ok(nvr)
+}
+
+/// Reads `nvr` scalars by `read` into the caller's array, for the getters of both FMI
+/// versions.
 ///
 /// # Safety
-/// `vr` and `value` hold `nvr` elements (or are null with `nvr = 0`).
-unsafe fn get_values<T>(
+/// `vr` and `values` hold `nvr` elements when `nvr > 0`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) unsafe fn get_scalars<T>(
+    version: u8,
+    c: *mut c_void,
+    function: &'static str,
+    vr: *const u32,
+    nvr: usize,
+    values: *mut T,
+    nvalues: usize,
+    read: impl Fn(&Instance, u32) -> Result<T>,
+) -> c_int {
+    with_version(version, c, function, |comp| {
+        let n = check_arrays(function, vr, nvr, values.is_null(), nvalues)?;
+        for k in 0..n {
+            // SAFETY: arrays of n elements (checked non-null when n > 0).
+            unsafe { *values.add(k) = read(&comp.inst, *vr.add(k))? };
+        }
+        Ok(())
+    })
+}
+
+/// Sets `nvr` scalars from the caller's array by `write`, for the setters of both FMI
+/// versions.
+///
+/// # Safety
+/// `vr` and `values` hold `nvr` elements when `nvr > 0`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) unsafe fn set_scalars<T: Copy>(
+    version: u8,
+    c: *mut c_void,
+    function: &'static str,
+    vr: *const u32,
+    nvr: usize,
+    values: *const T,
+    nvalues: usize,
+    write: impl Fn(&mut Instance, u32, T) -> Result<()>,
+) -> c_int {
+    with_version(version, c, function, |comp| {
+        let n = check_arrays(function, vr, nvr, values.is_null(), nvalues)?;
+        for k in 0..n {
+            // SAFETY: arrays of n elements (checked non-null when n > 0).
+            let (r, v) = unsafe { (*vr.add(k), *values.add(k)) };
+            write(&mut comp.inst, r, v)?;
+        }
+        Ok(())
+    })
+}
+
+/// The String getter of both FMI versions: the strings stay valid until the next call on
+/// the component that changes them (a string getter or setter, reset, set state, free).
+///
+/// # Safety
+/// `vr` and `values` hold `nvr` elements when `nvr > 0`.
+pub(crate) unsafe fn get_strings(
+    version: u8,
+    c: *mut c_void,
+    function: &'static str,
+    vr: *const u32,
+    nvr: usize,
+    values: *mut *const c_char,
+    nvalues: usize,
+) -> c_int {
+    with_version(version, c, function, |comp| {
+        let n = check_arrays(function, vr, nvr, values.is_null(), nvalues)?;
+        comp.strings.clear();
+        for k in 0..n {
+            // SAFETY: arrays of n elements (checked non-null when n > 0).
+            let r = unsafe { *vr.add(k) };
+            let s = match comp.inst.get(r, "String")? {
+                Value::String(s) => CString::new(s.as_str()).unwrap_or_default(),
+                _ => CString::default(),
+            };
+            // SAFETY: as above; a CString's bytes do not move when the Vec grows.
+            unsafe { *values.add(k) = s.as_ptr() };
+            comp.strings.push(s);
+        }
+        Ok(())
+    })
+}
+
+/// The String setter of both FMI versions (each string NUL-terminated, none null).
+///
+/// # Safety
+/// `vr` and `values` hold `nvr` elements when `nvr > 0`.
+pub(crate) unsafe fn set_strings(
+    version: u8,
+    c: *mut c_void,
+    function: &'static str,
+    vr: *const u32,
+    nvr: usize,
+    values: *const *const c_char,
+    nvalues: usize,
+) -> c_int {
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        set_scalars(version, c, function, vr, nvr, values, nvalues, |i, r, p| {
+            if p.is_null() {
+                return Err(null(function, "a string"));
+            }
+            // NUL-terminated by the caller (this closure runs inside the unsafe block above).
+            let s = CStr::from_ptr(p).to_string_lossy().into_owned();
+            i.set(r, Value::String(s))
+        })
+    }
+}
+
+/// An FMI 2 Real, Integer or Boolean getter: the value of type `ty` converted by `f`.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+unsafe fn get2<T>(
     c: fmi2Component,
     function: &'static str,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut T,
     ty: &'static str,
-    mut convert: impl FnMut(&Value, &mut T),
+    f: impl Fn(&Value) -> Option<T>,
 ) -> fmi2Status {
-    with(c, function, |comp| {
-        if nvr == 0 {
-            return Ok(());
-        }
-        if vr.is_null() {
-            return Err(null(function, "vr"));
-        }
-        if value.is_null() {
-            return Err(null(function, "value"));
-        }
-        // SAFETY: the caller passes arrays of nvr elements.
-        let (vrs, out) = unsafe {
-            (
-                std::slice::from_raw_parts(vr, nvr),
-                std::slice::from_raw_parts_mut(value, nvr),
-            )
-        };
-        for (r, o) in vrs.iter().zip(out.iter_mut()) {
-            convert(comp.inst.get(*r, ty)?, o);
-        }
-        Ok(())
-    })
-}
-
-/// Sets `n` values built by `make`.
-///
-/// # Safety
-/// `vr` and `value` hold `nvr` elements (or are null with `nvr = 0`).
-unsafe fn set_values<T>(
-    c: fmi2Component,
-    function: &'static str,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const T,
-    mut make: impl FnMut(&T) -> Result<Value>,
-) -> fmi2Status {
-    with(c, function, |comp| {
-        if nvr == 0 {
-            return Ok(());
-        }
-        if vr.is_null() {
-            return Err(null(function, "vr"));
-        }
-        if value.is_null() {
-            return Err(null(function, "value"));
-        }
-        // SAFETY: the caller passes arrays of nvr elements.
-        let (vrs, vals) = unsafe {
-            (
-                std::slice::from_raw_parts(vr, nvr),
-                std::slice::from_raw_parts(value, nvr),
-            )
-        };
-        for (r, v) in vrs.iter().zip(vals) {
-            comp.inst.set(*r, make(v)?)?;
-        }
-        Ok(())
-    })
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        get_scalars(2, c, function, vr, nvr, value, nvr, |i, r| {
+            f(i.get(r, ty)?).ok_or(FmuError::ValueReference {
+                vr: r,
+                expected: ty,
+                fmu: i.kind().model_identifier(),
+            })
+        })
+    }
 }
 
 /// `fmi2GetReal`.
@@ -586,10 +674,9 @@ pub unsafe extern "C" fn fmi2GetReal(
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
     unsafe {
-        get_values(c, "fmi2GetReal", vr, nvr, value, "Real", |v, o| {
-            if let Value::Real(x) = v {
-                *o = *x;
-            }
+        get2(c, "fmi2GetReal", vr, nvr, value, "Real", |v| match v {
+            Value::Real(x) => Some(*x),
+            _ => None,
         })
     }
 }
@@ -607,11 +694,18 @@ pub unsafe extern "C" fn fmi2GetInteger(
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
     unsafe {
-        get_values(c, "fmi2GetInteger", vr, nvr, value, "Integer", |v, o| {
-            if let Value::Integer(x) = v {
-                *o = *x;
-            }
-        })
+        get2(
+            c,
+            "fmi2GetInteger",
+            vr,
+            nvr,
+            value,
+            "Integer",
+            |v| match v {
+                Value::Integer(x) => Some(*x),
+                _ => None,
+            },
+        )
     }
 }
 
@@ -628,16 +722,24 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
     unsafe {
-        get_values(c, "fmi2GetBoolean", vr, nvr, value, "Boolean", |v, o| {
-            if let Value::Boolean(x) = v {
-                *o = *x as fmi2Boolean;
-            }
-        })
+        get2(
+            c,
+            "fmi2GetBoolean",
+            vr,
+            nvr,
+            value,
+            "Boolean",
+            |v| match v {
+                Value::Boolean(x) => Some(*x as fmi2Boolean),
+                _ => None,
+            },
+        )
     }
 }
 
 /// `fmi2GetString`: the strings stay valid until the next call on the component that
-/// changes them (`fmi2SetString`, `fmi2Reset`, `fmi2SetFMUstate`, `fmi2FreeInstance`).
+/// changes them (`fmi2GetString`, `fmi2SetString`, `fmi2Reset`, `fmi2SetFMUstate`,
+/// `fmi2FreeInstance`).
 ///
 /// # Safety
 /// `vr` and `value` hold `nvr` elements.
@@ -648,32 +750,8 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    with(c, "fmi2GetString", |comp| {
-        if nvr == 0 {
-            return Ok(());
-        }
-        if vr.is_null() || value.is_null() {
-            return Err(null("fmi2GetString", "vr or value"));
-        }
-        // SAFETY: arrays of nvr elements.
-        let (vrs, out) = unsafe {
-            (
-                std::slice::from_raw_parts(vr, nvr),
-                std::slice::from_raw_parts_mut(value, nvr),
-            )
-        };
-        comp.strings.clear();
-        for (r, o) in vrs.iter().zip(out.iter_mut()) {
-            let s = match comp.inst.get(*r, "String")? {
-                Value::String(s) => CString::new(s.as_str()).unwrap_or_default(),
-                _ => CString::default(),
-            };
-            // A CString's bytes do not move when the Vec grows.
-            *o = s.as_ptr();
-            comp.strings.push(s);
-        }
-        Ok(())
-    })
+    // SAFETY: forwarded from the caller.
+    unsafe { get_strings(2, c, "fmi2GetString", vr, nvr, value, nvr) }
 }
 
 /// `fmi2SetReal`.
@@ -688,7 +766,11 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const fmi2Real,
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
-    unsafe { set_values(c, "fmi2SetReal", vr, nvr, value, |x| Ok(Value::Real(*x))) }
+    unsafe {
+        set_scalars(2, c, "fmi2SetReal", vr, nvr, value, nvr, |i, r, x| {
+            i.set(r, Value::Real(x))
+        })
+    }
 }
 
 /// `fmi2SetInteger`.
@@ -704,8 +786,8 @@ pub unsafe extern "C" fn fmi2SetInteger(
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
     unsafe {
-        set_values(c, "fmi2SetInteger", vr, nvr, value, |x| {
-            Ok(Value::Integer(*x))
+        set_scalars(2, c, "fmi2SetInteger", vr, nvr, value, nvr, |i, r, x| {
+            i.set(r, Value::Integer(x))
         })
     }
 }
@@ -723,8 +805,8 @@ pub unsafe extern "C" fn fmi2SetBoolean(
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
     unsafe {
-        set_values(c, "fmi2SetBoolean", vr, nvr, value, |x| {
-            Ok(Value::Boolean(*x != 0))
+        set_scalars(2, c, "fmi2SetBoolean", vr, nvr, value, nvr, |i, r, x| {
+            i.set(r, Value::Boolean(x != 0))
         })
     }
 }
@@ -741,16 +823,7 @@ pub unsafe extern "C" fn fmi2SetString(
     value: *const fmi2String,
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
-    unsafe {
-        set_values(c, "fmi2SetString", vr, nvr, value, |s| {
-            if s.is_null() {
-                return Err(null("fmi2SetString", "value[i]"));
-            }
-            // NUL-terminated by the caller (this closure runs inside the caller's unsafe block).
-            let s = CStr::from_ptr(*s);
-            Ok(Value::String(s.to_string_lossy().into_owned()))
-        })
-    }
+    unsafe { set_strings(2, c, "fmi2SetString", vr, nvr, value, nvr) }
 }
 
 /// `fmi2GetFMUstate`: a copy of the instance (`*FMUstate` reused if it is one).

@@ -16,8 +16,8 @@
 
 use crate::error::{FmuError, Result};
 use crate::fmi2::{
-    Component, Logger, deserialize_state, free_state, get_state, null, serialize_state, set_state,
-    state_size, with_version,
+    Component, Logger, deserialize_state, free_state, get_scalars, get_state, get_strings, null,
+    serialize_state, set_scalars, set_state, set_strings, state_size, with_version,
 };
 use crate::unit::Instance;
 use crate::variables::{FmuKind, Value, variables};
@@ -325,77 +325,6 @@ pub extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
     })
 }
 
-/// Checks the arrays of a getter or setter: scalar variables only, so `nValues` equals
-/// `nValueReferences`, and no null array when there is something to read.
-fn arrays(
-    function: &'static str,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values_null: bool,
-    nvalues: usize,
-) -> Result<usize> {
-    if nvalues != nvr {
-        return Err(FmuError::InvalidValue {
-            name: "nValues",
-            value: nvalues.to_string(),
-            reason: format!(
-                "the variables are scalars: nValues must equal nValueReferences ({nvr})"
-            ),
-        });
-    }
-    if nvr > 0 && (vr.is_null() || values_null) {
-        return Err(null(function, "valueReferences or values"));
-    }
-    Ok(nvr)
-}
-
-/// Reads `n` scalars by `read` into the caller's array (checked by [`arrays`]).
-///
-/// # Safety
-/// `vr` and `values` hold `nvr` elements when `nvr > 0`.
-unsafe fn get_scalars<T>(
-    instance: fmi3Instance,
-    function: &'static str,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut T,
-    nvalues: usize,
-    read: impl Fn(&Instance, u32) -> Result<T>,
-) -> fmi3Status {
-    with(instance, function, |comp| {
-        let n = arrays(function, vr, nvr, values.is_null(), nvalues)?;
-        for k in 0..n {
-            // SAFETY: arrays of n elements (checked non-null when n > 0).
-            unsafe { *values.add(k) = read(&comp.inst, *vr.add(k))? };
-        }
-        Ok(())
-    })
-}
-
-/// Sets `n` scalars from the caller's array by `write` (checked by [`arrays`]).
-///
-/// # Safety
-/// `vr` and `values` hold `nvr` elements when `nvr > 0`.
-unsafe fn set_scalars<T: Copy>(
-    instance: fmi3Instance,
-    function: &'static str,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const T,
-    nvalues: usize,
-    write: impl Fn(&mut Instance, u32, T) -> Result<()>,
-) -> fmi3Status {
-    with(instance, function, |comp| {
-        let n = arrays(function, vr, nvr, values.is_null(), nvalues)?;
-        for k in 0..n {
-            // SAFETY: arrays of n elements (checked non-null when n > 0).
-            let (r, v) = unsafe { (*vr.add(k), *values.add(k)) };
-            write(&mut comp.inst, r, v)?;
-        }
-        Ok(())
-    })
-}
-
 /// `fmi3GetFloat64`; the value reference after the table's is the independent `time`.
 ///
 /// # Safety
@@ -411,6 +340,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     // SAFETY: forwarded from the caller.
     unsafe {
         get_scalars(
+            3,
             instance,
             "fmi3GetFloat64",
             valueReferences,
@@ -445,6 +375,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     // SAFETY: forwarded from the caller.
     unsafe {
         set_scalars(
+            3,
             instance,
             "fmi3SetFloat64",
             valueReferences,
@@ -479,6 +410,7 @@ pub unsafe extern "C" fn fmi3GetInt32(
     // SAFETY: forwarded from the caller.
     unsafe {
         get_scalars(
+            3,
             instance,
             "fmi3GetInt32",
             valueReferences,
@@ -508,6 +440,7 @@ pub unsafe extern "C" fn fmi3SetInt32(
     // SAFETY: forwarded from the caller.
     unsafe {
         set_scalars(
+            3,
             instance,
             "fmi3SetInt32",
             valueReferences,
@@ -534,6 +467,7 @@ pub unsafe extern "C" fn fmi3GetBoolean(
     // SAFETY: forwarded from the caller.
     unsafe {
         get_scalars(
+            3,
             instance,
             "fmi3GetBoolean",
             valueReferences,
@@ -560,6 +494,7 @@ pub unsafe extern "C" fn fmi3SetBoolean(
     // SAFETY: forwarded from the caller.
     unsafe {
         set_scalars(
+            3,
             instance,
             "fmi3SetBoolean",
             valueReferences,
@@ -584,28 +519,18 @@ pub unsafe extern "C" fn fmi3GetString(
     values: *mut fmi3String,
     nValues: usize,
 ) -> fmi3Status {
-    with(instance, "fmi3GetString", |comp| {
-        let n = arrays(
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        get_strings(
+            3,
+            instance,
             "fmi3GetString",
             valueReferences,
             nValueReferences,
-            values.is_null(),
+            values,
             nValues,
-        )?;
-        comp.strings.clear();
-        for k in 0..n {
-            // SAFETY: arrays of n elements.
-            let r = unsafe { *valueReferences.add(k) };
-            let s = match comp.inst.get(r, "String")? {
-                Value::String(s) => CString::new(s.as_str()).unwrap_or_default(),
-                _ => CString::default(),
-            };
-            // SAFETY: as above; a CString's bytes do not move when the Vec grows.
-            unsafe { *values.add(k) = s.as_ptr() };
-            comp.strings.push(s);
-        }
-        Ok(())
-    })
+        )
+    }
 }
 
 /// `fmi3SetString`.
@@ -620,26 +545,18 @@ pub unsafe extern "C" fn fmi3SetString(
     values: *const fmi3String,
     nValues: usize,
 ) -> fmi3Status {
-    with(instance, "fmi3SetString", |comp| {
-        let n = arrays(
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        set_strings(
+            3,
+            instance,
             "fmi3SetString",
             valueReferences,
             nValueReferences,
-            values.is_null(),
+            values,
             nValues,
-        )?;
-        for k in 0..n {
-            // SAFETY: arrays of n elements.
-            let (r, p) = unsafe { (*valueReferences.add(k), *values.add(k)) };
-            if p.is_null() {
-                return Err(null("fmi3SetString", "values[i]"));
-            }
-            // SAFETY: NUL-terminated by the caller.
-            let s = unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-            comp.inst.set(r, Value::String(s))?;
-        }
-        Ok(())
-    })
+        )
+    }
 }
 
 /// `fmi3DoStep`: the inputs held over the step, the outputs at its end; never an event, an

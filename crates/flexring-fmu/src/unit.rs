@@ -233,7 +233,8 @@ impl Instance {
         )
     }
 
-    fn set_output(&mut self, name: &str, value: Value) {
+    /// Writes the value of the variable `name` (the resolved parameters, at initialisation).
+    fn set_named(&mut self, name: &str, value: Value) {
         if let Some(i) = index_of(&self.table, name) {
             self.values[i] = value;
         }
@@ -266,10 +267,10 @@ impl Instance {
             params.set("p0", self.real("p0_pa"))?;
         }
         params.validate()?;
-        self.set_output("p0_pa", Value::Real(params.p0));
+        self.set_named("p0_pa", Value::Real(params.p0));
         for (key, _) in tire_keys() {
             let v = params.get(key)?;
-            self.set_output(key, Value::Real(v));
+            self.set_named(key, Value::Real(v));
         }
         let sensor_offset_m = if self.was_set("sensor_offset_m") {
             self.real("sensor_offset_m")
@@ -277,7 +278,7 @@ impl Instance {
             params.inner_liner_offset()
         };
         params.check_sensor_offset(sensor_offset_m)?;
-        self.set_output("sensor_offset_m", Value::Real(sensor_offset_m));
+        self.set_named("sensor_offset_m", Value::Real(sensor_offset_m));
         let load = load_model(self.integer("load_model"))?;
         Ok(Setup {
             params,
@@ -491,11 +492,6 @@ impl Instance {
             ("modes", Value::Integer(i)) if !(0..=4096).contains(i) => {
                 return Err(invalid("0 (the converged rule) to 4096".into()));
             }
-            ("p0_pa", Value::Real(x)) => {
-                let mut p = Preset::Table2.params();
-                p.set("p0", *x)?;
-                p.validate().map_err(|e| invalid(e.to_string()))?;
-            }
             ("fz_n", Value::Real(x)) if self.kind == FmuKind::Sensor => {
                 flexring::limits::check("fz_n", *x)?;
             }
@@ -517,9 +513,10 @@ impl Instance {
             ("sensor_offset_m", Value::Real(x)) if !x.is_finite() => {
                 return Err(invalid("the offset must be finite".into()));
             }
-            (key, Value::Real(x)) if tire_keys().any(|(k, _)| k == key) => {
+            // A tire parameter, or the pressure (the key p0): by Params' own rules.
+            (key, Value::Real(x)) if key == "p0_pa" || tire_keys().any(|(k, _)| k == key) => {
                 let mut p = Preset::Table2.params();
-                p.set(key, *x)?;
+                p.set(if key == "p0_pa" { "p0" } else { key }, *x)?;
                 p.validate().map_err(|e| invalid(e.to_string()))?;
             }
             // The sensor samples of the estimator: a missing one is NaN, which the stream
