@@ -139,6 +139,35 @@ pub struct Variable {
     pub description: String,
 }
 
+impl Variable {
+    /// The FMI variability: parameters are fixed, Reals continuous, the rest discrete.
+    fn variability(&self) -> &'static str {
+        match (&self.causality, &self.start) {
+            (Causality::Parameter, _) => "fixed",
+            (_, Value::Real(_)) => "continuous",
+            _ => "discrete",
+        }
+    }
+
+    /// The `initial` attribute: exact for parameters, calculated for outputs, none for
+    /// inputs.
+    fn initial_attr(&self) -> &'static str {
+        match self.causality {
+            Causality::Parameter => " initial=\"exact\"",
+            Causality::Input => "",
+            Causality::Output => " initial=\"calculated\"",
+        }
+    }
+
+    /// The `unit` attribute of a Real with an SI unit ([`unit_of`]), else nothing.
+    fn unit_attr(&self) -> String {
+        match (&self.start, unit_of(self.name)) {
+            (Value::Real(_), Some(u)) => format!(" unit=\"{}\"", xml_escape(u)),
+            _ => String::new(),
+        }
+    }
+}
+
 /// The tire parameters that are FMU parameters: [`KEYS`] less `p0` (the input `p0_pa`).
 pub fn tire_keys() -> impl Iterator<Item = (&'static str, &'static str)> {
     KEYS.iter()
@@ -476,16 +505,7 @@ pub fn model_description(kind: FmuKind) -> String {
     );
     let _ = writeln!(x, "  <ModelVariables>");
     for (vr, v) in table.iter().enumerate() {
-        let variability = match (&v.causality, &v.start) {
-            (Causality::Parameter, _) => "fixed",
-            (_, Value::Real(_)) => "continuous",
-            _ => "discrete",
-        };
-        let initial = match v.causality {
-            Causality::Parameter => " initial=\"exact\"",
-            Causality::Input => "",
-            Causality::Output => " initial=\"calculated\"",
-        };
+        let (variability, initial) = (v.variability(), v.initial_attr());
         let _ = writeln!(
             x,
             r#"    <!-- {index} --><ScalarVariable name="{name}" valueReference="{vr}" description="{d}" causality="{c}" variability="{variability}"{initial}>"#,
@@ -504,11 +524,12 @@ pub fn model_description(kind: FmuKind) -> String {
                 Value::String(s) => format!(" start=\"{}\"", xml_escape(s)),
             }
         };
-        let unit = match (&v.start, unit_of(v.name)) {
-            (Value::Real(_), Some(u)) => format!(" unit=\"{}\"", xml_escape(u)),
-            _ => String::new(),
-        };
-        let _ = writeln!(x, "      <{}{start}{unit}/>", v.start.type_name());
+        let _ = writeln!(
+            x,
+            "      <{}{start}{}/>",
+            v.start.type_name(),
+            v.unit_attr()
+        );
         let _ = writeln!(x, "    </ScalarVariable>");
     }
     let _ = writeln!(x, "  </ModelVariables>");
@@ -569,20 +590,13 @@ pub fn model_description_fmi3(kind: FmuKind) -> String {
             Value::Boolean(s) => ("Boolean", format!(" start=\"{s}\"")),
             Value::String(_) => ("String", String::new()),
         };
-        let variability = match (&v.causality, &v.start) {
-            (Causality::Parameter, _) => "fixed",
-            (_, Value::Real(_)) => "continuous",
-            _ => "discrete",
+        // Outputs have no start value.
+        let start = if v.causality == Causality::Output {
+            String::new()
+        } else {
+            start
         };
-        let (start, initial) = match v.causality {
-            Causality::Parameter => (start, " initial=\"exact\""),
-            Causality::Input => (start, ""),
-            Causality::Output => (String::new(), " initial=\"calculated\""),
-        };
-        let unit = match (&v.start, unit_of(v.name)) {
-            (Value::Real(_), Some(u)) => format!(" unit=\"{}\"", xml_escape(u)),
-            _ => String::new(),
-        };
+        let (variability, initial, unit) = (v.variability(), v.initial_attr(), v.unit_attr());
         let head = format!(
             "    <{ty} name=\"{name}\" valueReference=\"{vr}\" description=\"{d}\" causality=\"{c}\" variability=\"{variability}\"{initial}{start}{unit}",
             name = v.name,
