@@ -590,6 +590,7 @@ pub use grid::GridEvaluator;
 #[cfg(feature = "std")]
 mod grid {
     use super::{ModalResponse, check_len};
+    use crate::math::{cos, sin};
     use crate::{Error, Result};
     use alloc::sync::Arc;
     use alloc::vec;
@@ -599,12 +600,24 @@ mod grid {
     use rustfft::{Fft, FftPlanner};
 
     /// Evaluates a [`ModalResponse`] on the uniform grid `φ_j = −π + 2πj/N` (see
-    /// [`super::uniform_grid`]) with two inverse FFTs of length N: a complex one for `v + i·w`
-    /// and a real one for the strain. `O(N log N)` instead of `O(N · N_modes)`; allocation-free after
-    /// [`GridEvaluator::new`], which plans the FFT (RustFFT's planner).
+    /// [`super::uniform_grid`]) by inverse FFTs. `O(N log N)` instead of `O(N · N_modes)`;
+    /// allocation-free after [`GridEvaluator::new`], which plans the FFTs (RustFFT's planner).
     ///
-    /// The series is exact on the grid when `N > 2·N_modes`; for coarser grids the evaluator
-    /// falls back on the direct series ([`ModalResponse::evaluate`]).
+    /// Each field u (v, w, ε) is a real series of modes 0..=M on N points. On an even grid
+    /// with `4M < N` (the usual case: the reference case has M = 30 on N = 360), the even and
+    /// the odd points are two grids of H = N/2 points on which the modes do not alias, and
+    ///
+    /// ```text
+    /// u(φ_{2l}) + i·u(φ_{2l+1}) = Σ_k U_k (1 + i t_k) e^{2πi k l / H},   t_k = e^{2πi k / N}
+    /// ```
+    ///
+    /// with U_k the field's spectrum on the N-point grid. So one complex inverse FFT of length
+    /// H per field gives it, written in place in the caller's buffer (N reals are H complex
+    /// numbers, even points in the real parts): 3·H = 1.5·N points of FFT, no real-FFT
+    /// post-processing and no copy. Otherwise (N odd, or `4M ≥ N > 2M`), a complex FFT of
+    /// length N gives `v + i·w` and a real one the strain. The series is exact on the grid
+    /// when `N > 2M`; for coarser grids the evaluator falls back on the direct series
+    /// ([`ModalResponse::evaluate`]).
     pub struct GridEvaluator {
         n: usize,
         phi: Vec<f64>,
@@ -614,12 +627,111 @@ mod grid {
         spectrum: Vec<Complex64>,
         scratch: Vec<Complex64>,
         real_scratch: Vec<Complex64>,
+        halves: Option<Halves>,
+    }
+
+    /// The plan of the even/odd split: the FFT of length H = N/2 and the twiddles
+    /// `t_k = e^{2πik/N}`, k < H/2.
+    struct Halves {
+        h: usize,
+        fft: Arc<dyn Fft<f64>>,
+        twiddle: Vec<Complex64>,
+        scratch: Vec<Complex64>,
     }
 
     impl core::fmt::Debug for GridEvaluator {
         fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
             f.debug_struct("GridEvaluator").field("n", &self.n).finish()
         }
+    }
+
+    /// `i·z`.
+    #[inline(always)]
+    fn times_i(z: Complex64) -> Complex64 {
+        Complex64::new(-z.im, z.re)
+    }
+
+    /// The signs `(−1)^m / 2` of the grid's start at −π (`e^{imφ_j} = (−1)^m e^{2πimj/N}`)
+    /// and of the two conjugate bins that carry each real mode.
+    #[inline(always)]
+    fn half_sign(m: usize) -> f64 {
+        if m.is_multiple_of(2) { 0.5 } else { -0.5 }
+    }
+
+    /// N = 2H reals as H complex numbers (re = even index, im = odd index).
+    fn as_complex(x: &mut [f64]) -> &mut [Complex64] {
+        let h = x.len() / 2;
+        // SAFETY: `Complex<f64>` is `#[repr(C)]` with two `f64` fields (size 16, alignment
+        // 8, that of f64), so 2h contiguous f64 are h valid Complex64; the borrow of `x` is
+        // held for the lifetime of the result.
+        unsafe { core::slice::from_raw_parts_mut(x.as_mut_ptr().cast::<Complex64>(), h) }
+    }
+
+    impl Halves {
+        /// The even/odd plan of an N-point grid, when N is even.
+        fn new(n: usize, planner: &mut FftPlanner<f64>) -> Option<Halves> {
+            if !n.is_multiple_of(2) || n < 4 {
+                return None;
+            }
+            let h = n / 2;
+            let fft = planner.plan_fft_inverse(h);
+            let step = 2.0 * core::f64::consts::PI / n as f64;
+            let twiddle = (0..h.div_ceil(2))
+                .map(|k| {
+                    let a = step * k as f64;
+                    Complex64::new(cos(a), sin(a))
+                })
+                .collect();
+            Some(Halves {
+                h,
+                scratch: vec![Complex64::new(0.0, 0.0); fft.get_inplace_scratch_len()],
+                fft,
+                twiddle,
+            })
+        }
+
+        /// Whether modes 0..=`modes` fit (do not alias on H points: bins m and H − m apart).
+        fn fits(&self, modes: usize) -> bool {
+            2 * modes < self.h && modes < self.twiddle.len()
+        }
+
+        /// One real field into `out` (length N = 2H): its constant `dc` and its spectrum
+        /// `spectrum(m)` = U_m on bin m, m = 1..=modes (with conj(U_m) on bin −m), packed as
+        /// `U (1 + i t)` and transformed in place.
+        fn field(
+            &mut self,
+            modes: usize,
+            dc: f64,
+            spectrum: impl Fn(usize) -> Complex64,
+            out: &mut [f64],
+        ) {
+            let h = self.h;
+            let z = as_complex(out);
+            z[0] = Complex64::new(dc, dc);
+            for m in 1..=modes {
+                let t = self.twiddle[m];
+                let u = spectrum(m);
+                let uc = u.conj();
+                z[m] = u + times_i(u * t);
+                z[h - m] = uc + times_i(uc * t.conj());
+            }
+            z[modes + 1..h - modes].fill(Complex64::new(0.0, 0.0));
+            self.fft.process_with_scratch(z, &mut self.scratch);
+        }
+    }
+
+    /// The spectra on the N-point grid (bin m ≥ 1, the factor (−1)^m/2 included): v is
+    /// `Re((a − ib) e^{imφ})`, w is `Re((−m b − i m a) e^{imφ})`, ε is `k (m³ − m)·(…)`.
+    fn v_bin(r: &ModalResponse, m: usize) -> Complex64 {
+        Complex64::new(r.a[m], -r.b[m]) * half_sign(m)
+    }
+
+    fn w_bin(r: &ModalResponse, m: usize) -> Complex64 {
+        Complex64::new(-r.wb[m], -r.wa[m]) * half_sign(m)
+    }
+
+    fn strain_bin(r: &ModalResponse, k: f64, m: usize) -> Complex64 {
+        Complex64::new(-r.eb[m], -r.ea[m]) * (half_sign(m) * k)
     }
 
     impl GridEvaluator {
@@ -632,7 +744,8 @@ mod grid {
                     reason: "number of points must be between 1 and 10000000",
                 });
             }
-            let fft = FftPlanner::<f64>::new().plan_fft_inverse(n);
+            let mut planner = FftPlanner::<f64>::new();
+            let fft = planner.plan_fft_inverse(n);
             let scratch = vec![Complex64::new(0.0, 0.0); fft.get_inplace_scratch_len()];
             let c2r = RealFftPlanner::<f64>::new().plan_fft_inverse(n);
             let mut phi = vec![0.0; n];
@@ -646,6 +759,7 @@ mod grid {
                 real_scratch: c2r.make_scratch_vec(),
                 c2r,
                 scratch,
+                halves: Halves::new(n, &mut planner),
             })
         }
 
@@ -664,8 +778,14 @@ mod grid {
             false
         }
 
+        /// The even/odd plan, when the response's modes fit it.
+        fn halves_for(&mut self, modes: usize) -> Option<&mut Halves> {
+            self.halves.as_mut().filter(|h| h.fits(modes))
+        }
+
         /// The strain \[-\] alone at offset `y` \[m\] on the grid (as [`GridEvaluator::evaluate`]'s
-        /// strain, by the real inverse FFT only), into `strain` (length N). Allocation-free.
+        /// strain: the same spectrum, the same FFT), into `strain` (length N).
+        /// Allocation-free.
         pub fn evaluate_strain(
             &mut self,
             response: &ModalResponse,
@@ -674,27 +794,37 @@ mod grid {
         ) -> Result<()> {
             check_len("strain", self.n, strain.len())?;
             let modes = response.modes();
+            let k = y / (response.radius * response.radius);
             if 2 * modes >= self.n {
-                let s = response.evaluate_series(
+                return response.evaluate_series(
                     &self.phi,
                     |n| {
                         let nf = n as f64;
-                        (
-                            0.0,
-                            y / (response.radius * response.radius) * (nf * nf * nf - nf),
-                        )
+                        (0.0, k * (nf * nf * nf - nf))
                     },
                     0.0,
                     strain,
                 );
-                return s;
             }
-            let zero = Complex64::new(0.0, 0.0);
-            self.spectrum.fill(zero);
-            let k = y / (response.radius * response.radius);
+            if let Some(hv) = self.halves_for(modes) {
+                hv.field(modes, 0.0, |m| strain_bin(response, k, m), strain);
+                return Ok(());
+            }
+            self.real_strain(response, k, modes, strain)
+        }
+
+        /// The strain by the real inverse FFT of length N (the half spectrum `X_m`, m ≤ N/2,
+        /// with `X_{N−m} = conj(X_m)` implied).
+        fn real_strain(
+            &mut self,
+            response: &ModalResponse,
+            k: f64,
+            modes: usize,
+            strain: &mut [f64],
+        ) -> Result<()> {
+            self.spectrum.fill(Complex64::new(0.0, 0.0));
             for m in 1..=modes {
-                let sign = if m % 2 == 0 { 0.5 } else { -0.5 };
-                self.spectrum[m] = Complex64::new(-response.eb[m], -response.ea[m]) * (sign * k);
+                self.spectrum[m] = strain_bin(response, k, m);
             }
             self.c2r
                 .process_with_scratch(&mut self.spectrum, strain, &mut self.real_scratch)
@@ -722,34 +852,25 @@ mod grid {
             if 2 * modes >= self.n {
                 return response.evaluate(&self.phi, y, w, v, strain);
             }
-            let zero = Complex64::new(0.0, 0.0);
-            self.buf.fill(zero);
-            self.spectrum.fill(zero);
-            let n = self.n;
             let k = y / (response.radius * response.radius);
-            let i = Complex64::new(0.0, 1.0);
-            // Grid starts at −π: e^{inφ_j} = (−1)^n e^{2πi nj/N}.
+            if let Some(hv) = self.halves_for(modes) {
+                hv.field(modes, response.a[0], |m| v_bin(response, m), v);
+                hv.field(modes, 0.0, |m| w_bin(response, m), w);
+                hv.field(modes, 0.0, |m| strain_bin(response, k, m), strain);
+                return Ok(());
+            }
+            // One complex series v + i·w: bin m carries V_m + i·W_m, bin −m conj(V_m) + i·conj(W_m).
+            let n = self.n;
+            self.buf.fill(Complex64::new(0.0, 0.0));
             self.buf[0] = Complex64::new(response.a[0], 0.0);
             for m in 1..=modes {
-                let sign = if m % 2 == 0 { 0.5 } else { -0.5 };
-                // v: Re((a − ib) e^{imφ}); w: Re((−m b − i m a) e^{imφ}); ε: k(m³ − m)·(…).
-                let cv = Complex64::new(response.a[m], -response.b[m]) * sign;
-                let cw = Complex64::new(-response.wb[m], -response.wa[m]) * sign;
-                self.buf[m] = cv + i * cw;
-                self.buf[n - m] = cv.conj() + i * cw.conj();
-                // The real inverse FFT takes the half spectrum X_m (m ≤ N/2) with
-                // X_{N−m} = conj(X_m) implied.
-                self.spectrum[m] = Complex64::new(-response.eb[m], -response.ea[m]) * (sign * k);
+                let (cv, cw) = (v_bin(response, m), w_bin(response, m));
+                self.buf[m] = cv + times_i(cw);
+                self.buf[n - m] = cv.conj() + times_i(cw.conj());
             }
             self.fft
                 .process_with_scratch(&mut self.buf, &mut self.scratch);
-            self.c2r
-                .process_with_scratch(&mut self.spectrum, strain, &mut self.real_scratch)
-                .map_err(|_| Error::BufferLength {
-                    name: "strain",
-                    expected: n,
-                    got: strain.len(),
-                })?;
+            self.real_strain(response, k, modes, strain)?;
             for ((b, v), w) in self.buf.iter().zip(v.iter_mut()).zip(w.iter_mut()) {
                 *v = b.re;
                 *w = b.im;

@@ -89,3 +89,48 @@ fn point_evaluation_matches_reference_at_the_reference_case() {
         );
     }
 }
+
+/// Each of the grid evaluator's three ways (the even/odd split of an even grid with 4M < N,
+/// the full-length FFTs of an odd grid or of 4M ≥ N > 2M, the direct series of N ≤ 2M)
+/// equals the direct triple sum, with damping and slip (every coefficient non-zero), and the
+/// strain alone equals the strain of the full evaluation bit for bit where both use the FFT.
+#[test]
+fn every_grid_path_matches_the_direct_sum() {
+    let mut p = Preset::Int1.params();
+    p.c_w = 300.0;
+    p.c_v = 150.0;
+    for (modes, points) in [(30, 360), (30, 361), (30, 122), (60, 200), (45, 90), (1, 6)] {
+        let mut m = model(&p, 80.0, modes, 100);
+        m.solve(&LoadCase {
+            fz_n: 2500.0,
+            slip: -0.08,
+            ..LoadCase::default()
+        })
+        .unwrap();
+        let y = -p.h / 2.0;
+        let (mut w, mut v, mut e) = (vec![0.0; points], vec![0.0; points], vec![0.0; points]);
+        let mut grid = GridEvaluator::new(points).unwrap();
+        grid.evaluate(m.response(), y, &mut w, &mut v, &mut e)
+            .unwrap();
+        let (mut rw, mut rv, mut re) = (vec![0.0; points], vec![0.0; points], vec![0.0; points]);
+        flexring::reference::direct_many(
+            m.basis(),
+            m.loads(),
+            grid.phi(),
+            y,
+            &mut rw,
+            &mut rv,
+            &mut re,
+        );
+        assert_close(&format!("w, {modes} modes on {points}"), &w, &rw);
+        assert_close(&format!("v, {modes} modes on {points}"), &v, &rv);
+        assert_close(&format!("strain, {modes} modes on {points}"), &e, &re);
+        let mut alone = vec![0.0; points];
+        grid.evaluate_strain(m.response(), y, &mut alone).unwrap();
+        if 2 * modes < points {
+            assert_eq!(alone, e, "strain alone, {modes} modes on {points}");
+        } else {
+            assert_close("strain alone, direct series", &alone, &re);
+        }
+    }
+}
