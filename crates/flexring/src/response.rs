@@ -378,25 +378,16 @@ const PB: usize = crate::contact::PAIR_BLOCK;
 /// rows X_n (cos nφ_k or sin nφ_k, both satisfy the same recurrence) start from `prev` = X_{−1}
 /// and `cur` = X_0 and advance by the Chebyshev recurrence `X_{n+1} = x2 · X_n − X_{n−1}`,
 /// `x2 = 2 cos φ_k`: 2 flops per entry, rounding error growing like n²·eps (1e-13 relative at
-/// n = 30). Two modes per pass keep the rows in registers between them. The sum of weight row
-/// j goes to `out[n][first + j]`.
+/// n = 30). Four modes per pass keep the rows in registers between them (the rows are loaded
+/// and stored once per four modes) and give four independent sums per weight row, so the
+/// adds do not wait on each other. The sum of weight row j goes to `out[n][first + j]`.
 ///
-/// Dispatched at run time ([`crate::simd`]): the AVX2 build (`std::arch` intrinsics) when the
-/// CPU has AVX2 and FMA and dispatch is on, else the portable code (SSE2 on x86-64). The
-/// operations and their order are the same in both (no fused multiply-add), so the results
-/// are too.
+/// Dispatched at run time ([`crate::simd`]): the AVX2 build (`std::arch` intrinsics, fused
+/// multiply-adds) when the CPU has AVX2 and FMA and dispatch is on, else the portable code
+/// (SSE2 on x86-64, separate multiplications and additions). The two sum in the same order
+/// and differ only by the fused roundings: 1e-15 of the coefficients' scale, checked to
+/// 1e-12 on the reference test's 48 seeded cases (tests/simd.rs).
 fn chebyshev_sums<const K: usize>(
-    x2: &[[f64; PB]],
-    prev: &mut [[f64; PB]],
-    cur: &mut [[f64; PB]],
-    weights: [&[[f64; PB]]; K],
-    out: &mut [[f64; 4]],
-    first: usize,
-) {
-    chebyshev_sums_dispatched::<K>(x2, prev, cur, weights, out, first);
-}
-
-fn chebyshev_sums_dispatched<const K: usize>(
     x2: &[[f64; PB]],
     prev: &mut [[f64; PB]],
     cur: &mut [[f64; PB]],
@@ -413,11 +404,31 @@ fn chebyshev_sums_dispatched<const K: usize>(
     chebyshev_sums_body::<K>(x2, prev, cur, weights, out, first);
 }
 
-/// The AVX2 build of [`chebyshev_sums_body`]: the same multiplications, additions and
-/// horizontal sums in the same order (no fused multiply-add), four lanes per register.
+/// Modes per pass of [`chebyshev_sums`].
+const MODES_PER_PASS: usize = 4;
+
+/// Writes the four sums of one pass (modes n..n+4, those below `out.len()`).
+#[inline(always)]
+fn store_pass<const K: usize>(
+    out: &mut [[f64; 4]],
+    n: usize,
+    first: usize,
+    sums: impl Fn(usize, usize) -> f64,
+) {
+    for q in 0..MODES_PER_PASS {
+        if let Some(row) = out.get_mut(n + q) {
+            for j in 0..K {
+                row[first + j] = sums(q, j);
+            }
+        }
+    }
+}
+
+/// The AVX2 build of [`chebyshev_sums_body`]: the same recurrence, products and sums in the
+/// same order, with fused multiply-adds, four lanes per register.
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 mod avx2 {
-    use super::PB;
+    use super::{MODES_PER_PASS, PB, store_pass};
     use core::arch::x86_64::*;
 
     #[target_feature(enable = "avx2,fma")]
@@ -441,32 +452,30 @@ mod avx2 {
         };
         let mut n = 0;
         while n < m {
-            let mut acc0 = [_mm256_setzero_pd(); K];
-            let mut acc1 = [_mm256_setzero_pd(); K];
+            let mut acc = [[_mm256_setzero_pd(); K]; MODES_PER_PASS];
             for b in 0..nb {
                 // SAFETY: every pointer is to a [f64; 4] of the slices (b < nb).
                 unsafe {
-                    let x0 = _mm256_loadu_pd(cur[b].as_ptr());
-                    let xm = _mm256_loadu_pd(prev[b].as_ptr());
+                    let r0 = _mm256_loadu_pd(cur[b].as_ptr());
+                    let rm = _mm256_loadu_pd(prev[b].as_ptr());
                     let x = _mm256_loadu_pd(x2[b].as_ptr());
-                    let x1 = _mm256_sub_pd(_mm256_mul_pd(x, x0), xm);
-                    let xn2 = _mm256_sub_pd(_mm256_mul_pd(x, x1), x0);
+                    let r1 = _mm256_fmsub_pd(x, r0, rm);
+                    let r2 = _mm256_fmsub_pd(x, r1, r0);
+                    let r3 = _mm256_fmsub_pd(x, r2, r1);
+                    let r4 = _mm256_fmsub_pd(x, r3, r2);
                     for j in 0..K {
                         let w = _mm256_loadu_pd(weights[j][b].as_ptr());
-                        acc0[j] = _mm256_add_pd(_mm256_mul_pd(w, x0), acc0[j]);
-                        acc1[j] = _mm256_add_pd(_mm256_mul_pd(w, x1), acc1[j]);
+                        acc[0][j] = _mm256_fmadd_pd(w, r0, acc[0][j]);
+                        acc[1][j] = _mm256_fmadd_pd(w, r1, acc[1][j]);
+                        acc[2][j] = _mm256_fmadd_pd(w, r2, acc[2][j]);
+                        acc[3][j] = _mm256_fmadd_pd(w, r3, acc[3][j]);
                     }
-                    _mm256_storeu_pd(prev[b].as_mut_ptr(), x1);
-                    _mm256_storeu_pd(cur[b].as_mut_ptr(), xn2);
+                    _mm256_storeu_pd(prev[b].as_mut_ptr(), r3);
+                    _mm256_storeu_pd(cur[b].as_mut_ptr(), r4);
                 }
             }
-            for j in 0..K {
-                out[n][first + j] = sum(acc0[j]);
-                if n + 1 < m {
-                    out[n + 1][first + j] = sum(acc1[j]);
-                }
-            }
-            n += 2;
+            store_pass::<K>(out, n, first, |q, j| sum(acc[q][j]));
+            n += MODES_PER_PASS;
         }
     }
 }
@@ -487,27 +496,25 @@ fn chebyshev_sums_body<const K: usize>(
     let m = out.len();
     let mut n = 0;
     while n < m {
-        let mut acc0 = [[0.0f64; PB]; K];
-        let mut acc1 = [[0.0f64; PB]; K];
+        let mut acc = [[[0.0f64; PB]; K]; MODES_PER_PASS];
         for b in 0..nb {
-            let (x0, xm, x) = (cur[b], prev[b], x2[b]);
-            let x1 = mul_sub(x, x0, xm);
-            let xn2 = mul_sub(x, x1, x0);
+            let (r0, rm, x) = (cur[b], prev[b], x2[b]);
+            let r1 = mul_sub(x, r0, rm);
+            let r2 = mul_sub(x, r1, r0);
+            let r3 = mul_sub(x, r2, r1);
+            let r4 = mul_sub(x, r3, r2);
             for j in 0..K {
                 let w = weights[j][b];
-                acc0[j] = mul_add(w, x0, acc0[j]);
-                acc1[j] = mul_add(w, x1, acc1[j]);
+                acc[0][j] = mul_add(w, r0, acc[0][j]);
+                acc[1][j] = mul_add(w, r1, acc[1][j]);
+                acc[2][j] = mul_add(w, r2, acc[2][j]);
+                acc[3][j] = mul_add(w, r3, acc[3][j]);
             }
-            prev[b] = x1;
-            cur[b] = xn2;
+            prev[b] = r3;
+            cur[b] = r4;
         }
-        for j in 0..K {
-            out[n][first + j] = sum(acc0[j]);
-            if n + 1 < m {
-                out[n + 1][first + j] = sum(acc1[j]);
-            }
-        }
-        n += 2;
+        store_pass::<K>(out, n, first, |q, j| sum(acc[q][j]));
+        n += MODES_PER_PASS;
     }
 }
 

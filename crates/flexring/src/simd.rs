@@ -4,10 +4,10 @@
 //! The default x86-64 target is SSE2. With `std`, the projection kernel also has an AVX2
 //! build (`std::arch` intrinsics, four f64 lanes per register), used when
 //! `is_x86_feature_detected!` finds AVX2 and FMA; without `std`, or on other CPUs, the
-//! portable code. Both perform the same operations in the same order (no fused
-//! multiply-add), so they give the same numbers: checked on the reference test's 48 seeded
-//! cases. [`set_dispatch`]`(false)` forces the portable code, for benchmarks that compare the
-//! two in one run.
+//! portable code. Both sum in the same order; the AVX2 build fuses each multiply-add, so the
+//! two differ by those roundings only (~1e-15 of the coefficients' scale), checked to 1e-12
+//! on the reference test's 48 seeded cases (tests/simd.rs). [`set_dispatch`]`(false)`
+//! forces the portable code, for benchmarks that compare the two in one run.
 
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 use core::sync::atomic::AtomicU8;

@@ -1,7 +1,8 @@
-//! The dispatched projection kernel (AVX2 where the CPU has it) equals the baseline (SSE2)
-//! build on the reference test's 48 seeded cases, to 1e-12 of the coefficients' scale (in
-//! practice bit for bit: the builds do the same operations in the same order). Its own test
-//! binary, since the switch is process-wide.
+//! The dispatched projection kernel (AVX2 with fused multiply-adds where the CPU has it)
+//! equals the baseline (SSE2) build on the reference test's 48 seeded cases, to 1e-12 of the
+//! coefficients' scale and the geometric patch angle to 1e-12 relative (the builds sum in the
+//! same order and differ by the fused roundings only, ~1e-15). Its own test binary, since the
+//! switch is process-wide.
 
 mod common;
 
@@ -39,7 +40,8 @@ proptest! {
         }
         flexring::simd::set_dispatch(true);
         let (fast, base) = (&coefficients[0], &coefficients[1]);
-        prop_assert_eq!(fast.0.patch_half_angle_rad, base.0.patch_half_angle_rad);
+        let (pf, pb) = (fast.0.patch_half_angle_rad, base.0.patch_half_angle_rad);
+        prop_assert!((pf - pb).abs() <= 1e-12 * pb, "patch {} vs {}", pf, pb);
         let scale = base.1.iter().chain(&base.2).fold(0.0f64, |m, x| m.max(x.abs()));
         for (x, y) in fast.1.iter().chain(&fast.2).zip(base.1.iter().chain(&base.2)) {
             prop_assert!((x - y).abs() <= 1e-12 * scale, "{} vs {}", x, y);
