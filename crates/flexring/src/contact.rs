@@ -125,8 +125,6 @@ pub struct Loads {
     q_v: Vec<f64>,
     q_z: Vec<f64>,
     tau: Vec<f64>,
-    cos_phi: Vec<f64>,
-    sin_phi: Vec<f64>,
     // Folded pairs, padded with zeros to a multiple of PAIR_BLOCK.
     tangential: bool,
     pub(crate) pairs: usize,
@@ -172,8 +170,6 @@ impl Loads {
             q_v: vec![0.0; steps],
             q_z: vec![0.0; steps],
             tau: vec![0.0; steps],
-            cos_phi: vec![1.0; steps],
-            sin_phi: vec![0.0; steps],
             tangential: false,
             pairs: 0,
             pair_cos: vec![1.0; p],
@@ -224,15 +220,29 @@ impl Loads {
 
     /// The resultant force of the loads on the ring, `(Fx, Fz)` \[N\] in wheel-fixed x/z:
     /// `Σ R (Q_w,i e_r + Q_v,i e_φ)`. It returns the applied Fz and the brush Fx (equilibrium).
+    ///
+    /// Summed over the mirror pairs ±φ_k (cos c_k, sin σ_k of the trailing point, even and
+    /// odd parts of the loads): `Fx = R Σ_k (−σ_k Q_w,k^odd − c_k Q_v,k^even)`,
+    /// `Fz = R Σ_k (−c_k Q_w,k^even + σ_k Q_v,k^odd)`, in blocks of four pairs.
     pub fn resultant(&self, radius: f64) -> (f64, f64) {
-        let mut fx = 0.0;
-        let mut fz = 0.0;
-        for i in 0..self.len {
-            let (s, c) = (self.sin_phi[i], self.cos_phi[i]);
-            fx += radius * (-self.q_w[i] * s - self.q_v[i] * c);
-            fz += radius * (-self.q_w[i] * c + self.q_v[i] * s);
+        let p = self.pairs.div_ceil(PAIR_BLOCK) * PAIR_BLOCK;
+        fn blocks(x: &[f64], p: usize) -> &[[f64; PAIR_BLOCK]] {
+            x[..p].as_chunks::<PAIR_BLOCK>().0
         }
-        (fx, fz)
+        let (pc, ps) = (blocks(&self.pair_cos, p), blocks(&self.pair_sin, p));
+        let (ew, ow) = (blocks(&self.even_w, p), blocks(&self.odd_w, p));
+        let (ev, ov) = (blocks(&self.even_v, p), blocks(&self.odd_v, p));
+        let mut fx = [0.0; PAIR_BLOCK];
+        let mut fz = [0.0; PAIR_BLOCK];
+        for b in 0..pc.len() {
+            for l in 0..PAIR_BLOCK {
+                let (c, s) = (pc[b][l], ps[b][l]);
+                fx[l] -= s * ow[b][l] + c * ev[b][l];
+                fz[l] += s * ov[b][l] - c * ew[b][l];
+            }
+        }
+        let sum = |x: [f64; PAIR_BLOCK]| (x[0] + x[1]) + (x[2] + x[3]);
+        (radius * sum(fx), radius * sum(fz))
     }
 
     /// The brush force `Fx = Σ τ_x,i R Δφ` \[N\] of the last distributed fill.
@@ -363,7 +373,6 @@ impl Loads {
             &mut self.q_z[..steps],
             &mut self.tau[..steps],
         );
-        let (cos_s, sin_s) = (&mut self.cos_phi[..steps], &mut self.sin_phi[..steps]);
         let (qw_s, qv_s) = (&mut self.q_w[..steps], &mut self.q_v[..steps]);
         let (pc, ps) = (&mut self.pair_cos[..half], &mut self.pair_sin[..half]);
         let (ew, ow) = (&mut self.even_w[..half], &mut self.odd_w[..half]);
@@ -377,8 +386,10 @@ impl Loads {
             tangential |= tau_lo != 0.0 || tau_hi != 0.0 || qz_lo != qz_hi;
             let (qw_lo, qv_lo) = tangential_loads(tau_lo, c, s);
             let (qw_hi, qv_hi) = tangential_loads(tau_hi, c, -s);
-            let w_lo = (radial_normal_load(qz_lo, c) + qw_lo) * dphi;
-            let w_hi = (radial_normal_load(qz_hi, c) + qw_hi) * dphi;
+            // The normal load is linear in q_z: one division serves the pair.
+            let per_pressure = radial_normal_load(1.0, c);
+            let w_lo = (qz_lo * per_pressure + qw_lo) * dphi;
+            let w_hi = (qz_hi * per_pressure + qw_hi) * dphi;
             let (v_lo, v_hi) = (qv_lo * dphi, qv_hi * dphi);
             phi_s[lo] = phi_lo;
             phi_s[hi] = -phi_lo;
@@ -386,10 +397,6 @@ impl Loads {
             qz_s[hi] = qz_hi;
             tau_s[lo] = tau_lo;
             tau_s[hi] = tau_hi;
-            cos_s[lo] = c;
-            cos_s[hi] = c;
-            sin_s[lo] = s;
-            sin_s[hi] = -s;
             qw_s[lo] = w_lo;
             qw_s[hi] = w_hi;
             qv_s[lo] = v_lo;
@@ -413,8 +420,6 @@ impl Loads {
             self.phi[half] = 0.0;
             self.q_z[half] = qz;
             self.tau[half] = tau;
-            self.cos_phi[half] = 1.0;
-            self.sin_phi[half] = 0.0;
             let (qw_ti, qv_ti) = tangential_loads(tau, 1.0, 0.0);
             self.q_w[half] = (radial_normal_load(qz, 1.0) + qw_ti) * dphi;
             self.q_v[half] = qv_ti * dphi;
@@ -437,8 +442,6 @@ impl Loads {
         self.q_v[0] = -fx / r;
         self.q_z[0] = 0.0;
         self.tau[0] = 0.0;
-        self.cos_phi[0] = 1.0;
-        self.sin_phi[0] = 0.0;
         self.len = 1;
         self.dphi = 0.0;
         self.set_centre_pair(0, self.q_w[0], self.q_v[0]);

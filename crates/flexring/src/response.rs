@@ -637,12 +637,13 @@ mod grid {
         halves: Option<Halves>,
     }
 
-    /// The plan of the even/odd split: the FFT of length H = N/2 and the twiddles
-    /// `t_k = e^{2πik/N}`, k < H/2.
+    /// The plan of the even/odd split: the FFT of length H = N/2 and, for k < H/2, the
+    /// packing factors of bin k and bin −k with the grid's sign (−1)^k/2 folded in:
+    /// `((−1)^k/2·(1 + i t_k), (−1)^k/2·(1 + i conj(t_k)))`, `t_k = e^{2πik/N}`.
     struct Halves {
         h: usize,
         fft: Arc<dyn Fft<f64>>,
-        twiddle: Vec<Complex64>,
+        packing: Vec<(Complex64, Complex64)>,
         scratch: Vec<Complex64>,
     }
 
@@ -683,62 +684,72 @@ mod grid {
             let h = n / 2;
             let fft = planner.plan_fft_inverse(h);
             let step = 2.0 * core::f64::consts::PI / n as f64;
-            let twiddle = (0..h.div_ceil(2))
+            let packing = (0..h.div_ceil(2))
                 .map(|k| {
                     let a = step * k as f64;
-                    Complex64::new(cos(a), sin(a))
+                    let t = Complex64::new(cos(a), sin(a));
+                    let one = Complex64::new(1.0, 0.0);
+                    let sign = half_sign(k);
+                    ((one + times_i(t)) * sign, (one + times_i(t.conj())) * sign)
                 })
                 .collect();
             Some(Halves {
                 h,
                 scratch: vec![Complex64::new(0.0, 0.0); fft.get_inplace_scratch_len()],
                 fft,
-                twiddle,
+                packing,
             })
         }
 
         /// Whether modes 0..=`modes` fit (do not alias on H points: bins m and H − m apart).
         fn fits(&self, modes: usize) -> bool {
-            2 * modes < self.h && modes < self.twiddle.len()
+            2 * modes < self.h && modes < self.packing.len()
         }
 
-        /// One real field into `out` (length N = 2H): its constant `dc` and its spectrum
-        /// `spectrum(m)` = U_m on bin m, m = 1..=modes (with conj(U_m) on bin −m), packed as
-        /// `U (1 + i t)` and transformed in place.
+        /// One real field into `out` (length N = 2H): its constant `dc` and its coefficient
+        /// `coefficient(m)` = c_m of `Re(c_m e^{imφ})`, m = 1..=modes (the spectrum
+        /// U_m = (−1)^m c_m/2 on bin m, its conjugate on bin −m), packed as `U (1 + i t)` and
+        /// transformed in place.
         fn field(
             &mut self,
             modes: usize,
             dc: f64,
-            spectrum: impl Fn(usize) -> Complex64,
+            coefficient: impl Fn(usize) -> Complex64,
             out: &mut [f64],
         ) {
             let h = self.h;
             let z = as_complex(out);
             z[0] = Complex64::new(dc, dc);
             for m in 1..=modes {
-                let t = self.twiddle[m];
-                let u = spectrum(m);
-                let uc = u.conj();
-                z[m] = u + times_i(u * t);
-                z[h - m] = uc + times_i(uc * t.conj());
+                let (p, q) = self.packing[m];
+                let c = coefficient(m);
+                z[m] = c * p;
+                z[h - m] = c.conj() * q;
             }
             z[modes + 1..h - modes].fill(Complex64::new(0.0, 0.0));
             self.fft.process_with_scratch(z, &mut self.scratch);
         }
     }
 
-    /// The spectra on the N-point grid (bin m ≥ 1, the factor (−1)^m/2 included): v is
-    /// `Re((a − ib) e^{imφ})`, w is `Re((−m b − i m a) e^{imφ})`, ε is `k (m³ − m)·(…)`.
-    fn v_bin(r: &ModalResponse, m: usize) -> Complex64 {
-        Complex64::new(r.a[m], -r.b[m]) * half_sign(m)
+    /// The complex coefficients c_m of the fields, `u = Re Σ c_m e^{imφ}` (m ≥ 1): v is
+    /// `Re((a − ib) e^{imφ})`, w is `Re((−m b − i m a) e^{imφ})`, ε is `k (m³ − m)·(…)`, with
+    /// `k = y/R²`.
+    fn v_coefficient(r: &ModalResponse, m: usize) -> Complex64 {
+        Complex64::new(r.a[m], -r.b[m])
     }
 
-    fn w_bin(r: &ModalResponse, m: usize) -> Complex64 {
-        Complex64::new(-r.wb[m], -r.wa[m]) * half_sign(m)
+    fn w_coefficient(r: &ModalResponse, m: usize) -> Complex64 {
+        Complex64::new(-r.wb[m], -r.wa[m])
     }
 
-    fn strain_bin(r: &ModalResponse, k: f64, m: usize) -> Complex64 {
-        Complex64::new(-r.eb[m], -r.ea[m]) * (half_sign(m) * k)
+    fn strain_coefficient(r: &ModalResponse, k: f64, m: usize) -> Complex64 {
+        Complex64::new(-r.eb[m], -r.ea[m]) * k
+    }
+
+    /// The bin m of a field on the N-point grid: `(−1)^m c_m / 2` (the grid's start at −π
+    /// and the two conjugate bins of a real mode).
+    fn bin(c: Complex64, m: usize) -> Complex64 {
+        c * half_sign(m)
     }
 
     impl GridEvaluator {
@@ -814,7 +825,7 @@ mod grid {
                 );
             }
             if let Some(hv) = self.halves_for(modes) {
-                hv.field(modes, 0.0, |m| strain_bin(response, k, m), strain);
+                hv.field(modes, 0.0, |m| strain_coefficient(response, k, m), strain);
                 return Ok(());
             }
             self.real_strain(response, k, modes, strain)
@@ -831,7 +842,7 @@ mod grid {
         ) -> Result<()> {
             self.spectrum.fill(Complex64::new(0.0, 0.0));
             for m in 1..=modes {
-                self.spectrum[m] = strain_bin(response, k, m);
+                self.spectrum[m] = bin(strain_coefficient(response, k, m), m);
             }
             self.c2r
                 .process_with_scratch(&mut self.spectrum, strain, &mut self.real_scratch)
@@ -861,9 +872,9 @@ mod grid {
             }
             let k = y / (response.radius * response.radius);
             if let Some(hv) = self.halves_for(modes) {
-                hv.field(modes, response.a[0], |m| v_bin(response, m), v);
-                hv.field(modes, 0.0, |m| w_bin(response, m), w);
-                hv.field(modes, 0.0, |m| strain_bin(response, k, m), strain);
+                hv.field(modes, response.a[0], |m| v_coefficient(response, m), v);
+                hv.field(modes, 0.0, |m| w_coefficient(response, m), w);
+                hv.field(modes, 0.0, |m| strain_coefficient(response, k, m), strain);
                 return Ok(());
             }
             // One complex series v + i·w: bin m carries V_m + i·W_m, bin −m conj(V_m) + i·conj(W_m).
@@ -871,7 +882,8 @@ mod grid {
             self.buf.fill(Complex64::new(0.0, 0.0));
             self.buf[0] = Complex64::new(response.a[0], 0.0);
             for m in 1..=modes {
-                let (cv, cw) = (v_bin(response, m), w_bin(response, m));
+                let cv = bin(v_coefficient(response, m), m);
+                let cw = bin(w_coefficient(response, m), m);
                 self.buf[m] = cv + times_i(cw);
                 self.buf[n - m] = cv.conj() + times_i(cw.conj());
             }
