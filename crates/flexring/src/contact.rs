@@ -247,7 +247,18 @@ impl Loads {
 
     /// The brush force `Fx = Σ τ_x,i R Δφ` \[N\] of the last distributed fill.
     pub fn brush_force(&self, radius: f64) -> f64 {
-        self.tau[..self.len].iter().sum::<f64>() * radius * self.dphi
+        // Four running sums, so that the additions do not wait on each other.
+        let (blocks, rest) = self.tau[..self.len].as_chunks::<4>();
+        let mut acc = [0.0; 4];
+        for b in blocks {
+            for l in 0..4 {
+                acc[l] += b[l];
+            }
+        }
+        let sum = rest
+            .iter()
+            .fold((acc[0] + acc[1]) + (acc[2] + acc[3]), |s, t| s + t);
+        sum * radius * self.dphi
     }
 
     /// The slip stiffness `∂Fx/∂s = Σ (∂τ_x,i/∂s) R Δφ` \[N\] of the last distributed or
