@@ -239,14 +239,20 @@ fn a_given_patch_is_refused() {
 
 /// With the unilateral contact the belt flattens in the patch and the radial accelerometer
 /// reading falls towards zero there; under the parabola it stays at 40-60 % of its free
-/// level Ω²(R + y). Checked where the patch is long enough for a belt to flatten (3000 and
-/// 5000 N on table2 and int1): the mean over the central half of the patch is below 15 % of
-/// the free level. (At 1000 N, and on INT2's stiff belt, the short patch does not flatten
-/// the belt; BENCHMARKS.md gives the figures.)
+/// level Ω²(R + y). Checked where the patch is long enough for a belt to flatten (table2 at
+/// 3000 and 5000 N, int1 from 1000 N, int2 at 5000 N): the mean over the central half of the
+/// patch is below 15 % of the free level. (Below those loads the short patch does not flatten
+/// the belt: what is left is the curvature of the tread's compression, see
+/// `what_is_left_of_the_radial_acceleration_is_the_tread_compression`; BENCHMARKS.md gives
+/// the figures.)
 #[test]
 fn the_radial_acceleration_falls_in_the_patch() {
     use flexring::sensor::{Sampling, SensorKind, SensorPlan};
-    for preset in [Preset::Table2, Preset::Int1] {
+    for (preset, loads) in [
+        (Preset::Table2, &[3000.0, 5000.0][..]),
+        (Preset::Int1, &[1000.0, 3000.0, 5000.0][..]),
+        (Preset::Int2, &[5000.0][..]),
+    ] {
         let p = preset.params();
         let config = ModelConfig::converged(&p, 60.0);
         let mut m = Model::new(&p, config).unwrap();
@@ -256,7 +262,7 @@ fn the_radial_acceleration_falls_in_the_patch() {
         let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
         let om = flexring::kmh_to_mps(60.0) / p.radius;
         let free = om * om * (p.radius + s.sensor_offset_m);
-        for fz in [3000.0, 5000.0] {
+        for &fz in loads {
             let mut mean_in_centre = |m: &mut Model, plan: &mut SensorPlan, load| {
                 let case = LoadCase {
                     fz_n: fz,
@@ -279,6 +285,81 @@ fn the_radial_acceleration_falls_in_the_patch() {
             assert!(contact < 0.15, "{preset:?} {fz} N: unilateral {contact}");
         }
     }
+}
+
+/// What is left of the radial accelerometer reading at the patch centre is the curvature of
+/// the tread's compression. In the patch the ring follows the road at the depth q/k_t, so its
+/// contour has the curvature d²(q/k_t)/dx² (x = Rφ along the road) and a point moving along it
+/// at ΩR reads `a_r / Ω²(R + y) ≈ −(∂²q/∂φ²)/(R k_t)` instead of 0. Two independent parts of
+/// the model agree on it: the sensor kinematics (the reading at φ = 0) and the contact
+/// solver's pressure (its curvature from a parabola fitted over the central 60 % of the
+/// patch), within 0.02 of the free level on every preset from 1000 to 5000 N. This is why a
+/// short patch (low load, a stiff belt) keeps a large reading: its pressure is sharply
+/// curved, and a stiffer tread shortens the patch and sharpens the pressure with it.
+#[test]
+fn what_is_left_of_the_radial_acceleration_is_the_tread_compression() {
+    use flexring::sensor::{Sampling, SensorKind, SensorPlan};
+    for preset in Preset::ALL {
+        let p = preset.params();
+        let config = ModelConfig::converged(&p, 60.0);
+        let mut m = Model::new(&p, config).unwrap();
+        let s = Sampling::new(&p, 200_000.0);
+        let mut plan =
+            SensorPlan::new(&p, 60.0, config.modes, SensorKind::Accelerometer, &s).unwrap();
+        let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
+        let om = flexring::kmh_to_mps(60.0) / p.radius;
+        let free = om * om * (p.radius + s.sensor_offset_m);
+        for fz in [1000.0, 3000.0, 5000.0] {
+            let case = LoadCase {
+                fz_n: fz,
+                load: LoadModel::Unilateral,
+                ..LoadCase::default()
+            };
+            let sum = plan.signal(&mut m, &case, &mut ar, &mut at).unwrap();
+            let centre = (0..plan.len())
+                .min_by(|&i, &j| plan.angle(i).abs().total_cmp(&plan.angle(j).abs()))
+                .unwrap();
+            let reading = ar[centre] / free;
+            // q ≈ c0 + c1 φ + c2 φ² by least squares over |φ| ≤ 0.3 of the half-patch.
+            let half = 0.5 * (sum.patch_trail_rad - sum.patch_lead_rad);
+            let mut normal = [[0.0; 3]; 3];
+            let mut rhs = [0.0; 3];
+            for i in -60..=60 {
+                let phi = 0.3 * half * f64::from(i) / 60.0;
+                let basis = [1.0, phi, phi * phi];
+                let q = m.pressure_at(phi);
+                for r in 0..3 {
+                    rhs[r] += basis[r] * q;
+                    for c in 0..3 {
+                        normal[r][c] += basis[r] * basis[c];
+                    }
+                }
+            }
+            let c2 = solve3(normal, rhs)[2];
+            let predicted = -2.0 * c2 / (p.radius * p.k_t);
+            assert!(
+                (reading - predicted).abs() < 0.02,
+                "{preset:?} {fz} N: a_r(0)/free {reading:.4}, -q''/(R k_t) {predicted:.4}"
+            );
+        }
+    }
+}
+
+/// The 3×3 linear system `a x = b` by Cramer's rule (the normal equations of a parabola fit).
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(a);
+    core::array::from_fn(|k| {
+        let mut m = a;
+        for r in 0..3 {
+            m[r][k] = b[r];
+        }
+        det(m) / d
+    })
 }
 
 /// A very soft belt (EI → 0): the unilateral pressure tends to a limit (EI = 0.002 and 0.0002
