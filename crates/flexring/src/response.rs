@@ -719,14 +719,17 @@ mod grid {
         ) {
             let h = self.h;
             let z = as_complex(out);
-            z[0] = Complex64::new(dc, dc);
-            for m in 1..=modes {
-                let (p, q) = self.packing[m];
-                let c = coefficient(m);
-                z[m] = c * p;
-                z[h - m] = c.conj() * q;
+            // Bins 0..=M, the empty middle, and bins H − M..H (bin −m at H − m).
+            let (low, rest) = z.split_at_mut(modes + 1);
+            let (middle, high) = rest.split_at_mut(h - 2 * modes - 1);
+            low[0] = Complex64::new(dc, dc);
+            let bins = low[1..].iter_mut().zip(high.iter_mut().rev());
+            for (m, ((plus, minus), (p, q))) in bins.zip(&self.packing[1..=modes]).enumerate() {
+                let c = coefficient(m + 1);
+                *plus = c * p;
+                *minus = c.conj() * q;
             }
-            z[modes + 1..h - modes].fill(Complex64::new(0.0, 0.0));
+            middle.fill(Complex64::new(0.0, 0.0));
             self.fft.process_with_scratch(z, &mut self.scratch);
         }
     }
