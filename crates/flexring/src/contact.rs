@@ -357,8 +357,11 @@ impl Loads {
     /// ```
     ///
     /// φ_i is exactly antisymmetric about the patch centre. The points are made in mirror
-    /// pairs (i, N−1−i), leading point first; cos/sin come from a rotation recurrence (error
-    /// ~ N·eps), four libm calls in all (cos and sin of the first point and of the step).
+    /// pairs (i, N−1−i), leading point first, in three steps: the points and their pressures
+    /// (`q`), cos/sin of the pairs by four interleaved rotation recurrences (error ~ N·eps;
+    /// four libm calls in all, cos and sin of the first point and of the step), then the
+    /// loads pair by pair (`pair_loads`, dispatched to AVX2 where the CPU has it, bit for
+    /// bit the portable result).
     /// `q(lo, hi, φ_lo)` gives the pressures `(q_lo, q_hi)` of the pair at indices `lo`, `hi`
     /// (at `φ_lo < 0` and `−φ_lo`; `lo = hi` at the centre of an odd count).
     fn fill_mirror_pairs(
@@ -372,57 +375,88 @@ impl Loads {
     ) {
         let n = steps as f64;
         let phi0 = (0.5 - 0.5 * n) * dphi;
-        let (mut c, mut s) = (cos(phi0), sin(phi0));
-        let (cd, sd) = (cos(dphi), sin(dphi));
         let (kx, mu_s, mu_d) = (params.k_x, params.mu_s, params.mu_d);
         let half = steps / 2;
-        let mut tangential = false;
         // The buffers as local slices of known length, so that the stores below are not
         // each preceded by a reload of the Vec's length (they might alias `self` otherwise).
-        let (phi_s, qz_s, tau_s) = (
-            &mut self.phi[..steps],
-            &mut self.q_z[..steps],
-            &mut self.tau[..steps],
-        );
-        let (qw_s, qv_s) = (&mut self.q_w[..steps], &mut self.q_v[..steps]);
-        let (pc, ps) = (&mut self.pair_cos[..half], &mut self.pair_sin[..half]);
-        let (ew, ow) = (&mut self.even_w[..half], &mut self.odd_w[..half]);
-        let (ev, ov) = (&mut self.even_v[..half], &mut self.odd_v[..half]);
-        for k in 0..half {
-            let (lo, hi) = (k, steps - 1 - k);
-            let phi_lo = (k as f64 + 0.5 - 0.5 * n) * dphi;
-            let (qz_lo, qz_hi) = q(lo, hi, phi_lo);
-            let tau_lo = tangential_stress(kx, mu_s, mu_d, slip, phi_lo, phi_f, qz_lo);
-            let tau_hi = tangential_stress(kx, mu_s, mu_d, slip, -phi_lo, phi_f, qz_hi);
-            tangential |= tau_lo != 0.0 || tau_hi != 0.0 || qz_lo != qz_hi;
-            let (qw_lo, qv_lo) = tangential_loads(tau_lo, c, s);
-            let (qw_hi, qv_hi) = tangential_loads(tau_hi, c, -s);
-            // The normal load is linear in q_z: one division serves the pair.
-            let per_pressure = radial_normal_load(1.0, c);
-            let w_lo = (qz_lo * per_pressure + qw_lo) * dphi;
-            let w_hi = (qz_hi * per_pressure + qw_hi) * dphi;
-            let (v_lo, v_hi) = (qv_lo * dphi, qv_hi * dphi);
-            phi_s[lo] = phi_lo;
-            phi_s[hi] = -phi_lo;
-            qz_s[lo] = qz_lo;
-            qz_s[hi] = qz_hi;
-            tau_s[lo] = tau_lo;
-            tau_s[hi] = tau_hi;
-            qw_s[lo] = w_lo;
-            qw_s[hi] = w_hi;
-            qv_s[lo] = v_lo;
-            qv_s[hi] = v_hi;
-            // Pair k: the trailing point φ_k = −φ_lo > 0 and its mirror.
-            pc[k] = c;
-            ps[k] = -s;
-            ew[k] = w_hi + w_lo;
-            ow[k] = w_hi - w_lo;
-            ev[k] = v_hi + v_lo;
-            ov[k] = v_hi - v_lo;
-            let c_next = c * cd - s * sd;
-            s = s * cd + c * sd;
-            c = c_next;
+        // 1. The points and their pressures (the closure may read a table by index).
+        {
+            let (phi_s, qz_s) = (&mut self.phi[..steps], &mut self.q_z[..steps]);
+            for k in 0..half {
+                let (lo, hi) = (k, steps - 1 - k);
+                let phi_lo = (k as f64 + 0.5 - 0.5 * n) * dphi;
+                let (qz_lo, qz_hi) = q(lo, hi, phi_lo);
+                phi_s[lo] = phi_lo;
+                phi_s[hi] = -phi_lo;
+                qz_s[lo] = qz_lo;
+                qz_s[hi] = qz_hi;
+            }
         }
+        // 2. cos φ and sin φ of each pair's trailing point φ_k = −φ_lo > 0, by rotation from
+        // the first leading point: four interleaved rotations by 4Δφ (points k..k+4 in
+        // flight), so that each step waits on the one four points back, not on the last.
+        {
+            let (c0, s0) = (cos(phi0), sin(phi0));
+            let (cd, sd) = (cos(dphi), sin(dphi));
+            let rotate =
+                |(c, s): (f64, f64), (cr, sr): (f64, f64)| (c * cr - s * sr, s * cr + c * sr);
+            let one = (cd, sd);
+            let two = rotate(one, one);
+            let four = rotate(two, two);
+            let mut lanes = [(c0, s0); 4];
+            for l in 1..4 {
+                lanes[l] = rotate(lanes[l - 1], one);
+            }
+            let (pc, ps) = (&mut self.pair_cos[..half], &mut self.pair_sin[..half]);
+            for (pc, ps) in pc.chunks_mut(4).zip(ps.chunks_mut(4)) {
+                for (l, (pc, ps)) in pc.iter_mut().zip(ps.iter_mut()).enumerate() {
+                    *pc = lanes[l].0;
+                    *ps = -lanes[l].1;
+                }
+                for lane in &mut lanes {
+                    *lane = rotate(*lane, four);
+                }
+            }
+        }
+        // 3. The loads of each pair: independent pair by pair, dispatched ([`pair_loads`]).
+        // The trailing points N − 1 − k of the pairs k = 0..half are the indices
+        // N − half..N in reverse order (an odd count's centre, index half, is skipped).
+        let hi = steps - half..steps;
+        let (phi_lo, _) = self.phi[..steps].split_at(half);
+        let (qz_lo, qz_hi) = (&self.q_z[..half], &self.q_z[hi.clone()]);
+        let (tau_lo, tau_rest) = self.tau[..steps].split_at_mut(half);
+        let (qw_lo, qw_rest) = self.q_w[..steps].split_at_mut(half);
+        let (qv_lo, qv_rest) = self.q_v[..steps].split_at_mut(half);
+        let skip = steps - 2 * half;
+        let mut tangential = pair_loads::run(
+            pair_loads::Constants {
+                kx,
+                mu_s,
+                mu_d,
+                slip,
+                phi_f,
+                dphi,
+            },
+            pair_loads::Inputs {
+                phi_lo,
+                qz_lo,
+                qz_hi,
+                cos: &self.pair_cos[..half],
+                sin: &self.pair_sin[..half],
+            },
+            pair_loads::Outputs {
+                tau_lo,
+                tau_hi: &mut tau_rest[skip..],
+                qw_lo,
+                qw_hi: &mut qw_rest[skip..],
+                qv_lo,
+                qv_hi: &mut qv_rest[skip..],
+                even_w: &mut self.even_w[..half],
+                odd_w: &mut self.odd_w[..half],
+                even_v: &mut self.even_v[..half],
+                odd_v: &mut self.odd_v[..half],
+            },
+        );
         let mut pairs = half;
         if steps % 2 == 1 {
             let qz = q(half, half, 0.0).0;
@@ -487,6 +521,230 @@ impl Loads {
         let padded = pairs.div_ceil(PAIR_BLOCK) * PAIR_BLOCK;
         for k in pairs..padded {
             self.set_centre_pair(k, 0.0, 0.0);
+        }
+    }
+}
+
+/// Step 3 of [`Loads::fill_mirror_pairs`]: the loads of each mirror pair from its points'
+/// pressures and the cosine c and sine σ of its trailing point (eqs. 9-14 and the brush
+/// stress of eq. 10, as there):
+///
+/// ```text
+/// τ_lo = τ_x(φ_lo; q_lo), τ_hi = τ_x(−φ_lo; q_hi)                    eq. (10)
+/// Q_w = (−q/c − τ sin φ) Δφ,  Q_v = −τ c Δφ,  sin φ = ∓σ (leading, trailing)
+/// even/odd parts: Q_hi ± Q_lo
+/// ```
+///
+/// Dispatched at run time ([`crate::simd`]): an AVX2 build four pairs at a time where the
+/// CPU has it, else the portable code. The AVX2 build performs the same operations in the
+/// same order (no fused multiply-add), so the two give the same numbers bit for bit
+/// (tests/simd.rs).
+mod pair_loads {
+    use super::{radial_normal_load, tangential_loads, tangential_stress};
+
+    /// The case's constants: brush k_x \[N/m\], μ_s, μ_d, slip, leading edge φ_f \[rad\],
+    /// step Δφ \[rad\].
+    #[derive(Clone, Copy)]
+    pub(super) struct Constants {
+        pub kx: f64,
+        pub mu_s: f64,
+        pub mu_d: f64,
+        pub slip: f64,
+        pub phi_f: f64,
+        pub dphi: f64,
+    }
+
+    /// Pair k's leading point φ_lo < 0 and pressure `qz_lo[k]`, trailing pressure
+    /// `qz_hi[m − 1 − k]` (the trailing points in index order), and c, σ. All of length m.
+    pub(super) struct Inputs<'a> {
+        pub phi_lo: &'a [f64],
+        pub qz_lo: &'a [f64],
+        pub qz_hi: &'a [f64],
+        pub cos: &'a [f64],
+        pub sin: &'a [f64],
+    }
+
+    /// The point loads (trailing ones in index order, as [`Inputs::qz_hi`]) and the pairs'
+    /// even and odd parts. All of length m.
+    pub(super) struct Outputs<'a> {
+        pub tau_lo: &'a mut [f64],
+        pub tau_hi: &'a mut [f64],
+        pub qw_lo: &'a mut [f64],
+        pub qw_hi: &'a mut [f64],
+        pub qv_lo: &'a mut [f64],
+        pub qv_hi: &'a mut [f64],
+        pub even_w: &'a mut [f64],
+        pub odd_w: &'a mut [f64],
+        pub even_v: &'a mut [f64],
+        pub odd_v: &'a mut [f64],
+    }
+
+    /// Fills the outputs; returns whether any pair has a tangential or asymmetric load.
+    pub(super) fn run(k: Constants, i: Inputs<'_>, o: Outputs<'_>) -> bool {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        if crate::simd::avx2() {
+            // SAFETY: the CPU has AVX2 and FMA (checked at run time by `simd::avx2`).
+            return unsafe { avx2::run(k, i, o) };
+        }
+        portable(k, i, o)
+    }
+
+    /// The portable build: pair by pair.
+    pub(super) fn portable(k: Constants, i: Inputs<'_>, o: Outputs<'_>) -> bool {
+        let m = i.phi_lo.len();
+        let mut tangential = false;
+        for p in 0..m {
+            let r = m - 1 - p;
+            let (phi_lo, qz_lo, qz_hi) = (i.phi_lo[p], i.qz_lo[p], i.qz_hi[r]);
+            let (c, sigma) = (i.cos[p], i.sin[p]);
+            let tau_lo = tangential_stress(k.kx, k.mu_s, k.mu_d, k.slip, phi_lo, k.phi_f, qz_lo);
+            let tau_hi = tangential_stress(k.kx, k.mu_s, k.mu_d, k.slip, -phi_lo, k.phi_f, qz_hi);
+            tangential |= tau_lo != 0.0 || tau_hi != 0.0 || qz_lo != qz_hi;
+            let (tw_lo, tv_lo) = tangential_loads(tau_lo, c, -sigma);
+            let (tw_hi, tv_hi) = tangential_loads(tau_hi, c, sigma);
+            // The normal load is linear in q_z: one division serves the pair.
+            let per_pressure = radial_normal_load(1.0, c);
+            let w_lo = (qz_lo * per_pressure + tw_lo) * k.dphi;
+            let w_hi = (qz_hi * per_pressure + tw_hi) * k.dphi;
+            let (v_lo, v_hi) = (tv_lo * k.dphi, tv_hi * k.dphi);
+            o.tau_lo[p] = tau_lo;
+            o.tau_hi[r] = tau_hi;
+            o.qw_lo[p] = w_lo;
+            o.qw_hi[r] = w_hi;
+            o.qv_lo[p] = v_lo;
+            o.qv_hi[r] = v_hi;
+            o.even_w[p] = w_hi + w_lo;
+            o.odd_w[p] = w_hi - w_lo;
+            o.even_v[p] = v_hi + v_lo;
+            o.odd_v[p] = v_hi - v_lo;
+        }
+        tangential
+    }
+
+    /// The AVX2 build: four pairs per step, the trailing points loaded and stored in
+    /// reverse lane order; the remainder by the portable code.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    mod avx2 {
+        use super::{Constants, Inputs, Outputs, portable};
+        use core::arch::x86_64::*;
+
+        #[target_feature(enable = "avx2,fma")]
+        pub(in super::super) unsafe fn run(k: Constants, i: Inputs<'_>, o: Outputs<'_>) -> bool {
+            let m = i.phi_lo.len();
+            let lengths = [
+                i.qz_lo.len(),
+                i.qz_hi.len(),
+                i.cos.len(),
+                i.sin.len(),
+                o.tau_lo.len(),
+                o.tau_hi.len(),
+                o.qw_lo.len(),
+                o.qw_hi.len(),
+                o.qv_lo.len(),
+                o.qv_hi.len(),
+                o.even_w.len(),
+                o.odd_w.len(),
+                o.even_v.len(),
+                o.odd_v.len(),
+            ];
+            if lengths.iter().any(|&l| l != m) {
+                return portable(k, i, o);
+            }
+            let sign = _mm256_set1_pd(-0.0);
+            let kxs = _mm256_set1_pd(k.kx * k.slip);
+            let phi_f = _mm256_set1_pd(k.phi_f);
+            let mu_s = _mm256_set1_pd(k.mu_s);
+            // τ_x's sliding branch: μ_d q for s > 0, (−μ_d) q otherwise.
+            let mu_d = _mm256_set1_pd(if k.slip > 0.0 { k.mu_d } else { -k.mu_d });
+            let dphi = _mm256_set1_pd(k.dphi);
+            let minus_one = _mm256_set1_pd(-1.0);
+            let zero = _mm256_setzero_pd();
+            let mut flags = _mm256_setzero_pd();
+            // τ_x(φ; q) of `brush::tangential_stress`, lane by lane.
+            let stress = |phi: __m256d, q: __m256d| {
+                let adhesion = _mm256_mul_pd(kxs, _mm256_sub_pd(phi, phi_f));
+                let abs = _mm256_andnot_pd(sign, adhesion);
+                let sticks = _mm256_cmp_pd::<_CMP_LE_OQ>(abs, _mm256_mul_pd(mu_s, q));
+                _mm256_blendv_pd(_mm256_mul_pd(mu_d, q), adhesion, sticks)
+            };
+            let reverse = |x: __m256d| _mm256_permute4x64_pd::<0b00_01_10_11>(x);
+            let blocks = m / 4;
+            for b in 0..blocks {
+                let p = 4 * b;
+                let r = m - 4 - p;
+                // SAFETY: p + 4 ≤ m and r + 4 ≤ m, and every slice has length m.
+                unsafe {
+                    let phi_lo = _mm256_loadu_pd(i.phi_lo.as_ptr().add(p));
+                    let qz_lo = _mm256_loadu_pd(i.qz_lo.as_ptr().add(p));
+                    let qz_hi = reverse(_mm256_loadu_pd(i.qz_hi.as_ptr().add(r)));
+                    let c = _mm256_loadu_pd(i.cos.as_ptr().add(p));
+                    let sigma = _mm256_loadu_pd(i.sin.as_ptr().add(p));
+                    let tau_lo = stress(phi_lo, qz_lo);
+                    let tau_hi = stress(_mm256_xor_pd(phi_lo, sign), qz_hi);
+                    let any = _mm256_or_pd(
+                        _mm256_or_pd(
+                            _mm256_cmp_pd::<_CMP_NEQ_UQ>(tau_lo, zero),
+                            _mm256_cmp_pd::<_CMP_NEQ_UQ>(tau_hi, zero),
+                        ),
+                        _mm256_cmp_pd::<_CMP_NEQ_UQ>(qz_lo, qz_hi),
+                    );
+                    flags = _mm256_or_pd(flags, any);
+                    // tangential_loads(τ, c, sin φ) = (−τ sin φ, −τ c), sin φ = −σ, +σ.
+                    let (neg_lo, neg_hi) =
+                        (_mm256_xor_pd(tau_lo, sign), _mm256_xor_pd(tau_hi, sign));
+                    let tw_lo = _mm256_mul_pd(neg_lo, _mm256_xor_pd(sigma, sign));
+                    let tv_lo = _mm256_mul_pd(neg_lo, c);
+                    let tw_hi = _mm256_mul_pd(neg_hi, sigma);
+                    let tv_hi = _mm256_mul_pd(neg_hi, c);
+                    let per_pressure = _mm256_div_pd(minus_one, c);
+                    let w_lo = _mm256_mul_pd(
+                        _mm256_add_pd(_mm256_mul_pd(qz_lo, per_pressure), tw_lo),
+                        dphi,
+                    );
+                    let w_hi = _mm256_mul_pd(
+                        _mm256_add_pd(_mm256_mul_pd(qz_hi, per_pressure), tw_hi),
+                        dphi,
+                    );
+                    let v_lo = _mm256_mul_pd(tv_lo, dphi);
+                    let v_hi = _mm256_mul_pd(tv_hi, dphi);
+                    _mm256_storeu_pd(o.tau_lo.as_mut_ptr().add(p), tau_lo);
+                    _mm256_storeu_pd(o.tau_hi.as_mut_ptr().add(r), reverse(tau_hi));
+                    _mm256_storeu_pd(o.qw_lo.as_mut_ptr().add(p), w_lo);
+                    _mm256_storeu_pd(o.qw_hi.as_mut_ptr().add(r), reverse(w_hi));
+                    _mm256_storeu_pd(o.qv_lo.as_mut_ptr().add(p), v_lo);
+                    _mm256_storeu_pd(o.qv_hi.as_mut_ptr().add(r), reverse(v_hi));
+                    _mm256_storeu_pd(o.even_w.as_mut_ptr().add(p), _mm256_add_pd(w_hi, w_lo));
+                    _mm256_storeu_pd(o.odd_w.as_mut_ptr().add(p), _mm256_sub_pd(w_hi, w_lo));
+                    _mm256_storeu_pd(o.even_v.as_mut_ptr().add(p), _mm256_add_pd(v_hi, v_lo));
+                    _mm256_storeu_pd(o.odd_v.as_mut_ptr().add(p), _mm256_sub_pd(v_hi, v_lo));
+                }
+            }
+            let tangential = _mm256_movemask_pd(flags) != 0;
+            // The remaining pairs p = 4·blocks..m (their trailing points 0..m − 4·blocks).
+            let (p, r) = (4 * blocks, m - 4 * blocks);
+            let rest = portable(
+                k,
+                Inputs {
+                    phi_lo: &i.phi_lo[p..],
+                    qz_lo: &i.qz_lo[p..],
+                    qz_hi: &i.qz_hi[..r],
+                    cos: &i.cos[p..],
+                    sin: &i.sin[p..],
+                },
+                Outputs {
+                    tau_lo: &mut o.tau_lo[p..],
+                    tau_hi: &mut o.tau_hi[..r],
+                    qw_lo: &mut o.qw_lo[p..],
+                    qw_hi: &mut o.qw_hi[..r],
+                    qv_lo: &mut o.qv_lo[p..],
+                    qv_hi: &mut o.qv_hi[..r],
+                    even_w: &mut o.even_w[p..],
+                    odd_w: &mut o.odd_w[p..],
+                    even_v: &mut o.even_v[p..],
+                    odd_v: &mut o.odd_v[p..],
+                },
+            );
+            tangential || rest
         }
     }
 }

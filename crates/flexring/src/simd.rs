@@ -1,13 +1,17 @@
-//! Runtime CPU dispatch of the hot kernels (the projection's load sums,
-//! [`crate::response::ModalResponse::project`]).
+//! Runtime CPU dispatch of the hot kernels: the projection's load sums
+//! ([`crate::response::ModalResponse::project`]) and the per-pair loads of the load fill
+//! ([`crate::contact::Loads::fill_distributed`], [`crate::contact::Loads::fill_pressure`]).
 //!
-//! The default x86-64 target is SSE2. With `std`, the projection kernel also has an AVX2
-//! build (`std::arch` intrinsics, four f64 lanes per register), used when
+//! The default x86-64 target is SSE2. With `std`, both kernels also have an AVX2 build
+//! (`std::arch` intrinsics, four f64 lanes per register), used when
 //! `is_x86_feature_detected!` finds AVX2 and FMA; without `std`, or on other CPUs, the
-//! portable code. Both sum in the same order; the AVX2 build fuses each multiply-add, so the
-//! two differ by those roundings only (~1e-15 of the coefficients' scale), checked to 1e-12
-//! on the reference test's 48 seeded cases (tests/simd.rs). [`set_dispatch`]`(false)`
-//! forces the portable code, for benchmarks that compare the two in one run.
+//! portable code. The fill's AVX2 build does the portable operations in the same order
+//! without fusing, so it gives the same loads bit for bit. The projection's sums in the
+//! same order too, but its AVX2 build fuses each multiply-add, so the two differ by those
+//! roundings only (~1e-15 of the coefficients' scale). tests/simd.rs checks both: the loads
+//! bit for bit, the coefficients to 1e-12 on the reference test's 48 seeded cases.
+//! [`set_dispatch`]`(false)` forces the portable code, for benchmarks that compare the two
+//! in one run.
 
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 use core::sync::atomic::AtomicU8;

@@ -71,3 +71,44 @@ fn the_centre_deflection_is_the_series_at_zero_bit_for_bit() {
         assert_eq!(m.response().w_at_centre(), m.response().at(0.0, 0.0).w);
     }
 }
+
+/// The dispatched fill of the discrete loads (AVX2, four pairs at a time, where the CPU has
+/// it) gives the portable fill's loads bit for bit: every point's angle, pressure, stress
+/// and loads, and the resultant and brush force summed from the pairs, for the parabola and
+/// a tabulated pressure, even and odd step counts, traction and braking.
+#[test]
+fn dispatched_fill_equals_the_baseline_bit_for_bit() {
+    use flexring::contact::Loads;
+    let p = Preset::Int1.params();
+    let table: Vec<f64> = (0..64)
+        .map(|i| 1.0e4 * (1.0 + (0.37 * i as f64).sin()))
+        .collect();
+    for steps in [1usize, 2, 3, 7, 8, 9, 15, 64, 100, 101, 257] {
+        for slip in [0.0, 0.03, -0.2, 0.9] {
+            let mut fills = vec![];
+            for on in [true, false] {
+                flexring::simd::set_dispatch(on);
+                let mut distributed = Loads::new(steps.max(64)).unwrap();
+                distributed
+                    .fill_distributed(&p, 3500.0, slip, 0.21, steps)
+                    .unwrap();
+                let mut tabulated = Loads::new(64).unwrap();
+                let n = 2 * (steps.min(64) / 2).max(1);
+                tabulated
+                    .fill_pressure(&p, slip, 0.004, -0.1, &table[..n])
+                    .unwrap();
+                fills.push([distributed, tabulated]);
+            }
+            flexring::simd::set_dispatch(true);
+            for (fast, base) in fills[0].iter().zip(&fills[1]) {
+                let arrays = |l: &Loads| {
+                    [l.phi(), l.pressure(), l.tau_x(), l.q_w(), l.q_v()].map(|a| a.to_vec())
+                };
+                assert_eq!(arrays(fast), arrays(base), "{steps} steps, slip {slip}");
+                assert_eq!(fast.resultant(0.3), base.resultant(0.3));
+                assert_eq!(fast.brush_force(0.3), base.brush_force(0.3));
+                assert_eq!(fast.has_tangential(), base.has_tangential());
+            }
+        }
+    }
+}
