@@ -26,6 +26,44 @@ fn median_ns(samples: usize, batch: usize, bar: &ProgressBar, mut f: impl FnMut(
     t[t.len() / 2]
 }
 
+/// Median times per call \[ns\] of `f` with the kernels' dispatch on and off (the SSE2
+/// baseline), over `samples` samples of `batch` calls each, the two builds alternating sample
+/// by sample so that both see the same state of a shared machine; after a warm-up of at least
+/// 200 ms (a cold or descheduled core made the first figure of a run up to twice too slow).
+fn dispatched_and_baseline_ns(
+    samples: usize,
+    batch: usize,
+    bar: &ProgressBar,
+    mut f: impl FnMut(),
+) -> (f64, f64) {
+    let warm = Instant::now();
+    while warm.elapsed().as_millis() < 200 {
+        for _ in 0..batch {
+            f();
+        }
+    }
+    let mut time = |on: bool| {
+        flexring::simd::set_dispatch(on);
+        let start = Instant::now();
+        for _ in 0..batch {
+            f();
+        }
+        start.elapsed().as_nanos() as f64 / batch as f64
+    };
+    let (mut fast, mut base) = (Vec::with_capacity(samples), Vec::with_capacity(samples));
+    for _ in 0..samples {
+        fast.push(time(true));
+        base.push(time(false));
+        bar.inc(2);
+    }
+    flexring::simd::set_dispatch(true);
+    let median = |mut t: Vec<f64>| {
+        t.sort_by(f64::total_cmp);
+        t[t.len() / 2]
+    };
+    (median(fast), median(base))
+}
+
 const SWEEP_CASE: &str =
     "table2, distributed load, summary rows, fz_n=500:5000:256 x slip=-0.2:0.2:64, in memory";
 const SWEEP_SIGNAL_CASE: &str = "table2, strain revolution at 10 kHz and 60 km/h with its features, fz_n=500:5000:64 x slip=-0.2:0.2:32, in memory";
@@ -72,17 +110,10 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
             .progress_chars("=> "),
     );
     bar.set_message("fast path");
-    let fast = median_ns(samples, 2000, &bar, || {
+    let (fast, fast_sse2) = dispatched_and_baseline_ns(samples, 2000, &bar, || {
         case.run_fast().expect("reference case solves");
         black_box(case.strain[180]);
     });
-    bar.set_message("fast path, SSE2");
-    flexring::simd::set_dispatch(false);
-    let fast_sse2 = median_ns(samples, 2000, &bar, || {
-        case.run_fast().expect("reference case solves");
-        black_box(case.strain[180]);
-    });
-    flexring::simd::set_dispatch(true);
     bar.set_message("patch solve");
     let patch = median_ns(samples, 100, &bar, || {
         black_box(case.run_patch_solve().expect("reference patch solves"));
