@@ -643,7 +643,9 @@ mod grid {
     struct Halves {
         h: usize,
         fft: Arc<dyn Fft<f64>>,
-        packing: Vec<(Complex64, Complex64)>,
+        /// Per bin k, `[p.re, p.im, −p.im, p.re, q.re, q.im, q.im, −q.re]` of the factors p
+        /// (bin k) and q (bin −k), laid out for two-lane products (see `Halves::field`).
+        packing: Vec<[f64; 8]>,
         scratch: Vec<Complex64>,
     }
 
@@ -690,7 +692,9 @@ mod grid {
                     let t = Complex64::new(cos(a), sin(a));
                     let one = Complex64::new(1.0, 0.0);
                     let sign = half_sign(k);
-                    ((one + times_i(t)) * sign, (one + times_i(t.conj())) * sign)
+                    let p = (one + times_i(t)) * sign;
+                    let q = (one + times_i(t.conj())) * sign;
+                    [p.re, p.im, -p.im, p.re, q.re, q.im, q.im, -q.re]
                 })
                 .collect();
             Some(Halves {
@@ -724,10 +728,18 @@ mod grid {
             let (middle, high) = rest.split_at_mut(h - 2 * modes - 1);
             low[0] = Complex64::new(dc, dc);
             let bins = low[1..].iter_mut().zip(high.iter_mut().rev());
-            for (m, ((plus, minus), (p, q))) in bins.zip(&self.packing[1..=modes]).enumerate() {
+            // c·p and conj(c)·q as two-lane products: (c.re·[p.re, p.im] + c.im·[−p.im, p.re])
+            // and (c.re·[q.re, q.im] + c.im·[q.im, −q.re]), the same operations as the complex
+            // products.
+            for (m, ((plus, minus), f)) in bins.zip(&self.packing[1..=modes]).enumerate() {
                 let c = coefficient(m + 1);
-                *plus = c * p;
-                *minus = c.conj() * q;
+                let lanes = |a: usize| {
+                    let re = c.re * f[a] + c.im * f[a + 2];
+                    let im = c.re * f[a + 1] + c.im * f[a + 3];
+                    Complex64::new(re, im)
+                };
+                *plus = lanes(0);
+                *minus = lanes(4);
             }
             middle.fill(Complex64::new(0.0, 0.0));
             self.fft.process_with_scratch(z, &mut self.scratch);
