@@ -359,7 +359,13 @@ impl Model {
             summary.contact_length_m,
             summary.rim_lowering_m,
         ];
-        if let Some(bad) = values.iter().chain(a).chain(b).find(|v| !v.is_finite()) {
+        // A branch-free pass first (it vectorises), the search for the culprit only on failure.
+        let finite = |x: &[f64]| x.iter().fold(true, |ok, v| ok & v.is_finite());
+        let all_finite = finite(&values) & finite(a) & finite(b);
+        if let Some(bad) = (!all_finite)
+            .then(|| values.iter().chain(a).chain(b).find(|v| !v.is_finite()))
+            .flatten()
+        {
             return Err(Error::InvalidInput {
                 name: "load case",
                 value: *bad,
