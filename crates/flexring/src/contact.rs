@@ -148,7 +148,7 @@ pub fn check_load_steps(steps: usize) -> Result<usize> {
     Ok(steps)
 }
 
-/// Load pairs per SIMD block of the projection kernel (one AVX-512 register of f64).
+/// Load pairs per SIMD block of the projection kernel (one AVX2 register of f64).
 pub(crate) const PAIR_BLOCK: usize = 4;
 
 /// Rounds a pair count up to the SIMD block of the projection kernel.

@@ -42,7 +42,7 @@
 //! |---|---|
 //! | [`error`] | the one error type |
 //! | [`limits`] | the one table of input rules, used by every interface |
-//! | [`simd`] | runtime CPU dispatch of the hot kernels (AVX-512, AVX2+FMA, SSE2) |
+//! | [`simd`] | runtime CPU dispatch of the hot kernels (AVX2+FMA, SSE2 fallback) |
 //! | [`linalg`] | small dense linear algebra (QR, LU, Cholesky, 3×3) |
 //! | [`params`] | the tire (Table 1), presets, validation |
 //! | [`modes`] | the modal basis, eq. (5) |
