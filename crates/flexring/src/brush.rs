@@ -21,6 +21,10 @@
 /// The rule is applied point by point, as the paper does: from the leading edge the bristle
 /// stress grows linearly until it meets the static-friction parabola `μ_s q_z`, then follows
 /// the dynamic one `μ_d q_z` (Fig. 7). With zero slip the stress is zero.
+///
+/// The load fill's AVX2 kernel (`contact::pair_loads`) applies the same rule four points at
+/// a time with the same operations; tests/simd.rs checks it against this function's results
+/// bit for bit.
 #[inline]
 pub fn tangential_stress(
     k_x: f64,

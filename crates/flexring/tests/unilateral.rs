@@ -237,6 +237,27 @@ fn a_given_patch_is_refused() {
     ));
 }
 
+/// A preset's converged model at 60 km/h with an accelerometer on the inner liner sampled at
+/// `fs` \[Hz\], and the reading's free level Ω²(R + y) \[m/s²\].
+struct Accelerometer {
+    m: Model,
+    plan: flexring::sensor::SensorPlan,
+    free: f64,
+}
+
+fn accelerometer(preset: Preset, fs: f64) -> Accelerometer {
+    use flexring::sensor::{Sampling, SensorKind, SensorPlan};
+    let p = preset.params();
+    let config = ModelConfig::converged(&p, 60.0);
+    let s = Sampling::new(&p, fs);
+    let om = flexring::kmh_to_mps(60.0) / p.radius;
+    Accelerometer {
+        m: Model::new(&p, config).unwrap(),
+        plan: SensorPlan::new(&p, 60.0, config.modes, SensorKind::Accelerometer, &s).unwrap(),
+        free: om * om * (p.radius + s.sensor_offset_m),
+    }
+}
+
 /// With the unilateral contact the belt flattens in the patch and the radial accelerometer
 /// reading falls towards zero there; under the parabola it stays at 40-60 % of its free
 /// level Ω²(R + y). Checked where the patch is long enough for a belt to flatten (table2 at
@@ -247,21 +268,18 @@ fn a_given_patch_is_refused() {
 /// the figures.)
 #[test]
 fn the_radial_acceleration_falls_in_the_patch() {
-    use flexring::sensor::{Sampling, SensorKind, SensorPlan};
+    use flexring::sensor::SensorPlan;
     for (preset, loads) in [
         (Preset::Table2, &[3000.0, 5000.0][..]),
         (Preset::Int1, &[1000.0, 3000.0, 5000.0][..]),
         (Preset::Int2, &[5000.0][..]),
     ] {
-        let p = preset.params();
-        let config = ModelConfig::converged(&p, 60.0);
-        let mut m = Model::new(&p, config).unwrap();
-        let s = Sampling::new(&p, 20_000.0);
-        let mut plan =
-            SensorPlan::new(&p, 60.0, config.modes, SensorKind::Accelerometer, &s).unwrap();
+        let Accelerometer {
+            mut m,
+            mut plan,
+            free,
+        } = accelerometer(preset, 20_000.0);
         let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
-        let om = flexring::kmh_to_mps(60.0) / p.radius;
-        let free = om * om * (p.radius + s.sensor_offset_m);
         for &fz in loads {
             let mut mean_in_centre = |m: &mut Model, plan: &mut SensorPlan, load| {
                 let case = LoadCase {
@@ -298,17 +316,14 @@ fn the_radial_acceleration_falls_in_the_patch() {
 /// curved, and a stiffer tread shortens the patch and sharpens the pressure with it.
 #[test]
 fn what_is_left_of_the_radial_acceleration_is_the_tread_compression() {
-    use flexring::sensor::{Sampling, SensorKind, SensorPlan};
     for preset in Preset::ALL {
         let p = preset.params();
-        let config = ModelConfig::converged(&p, 60.0);
-        let mut m = Model::new(&p, config).unwrap();
-        let s = Sampling::new(&p, 200_000.0);
-        let mut plan =
-            SensorPlan::new(&p, 60.0, config.modes, SensorKind::Accelerometer, &s).unwrap();
+        let Accelerometer {
+            mut m,
+            mut plan,
+            free,
+        } = accelerometer(preset, 200_000.0);
         let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
-        let om = flexring::kmh_to_mps(60.0) / p.radius;
-        let free = om * om * (p.radius + s.sensor_offset_m);
         for fz in [1000.0, 3000.0, 5000.0] {
             let case = LoadCase {
                 fz_n: fz,
