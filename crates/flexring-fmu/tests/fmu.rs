@@ -350,43 +350,30 @@ fn the_fmi3_description_has_the_same_variables_and_the_independent_time() {
 fn the_fmi3_functions_refuse_null_stale_and_fmi2_pointers() {
     use flexring_fmu::fmi3::*;
     let token = CString::new(FmuKind::Sensor.guid()).unwrap();
-    let none = std::ptr::null_mut();
-    // SAFETY: valid strings; no callbacks.
-    let c = unsafe {
-        fmi3InstantiateCoSimulation(
-            c"t3".as_ptr(),
-            token.as_ptr(),
-            std::ptr::null(),
-            false,
-            false,
-            false,
-            false,
-            std::ptr::null(),
-            0,
-            none,
-            None,
-            None,
-        )
+    // Instantiation as co-simulation, with or without event mode.
+    let instantiate = |event_mode_used: bool| {
+        // SAFETY: valid strings; no callbacks.
+        unsafe {
+            fmi3InstantiateCoSimulation(
+                c"t3".as_ptr(),
+                token.as_ptr(),
+                std::ptr::null(),
+                false,
+                false,
+                event_mode_used,
+                false,
+                std::ptr::null(),
+                0,
+                std::ptr::null_mut(),
+                None,
+                None,
+            )
+        }
     };
+    let c = instantiate(false);
     assert!(!c.is_null());
     // Event mode is refused at instantiation.
-    // SAFETY: as above.
-    let e = unsafe {
-        fmi3InstantiateCoSimulation(
-            c"t3".as_ptr(),
-            token.as_ptr(),
-            std::ptr::null(),
-            false,
-            false,
-            true,
-            false,
-            std::ptr::null(),
-            0,
-            none,
-            None,
-            None,
-        )
-    };
+    let e = instantiate(true);
     assert!(e.is_null());
     assert_eq!(
         fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
