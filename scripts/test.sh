@@ -60,7 +60,7 @@ target/test-venv/bin/pip install --quiet --force-reinstall --no-deps target/whee
 (cd target && test-venv/bin/python ../examples/python/quickstart.py)
 
 step "FMUs: pack them; the FMI functions against the standard's headers (fmpy's c-code/)"
-cargo run --release --quiet -p xtask -- fmu --out target/fmu
+./target/release/flexring fmu --out target/fmu
 FMI_C="$(target/test-venv/bin/python -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')"
 cc -fsyntax-only -Wall -Werror -I"$FMI_C" -Icrates/flexring-fmu/include crates/flexring-fmu/tests/fmi2_check.c
 cc -fsyntax-only -Wall -Werror -I"$FMI_C" -Icrates/flexring-fmu/include crates/flexring-fmu/tests/fmi3_check.c

@@ -7,7 +7,7 @@ estimator (flexring_estimator.fmu), which gives Fz and Fx revolution by revoluti
 speed is passed on as a known wheel speed (an ABS sensor). The plot shows the true Fz and Fx
 against the estimates.
 
-    cargo run --release -p xtask -- fmu --out target/fmu
+    cargo run --release -- fmu --out target/fmu
     pip install fmpy matplotlib
     python examples/python/fmu_braking.py target/fmu docs/figures/fmu_braking.png
 

@@ -2,7 +2,7 @@
 sensor FMU against `flexring signal`, the sensor chained into the estimator on a braking
 manoeuvre, reset and rollback, two instances, and refused parameters.
 
-The FMUs are built by `cargo run --release -p xtask -- fmu --out DIR`; FLEXRING_FMU_DIR
+The FMUs are built by `flexring fmu --out DIR`; FLEXRING_FMU_DIR
 names DIR (scripts/test.sh sets it), else target/fmu.
 """
 
@@ -31,7 +31,7 @@ BIN = os.environ.get("FLEXRING_BIN", str(ROOT / "target" / "release" / "flexring
 
 def test_the_fmus_exist():
     # Not a skip: a missing FMU is a failure of the build.
-    assert SENSOR.is_file(), f"{SENSOR}: run cargo run --release -p xtask -- fmu --out {FMU_DIR}"
+    assert SENSOR.is_file(), f"{SENSOR}: run flexring fmu --out {FMU_DIR}"
     assert ESTIMATOR.is_file()
 
 

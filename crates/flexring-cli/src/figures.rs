@@ -501,53 +501,17 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
     Ok((figure, csv))
 }
 
-/// Writes every figure into `out`, atomically: into a temporary folder beside it, which
-/// then replaces `out` (a failure leaves the old folder, or none).
+/// Writes every figure into the folder `out`, made if missing. Only the files this command
+/// writes are replaced (each atomically, by `flexring_io::files`); whatever else the folder
+/// holds is left as it is, and a file at `out` is refused rather than turned into a folder.
 pub fn run(out: &Path, json_stdout: bool) -> Result<()> {
-    let name = out
-        .file_name()
-        .map_or("figures".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = out.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let _ = std::fs::remove_dir_all(&tmp);
-    std::fs::create_dir_all(&tmp).with_context(|| {
-        format!(
-            "cannot create the output folder {} (written first as {})",
-            out.display(),
-            tmp.display()
-        )
-    })?;
-    let written = write_all(&tmp, json_stdout);
-    let swapped = written.and_then(|n| {
-        let old = out.with_file_name(format!(".{name}.{}.old", std::process::id()));
-        let had = out.exists();
-        if had {
-            std::fs::rename(out, &old)
-                .with_context(|| format!("cannot replace {}", out.display()))?;
-        }
-        if let Err(e) = std::fs::rename(&tmp, out) {
-            if had {
-                let _ = std::fs::rename(&old, out);
-            }
-            return Err(e).with_context(|| format!("cannot write {}", out.display()));
-        }
-        if had {
-            let _ = std::fs::remove_dir_all(&old);
-        }
-        Ok(n)
-    });
-    match swapped {
-        Ok(n) => {
-            eprintln!(
-                "wrote {n} figures (SVG, PNG, CSV) and index.md to {}",
-                out.display()
-            );
-            Ok(())
-        }
-        Err(e) => {
-            let _ = std::fs::remove_dir_all(&tmp);
-            Err(e)
-        }
-    }
+    flexring_io::files::create_folder(out)?;
+    let n = write_all(out, json_stdout)?;
+    eprintln!(
+        "wrote {n} figures (SVG, PNG, CSV), index.md and figures.json to {}",
+        out.display()
+    );
+    Ok(())
 }
 
 /// Writes every figure into `out`; returns how many.

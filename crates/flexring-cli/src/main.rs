@@ -7,6 +7,8 @@ mod estimate;
 mod features;
 mod figures;
 mod fit;
+#[cfg(feature = "fmu")]
+mod fmu;
 mod plots;
 mod signal;
 mod sweep;
@@ -78,6 +80,9 @@ misfit, not_converged, out_of_range, sliding (the slip is then empty: not identi
     Sweep(sweep::SweepArgs),
     /// Regenerate the figures of the paper's section 3 (SVG, PNG and CSV per panel, index.md).
     Figures(FiguresArgs),
+    /// Pack the two FMUs (virtual sensor, estimator), FMI 2.0 and 3.0, into a folder.
+    #[cfg(feature = "fmu")]
+    Fmu(fmu::FmuArgs),
 }
 
 /// How a record's columns are read: by name and unit (`fit`, `features`, `estimate`).
@@ -653,6 +658,8 @@ fn main() {
         Command::Features(a) => features::run(a),
         Command::Estimate(a) => estimate::run(a),
         Command::Sweep(a) => sweep::run(a),
+        #[cfg(feature = "fmu")]
+        Command::Fmu(a) => fmu::run(a),
     };
     if let Err(e) = result {
         // A reader that stops early (`| head`) is not an error of ours.

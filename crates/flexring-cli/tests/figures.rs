@@ -53,12 +53,31 @@ fn simulate_summary(args: &[String]) -> serde_json::Value {
 #[test]
 fn figures_writes_every_panel_with_data_that_simulate_reproduces() {
     let dir = temp_dir("figures");
+    // What the folder held before is left as it is (it used to be deleted).
+    std::fs::write(dir.join("thesis.txt"), "x").unwrap();
+    std::fs::create_dir(dir.join("notes")).unwrap();
+    std::fs::write(dir.join("notes/a.md"), "y").unwrap();
     let out = flexring(&["figures", "--out", dir.to_str().unwrap()]);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("thesis.txt")).unwrap(),
+        "x"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("notes/a.md")).unwrap(),
+        "y"
+    );
+    let hidden: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "temporary files left: {hidden:?}");
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("figures.json")).unwrap()).unwrap();
     let entries = manifest.as_array().unwrap();

@@ -18,14 +18,16 @@
 //! One library serves both, through FMI 2.0 ([`fmi2`]) and FMI 3.0 ([`fmi3`]):
 //! `fmi2Instantiate` and `fmi3InstantiateCoSimulation` tell them apart by the GUID
 //! (instantiation token) of the model description. The variable tables ([`variables`]) make both the XML and the value
-//! references. `cargo run -p xtask -- fmu --out DIR` packs the FMUs.
+//! references. `flexring fmu --out DIR` packs the FMUs ([`package`]).
 //!
 //! Layout: [`variables`] (tables, `modelDescription.xml`), [`mod@unit`] (the instances in safe
-//! Rust), [`state`] (serialised states), [`fmi2`] and [`fmi3`] (the C functions), [`error`].
+//! Rust), [`state`] (serialised states), [`fmi2`] and [`fmi3`] (the C functions), [`package`]
+//! (the `.fmu` archives), [`error`].
 
 pub mod error;
 pub mod fmi2;
 pub mod fmi3;
+pub mod package;
 pub mod state;
 pub mod unit;
 pub mod variables;

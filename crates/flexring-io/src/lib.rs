@@ -11,10 +11,12 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
+pub mod files;
 #[cfg(feature = "parquet")]
 mod parquet_io;
 pub mod reader;
 pub mod sweep;
+pub use files::{check_stdout, write_atomically, write_output};
 #[cfg(feature = "parquet")]
 pub use parquet_io::{TableWriter, write_parquet};
 
@@ -167,6 +169,30 @@ pub fn params_from_toml(text: &str, source_name: &str) -> Result<Params> {
         error: source,
     })?;
     Ok(params)
+}
+
+/// Reads a whole file of at most `max` bytes; a larger one is an error (reads are bounded).
+pub fn read_bytes_at_most(path: &Path, max: u64) -> Result<Vec<u8>> {
+    use std::io::Read as _;
+    let file_error = |source| IoError::File {
+        path: path.display().to_string(),
+        action: "read",
+        source,
+    };
+    let mut bytes = vec![];
+    std::fs::File::open(path)
+        .map_err(file_error)?
+        .take(max + 1)
+        .read_to_end(&mut bytes)
+        .map_err(file_error)?;
+    if bytes.len() as u64 > max {
+        return Err(record_error(
+            &path.display().to_string(),
+            0,
+            format!("larger than the {max} bytes read"),
+        ));
+    }
+    Ok(bytes)
 }
 
 /// Reads and parses a parameter file ([`params_from_toml`]).
@@ -551,25 +577,7 @@ pub const MAX_PARAMS_BYTES: u64 = 1 << 20;
 /// A text file's contents, at most `max` bytes (a larger file is an error, read no
 /// further); the error names the file.
 pub fn read_text_at_most(path: &Path, max: u64) -> Result<String> {
-    use std::io::Read as _;
-    let file_error = |source| IoError::File {
-        path: path.display().to_string(),
-        action: "read",
-        source,
-    };
-    let mut bytes = vec![];
-    std::fs::File::open(path)
-        .map_err(file_error)?
-        .take(max + 1)
-        .read_to_end(&mut bytes)
-        .map_err(file_error)?;
-    if bytes.len() as u64 > max {
-        return Err(record_error(
-            &path.display().to_string(),
-            0,
-            format!("larger than the {max} bytes read"),
-        ));
-    }
+    let bytes = read_bytes_at_most(path, max)?;
     String::from_utf8(bytes).map_err(|e| {
         record_error(
             &path.display().to_string(),
@@ -891,93 +899,6 @@ pub fn modes_to_table(modes: &[ModeCoefficients]) -> String {
 /// The modes as JSON (an array of objects, keys as the CSV columns).
 pub fn modes_to_json(modes: &[ModeCoefficients]) -> String {
     serde_json::to_string_pretty(modes).expect("plain numbers serialise")
-}
-
-/// Writes `text` to `path`, or to stdout when `path` is `None`.
-pub fn write_output(path: Option<&Path>, text: &str) -> Result<()> {
-    match path {
-        Some(p) => write_atomically(p, |mut f| {
-            use std::io::Write;
-            f.write_all(text.as_bytes())
-        }),
-        None => {
-            use std::io::Write;
-            check_stdout()?;
-            let mut out = std::io::stdout().lock();
-            match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
-                // A reader that stops early (`| head`) is not an error of ours.
-                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-                r => r.map_err(|source| IoError::File {
-                    path: "<stdout>".into(),
-                    action: "write",
-                    source,
-                }),
-            }
-        }
-    }
-}
-
-/// Fails when standard output was closed (`>&-`). Rust's runtime then opens `/dev/null` in
-/// its place, read-write, so every write would succeed and a run report success with
-/// nothing written; a shell's `> /dev/null` opens it write-only, and stays allowed.
-pub fn check_stdout() -> Result<()> {
-    #[cfg(unix)]
-    {
-        // SAFETY: fcntl and fstat on descriptor 1 only read its state.
-        let closed = unsafe {
-            let flags = libc::fcntl(1, libc::F_GETFL);
-            let mut st: libc::stat = std::mem::zeroed();
-            let mut null: libc::stat = std::mem::zeroed();
-            flags >= 0
-                && flags & libc::O_ACCMODE == libc::O_RDWR
-                && libc::fstat(1, &mut st) == 0
-                && libc::stat(c"/dev/null".as_ptr(), &mut null) == 0
-                && st.st_rdev == null.st_rdev
-                && (st.st_mode & libc::S_IFMT) == libc::S_IFCHR
-        };
-        if closed {
-            return Err(IoError::File {
-                path: "<stdout>".into(),
-                action: "write",
-                source: std::io::Error::other("standard output is closed"),
-            });
-        }
-    }
-    Ok(())
-}
-
-/// Writes a file atomically: `write` fills a temporary file in the same folder, which is
-/// synced and then renamed over `path`; on any failure it is removed, so `path` keeps its old
-/// content (or stays absent).
-pub fn write_atomically(
-    path: &Path,
-    write: impl FnOnce(std::fs::File) -> std::io::Result<()>,
-) -> Result<()> {
-    let file_error = |source| IoError::File {
-        path: path.display().to_string(),
-        action: "write",
-        source,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    let base = path
-        .file_name()
-        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = dir.join(format!(".{base}.{}.tmp", std::process::id()));
-    let result = std::fs::File::create(&tmp)
-        .and_then(|f| {
-            let keep = f.try_clone()?;
-            write(f)?;
-            keep.sync_all()
-        })
-        .and_then(|()| std::fs::rename(&tmp, path));
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(file_error(e));
-    }
-    Ok(())
 }
 
 #[cfg(test)]

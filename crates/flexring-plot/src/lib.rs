@@ -183,36 +183,30 @@ pub fn render(figure: &Figure, path: &Path) -> Result<()> {
         message: e,
     };
     let format = format_of(path).ok_or_else(|| PlotError::Format { path: p.clone() })?;
-    // Atomically: drawn into a temporary file beside the target (with its extension, which
-    // the PNG encoder reads), then renamed over it; on failure the old file stays.
-    let ext = path
-        .extension()
-        .map_or(String::new(), |e| e.to_string_lossy().into_owned());
-    let base = path
-        .file_name()
-        .map_or("plot".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = path.with_file_name(format!(".{base}.{}.tmp.{ext}", std::process::id()));
-    let drawn = match format {
-        Format::Svg => {
-            let root = SVGBackend::new(&tmp, size).into_drawing_area();
-            draw(figure, &root, title_h)
-                .map_err(draw_err)
-                .and_then(|()| root.present().map_err(|e| draw_err(e.to_string())))
-        }
-        Format::Png => {
-            let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-            draw(figure, &root, title_h)
-                .map_err(draw_err)
-                .and_then(|()| root.present().map_err(|e| draw_err(e.to_string())))
-        }
-    };
-    let done = drawn.and_then(|()| {
-        std::fs::rename(&tmp, path).map_err(|e| draw_err(format!("cannot write: {e}")))
+    // Drawn into a temporary file (with the target's extension, which the PNG encoder
+    // reads), then put in place by the one file writer of flexring (`flexring_io::files`):
+    // atomically over a regular file, in place into a FIFO or device, never over a folder.
+    let written = flexring_io::files::replace_file(path, |tmp| {
+        let drawn = match format {
+            Format::Svg => {
+                let root = SVGBackend::new(tmp, size).into_drawing_area();
+                draw(figure, &root, title_h)
+                    .and_then(|()| root.present().map_err(|e| e.to_string()))
+            }
+            Format::Png => {
+                let root = BitMapBackend::new(tmp, size).into_drawing_area();
+                draw(figure, &root, title_h)
+                    .and_then(|()| root.present().map_err(|e| e.to_string()))
+            }
+        };
+        drawn.map_err(std::io::Error::other)
     });
-    if done.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    done
+    written.map_err(|e| {
+        draw_err(match std::error::Error::source(&e) {
+            Some(cause) => format!("{cause}"),
+            None => e.to_string(),
+        })
+    })
 }
 
 fn check(figure: &Figure, path: &str) -> Result<()> {

@@ -1,0 +1,77 @@
+//! `flexring fmu --out DIR`: packs the two FMUs (the virtual sensor and the estimator), for
+//! FMI 2.0 in DIR and FMI 3.0 in DIR/fmi3, around the FMU library embedded in this binary
+//! (or one given with `--lib`, e.g. cross-built for another platform).
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use flexring_fmu::package::{self, Platform};
+use std::path::PathBuf;
+
+/// The FMU library built with this binary (see build.rs).
+const EMBEDDED: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/flexring_fmu_library"));
+
+#[derive(Args)]
+pub struct FmuArgs {
+    /// Output folder: the FMI 2.0 FMUs go in it, the FMI 3.0 ones in its `fmi3/` (created if
+    /// missing; only the four `.fmu` files are written, nothing else is touched).
+    #[arg(long, value_name = "DIR", default_value = "fmu")]
+    out: PathBuf,
+    /// Pack this FMU library instead of the one built with this binary, e.g. one built for
+    /// another platform with `cargo build --release -p flexring-fmu --target ...`.
+    #[arg(long, value_name = "FILE")]
+    lib: Option<PathBuf>,
+    /// The library's platform, as an FMI 3.0 tuple (x86_64-linux, x86_64-windows,
+    /// x86_64-darwin, aarch64-darwin) or FMI 2.0 folder (linux64, win64) (default: this
+    /// host's; required with --lib for another platform).
+    #[arg(long, value_name = "NAME")]
+    platform: Option<String>,
+}
+
+pub fn run(a: FmuArgs) -> Result<()> {
+    let platform = match &a.platform {
+        Some(name) => Platform::from_name(name).with_context(|| {
+            format!(
+                "--platform {}: unknown (known: {})",
+                flexring_io::reader::quote(name),
+                package::PLATFORMS
+                    .iter()
+                    .map(|p| p.fmi3_tuple)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        })?,
+        None => match Platform::host() {
+            Some(p) => p,
+            None => bail!("no FMI platform folder for this host: give --platform"),
+        },
+    };
+    if a.lib.is_none() && Some(platform) != Platform::host() {
+        bail!(
+            "--platform {}: the embedded library is this host's; give --lib with a library built for it",
+            platform.fmi3_tuple
+        );
+    }
+    let given;
+    let library: &[u8] = match &a.lib {
+        Some(path) => {
+            given = flexring_io::read_bytes_at_most(path, 256 << 20)?;
+            &given
+        }
+        None => EMBEDDED,
+    };
+    flexring_io::files::create_folder(&a.out)?;
+    let fmi3 = a.out.join("fmi3");
+    flexring_io::files::create_folder(&fmi3)?;
+    for fmu in package::fmus(library, platform) {
+        let path = a.out.join(&fmu.relative_path);
+        flexring_io::files::write_bytes(&path, &fmu.bytes)?;
+        println!(
+            "{} (FMI {}, {} bytes, GUID {})",
+            path.display(),
+            fmu.fmi_version,
+            fmu.bytes.len(),
+            fmu.guid
+        );
+    }
+    Ok(())
+}
