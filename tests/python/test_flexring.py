@@ -60,7 +60,7 @@ def test_signal_matches_the_cli():
 def test_params_round_trip_and_repr(tmp_path):
     p = flexring.Params.preset("int2")
     d = p.to_dict()
-    assert d["p0"] == 2.6e5 and len(d) == 14
+    assert d["p0"] == 2.6e5 and len(d) == 17
     assert flexring.Params(**d) == p
     f = tmp_path / "p.toml"
     f.write_text(p.to_toml())
@@ -71,6 +71,23 @@ def test_params_round_trip_and_repr(tmp_path):
     r = model.simulate(1000.0)
     assert "rim lowering" in repr(r) and " m" in repr(r)
     assert "modes" in repr(model)
+
+
+def test_a_tire_with_the_papers_13_keys_takes_the_preset_tread_and_warns(tmp_path):
+    p = flexring.Params.preset("int1")
+    old = {k: v for k, v in p.to_dict().items() if k not in ("k_t", "e_t", "nu_t", "t_t")}
+    assert len(old) == 13
+    with pytest.warns(UserWarning, match="gives no k_t, e_t, nu_t, t_t"):
+        q = flexring.Params(**old)
+    assert q == p
+    f = tmp_path / "old.toml"
+    f.write_text("".join(f"{k} = {v!r}\n" for k, v in old.items()))
+    with pytest.warns(UserWarning, match="old.toml gives no k_t"):
+        assert flexring.Params.from_toml(str(f)) == p
+    for load in ("distributed", "concentrated", "unilateral"):
+        a = flexring.Model(q).simulate(1500.0, load=load).summary["rim_lowering_m"]
+        b = flexring.Model(p).simulate(1500.0, load=load).summary["rim_lowering_m"]
+        assert a == b, load
 
 
 @pytest.mark.parametrize(

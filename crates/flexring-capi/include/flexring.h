@@ -122,7 +122,10 @@ typedef struct FlexringSensor FlexringSensor;
 typedef struct FlexringStream FlexringStream;
 
 /*
- Tire parameters (Table 1 of the paper), SI units; the fields are the TOML keys.
+ Tire parameters (Table 1 of the paper), SI units; the fields are the TOML keys. The tread
+ fields `k_t`, `e_t`, `nu_t`, `t_t` may be left zero (a struct initialised with the paper's
+ keys only): `k_t = 0` is no Winkler tread (the tread is the layer), and a zero `e_t`,
+ `nu_t` or `t_t` takes the presets' value (`flexring::params::DEFAULTS`).
  */
 typedef struct FlexringParams {
   /*
@@ -178,9 +181,22 @@ typedef struct FlexringParams {
    */
   double mu_d;
   /*
-   Tread stiffness of the unilateral contact \[N/m^2\] (`INFINITY`: a rigid tread).
+   Winkler tread stiffness of the unilateral contact \[N/m^2\] (`INFINITY`: a rigid
+   tread; 0: none, the tread is the layer `e_t`, `nu_t`, `t_t`).
    */
   double k_t;
+  /*
+   Young's modulus of the tread layer \[Pa\] (0: the default, 4 MPa).
+   */
+  double e_t;
+  /*
+   Poisson's ratio of the tread layer (0: the default, 0.45).
+   */
+  double nu_t;
+  /*
+   Thickness of the tread layer \[m\] (0: the default, 8 mm).
+   */
+  double t_t;
 } FlexringParams;
 
 /*

@@ -34,9 +34,12 @@ pub enum FlexringStatus {
     Internal = 4,
 }
 
-/// Tire parameters (Table 1 of the paper), SI units; the fields are the TOML keys.
+/// Tire parameters (Table 1 of the paper), SI units; the fields are the TOML keys. The tread
+/// fields `k_t`, `e_t`, `nu_t`, `t_t` may be left zero (a struct initialised with the paper's
+/// keys only): `k_t = 0` is no Winkler tread (the tread is the layer), and a zero `e_t`,
+/// `nu_t` or `t_t` takes the presets' value (`flexring::params::DEFAULTS`).
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FlexringParams {
     /// Ring width \[m\].
     pub b: f64,
@@ -64,8 +67,15 @@ pub struct FlexringParams {
     pub mu_s: f64,
     /// Dynamic friction coefficient.
     pub mu_d: f64,
-    /// Tread stiffness of the unilateral contact \[N/m^2\] (`INFINITY`: a rigid tread).
+    /// Winkler tread stiffness of the unilateral contact \[N/m^2\] (`INFINITY`: a rigid
+    /// tread; 0: none, the tread is the layer `e_t`, `nu_t`, `t_t`).
     pub k_t: f64,
+    /// Young's modulus of the tread layer \[Pa\] (0: the default, 4 MPa).
+    pub e_t: f64,
+    /// Poisson's ratio of the tread layer (0: the default, 0.45).
+    pub nu_t: f64,
+    /// Thickness of the tread layer \[m\] (0: the default, 8 mm).
+    pub t_t: f64,
 }
 
 impl From<Params> for FlexringParams {
@@ -85,12 +95,23 @@ impl From<Params> for FlexringParams {
             mu_s: p.mu_s,
             mu_d: p.mu_d,
             k_t: p.k_t,
+            e_t: p.e_t,
+            nu_t: p.nu_t,
+            t_t: p.t_t,
         }
     }
 }
 
 impl From<FlexringParams> for Params {
     fn from(p: FlexringParams) -> Self {
+        // A zero tread field is one the caller did not set: it takes its default.
+        let or_default = |v: f64, key: &str| {
+            if v == 0.0 {
+                flexring::params::default_of(key).unwrap_or(v)
+            } else {
+                v
+            }
+        };
         Params {
             b: p.b,
             h: p.h,
@@ -106,6 +127,9 @@ impl From<FlexringParams> for Params {
             mu_s: p.mu_s,
             mu_d: p.mu_d,
             k_t: p.k_t,
+            e_t: or_default(p.e_t, "e_t"),
+            nu_t: or_default(p.nu_t, "nu_t"),
+            t_t: or_default(p.t_t, "t_t"),
         }
     }
 }

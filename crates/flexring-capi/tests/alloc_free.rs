@@ -12,22 +12,7 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn hot_calls_do_not_allocate() {
     unsafe {
-        let mut p = FlexringParams {
-            b: 0.0,
-            h: 0.0,
-            ei: 0.0,
-            radius: 0.0,
-            rho_a: 0.0,
-            k_w: 0.0,
-            k_v: 0.0,
-            c_w: 0.0,
-            c_v: 0.0,
-            k_x: 0.0,
-            p0: 0.0,
-            mu_s: 0.0,
-            mu_d: 0.0,
-            k_t: 0.0,
-        };
+        let mut p = FlexringParams::default();
         assert_eq!(
             flexring_params_preset(c"int1".as_ptr(), &mut p),
             FlexringStatus::Ok

@@ -252,7 +252,10 @@ fn definitions() -> Vec<FigureDef> {
         )],
     });
     // Beyond the paper: the contact that sits on the road.
-    let stiff = format!("k_t={}", flexring::Preset::Table2.params().k_t * 10.0);
+    let stiff = format!(
+        "k_t={}",
+        flexring::Preset::Table2.params().tread_stiffness() * 10.0
+    );
     defs.push(FigureDef {
         id: "contact",
         title: "Not in the paper: contact pressure and gap, table2, p0 1.20 bar, Fz 3000 N, slip 0, 0 km/h".into(),
@@ -392,8 +395,9 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
                     // The gap between belt and road beyond the tread's compression (the
                     // unilateral model has a tread; the paper's models do not).
                     let unilateral = r.record.summary.load == flexring::LoadModel::Unilateral;
-                    let compression = if unilateral && r.params.k_t.is_finite() {
-                        q / r.params.k_t
+                    let k_t = r.params.tread_stiffness();
+                    let compression = if unilateral && k_t.is_finite() {
+                        q / k_t
                     } else {
                         0.0
                     };

@@ -156,7 +156,12 @@ impl ParamSource {
     /// `--preset` or `--params`, if given.
     fn base(&self) -> Result<Option<(Params, String)>> {
         Ok(match (&self.preset, &self.params) {
-            (_, Some(path)) => Some((flexring_io::read_params(path)?, path.display().to_string())),
+            (_, Some(path)) => {
+                let name = path.display().to_string();
+                let file = flexring_io::read_params(path)?;
+                note_once(file.note(&name));
+                Some((file.params, name))
+            }
             (Some(p), None) => {
                 let preset = Preset::from_name(p)?;
                 Some((preset.params(), preset.name().to_string()))
@@ -213,8 +218,10 @@ impl ParamSource {
     fn resolve(&self, tires: &[TireLine], free: &[&str]) -> Result<(Params, String)> {
         let mut named: Option<(Params, &TireLine)> = None;
         for tire in tires {
-            let p = flexring_io::params_from_source(&tire.source, tire.dir.as_deref())
+            let file = flexring_io::params_from_source(&tire.source, tire.dir.as_deref())
                 .with_context(|| format!("{}: the record's tire", tire.at))?;
+            note_once(file.note(&format!("{}: the record's tire", tire.at)));
+            let p = file.params;
             match &named {
                 None => named = Some((p, tire)),
                 Some((first, at)) => {
@@ -257,6 +264,17 @@ impl ParamSource {
                 Ok((params, name))
             }
         }
+    }
+}
+
+/// Prints `note` on standard error, once per distinct text in this process.
+pub(crate) fn note_once(note: Option<String>) {
+    static PRINTED: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+    let Some(note) = note else { return };
+    let mut printed = PRINTED.lock().unwrap_or_else(|e| e.into_inner());
+    if !printed.contains(&note) {
+        eprintln!("note: {note}");
+        printed.push(note);
     }
 }
 

@@ -384,3 +384,68 @@ fn a_pressure_column_reaches_each_revolution() {
         assert!(low >= 4 && high >= 4, "{out}");
     }
 }
+
+/// The 13 keys of the paper, as a file written before the tread keys existed.
+fn old_tire_file(d: &Path, preset: &str) -> PathBuf {
+    let toml = ok(&flexring(&["params", "--preset", preset]));
+    let text: String = toml
+        .lines()
+        .filter(|l| {
+            let key = l.split('=').next().unwrap_or("").trim();
+            !l.starts_with('#') && !["k_t", "e_t", "nu_t", "t_t"].contains(&key)
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert_eq!(text.lines().count(), 13, "{text}");
+    let p = d.join(format!("{preset}-13.toml"));
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn a_tire_file_with_the_papers_13_keys_works_everywhere_and_says_so_once() {
+    let d = temp_dir("tire-13");
+    let file = old_tire_file(&d, "int1");
+    let f = file.to_str().unwrap();
+    let json = |args: &[&str]| -> serde_json::Value {
+        let o = flexring(args);
+        let e = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(o.status.success(), "{args:?}: {e}");
+        assert_eq!(e.matches("gives no k_t, e_t, nu_t, t_t").count(), 1, "{e}");
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    for load in ["distributed", "concentrated", "unilateral"] {
+        let with_file = json(&[
+            "simulate", "--params", f, "--load", load, "--format", "json",
+        ]);
+        let o = flexring(&[
+            "simulate", "--preset", "int1", "--load", load, "--format", "json",
+        ]);
+        let preset: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(
+            with_file["summary"]["rim_lowering_m"], preset["summary"]["rim_lowering_m"],
+            "{load}: the 13-key file is the preset with its tread"
+        );
+    }
+    // estimate and fit take it too.
+    let rec = int1_record(&d);
+    let o = flexring(&["estimate", "--input", rec.to_str().unwrap(), "--params", f]);
+    let e = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{e}");
+    assert_eq!(e.matches("gives no k_t").count(), 1, "{e}");
+    assert!(fz(&String::from_utf8(o.stdout).unwrap()).len() >= 4);
+    let o = flexring(&[
+        "fit",
+        "--data",
+        rec.to_str().unwrap(),
+        "--fit",
+        "k_w",
+        "--params",
+        f,
+        "--format",
+        "json",
+    ]);
+    let e = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{e}");
+    assert_eq!(e.matches("gives no k_t").count(), 1, "{e}");
+}

@@ -489,8 +489,13 @@ impl Instance {
             ("sensor", Value::Integer(i)) if !(0..=2).contains(i) => {
                 return Err(invalid("0 strain, 1 laser, 2 accelerometer".into()));
             }
-            ("modes", Value::Integer(i)) if !(0..=4096).contains(i) => {
-                return Err(invalid("0 (the converged rule) to 4096".into()));
+            ("modes", Value::Integer(i))
+                if !(0..=flexring::modes::MAX_MODES as i64).contains(&i64::from(*i)) =>
+            {
+                return Err(invalid(format!(
+                    "0 (the converged rule) to {}",
+                    flexring::modes::MAX_MODES
+                )));
             }
             ("fz_n", Value::Real(x)) if self.kind == FmuKind::Sensor => {
                 flexring::limits::check("fz_n", *x)?;
@@ -513,11 +518,13 @@ impl Instance {
             ("sensor_offset_m", Value::Real(x)) if !x.is_finite() => {
                 return Err(invalid("the offset must be finite".into()));
             }
-            // A tire parameter, or the pressure (the key p0): by Params' own rules.
+            // A tire parameter, or the pressure (the key p0): by the rules of the key alone
+            // (flexring::params::check_value); those between keys (mu_d <= mu_s, h < radius,
+            // ...) are checked on the whole set when it is used, so that the keys may be set
+            // in any order.
             (key, Value::Real(x)) if key == "p0_pa" || tire_keys().any(|(k, _)| k == key) => {
-                let mut p = Preset::Table2.params();
-                p.set(if key == "p0_pa" { "p0" } else { key }, *x)?;
-                p.validate().map_err(|e| invalid(e.to_string()))?;
+                flexring::params::check_value(if key == "p0_pa" { "p0" } else { key }, *x)
+                    .map_err(|e| invalid(e.to_string()))?;
             }
             // The sensor samples of the estimator: a missing one is NaN, which the stream
             // takes as a dropout; infinity is no sample.

@@ -93,6 +93,82 @@ fn a_preset_sets_every_parameter_not_set_explicitly() {
 }
 
 #[test]
+fn a_tire_given_by_the_papers_13_keys_takes_the_presets_tread() {
+    // The paper's keys (p0 through the input p0_pa), the tread keys left unset, on every
+    // load model: the preset's result.
+    let p = flexring::Preset::Int1.params();
+    for load in 0..3 {
+        let mut given: Vec<(&str, Value)> = p
+            .values()
+            .iter()
+            .take(13)
+            .map(|&(k, v)| (if k == "p0" { "p0_pa" } else { k }, Value::Real(v)))
+            .collect();
+        given.push(("load_model", Value::Integer(load)));
+        let i = started(FmuKind::Sensor, &given);
+        let preset = started(
+            FmuKind::Sensor,
+            &[
+                ("preset", Value::String("int1".into())),
+                ("load_model", Value::Integer(load)),
+            ],
+        );
+        assert_eq!(
+            real(&i, "rim_lowering_m"),
+            real(&preset, "rim_lowering_m"),
+            "load model {load}"
+        );
+    }
+}
+
+#[test]
+fn keys_whose_rules_join_them_may_be_set_in_either_order() {
+    // Each pair is valid together, and one key of each alone against table2's other values
+    // is not (mu_d 1.2 > table2's mu_s 1.0; h 0.4 > table2's radius 0.3).
+    for pair in [
+        [("mu_s", 1.5), ("mu_d", 1.2)],
+        [("h", 0.4), ("radius", 0.5)],
+    ] {
+        for order in [[0, 1], [1, 0]] {
+            for kind in FmuKind::ALL {
+                let values: Vec<(&str, Value)> = order
+                    .iter()
+                    .map(|&k| (pair[k].0, Value::Real(pair[k].1)))
+                    .collect();
+                let i = Instance::initialised(kind, &values)
+                    .unwrap_or_else(|e| panic!("{kind:?} {values:?}: {e}"));
+                for (key, v) in pair {
+                    assert_eq!(real(&i, key), v);
+                }
+            }
+        }
+    }
+    // The pair (a ring too small to carry a load, but a valid tire) is taken at the
+    // time of setting in either order.
+    for order in [
+        [("h", 0.001), ("radius", 0.002)],
+        [("radius", 0.002), ("h", 0.001)],
+    ] {
+        let mut i = Instance::new(FmuKind::Sensor);
+        i.enter_initialization().unwrap();
+        for (key, v) in order {
+            i.set(vr(FmuKind::Sensor, key), Value::Real(v)).unwrap();
+        }
+    }
+    // A set that breaks a rule between keys is refused when it is used, naming the key.
+    let e = Instance::initialised(
+        FmuKind::Sensor,
+        &[("mu_s", Value::Real(0.5)), ("mu_d", Value::Real(0.6))],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("mu_d"), "{e}");
+    // The modes' limit is the core's.
+    let i = Instance::initialised(FmuKind::Sensor, &[("modes", Value::Integer(5000))]);
+    assert!(i.is_ok(), "{:?}", i.err());
+}
+
+#[test]
 fn bad_values_are_refused_with_the_variable_named_and_the_instance_kept() {
     let mut i = Instance::new(FmuKind::Sensor);
     i.enter_initialization().unwrap();

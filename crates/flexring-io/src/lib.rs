@@ -97,10 +97,46 @@ pub enum IoError {
 /// Result type of this crate.
 pub type Result<T> = std::result::Result<T, IoError>;
 
+/// A tire read from a parameter file: its parameters and the keys the file left out that
+/// took their defaults ([`flexring::params::DEFAULTS`]: a file written before the tread keys
+/// existed).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TireFile {
+    /// The parameters, validated.
+    pub params: Params,
+    /// The keys the file did not give, which took their defaults.
+    pub defaulted: Vec<&'static str>,
+}
+
+impl TireFile {
+    /// The note to print once when keys took their defaults, naming the file (`name`).
+    pub fn note(&self, name: &str) -> Option<String> {
+        defaulted_note(&self.defaulted, name)
+    }
+}
+
+/// The note for the keys `defaulted` that a tire from `name` left out ([`TireFile::note`]).
+pub fn defaulted_note(defaulted: &[&str], name: &str) -> Option<String> {
+    if defaulted.is_empty() {
+        return None;
+    }
+    let values: Vec<String> = defaulted
+        .iter()
+        .filter_map(|k| flexring::params::default_of(k).map(|v| format!("{k} = {v}")))
+        .collect();
+    Some(format!(
+        "{name} gives no {}: they take their defaults ({}; k_t = 0 is no Winkler tread: the \
+         tread is the elastic layer e_t, nu_t, t_t, as in the presets)",
+        defaulted.join(", "),
+        values.join(", ")
+    ))
+}
+
 /// Parses a parameter file. Keys are those of [`flexring::params::KEYS`], values numbers in
-/// SI units. An optional `preset = "NAME"` supplies every key not given; without it all keys
-/// are required. The result is validated.
-pub fn params_from_toml(text: &str, source_name: &str) -> Result<Params> {
+/// SI units. An optional `preset = "NAME"` supplies every key not given; without it every
+/// key is required but those of [`flexring::params::DEFAULTS`] (the tread), which take
+/// their documented defaults, listed in [`TireFile::defaulted`]. The result is validated.
+pub fn tire_from_toml(text: &str, source_name: &str) -> Result<TireFile> {
     let table: toml::Table = text.parse().map_err(|e: toml::de::Error| IoError::Toml {
         source_name: source_name.to_string(),
         message: e.to_string().trim().to_string(),
@@ -151,24 +187,48 @@ pub fn params_from_toml(text: &str, source_name: &str) -> Result<Params> {
             error: source,
         })?;
     }
+    let mut defaulted = vec![];
     if !base {
         let missing: Vec<&str> = KEYS
             .iter()
             .copied()
             .filter(|k| !table.contains_key(*k))
             .collect();
-        if !missing.is_empty() {
+        let required: Vec<&str> = missing
+            .iter()
+            .copied()
+            .filter(|k| flexring::params::default_of(k).is_none())
+            .collect();
+        if !required.is_empty() {
             return Err(IoError::MissingKeys {
                 source_name: source_name.to_string(),
-                missing: missing.join(", "),
+                missing: required.join(", "),
             });
+        }
+        for key in missing {
+            if let Some(v) = flexring::params::default_of(key) {
+                params.set(key, v).map_err(|source| IoError::Core {
+                    source_name: source_name.to_string(),
+                    error: source,
+                })?;
+                defaulted.push(key);
+            }
+        }
+        // A Winkler tread (k_t given) does not read the layer's keys: no note for them.
+        if matches!(params.tread(), flexring::Tread::Winkler(_)) {
+            defaulted.retain(|k| !matches!(*k, "e_t" | "nu_t" | "t_t"));
         }
     }
     params.validate().map_err(|source| IoError::Core {
         source_name: source_name.to_string(),
         error: source,
     })?;
-    Ok(params)
+    Ok(TireFile { params, defaulted })
+}
+
+/// [`tire_from_toml`]'s parameters alone (for text whose defaulted keys need no note).
+pub fn params_from_toml(text: &str, source_name: &str) -> Result<Params> {
+    tire_from_toml(text, source_name).map(|t| t.params)
 }
 
 /// Reads a whole file of at most `max` bytes; a larger one is an error (reads are bounded).
@@ -195,9 +255,9 @@ pub fn read_bytes_at_most(path: &Path, max: u64) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// Reads and parses a parameter file ([`params_from_toml`]).
-pub fn read_params(path: &Path) -> Result<Params> {
-    params_from_toml(
+/// Reads and parses a parameter file ([`tire_from_toml`]).
+pub fn read_params(path: &Path) -> Result<TireFile> {
+    tire_from_toml(
         &read_text_at_most(path, MAX_PARAMS_BYTES)?,
         &path.display().to_string(),
     )
@@ -207,7 +267,7 @@ pub fn read_params(path: &Path) -> Result<Params> {
 /// `# params=` line: a preset name (`table2`, `int1`, `int2`) or a TOML parameter file,
 /// then any `key=value` overrides, space separated, e.g. `int1 p0=200000`. A relative file
 /// is looked for as given, then beside the record (`base_dir`). The result is validated.
-pub fn params_from_source(source: &str, base_dir: Option<&Path>) -> Result<Params> {
+pub fn params_from_source(source: &str, base_dir: Option<&Path>) -> Result<TireFile> {
     let name = format!("params={source}");
     let mut tokens = source.split_whitespace();
     let first = tokens.next().ok_or_else(|| IoError::Record {
@@ -215,6 +275,7 @@ pub fn params_from_source(source: &str, base_dir: Option<&Path>) -> Result<Param
         line: 0,
         message: "empty tire source: give a preset name or a parameter file".into(),
     })?;
+    let mut defaulted = vec![];
     let mut params = match Preset::from_name(first) {
         Ok(p) => p.params(),
         Err(_) => {
@@ -223,7 +284,9 @@ pub fn params_from_source(source: &str, base_dir: Option<&Path>) -> Result<Param
                 Some(dir) if given.is_relative() && !given.exists() => dir.join(given),
                 _ => given.to_path_buf(),
             };
-            read_params(&path)?
+            let file = read_params(&path)?;
+            defaulted = file.defaulted;
+            file.params
         }
     };
     for kv in tokens {
@@ -246,7 +309,7 @@ pub fn params_from_source(source: &str, base_dir: Option<&Path>) -> Result<Param
         source_name: name,
         error: source,
     })?;
-    Ok(params)
+    Ok(TireFile { params, defaulted })
 }
 
 /// The tire source of one record line, if it is a `# params=SOURCE` or `# preset=SOURCE`
@@ -301,7 +364,14 @@ pub fn params_to_toml(params: &Params, header: &[&str]) -> String {
         let _ = writeln!(out, "# {line}");
     }
     for ((key, value), unit) in params.values().iter().zip(UNITS) {
-        let _ = writeln!(out, "{key} = {} # [{unit}]", toml_float(*value));
+        let note = match (*key, params.tread()) {
+            ("k_t", flexring::Tread::Layer { .. }) => {
+                " 0: no Winkler tread, the tread is the layer e_t, nu_t, t_t"
+            }
+            ("e_t" | "nu_t" | "t_t", flexring::Tread::Winkler(_)) => " (unused: k_t is given)",
+            _ => "",
+        };
+        let _ = writeln!(out, "{key} = {} # [{unit}]{note}", toml_float(*value));
     }
     out
 }
@@ -964,8 +1034,40 @@ mod tests {
     }
 
     #[test]
+    fn a_file_without_the_tread_keys_takes_their_defaults_and_says_so() {
+        // The 13 keys of the paper (a file from before the tread existed).
+        let p = Preset::Int1.params();
+        let text: String = p
+            .values()
+            .iter()
+            .take(13)
+            .map(|(k, v)| format!("{k} = {v:?}\n"))
+            .collect();
+        let file = tire_from_toml(&text, "old.toml").unwrap();
+        assert_eq!(file.params, p, "the presets' tread");
+        assert_eq!(file.defaulted, ["k_t", "e_t", "nu_t", "t_t"]);
+        let note = file.note("old.toml").unwrap();
+        assert!(
+            note.contains("old.toml gives no k_t, e_t, nu_t, t_t"),
+            "{note}"
+        );
+        // A file with its k_t keeps its meaning: a Winkler tread of that stiffness.
+        let file = tire_from_toml(&format!("{text}k_t = 7e7\n"), "winkler.toml").unwrap();
+        assert_eq!(file.params.tread(), flexring::Tread::Winkler(7e7));
+        assert!(file.defaulted.is_empty(), "{:?}", file.defaulted);
+        // A key that has no default is still required.
+        let short: String = text.lines().skip(1).map(|l| format!("{l}\n")).collect();
+        let err = tire_from_toml(&short, "short.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("missing keys b"), "{err}");
+    }
+
+    #[test]
     fn a_tire_source_names_a_preset_or_a_file_then_overrides() {
-        let p = params_from_source("int1 p0=200000 k_t=inf", None).unwrap();
+        let p = params_from_source("int1 p0=200000 k_t=inf", None)
+            .unwrap()
+            .params;
         let mut want = Preset::Int1.params();
         want.p0 = 200000.0;
         want.k_t = f64::INFINITY;
@@ -974,7 +1076,9 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("flexring-io-src-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join("mine.toml"), "preset = \"int2\"\nk_w = 5e5\n").unwrap();
-        let q = params_from_source("mine.toml ei=0.05", Some(&dir)).unwrap();
+        let q = params_from_source("mine.toml ei=0.05", Some(&dir))
+            .unwrap()
+            .params;
         assert_eq!((q.k_w, q.ei), (5e5, 0.05));
         assert!(params_from_source("", None).is_err());
         assert!(params_from_source("int1 k_w", None).is_err());

@@ -83,7 +83,21 @@ fn required<T>(
 
 /// A tire's parameters (Table 1 of the paper), SI units. Build from a preset
 /// (`Params.preset("table2")`), a TOML file (`Params.from_toml(path)`) or keys
-/// (`Params(b=..., h=..., ...)`, all 13 keys, or `Params(preset="int1", k_w=6e5)`).
+/// (`Params(b=..., h=..., ...)`: every key, but the tread keys `k_t`, `e_t`, `nu_t`, `t_t`
+/// may be left out and then take their defaults with a `UserWarning`; or
+/// `Params(preset="int1", k_w=6e5)`).
+/// Issues a `UserWarning` for keys a tire left out, which took their defaults.
+fn warn_defaulted(py: Python<'_>, note: Option<String>) -> PyResult<()> {
+    match note {
+        Some(note) => {
+            let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+            let message = std::ffi::CString::new(note).unwrap_or_default();
+            PyErr::warn(py, &category, &message, 1)
+        }
+        None => Ok(()),
+    }
+}
+
 #[pyclass(name = "Params", module = "flexring", from_py_object)]
 #[derive(Clone)]
 struct Params {
@@ -94,7 +108,11 @@ struct Params {
 impl Params {
     #[new]
     #[pyo3(signature = (preset=None, **keys))]
-    fn new(preset: Option<&str>, keys: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+    fn new(
+        py: Python<'_>,
+        preset: Option<&str>,
+        keys: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
         let mut p = match preset {
             Some(name) => Preset::from_name(name).map_err(value_error)?.params(),
             None => flexring::Params::default(),
@@ -116,12 +134,23 @@ impl Params {
                 .copied()
                 .filter(|k| !given.iter().any(|g| g == k))
                 .collect();
-            if !missing.is_empty() {
+            let required: Vec<&str> = missing
+                .iter()
+                .copied()
+                .filter(|k| flexring::params::default_of(k).is_none())
+                .collect();
+            if !required.is_empty() {
                 return Err(PyValueError::new_err(format!(
                     "missing keys {} (give them all, or a preset=\"table2\" base)",
-                    missing.join(", ")
+                    required.join(", ")
                 )));
             }
+            for key in &missing {
+                if let Some(v) = flexring::params::default_of(key) {
+                    p.set(key, v).map_err(value_error)?;
+                }
+            }
+            warn_defaulted(py, flexring_io::defaulted_note(&missing, "Params"))?;
         }
         p.validate().map_err(value_error)?;
         Ok(Params { inner: p })
@@ -137,10 +166,10 @@ impl Params {
 
     /// Reads a TOML parameter file (as `flexring params` writes).
     #[staticmethod]
-    fn from_toml(path: &str) -> PyResult<Self> {
-        Ok(Params {
-            inner: flexring_io::read_params(std::path::Path::new(path)).map_err(value_error)?,
-        })
+    fn from_toml(py: Python<'_>, path: &str) -> PyResult<Self> {
+        let file = flexring_io::read_params(std::path::Path::new(path)).map_err(value_error)?;
+        warn_defaulted(py, file.note(path))?;
+        Ok(Params { inner: file.params })
     }
 
     /// All keys with their values (SI units).

@@ -41,6 +41,7 @@
 //! | module | physics |
 //! |---|---|
 //! | [`error`] | the one error type |
+//! | [`config`] | every default and sentinel |
 //! | [`limits`] | the one table of input rules, used by every interface |
 //! | [`simd`] | runtime CPU dispatch of the hot kernels (AVX2+FMA, SSE2 fallback) |
 //! | [`linalg`] | small dense linear algebra (QR, LU, Cholesky, 3×3) |
@@ -109,6 +110,7 @@
 extern crate alloc;
 
 pub mod brush;
+pub mod config;
 pub mod contact;
 pub mod error;
 pub mod inverse;
@@ -129,7 +131,7 @@ pub mod unilateral;
 pub use contact::PatchSpec;
 pub use error::Error;
 pub use model::{Curves, LoadCase, LoadModel, Model, ModelConfig, PatchRule, Summary};
-pub use params::{Params, Preset};
+pub use params::{Params, Preset, Tread};
 
 /// Result type of this crate.
 pub type Result<T> = core::result::Result<T, Error>;

@@ -420,8 +420,9 @@ impl Model {
             let phi = from + (to - from) * j as f64 / 400.0;
             let p = self.response.at(phi, 0.0);
             let pen = unilateral::penetration(params.radius, last.delta, phi, p.w, p.v);
-            let tread = if last.load == LoadModel::Unilateral && params.k_t.is_finite() {
-                self.pressure_at(phi) / params.k_t
+            let k_t = params.tread_stiffness();
+            let tread = if last.load == LoadModel::Unilateral && k_t.is_finite() {
+                self.pressure_at(phi) / k_t
             } else {
                 0.0
             };

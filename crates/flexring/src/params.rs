@@ -37,11 +37,52 @@ pub struct Params {
     pub mu_s: f64,
     /// `mu_d`: dynamic (sliding) friction coefficient \[-\].
     pub mu_d: f64,
-    /// `k_t`: radial stiffness of the tread between the belt and the road, per unit arc length
-    /// and per metre of compression \[N/m²\] (a Winkler layer; `inf` is a rigid tread). Used
-    /// by the unilateral contact model only ([`crate::unilateral`]); the paper has no tread.
+    /// `k_t`: radial stiffness of a Winkler tread between the belt and the road, per unit arc
+    /// length and per metre of compression \[N/m²\] (`inf` is a rigid tread), or
+    /// [`crate::config::TREAD_FROM_LAYER`] = 0: no Winkler tread, the tread is the elastic
+    /// layer of `e_t`, `nu_t`, `t_t` (the presets' tread). Used by the unilateral contact model
+    /// only ([`crate::unilateral`]); the paper has no tread.
     #[cfg_attr(feature = "serde", serde(serialize_with = "serialize_stiffness"))]
     pub k_t: f64,
+    /// `e_t`: Young's modulus of the tread layer \[Pa\] (effective, over the footprint).
+    #[cfg_attr(feature = "serde", serde(default = "default_e_t"))]
+    pub e_t: f64,
+    /// `nu_t`: Poisson's ratio of the tread layer \[-\], in (0, 0.5).
+    #[cfg_attr(feature = "serde", serde(default = "default_nu_t"))]
+    pub nu_t: f64,
+    /// `t_t`: thickness of the tread layer \[m\] (the non-skid depth).
+    #[cfg_attr(feature = "serde", serde(default = "default_t_t"))]
+    pub t_t: f64,
+}
+
+#[cfg(feature = "serde")]
+fn default_e_t() -> f64 {
+    crate::config::TREAD_MODULUS_PA
+}
+#[cfg(feature = "serde")]
+fn default_nu_t() -> f64 {
+    crate::config::TREAD_POISSON
+}
+#[cfg(feature = "serde")]
+fn default_t_t() -> f64 {
+    crate::config::TREAD_THICKNESS_M
+}
+
+/// How the tread between the belt and the road is modelled (unilateral contact only).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Tread {
+    /// A Winkler bed of independent springs of stiffness `k_t` \[N/m²\] (`inf`: rigid).
+    Winkler(f64),
+    /// A bonded elastic layer: Young's modulus `e_t` \[Pa\], Poisson's ratio `nu_t`,
+    /// thickness `t_t` \[m\].
+    Layer {
+        /// Young's modulus \[Pa\].
+        e_t: f64,
+        /// Poisson's ratio.
+        nu_t: f64,
+        /// Thickness \[m\].
+        t_t: f64,
+    },
 }
 
 /// `k_t` may be infinite (a rigid tread); JSON has no infinity, so it is written `"inf"`.
@@ -57,14 +98,6 @@ fn serialize_stiffness<S: serde::Serializer>(
     }
 }
 
-/// The effective compression modulus of a passenger-car tread \[Pa\]: a rubber of Young's
-/// modulus about 6 MPa (Shore A 60-65), with about 30 % groove void, which leaves some 4 MPa
-/// over the whole footprint. Used for the presets' `k_t`.
-pub const TREAD_MODULUS_PA: f64 = 4.0e6;
-
-/// The non-skid depth of a new passenger-car tread \[m\], used for the presets' `k_t`.
-pub const TREAD_THICKNESS_M: f64 = 0.008;
-
 /// The built-in parameter sets.
 ///
 /// Values the paper does not give, and that flexring chose:
@@ -76,10 +109,12 @@ pub const TREAD_THICKNESS_M: f64 = 0.008;
 ///   paper's tests (section 4).
 /// - Tables 3 and 4 print ρ in kg/m; it is a density in kg/m³ (docs/corrections.md, C6), and
 ///   `rho_a = ρ·b·h`.
-/// - `k_t`, the tread of the unilateral contact model (the paper has none):
-///   `E_t·b/t` with the effective tread modulus [`TREAD_MODULUS_PA`] = 4 MPa and the tread
-///   depth [`TREAD_THICKNESS_M`] = 8 mm: 7.0·10⁷ (table2), 8.75·10⁷ (int1), 8.0·10⁷ (int2)
-///   N/m², some 150 times the radial foundation stiffness k_w.
+/// - The tread of the unilateral contact model (the paper has none): the elastic layer
+///   `e_t` = [`crate::config::TREAD_MODULUS_PA`] (4 MPa), `nu_t` =
+///   [`crate::config::TREAD_POISSON`] (0.45), `t_t` = [`crate::config::TREAD_THICKNESS_M`]
+///   (8 mm), and no Winkler `k_t` (0). Its Winkler equivalent `e_t·b/t_t` is 7.0·10⁷
+///   (table2), 8.75·10⁷ (int1), 8.0·10⁷ (int2) N/m², some 150 times the radial foundation
+///   stiffness k_w.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
@@ -92,17 +127,35 @@ pub enum Preset {
     Int2,
 }
 
-/// The parameter keys, in the order of Table 1.
-pub const KEYS: [&str; 14] = [
+/// The number of parameter keys.
+pub const KEY_COUNT: usize = 17;
+
+/// The parameter keys, in the order of Table 1, then the friction and the tread.
+pub const KEYS: [&str; KEY_COUNT] = [
     "b", "h", "ei", "radius", "rho_a", "k_w", "k_v", "c_w", "c_v", "k_x", "p0", "mu_s", "mu_d",
-    "k_t",
+    "k_t", "e_t", "nu_t", "t_t",
 ];
 
 /// The unit of each key in [`KEYS`], for tables and docs.
-pub const UNITS: [&str; 14] = [
+pub const UNITS: [&str; KEY_COUNT] = [
     "m", "m", "N m^2", "m", "kg/m", "N/m^2", "N/m^2", "N s/m^2", "N s/m^2", "N/m", "Pa", "-", "-",
-    "N/m^2",
+    "N/m^2", "Pa", "-", "m",
 ];
+
+/// The keys a tire may leave out (a file written before they existed, a C struct with them
+/// zero), each with the value it then takes: the presets' tread ([`crate::config`]). Every
+/// other key is required.
+pub const DEFAULTS: [(&str, f64); 4] = [
+    ("k_t", crate::config::TREAD_FROM_LAYER),
+    ("e_t", crate::config::TREAD_MODULUS_PA),
+    ("nu_t", crate::config::TREAD_POISSON),
+    ("t_t", crate::config::TREAD_THICKNESS_M),
+];
+
+/// The value a key left out takes ([`DEFAULTS`]), if it may be left out.
+pub fn default_of(key: &str) -> Option<f64> {
+    DEFAULTS.iter().find(|(k, _)| *k == key).map(|(_, v)| *v)
+}
 
 impl Preset {
     /// All presets.
@@ -138,12 +191,10 @@ impl Preset {
 
     /// The preset's parameters.
     pub fn params(self) -> Params {
-        let mut p = self.paper_params();
-        p.k_t = TREAD_MODULUS_PA * p.b / TREAD_THICKNESS_M;
-        p
+        self.paper_params()
     }
 
-    /// The tables' values, with the friction coefficients, before the tread.
+    /// The tables' values, with the friction coefficients and the tread layer.
     fn paper_params(self) -> Params {
         const MU_S: f64 = 1.0;
         const MU_D: f64 = 0.8;
@@ -162,7 +213,10 @@ impl Preset {
                 p0: 1.2e5,
                 mu_s: MU_S,
                 mu_d: MU_D,
-                k_t: 0.0,
+                k_t: crate::config::TREAD_FROM_LAYER,
+                e_t: crate::config::TREAD_MODULUS_PA,
+                nu_t: crate::config::TREAD_POISSON,
+                t_t: crate::config::TREAD_THICKNESS_M,
             },
             Preset::Int1 => Params {
                 b: 0.175,
@@ -178,7 +232,10 @@ impl Preset {
                 p0: 1.0e5,
                 mu_s: MU_S,
                 mu_d: MU_D,
-                k_t: 0.0,
+                k_t: crate::config::TREAD_FROM_LAYER,
+                e_t: crate::config::TREAD_MODULUS_PA,
+                nu_t: crate::config::TREAD_POISSON,
+                t_t: crate::config::TREAD_THICKNESS_M,
             },
             Preset::Int2 => Params {
                 b: 0.16,
@@ -194,10 +251,68 @@ impl Preset {
                 p0: 2.6e5,
                 mu_s: MU_S,
                 mu_d: MU_D,
-                k_t: 0.0,
+                k_t: crate::config::TREAD_FROM_LAYER,
+                e_t: crate::config::TREAD_MODULUS_PA,
+                nu_t: crate::config::TREAD_POISSON,
+                t_t: crate::config::TREAD_THICKNESS_M,
             },
         }
     }
+}
+
+/// The rules of one key alone (`Params::validate` adds those between keys): finite (`k_t`
+/// may be `inf`), positive where the key must be, never negative. Each interface checks a
+/// value by this when it is set, and the whole set by [`Params::validate`] when it is used,
+/// so that keys may be set in any order.
+pub fn check_value(name: &str, value: f64) -> Result<()> {
+    let Some(name) = KEYS.iter().copied().find(|k| *k == name) else {
+        return Err(Error::UnknownKey {
+            key: name.to_string(),
+            known: &KEYS,
+        });
+    };
+    // The tread may be rigid: k_t = +inf.
+    let rigid = name == "k_t" && value == f64::INFINITY;
+    if !value.is_finite() && !rigid {
+        return Err(Error::InvalidParameter {
+            name,
+            value,
+            reason: if name == "k_t" {
+                "must be a positive number, inf for a rigid tread, or 0 for the tread layer"
+            } else {
+                "must be a finite number"
+            },
+        });
+    }
+    let positive = matches!(
+        name,
+        "b" | "h"
+            | "ei"
+            | "radius"
+            | "rho_a"
+            | "k_w"
+            | "k_v"
+            | "k_x"
+            | "mu_s"
+            | "e_t"
+            | "nu_t"
+            | "t_t"
+    );
+    if positive && value <= 0.0 {
+        return Err(Error::InvalidParameter {
+            name,
+            value,
+            reason: "must be positive",
+        });
+    }
+    if !positive && value < 0.0 {
+        return Err(Error::InvalidParameter {
+            name,
+            value,
+            reason: "must not be negative",
+        });
+    }
+    Ok(())
 }
 
 impl Default for Params {
@@ -226,7 +341,7 @@ impl Params {
     }
 
     /// All keys with their values, in the order of [`KEYS`].
-    pub fn values(&self) -> [(&'static str, f64); 14] {
+    pub fn values(&self) -> [(&'static str, f64); KEY_COUNT] {
         let v = [
             self.b,
             self.h,
@@ -242,6 +357,9 @@ impl Params {
             self.mu_s,
             self.mu_d,
             self.k_t,
+            self.e_t,
+            self.nu_t,
+            self.t_t,
         ];
         core::array::from_fn(|i| (KEYS[i], v[i]))
     }
@@ -261,7 +379,10 @@ impl Params {
             10 => &mut self.p0,
             11 => &mut self.mu_s,
             12 => &mut self.mu_d,
-            _ => &mut self.k_t,
+            13 => &mut self.k_t,
+            14 => &mut self.e_t,
+            15 => &mut self.nu_t,
+            _ => &mut self.t_t,
         })
     }
 
@@ -276,59 +397,74 @@ impl Params {
 
     /// Checks that every value is finite and physically possible.
     ///
-    /// Rules: `b, h, ei, radius, rho_a, k_w, k_v, k_x, k_t` > 0 (`k_t` may be `inf`);
-    /// `h < radius` (a thin ring);
-    /// `c_w, c_v, p0` ≥ 0; `mu_s` > 0 and `0 ≤ mu_d ≤ mu_s` (sliding friction cannot exceed
-    /// static friction). The error names the first offending key.
+    /// Rules: `b, h, ei, radius, rho_a, k_w, k_v, k_x, mu_s, e_t, nu_t, t_t` > 0;
+    /// `k_t` > 0, `inf` (a rigid Winkler tread) or 0 (no Winkler tread: the layer);
+    /// `h < radius` (a thin ring); `nu_t < 0.5`;
+    /// `c_w, c_v, p0` ≥ 0; `0 ≤ mu_d ≤ mu_s` (sliding friction cannot exceed static
+    /// friction). The error names the first offending key.
     pub fn validate(&self) -> Result<()> {
         for (name, value) in self.values() {
-            // The tread may be rigid: k_t = +inf.
-            let rigid = name == "k_t" && value == f64::INFINITY;
-            if !value.is_finite() && !rigid {
-                return Err(Error::InvalidParameter {
-                    name,
-                    value,
-                    reason: if name == "k_t" {
-                        "must be a positive number, or inf for a rigid tread"
-                    } else {
-                        "must be a finite number"
-                    },
-                });
-            }
-            let positive = matches!(
-                name,
-                "b" | "h" | "ei" | "radius" | "rho_a" | "k_w" | "k_v" | "k_x" | "mu_s" | "k_t"
-            );
-            if positive && value <= 0.0 {
-                return Err(Error::InvalidParameter {
-                    name,
-                    value,
-                    reason: "must be positive",
-                });
-            }
-            if !positive && value < 0.0 {
-                return Err(Error::InvalidParameter {
-                    name,
-                    value,
-                    reason: "must not be negative",
-                });
-            }
+            check_value(name, value)?;
         }
-        if self.h >= self.radius {
-            return Err(Error::InvalidParameter {
-                name: "h",
-                value: self.h,
-                reason: "ring thickness must be smaller than its radius (thin ring)",
-            });
-        }
-        if self.mu_d > self.mu_s {
-            return Err(Error::InvalidParameter {
-                name: "mu_d",
-                value: self.mu_d,
-                reason: "dynamic friction must not exceed static friction mu_s",
-            });
+        let cross = [
+            (
+                self.h >= self.radius,
+                "h",
+                self.h,
+                "ring thickness must be smaller than its radius (thin ring)",
+            ),
+            (
+                self.mu_d > self.mu_s,
+                "mu_d",
+                self.mu_d,
+                "dynamic friction must not exceed static friction mu_s",
+            ),
+            (
+                self.nu_t >= 0.5,
+                "nu_t",
+                self.nu_t,
+                "Poisson's ratio of the tread must be below 0.5",
+            ),
+        ];
+        for (bad, name, value, reason) in cross {
+            if bad {
+                return Err(Error::InvalidParameter {
+                    name,
+                    value,
+                    reason,
+                });
+            }
         }
         Ok(())
+    }
+
+    /// The tread of the unilateral contact: a Winkler bed where `k_t` is given (> 0), else
+    /// the elastic layer.
+    pub fn tread(&self) -> Tread {
+        if self.k_t == crate::config::TREAD_FROM_LAYER {
+            Tread::Layer {
+                e_t: self.e_t,
+                nu_t: self.nu_t,
+                t_t: self.t_t,
+            }
+        } else {
+            Tread::Winkler(self.k_t)
+        }
+    }
+
+    /// The Winkler stiffness the unilateral contact uses \[N/m²\]: `k_t` for a Winkler
+    /// tread, [`Params::layer_winkler_equivalent`] for the layer.
+    pub fn tread_stiffness(&self) -> f64 {
+        match self.tread() {
+            Tread::Winkler(k) => k,
+            Tread::Layer { .. } => self.layer_winkler_equivalent(),
+        }
+    }
+
+    /// The Winkler stiffness of the tread layer taken as independent springs, `e_t·b/t_t`
+    /// \[N/m²\]: the value the presets' `k_t` had before the layer model.
+    pub fn layer_winkler_equivalent(&self) -> f64 {
+        self.e_t * self.b / self.t_t
     }
 
     /// Checks a sensor offset y \[m\] (from the mid-surface, outward) on this ring: finite and

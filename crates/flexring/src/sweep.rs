@@ -84,28 +84,24 @@ impl SweepKey {
     }
 }
 
-/// Every key a sweep axis may have.
-pub const SWEEP_KEYS: [&str; 19] = [
-    "fz_n",
-    "slip",
-    "fx_n",
-    "speed_kmh",
-    "preset",
-    "b",
-    "h",
-    "ei",
-    "radius",
-    "rho_a",
-    "k_w",
-    "k_v",
-    "c_w",
-    "c_v",
-    "k_x",
-    "p0",
-    "mu_s",
-    "mu_d",
-    "k_t",
-];
+/// The keys of a sweep axis that are not tire parameters.
+const CASE_KEYS: [&str; 5] = ["fz_n", "slip", "fx_n", "speed_kmh", "preset"];
+
+/// Every key a sweep axis may have: the case keys, then every tire parameter
+/// ([`crate::params::KEYS`], the one list of them).
+pub const SWEEP_KEYS: [&str; CASE_KEYS.len() + crate::params::KEY_COUNT] = {
+    let mut out = [""; CASE_KEYS.len() + crate::params::KEY_COUNT];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = if i < CASE_KEYS.len() {
+            CASE_KEYS[i]
+        } else {
+            crate::params::KEYS[i - CASE_KEYS.len()]
+        };
+        i += 1;
+    }
+    out
+};
 
 /// The values of an axis.
 #[derive(Debug, Clone, PartialEq)]

@@ -271,11 +271,12 @@ impl UnilateralContact {
         // ring's own compliance under a point load (K_ii), so the tread takes a millionth of
         // the deflection; the result is then held to the rigid conditions (penetration
         // below 10⁻³ δ), and an error says so if it misses them.
-        let rigid = !params.k_t.is_finite();
+        let k_t = params.tread_stiffness();
+        let rigid = !k_t.is_finite();
         let compliance = if rigid {
             RIGID_FRACTION * self.k(N / 2, N / 2)
         } else {
-            1.0 / params.k_t
+            1.0 / k_t
         };
         let symmetric = params.c_w == 0.0 && params.c_v == 0.0;
         let target = fz / (r * CONTACT_STEP_RAD);

@@ -32,11 +32,28 @@ fn an_infinite_tread_stiffness_is_a_rigid_tread() {
     let mut p = table2();
     p.k_t = f64::INFINITY;
     assert!(p.validate().is_ok());
+    assert_eq!(p.tread(), flexring::Tread::Winkler(f64::INFINITY));
+    // Zero is no Winkler tread: the tread is the layer.
     p.k_t = 0.0;
+    assert!(p.validate().is_ok());
+    assert!(matches!(p.tread(), flexring::Tread::Layer { .. }));
+    p.k_t = -1.0;
     assert!(matches!(
         p.validate(),
         Err(Error::InvalidParameter { name: "k_t", .. })
     ));
+}
+
+#[test]
+fn the_tread_layer_has_its_own_rules() {
+    for (key, bad) in [("nu_t", 0.5), ("nu_t", 0.0), ("e_t", 0.0), ("t_t", 0.0)] {
+        let mut p = table2();
+        p.set(key, bad).unwrap();
+        match p.validate() {
+            Err(Error::InvalidParameter { name, .. }) => assert_eq!(name, key, "{key}={bad}"),
+            other => panic!("{key}={bad}: {other:?}"),
+        }
+    }
 }
 
 #[test]

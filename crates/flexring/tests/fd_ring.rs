@@ -92,6 +92,14 @@ impl Fd {
     }
 }
 
+/// A preset with its tread as the Winkler bed of independent springs `k_t = e_t·b/t_t`
+/// (the tread these tests check; the presets' own tread is the elastic layer).
+fn winkler(preset: Preset) -> Params {
+    let mut p = preset.params();
+    p.k_t = p.layer_winkler_equivalent();
+    p
+}
+
 /// The finite-difference ring pressed on the road: returns (δ, contact length, nodes).
 fn fd_contact(p: &Params, fz: f64) -> (f64, f64, usize) {
     let fd = Fd::new(N);
@@ -186,7 +194,7 @@ fn the_unilateral_contact_agrees_with_a_finite_difference_ring() {
         (Preset::Int2, 1000.0),
         (Preset::Int1, 2000.0),
     ] {
-        let p = preset.params();
+        let p = winkler(preset);
         let (fd_delta, fd_length, nodes) = fd_contact(&p, fz);
         let mut m = Model::new(&p, ModelConfig::converged(&p, 0.0)).unwrap();
         let s = m

@@ -7,8 +7,9 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The documented order: a module may use only those before it.
-const ORDER: [&str; 17] = [
+const ORDER: [&str; 18] = [
     "error",
+    "config",
     "limits",
     "math",
     "simd",
@@ -32,7 +33,7 @@ const ORDER: [&str; 17] = [
 fn resolve(name: &str) -> Option<&'static str> {
     Some(match name {
         "Error" | "Result" => "error",
-        "Params" | "Preset" => "params",
+        "Params" | "Preset" | "Tread" => "params",
         "PatchSpec" => "contact",
         "Curves" | "LoadCase" | "LoadModel" | "Model" | "ModelConfig" | "PatchRule" | "Summary" => {
             "model"

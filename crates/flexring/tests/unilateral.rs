@@ -9,6 +9,14 @@ use flexring::{LoadCase, LoadModel, Model, ModelConfig, Params, Preset, Summary}
 
 const LOADS: [f64; 4] = [300.0, 1000.0, 3000.0, 5000.0];
 
+/// A preset with its tread as the Winkler bed of independent springs `k_t = e_t·b/t_t`
+/// (the tread these tests check; the presets' own tread is the elastic layer).
+fn winkler(preset: Preset) -> Params {
+    let mut p = preset.params();
+    p.k_t = p.layer_winkler_equivalent();
+    p
+}
+
 fn model(p: &Params, modes: usize) -> Model {
     Model::new(
         p,
@@ -39,7 +47,7 @@ fn pen(m: &Model, delta: f64, phi: f64) -> f64 {
 #[test]
 fn pressure_is_non_negative_and_carries_fz() {
     for preset in Preset::ALL {
-        let p = preset.params();
+        let p = winkler(preset);
         let mut m = model(&p, 120);
         for fz in LOADS {
             let s = unilateral(&mut m, fz, 0.0);
@@ -70,7 +78,7 @@ fn pressure_is_non_negative_and_carries_fz() {
 #[test]
 fn complementarity_holds_on_the_grid_and_between_its_points() {
     for preset in Preset::ALL {
-        let p = preset.params();
+        let p = winkler(preset);
         let mut m = model(&p, 120);
         for fz in LOADS {
             let s = unilateral(&mut m, fz, 0.0);
@@ -110,7 +118,7 @@ fn complementarity_holds_on_the_grid_and_between_its_points() {
 #[test]
 fn a_rigid_road_is_not_penetrated() {
     for preset in Preset::ALL {
-        let mut p = preset.params();
+        let mut p = winkler(preset);
         p.k_t = f64::INFINITY;
         let mut m = model(&p, 150);
         for fz in LOADS {
@@ -129,7 +137,7 @@ fn a_rigid_road_is_not_penetrated() {
 #[test]
 fn the_patch_grows_with_the_load_and_shrinks_with_the_tread_stiffness() {
     for preset in Preset::ALL {
-        let p = preset.params();
+        let p = winkler(preset);
         let mut m = model(&p, 120);
         let lengths: Vec<f64> = LOADS
             .iter()
@@ -159,7 +167,7 @@ fn the_patch_grows_with_the_load_and_shrinks_with_the_tread_stiffness() {
 /// the symmetric one of the undamped tire.
 #[test]
 fn the_symmetric_and_general_solvers_agree() {
-    let p = Preset::Int1.params();
+    let p = winkler(Preset::Int1);
     let mut damped = p;
     damped.c_w = 1e-9;
     let a = unilateral(&mut model(&p, 60), 2000.0, 0.0);
@@ -175,7 +183,7 @@ fn the_symmetric_and_general_solvers_agree() {
 /// bristles may carry up to μ_s q, so μ_s Fz is the bound).
 #[test]
 fn the_brush_runs_on_the_solved_pressure() {
-    let p = Preset::Table2.params();
+    let p = winkler(Preset::Table2);
     let mut m = model(&p, 60);
     let fz = 3000.0;
     let fx: Vec<f64> = [0.01, 0.05, 0.5, 1.0]
@@ -195,7 +203,7 @@ fn the_brush_runs_on_the_solved_pressure() {
 #[test]
 fn the_parabola_does_not_sit_on_the_road_and_the_unilateral_contact_does() {
     for preset in Preset::ALL {
-        let p = preset.params();
+        let p = winkler(preset);
         let mut m = model(&p, 120);
         for fz in [1000.0, 3000.0] {
             let s = m
@@ -225,7 +233,7 @@ fn the_parabola_does_not_sit_on_the_road_and_the_unilateral_contact_does() {
 
 #[test]
 fn a_given_patch_is_refused() {
-    let mut m = model(&Preset::Table2.params(), 30);
+    let mut m = model(&winkler(Preset::Table2), 30);
     let e = m.solve(&LoadCase {
         load: LoadModel::Unilateral,
         patch: flexring::PatchSpec::HalfAngle(0.2),
@@ -247,7 +255,7 @@ struct Accelerometer {
 
 fn accelerometer(preset: Preset, fs: f64) -> Accelerometer {
     use flexring::sensor::{Sampling, SensorKind, SensorPlan};
-    let p = preset.params();
+    let p = winkler(preset);
     let config = ModelConfig::converged(&p, 60.0);
     let s = Sampling::new(&p, fs);
     let om = flexring::kmh_to_mps(60.0) / p.radius;
@@ -317,7 +325,7 @@ fn the_radial_acceleration_falls_in_the_patch() {
 #[test]
 fn what_is_left_of_the_radial_acceleration_is_the_tread_compression() {
     for preset in Preset::ALL {
-        let p = preset.params();
+        let p = winkler(preset);
         let Accelerometer {
             mut m,
             mut plan,
@@ -391,7 +399,7 @@ fn a_soft_belt_tends_to_a_limit_that_is_not_the_parabola() {
     let fz = 3000.0;
     let mut shapes = vec![];
     for ei in [0.002, 0.0002] {
-        let mut p = Preset::Table2.params();
+        let mut p = winkler(Preset::Table2);
         p.ei = ei;
         let mut m = model(&p, 1200);
         let s = unilateral(&mut m, fz, 0.0);
@@ -428,7 +436,7 @@ fn fit_and_estimate_take_the_unilateral_contact() {
     use flexring::inverse::estimate::{Estimator, EstimatorConfig};
     use flexring::inverse::identify::{FitConfig, Longitudinal, Record, fit};
     use flexring::sensor::{Sampling, SensorKind, SensorPlan};
-    let truth = Preset::Int1.params();
+    let truth = winkler(Preset::Int1);
     let config = ModelConfig {
         speed_kmh: 30.0,
         modes: 60,

@@ -13,7 +13,10 @@ class Params:
     """A tire's parameters (Table 1 of the paper), SI units.
 
     Keys: b [m], h [m], ei [N m^2], radius [m], rho_a [kg/m], k_w [N/m^2], k_v [N/m^2],
-    c_w [N s/m^2], c_v [N s/m^2], k_x [N/m], p0 [Pa], mu_s [-], mu_d [-].
+    c_w [N s/m^2], c_v [N s/m^2], k_x [N/m], p0 [Pa], mu_s [-], mu_d [-], and the tread:
+    k_t [N/m^2] (a Winkler tread; 0: none, the tread is the layer), e_t [Pa], nu_t [-],
+    t_t [m]. The tread keys may be left out: they take their defaults (the presets' tread
+    layer) with a UserWarning.
     """
 
     def __init__(self, preset: Optional[str] = None, **keys: float) -> None: ...

@@ -1,0 +1,55 @@
+//! Tires through the C ABI: a struct filled with the paper's 13 keys only (the tread fields
+//! left zero, as a C initialiser leaves them) is the preset with its tread.
+
+use flexring_capi::*;
+use std::ptr;
+
+/// Solves `fz` on `p` with the load model `load` through the C functions; the rim lowering.
+unsafe fn rim_lowering(p: &FlexringParams, load: FlexringLoadModel, fz: f64) -> f64 {
+    unsafe {
+        let mut model = ptr::null_mut();
+        assert_eq!(
+            flexring_model_new(p, 0.0, 120, 0, &mut model),
+            FlexringStatus::Ok
+        );
+        let case = FlexringLoadCase {
+            fz_n: fz,
+            slip: 0.0,
+            load: load as i32,
+            patch_half_angle_rad: 0.0,
+        };
+        let mut s = FlexringSummary::default();
+        assert_eq!(flexring_solve(model, &case, &mut s), FlexringStatus::Ok);
+        flexring_model_free(model);
+        s.rim_lowering_m
+    }
+}
+
+#[test]
+fn a_struct_with_the_papers_13_keys_is_the_preset_with_its_tread() {
+    unsafe {
+        let mut preset = FlexringParams::default();
+        assert_eq!(
+            flexring_params_preset(c"int1".as_ptr(), &mut preset),
+            FlexringStatus::Ok
+        );
+        let old = FlexringParams {
+            k_t: 0.0,
+            e_t: 0.0,
+            nu_t: 0.0,
+            t_t: 0.0,
+            ..preset
+        };
+        for load in [
+            FlexringLoadModel::Distributed,
+            FlexringLoadModel::Concentrated,
+            FlexringLoadModel::Unilateral,
+        ] {
+            assert_eq!(
+                rim_lowering(&old, load, 1500.0),
+                rim_lowering(&preset, load, 1500.0),
+                "{load:?}"
+            );
+        }
+    }
+}
