@@ -3,6 +3,7 @@
 
 use crate::{DataFormat, EstimateArgs};
 use anyhow::{Context, Result, bail};
+use flexring::inverse::clock::{MAX_GAP_S, SampleClock, Slot};
 use flexring::inverse::estimate::{EstimatorConfig, flags};
 use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator, WheelAngle};
 use std::io::Write;
@@ -25,8 +26,12 @@ struct Output<'a> {
     /// The first write error, kept until [`Output::result`] (the stream's callback cannot
     /// return it).
     error: Option<anyhow::Error>,
-    /// Stream indices of the samples whose line did not parse (not yet reported).
+    /// Stream indices where a line did not parse or a row was dropped by the clock (not
+    /// yet reported).
     unparsed: std::collections::VecDeque<usize>,
+    /// Gaps longer than the clock fills: from which stream index, how many seconds are not
+    /// made as samples (added to the later revolutions' times).
+    skipped: Vec<(usize, f64)>,
     /// Revolutions written, those estimated without a flag, and each flag's count.
     revolutions: usize,
     ok: usize,
@@ -41,6 +46,7 @@ impl Output<'_> {
             json,
             error: None,
             unparsed: std::collections::VecDeque::new(),
+            skipped: Vec::new(),
             revolutions: 0,
             ok: 0,
             errors: 0,
@@ -49,13 +55,20 @@ impl Output<'_> {
     }
 
     /// Writes one revolution of the stream (times from `t0`, the first sample's `t_s`),
-    /// with the `parse_error` flag when one of its lines did not parse.
+    /// with the `parse_error` flag when one of its lines did not parse or its clock dropped
+    /// a row.
     fn revolution(&mut self, t0: f64, r: &Revolution) {
         if self.error.is_some() {
             return;
         }
         let mut r = r.clone();
-        r.t_s += t0;
+        r.t_s += t0
+            + self
+                .skipped
+                .iter()
+                .filter(|(from, _)| *from <= r.first_sample)
+                .map(|(_, s)| s)
+                .sum::<f64>();
         while self.unparsed.front().is_some_and(|&i| i < r.first_sample) {
             self.unparsed.pop_front();
         }
@@ -226,81 +239,74 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     if !out.json {
         writeln!(out.w, "{HEADER}")?;
     }
+    // Rows wait until the clock is known: the first FIRST_ROWS rows with a time.
+    let mut pending: Vec<Pending> = Vec::with_capacity(FIRST_ROWS + 1);
+    let mut feed: Option<Feed> = None;
+    let mut wheel = WheelAngle::new(made.params.radius);
     let mut t_prev = f64::NAN;
-    let mut pending: Vec<Sample> = Vec::with_capacity(FIRST_STEPS + 1);
-    // The wheel angle: a `wheel_angle_rad` column, or a `speed_kmh` column integrated
-    // (trapezoidal rule) [rad].
-    let mut angle = WheelAngle::new(made.params.radius);
-    // The stream, once started, and the time of its first sample.
-    let mut stream: Option<(StreamEstimator, f64)> = None;
-    // Lines that do not parse count as missing samples, flagged `parse_error` (the first
-    // few are named on stderr).
-    let (mut pushed, mut unreadable) = (0usize, 0usize);
+    // Lines that do not parse are skipped; the revolution where they were is flagged
+    // `parse_error` (the first few are named on stderr).
+    let mut unreadable = 0usize;
     loop {
-        let row = match reader.next_row() {
-            Ok(Some(row)) => row,
+        let item = match reader.next_row() {
+            Ok(Some(row)) => {
+                let t = row.t_s.unwrap_or(f64::NAN);
+                // The wheel angle: a `wheel_angle_rad` column, or a `speed_kmh` column
+                // integrated (trapezoidal rule) [rad].
+                let angle = match (row.wheel_angle_rad, row.speed_kmh) {
+                    (Some(a), _) => Some(a),
+                    (None, Some(v)) if t > t_prev || t_prev.is_nan() => {
+                        wheel.advance(flexring::kmh_to_mps(v), t - t_prev)
+                    }
+                    _ => None,
+                };
+                if t.is_finite() && (t > t_prev || t_prev.is_nan()) {
+                    t_prev = t;
+                }
+                Pending::Row(Sample {
+                    t,
+                    y: row.y,
+                    p0: row.p0_pa,
+                    wheel: angle,
+                })
+            }
             Ok(None) => break,
             Err(flexring_io::IoError::Record { line, message, .. }) => {
                 unreadable += 1;
                 if unreadable <= 10 {
-                    eprintln!("{name}:{line}: {message}: counted as a missing sample");
+                    eprintln!(
+                        "{name}:{line}: {message}: skipped, its revolution flagged parse_error"
+                    );
                 }
-                out.unparsed.push_back(pushed);
-                flexring_io::reader::Row {
-                    line,
-                    t_s: None,
-                    phi_rad: None,
-                    y: f64::NAN,
-                    p0_pa: None,
-                    wheel_angle_rad: None,
-                    speed_kmh: None,
-                }
+                Pending::Unparsed
             }
             Err(e) => return Err(e.into()),
         };
-        pushed += 1;
-        let t = row.t_s.unwrap_or(f64::NAN);
-        if t.is_finite() && !t_prev.is_nan() && t <= t_prev {
-            bail!("{name}:{}: the time must increase", row.line);
-        }
-        let wheel = match (row.wheel_angle_rad, row.speed_kmh) {
-            (Some(a), _) => Some(a),
-            (None, Some(v)) => angle.advance(flexring::kmh_to_mps(v), t - t_prev),
-            (None, None) => None,
-        };
-        t_prev = t;
-        let sample = Sample {
-            t,
-            y: row.y,
-            p0: row.p0_pa,
-            wheel,
-        };
-        match stream.as_mut() {
-            Some((st, t0)) => {
-                let t0 = *t0;
-                push(st, &sample, &mut |r| out.revolution(t0, &r))?;
-            }
+        match feed.as_mut() {
+            Some(f) => f.take(item, &mut out)?,
             None => {
-                pending.push(sample);
-                if pending.len() > FIRST_STEPS {
-                    stream = Some(start(&made, &pending, sample_rate_hz, &mut out)?);
+                pending.push(item);
+                let timed = pending
+                    .iter()
+                    .filter(|p| matches!(p, Pending::Row(s) if s.t.is_finite()))
+                    .count();
+                if timed >= FIRST_ROWS {
+                    let rows = std::mem::take(&mut pending);
+                    feed = Some(Feed::start(&made, rows, sample_rate_hz, &mut out)?);
                 }
             }
         }
         out.result()?;
     }
-    let (mut st, t0) = match stream {
+    let f = match feed {
         Some(started) => started,
-        None if pending.len() >= 2 || sample_rate_hz.is_some() => {
-            start(&made, &pending, sample_rate_hz, &mut out)?
+        None => {
+            let n = pending.len();
+            Feed::start(&made, pending, sample_rate_hz, &mut out)
+                .with_context(|| format!("{name}: {n} row(s): too few for a revolution"))?
         }
-        None => bail!(
-            "{name}: {} sample(s): too few for a revolution",
-            pending.len()
-        ),
     };
-    st.finish(&mut |r| out.revolution(t0, &r));
-    out.result()?;
+    f.finish(&mut out)?;
     eprintln!("{}", out.summary(&name, unreadable));
     if out.revolutions == out.errors {
         bail!("{name}: no revolution estimated");
@@ -308,8 +314,9 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     Ok(())
 }
 
-/// Rows read before the stream starts: the sample rate is the median of their steps.
-const FIRST_STEPS: usize = 16;
+/// Rows read before the stream starts: the record's clock is fitted to them
+/// ([`SampleClock::fit`]).
+const FIRST_ROWS: usize = 256;
 
 /// What the header line makes: the estimator's set-up, waiting for the sample rate.
 struct Made {
@@ -318,54 +325,154 @@ struct Made {
     stream: StreamConfig,
 }
 
-/// Starts the stream on the first rows: the sample rate given, or the median of their time
-/// steps; pushes them. Returns the stream and the time of its first sample [s] (every
-/// revolution's `t_s` is counted from it).
-fn start(
-    made: &Made,
-    pending: &[Sample],
-    sample_rate_hz: Option<f64>,
-    out: &mut Output,
-) -> Result<(StreamEstimator, f64)> {
-    // The median time step of the first rows.
-    let mut steps: Vec<f64> = pending
-        .windows(2)
-        .map(|w| w[1].t - w[0].t)
-        .filter(|d| d.is_finite() && *d > 0.0)
-        .collect();
-    steps.sort_by(f64::total_cmp);
-    let step = steps.get(steps.len() / 2).copied();
-    let fs = match (sample_rate_hz, step) {
-        (Some(fs), Some(dt)) if (fs * dt - 1.0).abs() > 0.01 => bail!(
-            "a sample rate of {fs} Hz (--sample-rate-hz or the record's line), but the times \
-             step by {dt:e} s ({:.6e} Hz): correct one of them",
-            1.0 / dt
-        ),
-        (Some(fs), _) => fs,
-        (None, Some(dt)) => 1.0 / dt,
-        (None, None) => {
-            bail!("the first rows' times do not give a sample rate: give --sample-rate-hz")
-        }
-    };
-    let mut cfg = made.stream;
-    cfg.sample_rate_hz = fs;
-    let mut st = StreamEstimator::new(&made.params, made.cfg, cfg)?;
-    let t0 = first_time(pending, fs);
-    for p in pending {
-        push(&mut st, p, &mut |r| out.revolution(t0, &r))?;
-    }
-    out.result()?;
-    Ok((st, t0))
+/// A row as read: a sample, or a line that did not parse.
+enum Pending {
+    Row(Sample),
+    Unparsed,
 }
 
-/// The time of the first sample: from the first row whose time parsed, less its index over
-/// the sample rate.
-fn first_time(pending: &[Sample], fs: f64) -> f64 {
-    pending
-        .iter()
-        .enumerate()
-        .find(|(_, p)| p.t.is_finite())
-        .map_or(0.0, |(i, p)| p.t - i as f64 / fs)
+/// The stream and the record's clock that places rows in it.
+struct Feed {
+    stream: StreamEstimator,
+    clock: SampleClock,
+    /// The row read last, held until the next one is read (the clock looks one row ahead).
+    held: Option<Pending>,
+    /// Slots of the clock not made as samples (gaps longer than [`MAX_GAP_S`]): a stream
+    /// index is the clock's index less this.
+    lag: usize,
+}
+
+impl Feed {
+    /// Starts on the first rows: the clock (the rate given, or fitted to their times; a
+    /// given rate must agree with the times unless the clock is coarser than the samples),
+    /// the stream, and the rows pushed.
+    fn start(
+        made: &Made,
+        pending: Vec<Pending>,
+        sample_rate_hz: Option<f64>,
+        out: &mut Output,
+    ) -> Result<Feed> {
+        let times: Vec<f64> = pending
+            .iter()
+            .filter_map(|p| match p {
+                Pending::Row(s) => Some(s.t),
+                Pending::Unparsed => None,
+            })
+            .collect();
+        let fitted = SampleClock::fit(&times, None).ok();
+        let clock = match (sample_rate_hz, fitted) {
+            (Some(fs), Some(c)) => {
+                let quantised = c.resolution_s() > 0.0;
+                let ratio = c.sample_rate_hz() / fs;
+                if !quantised && (ratio - 1.0).abs() > 0.01 {
+                    bail!(
+                        "a sample rate of {fs} Hz (--sample-rate-hz or the record's line), but \
+                         the times step by {:e} s ({:.6e} Hz): correct one of them",
+                        1.0 / c.sample_rate_hz(),
+                        c.sample_rate_hz()
+                    );
+                }
+                SampleClock::fit(&times, Some(fs))?
+            }
+            (Some(fs), None) => SampleClock::fit(&times, Some(fs))?,
+            (None, Some(c)) if c.resolution_s() > 0.0 => bail!(
+                "the times repeat: they are rounded to {:.3e} s, coarser than the samples; \
+                 give --sample-rate-hz",
+                c.resolution_s()
+            ),
+            (None, Some(c)) => c,
+            (None, None) => {
+                bail!("the first rows' times do not give a sample rate: give --sample-rate-hz")
+            }
+        };
+        let mut cfg = made.stream;
+        cfg.sample_rate_hz = clock.sample_rate_hz();
+        let stream = StreamEstimator::new(&made.params, made.cfg, cfg)?;
+        let mut feed = Feed {
+            stream,
+            clock,
+            held: None,
+            lag: 0,
+        };
+        for p in pending {
+            feed.take(p, out)?;
+        }
+        out.result()?;
+        Ok(feed)
+    }
+
+    /// Takes the next row: the one held before is placed now that its follower is known.
+    fn take(&mut self, p: Pending, out: &mut Output) -> Result<()> {
+        let following = match &p {
+            Pending::Row(s) if s.t.is_finite() => Some(s.t),
+            _ => None,
+        };
+        match self.held.replace(p) {
+            Some(held) => self.place(held, following, out),
+            None => Ok(()),
+        }
+    }
+
+    /// Places the last row held, and finishes the stream.
+    fn finish(mut self, out: &mut Output) -> Result<()> {
+        if let Some(held) = self.held.take() {
+            self.place(held, None, out)?;
+        }
+        let t0 = self.clock.t0();
+        self.stream.finish(&mut |r| out.revolution(t0, &r));
+        out.result()
+    }
+
+    /// The stream index of the clock's next slot.
+    fn index(&self) -> usize {
+        self.clock.next_index() - self.lag
+    }
+
+    /// Places one row on the clock (its follower's time `following`) and pushes it, after
+    /// the missing samples of a gap; a row the clock drops or retimes, or a line that did
+    /// not parse, flags the revolution where it was `parse_error`.
+    fn place(&mut self, p: Pending, following: Option<f64>, out: &mut Output) -> Result<()> {
+        let s = match p {
+            Pending::Row(s) => s,
+            Pending::Unparsed => {
+                out.unparsed.push_back(self.index());
+                return Ok(());
+            }
+        };
+        let t0 = self.clock.t0();
+        let missing = match self.clock.place(s.t, following) {
+            Slot::Next => 0,
+            Slot::AfterGap { missing } => missing,
+            Slot::Restart { missing } => {
+                // Longer than MAX_GAP_S: that much of it is missing samples, the rest is
+                // not made (the revolutions after it keep the record's clock).
+                let fs = self.clock.sample_rate_hz();
+                let made = missing.min((MAX_GAP_S * fs) as usize);
+                self.lag += missing - made;
+                out.skipped
+                    .push((self.index() - 1, (missing - made) as f64 / fs));
+                made
+            }
+            Slot::Dropped => {
+                out.unparsed.push_back(self.index());
+                return Ok(());
+            }
+            Slot::Retimed => {
+                out.unparsed.push_back(self.index() - 1);
+                0
+            }
+        };
+        let gap = Sample {
+            t: f64::NAN,
+            y: f64::NAN,
+            p0: None,
+            wheel: None,
+        };
+        for _ in 0..missing {
+            push(&mut self.stream, &gap, &mut |r| out.revolution(t0, &r))?;
+        }
+        push(&mut self.stream, &s, &mut |r| out.revolution(t0, &r))
+    }
 }
 
 /// One row for the stream.

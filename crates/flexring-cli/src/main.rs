@@ -53,9 +53,15 @@ enum Command {
     #[command(
         long_about = "Estimate Fz, slip, Fx, the contact patch and the rim lowering, once \
 per revolution of a sensor record: a file, or a stream on standard input.\n\n\
-Input: CSV with `# key=value` lines (ignored), a header with `t_s` and one signal column \
-(strain, dz_m, w_m or a_r_mps2; the sensor follows from it), one sample per line. The \
-sample rate comes from --sample-rate-hz or the first two `t_s`.\n\n\
+Input: CSV with `# key=value` lines (the record's conditions: its tire, sample rate, \
+gravity), a header with `t_s` and one signal column (strain, dz_m, w_m or a_r_mps2; the \
+sensor follows from it), one sample per line. The sample rate comes from --sample-rate-hz, \
+the record's `# sample_rate_hz=` line, or a least-squares fit of the first 256 times.\n\n\
+The times place each row on the record's clock: a gap becomes missing samples (its \
+revolution flagged dropout), a duplicated, backward or wild time costs only its \
+revolution (flagged parse_error), and times rounded coarser than the samples (ms at \
+10 kHz) are read as a quantised clock when the rate is known. A line that does not parse, \
+or is longer than 1 MiB, is skipped and flags its revolution parse_error.\n\n\
 Revolutions are cut at the patch passages found in the signal (a detection level halfway \
 between the median and the highest peak of the first two revolutions, or of the first 2 s \
 of samples when --speed-kmh is not given, fixed after that). Each revolution spans one \

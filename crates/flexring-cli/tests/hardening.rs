@@ -129,15 +129,114 @@ fn one_malformed_line_costs_only_its_revolution() {
     let o = flexring(&["estimate", "--input", p.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
     let r = rows(&stdout_of(&o));
-    assert!(
-        err.contains(":20000:") && err.contains("missing sample"),
-        "{err}"
-    );
+    assert!(err.contains(":20000:") && err.contains("skipped"), "{err}");
     assert!(r.len() >= 36, "{r:?}");
     let flagged: Vec<&(String, f64)> = r.iter().filter(|(f, _)| f != "ok").collect();
     assert_eq!(flagged.len(), 1, "{r:?}");
     assert!(flagged[0].0.contains("parse_error"), "{flagged:?}");
     assert!(err.contains("1 unreadable line"), "{err}");
+}
+
+/// Estimates `text` (written to `d/name`) with `args`; the rows and the summary line.
+fn estimate_text(
+    d: &std::path::Path,
+    name: &str,
+    text: &str,
+    args: &[&str],
+) -> (Vec<(String, f64)>, String) {
+    let p = d.join(name);
+    std::fs::write(&p, text).unwrap();
+    let mut argv = vec!["estimate", "--input", p.to_str().unwrap()];
+    argv.extend(args);
+    let o = flexring(&argv);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    (rows(&stdout_of(&o)), err)
+}
+
+#[test]
+fn a_duplicated_or_backward_time_costs_only_its_revolution() {
+    let d = temp_dir("hard-time");
+    let (_, text) = record(&d);
+    let (clean, _) = estimate_text(&d, "clean.csv", &text, &[]);
+    assert!(clean.iter().all(|(f, _)| f == "ok"), "{clean:?}");
+    let duplicated = with_lines(&text, |n, l| {
+        if n == 5000 {
+            format!("{l}\n{l}")
+        } else {
+            l.to_string()
+        }
+    });
+    let backward = with_lines(&text, |n, l| {
+        if n == 6000 {
+            format!("0.1,0.0,1e-4\n{l}")
+        } else {
+            l.to_string()
+        }
+    });
+    for (name, text) in [("dup.csv", duplicated), ("back.csv", backward)] {
+        let (r, err) = estimate_text(&d, name, &text, &[]);
+        assert_eq!(r.len(), clean.len(), "{name}: {err}");
+        let flagged: Vec<_> = r.iter().filter(|(f, _)| f != "ok").collect();
+        assert_eq!(flagged.len(), 1, "{name}: {r:?}");
+        assert_eq!(flagged[0].0, "parse_error", "{name}");
+        // The others are estimated as on the clean record.
+        for ((f, a), (_, b)) in r.iter().zip(&clean) {
+            if f == "ok" {
+                assert_eq!(a, b, "{name}");
+            }
+        }
+    }
+}
+
+#[test]
+fn times_rounded_coarser_than_the_samples_are_a_quantised_clock() {
+    let d = temp_dir("hard-quantised");
+    let (_, text) = record(&d);
+    let (clean, _) = estimate_text(&d, "clean.csv", &text, &[]);
+    // Milliseconds at 10 kHz: ten rows share each time.
+    let ms = with_lines(&text, |_, l| match l.split_once(',') {
+        Some((t, rest)) if t.parse::<f64>().is_ok() => {
+            format!("{:.3},{rest}", t.parse::<f64>().unwrap())
+        }
+        _ => l.to_string(),
+    });
+    let (r, err) = estimate_text(&d, "ms.csv", &ms, &[]);
+    assert_eq!(r.len(), clean.len(), "{err}");
+    assert!(r.iter().all(|(f, _)| f == "ok"), "{r:?}");
+    for ((_, a), (_, b)) in r.iter().zip(&clean) {
+        assert!((a - b).abs() < 1e-9 * b, "{a} vs {b}");
+    }
+    // Without the record's rate line the rate must be given.
+    let bare = ms.replace("# sample_rate_hz=10000.0\n", "");
+    let p = d.join("bare.csv");
+    std::fs::write(&p, &bare).unwrap();
+    let err = stderr_of_failure(&flexring(&["estimate", "--input", p.to_str().unwrap()]));
+    assert!(err.contains("--sample-rate-hz"), "{err}");
+    let (r, _) = estimate_text(&d, "bare.csv", &bare, &["--sample-rate-hz", "10000"]);
+    assert_eq!(r.len(), clean.len());
+    assert!(r.iter().all(|(f, _)| f == "ok"), "{r:?}");
+}
+
+#[test]
+fn one_overlong_line_is_one_parse_error_and_the_stream_goes_on() {
+    let d = temp_dir("hard-long");
+    let (_, text) = record(&d);
+    let (clean, _) = estimate_text(&d, "clean.csv", &text, &[]);
+    let nul = "\0".repeat(2_000_000);
+    let long = with_lines(&text, |n, l| {
+        if n == 3000 {
+            format!("{nul}\n{l}")
+        } else {
+            l.to_string()
+        }
+    });
+    let (r, err) = estimate_text(&d, "long.csv", &long, &[]);
+    assert_eq!(r.len(), clean.len(), "{err}");
+    assert!(err.contains("1 unreadable line"), "{err}");
+    assert!(err.contains("longer than 1048576 bytes"), "{err}");
+    let flagged: Vec<_> = r.iter().filter(|(f, _)| f != "ok").collect();
+    assert_eq!(flagged.len(), 1, "{r:?}");
+    assert_eq!(flagged[0].0, "parse_error");
 }
 
 #[test]

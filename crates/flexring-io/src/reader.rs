@@ -364,30 +364,59 @@ pub struct Row {
     pub speed_kmh: Option<f64>,
 }
 
-/// A reader that fails on a line longer than [`MAX_LINE_BYTES`]: a file without line ends
-/// (`/dev/zero`) costs a bounded read, not all memory.
+/// A reader that cuts a line longer than [`MAX_LINE_BYTES`]: its first
+/// [`MAX_LINE_BYTES`] bytes pass, then a NUL byte (which no number contains, so the row does
+/// not parse), and the rest is dropped up to the next line end. A file without line ends
+/// (`/dev/zero`) or one over-long line costs a bounded read and one unreadable row, and the
+/// rows after it are read as usual.
 pub struct LineLimit<R> {
     inner: R,
     since_newline: usize,
+    skipping: bool,
+}
+
+impl<R> LineLimit<R> {
+    fn new(inner: R) -> LineLimit<R> {
+        LineLimit {
+            inner,
+            since_newline: 0,
+            skipping: false,
+        }
+    }
 }
 
 impl<R: Read> Read for LineLimit<R> {
     fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        let n = self.inner.read(buf)?;
-        for &b in &buf[..n] {
-            if b == b'\n' {
-                self.since_newline = 0;
-            } else {
-                self.since_newline += 1;
-                if self.since_newline > MAX_LINE_BYTES {
-                    return Err(std::io::Error::new(
-                        std::io::ErrorKind::InvalidData,
-                        format!("a line longer than {MAX_LINE_BYTES} bytes"),
-                    ));
+        loop {
+            let n = self.inner.read(buf)?;
+            if n == 0 {
+                return Ok(0);
+            }
+            // Compacted in place: the bytes kept move to the front.
+            let mut kept = 0;
+            for i in 0..n {
+                let b = buf[i];
+                if b == b'\n' {
+                    self.since_newline = 0;
+                    self.skipping = false;
+                } else if self.skipping {
+                    continue;
+                } else {
+                    self.since_newline += 1;
+                    if self.since_newline > MAX_LINE_BYTES {
+                        self.skipping = true;
+                        buf[kept] = 0;
+                        kept += 1;
+                        continue;
+                    }
                 }
+                buf[kept] = b;
+                kept += 1;
+            }
+            if kept > 0 {
+                return Ok(kept);
             }
         }
-        Ok(n)
     }
 }
 
@@ -546,10 +575,7 @@ impl<R: BufRead> RecordReader<R> {
             .has_headers(false)
             .flexible(true)
             .comment(Some(b'#'))
-            .from_reader(LineLimit {
-                inner: r,
-                since_newline: 0,
-            });
+            .from_reader(LineLimit::new(r));
         Ok(RecordReader {
             name: name.to_string(),
             conditions,
@@ -643,6 +669,13 @@ impl<R: BufRead> RecordReader<R> {
         let h = &self.header;
         if record.len() == 1 && record.get(0).is_some_and(|f| f.trim().is_empty()) {
             return self.next_row(); // a blank line
+        }
+        if record.iter().any(|f| f.contains('\0')) {
+            return Err(record_error(
+                name,
+                line,
+                format!("a NUL byte, or a line longer than {MAX_LINE_BYTES} bytes (cut there)"),
+            ));
         }
         if record.len() != h.columns.len() {
             return Err(record_error(

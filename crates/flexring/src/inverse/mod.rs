@@ -6,11 +6,14 @@
 //! - [`identify`]: fit a tire's ring parameters to measured records (uses [`lm`]);
 //! - [`estimate`]: estimate Fz, slip and Fx from one revolution in real time (a specialised
 //!   three-unknown solver, allocation-free);
+//! - [`clock`]: place a record's rows on the stream's sample clock (gaps, duplicated or
+//!   backward times, quantised clocks, the rate fitted to the times);
 //! - [`stream`]: cut a continuous stream into revolutions at the patch passages, map each to
 //!   the angle domain with its own speed, and estimate it (uses [`estimate`]).
 //!
 //! Their dense linear algebra is [`crate::linalg`].
 
+pub mod clock;
 pub mod estimate;
 pub mod identify;
 pub mod lm;
