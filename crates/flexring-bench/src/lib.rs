@@ -142,7 +142,7 @@ impl UnilateralCase {
                 ..ModelConfig::default()
             },
         )?;
-        model.prepare_unilateral();
+        model.prepare_unilateral()?;
         let mut case = UnilateralCase { model, next: 0 };
         case.run()?;
         Ok(case)

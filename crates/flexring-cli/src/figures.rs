@@ -252,9 +252,9 @@ fn definitions() -> Vec<FigureDef> {
         )],
     });
     // Beyond the paper: the contact that sits on the road.
-    let stiff = format!(
+    let winkler = format!(
         "k_t={}",
-        flexring::Preset::Table2.params().tread_stiffness() * 10.0
+        flexring::Preset::Table2.params().layer_winkler_equivalent()
     );
     defs.push(FigureDef {
         id: "contact",
@@ -263,11 +263,12 @@ fn definitions() -> Vec<FigureDef> {
                   belt and the road (bottom, true scale) near the patch, Table 2 at 3000 N: the \
                   paper's parabola (black), under which the belt touches the road at the \
                   centre only and lifts off by up to 8 mm inside the patch, against the \
-                  unilateral contact on the preset tread k_t = 7e7 N/m^2 (red) and a tread ten \
-                  times stiffer (blue, dashed), which sit on the road (gap 0 where there is \
-                  pressure, their compression q/k_t under it). The unilateral patch is shorter \
-                  and its pressure highest near the edges; the stiffer tread concentrates it \
-                  more."
+                  unilateral contact on the preset tread, an elastic layer of 4 MPa, Poisson's \
+                  ratio 0.45 and 8 mm (red), and on that tread taken as a Winkler bed of \
+                  independent springs k_t = E b/t = 7e7 N/m^2 (blue, dashed). Both sit on the \
+                  road (gap 0 where there is pressure, beyond the tread's compression under \
+                  it). The nearly incompressible layer is stiffer and spreads the load: its \
+                  patch is shorter."
             .into(),
         kind: Kind::Contact,
         curves: vec![
@@ -279,9 +280,9 @@ fn definitions() -> Vec<FigureDef> {
                 Solid,
             ),
             curve(
-                "unilateral 10 k_t",
+                "unilateral Winkler",
                 &[
-                    "--fz-n", "3000", "--load", "unilateral", "--set", leak(stiff), "--points",
+                    "--fz-n", "3000", "--load", "unilateral", "--set", leak(winkler), "--points",
                     POINTS, "--modes", "121",
                 ],
                 2,
@@ -395,11 +396,9 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
                     // The gap between belt and road beyond the tread's compression (the
                     // unilateral model has a tread; the paper's models do not).
                     let unilateral = r.record.summary.load == flexring::LoadModel::Unilateral;
-                    let k_t = r.params.tread_stiffness();
-                    let compression = if unilateral && k_t.is_finite() {
-                        q / k_t
-                    } else {
-                        0.0
+                    let compression = match r.model.unilateral() {
+                        Some(u) if unilateral => u.compression_at(phi),
+                        _ => 0.0,
                     };
                     let g = compression - pen;
                     let _ = writeln!(csv, "{},{phi:?},{q:?},{g:?}", c.label);

@@ -51,6 +51,7 @@
 //! | [`contact`] | contact loads, eqs. (3), (8)-(14); the patch specification |
 //! | [`response`] | modal projection and evaluation, eqs. (4), (15), (16) |
 //! | [`patch`] | the self-consistent geometric patch (C12) and Brent's root finder |
+//! | [`tread`] | the tread as a bonded elastic layer: compliance, spreading, bending |
 //! | [`unilateral`] | the unilateral contact: the pressure of a patch that sits on the road |
 //! | [`model`] | plan once, solve many: [`Model`] |
 //! | [`mod@reference`] | the slow, obviously correct triple sum of eq. (15) |
@@ -126,6 +127,7 @@ pub mod response;
 pub mod sensor;
 pub mod simd;
 pub mod sweep;
+pub mod tread;
 pub mod unilateral;
 
 pub use contact::PatchSpec;

@@ -8,7 +8,7 @@ use crate::patch::{self, GeometricPatch, PatchHint};
 use crate::response::ModalResponse;
 use crate::unilateral::{self, ContactCheck, UnilateralContact};
 use crate::{Error, Params, Result};
-use alloc::boxed::Box;
+use alloc::boxed::Box as ContactBox;
 
 /// How the contact force is applied.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -218,8 +218,61 @@ pub struct Model {
     config: ModelConfig,
     loads: Loads,
     response: ModalResponse,
-    contact: Option<Box<UnilateralContact>>,
+    contact: Option<ContactBox<Unilateral>>,
     last: Option<Last>,
+}
+
+/// The unilateral contact of a model: its solver and the ring the road loads through the
+/// tread ([`crate::tread::set_ring_basis`]), at the contact's modes (the kernel's) and at
+/// the model's (the response's).
+#[derive(Debug, Clone)]
+struct Unilateral {
+    solver: UnilateralContact,
+    contact_basis: ModalBasis,
+    /// None when the contact's modes are the model's (then `contact_basis` serves both).
+    response_basis: Option<ModalBasis>,
+    spread: (crate::tread::Spread, crate::tread::Spread),
+}
+
+impl Unilateral {
+    fn new(params: &Params, speed_kmh: f64, modes: usize, contact_modes: usize) -> Result<Self> {
+        let mut spread = (crate::tread::Spread::default(), Default::default());
+        let ring = |m: usize, spread: &mut crate::tread::Spread| -> Result<ModalBasis> {
+            let mut b = ModalBasis::new(&crate::tread::ring_params(params), speed_kmh, m)?;
+            crate::tread::set_ring_basis(&mut b, params, speed_kmh, spread)?;
+            Ok(b)
+        };
+        let contact_basis = ring(contact_modes, &mut spread.0)?;
+        let response_basis = (contact_modes != modes)
+            .then(|| ring(modes, &mut spread.1))
+            .transpose()?;
+        let mut solver = UnilateralContact::new();
+        solver.prepare(&contact_basis)?;
+        Ok(Unilateral {
+            solver,
+            contact_basis,
+            response_basis,
+            spread,
+        })
+    }
+
+    fn set_params_at(&mut self, params: &Params, speed_kmh: f64) -> Result<()> {
+        crate::tread::set_ring_basis(
+            &mut self.contact_basis,
+            params,
+            speed_kmh,
+            &mut self.spread.0,
+        )?;
+        if let Some(b) = self.response_basis.as_mut() {
+            crate::tread::set_ring_basis(b, params, speed_kmh, &mut self.spread.1)?;
+        }
+        self.solver.invalidate();
+        Ok(())
+    }
+
+    fn response_basis(&self) -> &ModalBasis {
+        self.response_basis.as_ref().unwrap_or(&self.contact_basis)
+    }
 }
 
 /// What [`Model::pressure_at`] and [`Model::contact_check`] need of the last solve.
@@ -256,10 +309,7 @@ impl Model {
     /// basis in place without allocating. The radius must stay the same if a
     /// sensor plan or evaluator made for it is to be reused.
     pub fn set_params(&mut self, params: &Params) -> Result<()> {
-        if let Some(c) = self.contact.as_mut() {
-            c.invalidate();
-        }
-        self.basis.set_params(params)
+        self.set_params_at(params, self.config.speed_kmh)
     }
 
     /// Changes the tire parameters and the rolling speed `speed_kmh` \[km/h\] (same modes and
@@ -268,24 +318,59 @@ impl Model {
     /// parameters and speed would.
     pub fn set_params_at(&mut self, params: &Params, speed_kmh: f64) -> Result<()> {
         if let Some(c) = self.contact.as_mut() {
-            c.invalidate();
+            c.set_params_at(params, speed_kmh)?;
         }
         self.basis.set_params_at(params, speed_kmh)?;
         self.config.speed_kmh = speed_kmh;
         Ok(())
     }
 
-    /// Makes the unilateral contact solver (about 0.7 MB) now rather than at the first
-    /// unilateral solve, so that no load case allocates.
-    pub fn prepare_unilateral(&mut self) {
-        self.contact
-            .get_or_insert_with(|| Box::new(UnilateralContact::new()));
+    /// Makes the unilateral contact solver (about 1 MB, and the tread ring's bases) now
+    /// rather than at the first unilateral solve, so that no load case allocates. Its kernel
+    /// has the model's modes.
+    pub fn prepare_unilateral(&mut self) -> Result<()> {
+        self.prepare_unilateral_with(self.basis.modes())
+    }
+
+    /// [`Model::prepare_unilateral`] with a kernel of `contact_modes` modes: the pressure the
+    /// road puts on the ring depends on every mode, so a model that keeps few modes for its
+    /// response (the estimator's harmonics) still needs the converged ring to find its
+    /// contact. Its response is then the projection of that pressure on the model's modes.
+    pub fn prepare_unilateral_with(&mut self, contact_modes: usize) -> Result<()> {
+        let fits = self
+            .contact
+            .as_ref()
+            .is_some_and(|c| c.contact_basis.modes() == contact_modes);
+        if !fits {
+            let (p, v) = (*self.params(), self.config.speed_kmh);
+            self.contact = Some(ContactBox::new(Unilateral::new(
+                &p,
+                v,
+                self.basis.modes(),
+                contact_modes,
+            )?));
+        }
+        Ok(())
+    }
+
+    /// Solves every unilateral contact by the general active set rather than the fast
+    /// symmetric path (the reference, for tests and benches).
+    pub fn set_unilateral_general_only(&mut self, only: bool) -> Result<()> {
+        self.prepare_unilateral_with(
+            self.contact
+                .as_ref()
+                .map_or(self.basis.modes(), |c| c.contact_basis.modes()),
+        )?;
+        if let Some(c) = self.contact.as_mut() {
+            c.solver.set_general_only(only);
+        }
+        Ok(())
     }
 
     /// The unilateral contact of the last solve with `LoadModel::Unilateral` (its grid and
     /// pressure), if one was made.
     pub fn unilateral(&self) -> Option<&UnilateralContact> {
-        self.contact.as_deref()
+        self.contact.as_deref().map(|c| &c.solver)
     }
 
     /// The modal basis.
@@ -398,7 +483,10 @@ impl Model {
                     / (1.0 + 1.0 / (2.0 * n * n))
             }
             LoadModel::Concentrated => 0.0,
-            LoadModel::Unilateral => self.contact.as_ref().map_or(0.0, |c| c.pressure_at(phi)),
+            LoadModel::Unilateral => self
+                .contact
+                .as_ref()
+                .map_or(0.0, |c| c.solver.pressure_at(phi)),
         }
     }
 
@@ -416,16 +504,15 @@ impl Model {
         let width = trail - lead;
         let (from, to) = (lead - 0.5 * width, trail + 0.5 * width);
         let mut check = ContactCheck::default();
+        let contact = self
+            .contact
+            .as_ref()
+            .filter(|_| last.load == LoadModel::Unilateral);
         for j in 0..=400 {
             let phi = from + (to - from) * j as f64 / 400.0;
             let p = self.response.at(phi, 0.0);
             let pen = unilateral::penetration(params.radius, last.delta, phi, p.w, p.v);
-            let k_t = params.tread_stiffness();
-            let tread = if last.load == LoadModel::Unilateral && k_t.is_finite() {
-                self.pressure_at(phi) / k_t
-            } else {
-                0.0
-            };
+            let tread = contact.map_or(0.0, |c| c.solver.compression_at(phi));
             if phi >= lead && phi <= trail {
                 check.patch_gap_max_m = check.patch_gap_max_m.max(-pen);
             }
@@ -496,19 +583,24 @@ impl Model {
             });
         }
         let params = *self.params();
-        let contact = self
-            .contact
-            .get_or_insert_with(|| Box::new(UnilateralContact::new()));
-        let c = contact.solve(&self.basis, &mut self.loads, &mut self.response, case.fz_n)?;
+        self.prepare_unilateral_with(
+            self.contact
+                .as_ref()
+                .map_or(self.basis.modes(), |c| c.contact_basis.modes()),
+        )?;
+        let u = self.contact.as_mut().expect("prepared");
+        let c = u.solver.solve(&u.contact_basis, &params, case.fz_n)?;
+        // The loads of the points that carry pressure only (a centred window).
+        let (from, to) = u.solver.loaded_window();
         self.loads.fill_pressure(
             &params,
             case.slip,
             unilateral::CONTACT_STEP_RAD,
             c.lead_rad,
-            contact.pressure(),
+            &u.solver.pressure()[from..to],
         )?;
         let fx = self.loads.brush_force(params.radius);
-        self.response.project(&self.basis, &self.loads)?;
+        self.response.project(u.response_basis(), &self.loads)?;
         let (_, fz_integrated) = self.loads.resultant(params.radius);
         // The road-plane extent: the wheel-fixed x of the deformed edges,
         // x = −(R + w) sin φ − v cos φ.

@@ -141,6 +141,8 @@ pub struct ModalBasis {
     speed_kmh: f64,
     omega: f64,
     coeffs: Vec<ModeCoefficients>,
+    /// The coefficients of a rebuild being checked (swapped in when they are all valid).
+    spare: Vec<ModeCoefficients>,
     /// `A_n1 cos nγ_n`, `A_n1 sin nγ_n`, `A_n2 cos nγ_n`, `A_n2 sin nγ_n` per mode.
     pub(crate) a1c: Vec<f64>,
     pub(crate) a1s: Vec<f64>,
@@ -167,6 +169,7 @@ impl ModalBasis {
             speed_kmh,
             omega: crate::kmh_to_mps(speed_kmh) / params.radius,
             coeffs: Vec::with_capacity(m),
+            spare: Vec::with_capacity(m),
             a1c: vec![0.0; m],
             a1s: vec![0.0; m],
             a2c: vec![0.0; m],
@@ -177,6 +180,7 @@ impl ModalBasis {
                 .coeffs
                 .push(ModeCoefficients::new(params, basis.omega, n));
         }
+        basis.spare.clone_from(&basis.coeffs);
         basis.set_params(params)?;
         Ok(basis)
     }
@@ -197,8 +201,10 @@ impl ModalBasis {
         params.validate()?;
         crate::limits::check("speed_kmh", speed_kmh)?;
         let omega = crate::kmh_to_mps(speed_kmh) / params.radius;
-        for n in 0..self.coeffs.len() {
+        // Each mode once, into the spare coefficients; swapped in when every one is valid.
+        for n in 0..self.spare.len() {
             let c = ModeCoefficients::new(params, omega, n);
+            self.spare[n] = c;
             let k = c.static_stiffness();
             if k.is_nan() || k <= 0.0 {
                 return Err(Error::UnstableMode { n, k_n: k });
@@ -216,15 +222,28 @@ impl ModalBasis {
         self.params = *params;
         self.speed_kmh = speed_kmh;
         self.omega = omega;
-        for n in 0..self.coeffs.len() {
-            let c = ModeCoefficients::new(params, omega, n);
+        core::mem::swap(&mut self.coeffs, &mut self.spare);
+        for (n, c) in self.coeffs.iter().enumerate() {
             self.a1c[n] = c.a_n1 * cos(c.n_gamma_n);
             self.a1s[n] = c.a_n1 * sin(c.n_gamma_n);
             self.a2c[n] = c.a_n2 * cos(c.n_gamma_n);
             self.a2s[n] = c.a_n2 * sin(c.n_gamma_n);
-            self.coeffs[n] = c;
         }
         Ok(())
+    }
+
+    /// Scales the compliance of each mode n by `f(n)` (the share of a load that reaches the
+    /// ring through a tread layer, [`crate::tread::set_ring_basis`]). The coefficients of
+    /// [`ModalBasis::coefficients`] stay those of eq. (5); the projection uses the scaled
+    /// ones. Undone by the next `set_params`.
+    pub(crate) fn scale_compliance(&mut self, f: impl Fn(usize) -> f64) {
+        for n in 0..self.a1c.len() {
+            let s = f(n);
+            self.a1c[n] *= s;
+            self.a1s[n] *= s;
+            self.a2c[n] *= s;
+            self.a2s[n] *= s;
+        }
     }
 
     /// The parameters the basis was built for.

@@ -452,15 +452,6 @@ impl Params {
         }
     }
 
-    /// The Winkler stiffness the unilateral contact uses \[N/m²\]: `k_t` for a Winkler
-    /// tread, [`Params::layer_winkler_equivalent`] for the layer.
-    pub fn tread_stiffness(&self) -> f64 {
-        match self.tread() {
-            Tread::Winkler(k) => k,
-            Tread::Layer { .. } => self.layer_winkler_equivalent(),
-        }
-    }
-
     /// The Winkler stiffness of the tread layer taken as independent springs, `e_t·b/t_t`
     /// \[N/m²\]: the value the presets' `k_t` had before the layer model.
     pub fn layer_winkler_equivalent(&self) -> f64 {

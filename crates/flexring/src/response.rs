@@ -625,6 +625,7 @@ mod grid {
     /// length N gives `v + i·w` and a real one the strain. The series is exact on the grid
     /// when `N > 2M`; for coarser grids the evaluator falls back on the direct series
     /// ([`ModalResponse::evaluate`]).
+    #[derive(Clone)]
     pub struct GridEvaluator {
         n: usize,
         phi: Vec<f64>,
@@ -640,6 +641,7 @@ mod grid {
     /// The plan of the even/odd split: the FFT of length H = N/2 and, for k < H/2, the
     /// packing factors of bin k and bin −k with the grid's sign (−1)^k/2 folded in:
     /// `((−1)^k/2·(1 + i t_k), (−1)^k/2·(1 + i conj(t_k)))`, `t_k = e^{2πik/N}`.
+    #[derive(Clone)]
     struct Halves {
         h: usize,
         fft: Arc<dyn Fft<f64>>,

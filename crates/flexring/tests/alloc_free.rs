@@ -153,7 +153,7 @@ fn the_unilateral_contact_does_not_allocate_once_prepared() {
         },
     )
     .unwrap();
-    model.prepare_unilateral();
+    model.prepare_unilateral().unwrap();
     let n = allocations(|| {
         for (fz, slip) in [(3000.0, 0.0), (1000.0, -0.1), (5000.0, 0.05)] {
             model

@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The documented order: a module may use only those before it.
-const ORDER: [&str; 18] = [
+const ORDER: [&str; 19] = [
     "error",
     "config",
     "limits",
@@ -20,6 +20,7 @@ const ORDER: [&str; 18] = [
     "contact",
     "response",
     "patch",
+    "tread",
     "unilateral",
     "model",
     "reference",

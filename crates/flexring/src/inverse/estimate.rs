@@ -512,7 +512,9 @@ impl Estimator {
             misfit_cost: f64::INFINITY,
         };
         if cfg.load == LoadModel::Unilateral {
-            est.model.prepare_unilateral();
+            // The contact is found on the converged ring (the patch table's modes): the
+            // pressure depends on every mode, the harmonics compared only on theirs.
+            est.model.prepare_unilateral_with(cfg.patch_modes)?;
         }
         Ok(est)
     }

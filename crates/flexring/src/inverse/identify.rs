@@ -295,7 +295,7 @@ impl<'a> FitProblem<'a> {
                 },
             )?;
             if cfg.load == LoadModel::Unilateral {
-                model.prepare_unilateral();
+                model.prepare_unilateral()?;
             }
             models.push(model);
             let rms = sqrt(r.y.iter().map(|v| v * v).sum::<f64>() / r.y.len() as f64);
