@@ -2,7 +2,7 @@
 //! of eq. (15), and the geometric patch solve. Run with `cargo bench -p flexring`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use flexring_bench::{ReferenceCase, UnilateralCase};
+use flexring_bench::{ReferenceCase, UnilateralCase, UnilateralKind};
 use std::hint::black_box;
 
 fn reference_case(c: &mut Criterion) {
@@ -45,12 +45,20 @@ fn reference_case(c: &mut Criterion) {
     g.finish();
 }
 
-/// One unilateral load case with more than 100 points in contact (BENCHMARKS.md).
+/// One unilateral load case with more than 100 points in contact (BENCHMARKS.md): the
+/// earlier measurement (the general active set, Winkler tread) against the fast path warm
+/// and cold, in one run.
 fn unilateral_case(c: &mut Criterion) {
-    let mut case = UnilateralCase::new().expect("unilateral case");
-    c.bench_function("unilateral load case (int1, 4500-5500 N, 120 modes)", |b| {
-        b.iter(|| black_box(case.run().expect("solves")))
-    });
+    let mut g = c.benchmark_group("unilateral (int1, 4500-5500 N, 120 modes)");
+    for (name, kind) in [
+        ("general, Winkler (earlier)", UnilateralKind::Reference),
+        ("fast, warm", UnilateralKind::Warm),
+        ("fast, cold", UnilateralKind::Cold),
+    ] {
+        let mut case = UnilateralCase::new(kind).expect("unilateral case");
+        g.bench_function(name, |b| b.iter(|| black_box(case.run().expect("solves"))));
+    }
+    g.finish();
 }
 
 criterion_group!(benches, reference_case, unilateral_case, sweep_case);

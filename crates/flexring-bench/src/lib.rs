@@ -115,26 +115,49 @@ pub fn allocations(f: impl FnOnce()) -> usize {
     ALLOCATIONS.with(std::cell::Cell::get) - before
 }
 
-/// The unilateral reference case of BENCHMARKS.md: INT1 (its preset tread), 120 modes, free
-/// rolling, loads of 4500, 5000 and 5500 N in turn (110-140 points in contact each), so that
-/// every solve starts from another load's active set. The solver and its influence kernel
-/// are made at set-up; [`UnilateralCase::run`] times one load case.
+/// The unilateral cases of BENCHMARKS.md: INT1 at 120 modes, free rolling, 4500-5500 N
+/// (110-140 points in contact). The solver and its influence kernel are made at set-up;
+/// [`UnilateralCase::run`] times one load case.
+///
+/// - [`UnilateralKind::Reference`]: the measurement of the earlier releases, kept for
+///   comparison: the general active set on the Winkler tread `k_t = e_t b/t_t`, loads of
+///   4500, 5000 and 5500 N in turn (every solve starts from another load's set).
+/// - [`UnilateralKind::Warm`]: the fast path on the preset tread (the layer), the load
+///   stepping by 10 N over 4500-5500 N and back, as a sweep or a fit moves.
+/// - [`UnilateralKind::Cold`]: the same, with the tire changed before every solve (k_w by
+///   1e-9 relative: the kernel and its factorization made again), at 5000 N.
 #[derive(Debug)]
 pub struct UnilateralCase {
     /// The model.
     pub model: Model,
+    kind: UnilateralKind,
+    params: flexring::Params,
     next: usize,
+}
+
+/// Which unilateral case ([`UnilateralCase`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UnilateralKind {
+    /// The general solver on the Winkler tread (the earlier measurement).
+    Reference,
+    /// The fast path, loads near the last.
+    Warm,
+    /// The fast path, the tire (so the kernel) new at every solve.
+    Cold,
 }
 
 impl UnilateralCase {
     /// Modes of the case.
     pub const MODES: usize = 120;
-    /// The loads cycled through \[N\].
+    /// The loads of the reference case, cycled through \[N\].
     pub const LOADS_N: [f64; 3] = [4500.0, 5000.0, 5500.0];
 
     /// Sets the case up and solves it once (which builds the kernel).
-    pub fn new() -> Result<UnilateralCase> {
-        let params = Preset::Int1.params();
+    pub fn new(kind: UnilateralKind) -> Result<UnilateralCase> {
+        let mut params = Preset::Int1.params();
+        if kind == UnilateralKind::Reference {
+            params.k_t = params.layer_winkler_equivalent();
+        }
         let mut model = Model::new(
             &params,
             ModelConfig {
@@ -143,15 +166,35 @@ impl UnilateralCase {
             },
         )?;
         model.prepare_unilateral()?;
-        let mut case = UnilateralCase { model, next: 0 };
+        model.set_unilateral_general_only(kind == UnilateralKind::Reference)?;
+        let mut case = UnilateralCase {
+            model,
+            kind,
+            params,
+            next: 0,
+        };
         case.run()?;
         Ok(case)
     }
 
-    /// One load case (the next load of the cycle); returns the points in contact.
+    /// One load case (the next of the case's sequence); returns the points in contact.
     pub fn run(&mut self) -> Result<usize> {
-        let fz_n = Self::LOADS_N[self.next % Self::LOADS_N.len()];
+        let k = self.next;
         self.next += 1;
+        let fz_n = match self.kind {
+            UnilateralKind::Reference => Self::LOADS_N[k % Self::LOADS_N.len()],
+            UnilateralKind::Warm => {
+                // 4500 → 5500 → 4500 N in 10 N steps.
+                let i = k % 200;
+                4500.0 + 10.0 * (if i < 100 { i } else { 200 - i }) as f64
+            }
+            UnilateralKind::Cold => {
+                let mut p = self.params;
+                p.k_w *= 1.0 + 1e-9 * (k % 2) as f64;
+                self.model.set_params(&p)?;
+                5000.0
+            }
+        };
         let case = LoadCase {
             fz_n,
             load: flexring::LoadModel::Unilateral,

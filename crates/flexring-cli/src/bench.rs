@@ -1,7 +1,7 @@
 //! `flexring bench`: times the reference case in-process on the user's machine.
 
 use anyhow::Result;
-use flexring_bench::{EstimateCase, ReferenceCase, StreamCase, UnilateralCase};
+use flexring_bench::{EstimateCase, ReferenceCase, StreamCase, UnilateralCase, UnilateralKind};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::hint::black_box;
 use std::time::Instant;
@@ -95,14 +95,17 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     let samples = samples.max(1);
     let direct_samples = samples.div_ceil(10).max(3);
     let mut case = ReferenceCase::new()?;
-    let mut unilateral = UnilateralCase::new()?;
+    let mut unilateral = UnilateralCase::new(UnilateralKind::Reference)?;
+    let mut uni_warm_case = UnilateralCase::new(UnilateralKind::Warm)?;
+    let mut uni_cold_case = UnilateralCase::new(UnilateralKind::Cold)?;
     let mut points = usize::MAX;
+    let mut fast_points = usize::MAX;
     let mut estimate = EstimateCase::new()?;
     let mut stream = StreamCase::new()?;
     let stream_samples = samples.div_ceil(20).max(3);
     let sweep_samples = samples.div_ceil(20).max(3);
     let bar = ProgressBar::new(
-        (6 * samples + direct_samples + stream_samples + 3 * sweep_samples) as u64,
+        (8 * samples + direct_samples + stream_samples + 3 * sweep_samples) as u64,
     );
     bar.set_style(
         ProgressStyle::with_template("{msg:>18} [{bar:40}] {pos}/{len} samples")
@@ -121,6 +124,14 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     bar.set_message("unilateral case");
     let uni = median_ns(samples, 10, &bar, || {
         points = points.min(unilateral.run().expect("unilateral case solves"));
+    });
+    bar.set_message("unilateral, warm");
+    let uni_warm = median_ns(samples, 200, &bar, || {
+        fast_points = fast_points.min(uni_warm_case.run().expect("unilateral case solves"));
+    });
+    bar.set_message("unilateral, cold");
+    let uni_cold = median_ns(samples, 20, &bar, || {
+        fast_points = fast_points.min(uni_cold_case.run().expect("unilateral case solves"));
     });
     bar.set_message("estimate, warm");
     let mut failed = None;
@@ -203,8 +214,12 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
                 "ratio": ratio,
                 "patch_solve_ns": patch,
                 "unilateral_solve_ns": uni,
-                "unilateral_case": "int1, 4500/5000/5500 N in turn, free rolling, 120 modes",
+                "unilateral_case": "int1, 4500/5000/5500 N in turn, free rolling, 120 modes, the general active set on the Winkler tread k_t = e_t b/t_t (the earlier measurement)",
                 "unilateral_contact_points_min": points,
+                "unilateral_warm_ns": uni_warm,
+                "unilateral_cold_ns": uni_cold,
+                "unilateral_fast_case": "int1, its tread layer, 120 modes, free rolling; warm: 4500-5500 N in 10 N steps; cold: the tire changed before every solve (kernel and factorization made again), 5000 N",
+                "unilateral_fast_contact_points_min": fast_points,
                 "estimate_warm_ns": warm,
                 "estimate_cold_ns": cold,
                 "estimate_varying_speed_ns": varying,
@@ -233,7 +248,13 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
         println!("ratio              {ratio:>14.0} x");
         println!("patch solve        {patch:>14.0} ns");
         println!(
-            "unilateral case    {uni:>14.0} ns  (int1, 4500-5500 N, 120 modes, >= {points} points in contact)"
+            "unilateral case    {uni:>14.0} ns  (int1, 4500-5500 N, 120 modes, >= {points} points in contact; general solver, Winkler tread)"
+        );
+        println!(
+            "unilateral, warm   {uni_warm:>14.0} ns  (int1 tread layer, 4500-5500 N in 10 N steps, >= {fast_points} points)"
+        );
+        println!(
+            "unilateral, cold   {uni_cold:>14.0} ns  (the tire new at every solve: kernel and factorization)"
         );
         println!(
             "estimate, warm     {warm:>14.0} ns  per revolution (int1 strain, 10 kHz, 60 km/h)"
