@@ -221,8 +221,15 @@ pub struct EstimateCase {
 }
 
 impl EstimateCase {
-    /// Sets the case up (allocates).
+    /// Sets the case up on the paper's parabola (allocates).
     pub fn new() -> Result<EstimateCase> {
+        EstimateCase::with_load(flexring::LoadModel::Distributed)
+    }
+
+    /// Sets the case up with the signal made, and estimated, on the contact load model
+    /// `load` (for the unilateral contact, on INT1's tread layer, the contact found on the
+    /// signal's 120 modes).
+    pub fn with_load(load: flexring::LoadModel) -> Result<EstimateCase> {
         use flexring::inverse::estimate::{Estimator, EstimatorConfig};
         use flexring::sensor::{Sampling, SensorKind, SensorPlan, add_noise};
         let p = Preset::Int1.params();
@@ -242,6 +249,7 @@ impl EstimateCase {
             &LoadCase {
                 fz_n: 1500.0,
                 slip: -0.08,
+                load,
                 ..LoadCase::default()
             },
             &mut a,
@@ -255,9 +263,11 @@ impl EstimateCase {
             add_noise(&mut r, 0.01 * peak, s)?;
             revs.push(r);
         }
+        let mut cfg = EstimatorConfig::new(SensorKind::Strain);
+        cfg.load = load;
         Ok(EstimateCase {
             revs,
-            est: Estimator::new(&p, 0.0, EstimatorConfig::new(SensorKind::Strain))?,
+            est: Estimator::new(&p, 0.0, cfg)?,
             fs,
             speed_kmh: v,
             next: 0,

@@ -101,11 +101,12 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     let mut points = usize::MAX;
     let mut fast_points = usize::MAX;
     let mut estimate = EstimateCase::new()?;
+    let mut estimate_uni = EstimateCase::with_load(flexring::LoadModel::Unilateral)?;
     let mut stream = StreamCase::new()?;
     let stream_samples = samples.div_ceil(20).max(3);
     let sweep_samples = samples.div_ceil(20).max(3);
     let bar = ProgressBar::new(
-        (8 * samples + direct_samples + stream_samples + 3 * sweep_samples) as u64,
+        (10 * samples + direct_samples + stream_samples + 3 * sweep_samples) as u64,
     );
     bar.set_style(
         ProgressStyle::with_template("{msg:>18} [{bar:40}] {pos}/{len} samples")
@@ -143,6 +144,18 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     bar.set_message("estimate, cold");
     let cold = median_ns(samples, 5, &bar, || {
         if let Err(e) = estimate.run(true) {
+            failed.get_or_insert(e);
+        }
+    });
+    bar.set_message("estimate, unilateral");
+    let uni_est_warm = median_ns(samples, 20, &bar, || {
+        if let Err(e) = estimate_uni.run(false) {
+            failed.get_or_insert(e);
+        }
+    });
+    bar.set_message("estimate, uni. cold");
+    let uni_est_cold = median_ns(samples, 5, &bar, || {
+        if let Err(e) = estimate_uni.run(true) {
             failed.get_or_insert(e);
         }
     });
@@ -223,7 +236,9 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
                 "estimate_warm_ns": warm,
                 "estimate_cold_ns": cold,
                 "estimate_varying_speed_ns": varying,
-                "estimate_case": "int1 strain, 1500 N, slip -0.08, 10 kHz, 60 km/h, 1 % noise, 30 harmonics, per revolution",
+                "estimate_unilateral_warm_ns": uni_est_warm,
+                "estimate_unilateral_cold_ns": uni_est_cold,
+                "estimate_case": "int1 strain, 1500 N, slip -0.08, 10 kHz, 60 km/h, 1 % noise, 30 harmonics, per revolution (the parabola; the unilateral keys: signal and estimate on the unilateral contact, INT1's tread layer, contact on 120 modes)",
                 "stream_case": "int1 strain, 1500 N, 10 kHz, 40-100-40 km/h in 6 s, 1 % noise, per revolution (cut, resampled, estimated)",
                 "stream_revolutions": revs,
                 "stream_revolutions_unflagged": ok,
@@ -260,6 +275,10 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
             "estimate, warm     {warm:>14.0} ns  per revolution (int1 strain, 10 kHz, 60 km/h)"
         );
         println!("estimate, cold     {cold:>14.0} ns  per revolution");
+        println!(
+            "estimate, unilat.  {uni_est_warm:>14.0} ns  per revolution, warm (the same, made and estimated on the unilateral contact)"
+        );
+        println!("estimate, unil. cold {uni_est_cold:>12.0} ns  per revolution");
         println!(
             "stream, varying    {varying:>14.0} ns  per revolution (40-100-40 km/h; {ok} of {revs} unflagged)"
         );

@@ -13,8 +13,9 @@
 //!    revolution. (With `NΔ` within half a sample of 2π, the leakage is below `1/(2N)`.)
 //! 2. The model's coefficients of the same signal for a load case (Fz, slip), from the
 //!    sensor's first-order reading ([`SensorKind::coefficient`]: exact for the strain gauge
-//!    and the laser; for the accelerometer's radial reading its second-order terms are below
-//!    1 % of its range, and the estimator does not use the tangential one). The load case is
+//!    and the laser), and for the accelerometer's radial reading its terms beyond first
+//!    order, some 1 % of its range ([`super::second_order`]); the tangential axis is not
+//!    used. The load case is
 //!    solved with the patch half-angle read from a table of the geometric patch φ_r(Fz), made at
 //!    set-up with `patch_modes` modes (the same rule, and modes, that made the signal), so a
 //!    load case costs one load fill and projection (1-3 µs), no root solve.
@@ -306,6 +307,8 @@ pub struct Estimator {
     cost_tol: f64,
     /// The cost above which a revolution is a misfit ([`misfit_cost`]).
     misfit_cost: f64,
+    /// The accelerometer's reading beyond first order (None for the other sensors).
+    second: Option<super::second_order::SecondOrder>,
 }
 
 /// The nominal false-alarm rate of the misfit test on a revolution the model matches, with
@@ -510,6 +513,8 @@ impl Estimator {
             warm: None,
             cost_tol: 0.0,
             misfit_cost: f64::INFINITY,
+            second: (cfg.kind == SensorKind::Accelerometer)
+                .then(|| super::second_order::SecondOrder::new(cfg.modes)),
         };
         if cfg.load == LoadModel::Unilateral {
             // The contact is found on the converged ring (the patch table's modes): the
@@ -605,6 +610,13 @@ impl Estimator {
         }
         if self.cfg.gravity && a.len() > 1 {
             gravity_terms(a, b, &at, &mut out[..a.len()]);
+        }
+        // The accelerometer's reading beyond first order, as the signal has it.
+        if let Some(second) = self.second.as_mut() {
+            for (d, c) in out.iter_mut().zip(second.harmonics(a, b, &at, self.cfg.gravity)) {
+                d.0 += c.0;
+                d.1 += c.1;
+            }
         }
         Ok(s)
     }

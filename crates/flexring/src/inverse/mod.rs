@@ -17,4 +17,5 @@ pub mod clock;
 pub mod estimate;
 pub mod identify;
 pub mod lm;
+mod second_order;
 pub mod stream;
