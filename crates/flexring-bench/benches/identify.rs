@@ -21,6 +21,7 @@ fn record(truth: &Params, fz: f64, speed_kmh: f64) -> Record {
     .unwrap();
     m.solve(&LoadCase {
         fz_n: fz,
+        load: flexring::LoadModel::Distributed,
         ..LoadCase::default()
     })
     .unwrap();

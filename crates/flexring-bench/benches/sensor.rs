@@ -21,7 +21,12 @@ fn one_revolution(c: &mut Criterion) {
             },
         )
         .unwrap();
-        model.solve(&LoadCase::default()).unwrap();
+        model
+            .solve(&LoadCase {
+                load: flexring::LoadModel::Distributed,
+                ..LoadCase::default()
+            })
+            .unwrap();
         let sampling = Sampling::new(&p, 10_000.0);
         for kind in [SensorKind::Strain, SensorKind::Accelerometer] {
             let mut plan = SensorPlan::new(&p, speed, modes, kind, &sampling).unwrap();

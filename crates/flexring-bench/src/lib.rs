@@ -36,8 +36,10 @@ impl ReferenceCase {
         let params = Preset::Table2.params();
         let mut model = Model::new(&params, ModelConfig::default())?;
         let phi_r = model.geometric_patch(3000.0)?.phi_r;
+        // The paper's model: the parabola on the geometric patch.
         let case = LoadCase {
             patch: PatchSpec::HalfAngle(phi_r),
+            load: flexring::LoadModel::Distributed,
             ..LoadCase::default()
         };
         Ok(ReferenceCase {
@@ -312,7 +314,8 @@ pub fn wheel_angle(r: f64, kmh: &impl Fn(f64) -> f64, seconds: f64, fs: f64) -> 
 /// 0.3 revolutions before a passage), every revolution's samples (half a revolution either
 /// side of its patch passage) the model's strain at the sensor's angle (120 modes, the
 /// modal series evaluated at each sample's own angle, not resampled), solved at the speed of
-/// that passage; Gaussian noise of `noise` times the record's range (seed 7). The test and
+/// that passage, on the paper's model (the parabola, as the stream bench has always been
+/// measured); Gaussian noise of `noise` times the record's range (seed 7). The test and
 /// bench signal at varying speed.
 pub fn strain_record(
     p: &flexring::Params,
@@ -354,6 +357,7 @@ pub fn strain_record(
         )?;
         m.solve(&LoadCase {
             fz_n: fz,
+            load: flexring::LoadModel::Distributed,
             ..LoadCase::default()
         })?;
         let phi: Vec<f64> = theta[j..end].iter().map(|t| t - 2.0 * PI * k).collect();
@@ -401,6 +405,7 @@ impl StreamCase {
         let record = strain_record(&p, 1500.0, kmh, 6.0, fs, 0.01)?;
         let mut cfg = EstimatorConfig::new(flexring::sensor::SensorKind::Strain);
         cfg.patch_modes = 120;
+        cfg.load = flexring::LoadModel::Distributed;
         let stream = StreamEstimator::new(&p, cfg, StreamConfig::new(fs))?;
         Ok(StreamCase { record, stream })
     }
@@ -431,6 +436,7 @@ pub fn revolution(
     fz: f64,
     slip: f64,
     kmh: f64,
+    load: flexring::LoadModel,
 ) -> Result<(Vec<f64>, flexring::Summary)> {
     use flexring::sensor::{Sampling, SensorPlan};
     let fs = 10_000.0;
@@ -449,6 +455,7 @@ pub fn revolution(
         &LoadCase {
             fz_n: fz,
             slip,
+            load,
             ..LoadCase::default()
         },
         &mut a,

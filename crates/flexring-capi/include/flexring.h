@@ -59,22 +59,24 @@ typedef enum FlexringSensorKind {
 } FlexringSensorKind;
 
 /*
- Contact load models of `FlexringLoadCase::load` (the JSON key `load`).
+ Contact load models of `FlexringLoadCase::load` (the JSON key `load`): the codes of
+ `flexring::LoadModel::code`, 0 the default, so that a zero-initialised case is the
+ default.
  */
 typedef enum FlexringLoadModel {
   /*
-   The parabolic pressure and brush stress (eqs. 8-14).
+   The default: the pressure of a patch that sits on the road through its tread; the
+   patch is found (give `patch_half_angle_rad` = 0).
    */
-  FLEXRING_LOAD_MODEL_DISTRIBUTED = 0,
+  FLEXRING_LOAD_MODEL_UNILATERAL = 0,
+  /*
+   The paper's model: the parabolic pressure and brush stress (eqs. 8-14).
+   */
+  FLEXRING_LOAD_MODEL_DISTRIBUTED = 1,
   /*
    A concentrated force at the patch centre (eq. 3).
    */
-  FLEXRING_LOAD_MODEL_CONCENTRATED = 1,
-  /*
-   The pressure of a patch that sits on the road through the tread `k_t`; the patch is
-   found (give `patch_half_angle_rad` = 0).
-   */
-  FLEXRING_LOAD_MODEL_UNILATERAL = 2,
+  FLEXRING_LOAD_MODEL_CONCENTRATED = 2,
 } FlexringLoadModel;
 
 /*
@@ -212,7 +214,8 @@ typedef struct FlexringLoadCase {
    */
   double slip;
   /*
-   A `FlexringLoadModel` value; any other value is refused.
+   A `FlexringLoadModel` value (0, the default: the unilateral contact, or the paper's
+   parabola when a patch is given); any other value is refused.
    */
   int32_t load;
   /*

@@ -134,17 +134,19 @@ impl From<FlexringParams> for Params {
     }
 }
 
-/// Contact load models of `FlexringLoadCase::load` (the JSON key `load`).
+/// Contact load models of `FlexringLoadCase::load` (the JSON key `load`): the codes of
+/// `flexring::LoadModel::code`, 0 the default, so that a zero-initialised case is the
+/// default.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FlexringLoadModel {
-    /// The parabolic pressure and brush stress (eqs. 8-14).
-    Distributed = 0,
+    /// The default: the pressure of a patch that sits on the road through its tread; the
+    /// patch is found (give `patch_half_angle_rad` = 0).
+    Unilateral = 0,
+    /// The paper's model: the parabolic pressure and brush stress (eqs. 8-14).
+    Distributed = 1,
     /// A concentrated force at the patch centre (eq. 3).
-    Concentrated = 1,
-    /// The pressure of a patch that sits on the road through the tread `k_t`; the patch is
-    /// found (give `patch_half_angle_rad` = 0).
-    Unilateral = 2,
+    Concentrated = 2,
 }
 
 /// How the patch of a solve was set (`FlexringSummary::patch_rule`, the JSON key
@@ -170,7 +172,8 @@ pub struct FlexringLoadCase {
     pub fz_n: f64,
     /// Slip ratio, SAE/ISO sign (traction positive), in \[-1, 1\].
     pub slip: f64,
-    /// A `FlexringLoadModel` value; any other value is refused.
+    /// A `FlexringLoadModel` value (0, the default: the unilateral contact, or the paper's
+    /// parabola when a patch is given); any other value is refused.
     pub load: i32,
     /// Patch half-angle \[rad\]; 0 selects the self-consistent geometric patch.
     pub patch_half_angle_rad: f64,
@@ -325,26 +328,29 @@ fn sensor_kind(kind: i32) -> Result<SensorKind, (FlexringStatus, String)> {
 }
 
 fn case_of(c: &FlexringLoadCase) -> Result<LoadCase, (FlexringStatus, String)> {
-    let load = match c.load {
-        l if l == FlexringLoadModel::Distributed as i32 => LoadModel::Distributed,
-        l if l == FlexringLoadModel::Concentrated as i32 => LoadModel::Concentrated,
-        l if l == FlexringLoadModel::Unilateral as i32 => LoadModel::Unilateral,
-        l => {
-            return Err((
-                FlexringStatus::InvalidArgument,
-                format!("load {l} is none of FLEXRING_LOAD_MODEL_*"),
-            ));
-        }
+    let load = LoadModel::try_from(c.load).map_err(|_| {
+        (
+            FlexringStatus::InvalidArgument,
+            format!(
+                "load {} is none of FLEXRING_LOAD_MODEL_* ({})",
+                c.load,
+                LoadModel::CODES
+            ),
+        )
+    })?;
+    let patch = if c.patch_half_angle_rad == 0.0 {
+        PatchSpec::Geometric
+    } else {
+        PatchSpec::HalfAngle(c.patch_half_angle_rad)
     };
+    // Code 0 is the default: the unilateral contact, or the paper's parabola when a patch is
+    // given (LoadModel::of_case, as every interface).
+    let given = (load != LoadModel::DEFAULT).then_some(load);
     Ok(LoadCase {
         fz_n: c.fz_n,
         slip: c.slip,
-        load,
-        patch: if c.patch_half_angle_rad == 0.0 {
-            PatchSpec::Geometric
-        } else {
-            PatchSpec::HalfAngle(c.patch_half_angle_rad)
-        },
+        load: LoadModel::of_case(given, patch),
+        patch,
     })
 }
 
@@ -363,11 +369,7 @@ fn summary_of(s: &flexring::Summary) -> FlexringSummary {
         modes: s.modes as u32,
         load_steps: s.load_steps as u32,
         speed_kmh: s.speed_kmh,
-        load: match s.load {
-            LoadModel::Distributed => FlexringLoadModel::Distributed as i32,
-            LoadModel::Concentrated => FlexringLoadModel::Concentrated as i32,
-            LoadModel::Unilateral => FlexringLoadModel::Unilateral as i32,
-        },
+        load: s.load.code(),
         patch_rule: match s.patch_rule {
             flexring::PatchRule::Geometric => FlexringPatchRule::Geometric as i32,
             flexring::PatchRule::HalfAngle => FlexringPatchRule::HalfAngle as i32,
@@ -449,7 +451,7 @@ pub unsafe extern "C" fn flexring_model_new(
             0 => flexring::modes::load_steps_for(modes),
             n => n as usize,
         };
-        let model = Model::new(
+        let mut model = Model::new(
             &p,
             ModelConfig {
                 speed_kmh,
@@ -458,6 +460,8 @@ pub unsafe extern "C" fn flexring_model_new(
             },
         )
         .map_err(invalid)?;
+        // The default load model's solver, made here so that no solve allocates.
+        model.prepare_unilateral().map_err(invalid)?;
         // SAFETY: checked non-null.
         unsafe { *out = Box::into_raw(Box::new(FlexringModel { model })) };
         Ok(())
@@ -1292,7 +1296,7 @@ mod tests {
             let good = FlexringLoadCase {
                 fz_n: 800.0,
                 slip: 0.0,
-                load: FlexringLoadModel::Distributed as i32,
+                load: FlexringLoadModel::Unilateral as i32,
                 patch_half_angle_rad: 0.0,
             };
             assert_eq!(

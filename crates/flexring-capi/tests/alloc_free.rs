@@ -48,7 +48,8 @@ fn hot_calls_do_not_allocate() {
         let case = FlexringLoadCase {
             fz_n: 1500.0,
             slip: -0.05,
-            load: FlexringLoadModel::Distributed as i32,
+            // The default: the unilateral contact (as the estimator's).
+            load: FlexringLoadModel::Unilateral as i32,
             patch_half_angle_rad: 0.0,
         };
         let mut summary = FlexringSummary::default();

@@ -53,3 +53,28 @@ fn a_struct_with_the_papers_13_keys_is_the_preset_with_its_tread() {
         }
     }
 }
+
+#[test]
+fn the_load_model_codes_are_the_cores() {
+    for (c, l) in [
+        (
+            FlexringLoadModel::Unilateral,
+            flexring::LoadModel::Unilateral,
+        ),
+        (
+            FlexringLoadModel::Distributed,
+            flexring::LoadModel::Distributed,
+        ),
+        (
+            FlexringLoadModel::Concentrated,
+            flexring::LoadModel::Concentrated,
+        ),
+    ] {
+        assert_eq!(c as i32, l.code());
+        assert_eq!(flexring::LoadModel::try_from(c as i32).unwrap(), l);
+    }
+    assert_eq!(
+        FlexringLoadModel::Unilateral as i32,
+        flexring::LoadModel::DEFAULT.code()
+    );
+}

@@ -213,7 +213,10 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     }
     let mut cfg = EstimatorConfig::new(kind);
     cfg.modes = a.modes;
-    cfg.load = a.load;
+    cfg.load = match a.load {
+        Some(l) => l,
+        None => crate::record_load(&reader)?.unwrap_or_default(),
+    };
     cfg.gravity = gravity;
     if reader.header.p0.is_some() {
         // A TPMS column: tables over half to one and a half times the tire's p0.

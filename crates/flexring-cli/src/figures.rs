@@ -39,10 +39,14 @@ struct CurveDef {
 
 fn curve(label: &str, args: &[&str], color: usize, style: LineStyle) -> CurveDef {
     debug_assert!(!label.contains(','), "labels go into a CSV column");
-    // The paper's section 3 settings: 30 modes (the commands say so).
+    // The paper's section 3 settings: 30 modes and its parabolic pressure (the commands say
+    // so: flexring's default load model is the unilateral contact).
     let mut args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
     if !args.iter().any(|a| a == "--modes") {
         args.extend(["--modes".to_string(), "30".to_string()]);
+    }
+    if !args.iter().any(|a| a == "--load") {
+        args.extend(["--load".to_string(), "distributed".to_string()]);
     }
     CurveDef {
         label: label.to_string(),
@@ -81,6 +85,30 @@ struct Entry {
     /// Slip values of an Fx-slip figure (each curve is run at each slip).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     slips: Vec<f64>,
+}
+
+/// A figure's caption, saying which load model its curves use when they are all the paper's
+/// parabola (flexring's default is the unilateral contact).
+fn caption_of(def: &FigureDef) -> String {
+    let paper = def.curves.iter().all(|c| {
+        c.args
+            .windows(2)
+            .any(|w| w[0] == "--load" && w[1] != "unilateral")
+    });
+    let distributed = def.curves.iter().any(|c| {
+        c.args
+            .windows(2)
+            .any(|w| w[0] == "--load" && w[1] == "distributed")
+    });
+    if paper && distributed {
+        format!(
+            "{} On the paper's model: its parabolic pressure (--load distributed), not \
+             flexring's default unilateral contact.",
+            def.caption
+        )
+    } else {
+        def.caption.clone()
+    }
 }
 
 fn slips() -> Vec<f64> {
@@ -532,7 +560,9 @@ fn write_all(out: &Path, json_stdout: bool) -> Result<usize> {
          `flexring figures --out DIR` (`cargo run --release -- figures --out DIR`). Each panel \
          is an SVG and a PNG, with the plotted data in a CSV beside it (SI units). Each \
          curve is the `flexring simulate` case listed under it; its CSV rows are exactly what \
-         that command prints.\n\n",
+         that command prints. The paper's figures are made on the paper's model, its \
+         parabolic pressure (`--load distributed`, as each caption says); flexring's default \
+         load model is the unilateral contact, as in the last figure.\n\n",
     );
     for def in &defs {
         bar.set_message(def.id);
@@ -557,7 +587,9 @@ fn write_all(out: &Path, json_stdout: bool) -> Result<usize> {
         let _ = writeln!(
             index,
             "## {}\n\n![{}]({png})\n\n{}\n",
-            figure.title, def.id, def.caption
+            figure.title,
+            def.id,
+            caption_of(def)
         );
         let _ = writeln!(
             index,
@@ -580,7 +612,7 @@ fn write_all(out: &Path, json_stdout: bool) -> Result<usize> {
         index.push('\n');
         entries.push(Entry {
             id: def.id,
-            caption: def.caption.clone(),
+            caption: caption_of(def),
             kind: match def.kind {
                 Kind::Response(_) => "response",
                 Kind::Shape(_) => "shape",

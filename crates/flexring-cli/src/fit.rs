@@ -42,12 +42,16 @@ pub fn run(a: FitArgs) -> Result<()> {
     let mut tires = vec![];
     // The model the records were made with (`# modes=`, `# load_steps=`): the fit's default.
     let (mut modes, mut load_steps) = (Made::default(), Made::default());
+    let mut loads = vec![];
     for d in &a.data {
         let (path, overrides) = split_data(d)?;
         let mut reader = a.columns.open(&path.display().to_string())?;
         tires.extend(crate::TireLine::of(&reader)?);
         modes.add(&reader, "modes")?;
         load_steps.add(&reader, "load_steps")?;
+        if let Some(l) = crate::record_load(&reader)? {
+            loads.push((l, reader.name().to_string()));
+        }
         let mut r = flexring_io::record_from_reader(&mut reader, &overrides)?;
         if a.fit_offset {
             r.fit_offset = true;
@@ -69,11 +73,26 @@ pub fn run(a: FitArgs) -> Result<()> {
         a.modes.or(modes.agreed()),
         a.load_steps.or(load_steps.agreed()),
     );
+    // The load model: --load, else the records' (which must agree), else the default.
+    let load = match (a.load, loads.first()) {
+        (Some(l), _) => l,
+        (None, Some((first, name))) => {
+            if let Some((other, at)) = loads.iter().find(|(l, _)| l != first) {
+                bail!(
+                    "{name} was made with the {} load model and {at} with the {}: give --load",
+                    first.name(),
+                    other.name()
+                );
+            }
+            *first
+        }
+        (None, None) => flexring::LoadModel::default(),
+    };
     let cfg = FitConfig {
         modes: model.modes,
         load_steps: model.load_steps,
         starts: usize::from(a.starts),
-        load: a.load,
+        load,
         ..FitConfig::default()
     };
     let t0 = Instant::now();

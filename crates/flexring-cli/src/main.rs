@@ -273,6 +273,24 @@ impl ParamSource {
     }
 }
 
+/// The load model a record says it was made with (its `# load=` line, as `signal` writes),
+/// if it says one.
+pub(crate) fn record_load<R: std::io::BufRead>(
+    r: &flexring_io::reader::RecordReader<R>,
+) -> Result<Option<LoadModel>> {
+    match r.condition("load") {
+        None => Ok(None),
+        Some((v, line)) => LoadModel::from_name(v).map(Some).with_context(|| {
+            format!(
+                "{}:{line}: `load={}` is none of {}",
+                r.name(),
+                flexring_io::reader::quote(v),
+                LoadModel::ALL.map(LoadModel::name).join(", ")
+            )
+        }),
+    }
+}
+
 /// Prints `note` on standard error, once per distinct text in this process.
 pub(crate) fn note_once(note: Option<String>) {
     static PRINTED: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
@@ -355,10 +373,12 @@ struct ModelArgs {
     /// Rolling speed [km/h] (simulate: default 0, at rest; signal: required, > 0).
     #[arg(long, value_name = "KMH")]
     speed_kmh: Option<f64>,
-    /// Contact load model: the paper's parabola (distributed), a point force (concentrated),
-    /// or the pressure of a patch that sits on the road through the tread k_t (unilateral).
-    #[arg(long, value_parser = load_model_parser(), default_value = "distributed")]
-    load: LoadModel,
+    /// Contact load model: the pressure of a patch that sits on the road through its tread
+    /// (unilateral, the default), the paper's parabola (distributed), or a point force
+    /// (concentrated). With a given patch (--patch-half-angle-rad, --patch-length-m) the
+    /// default is the paper's parabola.
+    #[arg(long, value_parser = load_model_parser())]
+    load: Option<LoadModel>,
     /// Contact patch half-angle phi_r [rad] (default: self-consistent geometric rule).
     #[arg(
         long,
@@ -504,10 +524,10 @@ struct EstimateArgs {
     /// rule, as `signal`).
     #[arg(long)]
     patch_modes: Option<usize>,
-    /// Contact load model of the estimator's solves (as `simulate --load`; unilateral costs
-    /// milliseconds per revolution).
-    #[arg(long, value_parser = load_model_parser(), default_value = "distributed")]
-    load: LoadModel,
+    /// Contact load model of the estimator's solves (as `simulate --load`; default: the
+    /// record's `# load=` line, else unilateral).
+    #[arg(long, value_parser = load_model_parser())]
+    load: Option<LoadModel>,
     /// The accelerometer's record includes gravity (as `signal --gravity`, whose `# gravity=true`
     /// line also turns this on): the model adds its once-per-revolution `g cos(phi)`.
     #[arg(long)]
@@ -566,9 +586,10 @@ struct FitArgs {
     /// Load steps of the model (default: from the modes).
     #[arg(long)]
     load_steps: Option<usize>,
-    /// Contact load model of the fit's solves (as `simulate --load`).
-    #[arg(long, value_parser = load_model_parser(), default_value = "distributed")]
-    load: LoadModel,
+    /// Contact load model of the fit's solves (as `simulate --load`; default: the records'
+    /// `# load=` lines, else unilateral).
+    #[arg(long, value_parser = load_model_parser())]
+    load: Option<LoadModel>,
     /// Number of starts of the multi-start (1 to 3).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(1..=3))]
     starts: u8,
@@ -732,7 +753,7 @@ impl ModelArgs {
         let case = LoadCase {
             fz_n: self.fz_n,
             slip: self.slip,
-            load: self.load,
+            load: LoadModel::of_case(self.load, patch),
             patch,
         };
         let config = converged_config(

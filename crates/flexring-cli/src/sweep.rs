@@ -43,7 +43,7 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = 0.0)]
     speed_kmh: f64,
     /// Contact load model (as `simulate --load`).
-    #[arg(long, value_parser = crate::load_model_parser(), default_value = "distributed")]
+    #[arg(long, value_parser = crate::load_model_parser(), default_value = flexring::LoadModel::DEFAULT.name())]
     load: LoadModel,
     /// Highest mode number (default: the converged rule of each case's tire, as `simulate`).
     #[arg(long)]

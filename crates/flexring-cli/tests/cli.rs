@@ -50,6 +50,12 @@ fn simulate_default_writes_the_documented_csv() {
         1,
         "one human summary line: {summary}"
     );
+    // The default is the unilateral contact (the numbers of the README).
+    assert!(summary.contains("unilateral load"), "{summary}");
+    assert!(summary.contains("rim lowering 17.01 mm"), "{summary}");
+    // The paper's model on its geometric patch: the paper's figure.
+    let out = flexring(&["simulate", "--load", "distributed"]);
+    let summary = String::from_utf8(out.stderr).unwrap();
     assert!(summary.contains("0.3173 rad"), "{summary}");
 }
 
@@ -91,7 +97,12 @@ fn simulate_json_has_arrays_and_summary() {
     let rule = flexring::ModelConfig::converged(&flexring::Preset::Table2.params(), 30.0);
     assert_eq!(s["modes"], rule.modes);
     assert_eq!(s["modes"], 121);
-    assert_eq!(s["load_steps"], rule.load_steps);
+    // The unilateral contact's load steps are its points in contact.
+    assert_eq!(s["load"], "unilateral");
+    assert!(s["load_steps"].as_u64().unwrap() > 20, "{s}");
+    let text = ok(&["simulate", "--format", "json", "--load", "distributed"]);
+    let j: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(j["summary"]["load_steps"], rule.load_steps);
 }
 
 #[test]

@@ -50,11 +50,20 @@ fn one_line_per_revolution_from_a_file_and_from_stdin() {
     );
     let r = rows(&text);
     assert!(r.len() >= 5, "{text}");
+    // The record's own Fx (its `# fx_n=` line).
+    let truth: f64 = std::fs::read_to_string(&p)
+        .unwrap()
+        .lines()
+        .find_map(|l| l.strip_prefix("# fx_n="))
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(truth < -100.0, "braking: {truth}");
     for row in &r {
         let fz: f64 = row[2].parse().unwrap();
         let fx: f64 = row[4].parse().unwrap();
         assert!((fz - 1500.0).abs() < 0.02 * 1500.0, "{row:?}");
-        assert!(fx < -900.0 && fx > -1300.0, "{row:?}");
+        assert!((fx - truth).abs() < 0.03 * 1500.0, "{row:?} vs {truth}");
         assert_eq!(row[10], "ok");
     }
     // The same record streamed on stdin, without the speed.

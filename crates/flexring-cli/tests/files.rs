@@ -144,7 +144,10 @@ fn a_speed_or_wheel_angle_column_gives_the_revolutions_their_angle() {
     let y = flexring_bench::strain_record(&p, 1500.0, kmh, 3.0, fs, 0.01).unwrap();
     let angle = flexring_bench::wheel_angle(p.radius, &kmh, 3.0, fs);
     for column in ["speed_kmh", "wheel_angle_rad"] {
-        let mut text = format!("# params=int1\n# sample_rate_hz=10000\nt_s,strain,{column}\n");
+        // flexring_bench::strain_record is the paper's model: the record says so.
+        let mut text = format!(
+            "# params=int1\n# load=distributed\n# sample_rate_hz=10000\nt_s,strain,{column}\n"
+        );
         for (j, v) in y.iter().enumerate() {
             let t = j as f64 / fs;
             let extra = if column == "speed_kmh" {

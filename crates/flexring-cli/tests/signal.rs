@@ -85,8 +85,12 @@ fn strain_signal_matches_simulate_at_the_same_angles() {
 
 #[test]
 fn json_has_arrays_summary_and_features() {
+    // The features' contact length is calibrated on the paper's parabola (its strain minima
+    // sit at the patch edges); the unilateral contact's lie 10-15 % outside them.
     let (text, _) = ok(&[
         "signal",
+        "--load",
+        "distributed",
         "--sensor",
         "strain",
         "--preset",
@@ -199,7 +203,8 @@ fn plot_and_bad_input() {
     for (args, needle) in [
         (vec!["--sample-rate-hz", "0"], "sample_rate_hz"),
         (vec!["--sample-rate-hz", "-100"], "sample_rate_hz"),
-        (vec!["--sample-rate-hz", "300"], "at least 700 Hz"),
+        // (The default unilateral patch is 93 mm long; the paper's parabola's is 187 mm.)
+        (vec!["--sample-rate-hz", "300"], "use at least 1438 Hz"),
         (vec!["--sample-rate-hz", "1e4", "--fz-n", "-3"], "fz_n"),
         (
             vec!["--sample-rate-hz", "1e4", "--revolutions", "0"],

@@ -648,18 +648,14 @@ pub(crate) struct OwnedParts {
     pub history: Option<(f64, Vec<[f64; 4]>)>,
 }
 
-/// The load model of the integer parameter (the C ABI's numbering).
+/// The load model of the integer parameter (the codes of `flexring::LoadModel::code`, as
+/// the C ABI's).
 fn load_model(i: i32) -> Result<LoadModel> {
-    match i {
-        0 => Ok(LoadModel::Distributed),
-        1 => Ok(LoadModel::Concentrated),
-        2 => Ok(LoadModel::Unilateral),
-        _ => Err(FmuError::InvalidValue {
-            name: "load_model",
-            value: i.to_string(),
-            reason: "0 distributed, 1 concentrated, 2 unilateral".into(),
-        }),
-    }
+    LoadModel::try_from(i).map_err(|_| FmuError::InvalidValue {
+        name: "load_model",
+        value: i.to_string(),
+        reason: LoadModel::CODES.into(),
+    })
 }
 
 /// What the sensor unit needs to be brought back to a saved point: the inputs of its last

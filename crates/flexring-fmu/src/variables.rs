@@ -215,9 +215,10 @@ pub fn variables(kind: FmuKind) -> Vec<Variable> {
     v.push(var(
         "load_model",
         Parameter,
-        Value::Integer(0),
-        "Contact load model: 0 the paper's parabola (distributed), 1 a point force \
-         (concentrated), 2 the unilateral contact (the C ABI's FlexringLoadModel)",
+        Value::Integer(flexring::LoadModel::DEFAULT.code()),
+        "Contact load model: 0 the unilateral contact (the default), 1 the paper's \
+         parabola (distributed), 2 a point force (concentrated) (the C ABI's \
+         FlexringLoadModel)",
     ));
     v.push(var(
         "gravity",

@@ -426,9 +426,15 @@ impl RunSummary {
     /// The one-line human summary `flexring simulate` prints to stderr.
     pub fn one_line(&self) -> String {
         let s = &self.summary;
+        // The unilateral contact's "load steps" are its grid's points in contact.
+        let steps = if s.load == flexring::LoadModel::Unilateral {
+            "points in contact"
+        } else {
+            "load steps"
+        };
         format!(
             "{} {} load, Fz {:.1} N, slip {:+.4}, {:.1} km/h: Fx {:.1} N, patch half-angle {:.4} rad \
-             ({} rule), contact length {:.1} mm, rim lowering {:.2} mm ({} modes, {} load steps)",
+             ({} rule), contact length {:.1} mm, rim lowering {:.2} mm ({} modes, {} {steps})",
             self.params_source,
             s.load.name(),
             s.fz_n,

@@ -397,11 +397,13 @@ impl Model {
     /// - `fz_n` [N], `slip` [-] (SAE sign), `patch_half_angle_rad` [rad] (None: the
     ///   geometric patch), or `patch_length_m` [m];
     /// - `phi_rad` [rad]: the angles (default: 360 uniform angles over [-pi, pi));
-    /// - `load`: "distributed" or "concentrated"; `sensor_offset_m` [m] (default -h/2).
+    /// - `load`: "unilateral" (the default: the contact that sits on the road; with a given
+    ///   patch, "distributed"), "distributed" (the paper's parabola) or "concentrated";
+    ///   `sensor_offset_m` [m] (default -h/2).
     ///
     /// The old names `fz`, `patch`, `phi`, `sensor_offset`, `patch_length` still work, with a
     /// DeprecationWarning.
-    #[pyo3(signature = (fz_n=None, slip=0.0, patch_half_angle_rad=None, phi_rad=None, load="distributed", sensor_offset_m=None, patch_length_m=None, *, fz=None, patch=None, phi=None, sensor_offset=None, patch_length=None))]
+    #[pyo3(signature = (fz_n=None, slip=0.0, patch_half_angle_rad=None, phi_rad=None, load=None, sensor_offset_m=None, patch_length_m=None, *, fz=None, patch=None, phi=None, sensor_offset=None, patch_length=None))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &mut self,
@@ -410,7 +412,7 @@ impl Model {
         slip: f64,
         patch_half_angle_rad: Option<f64>,
         phi_rad: Option<&Bound<'py, PyAny>>,
-        load: &str,
+        load: Option<&str>,
         sensor_offset_m: Option<f64>,
         patch_length_m: Option<f64>,
         fz: Option<f64>,
@@ -446,11 +448,12 @@ impl Model {
         let y = p
             .check_sensor_offset(sensor_offset.unwrap_or(p.inner_liner_offset()))
             .map_err(value_error)?;
+        let patch = patch_spec(patch, patch_length)?;
         let case = LoadCase {
             fz_n: fz,
             slip,
-            load: load_model(load)?,
-            patch: patch_spec(patch, patch_length)?,
+            load: LoadModel::of_case(load.map(load_model).transpose()?, patch),
+            patch,
         };
         let (s, c) = match phi {
             // The default grid goes through the same FFT path as `flexring simulate`.
@@ -549,7 +552,7 @@ fn sensor_kind(name: &str) -> PyResult<SensorKind> {
 /// `fz`, `sample_rate`, `mount_angle`, `sensor_offset`, `patch` still work, with a
 /// DeprecationWarning.
 #[pyfunction]
-#[pyo3(signature = (params, sensor, fz_n=None, speed_kmh=None, sample_rate_hz=None, revolutions=1.0, slip=0.0, mount_angle_rad=None, noise=None, seed=0, quantize=None, gravity=false, modes=None, load_steps=None, sensor_offset_m=None, patch_half_angle_rad=None, load="distributed", *, fz=None, sample_rate=None, mount_angle=None, sensor_offset=None, patch=None))]
+#[pyo3(signature = (params, sensor, fz_n=None, speed_kmh=None, sample_rate_hz=None, revolutions=1.0, slip=0.0, mount_angle_rad=None, noise=None, seed=0, quantize=None, gravity=false, modes=None, load_steps=None, sensor_offset_m=None, patch_half_angle_rad=None, load=None, *, fz=None, sample_rate=None, mount_angle=None, sensor_offset=None, patch=None))]
 #[allow(clippy::too_many_arguments)]
 fn signal<'py>(
     py: Python<'py>,
@@ -569,7 +572,7 @@ fn signal<'py>(
     load_steps: Option<usize>,
     sensor_offset_m: Option<f64>,
     patch_half_angle_rad: Option<f64>,
-    load: &str,
+    load: Option<&str>,
     fz: Option<f64>,
     sample_rate: Option<f64>,
     mount_angle: Option<f64>,
@@ -628,11 +631,12 @@ fn signal<'py>(
     } else {
         vec![]
     };
+    let patch = patch_spec(patch, None)?;
     let case = LoadCase {
         fz_n: fz,
         slip,
-        load: load_model(load)?,
-        patch: patch_spec(patch, None)?,
+        load: LoadModel::of_case(load.map(load_model).transpose()?, patch),
+        patch,
     };
     let s = plan
         .signal(&mut model, &case, &mut a, &mut b)
@@ -801,7 +805,7 @@ fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> {
 /// condition (`fz_n`, `speed_kmh`, `slip` or `fx_n`, optional `p0`). Returns a dict report
 /// with `params` (a Params), `values`, `std_errors`, `correlation`, `rmse`, `records`, ...
 #[pyfunction]
-#[pyo3(signature = (records, fit, params, modes=None, load_steps=None, starts=3, load="distributed"))]
+#[pyo3(signature = (records, fit, params, modes=None, load_steps=None, starts=3, load="unilateral"))]
 #[allow(clippy::too_many_arguments)]
 fn fit<'py>(
     py: Python<'py>,
@@ -857,7 +861,7 @@ struct Estimator {
 #[pymethods]
 impl Estimator {
     #[new]
-    #[pyo3(signature = (params, sensor="strain", modes=30, patch_modes=None, load="distributed", gravity=false))]
+    #[pyo3(signature = (params, sensor="strain", modes=30, patch_modes=None, load="unilateral", gravity=false))]
     fn new(
         params: &Params,
         sensor: &str,
@@ -939,7 +943,7 @@ impl Estimator {
 }
 
 /// The streaming estimator, the CLI's `estimate`: `StreamEstimator(params, sample_rate_hz,
-/// sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load="distributed",
+/// sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load="unilateral",
 /// gravity=False, min_speed_kmh=10, max_acceleration_mps2=15, p0_range_pa=None)`.
 /// `.push(samples, p0_pa=None, wheel_angle_rad=None)` takes any number of samples (and,
 /// with `p0_range_pa=(lo, hi)`, the pressure at each, a TPMS reading; and the wheel angle at
@@ -956,7 +960,7 @@ struct StreamEstimator {
 #[pymethods]
 impl StreamEstimator {
     #[new]
-    #[pyo3(signature = (params, sample_rate_hz, sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load="distributed", gravity=false, min_speed_kmh=10.0, max_acceleration_mps2=15.0, p0_range_pa=None))]
+    #[pyo3(signature = (params, sample_rate_hz, sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load="unilateral", gravity=false, min_speed_kmh=10.0, max_acceleration_mps2=15.0, p0_range_pa=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         params: &Params,
@@ -1103,7 +1107,7 @@ fn cases_of(
 /// `(name, kind, data...)`: `("f64", array)`, `("i64", array, valid)`, `("str", list)`,
 /// `("list", offsets, values)`, and the sweep's metadata (a dict, as the Parquet file's).
 #[pyfunction]
-#[pyo3(signature = (params, grid=None, cases=None, fz_n=3000.0, slip=0.0, speed_kmh=0.0, load="distributed", modes=None, load_steps=None, sensor_offset_m=None, signal=None, features=false, sample_rate_hz=10000.0, curves_points=0, threads=None, start=0, stop=None))]
+#[pyo3(signature = (params, grid=None, cases=None, fz_n=3000.0, slip=0.0, speed_kmh=0.0, load="unilateral", modes=None, load_steps=None, sensor_offset_m=None, signal=None, features=false, sample_rate_hz=10000.0, curves_points=0, threads=None, start=0, stop=None))]
 #[allow(clippy::too_many_arguments)]
 fn _sweep<'py>(
     py: Python<'py>,

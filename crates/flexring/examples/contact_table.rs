@@ -18,6 +18,7 @@ fn main() {
             let a = m
                 .solve(&LoadCase {
                     fz_n: fz,
+                    load: flexring::LoadModel::Distributed,
                     ..LoadCase::default()
                 })
                 .unwrap();

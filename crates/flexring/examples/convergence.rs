@@ -19,6 +19,7 @@ fn curves(p: &flexring::Params, modes: usize, steps: usize, fz: f64) -> Curves {
     };
     let case = LoadCase {
         fz_n: fz,
+        load: flexring::LoadModel::Distributed,
         ..LoadCase::default()
     };
     Model::new(p, config)

@@ -4,9 +4,21 @@
 //!
 //!     cargo run --release -p flexring --example estimator_accuracy
 
-use flexring::inverse::estimate::{Estimator, EstimatorConfig};
+use flexring::inverse::estimate::Estimator;
 use flexring::sensor::{SensorKind, add_noise};
 use flexring::{Params, Preset};
+
+/// These cases are the paper's model (the parabola): the signals and the estimator both.
+const LOAD: flexring::LoadModel = flexring::LoadModel::Distributed;
+
+/// The estimator's configuration for `kind` on the paper's model.
+fn paper_config(
+    kind: flexring::sensor::SensorKind,
+) -> flexring::inverse::estimate::EstimatorConfig {
+    let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(kind);
+    cfg.load = LOAD;
+    cfg
+}
 
 struct Stats {
     fz: Vec<f64>,
@@ -17,7 +29,7 @@ struct Stats {
 }
 
 fn run(truth: &Params, model_params: &Params, kind: SensorKind, noise: f64) -> Stats {
-    let mut cfg = EstimatorConfig::new(kind);
+    let mut cfg = paper_config(kind);
     if let Some(m) = std::env::var("FLEXRING_MODES")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -38,7 +50,8 @@ fn run(truth: &Params, model_params: &Params, kind: SensorKind, noise: f64) -> S
             for kmh in [20.0, 60.0, 100.0] {
                 let v: f64 = kmh;
                 let fs = 10_000.0;
-                let (mut a, s) = flexring_bench::revolution(truth, kind, fz, slip, v).unwrap();
+                let (mut a, s) =
+                    flexring_bench::revolution(truth, kind, fz, slip, v, LOAD).unwrap();
                 let peak = a.iter().fold(0.0f64, |x, y| x.max(y.abs()));
                 seed += 1;
                 add_noise(&mut a, noise * peak, seed).unwrap();

@@ -6,22 +6,34 @@
 //!
 //!     cargo run --release -p flexring --example mismatch
 
-use flexring::inverse::estimate::{Estimator, EstimatorConfig, flags};
+use flexring::inverse::estimate::{Estimator, flags};
 use flexring::sensor::{SensorKind, add_noise};
 use flexring::{Params, Preset};
+
+/// These cases are the paper's model (the parabola): the signals and the estimator both.
+const LOAD: flexring::LoadModel = flexring::LoadModel::Distributed;
+
+/// The estimator's configuration for `kind` on the paper's model.
+fn paper_config(
+    kind: flexring::sensor::SensorKind,
+) -> flexring::inverse::estimate::EstimatorConfig {
+    let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(kind);
+    cfg.load = LOAD;
+    cfg
+}
 
 const SEEDS: u64 = 20;
 
 /// Flagged fraction, mean Fz error [%], mean Fx error [% of Fz].
 fn row(truth: &Params, nominal: &Params, kind: SensorKind) -> (f64, f64, f64) {
     let (v, fs, fz, slip) = (60.0, 10_000.0, 1500.0, -0.03);
-    let (a, s) = flexring_bench::revolution(truth, kind, fz, slip, v).unwrap();
+    let (a, s) = flexring_bench::revolution(truth, kind, fz, slip, v, LOAD).unwrap();
     let (lo, hi) = a
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(x, y), w| {
             (x.min(*w), y.max(*w))
         });
-    let mut est = Estimator::new(nominal, v, EstimatorConfig::new(kind)).unwrap();
+    let mut est = Estimator::new(nominal, v, paper_config(kind)).unwrap();
     let (mut flagged, mut efz, mut efx) = (0, 0.0, 0.0);
     for seed in 0..SEEDS {
         let mut y = a.clone();

@@ -14,6 +14,7 @@ fn main() {
             let s = m
                 .solve(&LoadCase {
                     fz_n: fz,
+                    load: flexring::LoadModel::Distributed,
                     ..LoadCase::default()
                 })
                 .unwrap();

@@ -11,19 +11,27 @@ use crate::{Error, Params, Result};
 use alloc::boxed::Box as ContactBox;
 
 /// How the contact force is applied.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum LoadModel {
-    /// The parabolic pressure and brush stress over the patch, in N_φ load steps (eqs. 8-14).
-    #[default]
+    /// The paper's model: the parabolic pressure and brush stress over the patch, in N_φ load
+    /// steps (eqs. 8-14).
     Distributed,
     /// A single concentrated force at φ = 0 (eqs. 3-4): Fz and the brush Fx of the same
     /// patch, lumped.
     Concentrated,
-    /// The pressure of a patch that sits on the road through a tread of stiffness `k_t`
-    /// ([`crate::unilateral`]), with the brush stress on it; the patch is found, not set.
+    /// The default of every command and binding: the pressure of a patch that sits on the
+    /// road through the tread ([`crate::unilateral`]), with the brush stress on it; the patch
+    /// is found, not set.
     Unilateral,
+}
+
+impl Default for LoadModel {
+    /// [`LoadModel::DEFAULT`].
+    fn default() -> Self {
+        LoadModel::DEFAULT
+    }
 }
 
 /// Set-up of a [`Model`].
@@ -97,12 +105,12 @@ pub struct LoadCase {
 }
 
 impl Default for LoadCase {
-    /// 3000 N, free rolling, distributed, geometric patch.
+    /// 3000 N, free rolling, the default load model (unilateral), the patch its own.
     fn default() -> Self {
         LoadCase {
             fz_n: 3000.0,
             slip: 0.0,
-            load: LoadModel::Distributed,
+            load: LoadModel::default(),
             patch: PatchSpec::Geometric,
         }
     }
@@ -145,6 +153,22 @@ impl PatchRule {
 }
 
 impl LoadModel {
+    /// The default of every command and binding: the unilateral contact (the physical one;
+    /// the paper's parabola is `Distributed`).
+    pub const DEFAULT: LoadModel = LoadModel::Unilateral;
+
+    /// The load model of a case when the caller may not name one: `given`, else the paper's
+    /// parabola when a patch is given (only the paper's models take a patch; the unilateral
+    /// contact finds its own), else [`LoadModel::DEFAULT`]. Every interface resolves its
+    /// load keyword by this.
+    pub fn of_case(given: Option<LoadModel>, patch: PatchSpec) -> LoadModel {
+        match (given, patch) {
+            (Some(l), _) => l,
+            (None, PatchSpec::Geometric) => LoadModel::DEFAULT,
+            (None, _) => LoadModel::Distributed,
+        }
+    }
+
     /// Every load model.
     pub const ALL: [LoadModel; 3] = [
         LoadModel::Distributed,
@@ -159,12 +183,42 @@ impl LoadModel {
 
     /// Its name on the command line and in files: `distributed`, `concentrated`,
     /// `unilateral`.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             LoadModel::Distributed => "distributed",
             LoadModel::Concentrated => "concentrated",
             LoadModel::Unilateral => "unilateral",
         }
+    }
+
+    /// Its integer code in the C ABI and the FMUs' `load_model`: 0 unilateral (the default,
+    /// so that a zero-initialised value is the default), 1 distributed, 2 concentrated.
+    pub const fn code(self) -> i32 {
+        match self {
+            LoadModel::Unilateral => 0,
+            LoadModel::Distributed => 1,
+            LoadModel::Concentrated => 2,
+        }
+    }
+
+    /// One line naming every code, for messages and docs: `0 unilateral, 1 distributed,
+    /// 2 concentrated`.
+    pub const CODES: &'static str = "0 unilateral, 1 distributed, 2 concentrated";
+}
+
+impl TryFrom<i32> for LoadModel {
+    type Error = Error;
+
+    /// The load model of a code ([`LoadModel::code`]).
+    fn try_from(code: i32) -> Result<LoadModel> {
+        LoadModel::ALL
+            .into_iter()
+            .find(|l| l.code() == code)
+            .ok_or(Error::InvalidInput {
+                name: "load_model",
+                value: code as f64,
+                reason: "the load model's code is 0 unilateral, 1 distributed or 2 concentrated",
+            })
     }
 }
 
@@ -487,6 +541,42 @@ impl Model {
                 .contact
                 .as_ref()
                 .map_or(0.0, |c| c.solver.pressure_at(phi)),
+        }
+    }
+
+    /// Fills `loads` with the loads of the last solve's pressure (the parabola of its patch,
+    /// or the unilateral contact's pressure) under another slip `slip`: the brush model on
+    /// the same normal load, which does not depend on slip (a target force's slip is a root
+    /// of `loads.brush_force`). An error before any solve, and for a concentrated load (it has
+    /// no pressure). Allocation-free.
+    pub fn fill_brush(&self, loads: &mut Loads, slip: f64) -> Result<()> {
+        let last = self.last.ok_or(Error::InvalidChoice {
+            name: "slip",
+            reason: "no load case was solved yet",
+        })?;
+        let params = self.params();
+        match last.load {
+            LoadModel::Distributed => {
+                loads.fill_distributed(params, last.fz_n, slip, last.trail, last.steps)
+            }
+            LoadModel::Unilateral => {
+                let c = self.unilateral().ok_or(Error::InvalidChoice {
+                    name: "slip",
+                    reason: "no load case was solved yet",
+                })?;
+                let (from, to) = c.loaded_window();
+                loads.fill_pressure(
+                    params,
+                    slip,
+                    unilateral::CONTACT_STEP_RAD,
+                    last.lead,
+                    &c.pressure()[from..to],
+                )
+            }
+            LoadModel::Concentrated => Err(Error::InvalidChoice {
+                name: "load",
+                reason: "a concentrated force has no pressure for the brush",
+            }),
         }
     }
 

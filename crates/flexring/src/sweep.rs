@@ -465,10 +465,11 @@ pub struct SweepOptions {
 }
 
 impl Default for SweepOptions {
-    /// The distributed load, converged modes, the summary only; 10 kHz if a signal is asked.
+    /// The default load model (unilateral), converged modes, the summary only; 10 kHz if a
+    /// signal is asked.
     fn default() -> Self {
         SweepOptions {
-            load: LoadModel::Distributed,
+            load: LoadModel::default(),
             modes: None,
             load_steps: None,
             sensor_offset_m: None,
@@ -819,12 +820,6 @@ impl SweepWorker {
         match case.fx_n {
             Some(fx) => {
                 crate::limits::check("fx_n", fx)?;
-                if o.load == LoadModel::Unilateral {
-                    return Err(Error::InvalidChoice {
-                        name: "fx_n",
-                        reason: "a target force needs the distributed or concentrated load",
-                    });
-                }
             }
             None => {
                 crate::limits::check("slip", case.slip)?;
@@ -847,23 +842,30 @@ impl SweepWorker {
         };
         if let Some(target) = case.fx_n {
             // The patch first (it does not depend on slip), then the slip of the brush force.
-            let g = slot.model.solve_near(
-                &LoadCase {
-                    slip: 0.0,
-                    ..load_case
+            // The normal load at no slip, then the brush on it (for a concentrated force,
+            // the distributed load of the same patch, whose brush force it lumps).
+            let normal = LoadCase {
+                slip: 0.0,
+                load: if o.load == LoadModel::Concentrated {
+                    LoadModel::Distributed
+                } else {
+                    o.load
                 },
-                slot.hint,
-            )?;
-            slot.hint = Some(PatchHint {
-                fz_n: case.fz_n,
-                phi_r: g.patch_half_angle_rad,
-            });
+                ..load_case
+            };
+            let g = slot.model.solve_near(&normal, slot.hint)?;
+            if o.load != LoadModel::Unilateral {
+                slot.hint = Some(PatchHint {
+                    fz_n: case.fz_n,
+                    phi_r: g.patch_half_angle_rad,
+                });
+            }
+            let (model, brush) = (&slot.model, &mut slot.brush);
             load_case.slip = slip_for_force(
-                &mut slot.brush,
-                &params,
-                case.fz_n,
-                g.patch_half_angle_rad,
-                steps,
+                &mut |s| {
+                    model.fill_brush(brush, s)?;
+                    Ok(brush.brush_force(params.radius))
+                },
                 target,
             )?;
         }
@@ -1027,26 +1029,16 @@ impl SweepWorker {
     }
 }
 
-/// The slip at which the discrete brush force (eqs. 8, 10, the loads of
-/// [`Loads::fill_distributed`]) reaches `target` \[N\] on the patch `phi_r`: the smallest
-/// |s| of the slips `±1e-4·2^k` (k = 0..13, then 1) where the force passes the target, then
-/// Brent's method on that step to 1e-15. An error when even full slip (|s| = 1) falls short.
-fn slip_for_force(
-    brush: &mut Loads,
-    params: &Params,
-    fz: f64,
-    phi_r: f64,
-    steps: usize,
-    target: f64,
-) -> Result<f64> {
+/// The slip at which the brush force `fx(s)` \[N\] (eq. 10 on the normal load of the solve,
+/// [`crate::Model::fill_brush`]) reaches `target` \[N\]: the smallest |s| of the slips
+/// `±1e-4·2^k` (k = 0..13, then 1) where the force passes the target, then Brent's method on
+/// that step to 1e-15. An error when even full slip (|s| = 1) falls short.
+fn slip_for_force(fx: &mut dyn FnMut(f64) -> Result<f64>, target: f64) -> Result<f64> {
     if target == 0.0 {
         return Ok(0.0);
     }
     let sign = if target > 0.0 { 1.0 } else { -1.0 };
-    let mut force = |s: f64| -> Result<f64> {
-        brush.fill_distributed(params, fz, s, phi_r, steps)?;
-        Ok(brush.brush_force(params.radius) - target)
-    };
+    let mut force = |s: f64| -> Result<f64> { Ok(fx(s)? - target) };
     let (mut a, mut fa) = (0.0, -target);
     let mut k = 0;
     loop {

@@ -76,6 +76,8 @@ fn sensor_sampling_does_not_allocate() {
             },
         )
         .unwrap();
+        // The default load model is the unilateral contact: made at set-up.
+        model.prepare_unilateral().unwrap();
         let s = Sampling {
             gravity,
             revolutions: 1.5,

@@ -2,12 +2,13 @@
 //! `modes::load_steps_for`, the strain on the inner liner is within 0.5 % (of its peak) of a
 //! 2000-mode result over the whole ring, and its tensile and compressive peaks within 2 mrad,
 //! on every preset at both ends of the load range. (The full study, 300-6000 N, is the
-//! example `convergence`; its table is in BENCHMARKS.md.)
+//! example `convergence`; its table is in BENCHMARKS.md.) The study is made on the paper's
+//! parabola, whose load does not depend on the modes.
 
 #[path = "support/peaks.rs"]
 mod support;
 
-use flexring::{Curves, LoadCase, Model, ModelConfig, Params, Preset};
+use flexring::{Curves, LoadCase, LoadModel, Model, ModelConfig, Params, Preset};
 use support::peaks;
 
 const POINTS: usize = 8192;
@@ -15,6 +16,7 @@ const POINTS: usize = 8192;
 fn strain(p: &Params, config: ModelConfig, fz: f64) -> Curves {
     let case = LoadCase {
         fz_n: fz,
+        load: LoadModel::Distributed,
         ..LoadCase::default()
     };
     let mut m = Model::new(p, config).unwrap();

@@ -148,7 +148,11 @@ fn bad_configuration_is_rejected() {
 #[test]
 fn bad_load_cases_are_rejected() {
     let mut m = model(&table2(), 0.0, 30, 100);
-    let base = LoadCase::default();
+    // The paper's model: the one that takes a given patch.
+    let base = LoadCase {
+        load: flexring::LoadModel::Distributed,
+        ..LoadCase::default()
+    };
     let cases = [
         (LoadCase { fz_n: 0.0, ..base }, "fz_n"),
         (

@@ -4,6 +4,18 @@ use flexring::inverse::estimate::{Estimator, EstimatorConfig, flags};
 use flexring::sensor::{Sampling, SensorKind, SensorPlan, add_noise};
 use flexring::{LoadCase, Model, ModelConfig, Params, Preset};
 
+/// These cases are the paper's model (the parabola): the signals and the estimator both.
+const LOAD: flexring::LoadModel = flexring::LoadModel::Distributed;
+
+/// The estimator's configuration for `kind` on the paper's model.
+fn paper_config(
+    kind: flexring::sensor::SensorKind,
+) -> flexring::inverse::estimate::EstimatorConfig {
+    let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(kind);
+    cfg.load = LOAD;
+    cfg
+}
+
 /// One revolution of `kind` (mounted at −π: the patch passes mid-revolution), with noise of
 /// `noise` times the signal's peak, and the true summary.
 fn revolution(
@@ -16,7 +28,7 @@ fn revolution(
     seed: u64,
 ) -> (Vec<f64>, flexring::Summary, f64) {
     let v = kmh;
-    let (mut a, s) = flexring_bench::revolution(p, kind, fz, slip, v).unwrap();
+    let (mut a, s) = flexring_bench::revolution(p, kind, fz, slip, v, LOAD).unwrap();
     let peak = a.iter().fold(0.0f64, |x, y| x.max(y.abs()));
     add_noise(&mut a, noise * peak, seed).unwrap();
     (a, s, v)
@@ -32,7 +44,7 @@ fn accuracy_on_int1_strain_and_int2_laser_with_one_percent_noise() {
         (Preset::Int2, SensorKind::Laser),
     ] {
         let p = preset.params();
-        let mut est = Estimator::new(&p, 0.0, EstimatorConfig::new(kind)).unwrap();
+        let mut est = Estimator::new(&p, 0.0, paper_config(kind)).unwrap();
         for (i, fz) in [300.0, 1000.0, 2500.0, 5000.0].into_iter().enumerate() {
             for (k, slip) in [-0.15, -0.05, 0.0, 0.1, 0.15].into_iter().enumerate() {
                 let kmh = [20.0, 60.0, 100.0][(i + k) % 3];
@@ -99,7 +111,7 @@ fn accuracy_on_int1_strain_and_int2_laser_with_one_percent_noise() {
 #[test]
 fn speed_from_the_revolution_and_warm_starts() {
     let p = Preset::Int1.params();
-    let mut est = Estimator::new(&p, 0.0, EstimatorConfig::new(SensorKind::Strain)).unwrap();
+    let mut est = Estimator::new(&p, 0.0, paper_config(SensorKind::Strain)).unwrap();
     let mut iterations = vec![];
     for seed in 0..6 {
         let (sig, truth, v) = revolution(&p, SensorKind::Strain, 1500.0, -0.08, 60.0, 0.01, seed);
@@ -124,7 +136,7 @@ fn speed_from_the_revolution_and_warm_starts() {
 #[test]
 fn flags_and_bad_input() {
     let p = Preset::Int1.params();
-    let mut est = Estimator::new(&p, 0.0, EstimatorConfig::new(SensorKind::Strain)).unwrap();
+    let mut est = Estimator::new(&p, 0.0, paper_config(SensorKind::Strain)).unwrap();
     let (sig, _, v) = revolution(&p, SensorKind::Strain, 1000.0, 0.0, 60.0, 0.01, 1);
     // A clipped sensor.
     let top = sig.iter().fold(f64::MIN, |a, b| a.max(*b)) * 0.6;
@@ -162,7 +174,7 @@ fn the_estimator_recovers_the_load_of_a_damped_tire() {
     p.c_v = 120.0;
     for (kmh, fz, slip, seed) in [(40.0, 1500.0, -0.05, 3), (90.0, 3000.0, 0.03, 4)] {
         let (sig, truth, v) = revolution(&p, SensorKind::Strain, fz, slip, kmh, 0.01, seed);
-        let mut est = Estimator::new(&p, kmh, EstimatorConfig::new(SensorKind::Strain)).unwrap();
+        let mut est = Estimator::new(&p, kmh, paper_config(SensorKind::Strain)).unwrap();
         let e = est.estimate(&sig, 10_000.0, Some(v)).unwrap();
         assert!(
             (e.fz_n - fz).abs() < 0.02 * fz,
@@ -183,7 +195,7 @@ fn the_estimator_recovers_the_load_of_a_damped_tire() {
 fn a_sliding_tire_has_no_slip_but_keeps_its_force() {
     let p = Preset::Int1.params();
     let kind = SensorKind::Strain;
-    let mut est = Estimator::new(&p, 0.0, EstimatorConfig::new(kind)).unwrap();
+    let mut est = Estimator::new(&p, 0.0, paper_config(kind)).unwrap();
     for (k, slip) in [-0.3, 0.3].into_iter().enumerate() {
         let (sig, truth, v) = revolution(&p, kind, 1500.0, slip, 60.0, 0.01, 40 + k as u64);
         est.reset();
@@ -229,14 +241,19 @@ fn gravity_on_both_sides_is_no_misfit() {
     let peak = a.iter().fold(0.0f64, |x, y| x.max(y.abs()));
     add_noise(&mut a, 0.01 * peak, 5).unwrap();
     a.truncate(plan.samples_per_revolution().round() as usize);
+    // The default load model (the unilateral contact) for the signal and the estimator,
+    // its contact on the signal's modes.
     let mut with = EstimatorConfig::new(kind);
+    with.patch_modes = m.config().modes;
     with.gravity = true;
     let mut est = Estimator::new(&p, v, with).unwrap();
     let e = est.estimate(&a, fs, Some(v)).unwrap();
     assert!((e.fz_n - 1500.0).abs() < 0.03 * 1500.0, "{e:?}");
     assert_eq!(e.flags & flags::MISFIT, 0, "{e:?}");
     // Without it, the once-per-revolution g cos φ is left in the residual.
-    let mut est = Estimator::new(&p, v, EstimatorConfig::new(kind)).unwrap();
+    let mut without = with;
+    without.gravity = false;
+    let mut est = Estimator::new(&p, v, without).unwrap();
     let without = est.estimate(&a, fs, Some(v)).unwrap();
     eprintln!(
         "gravity: Fz {:.1} N rms {:.3} m/s2 flags {}; ignored: Fz {:.1} N rms {:.3} m/s2 flags {}",
@@ -244,7 +261,7 @@ fn gravity_on_both_sides_is_no_misfit() {
     );
     assert!(without.rms > 2.0 * e.rms, "{} vs {}", without.rms, e.rms);
     // Gravity is the accelerometer's alone.
-    let mut strain = EstimatorConfig::new(SensorKind::Strain);
+    let mut strain = paper_config(SensorKind::Strain);
     strain.gravity = true;
     assert!(Estimator::new(&p, v, strain).is_err());
 }
@@ -263,7 +280,7 @@ fn misfit_false_alarms_on_matched_data() {
         (Preset::Int1, SensorKind::Accelerometer),
     ] {
         let p = preset.params();
-        let mut est = Estimator::new(&p, 60.0, EstimatorConfig::new(kind)).unwrap();
+        let mut est = Estimator::new(&p, 60.0, paper_config(kind)).unwrap();
         for (fz, slip) in [(800.0, 0.0), (2500.0, -0.05)] {
             let (clean, _, v) = revolution(&p, kind, fz, slip, 60.0, 0.0, 0);
             let (lo, hi) = clean

@@ -5,7 +5,15 @@ mod common;
 use flexring::inverse::identify::{FitConfig, Longitudinal, Record, fit};
 use flexring::response::uniform_grid;
 use flexring::sensor::{SensorKind, SplitMix64, wrap_angle};
-use flexring::{LoadCase, Model, ModelConfig, Params, PatchSpec, Preset};
+use flexring::{LoadCase, LoadModel, Model, ModelConfig, Params, PatchSpec, Preset};
+
+/// These round trips are the paper's model (the parabola): the records and the fit both.
+fn paper() -> FitConfig {
+    FitConfig {
+        load: LoadModel::Distributed,
+        ..FitConfig::default()
+    }
+}
 
 /// A record of `sensor` simulated on `points` uniform angles (or times when `time` is Some).
 #[allow(clippy::too_many_arguments)]
@@ -32,6 +40,7 @@ fn simulated(
     m.solve(&LoadCase {
         fz_n: fz,
         slip,
+        load: LoadModel::Distributed,
         ..LoadCase::default()
     })
     .unwrap();
@@ -104,7 +113,7 @@ fn noise_free_int1_strain_round_trip_within_half_a_percent() {
     ];
     let keys = ["ei", "k_w", "k_v"];
     let start = off(&truth, &keys, &[1.3, 0.7, 1.3]);
-    let r = fit(&start, &keys, &recs, &FitConfig::default()).unwrap();
+    let r = fit(&start, &keys, &recs, &paper()).unwrap();
     for (k, v) in keys.iter().zip(&r.values) {
         let t = truth.get(k).unwrap();
         assert!(
@@ -147,7 +156,7 @@ fn noisy_int1_strain_estimates_within_three_standard_errors() {
     ];
     let keys = ["ei", "k_w", "k_v"];
     let start = off(&truth, &keys, &[1.3, 0.7, 1.3]);
-    let r = fit(&start, &keys, &recs, &FitConfig::default()).unwrap();
+    let r = fit(&start, &keys, &recs, &paper()).unwrap();
     for ((k, v), se) in keys.iter().zip(&r.values).zip(&r.std_errors) {
         let t = truth.get(k).unwrap();
         assert!(se.is_finite() && *se > 0.0, "{k}: standard error {se}");
@@ -210,7 +219,7 @@ fn int2_radial_displacement_with_slip_recovers_k_x() {
     ];
     let keys = ["ei", "k_w", "k_v", "k_x"];
     let start = off(&truth, &keys, &[0.7, 1.3, 0.7, 1.3]);
-    let r = fit(&start, &keys, &recs, &FitConfig::default()).unwrap();
+    let r = fit(&start, &keys, &recs, &paper()).unwrap();
     for (k, v) in keys.iter().zip(&r.values) {
         let t = truth.get(k).unwrap();
         assert!(
@@ -252,6 +261,7 @@ fn time_records_with_an_unknown_offset_and_a_measured_force() {
         .solve(&LoadCase {
             fz_n: 3000.0,
             slip: -0.1,
+            load: LoadModel::Distributed,
             ..LoadCase::default()
         })
         .unwrap();
@@ -279,7 +289,7 @@ fn time_records_with_an_unknown_offset_and_a_measured_force() {
     };
     let keys = ["k_w"];
     let start = off(&truth, &keys, &[1.2]);
-    let r = fit(&start, &keys, &[rec], &FitConfig::default()).unwrap();
+    let r = fit(&start, &keys, &[rec], &paper()).unwrap();
     assert!(
         ((r.values[0] - truth.k_w) / truth.k_w).abs() < 5e-3,
         "k_w {}",
@@ -312,38 +322,16 @@ fn fitting_a_patch_and_bad_requests() {
         5,
     );
     rec.fit_patch = true;
-    let r = fit(
-        &truth,
-        &["ei"],
-        std::slice::from_ref(&rec),
-        &FitConfig::default(),
-    )
-    .unwrap();
+    let r = fit(&truth, &["ei"], std::slice::from_ref(&rec), &paper()).unwrap();
     let mut m = Model::new(&truth, ModelConfig::default()).unwrap();
     let g = m.geometric_patch(1000.0).unwrap().phi_r;
     assert!((r.records[0].patch_half_angle_rad - g).abs() < 1e-3 * g);
-    assert!(
-        fit(
-            &truth,
-            &["k_q"],
-            std::slice::from_ref(&rec),
-            &FitConfig::default()
-        )
-        .is_err()
-    );
-    assert!(
-        fit(
-            &truth,
-            &[],
-            std::slice::from_ref(&rec),
-            &FitConfig::default()
-        )
-        .is_err()
-    );
-    assert!(fit(&truth, &["ei"], &[], &FitConfig::default()).is_err());
+    assert!(fit(&truth, &["k_q"], std::slice::from_ref(&rec), &paper()).is_err());
+    assert!(fit(&truth, &[], std::slice::from_ref(&rec), &paper()).is_err());
+    assert!(fit(&truth, &["ei"], &[], &paper()).is_err());
     let mut bad = rec.clone();
     bad.x[5] = bad.x[4];
-    assert!(fit(&truth, &["ei"], &[bad], &FitConfig::default()).is_err());
+    assert!(fit(&truth, &["ei"], &[bad], &paper()).is_err());
     let _ = PatchSpec::Geometric;
 }
 
@@ -368,6 +356,7 @@ fn accelerometer_records_round_trip() {
         &mut m,
         &LoadCase {
             fz_n: 2500.0,
+            load: LoadModel::Distributed,
             ..LoadCase::default()
         },
         &mut ar,
@@ -394,7 +383,7 @@ fn accelerometer_records_round_trip() {
     };
     let keys = ["ei", "k_w"];
     let start = off(&truth, &keys, &[1.25, 0.8]);
-    let r = fit(&start, &keys, &[rec], &FitConfig::default()).unwrap();
+    let r = fit(&start, &keys, &[rec], &paper()).unwrap();
     for (k, val) in keys.iter().zip(&r.values) {
         let t = truth.get(k).unwrap();
         assert!(((val - t) / t).abs() < 5e-3, "{k}: {val} vs {t}");
@@ -433,7 +422,7 @@ fn the_report_holds_the_optimum() {
     ];
     let keys = ["ei", "k_w"];
     let start = off(&truth, &keys, &[1.2, 0.8]);
-    let r = fit(&start, &keys, &recs, &FitConfig::default()).unwrap();
+    let r = fit(&start, &keys, &recs, &paper()).unwrap();
     assert!(r.stop_reason.converged(), "{}", r.stop_reason);
     for (rec, out) in recs.iter().zip(&r.records) {
         let mut m = Model::new(
@@ -448,6 +437,7 @@ fn the_report_holds_the_optimum() {
             fz_n: rec.fz_n,
             slip: out.slip,
             patch: PatchSpec::HalfAngle(out.patch_half_angle_rad),
+            load: LoadModel::Distributed,
             ..LoadCase::default()
         })
         .unwrap();
@@ -462,6 +452,7 @@ fn the_report_holds_the_optimum() {
             fz_n: rec.fz_n,
             slip: out.slip,
             patch: PatchSpec::HalfAngle(out.patch_half_angle_rad),
+            load: LoadModel::Distributed,
             ..LoadCase::default()
         })
         .unwrap();

@@ -27,7 +27,13 @@ fn natural_frequencies_of_table2_match_corrections() {
 fn geometric_patch_of_table2_at_3000n() {
     // docs/corrections.md, C12: phi_r = 0.3173 rad on Table 2 at 3000 N, 30 modes, 100 steps.
     let mut m = model(&table2(), 0.0, 30, 100);
-    let s = solve(&mut m, LoadCase::default());
+    let s = solve(
+        &mut m,
+        LoadCase {
+            load: LoadModel::Distributed,
+            ..LoadCase::default()
+        },
+    );
     assert_relative_eq!(s.patch_half_angle_rad, 0.3173, epsilon = 5e-5);
     let g = m.geometric_patch(3000.0).unwrap();
     assert!(g.residual_rad.abs() < 1e-10);
@@ -77,7 +83,13 @@ fn equilibrium_the_load_integrates_to_fz() {
 #[test]
 fn symmetry_without_slip_or_damping() {
     let mut m = model(&table2(), 15.0, 30, 100);
-    solve(&mut m, LoadCase::default());
+    solve(
+        &mut m,
+        LoadCase {
+            load: LoadModel::Distributed,
+            ..LoadCase::default()
+        },
+    );
     let r = m.response();
     let y = -0.005;
     for phi in [0.05, 0.2, 0.3173, 0.5, 1.0, 2.0, 3.0] {
@@ -122,6 +134,7 @@ fn a_rigid_translation_gives_no_strain() {
         LoadCase {
             slip: 0.1,
             patch: PatchSpec::HalfAngle(0.3),
+            load: LoadModel::Distributed,
             ..LoadCase::default()
         },
     );
@@ -148,6 +161,7 @@ fn speed_invariance_without_damping() {
     let mut fast = model(&p, 100.0, 30, 100);
     let case = LoadCase {
         slip: -0.1,
+        load: LoadModel::Distributed,
         ..LoadCase::default()
     };
     let sa = solve(&mut rest, case);
@@ -171,7 +185,13 @@ fn damping_shifts_the_deformation_towards_the_trailing_edge() {
     p.c_w = 400.0;
     p.c_v = 400.0;
     let mut m = model(&p, 20.0, 30, 100);
-    solve(&mut m, LoadCase::default());
+    solve(
+        &mut m,
+        LoadCase {
+            load: LoadModel::Distributed,
+            ..LoadCase::default()
+        },
+    );
     let r = m.response();
     // The trailing side (phi > 0) is pushed in further than the leading side.
     for phi in [0.1, 0.3, 0.6] {
@@ -195,6 +215,7 @@ fn convergence_in_modes() {
             &mut m,
             LoadCase {
                 patch: PatchSpec::HalfAngle(0.3),
+                load: LoadModel::Distributed,
                 ..LoadCase::default()
             },
         );
@@ -217,6 +238,7 @@ fn convergence_in_load_steps() {
             LoadCase {
                 slip: -0.15,
                 patch: PatchSpec::HalfAngle(0.3),
+                load: LoadModel::Distributed,
                 ..LoadCase::default()
             },
         );
@@ -260,6 +282,7 @@ fn strain_is_tensile_at_the_centre_and_compressive_outside_both_edges() {
             &mut m,
             LoadCase {
                 fz_n: 1000.0,
+                load: LoadModel::Distributed,
                 ..LoadCase::default()
             },
         );
@@ -296,6 +319,7 @@ fn brush_force_matches_the_textbook_closed_form() {
                 LoadCase {
                     fz_n: fz,
                     slip,
+                    load: LoadModel::Distributed,
                     ..LoadCase::default()
                 },
             );
@@ -319,6 +343,7 @@ fn concentrated_vs_distributed(fz: f64) -> (Curves, Curves) {
     let mut m = model(&table2(), 0.0, 30, 100);
     let mut case = LoadCase {
         fz_n: fz,
+        load: LoadModel::Distributed,
         ..LoadCase::default()
     };
     solve(&mut m, case);

@@ -75,7 +75,11 @@ proptest! {
 #[test]
 fn point_evaluation_matches_reference_at_the_reference_case() {
     let mut m = model(&table2(), 0.0, 30, 100);
-    m.solve(&LoadCase::default()).unwrap();
+    m.solve(&LoadCase {
+        load: LoadModel::Distributed,
+        ..LoadCase::default()
+    })
+    .unwrap();
     for phi in [-3.0, -0.4, -0.31, 0.0, 0.17, 0.33, 2.5] {
         let fast = m.response().at(phi, -0.005);
         let slow = direct(m.basis(), m.loads(), phi, -0.005);
@@ -104,6 +108,7 @@ fn every_grid_path_matches_the_direct_sum() {
         m.solve(&LoadCase {
             fz_n: 2500.0,
             slip: -0.08,
+            load: LoadModel::Distributed,
             ..LoadCase::default()
         })
         .unwrap();

@@ -9,7 +9,7 @@ use flexring::response::ModalResponse;
 use flexring::sensor::{
     STANDARD_GRAVITY, Sampling, SensorKind, SensorPlan, add_noise, extract_features, quantize,
 };
-use flexring::{Error, LoadCase, Model, ModelConfig, Params, Preset};
+use flexring::{Error, LoadCase, LoadModel, Model, ModelConfig, Params, Preset};
 use std::f64::consts::PI;
 
 const KMH60: f64 = 60.0; // km/h
@@ -35,6 +35,7 @@ fn record(m: &mut Model, plan: &mut SensorPlan, fz: f64) -> (Vec<f64>, Vec<f64>)
         m,
         &LoadCase {
             fz_n: fz,
+            load: LoadModel::Distributed,
             ..LoadCase::default()
         },
         &mut a,
@@ -203,6 +204,7 @@ fn fd_check(preset: Preset, speed: f64, gravity: bool) -> [(f64, f64); 2] {
     let case = LoadCase {
         fz_n: 3000.0,
         slip: -0.05,
+        load: LoadModel::Distributed,
         ..LoadCase::default()
     };
     let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
@@ -278,8 +280,16 @@ fn the_first_order_tangential_reading_is_not_enough() {
     let s = Sampling::new(&p, 10_000.0);
     let (mut m, mut plan) = setup(&p, 60.0, 60, SensorKind::Accelerometer, &s);
     let (mut ar, mut at) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
-    plan.signal(&mut m, &LoadCase::default(), &mut ar, &mut at)
-        .unwrap();
+    plan.signal(
+        &mut m,
+        &LoadCase {
+            load: LoadModel::Distributed,
+            ..LoadCase::default()
+        },
+        &mut ar,
+        &mut at,
+    )
+    .unwrap();
     let at_place = Placement {
         radius_m: p.radius,
         sensor_offset_m: s.sensor_offset_m,
@@ -424,7 +434,15 @@ fn bad_sampling_input_is_rejected() {
     );
     let mut a = vec![0.0; plan.len()];
     let e = plan
-        .signal(&mut m, &LoadCase::default(), &mut a, &mut [])
+        .signal(
+            &mut m,
+            &LoadCase {
+                load: LoadModel::Distributed,
+                ..LoadCase::default()
+            },
+            &mut a,
+            &mut [],
+        )
         .unwrap_err();
     match e {
         Error::Aliasing {
@@ -444,13 +462,29 @@ fn bad_sampling_input_is_rejected() {
     let mut b = vec![0.0; other.len()];
     assert!(
         other
-            .signal(&mut m, &LoadCase::default(), &mut b, &mut [])
+            .signal(
+                &mut m,
+                &LoadCase {
+                    load: LoadModel::Distributed,
+                    ..LoadCase::default()
+                },
+                &mut b,
+                &mut []
+            )
             .is_err()
     );
     let mut short = vec![0.0; 3];
     let mut plan = SensorPlan::new(&p, KMH60, 30, SensorKind::Strain, &s).unwrap();
     assert!(matches!(
-        plan.signal(&mut m, &LoadCase::default(), &mut short, &mut []),
+        plan.signal(
+            &mut m,
+            &LoadCase {
+                load: LoadModel::Distributed,
+                ..LoadCase::default()
+            },
+            &mut short,
+            &mut []
+        ),
         Err(Error::BufferLength { .. })
     ));
 }
@@ -466,6 +500,7 @@ fn contact_length_error(preset: Preset, kind: SensorKind, fz: f64) -> f64 {
             &mut m,
             &LoadCase {
                 fz_n: fz,
+                load: LoadModel::Distributed,
                 ..LoadCase::default()
             },
             &mut a,

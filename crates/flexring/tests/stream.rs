@@ -21,9 +21,12 @@ fn record(
     flexring_bench::strain_record(p, fz, kmh, seconds, fs, noise).unwrap()
 }
 
+/// The stream of these tests: the records ([`flexring_bench::strain_record`]) are the
+/// paper's model, and so is its estimator.
 fn stream(p: &Params, fs: f64, speed_kmh: Option<f64>) -> StreamEstimator {
     let mut cfg = EstimatorConfig::new(SensorKind::Strain);
     cfg.patch_modes = 120;
+    cfg.load = flexring::LoadModel::Distributed;
     let mut s = StreamConfig::new(fs);
     s.speed_kmh = speed_kmh;
     StreamEstimator::new(p, cfg, s).unwrap()
@@ -186,6 +189,7 @@ fn the_pressure_per_sample_reaches_each_revolution() {
         .collect();
     let mut cfg = EstimatorConfig::new(SensorKind::Strain);
     cfg.patch_modes = 120;
+    cfg.load = flexring::LoadModel::Distributed;
     cfg.p0_range_pa = Some([0.7e5, 1.5e5]);
     let per_rev = 2.0 * PI * p.radius / flexring::kmh_to_mps(60.0) * fs;
     let away = |r: &Revolution| {

@@ -46,6 +46,8 @@ fn faulty(p: &Params, seconds: f64) -> Faulty {
 fn run(p: &Params, y: &[f64]) -> Vec<Revolution> {
     let mut cfg = EstimatorConfig::new(SensorKind::Strain);
     cfg.patch_modes = 120;
+    // The records are the paper's model (flexring_bench::strain_record).
+    cfg.load = flexring::LoadModel::Distributed;
     let mut st = StreamEstimator::new(p, cfg, StreamConfig::new(FS)).unwrap();
     let mut out = vec![];
     for c in y.chunks(1000) {

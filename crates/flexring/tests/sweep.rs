@@ -45,7 +45,7 @@ fn rows_equal_the_cold_solve_of_their_case() {
     ]);
     assert_eq!(cases.len(), 60);
     let base = Base::new(Preset::Table2.params());
-    for load in [LoadModel::Distributed, LoadModel::Concentrated] {
+    for load in LoadModel::ALL {
         let mut worker = SweepWorker::new(SweepOptions {
             load,
             ..SweepOptions::default()
@@ -80,7 +80,7 @@ fn the_peaks_are_the_extremes_of_the_strain() {
     for i in 0..cases.len() {
         let case = cases.case(i, &base).unwrap();
         let row = worker.run(&case).unwrap();
-        let (_, model) = cold(&case, LoadModel::Distributed, case.slip);
+        let (_, model) = cold(&case, LoadModel::default(), case.slip);
         let y = case.params.inner_liner_offset();
         // A dense grid over the peak search's window.
         let width = row.patch_trail_rad - row.patch_lead_rad;
@@ -126,7 +126,7 @@ fn the_slip_stiffness_is_the_derivative_of_the_force() {
         // One-sided at zero slip (the stiffness is the right derivative there).
         let lo = if case.slip == 0.0 { 0.0 } else { case.slip - h };
         let hi = case.slip + h;
-        let f = |s: f64| cold(&case, LoadModel::Distributed, s).0.fx_n;
+        let f = |s: f64| cold(&case, LoadModel::default(), s).0.fx_n;
         let fd = (f(hi) - f(lo)) / (hi - lo);
         assert!(
             (row.cx_n - fd).abs() <= 1e-5 * row.cx_n.abs().max(1.0) + 1e-3,
@@ -159,7 +159,7 @@ fn a_target_force_is_met_and_an_impossible_one_is_an_error() {
                     (row.fx_n - target).abs() <= 1e-6 * target.abs().max(1.0),
                     "{i}"
                 );
-                let (s, _) = cold(&case, LoadModel::Distributed, row.slip);
+                let (s, _) = cold(&case, LoadModel::default(), row.slip);
                 assert!(close(row.fx_n, s.fx_n, 1e-12));
             }
             Err(e) => {
@@ -188,7 +188,7 @@ fn bad_cases_are_errors_and_the_worker_goes_on() {
             .contains("fz_n")
     );
     let good = results[2].as_ref().unwrap();
-    let (s, _) = cold(&cases.case(2, &base).unwrap(), LoadModel::Distributed, 0.0);
+    let (s, _) = cold(&cases.case(2, &base).unwrap(), LoadModel::default(), 0.0);
     assert!(close(good.rim_lowering_m, s.rim_lowering_m, 1e-12));
     // Axes that cannot be read.
     for bad in [

@@ -209,6 +209,7 @@ fn the_parabola_does_not_sit_on_the_road_and_the_unilateral_contact_does() {
             let s = m
                 .solve(&LoadCase {
                     fz_n: fz,
+                    load: LoadModel::Distributed,
                     ..LoadCase::default()
                 })
                 .unwrap();

@@ -34,8 +34,8 @@ fn a_unilateral_record_is_estimated_back_on_every_preset_and_sensor() {
                 },
             )
             .unwrap();
-            let mut plan = SensorPlan::new(&p, SPEED_KMH, MODES, kind, &Sampling::new(&p, FS))
-                .unwrap();
+            let mut plan =
+                SensorPlan::new(&p, SPEED_KMH, MODES, kind, &Sampling::new(&p, FS)).unwrap();
             let mut cfg = EstimatorConfig::new(kind);
             cfg.load = LoadModel::Unilateral;
             cfg.patch_modes = MODES;
@@ -64,7 +64,11 @@ fn a_unilateral_record_is_estimated_back_on_every_preset_and_sensor() {
                     let mut r = a[..n].to_vec();
                     add_noise(&mut r, 1e-3 * range, seed).unwrap();
                     let e = est.estimate(&r, FS, Some(SPEED_KMH)).unwrap();
-                    let what = format!("{} {} slip {slip} seed {seed}: {e:?}", preset.name(), kind.name());
+                    let what = format!(
+                        "{} {} slip {slip} seed {seed}: {e:?}",
+                        preset.name(),
+                        kind.name()
+                    );
                     assert_eq!(e.flags, 0, "{what}");
                     let dfz = (e.fz_n - fz).abs() / fz;
                     let dfx = (e.fx_n - truth.fx_n).abs() / fz;
@@ -82,7 +86,12 @@ fn a_unilateral_record_is_estimated_back_on_every_preset_and_sensor() {
                 }
                 if slip == 0.0 {
                     let mean = fx_sum / revolutions as f64;
-                    assert!(mean.abs() < 5.0, "{} {}: mean Fx {mean}", preset.name(), kind.name());
+                    assert!(
+                        mean.abs() < 5.0,
+                        "{} {}: mean Fx {mean}",
+                        preset.name(),
+                        kind.name()
+                    );
                 }
                 table.push(format!(
                     "| {} | {} | {slip} | {:.3} % | {:.3} % | {:.4} % |",

@@ -63,7 +63,7 @@ class Model:
         slip: float = 0.0,
         patch_half_angle_rad: Optional[float] = None,
         phi_rad: Optional[ArrayLike] = None,
-        load: str = "distributed",
+        load: Optional[str] = None,
         sensor_offset_m: Optional[float] = None,
         patch_length_m: Optional[float] = None,
     ) -> Result:
@@ -119,7 +119,7 @@ class StreamEstimator:
     dict per revolution (the keys of `flexring estimate --format json`: rev, t_s from the
     first sample, first_sample, samples, then Estimator.estimate's keys, or error)."""
 
-    def __init__(self, params: Params, sample_rate_hz: float, sensor: str = "strain", speed_kmh: Optional[float] = None, modes: int = 30, patch_modes: Optional[int] = None, load: str = "distributed", gravity: bool = False, min_speed_kmh: float = 10.0, max_acceleration_mps2: float = 15.0, p0_range_pa: Optional[tuple[float, float]] = None) -> None:
+    def __init__(self, params: Params, sample_rate_hz: float, sensor: str = "strain", speed_kmh: Optional[float] = None, modes: int = 30, patch_modes: Optional[int] = None, load: str = "unilateral", gravity: bool = False, min_speed_kmh: float = 10.0, max_acceleration_mps2: float = 15.0, p0_range_pa: Optional[tuple[float, float]] = None) -> None:
         """speed_kmh: the known constant speed, or None for each revolution's own.
         p0_range_pa: the pressures [Pa] push's p0_pa may take (tables made over it)."""
     def push(self, samples: ArrayLike, p0_pa: Optional[ArrayLike] = None, wheel_angle_rad: Optional[ArrayLike] = None) -> list[dict[str, Any]]:
@@ -134,7 +134,7 @@ class Estimator:
     """Real-time estimation of Fz [N], slip, Fx [N], contact length [m] and rim lowering [m]
     from one revolution of a "strain", "laser" or "accel" signal."""
 
-    def __init__(self, params: Params, sensor: str = "strain", modes: int = 30, patch_modes: Optional[int] = None, load: str = "distributed", gravity: bool = False) -> None:
+    def __init__(self, params: Params, sensor: str = "strain", modes: int = 30, patch_modes: Optional[int] = None, load: str = "unilateral", gravity: bool = False) -> None:
         """gravity: the accelerometer's record includes gravity (as signal(gravity=True))."""
     def estimate(self, signal: ArrayLike, sample_rate_hz: float, speed_kmh: Optional[float] = None) -> dict[str, Any]:
         """One revolution of samples at sample_rate_hz [Hz]; speed from the revolution's length
@@ -149,6 +149,6 @@ class Estimator:
 def sweep_len(grid: Optional[dict[str, Any]] = None, cases: Optional[dict[str, Any]] = None) -> int:
     """The number of cases of a sweep's grid or case table."""
 
-def sweep(params: Params, grid: Optional[dict[str, Any]] = None, *, cases: Optional[dict[str, Any]] = None, signal: Optional[str] = None, sample_rate_hz: float = 10000.0, features: bool = False, curves_points: int = 0, fz_n: float = 3000.0, slip: float = 0.0, speed_kmh: float = 0.0, load: str = "distributed", modes: Optional[int] = None, load_steps: Optional[int] = None, sensor_offset_m: Optional[float] = None, threads: Optional[int] = None, start: int = 0, stop: Optional[int] = None, arrow: Optional[bool] = None) -> Any:
+def sweep(params: Params, grid: Optional[dict[str, Any]] = None, *, cases: Optional[dict[str, Any]] = None, signal: Optional[str] = None, sample_rate_hz: float = 10000.0, features: bool = False, curves_points: int = 0, fz_n: float = 3000.0, slip: float = 0.0, speed_kmh: float = 0.0, load: str = "unilateral", modes: Optional[int] = None, load_steps: Optional[int] = None, sensor_offset_m: Optional[float] = None, threads: Optional[int] = None, start: int = 0, stop: Optional[int] = None, arrow: Optional[bool] = None) -> Any:
     """Many cases, one row each (as `flexring sweep`): a pyarrow.Table, or a dict of numpy
     arrays without pyarrow (or with arrow=False)."""

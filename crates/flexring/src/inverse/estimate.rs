@@ -67,9 +67,9 @@ pub struct EstimatorConfig {
     pub fz_max_n: f64,
     /// Longest revolution, in samples (buffers are sized for it).
     pub max_samples: usize,
-    /// The contact load model of the model's solves: the paper's parabola (the default; the
-    /// patch read from the table), or the unilateral contact, which finds its own patch at
-    /// every solve (some 0.2 ms each, so a revolution costs milliseconds, not microseconds).
+    /// The contact load model of the model's solves: the unilateral contact (the default),
+    /// which finds its own patch at every solve on the ring of `patch_modes` modes (a few
+    /// µs each, warm), or the paper's parabola, its patch read from the table.
     pub load: LoadModel,
     /// The accelerometer's reading includes gravity (as `flexring signal --gravity`): the
     /// model then adds `g cos φ`, the radial component that turns once per revolution with
@@ -103,7 +103,7 @@ impl EstimatorConfig {
             fz_min_n: 100.0,
             fz_max_n: 10_000.0,
             max_samples: 200_000,
-            load: LoadModel::Distributed,
+            load: LoadModel::default(),
             gravity: false,
             p0_range_pa: None,
         }
@@ -613,7 +613,10 @@ impl Estimator {
         }
         // The accelerometer's reading beyond first order, as the signal has it.
         if let Some(second) = self.second.as_mut() {
-            for (d, c) in out.iter_mut().zip(second.harmonics(a, b, &at, self.cfg.gravity)) {
+            for (d, c) in out
+                .iter_mut()
+                .zip(second.harmonics(a, b, &at, self.cfg.gravity))
+            {
                 d.0 += c.0;
                 d.1 += c.1;
             }

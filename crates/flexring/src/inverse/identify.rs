@@ -107,8 +107,9 @@ pub struct FitConfig {
     pub max_iterations: usize,
     /// Number of starts (1 to 3).
     pub starts: usize,
-    /// The contact load model of every record's solve (the paper's parabola by default; the
-    /// unilateral contact finds its own patch, so `fit_patch` does not go with it).
+    /// The contact load model of every record's solve (the unilateral contact by default, on
+    /// the ring of `modes` modes, as a record made with those modes; it finds its own patch,
+    /// so `fit_patch` does not go with it).
     pub load: LoadModel,
 }
 
@@ -121,7 +122,7 @@ impl Default for FitConfig {
             xtol: 1e-10,
             max_iterations: 100,
             starts: 3,
-            load: LoadModel::Distributed,
+            load: LoadModel::default(),
         }
     }
 }
