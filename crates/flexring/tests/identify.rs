@@ -438,7 +438,6 @@ fn the_report_holds_the_optimum() {
             slip: out.slip,
             patch: PatchSpec::HalfAngle(out.patch_half_angle_rad),
             load: LoadModel::Distributed,
-            ..LoadCase::default()
         })
         .unwrap();
         // The patch and slip reported are those of the geometric rule at the optimum.
@@ -453,7 +452,6 @@ fn the_report_holds_the_optimum() {
             slip: out.slip,
             patch: PatchSpec::HalfAngle(out.patch_half_angle_rad),
             load: LoadModel::Distributed,
-            ..LoadCase::default()
         })
         .unwrap();
         let phi: Vec<f64> = rec
