@@ -598,10 +598,29 @@ impl Model {
             .contact
             .as_ref()
             .filter(|_| last.load == LoadModel::Unilateral);
+        // The road face: the tread layer's (at the offset t' from the belt, moving with the
+        // cross-section's rotation) for the unilateral contact, the belt itself otherwise.
+        let offset = contact.map_or(0.0, |_| unilateral::face_offset(params));
+        let r = params.radius;
         for j in 0..=400 {
             let phi = from + (to - from) * j as f64 / 400.0;
-            let p = self.response.at(phi, 0.0);
-            let pen = unilateral::penetration(params.radius, last.delta, phi, p.w, p.v);
+            let (mut w, mut v) = ([0.0], [0.0]);
+            // w = Σ n Q_n; the face's v + t'β = Σ (1 + t'(1 − n²)/R) P_n.
+            let fields = self
+                .response
+                .evaluate_series(&[phi], |n| (0.0, n as f64), 0.0, &mut w)
+                .and_then(|()| {
+                    self.response.evaluate_series(
+                        &[phi],
+                        |n| (1.0 + offset * (1.0 - (n * n) as f64) / r, 0.0),
+                        0.0,
+                        &mut v,
+                    )
+                });
+            if fields.is_err() {
+                return ContactCheck::default();
+            }
+            let pen = unilateral::penetration(r + offset, last.delta, phi, w[0], v[0]);
             let tread = contact.map_or(0.0, |c| c.solver.compression_at(phi));
             if phi >= lead && phi <= trail {
                 check.patch_gap_max_m = check.patch_gap_max_m.max(-pen);

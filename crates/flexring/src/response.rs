@@ -201,6 +201,17 @@ impl ModalResponse {
         Ok(())
     }
 
+    /// Scales mode n's coefficients by `f(n)` (a series with other weights from the same
+    /// solve, e.g. the rotation `β = Σ (1 − n²)/R · P_n` as a "v").
+    pub(crate) fn scale_modes(&mut self, f: impl Fn(usize) -> f64) {
+        for n in 0..self.a.len() {
+            let s = f(n);
+            self.a[n] *= s;
+            self.b[n] *= s;
+        }
+        self.derive_weights();
+    }
+
     fn derive_weights(&mut self) {
         for n in 0..self.a.len() {
             let nf = n as f64;

@@ -23,8 +23,10 @@ const LAYER_PERIOD: usize = 1024;
 /// A_ij = (Δφ / cos φ_j)(G_w(i−j) cos φ_i − G_v(i−j) sin φ_i) + T(|i−j|)
 /// ```
 ///
-/// `G_w`, `G_v`: the ring's radial and tangential displacement under a unit outward radial
-/// line load at φ = 0 (through the tread basis, [`crate::tread::set_ring_basis`]); `T`: the
+/// `G_w`, `G_v`: the radial and tangential displacement of the road face under a unit outward
+/// radial line load at φ = 0 (through the tread basis, [`crate::tread::set_ring_basis`]):
+/// the belt's w, and its v plus the rotation β = (v − ∂w/∂φ)/R of its cross-section times the
+/// face's offset `t' = h/2 + t_t` from the belt's mid-surface (0 for a Winkler tread); `T`: the
 /// tread's compression per unit pressure, `1/k_t` on the diagonal for a Winkler tread, the
 /// layer's Toeplitz kernel `(R/(b R_f)) κ(|i−j|)` for the layer (a pressure q per unit arc of
 /// the belt is `q R/(b R_f)` \[Pa\] on the face of radius R_f).
@@ -42,7 +44,7 @@ pub(super) struct Kernel {
     pub sin: Vec<f64>,
     /// Δφ / cos φ_j: the line load per unit vertical pressure.
     pub load_per_q: Vec<f64>,
-    /// `−R(1 − cos φ_i)`: the undeformed ring's height above the road at δ = 0.
+    /// `−R_f(1 − cos φ_i)`: the undeformed road face's height above the road at δ = 0.
     pub gap0: Vec<f64>,
     // Scratch of the build.
     loads: Loads,
@@ -159,23 +161,59 @@ impl Kernel {
             // kΔφ is the point P/2 + k·(P/FFT_POINTS).
             let points = self.grid_w.len();
             let stride = points / FFT_POINTS;
-            for (k, (gw, gv)) in self.g_w.iter_mut().zip(self.g_v.iter_mut()).enumerate() {
+            let at = |k: usize| {
                 let j = (points / 2) as isize + (k as isize - (N - 1) as isize) * stride as isize;
-                let j = j.rem_euclid(points as isize) as usize;
-                *gw = self.grid_w[j];
-                *gv = self.grid_v[j];
+                j.rem_euclid(points as isize) as usize
+            };
+            for (k, (gw, gv)) in self.g_w.iter_mut().zip(self.g_v.iter_mut()).enumerate() {
+                *gw = self.grid_w[at(k)];
+                *gv = self.grid_v[at(k)];
+            }
+            // The face's offset times the rotation: β = Σ (1 − n²)/R P_n, the "v" of the
+            // coefficients so scaled.
+            let offset = super::face_offset(params);
+            if offset != 0.0 {
+                response.scale_modes(|n| (1.0 - (n * n) as f64) / r);
+                grid.evaluate(
+                    response,
+                    0.0,
+                    &mut self.grid_w,
+                    &mut self.grid_v,
+                    &mut self.grid_s,
+                )?;
+                for (k, gv) in self.g_v.iter_mut().enumerate() {
+                    *gv += offset * self.grid_v[at(k)];
+                }
             }
         }
         #[cfg(not(feature = "std"))]
-        response.evaluate(
-            &self.kernel_phi,
-            0.0,
-            &mut self.g_w,
-            &mut self.g_v,
-            &mut self.grid_s,
-        )?;
+        {
+            response.evaluate(
+                &self.kernel_phi,
+                0.0,
+                &mut self.g_w,
+                &mut self.g_v,
+                &mut self.grid_s,
+            )?;
+            let offset = super::face_offset(params);
+            if offset != 0.0 {
+                // β as above, by the direct series.
+                let mut beta = [0.0; 1];
+                for (k, phi) in self.kernel_phi.iter().enumerate() {
+                    response.evaluate_series(
+                        &[*phi],
+                        |n| ((1.0 - (n * n) as f64) / r, 0.0),
+                        0.0,
+                        &mut beta,
+                    )?;
+                    self.g_v[k] += offset * beta[0];
+                }
+            }
+        }
+        // The road face's height above the road at δ = 0: −R_f(1 − cos φ).
+        let rf = r + super::face_offset(params);
         for i in 0..N {
-            self.gap0[i] = -r * (1.0 - self.cos[i]);
+            self.gap0[i] = -rf * (1.0 - self.cos[i]);
         }
         self.tread.fill(0.0);
         match params.tread() {

@@ -25,8 +25,10 @@
 //!   ```
 //!
 //!   (the deformed point is `(R + w) e_r + v e_φ`, whose height is `−(R + w) cos φ + v sin φ`).
-//!   In the flattened patch the layer stands on the flat belt, so its thickness only moves
-//!   the road by `t_t` (absorbed in δ's origin).
+//!   For the tread layer, the point is on its road face, at the offset `t' = h/2 + t_t` from
+//!   the belt's mid-surface ([`face_offset`]): R becomes `R + t'` and v becomes `v + t'β`
+//!   (β the rotation of the cross-section), exact to first order. (In the flattened patch
+//!   the two cancel to first order: the face stands on the flat belt.)
 //! - **Contact law.** The road's vertical load per unit arc length q ≥ 0 \[N/m\] and the
 //!   penetration satisfy `p = (tread compression of q)` where `q > 0`, `p ≤ (compression)`
 //!   where `q = 0` (complementarity).
@@ -99,11 +101,20 @@ const RIGID_FRACTION: f64 = 1e-6;
 /// The penetration of the belt's point at `phi` \[rad\] into the road `z = −R + δ`, to first
 /// order in the displacements `w`, `v` \[m\] (ring radius `radius` R, rim lowering `delta` δ,
 /// both \[m\]): `p = δ − R(1 − cos φ) + w cos φ − v sin φ` (see the module docs). Negative
-/// is a gap.
+/// is a gap. For the road face of a tread layer, R is the face's radius and v the face's
+/// tangential displacement ([`face_offset`]).
 #[inline]
 pub fn penetration(radius: f64, delta: f64, phi: f64, w: f64, v: f64) -> f64 {
     let (s, c) = (sin(phi), cos(phi));
     delta - radius * (1.0 - c) + w * c - v * s
+}
+
+/// The offset of the road face from the belt's mid-surface, `t' = h/2 + t_t` \[m\], for the
+/// tread layer; 0 for a Winkler tread (independent springs on the belt). The face's point at
+/// φ moves by the belt's w radially and by `v + t'β` tangentially (β = (v − ∂w/∂φ)/R, the
+/// rotation of the cross-section), and the undeformed face has the radius `R + t'`.
+pub fn face_offset(params: &Params) -> f64 {
+    crate::tread::face_radius(params) - params.radius
 }
 
 /// How the ring sits on the road after a solve, for any load model.
