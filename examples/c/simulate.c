@@ -1,7 +1,8 @@
-/* The reference case through the C ABI: Table 2, 3000 N, free rolling, distributed load,
- * 30 modes, 100 load steps, geometric patch. Prints the rim lowering and the strain at the
- * patch centre, samples one revolution of a strain gauge at 10 kHz and 60 km/h, and
- * estimates the load back from it.
+/* A load case through the C ABI: Table 2, 3000 N, free rolling, the default load model (the
+ * unilateral contact on the preset's tread layer; FLEXRING_LOAD_MODEL_DISTRIBUTED is the
+ * paper's parabola), 30 modes. Prints the rim lowering and the strain at the patch centre,
+ * samples one revolution of a strain gauge at 10 kHz and 60 km/h, and estimates the load
+ * back from it.
  *
  * Build (from the repository root, after `cargo build --release -p flexring-capi`):
  *   cc -O2 -Icrates/flexring-capi/include examples/c/simulate.c \
@@ -23,7 +24,7 @@ int main(void) {
     FlexringModel *model = NULL;
     if (check(flexring_model_new_preset("table2", 0.0, 30, 100, &model), "model")) return 1;
 
-    FlexringLoadCase load = {.fz_n = 3000.0, .slip = 0.0, .load = FLEXRING_LOAD_MODEL_DISTRIBUTED, .patch_half_angle_rad = 0.0};
+    FlexringLoadCase load = {.fz_n = 3000.0, .slip = 0.0, .load = FLEXRING_LOAD_MODEL_UNILATERAL, .patch_half_angle_rad = 0.0};
     FlexringSummary summary;
     if (check(flexring_solve(model, &load, &summary), "solve")) return 1;
 
