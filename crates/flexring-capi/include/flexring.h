@@ -288,6 +288,18 @@ typedef struct FlexringSummary {
    How the patch was set, a `FlexringPatchRule` value.
    */
   int32_t patch_rule;
+  /*
+   The centre of the road's pressure along the road \[m\], positive forward.
+   */
+  double pressure_centre_m;
+  /*
+   The rolling-resistance moment `Fz·x_c` \[N m\].
+   */
+  double my_nm;
+  /*
+   The rolling-resistance coefficient `M_y/(Fz R_l)`.
+   */
+  double rolling_resistance;
 } FlexringSummary;
 
 /*

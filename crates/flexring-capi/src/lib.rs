@@ -213,6 +213,12 @@ pub struct FlexringSummary {
     pub load: i32,
     /// How the patch was set, a `FlexringPatchRule` value.
     pub patch_rule: i32,
+    /// The centre of the road's pressure along the road \[m\], positive forward.
+    pub pressure_centre_m: f64,
+    /// The rolling-resistance moment `Fz·x_c` \[N m\].
+    pub my_nm: f64,
+    /// The rolling-resistance coefficient `M_y/(Fz R_l)`.
+    pub rolling_resistance: f64,
 }
 
 /// A model: modal basis and buffers for one parameter set, speed and number of modes.
@@ -376,6 +382,9 @@ fn summary_of(s: &flexring::Summary) -> FlexringSummary {
             flexring::PatchRule::Length => FlexringPatchRule::Length as i32,
             flexring::PatchRule::Contact => FlexringPatchRule::Contact as i32,
         },
+        pressure_centre_m: s.pressure_centre_m,
+        my_nm: s.my_nm,
+        rolling_resistance: s.rolling_resistance,
     }
 }
 

@@ -147,15 +147,21 @@ struct ParamSource {
     /// Override one parameter, e.g. `--set k_w=6e5` (SI units; repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// The preset with its documented foundation damping c_w = c_v (a rolling-resistance
+    /// coefficient of 0.010 at 80 km/h; the presets themselves are undamped, so their
+    /// deformation does not depend on speed).
+    #[arg(long, conflicts_with = "params")]
+    damped: bool,
 }
 
 impl ParamSource {
     /// The parameters and a short name of their source: `--preset` or `--params` (table2
     /// when neither), then the `--set` overrides.
     fn load(&self) -> Result<(Params, String)> {
-        let (params, name) = self
-            .base()?
-            .unwrap_or_else(|| (Preset::Table2.params(), "table2".to_string()));
+        let (params, name) = match self.base()? {
+            Some(base) => base,
+            None => self.preset_params(Preset::Table2),
+        };
         self.apply_sets(params, name)
     }
 
@@ -168,12 +174,26 @@ impl ParamSource {
                 note_once(file.note(&name));
                 Some((file.params, name))
             }
-            (Some(p), None) => {
-                let preset = Preset::from_name(p)?;
-                Some((preset.params(), preset.name().to_string()))
-            }
+            (Some(p), None) => Some(self.preset_params(Preset::from_name(p)?)),
             (None, None) => None,
         })
+    }
+
+    /// A preset's parameters and name, damped when `--damped` says so.
+    fn preset_params(&self, preset: Preset) -> (Params, String) {
+        if self.damped {
+            // Named as a tire source a record's `# params=` line can read back.
+            let c = preset.rolling_damping();
+            let name = format!(
+                "{} c_w={} c_v={}",
+                preset.name(),
+                flexring::error::Num(c),
+                flexring::error::Num(c)
+            );
+            (preset.damped_params(), name)
+        } else {
+            (preset.params(), preset.name().to_string())
+        }
     }
 
     /// The `--set` overrides, parsed: each key (one of [`flexring::params::KEYS`]) and value.

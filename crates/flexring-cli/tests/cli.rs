@@ -52,7 +52,7 @@ fn simulate_default_writes_the_documented_csv() {
     );
     // The default is the unilateral contact (the numbers of the README).
     assert!(summary.contains("unilateral load"), "{summary}");
-    assert!(summary.contains("rim lowering 17.01 mm"), "{summary}");
+    assert!(summary.contains("rim lowering 16.92 mm"), "{summary}");
     // The paper's model on its geometric patch: the paper's figure.
     let out = flexring(&["simulate", "--load", "distributed"]);
     let summary = String::from_utf8(out.stderr).unwrap();

@@ -432,9 +432,14 @@ impl RunSummary {
         } else {
             "load steps"
         };
+        let rolling = if s.rolling_resistance != 0.0 {
+            format!(", rolling resistance {:.4}", s.rolling_resistance)
+        } else {
+            String::new()
+        };
         format!(
             "{} {} load, Fz {:.1} N, slip {:+.4}, {:.1} km/h: Fx {:.1} N, patch half-angle {:.4} rad \
-             ({} rule), contact length {:.1} mm, rim lowering {:.2} mm ({} modes, {} {steps})",
+             ({} rule), contact length {:.1} mm, rim lowering {:.2} mm{rolling} ({} modes, {} {steps})",
             self.params_source,
             s.load.name(),
             s.fz_n,

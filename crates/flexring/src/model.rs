@@ -262,6 +262,19 @@ pub struct Summary {
     pub load: LoadModel,
     /// How the patch was set.
     pub patch_rule: PatchRule,
+    /// The centre of the road's vertical pressure along the road \[m\], positive forward:
+    /// `x_c = Σ q_i x_i R Δφ / Fz` with `x_i = −(R_f + w) sin φ_i − (v + t'β) cos φ_i` the
+    /// deformed road face's x at the grid point (radius R_f, offset t' from the belt). Zero
+    /// for the paper's models (their pressure is symmetric by construction) and without
+    /// damping; with damping at speed the unilateral contact's pressure moves forward.
+    pub pressure_centre_m: f64,
+    /// The moment of the road's vertical force about the wheel centre, `M_y = Fz·x_c`
+    /// \[N m\], positive when it opposes the rolling (the pressure centre ahead of the
+    /// wheel centre): the rolling-resistance moment.
+    pub my_nm: f64,
+    /// The rolling-resistance coefficient `M_y/(Fz R_l) = x_c/R_l` \[-\], with the loaded
+    /// radius `R_l = R_f − δ` (the wheel centre's height over the road).
+    pub rolling_resistance: f64,
 }
 
 /// A tire model ready to solve load cases: the modal basis for one parameter set, speed and
@@ -492,6 +505,8 @@ impl Model {
         let values = [
             summary.fz_integrated_n,
             summary.fx_n,
+            summary.my_nm,
+            summary.rolling_resistance,
             summary.patch_half_angle_rad,
             summary.patch_lead_rad,
             summary.patch_trail_rad,
@@ -520,6 +535,32 @@ impl Model {
             steps: self.config.load_steps,
         });
         Ok(summary)
+    }
+
+    /// The power dissipated in the foundation's dampers by the last solve's steady rolling
+    /// \[W\]: a material point passes the stationary deformation at the angular speed Ω, so
+    /// its radial and tangential velocities against the rim are `Ω ∂w/∂φ` and `Ω ∂v/∂φ`, and
+    ///
+    /// ```text
+    /// P = ∫ (c_w (Ω w')² + c_v (Ω v')²) R dφ = π R Ω² Σ_n (c_w n⁴ + c_v n²)(a_n² + b_n²)
+    /// ```
+    ///
+    /// (w' = Σ n² P_n and v' = −Σ n Q_n, Parseval). In steady rolling this energy is supplied
+    /// by the rolling-resistance moment: `P = M_y Ω` (the check of [`Summary::my_nm`]).
+    pub fn damper_power_w(&self) -> f64 {
+        let p = self.params();
+        let om = self.basis.omega();
+        let (a, b) = self.response.coefficients();
+        let sum: f64 = a
+            .iter()
+            .zip(b)
+            .enumerate()
+            .map(|(n, (a, b))| {
+                let n2 = (n * n) as f64;
+                (p.c_w * n2 * n2 + p.c_v * n2) * (a * a + b * b)
+            })
+            .sum();
+        core::f64::consts::PI * p.radius * om * om * sum
     }
 
     /// The road's vertical pressure q(φ) \[N/m, per unit arc length\] of the last solve at
@@ -678,6 +719,9 @@ impl Model {
             speed_kmh: self.basis.speed_kmh(),
             load: case.load,
             patch_rule: PatchRule::of(case.patch),
+            pressure_centre_m: 0.0,
+            my_nm: 0.0,
+            rolling_resistance: 0.0,
         })
     }
 
@@ -711,6 +755,34 @@ impl Model {
         let fx = self.loads.brush_force(params.radius);
         self.response.project(u.response_basis(), &self.loads)?;
         let (_, fz_integrated) = self.loads.resultant(params.radius);
+        // The pressure's centre along the road, and the moment it makes about the wheel:
+        // each grid point at the deformed face's x = −(R_f + w) sin φ − (v + t'β) cos φ. The
+        // problem is symmetric without damping: the centre is then 0, and not computed.
+        let rf = crate::tread::face_radius(&params);
+        let symmetric = params.c_w == 0.0 && params.c_v == 0.0;
+        let offset = unilateral::face_offset(&params);
+        let mut moment = 0.0;
+        if !symmetric {
+            for (q, phi) in u.solver.pressure().iter().zip(u.solver.grid()) {
+                if *q == 0.0 {
+                    continue;
+                }
+                let (mut w, mut v) = ([0.0], [0.0]);
+                self.response
+                    .evaluate_series(&[*phi], |n| (0.0, n as f64), 0.0, &mut w)?;
+                self.response.evaluate_series(
+                    &[*phi],
+                    |n| (1.0 + offset * (1.0 - (n * n) as f64) / params.radius, 0.0),
+                    0.0,
+                    &mut v,
+                )?;
+                let x = -(rf + w[0]) * sin(*phi) - v[0] * cos(*phi);
+                moment += q * x;
+            }
+            moment *= params.radius * unilateral::CONTACT_STEP_RAD;
+        }
+        let centre = moment / case.fz_n;
+        let loaded_radius = rf - c.rim_lowering_m;
         // The road-plane extent: the wheel-fixed x of the deformed edges,
         // x = −(R + w) sin φ − v cos φ.
         let x = |phi: f64| {
@@ -733,6 +805,9 @@ impl Model {
             speed_kmh: self.basis.speed_kmh(),
             load: case.load,
             patch_rule: PatchRule::Contact,
+            pressure_centre_m: centre,
+            my_nm: moment,
+            rolling_resistance: centre / loaded_radius,
         })
     }
 }

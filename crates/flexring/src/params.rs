@@ -194,6 +194,31 @@ impl Preset {
         self.paper_params()
     }
 
+    /// The foundation damping of the preset's documented damped option \[N s/m²\], for
+    /// `c_w = c_v` (the tables' own `c_w = c_v = 0` make the deformation independent of
+    /// speed): the value that gives the unilateral contact on the preset's tread a
+    /// rolling-resistance coefficient of 0.010, a passenger car's, at 80 km/h (the speed of
+    /// ISO 28580) and the preset's reference load (table2 and int2 3000 N, int1 1500 N).
+    /// Viscous damping makes the coefficient grow with speed, about linearly (0.0025 at
+    /// 20 km/h, 0.015 at 120 km/h), where a real tread's hysteresis depends little on it;
+    /// BENCHMARKS.md has the table (`cargo run --release -p flexring --example
+    /// rolling_resistance`).
+    pub fn rolling_damping(self) -> f64 {
+        match self {
+            Preset::Table2 => 343.8,
+            Preset::Int1 => 283.2,
+            Preset::Int2 => 609.5,
+        }
+    }
+
+    /// The preset with its documented damping ([`Preset::rolling_damping`]).
+    pub fn damped_params(self) -> Params {
+        let mut p = self.params();
+        p.c_w = self.rolling_damping();
+        p.c_v = self.rolling_damping();
+        p
+    }
+
     /// The tables' values, with the friction coefficients and the tread layer.
     fn paper_params(self) -> Params {
         const MU_S: f64 = 1.0;
