@@ -68,8 +68,11 @@ const SWEEP_CASE: &str =
     "table2, distributed load, summary rows, fz_n=500:5000:256 x slip=-0.2:0.2:64, in memory";
 const SWEEP_SIGNAL_CASE: &str = "table2, strain revolution at 10 kHz and 60 km/h with its features, fz_n=500:5000:64 x slip=-0.2:0.2:32, in memory";
 
-/// The bench sweeps: summary rows, or with a strain revolution.
-fn sweep_fixture(signal: bool) -> Result<flexring_io::sweep::Sweep> {
+const SWEEP_UNILATERAL_CASE: &str = "table2, unilateral contact (its tread layer), summary rows, fz_n=500:5000:256 x slip=-0.2:0.2:64, in memory";
+
+/// The bench sweeps: summary rows, or with a strain revolution, on the paper's parabola (the
+/// measurement of earlier releases); `unilateral` the summary rows on the unilateral contact.
+fn sweep_fixture(signal: bool, unilateral: bool) -> Result<flexring_io::sweep::Sweep> {
     use flexring::sweep::{Axis, Base, Cases, SweepOptions};
     let (fz, slip, speed) = if signal {
         ("fz_n=500:5000:64", "slip=-0.2:0.2:32", 60.0)
@@ -83,11 +86,43 @@ fn sweep_fixture(signal: bool) -> Result<flexring_io::sweep::Sweep> {
             ..Base::new(flexring::Preset::Table2.params())
         },
         options: SweepOptions {
+            load: if unilateral {
+                flexring::LoadModel::Unilateral
+            } else {
+                flexring::LoadModel::Distributed
+            },
             signal: signal.then_some(flexring::sensor::SensorKind::Strain),
             features: signal,
             ..SweepOptions::default()
         },
     })
+}
+
+/// The sensor FMU's communication step with a new `fz_n` every step \[ns\] (table2, its
+/// default set-up: the converged modes and the unilateral contact).
+#[cfg(feature = "fmu")]
+fn fmu_sensor_new_load_ns(samples: usize, bar: &ProgressBar) -> Result<f64> {
+    use flexring_fmu::variables::value_reference;
+    use flexring_fmu::{FmuKind, Instance, Value};
+    let kind = FmuKind::Sensor;
+    let mut i = Instance::initialised(kind, &[])?;
+    let fz = value_reference(kind, "fz_n").expect("the sensor FMU has fz_n");
+    let (h, mut k) = (1e-4, 0u64);
+    let mut failed = None;
+    let ns = median_ns(samples, 200, bar, || {
+        let v = 3000.0 * (1.0 + 0.01 * ((k % 2) as f64));
+        let step = i
+            .set(fz, Value::Real(v))
+            .and_then(|()| i.do_step(black_box(k as f64 * h), h));
+        if let Err(e) = step {
+            failed.get_or_insert(e);
+        }
+        k += 1;
+    });
+    match failed {
+        Some(e) => Err(e.into()),
+        None => Ok(ns),
+    }
 }
 
 /// Runs the measurements and prints them.
@@ -106,7 +141,7 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     let stream_samples = samples.div_ceil(20).max(3);
     let sweep_samples = samples.div_ceil(20).max(3);
     let bar = ProgressBar::new(
-        (10 * samples + direct_samples + stream_samples + 3 * sweep_samples) as u64,
+        (11 * samples + direct_samples + stream_samples + 4 * sweep_samples) as u64,
     );
     bar.set_style(
         ProgressStyle::with_template("{msg:>18} [{bar:40}] {pos}/{len} samples")
@@ -176,7 +211,7 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     let varying = pass / revs as f64;
     // Sweeps: whole runs of the in-memory sweep (no file), the median run.
     bar.set_message("sweep, 2 threads");
-    let summary = sweep_fixture(false)?;
+    let summary = sweep_fixture(false, false)?;
     let run = |s: &flexring_io::sweep::Sweep, threads: usize| {
         s.run(
             0..s.cases.len(),
@@ -202,11 +237,25 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
         &summary,
     );
     bar.set_message("sweep with signals");
-    let signals = sweep_fixture(true)?;
+    let signals = sweep_fixture(true, false)?;
     let sweep_sig = per_case(
         median_ns(sweep_samples, 1, &bar, || run(&signals, 2)),
         &signals,
     );
+    bar.set_message("sweep, unilateral");
+    let uni_sweep = sweep_fixture(false, true)?;
+    let sweep_uni = per_case(
+        median_ns(sweep_samples, 1, &bar, || run(&uni_sweep, 2)),
+        &uni_sweep,
+    );
+    // The sensor FMU with a new load every communication step (the default load model).
+    #[cfg(feature = "fmu")]
+    let fmu_new_load = {
+        bar.set_message("sensor FMU, new load");
+        fmu_sensor_new_load_ns(samples, &bar)?
+    };
+    #[cfg(not(feature = "fmu"))]
+    let fmu_new_load = f64::NAN;
     case.run_fast()?;
     bar.set_message("direct triple sum");
     let direct = median_ns(direct_samples, 1, &bar, || {
@@ -247,6 +296,10 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
                 "sweep_scaling": sweep1 / sweep2,
                 "sweep_case": SWEEP_CASE,
                 "sweep_signal_case": SWEEP_SIGNAL_CASE,
+                "sweep_unilateral_cases_per_s": 1e9 / sweep_uni,
+                "sweep_unilateral_case": SWEEP_UNILATERAL_CASE,
+                "fmu_sensor_new_load_ns": fmu_new_load,
+                "fmu_case": "the sensor FMU (table2, 121 modes, the unilateral contact), a new fz_n at every 0.1 ms step",
             })
         );
     } else {
@@ -290,6 +343,13 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
         println!(
             "sweep, signals     {:>14.0} cases/s on 2 threads ({SWEEP_SIGNAL_CASE})",
             1e9 / sweep_sig
+        );
+        println!(
+            "sweep, unilateral  {:>14.0} cases/s on 2 threads ({SWEEP_UNILATERAL_CASE})",
+            1e9 / sweep_uni
+        );
+        println!(
+            "sensor FMU step    {fmu_new_load:>14.0} ns  (a new fz_n every step, the unilateral contact)"
         );
     }
     Ok(())

@@ -405,8 +405,6 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
             let mut pressure = vec![];
             let mut gap = vec![];
             for (c, r) in def.curves.iter().zip(&runs) {
-                let radius = r.params.radius;
-                let delta = r.record.summary.rim_lowering_m;
                 let (mut px, mut py, mut gy) = (vec![], vec![], vec![]);
                 for j in 0..r.curves.phi.len() {
                     let phi = r.curves.phi[j];
@@ -414,13 +412,7 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
                         continue;
                     }
                     let q = r.model.pressure_at(phi);
-                    let pen = flexring::unilateral::penetration(
-                        radius,
-                        delta,
-                        phi,
-                        r.curves.w[j],
-                        r.curves.v[j],
-                    );
+                    let pen = r.model.penetration_at(phi);
                     // The gap between belt and road beyond the tread's compression (the
                     // unilateral model has a tread; the paper's models do not).
                     let unilateral = r.record.summary.load == flexring::LoadModel::Unilateral;

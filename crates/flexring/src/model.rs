@@ -621,16 +621,49 @@ impl Model {
         }
     }
 
+    /// The penetration into the road `z = −R + δ` (δ the last solve's rim lowering) at `phi`
+    /// \[rad\] \[m\]: of the road face of the tread layer for the unilateral contact (at the
+    /// offset t' from the belt, moving with the cross-section's rotation,
+    /// [`unilateral::face_offset`]), of the belt itself otherwise ([`unilateral::penetration`]).
+    /// Negative is a gap; 0 before any solve. `O(modes)`, allocation-free.
+    pub fn penetration_at(&self, phi: f64) -> f64 {
+        let Some(last) = self.last else {
+            return 0.0;
+        };
+        let params = self.params();
+        let offset = match (last.load, &self.contact) {
+            (LoadModel::Unilateral, Some(_)) => unilateral::face_offset(params),
+            _ => 0.0,
+        };
+        let r = params.radius;
+        let (mut w, mut v) = ([0.0], [0.0]);
+        // w = Σ n Q_n; the face's v + t'β = Σ (1 + t'(1 − n²)/R) P_n.
+        let fields = self
+            .response
+            .evaluate_series(&[phi], |n| (0.0, n as f64), 0.0, &mut w)
+            .and_then(|()| {
+                self.response.evaluate_series(
+                    &[phi],
+                    |n| (1.0 + offset * (1.0 - (n * n) as f64) / r, 0.0),
+                    0.0,
+                    &mut v,
+                )
+            });
+        match fields {
+            Ok(()) => unilateral::penetration(r + offset, last.delta, phi, w[0], v[0]),
+            Err(_) => 0.0,
+        }
+    }
+
     /// How the ring of the last solve sits on the road `z = −R + δ` (δ its rim lowering):
     /// the largest gap inside the patch and the largest penetration (beyond the tread's
     /// compression `q/k_t`) around it, on 401 points over the patch and half its width on
-    /// either side ([`unilateral::penetration`]). For the paper's models the gap is large:
+    /// either side ([`Model::penetration_at`]). For the paper's models the gap is large:
     /// their prescribed pressure does not flatten the belt. Allocation-free.
     pub fn contact_check(&self) -> ContactCheck {
         let Some(last) = self.last else {
             return ContactCheck::default();
         };
-        let params = self.params();
         let (lead, trail) = (last.lead, last.trail);
         let width = trail - lead;
         let (from, to) = (lead - 0.5 * width, trail + 0.5 * width);
@@ -639,29 +672,9 @@ impl Model {
             .contact
             .as_ref()
             .filter(|_| last.load == LoadModel::Unilateral);
-        // The road face: the tread layer's (at the offset t' from the belt, moving with the
-        // cross-section's rotation) for the unilateral contact, the belt itself otherwise.
-        let offset = contact.map_or(0.0, |_| unilateral::face_offset(params));
-        let r = params.radius;
         for j in 0..=400 {
             let phi = from + (to - from) * j as f64 / 400.0;
-            let (mut w, mut v) = ([0.0], [0.0]);
-            // w = Σ n Q_n; the face's v + t'β = Σ (1 + t'(1 − n²)/R) P_n.
-            let fields = self
-                .response
-                .evaluate_series(&[phi], |n| (0.0, n as f64), 0.0, &mut w)
-                .and_then(|()| {
-                    self.response.evaluate_series(
-                        &[phi],
-                        |n| (1.0 + offset * (1.0 - (n * n) as f64) / r, 0.0),
-                        0.0,
-                        &mut v,
-                    )
-                });
-            if fields.is_err() {
-                return ContactCheck::default();
-            }
-            let pen = unilateral::penetration(r + offset, last.delta, phi, w[0], v[0]);
+            let pen = self.penetration_at(phi);
             let tread = contact.map_or(0.0, |c| c.solver.compression_at(phi));
             if phi >= lead && phi <= trail {
                 check.patch_gap_max_m = check.patch_gap_max_m.max(-pen);
