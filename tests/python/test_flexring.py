@@ -210,8 +210,11 @@ def test_dicts_use_the_cli_keys():
 def test_sliding_slip_is_none_and_gravity_is_an_accelerometer_option():
     params = flexring.Params.preset("int1")
     n = int(round(2 * math.pi * params.radius / (60 / 3.6) * 10_000))
-    s = flexring.signal(params, "strain", 1500.0, 60.0, 10_000.0, slip=0.3, noise=2e-5, seed=2)
-    e = flexring.Estimator(params).estimate(s["strain"][:n], 10_000.0, speed_kmh=60.0)
+    # On the paper's parabola: its sliding zone is the one the flag's rule is stated for.
+    s = flexring.signal(params, "strain", 1500.0, 60.0, 10_000.0, slip=0.3, noise=2e-5, seed=2,
+                        load="distributed")
+    e = flexring.Estimator(params, load="distributed").estimate(s["strain"][:n], 10_000.0,
+                                                                speed_kmh=60.0)
     # Not identifiable: null in JSON, NaN in Python (as every undefined number there).
     assert math.isnan(e["slip"]) and math.isnan(e["slip_se"])
     assert "sliding" in e["flags"]

@@ -71,8 +71,8 @@ def signal(sensor, fs, revolutions, *args):
 
 CASES = [
     ("table2", 0, 3000.0, -0.05, 60.0),
-    ("int1", 2, 1500.0, 0.03, 70.0),
-    ("int2", 0, 4000.0, -0.1, 120.0),
+    ("int1", 1, 1500.0, 0.03, 70.0),
+    ("int2", 2, 4000.0, -0.1, 120.0),
 ]
 
 
@@ -90,7 +90,7 @@ def test_sensor_fmu_equals_flexring_signal(preset, load_model, fz, slip, speed):
         output=["strain", "dz_m", "a_r_mps2", "a_t_mps2", "sensor_angle_rad", "fx_n"],
     )
     assert len(r) == fs + 1
-    load = ["distributed", "concentrated", "unilateral"][load_model]
+    load = ["unilateral", "distributed", "concentrated"][load_model]
     common = ["--preset", preset, "--fz-n", str(fz), "--slip", str(slip), "--speed-kmh",
               str(speed), "--load", load]
     radius = json.loads(subprocess.run([BIN, "params", "--preset", preset, "--format", "json"],
@@ -147,7 +147,7 @@ def test_sensor_into_estimator_recovers_fz_and_fx_while_braking():
             assert ok or int(flags) & 4, (t_rev, int(flags))
     # The manoeuvre is seen: the load and the braking force change over the run.
     assert revs[:, 1].max() - revs[:, 1].min() > 300
-    assert revs[:, 2].min() < -800
+    assert revs[:, 2].min() < 0.5 * fx.min() < 0
 
 
 class Slave:
@@ -267,7 +267,7 @@ def test_two_instances_in_one_process_do_not_interfere():
     solo.fmu.freeInstance()
     a, b = Slave(SENSOR, "a"), Slave(SENSOR, "b")
     a.start(preset="table2")
-    b.start(preset="int2", load_model=2)
+    b.start(preset="int2", load_model=0)
     rows_a, rows_b = [], []
     h = 1e-4
     for k in range(30):
@@ -355,7 +355,7 @@ def test_the_fmi3_sensor_equals_the_fmi2_one():
     """Bit for bit: the same instance behind both interfaces."""
     kw = dict(start_time=0.0, stop_time=0.2, step_size=1e-4, output_interval=1e-4,
               start_values={"preset": "int2", "fz_n": 3500.0, "slip": -0.04,
-                            "speed_kmh": 90.0, "load_model": 2, "gravity": True},
+                            "speed_kmh": 90.0, "load_model": 0, "gravity": True},
               output=["strain", "dz_m", "a_r_mps2", "a_t_mps2", "sensor_angle_rad",
                       "rim_lowering_m", "contact_length_m", "fx_n"])
     r2 = simulate_fmu(str(SENSOR), **kw)

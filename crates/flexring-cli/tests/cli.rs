@@ -356,3 +356,19 @@ fn a_missing_file_is_reported_once() {
         assert_eq!(err.matches("No such file").count(), 1, "{args:?}: {err}");
     }
 }
+
+#[test]
+fn every_command_with_a_load_model_names_its_default() {
+    for cmd in ["simulate", "signal", "fit", "estimate", "sweep"] {
+        let help = ok(&[cmd, "--help"]);
+        let load = help
+            .split("--load <")
+            .nth(1)
+            .unwrap_or_else(|| panic!("{cmd} has no --load"));
+        let text: String = load.chars().take(400).collect();
+        assert!(
+            text.contains("unilateral") && text.contains("default"),
+            "{cmd}: {text}"
+        );
+    }
+}

@@ -34,7 +34,7 @@ def sweep_len(grid=None, cases=None):
 
 
 def sweep(params, grid=None, *, cases=None, signal=None, sample_rate_hz=10000.0, features=False,
-          curves_points=0, fz_n=3000.0, slip=0.0, speed_kmh=0.0, load="distributed", modes=None,
+          curves_points=0, fz_n=3000.0, slip=0.0, speed_kmh=0.0, load="unilateral", modes=None,
           load_steps=None, sensor_offset_m=None, threads=None, start=0, stop=None, arrow=None):
     """Solves many cases, one row each, in Rust on every core (the GIL released): the same
     rows as ``flexring sweep``.

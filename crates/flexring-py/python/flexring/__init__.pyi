@@ -90,6 +90,7 @@ def signal(
     load_steps: int = 100,
     sensor_offset_m: Optional[float] = None,
     patch_half_angle_rad: Optional[float] = None,
+    load: Optional[str] = None,
 ) -> dict[str, Any]:
     """The signal of a "strain", "laser" or "accel" sensor: t_s [s], phi_rad [rad], the
     channel arrays, summary and features. The old keywords fz, sample_rate, mount_angle,
@@ -102,6 +103,7 @@ def fit(
     modes: int = 30,
     load_steps: int = 100,
     starts: int = 3,
+    load: str = "unilateral",
 ) -> dict[str, Any]:
     """Fit the parameters `fit` (e.g. ["ei", "k_w", "k_v"]) of `params` to the records."""
 
