@@ -112,3 +112,51 @@ fn dispatched_fill_equals_the_baseline_bit_for_bit() {
         }
     }
 }
+
+/// The unilateral contact's fast path (its folded kernel's columns and the block
+/// factorization run in AVX2 builds) gives the portable build's pressure bit for bit, and its
+/// summary to 1e-12 (the deformed edges' positions come from the modal series, whose
+/// dispatched kernel fuses its roundings): every preset, its tread layer and a Winkler tread,
+/// cold (the block factorization) and warm (the same factors, the walk over prefixes).
+#[test]
+fn dispatched_unilateral_contact_equals_the_baseline() {
+    use flexring::unilateral::SolvePath;
+    for preset in Preset::ALL {
+        let layer = preset.params();
+        let mut winkler = layer;
+        winkler.k_t = layer.layer_winkler_equivalent();
+        for p in [layer, winkler] {
+            let mut runs = vec![];
+            for on in [true, false] {
+                flexring::simd::set_dispatch(on);
+                let mut m = model(&p, 0.0, 120, 100);
+                let mut run = vec![];
+                for fz in [6000.0, 500.0, 3000.0, 3010.0] {
+                    let case = LoadCase {
+                        fz_n: fz,
+                        load: LoadModel::Unilateral,
+                        ..LoadCase::default()
+                    };
+                    let s = m.solve(&case).unwrap();
+                    let u = m.unilateral().unwrap();
+                    assert_eq!(u.last_path(), Some(SolvePath::Prefix), "{}", preset.name());
+                    run.push((s, u.pressure().to_vec()));
+                }
+                runs.push(run);
+            }
+            flexring::simd::set_dispatch(true);
+            for ((a, qa), (b, qb)) in runs[0].iter().zip(&runs[1]) {
+                let what = format!("{} {} N", preset.name(), b.fz_n);
+                assert_eq!(qa, qb, "{what}");
+                assert_eq!(a.load_steps, b.load_steps, "{what}");
+                assert_eq!(a.patch_half_angle_rad, b.patch_half_angle_rad, "{what}");
+                for (x, y) in [
+                    (a.rim_lowering_m, b.rim_lowering_m),
+                    (a.contact_length_m, b.contact_length_m),
+                ] {
+                    assert!((x - y).abs() <= 1e-12 * y.abs(), "{what}: {x} vs {y}");
+                }
+            }
+        }
+    }
+}
