@@ -372,3 +372,14 @@ def test_python_and_the_cli_refuse_by_the_one_table():
             out = subprocess.run([BIN, *args(v)], capture_output=True, text=True)
             assert out.returncode != 0, (rid, v)
             assert r["reason"] in out.stderr or "invalid value" in out.stderr, (rid, v, out.stderr)
+
+
+def test_with_tread_chooses_the_tread_model():
+    p = flexring.Params.preset("int1")
+    w = p.with_tread("winkler")
+    assert w.k_t == p.e_t * p.b / p.t_t and p.k_t == 0.0
+    assert w.with_tread("layer") == p
+    rl = lambda q: flexring.Model(q).simulate(fz_n=3000.0).summary["rim_lowering_m"]
+    assert rl(w) > rl(p)
+    with pytest.raises(ValueError, match="winkler"):
+        p.with_tread("pasternak")

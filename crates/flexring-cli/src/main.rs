@@ -152,6 +152,12 @@ struct ParamSource {
     /// deformation does not depend on speed).
     #[arg(long, conflicts_with = "params")]
     damped: bool,
+    /// The tread model of the unilateral contact: `layer` (the bonded elastic layer of e_t,
+    /// nu_t, t_t: the presets' and the default where k_t is 0) or `winkler` (independent
+    /// springs of k_t, or of e_t·b/t_t when k_t is 0). A k_t given and `layer` conflict.
+    #[arg(long, value_name = "MODEL",
+          value_parser = clap::builder::PossibleValuesParser::new(flexring::TreadKind::ALL.map(flexring::TreadKind::name)))]
+    tread: Option<String>,
 }
 
 impl ParamSource {
@@ -230,6 +236,27 @@ impl ParamSource {
         for (key, value) in self.sets()? {
             params.set(key, value)?;
             name.push_str(&format!(" {key}={}", flexring::error::Num(value)));
+        }
+        if let Some(kind) = self
+            .tread
+            .as_deref()
+            .and_then(flexring::TreadKind::from_name)
+        {
+            if kind == flexring::TreadKind::Layer
+                && params.k_t != flexring::config::TREAD_FROM_LAYER
+                && self.sets()?.iter().any(|(k, _)| *k == "k_t")
+            {
+                bail!(
+                    "--tread layer and --set k_t={} conflict: a k_t gives a Winkler tread of that stiffness; drop one",
+                    flexring::error::Num(params.k_t)
+                );
+            }
+            let before = params.k_t;
+            params = params.with_tread(kind);
+            if params.k_t != before {
+                // Named as a `--set`, so that a record's `# params=` line reads it back.
+                name.push_str(&format!(" k_t={}", flexring::error::Num(params.k_t)));
+            }
         }
         params.validate()?;
         Ok((params, name))

@@ -449,3 +449,33 @@ fn a_tire_file_with_the_papers_13_keys_works_everywhere_and_says_so_once() {
     assert!(o.status.success(), "{e}");
     assert_eq!(e.matches("gives no k_t").count(), 1, "{e}");
 }
+
+/// `--tread winkler` is the Winkler bed of e_t·b/t_t (what `--set k_t=` of that value gives),
+/// `--tread layer` the presets' own layer; with a k_t of its own, `layer` is refused.
+#[test]
+fn the_tread_option_chooses_the_tread_model() {
+    let json = |args: &[&str]| -> serde_json::Value {
+        let mut a = vec!["simulate", "--preset", "int1", "--format", "json"];
+        a.extend_from_slice(args);
+        serde_json::from_str(&ok(&flexring(&a))).unwrap()
+    };
+    let (_, e_t) = preset_value("int1", "e_t");
+    let (_, b) = preset_value("int1", "b");
+    let (_, t_t) = preset_value("int1", "t_t");
+    let k_t = format!("k_t={}", e_t * b / t_t);
+    let winkler = json(&["--tread", "winkler"]);
+    let set = json(&["--set", &k_t]);
+    assert_eq!(
+        winkler["summary"]["rim_lowering_m"],
+        set["summary"]["rim_lowering_m"]
+    );
+    assert_eq!(json(&["--tread", "layer"])["summary"], json(&[])["summary"]);
+    assert_ne!(
+        winkler["summary"]["rim_lowering_m"],
+        json(&[])["summary"]["rim_lowering_m"]
+    );
+    let e = err(&flexring(&[
+        "simulate", "--preset", "int1", "--set", "k_t=5e7", "--tread", "layer",
+    ]));
+    assert!(e.contains("--tread layer") && e.contains("k_t"), "{e}");
+}

@@ -172,6 +172,23 @@ impl Params {
         Ok(Params { inner: file.params })
     }
 
+    /// This tire with the tread model "layer" (the bonded elastic layer of e_t, nu_t, t_t;
+    /// k_t = 0) or "winkler" (springs of the k_t given, or of e_t·b/t_t), as the CLI's
+    /// `--tread`.
+    fn with_tread(&self, tread: &str) -> PyResult<Self> {
+        let kind = flexring::TreadKind::from_name(tread).ok_or_else(|| {
+            value_error(format!(
+                "unknown tread `{tread}` (known: {})",
+                flexring::TreadKind::ALL
+                    .map(flexring::TreadKind::name)
+                    .join(", ")
+            ))
+        })?;
+        Ok(Params {
+            inner: self.inner.with_tread(kind),
+        })
+    }
+
     /// All keys with their values (SI units).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);

@@ -133,7 +133,7 @@ pub mod unilateral;
 pub use contact::PatchSpec;
 pub use error::Error;
 pub use model::{Curves, LoadCase, LoadModel, Model, ModelConfig, PatchRule, Summary};
-pub use params::{Params, Preset, Tread};
+pub use params::{Params, Preset, Tread, TreadKind};
 
 /// Result type of this crate.
 pub type Result<T> = core::result::Result<T, Error>;

@@ -85,6 +85,33 @@ pub enum Tread {
     },
 }
 
+/// The two tread models by name, as `--tread layer|winkler` chooses them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TreadKind {
+    /// The bonded elastic layer of `e_t`, `nu_t`, `t_t` (`k_t = 0`).
+    Layer,
+    /// A Winkler bed of `k_t` (given, or `e_t·b/t_t`).
+    Winkler,
+}
+
+impl TreadKind {
+    /// Both, in the order of their names.
+    pub const ALL: [TreadKind; 2] = [TreadKind::Layer, TreadKind::Winkler];
+
+    /// `layer` or `winkler`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TreadKind::Layer => "layer",
+            TreadKind::Winkler => "winkler",
+        }
+    }
+
+    /// The kind of this name.
+    pub fn from_name(name: &str) -> Option<TreadKind> {
+        TreadKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
 /// `k_t` may be infinite (a rigid tread); JSON has no infinity, so it is written `"inf"`.
 #[cfg(feature = "serde")]
 fn serialize_stiffness<S: serde::Serializer>(
@@ -481,6 +508,18 @@ impl Params {
     /// \[N/m²\]: the value the presets' `k_t` had before the layer model.
     pub fn layer_winkler_equivalent(&self) -> f64 {
         self.e_t * self.b / self.t_t
+    }
+
+    /// This tire with the tread model `kind` (`--tread` of the CLI, `Params.with_tread` in
+    /// Python): the layer sets `k_t` to [`crate::config::TREAD_FROM_LAYER`]; Winkler keeps a
+    /// `k_t` already given and otherwise takes the layer's [`Self::layer_winkler_equivalent`].
+    pub fn with_tread(mut self, kind: TreadKind) -> Params {
+        self.k_t = match (kind, self.tread()) {
+            (TreadKind::Layer, _) => crate::config::TREAD_FROM_LAYER,
+            (TreadKind::Winkler, Tread::Winkler(k_t)) => k_t,
+            (TreadKind::Winkler, Tread::Layer { .. }) => self.layer_winkler_equivalent(),
+        };
+        self
     }
 
     /// Checks a sensor offset y \[m\] (from the mid-surface, outward) on this ring: finite and

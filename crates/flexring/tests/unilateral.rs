@@ -508,3 +508,25 @@ fn fit_and_estimate_take_the_unilateral_contact() {
         .unwrap();
     assert!((e.fz_n - 1600.0).abs() < 0.02 * 1600.0, "{e:?}");
 }
+
+/// `Params::with_tread`: the layer is k_t = 0; Winkler keeps a k_t given and otherwise
+/// takes e_t·b/t_t; the names are those of `--tread`.
+#[test]
+fn the_tread_kind_chooses_the_model() {
+    use flexring::{Tread, TreadKind};
+    let p = Preset::Int1.params();
+    assert!(matches!(p.tread(), Tread::Layer { .. }));
+    let w = p.with_tread(TreadKind::Winkler);
+    assert_eq!(w.tread(), Tread::Winkler(p.layer_winkler_equivalent()));
+    let mut given = p;
+    given.k_t = 5e7;
+    assert_eq!(
+        given.with_tread(TreadKind::Winkler).tread(),
+        Tread::Winkler(5e7)
+    );
+    assert_eq!(given.with_tread(TreadKind::Layer), p);
+    for kind in TreadKind::ALL {
+        assert_eq!(TreadKind::from_name(kind.name()), Some(kind));
+    }
+    assert_eq!(TreadKind::from_name("pasternak"), None);
+}

@@ -26,6 +26,9 @@ class Params:
     @staticmethod
     def from_toml(path: str) -> "Params":
         """Reads a TOML parameter file."""
+    def with_tread(self, tread: str) -> "Params":
+        """This tire with the tread model "layer" (k_t = 0: the elastic layer of e_t, nu_t,
+        t_t) or "winkler" (springs of the k_t given, or of e_t*b/t_t), as the CLI's --tread."""
     def to_dict(self) -> dict[str, float]: ...
     def to_toml(self) -> str: ...
     def __getattr__(self, key: str) -> float: ...
