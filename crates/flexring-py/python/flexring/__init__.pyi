@@ -72,6 +72,8 @@ class Model:
     ) -> Result:
         """Solve one load case (fz_n [N], SAE slip, patch half-angle [rad] or None for the
         geometric patch) and evaluate w, v, strain at phi_rad [rad] (default: 360 angles).
+        load: "unilateral" (the default, the contact that sits on the road; "distributed"
+        when a patch is given), "distributed" (the paper's parabola) or "concentrated".
         The old keywords fz, patch, phi, sensor_offset, patch_length warn and still work."""
     def modes(self) -> dict[str, npt.NDArray[np.float64]]:
         """The columns of `flexring modes`: n, k_n_n_per_m2, ..., natural_frequency_hz."""
@@ -96,7 +98,8 @@ def signal(
     load: Optional[str] = None,
 ) -> dict[str, Any]:
     """The signal of a "strain", "laser" or "accel" sensor: t_s [s], phi_rad [rad], the
-    channel arrays, summary and features. The old keywords fz, sample_rate, mount_angle,
+    channel arrays, summary and features, on the load model `load` (as Model.simulate's:
+    "unilateral" by default). The old keywords fz, sample_rate, mount_angle,
     sensor_offset, patch warn and still work."""
 
 def fit(
