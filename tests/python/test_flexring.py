@@ -383,3 +383,11 @@ def test_with_tread_chooses_the_tread_model():
     assert rl(w) > rl(p)
     with pytest.raises(ValueError, match="winkler"):
         p.with_tread("pasternak")
+
+
+def test_the_result_repr_uses_the_names():
+    r = flexring.Model(flexring.Params.preset("table2")).simulate(fz_n=3000.0)
+    text = repr(r)
+    for name in ["fz_n=", "fx_n=", "patch_half_angle_rad=", "contact_length_m=", "rim_lowering_m="]:
+        assert name in text, text
+    assert "fz=" not in text and "fx=" not in text, text

@@ -322,15 +322,12 @@ fn non_null<T>(p: *const T, name: &str) -> Result<(), (FlexringStatus, String)> 
 }
 
 fn sensor_kind(kind: i32) -> Result<SensorKind, (FlexringStatus, String)> {
-    match kind {
-        k if k == FlexringSensorKind::Strain as i32 => Ok(SensorKind::Strain),
-        k if k == FlexringSensorKind::Laser as i32 => Ok(SensorKind::Laser),
-        k if k == FlexringSensorKind::Accelerometer as i32 => Ok(SensorKind::Accelerometer),
-        k => Err((
+    SensorKind::try_from(kind).map_err(|_| {
+        (
             FlexringStatus::InvalidArgument,
-            format!("sensor kind {k} is none of FLEXRING_SENSOR_KIND_*"),
-        )),
-    }
+            format!("sensor kind {kind} is none of FLEXRING_SENSOR_KIND_*"),
+        )
+    })
 }
 
 fn case_of(c: &FlexringLoadCase) -> Result<LoadCase, (FlexringStatus, String)> {
@@ -390,10 +387,7 @@ fn summary_of(s: &flexring::Summary) -> FlexringSummary {
 
 /// The modes of a call: the given number, or the converged rule for 0.
 fn resolve_modes(p: &Params, modes: u32) -> usize {
-    match modes {
-        0 => flexring::modes::converged_modes(p).0,
-        n => n as usize,
-    }
+    flexring::modes::resolve_modes(p, modes as usize)
 }
 
 /// The number of modes that converges the strain of a tire (`max(120, 8·√(p0·b·R³/EI))`:

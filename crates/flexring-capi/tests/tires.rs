@@ -78,3 +78,19 @@ fn the_load_model_codes_are_the_cores() {
         flexring::LoadModel::DEFAULT.code()
     );
 }
+
+/// The C sensor enum is the core's code table (`SensorKind::code`, `TryFrom<i32>`), which
+/// the estimator FMU's `sensor` also reads.
+#[test]
+fn the_c_sensor_codes_are_the_cores() {
+    use flexring::sensor::SensorKind;
+    for (c, k) in [
+        (FlexringSensorKind::Strain, SensorKind::Strain),
+        (FlexringSensorKind::Laser, SensorKind::Laser),
+        (FlexringSensorKind::Accelerometer, SensorKind::Accelerometer),
+    ] {
+        assert_eq!(c as i32, k.code());
+        assert_eq!(SensorKind::try_from(c as i32).unwrap(), k);
+    }
+    assert!(SensorKind::try_from(3).is_err());
+}

@@ -220,11 +220,9 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     cfg.gravity = gravity;
     if reader.header.p0.is_some() {
         // A TPMS column: tables over half to one and a half times the tire's p0.
-        cfg.p0_range_pa = Some([0.5 * params.p0, 1.5 * params.p0]);
+        cfg.p0_range_pa = Some(flexring::config::pressure_range_pa(params.p0));
     }
-    cfg.patch_modes = a
-        .patch_modes
-        .unwrap_or(flexring::modes::converged_modes(&params).0);
+    cfg.patch_modes = a.patch_modes.unwrap_or(flexring::config::MODES_CONVERGED);
     let mut stream_cfg = StreamConfig::new(f64::NAN);
     stream_cfg.speed_kmh = a.speed_kmh;
     stream_cfg.min_speed_kmh = a.min_speed_kmh;

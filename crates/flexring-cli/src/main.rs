@@ -412,7 +412,7 @@ struct ModelArgs {
     #[command(flatten)]
     source: ParamSource,
     /// Vertical load Fz [N].
-    #[arg(long, alias = "fz", default_value_t = 3000.0)]
+    #[arg(long, alias = "fz", default_value_t = flexring::config::FZ_N)]
     fz_n: f64,
     /// Slip ratio, SAE/ISO sign: traction positive, braking negative [-].
     #[arg(long, default_value_t = 0.0)]
@@ -555,17 +555,17 @@ struct EstimateArgs {
     #[arg(long, alias = "p0", value_name = "PA")]
     p0_pa: Option<f64>,
     /// The lowest speed followed [km/h]: it sizes the buffers (the longest revolution).
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = flexring::config::MIN_SPEED_KMH)]
     min_speed_kmh: f64,
     /// The largest acceleration of the wheel [m/s^2]: a revolution whose length implies more
     /// is flagged `speed_change`.
-    #[arg(long, default_value_t = 15.0)]
+    #[arg(long, default_value_t = flexring::config::MAX_ACCELERATION_MPS2)]
     max_acceleration_mps2: f64,
     /// Output: CSV lines, or JSON lines.
     #[arg(long, value_enum, default_value = "csv")]
     format: DataFormat,
     /// Harmonics compared by the estimator.
-    #[arg(long, default_value_t = 30)]
+    #[arg(long, default_value_t = flexring::config::HARMONICS)]
     modes: usize,
     /// Modes of the geometric patch table, as the model of the signal (default: the converged
     /// rule, as `signal`).
@@ -710,7 +710,7 @@ struct ModesArgs {
     #[arg(long, default_value_t = 0.0)]
     speed_kmh: f64,
     /// Highest mode number.
-    #[arg(long, default_value_t = 30)]
+    #[arg(long, default_value_t = flexring::config::PAPER_MODES)]
     modes: usize,
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]

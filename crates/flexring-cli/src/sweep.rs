@@ -34,7 +34,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "FILE", conflicts_with = "grid")]
     cases: Option<String>,
     /// Vertical load [N] of the cases whose axes do not give it.
-    #[arg(long, default_value_t = 3000.0)]
+    #[arg(long, default_value_t = flexring::config::FZ_N)]
     fz_n: f64,
     /// Slip ratio [-] of the cases whose axes give neither slip nor fx_n.
     #[arg(long, default_value_t = 0.0)]

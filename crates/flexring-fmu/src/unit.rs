@@ -305,8 +305,7 @@ impl Instance {
                     }
                 };
                 let inputs = self.sensor_inputs();
-                let mount =
-                    flexring::limits::check("mount_angle_rad", self.real("mount_angle_rad"))?;
+                let mount = flexring::rules::MOUNT_ANGLE_RAD.check(self.real("mount_angle_rad"))?;
                 Unit::Sensor(Box::new(SensorUnit::new(
                     setup,
                     modes,
@@ -316,9 +315,10 @@ impl Instance {
                 )?))
             }
             FmuKind::Estimator => {
-                let kind = match self.integer("sensor") {
-                    i @ 0..=2 => SensorKind::ALL[i as usize],
-                    i => {
+                let kind = match SensorKind::try_from(self.integer("sensor")) {
+                    Ok(kind) => kind,
+                    Err(_) => {
+                        let i = self.integer("sensor");
                         return Err(FmuError::InvalidValue {
                             name: "sensor",
                             value: i.to_string(),
@@ -434,7 +434,7 @@ impl Instance {
     }
 
     /// Sets `vr` to `value` (of the variable's type), after checking that it may be set now
-    /// and that the value is allowed (the model's rules: [`flexring::limits`] and
+    /// and that the value is allowed (the model's rules: [`flexring::rules`] and
     /// [`Params::validate`]).
     pub fn set(&mut self, vr: u32, value: Value) -> Result<()> {
         let (i, v) = self.variable(vr, value.type_name())?;
@@ -498,14 +498,14 @@ impl Instance {
                 )));
             }
             ("fz_n", Value::Real(x)) if self.kind == FmuKind::Sensor => {
-                flexring::limits::check("fz_n", *x)?;
+                flexring::rules::FZ_N.check(*x)?;
             }
             ("slip", Value::Real(x)) => {
-                flexring::limits::check("slip", *x)?;
+                flexring::rules::SLIP.check(*x)?;
             }
             ("speed_kmh", Value::Real(x)) => {
                 if self.kind == FmuKind::Sensor {
-                    flexring::limits::check("rolling_speed_kmh", *x)?;
+                    flexring::rules::ROLLING_SPEED_KMH.check(*x)?;
                 } else if !x.is_finite() || *x < 0.0 {
                     return Err(invalid(
                         "a known speed is finite and > 0 (0: not known)".into(),
@@ -513,7 +513,7 @@ impl Instance {
                 }
             }
             ("mount_angle_rad", Value::Real(x)) => {
-                flexring::limits::check("mount_angle_rad", *x)?;
+                flexring::rules::MOUNT_ANGLE_RAD.check(*x)?;
             }
             ("sensor_offset_m", Value::Real(x)) if !x.is_finite() => {
                 return Err(invalid("the offset must be finite".into()));
@@ -852,8 +852,7 @@ impl EstimatorUnit {
         cfg.load = self.setup.load;
         cfg.gravity = self.setup.gravity && self.kind == SensorKind::Accelerometer;
         cfg.sensor_offset_m = Some(self.setup.sensor_offset_m);
-        cfg.p0_range_pa = Some([0.5 * params.p0, 1.5 * params.p0]);
-        cfg.patch_modes = flexring::modes::converged_modes(&params).0;
+        cfg.p0_range_pa = Some(flexring::config::pressure_range_pa(params.p0));
         let stream = StreamConfig::new(1.0 / step_s);
         Ok(StreamEstimator::new(&params, cfg, stream)?)
     }

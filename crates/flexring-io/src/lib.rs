@@ -774,18 +774,18 @@ pub fn record_from_reader<R: std::io::BufRead>(
             ),
         ));
     }
-    let fz_n = cond.checked("fz_n", "fz_n")?.ok_or_else(|| {
+    let fz_n = cond.checked(&flexring::rules::FZ_N)?.ok_or_else(|| {
         err(
             0,
             "missing condition `fz_n` (a `# fz_n=...` line or `FILE:fz_n=...`)".into(),
         )
     })?;
-    let longitudinal = match (cond.checked("slip", "slip")?, cond.number("fx_n")?) {
+    let longitudinal = match (cond.checked(&flexring::rules::SLIP)?, cond.number("fx_n")?) {
         (Some(s), _) => Longitudinal::Slip(s),
         (None, Some(f)) => Longitudinal::Force(f),
         (None, None) => Longitudinal::Slip(0.0),
     };
-    let speed_kmh = cond.checked("speed_kmh", "speed_kmh")?.unwrap_or(0.0);
+    let speed_kmh = cond.checked(&flexring::rules::SPEED_KMH)?.unwrap_or(0.0);
     if rows.iter().all(|r| r.y == rows[0].y) {
         return Err(err(
             0,
@@ -894,14 +894,15 @@ impl<'a> Conditions<'a> {
         }
     }
 
-    /// A finite number within its rule ([`flexring::limits`]), if the key is given; the
-    /// error names the file and the line.
-    fn checked(&self, key: &str, rule: &str) -> Result<Option<f64>> {
+    /// The number under the key of `rule` ([`flexring::rules`]), if given, within the rule;
+    /// the error names the file and the line.
+    fn checked(&self, rule: &flexring::rules::Rule) -> Result<Option<f64>> {
+        let key = rule.name;
         let Some(v) = self.number(key)? else {
             return Ok(None);
         };
         let ln = self.get(key).map_or(0, |(_, l)| *l);
-        flexring::limits::check(rule, v)
+        rule.check(v)
             .map(Some)
             .map_err(|e| record_error(self.name, ln, format!("condition `{key}`: {e}")))
     }

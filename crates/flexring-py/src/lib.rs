@@ -292,7 +292,7 @@ impl SimResult {
         let get =
             |k: &str| -> PyResult<f64> { s.get_item(k)?.map_or(Ok(f64::NAN), |v| v.extract()) };
         Ok(format!(
-            "Result(fz={} N, fx={:.1} N, patch half-angle={:.4} rad, contact length={:.4} m, rim lowering={:.5} m, {} points)",
+            "Result(fz_n={}, fx_n={:.1}, patch_half_angle_rad={:.4}, contact_length_m={:.4}, rim_lowering_m={:.5}, {} points)",
             get("fz_n")?,
             get("fx_n")?,
             get("patch_half_angle_rad")?,
@@ -822,7 +822,7 @@ fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> {
 /// condition (`fz_n`, `speed_kmh`, `slip` or `fx_n`, optional `p0`). Returns a dict report
 /// with `params` (a Params), `values`, `std_errors`, `correlation`, `rmse`, `records`, ...
 #[pyfunction]
-#[pyo3(signature = (records, fit, params, modes=None, load_steps=None, starts=3, load="unilateral"))]
+#[pyo3(signature = (records, fit, params, modes=None, load_steps=None, starts=3, load=flexring::LoadModel::DEFAULT.name()))]
 #[allow(clippy::too_many_arguments)]
 fn fit<'py>(
     py: Python<'py>,
@@ -878,7 +878,7 @@ struct Estimator {
 #[pymethods]
 impl Estimator {
     #[new]
-    #[pyo3(signature = (params, sensor="strain", modes=30, patch_modes=None, load="unilateral", gravity=false))]
+    #[pyo3(signature = (params, sensor="strain", modes=flexring::config::HARMONICS, patch_modes=None, load=flexring::LoadModel::DEFAULT.name(), gravity=false))]
     fn new(
         params: &Params,
         sensor: &str,
@@ -889,7 +889,7 @@ impl Estimator {
     ) -> PyResult<Self> {
         let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
         cfg.modes = modes;
-        cfg.patch_modes = patch_modes.unwrap_or(flexring::modes::converged_modes(&params.inner).0);
+        cfg.patch_modes = patch_modes.unwrap_or(flexring::config::MODES_CONVERGED);
         cfg.load = load_model(load)?;
         cfg.gravity = gravity;
         Ok(Estimator {
@@ -960,7 +960,7 @@ impl Estimator {
 }
 
 /// The streaming estimator, the CLI's `estimate`: `StreamEstimator(params, sample_rate_hz,
-/// sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load="unilateral",
+/// sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load=flexring::LoadModel::DEFAULT.name(),
 /// gravity=False, min_speed_kmh=10, max_acceleration_mps2=15, p0_range_pa=None)`.
 /// `.push(samples, p0_pa=None, wheel_angle_rad=None)` takes any number of samples (and,
 /// with `p0_range_pa=(lo, hi)`, the pressure at each, a TPMS reading; and the wheel angle at
@@ -977,7 +977,7 @@ struct StreamEstimator {
 #[pymethods]
 impl StreamEstimator {
     #[new]
-    #[pyo3(signature = (params, sample_rate_hz, sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load="unilateral", gravity=false, min_speed_kmh=10.0, max_acceleration_mps2=15.0, p0_range_pa=None))]
+    #[pyo3(signature = (params, sample_rate_hz, sensor="strain", speed_kmh=None, modes=flexring::config::HARMONICS, patch_modes=None, load=flexring::LoadModel::DEFAULT.name(), gravity=false, min_speed_kmh=flexring::config::MIN_SPEED_KMH, max_acceleration_mps2=flexring::config::MAX_ACCELERATION_MPS2, p0_range_pa=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         params: &Params,
@@ -994,7 +994,7 @@ impl StreamEstimator {
     ) -> PyResult<Self> {
         let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
         cfg.modes = modes;
-        cfg.patch_modes = patch_modes.unwrap_or(flexring::modes::converged_modes(&params.inner).0);
+        cfg.patch_modes = patch_modes.unwrap_or(flexring::config::MODES_CONVERGED);
         cfg.load = load_model(load)?;
         cfg.gravity = gravity;
         cfg.p0_range_pa = p0_range_pa.map(|(lo, hi)| [lo, hi]);
@@ -1065,7 +1065,7 @@ fn revolutions<'py>(
 }
 
 /// The rules every numeric input is checked against, in every interface
-/// (`flexring::limits::RULES`): a list of dicts with `id`, `name` (the keyword), `min`,
+/// (`flexring::rules::RULES`): a list of dicts with `id`, `name` (the keyword), `min`,
 /// `min_allowed`, `max`, `max_allowed` and `reason`.
 /// The values of one sweep axis or case-table column: a spec string (`start:stop:count` or
 /// `v1,v2,...`), or a sequence (numbers, or preset names for `preset`).
@@ -1124,7 +1124,7 @@ fn cases_of(
 /// `(name, kind, data...)`: `("f64", array)`, `("i64", array, valid)`, `("str", list)`,
 /// `("list", offsets, values)`, and the sweep's metadata (a dict, as the Parquet file's).
 #[pyfunction]
-#[pyo3(signature = (params, grid=None, cases=None, fz_n=3000.0, slip=0.0, speed_kmh=0.0, load="unilateral", modes=None, load_steps=None, sensor_offset_m=None, signal=None, features=false, sample_rate_hz=10000.0, curves_points=0, threads=None, start=0, stop=None))]
+#[pyo3(signature = (params, grid=None, cases=None, fz_n=flexring::config::FZ_N, slip=0.0, speed_kmh=0.0, load=flexring::LoadModel::DEFAULT.name(), modes=None, load_steps=None, sensor_offset_m=None, signal=None, features=false, sample_rate_hz=10000.0, curves_points=0, threads=None, start=0, stop=None))]
 #[allow(clippy::too_many_arguments)]
 fn _sweep<'py>(
     py: Python<'py>,
@@ -1228,7 +1228,7 @@ fn _sweep_len(
 #[pyfunction]
 fn limits<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
     let list = PyList::empty(py);
-    for r in flexring::limits::RULES {
+    for r in flexring::rules::RULES {
         let d = PyDict::new(py);
         d.set_item("id", r.id)?;
         d.set_item("name", r.name)?;
@@ -1256,6 +1256,18 @@ fn _flexring(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(_sweep_len, m)?)?;
     m.add("WARM_BLOCK", flexring::sweep::WARM_BLOCK)?;
+    // The defaults of flexring::config the keywords take, by keyword (what a signature shows
+    // as `...`; the package's sweep wrapper and the .pyi test read them).
+    let defaults = PyDict::new(m.py());
+    defaults.set_item("fz_n", flexring::config::FZ_N)?;
+    defaults.set_item("load", flexring::LoadModel::DEFAULT.name())?;
+    defaults.set_item("modes", flexring::config::HARMONICS)?;
+    defaults.set_item("min_speed_kmh", flexring::config::MIN_SPEED_KMH)?;
+    defaults.set_item(
+        "max_acceleration_mps2",
+        flexring::config::MAX_ACCELERATION_MPS2,
+    )?;
+    m.add("DEFAULTS", defaults)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -15,3 +15,56 @@ pub const TREAD_THICKNESS_M: f64 = 0.008;
 /// The value of `k_t` that means "no Winkler tread: the tread is the elastic layer of `e_t`,
 /// `nu_t`, `t_t`" (the presets' tread, and what a tire that does not give `k_t` gets).
 pub const TREAD_FROM_LAYER: f64 = 0.0;
+
+/// The factor of the converged mode rule `M = max(CONVERGED_MIN_MODES, ⌈8 n*⌉)`,
+/// `n* = √(p0·b·R³/EI)` ([`crate::modes::converged_modes`]; BENCHMARKS.md, "Converged
+/// defaults": 6 n* did not converge INT2's compressive peaks, 8 n* does with margin).
+pub const CONVERGED_FACTOR: f64 = 8.0;
+
+/// The least number of modes of the converged rule.
+pub const CONVERGED_MIN_MODES: usize = 120;
+
+/// Highest mode number a modal basis accepts: far above what a smooth contact load needs
+/// (30), and enough for the point-load convergence studies (≈ 2000).
+pub const MAX_MODES: usize = 20_000;
+
+/// A number of modes of 0 means "the converged rule for this tire" (the C ABI's, the FMUs'
+/// `modes`, [`crate::inverse::estimate::EstimatorConfig::patch_modes`];
+/// [`crate::modes::resolve_modes`]).
+pub const MODES_CONVERGED: usize = 0;
+
+/// The load steps N_φ of the paper's discrete brush (eq. 14) at the paper's 30 modes; the
+/// converged rule takes more with more modes ([`crate::modes::load_steps_for`]).
+pub const LOAD_STEPS: usize = 100;
+
+/// The modes of the paper's figures (section 3), [`crate::ModelConfig::default`].
+pub const PAPER_MODES: usize = 30;
+
+/// The harmonics the estimator compares.
+pub const HARMONICS: usize = 30;
+
+/// The estimator's patch table's load range \[N\].
+pub const PATCH_TABLE_FZ_N: [f64; 2] = [100.0, 10_000.0];
+
+/// The longest revolution the one-revolution estimator takes, in samples.
+pub const MAX_REVOLUTION_SAMPLES: usize = 200_000;
+
+/// The pressures a stream with a TPMS reading may be estimated at, as fractions of the
+/// tire's `p0`: its tables are made over `[0.5 p0, 1.5 p0]`.
+pub const PRESSURE_RANGE: [f64; 2] = [0.5, 1.5];
+
+/// [`PRESSURE_RANGE`] for a tire of inflation pressure `p0` \[Pa\].
+pub fn pressure_range_pa(p0: f64) -> [f64; 2] {
+    [PRESSURE_RANGE[0] * p0, PRESSURE_RANGE[1] * p0]
+}
+
+/// The lowest speed a stream follows \[km/h\] (it sizes the buffers).
+pub const MIN_SPEED_KMH: f64 = 10.0;
+
+/// The largest longitudinal acceleration of the wheel a stream accepts \[m/s²\] (1.5 g):
+/// beyond, a revolution is flagged `speed_change`.
+pub const MAX_ACCELERATION_MPS2: f64 = 15.0;
+
+/// The vertical load of the built-in default case \[N\] (`flexring simulate` with no
+/// options, [`crate::LoadCase::default`], the sweep's and Python's default `fz_n`).
+pub const FZ_N: f64 = 3000.0;

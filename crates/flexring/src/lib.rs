@@ -42,7 +42,7 @@
 //! |---|---|
 //! | [`error`] | the one error type |
 //! | [`config`] | every default and sentinel |
-//! | [`limits`] | the one table of input rules, used by every interface |
+//! | [`rules`] | the one table of input rules, typed constants used by every interface |
 //! | [`simd`] | runtime CPU dispatch of the hot kernels (AVX2+FMA, SSE2 fallback) |
 //! | [`linalg`] | small dense linear algebra (QR, LU, Cholesky, 3×3) |
 //! | [`params`] | the tire (Table 1), presets, validation |
@@ -115,7 +115,6 @@ pub mod config;
 pub mod contact;
 pub mod error;
 pub mod inverse;
-pub mod limits;
 pub mod linalg;
 mod math;
 pub mod model;
@@ -124,6 +123,7 @@ pub mod params;
 pub mod patch;
 pub mod reference;
 pub mod response;
+pub mod rules;
 pub mod sensor;
 pub mod simd;
 pub mod sweep;

@@ -85,8 +85,8 @@ impl Default for ModelConfig {
     fn default() -> Self {
         ModelConfig {
             speed_kmh: 0.0,
-            modes: 30,
-            load_steps: 100,
+            modes: crate::config::PAPER_MODES,
+            load_steps: crate::config::LOAD_STEPS,
         }
     }
 }
@@ -108,7 +108,7 @@ impl Default for LoadCase {
     /// 3000 N, free rolling, the default load model (unilateral), the patch its own.
     fn default() -> Self {
         LoadCase {
-            fz_n: 3000.0,
+            fz_n: crate::config::FZ_N,
             slip: 0.0,
             load: LoadModel::default(),
             patch: PatchSpec::Geometric,
@@ -493,7 +493,7 @@ impl Model {
     /// Given patches and the unilateral contact ignore the hint. Allocation-free.
     pub fn solve_near(&mut self, case: &LoadCase, hint: Option<PatchHint>) -> Result<Summary> {
         check_fz(case.fz_n)?;
-        crate::limits::check("slip", case.slip)?;
+        crate::rules::SLIP.check(case.slip)?;
         let summary = if case.load == LoadModel::Unilateral {
             self.solve_unilateral(case)
         } else {
@@ -826,7 +826,7 @@ impl Model {
 }
 
 fn check_fz(fz: f64) -> Result<()> {
-    crate::limits::check("fz_n", fz).map(|_| ())
+    crate::rules::FZ_N.check(fz).map(|_| ())
 }
 
 /// A whole simulation on the uniform grid `φ_j = −π + 2πj/N`: the response curves and the

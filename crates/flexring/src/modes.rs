@@ -10,10 +10,6 @@ use alloc::vec;
 use alloc::vec::Vec;
 use core::f64::consts::PI;
 
-/// Highest mode number accepted by [`ModalBasis::new`]: far above what a smooth contact load
-/// needs (30), and enough for the point-load convergence studies (≈ 2000).
-pub const MAX_MODES: usize = 20_000;
-
 /// The coefficients of one mode n, eq. (5) with docs/corrections.md, C1-C3.
 ///
 /// With `Ω = V/R` \[rad/s\], `ρA` \[kg/m\], `EI` \[N m²\], `R` \[m\], `b` \[m\], `p0` \[Pa\],
@@ -155,7 +151,7 @@ impl ModalBasis {
     /// modes `0..=modes` (1 ≤ `modes` ≤ [`MAX_MODES`]).
     pub fn new(params: &Params, speed_kmh: f64, modes: usize) -> Result<ModalBasis> {
         params.validate()?;
-        crate::limits::check("speed_kmh", speed_kmh)?;
+        crate::rules::SPEED_KMH.check(speed_kmh)?;
         if modes == 0 || modes > MAX_MODES {
             return Err(Error::InvalidInput {
                 name: "modes",
@@ -199,7 +195,7 @@ impl ModalBasis {
     /// unchanged.
     pub fn set_params_at(&mut self, params: &Params, speed_kmh: f64) -> Result<()> {
         params.validate()?;
-        crate::limits::check("speed_kmh", speed_kmh)?;
+        crate::rules::SPEED_KMH.check(speed_kmh)?;
         let omega = crate::kmh_to_mps(speed_kmh) / params.radius;
         // Each mode once, into the spare coefficients; swapped in when every one is valid.
         for n in 0..self.spare.len() {
@@ -287,14 +283,21 @@ pub fn converged_modes(params: &Params) -> (usize, usize) {
     ((m as usize).min(MAX_MODES), libm::ceil(n_star) as usize)
 }
 
-/// The factor of [`converged_modes`] over the bending-pretension mode n*.
-pub const CONVERGED_FACTOR: f64 = 8.0;
-/// The least number of modes of [`converged_modes`].
-pub const CONVERGED_MIN: usize = 120;
+pub use crate::config::{CONVERGED_FACTOR, CONVERGED_MIN_MODES as CONVERGED_MIN, MAX_MODES};
+
+/// `modes`, or the converged rule's for this tire where `modes` is
+/// [`crate::config::MODES_CONVERGED`] (0).
+pub fn resolve_modes(params: &Params, modes: usize) -> usize {
+    if modes == crate::config::MODES_CONVERGED {
+        converged_modes(params).0
+    } else {
+        modes
+    }
+}
 
 /// The load steps N_φ for M modes, so that the discrete load does not show through: its
 /// first alias sits at `n ≈ π N_φ/φ_r`, kept above 2M for patches up to φ_r = 0.6 rad:
 /// `N_φ = max(100, ⌈2M·0.6/π⌉)`.
 pub fn load_steps_for(modes: usize) -> usize {
-    (libm::ceil(2.0 * modes as f64 * 0.6 / PI) as usize).max(100)
+    (libm::ceil(2.0 * modes as f64 * 0.6 / PI) as usize).max(crate::config::LOAD_STEPS)
 }

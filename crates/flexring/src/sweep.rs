@@ -673,7 +673,7 @@ impl SweepWorker {
     /// A worker for `options` (checked here).
     pub fn new(options: SweepOptions) -> Result<SweepWorker> {
         if options.sampled().is_some() {
-            crate::limits::check("sample_rate_hz", options.sample_rate_hz)?;
+            crate::rules::SAMPLE_RATE_HZ.check(options.sample_rate_hz)?;
         }
         if options.curves_points > 10_000_000 {
             return Err(Error::InvalidInput {
@@ -815,14 +815,14 @@ impl SweepWorker {
         let o = self.options;
         let params = case.params;
         params.validate()?;
-        crate::limits::check("speed_kmh", case.speed_kmh)?;
-        crate::limits::check("fz_n", case.fz_n)?;
+        crate::rules::SPEED_KMH.check(case.speed_kmh)?;
+        crate::rules::FZ_N.check(case.fz_n)?;
         match case.fx_n {
             Some(fx) => {
-                crate::limits::check("fx_n", fx)?;
+                crate::rules::FX_N.check(fx)?;
             }
             None => {
-                crate::limits::check("slip", case.slip)?;
+                crate::rules::SLIP.check(case.slip)?;
             }
         }
         let y = params.check_sensor_offset(
@@ -936,7 +936,7 @@ impl SweepWorker {
                     || p.sample_rate_hz != o.sample_rate_hz
             });
             if fresh {
-                crate::limits::check("rolling_speed_kmh", case.speed_kmh)?;
+                crate::rules::ROLLING_SPEED_KMH.check(case.speed_kmh)?;
                 let sampling = Sampling {
                     sensor_offset_m: y,
                     ..Sampling::new(&params, o.sample_rate_hz)

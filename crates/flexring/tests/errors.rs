@@ -231,7 +231,7 @@ fn impossible_patch_is_reported() {
         })
         .unwrap_err();
     assert!(matches!(e, Error::PatchNotFound { .. }), "{e}");
-    // Beyond the load's rule (flexring::limits), refused before the patch solve.
+    // Beyond the load's rule (flexring::rules::FZ_N), refused before the patch solve.
     let e = m
         .solve(&LoadCase {
             fz_n: 1e9,

@@ -10,7 +10,7 @@ use std::path::Path;
 const ORDER: [&str; 19] = [
     "error",
     "config",
-    "limits",
+    "rules",
     "math",
     "simd",
     "linalg",

@@ -7,7 +7,7 @@ Arrays are numpy float64; any 1-D array-like is accepted as input.
 >>> model = flexring.Model(flexring.Params.preset("table2"))
 >>> r = model.simulate(3000.0)
 >>> round(r.summary["patch_half_angle_rad"], 4)
-0.3173
+0.1546
 """
 
 import copyreg as _copyreg
@@ -34,7 +34,8 @@ def sweep_len(grid=None, cases=None):
 
 
 def sweep(params, grid=None, *, cases=None, signal=None, sample_rate_hz=10000.0, features=False,
-          curves_points=0, fz_n=3000.0, slip=0.0, speed_kmh=0.0, load="unilateral", modes=None,
+          curves_points=0, fz_n=_flexring.DEFAULTS["fz_n"], slip=0.0, speed_kmh=0.0,
+          load=_flexring.DEFAULTS["load"], modes=None,
           load_steps=None, sensor_offset_m=None, threads=None, start=0, stop=None, arrow=None):
     """Solves many cases, one row each, in Rust on every core (the GIL released): the same
     rows as ``flexring sweep``.

@@ -59,7 +59,8 @@ class Result:
 class Model:
     """The modal basis for a parameter set, speed and number of modes, built once."""
 
-    def __init__(self, params: Params, modes: int = 30, speed_kmh: float = 0.0, load_steps: int = 100) -> None: ...
+    def __init__(self, params: Params, modes: Optional[int] = None, speed_kmh: float = 0.0, load_steps: Optional[int] = None) -> None:
+        """modes, load_steps None: the converged rule for the tire (max(120, 8 n*) modes)."""
     def simulate(
         self,
         fz_n: float,
@@ -86,13 +87,13 @@ def signal(
     sample_rate_hz: float,
     revolutions: float = 1.0,
     slip: float = 0.0,
-    mount_angle_rad: float = ...,
+    mount_angle_rad: Optional[float] = None,
     noise: Optional[float] = None,
     seed: int = 0,
     quantize: Optional[float] = None,
     gravity: bool = False,
-    modes: int = 120,
-    load_steps: int = 100,
+    modes: Optional[int] = None,
+    load_steps: Optional[int] = None,
     sensor_offset_m: Optional[float] = None,
     patch_half_angle_rad: Optional[float] = None,
     load: Optional[str] = None,
@@ -106,15 +107,15 @@ def fit(
     records: Sequence[Union[str, Mapping[str, Any]]],
     fit: Sequence[str],
     params: Params,
-    modes: int = 30,
-    load_steps: int = 100,
+    modes: Optional[int] = None,
+    load_steps: Optional[int] = None,
     starts: int = 3,
     load: str = "unilateral",
 ) -> dict[str, Any]:
     """Fit the parameters `fit` (e.g. ["ei", "k_w", "k_v"]) of `params` to the records."""
 
 def limits() -> list[dict[str, Any]]:
-    """The rules every numeric input is checked against (flexring::limits::RULES): id, name,
+    """The rules every numeric input is checked against (flexring::rules::RULES): id, name,
     min, min_allowed, max, max_allowed, reason."""
 
 def read_record(path: str, time_column: Optional[str] = None, signal_column: Optional[str] = None, time_unit: Optional[str] = None, signal_unit: Optional[str] = None, sensor: Optional[str] = None) -> dict[str, Any]:

@@ -70,7 +70,7 @@ impl SampleClock {
     /// A clock of rate `fs` \[Hz\] whose sample 0 is at `t0` \[s\], for times quantised to
     /// `quantum_s` \[s\] (0: exact times).
     pub fn new(fs: f64, t0: f64, quantum_s: f64) -> Result<SampleClock> {
-        crate::limits::check("sample_rate_hz", fs)?;
+        crate::rules::SAMPLE_RATE_HZ.check(fs)?;
         if !(t0.is_finite() && quantum_s >= 0.0 && quantum_s.is_finite()) {
             return Err(Error::InvalidInput {
                 name: "t_s",

@@ -56,8 +56,9 @@ pub struct EstimatorConfig {
     pub modes: usize,
     /// Load steps of the model.
     pub load_steps: usize,
-    /// Modes of the geometric patch table (as the model that made the signal; `flexring
-    /// signal` uses 120).
+    /// Modes of the geometric patch table and of the unilateral contact's ring (as the model
+    /// that made the signal); [`crate::config::MODES_CONVERGED`] (0, the default): the
+    /// converged rule for the tire, as `flexring signal` uses.
     pub patch_modes: usize,
     /// Sensor offset y from the mid-surface \[m\] (None: −h/2).
     pub sensor_offset_m: Option<f64>,
@@ -91,18 +92,19 @@ const RESCUE_STARTS: usize = 5;
 pub const PRESSURES: usize = 9;
 
 impl EstimatorConfig {
-    /// Defaults for a sensor: 30 harmonics, 100 load steps, a 120-mode patch table over
-    /// 100-10000 N, revolutions of up to 200 000 samples.
+    /// Defaults for a sensor ([`crate::config`]): 30 harmonics, 100 load steps, the patch
+    /// table on the tire's converged modes (as `flexring signal` makes its signals) over
+    /// 100-10000 N, revolutions of up to 200 000 samples, the unilateral contact.
     pub fn new(kind: SensorKind) -> EstimatorConfig {
         EstimatorConfig {
             kind,
-            modes: 30,
-            load_steps: 100,
-            patch_modes: 120,
+            modes: crate::config::HARMONICS,
+            load_steps: crate::config::LOAD_STEPS,
+            patch_modes: crate::config::MODES_CONVERGED,
             sensor_offset_m: None,
-            fz_min_n: 100.0,
-            fz_max_n: 10_000.0,
-            max_samples: 200_000,
+            fz_min_n: crate::config::PATCH_TABLE_FZ_N[0],
+            fz_max_n: crate::config::PATCH_TABLE_FZ_N[1],
+            max_samples: crate::config::MAX_REVOLUTION_SAMPLES,
             load: LoadModel::default(),
             gravity: false,
             p0_range_pa: None,
@@ -424,8 +426,9 @@ fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 impl Estimator {
     /// Builds the model (rolling at `speed_kmh`, which only matters with damping) and the
     /// patch table. Allocates.
-    pub fn new(params: &Params, speed_kmh: f64, cfg: EstimatorConfig) -> Result<Estimator> {
+    pub fn new(params: &Params, speed_kmh: f64, mut cfg: EstimatorConfig) -> Result<Estimator> {
         params.validate()?;
+        cfg.patch_modes = crate::modes::resolve_modes(params, cfg.patch_modes);
         if cfg.gravity && cfg.kind != SensorKind::Accelerometer {
             return Err(Error::InvalidChoice {
                 name: "gravity",
@@ -790,8 +793,8 @@ impl Estimator {
                 got: n,
             });
         }
-        crate::limits::check("sample_rate_hz", sample_rate_hz)?;
-        crate::limits::check("rolling_speed_kmh", speed_kmh)?;
+        crate::rules::SAMPLE_RATE_HZ.check(sample_rate_hz)?;
+        crate::rules::ROLLING_SPEED_KMH.check(speed_kmh)?;
         let dt = 1.0 / sample_rate_hz;
         let omega = crate::kmh_to_mps(speed_kmh) / self.params.radius;
         let t = &mut self.work[..n];
@@ -908,7 +911,7 @@ impl Estimator {
                 got: n,
             });
         }
-        crate::limits::check("sample_rate_hz", sample_rate_hz)?;
+        crate::rules::SAMPLE_RATE_HZ.check(sample_rate_hz)?;
         if let Some(bad) = signal.iter().find(|v| !v.is_finite()) {
             return Err(Error::InvalidInput {
                 name: "signal",
@@ -920,7 +923,7 @@ impl Estimator {
         let speed = speed_kmh
             .map(crate::kmh_to_mps)
             .unwrap_or(2.0 * core::f64::consts::PI * r * sample_rate_hz / n as f64);
-        crate::limits::check("rolling_speed_kmh", crate::mps_to_kmh(speed))?;
+        crate::rules::ROLLING_SPEED_KMH.check(crate::mps_to_kmh(speed))?;
         Ok(speed)
     }
 

@@ -86,13 +86,13 @@ pub struct StreamConfig {
 }
 
 impl StreamConfig {
-    /// Defaults: unknown speed, down to 10 km/h, up to 15 m/s² (1.5 g).
+    /// Defaults ([`crate::config`]): unknown speed, down to 10 km/h, up to 15 m/s² (1.5 g).
     pub fn new(sample_rate_hz: f64) -> StreamConfig {
         StreamConfig {
             sample_rate_hz,
             speed_kmh: None,
-            min_speed_kmh: 10.0,
-            max_acceleration_mps2: 15.0,
+            min_speed_kmh: crate::config::MIN_SPEED_KMH,
+            max_acceleration_mps2: crate::config::MAX_ACCELERATION_MPS2,
         }
     }
 }
@@ -515,9 +515,9 @@ impl StreamEstimator {
     /// stream's known speed, or at rest) and every buffer sized for the longest revolution.
     /// Allocates.
     pub fn new(params: &Params, cfg: EstimatorConfig, stream: StreamConfig) -> Result<Self> {
-        let fs = crate::limits::check("sample_rate_hz", stream.sample_rate_hz)?;
-        crate::limits::check("min_speed_kmh", stream.min_speed_kmh)?;
-        crate::limits::check("max_acceleration_mps2", stream.max_acceleration_mps2)?;
+        let fs = crate::rules::SAMPLE_RATE_HZ.check(stream.sample_rate_hz)?;
+        crate::rules::MIN_SPEED_KMH.check(stream.min_speed_kmh)?;
+        crate::rules::MAX_ACCELERATION_MPS2.check(stream.max_acceleration_mps2)?;
         if let Some(v) = stream.speed_kmh
             && !(v.is_finite() && v >= stream.min_speed_kmh)
         {

@@ -169,6 +169,22 @@ pub struct Placement {
     pub omega_rad_per_s: f64,
 }
 
+impl TryFrom<i32> for SensorKind {
+    type Error = crate::Error;
+
+    /// The sensor of a code ([`SensorKind::code`]).
+    fn try_from(code: i32) -> crate::Result<SensorKind> {
+        SensorKind::ALL
+            .into_iter()
+            .find(|k| k.code() == code)
+            .ok_or(crate::Error::InvalidInput {
+                name: "sensor",
+                value: code as f64,
+                reason: "the sensor's code is 0 strain, 1 laser or 2 accelerometer",
+            })
+    }
+}
+
 impl SensorKind {
     /// Every sensor, in the order of the C enum.
     pub const ALL: [SensorKind; 3] = [
@@ -189,6 +205,16 @@ impl SensorKind {
     /// The sensor of a name (see [`SensorKind::name`]).
     pub fn from_name(name: &str) -> Option<SensorKind> {
         SensorKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The code of the C enum `FlexringSensorKind` and of the estimator FMU's `sensor`:
+    /// 0 strain, 1 laser, 2 accelerometer.
+    pub fn code(self) -> i32 {
+        match self {
+            SensorKind::Strain => 0,
+            SensorKind::Laser => 1,
+            SensorKind::Accelerometer => 2,
+        }
     }
 
     /// The sensor whose first channel a record column holds (see [`SIGNAL_COLUMNS`]).

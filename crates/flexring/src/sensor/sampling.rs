@@ -68,10 +68,10 @@ impl SensorPlan {
         sampling: &Sampling,
     ) -> Result<SensorPlan> {
         params.validate()?;
-        crate::limits::check("rolling_speed_kmh", speed_kmh)?;
-        let fs = crate::limits::check("sample_rate_hz", sampling.sample_rate_hz)?;
-        let revs = crate::limits::check("revolutions", sampling.revolutions)?;
-        crate::limits::check("mount_angle_rad", sampling.mount_angle_rad)?;
+        crate::rules::ROLLING_SPEED_KMH.check(speed_kmh)?;
+        let fs = crate::rules::SAMPLE_RATE_HZ.check(sampling.sample_rate_hz)?;
+        let revs = crate::rules::REVOLUTIONS.check(sampling.revolutions)?;
+        crate::rules::MOUNT_ANGLE_RAD.check(sampling.mount_angle_rad)?;
         params.check_sensor_offset(sampling.sensor_offset_m)?;
         let omega = crate::kmh_to_mps(speed_kmh) / params.radius;
         let per_rev = fs * 2.0 * PI / omega;
