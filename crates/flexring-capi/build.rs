@@ -6,7 +6,8 @@ use std::path::PathBuf;
 
 fn main() {
     let dir = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets it"));
-    println!("cargo:rerun-if-changed=src/lib.rs");
+    // cbindgen reads src/lib.rs and the modules it declares.
+    println!("cargo:rerun-if-changed=src");
     println!("cargo:rerun-if-changed=cbindgen.toml");
     println!("cargo:rerun-if-changed=include/flexring.h");
     println!("cargo:rerun-if-env-changed=FLEXRING_UPDATE_HEADER");

@@ -43,21 +43,15 @@
 //! | [`error`] | the one error type |
 //! | [`config`] | every default and sentinel |
 //! | [`rules`] | the one table of input rules, typed constants used by every interface |
-//! | [`simd`] | runtime CPU dispatch of the hot kernels (AVX2+FMA, SSE2 fallback) |
-//! | [`linalg`] | small dense linear algebra (QR, LU, Cholesky, 3×3) |
+//! | [`numeric`] | numerics without physics: math, SIMD dispatch, root finders, linear algebra |
 //! | [`params`] | the tire (Table 1), presets, validation |
-//! | [`modes`] | the modal basis, eq. (5) |
-//! | [`brush`] | the brush model's stress, eq. (10) |
-//! | [`contact`] | contact loads, eqs. (3), (8)-(14); the patch specification |
-//! | [`response`] | modal projection and evaluation, eqs. (4), (15), (16) |
-//! | [`patch`] | the self-consistent geometric patch (C12) and Brent's root finder |
-//! | [`tread`] | the tread as a bonded elastic layer: compliance, spreading, bending |
-//! | [`unilateral`] | the unilateral contact: the pressure of a patch that sits on the road |
-//! | [`model`] | plan once, solve many: [`Model`] |
-//! | [`mod@reference`] | the slow, obviously correct triple sum of eq. (15) |
+//! | [`ring`] | the ring and its contact: modes, brush, loads, response, patch, tread, unilateral contact, [`Model`] |
 //! | [`sensor`] | virtual sensors: [`sensor::SensorKind`], sampling, features, noise |
 //! | [`inverse`] | Levenberg–Marquardt, identification, estimation, streams |
 //! | [`sweep`] | sweeps: one row per case of a design of experiments (pre-calibration) |
+//!
+//! The ring's modules keep their short paths ([`modes`], [`model`], [`response`], ...: the
+//! crate root re-exports them), as do [`linalg`] and [`simd`].
 //!
 //! ## Frames and sign conventions
 //! These hold everywhere in flexring; other docs link here.
@@ -110,25 +104,20 @@
 
 extern crate alloc;
 
-pub mod brush;
 pub mod config;
-pub mod contact;
 pub mod error;
 pub mod inverse;
-pub mod linalg;
-mod math;
-pub mod model;
-pub mod modes;
+pub mod numeric;
 pub mod params;
-pub mod patch;
-pub mod reference;
-pub mod response;
+pub mod ring;
 pub mod rules;
 pub mod sensor;
-pub mod simd;
 pub mod sweep;
-pub mod tread;
-pub mod unilateral;
+
+// The ring's and the numerics' modules under their short paths (`flexring::model`, ...).
+pub(crate) use numeric::math;
+pub use numeric::{linalg, simd};
+pub use ring::{brush, contact, model, modes, patch, reference, response, tread, unilateral};
 
 pub use contact::PatchSpec;
 pub use error::Error;

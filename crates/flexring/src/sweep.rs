@@ -861,7 +861,7 @@ impl SweepWorker {
                 });
             }
             let (model, brush) = (&slot.model, &mut slot.brush);
-            load_case.slip = slip_for_force(
+            load_case.slip = crate::brush::slip_for_force(
                 &mut |s| {
                     model.fill_brush(brush, s)?;
                     Ok(brush.brush_force(params.radius))
@@ -1026,45 +1026,6 @@ impl SweepWorker {
             });
         }
         Ok(row)
-    }
-}
-
-/// The slip at which the brush force `fx(s)` \[N\] (eq. 10 on the normal load of the solve,
-/// [`crate::Model::fill_brush`]) reaches `target` \[N\]: the smallest |s| of the slips
-/// `±1e-4·2^k` (k = 0..13, then 1) where the force passes the target, then Brent's method on
-/// that step to 1e-15. An error when even full slip (|s| = 1) falls short.
-fn slip_for_force(fx: &mut dyn FnMut(f64) -> Result<f64>, target: f64) -> Result<f64> {
-    if target == 0.0 {
-        return Ok(0.0);
-    }
-    let sign = if target > 0.0 { 1.0 } else { -1.0 };
-    let mut force = |s: f64| -> Result<f64> { Ok(fx(s)? - target) };
-    let (mut a, mut fa) = (0.0, -target);
-    let mut k = 0;
-    loop {
-        let b = if k < 14 {
-            sign * 1e-4 * libm::pow(2.0, k as f64)
-        } else {
-            sign
-        };
-        let fb = force(b)?;
-        if (fb > 0.0) != (fa > 0.0) || fb == 0.0 {
-            let root = crate::patch::brent(&mut force, a, b, fa, fb, 1e-15, 200)?;
-            return root.map(|(s, _)| s).ok_or(Error::InvalidInput {
-                name: "fx_n",
-                value: target,
-                reason: "the slip of this force was not found in 200 iterations",
-            });
-        }
-        if k == 14 {
-            return Err(Error::InvalidInput {
-                name: "fx_n",
-                value: target,
-                reason: "the brush cannot give this force at this load: beyond the friction limit",
-            });
-        }
-        (a, fa) = (b, fb);
-        k += 1;
     }
 }
 

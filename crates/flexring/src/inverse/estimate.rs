@@ -804,18 +804,17 @@ impl Estimator {
         let f = extract_features(self.cfg.kind, t, signal, omega, self.params.radius, 0.0)?;
         // Invert L(Fz) = 2R sin φ_r(Fz), monotone, by bisection on the table.
         let target = f.contact_length_m;
-        let l = |lnf: f64| 2.0 * self.params.radius * sin(interp(&self.ln_fz, &self.phi_r, lnf));
-        let (mut lo, mut hi) = (self.ln_fz[0], self.ln_fz[TABLE - 1]);
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if l(mid) < target {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
+        let radius = self.params.radius;
+        let (ln_fz, phi_r) = (&self.ln_fz, &self.phi_r);
+        let ln = crate::numeric::roots::bisect_increasing(
+            &mut |lnf| Ok(2.0 * radius * sin(interp(ln_fz, phi_r, lnf))),
+            target,
+            ln_fz[0],
+            ln_fz[TABLE - 1],
+            60,
+        )?;
         Ok(Baseline {
-            fz_n: libm::exp(0.5 * (lo + hi)),
+            fz_n: libm::exp(ln),
             contact_length_m: target,
             centre_t_s: 0.5 * (f.entry_t_s + f.exit_t_s),
         })

@@ -481,29 +481,13 @@ fn load_case(load: LoadModel, fz_n: f64, slip: f64, phi_r: f64) -> LoadCase {
     }
 }
 
-/// The slip whose brush force is `fx` \[N\] on the patch `phi_r`, by bisection on \[−1, 1\]
-/// (the brush force is monotone in slip).
+/// The slip whose brush force is `fx` \[N\] on the patch `phi_r`
+/// ([`crate::brush::slip_for_force`], each force a solve).
 fn slip_for_force(model: &mut Model, load: LoadModel, fz: f64, fx: f64, phi_r: f64) -> Result<f64> {
-    let force = |m: &mut Model, s: f64| -> Result<f64> {
-        m.solve(&load_case(load, fz, s, phi_r)).map(|x| x.fx_n)
-    };
-    let (mut lo, mut hi) = (-1.0, 1.0);
-    if fx <= force(model, lo)? || fx >= force(model, hi)? {
-        return Err(invalid(
-            "fx_n",
-            fx,
-            "the measured Fx is beyond what the brush model can transmit (mu_d Fz)",
-        ));
-    }
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if force(model, mid)? < fx {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    Ok(0.5 * (lo + hi))
+    crate::brush::slip_for_force(
+        &mut |s| model.solve(&load_case(load, fz, s, phi_r)).map(|x| x.fx_n),
+        fx,
+    )
 }
 
 /// The offset that puts the record's patch passage (strain peak, deepest w, a_r dip) at

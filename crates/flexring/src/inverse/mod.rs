@@ -1,17 +1,16 @@
 //! The inverse problems: from measured signals back to the tire and its loads.
 //!
-//! - [`lm`]: a general Levenberg–Marquardt solver for n unknowns, its step by QR of the
-//!   scaled Jacobian ([`crate::linalg::Qr`]), its workspace allocated once, its end a
-//!   [`lm::StopReason`];
-//! - [`identify`]: fit a tire's ring parameters to measured records (uses [`lm`]);
-//! - [`estimate`]: estimate Fz, slip and Fx from one revolution in real time (a specialised
-//!   three-unknown solver, allocation-free);
-//! - [`clock`]: place a record's rows on the stream's sample clock (gaps, duplicated or
-//!   backward times, quantised clocks, the rate fitted to the times);
-//! - [`stream`]: cut a continuous stream into revolutions at the patch passages, map each to
-//!   the angle domain with its own speed, and estimate it (uses [`estimate`]).
+//! | module | what |
+//! |---|---|
+//! | [`lm`] | a general Levenberg–Marquardt solver for n unknowns (QR of the scaled Jacobian, its workspace allocated once, its end a [`lm::StopReason`]) |
+//! | `second_order` | the accelerometer's reading beyond first order, as harmonics |
+//! | [`clock`] | place a record's rows on the stream's sample clock (gaps, duplicated or backward times, quantised clocks, the rate fitted to the times) |
+//! | [`identify`] | fit a tire's ring parameters to measured records (uses [`lm`]) |
+//! | [`estimate`] | estimate Fz, slip and Fx from one revolution in real time (a specialised three-unknown solver, allocation-free) |
+//! | [`stream`] | cut a continuous stream into revolutions at the patch passages, map each to the angle domain with its own speed, and estimate it (uses [`estimate`]) |
 //!
-//! Their dense linear algebra is [`crate::linalg`].
+//! Each module uses only those above it (tests/module_graph.rs). Their dense linear algebra
+//! is [`crate::linalg`].
 
 pub mod clock;
 pub mod estimate;

@@ -330,19 +330,13 @@ impl AngleMap {
     fn index(&self, theta: f64, angle: &[f64]) -> Option<f64> {
         if let Some(tc) = self.column {
             let target = tc + theta;
-            // The last sample at or below the target, by bisection (the column increases).
-            let (mut lo, mut hi) = (0usize, angle.len().checked_sub(1)?);
-            if !(angle[lo] <= target && angle[hi] > target) {
+            // The last sample at or below the target (the column increases).
+            let last = angle.len().checked_sub(1)?;
+            if !(angle[0] <= target && angle[last] > target) {
                 return None;
             }
-            while hi - lo > 1 {
-                let mid = (lo + hi) / 2;
-                if angle[mid] <= target {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
+            let hi = angle.partition_point(|a| *a <= target);
+            let lo = hi - 1;
             let d = angle[hi] - angle[lo];
             return (d > 0.0).then(|| lo as f64 + (target - angle[lo]) / d);
         }

@@ -202,7 +202,8 @@ impl ModalResponse {
     }
 
     /// Scales mode n's coefficients by `f(n)` (a series with other weights from the same
-    /// solve, e.g. the rotation `β = Σ (1 − n²)/R · P_n` as a "v").
+    /// solve, e.g. the rotation `β = Σ (1 − n²)/R · P_n` as a "v"; the FFT kernel's, `std`).
+    #[cfg_attr(not(feature = "std"), allow(dead_code))]
     pub(crate) fn scale_modes(&mut self, f: impl Fn(usize) -> f64) {
         for n in 0..self.a.len() {
             let s = f(n);

@@ -4,6 +4,39 @@
 //! `s` has the SAE/ISO sign and τ_x is positive forward, so eq. (10) is used with
 //! `ε_x = −s`.
 
+use crate::{Error, Result};
+
+/// The slip at which a longitudinal force `fx(s)` \[N\] (the brush force of a load case:
+/// monotone in the slip, zero at zero slip) reaches `target` \[N\]: the smallest |s| of the
+/// slips `±1e-4·2^k` (k = 0..13, then ±1) where the force passes the target, then Brent's
+/// method on that step to 1e-15. An error naming `fx_n` when even full slip (|s| = 1) falls
+/// short: the brush cannot transmit more than its friction limit. The one slip solver of the
+/// sweep's force targets and of the fit's records given by force.
+pub fn slip_for_force(fx: &mut dyn FnMut(f64) -> Result<f64>, target: f64) -> Result<f64> {
+    use crate::numeric::roots::{bracket_geometric, brent};
+    if target == 0.0 {
+        return Ok(0.0);
+    }
+    let sign = if target > 0.0 { 1.0 } else { -1.0 };
+    let mut force = |s: f64| -> Result<f64> { Ok(fx(s)? - target) };
+    let beyond = Error::InvalidInput {
+        name: "fx_n",
+        value: target,
+        reason: "the brush cannot give this force at this load: beyond the friction limit",
+    };
+    let Some((a, fa, b, fb)) =
+        bracket_geometric(&mut force, (0.0, -target), sign * 1e-4, 2.0, 14, sign)?
+    else {
+        return Err(beyond);
+    };
+    let root = brent(&mut force, a, b, fa, fb, 1e-15, 200)?;
+    root.map(|(s, _)| s).ok_or(Error::InvalidInput {
+        name: "fx_n",
+        value: target,
+        reason: "the slip of this force was not found in 200 iterations",
+    })
+}
+
 /// Longitudinal contact stress τ_x at angle `phi`, eq. (10).
 ///
 /// ```text

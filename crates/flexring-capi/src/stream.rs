@@ -1,0 +1,331 @@
+//! The streaming estimator: push samples in chunks of any size, take the revolutions they
+//! complete.
+
+use crate::error::{FlexringStatus, guard, invalid, non_null};
+use crate::estimator::{FlexringEstimate, c_estimate};
+use crate::modes::resolve_modes;
+use crate::params::FlexringParams;
+use crate::sensor::sensor_kind;
+use flexring::Params;
+
+/// A streaming estimator (see `flexring::inverse::stream`): the one behind `flexring
+/// estimate` and Python's `StreamEstimator`, with the same numbers on the same samples.
+pub struct FlexringStream {
+    stream: flexring::inverse::stream::StreamEstimator,
+    /// Revolutions completed but not yet taken by the caller.
+    queue: std::collections::VecDeque<FlexringRevolution>,
+}
+
+/// One revolution of a stream.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlexringRevolution {
+    /// Its number: 1 for the first.
+    pub rev: u64,
+    /// Time of its patch passage from the stream's first sample \[s\].
+    pub t_s: f64,
+    /// Index of its first raw sample from the stream's first.
+    pub first_sample: u64,
+    /// Raw samples it spans.
+    pub samples: u64,
+    /// `FLEXRING_STATUS_OK` with an estimate, or why there is none (then `estimate` is all
+    /// NaN; `flexring_last_error_message` does not hold the reason: a later call may have
+    /// replaced it).
+    pub status: FlexringStatus,
+    /// The estimate.
+    pub estimate: FlexringEstimate,
+}
+
+fn c_revolution(r: flexring::inverse::stream::Revolution) -> FlexringRevolution {
+    let (status, estimate) = match &r.estimate {
+        Ok(e) => (FlexringStatus::Ok, c_estimate(e)),
+        Err(e) => (
+            invalid(e.clone()).0,
+            FlexringEstimate {
+                fz_n: f64::NAN,
+                fz_se_n: f64::NAN,
+                slip: f64::NAN,
+                slip_se: f64::NAN,
+                fx_n: f64::NAN,
+                fx_se_n: f64::NAN,
+                contact_length_m: f64::NAN,
+                contact_length_se_m: f64::NAN,
+                rim_lowering_m: f64::NAN,
+                rim_lowering_se_m: f64::NAN,
+                rms: f64::NAN,
+                noise: f64::NAN,
+                offset_rad: f64::NAN,
+                speed_kmh: f64::NAN,
+                p0_pa: f64::NAN,
+                iterations: 0,
+                flags: 0,
+            },
+        ),
+    };
+    FlexringRevolution {
+        rev: r.rev as u64,
+        t_s: r.t_s,
+        first_sample: r.first_sample as u64,
+        samples: r.samples as u64,
+        status,
+        estimate,
+    }
+}
+
+/// Creates a stream for `kind` (a `FlexringSensorKind` value) on a tire, at
+/// `sample_rate_hz`: `speed_kmh` > 0 is the known constant speed, ≤ 0 takes each
+/// revolution's own from its passages; `modes` harmonics compared (0: 30), a patch table
+/// of `patch_modes` modes (0: the converged rule); `gravity` non-zero for an accelerometer
+/// record with gravity; `p0_min_pa` < `p0_max_pa` (both > 0) the pressures that
+/// `flexring_stream_push_with` may give (patch tables are made over them at set-up; 0 and 0:
+/// the tire's pressure only). The lowest speed followed is 10 km/h, the largest acceleration
+/// 15 m/s^2 (as the CLI's defaults). Free it with `flexring_stream_free`.
+#[unsafe(no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn flexring_stream_new(
+    params: *const FlexringParams,
+    kind: i32,
+    sample_rate_hz: f64,
+    speed_kmh: f64,
+    modes: u32,
+    patch_modes: u32,
+    gravity: i32,
+    p0_min_pa: f64,
+    p0_max_pa: f64,
+    out: *mut *mut FlexringStream,
+) -> FlexringStatus {
+    guard(|| {
+        non_null(params, "params")?;
+        non_null(out, "out")?;
+        let kind = sensor_kind(kind)?;
+        if speed_kmh.is_nan() {
+            return Err((
+                FlexringStatus::InvalidArgument,
+                "invalid input `speed_kmh` = NaN: give a speed > 0, or <= 0 for each revolution's own".into(),
+            ));
+        }
+        // SAFETY: checked non-null.
+        let p: Params = unsafe { *params }.into();
+        let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(kind);
+        if modes > 0 {
+            cfg.modes = modes as usize;
+        }
+        cfg.patch_modes = resolve_modes(&p, patch_modes);
+        cfg.gravity = gravity != 0;
+        if p0_min_pa != 0.0 || p0_max_pa != 0.0 {
+            cfg.p0_range_pa = Some([p0_min_pa, p0_max_pa]);
+        }
+        let mut sc = flexring::inverse::stream::StreamConfig::new(sample_rate_hz);
+        sc.speed_kmh = (speed_kmh > 0.0).then_some(speed_kmh);
+        let stream =
+            flexring::inverse::stream::StreamEstimator::new(&p, cfg, sc).map_err(invalid)?;
+        let s = FlexringStream {
+            stream,
+            queue: std::collections::VecDeque::with_capacity(64),
+        };
+        // SAFETY: checked non-null.
+        unsafe { *out = Box::into_raw(Box::new(s)) };
+        Ok(())
+    })
+}
+
+/// Moves up to `capacity` queued revolutions into `out`, their count into `*written`.
+fn drain(
+    s: &mut FlexringStream,
+    out: *mut FlexringRevolution,
+    capacity: usize,
+    written: &mut usize,
+) {
+    *written = 0;
+    while *written < capacity {
+        let Some(r) = s.queue.pop_front() else { break };
+        // SAFETY: the caller guarantees `capacity` elements at `out` (checked non-null).
+        unsafe { *out.add(*written) = r };
+        *written += 1;
+    }
+}
+
+/// Pushes `n` samples and writes the revolutions completed so far (up to `capacity`) into
+/// `out`, their number into `*written`. Revolutions beyond `capacity` stay queued for the
+/// next call (`n` may be 0 to take them): none is lost. `out` may be NULL when `capacity`
+/// is 0.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_stream_push(
+    stream: *mut FlexringStream,
+    samples: *const f64,
+    n: usize,
+    out: *mut FlexringRevolution,
+    capacity: usize,
+    written: *mut usize,
+) -> FlexringStatus {
+    // SAFETY: the caller's guarantees, passed on; no pressure, no wheel angle.
+    unsafe {
+        flexring_stream_push_with(
+            stream,
+            samples,
+            std::ptr::null(),
+            std::ptr::null(),
+            n,
+            out,
+            capacity,
+            written,
+        )
+    }
+}
+
+/// `flexring_stream_push` with, optionally, the inflation pressure \[Pa\] and the wheel
+/// angle \[rad\] at each of the `n` samples (each NULL when not known): each revolution is
+/// then estimated at its passage's pressure (within the stream's `p0_min_pa..p0_max_pa`;
+/// outside, that revolution gets an error status) and takes its angle from the wheel angle.
+#[unsafe(no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn flexring_stream_push_with(
+    stream: *mut FlexringStream,
+    samples: *const f64,
+    p0_pa: *const f64,
+    wheel_angle_rad: *const f64,
+    n: usize,
+    out: *mut FlexringRevolution,
+    capacity: usize,
+    written: *mut usize,
+) -> FlexringStatus {
+    guard(|| {
+        non_null(stream, "stream")?;
+        non_null(written, "written")?;
+        if n > 0 {
+            non_null(samples, "samples")?;
+        }
+        if capacity > 0 {
+            non_null(out, "out")?;
+        }
+        // SAFETY: checked non-null; the caller guarantees n values behind each non-NULL.
+        let s = unsafe { &mut *stream };
+        let slice = |p: *const f64| {
+            (!p.is_null() && n > 0).then(|| unsafe { std::slice::from_raw_parts(p, n) })
+        };
+        if n > 0 {
+            let y = unsafe { std::slice::from_raw_parts(samples, n) };
+            let queue = &mut s.queue;
+            s.stream
+                .push_with(y, slice(p0_pa), slice(wheel_angle_rad), &mut |r| {
+                    queue.push_back(c_revolution(r))
+                })
+                .map_err(invalid)?;
+        }
+        // SAFETY: checked non-null.
+        drain(s, out, capacity, unsafe { &mut *written });
+        Ok(())
+    })
+}
+
+/// Ends the stream (the revolutions its last samples complete) and writes the queued
+/// revolutions as `flexring_stream_push` does; call it again while `*written ==
+/// capacity` to take the rest.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_stream_finish(
+    stream: *mut FlexringStream,
+    out: *mut FlexringRevolution,
+    capacity: usize,
+    written: *mut usize,
+) -> FlexringStatus {
+    guard(|| {
+        non_null(stream, "stream")?;
+        non_null(written, "written")?;
+        if capacity > 0 {
+            non_null(out, "out")?;
+        }
+        // SAFETY: checked non-null.
+        let s = unsafe { &mut *stream };
+        let queue = &mut s.queue;
+        s.stream.finish(&mut |r| queue.push_back(c_revolution(r)));
+        // SAFETY: checked non-null.
+        drain(s, out, capacity, unsafe { &mut *written });
+        Ok(())
+    })
+}
+
+/// Frees a stream (NULL is ignored). Freeing it twice, or using it after, is undefined
+/// behaviour.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_stream_free(stream: *mut FlexringStream) {
+    if !stream.is_null() {
+        // SAFETY: made by Box::into_raw in flexring_stream_new.
+        drop(unsafe { Box::from_raw(stream) });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ptr;
+
+    #[test]
+    fn a_stream_refuses_bad_inputs_and_keeps_what_does_not_fit() {
+        let mut p = FlexringParams::from(Params::preset(flexring::Preset::Int1));
+        let mut st: *mut FlexringStream = ptr::null_mut();
+        unsafe {
+            for (fs, v) in [(f64::NAN, 0.0), (0.0, 0.0), (10_000.0, f64::NAN)] {
+                let s = flexring_stream_new(&p, 0, fs, v, 30, 0, 0, 0.0, 0.0, &mut st);
+                assert_eq!(s, FlexringStatus::InvalidArgument, "{fs} {v}");
+                assert!(st.is_null());
+            }
+            assert_eq!(
+                flexring_stream_new(&p, 9, 10_000.0, 0.0, 30, 0, 0, 0.0, 0.0, &mut st),
+                FlexringStatus::InvalidArgument
+            );
+            p.ei = -1.0;
+            assert_eq!(
+                flexring_stream_new(&p, 0, 10_000.0, 0.0, 30, 0, 0, 0.0, 0.0, &mut st),
+                FlexringStatus::InvalidArgument
+            );
+            p = FlexringParams::from(Params::preset(flexring::Preset::Int1));
+            assert_eq!(
+                flexring_stream_new(&p, 0, 10_000.0, 60.0, 30, 0, 0, 0.0, 0.0, &mut st),
+                FlexringStatus::Ok
+            );
+            // A strain-like signal: a patch bump once per revolution (867 samples).
+            let y: Vec<f64> = (0..867 * 8)
+                .map(|j| {
+                    let phi = (j % 867) as f64 / 867.0 * 2.0 * std::f64::consts::PI - 3.0;
+                    2e-3 * (-phi * phi / 0.02).exp()
+                })
+                .collect();
+            let mut written = 0usize;
+            // Capacity 0: everything stays queued.
+            assert_eq!(
+                flexring_stream_push(st, y.as_ptr(), y.len(), ptr::null_mut(), 0, &mut written),
+                FlexringStatus::Ok
+            );
+            assert_eq!(written, 0);
+            let mut out = [FlexringRevolution {
+                rev: 0,
+                t_s: 0.0,
+                first_sample: 0,
+                samples: 0,
+                status: FlexringStatus::Ok,
+                estimate: FlexringEstimate::default(),
+            }; 2];
+            let mut got = vec![];
+            loop {
+                assert_eq!(
+                    flexring_stream_finish(st, out.as_mut_ptr(), 2, &mut written),
+                    FlexringStatus::Ok
+                );
+                got.extend_from_slice(&out[..written]);
+                if written < 2 {
+                    break;
+                }
+            }
+            assert!(got.len() >= 5, "{}", got.len());
+            for (k, r) in got.iter().enumerate() {
+                assert_eq!(r.rev, k as u64 + 1);
+            }
+            assert_eq!(
+                flexring_stream_push(st, ptr::null(), 3, ptr::null_mut(), 0, &mut written),
+                FlexringStatus::NullPointer
+            );
+            flexring_stream_free(st);
+            flexring_stream_free(ptr::null_mut());
+        }
+    }
+}
