@@ -12,14 +12,22 @@
 #![allow(clippy::missing_safety_doc)]
 
 // The modules are declared in the order of the header: cbindgen emits the functions in the
-// order it reads them (this file, then each module in turn). The layering is
-// modes < error < params < model < sensor < estimator < stream: each uses only those before it.
-mod error;
-mod estimator;
-mod model;
+// order it reads them (this file, then each module in turn); each stands alone, as rustfmt
+// sorts adjacent declarations.
+// The layering is error < params < modes < model < sensor < estimator < stream: each uses only
+// those before it (flexring-testkit's module-graph test checks that there is no cycle).
 mod modes;
+
+mod error;
+
 mod params;
+
+mod model;
+
 mod sensor;
+
+mod estimator;
+
 mod stream;
 
 pub use error::{FlexringStatus, flexring_last_error_message};

@@ -2,8 +2,8 @@
 //! `flexring_solve`, `flexring_evaluate`, `flexring_sensor_sample` and `flexring_estimate`
 //! (cold and warm), counted by a per-thread global allocator.
 
-use flexring_bench::{Counting, allocations};
 use flexring_capi::*;
+use flexring_testkit::{Counting, allocations};
 use std::ptr;
 
 #[global_allocator]

@@ -127,7 +127,7 @@ impl ColumnArgs {
     /// Opens a record (CSV or Parquet; `-` is standard input) and prints the note on the
     /// columns it does not read, if any.
     fn open(&self, path: &str) -> Result<flexring_io::reader::FileReader> {
-        let r = flexring_io::reader::open_record(path, &self.options())?;
+        let r = flexring_io::open_record(path, &self.options())?;
         if let Some(n) = r.note() {
             eprintln!("note: {n}");
         }

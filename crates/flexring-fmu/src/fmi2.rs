@@ -81,8 +81,9 @@ pub struct fmi2CallbackFunctions {
 pub(crate) enum Logger {
     /// `fmi2CallbackLogger`.
     V2(Option<fmi2CallbackLogger>),
-    /// `fmi3LogMessageCallback`.
-    V3(crate::fmi3::fmi3LogMessageCallback),
+    /// `fmi3LogMessageCallback`, spelled out (environment, status, category, message) so
+    /// that this module, which `fmi3` builds on, does not use `fmi3`: the same type.
+    V3(Option<unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char)>),
 }
 
 /// An instance with what the C side gave it: its name, logger and environment.

@@ -5,10 +5,10 @@
 //! per-thread global allocator. (The estimator FMU keeps its inputs for a serialised state,
 //! so its steps allocate as that history grows; see `unit::MAX_HISTORY_STEPS`.)
 
-use flexring_bench::{Counting, allocations};
 use flexring_fmu::FmuKind;
 use flexring_fmu::fmi2::*;
 use flexring_fmu::variables::value_reference;
+use flexring_testkit::{Counting, allocations};
 use std::ffi::CString;
 
 #[global_allocator]

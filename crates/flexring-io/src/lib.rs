@@ -11,12 +11,16 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
+mod cases;
 pub mod files;
+mod open;
 #[cfg(feature = "parquet")]
 mod parquet_io;
 pub mod reader;
 pub mod sweep;
+mod table;
 pub use files::{check_stdout, write_atomically, write_output};
+pub use open::open_record;
 #[cfg(feature = "parquet")]
 pub use parquet_io::{TableWriter, write_parquet};
 
@@ -630,13 +634,13 @@ pub const RECORD_CONDITIONS: [&str; 24] = [
     "patch_length_m",
 ];
 
-/// Reads a measurement record file ([`reader::open_record`]: CSV, or Parquet with the
+/// Reads a measurement record file ([`open_record`]: CSV, or Parquet with the
 /// `parquet` feature) with the default column options (see [`record_from_reader`]).
 pub fn read_record(
     path: &Path,
     overrides: &[(String, String)],
 ) -> Result<flexring::inverse::identify::Record> {
-    let mut r = reader::open_record(
+    let mut r = open_record(
         &path.display().to_string(),
         &reader::ColumnOptions::default(),
     )?;

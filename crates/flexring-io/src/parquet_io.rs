@@ -156,7 +156,7 @@ pub fn write_parquet(
 pub(crate) fn read_cells(
     path: &str,
     max_rows: usize,
-) -> Result<(Vec<String>, Vec<crate::sweep::CellRow>)> {
+) -> Result<(Vec<String>, Vec<crate::table::CellRow>)> {
     use arrow_array::StringArray;
     let file = std::fs::File::open(path).map_err(|source| IoError::File {
         path: path.to_string(),
@@ -171,7 +171,7 @@ pub(crate) fn read_cells(
         .iter()
         .map(|f| f.name().clone())
         .collect();
-    let mut rows: Vec<crate::sweep::CellRow> = Vec::new();
+    let mut rows: Vec<crate::table::CellRow> = Vec::new();
     for batch in builder.build().map_err(|e| parquet_error(path, e))? {
         let batch = batch.map_err(|e| parquet_error(path, e))?;
         let first = rows.len();
@@ -213,8 +213,8 @@ pub struct TableWriter<W: std::io::Write + Send> {
     schema: Arc<Schema>,
 }
 
-fn data_type(c: &crate::sweep::Column) -> DataType {
-    use crate::sweep::Column;
+fn data_type(c: &crate::table::Column) -> DataType {
+    use crate::table::Column;
     match c {
         Column::F64(_) => DataType::Float64,
         Column::I64(_) => DataType::Int64,
@@ -229,7 +229,7 @@ impl<W: std::io::Write + Send> TableWriter<W> {
     /// A writer of tables with the columns of `first` into `out`.
     pub fn new(
         out: W,
-        first: &crate::sweep::Table,
+        first: &crate::table::Table,
         metadata: &[(String, String)],
     ) -> std::io::Result<TableWriter<W>> {
         // The description goes in the Arrow schema (pyarrow's `schema.metadata`) and in the
@@ -259,8 +259,8 @@ impl<W: std::io::Write + Send> TableWriter<W> {
     }
 
     /// Writes `t` as one row group.
-    pub fn write(&mut self, t: &crate::sweep::Table) -> std::io::Result<()> {
-        use crate::sweep::Column;
+    pub fn write(&mut self, t: &crate::table::Table) -> std::io::Result<()> {
+        use crate::table::Column;
         use arrow_array::builder::{Float64Builder, ListBuilder};
         use arrow_array::{Int64Array, StringArray};
         let arrays: Vec<Arc<dyn Array>> = t
@@ -303,36 +303,5 @@ impl<W: std::io::Write + Send> TableWriter<W> {
             .close()
             .map(|_| ())
             .map_err(|e| std::io::Error::other(e.to_string()))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_parquet_copy_reads_as_the_csv() {
-        let dir = std::env::temp_dir().join(format!("flexring-pq-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let p = dir.join("r.parquet");
-        let t: Vec<f64> = (0..20).map(|j| j as f64 * 1e-4).collect();
-        let y: Vec<f64> = (0..20).map(|j| 1e-4 * j as f64).collect();
-        write_parquet(
-            &p,
-            &[("fz_n".into(), "1500".into())],
-            &[("t_s", &t), ("strain", &y)],
-        )
-        .unwrap();
-        let mut r =
-            crate::reader::open_record(p.to_str().unwrap(), &ColumnOptions::default()).unwrap();
-        assert_eq!(r.condition("fz_n").map(|c| c.0), Some("1500"));
-        let mut n = 0;
-        while let Some(row) = r.next_row().unwrap() {
-            assert_eq!(row.t_s, Some(t[n]));
-            assert_eq!(row.y, y[n]);
-            n += 1;
-        }
-        assert_eq!(n, 20);
-        std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -448,36 +448,6 @@ pub struct RecordReader<R: BufRead> {
 /// A file's reader: a CSV stream or a Parquet table.
 pub type FileReader = RecordReader<std::io::BufReader<Box<dyn Read>>>;
 
-/// Opens a record: Parquet when the file starts with `PAR1` (with the `parquet` feature),
-/// else CSV; `-` is standard input (CSV).
-pub fn open_record(path: &str, opts: &ColumnOptions) -> Result<FileReader> {
-    let file_error = |source| IoError::File {
-        path: path.to_string(),
-        action: "read",
-        source,
-    };
-    if path == "-" {
-        let r: Box<dyn Read> = Box::new(std::io::stdin());
-        return RecordReader::csv(std::io::BufReader::new(r), "<stdin>", opts);
-    }
-    let mut f = std::fs::File::open(path).map_err(file_error)?;
-    let mut magic = [0u8; 4];
-    let n = f.read(&mut magic).map_err(file_error)?;
-    let head = std::io::Cursor::new(magic[..n].to_vec());
-    if &magic[..n] == b"PAR1" {
-        #[cfg(feature = "parquet")]
-        return crate::parquet_io::read(path, opts);
-        #[cfg(not(feature = "parquet"))]
-        return Err(record_error(
-            path,
-            0,
-            "a Parquet file: this build of flexring was made without the `parquet` feature".into(),
-        ));
-    }
-    let r: Box<dyn Read> = Box::new(head.chain(f));
-    RecordReader::csv(std::io::BufReader::new(r), path, opts)
-}
-
 /// Reads one line (at most [`MAX_LINE_BYTES`]); None at the end.
 fn read_line<R: BufRead>(
     r: &mut R,

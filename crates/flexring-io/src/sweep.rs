@@ -6,6 +6,8 @@
 //! [`WARM_BLOCK`] aligned on the case index, each block runs in order on one worker from a
 //! cold start, and the blocks are put back in order.
 
+pub use crate::cases::{MAX_CASE_ROWS, cases_from_csv, read_cases};
+pub use crate::table::{Column, Table, table_to_csv};
 use crate::{IoError, Result};
 use flexring::sweep::{
     Base, Cases, FEATURE_COLUMNS, ROW_COLUMNS, SweepCase, SweepKey, SweepOptions, SweepRow,
@@ -25,85 +27,6 @@ pub struct Sweep {
     pub base: Base,
     /// What to compute.
     pub options: SweepOptions,
-}
-
-/// One column of a [`Table`]. A missing value (an error row's outputs, a feature the sensor
-/// does not have) is NaN in a float column and `None` elsewhere; no output is NaN otherwise.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Column {
-    /// Floats.
-    F64(Vec<f64>),
-    /// Integers (the case index, the modes).
-    I64(Vec<Option<i64>>),
-    /// Text (the preset, the error).
-    Str(Vec<Option<String>>),
-    /// A list of floats per row: row `i` is `values[offsets[i]..offsets[i + 1]]`.
-    List {
-        /// N + 1 offsets.
-        offsets: Vec<usize>,
-        /// The values.
-        values: Vec<f64>,
-    },
-}
-
-impl Column {
-    fn len(&self) -> usize {
-        match self {
-            Column::F64(v) => v.len(),
-            Column::I64(v) => v.len(),
-            Column::Str(v) => v.len(),
-            Column::List { offsets, .. } => offsets.len().saturating_sub(1),
-        }
-    }
-}
-
-/// The rows of some cases, by column.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Table {
-    /// Index of the first row's case.
-    pub start: usize,
-    /// `(name, column)`, in the documented order ([`Sweep::columns`]).
-    pub columns: Vec<(String, Column)>,
-}
-
-impl Table {
-    /// Number of rows.
-    pub fn len(&self) -> usize {
-        self.columns.first().map_or(0, |c| c.1.len())
-    }
-
-    /// Whether it has no rows.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// The column `name`.
-    pub fn column(&self, name: &str) -> Option<&Column> {
-        self.columns.iter().find(|c| c.0 == name).map(|c| &c.1)
-    }
-
-    /// Appends the rows of `other` (with the same columns).
-    pub fn append(&mut self, other: Table) {
-        for ((_, a), (_, b)) in self.columns.iter_mut().zip(other.columns) {
-            match (a, b) {
-                (Column::F64(a), Column::F64(b)) => a.extend(b),
-                (Column::I64(a), Column::I64(b)) => a.extend(b),
-                (Column::Str(a), Column::Str(b)) => a.extend(b),
-                (
-                    Column::List { offsets, values },
-                    Column::List {
-                        offsets: o,
-                        values: v,
-                    },
-                ) => {
-                    let base = values.len();
-                    offsets.extend(o.iter().skip(1).map(|x| x + base));
-                    values.extend(v);
-                }
-                _ => {}
-            }
-        }
-    }
 }
 
 /// What one block of cases gave.
@@ -460,46 +383,6 @@ impl Sweep {
     }
 }
 
-/// A table as CSV (without its list columns): a header, then one line per row, floats in
-/// shortest round-trip notation, missing values empty.
-pub fn table_to_csv(t: &Table, header: bool, out: &mut Vec<u8>) -> Result<()> {
-    let mut w = csv::WriterBuilder::new().from_writer(out);
-    let cols: Vec<&(String, Column)> = t
-        .columns
-        .iter()
-        .filter(|c| !matches!(c.1, Column::List { .. }))
-        .collect();
-    let err = |e: csv::Error| IoError::Record {
-        path: "csv".into(),
-        line: 0,
-        message: e.to_string(),
-    };
-    if header {
-        w.write_record(cols.iter().map(|c| c.0.as_str()))
-            .map_err(err)?;
-    }
-    let mut cells: Vec<String> = Vec::with_capacity(cols.len());
-    for i in 0..t.len() {
-        cells.clear();
-        for (_, c) in &cols {
-            cells.push(match c {
-                Column::F64(v) if v[i].is_finite() => format!("{:?}", v[i]),
-                Column::F64(_) => String::new(),
-                Column::I64(v) => v[i].map_or(String::new(), |x| x.to_string()),
-                Column::Str(v) => v[i].clone().unwrap_or_default(),
-                Column::List { .. } => String::new(),
-            });
-        }
-        w.write_record(&cells).map_err(err)?;
-    }
-    w.flush().map_err(|e| IoError::Record {
-        path: "csv".into(),
-        line: 0,
-        message: e.to_string(),
-    })?;
-    Ok(())
-}
-
 /// The flag that SIGINT (Ctrl-C) sets, once [`interrupt_flag`] has installed the handler; a
 /// second Ctrl-C ends the process as usual.
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
@@ -525,114 +408,4 @@ pub fn interrupt_flag() -> &'static AtomicBool {
         );
     }
     &INTERRUPTED
-}
-
-/// The most rows a case table may have.
-pub const MAX_CASE_ROWS: usize = 10_000_000;
-
-/// A row of text cells and its line (or row number) in the file.
-pub(crate) type CellRow = (usize, Vec<String>);
-
-/// Columns of a case table: each a key ([`flexring::sweep::SWEEP_KEYS`]) and its values as
-/// text cells, with the line of each row (for the errors).
-fn cases_from_cells(path: &str, names: &[String], rows: &[CellRow]) -> Result<Cases> {
-    let mut axes = Vec::with_capacity(names.len());
-    for (c, name) in names.iter().enumerate() {
-        let key = SweepKey::from_name(name.trim()).map_err(|e| {
-            crate::record_error(
-                path,
-                1,
-                format!("column `{}`: {e}", crate::reader::quote(name)),
-            )
-        })?;
-        let values = if key == SweepKey::Preset {
-            let mut v = Vec::with_capacity(rows.len());
-            for (line, r) in rows {
-                v.push(flexring::Preset::from_name(r[c].trim()).map_err(|e| {
-                    crate::record_error(path, *line, format!("column `preset`: {e}"))
-                })?);
-            }
-            Values::Presets(v)
-        } else {
-            let mut v = Vec::with_capacity(rows.len());
-            for (line, r) in rows {
-                let x = r[c]
-                    .trim()
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| {
-                        crate::record_error(
-                            path,
-                            *line,
-                            format!(
-                                "column `{name}`: `{}` is not a finite number",
-                                crate::reader::quote(&r[c])
-                            ),
-                        )
-                    })?;
-                v.push(x);
-            }
-            Values::Numbers(v)
-        };
-        axes.push(flexring::sweep::Axis { key, values });
-    }
-    Cases::table(axes).map_err(|e| IoError::Core {
-        source_name: path.to_string(),
-        error: e,
-    })
-}
-
-/// Reads a case table: CSV (a header of keys, one case per line; `#` lines skipped) or
-/// Parquet (`.parquet`: float or integer columns, `preset` as text), at most
-/// [`MAX_CASE_ROWS`] rows. Every column must be a sweep key.
-pub fn read_cases(path: &str) -> Result<Cases> {
-    if path.ends_with(".parquet") {
-        #[cfg(feature = "parquet")]
-        {
-            let (names, rows) = crate::parquet_io::read_cells(path, MAX_CASE_ROWS)?;
-            return cases_from_cells(path, &names, &rows);
-        }
-        #[cfg(not(feature = "parquet"))]
-        return Err(crate::record_error(
-            path,
-            0,
-            "this build of flexring has no Parquet (the `parquet` feature)".into(),
-        ));
-    }
-    let file = std::fs::File::open(path).map_err(|source| IoError::File {
-        path: path.to_string(),
-        action: "read",
-        source,
-    })?;
-    cases_from_csv(std::io::Read::take(file, crate::MAX_TEXT_BYTES), path)
-}
-
-/// A CSV case table from `reader` (called `path` in errors), as [`read_cases`] reads it.
-pub fn cases_from_csv(reader: impl std::io::Read, path: &str) -> Result<Cases> {
-    let mut r = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .from_reader(std::io::BufReader::new(reader));
-    let bad = |line: usize, e: csv::Error| crate::record_error(path, line, e.to_string());
-    let names: Vec<String> = r
-        .headers()
-        .map_err(|e| bad(1, e))?
-        .iter()
-        .map(|h| h.trim_start_matches('\u{feff}').to_string())
-        .collect();
-    let mut rows = Vec::new();
-    for rec in r.records() {
-        let rec = rec.map_err(|e| bad(0, e))?;
-        let line = rec.position().map_or(0, |p| p.line() as usize);
-        if rows.len() >= MAX_CASE_ROWS {
-            return Err(crate::record_error(
-                path,
-                line,
-                format!("more than {MAX_CASE_ROWS} cases"),
-            ));
-        }
-        rows.push((line, rec.iter().map(String::from).collect::<Vec<_>>()));
-    }
-    cases_from_cells(path, &names, &rows)
 }

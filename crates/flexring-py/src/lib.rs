@@ -710,7 +710,7 @@ fn read_record<'py>(
         signal_unit,
         sensor: sensor.map(sensor_kind).transpose()?,
     };
-    let mut r = flexring_io::reader::open_record(path, &opts).map_err(value_error)?;
+    let mut r = flexring_io::open_record(path, &opts).map_err(value_error)?;
     let (mut t, mut phi, mut y, mut p0) = (vec![], vec![], vec![], vec![]);
     while let Some(row) = r.next_row().map_err(value_error)? {
         t.push(row.t_s.unwrap_or(f64::NAN));

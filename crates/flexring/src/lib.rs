@@ -36,7 +36,8 @@
 //!
 //! ## Layout
 //! The modules depend on each other one way only, in this order (each uses only those
-//! above it; the test `module_graph_has_no_cycle` checks it):
+//! above it; flexring-testkit's `tests/module_graph.rs` checks it, at every folder, and for
+//! every crate of the workspace):
 //!
 //! | module | physics |
 //! |---|---|

@@ -6,7 +6,7 @@ use flexring::inverse::estimate::{Estimator, EstimatorConfig};
 use flexring::response::GridEvaluator;
 use flexring::sensor::{Sampling, SensorKind, SensorPlan, add_noise};
 use flexring::{LoadCase, LoadModel, Model, ModelConfig, PatchSpec, Preset};
-use flexring_bench::{Counting, allocations};
+use flexring_testkit::{Counting, allocations};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;

@@ -7,7 +7,7 @@
 use flexring::sensor::{Sampling, SensorKind, SensorPlan, extract_features};
 use flexring::sweep::{Axis, Base, Cases, SweepCase, SweepOptions, SweepWorker, WARM_BLOCK};
 use flexring::{LoadCase, LoadModel, Model, ModelConfig, PatchSpec, Preset};
-use flexring_bench::{Counting, allocations};
+use flexring_testkit::{Counting, allocations};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;

@@ -9,7 +9,7 @@
 //! | [`estimate`] | estimate Fz, slip and Fx from one revolution in real time (a specialised three-unknown solver, allocation-free) |
 //! | [`stream`] | cut a continuous stream into revolutions at the patch passages, map each to the angle domain with its own speed, and estimate it (uses [`estimate`]) |
 //!
-//! Each module uses only those above it (tests/module_graph.rs). Their dense linear algebra
+//! Each module uses only those above it (flexring-testkit's `tests/module_graph.rs`). Their dense linear algebra
 //! is [`crate::linalg`].
 
 pub mod clock;

@@ -7,7 +7,7 @@
 //! | [`roots`] | root finders: Brent on a bracket, geometric bracketing, bisection |
 //! | [`linalg`] | small dense linear algebra (QR, LU, Cholesky, 3×3) in caller buffers |
 //!
-//! Each module uses only those above it (tests/module_graph.rs).
+//! Each module uses only those above it (flexring-testkit's `tests/module_graph.rs`).
 
 pub mod linalg;
 pub mod math;

@@ -13,7 +13,7 @@
 //! | [`model`] | plan once, solve many: [`crate::Model`] |
 //! | [`mod@reference`] | the slow, obviously correct triple sum of eq. (15) |
 //!
-//! Each module uses only those above it (tests/module_graph.rs). The crate root re-exports
+//! Each module uses only those above it (flexring-testkit's `tests/module_graph.rs`). The crate root re-exports
 //! each under its short path (`flexring::model`, `flexring::response`, ...).
 
 pub mod brush;

@@ -1,0 +1,182 @@
+//! The records the tests, examples and benches share: a revolution as `flexring signal` makes
+//! it, and a strain stream at a varying speed.
+
+use flexring::{LoadCase, Model, ModelConfig, Result};
+
+/// The wheel angle of [`strain_record`] at each sample \[rad\]: the speed `kmh(t)` \[km/h\]
+/// integrated (trapezoidal rule, 16 steps per sample) for a radius `r` \[m\], from 0.3
+/// revolutions before a passage (the passages are at multiples of 2π).
+pub fn wheel_angle(r: f64, kmh: &impl Fn(f64) -> f64, seconds: f64, fs: f64) -> Vec<f64> {
+    use std::f64::consts::PI;
+    let n = (seconds * fs) as usize;
+    let mut theta = vec![0.0; n];
+    let mut th = -0.3 * 2.0 * PI;
+    let sub = 16;
+    let h = 1.0 / fs / sub as f64;
+    for (j, t) in theta.iter_mut().enumerate() {
+        *t = th;
+        for s in 0..sub {
+            let t0 = j as f64 / fs + s as f64 * h;
+            let w0 = flexring::kmh_to_mps(kmh(t0)) / r;
+            let w1 = flexring::kmh_to_mps(kmh(t0 + h)) / r;
+            th += 0.5 * (w0 + w1) * h;
+        }
+    }
+    theta
+}
+
+/// A strain record of `seconds` at `fs` \[Hz\] with the wheel's speed `kmh(t)` \[km/h\]: the
+/// wheel angle integrated from the speed (trapezoidal rule, 16 steps per sample, starting
+/// 0.3 revolutions before a passage), every revolution's samples (half a revolution either
+/// side of its patch passage) the model's strain at the sensor's angle (120 modes, the
+/// modal series evaluated at each sample's own angle, not resampled), solved at the speed of
+/// that passage, on the paper's model (the parabola, as the stream bench has always been
+/// measured); Gaussian noise of `noise` times the record's range (seed 7). The test and
+/// bench signal at varying speed.
+pub fn strain_record(
+    p: &flexring::Params,
+    fz: f64,
+    kmh: impl Fn(f64) -> f64,
+    seconds: f64,
+    fs: f64,
+    noise: f64,
+) -> Result<Vec<f64>> {
+    use flexring::sensor::{Placement, SensorKind, add_noise};
+    use std::f64::consts::PI;
+    let n = (seconds * fs) as usize;
+    let r = p.radius;
+    let theta = wheel_angle(r, &kmh, seconds, fs);
+    let kind = SensorKind::Strain;
+    let mut y = vec![0.0; n];
+    let mut j = 0;
+    while j < n {
+        let k = (theta[j] / (2.0 * PI)).round();
+        let end = (j..n)
+            .find(|&i| (theta[i] / (2.0 * PI)).round() != k)
+            .unwrap_or(n);
+        // The speed at this revolution's passage (θ = 2πk), at its nearest sample.
+        let jp = (j..end)
+            .min_by(|&a, &b| {
+                (theta[a] - 2.0 * PI * k)
+                    .abs()
+                    .total_cmp(&(theta[b] - 2.0 * PI * k).abs())
+            })
+            .unwrap_or(j);
+        let v = kmh(jp as f64 / fs);
+        let mut m = Model::new(
+            p,
+            ModelConfig {
+                speed_kmh: v,
+                modes: 120,
+                load_steps: 100,
+            },
+        )?;
+        m.solve(&LoadCase {
+            fz_n: fz,
+            load: flexring::LoadModel::Distributed,
+            ..LoadCase::default()
+        })?;
+        let phi: Vec<f64> = theta[j..end].iter().map(|t| t - 2.0 * PI * k).collect();
+        let at = Placement {
+            radius_m: r,
+            sensor_offset_m: p.inner_liner_offset(),
+            omega_rad_per_s: flexring::kmh_to_mps(v) / r,
+        };
+        m.response().evaluate_series(
+            &phi,
+            |n| kind.field_weights(0, n, &at),
+            kind.field_constant(0, &at),
+            &mut y[j..end],
+        )?;
+        j = end;
+    }
+    let (lo, hi) = y
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    add_noise(&mut y, noise * (hi - lo), 7)?;
+    Ok(y)
+}
+
+/// One noiseless revolution of `kind` as `flexring signal` makes it (120 modes, 100 load
+/// steps, 10 kHz, mounted at −π so the patch passes mid-revolution) for the tire `p` at `fz`
+/// \[N\], `slip` and `kmh` \[km/h\], with the true summary. The accuracy example, the
+/// mismatch example and the estimator's tests share it.
+pub fn revolution(
+    p: &flexring::Params,
+    kind: flexring::sensor::SensorKind,
+    fz: f64,
+    slip: f64,
+    kmh: f64,
+    load: flexring::LoadModel,
+) -> Result<(Vec<f64>, flexring::Summary)> {
+    use flexring::sensor::{Sampling, SensorPlan};
+    let fs = 10_000.0;
+    let mut m = Model::new(
+        p,
+        ModelConfig {
+            speed_kmh: kmh,
+            modes: 120,
+            load_steps: 100,
+        },
+    )?;
+    let mut plan = SensorPlan::new(p, kmh, 120, kind, &Sampling::new(p, fs))?;
+    let (mut a, mut b) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
+    let s = plan.signal(
+        &mut m,
+        &LoadCase {
+            fz_n: fz,
+            slip,
+            load,
+            ..LoadCase::default()
+        },
+        &mut a,
+        &mut b,
+    )?;
+    a.truncate(plan.samples_per_revolution().round() as usize);
+    Ok((a, s))
+}
+
+/// The stream case of BENCHMARKS.md: INT1 strain at 1500 N, 10 kHz, 1 % noise, the speed
+/// going 40 → 100 → 40 km/h over 6 s (±5.6 m/s²), pushed in chunks of 4096 samples through
+/// one stream whose every revolution has its own speed.
+#[derive(Debug)]
+pub struct StreamCase {
+    /// The record.
+    pub record: Vec<f64>,
+    /// The stream.
+    pub stream: flexring::inverse::stream::StreamEstimator,
+}
+
+impl StreamCase {
+    /// Sets the case up (allocates).
+    pub fn new() -> Result<StreamCase> {
+        use flexring::inverse::estimate::EstimatorConfig;
+        use flexring::inverse::stream::{StreamConfig, StreamEstimator};
+        let p = flexring::Preset::Int1.params();
+        let fs = 10_000.0;
+        let kmh = |t: f64| 40.0 + 60.0 * (1.0 - (t / 3.0 - 1.0).abs()).clamp(0.0, 1.0);
+        let record = strain_record(&p, 1500.0, kmh, 6.0, fs, 0.01)?;
+        let mut cfg = EstimatorConfig::new(flexring::sensor::SensorKind::Strain);
+        cfg.patch_modes = 120;
+        cfg.load = flexring::LoadModel::Distributed;
+        let stream = StreamEstimator::new(&p, cfg, StreamConfig::new(fs))?;
+        Ok(StreamCase { record, stream })
+    }
+
+    /// Pushes the whole record once more; returns the revolutions it completed, and how
+    /// many of them had an estimate without flags.
+    pub fn run(&mut self) -> (usize, usize) {
+        let (mut revs, mut ok) = (0, 0);
+        for c in self.record.chunks(4096) {
+            self.stream.push(c, &mut |r| {
+                revs += 1;
+                if r.estimate.is_ok_and(|e| e.flags == 0) {
+                    ok += 1;
+                }
+            });
+        }
+        (revs, ok)
+    }
+}
