@@ -14,7 +14,7 @@
 //! 2. The model's coefficients of the same signal for a load case (Fz, slip), from the
 //!    sensor's first-order reading ([`SensorKind::coefficient`]: exact for the strain gauge
 //!    and the laser), and for the accelerometer's radial reading its terms beyond first
-//!    order, some 1 % of its range ([`super::second_order`]); the tangential axis is not
+//!    order, some 1 % of its range (`second_order`); the tangential axis is not
 //!    used. The load case is
 //!    solved with the patch half-angle read from a table of the geometric patch φ_r(Fz), made at
 //!    set-up with `patch_modes` modes (the same rule, and modes, that made the signal), so a

@@ -59,12 +59,12 @@
 //! their small radial effect, and a new slip at the same load costs no contact solve.
 //!
 //! ## The solvers
-//! - **Symmetric (no damping: every preset), fast** ([`prefix`]): the set in contact is
+//! - **Symmetric (no damping: every preset), fast** (`prefix`): the set in contact is
 //!   one interval about φ = 0, a prefix of the half grid, found by a walk over prefixes of
 //!   one LU factorization that grows with them and is kept across loads. A warm solve (the
 //!   next load near the last) costs `O(N)`; a cold one the factorization, `O(m³)` for m
 //!   points of the half grid in contact.
-//! - **General** ([`active_set`]): any damping, any set; the reference of the fast path
+//! - **General** (`active_set`): any damping, any set; the reference of the fast path
 //!   (tested equal to 1e-10) and its fallback when the set found fails the conditions of the
 //!   contact.
 //!
