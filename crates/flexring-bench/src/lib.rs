@@ -5,9 +5,6 @@
 use flexring::response::GridEvaluator;
 use flexring::{LoadCase, Model, ModelConfig, PatchSpec, Preset, Result};
 
-/// The stream case (its record is shared with the stream tests).
-pub use flexring_testkit::StreamCase;
-
 /// The speed reference case of BENCHMARKS.md, set up once: Table 2, 3000 N, no slip,
 /// distributed load, 100 load steps, 30 modes, w/v/strain at 360 grid points on the
 /// inner liner. The patch is the geometric one, solved at set-up, then held fixed, so
@@ -256,5 +253,48 @@ impl EstimateCase {
         }
         self.est
             .estimate(&self.revs[self.next], self.fs, Some(self.speed_kmh))
+    }
+}
+
+/// The stream case of BENCHMARKS.md: INT1 strain at 1500 N, 10 kHz, 1 % noise, the speed
+/// going 40 → 100 → 40 km/h over 6 s (±5.6 m/s²), pushed in chunks of 4096 samples through
+/// one stream whose every revolution has its own speed.
+#[derive(Debug)]
+pub struct StreamCase {
+    /// The record.
+    pub record: Vec<f64>,
+    /// The stream.
+    pub stream: flexring::inverse::stream::StreamEstimator,
+}
+
+impl StreamCase {
+    /// Sets the case up (allocates).
+    pub fn new() -> Result<StreamCase> {
+        use flexring::inverse::estimate::EstimatorConfig;
+        use flexring::inverse::stream::{StreamConfig, StreamEstimator};
+        let p = Preset::Int1.params();
+        let fs = 10_000.0;
+        let kmh = |t: f64| 40.0 + 60.0 * (1.0 - (t / 3.0 - 1.0).abs()).clamp(0.0, 1.0);
+        let record = flexring::sensor::record::strain_record(&p, 1500.0, kmh, 6.0, fs, 0.01)?;
+        let mut cfg = EstimatorConfig::new(flexring::sensor::SensorKind::Strain);
+        cfg.patch_modes = 120;
+        cfg.load = flexring::LoadModel::Distributed;
+        let stream = StreamEstimator::new(&p, cfg, StreamConfig::new(fs))?;
+        Ok(StreamCase { record, stream })
+    }
+
+    /// Pushes the whole record once more; returns the revolutions it completed, and how
+    /// many of them had an estimate without flags.
+    pub fn run(&mut self) -> (usize, usize) {
+        let (mut revs, mut ok) = (0, 0);
+        for c in self.record.chunks(4096) {
+            self.stream.push(c, &mut |r| {
+                revs += 1;
+                if r.estimate.is_ok_and(|e| e.flags == 0) {
+                    ok += 1;
+                }
+            });
+        }
+        (revs, ok)
     }
 }

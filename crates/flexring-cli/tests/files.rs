@@ -141,10 +141,10 @@ fn a_speed_or_wheel_angle_column_gives_the_revolutions_their_angle() {
     let p = flexring::Preset::Int1.params();
     let fs = 10_000.0;
     let kmh = |t: f64| 40.0 + 20.0 * t.clamp(0.0, 3.0);
-    let y = flexring_testkit::strain_record(&p, 1500.0, kmh, 3.0, fs, 0.01).unwrap();
-    let angle = flexring_testkit::wheel_angle(p.radius, &kmh, 3.0, fs);
+    let y = flexring::sensor::record::strain_record(&p, 1500.0, kmh, 3.0, fs, 0.01).unwrap();
+    let angle = flexring::sensor::record::wheel_angle(p.radius, &kmh, 3.0, fs);
     for column in ["speed_kmh", "wheel_angle_rad"] {
-        // flexring_testkit::strain_record is the paper's model: the record says so.
+        // flexring::sensor::record::strain_record is the paper's model: the record says so.
         let mut text = format!(
             "# params=int1\n# load=distributed\n# sample_rate_hz=10000\nt_s,strain,{column}\n"
         );

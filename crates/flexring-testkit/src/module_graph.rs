@@ -290,8 +290,7 @@ impl Graph {
                 joined.push_str(&code);
                 joined.push(' ');
                 let open = joined.matches('{').count() > joined.matches('}').count();
-                if open && (joined.trim_start().starts_with("use ") || joined.contains(" use "))
-                {
+                if open && (joined.trim_start().starts_with("use ") || joined.contains(" use ")) {
                     continue;
                 }
                 for p in paths_in(&joined) {

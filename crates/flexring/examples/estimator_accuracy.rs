@@ -51,7 +51,7 @@ fn run(truth: &Params, model_params: &Params, kind: SensorKind, noise: f64) -> S
                 let v: f64 = kmh;
                 let fs = 10_000.0;
                 let (mut a, s) =
-                    flexring_testkit::revolution(truth, kind, fz, slip, v, LOAD).unwrap();
+                    flexring::sensor::record::revolution(truth, kind, fz, slip, v, LOAD).unwrap();
                 let peak = a.iter().fold(0.0f64, |x, y| x.max(y.abs()));
                 seed += 1;
                 add_noise(&mut a, noise * peak, seed).unwrap();

@@ -27,7 +27,7 @@ const SEEDS: u64 = 20;
 /// Flagged fraction, mean Fz error [%], mean Fx error [% of Fz].
 fn row(truth: &Params, nominal: &Params, kind: SensorKind) -> (f64, f64, f64) {
     let (v, fs, fz, slip) = (60.0, 10_000.0, 1500.0, -0.03);
-    let (a, s) = flexring_testkit::revolution(truth, kind, fz, slip, v, LOAD).unwrap();
+    let (a, s) = flexring::sensor::record::revolution(truth, kind, fz, slip, v, LOAD).unwrap();
     let (lo, hi) = a
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(x, y), w| {

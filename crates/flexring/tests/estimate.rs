@@ -28,7 +28,7 @@ fn revolution(
     seed: u64,
 ) -> (Vec<f64>, flexring::Summary, f64) {
     let v = kmh;
-    let (mut a, s) = flexring_testkit::revolution(p, kind, fz, slip, v, LOAD).unwrap();
+    let (mut a, s) = flexring::sensor::record::revolution(p, kind, fz, slip, v, LOAD).unwrap();
     let peak = a.iter().fold(0.0f64, |x, y| x.max(y.abs()));
     add_noise(&mut a, noise * peak, seed).unwrap();
     (a, s, v)

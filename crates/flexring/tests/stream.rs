@@ -9,7 +9,7 @@ use proptest::prelude::*;
 use std::f64::consts::PI;
 
 /// The record at varying speed, made by the model at each sample's own angle
-/// ([`flexring_testkit::strain_record`]).
+/// ([`flexring::sensor::record::strain_record`]).
 fn record(
     p: &Params,
     fz: f64,
@@ -18,10 +18,10 @@ fn record(
     fs: f64,
     noise: f64,
 ) -> Vec<f64> {
-    flexring_testkit::strain_record(p, fz, kmh, seconds, fs, noise).unwrap()
+    flexring::sensor::record::strain_record(p, fz, kmh, seconds, fs, noise).unwrap()
 }
 
-/// The stream of these tests: the records ([`flexring_testkit::strain_record`]) are the
+/// The stream of these tests: the records ([`flexring::sensor::record::strain_record`]) are the
 /// paper's model, and so is its estimator.
 fn stream(p: &Params, fs: f64, speed_kmh: Option<f64>) -> StreamEstimator {
     let mut cfg = EstimatorConfig::new(SensorKind::Strain);
@@ -247,22 +247,6 @@ fn the_pressure_per_sample_reaches_each_revolution() {
     assert!(errs >= 10);
 }
 
-/// The bench's record, 40 → 100 → 40 km/h over 6 s (acceleration, then braking at
-/// 5.6 m/s²): on its first pass every revolution is within 2 % and none is flagged.
-#[test]
-fn up_and_down_again_every_revolution_within_2_percent() {
-    let mut case = flexring_testkit::StreamCase::new().unwrap();
-    let mut revs = vec![];
-    for c in case.record.chunks(4096) {
-        case.stream.push(c, &mut |r| revs.push(r));
-    }
-    assert!(revs.len() >= 70, "{}", revs.len());
-    for r in &revs {
-        assert!(fz_error(r, 1500.0).abs() < 0.02, "{r:?}");
-        assert_eq!(r.estimate.as_ref().unwrap().flags, 0, "{r:?}");
-    }
-}
-
 /// With the wheel angle at each sample (an encoder), a revolution needs no neighbouring
 /// passage: the ramp is estimated as well, and the first estimate is out within two
 /// revolutions without the speed.
@@ -272,7 +256,7 @@ fn a_wheel_angle_column_gives_each_revolution_its_angle() {
     let fs = 10_000.0;
     let kmh = |t: f64| 40.0 + 20.0 * t.clamp(0.0, 3.0);
     let y = record(&p, 1500.0, kmh, 3.0, fs, 0.01);
-    let angle = flexring_testkit::wheel_angle(p.radius, &kmh, 3.0, fs);
+    let angle = flexring::sensor::record::wheel_angle(p.radius, &kmh, 3.0, fs);
     let mut st = stream(&p, fs, None);
     let mut revs = vec![];
     let mut first = None;

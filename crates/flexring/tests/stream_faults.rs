@@ -16,7 +16,8 @@ struct Faulty {
 }
 
 fn faulty(p: &Params, seconds: f64) -> Faulty {
-    let clean = flexring_testkit::strain_record(p, 1500.0, |_| 60.0, seconds, FS, 0.01).unwrap();
+    let clean =
+        flexring::sensor::record::strain_record(p, 1500.0, |_| 60.0, seconds, FS, 0.01).unwrap();
     let peak = clean.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let mut y = clean.clone();
     let mut faults = vec![];
@@ -46,7 +47,7 @@ fn faulty(p: &Params, seconds: f64) -> Faulty {
 fn run(p: &Params, y: &[f64]) -> Vec<Revolution> {
     let mut cfg = EstimatorConfig::new(SensorKind::Strain);
     cfg.patch_modes = 120;
-    // The records are the paper's model (flexring_testkit::strain_record).
+    // The records are the paper's model (flexring::sensor::record::strain_record).
     cfg.load = flexring::LoadModel::Distributed;
     let mut st = StreamEstimator::new(p, cfg, StreamConfig::new(FS)).unwrap();
     let mut out = vec![];
@@ -100,8 +101,15 @@ mod fuzz {
     fn base() -> &'static Vec<f64> {
         static BASE: OnceLock<Vec<f64>> = OnceLock::new();
         BASE.get_or_init(|| {
-            flexring_testkit::strain_record(&Preset::Int1.params(), 1500.0, |_| 60.0, 1.6, FS, 0.01)
-                .unwrap()
+            flexring::sensor::record::strain_record(
+                &Preset::Int1.params(),
+                1500.0,
+                |_| 60.0,
+                1.6,
+                FS,
+                0.01,
+            )
+            .unwrap()
         })
     }
 
@@ -204,7 +212,8 @@ mod fuzz {
 #[test]
 fn a_noiseless_record_is_not_flagged() {
     let p = Preset::Int1.params();
-    let clean = flexring_testkit::strain_record(&p, 1500.0, |_| 60.0, 1.0, FS, 0.0).unwrap();
+    let clean =
+        flexring::sensor::record::strain_record(&p, 1500.0, |_| 60.0, 1.0, FS, 0.0).unwrap();
     let revs = run(&p, &clean);
     assert!(revs.len() >= 6, "{}", revs.len());
     for r in &revs {
@@ -221,7 +230,8 @@ fn a_small_lone_spike_is_repaired() {
     use flexring::inverse::estimate::flags;
     let p = Preset::Int1.params();
     let noise = 1e-6;
-    let mut y = flexring_testkit::strain_record(&p, 1500.0, |_| 60.0, 1.0, FS, noise).unwrap();
+    let mut y =
+        flexring::sensor::record::strain_record(&p, 1500.0, |_| 60.0, 1.0, FS, noise).unwrap();
     let at = 3000;
     y[at] += 40.0 * noise;
     let revs = run(&p, &y);

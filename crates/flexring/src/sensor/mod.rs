@@ -81,6 +81,8 @@ use core::f64::consts::PI;
 
 pub mod features;
 pub mod noise;
+#[cfg(feature = "std")]
+pub mod record;
 pub mod sampling;
 
 pub use features::{Features, extract_features};

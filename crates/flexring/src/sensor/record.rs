@@ -1,7 +1,8 @@
-//! The records the tests, examples and benches share: a revolution as `flexring signal` makes
-//! it, and a strain stream at a varying speed.
+//! Synthetic records: one revolution of a sensor as `flexring signal` makes it, and a strain
+//! stream at a varying speed (each revolution solved at the speed of its passage). The
+//! tests, the examples and the benches make their records here (std only).
 
-use flexring::{LoadCase, Model, ModelConfig, Result};
+use crate::{LoadCase, Model, ModelConfig, Result};
 
 /// The wheel angle of [`strain_record`] at each sample \[rad\]: the speed `kmh(t)` \[km/h\]
 /// integrated (trapezoidal rule, 16 steps per sample) for a radius `r` \[m\], from 0.3
@@ -17,8 +18,8 @@ pub fn wheel_angle(r: f64, kmh: &impl Fn(f64) -> f64, seconds: f64, fs: f64) -> 
         *t = th;
         for s in 0..sub {
             let t0 = j as f64 / fs + s as f64 * h;
-            let w0 = flexring::kmh_to_mps(kmh(t0)) / r;
-            let w1 = flexring::kmh_to_mps(kmh(t0 + h)) / r;
+            let w0 = crate::kmh_to_mps(kmh(t0)) / r;
+            let w1 = crate::kmh_to_mps(kmh(t0 + h)) / r;
             th += 0.5 * (w0 + w1) * h;
         }
     }
@@ -34,14 +35,14 @@ pub fn wheel_angle(r: f64, kmh: &impl Fn(f64) -> f64, seconds: f64, fs: f64) -> 
 /// measured); Gaussian noise of `noise` times the record's range (seed 7). The test and
 /// bench signal at varying speed.
 pub fn strain_record(
-    p: &flexring::Params,
+    p: &crate::Params,
     fz: f64,
     kmh: impl Fn(f64) -> f64,
     seconds: f64,
     fs: f64,
     noise: f64,
 ) -> Result<Vec<f64>> {
-    use flexring::sensor::{Placement, SensorKind, add_noise};
+    use crate::sensor::{Placement, SensorKind, add_noise};
     use std::f64::consts::PI;
     let n = (seconds * fs) as usize;
     let r = p.radius;
@@ -73,14 +74,14 @@ pub fn strain_record(
         )?;
         m.solve(&LoadCase {
             fz_n: fz,
-            load: flexring::LoadModel::Distributed,
+            load: crate::LoadModel::Distributed,
             ..LoadCase::default()
         })?;
         let phi: Vec<f64> = theta[j..end].iter().map(|t| t - 2.0 * PI * k).collect();
         let at = Placement {
             radius_m: r,
             sensor_offset_m: p.inner_liner_offset(),
-            omega_rad_per_s: flexring::kmh_to_mps(v) / r,
+            omega_rad_per_s: crate::kmh_to_mps(v) / r,
         };
         m.response().evaluate_series(
             &phi,
@@ -104,14 +105,14 @@ pub fn strain_record(
 /// \[N\], `slip` and `kmh` \[km/h\], with the true summary. The accuracy example, the
 /// mismatch example and the estimator's tests share it.
 pub fn revolution(
-    p: &flexring::Params,
-    kind: flexring::sensor::SensorKind,
+    p: &crate::Params,
+    kind: crate::sensor::SensorKind,
     fz: f64,
     slip: f64,
     kmh: f64,
-    load: flexring::LoadModel,
-) -> Result<(Vec<f64>, flexring::Summary)> {
-    use flexring::sensor::{Sampling, SensorPlan};
+    load: crate::LoadModel,
+) -> Result<(Vec<f64>, crate::Summary)> {
+    use crate::sensor::{Sampling, SensorPlan};
     let fs = 10_000.0;
     let mut m = Model::new(
         p,
@@ -136,47 +137,4 @@ pub fn revolution(
     )?;
     a.truncate(plan.samples_per_revolution().round() as usize);
     Ok((a, s))
-}
-
-/// The stream case of BENCHMARKS.md: INT1 strain at 1500 N, 10 kHz, 1 % noise, the speed
-/// going 40 → 100 → 40 km/h over 6 s (±5.6 m/s²), pushed in chunks of 4096 samples through
-/// one stream whose every revolution has its own speed.
-#[derive(Debug)]
-pub struct StreamCase {
-    /// The record.
-    pub record: Vec<f64>,
-    /// The stream.
-    pub stream: flexring::inverse::stream::StreamEstimator,
-}
-
-impl StreamCase {
-    /// Sets the case up (allocates).
-    pub fn new() -> Result<StreamCase> {
-        use flexring::inverse::estimate::EstimatorConfig;
-        use flexring::inverse::stream::{StreamConfig, StreamEstimator};
-        let p = flexring::Preset::Int1.params();
-        let fs = 10_000.0;
-        let kmh = |t: f64| 40.0 + 60.0 * (1.0 - (t / 3.0 - 1.0).abs()).clamp(0.0, 1.0);
-        let record = strain_record(&p, 1500.0, kmh, 6.0, fs, 0.01)?;
-        let mut cfg = EstimatorConfig::new(flexring::sensor::SensorKind::Strain);
-        cfg.patch_modes = 120;
-        cfg.load = flexring::LoadModel::Distributed;
-        let stream = StreamEstimator::new(&p, cfg, StreamConfig::new(fs))?;
-        Ok(StreamCase { record, stream })
-    }
-
-    /// Pushes the whole record once more; returns the revolutions it completed, and how
-    /// many of them had an estimate without flags.
-    pub fn run(&mut self) -> (usize, usize) {
-        let (mut revs, mut ok) = (0, 0);
-        for c in self.record.chunks(4096) {
-            self.stream.push(c, &mut |r| {
-                revs += 1;
-                if r.estimate.is_ok_and(|e| e.flags == 0) {
-                    ok += 1;
-                }
-            });
-        }
-        (revs, ok)
-    }
 }
