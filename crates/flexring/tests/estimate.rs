@@ -1,6 +1,7 @@
 //! Real-time estimation on signals like `flexring signal`'s (120 modes, 10 kHz, 1 % noise).
 
 use flexring::inverse::estimate::{Estimator, EstimatorConfig, flags};
+use flexring::inverse::lm::StopReason;
 use flexring::sensor::{Sampling, SensorKind, SensorPlan, add_noise};
 use flexring::{LoadCase, Model, ModelConfig, Params, Preset};
 
@@ -125,6 +126,16 @@ fn speed_from_the_revolution_and_warm_starts() {
         assert!((e.fz_n - 1500.0).abs() < 0.02 * 1500.0);
         assert!((e.fx_n - truth.fx_n).abs() < 0.03 * 1500.0);
         iterations.push(e.iterations);
+        // It stops on a criterion of inverse::lm's, not on its limit, and says which.
+        assert!(
+            matches!(
+                e.stop_reason,
+                StopReason::CostChange | StopReason::StepSize | StopReason::NoDescent
+            ),
+            "{:?}",
+            e.stop_reason
+        );
+        assert_eq!(e.flags & flags::NOT_CONVERGED, 0);
     }
     // Warm-started revolutions need no more iterations than the first, cold one.
     assert!(

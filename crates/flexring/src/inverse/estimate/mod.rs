@@ -39,13 +39,24 @@
 //! Everything is allocated in [`Estimator::new`]; [`Estimator::estimate`], cold or warm, does
 //! not allocate (checked by the counting-allocator test).
 
-use crate::contact::PatchSpec;
-use crate::linalg::{invert3, solve3};
+use crate::inverse::lm::StopReason;
 use crate::math::{catmull_rom, cos, sin, sqrt};
-use crate::sensor::{Placement, SensorKind, extract_features, patch_peak};
-use crate::{Error, LoadCase, LoadModel, Model, ModelConfig, Params, Result, Summary};
+use crate::sensor::{SensorKind, extract_features, patch_peak};
+use crate::{Error, LoadModel, Model, ModelConfig, Params, Result};
 use alloc::vec;
 use alloc::vec::Vec;
+
+pub mod flags;
+mod quality;
+mod solve;
+
+use quality::extremes;
+use solve::covariance;
+
+pub use quality::{
+    MISFIT_ALPHA, MISFIT_Z, SLIDING_FORCE, SLIDING_SLOPE, clipped, misfit_cost, model_error_floor,
+    sample_noise,
+};
 
 /// Estimator set-up.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,104 +123,10 @@ impl EstimatorConfig {
     }
 }
 
-/// Reasons an estimate is not to be trusted.
-pub mod flags {
-    /// The sensor saturated: runs of samples stuck at the revolution's extreme.
-    pub const CLIPPED: u32 = 1;
-    /// No patch passage stands out of the noise.
-    pub const NO_PATCH: u32 = 2;
-    /// The model does not fit: the residual is far above the noise.
-    pub const MISFIT: u32 = 4;
-    /// The solver did not converge.
-    pub const NOT_CONVERGED: u32 = 8;
-    /// The load reached the end of the patch table.
-    pub const OUT_OF_RANGE: u32 = 16;
-    /// The tire slides: `|∂Fx/∂s|` is below [`super::SLIDING_SLOPE`] of the brush's
-    /// zero-slip stiffness, or `|Fx|` is within [`super::SLIDING_FORCE`] of `μ_d Fz`, so
-    /// the slip is not identifiable (reported as None) while Fx is.
-    pub const SLIDING: u32 = 32;
-    /// In a stream ([`crate::inverse::stream`]): the revolution's length differs from its
-    /// neighbours' by more than the stream's largest acceleration allows (a speed step, a
-    /// missed or false passage), so its angle map is not to be trusted.
-    pub const SPEED_CHANGE: u32 = 64;
-    /// In a stream: a spike (a sample more than 10 noise deviations off the cubic through its
-    /// four neighbours, which are smooth once it is put back on it; or a gross outlier) was
-    /// replaced before the estimate.
-    pub const GLITCH: u32 = 128;
-    /// In a stream: the revolution holds missing (non-finite) samples, so it has no
-    /// estimate.
-    pub const DROPOUT: u32 = 256;
-    /// In a stream: a neighbouring passage is more than twice the usual gap away with no
-    /// passage or missing sample between (the wheel stood still, or the patch was lost).
-    pub const STANDSTILL: u32 = 512;
-    /// Set by the readers (`flexring estimate`): a line of the revolution did not parse
-    /// (its sample counts as missing).
-    pub const PARSE_ERROR: u32 = 1024;
-
-    use core::ffi::CStr;
-
-    /// The flags with their names, for reports: the one table of the names that JSON files,
-    /// Python and the C ABI (`flexring_flag_name`, hence NUL-terminated) use.
-    pub const NAMES: [(u32, &CStr); 11] = [
-        (CLIPPED, c"clipped"),
-        (NO_PATCH, c"no_patch"),
-        (MISFIT, c"misfit"),
-        (NOT_CONVERGED, c"not_converged"),
-        (OUT_OF_RANGE, c"out_of_range"),
-        (SLIDING, c"sliding"),
-        (SPEED_CHANGE, c"speed_change"),
-        (GLITCH, c"glitch"),
-        (DROPOUT, c"dropout"),
-        (STANDSTILL, c"standstill"),
-        (PARSE_ERROR, c"parse_error"),
-    ];
-
-    fn text(name: &'static CStr) -> &'static str {
-        // The names above are ASCII.
-        name.to_str().unwrap_or("")
-    }
-
-    /// The names of the flags set in `bits`.
-    pub fn names(bits: u32) -> impl Iterator<Item = &'static str> {
-        NAMES
-            .into_iter()
-            .filter(move |(b, _)| bits & b != 0)
-            .map(|(_, n)| text(n))
-    }
-
-    /// The name of one flag bit, None for a value that is not a single known flag.
-    pub fn name(bit: u32) -> Option<&'static str> {
-        c_name(bit).map(text)
-    }
-
-    /// The NUL-terminated name of one flag bit (for the C ABI).
-    pub fn c_name(bit: u32) -> Option<&'static CStr> {
-        NAMES.into_iter().find(|(b, _)| *b == bit).map(|(_, n)| n)
-    }
-
-    /// Serialises a flag set as the list of its names (`[]` when none is set), the form of
-    /// every JSON file and Python dict.
-    #[cfg(feature = "serde")]
-    pub fn serialize<S: serde::Serializer>(bits: &u32, s: S) -> Result<S::Ok, S::Error> {
-        s.collect_seq(names(*bits))
-    }
-}
-
-/// The fraction of the zero-slip brush stiffness `C₀ = 2 k_x R φ_r²` \[N\] (the slope of
-/// [`crate::brush::parabolic_brush_force`] at s = 0, φ_r the patch half-angle) below which
-/// `|∂Fx/∂s|` means sliding. In the brush closed form `∂Fx/∂s = C₀ (1 − θ|s|)²`, so 0.01 is
-/// the last tenth of the way to full sliding, where a slip error of 1 moves Fx by 1 % of C₀.
-pub const SLIDING_SLOPE: f64 = 0.01;
-
-/// The relative distance to the full-sliding force `μ_d Fz` within which `|Fx|` means
-/// sliding: full sliding gives that force for every slip beyond the sliding limit, and with
-/// μ_s > μ_d a slip of partial sliding gives it too, so the signal cannot tell them apart.
-pub const SLIDING_FORCE: f64 = 0.03;
-
 /// One revolution's estimate. Standard errors are one sigma. With the `serde` feature the
 /// field names are the JSON keys (and Python dict keys) of an estimate; `flags` serialises
 /// as the list of its names.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Estimate {
     /// Vertical load \[N\].
@@ -245,6 +162,9 @@ pub struct Estimate {
     pub p0_pa: f64,
     /// LM iterations.
     pub iterations: usize,
+    /// Why the solver stopped: the reasons of [`crate::inverse::lm`]; `IterationLimit` sets
+    /// [`flags::NOT_CONVERGED`].
+    pub stop_reason: StopReason,
     /// A bit set of [`flags`].
     #[cfg_attr(feature = "serde", serde(serialize_with = "flags::serialize"))]
     pub flags: u32,
@@ -278,8 +198,16 @@ struct Fit {
     delta: f64,
     cost: f64,
     iterations: usize,
-    converged: bool,
+    /// Why it stopped (the reasons of [`crate::inverse::lm`]).
+    stop: StopReason,
     jtj: [[f64; 3]; 3],
+}
+
+impl Fit {
+    /// Whether the solver stopped on a criterion, not on its iteration limit.
+    fn converged(&self) -> bool {
+        self.stop != StopReason::IterationLimit
+    }
 }
 
 /// The estimator: a model, the patch table and every buffer, made once.
@@ -311,88 +239,6 @@ pub struct Estimator {
     misfit_cost: f64,
     /// The accelerometer's reading beyond first order (None for the other sensors).
     second: Option<super::second_order::SecondOrder>,
-}
-
-/// The nominal false-alarm rate of the misfit test on a revolution the model matches, with
-/// white noise: 0.1 % (its normal quantile [`MISFIT_Z`]). Measured on matched signals (the
-/// test `misfit_false_alarms_on_matched_data`), the rate is below 1 %.
-pub const MISFIT_ALPHA: f64 = 1e-3;
-
-/// The standard normal quantile of `1 − MISFIT_ALPHA`.
-pub const MISFIT_Z: f64 = 3.090_232;
-
-/// The estimator's own model error, RMS over a revolution, as a fraction of the signal's
-/// range: the floor below which a residual is not noise's but not a misfit either. The
-/// strain gauge and the laser are read exactly to first order; the accelerometer's radial
-/// reading drops second-order terms. Measured on matched INT1/INT2 signals at 0.1 % noise
-/// (1500 N, 60 km/h; the residual's excess over the noise: strain below 1e-4, laser
-/// 4.3e-4, accelerometer 1.35e-3), with a margin of about 1.5.
-pub fn model_error_floor(kind: SensorKind) -> f64 {
-    match kind {
-        SensorKind::Strain => 2e-4,
-        SensorKind::Laser => 7e-4,
-        SensorKind::Accelerometer => 2e-3,
-    }
-}
-
-/// The misfit test's threshold on the cost (the mean squared misfit of the compared band).
-///
-/// On a revolution the model matches, with white noise of standard deviation σ, each of the
-/// `len` weighted residuals has variance `σ²/N` (N samples), so `cost·N/σ²` follows χ² with
-/// `ν = len − 3` degrees of freedom (three unknowns fitted), and `F = cost·N/(ν σ̂²)` with
-/// the estimated σ̂ is near an F distribution. Its log is near normal with variance
-/// `2/ν + 2/ν_σ`, `ν_σ ≈ N/4` the degrees of freedom of σ̂ (the median absolute second
-/// difference; measured), so the threshold is `F* = exp(z √(2/ν + 8/N))` with
-/// `z` = [`MISFIT_Z`], and a revolution is a misfit when
-/// `cost > F* (ν σ̂²/N + (ε range)²)`, ε the sensor's [`model_error_floor`].
-pub fn misfit_cost(kind: SensorKind, nu: usize, n: usize, var: f64, range: f64) -> f64 {
-    let nu = nu.max(1) as f64;
-    let f = libm::exp(MISFIT_Z * sqrt(2.0 / nu + 8.0 / n.max(1) as f64));
-    let floor = model_error_floor(kind) * range;
-    f * (nu * var + floor * floor)
-}
-
-/// The highest and the lowest sample.
-fn extremes(signal: &[f64]) -> (f64, f64) {
-    signal
-        .iter()
-        .fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), v| {
-            (a.max(*v), b.min(*v))
-        })
-}
-
-/// Whether a revolution is clipped: a run of at least 3 samples stuck at its highest or its
-/// lowest value (a saturated sensor) ([`flags::CLIPPED`]).
-pub fn clipped(signal: &[f64]) -> bool {
-    let (max, min) = extremes(signal);
-    let stuck = |level: f64| {
-        let mut run = 0;
-        let mut best = 0;
-        for v in signal {
-            run = if *v == level { run + 1 } else { 0 };
-            best = best.max(run);
-        }
-        best >= 3
-    };
-    stuck(max) || stuck(min)
-}
-
-/// The sample noise σ of a signal \[its unit\], from the median absolute second difference
-/// `|y_{j+2} − 2y_{j+1} + y_j|`, robust to the signal itself: for white noise the second
-/// difference has standard deviation `√6 σ`, and the median of its absolute value is
-/// `0.6745` of that (hence `1.4826/√6`). `work` holds at least `signal.len()` values; a
-/// signal of fewer than 3 samples has noise 0. Allocation-free.
-pub fn sample_noise(signal: &[f64], work: &mut [f64]) -> f64 {
-    let n = signal.len().min(work.len() + 2);
-    if n < 3 {
-        return 0.0;
-    }
-    let work = &mut work[..n - 2];
-    for j in 0..n - 2 {
-        work[j] = (signal[j + 2] - 2.0 * signal[j + 1] + signal[j]).abs();
-    }
-    let mid = work.len() / 2;
-    1.4826 * *work.select_nth_unstable_by(mid, f64::total_cmp).1 / sqrt(6.0)
 }
 
 const TABLE: usize = 160;
@@ -583,201 +429,6 @@ impl Estimator {
         self.warm = None;
     }
 
-    /// Solves the load case (Fz, slip) on the tabulated patch and puts the model's Fourier
-    /// coefficients `d_n` of the signal ([`SensorKind::coefficient`]) into `target`'s buffer.
-    fn model_coefficients(&mut self, fz: f64, slip: f64, target: Target) -> Result<Summary> {
-        let patch = match self.cfg.load {
-            LoadModel::Unilateral => PatchSpec::Geometric,
-            _ => PatchSpec::HalfAngle(self.patch_half_angle(fz)),
-        };
-        let s = self.model.solve(&LoadCase {
-            fz_n: fz,
-            slip: slip.clamp(-1.0, 1.0),
-            load: self.cfg.load,
-            patch,
-        })?;
-        let at = Placement {
-            radius_m: self.params.radius,
-            sensor_offset_m: self.y,
-            omega_rad_per_s: self.speed / self.params.radius,
-        };
-        let (a, b) = self.model.response().coefficients();
-        let out = match target {
-            Target::Model => &mut self.model_d,
-            Target::StepFz => &mut self.jac_fz,
-            Target::StepSlip => &mut self.jac_slip,
-        };
-        let kind = self.cfg.kind;
-        for (n, d) in out.iter_mut().enumerate().take(a.len()) {
-            *d = kind.coefficient(0, n, a[n], b[n], &at);
-        }
-        if self.cfg.gravity && a.len() > 1 {
-            gravity_terms(a, b, &at, &mut out[..a.len()]);
-        }
-        // The accelerometer's reading beyond first order, as the signal has it.
-        if let Some(second) = self.second.as_mut() {
-            for (d, c) in out
-                .iter_mut()
-                .zip(second.harmonics(a, b, &at, self.cfg.gravity))
-            {
-                d.0 += c.0;
-                d.1 += c.1;
-            }
-        }
-        Ok(s)
-    }
-
-    /// Residual vector of (d·e^{inδ}/2 vs C) into `res` (2M+1 values) from coefficients `d`.
-    fn residuals(d: &[(f64, f64)], meas: &[(f64, f64)], rot: &[(f64, f64)], res: &mut [f64]) {
-        res[0] = d[0].0 - meas[0].0;
-        let s2 = core::f64::consts::SQRT_2;
-        for n in 1..d.len() {
-            let (dr, di) = d[n];
-            let (c, s) = rot[n];
-            let (zr, zi) = (0.5 * (dr * c - di * s), 0.5 * (dr * s + di * c));
-            res[2 * n - 1] = s2 * (zr - meas[n].0);
-            res[2 * n] = s2 * (zi - meas[n].1);
-        }
-    }
-
-    fn set_rotation(&mut self, delta: f64) {
-        let (c1, s1) = (cos(delta), sin(delta));
-        let (mut c, mut s) = (1.0, 0.0);
-        for r in self.rot.iter_mut() {
-            *r = (c, s);
-            let cn = c * c1 - s * s1;
-            s = s * c1 + c * s1;
-            c = cn;
-        }
-    }
-
-    /// Levenberg–Marquardt on (ln Fz, slip, δ) from `start`, against `self.meas`.
-    fn lm(&mut self, start: (f64, f64, f64)) -> Result<Fit> {
-        let (lmin, lmax) = (self.ln_fz[0], self.ln_fz[TABLE - 1]);
-        let m = self.cfg.modes + 1;
-        let len = 2 * m - 1;
-        let (mut lnf, mut slip, mut delta) = start;
-        let mut res = [0.0f64; 2 * 256 + 1];
-        let mut trial = [0.0f64; 2 * 256 + 1];
-        if len > res.len() {
-            return Err(Error::InvalidInput {
-                name: "modes",
-                value: self.cfg.modes as f64,
-                reason: "the estimator compares at most 256 harmonics",
-            });
-        }
-        let cost_of = |res: &[f64]| res.iter().map(|x| x * x).sum::<f64>();
-        self.set_rotation(delta);
-        self.model_coefficients(libm::exp(lnf), slip, Target::Model)?;
-        Self::residuals(&self.model_d, &self.meas, &self.rot, &mut res[..len]);
-        let mut cost = cost_of(&res[..len]);
-        let mut lambda = 1e-3;
-        let mut iterations = 0;
-        let mut converged = false;
-        let mut jtj = [[0.0f64; 3]; 3];
-        // Steps: the brush stress switches from adhesion to sliding cell by cell, so the slip
-        // step spans several such kinks.
-        let (hf, hs) = (1e-5, 1e-4);
-        let mut jac = [[0.0f64; 2 * 256 + 1]; 3];
-        while iterations < 30 {
-            iterations += 1;
-            // Jacobian: forward differences in ln Fz and slip, analytic in δ.
-            self.model_coefficients(libm::exp(lnf + hf), slip, Target::StepFz)?;
-            self.model_coefficients(libm::exp(lnf), slip + hs, Target::StepSlip)?;
-            let (mut rf, mut rs) = ([0.0f64; 2 * 256 + 1], [0.0f64; 2 * 256 + 1]);
-            Self::residuals(&self.jac_fz, &self.meas, &self.rot, &mut rf[..len]);
-            Self::residuals(&self.jac_slip, &self.meas, &self.rot, &mut rs[..len]);
-            for i in 0..len {
-                jac[0][i] = (rf[i] - res[i]) / hf;
-                jac[1][i] = (rs[i] - res[i]) / hs;
-            }
-            // ∂/∂δ of √w (d e^{inδ}/2): i n times it.
-            jac[2][0] = 0.0;
-            for k in 1..m {
-                let (zr, zi) = (
-                    res[2 * k - 1] + core::f64::consts::SQRT_2 * self.meas[k].0,
-                    res[2 * k] + core::f64::consts::SQRT_2 * self.meas[k].1,
-                );
-                jac[2][2 * k - 1] = -(k as f64) * zi;
-                jac[2][2 * k] = (k as f64) * zr;
-            }
-            let mut g = [0.0f64; 3];
-            for a in 0..3 {
-                g[a] = (0..len).map(|i| jac[a][i] * res[i]).sum();
-                for b in 0..3 {
-                    jtj[a][b] = (0..len).map(|i| jac[a][i] * jac[b][i]).sum();
-                }
-            }
-            let mut accepted = false;
-            for _ in 0..12 {
-                let mut a = jtj;
-                for k in 0..3 {
-                    a[k][k] += lambda * jtj[k][k].max(1e-30);
-                }
-                let Some(step) = solve3(a, [-g[0], -g[1], -g[2]]) else {
-                    lambda *= 4.0;
-                    continue;
-                };
-                // The decrease the linearised model promises; below the noise floor no step
-                // is worth a trial.
-                let mut pred = 0.0;
-                for a in 0..3 {
-                    pred -= g[a] * step[a];
-                    for b in 0..3 {
-                        pred -= 0.5 * step[a] * jtj[a][b] * step[b];
-                    }
-                }
-                if pred < self.cost_tol {
-                    break;
-                }
-                let (tl, ts, td) = (
-                    (lnf + step[0]).clamp(lmin, lmax),
-                    (slip + step[1]).clamp(-1.0, 1.0),
-                    delta + step[2],
-                );
-                self.set_rotation(td);
-                self.model_coefficients(libm::exp(tl), ts, Target::Model)?;
-                Self::residuals(&self.model_d, &self.meas, &self.rot, &mut trial[..len]);
-                let tc = cost_of(&trial[..len]);
-                if tc <= cost {
-                    let small =
-                        (step[0].abs() < 1e-5) && (step[1].abs() < 1e-5) && (step[2].abs() < 1e-6);
-                    let gain = cost - tc;
-                    let rel = gain / cost.max(1e-300);
-                    lnf = tl;
-                    slip = ts;
-                    delta = td;
-                    res[..len].copy_from_slice(&trial[..len]);
-                    cost = tc;
-                    lambda = (lambda / 3.0).max(1e-12);
-                    accepted = true;
-                    if small || rel < 1e-6 || gain < self.cost_tol {
-                        converged = true;
-                    }
-                    break;
-                }
-                lambda *= 4.0;
-            }
-            if !accepted {
-                // No step lowers the cost: at the minimum to working precision.
-                self.set_rotation(delta);
-                converged = true;
-            }
-            if converged {
-                break;
-            }
-        }
-        Ok(Fit {
-            lnf,
-            slip,
-            delta,
-            cost,
-            iterations,
-            converged,
-            jtj,
-        })
-    }
-
     /// The feature-based estimate of one revolution (see the module docs).
     pub fn baseline(
         &mut self,
@@ -870,7 +521,7 @@ impl Estimator {
         self.misfit_cost = misfit_cost(self.cfg.kind, len - 3, n, var, max - min);
         let fit = self.solve(signal, sample_rate_hz, jp as f64 + off, dphi)?;
         let (lmin, lmax) = (self.ln_fz[0], self.ln_fz[TABLE - 1]);
-        if !fit.converged {
+        if !fit.converged() {
             flags |= flags::NOT_CONVERGED;
         }
         if fit.lnf <= lmin + 1e-9 || fit.lnf >= lmax - 1e-9 {
@@ -991,7 +642,7 @@ impl Estimator {
         }
         if best
             .as_ref()
-            .is_none_or(|b| b.cost > self.misfit_cost || !b.converged)
+            .is_none_or(|b| b.cost > self.misfit_cost || !b.converged())
         {
             // The baseline gives the load and, from the middle of the patch passage, the
             // offset between the signal's peak and the patch centre (slip moves the peak).
@@ -1014,7 +665,7 @@ impl Estimator {
             // rolling, the patch centred on the peak, as a last resort.
             if best
                 .as_ref()
-                .is_none_or(|b| b.cost > self.misfit_cost || !b.converged)
+                .is_none_or(|b| b.cost > self.misfit_cost || !b.converged())
             {
                 let (lo, hi) = (libm::log(self.cfg.fz_min_n), libm::log(self.cfg.fz_max_n));
                 for k in 1..=RESCUE_STARTS {
@@ -1091,6 +742,7 @@ impl Estimator {
             speed_kmh: crate::mps_to_kmh(self.speed),
             p0_pa: self.params.p0,
             iterations: fit.iterations,
+            stop_reason: fit.stop,
             flags,
         };
         // No non-finite number leaves with success (a degenerate fit, an overflowing signal).
@@ -1121,73 +773,4 @@ impl Estimator {
         }
         Ok(e)
     }
-}
-
-/// Adds the accelerometer's gravity reading to the coefficients `d` (`y = Re Σ d_k e^{ikφ}`)
-/// of a radial reading, to first order in the section's tilt β
-/// ([`crate::sensor::SensorKind::readings`]):
-///
-/// ```text
-/// g cos(φ + β) ≈ g cos φ − g β sin φ,    β = Re Σ β_n e^{inφ}
-/// ```
-///
-/// (`g` \[m/s²\]; `β_n` the tilt's coefficients \[rad\], the accelerometer's field 2 of
-/// [`crate::sensor::SensorKind::field_coefficient`], the sampler's own). With the two-sided
-/// spectrum `c_0 = β_0`, `c_{±n} = β_n/2, β̄_n/2`, multiplying by `sin φ` gives
-/// `c'_k = (c_{k−1} − c_{k+1}) / 2i`, so `d_k −= g · 2c'_k` (`c'_0` for k = 0) and
-/// `d_1 += g`. The last harmonic misses its `c_{M+1}` (beyond the compared band).
-fn gravity_terms(a: &[f64], b: &[f64], at: &Placement, d: &mut [(f64, f64)]) {
-    let g = crate::sensor::STANDARD_GRAVITY;
-    let m = a.len();
-    let beta = |j: usize| -> (f64, f64) {
-        if j < m {
-            SensorKind::Accelerometer.field_coefficient(2, j, a[j], b[j], at)
-        } else {
-            (0.0, 0.0)
-        }
-    };
-    let c = |j: isize| -> (f64, f64) {
-        let (x, y) = beta(j.unsigned_abs());
-        match j {
-            0 => (x, y),
-            j if j > 0 => (0.5 * x, 0.5 * y),
-            _ => (0.5 * x, -0.5 * y),
-        }
-    };
-    for (k, dk) in d.iter_mut().enumerate() {
-        let (p, q) = (c(k as isize - 1), c(k as isize + 1));
-        let (dr, di) = (p.0 - q.0, p.1 - q.1);
-        // 2c'_k = −i (c_{k−1} − c_{k+1}); c'_0 for k = 0.
-        let half = if k == 0 { 0.5 } else { 1.0 };
-        dk.0 -= g * half * di;
-        dk.1 -= g * half * (-dr);
-    }
-    d[1].0 += g;
-}
-
-/// `(JᵀJ)⁻¹` for (ln Fz, slip, δ). In full sliding the loads do not depend on slip (its
-/// column vanishes): the slip then has an infinite variance, and the others come from the
-/// (ln Fz, δ) block.
-fn covariance(jtj: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    let scale = jtj[0][0].max(jtj[2][2]).max(1e-300);
-    if jtj[1][1] > 1e-10 * scale
-        && let Some(c) = invert3(jtj)
-        && c[1][1] > 0.0
-    {
-        return c;
-    }
-    let (a, b, d) = (jtj[0][0], jtj[0][2], jtj[2][2]);
-    let det = a * d - b * b;
-    let mut c = [[0.0; 3]; 3];
-    if det > 0.0 {
-        c[0][0] = d / det;
-        c[0][2] = -b / det;
-        c[2][0] = -b / det;
-        c[2][2] = a / det;
-    } else {
-        c[0][0] = f64::INFINITY;
-        c[2][2] = f64::INFINITY;
-    }
-    c[1][1] = f64::INFINITY;
-    c
 }
