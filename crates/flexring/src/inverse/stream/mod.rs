@@ -1,0 +1,446 @@
+//! Streaming estimation: a continuous sensor stream cut into revolutions at the patch
+//! passages, each revolution mapped to the angle domain with its own speed, and estimated
+//! ([`super::estimate`]).
+//!
+//! The one implementation behind `flexring estimate`, Python's `StreamEstimator` and C's
+//! `flexring_stream_*`: the same samples give the same estimates in every interface,
+//! whatever the sizes of the chunks they are pushed in (the stream works on fixed blocks of
+//! [`BLOCK`] samples counted from the first).
+//!
+//! ## Method
+//! 1. **Passages.** The signal oriented so that the patch is a peak
+//!    ([`crate::sensor::SensorKind::patch_sign`]); a detection level halfway between the median and the
+//!    highest sample, fixed once two passages of similar height (or two revolutions at a
+//!    known speed, or two seconds) have arrived; each run above the level is a passage,
+//!    located at its **centroid** `c = Σ j (s_j − level) / Σ (s_j − level)` over the run (the
+//!    noise averages out there, not at the highest sample). Passages missing from a run of
+//!    regular ones (a lost patch) are filled in evenly between their neighbours.
+//! 2. **Angle map.** The wheel turns 2π between passages. Revolution k, centred on `c_k`,
+//!    takes its angle `θ(j)` (sample index j) from the quadratic through `(c_{k−1}, −2π)`,
+//!    `(c_k, 0)` and `(c_{k+1}, 2π)`: constant angular acceleration over the revolution,
+//!    exact for a linear speed ramp. So a revolution is estimated once the passage after it
+//!    is in. The stream's **first** revolution does not wait: with two passages only, one gap
+//!    cannot tell the acceleration (taking it as the period errs by `αT/2ω`, 4 % of the
+//!    speed and 5 % of Fz on a 40→100 km/h ramp in 3 s), but the passages' widths can: a
+//!    passage lasts the less the faster the wheel turns, so the ratio `r` of the widths
+//!    (the standard deviation of the sample index weighted by `s − level` over the run)
+//!    is the ratio of the angular speeds at the two passages, and the map is the quadratic
+//!    through both passages with those speeds (`AngleMap::backward` from the passage
+//!    before, or `forward` to the passage after when the first passage's own revolution is
+//!    in the stream). A ratio outside 0.8-1.25, or a fit on the early map that misfits (a
+//!    load that changed between the passages), waits for the next passage. The first
+//!    estimate is then out within two revolutions and the end of the passage that completes
+//!    them (at most 2.07 revolutions over eleven start phases, on a ramp and at constant
+//!    speed; `tests/stream.rs`). (Should the load change between the two passages, their
+//!    widths change with the patch too; from the next revolution on the map no longer uses
+//!    them.) At a known constant speed
+//!    V, `θ = (j − c_k) V/(R f_s)`; with a wheel angle per sample
+//!    ([`StreamEstimator::push_with`]), θ is that angle less the passage's. Either way every
+//!    passage with a whole revolution around it makes one, and the first estimate is out
+//!    within two revolutions.
+//! 3. **Resampling.** `N = round(2π/θ'(c_k))` samples uniform in angle over
+//!    `θ ∈ [−π, π)` (θ' the angular step per sample at the passage), each by cubic
+//!    (Catmull–Rom) interpolation of the raw samples at `j = θ⁻¹(θ_i)`. The estimator then
+//!    sees a revolution at the constant speed `V = θ'(c_k) R f_s`, of exactly 2π, and the
+//!    sample noise of the raw samples ([`super::estimate::sample_noise`]; interpolation
+//!    smooths it); the `clipped` flag is also read on the raw samples (interpolation
+//!    overshoots a clipped plateau).
+//! 4. **Speed check.** From the two gaps `T₁ = c_k − c_{k−1}`, `T₂ = c_{k+1} − c_k`
+//!    \[samples\], the mean angular acceleration `α = (2π/T₂ − 2π/T₁) f_s² / ((T₁+T₂)/2)`
+//!    \[rad/s²\]; a revolution with `|α| R` above [`StreamConfig::max_acceleration_mps2`]
+//!    is flagged [`flags::SPEED_CHANGE`] (a speed step, or a missed or false passage).
+//!
+//! ## Memory
+//! Every buffer is sized in [`StreamEstimator::new`] for the longest revolution, at
+//! [`StreamConfig::min_speed_kmh`]: pushing samples and estimating revolutions does not
+//! allocate (checked by the counting-allocator test), and the stream keeps at most a few
+//! such revolutions of samples, whatever the input (samples that cannot belong to a
+//! revolution any more are dropped).
+
+use super::estimate::{Estimate, Estimator, EstimatorConfig, clipped, flags, sample_noise};
+use crate::math::{catmull_rom, sqrt};
+use crate::{Error, Params, Result};
+use alloc::vec;
+use alloc::vec::Vec;
+use core::f64::consts::PI;
+
+mod angle;
+mod detect;
+mod revolutions;
+mod signal;
+
+use angle::AngleMap;
+use signal::{centroid, cubic, despike, passages, spread};
+
+/// The stream works on blocks of this many samples, counted from the first: a block is
+/// processed when it is complete, so the estimates do not depend on how the samples were
+/// chunked when pushed.
+pub const BLOCK: usize = 64;
+
+/// Stream set-up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StreamConfig {
+    /// Sample rate \[Hz\].
+    pub sample_rate_hz: f64,
+    /// The rolling speed when it is known and constant \[km/h\]; None: every revolution's
+    /// own, from its passages.
+    pub speed_kmh: Option<f64>,
+    /// The lowest speed the stream follows \[km/h\]: it sizes the buffers (the longest
+    /// revolution is `2πR/V_min`).
+    pub min_speed_kmh: f64,
+    /// The largest longitudinal acceleration of the wheel centre, braking or driving
+    /// \[m/s²\]: a revolution whose length implies more is flagged `speed_change`.
+    pub max_acceleration_mps2: f64,
+}
+
+impl StreamConfig {
+    /// Defaults ([`crate::config`]): unknown speed, down to 10 km/h, up to 15 m/s² (1.5 g).
+    pub fn new(sample_rate_hz: f64) -> StreamConfig {
+        StreamConfig {
+            sample_rate_hz,
+            speed_kmh: None,
+            min_speed_kmh: crate::config::MIN_SPEED_KMH,
+            max_acceleration_mps2: crate::config::MAX_ACCELERATION_MPS2,
+        }
+    }
+}
+
+/// One revolution of the stream.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Revolution {
+    /// Its number: 1 for the first estimated.
+    pub rev: usize,
+    /// Time of its patch passage (the centroid) from the stream's first sample \[s\].
+    pub t_s: f64,
+    /// Index of its first raw sample from the stream's first.
+    pub first_sample: usize,
+    /// Raw samples it spans.
+    pub samples: usize,
+    /// The stream's faults in it ([`flags::GLITCH`], [`flags::DROPOUT`],
+    /// [`flags::STANDSTILL`], [`flags::SPEED_CHANGE`]; also in the estimate's flags when
+    /// there is one).
+    pub faults: u32,
+    /// The estimate, or why there is none (e.g. a dropout).
+    pub estimate: Result<Estimate>,
+}
+
+/// The one serialised form of a revolution (with the `serde` feature): `rev`, `t_s`,
+/// `first_sample`, `samples`, then the [`Estimate`]'s keys, or `error` (its message) when
+/// there is no estimate. The JSON lines of `flexring estimate` and Python's dicts.
+#[cfg(feature = "serde")]
+impl serde::Serialize for Revolution {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> core::result::Result<S::Ok, S::Error> {
+        use alloc::string::{String, ToString};
+        #[derive(serde::Serialize)]
+        struct Repr<'a> {
+            rev: usize,
+            t_s: f64,
+            first_sample: usize,
+            samples: usize,
+            #[serde(flatten)]
+            estimate: Option<&'a Estimate>,
+            #[serde(serialize_with = "flags::serialize", skip_serializing_if = "no_faults")]
+            faults: u32,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            error: Option<String>,
+        }
+        Repr {
+            rev: self.rev,
+            t_s: self.t_s,
+            first_sample: self.first_sample,
+            samples: self.samples,
+            estimate: self.estimate.as_ref().ok(),
+            // With an estimate its flags hold the faults.
+            faults: if self.estimate.is_ok() {
+                0
+            } else {
+                self.faults
+            },
+            error: self.estimate.as_ref().err().map(ToString::to_string),
+        }
+        .serialize(s)
+    }
+}
+
+#[cfg(feature = "serde")]
+fn no_faults(f: &u32) -> bool {
+    *f == 0
+}
+
+/// The wheel angle integrated from a speed signal by the trapezoidal rule, for
+/// [`StreamEstimator::push_with`] when a record gives the speed rather than the angle (a
+/// vehicle-bus speed column, an FMU's speed input).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelAngle {
+    radius_m: f64,
+    /// The angle \[rad\] and the speed \[m/s\] at the last sample with a speed.
+    last: Option<(f64, f64)>,
+}
+
+impl WheelAngle {
+    /// An integrator for a wheel of rolling radius `radius_m` \[m\]; its first sample with a
+    /// speed is at angle 0.
+    pub fn new(radius_m: f64) -> WheelAngle {
+        WheelAngle {
+            radius_m,
+            last: None,
+        }
+    }
+
+    /// The angle \[rad\] at a sample `dt_s` \[s\] after the previous one, at `speed_mps`
+    /// \[m/s\]: `θ + (v₀ + v) dt / 2R`. A non-finite speed (not known there) gives None and
+    /// leaves the integration at its last sample with a speed.
+    pub fn advance(&mut self, speed_mps: f64, dt_s: f64) -> Option<f64> {
+        if !speed_mps.is_finite() {
+            return None;
+        }
+        let a = match self.last {
+            Some((a, v0)) => a + 0.5 * (v0 + speed_mps) / self.radius_m * dt_s,
+            None => 0.0,
+        };
+        self.last = Some((a, speed_mps));
+        Some(a)
+    }
+}
+
+/// A streaming estimator: push samples, get one [`Revolution`] per revolution.
+#[derive(Debug, Clone)]
+pub struct StreamEstimator {
+    est: Estimator,
+    cfg: StreamConfig,
+    sign: f64,
+    radius: f64,
+    /// The known constant period \[samples\].
+    known_period: Option<f64>,
+    /// The longest revolution \[samples\].
+    max_period: usize,
+    /// Raw samples not yet dropped (NaN for a non-finite one); capacity `cap`.
+    buf: Vec<f64>,
+    /// The inflation pressure at each sample of `buf` \[Pa\] (NaN: not given).
+    pbuf: Vec<f64>,
+    /// The wheel angle at each sample of `buf` \[rad\] (NaN: not given).
+    abuf: Vec<f64>,
+    cap: usize,
+    /// The oriented signal of `buf`, and a copy for the median.
+    s: Vec<f64>,
+    sorted: Vec<f64>,
+    /// Passages of the current pass: the highest sample's index, whether its run is complete.
+    found: Vec<(usize, bool)>,
+    /// Their centroids (buffer indices), with the missing ones filled in.
+    cents: Vec<f64>,
+    /// The revolution resampled to uniform angle.
+    window: Vec<f64>,
+    /// Stream index of `buf[0]`.
+    offset: usize,
+    /// Samples pushed.
+    total: usize,
+    level: Option<f64>,
+    /// Stream index of the centroid of the last passage handled (estimated or skipped),
+    /// while the samples after it are continuous.
+    last_centroid: Option<f64>,
+    /// Stream index below which every passage has been handled.
+    done_until: f64,
+    /// Samples pushed when the last revolution was estimated (or the level set).
+    last_estimated: usize,
+    /// The usual gap between passages \[samples\] (the median of the last pass).
+    typical: f64,
+    rev: usize,
+    /// The passage (absolute centroid) whose early map (from two passages and their widths)
+    /// misfit: it waits for the passage after it instead.
+    early_failed: f64,
+}
+
+impl StreamEstimator {
+    /// A stream on a tire: the estimator is made with `cfg` (its model rolling at the
+    /// stream's known speed, or at rest) and every buffer sized for the longest revolution.
+    /// Allocates.
+    pub fn new(params: &Params, cfg: EstimatorConfig, stream: StreamConfig) -> Result<Self> {
+        let fs = crate::rules::SAMPLE_RATE_HZ.check(stream.sample_rate_hz)?;
+        crate::rules::MIN_SPEED_KMH.check(stream.min_speed_kmh)?;
+        crate::rules::MAX_ACCELERATION_MPS2.check(stream.max_acceleration_mps2)?;
+        if let Some(v) = stream.speed_kmh
+            && !(v.is_finite() && v >= stream.min_speed_kmh)
+        {
+            return Err(Error::InvalidInput {
+                name: "speed_kmh",
+                value: v,
+                reason: "the known speed must be finite and at least the stream's lowest speed",
+            });
+        }
+        params.validate()?;
+        let r = params.radius;
+        let period = |kmh: f64| 2.0 * PI * r * fs / crate::kmh_to_mps(kmh);
+        let max_period = libm::ceil(period(stream.min_speed_kmh)) as usize;
+        if max_period > 4_000_000 {
+            return Err(Error::InvalidInput {
+                name: "sample_rate_hz",
+                value: fs,
+                reason: "a revolution at the lowest speed would exceed 4 million samples",
+            });
+        }
+        if max_period < 64 {
+            return Err(Error::InvalidInput {
+                name: "sample_rate_hz",
+                value: fs,
+                reason: "a revolution needs at least 64 samples at the lowest speed",
+            });
+        }
+        let mut ecfg = cfg;
+        ecfg.max_samples = ecfg.max_samples.max(max_period + 8);
+        let est = Estimator::new(params, stream.speed_kmh.unwrap_or(0.0), ecfg)?;
+        // Four longest revolutions and a block: room for the detection (two revolutions, or
+        // two seconds, whichever the level needs) and a revolution waiting for its next
+        // passage.
+        let cap = (4 * max_period).max(libm::ceil(2.0 * fs) as usize + 2 * max_period) + BLOCK;
+        let passages_cap = cap / 16 + 4;
+        Ok(StreamEstimator {
+            est,
+            cfg: stream,
+            sign: cfg.kind.patch_sign(),
+            radius: r,
+            known_period: stream.speed_kmh.map(period),
+            max_period,
+            buf: Vec::with_capacity(cap),
+            pbuf: Vec::with_capacity(cap),
+            abuf: Vec::with_capacity(cap),
+            cap,
+            s: vec![0.0; cap],
+            // Twice the buffer: the finite samples, and the noise's scratch after them.
+            sorted: vec![0.0; 2 * cap],
+            found: Vec::with_capacity(passages_cap),
+            cents: Vec::with_capacity(2 * passages_cap),
+            window: vec![0.0; max_period + 8],
+            offset: 0,
+            total: 0,
+            level: None,
+            last_centroid: None,
+            done_until: f64::NEG_INFINITY,
+            last_estimated: 0,
+            typical: f64::NAN,
+            rev: 0,
+            early_failed: f64::NAN,
+        })
+    }
+
+    /// The stream's configuration.
+    pub fn config(&self) -> &StreamConfig {
+        &self.cfg
+    }
+
+    /// Samples pushed so far.
+    pub fn samples(&self) -> usize {
+        self.total
+    }
+
+    /// Revolutions reported so far.
+    pub fn revolutions(&self) -> usize {
+        self.rev
+    }
+
+    /// Pushes samples (a non-finite one is kept as NaN: the revolution that holds it gets an
+    /// error) and calls `out` for every revolution completed. Allocation-free.
+    pub fn push(&mut self, samples: &[f64], out: &mut dyn FnMut(Revolution)) {
+        self.push_inner(samples, None, None, out);
+    }
+
+    /// [`Self::push`] with the inflation pressure at each sample \[Pa\] (a TPMS reading; a
+    /// non-finite one: not known there): each revolution is estimated at the pressure of its
+    /// patch passage ([`Estimator::set_pressure`], within the estimator's
+    /// [`EstimatorConfig::p0_range_pa`]; outside it the revolution gets an error).
+    /// `p0_pa` has the length of `samples`. Allocation-free.
+    pub fn push_with_pressure(
+        &mut self,
+        samples: &[f64],
+        p0_pa: &[f64],
+        out: &mut dyn FnMut(Revolution),
+    ) -> Result<()> {
+        self.push_with(samples, Some(p0_pa), None, out)
+    }
+
+    /// [`Self::push`] with, optionally, the pressure at each sample (as
+    /// [`Self::push_with_pressure`]) and the wheel angle at each sample \[rad\] (an encoder,
+    /// or the speed integrated; increasing). With the angle, a revolution is the samples
+    /// within ±π of its passage's angle and is resampled on that angle: it needs no
+    /// neighbouring passage (the first estimate is out within two revolutions), and a
+    /// passage whose angle is not 2π ± π/4 from the one before is flagged `speed_change`
+    /// (a false or missed passage). Each slice has the length of `samples`.
+    /// Allocation-free.
+    pub fn push_with(
+        &mut self,
+        samples: &[f64],
+        p0_pa: Option<&[f64]>,
+        wheel_angle_rad: Option<&[f64]>,
+        out: &mut dyn FnMut(Revolution),
+    ) -> Result<()> {
+        for (name, v) in [("p0_pa", p0_pa), ("wheel_angle_rad", wheel_angle_rad)] {
+            if let Some(v) = v
+                && v.len() != samples.len()
+            {
+                return Err(Error::BufferLength {
+                    name,
+                    expected: samples.len(),
+                    got: v.len(),
+                });
+            }
+        }
+        self.push_inner(samples, p0_pa, wheel_angle_rad, out);
+        Ok(())
+    }
+
+    fn push_inner(
+        &mut self,
+        samples: &[f64],
+        p0_pa: Option<&[f64]>,
+        wheel_angle_rad: Option<&[f64]>,
+        out: &mut dyn FnMut(Revolution),
+    ) {
+        let finite = |v: &f64| if v.is_finite() { *v } else { f64::NAN };
+        let mut at = 0;
+        while at < samples.len() {
+            let room = BLOCK - self.total % BLOCK;
+            let take = room.min(samples.len() - at);
+            self.buf.extend(samples[at..at + take].iter().map(finite));
+            for (buf, given) in [(&mut self.pbuf, p0_pa), (&mut self.abuf, wheel_angle_rad)] {
+                match given {
+                    Some(p) => buf.extend(p[at..at + take].iter().map(finite)),
+                    None => buf.extend((0..take).map(|_| f64::NAN)),
+                }
+            }
+            self.total += take;
+            at += take;
+            if self.total.is_multiple_of(BLOCK) {
+                self.process(false, out);
+            }
+        }
+    }
+
+    /// Ends the stream: estimates what the last samples complete. Allocation-free.
+    pub fn finish(&mut self, out: &mut dyn FnMut(Revolution)) {
+        self.process(true, out);
+    }
+
+    /// Drops the oldest samples so that `keep` remain, forgetting the last passage (the
+    /// next revolution cannot use it).
+    fn trim(&mut self, keep: usize) {
+        if self.buf.len() > keep {
+            let drop = self.buf.len() - keep;
+            self.buf.drain(..drop);
+            self.pbuf.drain(..drop);
+            self.abuf.drain(..drop);
+            self.offset += drop;
+            self.last_centroid = None;
+        }
+    }
+
+    /// Cuts the buffered samples into revolutions and estimates each complete one; `last`
+    /// at the end of the stream.
+    fn process(&mut self, last: bool, out: &mut dyn FnMut(Revolution)) {
+        self.find_passages(last);
+        self.estimate_revolutions(out);
+        // Bounded memory: what is left when the buffer is nearly full cannot become a
+        // revolution (no passage in it has a complete revolution around it).
+        if self.buf.len() + BLOCK > self.cap {
+            self.trim(2 * self.max_period);
+        }
+    }
+}
