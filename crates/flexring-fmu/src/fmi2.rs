@@ -2,21 +2,26 @@
 //! `fmi2Functions.h` (the FMI headers that ship with fmpy, `fmpy/c-code/`; `scripts/test.sh`
 //! compiles the header cbindgen makes of this file against them).
 //!
-//! Every function checks its pointers and its component (a live instance of this library,
-//! looked up in a registry, so a freed or foreign pointer is refused, not dereferenced),
-//! runs inside `catch_unwind` so that no panic crosses the boundary, and reports a failure
-//! as `fmi2Error` with the message through the logger callback. Instances share nothing:
-//! several may live in one process.
+//! This module holds only the C functions and their C types; the runtime both versions share
+//! (the crate's private `runtime`) does the work. Every function checks its pointers and its
+//! component (a live FMI 2 instance of this library, looked up in a registry, so a freed,
+//! foreign or FMI 3 pointer is refused, not dereferenced), runs inside `catch_unwind` so
+//! that no panic crosses the boundary, and reports a failure as `fmi2Error` with the message
+//! through the logger callback. Instances share nothing: several may live in one process.
 
 #![allow(non_snake_case, non_camel_case_types)]
 
 use crate::error::{FmuError, Result};
+use crate::runtime::{
+    self, Component, Logger, deserialize_state, free_state, get_scalars, get_state, get_strings,
+    instance_name, kind_of_token, null, serialize_state, set_scalars, set_state, set_strings,
+    state_size,
+};
 use crate::unit::Instance;
 use crate::variables::{FmuKind, Value};
-use std::collections::HashSet;
-use std::ffi::{CStr, CString, c_char, c_int, c_uint, c_void};
-use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::sync::Mutex;
+use crate::version::FmiVersion;
+use std::ffi::{c_char, c_int, c_uint, c_void};
+use std::panic::catch_unwind;
 
 /// `fmi2Component`.
 pub type fmi2Component = *mut c_void;
@@ -45,11 +50,28 @@ pub type fmi2Type = c_int;
 /// `fmi2StatusKind`.
 pub type fmi2StatusKind = c_int;
 
-const OK: fmi2Status = 0;
+const OK: fmi2Status = runtime::OK;
 const WARNING: fmi2Status = 1;
 const DISCARD: fmi2Status = 2;
-const ERROR: fmi2Status = 3;
+const ERROR: fmi2Status = runtime::ERROR;
 const CO_SIMULATION: fmi2Type = 1;
+
+/// This module's version, passed to the runtime.
+const V: FmiVersion = FmiVersion::V2;
+
+/// Runs `f` on the FMI 2 component `c` ([`runtime::with`]).
+fn with(
+    c: fmi2Component,
+    function: &'static str,
+    f: impl FnOnce(&mut Component) -> Result<()>,
+) -> fmi2Status {
+    runtime::with(V, c, function, f)
+}
+
+/// A function this FMU does not provide ([`runtime::unsupported`]).
+fn unsupported(c: fmi2Component, function: &'static str, why: &'static str) -> fmi2Status {
+    runtime::unsupported(V, c, function, why)
+}
 
 /// `fmi2CallbackLogger`.
 pub type fmi2CallbackLogger = unsafe extern "C" fn(
@@ -74,269 +96,6 @@ pub struct fmi2CallbackFunctions {
     pub stepFinished: Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>,
     /// Passed back to the logger.
     pub componentEnvironment: fmi2ComponentEnvironment,
-}
-
-/// How a component reports: FMI 2's variadic logger or FMI 3's message callback.
-#[derive(Clone, Copy)]
-pub(crate) enum Logger {
-    /// `fmi2CallbackLogger`.
-    V2(Option<fmi2CallbackLogger>),
-    /// `fmi3LogMessageCallback`, spelled out (environment, status, category, message) so
-    /// that this module, which `fmi3` builds on, does not use `fmi3`: the same type.
-    V3(Option<unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char)>),
-}
-
-/// An instance with what the C side gave it: its name, logger and environment.
-pub(crate) struct Component {
-    pub(crate) inst: Instance,
-    pub(crate) name: CString,
-    pub(crate) logger: Logger,
-    pub(crate) env: *mut c_void,
-    pub(crate) logging_on: bool,
-    /// The strings of the last get-string call, alive until the next.
-    pub(crate) strings: Vec<CString>,
-}
-
-impl Component {
-    pub(crate) fn log(&self, status: c_int, category: &CStr, message: &str) {
-        if status == OK && !self.logging_on {
-            return;
-        }
-        match self.logger {
-            Logger::V2(Some(logger)) => {
-                // The message is the format (with its '%' doubled), as FMUs commonly pass
-                // it: a logger that formats its arguments prints it unchanged, and one that
-                // does not still gets the text.
-                let msg =
-                    CString::new(message.replace('\0', " ").replace('%', "%%")).unwrap_or_default();
-                // SAFETY: the logger was given by the master with this environment; the
-                // format has no conversion, so no argument is read.
-                unsafe {
-                    logger(
-                        self.env,
-                        self.name.as_ptr(),
-                        status,
-                        category.as_ptr(),
-                        msg.as_ptr(),
-                    )
-                };
-            }
-            Logger::V3(Some(logger)) => {
-                let msg = CString::new(message.replace('\0', " ")).unwrap_or_default();
-                // SAFETY: the callback was given by the importer with this environment.
-                unsafe { logger(self.env, status, category.as_ptr(), msg.as_ptr()) };
-            }
-            Logger::V2(None) | Logger::V3(None) => {}
-        }
-    }
-
-    /// A live component of FMI `version` (2 or 3) from its pointer, else None.
-    fn live<'a>(c: *mut c_void, version: u8) -> Option<&'a mut Component> {
-        if c.is_null() || !registry(&LIVE, |s| s.contains(&(c as usize))) {
-            return None;
-        }
-        // SAFETY: `c` is a live component made by an instantiate function (checked in the
-        // registry); the FMI standard forbids calling one instance from two threads at once.
-        let comp = unsafe { &mut *(c as *mut Component) };
-        let v = match comp.logger {
-            Logger::V2(_) => 2,
-            Logger::V3(_) => 3,
-        };
-        (v == version).then_some(comp)
-    }
-
-    /// Boxes the component, registers it and returns its pointer.
-    pub(crate) fn register(self) -> *mut c_void {
-        let p = Box::into_raw(Box::new(self));
-        registry(&LIVE, |s| s.insert(p as usize));
-        p as *mut c_void
-    }
-
-    /// Frees a registered component of `version` (a stale or foreign pointer is ignored).
-    pub(crate) fn free(c: *mut c_void, version: u8) {
-        if Component::live(c, version).is_some() && registry(&LIVE, |s| s.remove(&(c as usize))) {
-            // SAFETY: made by Box::into_raw in `register` and removed from the registry, so
-            // freed once.
-            let _ = catch_unwind(|| drop(unsafe { Box::from_raw(c as *mut Component) }));
-        }
-    }
-}
-
-/// The live components and states (addresses), so that a stale pointer is refused.
-static LIVE: Mutex<Option<HashSet<usize>>> = Mutex::new(None);
-static STATES: Mutex<Option<HashSet<usize>>> = Mutex::new(None);
-
-fn registry(
-    set: &Mutex<Option<HashSet<usize>>>,
-    f: impl FnOnce(&mut HashSet<usize>) -> bool,
-) -> bool {
-    let mut g = set.lock().unwrap_or_else(|e| e.into_inner());
-    f(g.get_or_insert_with(HashSet::new))
-}
-
-/// Runs `f` on the FMI-`version` component `c` of `function`, logs its error, returns the
-/// status (the same codes in FMI 2 and 3).
-pub(crate) fn with_version(
-    version: u8,
-    c: *mut c_void,
-    function: &'static str,
-    f: impl FnOnce(&mut Component) -> Result<()>,
-) -> c_int {
-    let Some(comp) = Component::live(c, version) else {
-        return ERROR;
-    };
-    let result = catch_unwind(AssertUnwindSafe(|| f(comp)));
-    match result {
-        Ok(Ok(())) => OK,
-        Ok(Err(e)) => {
-            comp.log(ERROR, c"logStatusError", &format!("{function}: {e}"));
-            ERROR
-        }
-        Err(_) => {
-            comp.log(
-                ERROR,
-                c"logStatusError",
-                &format!("{function}: internal error (a panic was caught); please report it"),
-            );
-            ERROR
-        }
-    }
-}
-
-/// Runs `f` on the FMI 2 component `c`.
-fn with(
-    c: fmi2Component,
-    function: &'static str,
-    f: impl FnOnce(&mut Component) -> Result<()>,
-) -> fmi2Status {
-    with_version(2, c, function, f)
-}
-
-/// The copy of the instance into the state slot `slot` (a previous state of ours in it is
-/// freed first). `slot` is checked non-null.
-pub(crate) fn get_state(
-    comp: &Component,
-    slot: *mut *mut c_void,
-    function: &'static str,
-) -> Result<()> {
-    if slot.is_null() {
-        return Err(null(function, "FMUstate"));
-    }
-    let copy = Box::new(comp.inst.clone());
-    // SAFETY: the slot is valid (non-null, given by the caller).
-    unsafe {
-        let old = *slot;
-        if !old.is_null() && registry(&STATES, |s| s.remove(&(old as usize))) {
-            drop(Box::from_raw(old as *mut Instance));
-        }
-        let p = Box::into_raw(copy);
-        registry(&STATES, |s| s.insert(p as usize));
-        *slot = p as *mut c_void;
-    }
-    Ok(())
-}
-
-fn state_ref<'a>(state: *mut c_void) -> Result<&'a Instance> {
-    if state.is_null() || !registry(&STATES, |s| s.contains(&(state as usize))) {
-        return Err(FmuError::BadState {
-            reason: "not a state of this FMU",
-        });
-    }
-    // SAFETY: a live state made by get_state or deserialize_state.
-    Ok(unsafe { &*(state as *const Instance) })
-}
-
-/// The instance becomes the copy in `state`.
-pub(crate) fn set_state(comp: &mut Component, state: *mut c_void) -> Result<()> {
-    let s = state_ref(state)?;
-    if s.kind() != comp.inst.kind() {
-        return Err(FmuError::BadState {
-            reason: "the state is of the other FMU",
-        });
-    }
-    comp.inst = s.clone();
-    Ok(())
-}
-
-/// Frees the state in the slot (a null slot or a foreign state is left alone).
-pub(crate) fn free_state(slot: *mut *mut c_void) {
-    if slot.is_null() {
-        return;
-    }
-    // SAFETY: the slot is valid.
-    unsafe {
-        let p = *slot;
-        if !p.is_null() && registry(&STATES, |s| s.remove(&(p as usize))) {
-            drop(Box::from_raw(p as *mut Instance));
-        }
-        *slot = std::ptr::null_mut();
-    }
-}
-
-/// The serialised size of `state` into `size`.
-pub(crate) fn state_size(
-    state: *mut c_void,
-    size: *mut usize,
-    function: &'static str,
-) -> Result<()> {
-    if size.is_null() {
-        return Err(null(function, "size"));
-    }
-    let n = crate::state::serialize(state_ref(state)?)?.len();
-    // SAFETY: checked non-null.
-    unsafe { *size = n };
-    Ok(())
-}
-
-/// `state` serialised into the caller's `size` bytes at `out`.
-pub(crate) fn serialize_state(
-    state: *mut c_void,
-    out: *mut u8,
-    size: usize,
-    function: &'static str,
-) -> Result<()> {
-    if out.is_null() {
-        return Err(null(function, "serializedState"));
-    }
-    let bytes = crate::state::serialize(state_ref(state)?)?;
-    if bytes.len() != size {
-        return Err(FmuError::BadState {
-            reason: "the buffer is not of the serialised state's size",
-        });
-    }
-    // SAFETY: the caller's buffer holds `size` bytes.
-    unsafe { std::ptr::copy_nonoverlapping(bytes.as_ptr(), out, size) };
-    Ok(())
-}
-
-/// A state read back from the caller's `size` bytes at `bytes` into the slot.
-pub(crate) fn deserialize_state(
-    comp: &Component,
-    bytes: *const u8,
-    size: usize,
-    slot: *mut *mut c_void,
-    function: &'static str,
-) -> Result<()> {
-    if bytes.is_null() || slot.is_null() {
-        return Err(null(function, "serializedState or FMUstate"));
-    }
-    // SAFETY: the caller's buffer holds `size` bytes.
-    let bytes = unsafe { std::slice::from_raw_parts(bytes, size) };
-    let inst = crate::state::deserialize(bytes)?;
-    if inst.kind() != comp.inst.kind() {
-        return Err(FmuError::BadState {
-            reason: "the state is of the other FMU",
-        });
-    }
-    let p = Box::into_raw(Box::new(inst));
-    registry(&STATES, |s| s.insert(p as usize));
-    // SAFETY: the slot is valid.
-    unsafe { *slot = p as *mut c_void };
-    Ok(())
-}
-
-pub(crate) fn null(function: &'static str, argument: &'static str) -> FmuError {
-    FmuError::NullPointer { function, argument }
 }
 
 /// `fmi2GetTypesPlatform`.
@@ -391,12 +150,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Some(f) => (f.logger, f.componentEnvironment),
             None => (None, std::ptr::null_mut()),
         };
-        let name = if instanceName.is_null() {
-            CString::from(c"flexring")
-        } else {
-            // SAFETY: NUL-terminated by the caller.
-            unsafe { CStr::from_ptr(instanceName) }.to_owned()
-        };
+        // SAFETY: NUL-terminated or null.
+        let name = unsafe { instance_name(instanceName) };
         let mut comp = Component {
             inst: Instance::new(FmuKind::Sensor),
             name,
@@ -411,19 +166,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
                     reason: "flexring's FMUs are co-simulation FMUs (fmi2CoSimulation)".into(),
                 });
             }
-            if fmuGUID.is_null() {
-                return Err(null("fmi2Instantiate", "fmuGUID"));
-            }
-            // SAFETY: NUL-terminated by the caller.
-            let guid = unsafe { CStr::from_ptr(fmuGUID) }.to_string_lossy();
-            FmuKind::from_guid(&guid).ok_or_else(|| FmuError::Instantiate {
-                reason: format!(
-                    "GUID {guid} is neither {} nor {}: the modelDescription.xml is not this \
-                     library's",
-                    FmuKind::Sensor.guid(),
-                    FmuKind::Estimator.guid()
-                ),
-            })
+            // SAFETY: NUL-terminated or null.
+            unsafe { kind_of_token(V, fmuGUID) }
         })();
         match kind {
             Ok(kind) => {
@@ -450,7 +194,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// `c` is a component of this library or null.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    Component::free(c, 2);
+    Component::free(c, V);
 }
 
 /// `fmi2SetupExperiment`: the start time (tolerance and stop time are not used).
@@ -501,142 +245,6 @@ pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     })
 }
 
-/// Checks the arrays of a getter or setter: the variables are scalars, so `nvalues` equals
-/// `nvr` (FMI 2 passes `nvr` for both), and no array is null when there is something to
-/// read.
-fn check_arrays(
-    function: &'static str,
-    vr: *const u32,
-    nvr: usize,
-    values_null: bool,
-    nvalues: usize,
-) -> Result<usize> {
-    if nvalues != nvr {
-        return Err(FmuError::InvalidValue {
-            name: "nValues",
-            value: nvalues.to_string(),
-            reason: format!(
-                "the variables are scalars: nValues must equal nValueReferences ({nvr})"
-            ),
-        });
-    }
-    if nvr > 0 && (vr.is_null() || values_null) {
-        return Err(null(function, "the value references or the values"));
-    }
-    Ok(nvr)
-}
-
-/// Reads `nvr` scalars by `read` into the caller's array, for the getters of both FMI
-/// versions.
-///
-/// # Safety
-/// `vr` and `values` hold `nvr` elements when `nvr > 0`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) unsafe fn get_scalars<T>(
-    version: u8,
-    c: *mut c_void,
-    function: &'static str,
-    vr: *const u32,
-    nvr: usize,
-    values: *mut T,
-    nvalues: usize,
-    read: impl Fn(&Instance, u32) -> Result<T>,
-) -> c_int {
-    with_version(version, c, function, |comp| {
-        let n = check_arrays(function, vr, nvr, values.is_null(), nvalues)?;
-        for k in 0..n {
-            // SAFETY: arrays of n elements (checked non-null when n > 0).
-            unsafe { *values.add(k) = read(&comp.inst, *vr.add(k))? };
-        }
-        Ok(())
-    })
-}
-
-/// Sets `nvr` scalars from the caller's array by `write`, for the setters of both FMI
-/// versions.
-///
-/// # Safety
-/// `vr` and `values` hold `nvr` elements when `nvr > 0`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) unsafe fn set_scalars<T: Copy>(
-    version: u8,
-    c: *mut c_void,
-    function: &'static str,
-    vr: *const u32,
-    nvr: usize,
-    values: *const T,
-    nvalues: usize,
-    write: impl Fn(&mut Instance, u32, T) -> Result<()>,
-) -> c_int {
-    with_version(version, c, function, |comp| {
-        let n = check_arrays(function, vr, nvr, values.is_null(), nvalues)?;
-        for k in 0..n {
-            // SAFETY: arrays of n elements (checked non-null when n > 0).
-            let (r, v) = unsafe { (*vr.add(k), *values.add(k)) };
-            write(&mut comp.inst, r, v)?;
-        }
-        Ok(())
-    })
-}
-
-/// The String getter of both FMI versions: the strings stay valid until the next call on
-/// the component that changes them (a string getter or setter, reset, set state, free).
-///
-/// # Safety
-/// `vr` and `values` hold `nvr` elements when `nvr > 0`.
-pub(crate) unsafe fn get_strings(
-    version: u8,
-    c: *mut c_void,
-    function: &'static str,
-    vr: *const u32,
-    nvr: usize,
-    values: *mut *const c_char,
-    nvalues: usize,
-) -> c_int {
-    with_version(version, c, function, |comp| {
-        let n = check_arrays(function, vr, nvr, values.is_null(), nvalues)?;
-        comp.strings.clear();
-        for k in 0..n {
-            // SAFETY: arrays of n elements (checked non-null when n > 0).
-            let r = unsafe { *vr.add(k) };
-            let s = match comp.inst.get(r, "String")? {
-                Value::String(s) => CString::new(s.as_str()).unwrap_or_default(),
-                _ => CString::default(),
-            };
-            // SAFETY: as above; a CString's bytes do not move when the Vec grows.
-            unsafe { *values.add(k) = s.as_ptr() };
-            comp.strings.push(s);
-        }
-        Ok(())
-    })
-}
-
-/// The String setter of both FMI versions (each string NUL-terminated, none null).
-///
-/// # Safety
-/// `vr` and `values` hold `nvr` elements when `nvr > 0`.
-pub(crate) unsafe fn set_strings(
-    version: u8,
-    c: *mut c_void,
-    function: &'static str,
-    vr: *const u32,
-    nvr: usize,
-    values: *const *const c_char,
-    nvalues: usize,
-) -> c_int {
-    // SAFETY: forwarded from the caller.
-    unsafe {
-        set_scalars(version, c, function, vr, nvr, values, nvalues, |i, r, p| {
-            if p.is_null() {
-                return Err(null(function, "a string"));
-            }
-            // NUL-terminated by the caller (this closure runs inside the unsafe block above).
-            let s = CStr::from_ptr(p).to_string_lossy().into_owned();
-            i.set(r, Value::String(s))
-        })
-    }
-}
-
 /// An FMI 2 Real, Integer or Boolean getter: the value of type `ty` converted by `f`.
 ///
 /// # Safety
@@ -652,7 +260,7 @@ unsafe fn get2<T>(
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
     unsafe {
-        get_scalars(2, c, function, vr, nvr, value, nvr, |i, r| {
+        get_scalars(V, c, function, vr, nvr, value, nvr, |i, r| {
             f(i.get(r, ty)?).ok_or(FmuError::ValueReference {
                 vr: r,
                 expected: ty,
@@ -752,7 +360,7 @@ pub unsafe extern "C" fn fmi2GetString(
     value: *mut fmi2String,
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
-    unsafe { get_strings(2, c, "fmi2GetString", vr, nvr, value, nvr) }
+    unsafe { get_strings(V, c, "fmi2GetString", vr, nvr, value, nvr) }
 }
 
 /// `fmi2SetReal`.
@@ -768,7 +376,7 @@ pub unsafe extern "C" fn fmi2SetReal(
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
     unsafe {
-        set_scalars(2, c, "fmi2SetReal", vr, nvr, value, nvr, |i, r, x| {
+        set_scalars(V, c, "fmi2SetReal", vr, nvr, value, nvr, |i, r, x| {
             i.set(r, Value::Real(x))
         })
     }
@@ -787,7 +395,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
     unsafe {
-        set_scalars(2, c, "fmi2SetInteger", vr, nvr, value, nvr, |i, r, x| {
+        set_scalars(V, c, "fmi2SetInteger", vr, nvr, value, nvr, |i, r, x| {
             i.set(r, Value::Integer(x))
         })
     }
@@ -806,7 +414,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
     unsafe {
-        set_scalars(2, c, "fmi2SetBoolean", vr, nvr, value, nvr, |i, r, x| {
+        set_scalars(V, c, "fmi2SetBoolean", vr, nvr, value, nvr, |i, r, x| {
             i.set(r, Value::Boolean(x != 0))
         })
     }
@@ -824,7 +432,7 @@ pub unsafe extern "C" fn fmi2SetString(
     value: *const fmi2String,
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
-    unsafe { set_strings(2, c, "fmi2SetString", vr, nvr, value, nvr) }
+    unsafe { set_strings(V, c, "fmi2SetString", vr, nvr, value, nvr) }
 }
 
 /// `fmi2GetFMUstate`: a copy of the instance (`*FMUstate` reused if it is one).
@@ -917,12 +525,6 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             FMUstate,
             "fmi2DeSerializeFMUstate",
         )
-    })
-}
-
-fn unsupported(c: fmi2Component, function: &'static str, why: &'static str) -> fmi2Status {
-    with(c, function, |_| {
-        Err(FmuError::Unsupported { function, why })
     })
 }
 

@@ -1,8 +1,9 @@
 //! The FMI 3.0 co-simulation functions, `extern "C"`, with the names and types of
 //! `fmi3Functions.h` (fmpy's `c-code/`; `scripts/test.sh` compiles the header cbindgen makes
 //! of this file against it). The same instances as FMI 2 ([`crate::unit::Instance`]) behind
-//! the same guards ([`crate::fmi2`]): a live-instance registry, `catch_unwind`, errors as
-//! `fmi3Error` with the message through the log callback.
+//! the same guards, the runtime both versions share (the crate's private `runtime`): a
+//! live-instance registry, `catch_unwind`, errors as `fmi3Error` with the message through
+//! the log callback. This module holds only the C functions and their C types.
 //!
 //! Provided: instantiation for co-simulation (without event mode or early return), the
 //! Float64, Int32, Boolean and String getters and setters (the FMUs' only types; the
@@ -15,13 +16,14 @@
 #![allow(non_snake_case, non_camel_case_types)]
 
 use crate::error::{FmuError, Result};
-use crate::fmi2::{
-    Component, Logger, deserialize_state, free_state, get_scalars, get_state, get_strings, null,
-    serialize_state, set_scalars, set_state, set_strings, state_size, with_version,
+use crate::runtime::{
+    self, Component, Logger, deserialize_state, free_state, get_scalars, get_state, get_strings,
+    instance_name, kind_of_token, serialize_state, set_scalars, set_state, set_strings, state_size,
 };
 use crate::unit::Instance;
 use crate::variables::{FmuKind, Value, variables};
-use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use crate::version::FmiVersion;
+use std::ffi::{CString, c_char, c_int, c_void};
 use std::panic::catch_unwind;
 
 /// `fmi3Instance`.
@@ -93,20 +95,23 @@ pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
 /// `fmi3UnlockPreemptionCallback` (not used).
 pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
 
-const ERROR: fmi3Status = 3;
+const ERROR: fmi3Status = runtime::ERROR;
 
+/// This module's version, passed to the runtime.
+const V: FmiVersion = FmiVersion::V3;
+
+/// Runs `f` on the FMI 3 instance `c` ([`runtime::with`]).
 fn with(
     c: fmi3Instance,
     function: &'static str,
     f: impl FnOnce(&mut Component) -> Result<()>,
 ) -> fmi3Status {
-    with_version(3, c, function, f)
+    runtime::with(V, c, function, f)
 }
 
+/// A function this FMU does not provide ([`runtime::unsupported`]).
 fn unsupported(c: fmi3Instance, function: &'static str, why: &'static str) -> fmi3Status {
-    with(c, function, |_| {
-        Err(FmuError::Unsupported { function, why })
-    })
+    runtime::unsupported(V, c, function, why)
 }
 
 /// The value reference of the independent variable `time` of `kind`: after the table's.
@@ -237,31 +242,15 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                     reason: "flexring's FMUs have no event mode (hasEventMode is false)".into(),
                 });
             }
-            if instantiationToken.is_null() {
-                return Err(null("fmi3InstantiateCoSimulation", "instantiationToken"));
-            }
-            // SAFETY: NUL-terminated by the caller.
-            let token = unsafe { CStr::from_ptr(instantiationToken) }.to_string_lossy();
-            FmuKind::from_guid(&token).ok_or_else(|| FmuError::Instantiate {
-                reason: format!(
-                    "instantiation token {token} is neither {} nor {}: the modelDescription.xml \
-                     is not this library's",
-                    FmuKind::Sensor.guid(),
-                    FmuKind::Estimator.guid()
-                ),
-            })
+            // SAFETY: NUL-terminated or null.
+            unsafe { kind_of_token(V, instantiationToken) }
         })();
         match kind {
             Ok(kind) => {
-                let name = if instanceName.is_null() {
-                    CString::from(c"flexring")
-                } else {
-                    // SAFETY: NUL-terminated by the caller.
-                    unsafe { CStr::from_ptr(instanceName) }.to_owned()
-                };
                 Component {
                     inst: Instance::new(kind),
-                    name,
+                    // SAFETY: NUL-terminated or null.
+                    name: unsafe { instance_name(instanceName) },
                     logger: Logger::V3(logMessage),
                     env: instanceEnvironment,
                     logging_on: loggingOn,
@@ -281,7 +270,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 /// `fmi3FreeInstance`.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
-    Component::free(instance, 3);
+    Component::free(instance, V);
 }
 
 /// `fmi3EnterInitializationMode`: the start time (tolerance and stop time are not used).
@@ -340,7 +329,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     // SAFETY: forwarded from the caller.
     unsafe {
         get_scalars(
-            3,
+            V,
             instance,
             "fmi3GetFloat64",
             valueReferences,
@@ -375,7 +364,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     // SAFETY: forwarded from the caller.
     unsafe {
         set_scalars(
-            3,
+            V,
             instance,
             "fmi3SetFloat64",
             valueReferences,
@@ -410,7 +399,7 @@ pub unsafe extern "C" fn fmi3GetInt32(
     // SAFETY: forwarded from the caller.
     unsafe {
         get_scalars(
-            3,
+            V,
             instance,
             "fmi3GetInt32",
             valueReferences,
@@ -440,7 +429,7 @@ pub unsafe extern "C" fn fmi3SetInt32(
     // SAFETY: forwarded from the caller.
     unsafe {
         set_scalars(
-            3,
+            V,
             instance,
             "fmi3SetInt32",
             valueReferences,
@@ -467,7 +456,7 @@ pub unsafe extern "C" fn fmi3GetBoolean(
     // SAFETY: forwarded from the caller.
     unsafe {
         get_scalars(
-            3,
+            V,
             instance,
             "fmi3GetBoolean",
             valueReferences,
@@ -494,7 +483,7 @@ pub unsafe extern "C" fn fmi3SetBoolean(
     // SAFETY: forwarded from the caller.
     unsafe {
         set_scalars(
-            3,
+            V,
             instance,
             "fmi3SetBoolean",
             valueReferences,
@@ -522,7 +511,7 @@ pub unsafe extern "C" fn fmi3GetString(
     // SAFETY: forwarded from the caller.
     unsafe {
         get_strings(
-            3,
+            V,
             instance,
             "fmi3GetString",
             valueReferences,
@@ -548,7 +537,7 @@ pub unsafe extern "C" fn fmi3SetString(
     // SAFETY: forwarded from the caller.
     unsafe {
         set_strings(
-            3,
+            V,
             instance,
             "fmi3SetString",
             valueReferences,

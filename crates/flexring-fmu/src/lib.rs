@@ -20,17 +20,22 @@
 //! (instantiation token) of the model description. The variable tables ([`variables`]) make both the XML and the value
 //! references. `flexring fmu --out DIR` packs the FMUs ([`package`]).
 //!
-//! Layout: [`variables`] (tables, `modelDescription.xml`), [`mod@unit`] (the instances in safe
-//! Rust), [`state`] (serialised states), [`fmi2`] and [`fmi3`] (the C functions), [`package`]
-//! (the `.fmu` archives), [`error`].
+//! Layout, each module using only those before it: [`error`], [`version`] (the FMI
+//! versions and the names of their functions), [`variables`] (tables,
+//! `modelDescription.xml`), [`mod@unit`] (the instances in safe Rust), [`state`] (serialised
+//! states), `runtime` (private: the components, their registry and guards, the getters,
+//! setters and FMU states of both versions), [`fmi2`] and [`fmi3`] (only the C functions and
+//! their C types, on the runtime), [`package`] (the `.fmu` archives).
 
 pub mod error;
 pub mod fmi2;
 pub mod fmi3;
 pub mod package;
+mod runtime;
 pub mod state;
 pub mod unit;
 pub mod variables;
+pub mod version;
 
 pub use error::{FmuError, Result};
 pub use unit::{Instance, Phase};
