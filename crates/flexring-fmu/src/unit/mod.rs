@@ -1,16 +1,28 @@
 //! The two co-simulation units in safe Rust: an [`Instance`] holds the variable values, the
 //! FMI state machine and, once initialised, the model ([`SensorUnit`]) or the stream
-//! estimator ([`EstimatorUnit`]). The `extern "C"` layer ([`crate::fmi2`]) only converts
-//! pointers and statuses.
+//! estimator ([`EstimatorUnit`]). The `extern "C"` layer ([`crate::fmi2`], [`crate::fmi3`])
+//! only converts pointers and statuses.
+//!
+//! | module | what |
+//! |---|---|
+//! | [`sensor`] | the sensor FMU's unit: the model at the sensor's angle |
+//! | [`estimator`] | the estimator FMU's unit: the stream estimator |
+//!
+//! Each uses only this module's set-up; both are re-exported here.
+
+pub mod estimator;
+pub mod sensor;
+
+pub use estimator::{EstimatorUnit, INVALID_FLAGS, MAX_HISTORY_STEPS};
+pub(crate) use sensor::SensorReplay;
+pub use sensor::SensorUnit;
 
 use crate::error::{FmuError, Result};
 use crate::variables::{
     Causality, FmuKind, Value, Variable, index_of, tire_keys, value_reference, variables,
 };
-use flexring::inverse::estimate::{EstimatorConfig, flags};
-use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator, WheelAngle};
-use flexring::sensor::{Placement, SensorKind, wrap_angle};
-use flexring::{LoadCase, LoadModel, Model, ModelConfig, Params, PatchSpec, Preset};
+use flexring::sensor::SensorKind;
+use flexring::{LoadModel, Params, Preset};
 
 /// Where an instance is in the co-simulation state machine (named after FMI 2.0's calls;
 /// FMI 3.0's co-simulation without event mode has the same steps).
@@ -39,18 +51,6 @@ impl Phase {
         }
     }
 }
-
-/// The flags after which an estimate is not to be trusted (`valid` is false): everything
-/// but `sliding` (the slip alone is unknown, and is NaN) and `glitch` (a spike was repaired).
-pub const INVALID_FLAGS: u32 = flags::CLIPPED
-    | flags::NO_PATCH
-    | flags::MISFIT
-    | flags::NOT_CONVERGED
-    | flags::OUT_OF_RANGE
-    | flags::SPEED_CHANGE
-    | flags::DROPOUT
-    | flags::STANDSTILL
-    | flags::PARSE_ERROR;
 
 /// The resolved set-up common to both units.
 #[derive(Debug, Clone)]
@@ -656,313 +656,4 @@ fn load_model(i: i32) -> Result<LoadModel> {
         value: i.to_string(),
         reason: LoadModel::CODES.into(),
     })
-}
-
-/// What the sensor unit needs to be brought back to a saved point: the inputs of its last
-/// solve and its angle bookkeeping.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct SensorReplay {
-    pub solved: [f64; 4],
-    pub angle_base_rad: f64,
-    pub t_base_s: f64,
-}
-
-/// The virtual intelligent tire: the model, re-solved when the inputs change, read at the
-/// sensor's angle.
-#[derive(Debug, Clone)]
-pub struct SensorUnit {
-    setup: Setup,
-    model: Model,
-    /// The inputs (Fz, slip, speed, p0) of the current solve.
-    solved: [f64; 4],
-    summary: flexring::Summary,
-    /// The sensor's fixed-frame angle at `t_base` \[rad\] (unwrapped).
-    angle_base_rad: f64,
-    t_base_s: f64,
-}
-
-impl SensorUnit {
-    fn new(
-        setup: Setup,
-        modes: Option<usize>,
-        mount_angle_rad: f64,
-        inputs: [f64; 4],
-        t0: f64,
-    ) -> Result<SensorUnit> {
-        let config = ModelConfig::converged_with(&setup.params, inputs[2], modes, None);
-        let mut model = Model::new(&setup.params, config)?;
-        let mut params = setup.params;
-        let summary = Self::solve_on(&mut model, &mut params, setup.load, inputs, None)?;
-        Ok(SensorUnit {
-            setup: Setup { params, ..setup },
-            model,
-            solved: inputs,
-            summary,
-            angle_base_rad: mount_angle_rad,
-            t_base_s: t0,
-        })
-    }
-
-    /// Solves the inputs (Fz, slip, speed, p0) on `model`, whose tire and speed are changed
-    /// in place when the speed or the pressure differ from `before`'s.
-    fn solve_on(
-        model: &mut Model,
-        params: &mut Params,
-        load: LoadModel,
-        inputs: [f64; 4],
-        before: Option<[f64; 4]>,
-    ) -> Result<flexring::Summary> {
-        let [fz, slip, speed, p0] = inputs;
-        if before.is_none_or(|b| speed != b[2] || p0 != b[3]) {
-            let mut p = *params;
-            p.set("p0", p0)?;
-            model.set_params_at(&p, speed)?;
-            *params = p;
-        }
-        let case = LoadCase {
-            fz_n: fz,
-            slip,
-            load,
-            patch: PatchSpec::Geometric,
-        };
-        Ok(model.solve(&case)?)
-    }
-
-    fn solve(&mut self, inputs: [f64; 4]) -> Result<()> {
-        self.summary = Self::solve_on(
-            &mut self.model,
-            &mut self.setup.params,
-            self.setup.load,
-            inputs,
-            Some(self.solved),
-        )?;
-        self.solved = inputs;
-        Ok(())
-    }
-
-    fn omega(&self) -> f64 {
-        flexring::kmh_to_mps(self.solved[2]) / self.setup.params.radius
-    }
-
-    /// A step from `t`: re-solve if the inputs changed, the angle rebased at `t`.
-    fn step(&mut self, t: f64, inputs: [f64; 4]) -> Result<()> {
-        if inputs != self.solved {
-            let angle = self.angle_base_rad + self.omega() * (t - self.t_base_s);
-            self.solve(inputs)?;
-            self.angle_base_rad = angle;
-            self.t_base_s = t;
-        }
-        Ok(())
-    }
-
-    /// The outputs at `t`, in the table's order. Allocation-free.
-    fn outputs(&mut self, t: f64) -> Result<[(&'static str, f64); 8]> {
-        let phi = self.angle_base_rad + self.omega() * (t - self.t_base_s);
-        let at = Placement {
-            radius_m: self.setup.params.radius,
-            sensor_offset_m: self.setup.sensor_offset_m,
-            omega_rad_per_s: self.omega(),
-        };
-        let response = self.model.response();
-        let g = self.setup.gravity;
-        let (strain, _) = SensorKind::Strain.read_at(response, phi, &at, g)?;
-        let (dz, _) = SensorKind::Laser.read_at(response, phi, &at, g)?;
-        let (ar, at_) = SensorKind::Accelerometer.read_at(response, phi, &at, g)?;
-        let s = &self.summary;
-        Ok([
-            ("strain", strain),
-            ("dz_m", dz),
-            ("a_r_mps2", ar),
-            ("a_t_mps2", at_),
-            ("sensor_angle_rad", wrap_angle(phi)),
-            ("rim_lowering_m", s.rim_lowering_m),
-            ("contact_length_m", s.contact_length_m),
-            ("fx_n", s.fx_n),
-        ])
-    }
-
-    fn replay(&self) -> SensorReplay {
-        SensorReplay {
-            solved: self.solved,
-            angle_base_rad: self.angle_base_rad,
-            t_base_s: self.t_base_s,
-        }
-    }
-
-    fn restore(&mut self, r: SensorReplay) -> Result<()> {
-        self.solve(r.solved)?;
-        self.angle_base_rad = r.angle_base_rad;
-        self.t_base_s = r.t_base_s;
-        Ok(())
-    }
-}
-
-/// The most steps whose inputs the estimator keeps for a serialised state (32 MB; 105 s at
-/// 10 kHz). Past them `fmi2SerializeFMUstate` fails with a message, while the in-memory
-/// `fmi2GetFMUstate`/`fmi2SetFMUstate` go on working.
-pub const MAX_HISTORY_STEPS: usize = 1 << 20;
-
-/// The estimator on the sample stream: made at the first step (the sample rate is
-/// 1/step), fed one sample a step, its outputs held from revolution to revolution.
-#[derive(Debug, Clone)]
-pub struct EstimatorUnit {
-    setup: Setup,
-    kind: SensorKind,
-    /// The value reference of the input its samples come in (`strain`, `dz_m` or
-    /// `a_r_mps2`).
-    sample_input: usize,
-    stream: Option<StreamEstimator>,
-    step_s: f64,
-    /// The time of the first sample \[s\]: the stream's times count from it.
-    t_first_s: f64,
-    /// The wheel angle integrated from the known speed.
-    angle: WheelAngle,
-    /// Every input so far (time, sample, speed, p0): what a serialised state replays
-    /// (32 bytes a step), up to [`MAX_HISTORY_STEPS`].
-    history: Vec<[f64; 4]>,
-    /// More steps than [`MAX_HISTORY_STEPS`] were taken: the history stopped growing.
-    history_full: bool,
-    /// [`MAX_HISTORY_STEPS`], lower in tests.
-    history_limit: usize,
-    last: Option<Revolution>,
-    revolutions: usize,
-}
-
-impl EstimatorUnit {
-    fn new(setup: Setup, kind: SensorKind, sample_input: usize) -> EstimatorUnit {
-        EstimatorUnit {
-            angle: WheelAngle::new(setup.params.radius),
-            setup,
-            kind,
-            sample_input,
-            stream: None,
-            step_s: f64::NAN,
-            t_first_s: 0.0,
-            history: Vec::new(),
-            history_full: false,
-            history_limit: MAX_HISTORY_STEPS,
-            last: None,
-            revolutions: 0,
-        }
-    }
-
-    fn make_stream(&self, step_s: f64) -> Result<StreamEstimator> {
-        let params = self.setup.params;
-        let mut cfg = EstimatorConfig::new(self.kind);
-        cfg.load = self.setup.load;
-        cfg.gravity = self.setup.gravity && self.kind == SensorKind::Accelerometer;
-        cfg.sensor_offset_m = Some(self.setup.sensor_offset_m);
-        cfg.p0_range_pa = Some(flexring::config::pressure_range_pa(params.p0));
-        let stream = StreamConfig::new(1.0 / step_s);
-        Ok(StreamEstimator::new(&params, cfg, stream)?)
-    }
-
-    fn step(
-        &mut self,
-        t_s: f64,
-        step_s: f64,
-        sample: f64,
-        speed_kmh: f64,
-        p0_pa: f64,
-    ) -> Result<()> {
-        if self.stream.is_none() {
-            self.stream = Some(self.make_stream(step_s)?);
-            self.step_s = step_s;
-            self.t_first_s = t_s;
-        } else if (step_s - self.step_s).abs() > 1e-9 * self.step_s {
-            return Err(FmuError::Step {
-                t_s,
-                step_s,
-                reason: format!(
-                    "the estimator samples at one rate: keep the communication step at {} s",
-                    self.step_s
-                ),
-            });
-        }
-        if self.history.len() < self.history_limit {
-            self.history.push([t_s, sample, speed_kmh, p0_pa]);
-        } else {
-            self.history_full = true;
-        }
-        // A speed of 0 is "not known": no angle for this sample.
-        let v = if speed_kmh > 0.0 {
-            flexring::kmh_to_mps(speed_kmh)
-        } else {
-            f64::NAN
-        };
-        let theta = self.angle.advance(v, step_s).unwrap_or(f64::NAN);
-        let (mut last, mut count) = (None, 0);
-        let stream = self.stream.as_mut().ok_or(FmuError::NotSettable {
-            name: "stream",
-            reason: "not made",
-        })?;
-        stream.push_with(
-            &[sample],
-            Some(&[p0_pa]),
-            theta.is_finite().then_some(&[theta][..]),
-            &mut |r| {
-                last = Some(r);
-                count += 1;
-            },
-        )?;
-        if last.is_some() {
-            self.last = last;
-            self.revolutions += count;
-        }
-        Ok(())
-    }
-
-    /// The outputs, in the table's order. Allocation-free.
-    fn outputs(&self) -> [(&'static str, Value); 10] {
-        let nan = f64::NAN;
-        let (fz, fz_se, fx, slip, len, low, t, valid, fl) = match &self.last {
-            Some(Revolution {
-                estimate: Ok(e),
-                t_s,
-                ..
-            }) => (
-                e.fz_n,
-                e.fz_se_n,
-                e.fx_n,
-                e.slip.unwrap_or(nan),
-                e.contact_length_m,
-                e.rim_lowering_m,
-                self.t_first_s + *t_s,
-                e.flags & INVALID_FLAGS == 0,
-                e.flags,
-            ),
-            Some(r) => (
-                nan,
-                nan,
-                nan,
-                nan,
-                nan,
-                nan,
-                self.t_first_s + r.t_s,
-                false,
-                r.faults,
-            ),
-            // Before the first revolution: no estimate (NaN), not valid.
-            None => (nan, nan, nan, nan, nan, nan, nan, false, 0),
-        };
-        [
-            ("fz_n", Value::Real(fz)),
-            ("fz_se_n", Value::Real(fz_se)),
-            ("fx_n", Value::Real(fx)),
-            ("slip", Value::Real(slip)),
-            ("contact_length_m", Value::Real(len)),
-            ("rim_lowering_m", Value::Real(low)),
-            ("revolution_t_s", Value::Real(t)),
-            ("valid", Value::Boolean(valid)),
-            ("flags", Value::Integer(fl as i32)),
-            ("revolutions", Value::Integer(self.revolutions as i32)),
-        ]
-    }
-
-    fn replay(&mut self, step_s: f64, history: &[[f64; 4]]) -> Result<()> {
-        for [t, x, v, p] in history {
-            self.step(*t, step_s, *x, *v, *p)?;
-        }
-        Ok(())
-    }
 }
