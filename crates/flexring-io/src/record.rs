@@ -1,0 +1,300 @@
+//! Measurement records: the columns and condition lines of a record, read into samples.
+
+use crate::error::{Result, record_error};
+use crate::open::open_record;
+use crate::reader;
+use std::path::Path;
+
+/// The columns a record may have.
+pub const RECORD_COLUMNS: [&str; 7] = [
+    "t_s", "phi_rad", "strain", "w_m", "dz_m", "a_r_mps2", "a_t_mps2",
+];
+
+/// The condition keys a record may give as `# key=value` lines or overrides.
+pub const RECORD_CONDITIONS: [&str; 24] = [
+    "fz_n",
+    "speed_kmh",
+    "p0",
+    "slip",
+    "fx_n",
+    "signal",
+    "sensor",
+    "sensor_offset_m",
+    "params",
+    "preset",
+    "fit_offset",
+    "fit_patch",
+    // Written by `flexring signal` so that a record says how to make it again; of these
+    // `gravity` is read back by `flexring estimate`, `modes` and `load_steps` by `flexring fit`.
+    "sample_rate_hz",
+    "revolutions",
+    "mount_angle_rad",
+    "gravity",
+    "noise",
+    "seed",
+    "quantize",
+    "modes",
+    "load_steps",
+    "load",
+    "patch_half_angle_rad",
+    "patch_length_m",
+];
+
+/// Reads a measurement record file ([`open_record`]: CSV, or Parquet with the
+/// `parquet` feature) with the default column options (see [`record_from_reader`]).
+pub fn read_record(
+    path: &Path,
+    overrides: &[(String, String)],
+) -> Result<flexring::inverse::identify::Record> {
+    let mut r = open_record(
+        &path.display().to_string(),
+        &reader::ColumnOptions::default(),
+    )?;
+    record_from_reader(&mut r, overrides)
+}
+
+/// Parses a measurement record: a CSV with a header, preceded by optional `# key=value`
+/// condition lines (what `flexring signal` writes), e.g. `# fz_n=500`, `# speed_kmh=10`,
+/// `# p0=1e5`, `# slip=0` or `# fx_n=-510`, `# signal=strain`. `overrides` (from the command
+/// line) win over the file's lines. Read by [`reader::RecordReader`] with the default
+/// column options (see [`record_from_reader`]).
+pub fn parse_record(
+    text: &str,
+    name: &str,
+    overrides: &[(String, String)],
+) -> Result<flexring::inverse::identify::Record> {
+    let mut r =
+        reader::RecordReader::csv(text.as_bytes(), name, &reader::ColumnOptions::default())?;
+    record_from_reader(&mut r, overrides)
+}
+
+/// Reads a whole record for a fit or the features from `reader` ([`reader`]: CSV or
+/// Parquet, any column names and units). The abscissa is `phi_rad` when present and
+/// increasing, else the time; it must increase strictly. Records against time fit their
+/// angular offset unless `fit_offset=false`. Every value must be finite, and at least 16
+/// rows are needed. Every error names the file and the line.
+pub fn record_from_reader<R: std::io::BufRead>(
+    reader: &mut reader::RecordReader<R>,
+    overrides: &[(String, String)],
+) -> Result<flexring::inverse::identify::Record> {
+    use flexring::inverse::identify::{Longitudinal, Record};
+    let name = reader.name().to_string();
+    let err = |line: usize, message: String| record_error(&name, line, message);
+    let cond = Conditions::new(&reader.conditions, overrides, &name)?;
+    let h = reader.header.clone();
+    let sensor = h.kind;
+    if let Some((v, ln)) = cond.get("signal") {
+        // `w_m` and `dz_m` are the same reading.
+        let col = h.columns[h.signal].trim();
+        let same = flexring::sensor::SensorKind::from_signal_column(v) == Some(sensor)
+            && (v == col
+                || sensor == flexring::sensor::SensorKind::Laser
+                || !flexring::sensor::SIGNAL_COLUMNS
+                    .iter()
+                    .any(|(c, _)| *c == col));
+        if !same {
+            return Err(err(
+                *ln,
+                format!(
+                    "`signal={v}` but the signal column is `{}`",
+                    reader::quote(col)
+                ),
+            ));
+        }
+    }
+    let mut rows = vec![];
+    while let Some(row) = reader.next_row()? {
+        for (v, what) in [
+            (row.t_s, "time"),
+            (row.phi_rad, "phi_rad"),
+            (Some(row.y), "signal"),
+        ] {
+            if let Some(v) = v
+                && !v.is_finite()
+            {
+                return Err(err(row.line, format!("non-finite {what} value {v}")));
+            }
+        }
+        rows.push(row);
+    }
+    if rows.is_empty() {
+        return Err(err(0, "empty record: a header but no samples".into()));
+    }
+    let increasing = |f: &Abscissa| -> std::result::Result<(), usize> {
+        for w in rows.windows(2) {
+            match (f(&w[0]), f(&w[1])) {
+                (Some(a), Some(b)) if b > a => {}
+                _ => return Err(w[1].line),
+            }
+        }
+        Ok(())
+    };
+    let angle = |r: &reader::Row| r.phi_rad;
+    let time = |r: &reader::Row| r.t_s;
+    let x_is_time = match (h.angle, h.time) {
+        (Some(_), Some(_)) => increasing(&angle).is_err(),
+        (Some(_), None) => false,
+        _ => true,
+    };
+    let (x_name, x_of): (&str, &Abscissa) = if x_is_time {
+        (h.time.map_or("t_s", |t| h.columns[t].as_str()), &time)
+    } else {
+        ("phi_rad", &angle)
+    };
+    if let Err(ln) = increasing(x_of) {
+        return Err(err(
+            ln,
+            format!(
+                "unsorted or duplicated `{}`: values must increase strictly",
+                reader::quote(x_name)
+            ),
+        ));
+    }
+    if rows.len() < 16 {
+        return Err(err(
+            0,
+            format!(
+                "record too short: {} samples, at least 16 needed",
+                rows.len()
+            ),
+        ));
+    }
+    let fz_n = cond.checked(&flexring::rules::FZ_N)?.ok_or_else(|| {
+        err(
+            0,
+            "missing condition `fz_n` (a `# fz_n=...` line or `FILE:fz_n=...`)".into(),
+        )
+    })?;
+    let longitudinal = match (cond.checked(&flexring::rules::SLIP)?, cond.number("fx_n")?) {
+        (Some(s), _) => Longitudinal::Slip(s),
+        (None, Some(f)) => Longitudinal::Force(f),
+        (None, None) => Longitudinal::Slip(0.0),
+    };
+    let speed_kmh = cond.checked(&flexring::rules::SPEED_KMH)?.unwrap_or(0.0);
+    if rows.iter().all(|r| r.y == rows[0].y) {
+        return Err(err(
+            0,
+            format!(
+                "the signal `{}` is constant ({}): nothing to fit",
+                reader::quote(&h.columns[h.signal]),
+                rows[0].y
+            ),
+        ));
+    }
+    Ok(Record {
+        name: name.clone(),
+        fz_n,
+        speed_kmh,
+        longitudinal,
+        p0: cond.number("p0")?,
+        sensor,
+        sensor_offset_m: cond.number("sensor_offset_m")?,
+        x_is_time,
+        x: rows.iter().map(|r| x_of(r).unwrap_or(f64::NAN)).collect(),
+        y: rows.iter().map(|r| r.y).collect(),
+        fit_offset: cond.flag("fit_offset", x_is_time)?,
+        fit_patch: cond.flag("fit_patch", false)?,
+    })
+}
+
+/// Which value of a row is the abscissa.
+type Abscissa = dyn Fn(&reader::Row) -> Option<f64>;
+
+/// The record's conditions by key: its `# key=value` lines, then the overrides (which win),
+/// each with the line it came from (0 for an override). Unknown keys are errors.
+struct Conditions<'a> {
+    by_key: std::collections::BTreeMap<String, (String, usize)>,
+    name: &'a str,
+}
+
+impl<'a> Conditions<'a> {
+    fn new(
+        lines: &[(String, String, usize)],
+        overrides: &[(String, String)],
+        name: &'a str,
+    ) -> Result<Conditions<'a>> {
+        let mut by_key = std::collections::BTreeMap::new();
+        // A key given twice in the file is ambiguous (an override may replace it).
+        let mut seen: std::collections::BTreeMap<&str, usize> = std::collections::BTreeMap::new();
+        for (k, _, ln) in lines {
+            if let Some(first) = seen.insert(k.as_str(), *ln) {
+                return Err(record_error(
+                    name,
+                    *ln,
+                    format!("condition `{k}` given twice (first on line {first})"),
+                ));
+            }
+        }
+        let given = lines
+            .iter()
+            .cloned()
+            .chain(overrides.iter().map(|(k, v)| (k.clone(), v.clone(), 0)));
+        for (k, v, ln) in given {
+            if !RECORD_CONDITIONS.contains(&k.as_str()) {
+                return Err(record_error(
+                    name,
+                    ln,
+                    format!(
+                        "unknown condition `{k}` (known: {})",
+                        RECORD_CONDITIONS.join(", ")
+                    ),
+                ));
+            }
+            by_key.insert(k, (v, ln));
+        }
+        Ok(Conditions { by_key, name })
+    }
+
+    fn get(&self, key: &str) -> Option<&(String, usize)> {
+        self.by_key.get(key)
+    }
+
+    /// A finite number, if the key is given.
+    fn number(&self, key: &str) -> Result<Option<f64>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some((v, ln)) => v
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .map(Some)
+                .ok_or_else(|| {
+                    record_error(
+                        self.name,
+                        *ln,
+                        format!(
+                            "condition `{key}={}` is not a finite number",
+                            reader::quote(v)
+                        ),
+                    )
+                }),
+        }
+    }
+
+    /// The number under the key of `rule` ([`flexring::rules`]), if given, within the rule;
+    /// the error names the file and the line.
+    fn checked(&self, rule: &flexring::rules::Rule) -> Result<Option<f64>> {
+        let key = rule.name;
+        let Some(v) = self.number(key)? else {
+            return Ok(None);
+        };
+        let ln = self.get(key).map_or(0, |(_, l)| *l);
+        rule.check(v)
+            .map(Some)
+            .map_err(|e| record_error(self.name, ln, format!("condition `{key}`: {e}")))
+    }
+
+    /// A boolean, or `default` when the key is not given.
+    fn flag(&self, key: &str, default: bool) -> Result<bool> {
+        match self.get(key) {
+            None => Ok(default),
+            Some((v, ln)) => v.parse::<bool>().map_err(|_| {
+                record_error(
+                    self.name,
+                    *ln,
+                    format!("condition `{key}={v}` must be true or false"),
+                )
+            }),
+        }
+    }
+}

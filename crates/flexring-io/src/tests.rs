@@ -1,0 +1,135 @@
+//! The crate's unit tests of its tire files, records and tables.
+
+use super::*;
+use flexring::{Curves, Preset};
+
+#[test]
+fn preset_round_trips_through_toml_exactly() {
+    for preset in Preset::ALL {
+        let p = preset.params();
+        let text = params_to_toml(&p, &[preset.description()]);
+        let q = params_from_toml(&text, "test.toml").unwrap();
+        assert_eq!(p, q, "{text}");
+    }
+}
+
+#[test]
+fn preset_base_with_overrides() {
+    let p = params_from_toml("preset = \"int2\"\nk_w = 5e5\np0 = 200000\n", "t").unwrap();
+    assert_eq!(p.k_w, 5e5);
+    assert_eq!(p.p0, 2e5);
+    assert_eq!(p.ei, Preset::Int2.params().ei);
+}
+
+#[test]
+fn bad_files_name_the_problem() {
+    let e = params_from_toml("k_w = 5e5\n", "f.toml").unwrap_err();
+    assert!(matches!(&e, IoError::MissingKeys { missing, .. } if missing.contains("ei")));
+    let e = params_from_toml("preset = \"table2\"\nk_q = 1\n", "f.toml").unwrap_err();
+    assert!(
+        matches!(&e, IoError::UnknownKey { key, .. } if key == "k_q"),
+        "{e}"
+    );
+    let e = params_from_toml("preset = \"table2\"\nk_w = \"stiff\"\n", "f.toml").unwrap_err();
+    assert!(
+        matches!(&e, IoError::NotANumber { key, .. } if key == "k_w"),
+        "{e}"
+    );
+    let e = params_from_toml("preset = \"table2\"\nk_w = -1.0\n", "f.toml").unwrap_err();
+    assert!(e.to_string().contains("k_w"), "{e}");
+    assert!(e.to_string().starts_with("f.toml"), "{e}");
+    let e = params_from_toml("preset = \"table7\"\n", "f.toml").unwrap_err();
+    assert!(e.to_string().contains("table7"), "{e}");
+    let e = params_from_toml("k_w = = 1", "f.toml").unwrap_err();
+    assert!(matches!(e, IoError::Toml { .. }), "{e}");
+}
+
+#[test]
+fn csv_has_the_documented_columns() {
+    let c = Curves {
+        phi: vec![0.0, 1.0],
+        w: vec![1e-3, 2e-3],
+        v: vec![0.0; 2],
+        strain: vec![0.0; 2],
+        x: vec![0.0; 2],
+        z: vec![0.0; 2],
+    };
+    let text = curves_to_csv(&c);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("phi_rad,w_m,v_m,strain,x_m,z_m"));
+    assert_eq!(lines.next(), Some("0.0,0.001,0.0,0.0,0.0,0.0"));
+    assert_eq!(lines.count(), 1);
+}
+
+#[test]
+fn a_file_without_the_tread_keys_takes_their_defaults_and_says_so() {
+    // The 13 keys of the paper (a file from before the tread existed).
+    let p = Preset::Int1.params();
+    let text: String = p
+        .values()
+        .iter()
+        .take(13)
+        .map(|(k, v)| format!("{k} = {v:?}\n"))
+        .collect();
+    let file = tire_from_toml(&text, "old.toml").unwrap();
+    assert_eq!(file.params, p, "the presets' tread");
+    assert_eq!(file.defaulted, ["k_t", "e_t", "nu_t", "t_t"]);
+    let note = file.note("old.toml").unwrap();
+    assert!(
+        note.contains("old.toml gives no k_t, e_t, nu_t, t_t"),
+        "{note}"
+    );
+    // A file with its k_t keeps its meaning: a Winkler tread of that stiffness.
+    let file = tire_from_toml(&format!("{text}k_t = 7e7\n"), "winkler.toml").unwrap();
+    assert_eq!(file.params.tread(), flexring::Tread::Winkler(7e7));
+    assert!(file.defaulted.is_empty(), "{:?}", file.defaulted);
+    // A key that has no default is still required.
+    let short: String = text.lines().skip(1).map(|l| format!("{l}\n")).collect();
+    let err = tire_from_toml(&short, "short.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("missing keys b"), "{err}");
+}
+
+#[test]
+fn a_tire_source_names_a_preset_or_a_file_then_overrides() {
+    let p = params_from_source("int1 p0=200000 k_t=inf", None)
+        .unwrap()
+        .params;
+    let mut want = Preset::Int1.params();
+    want.p0 = 200000.0;
+    want.k_t = f64::INFINITY;
+    assert_eq!(p, want);
+    // A relative file is found beside the record.
+    let dir = std::env::temp_dir().join(format!("flexring-io-src-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("mine.toml"), "preset = \"int2\"\nk_w = 5e5\n").unwrap();
+    let q = params_from_source("mine.toml ei=0.05", Some(&dir))
+        .unwrap()
+        .params;
+    assert_eq!((q.k_w, q.ei), (5e5, 0.05));
+    assert!(params_from_source("", None).is_err());
+    assert!(params_from_source("int1 k_w", None).is_err());
+    assert!(params_from_source("int1 k_w=soft", None).is_err());
+    assert!(params_from_source("int1 nope=1", None).is_err());
+    assert!(params_from_source("no-such-file.toml", Some(&dir)).is_err());
+}
+
+#[test]
+fn a_record_names_at_most_one_tire() {
+    let one = "# fz_n=1\n# params=int1 p0=2e5\nt_s,strain\n0,0\n";
+    assert_eq!(
+        record_tire(one, "r").unwrap(),
+        Some(("int1 p0=2e5".to_string(), 2))
+    );
+    assert_eq!(
+        record_tire("# preset = int2\nt_s,strain\n", "r")
+            .unwrap()
+            .unwrap()
+            .0,
+        "int2"
+    );
+    assert_eq!(record_tire("# fz_n=1\nt_s,strain\n", "r").unwrap(), None);
+    let e = record_tire("# params=int1\n# preset=int2\n", "r").unwrap_err();
+    assert!(e.to_string().contains("r:2"), "{e}");
+}
