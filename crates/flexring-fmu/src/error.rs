@@ -1,5 +1,6 @@
 //! The crate's one error type: every failure of an FMI call, logged and returned as
-//! `fmi2Error`.
+//! `fmi2Error` or `fmi3Error`. The FMI functions a message names are those of the caller's
+//! version ([`crate::version::FmiFunction::name`]).
 
 /// What went wrong in an FMI call.
 #[derive(Debug, thiserror::Error)]
@@ -55,14 +56,18 @@ pub enum FmuError {
         state: &'static str,
     },
     /// The instantiation does not match this library.
-    #[error("fmi2Instantiate: {reason}")]
+    #[error("{function}: {reason}")]
     Instantiate {
+        /// The instantiation function.
+        function: &'static str,
         /// Why.
         reason: String,
     },
     /// A communication step the FMU cannot take.
-    #[error("fmi2DoStep at t = {t_s} s, step {step_s} s: {reason}")]
+    #[error("{function} at t = {t_s} s, step {step_s} s: {reason}")]
     Step {
+        /// The step function.
+        function: &'static str,
         /// The communication point \[s\].
         t_s: f64,
         /// The step \[s\].
@@ -71,8 +76,10 @@ pub enum FmuError {
         reason: String,
     },
     /// A serialised state that does not read back.
-    #[error("fmi2DeSerializeFMUstate: {reason}")]
+    #[error("{function}: {reason}")]
     BadState {
+        /// The deserialisation function (whose rules every state meets).
+        function: &'static str,
         /// Why.
         reason: &'static str,
     },

@@ -19,7 +19,7 @@ use crate::runtime::{
 };
 use crate::unit::Instance;
 use crate::variables::{FmuKind, Value};
-use crate::version::FmiVersion;
+use crate::version::{FmiFunction, FmiVersion};
 use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::panic::catch_unwind;
 
@@ -153,7 +153,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         // SAFETY: NUL-terminated or null.
         let name = unsafe { instance_name(instanceName) };
         let mut comp = Component {
-            inst: Instance::new(FmuKind::Sensor),
+            inst: Instance::for_version(FmuKind::Sensor, V),
             name,
             logger: Logger::V2(logger),
             env,
@@ -163,6 +163,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let kind = (|| -> Result<FmuKind> {
             if fmuType != CO_SIMULATION {
                 return Err(FmuError::Instantiate {
+                    function: FmiFunction::Instantiate.name(V),
                     reason: "flexring's FMUs are co-simulation FMUs (fmi2CoSimulation)".into(),
                 });
             }
@@ -171,7 +172,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         })();
         match kind {
             Ok(kind) => {
-                comp.inst = Instance::new(kind);
+                comp.inst = Instance::for_version(kind, V);
                 comp.log(
                     OK,
                     c"logAll",
@@ -481,7 +482,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut usize,
 ) -> fmi2Status {
     with(c, "fmi2SerializedFMUstateSize", |_| {
-        state_size(FMUstate, size, "fmi2SerializedFMUstateSize")
+        state_size(V, FMUstate, size, "fmi2SerializedFMUstateSize")
     })
 }
 
@@ -498,6 +499,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 ) -> fmi2Status {
     with(c, "fmi2SerializeFMUstate", |_| {
         serialize_state(
+            V,
             FMUstate,
             serializedState as *mut u8,
             size,

@@ -22,7 +22,7 @@ use crate::runtime::{
 };
 use crate::unit::Instance;
 use crate::variables::{FmuKind, Value, variables};
-use crate::version::FmiVersion;
+use crate::version::{FmiFunction, FmiVersion};
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::panic::catch_unwind;
 
@@ -239,6 +239,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         let kind = (|| -> Result<FmuKind> {
             if eventModeUsed {
                 return Err(FmuError::Instantiate {
+                    function: FmiFunction::Instantiate.name(V),
                     reason: "flexring's FMUs have no event mode (hasEventMode is false)".into(),
                 });
             }
@@ -248,7 +249,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         match kind {
             Ok(kind) => {
                 Component {
-                    inst: Instance::new(kind),
+                    inst: Instance::for_version(kind, V),
                     // SAFETY: NUL-terminated or null.
                     name: unsafe { instance_name(instanceName) },
                     logger: Logger::V3(logMessage),
@@ -632,7 +633,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     size: *mut usize,
 ) -> fmi3Status {
     with(instance, "fmi3SerializedFMUStateSize", |_| {
-        state_size(FMUState, size, "fmi3SerializedFMUStateSize")
+        state_size(V, FMUState, size, "fmi3SerializedFMUStateSize")
     })
 }
 
@@ -648,7 +649,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     size: usize,
 ) -> fmi3Status {
     with(instance, "fmi3SerializeFMUState", |_| {
-        serialize_state(FMUState, serializedState, size, "fmi3SerializeFMUState")
+        serialize_state(V, FMUState, serializedState, size, "fmi3SerializeFMUState")
     })
 }
 

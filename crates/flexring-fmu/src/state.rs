@@ -11,6 +11,7 @@
 use crate::error::{FmuError, Result};
 use crate::unit::{Instance, OwnedParts, Phase, SensorReplay};
 use crate::variables::{FmuKind, Value};
+use crate::version::{FmiFunction, FmiVersion};
 
 const MAGIC: &[u8; 8] = b"FLXFMU1\0";
 
@@ -25,14 +26,25 @@ fn phase_code(p: Phase) -> u8 {
 }
 
 /// The serialised state of `inst`; an error for an estimator that ran past
-/// [`crate::unit::MAX_HISTORY_STEPS`].
+/// [`crate::unit::MAX_HISTORY_STEPS`] (naming the functions of the instance's FMI version).
 pub fn serialize(inst: &Instance) -> Result<Vec<u8>> {
     let p = inst.parts();
     if p.history_full {
+        let version = inst.version();
         return Err(FmuError::BadState {
-            reason: "the estimator ran more than 1048576 steps, whose inputs its serialised state \
-                     would replay: it is too long to serialise (fmi2GetFMUstate and \
-                     fmi2SetFMUstate still work)",
+            function: FmiFunction::DeserializeFmuState.name(version),
+            reason: match version {
+                FmiVersion::V2 => {
+                    "the estimator ran more than 1048576 steps, whose inputs its serialised \
+                     state would replay: it is too long to serialise (fmi2GetFMUstate and \
+                     fmi2SetFMUstate still work)"
+                }
+                FmiVersion::V3 => {
+                    "the estimator ran more than 1048576 steps, whose inputs its serialised \
+                     state would replay: it is too long to serialise (fmi3GetFMUState and \
+                     fmi3SetFMUState still work)"
+                }
+            },
         });
     }
     let mut b = Vec::with_capacity(256);
@@ -89,19 +101,27 @@ pub fn serialize(inst: &Instance) -> Result<Vec<u8>> {
     Ok(b)
 }
 
+/// A bounded reader of the serialised bytes.
 struct Reader<'a> {
     b: &'a [u8],
     at: usize,
+    /// The deserialisation function its errors name.
+    function: &'static str,
 }
 
-const SHORT: FmuError = FmuError::BadState {
-    reason: "the state ends early",
-};
-
 impl Reader<'_> {
+    fn bad(&self, reason: &'static str) -> FmuError {
+        FmuError::BadState {
+            function: self.function,
+            reason,
+        }
+    }
+    fn short(&self) -> FmuError {
+        self.bad("the state ends early")
+    }
     fn take(&mut self, n: usize) -> Result<&[u8]> {
-        let end = self.at.checked_add(n).ok_or(SHORT)?;
-        let s = self.b.get(self.at..end).ok_or(SHORT)?;
+        let end = self.at.checked_add(n).ok_or_else(|| self.short())?;
+        let s = self.b.get(self.at..end).ok_or_else(|| self.short())?;
         self.at = end;
         Ok(s)
     }
@@ -118,10 +138,22 @@ impl Reader<'_> {
     }
 }
 
-/// Reads a state written by [`serialize`] and rebuilds the instance.
+/// Reads a state written by [`serialize`] and rebuilds the instance, whose messages name the
+/// FMI 2 functions ([`deserialize_for`] for another version).
 pub fn deserialize(bytes: &[u8]) -> Result<Instance> {
-    let bad = |reason| FmuError::BadState { reason };
-    let mut r = Reader { b: bytes, at: 0 };
+    deserialize_for(bytes, FmiVersion::V2)
+}
+
+/// Reads a state written by [`serialize`] and rebuilds the instance, for FMI `version`:
+/// its errors and the instance's messages name that version's functions.
+pub fn deserialize_for(bytes: &[u8], version: FmiVersion) -> Result<Instance> {
+    let function = FmiFunction::DeserializeFmuState.name(version);
+    let bad = |reason| FmuError::BadState { function, reason };
+    let mut r = Reader {
+        b: bytes,
+        at: 0,
+        function,
+    };
     if r.take(8)? != MAGIC {
         return Err(bad("not a flexring FMU state"));
     }
@@ -179,7 +211,7 @@ pub fn deserialize(bytes: &[u8]) -> Result<Instance> {
             let count = u64::from_le_bytes(r.arr()?);
             // Bounded by what the buffer holds: 32 bytes a step.
             if count > ((bytes.len() - r.at) / 32) as u64 {
-                return Err(SHORT);
+                return Err(r.short());
             }
             let mut rows = Vec::with_capacity(count as usize);
             for _ in 0..count {
@@ -192,14 +224,17 @@ pub fn deserialize(bytes: &[u8]) -> Result<Instance> {
     if r.at != bytes.len() {
         return Err(bad("trailing bytes after the state"));
     }
-    Instance::from_parts(OwnedParts {
-        kind,
-        values,
-        explicit,
-        phase,
-        start_time_s,
-        time_s,
-        sensor,
-        history,
-    })
+    Instance::from_parts(
+        OwnedParts {
+            kind,
+            values,
+            explicit,
+            phase,
+            start_time_s,
+            time_s,
+            sensor,
+            history,
+        },
+        version,
+    )
 }

@@ -5,6 +5,7 @@
 use super::{Component, null, registry};
 use crate::error::{FmuError, Result};
 use crate::unit::Instance;
+use crate::version::{FmiFunction, FmiVersion};
 use std::collections::HashSet;
 use std::ffi::c_void;
 use std::sync::Mutex;
@@ -36,10 +37,11 @@ pub(crate) fn get_state(
     Ok(())
 }
 
-/// The live state behind `state`, else an error.
-fn state_ref<'a>(state: *mut c_void) -> Result<&'a Instance> {
+/// The live state behind `state`, else an error naming the functions of `version`.
+fn state_ref<'a>(state: *mut c_void, version: FmiVersion) -> Result<&'a Instance> {
     if state.is_null() || !registry(&STATES, |s| s.contains(&(state as usize))) {
         return Err(FmuError::BadState {
+            function: FmiFunction::DeserializeFmuState.name(version),
             reason: "not a state of this FMU",
         });
     }
@@ -49,13 +51,16 @@ fn state_ref<'a>(state: *mut c_void) -> Result<&'a Instance> {
 
 /// The instance becomes the copy in `state`.
 pub(crate) fn set_state(comp: &mut Component, state: *mut c_void) -> Result<()> {
-    let s = state_ref(state)?;
+    let version = comp.version();
+    let s = state_ref(state, version)?;
     if s.kind() != comp.inst.kind() {
         return Err(FmuError::BadState {
+            function: FmiFunction::DeserializeFmuState.name(version),
             reason: "the state is of the other FMU",
         });
     }
     comp.inst = s.clone();
+    comp.inst.set_version(version);
     Ok(())
 }
 
@@ -76,6 +81,7 @@ pub(crate) fn free_state(slot: *mut *mut c_void) {
 
 /// The serialised size of `state` into `size`.
 pub(crate) fn state_size(
+    version: FmiVersion,
     state: *mut c_void,
     size: *mut usize,
     function: &'static str,
@@ -83,7 +89,7 @@ pub(crate) fn state_size(
     if size.is_null() {
         return Err(null(function, "size"));
     }
-    let n = crate::state::serialize(state_ref(state)?)?.len();
+    let n = crate::state::serialize(state_ref(state, version)?)?.len();
     // SAFETY: checked non-null.
     unsafe { *size = n };
     Ok(())
@@ -91,6 +97,7 @@ pub(crate) fn state_size(
 
 /// `state` serialised into the caller's `size` bytes at `out`.
 pub(crate) fn serialize_state(
+    version: FmiVersion,
     state: *mut c_void,
     out: *mut u8,
     size: usize,
@@ -99,9 +106,10 @@ pub(crate) fn serialize_state(
     if out.is_null() {
         return Err(null(function, "serializedState"));
     }
-    let bytes = crate::state::serialize(state_ref(state)?)?;
+    let bytes = crate::state::serialize(state_ref(state, version)?)?;
     if bytes.len() != size {
         return Err(FmuError::BadState {
+            function: FmiFunction::DeserializeFmuState.name(version),
             reason: "the buffer is not of the serialised state's size",
         });
     }
@@ -123,9 +131,11 @@ pub(crate) fn deserialize_state(
     }
     // SAFETY: the caller's buffer holds `size` bytes.
     let bytes = unsafe { std::slice::from_raw_parts(bytes, size) };
-    let inst = crate::state::deserialize(bytes)?;
+    let version = comp.version();
+    let inst = crate::state::deserialize_for(bytes, version)?;
     if inst.kind() != comp.inst.kind() {
         return Err(FmuError::BadState {
+            function: FmiFunction::DeserializeFmuState.name(version),
             reason: "the state is of the other FMU",
         });
     }

@@ -237,6 +237,7 @@ pub(crate) unsafe fn kind_of_token(version: FmiVersion, token: *const c_char) ->
     // SAFETY: NUL-terminated by the caller.
     let token = unsafe { CStr::from_ptr(token) }.to_string_lossy();
     FmuKind::from_guid(&token).ok_or_else(|| FmuError::Instantiate {
+        function,
         reason: format!(
             "{} {token} is neither {} nor {}: the modelDescription.xml is not this library's",
             version.token_name(),

@@ -4,6 +4,7 @@
 use super::Setup;
 use crate::error::{FmuError, Result};
 use crate::variables::Value;
+use crate::version::{FmiFunction, FmiVersion};
 use flexring::inverse::estimate::{EstimatorConfig, flags};
 use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator, WheelAngle};
 use flexring::sensor::SensorKind;
@@ -80,8 +81,10 @@ impl EstimatorUnit {
         Ok(StreamEstimator::new(&params, cfg, stream)?)
     }
 
+    /// A step of the stream; an error names the step function of FMI `version`.
     pub(super) fn step(
         &mut self,
+        version: FmiVersion,
         t_s: f64,
         step_s: f64,
         sample: f64,
@@ -94,6 +97,7 @@ impl EstimatorUnit {
             self.t_first_s = t_s;
         } else if (step_s - self.step_s).abs() > 1e-9 * self.step_s {
             return Err(FmuError::Step {
+                function: FmiFunction::DoStep.name(version),
                 t_s,
                 step_s,
                 reason: format!(
@@ -182,9 +186,15 @@ impl EstimatorUnit {
         ]
     }
 
-    pub(super) fn replay(&mut self, step_s: f64, history: &[[f64; 4]]) -> Result<()> {
+    /// The steps of `history` taken again (for a state read back in FMI `version`).
+    pub(super) fn replay(
+        &mut self,
+        version: FmiVersion,
+        step_s: f64,
+        history: &[[f64; 4]],
+    ) -> Result<()> {
         for [t, x, v, p] in history {
-            self.step(*t, step_s, *x, *v, *p)?;
+            self.step(version, *t, step_s, *x, *v, *p)?;
         }
         Ok(())
     }

@@ -21,6 +21,7 @@ use crate::error::{FmuError, Result};
 use crate::variables::{
     Causality, FmuKind, Value, Variable, index_of, tire_keys, value_reference, variables,
 };
+use crate::version::{FmiFunction, FmiVersion};
 use flexring::sensor::SensorKind;
 use flexring::{LoadModel, Params, Preset};
 
@@ -41,13 +42,16 @@ pub enum Phase {
 }
 
 impl Phase {
-    fn describe(self) -> &'static str {
-        match self {
-            Phase::Instantiated => "before initialisation",
-            Phase::Initialization => "in initialisation mode",
-            Phase::StepComplete => "while stepping",
-            Phase::Terminated => "after fmi2Terminate",
-            Phase::Failed => "after a failed step (call fmi2Reset)",
+    /// When a call is refused in this phase, in the terms of FMI `version`.
+    fn describe(self, version: FmiVersion) -> &'static str {
+        match (self, version) {
+            (Phase::Instantiated, _) => "before initialisation",
+            (Phase::Initialization, _) => "in initialisation mode",
+            (Phase::StepComplete, _) => "while stepping",
+            (Phase::Terminated, FmiVersion::V2) => "after fmi2Terminate",
+            (Phase::Terminated, FmiVersion::V3) => "after fmi3Terminate",
+            (Phase::Failed, FmiVersion::V2) => "after a failed step (call fmi2Reset)",
+            (Phase::Failed, FmiVersion::V3) => "after a failed step (call fmi3Reset)",
         }
     }
 }
@@ -65,6 +69,8 @@ struct Setup {
 #[derive(Debug, Clone)]
 pub struct Instance {
     kind: FmuKind,
+    /// The FMI version whose functions the messages name.
+    version: FmiVersion,
     table: std::sync::Arc<Vec<Variable>>,
     values: Vec<Value>,
     explicit: Vec<bool>,
@@ -87,8 +93,14 @@ enum Unit {
 }
 
 impl Instance {
-    /// A new instance of `kind` with every variable at its start value.
+    /// A new instance of `kind` with every variable at its start value; its messages name
+    /// the FMI 2 functions ([`Instance::for_version`] for another version).
     pub fn new(kind: FmuKind) -> Instance {
+        Instance::for_version(kind, FmiVersion::V2)
+    }
+
+    /// A new instance of `kind` whose messages name the functions of FMI `version`.
+    pub fn for_version(kind: FmuKind, version: FmiVersion) -> Instance {
         let table = std::sync::Arc::new(variables(kind));
         let values = table.iter().map(|v| v.start.clone()).collect();
         let explicit = vec![false; table.len()];
@@ -105,6 +117,7 @@ impl Instance {
             .collect();
         Instance {
             kind,
+            version,
             table,
             values,
             explicit,
@@ -140,6 +153,17 @@ impl Instance {
         self.kind
     }
 
+    /// The FMI version whose functions the messages name.
+    pub fn version(&self) -> FmiVersion {
+        self.version
+    }
+
+    /// Makes the messages name the functions of FMI `version` (an FMU state set into an
+    /// instance of the other version speaks the instance's).
+    pub(crate) fn set_version(&mut self, version: FmiVersion) {
+        self.version = version;
+    }
+
     /// The state machine's phase.
     pub fn phase(&self) -> Phase {
         self.phase
@@ -150,22 +174,23 @@ impl Instance {
         self.time_s
     }
 
-    /// `fmi2Reset`: back to the state after instantiation.
+    /// `fmi2Reset`: back to the state after instantiation (of the same FMI version).
     pub fn reset(&mut self) {
-        *self = Instance::new(self.kind);
+        *self = Instance::for_version(self.kind, self.version);
     }
 
-    fn state_error(&self, function: &'static str) -> FmuError {
+    /// The error of `function` called in the current phase.
+    fn state_error(&self, function: FmiFunction) -> FmuError {
         FmuError::State {
-            function,
-            state: self.phase.describe(),
+            function: function.name(self.version),
+            state: self.phase.describe(self.version),
         }
     }
 
     /// `fmi2SetupExperiment`'s start time.
     pub fn setup_experiment(&mut self, start_time_s: f64) -> Result<()> {
         if self.phase != Phase::Instantiated {
-            return Err(self.state_error("fmi2SetupExperiment"));
+            return Err(self.state_error(FmiFunction::SetupExperiment));
         }
         if !start_time_s.is_finite() {
             return Err(FmuError::InvalidValue {
@@ -182,7 +207,7 @@ impl Instance {
     /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization(&mut self) -> Result<()> {
         if self.phase != Phase::Instantiated {
-            return Err(self.state_error("fmi2EnterInitializationMode"));
+            return Err(self.state_error(FmiFunction::EnterInitializationMode));
         }
         self.phase = Phase::Initialization;
         Ok(())
@@ -192,7 +217,7 @@ impl Instance {
     /// the outputs at the start time.
     pub fn exit_initialization(&mut self) -> Result<()> {
         if self.phase != Phase::Initialization {
-            return Err(self.state_error("fmi2ExitInitializationMode"));
+            return Err(self.state_error(FmiFunction::ExitInitializationMode));
         }
         let unit = self.build()?;
         self.unit = Some(unit);
@@ -208,7 +233,7 @@ impl Instance {
                 self.phase = Phase::Terminated;
                 Ok(())
             }
-            _ => Err(self.state_error("fmi2Terminate")),
+            _ => Err(self.state_error(FmiFunction::Terminate)),
         }
     }
 
@@ -371,9 +396,10 @@ impl Instance {
     /// `fmi2DoStep(t, h)`: the inputs held over `[t, t + h]`, the outputs at `t + h`.
     pub fn do_step(&mut self, t_s: f64, step_s: f64) -> Result<()> {
         if self.phase != Phase::StepComplete {
-            return Err(self.state_error("fmi2DoStep"));
+            return Err(self.state_error(FmiFunction::DoStep));
         }
         let fail = |reason: String| FmuError::Step {
+            function: FmiFunction::DoStep.name(self.version),
             t_s,
             step_s,
             reason,
@@ -399,7 +425,7 @@ impl Instance {
                     Value::Real(x) => *x,
                     _ => f64::NAN,
                 };
-                u.step(t_s, step_s, sample, inputs[2], inputs[3])
+                u.step(self.version, t_s, step_s, sample, inputs[2], inputs[3])
             }
             None => Err(fail("the FMU is not initialised".into())),
         };
@@ -450,7 +476,14 @@ impl Instance {
             (Causality::Parameter, _) => {
                 return Err(FmuError::NotSettable {
                     name,
-                    reason: "a fixed parameter is set before fmi2ExitInitializationMode",
+                    reason: match self.version {
+                        FmiVersion::V2 => {
+                            "a fixed parameter is set before fmi2ExitInitializationMode"
+                        }
+                        FmiVersion::V3 => {
+                            "a fixed parameter is set before fmi3ExitInitializationMode"
+                        }
+                    },
                 });
             }
             (Causality::Input, Phase::Terminated | Phase::Failed) => {
@@ -569,8 +602,10 @@ impl Instance {
     /// Rebuilds an instance from serialised parts: the values, then the unit made again
     /// from them and brought to the saved time (the sensor re-solved at its last inputs,
     /// the estimator fed its inputs again).
-    pub(crate) fn from_parts(p: OwnedParts) -> Result<Instance> {
-        let mut inst = Instance::new(p.kind);
+    /// Its messages name the functions of FMI `version`.
+    pub(crate) fn from_parts(p: OwnedParts, version: FmiVersion) -> Result<Instance> {
+        let mut inst = Instance::for_version(p.kind, version);
+        let function = FmiFunction::DeserializeFmuState.name(version);
         if p.values.len() != inst.values.len()
             || p.values
                 .iter()
@@ -578,6 +613,7 @@ impl Instance {
                 .any(|(a, b)| a.type_name() != b.type_name())
         {
             return Err(FmuError::BadState {
+                function,
                 reason: "the state's variables are not this FMU's",
             });
         }
@@ -590,6 +626,7 @@ impl Instance {
         }
         if p.explicit.len() != p.values.len() {
             return Err(FmuError::BadState {
+                function,
                 reason: "the state's flags do not match its values",
             });
         }
@@ -611,7 +648,7 @@ impl Instance {
                 }
                 Unit::Estimator(u) => {
                     if let Some((h, history)) = p.history {
-                        u.replay(h, &history)?;
+                        u.replay(version, h, &history)?;
                     }
                 }
             }
