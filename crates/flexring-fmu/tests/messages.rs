@@ -134,6 +134,24 @@ fn an_fmi3_caller_reads_fmi3_names() {
     );
     assert_eq!(step(c, 0.0, 1e-4), 3);
     last_says(&messages, "fmi3DoStep is not allowed after fmi3Terminate");
+    // The functions the FMU does not provide (made by one macro) say why.
+    assert_eq!(fmi3EnterEventMode(c), 3);
+    last_says(
+        &messages,
+        "fmi3EnterEventMode: fmi3EnterEventMode is not supported by this FMU (the FMU has no \
+         event mode (hasEventMode is false))",
+    );
+    let mut f32s = [0f32];
+    assert_eq!(fmi3GetFloat32(c, k_w.as_ptr(), 1, f32s.as_mut_ptr(), 1), 3);
+    last_says(
+        &messages,
+        "fmi3GetFloat32 is not supported by this FMU (the FMU has no variable",
+    );
+    assert_eq!(fmi3SetTime(c, 1.0), 3);
+    last_says(
+        &messages,
+        "fmi3SetTime is not supported by this FMU (the FMU is co-simulation only)",
+    );
     // Reset keeps the version.
     assert_eq!(fmi3Reset(c), 0);
     assert_eq!(fmi3Terminate(c), 3);
