@@ -21,7 +21,7 @@ use crate::runtime::{
     instance_name, kind_of_token, serialize_state, set_scalars, set_state, set_strings, state_size,
 };
 use crate::unit::Instance;
-use crate::variables::{FmuKind, Value, variables};
+use crate::variables::{FmuKind, Value};
 use crate::version::{FmiFunction, FmiVersion};
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::panic::catch_unwind;
@@ -96,6 +96,7 @@ pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
 pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
 
 mod unsupported;
+pub use crate::variables::time_value_reference;
 pub use unsupported::*;
 
 const ERROR: fmi3Status = runtime::ERROR;
@@ -115,11 +116,6 @@ fn with(
 /// A function this FMU does not provide ([`runtime::unsupported`]).
 fn unsupported(c: fmi3Instance, function: &'static str, why: &'static str) -> fmi3Status {
     runtime::unsupported(V, c, function, why)
-}
-
-/// The value reference of the independent variable `time` of `kind`: after the table's.
-pub fn time_value_reference(kind: FmuKind) -> u32 {
-    variables(kind).len() as u32
 }
 
 /// `fmi3GetVersion`.

@@ -25,7 +25,9 @@
 //! `modelDescription.xml`), [`mod@unit`] (the instances in safe Rust), [`state`] (serialised
 //! states), `runtime` (private: the components, their registry and guards, the getters,
 //! setters and FMU states of both versions), [`fmi2`] and [`fmi3`] (only the C functions and
-//! their C types, on the runtime), [`package`] (the `.fmu` archives).
+//! their C types, on the runtime; fmi3's many functions that the FMU does not provide come
+//! from one macro, in its private submodule `unsupported`, which build.rs expands for
+//! cbindgen), [`package`] (the `.fmu` archives).
 
 pub mod error;
 pub mod fmi2;

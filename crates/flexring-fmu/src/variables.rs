@@ -453,6 +453,12 @@ fn unit_definitions(table: &[Variable], extra: &[&str]) -> String {
     x
 }
 
+/// The value reference of the FMI 3 independent variable `time` of `kind`: after the table's
+/// (FMI 2 has none).
+pub fn time_value_reference(kind: FmuKind) -> u32 {
+    variables(kind).len() as u32
+}
+
 /// The value reference of the variable `name` of `kind`.
 pub fn value_reference(kind: FmuKind, name: &str) -> Option<u32> {
     index_of(&variables(kind), name).map(|i| i as u32)
@@ -559,7 +565,7 @@ pub fn model_description(kind: FmuKind) -> String {
 /// The FMI 3.0 `modelDescription.xml` of `kind`: the same variables and value references
 /// as FMI 2's ([`model_description`]), their FMI 3 types (`Float64`, `Int32`, `Boolean`,
 /// `String`), and the independent variable `time` after them
-/// ([`crate::fmi3::time_value_reference`]).
+/// ([`time_value_reference`]).
 pub fn model_description_fmi3(kind: FmuKind) -> String {
     let table = variables(kind);
     let mut x = String::new();
@@ -620,7 +626,7 @@ pub fn model_description_fmi3(kind: FmuKind) -> String {
     let _ = writeln!(
         x,
         "    <Float64 name=\"time\" valueReference=\"{}\" description=\"Simulation time\" causality=\"independent\" variability=\"continuous\" unit=\"s\"/>",
-        table.len()
+        time_value_reference(kind)
     );
     let _ = writeln!(x, "  </ModelVariables>");
     let _ = writeln!(x, "  <ModelStructure>");
