@@ -1,0 +1,211 @@
+//! The estimators: `flexring.Estimator` (one revolution at a time) and
+//! `flexring.StreamEstimator` (a stream of samples, as `flexring estimate`).
+
+use crate::convert::{to_py, to_vec};
+use crate::errors::{required, value_error};
+use crate::options::{load_model, sensor_kind};
+use crate::params::Params;
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+/// A real-time estimator: `Estimator(params, sensor="strain", modes=30, patch_modes=None)`
+/// (`modes` harmonics compared; the patch table with `patch_modes` modes, by default the
+/// converged rule, as the signal's).
+/// `.estimate(signal, sample_rate_hz, speed_kmh=None)` takes one revolution of samples and returns
+/// a dict: fz_n, slip, fx_n, contact_length_m, rim_lowering_m (each with a `_se` standard
+/// error), rms, noise, speed_kmh, iterations and flags (a list of names). It warm-starts from
+/// the previous call; `.reset()` forgets that. `.baseline(...)` is the feature-based estimate.
+#[pyclass(name = "Estimator", module = "flexring")]
+pub(crate) struct Estimator {
+    inner: flexring::inverse::estimate::Estimator,
+}
+
+#[pymethods]
+impl Estimator {
+    #[new]
+    #[pyo3(signature = (params, sensor="strain", modes=flexring::config::HARMONICS, patch_modes=None, load=flexring::LoadModel::DEFAULT.name(), gravity=false))]
+    fn new(
+        params: &Params,
+        sensor: &str,
+        modes: usize,
+        patch_modes: Option<usize>,
+        load: &str,
+        gravity: bool,
+    ) -> PyResult<Self> {
+        let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
+        cfg.modes = modes;
+        cfg.patch_modes = patch_modes.unwrap_or(flexring::config::MODES_CONVERGED);
+        cfg.load = load_model(load)?;
+        cfg.gravity = gravity;
+        Ok(Estimator {
+            inner: flexring::inverse::estimate::Estimator::new(&params.inner, 0.0, cfg)
+                .map_err(value_error)?,
+        })
+    }
+
+    #[pyo3(signature = (signal, sample_rate_hz=None, speed_kmh=None, *, sample_rate=None))]
+    fn estimate<'py>(
+        &mut self,
+        py: Python<'py>,
+        signal: &Bound<'py, PyAny>,
+        sample_rate_hz: Option<f64>,
+        speed_kmh: Option<f64>,
+        sample_rate: Option<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let sample_rate = required(
+            py,
+            sample_rate_hz,
+            sample_rate,
+            "sample_rate_hz",
+            "sample_rate",
+        )?;
+        let y = to_vec(signal, "signal")?;
+        let e = self
+            .inner
+            .estimate(&y, sample_rate, speed_kmh)
+            .map_err(value_error)?;
+        let d = to_py(py, &e)?.cast_into::<PyDict>()?;
+        Ok(d)
+    }
+
+    /// The feature-based estimate: Fz from the contact length.
+    #[pyo3(signature = (signal, sample_rate_hz=None, speed_kmh=None, *, sample_rate=None))]
+    fn baseline<'py>(
+        &mut self,
+        py: Python<'py>,
+        signal: &Bound<'py, PyAny>,
+        sample_rate_hz: Option<f64>,
+        speed_kmh: Option<f64>,
+        sample_rate: Option<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let sample_rate = required(
+            py,
+            sample_rate_hz,
+            sample_rate,
+            "sample_rate_hz",
+            "sample_rate",
+        )?;
+        let speed_kmh = speed_kmh
+            .ok_or_else(|| PyTypeError::new_err("missing required argument `speed_kmh`"))?;
+        let y = to_vec(signal, "signal")?;
+        let b = self
+            .inner
+            .baseline(&y, sample_rate, speed_kmh)
+            .map_err(value_error)?;
+        to_py(py, &b)?.cast_into::<PyDict>().map_err(Into::into)
+    }
+
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+
+    fn __repr__(&self) -> String {
+        "Estimator(Fz, slip, Fx, contact patch per revolution; units N, -, N, m)".into()
+    }
+}
+
+/// The streaming estimator, the CLI's `estimate`: `StreamEstimator(params, sample_rate_hz,
+/// sensor="strain", speed_kmh=None, modes=30, patch_modes=None, load=flexring::LoadModel::DEFAULT.name(),
+/// gravity=False, min_speed_kmh=10, max_acceleration_mps2=15, p0_range_pa=None)`.
+/// `.push(samples, p0_pa=None, wheel_angle_rad=None)` takes any number of samples (and,
+/// with `p0_range_pa=(lo, hi)`, the pressure at each, a TPMS reading; and the wheel angle at
+/// each, an encoder) and returns the revolutions they complete,
+/// each a dict with the keys of
+/// `flexring estimate --format json` (`rev`, `t_s` from the first sample, `first_sample`,
+/// `samples`, then the estimate's keys, or `error`); `.finish()` ends the stream. The same
+/// samples give the same revolutions whatever the chunks.
+#[pyclass(name = "StreamEstimator", module = "flexring")]
+pub(crate) struct StreamEstimator {
+    inner: flexring::inverse::stream::StreamEstimator,
+}
+
+#[pymethods]
+impl StreamEstimator {
+    #[new]
+    #[pyo3(signature = (params, sample_rate_hz, sensor="strain", speed_kmh=None, modes=flexring::config::HARMONICS, patch_modes=None, load=flexring::LoadModel::DEFAULT.name(), gravity=false, min_speed_kmh=flexring::config::MIN_SPEED_KMH, max_acceleration_mps2=flexring::config::MAX_ACCELERATION_MPS2, p0_range_pa=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        params: &Params,
+        sample_rate_hz: f64,
+        sensor: &str,
+        speed_kmh: Option<f64>,
+        modes: usize,
+        patch_modes: Option<usize>,
+        load: &str,
+        gravity: bool,
+        min_speed_kmh: f64,
+        max_acceleration_mps2: f64,
+        p0_range_pa: Option<(f64, f64)>,
+    ) -> PyResult<Self> {
+        let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
+        cfg.modes = modes;
+        cfg.patch_modes = patch_modes.unwrap_or(flexring::config::MODES_CONVERGED);
+        cfg.load = load_model(load)?;
+        cfg.gravity = gravity;
+        cfg.p0_range_pa = p0_range_pa.map(|(lo, hi)| [lo, hi]);
+        let mut stream = flexring::inverse::stream::StreamConfig::new(sample_rate_hz);
+        stream.speed_kmh = speed_kmh;
+        stream.min_speed_kmh = min_speed_kmh;
+        stream.max_acceleration_mps2 = max_acceleration_mps2;
+        Ok(StreamEstimator {
+            inner: flexring::inverse::stream::StreamEstimator::new(&params.inner, cfg, stream)
+                .map_err(value_error)?,
+        })
+    }
+
+    /// Pushes samples, and optionally the pressure at each [Pa] (within `p0_range_pa`);
+    /// returns the revolutions they complete (a list of dicts).
+    #[pyo3(signature = (samples, p0_pa=None, wheel_angle_rad=None))]
+    fn push<'py>(
+        &mut self,
+        py: Python<'py>,
+        samples: &Bound<'py, PyAny>,
+        p0_pa: Option<&Bound<'py, PyAny>>,
+        wheel_angle_rad: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyList>> {
+        let y = to_vec(samples, "samples")?;
+        let p = p0_pa.map(|p| to_vec(p, "p0_pa")).transpose()?;
+        let a = wheel_angle_rad
+            .map(|a| to_vec(a, "wheel_angle_rad"))
+            .transpose()?;
+        let mut revs = vec![];
+        self.inner
+            .push_with(&y, p.as_deref(), a.as_deref(), &mut |r| revs.push(r))
+            .map_err(value_error)?;
+        revolutions(py, &revs)
+    }
+
+    /// Ends the stream; returns the revolutions the last samples complete.
+    fn finish<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let mut revs = vec![];
+        self.inner.finish(&mut |r| revs.push(r));
+        revolutions(py, &revs)
+    }
+
+    /// Samples pushed so far.
+    #[getter]
+    fn samples(&self) -> usize {
+        self.inner.samples()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "StreamEstimator({} samples at {} Hz, {} revolutions)",
+            self.inner.samples(),
+            self.inner.config().sample_rate_hz,
+            self.inner.revolutions()
+        )
+    }
+}
+
+fn revolutions<'py>(
+    py: Python<'py>,
+    revs: &[flexring::inverse::stream::Revolution],
+) -> PyResult<Bound<'py, PyList>> {
+    let list = PyList::empty(py);
+    for r in revs {
+        list.append(to_py(py, r)?)?;
+    }
+    Ok(list)
+}

@@ -1,0 +1,265 @@
+//! `flexring.Model` (the modal basis, built once; `simulate` and `modes`) and
+//! `flexring.Result`, what `Model.simulate` returns.
+
+use crate::convert::{array, summary_dict, to_py, to_vec};
+use crate::errors::{renamed, required, value_error};
+use crate::options::{config, load_model, patch_spec};
+use crate::params::Params;
+use flexring::{LoadCase, LoadModel, Model as CoreModel};
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// The result of `Model.simulate`: arrays `phi_rad`, `w_m`, `v_m`, `strain`, `x_m`, `z_m`
+/// (the columns of `flexring simulate`) and the `summary` dict (its JSON `summary`). The old
+/// attribute names `phi`, `w`, `v`, `x`, `z` still work, with a DeprecationWarning.
+#[pyclass(name = "Result", module = "flexring", get_all)]
+pub(crate) struct SimResult {
+    phi_rad: Py<PyArray1<f64>>,
+    w_m: Py<PyArray1<f64>>,
+    v_m: Py<PyArray1<f64>>,
+    strain: Py<PyArray1<f64>>,
+    x_m: Py<PyArray1<f64>>,
+    z_m: Py<PyArray1<f64>>,
+    pressure_n_per_m: Py<PyArray1<f64>>,
+    summary: Py<PyDict>,
+}
+
+/// A result array under its deprecated name.
+fn deprecated_array(
+    py: Python<'_>,
+    a: &Py<PyArray1<f64>>,
+    new_name: &str,
+    old_name: &str,
+) -> PyResult<Py<PyArray1<f64>>> {
+    renamed(py, None, Some(a.clone_ref(py)), new_name, old_name).map(|v| v.expect("given"))
+}
+
+#[pymethods]
+impl SimResult {
+    #[getter]
+    fn phi(&self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        deprecated_array(py, &self.phi_rad, "phi_rad", "phi")
+    }
+    #[getter]
+    fn w(&self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        deprecated_array(py, &self.w_m, "w_m", "w")
+    }
+    #[getter]
+    fn v(&self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        deprecated_array(py, &self.v_m, "v_m", "v")
+    }
+    #[getter]
+    fn x(&self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        deprecated_array(py, &self.x_m, "x_m", "x")
+    }
+    #[getter]
+    fn z(&self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        deprecated_array(py, &self.z_m, "z_m", "z")
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let s = self.summary.bind(py);
+        let get =
+            |k: &str| -> PyResult<f64> { s.get_item(k)?.map_or(Ok(f64::NAN), |v| v.extract()) };
+        Ok(format!(
+            "Result(fz_n={}, fx_n={:.1}, patch_half_angle_rad={:.4}, contact_length_m={:.4}, rim_lowering_m={:.5}, {} points)",
+            get("fz_n")?,
+            get("fx_n")?,
+            get("patch_half_angle_rad")?,
+            get("contact_length_m")?,
+            get("rim_lowering_m")?,
+            self.phi_rad.bind(py).len()?
+        ))
+    }
+}
+
+/// A tire model: the modal basis for a parameter set, speed and number of modes, built once.
+/// `Model(params, modes=None, speed_kmh=0, load_steps=None)`: `modes` and `load_steps` default
+/// to the converged rule (as the CLI's).
+#[pyclass(name = "Model", module = "flexring")]
+pub(crate) struct Model {
+    inner: CoreModel,
+    speed_kmh: f64,
+    grid: flexring::response::GridEvaluator,
+    curves: flexring::Curves,
+}
+
+/// Points of the default output grid, as `flexring simulate`.
+const DEFAULT_POINTS: usize = 360;
+
+#[pymethods]
+impl Model {
+    #[new]
+    #[pyo3(signature = (params, modes=None, speed_kmh=0.0, load_steps=None))]
+    fn new(
+        params: &Params,
+        modes: Option<usize>,
+        speed_kmh: f64,
+        load_steps: Option<usize>,
+    ) -> PyResult<Self> {
+        let inner = CoreModel::new(
+            &params.inner,
+            config(&params.inner, speed_kmh, modes, load_steps),
+        )
+        .map_err(value_error)?;
+        let zeros = || vec![0.0; DEFAULT_POINTS];
+        Ok(Model {
+            inner,
+            speed_kmh,
+            grid: flexring::response::GridEvaluator::new(DEFAULT_POINTS).map_err(value_error)?,
+            curves: flexring::Curves {
+                phi: zeros(),
+                w: zeros(),
+                v: zeros(),
+                strain: zeros(),
+                x: zeros(),
+                z: zeros(),
+            },
+        })
+    }
+
+    /// Solves one load case and evaluates the response.
+    ///
+    /// - `fz_n` [N], `slip` [-] (SAE sign), `patch_half_angle_rad` [rad] (None: the
+    ///   geometric patch), or `patch_length_m` [m];
+    /// - `phi_rad` [rad]: the angles (default: 360 uniform angles over [-pi, pi));
+    /// - `load`: "unilateral" (the default: the contact that sits on the road; with a given
+    ///   patch, "distributed"), "distributed" (the paper's parabola) or "concentrated";
+    ///   `sensor_offset_m` [m] (default -h/2).
+    ///
+    /// The old names `fz`, `patch`, `phi`, `sensor_offset`, `patch_length` still work, with a
+    /// DeprecationWarning.
+    #[pyo3(signature = (fz_n=None, slip=0.0, patch_half_angle_rad=None, phi_rad=None, load=None, sensor_offset_m=None, patch_length_m=None, *, fz=None, patch=None, phi=None, sensor_offset=None, patch_length=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &mut self,
+        py: Python<'py>,
+        fz_n: Option<f64>,
+        slip: f64,
+        patch_half_angle_rad: Option<f64>,
+        phi_rad: Option<&Bound<'py, PyAny>>,
+        load: Option<&str>,
+        sensor_offset_m: Option<f64>,
+        patch_length_m: Option<f64>,
+        fz: Option<f64>,
+        patch: Option<f64>,
+        phi: Option<&Bound<'py, PyAny>>,
+        sensor_offset: Option<f64>,
+        patch_length: Option<f64>,
+    ) -> PyResult<SimResult> {
+        let fz = required(py, fz_n, fz, "fz_n", "fz")?;
+        let patch = renamed(
+            py,
+            patch_half_angle_rad,
+            patch,
+            "patch_half_angle_rad",
+            "patch",
+        )?;
+        let phi = renamed(py, phi_rad, phi, "phi_rad", "phi")?;
+        let sensor_offset = renamed(
+            py,
+            sensor_offset_m,
+            sensor_offset,
+            "sensor_offset_m",
+            "sensor_offset",
+        )?;
+        let patch_length = renamed(
+            py,
+            patch_length_m,
+            patch_length,
+            "patch_length_m",
+            "patch_length",
+        )?;
+        let p = *self.inner.params();
+        let y = p
+            .check_sensor_offset(sensor_offset.unwrap_or(p.inner_liner_offset()))
+            .map_err(value_error)?;
+        let patch = patch_spec(patch, patch_length)?;
+        let case = LoadCase {
+            fz_n: fz,
+            slip,
+            load: LoadModel::of_case(load.map(load_model).transpose()?, patch),
+            patch,
+        };
+        let (s, c) = match phi {
+            // The default grid goes through the same FFT path as `flexring simulate`.
+            None => {
+                let s = self
+                    .inner
+                    .simulate_into(&case, &mut self.grid, y, &mut self.curves)
+                    .map_err(value_error)?;
+                (s, self.curves.clone())
+            }
+            Some(obj) => {
+                let angles = to_vec(obj, "phi_rad")?;
+                let s = self.inner.solve(&case).map_err(value_error)?;
+                let n = angles.len();
+                let mut c = flexring::Curves {
+                    phi: angles,
+                    w: vec![0.0; n],
+                    v: vec![0.0; n],
+                    strain: vec![0.0; n],
+                    x: vec![0.0; n],
+                    z: vec![0.0; n],
+                };
+                self.inner
+                    .response()
+                    .evaluate(&c.phi, y, &mut c.w, &mut c.v, &mut c.strain)
+                    .map_err(value_error)?;
+                flexring::response::deformed_shape(
+                    p.radius, &c.phi, &c.w, &c.v, &mut c.x, &mut c.z,
+                )
+                .map_err(value_error)?;
+                (s, c)
+            }
+        };
+        let pressure: Vec<f64> = c.phi.iter().map(|p| self.inner.pressure_at(*p)).collect();
+        let summary = summary_dict(py, &s)?.cast_into::<PyDict>()?;
+        summary
+            .update(to_py(py, &self.inner.contact_check())?.cast::<pyo3::types::PyMapping>()?)?;
+        let (angles, w, v, e, x, z) = (c.phi, c.w, c.v, c.strain, c.x, c.z);
+        Ok(SimResult {
+            phi_rad: array(py, angles).unbind(),
+            w_m: array(py, w).unbind(),
+            v_m: array(py, v).unbind(),
+            strain: array(py, e).unbind(),
+            x_m: array(py, x).unbind(),
+            z_m: array(py, z).unbind(),
+            pressure_n_per_m: array(py, pressure).unbind(),
+            summary: summary.unbind(),
+        })
+    }
+
+    /// The modal coefficients of eq. (5) as a dict of arrays (n, k_n, m_n, ..., natural
+    /// frequency at rest in Hz).
+    /// The modal coefficients as a dict of arrays, one per column of `flexring modes` (the
+    /// same names, with units: `n`, `k_n_n_per_m2`, ..., `natural_frequency_hz`).
+    fn modes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let mut columns: std::collections::BTreeMap<String, Vec<f64>> = Default::default();
+        for c in self.inner.basis().coefficients() {
+            let row = serde_json::to_value(c).map_err(value_error)?;
+            for (k, v) in row.as_object().into_iter().flatten() {
+                columns
+                    .entry(k.clone())
+                    .or_default()
+                    .push(v.as_f64().unwrap_or(f64::NAN));
+            }
+        }
+        let d = PyDict::new(py);
+        for (k, v) in columns {
+            d.set_item(k, array(py, v))?;
+        }
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Model({} modes, {} load steps, {} km/h, radius {} m)",
+            self.inner.basis().modes(),
+            self.inner.config().load_steps,
+            self.speed_kmh,
+            self.inner.params().radius
+        )
+    }
+}
