@@ -1,7 +1,7 @@
 //! `flexring estimate`: one estimate per revolution of a long sensor record, from a file or
 //! streamed on standard input.
 
-use crate::{DataFormat, EstimateArgs};
+use crate::args::{DataFormat, EstimateArgs};
 use anyhow::{Context, Result, bail};
 use flexring::inverse::clock::{MAX_GAP_S, SampleClock, Slot};
 use flexring::inverse::estimate::{EstimatorConfig, flags};
@@ -180,7 +180,8 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     let mut reader = a.columns.open(&path)?;
     let name = reader.name().to_string();
     let kind = reader.header.kind;
-    let tires: Vec<crate::TireLine> = crate::TireLine::of(&reader)?.into_iter().collect();
+    let tires: Vec<crate::tire::TireLine> =
+        crate::tire::TireLine::of(&reader)?.into_iter().collect();
     let mut gravity = a.gravity;
     // The record says it was made with gravity (as `signal --gravity` writes).
     if let Some((v, ln)) = reader.condition("gravity") {
@@ -215,7 +216,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     cfg.modes = a.modes;
     cfg.load = match a.load {
         Some(l) => l,
-        None => crate::record_load(&reader)?.unwrap_or_default(),
+        None => crate::tire::record_load(&reader)?.unwrap_or_default(),
     };
     cfg.gravity = gravity;
     if reader.header.p0.is_some() {

@@ -1,14 +1,14 @@
 //! `flexring features`: contact-patch features of one revolution of a measured or simulated
 //! signal file.
 
-use crate::{DataFormat, FeaturesArgs};
+use crate::args::{DataFormat, FeaturesArgs};
 use anyhow::{Context, Result, bail};
 use flexring::sensor;
 
 pub fn run(a: FeaturesArgs) -> Result<()> {
     let name = a.input.display().to_string();
     let mut reader = a.columns.open(&name)?;
-    let tires: Vec<_> = crate::TireLine::of(&reader)?.into_iter().collect();
+    let tires: Vec<_> = crate::tire::TireLine::of(&reader)?.into_iter().collect();
     let (params, _) = a.source.resolve(&tires, &[])?;
     // The features do not depend on the load: a record without `# fz_n=` is read with a
     // placeholder load, which nothing below uses.

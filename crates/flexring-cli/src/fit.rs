@@ -1,6 +1,6 @@
 //! `flexring fit`: identify a tire's ring parameters from measured records.
 
-use crate::{FitArgs, ReportFormat};
+use crate::args::{FitArgs, ReportFormat};
 use anyhow::{Context, Result, bail};
 use flexring::inverse::identify::{self, FitConfig, FitReport, Record};
 use flexring_plot::{Figure, LineStyle, Panel, Series};
@@ -46,10 +46,10 @@ pub fn run(a: FitArgs) -> Result<()> {
     for d in &a.data {
         let (path, overrides) = split_data(d)?;
         let mut reader = a.columns.open(&path.display().to_string())?;
-        tires.extend(crate::TireLine::of(&reader)?);
+        tires.extend(crate::tire::TireLine::of(&reader)?);
         modes.add(&reader, "modes")?;
         load_steps.add(&reader, "load_steps")?;
-        if let Some(l) = crate::record_load(&reader)? {
+        if let Some(l) = crate::tire::record_load(&reader)? {
             loads.push((l, reader.name().to_string()));
         }
         let mut r = flexring_io::record_from_reader(&mut reader, &overrides)?;

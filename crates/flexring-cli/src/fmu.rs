@@ -2,30 +2,12 @@
 //! FMI 2.0 in DIR and FMI 3.0 in DIR/fmi3, around the FMU library embedded in this binary
 //! (or one given with `--lib`, e.g. cross-built for another platform).
 
+use crate::args::FmuArgs;
 use anyhow::{Context, Result, bail};
-use clap::Args;
 use flexring_fmu::package::{self, Platform};
-use std::path::PathBuf;
 
 /// The FMU library built with this binary (see build.rs).
 const EMBEDDED: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/flexring_fmu_library"));
-
-#[derive(Args)]
-pub struct FmuArgs {
-    /// Output folder: the FMI 2.0 FMUs go in it, the FMI 3.0 ones in its `fmi3/` (created if
-    /// missing; only the four `.fmu` files are written, nothing else is touched).
-    #[arg(long, value_name = "DIR", default_value = "fmu")]
-    out: PathBuf,
-    /// Pack this FMU library instead of the one built with this binary, e.g. one built for
-    /// another platform with `cargo build --release -p flexring-fmu --target ...`.
-    #[arg(long, value_name = "FILE")]
-    lib: Option<PathBuf>,
-    /// The library's platform, as an FMI 3.0 tuple (x86_64-linux, x86_64-windows,
-    /// x86_64-darwin, aarch64-darwin) or FMI 2.0 folder (linux64, win64) (default: this
-    /// host's; required with --lib for another platform).
-    #[arg(long, value_name = "NAME")]
-    platform: Option<String>,
-}
 
 pub fn run(a: FmuArgs) -> Result<()> {
     let platform = match &a.platform {

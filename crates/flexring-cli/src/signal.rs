@@ -1,6 +1,6 @@
 //! `flexring signal`: what a sensor on the inner liner records.
 
-use crate::{DataFormat, SensorArg, SignalArgs};
+use crate::args::{DataFormat, SensorArg, SignalArgs};
 use anyhow::{Context, Result};
 use flexring::sensor::{self, Features, Sampling, SensorKind, SensorPlan};
 use flexring::{Model, Params};

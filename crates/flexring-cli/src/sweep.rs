@@ -1,107 +1,12 @@
 //! `flexring sweep`: a design of experiments, one row per case, into Parquet or CSV.
 
-use crate::{ParamSource, SensorArg};
+use crate::args::{SensorArg, SweepArgs, SweepFormat};
 use anyhow::{Context, Result, bail};
-use clap::{Args, ValueEnum};
-use flexring::LoadModel;
 use flexring::sweep::{Axis, Base, Cases, SweepOptions, WARM_BLOCK};
 use flexring_io::sweep::{Sweep, Table};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::Write;
-use std::path::PathBuf;
 use std::sync::atomic::Ordering;
-
-#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
-pub enum SweepFormat {
-    Parquet,
-    Csv,
-}
-
-#[derive(Args)]
-#[command(allow_negative_numbers = true)]
-pub struct SweepArgs {
-    #[command(flatten)]
-    source: ParamSource,
-    /// An axis of the grid, KEY=SPEC (repeatable): SPEC is start:stop:count (both ends
-    /// included) or v1,v2,...; KEY is fz_n, slip, fx_n (a target force: the slip is solved
-    /// for), speed_kmh, preset (names) or a parameter key (p0, k_w, ...). The cases are the
-    /// Cartesian product, the first axis varying slowest: put the tire and speed axes first
-    /// and fz_n, slip last.
-    #[arg(long = "grid", value_name = "KEY=SPEC")]
-    grid: Vec<String>,
-    /// A case table instead of a grid (CSV or Parquet): one case per row, columns named as
-    /// the grid's keys.
-    #[arg(long, value_name = "FILE", conflicts_with = "grid")]
-    cases: Option<String>,
-    /// Vertical load [N] of the cases whose axes do not give it.
-    #[arg(long, default_value_t = flexring::config::FZ_N)]
-    fz_n: f64,
-    /// Slip ratio [-] of the cases whose axes give neither slip nor fx_n.
-    #[arg(long, default_value_t = 0.0)]
-    slip: f64,
-    /// Rolling speed [km/h] of the cases whose axes do not give it.
-    #[arg(long, default_value_t = 0.0)]
-    speed_kmh: f64,
-    /// Contact load model (as `simulate --load`).
-    #[arg(long, value_parser = crate::load_model_parser(), default_value = flexring::LoadModel::DEFAULT.name())]
-    load: LoadModel,
-    /// Highest mode number (default: the converged rule of each case's tire, as `simulate`).
-    #[arg(long)]
-    modes: Option<usize>,
-    /// Load steps (default: from the modes, as `simulate`).
-    #[arg(long)]
-    load_steps: Option<usize>,
-    /// Strain and sensor offset from the mid-surface, outward [m] (default -h/2).
-    #[arg(long, value_name = "M")]
-    sensor_offset_m: Option<f64>,
-    /// Add one sampled revolution of this sensor as list columns (as `flexring signal`,
-    /// mounted at -pi; Parquet only) and its contact-patch features.
-    #[arg(long, value_enum)]
-    signal: Option<SensorArg>,
-    /// The contact-patch features (as `signal --features`) of a strain revolution, or of the
-    /// --signal one.
-    #[arg(long)]
-    features: bool,
-    /// Sample rate of the signal and features [Hz].
-    #[arg(
-        long,
-        alias = "sample-rate",
-        value_name = "HZ",
-        default_value_t = 10_000.0
-    )]
-    sample_rate_hz: f64,
-    /// Add w, v and strain on --points angles as list columns (Parquet only).
-    #[arg(long)]
-    curves: bool,
-    /// Points of the curves, uniform over [-pi, pi) from -pi (as `simulate --points`).
-    #[arg(long, default_value_t = 360)]
-    points: usize,
-    /// Output format (default: parquet for an --out ending in .parquet, else csv).
-    #[arg(long, value_enum)]
-    format: Option<SweepFormat>,
-    /// Output file (default: standard output, CSV only). Written atomically; on Ctrl-C it
-    /// holds the chunks done.
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
-    /// Also plot one output column against one axis (.svg or .png): one curve per
-    /// combination of the other axes (at most 12), e.g. Fx against slip at each load.
-    #[arg(long, value_name = "FILE")]
-    plot: Option<PathBuf>,
-    /// The plot's x axis: a grid axis (default: the last one, the fastest).
-    #[arg(long, value_name = "KEY")]
-    plot_x: Option<String>,
-    /// The plot's y axis: an output column.
-    #[arg(long, value_name = "COLUMN", default_value = "fx_n")]
-    plot_y: String,
-    /// Threads (default: every core). The rows are the same whatever the number.
-    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
-    threads: Option<u16>,
-    /// Cases per chunk (a Parquet row group; memory is bounded by it), rounded up to a
-    /// multiple of 64. Default: 65536, or with signals or curves as many as keep their lists
-    /// within 64 MB (from 64 to 1024).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
-    chunk_size: Option<u32>,
-}
 
 impl SweepArgs {
     /// The sweep the arguments describe, with where its tire came from and its axes' text.
