@@ -12,7 +12,7 @@ use super::peaks::{PeakGrid, strain_peaks};
 use super::row::{SweepOptions, SweepRow};
 use super::spec::SweepCase;
 
-/// Cases per block of warm starts (see the [module docs](self)).
+/// Cases per block of warm starts (see the [module docs](crate::sweep)).
 pub const WARM_BLOCK: usize = 64;
 
 /// Slots of models a worker keeps (one per number of modes and load steps).
@@ -46,7 +46,7 @@ struct Plan {
     first: core::ops::Range<usize>,
 }
 
-/// Solves sweep cases: one per thread. See the [module docs](self).
+/// Solves sweep cases: one per thread. See the [module docs](crate::sweep).
 pub struct SweepWorker {
     options: SweepOptions,
     slots: Vec<Slot>,

@@ -64,7 +64,7 @@ pub(super) fn extremes(signal: &[f64]) -> (f64, f64) {
 }
 
 /// Whether a revolution is clipped: a run of at least 3 samples stuck at its highest or its
-/// lowest value (a saturated sensor) ([`flags::CLIPPED`]).
+/// lowest value (a saturated sensor) ([`super::flags::CLIPPED`]).
 pub fn clipped(signal: &[f64]) -> bool {
     let (max, min) = extremes(signal);
     let stuck = |level: f64| {
