@@ -69,7 +69,7 @@ def test_params_round_trip_and_repr(tmp_path):
     assert "[N/m^2]" in repr(p) and "[Pa]" in repr(p)
     model = flexring.Model(p)
     r = model.simulate(1000.0)
-    assert "rim lowering" in repr(r) and " m" in repr(r)
+    assert "rim_lowering_m=" in repr(r) and "contact_length_m=" in repr(r)
     assert "modes" in repr(model)
 
 
