@@ -134,6 +134,30 @@ fn a_rigid_road_is_not_penetrated() {
     }
 }
 
+/// A rigid road near its mode limit, where one point at a time cycled (table2, 3000 N, the
+/// converged 121 modes; the shared tire table found it): the primal fallback settles, on
+/// the road, with the lowering of its neighbours in modes.
+#[test]
+fn a_rigid_road_near_its_mode_limit_settles() {
+    let mut p = winkler(Preset::Table2);
+    p.k_t = f64::INFINITY;
+    let mut lowering = vec![];
+    for modes in [100, 121, 150] {
+        let mut m = model(&p, modes);
+        let s = unilateral(&mut m, 3000.0, 0.0);
+        let d = s.rim_lowering_m;
+        assert!((s.fz_n - 3000.0).abs() < 1e-6 * 3000.0, "{s:?}");
+        let worst = (0..=2000)
+            .map(|j| pen(&m, d, -0.7 + 1.4 * j as f64 / 2000.0))
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(worst <= 5e-3 * d, "{modes} modes: {worst} of {d}");
+        lowering.push(d);
+    }
+    for d in &lowering {
+        assert!((d / lowering[2] - 1.0).abs() < 0.01, "{lowering:?}");
+    }
+}
+
 #[test]
 fn the_patch_grows_with_the_load_and_shrinks_with_the_tread_stiffness() {
     for preset in Preset::ALL {

@@ -4,8 +4,17 @@
 //! On the points in contact S, `A_SS q_S = δ·1 + g_S` with `Σ q R Δφ = Fz` (one LU with
 //! partial pivoting, two solves); points with `q < 0` leave the set, points outside that
 //! penetrate (`p > tol`) join it, until neither happens. Far from the solution the set moves
-//! by whole blocks; after 20 iterations, one point at a time, so that it cannot cycle.
-//! Without damping the problem is symmetric and solved on the half grid.
+//! by whole blocks; after 20 iterations, one point at a time. Without damping the problem is
+//! symmetric and solved on the half grid.
+//!
+//! One point at a time can still cycle where the system is nearly singular (a rigid road,
+//! `k_t = inf`, near its mode limit, where the points in contact are isolated). Without
+//! damping the contact is the convex quadratic programme
+//! `min ½ qᵀA q − gᵀq` subject to `q ≥ 0`, `Σ q = T` (δ its multiplier), so the fallback
+//! there is the primal active-set method (as Lawson and Hanson's NNLS): from a feasible q, it
+//! solves on the set, steps back to the first pressure that would turn negative and drops
+//! that point, or, when every pressure is positive, adds the most penetrating point. The
+//! cost falls at every step, so it cannot cycle.
 
 use super::kernel::Kernel;
 use super::{MAX_ITERATIONS, N};
@@ -24,6 +33,8 @@ pub(super) struct ActiveSet {
     x: Vec<f64>,
     y: Vec<f64>,
     work: Vec<f64>,
+    /// The primal fallback's feasible pressures.
+    cur: Vec<f64>,
     /// The set of the last solve is a valid start.
     pub warm: bool,
 }
@@ -45,6 +56,7 @@ impl ActiveSet {
             x: vec![0.0; N],
             y: vec![0.0; N],
             work: vec![0.0; N],
+            cur: vec![0.0; N],
             warm: false,
         }
     }
@@ -78,6 +90,11 @@ impl ActiveSet {
         let mut iterations = 0;
         let delta = loop {
             iterations += 1;
+            if iterations > MAX_ITERATIONS && symmetric {
+                let (delta, more) = self.solve_primal(k, target, fz, r, q)?;
+                iterations += more;
+                break delta;
+            }
             if iterations > MAX_ITERATIONS {
                 self.warm = false;
                 return Err(Error::PatchNotFound {
@@ -154,6 +171,78 @@ impl ActiveSet {
         }
         self.warm = true;
         Ok(Found { delta, iterations })
+    }
+
+    /// The primal active-set method on the symmetric problem (see the module docs), from all
+    /// the load on the two centre points; returns δ and its iterations.
+    fn solve_primal(
+        &mut self,
+        k: &Kernel,
+        target: f64,
+        fz: f64,
+        radius: f64,
+        q: &mut [f64],
+    ) -> Result<(f64, usize)> {
+        let c = N / 2;
+        self.active.fill(false);
+        self.cur.fill(0.0);
+        self.active[c] = true;
+        self.active[N - 1 - c] = true;
+        self.cur[c] = target / 2.0;
+        self.cur[N - 1 - c] = target / 2.0;
+        for it in 1..=8 * N {
+            let delta = self.solve_active(k, target, true, fz, q)?;
+            // Step from the feasible pressures towards the set's solution, up to the first
+            // that would turn negative.
+            let (mut alpha, mut block) = (1.0f64, None);
+            for i in c..N {
+                if self.active[i] && q[i] < 0.0 {
+                    let a = self.cur[i] / (self.cur[i] - q[i]);
+                    if a < alpha {
+                        alpha = a;
+                        block = Some(i);
+                    }
+                }
+            }
+            for i in c..N {
+                if self.active[i] {
+                    let v = self.cur[i] + alpha * (q[i] - self.cur[i]);
+                    self.cur[i] = v;
+                    self.cur[N - 1 - i] = v;
+                }
+            }
+            if let Some(b) = block {
+                self.active[b] = false;
+                self.active[N - 1 - b] = false;
+                self.cur[b] = 0.0;
+                self.cur[N - 1 - b] = 0.0;
+                continue;
+            }
+            // Every pressure on the set is positive: add the most penetrating point, if any.
+            let tol = 1e-12 * (delta.abs() + radius * 1e-9);
+            let (mut worst, mut at) = (tol, None);
+            for i in c..N {
+                if !self.active[i] {
+                    let p = self.penetration(k, i, delta, q);
+                    if p > worst {
+                        worst = p;
+                        at = Some(i);
+                    }
+                }
+            }
+            match at {
+                None => return Ok((delta, it)),
+                Some(i) => {
+                    self.active[i] = true;
+                    self.active[N - 1 - i] = true;
+                }
+            }
+        }
+        self.warm = false;
+        Err(Error::PatchNotFound {
+            fz_n: fz,
+            reason: "the unilateral contact's active set did not settle (nor its primal fallback)",
+        })
     }
 
     /// The penetration p_i at grid point i for the pressure `q` and lowering δ.
