@@ -273,8 +273,14 @@ VERDICTS = {
 @pytest.mark.parametrize("case", CASES, ids=[c["name"] for c in CASES])
 def test_each_interface_accepts_and_refuses_as_the_table(case, interface, tmp_path):
     accepted, what = VERDICTS[interface](case, tmp_path)
-    want = "accept" if case["valid"] else "refuse"
-    assert accepted == case["valid"], (
+    valid = case["valid"]
+    if interface == "c" and "c_valid" in case:
+        # The C struct has no "left out": a zero tread-layer field is the key left out
+        # (flexring.h, FlexringParams), so it takes the preset's tread, as an omitted key
+        # does in TOML and Python. The table says so per case (c_valid, c_why).
+        valid = case["c_valid"]
+    want = "accept" if valid else "refuse"
+    assert accepted == valid, (
         f"{interface} should {want} {case['name']} ({case['why']}): {what}")
 
 
@@ -290,4 +296,8 @@ def test_the_table_is_well_formed():
             assert isinstance(v, (int, float)) or v in ("inf", "-inf", "nan"), c["name"]
         # Only the keys that may be left out (the tread's defaults) are omitted.
         assert set(c.get("omit", [])) <= {"k_t", "e_t", "nu_t", "t_t"}, c["name"]
+        # A C exception only where C's zero means "left out": a zero tread-layer key.
+        if "c_valid" in c:
+            assert c["c_why"] and any(
+                c["set"].get(k) == 0.0 for k in ("e_t", "nu_t", "t_t")), c["name"]
     assert sum(c["valid"] for c in CASES) >= 10 and sum(not c["valid"] for c in CASES) >= 10

@@ -173,6 +173,8 @@ impl ActiveSet {
         Ok(Found { delta, iterations })
     }
 
+    // Indexing: each point and its mirror N − 1 − i move together.
+    #[allow(clippy::needless_range_loop)]
     /// The primal active-set method on the symmetric problem (see the module docs), from all
     /// the load on the two centre points; returns δ and its iterations.
     fn solve_primal(
