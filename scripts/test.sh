@@ -11,7 +11,7 @@ step "Rust tests"
 cargo test --workspace
 
 step "C ABI: the header is current, the C example builds, runs and agrees with the CLI"
-cargo build --release -p flexring-capi -p flexring-cli
+cargo build --release -p flexring-capi -p flexring-cli -p flexring-fmu
 cc -O2 -Wall -Werror -Icrates/flexring-capi/include examples/c/simulate.c \
     target/release/libflexring_capi.a -lm -lpthread -ldl -o target/simulate_c
 ./target/simulate_c | tee target/simulate_c.out
