@@ -268,6 +268,16 @@ impl ModalBasis {
     }
 }
 
+/// The modal strain factor of eq. (16), `n³ − n` \[-\] for mode n (C4: the paper prints
+/// `n³`). Mode n's curvature change `w + ∂²w/∂φ²` is `(1 − n²) w_n`, and its w is n times its
+/// v amplitude (eq. 1, `w = −∂v/∂φ`), so the strain `ε = −(y/R²)(w + ∂²w/∂φ²)` carries
+/// `n (n² − 1) = n³ − n` times the v coefficient. The one place of this factor: the
+/// response, its grid evaluator, the reference sum and the sweep's peaks call it.
+#[inline]
+pub fn strain_factor(n: f64) -> f64 {
+    n * n * n - n
+}
+
 /// The number of modes that converges the strain, from the ring's parameters: the mode at
 /// which bending overtakes the pretension, `n* = √(p0·b·R³/EI)` (above it k_n grows as n⁶
 /// and the strain's modal terms decay as n⁻⁴, below it only as n⁻²), times 8, and at least

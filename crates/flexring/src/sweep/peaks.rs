@@ -20,7 +20,7 @@ pub(super) fn strain_series(a: &[f64], b: &[f64], k: f64, phi: &[f64; 3]) -> [[f
     let (mut c, mut s) = ([1.0; 4], [0.0; 4]);
     for (n, (an, bn)) in a.iter().zip(b).enumerate() {
         let nf = n as f64;
-        let e = nf * nf * nf - nf;
+        let e = crate::modes::strain_factor(nf);
         let (w0, w1, w2) = (e, nf * e, -nf * nf * e);
         for l in 0..4 {
             let p = an * c[l] + bn * s[l];
@@ -93,7 +93,7 @@ pub(super) fn strain_peaks(
         }
         let e3 = |n: usize| {
             let nf = n as f64;
-            nf * nf * nf - nf
+            crate::modes::strain_factor(nf)
         };
         r.evaluate_series(
             &grid.phi[j_lo..=j_hi],

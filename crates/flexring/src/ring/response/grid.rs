@@ -240,7 +240,7 @@ impl GridEvaluator {
                 &self.phi,
                 |n| {
                     let nf = n as f64;
-                    (0.0, k * (nf * nf * nf - nf))
+                    (0.0, k * crate::modes::strain_factor(nf))
                 },
                 0.0,
                 strain,

@@ -222,7 +222,7 @@ impl ModalResponse {
     fn derive_weights(&mut self) {
         for n in 0..self.a.len() {
             let nf = n as f64;
-            let e = nf * nf * nf - nf;
+            let e = crate::modes::strain_factor(nf);
             self.wa[n] = nf * self.a[n];
             self.wb[n] = nf * self.b[n];
             self.ea[n] = e * self.a[n];
