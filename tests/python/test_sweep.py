@@ -49,7 +49,7 @@ def test_the_parquet_file_has_the_schema_metadata_and_documented_order(swept):
     assert names[:3] == ["case", "preset", "fz_n"]
     assert names[-1] == "error"
     for col in ["fx_n", "cx_n", "contact_length_m", "rim_lowering_m", "patch_lead_rad", "patch_trail_rad",
-                "strain_peak", "strain_peak_rad", "strain_min_entry_rad", "strain_min_exit_rad",
+                "peak_strain", "peak_strain_rad", "compressive_peak_entry_rad", "compressive_peak_exit_rad",
                 "features_entry_angle_rad", "features_exit_angle_rad", "features_contact_length_m"]:
         assert t.schema.field(col).type == pa.float64(), col
     assert t.schema.field("signal_strain").type == pa.list_(pa.field("item", pa.float64(), nullable=False))
@@ -101,7 +101,7 @@ def test_every_row_equals_simulate_and_signal_features(swept, tmp_path):
         for key in ["entry_angle_rad", "exit_angle_rad", "contact_length_m", "peak_strain"]:
             assert abs(d["features_" + key][i] - sig["features"][key]) <= 1e-9 * abs(sig["features"][key]), (i, key)
         # The peak is the largest strain of the dense curve (to its grid's resolution).
-        assert d["strain_peak"][i] >= max(sim["strain"]) - 1e-12
+        assert d["peak_strain"][i] >= max(sim["strain"]) - 1e-12
 
 
 def test_a_bad_case_is_an_error_row_not_an_abort(tmp_path):

@@ -66,8 +66,8 @@ fn rows_equal_the_cold_solve_of_their_case() {
             assert_eq!(row.modes, s.modes);
             // The peak strain equals the series at its angle on the cold model.
             let y = case.params.inner_liner_offset();
-            let p = model.response().at(row.strain_peak_rad, y);
-            assert!(close(row.strain_peak, p.strain, 1e-11), "case {i}");
+            let p = model.response().at(row.peak_strain_rad, y);
+            assert!(close(row.peak_strain, p.strain, 1e-11), "case {i}");
         }
     }
 }
@@ -98,19 +98,19 @@ fn the_peaks_are_the_extremes_of_the_strain() {
             }
         }
         let scale = max.abs().max(min_a.abs());
-        assert!(row.strain_peak >= max - 1e-9 * scale, "case {i}: peak");
+        assert!(row.peak_strain >= max - 1e-9 * scale, "case {i}: peak");
         assert!(
-            row.strain_min_entry <= min_a + 1e-9 * scale,
+            row.compressive_peak_entry <= min_a + 1e-9 * scale,
             "case {i}: entry {} at {} vs {min_a}, window {from} {to}",
-            row.strain_min_entry,
-            row.strain_min_entry_rad
+            row.compressive_peak_entry,
+            row.compressive_peak_entry_rad
         );
         assert!(
-            row.strain_min_exit <= min_b + 1e-9 * scale,
+            row.compressive_peak_exit <= min_b + 1e-9 * scale,
             "case {i}: exit"
         );
-        assert!(row.strain_min_entry_rad < row.strain_peak_rad);
-        assert!(row.strain_peak_rad < row.strain_min_exit_rad);
+        assert!(row.compressive_peak_entry_rad < row.peak_strain_rad);
+        assert!(row.peak_strain_rad < row.compressive_peak_exit_rad);
     }
 }
 

@@ -29,7 +29,9 @@ pub fn direct(basis: &ModalBasis, loads: &Loads, phi: f64, y: f64) -> Point {
             let (s, co) = (sin(theta), cos(theta));
             p.v += c.a_n1 * qv * co + c.a_n2 * qw * s;
             p.w += n * (-c.a_n1 * qv * s + c.a_n2 * qw * co);
-            p.strain += -(y / (r * r)) * crate::modes::strain_factor(n) * (c.a_n1 * qv * s - c.a_n2 * qw * co);
+            p.strain += -(y / (r * r))
+                * crate::modes::strain_factor(n)
+                * (c.a_n1 * qv * s - c.a_n2 * qw * co);
         }
     }
     p

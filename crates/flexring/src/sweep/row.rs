@@ -75,17 +75,17 @@ pub struct SweepRow {
     pub patch_trail_rad: f64,
     /// The tensile peak of the strain at the sensor offset \[-\] (a maximum of the modal
     /// series, found to about 1e-13 rad).
-    pub strain_peak: f64,
+    pub peak_strain: f64,
     /// Its angle \[rad\].
-    pub strain_peak_rad: f64,
+    pub peak_strain_rad: f64,
     /// The compressive peak before the patch centre \[-\].
-    pub strain_min_entry: f64,
+    pub compressive_peak_entry: f64,
     /// Its angle \[rad\].
-    pub strain_min_entry_rad: f64,
+    pub compressive_peak_entry_rad: f64,
     /// The compressive peak after the patch centre \[-\].
-    pub strain_min_exit: f64,
+    pub compressive_peak_exit: f64,
     /// Its angle \[rad\].
-    pub strain_min_exit_rad: f64,
+    pub compressive_peak_exit_rad: f64,
     /// Highest mode number of the case's model.
     pub modes: usize,
     /// Load steps of its model.
@@ -106,12 +106,12 @@ pub const ROW_COLUMNS: [&str; 18] = [
     "patch_half_angle_rad",
     "patch_lead_rad",
     "patch_trail_rad",
-    "strain_peak",
-    "strain_peak_rad",
-    "strain_min_entry",
-    "strain_min_entry_rad",
-    "strain_min_exit",
-    "strain_min_exit_rad",
+    "peak_strain",
+    "peak_strain_rad",
+    "compressive_peak_entry",
+    "compressive_peak_entry_rad",
+    "compressive_peak_exit",
+    "compressive_peak_exit_rad",
     "modes",
     "load_steps",
 ];
@@ -144,12 +144,12 @@ impl SweepRow {
             self.patch_half_angle_rad,
             self.patch_lead_rad,
             self.patch_trail_rad,
-            self.strain_peak,
-            self.strain_peak_rad,
-            self.strain_min_entry,
-            self.strain_min_entry_rad,
-            self.strain_min_exit,
-            self.strain_min_exit_rad,
+            self.peak_strain,
+            self.peak_strain_rad,
+            self.compressive_peak_entry,
+            self.compressive_peak_entry_rad,
+            self.compressive_peak_exit,
+            self.compressive_peak_exit_rad,
             self.modes as f64,
             self.load_steps as f64,
         ]
