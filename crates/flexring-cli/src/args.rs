@@ -40,7 +40,7 @@ pub(crate) enum Command {
     /// Estimate Fz, slip, Fx, the contact patch and the rim lowering, once per revolution of a
     /// sensor record (a file, or streamed on standard input).
     #[command(
-        long_about = "Estimate Fz, slip, Fx, the contact patch and the rim lowering, once \
+        long_about = format!("Estimate Fz, slip, Fx, the contact patch and the rim lowering, once \
 per revolution of a sensor record: a file, or a stream on standard input.\n\n\
 Input: CSV with `# key=value` lines (the record's conditions: its tire, sample rate, \
 gravity), a header with `t_s` and one signal column (strain, dz_m, w_m or a_r_mps2; the \
@@ -58,10 +58,7 @@ period centred on its passage; the period is the one of --speed-kmh, or else the
 spacing of the regular passages seen so far (one period for the whole buffer: a record \
 whose speed changes is estimated with that mean). A missing passage is filled in at the \
 period. Nothing is printed until the detection level is set.\n\n\
-Output, one line per revolution: CSV (rev,t_s,fz_n,fz_se_n,fx_n,fx_se_n,slip,\
-contact_length_m,rim_lowering_m,rms,flags; flags `ok` or names joined by `|`) or JSON \
-lines (every field of the estimate; flags a list of names). Flags: clipped, no_patch, \
-misfit, not_converged, out_of_range, sliding (the slip is then empty: not identifiable)."
+{}", crate::tables::estimate_output_help())
     )]
     Estimate(EstimateArgs),
     /// Contact-patch features (entry, exit, contact length, peaks) of a signal file, measured

@@ -17,8 +17,7 @@ fn flag_text(f: u32) -> String {
     }
 }
 
-pub const HEADER: &str =
-    "rev,t_s,fz_n,fz_se_n,fx_n,fx_se_n,slip,contact_length_m,rim_lowering_m,rms,flags";
+use crate::tables::ESTIMATE_HEADER as HEADER;
 
 struct Output<'a> {
     w: Box<dyn Write + 'a>,

@@ -13,6 +13,7 @@ mod fmu;
 mod plots;
 mod signal;
 mod sweep;
+mod tables;
 mod tire;
 
 use anyhow::{Result, bail};

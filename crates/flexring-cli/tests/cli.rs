@@ -372,3 +372,15 @@ fn every_command_with_a_load_model_names_its_default() {
         );
     }
 }
+
+/// `flexring help estimate` names every flag of the core's one table and the CSV columns the
+/// command writes (the help is made from them, so the two cannot drift).
+#[test]
+fn help_estimate_lists_every_flag_and_column() {
+    let help = ok(&["help", "estimate"]);
+    for (_, name) in flexring::inverse::estimate::flags::NAMES {
+        let name = name.to_str().unwrap();
+        assert!(help.contains(name), "{name} missing from help estimate");
+    }
+    assert!(help.contains("rev,t_s,fz_n,fz_se_n,fx_n,fx_se_n,slip,contact_length_m"));
+}
