@@ -391,3 +391,12 @@ def test_the_result_repr_uses_the_names():
     for name in ["fz_n=", "fx_n=", "patch_half_angle_rad=", "contact_length_m=", "rim_lowering_m="]:
         assert name in text, text
     assert "fz=" not in text and "fx=" not in text, text
+
+
+def test_every_public_class_and_function_has_a_docstring():
+    import inspect
+    from flexring import _flexring
+    missing = [n for n, o in vars(_flexring).items()
+               if not n.startswith("_") and (inspect.isclass(o) or callable(o))
+               and not (o.__doc__ or "").strip()]
+    assert not missing, missing

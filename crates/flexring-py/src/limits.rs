@@ -3,12 +3,9 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-// The text below was written as the function's doc but, by a slip, was the doc of a sweep
-// helper (`axis_of`), so `flexring.limits.__doc__` is None; the split keeps every docstring
-// as it was (turning these lines into `///` gives the function its docstring).
-// The rules every numeric input is checked against, in every interface
-// (`flexring::rules::RULES`): a list of dicts with `id`, `name` (the keyword), `min`,
-// `min_allowed`, `max`, `max_allowed` and `reason`.
+/// The rules every numeric input is checked against, in every interface
+/// (`flexring::rules::RULES`): a list of dicts with `id`, `name` (the keyword), `min`,
+/// `min_allowed`, `max`, `max_allowed` and `reason`.
 #[pyfunction]
 pub(crate) fn limits<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
     let list = PyList::empty(py);

@@ -7,14 +7,11 @@ use pyo3::exceptions::{PyAttributeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-// The text below was written as the class's doc but, by a slip, was the doc of the helper
-// before it (`warn_defaulted`), so `flexring.Params.__doc__` is empty; the split keeps every
-// docstring as it was (turning these lines into `///` gives the class its docstring).
-// A tire's parameters (Table 1 of the paper), SI units. Build from a preset
-// (`Params.preset("table2")`), a TOML file (`Params.from_toml(path)`) or keys
-// (`Params(b=..., h=..., ...)`: every key, but the tread keys `k_t`, `e_t`, `nu_t`, `t_t`
-// may be left out and then take their defaults with a `UserWarning`; or
-// `Params(preset="int1", k_w=6e5)`).
+/// A tire's parameters (Table 1 of the paper and the tread's four keys), SI units. Build from
+/// a preset (`Params.preset("table2")`), a TOML file (`Params.from_toml(path)`) or keys
+/// (`Params(b=..., h=..., ...)`: every key, but the tread keys `k_t`, `e_t`, `nu_t`, `t_t`
+/// may be left out and then take their defaults with a `UserWarning`; or
+/// `Params(preset="int1", k_w=6e5)`).
 #[pyclass(name = "Params", module = "flexring", from_py_object)]
 #[derive(Clone)]
 pub(crate) struct Params {
