@@ -1,6 +1,6 @@
 //! Contact-patch features of one revolution of a sensor signal.
 
-use super::{SensorKind, wrap_angle};
+use super::{SensorKind, argmax, wrap_angle};
 use crate::math::{parabolic_vertex, sin};
 use crate::{Error, Result};
 
@@ -97,17 +97,6 @@ fn sg_second(x: &[f64], sign: f64, i: usize, k: usize) -> f64 {
         s += (jf * jf - m2) * x[i + j - k];
     }
     sign * s
-}
-
-/// The index in `lo..hi` where `sign · x` is largest (the first of equals).
-fn argmax(x: &[f64], sign: f64, lo: usize, hi: usize) -> usize {
-    let mut best = lo;
-    for i in lo..hi {
-        if sign * x[i] > sign * x[best] {
-            best = i;
-        }
-    }
-    best
 }
 
 /// Checks one revolution's samples and returns the mean time step \[s\].

@@ -464,17 +464,25 @@ pub fn wrap_angle(phi: f64) -> f64 {
     x
 }
 
+/// The index in `lo..hi` where `sign · x` is largest (the first of equals; `lo` when the range
+/// is empty): the one peak finder of the sampled signals (the patch passage, the features'
+/// troughs).
+pub fn argmax(x: &[f64], sign: f64, lo: usize, hi: usize) -> usize {
+    let mut best = lo;
+    for i in lo..hi {
+        if sign * x[i] > sign * x[best] {
+            best = i;
+        }
+    }
+    best
+}
+
 /// The patch passage of one revolution: the sample where `sign · signal` is largest, and the
 /// sub-sample offset of the vertex of the parabola through it and its neighbours, in
 /// (−½, ½). `sign` is [`SensorKind::patch_sign`]. Returns `(index, offset)`; `(0, 0)` for an
 /// empty signal.
 pub fn patch_peak(signal: &[f64], sign: f64) -> (usize, f64) {
-    let mut jp = 0;
-    for (j, v) in signal.iter().enumerate() {
-        if sign * v > sign * signal[jp] {
-            jp = j;
-        }
-    }
+    let jp = argmax(signal, sign, 0, signal.len());
     let off = if jp > 0 && jp + 1 < signal.len() {
         parabolic_vertex(signal[jp - 1], signal[jp], signal[jp + 1])
     } else {
