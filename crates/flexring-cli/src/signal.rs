@@ -3,6 +3,7 @@
 use crate::args::{DataFormat, SensorArg, SignalArgs};
 use anyhow::{Context, Result};
 use flexring::sensor::{self, Features, Sampling, SensorKind, SensorPlan};
+use flexring::sensor::record::{Degradation, make_signal};
 use flexring::{Model, Params};
 use flexring_io::{RunSummary, SignalTable};
 use flexring_plot::{Figure, Panel, Series};
@@ -52,22 +53,18 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
         sensor_offset_m: s.y,
     };
     let mut model = Model::new(&s.params, s.config)?;
-    let mut plan = SensorPlan::new(
-        &s.params,
-        s.config.speed_kmh,
-        s.config.modes,
+    let made = make_signal(
+        &mut model,
         kind,
         &sampling,
+        &s.case,
+        Degradation {
+            noise: a.noise,
+            seed: a.seed,
+            quantize: a.quantize,
+        },
     )?;
-    let n = plan.len();
-    let mut ch1 = vec![0.0; n];
-    let mut ch2 = if kind == SensorKind::Accelerometer {
-        vec![0.0; n]
-    } else {
-        vec![]
-    };
-    let summary = plan.signal(&mut model, &s.case, &mut ch1, &mut ch2)?;
-    sensor::degrade(&mut ch1, &mut ch2, a.noise, a.seed, a.quantize)?;
+    let summary = made.summary;
     let record = RunSummary::new(&summary, &model.contact_check(), s.y, &s.params, &s.source);
     let mut made_with = vec![
         ("sample_rate_hz", format!("{:?}", a.sample_rate_hz)),
@@ -96,12 +93,12 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
         made_with,
         kind,
         params: s.params,
-        t: (0..n).map(|j| plan.time(j)).collect(),
-        phi: (0..n).map(|j| plan.angle(j)).collect(),
-        plan,
+        t: made.t_s,
+        phi: made.phi_rad,
+        plan: made.plan,
         record,
-        ch1,
-        ch2,
+        ch1: made.ch1,
+        ch2: made.ch2,
     })
 }
 

@@ -4,7 +4,8 @@ use crate::convert::{array, summary_dict, to_py};
 use crate::errors::{renamed, required, value_error};
 use crate::options::{config, load_model, patch_spec, sensor_kind};
 use crate::params::Params;
-use flexring::sensor::{self, Sampling, SensorKind, SensorPlan};
+use flexring::sensor::{self, Sampling};
+use flexring::sensor::record::{Degradation, make_signal};
 use flexring::{LoadCase, LoadModel, Model as CoreModel};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
@@ -88,14 +89,6 @@ pub(crate) fn signal<'py>(
     };
     let cfg = config(&p, v, modes, load_steps);
     let mut model = CoreModel::new(&p, cfg).map_err(value_error)?;
-    let mut plan = SensorPlan::new(&p, v, cfg.modes, kind, &sampling).map_err(value_error)?;
-    let n = plan.len();
-    let mut a = vec![0.0; n];
-    let mut b = if kind == SensorKind::Accelerometer {
-        vec![0.0; n]
-    } else {
-        vec![]
-    };
     let patch = patch_spec(patch, None)?;
     let case = LoadCase {
         fz_n: fz,
@@ -103,12 +96,26 @@ pub(crate) fn signal<'py>(
         load: LoadModel::of_case(load.map(load_model).transpose()?, patch),
         patch,
     };
-    let s = plan
-        .signal(&mut model, &case, &mut a, &mut b)
-        .map_err(value_error)?;
-    sensor::degrade(&mut a, &mut b, noise, seed, quantize).map_err(value_error)?;
-    let t: Vec<f64> = (0..n).map(|j| plan.time(j)).collect();
-    let phi: Vec<f64> = (0..n).map(|j| plan.angle(j)).collect();
+    let made = make_signal(
+        &mut model,
+        kind,
+        &sampling,
+        &case,
+        Degradation {
+            noise,
+            seed,
+            quantize,
+        },
+    )
+    .map_err(value_error)?;
+    let (plan, s, a, b, t, phi) = (
+        made.plan,
+        made.summary,
+        made.ch1,
+        made.ch2,
+        made.t_s,
+        made.phi_rad,
+    );
     let d = PyDict::new(py);
     let w = plan.first_revolution();
     let features = sensor::extract_features(

@@ -1,8 +1,81 @@
-//! Synthetic records: one revolution of a sensor as `flexring signal` makes it, and a strain
-//! stream at a varying speed (each revolution solved at the speed of its passage). The
-//! tests, the examples and the benches make their records here (std only).
+//! Making records, the one place of it: [`make_signal`] (what `flexring signal` and Python's
+//! `signal` call), one revolution as they make it ([`revolution`]), and a strain stream at a
+//! varying speed (each revolution solved at the speed of its passage). The tests, the
+//! examples and the benches make their records here too (std only). The C ABI plans a
+//! [`crate::sensor::SensorPlan`] itself, to sample into the caller's buffers without
+//! allocating.
 
-use crate::{LoadCase, Model, ModelConfig, Result};
+use crate::sensor::{Sampling, SensorKind, SensorPlan, degrade};
+use crate::{LoadCase, Model, ModelConfig, Result, Summary};
+
+/// The noise and quantisation of a made record (`flexring signal`'s `--noise`, `--seed`,
+/// `--quantize`; see [`crate::sensor::degrade`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Degradation {
+    /// Gaussian noise, its standard deviation in the signal's unit; None: none.
+    pub noise: Option<f64>,
+    /// The noise's seed.
+    pub seed: u64,
+    /// The quantisation step, in the signal's unit; None: none.
+    pub quantize: Option<f64>,
+}
+
+/// A made record: the sensor's plan, its channels (the second only for the accelerometer,
+/// else empty), each sample's time \[s\] and fixed-frame angle \[rad\], and the solved case.
+#[derive(Debug)]
+pub struct Signal {
+    /// The plan the samples came from (sampling, revolutions, the first revolution's range).
+    pub plan: SensorPlan,
+    /// The solved case.
+    pub summary: Summary,
+    /// The first channel (strain, dz_m or a_r_mps2).
+    pub ch1: Vec<f64>,
+    /// The second (a_t_mps2 of the accelerometer), else empty.
+    pub ch2: Vec<f64>,
+    /// The time of each sample \[s\].
+    pub t_s: Vec<f64>,
+    /// The sensor's fixed-frame angle at each sample \[rad\].
+    pub phi_rad: Vec<f64>,
+}
+
+/// Solves `case` on `model` and samples the sensor `kind` at `sampling` (the model's speed
+/// and modes), with `degradation`. Allocates the record.
+pub fn make_signal(
+    model: &mut Model,
+    kind: SensorKind,
+    sampling: &Sampling,
+    case: &LoadCase,
+    degradation: Degradation,
+) -> Result<Signal> {
+    let params = *model.params();
+    let config = *model.config();
+    let mut plan = SensorPlan::new(&params, config.speed_kmh, config.modes, kind, sampling)?;
+    let n = plan.len();
+    let mut ch1 = vec![0.0; n];
+    let mut ch2 = if kind == SensorKind::Accelerometer {
+        vec![0.0; n]
+    } else {
+        vec![]
+    };
+    let summary = plan.signal(model, case, &mut ch1, &mut ch2)?;
+    degrade(
+        &mut ch1,
+        &mut ch2,
+        degradation.noise,
+        degradation.seed,
+        degradation.quantize,
+    )?;
+    let t_s = (0..n).map(|j| plan.time(j)).collect();
+    let phi_rad = (0..n).map(|j| plan.angle(j)).collect();
+    Ok(Signal {
+        plan,
+        summary,
+        ch1,
+        ch2,
+        t_s,
+        phi_rad,
+    })
+}
 
 /// The wheel angle of [`strain_record`] at each sample \[rad\]: the speed `kmh(t)` \[km/h\]
 /// integrated (trapezoidal rule, 16 steps per sample) for a radius `r` \[m\], from 0.3
@@ -112,8 +185,6 @@ pub fn revolution(
     kmh: f64,
     load: crate::LoadModel,
 ) -> Result<(Vec<f64>, crate::Summary)> {
-    use crate::sensor::{Sampling, SensorPlan};
-    let fs = 10_000.0;
     let mut m = Model::new(
         p,
         ModelConfig {
@@ -122,19 +193,15 @@ pub fn revolution(
             load_steps: 100,
         },
     )?;
-    let mut plan = SensorPlan::new(p, kmh, 120, kind, &Sampling::new(p, fs))?;
-    let (mut a, mut b) = (vec![0.0; plan.len()], vec![0.0; plan.len()]);
-    let s = plan.signal(
-        &mut m,
-        &LoadCase {
-            fz_n: fz,
-            slip,
-            load,
-            ..LoadCase::default()
-        },
-        &mut a,
-        &mut b,
-    )?;
-    a.truncate(plan.samples_per_revolution().round() as usize);
-    Ok((a, s))
+    let case = LoadCase {
+        fz_n: fz,
+        slip,
+        load,
+        ..LoadCase::default()
+    };
+    let sampling = Sampling::new(p, 10_000.0);
+    let mut s = make_signal(&mut m, kind, &sampling, &case, Degradation::default())?;
+    s.ch1
+        .truncate(s.plan.samples_per_revolution().round() as usize);
+    Ok((s.ch1, s.summary))
 }
