@@ -2,8 +2,8 @@
 
 use crate::args::{DataFormat, SensorArg, SignalArgs};
 use anyhow::{Context, Result};
-use flexring::sensor::{self, Features, Sampling, SensorKind, SensorPlan};
 use flexring::sensor::record::{Degradation, make_signal};
+use flexring::sensor::{self, Features, Sampling, SensorKind, SensorPlan};
 use flexring::{Model, Params};
 use flexring_io::{RunSummary, SignalTable};
 use flexring_plot::{Figure, Panel, Series};
