@@ -244,6 +244,19 @@ fn every_command_takes_format_json() {
         let v: serde_json::Value = serde_json::from_str(&text)
             .unwrap_or_else(|e| panic!("{args:?}: not JSON ({e}):\n{text}"));
         assert!(v.is_object() || v.is_array(), "{args:?}");
+        if args[0] == "bench" {
+            // The documented keys (one bench run serves both checks: it is the slowest
+            // command of the debug build).
+            for key in [
+                "fast_ns",
+                "direct_ns",
+                "ratio",
+                "patch_solve_ns",
+                "unilateral_solve_ns",
+            ] {
+                assert!(v[key].as_f64().unwrap() > 0.0, "{key}");
+            }
+        }
     }
 }
 
@@ -269,21 +282,6 @@ fn old_flag_names_still_work() {
         "8",
     ]);
     assert_eq!(new, old);
-}
-
-#[test]
-fn bench_reports_the_documented_keys() {
-    let text = ok(&["bench", "--format", "json", "--samples", "3"]);
-    let j: serde_json::Value = serde_json::from_str(&text).unwrap();
-    for key in [
-        "fast_ns",
-        "direct_ns",
-        "ratio",
-        "patch_solve_ns",
-        "unilateral_solve_ns",
-    ] {
-        assert!(j[key].as_f64().unwrap() > 0.0, "{key}");
-    }
 }
 
 #[test]
