@@ -100,31 +100,20 @@ pub fn tire_from_toml(text: &str, source_name: &str) -> Result<TireFile> {
     }
     let mut defaulted = vec![];
     if !base {
-        let missing: Vec<&str> = KEYS
-            .iter()
-            .copied()
-            .filter(|k| !table.contains_key(*k))
-            .collect();
-        let required: Vec<&str> = missing
-            .iter()
-            .copied()
-            .filter(|k| flexring::params::default_of(k).is_none())
-            .collect();
-        if !required.is_empty() {
+        let left = flexring::params::left_out(|k| table.contains_key(k));
+        if !left.required.is_empty() {
             return Err(IoError::MissingKeys {
                 source_name: source_name.to_string(),
-                missing: required.join(", "),
+                missing: left.required.join(", "),
             });
         }
-        for key in missing {
-            if let Some(v) = flexring::params::default_of(key) {
-                params.set(key, v).map_err(|source| IoError::Core {
-                    source_name: source_name.to_string(),
-                    error: source,
-                })?;
-                defaulted.push(key);
-            }
-        }
+        params
+            .apply_defaults(&left.defaulted)
+            .map_err(|source| IoError::Core {
+                source_name: source_name.to_string(),
+                error: source,
+            })?;
+        defaulted = left.defaulted;
         // A Winkler tread (k_t given) does not read the layer's keys: no note for them.
         if matches!(params.tread(), flexring::Tread::Winkler(_)) {
             defaulted.retain(|k| !matches!(*k, "e_t" | "nu_t" | "t_t"));

@@ -2,7 +2,7 @@
 
 use crate::errors::{value_error, warn_defaulted};
 use flexring::Preset;
-use flexring::params::{KEYS, UNITS};
+use flexring::params::UNITS;
 use pyo3::exceptions::{PyAttributeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -43,27 +43,15 @@ impl Params {
             }
         }
         if preset.is_none() {
-            let missing: Vec<&str> = KEYS
-                .iter()
-                .copied()
-                .filter(|k| !given.iter().any(|g| g == k))
-                .collect();
-            let required: Vec<&str> = missing
-                .iter()
-                .copied()
-                .filter(|k| flexring::params::default_of(k).is_none())
-                .collect();
-            if !required.is_empty() {
+            let left = flexring::params::left_out(|k| given.iter().any(|g| g == k));
+            if !left.required.is_empty() {
                 return Err(PyValueError::new_err(format!(
                     "missing keys {} (give them all, or a preset=\"table2\" base)",
-                    required.join(", ")
+                    left.required.join(", ")
                 )));
             }
-            for key in &missing {
-                if let Some(v) = flexring::params::default_of(key) {
-                    p.set(key, v).map_err(value_error)?;
-                }
-            }
+            p.apply_defaults(&left.defaulted).map_err(value_error)?;
+            let missing = left.defaulted;
             warn_defaulted(py, flexring_io::defaulted_note(&missing, "Params"))?;
         }
         p.validate().map_err(value_error)?;

@@ -184,6 +184,30 @@ pub fn default_of(key: &str) -> Option<f64> {
     DEFAULTS.iter().find(|(k, _)| *k == key).map(|(_, v)| *v)
 }
 
+/// The keys of [`KEYS`] a tire source left out (`given(key)` false), split by the one rule of
+/// left-out keys that TOML files and Python's `Params` share: those with a default
+/// ([`default_of`]) and those without, which the source must give.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct LeftOut {
+    /// Left out, with a default: [`Params::apply_defaults`] sets them.
+    pub defaulted: alloc::vec::Vec<&'static str>,
+    /// Left out, without a default: the source is incomplete.
+    pub required: alloc::vec::Vec<&'static str>,
+}
+
+/// Splits the keys a source left out ([`LeftOut`]).
+pub fn left_out(given: impl Fn(&str) -> bool) -> LeftOut {
+    let mut out = LeftOut::default();
+    for key in KEYS.iter().copied().filter(|k| !given(k)) {
+        if default_of(key).is_some() {
+            out.defaulted.push(key);
+        } else {
+            out.required.push(key);
+        }
+    }
+    out
+}
+
 impl Preset {
     /// All presets.
     pub const ALL: [Preset; 3] = [Preset::Table2, Preset::Int1, Preset::Int2];
@@ -375,6 +399,17 @@ impl Default for Params {
 }
 
 impl Params {
+    /// Sets each of `keys` to its default ([`default_of`]; a key without one is left as it
+    /// is): the keys a source left out ([`left_out`]).
+    pub fn apply_defaults(&mut self, keys: &[&str]) -> Result<()> {
+        for key in keys {
+            if let Some(v) = default_of(key) {
+                self.set(key, v)?;
+            }
+        }
+        Ok(())
+    }
+
     /// The parameters of a preset.
     pub fn preset(preset: Preset) -> Params {
         preset.params()
