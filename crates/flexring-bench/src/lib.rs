@@ -202,31 +202,13 @@ impl EstimateCase {
     /// signal's 120 modes).
     pub fn with_load(load: flexring::LoadModel) -> Result<EstimateCase> {
         use flexring::inverse::estimate::{Estimator, EstimatorConfig};
-        use flexring::sensor::{Sampling, SensorKind, SensorPlan, add_noise};
+        use flexring::sensor::{SensorKind, add_noise};
         let p = Preset::Int1.params();
         let (v, fs) = (60.0, 10_000.0);
-        let mut m = Model::new(
-            &p,
-            ModelConfig {
-                speed_kmh: v,
-                modes: 120,
-                load_steps: 100,
-            },
-        )?;
-        let mut plan = SensorPlan::new(&p, v, 120, SensorKind::Strain, &Sampling::new(&p, fs))?;
-        let (mut a, mut b) = (vec![0.0; plan.len()], vec![]);
-        plan.signal(
-            &mut m,
-            &LoadCase {
-                fz_n: 1500.0,
-                slip: -0.08,
-                load,
-                ..LoadCase::default()
-            },
-            &mut a,
-            &mut b,
-        )?;
-        let n = plan.samples_per_revolution().round() as usize;
+        // One revolution as `flexring signal` makes it (120 modes, 100 load steps, 10 kHz).
+        let (a, _) =
+            flexring::sensor::record::revolution(&p, SensorKind::Strain, 1500.0, -0.08, v, load)?;
+        let n = a.len();
         let peak = a.iter().fold(0.0f64, |x, y| x.max(y.abs()));
         let mut revs = vec![];
         for s in 0..16 {
