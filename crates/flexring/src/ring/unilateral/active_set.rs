@@ -23,6 +23,12 @@ use crate::{Error, Result};
 use alloc::vec;
 use alloc::vec::Vec;
 
+/// The penetration above which a point outside the set must join it \[m\], for the lowering
+/// `delta` and radius `r` \[m\].
+fn penetration_tol(delta: f64, r: f64) -> f64 {
+    1e-12 * (delta.abs() + r * 1e-9)
+}
+
 /// The solver's buffers (the N × N system of the largest set).
 #[derive(Debug, Clone)]
 pub(super) struct ActiveSet {
@@ -107,7 +113,7 @@ impl ActiveSet {
             let (mut worst_q, mut worst_q_at) = (0.0f64, None);
             let (mut worst_p, mut worst_p_at) = (0.0f64, None);
             let mut changed = false;
-            let tol = 1e-12 * (delta.abs() + r * 1e-9);
+            let tol = penetration_tol(delta, r);
             // The symmetric problem is decided on its positive half and mirrored.
             let from = if symmetric { N / 2 } else { 0 };
             for i in from..N {
@@ -190,8 +196,8 @@ impl ActiveSet {
         self.cur.fill(0.0);
         self.active[c] = true;
         self.active[N - 1 - c] = true;
+        // The pressures are kept on the decided half (c..N) only.
         self.cur[c] = target / 2.0;
-        self.cur[N - 1 - c] = target / 2.0;
         for it in 1..=8 * N {
             let delta = self.solve_active(k, target, true, fz, q)?;
             // Step from the feasible pressures towards the set's solution, up to the first
@@ -208,20 +214,17 @@ impl ActiveSet {
             }
             for i in c..N {
                 if self.active[i] {
-                    let v = self.cur[i] + alpha * (q[i] - self.cur[i]);
-                    self.cur[i] = v;
-                    self.cur[N - 1 - i] = v;
+                    self.cur[i] += alpha * (q[i] - self.cur[i]);
                 }
             }
             if let Some(b) = block {
                 self.active[b] = false;
                 self.active[N - 1 - b] = false;
                 self.cur[b] = 0.0;
-                self.cur[N - 1 - b] = 0.0;
                 continue;
             }
             // Every pressure on the set is positive: add the most penetrating point, if any.
-            let tol = 1e-12 * (delta.abs() + radius * 1e-9);
+            let tol = penetration_tol(delta, radius);
             let (mut worst, mut at) = (tol, None);
             for i in c..N {
                 if !self.active[i] {
