@@ -67,7 +67,7 @@ criterion_main!(benches, parts);
 /// Sweep cases on one worker: table2, 3000-3100 N, slips -0.2 to 0.2 (a summary row each),
 /// and the same with a strain revolution at 10 kHz and 60 km/h.
 fn sweep_case(c: &mut Criterion) {
-    use flexring::sweep::{Axis, Base, Cases, SweepOptions, SweepWorker};
+    use flexring_sweep::{Axis, Base, Cases, SweepOptions, SweepWorker};
     let cases = Cases::grid(vec![
         Axis::parse("fz_n=3000:3100:4").unwrap(),
         Axis::parse("slip=-0.2:0.2:16").unwrap(),

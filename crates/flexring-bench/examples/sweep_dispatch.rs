@@ -1,7 +1,7 @@
 //! Per-case time of the sweep worker with the dispatched kernel and with the baseline, in
 //! turn (the machine's speed wanders; alternating compares like with like):
 //! `cargo run --release -p flexring-bench --example sweep_dispatch`.
-use flexring::sweep::{Axis, Base, Cases, SweepOptions, SweepWorker};
+use flexring_sweep::{Axis, Base, Cases, SweepOptions, SweepWorker};
 use std::time::Instant;
 
 fn main() {

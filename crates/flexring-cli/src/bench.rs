@@ -72,14 +72,14 @@ const SWEEP_UNILATERAL_CASE: &str = "table2, unilateral contact (its tread layer
 
 /// The bench sweeps: summary rows, or with a strain revolution, on the paper's parabola (the
 /// measurement of earlier releases); `unilateral` the summary rows on the unilateral contact.
-fn sweep_fixture(signal: bool, unilateral: bool) -> Result<flexring_io::sweep::Sweep> {
-    use flexring::sweep::{Axis, Base, Cases, SweepOptions};
+fn sweep_fixture(signal: bool, unilateral: bool) -> Result<flexring_sweep::Sweep> {
+    use flexring_sweep::{Axis, Base, Cases, SweepOptions};
     let (fz, slip, speed) = if signal {
         ("fz_n=500:5000:64", "slip=-0.2:0.2:32", 60.0)
     } else {
         ("fz_n=500:5000:256", "slip=-0.2:0.2:64", 0.0)
     };
-    Ok(flexring_io::sweep::Sweep {
+    Ok(flexring_sweep::Sweep {
         cases: Cases::grid(vec![Axis::parse(fz)?, Axis::parse(slip)?])?,
         base: Base {
             speed_kmh: speed,
@@ -212,8 +212,8 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     // Sweeps: whole runs of the in-memory sweep (no file), the median run.
     bar.set_message("sweep, 2 threads");
     let summary = sweep_fixture(false, false)?;
-    let run = |s: &flexring_io::sweep::Sweep, threads: usize| {
-        s.run(
+    let run = |s: &flexring_sweep::Sweep, threads: usize| {
+        s.run::<flexring_sweep::SweepError>(
             0..s.cases.len(),
             4096,
             Some(threads),
@@ -226,7 +226,7 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
         )
         .expect("the bench sweep runs");
     };
-    let per_case = |ns: f64, s: &flexring_io::sweep::Sweep| ns / s.cases.len() as f64;
+    let per_case = |ns: f64, s: &flexring_sweep::Sweep| ns / s.cases.len() as f64;
     let sweep2 = per_case(
         median_ns(sweep_samples, 1, &bar, || run(&summary, 2)),
         &summary,

@@ -2,8 +2,8 @@
 
 use crate::args::{SensorArg, SweepArgs, SweepFormat};
 use anyhow::{Context, Result, bail};
-use flexring::sweep::{Axis, Base, Cases, SweepOptions, WARM_BLOCK};
-use flexring_io::sweep::{Sweep, Table};
+use flexring_sweep::{Axis, Base, Cases, SweepOptions, WARM_BLOCK};
+use flexring_sweep::{Sweep, Table};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::Write;
 use std::sync::atomic::Ordering;
@@ -15,7 +15,7 @@ impl SweepArgs {
         let sets = self.source.sets()?;
         let (cases, axes_text) = match &self.cases {
             Some(path) => (
-                flexring_io::sweep::read_cases(path)?,
+                flexring_io::read_cases(path)?,
                 vec![format!("cases={path}")],
             ),
             None => {
@@ -38,7 +38,7 @@ impl SweepArgs {
             curves_points: if self.curves { self.points } else { 0 },
         };
         // The options are checked once here (a worker refuses bad ones).
-        flexring::sweep::SweepWorker::new(options)?;
+        flexring_sweep::SweepWorker::new(options)?;
         let base = Base {
             params,
             sets,
@@ -70,10 +70,10 @@ fn list_values_per_case(sweep: &Sweep) -> usize {
         .cases
         .axes()
         .iter()
-        .filter(|a| a.key == flexring::sweep::SweepKey::SpeedKmh)
+        .filter(|a| a.key == flexring_sweep::SweepKey::SpeedKmh)
         .flat_map(|a| match &a.values {
-            flexring::sweep::Values::Numbers(v) => v.clone(),
-            flexring::sweep::Values::Presets(_) => vec![],
+            flexring_sweep::Values::Numbers(v) => v.clone(),
+            flexring_sweep::Values::Presets(_) => vec![],
         })
         .collect();
     let speeds = if speeds.is_empty() {
@@ -117,7 +117,7 @@ fn default_chunk(sweep: &Sweep) -> Result<usize> {
 /// Counts the error rows of a table.
 fn errors_in(t: &Table) -> usize {
     match t.column("error") {
-        Some(flexring_io::sweep::Column::Str(v)) => v.iter().filter(|e| e.is_some()).count(),
+        Some(flexring_sweep::Column::Str(v)) => v.iter().filter(|e| e.is_some()).count(),
         _ => 0,
     }
 }
@@ -149,7 +149,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let default = default_chunk(&sweep)?;
     let chunk = a.chunk_size.map_or(default, |c| c as usize);
     let threads = a.threads.map(usize::from);
-    let stop = flexring_io::sweep::interrupt_flag();
+    let stop = flexring_io::interrupt_flag();
     let bar = ProgressBar::new(n as u64);
     bar.set_style(
         ProgressStyle::with_template(
@@ -251,7 +251,7 @@ impl Run<'_> {
             writeln!(out, "# {k}={v}").map_err(io)?;
         }
         let (mut first, mut buf) = (true, Vec::new());
-        let stop = flexring_io::sweep::interrupt_flag();
+        let stop = flexring_io::interrupt_flag();
         let seen = &mut *self.seen;
         Ok(self.sweep.run(
             0..self.sweep.cases.len(),
@@ -261,7 +261,7 @@ impl Run<'_> {
             |t| {
                 seen(&t);
                 buf.clear();
-                flexring_io::sweep::table_to_csv(&t, first, &mut buf)?;
+                flexring_io::table_to_csv(&t, first, &mut buf)?;
                 first = false;
                 out.write_all(&buf).map_err(io)
             },
@@ -272,7 +272,7 @@ impl Run<'_> {
     /// Runs the sweep into the Parquet file `path`, atomically: one row group per chunk.
     #[cfg(feature = "parquet")]
     fn parquet(&mut self, path: &std::path::Path) -> Result<usize> {
-        let stop = flexring_io::sweep::interrupt_flag();
+        let stop = flexring_io::interrupt_flag();
         let (sweep, meta) = (self.sweep, self.meta);
         let seen = &mut *self.seen;
         let mut result = Ok(0);
@@ -366,7 +366,7 @@ impl PlotData {
                 .checked_sub(1)
                 .context("--plot needs at least one --grid axis")?,
         };
-        if matches!(axes[axis].values, flexring::sweep::Values::Presets(_)) {
+        if matches!(axes[axis].values, flexring_sweep::Values::Presets(_)) {
             bail!("--plot-x preset: the x axis must be a number");
         }
         if !sweep.columns().iter().any(|c| c == y) || y == "error" || y == "case" {
@@ -391,10 +391,10 @@ impl PlotData {
                     .map(|(i, a)| {
                         let j = cases.value_index(i, first);
                         match &a.values {
-                            flexring::sweep::Values::Numbers(v) => {
+                            flexring_sweep::Values::Numbers(v) => {
                                 format!("{}={}", a.key.name(), flexring::error::Num(v[j]))
                             }
-                            flexring::sweep::Values::Presets(p) => p[j].name().to_string(),
+                            flexring_sweep::Values::Presets(p) => p[j].name().to_string(),
                         }
                     })
                     .collect::<Vec<_>>()
@@ -413,7 +413,7 @@ impl PlotData {
 
     /// Adds a chunk's points (error rows and missing values are left out).
     fn add(&mut self, t: &Table) {
-        use flexring_io::sweep::Column;
+        use flexring_sweep::Column;
         let value = |c: Option<&Column>, i: usize| match c {
             Some(Column::F64(v)) => Some(v[i]).filter(|x| x.is_finite()),
             Some(Column::I64(v)) => v[i].map(|x| x as f64),

@@ -2,12 +2,12 @@
 
 use crate::table::CellRow;
 use crate::{IoError, Result};
-use flexring::sweep::{Cases, SweepKey, Values};
+use flexring_sweep::{Cases, SweepKey, Values};
 
 /// The most rows a case table may have.
 pub const MAX_CASE_ROWS: usize = 10_000_000;
 
-/// Columns of a case table: each a key ([`flexring::sweep::SWEEP_KEYS`]) and its values as
+/// Columns of a case table: each a key ([`flexring_sweep::SWEEP_KEYS`]) and its values as
 /// text cells, with the line of each row (for the errors).
 fn cases_from_cells(path: &str, names: &[String], rows: &[CellRow]) -> Result<Cases> {
     let mut axes = Vec::with_capacity(names.len());
@@ -49,11 +49,11 @@ fn cases_from_cells(path: &str, names: &[String], rows: &[CellRow]) -> Result<Ca
             }
             Values::Numbers(v)
         };
-        axes.push(flexring::sweep::Axis { key, values });
+        axes.push(flexring_sweep::Axis { key, values });
     }
-    Cases::table(axes).map_err(|e| IoError::Core {
+    Cases::table(axes).map_err(|error| IoError::Sweep {
         source_name: path.to_string(),
-        error: e,
+        error,
     })
 }
 

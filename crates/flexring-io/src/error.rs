@@ -49,6 +49,14 @@ pub enum IoError {
         /// does not print it twice).
         error: flexring::Error,
     },
+    /// A sweep's axes, cases or threads were refused.
+    #[error("{source_name}: {error}")]
+    Sweep {
+        /// File name (or `sweep`).
+        source_name: String,
+        /// The sweep's error (in the message, as [`IoError::Core`]'s).
+        error: flexring_sweep::SweepError,
+    },
     /// A measurement record is malformed: the file, the line (1-based; 0 for the file as a
     /// whole) and what is wrong.
     #[error("{path}:{line}: {message}")]
@@ -72,6 +80,17 @@ pub enum IoError {
         #[source]
         source: std::io::Error,
     },
+}
+
+/// A sweep's error where no file is named: a sink of [`flexring_sweep::Sweep::run`] writing
+/// with this crate returns [`IoError`].
+impl From<flexring_sweep::SweepError> for IoError {
+    fn from(error: flexring_sweep::SweepError) -> Self {
+        IoError::Sweep {
+            source_name: "sweep".to_string(),
+            error,
+        }
+    }
 }
 
 /// Result type of this crate.

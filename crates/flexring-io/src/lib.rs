@@ -8,7 +8,8 @@
 //! | `error` | [`IoError`], the one error type |
 //! | `bounded` | bounded reads |
 //! | [`files`] | atomic writes, never over what the command did not write |
-//! | `table` | the column tables of sweeps |
+//! | [`interrupt`] | Ctrl-C as a flag that long commands poll |
+//! | `table` | the column tables of sweeps as CSV; a case table's cells |
 //! | [`reader`] | the one record reader: CSV as people have it, its columns and conditions |
 //! | `parquet_io` | Parquet records and tables (feature `parquet`) |
 //! | `open` | [`open_record`]: CSV or Parquet by the file's first bytes |
@@ -16,7 +17,6 @@
 //! | `tire` | tire files (TOML) and a record's tire |
 //! | `output` | the CSV and JSON tables of `simulate`, `signal` and `modes` |
 //! | `cases` | case tables of sweeps |
-//! | [`sweep`] | the parallel sweep runner |
 //! | `tests` | the unit tests |
 //!
 //! Each module uses only those above it (flexring-testkit's `tests/module_graph.rs`).
@@ -25,21 +25,24 @@ mod bounded;
 mod cases;
 mod error;
 pub mod files;
+pub mod interrupt;
 mod open;
 mod output;
 #[cfg(feature = "parquet")]
 mod parquet_io;
 pub mod reader;
 mod record;
-pub mod sweep;
 mod table;
 #[cfg(test)]
 mod tests;
 mod tire;
+pub use cases::{MAX_CASE_ROWS, cases_from_csv, read_cases};
 pub use files::{check_stdout, write_atomically, write_output};
+pub use interrupt::interrupt_flag;
 pub use open::open_record;
 #[cfg(feature = "parquet")]
 pub use parquet_io::{TableWriter, write_parquet};
+pub use table::table_to_csv;
 
 pub use bounded::{
     MAX_PARAMS_BYTES, MAX_TEXT_BYTES, read_bytes_at_most, read_text, read_text_at_most,

@@ -213,8 +213,8 @@ pub struct TableWriter<W: std::io::Write + Send> {
     schema: Arc<Schema>,
 }
 
-fn data_type(c: &crate::table::Column) -> DataType {
-    use crate::table::Column;
+fn data_type(c: &flexring_sweep::Column) -> DataType {
+    use flexring_sweep::Column;
     match c {
         Column::F64(_) => DataType::Float64,
         Column::I64(_) => DataType::Int64,
@@ -229,7 +229,7 @@ impl<W: std::io::Write + Send> TableWriter<W> {
     /// A writer of tables with the columns of `first` into `out`.
     pub fn new(
         out: W,
-        first: &crate::table::Table,
+        first: &flexring_sweep::Table,
         metadata: &[(String, String)],
     ) -> std::io::Result<TableWriter<W>> {
         // The description goes in the Arrow schema (pyarrow's `schema.metadata`) and in the
@@ -259,10 +259,10 @@ impl<W: std::io::Write + Send> TableWriter<W> {
     }
 
     /// Writes `t` as one row group.
-    pub fn write(&mut self, t: &crate::table::Table) -> std::io::Result<()> {
-        use crate::table::Column;
+    pub fn write(&mut self, t: &flexring_sweep::Table) -> std::io::Result<()> {
         use arrow_array::builder::{Float64Builder, ListBuilder};
         use arrow_array::{Int64Array, StringArray};
+        use flexring_sweep::Column;
         let arrays: Vec<Arc<dyn Array>> = t
             .columns
             .iter()

@@ -99,9 +99,9 @@ proptest! {
         edits in proptest::collection::vec((0usize..200, any::<u8>(), any::<u8>()), 0..8)
     ) {
         let text = mutate(GOOD_CASES, &edits);
-        if let Ok(cases) = flexring_io::sweep::cases_from_csv(text.as_bytes(), "fuzz.csv") {
+        if let Ok(cases) = flexring_io::cases_from_csv(text.as_bytes(), "fuzz.csv") {
             prop_assert!(!cases.is_empty());
-            let base = flexring::sweep::Base::new(flexring::Preset::Table2.params());
+            let base = flexring_sweep::Base::new(flexring::Preset::Table2.params());
             for i in 0..cases.len() {
                 let c = cases.case(i, &base).unwrap();
                 prop_assert!(c.fz_n.is_finite() && c.slip.is_finite() && c.speed_kmh.is_finite());
@@ -111,7 +111,7 @@ proptest! {
 
     #[test]
     fn case_tables_on_random_text(text in "[\\PC\\r\\n;,\\t\"#=]{0,300}") {
-        let _ = flexring_io::sweep::cases_from_csv(text.as_bytes(), "fuzz.csv");
+        let _ = flexring_io::cases_from_csv(text.as_bytes(), "fuzz.csv");
     }
 
     #[test]
@@ -125,9 +125,9 @@ proptest! {
         ],
         spec in "[0-9eE+\\-.,:a-z ]{0,24}",
     ) {
-        if let Ok(axis) = flexring::sweep::Axis::of(&key, &spec) {
+        if let Ok(axis) = flexring_sweep::Axis::of(&key, &spec) {
             prop_assert!(!axis.values.is_empty());
-            if let flexring::sweep::Values::Numbers(v) = &axis.values {
+            if let flexring_sweep::Values::Numbers(v) = &axis.values {
                 prop_assert!(v.iter().all(|x| x.is_finite()));
                 prop_assert!(v.len() <= 1_000_000);
             }

@@ -58,7 +58,7 @@ fn _flexring(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(limits::limits, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep_len, m)?)?;
-    m.add("WARM_BLOCK", flexring::sweep::WARM_BLOCK)?;
+    m.add("WARM_BLOCK", flexring_sweep::WARM_BLOCK)?;
     // The defaults of flexring::config the keywords take, by keyword (what a signature shows
     // as `...`; the package's sweep wrapper and the .pyi test read them).
     let defaults = PyDict::new(m.py());

@@ -13,8 +13,8 @@ use pyo3::types::{PyDict, PyList};
 
 /// The values of one sweep axis or case-table column: a spec string (`start:stop:count` or
 /// `v1,v2,...`), or a sequence (numbers, or preset names for `preset`).
-fn axis_of(key: &str, v: &Bound<'_, PyAny>) -> PyResult<flexring::sweep::Axis> {
-    use flexring::sweep::{Axis, SweepKey, Values};
+fn axis_of(key: &str, v: &Bound<'_, PyAny>) -> PyResult<flexring_sweep::Axis> {
+    use flexring_sweep::{Axis, SweepKey, Values};
     if let Ok(spec) = v.extract::<String>() {
         return Axis::of(key, &spec).map_err(value_error);
     }
@@ -47,9 +47,9 @@ fn axis_of(key: &str, v: &Bound<'_, PyAny>) -> PyResult<flexring::sweep::Axis> {
 fn cases_of(
     grid: Option<&Bound<'_, PyDict>>,
     cases: Option<&Bound<'_, PyDict>>,
-) -> PyResult<flexring::sweep::Cases> {
-    use flexring::sweep::Cases;
-    let axes = |d: &Bound<'_, PyDict>| -> PyResult<Vec<flexring::sweep::Axis>> {
+) -> PyResult<flexring_sweep::Cases> {
+    use flexring_sweep::Cases;
+    let axes = |d: &Bound<'_, PyDict>| -> PyResult<Vec<flexring_sweep::Axis>> {
         d.iter()
             .map(|(k, v)| axis_of(&k.extract::<String>()?, &v))
             .collect()
@@ -90,8 +90,8 @@ pub(crate) fn _sweep<'py>(
     start: usize,
     stop: Option<usize>,
 ) -> PyResult<(Bound<'py, PyList>, Bound<'py, PyDict>)> {
-    use flexring::sweep::{Base, SweepOptions};
-    use flexring_io::sweep::{Column, Sweep};
+    use flexring_sweep::{Base, SweepOptions};
+    use flexring_sweep::{Column, Sweep};
     let cases = cases_of(grid, cases)?;
     let options = SweepOptions {
         load: load_model(load)?,
@@ -103,7 +103,7 @@ pub(crate) fn _sweep<'py>(
         sample_rate_hz,
         curves_points,
     };
-    flexring::sweep::SweepWorker::new(options).map_err(value_error)?;
+    flexring_sweep::SweepWorker::new(options).map_err(value_error)?;
     let sweep = Sweep {
         cases,
         base: Base {

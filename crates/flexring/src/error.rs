@@ -57,16 +57,6 @@ pub enum Error {
         /// The name as given.
         name: String,
     },
-    /// A sweep axis `KEY=SPEC` that cannot be read.
-    #[error("invalid sweep axis `{key}={spec}`: {reason}")]
-    SweepSpec {
-        /// The key as given.
-        key: String,
-        /// The spec as given.
-        spec: String,
-        /// Why it is rejected.
-        reason: &'static str,
-    },
     /// A caller-provided buffer has the wrong length.
     #[error("buffer `{name}` has length {got}, expected {expected}")]
     BufferLength {

@@ -31,8 +31,8 @@
 //! [`inverse::estimate`] estimates Fz, slip and Fx from one revolution of a signal, in real
 //! time, and [`inverse::stream`] from a continuous stream at any speed (the revolutions cut
 //! at the patch passages, each mapped to angle with its own speed, faults flagged).
-//! [`sweep`] solves the many cases of a design of experiments (tire × load × slip or force ×
-//! speed) one row each, the pre-calibration data of the paper's last section.
+//! The sweeps of the paper's last section (the many cases of a design of experiments, one
+//! row each, for pre-calibration) are the std crate `flexring-sweep`, built on this one.
 //!
 //! ## Layout
 //! The modules depend on each other one way only, in this order (each uses only those
@@ -49,7 +49,6 @@
 //! | [`ring`] | the ring and its contact: modes, brush, loads, response, patch, tread, unilateral contact, [`Model`] |
 //! | [`sensor`] | virtual sensors: [`sensor::SensorKind`], sampling, features, noise |
 //! | [`inverse`] | Levenberg–Marquardt, identification, estimation, streams |
-//! | [`sweep`] | sweeps: one row per case of a design of experiments (pre-calibration) |
 //!
 //! The ring's modules keep their short paths ([`modes`], [`model`], [`response`], ...: the
 //! crate root re-exports them), as do [`linalg`] and [`simd`].
@@ -113,7 +112,6 @@ pub mod params;
 pub mod ring;
 pub mod rules;
 pub mod sensor;
-pub mod sweep;
 
 // The ring's and the numerics' modules under their short paths (`flexring::model`, ...).
 pub(crate) use numeric::math;

@@ -1,11 +1,13 @@
 //! Thin wrappers over `libm`, so that `std` and `no_std` builds give bit-identical results.
 
+/// `sin x` (libm: the same bits with and without std).
 #[inline]
-pub(crate) fn sin(x: f64) -> f64 {
+pub fn sin(x: f64) -> f64 {
     libm::sin(x)
 }
+/// `cos x` (libm: the same bits with and without std).
 #[inline]
-pub(crate) fn cos(x: f64) -> f64 {
+pub fn cos(x: f64) -> f64 {
     libm::cos(x)
 }
 #[inline]
@@ -25,9 +27,6 @@ pub(crate) fn asin(x: f64) -> f64 {
     libm::asin(x)
 }
 
-/// The vertex of the parabola through `(−1, ym)`, `(0, y0)`, `(1, yp)`: the sub-sample offset
-/// of an extremum found at sample 0, clamped to `[−½, ½]` (0 when the three are collinear).
-#[inline]
 /// Catmull–Rom cubic interpolation between `p1` (t = 0) and `p2` (t = 1) on a uniform grid,
 /// `p0` and `p3` the neighbours outside: exact for cubics' values at the nodes and
 /// continuous in slope. The patch tables (in load and pressure) and the stream's resampling
@@ -39,7 +38,10 @@ pub(crate) fn catmull_rom(p0: f64, p1: f64, p2: f64, p3: f64, t: f64) -> f64 {
         + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t * t * t)
 }
 
-pub(crate) fn parabolic_vertex(ym: f64, y0: f64, yp: f64) -> f64 {
+/// The vertex of the parabola through `(−1, ym)`, `(0, y0)`, `(1, yp)`: the sub-sample offset
+/// of an extremum found at sample 0, clamped to `[−½, ½]` (0 when the three are collinear).
+#[inline]
+pub fn parabolic_vertex(ym: f64, y0: f64, yp: f64) -> f64 {
     let den = ym - 2.0 * y0 + yp;
     if den == 0.0 {
         0.0

@@ -1,18 +1,17 @@
 //! The worker: one per thread, its models planned once, a case solved into a row without
 //! allocating.
 
-use crate::contact::{Loads, PatchSpec};
-use crate::patch::PatchHint;
-use crate::sensor::{self, Sampling, SensorKind, SensorPlan};
-use crate::{Error, LoadCase, LoadModel, Model, ModelConfig, Params, Result};
-use alloc::vec;
-use alloc::vec::Vec;
+use crate::Result;
+use flexring::contact::{Loads, PatchSpec};
+use flexring::patch::PatchHint;
+use flexring::sensor::{self, Sampling, SensorKind, SensorPlan};
+use flexring::{Error, LoadCase, LoadModel, Model, ModelConfig, Params};
 
-use super::peaks::{PeakGrid, strain_peaks};
-use super::row::{SweepOptions, SweepRow};
-use super::spec::SweepCase;
+use crate::peaks::{PeakGrid, strain_peaks};
+use crate::row::{SweepOptions, SweepRow};
+use crate::spec::SweepCase;
 
-/// Cases per block of warm starts (see the [module docs](crate::sweep)).
+/// Cases per block of warm starts (see the [module docs](crate)).
 pub const WARM_BLOCK: usize = 64;
 
 /// Slots of models a worker keeps (one per number of modes and load steps).
@@ -26,8 +25,7 @@ struct Slot {
     /// the model's stay those of the solve).
     brush: Loads,
     plan: Option<Plan>,
-    #[cfg(feature = "std")]
-    grid: Option<crate::response::GridEvaluator>,
+    grid: Option<flexring::response::GridEvaluator>,
     hint: Option<PatchHint>,
     peaks: PeakGrid,
     used: u64,
@@ -46,7 +44,7 @@ struct Plan {
     first: core::ops::Range<usize>,
 }
 
-/// Solves sweep cases: one per thread. See the [module docs](crate::sweep).
+/// Solves sweep cases: one per thread. See the [module docs](crate).
 pub struct SweepWorker {
     options: SweepOptions,
     slots: Vec<Slot>,
@@ -55,8 +53,6 @@ pub struct SweepWorker {
     ch1: Vec<f64>,
     ch2: Vec<f64>,
     signal_len: usize,
-    #[cfg(not(feature = "std"))]
-    grid_phi: Vec<f64>,
     w: Vec<f64>,
     v: Vec<f64>,
     strain: Vec<f64>,
@@ -75,23 +71,25 @@ impl SweepWorker {
     /// A worker for `options` (checked here).
     pub fn new(options: SweepOptions) -> Result<SweepWorker> {
         if options.sampled().is_some() {
-            crate::rules::SAMPLE_RATE_HZ.check(options.sample_rate_hz)?;
+            flexring::rules::SAMPLE_RATE_HZ.check(options.sample_rate_hz)?;
         }
         if options.curves_points > 10_000_000 {
             return Err(Error::InvalidInput {
                 name: "points",
                 value: options.curves_points as f64,
                 reason: "number of points must be between 1 and 10000000",
-            });
+            }
+            .into());
         }
         if let Some(s) = options.load_steps {
-            crate::contact::check_load_steps(s)?;
+            flexring::contact::check_load_steps(s)?;
         }
         if options.load == LoadModel::Unilateral && options.load_steps.is_some() {
             return Err(Error::InvalidChoice {
                 name: "load_steps",
                 reason: "the unilateral contact has its own grid: give no load steps",
-            });
+            }
+            .into());
         }
         let n = options.curves_points;
         Ok(SweepWorker {
@@ -102,8 +100,6 @@ impl SweepWorker {
             ch1: Vec::new(),
             ch2: Vec::new(),
             signal_len: 0,
-            #[cfg(not(feature = "std"))]
-            grid_phi: vec![0.0; n],
             w: vec![0.0; n],
             v: vec![0.0; n],
             strain: vec![0.0; n],
@@ -181,7 +177,6 @@ impl SweepWorker {
                     brush: Loads::new(config.load_steps)?,
                     model,
                     plan: None,
-                    #[cfg(feature = "std")]
                     grid: None,
                     hint: None,
                     peaks: PeakGrid::new(config.modes)?,
@@ -217,14 +212,14 @@ impl SweepWorker {
         let o = self.options;
         let params = case.params;
         params.validate()?;
-        crate::rules::SPEED_KMH.check(case.speed_kmh)?;
-        crate::rules::FZ_N.check(case.fz_n)?;
+        flexring::rules::SPEED_KMH.check(case.speed_kmh)?;
+        flexring::rules::FZ_N.check(case.fz_n)?;
         match case.fx_n {
             Some(fx) => {
-                crate::rules::FX_N.check(fx)?;
+                flexring::rules::FX_N.check(fx)?;
             }
             None => {
-                crate::rules::SLIP.check(case.slip)?;
+                flexring::rules::SLIP.check(case.slip)?;
             }
         }
         let y = params.check_sensor_offset(
@@ -263,7 +258,7 @@ impl SweepWorker {
                 });
             }
             let (model, brush) = (&slot.model, &mut slot.brush);
-            load_case.slip = crate::brush::slip_for_force(
+            load_case.slip = flexring::brush::slip_for_force(
                 &mut |s| {
                     model.fill_brush(brush, s)?;
                     Ok(brush.brush_force(params.radius))
@@ -338,7 +333,7 @@ impl SweepWorker {
                     || p.sample_rate_hz != o.sample_rate_hz
             });
             if fresh {
-                crate::rules::ROLLING_SPEED_KMH.check(case.speed_kmh)?;
+                flexring::rules::ROLLING_SPEED_KMH.check(case.speed_kmh)?;
                 let sampling = Sampling {
                     sensor_offset_m: y,
                     ..Sampling::new(&params, o.sample_rate_hz)
@@ -397,25 +392,13 @@ impl SweepWorker {
         }
         if o.curves_points > 0 {
             let response = slot.model.response();
-            #[cfg(feature = "std")]
             {
                 if slot.grid.is_none() {
-                    slot.grid = Some(crate::response::GridEvaluator::new(o.curves_points)?);
+                    slot.grid = Some(flexring::response::GridEvaluator::new(o.curves_points)?);
                 }
                 if let Some(g) = slot.grid.as_mut() {
                     g.evaluate(response, y, &mut self.w, &mut self.v, &mut self.strain)?;
                 }
-            }
-            #[cfg(not(feature = "std"))]
-            {
-                crate::response::uniform_grid(o.curves_points, &mut self.grid_phi)?;
-                response.evaluate(
-                    &self.grid_phi,
-                    y,
-                    &mut self.w,
-                    &mut self.v,
-                    &mut self.strain,
-                )?;
             }
         }
         let finite = row.values().iter().all(|v| v.is_finite())
@@ -425,7 +408,8 @@ impl SweepWorker {
                 name: "case",
                 value: f64::NAN,
                 reason: "the case gave a non-finite result: out of the model's range",
-            });
+            }
+            .into());
         }
         Ok(row)
     }

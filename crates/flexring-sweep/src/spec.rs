@@ -1,10 +1,8 @@
 //! The cases of a sweep: its keys, axes (`KEY=SPEC`), the base they vary, the Cartesian
 //! product or a case table's rows.
 
-use crate::{Error, Params, Preset, Result};
-use alloc::string::ToString;
-use alloc::vec;
-use alloc::vec::Vec;
+use crate::{Result, SweepError};
+use flexring::{Error, Params, Preset};
 
 /// The most cases one sweep may have.
 pub const MAX_CASES: usize = 1_000_000_000;
@@ -22,7 +20,7 @@ pub enum SweepKey {
     SpeedKmh,
     /// A built-in parameter set.
     Preset,
-    /// A tire parameter ([`crate::params::KEYS`]).
+    /// A tire parameter ([`flexring::params::KEYS`]).
     Param(&'static str),
 }
 
@@ -35,13 +33,14 @@ impl SweepKey {
             "fx_n" => SweepKey::FxN,
             "speed_kmh" => SweepKey::SpeedKmh,
             "preset" => SweepKey::Preset,
-            other => match crate::params::KEYS.iter().find(|k| **k == other) {
+            other => match flexring::params::KEYS.iter().find(|k| **k == other) {
                 Some(k) => SweepKey::Param(k),
                 None => {
                     return Err(Error::UnknownKey {
                         key: other.to_string(),
                         known: &SWEEP_KEYS,
-                    });
+                    }
+                    .into());
                 }
             },
         })
@@ -64,15 +63,15 @@ impl SweepKey {
 pub(super) const CASE_KEYS: [&str; 5] = ["fz_n", "slip", "fx_n", "speed_kmh", "preset"];
 
 /// Every key a sweep axis may have: the case keys, then every tire parameter
-/// ([`crate::params::KEYS`], the one list of them).
-pub const SWEEP_KEYS: [&str; CASE_KEYS.len() + crate::params::KEY_COUNT] = {
-    let mut out = [""; CASE_KEYS.len() + crate::params::KEY_COUNT];
+/// ([`flexring::params::KEYS`], the one list of them).
+pub const SWEEP_KEYS: [&str; CASE_KEYS.len() + flexring::params::KEY_COUNT] = {
+    let mut out = [""; CASE_KEYS.len() + flexring::params::KEY_COUNT];
     let mut i = 0;
     while i < out.len() {
         out[i] = if i < CASE_KEYS.len() {
             CASE_KEYS[i]
         } else {
-            crate::params::KEYS[i - CASE_KEYS.len()]
+            flexring::params::KEYS[i - CASE_KEYS.len()]
         };
         i += 1;
     }
@@ -112,8 +111,8 @@ pub struct Axis {
     pub values: Values,
 }
 
-pub(super) fn spec_error(key: &str, spec: &str, reason: &'static str) -> Error {
-    Error::SweepSpec {
+pub(crate) fn spec_error(key: &str, spec: &str, reason: &'static str) -> SweepError {
+    SweepError::Spec {
         key: key.to_string(),
         spec: spec.to_string(),
         reason,
@@ -189,7 +188,7 @@ impl Axis {
 }
 
 /// `count` values from `start` to `stop`, both included: `start + (stop − start)·i/(count − 1)`.
-pub(super) fn linspace(start: f64, stop: f64, count: usize) -> Vec<f64> {
+pub(crate) fn linspace(start: f64, stop: f64, count: usize) -> Vec<f64> {
     if count == 1 {
         return vec![start];
     }
@@ -299,14 +298,16 @@ impl Cases {
                 name: bad.key.name(),
                 expected: len,
                 got: bad.values.len(),
-            });
+            }
+            .into());
         }
         if len == 0 || len > MAX_CASES {
             return Err(Error::InvalidInput {
                 name: "cases",
                 value: len as f64,
                 reason: "a case table needs 1 to 1e9 rows",
-            });
+            }
+            .into());
         }
         Ok(Cases {
             axes: columns,
@@ -355,7 +356,8 @@ impl Cases {
                 name: "case",
                 value: i as f64,
                 reason: "no such case",
-            });
+            }
+            .into());
         }
         let mut c = SweepCase {
             params: base.params,
@@ -391,20 +393,22 @@ impl Cases {
     }
 }
 
-pub(super) fn check_keys(axes: &[Axis]) -> Result<()> {
+pub(crate) fn check_keys(axes: &[Axis]) -> Result<()> {
     for (i, a) in axes.iter().enumerate() {
         if axes[..i].iter().any(|b| b.key == a.key) {
             return Err(Error::DuplicateKey {
                 name: "grid",
                 key: a.key.name().to_string(),
-            });
+            }
+            .into());
         }
         let preset = matches!(a.values, Values::Presets(_));
         if preset != (a.key == SweepKey::Preset) {
             return Err(Error::InvalidChoice {
                 name: "grid",
                 reason: "the preset key takes preset names, the other keys numbers",
-            });
+            }
+            .into());
         }
     }
     let has = |k: SweepKey| axes.iter().any(|a| a.key == k);
@@ -412,7 +416,8 @@ pub(super) fn check_keys(axes: &[Axis]) -> Result<()> {
         return Err(Error::InvalidChoice {
             name: "grid",
             reason: "give slip or fx_n (the slip is then solved for), not both",
-        });
+        }
+        .into());
     }
     Ok(())
 }

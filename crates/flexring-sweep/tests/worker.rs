@@ -5,8 +5,8 @@
 //! allocates nothing.
 
 use flexring::sensor::{Sampling, SensorKind, SensorPlan, extract_features};
-use flexring::sweep::{Axis, Base, Cases, SweepCase, SweepOptions, SweepWorker, WARM_BLOCK};
 use flexring::{LoadCase, LoadModel, Model, ModelConfig, PatchSpec, Preset};
+use flexring_sweep::{Axis, Base, Cases, SweepCase, SweepOptions, SweepWorker, WARM_BLOCK};
 use flexring_testkit::{Counting, allocations};
 
 #[global_allocator]

@@ -1,7 +1,7 @@
 //! What a sweep computes for a case: its options, its row and the row's columns.
 
-use crate::LoadModel;
-use crate::sensor::{Features, SensorKind};
+use flexring::LoadModel;
+use flexring::sensor::{Features, SensorKind};
 
 /// What a sweep computes beyond the summary, and how.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,7 +17,7 @@ pub struct SweepOptions {
     /// Sample one revolution of this sensor (as `flexring signal`: mounted at −π, no
     /// gravity, no noise); its features come with it.
     pub signal: Option<SensorKind>,
-    /// The contact-patch features ([`crate::sensor::extract_features`]) of a revolution of
+    /// The contact-patch features ([`flexring::sensor::extract_features`]) of a revolution of
     /// `signal`, or of the strain gauge when no signal is given.
     pub features: bool,
     /// Sample rate of the signal \[Hz\].

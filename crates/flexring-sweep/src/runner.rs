@@ -1,4 +1,4 @@
-//! Sweeps at scale: the cases of a [`flexring::sweep::Cases`] solved in parallel (rayon, one
+//! Sweeps at scale: the cases of a [`Cases`] solved in parallel (rayon, one
 //! [`SweepWorker`] per thread) chunk by chunk into column [`Table`]s, written as CSV or
 //! Parquet (one row group per chunk) by `flexring sweep`, or handed to Python.
 //!
@@ -6,12 +6,9 @@
 //! [`WARM_BLOCK`] aligned on the case index, each block runs in order on one worker from a
 //! cold start, and the blocks are put back in order.
 
-pub use crate::cases::{MAX_CASE_ROWS, cases_from_csv, read_cases};
-pub use crate::table::{Column, Table, table_to_csv};
-use crate::{IoError, Result};
-use flexring::sweep::{
-    Base, Cases, FEATURE_COLUMNS, ROW_COLUMNS, SweepCase, SweepKey, SweepOptions, SweepRow,
-    SweepWorker, Values, WARM_BLOCK,
+use crate::{
+    Base, Cases, Column, FEATURE_COLUMNS, ROW_COLUMNS, Result, SweepCase, SweepError, SweepKey,
+    SweepOptions, SweepRow, SweepWorker, Table, Values, WARM_BLOCK,
 };
 use rayon::prelude::*;
 use std::ops::Range;
@@ -227,42 +224,34 @@ impl Sweep {
     /// on it), handing each chunk's
     /// table to `sink` in order and the cases done so far to `progress`. Stops after the
     /// chunk in progress when `stop` becomes true. Returns the cases done.
-    pub fn run(
+    pub fn run<E: From<SweepError>>(
         &self,
         range: Range<usize>,
         chunk: usize,
         threads: Option<usize>,
         stop: Option<&AtomicBool>,
-        mut sink: impl FnMut(Table) -> Result<()>,
+        mut sink: impl FnMut(Table) -> std::result::Result<(), E>,
         mut progress: impl FnMut(usize),
-    ) -> Result<usize> {
+    ) -> std::result::Result<usize, E> {
         if range.end > self.cases.len() || range.start > range.end {
-            return Err(IoError::Core {
-                source_name: "sweep".into(),
-                error: flexring::Error::InvalidInput {
-                    name: "cases",
-                    value: range.end as f64,
-                    reason: "the range is outside the sweep's cases",
-                },
-            });
+            return Err(SweepError::Model(flexring::Error::InvalidInput {
+                name: "cases",
+                value: range.end as f64,
+                reason: "the range is outside the sweep's cases",
+            })
+            .into());
         }
-        let core = |e| IoError::Core {
-            source_name: "sweep".into(),
-            error: e,
-        };
         let mut builder = rayon::ThreadPoolBuilder::new();
         if let Some(t) = threads {
             builder = builder.num_threads(t.max(1));
         }
-        let pool = builder.build().map_err(|e| IoError::Record {
-            path: "sweep".into(),
-            line: 0,
-            message: format!("cannot start the threads: {e}"),
+        let pool = builder.build().map_err(|e| SweepError::Threads {
+            threads: threads.unwrap_or(0),
+            message: e.to_string(),
         })?;
         let workers: Vec<Mutex<SweepWorker>> = (0..pool.current_num_threads())
             .map(|_| SweepWorker::new(self.options).map(Mutex::new))
-            .collect::<flexring::Result<_>>()
-            .map_err(core)?;
+            .collect::<Result<_>>()?;
         let chunk = chunk.max(1).div_ceil(WARM_BLOCK) * WARM_BLOCK;
         let mut done = 0;
         let mut at = range.start;
@@ -305,7 +294,7 @@ impl Sweep {
     /// Solves the cases `range` into one table (as [`Sweep::run`]).
     pub fn table_of(&self, range: Range<usize>, threads: Option<usize>) -> Result<Table> {
         let mut all: Option<Table> = None;
-        self.run(
+        self.run::<SweepError>(
             range.clone(),
             16 * WARM_BLOCK,
             threads,
@@ -381,31 +370,4 @@ impl Sweep {
         }
         m
     }
-}
-
-/// The flag that SIGINT (Ctrl-C) sets, once [`interrupt_flag`] has installed the handler; a
-/// second Ctrl-C ends the process as usual.
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-
-#[cfg(unix)]
-extern "C" fn on_interrupt(_: libc::c_int) {
-    INTERRUPTED.store(true, Ordering::SeqCst);
-    // SAFETY: signal() is async-signal-safe; back to the default action for a second Ctrl-C.
-    unsafe {
-        libc::signal(libc::SIGINT, libc::SIG_DFL);
-    }
-}
-
-/// Installs a Ctrl-C handler that sets the returned flag (on Unix; elsewhere the flag is
-/// never set and Ctrl-C ends the process).
-pub fn interrupt_flag() -> &'static AtomicBool {
-    #[cfg(unix)]
-    // SAFETY: the handler only stores an atomic and calls signal(), both async-signal-safe.
-    unsafe {
-        libc::signal(
-            libc::SIGINT,
-            on_interrupt as extern "C" fn(libc::c_int) as libc::sighandler_t,
-        );
-    }
-    &INTERRUPTED
 }

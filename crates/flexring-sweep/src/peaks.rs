@@ -1,26 +1,25 @@
 //! The strain's peaks over a revolution for a sweep row: the modal series and its
 //! derivatives at three angles, refined on a grid.
 
-use crate::{Error, Result};
-use alloc::vec;
-use alloc::vec::Vec;
+use crate::Result;
+use flexring::Error;
 
 /// The strain `ε = k Σ (n³−n) Q_n`, its slope `∂ε/∂φ = k Σ n(n³−n) P_n` and curvature
 /// `∂²ε/∂φ² = −k Σ n²(n³−n) Q_n` at three angles in one pass over the modes (k = y/R²;
 /// `P_n = a_n cos nφ + b_n sin nφ`, `Q_n = a_n sin nφ − b_n cos nφ`, eq. 16 of
-/// [`crate::response::ModalResponse`]), cos nφ and sin nφ by rotation.
-pub(super) fn strain_series(a: &[f64], b: &[f64], k: f64, phi: &[f64; 3]) -> [[f64; 3]; 3] {
+/// [`flexring::response::ModalResponse`]), cos nφ and sin nφ by rotation.
+pub(crate) fn strain_series(a: &[f64], b: &[f64], k: f64, phi: &[f64; 3]) -> [[f64; 3]; 3] {
     // Four lanes (the last a copy) so that the loop vectorises.
     let mut acc = [[0.0; 4]; 3];
     let (mut cp, mut sp) = ([0.0; 4], [0.0; 4]);
     for l in 0..4 {
-        cp[l] = crate::math::cos(phi[l.min(2)]);
-        sp[l] = crate::math::sin(phi[l.min(2)]);
+        cp[l] = flexring::numeric::math::cos(phi[l.min(2)]);
+        sp[l] = flexring::numeric::math::sin(phi[l.min(2)]);
     }
     let (mut c, mut s) = ([1.0; 4], [0.0; 4]);
     for (n, (an, bn)) in a.iter().zip(b).enumerate() {
         let nf = n as f64;
-        let e = crate::modes::strain_factor(nf);
+        let e = flexring::modes::strain_factor(nf);
         let (w0, w1, w2) = (e, nf * e, -nf * nf * e);
         for l in 0..4 {
             let p = an * c[l] + bn * s[l];
@@ -41,22 +40,16 @@ pub(super) fn strain_series(a: &[f64], b: &[f64], k: f64, phi: &[f64; 3]) -> [[f
 pub(super) struct PeakGrid {
     n: usize,
     strain: Vec<f64>,
-    #[cfg(feature = "std")]
-    eval: crate::response::GridEvaluator,
-    #[cfg(not(feature = "std"))]
-    phi: Vec<f64>,
+    eval: flexring::response::GridEvaluator,
 }
 
 impl PeakGrid {
-    pub(super) fn new(modes: usize) -> Result<PeakGrid> {
+    pub(crate) fn new(modes: usize) -> Result<PeakGrid> {
         let n = (4 * (modes + 1)).next_power_of_two();
         Ok(PeakGrid {
             n,
             strain: vec![0.0; n],
-            #[cfg(feature = "std")]
-            eval: crate::response::GridEvaluator::new(n)?,
-            #[cfg(not(feature = "std"))]
-            phi: vec![0.0; n],
+            eval: flexring::response::GridEvaluator::new(n)?,
         })
     }
 }
@@ -68,8 +61,8 @@ impl PeakGrid {
 /// parabola through the grid point and its neighbours, within one grid step either side
 /// (to about 1e-13 rad; the grid point when the refined one is no better).
 /// Allocation-free.
-pub(super) fn strain_peaks(
-    r: &crate::response::ModalResponse,
+pub(crate) fn strain_peaks(
+    r: &flexring::response::ModalResponse,
     y: f64,
     lead: f64,
     trail: f64,
@@ -81,27 +74,10 @@ pub(super) fn strain_peaks(
     let h = 2.0 * PI / n as f64;
     let width = trail - lead;
     let (from, to) = ((lead - width).max(-PI), (trail + width).min(PI - h));
-    let j_lo = libm::ceil((from + PI) / h) as usize;
-    let j_hi = (libm::floor((to + PI) / h) as usize).min(n - 1);
+    let j_lo = ((from + PI) / h).ceil() as usize;
+    let j_hi = (((to + PI) / h).floor() as usize).min(n - 1);
     let angle = |j: usize| -PI + h * j as f64;
-    #[cfg(feature = "std")]
     grid.eval.evaluate_strain(r, y, &mut grid.strain)?;
-    #[cfg(not(feature = "std"))]
-    {
-        for j in j_lo..=j_hi {
-            grid.phi[j] = angle(j);
-        }
-        let e3 = |n: usize| {
-            let nf = n as f64;
-            crate::modes::strain_factor(nf)
-        };
-        r.evaluate_series(
-            &grid.phi[j_lo..=j_hi],
-            |n| (0.0, k * e3(n)),
-            0.0,
-            &mut grid.strain[j_lo..=j_hi],
-        )?;
-    }
     let e = &grid.strain;
     let centre = 0.5 * (lead + trail);
     let pick = |sign: f64, lo: f64, hi: f64| -> Option<usize> {
@@ -126,14 +102,15 @@ pub(super) fn strain_peaks(
             return Err(Error::InvalidChoice {
                 name: "strain peaks",
                 reason: "the patch is narrower than the peak grid's step",
-            });
+            }
+            .into());
         };
         x[i] = angle(j);
         v0[i] = e[j];
         // Newton starts from the vertex of the parabola through the grid point and its
         // neighbours (the grid covers the whole ring: indices wrap).
         let (jm, jp) = ((j + n - 1) % n, (j + 1) % n);
-        start[i] = x[i] + h * crate::math::parabolic_vertex(e[jm], e[j], e[jp]);
+        start[i] = x[i] + h * flexring::numeric::math::parabolic_vertex(e[jm], e[j], e[jp]);
     }
     // Newton's method on the slope, the three peaks at once, each kept within one grid step
     // of its grid point.
