@@ -56,7 +56,8 @@ int main(void) {
     FlexringEstimate e;
     size_t per_rev = (size_t)(10000.0 * 2.0 * 3.141592653589793 * params.radius / (speed_kmh / 3.6) + 0.5);
     if (check(flexring_estimate(est, signal, per_rev < n ? per_rev : n, 10000.0, speed_kmh, &e), "estimate")) return 1;
-    printf("estimated_fz_n=%.3f fz_se_n=%.3g flags=%u\n", e.fz_n, e.fz_se_n, e.flags);
+    printf("estimated_fz_n=%.3f fz_se_n=%.3g flags=%u stop_reason=%s\n", e.fz_n, e.fz_se_n, e.flags,
+           flexring_stop_reason_name(e.stop_reason));
     flexring_estimator_free(est);
 
     /* Errors come back as statuses with a message, never a crash. */

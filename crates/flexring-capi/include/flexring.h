@@ -379,6 +379,13 @@ typedef struct FlexringEstimate {
    1024 parse_error.
    */
   uint32_t flags;
+  /*
+   Why the solver stopped: `flexring_stop_reason_name` gives each code's name, the one
+   that JSON files and Python write (`stop_reason`): 1 cost_change, 2 step_size,
+   3 gradient, 4 exact_fit, 5 no_descent, 6 iteration_limit; 0 when no solve ran (a
+   revolution given up before its solve).
+   */
+  int32_t stop_reason;
 } FlexringEstimate;
 
 /*
@@ -557,7 +564,9 @@ enum FlexringStatus flexring_estimator_set_pressure(struct FlexringEstimator *es
 
 /*
  Estimates one revolution of `n` samples at `sample_rate_hz`; `speed_kmh` ≤ 0 takes the
- speed from the revolution's length. Warm-starts from the previous call. Allocation-free.
+ speed from the revolution's length (NaN is refused, as in Python). Warm-starts from the
+ previous call. Allocation-free. On an error `out` (when not NULL) is all NaN, never the
+ previous revolution's estimate.
  */
 enum FlexringStatus flexring_estimate(struct FlexringEstimator *estimator,
                                       const double *signal,
@@ -573,6 +582,12 @@ enum FlexringStatus flexring_estimate(struct FlexringEstimator *estimator,
  value that is not a single known flag. The string is static.
  */
 const char *flexring_flag_name(uint32_t bit);
+
+/*
+ The name of a `stop_reason` code of `FlexringEstimate` (a static NUL-terminated string),
+ or NULL for 0 or an unknown code.
+ */
+const char *flexring_stop_reason_name(int32_t code);
 
 /*
  Frees an estimator (NULL is ignored). Freeing it twice, or using it after, is undefined

@@ -55,6 +55,37 @@ pub struct FlexringEstimate {
     /// 32 sliding; in streams 64 speed_change, 128 glitch, 256 dropout, 512 standstill,
     /// 1024 parse_error.
     pub flags: u32,
+    /// Why the solver stopped: `flexring_stop_reason_name` gives each code's name, the one
+    /// that JSON files and Python write (`stop_reason`): 1 cost_change, 2 step_size,
+    /// 3 gradient, 4 exact_fit, 5 no_descent, 6 iteration_limit; 0 when no solve ran (a
+    /// revolution given up before its solve).
+    pub stop_reason: i32,
+}
+
+impl FlexringEstimate {
+    /// No estimate: every number NaN, no flags, no solve (what an error leaves in `out`).
+    pub(crate) fn none() -> Self {
+        FlexringEstimate {
+            fz_n: f64::NAN,
+            fz_se_n: f64::NAN,
+            slip: f64::NAN,
+            slip_se: f64::NAN,
+            fx_n: f64::NAN,
+            fx_se_n: f64::NAN,
+            contact_length_m: f64::NAN,
+            contact_length_se_m: f64::NAN,
+            rim_lowering_m: f64::NAN,
+            rim_lowering_se_m: f64::NAN,
+            rms: f64::NAN,
+            noise: f64::NAN,
+            offset_rad: f64::NAN,
+            speed_kmh: f64::NAN,
+            p0_pa: f64::NAN,
+            iterations: 0,
+            flags: 0,
+            stop_reason: 0,
+        }
+    }
 }
 
 pub(crate) fn c_estimate(r: &flexring::inverse::estimate::Estimate) -> FlexringEstimate {
@@ -76,6 +107,7 @@ pub(crate) fn c_estimate(r: &flexring::inverse::estimate::Estimate) -> FlexringE
         p0_pa: r.p0_pa,
         iterations: r.iterations as u32,
         flags: r.flags,
+        stop_reason: r.stop_reason.code(),
     }
 }
 
@@ -146,7 +178,9 @@ pub unsafe extern "C" fn flexring_estimator_set_pressure(
 }
 
 /// Estimates one revolution of `n` samples at `sample_rate_hz`; `speed_kmh` ≤ 0 takes the
-/// speed from the revolution's length. Warm-starts from the previous call. Allocation-free.
+/// speed from the revolution's length (NaN is refused, as in Python). Warm-starts from the
+/// previous call. Allocation-free. On an error `out` (when not NULL) is all NaN, never the
+/// previous revolution's estimate.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_estimate(
     estimator: *mut FlexringEstimator,
@@ -157,9 +191,18 @@ pub unsafe extern "C" fn flexring_estimate(
     out: *mut FlexringEstimate,
 ) -> FlexringStatus {
     guard(|| {
+        non_null(out, "out")?;
+        // SAFETY: checked non-null.
+        unsafe { *out = FlexringEstimate::none() };
         non_null(estimator, "estimator")?;
         non_null(signal, "signal")?;
-        non_null(out, "out")?;
+        if speed_kmh.is_nan() {
+            return Err(invalid(flexring::Error::InvalidInput {
+                name: "speed_kmh",
+                value: speed_kmh,
+                reason: "must be a number (0 or less: not known)",
+            }));
+        }
         // SAFETY: checked non-null; the caller guarantees n samples.
         let (e, y) = unsafe { (&mut (*estimator).est, std::slice::from_raw_parts(signal, n)) };
         let speed = (speed_kmh > 0.0).then_some(speed_kmh);
@@ -177,6 +220,13 @@ pub unsafe extern "C" fn flexring_estimate(
 #[unsafe(no_mangle)]
 pub extern "C" fn flexring_flag_name(bit: u32) -> *const c_char {
     flexring::inverse::estimate::flags::c_name(bit).map_or(std::ptr::null(), CStr::as_ptr)
+}
+
+/// The name of a `stop_reason` code of `FlexringEstimate` (a static NUL-terminated string),
+/// or NULL for 0 or an unknown code.
+#[unsafe(no_mangle)]
+pub extern "C" fn flexring_stop_reason_name(code: i32) -> *const c_char {
+    flexring::inverse::lm::StopReason::c_name_of(code).map_or(std::ptr::null(), CStr::as_ptr)
 }
 
 /// Frees an estimator (NULL is ignored). Freeing it twice, or using it after, is undefined
@@ -328,10 +378,24 @@ mod tests {
                 FlexringStatus::Ok
             );
             assert!((e.fz_n - 800.0).abs() < 8.0, "{e:?}");
+            // The solve's stop reason, as the core's code table has it.
+            assert!((1..=6).contains(&e.stop_reason), "{e:?}");
+            assert!(!flexring_stop_reason_name(e.stop_reason).is_null());
             assert_eq!(
                 flexring_estimate(est, buf.as_ptr(), 3, 5000.0, 36.0, &mut e),
                 FlexringStatus::InvalidArgument
             );
+            // An error leaves no stale estimate; a NaN speed is refused.
+            assert!(e.fz_n.is_nan() && e.stop_reason == 0, "{e:?}");
+            assert_eq!(
+                flexring_estimate(est, buf.as_ptr(), per_rev.min(n), 5000.0, 36.0, &mut e),
+                FlexringStatus::Ok
+            );
+            assert_eq!(
+                flexring_estimate(est, buf.as_ptr(), per_rev.min(n), 5000.0, f64::NAN, &mut e),
+                FlexringStatus::InvalidArgument
+            );
+            assert!(e.fz_n.is_nan(), "{e:?}");
             flexring_estimator_free(est);
             flexring_sensor_free(sensor);
             let mut none = ptr::null_mut();
@@ -383,5 +447,23 @@ mod tests {
             assert!(flexring_flag_name(3).is_null());
             assert!(flexring_flag_name(0).is_null());
         }
+    }
+
+    #[test]
+    fn stop_reasons_have_the_names_of_the_core() {
+        use flexring::inverse::lm::{STOP_REASONS, StopReason};
+        for (i, (reason, name)) in STOP_REASONS.iter().enumerate() {
+            assert_eq!(reason.code(), i as i32 + 1);
+            // SAFETY: a static NUL-terminated string.
+            assert_eq!(
+                unsafe { CStr::from_ptr(flexring_stop_reason_name(reason.code())) },
+                *name
+            );
+            assert_eq!(reason.name(), name.to_str().unwrap());
+        }
+        for code in [0, -1, 7, i32::MAX, i32::MIN] {
+            assert!(flexring_stop_reason_name(code).is_null(), "{code}");
+        }
+        assert_eq!(StopReason::IterationLimit.name(), "iteration_limit");
     }
 }

@@ -39,28 +39,7 @@ pub struct FlexringRevolution {
 fn c_revolution(r: flexring::inverse::stream::Revolution) -> FlexringRevolution {
     let (status, estimate) = match &r.estimate {
         Ok(e) => (FlexringStatus::Ok, c_estimate(e)),
-        Err(e) => (
-            invalid(e.clone()).0,
-            FlexringEstimate {
-                fz_n: f64::NAN,
-                fz_se_n: f64::NAN,
-                slip: f64::NAN,
-                slip_se: f64::NAN,
-                fx_n: f64::NAN,
-                fx_se_n: f64::NAN,
-                contact_length_m: f64::NAN,
-                contact_length_se_m: f64::NAN,
-                rim_lowering_m: f64::NAN,
-                rim_lowering_se_m: f64::NAN,
-                rms: f64::NAN,
-                noise: f64::NAN,
-                offset_rad: f64::NAN,
-                speed_kmh: f64::NAN,
-                p0_pa: f64::NAN,
-                iterations: 0,
-                flags: 0,
-            },
-        ),
+        Err(e) => (invalid(e.clone()).0, FlexringEstimate::none()),
     };
     FlexringRevolution {
         rev: r.rev as u64,

@@ -331,3 +331,14 @@ fn misfit_false_alarms_on_matched_data() {
     );
     assert!(rate <= 0.01, "{alarms} of {total}");
 }
+
+/// The stop reasons' names (JSON, Python, C) are serde's names of the enum.
+#[cfg(feature = "serde")]
+#[test]
+fn stop_reason_names_are_the_json_values() {
+    for (reason, name) in flexring::inverse::lm::STOP_REASONS {
+        let json = serde_json::to_string(&reason).unwrap();
+        assert_eq!(json, format!("\"{}\"", name.to_str().unwrap()));
+        assert_eq!(reason.name(), name.to_str().unwrap());
+    }
+}

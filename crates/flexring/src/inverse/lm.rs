@@ -102,7 +102,43 @@ pub enum StopReason {
     IterationLimit,
 }
 
+/// The stop reasons with their names: the one table of the names that JSON files and Python
+/// (the key `stop_reason`) and the C ABI (`flexring_stop_reason_name`, hence NUL-terminated)
+/// use. A reason's C code is its place here plus one (0: no solve).
+pub const STOP_REASONS: [(StopReason, &core::ffi::CStr); 6] = [
+    (StopReason::CostChange, c"cost_change"),
+    (StopReason::StepSize, c"step_size"),
+    (StopReason::Gradient, c"gradient"),
+    (StopReason::ExactFit, c"exact_fit"),
+    (StopReason::NoDescent, c"no_descent"),
+    (StopReason::IterationLimit, c"iteration_limit"),
+];
+
 impl StopReason {
+    /// The reason's C code: its place in [`STOP_REASONS`] plus one.
+    pub fn code(self) -> i32 {
+        STOP_REASONS
+            .iter()
+            .position(|(r, _)| *r == self)
+            .map_or(0, |i| i as i32 + 1)
+    }
+
+    /// The name of a C code (NUL-terminated), None for 0 or an unknown code.
+    pub fn c_name_of(code: i32) -> Option<&'static core::ffi::CStr> {
+        usize::try_from(code)
+            .ok()
+            .and_then(|c| c.checked_sub(1))
+            .and_then(|i| STOP_REASONS.get(i))
+            .map(|(_, n)| *n)
+    }
+
+    /// The reason's name, as JSON and Python write it.
+    pub fn name(self) -> &'static str {
+        Self::c_name_of(self.code())
+            .and_then(|n| n.to_str().ok())
+            .unwrap_or("")
+    }
+
     /// A sentence for reports.
     pub fn describe(self) -> &'static str {
         match self {
