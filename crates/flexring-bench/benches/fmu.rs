@@ -8,7 +8,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use flexring_fmu::variables::value_reference;
-use flexring_fmu::{FmuKind, Instance, Value};
+use flexring_fmu::{FmuKind, Instance, Value, VarType};
 use std::hint::black_box;
 
 fn vr(kind: FmuKind, name: &str) -> u32 {
@@ -52,7 +52,7 @@ fn fmu_steps(c: &mut Criterion) {
     );
     let record: Vec<f64> = (0..20_000)
         .map(|k| {
-            let v = match tire.get(vr(s, "strain"), "Real").unwrap() {
+            let v = match tire.get(vr(s, "strain"), VarType::Real).unwrap() {
                 Value::Real(x) => *x,
                 _ => f64::NAN,
             };

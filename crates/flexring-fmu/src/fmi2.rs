@@ -18,7 +18,7 @@ use crate::runtime::{
     state_size,
 };
 use crate::unit::Instance;
-use crate::variables::{FmuKind, Value};
+use crate::variables::{FmuKind, Value, VarType};
 use crate::version::{FmiFunction, FmiVersion};
 use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::panic::catch_unwind;
@@ -256,7 +256,7 @@ unsafe fn get2<T>(
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut T,
-    ty: &'static str,
+    ty: VarType,
     f: impl Fn(&Value) -> Option<T>,
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
@@ -264,7 +264,7 @@ unsafe fn get2<T>(
         get_scalars(V, c, function, vr, nvr, value, nvr, |i, r| {
             f(i.get(r, ty)?).ok_or(FmuError::ValueReference {
                 vr: r,
-                expected: ty,
+                expected: ty.name(V),
                 fmu: i.kind().model_identifier(),
             })
         })
@@ -284,10 +284,18 @@ pub unsafe extern "C" fn fmi2GetReal(
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
     unsafe {
-        get2(c, "fmi2GetReal", vr, nvr, value, "Real", |v| match v {
-            Value::Real(x) => Some(*x),
-            _ => None,
-        })
+        get2(
+            c,
+            "fmi2GetReal",
+            vr,
+            nvr,
+            value,
+            VarType::Real,
+            |v| match v {
+                Value::Real(x) => Some(*x),
+                _ => None,
+            },
+        )
     }
 }
 
@@ -310,7 +318,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
             vr,
             nvr,
             value,
-            "Integer",
+            VarType::Integer,
             |v| match v {
                 Value::Integer(x) => Some(*x),
                 _ => None,
@@ -338,7 +346,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
             vr,
             nvr,
             value,
-            "Boolean",
+            VarType::Boolean,
             |v| match v {
                 Value::Boolean(x) => Some(*x as fmi2Boolean),
                 _ => None,

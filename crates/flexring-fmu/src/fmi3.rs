@@ -21,7 +21,7 @@ use crate::runtime::{
     instance_name, kind_of_token, serialize_state, set_scalars, set_state, set_strings, state_size,
 };
 use crate::unit::Instance;
-use crate::variables::{FmuKind, Value};
+use crate::variables::{FmuKind, Value, VarType};
 use crate::version::{FmiFunction, FmiVersion};
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::panic::catch_unwind;
@@ -340,7 +340,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
                 if r == time_value_reference(i.kind()) {
                     return Ok(i.time_s());
                 }
-                match i.get(r, "Real")? {
+                match i.get(r, VarType::Real)? {
                     Value::Real(x) => Ok(*x),
                     _ => Ok(f64::NAN),
                 }
@@ -406,7 +406,7 @@ pub unsafe extern "C" fn fmi3GetInt32(
             nValueReferences,
             values,
             nValues,
-            |i, r| match i.get(r, "Integer")? {
+            |i, r| match i.get(r, VarType::Integer)? {
                 Value::Integer(x) => Ok(*x),
                 _ => Ok(0),
             },
@@ -463,7 +463,7 @@ pub unsafe extern "C" fn fmi3GetBoolean(
             nValueReferences,
             values,
             nValues,
-            |i, r| Ok(matches!(i.get(r, "Boolean")?, Value::Boolean(true))),
+            |i, r| Ok(matches!(i.get(r, VarType::Boolean)?, Value::Boolean(true))),
         )
     }
 }

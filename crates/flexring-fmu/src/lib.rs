@@ -41,4 +41,4 @@ pub mod version;
 
 pub use error::{FmuError, Result};
 pub use unit::{Instance, Phase};
-pub use variables::{FmuKind, Value, model_description, model_description_fmi3};
+pub use variables::{FmuKind, Value, VarType, model_description, model_description_fmi3};

@@ -6,6 +6,7 @@
 //! preset's values as start values; `p0` is not among them: the inflation pressure is the
 //! input `p0_pa` (the name of the estimator's TPMS column), so that one concept has one name.
 
+use crate::version::FmiVersion;
 use flexring::Preset;
 use flexring::params::{KEYS, UNITS};
 use std::fmt::Write;
@@ -92,13 +93,46 @@ pub enum Value {
 }
 
 impl Value {
-    /// The FMI type name: `Real`, `Integer`, `Boolean`, `String`.
-    pub fn type_name(&self) -> &'static str {
+    /// The value's type.
+    pub fn var_type(&self) -> VarType {
         match self {
-            Value::Real(_) => "Real",
-            Value::Integer(_) => "Integer",
-            Value::Boolean(_) => "Boolean",
-            Value::String(_) => "String",
+            Value::Real(_) => VarType::Real,
+            Value::Integer(_) => VarType::Integer,
+            Value::Boolean(_) => VarType::Boolean,
+            Value::String(_) => VarType::String,
+        }
+    }
+
+    /// The FMI 2 type name: `Real`, `Integer`, `Boolean`, `String`.
+    pub fn type_name(&self) -> &'static str {
+        self.var_type().name(FmiVersion::V2)
+    }
+}
+
+/// The type of a variable, as the getters and setters ask for it: one per [`Value`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    /// fmi2Real, fmi3Float64.
+    Real,
+    /// fmi2Integer, fmi3Int32.
+    Integer,
+    /// fmi2Boolean, fmi3Boolean.
+    Boolean,
+    /// fmi2String, fmi3String.
+    String,
+}
+
+impl VarType {
+    /// The type's name in FMI `version` (its model description's element): FMI 2's `Real`,
+    /// `Integer`, `Boolean`, `String`; FMI 3's `Float64`, `Int32`, `Boolean`, `String`.
+    pub fn name(self, version: FmiVersion) -> &'static str {
+        match (self, version) {
+            (VarType::Real, FmiVersion::V2) => "Real",
+            (VarType::Real, FmiVersion::V3) => "Float64",
+            (VarType::Integer, FmiVersion::V2) => "Integer",
+            (VarType::Integer, FmiVersion::V3) => "Int32",
+            (VarType::Boolean, _) => "Boolean",
+            (VarType::String, _) => "String",
         }
     }
 }
@@ -591,11 +625,12 @@ pub fn model_description_fmi3(kind: FmuKind) -> String {
     );
     let _ = writeln!(x, "  <ModelVariables>");
     for (vr, v) in table.iter().enumerate() {
-        let (ty, start) = match &v.start {
-            Value::Real(s) => ("Float64", format!(" start=\"{}\"", real(*s))),
-            Value::Integer(s) => ("Int32", format!(" start=\"{s}\"")),
-            Value::Boolean(s) => ("Boolean", format!(" start=\"{s}\"")),
-            Value::String(_) => ("String", String::new()),
+        let ty = v.start.var_type().name(FmiVersion::V3);
+        let start = match &v.start {
+            Value::Real(s) => format!(" start=\"{}\"", real(*s)),
+            Value::Integer(s) => format!(" start=\"{s}\""),
+            Value::Boolean(s) => format!(" start=\"{s}\""),
+            Value::String(_) => String::new(),
         };
         // Outputs have no start value.
         let start = if v.causality == Causality::Output {

@@ -7,7 +7,7 @@ use flexring_fmu::fmi2::*;
 use flexring_fmu::variables::{
     Causality, index_of, tire_keys, unit_of, value_reference, variables,
 };
-use flexring_fmu::{FmuError, FmuKind, Instance, Phase, Value, model_description, state};
+use flexring_fmu::{FmuError, FmuKind, Instance, Phase, Value, VarType, model_description, state};
 use proptest::prelude::*;
 use std::ffi::CString;
 
@@ -20,7 +20,7 @@ fn started(kind: FmuKind, params: &[(&str, Value)]) -> Instance {
 }
 
 fn real(i: &Instance, name: &str) -> f64 {
-    match i.get(vr(i.kind(), name), "Real").unwrap() {
+    match i.get(vr(i.kind(), name), VarType::Real).unwrap() {
         Value::Real(x) => *x,
         v => panic!("{v:?}"),
     }

@@ -273,3 +273,23 @@ fn the_rust_instances_speak_their_version_and_fmi2s_messages_are_unchanged() {
         assert!(!e.contains(other), "{e}");
     }
 }
+
+/// A getter of the wrong type names the type as the caller's version does: FMI 3's
+/// `Float64` and `Int32`, FMI 2's `Real` and `Integer`.
+#[test]
+fn a_wrong_type_is_named_in_the_callers_version() {
+    use flexring_fmu::VarType;
+    let vr = value_reference(FmuKind::Sensor, "modes").unwrap();
+    for (version, real, integer) in [
+        (FmiVersion::V2, "no Real variable", "Integer"),
+        (FmiVersion::V3, "no Float64 variable", "Int32"),
+    ] {
+        let i = Instance::for_version(FmuKind::Sensor, version);
+        let e = i.get(vr, VarType::Real).unwrap_err().to_string();
+        assert!(e.contains(real), "{e}");
+        assert!(i.get(vr, VarType::Integer).is_ok());
+        let fz = value_reference(FmuKind::Sensor, "fz_n").unwrap();
+        let e = i.get(fz, VarType::Integer).unwrap_err().to_string();
+        assert!(e.contains(integer), "{e}");
+    }
+}

@@ -5,7 +5,7 @@
 use super::{null, with};
 use crate::error::{FmuError, Result};
 use crate::unit::Instance;
-use crate::variables::Value;
+use crate::variables::{Value, VarType};
 use crate::version::FmiVersion;
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 
@@ -107,7 +107,7 @@ pub(crate) unsafe fn get_strings(
         for k in 0..n {
             // SAFETY: arrays of n elements (checked non-null when n > 0).
             let r = unsafe { *vr.add(k) };
-            let s = match comp.inst.get(r, "String")? {
+            let s = match comp.inst.get(r, VarType::String)? {
                 Value::String(s) => CString::new(s.as_str()).unwrap_or_default(),
                 _ => CString::default(),
             };

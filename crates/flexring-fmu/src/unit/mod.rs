@@ -19,7 +19,7 @@ pub use sensor::SensorUnit;
 
 use crate::error::{FmuError, Result};
 use crate::variables::{
-    Causality, FmuKind, Value, Variable, index_of, tire_keys, value_reference, variables,
+    Causality, FmuKind, Value, VarType, Variable, index_of, tire_keys, value_reference, variables,
 };
 use crate::version::{FmiFunction, FmiVersion};
 use flexring::sensor::SensorKind;
@@ -441,20 +441,20 @@ impl Instance {
         Ok(())
     }
 
-    fn variable(&self, vr: u32, expected: &'static str) -> Result<(usize, &Variable)> {
+    fn variable(&self, vr: u32, expected: VarType) -> Result<(usize, &Variable)> {
         let i = vr as usize;
         match self.table.get(i) {
-            Some(v) if v.start.type_name() == expected => Ok((i, v)),
+            Some(v) if v.start.var_type() == expected => Ok((i, v)),
             _ => Err(FmuError::ValueReference {
                 vr,
-                expected,
+                expected: expected.name(self.version),
                 fmu: self.kind.model_identifier(),
             }),
         }
     }
 
-    /// The value of `vr`, which must be of type `expected` (`Real`, ...).
-    pub fn get(&self, vr: u32, expected: &'static str) -> Result<&Value> {
+    /// The value of `vr`, which must be of type `expected`.
+    pub fn get(&self, vr: u32, expected: VarType) -> Result<&Value> {
         let (i, _) = self.variable(vr, expected)?;
         Ok(&self.values[i])
     }
@@ -463,7 +463,7 @@ impl Instance {
     /// and that the value is allowed (the model's rules: [`flexring::rules`] and
     /// [`Params::validate`]).
     pub fn set(&mut self, vr: u32, value: Value) -> Result<()> {
-        let (i, v) = self.variable(vr, value.type_name())?;
+        let (i, v) = self.variable(vr, value.var_type())?;
         let name = v.name;
         match (v.causality, self.phase) {
             (Causality::Output, _) => {
@@ -610,7 +610,7 @@ impl Instance {
             || p.values
                 .iter()
                 .zip(&inst.values)
-                .any(|(a, b)| a.type_name() != b.type_name())
+                .any(|(a, b)| a.var_type() != b.var_type())
         {
             return Err(FmuError::BadState {
                 function,
