@@ -37,7 +37,7 @@ fn record(truth: &Params, fz: f64, speed_kmh: f64) -> Record {
         fz_n: fz,
         speed_kmh: v,
         longitudinal: Longitudinal::Slip(0.0),
-        p0: None,
+        p0_pa: None,
         sensor: SensorKind::Strain,
         sensor_offset_m: None,
         x_is_time: false,

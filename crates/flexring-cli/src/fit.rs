@@ -63,7 +63,7 @@ pub fn run(a: FitArgs) -> Result<()> {
     }
     // The records' own pressures win over the tire's p0, so p0 may differ there too.
     let mut free = keys.clone();
-    if records.iter().all(|r| r.p0.is_some()) {
+    if records.iter().all(|r| r.p0_pa.is_some()) {
         free.push("p0");
     }
     let (params, source) = a.source.resolve(&tires, &free)?;
@@ -209,7 +209,7 @@ fn toml_report(r: &FitReport, records: &[Record], source: &str, time_ms: f64) ->
     let mut params = r.params;
     let pressures: Vec<(&str, f64)> = records
         .iter()
-        .filter_map(|rec| Some((rec.name.as_str(), rec.p0?)))
+        .filter_map(|rec| Some((rec.name.as_str(), rec.p0_pa?)))
         .collect();
     if let Some(&(_, first)) = pressures.first() {
         let all_same = pressures.len() == records.len() && pressures.iter().all(|p| p.1 == first);

@@ -121,7 +121,7 @@ impl SignalRun {
                 ("fz_n".into(), format!("{:?}", r.summary.fz_n)),
                 ("speed_kmh".into(), format!("{:?}", r.summary.speed_kmh)),
                 ("slip".into(), format!("{:?}", r.summary.slip)),
-                ("p0".into(), format!("{:?}", self.params.p0)),
+                ("p0_pa".into(), format!("{:?}", self.params.p0)),
                 ("fx_n".into(), format!("{:?}", r.summary.fx_n)),
                 ("sensor_offset_m".into(), format!("{:?}", r.sensor_offset_m)),
                 ("params".into(), r.params_source.clone()),

@@ -167,7 +167,7 @@ fn flags_of(header: &[(String, String)]) -> Vec<String> {
             }
             "gravity" if v == "true" => vec!["--gravity".into()],
             "noise" | "quantize" if v.parse::<f64>().unwrap() == 0.0 => vec![],
-            "gravity" | "signal" | "p0" | "fx_n" => vec![],
+            "gravity" | "signal" | "p0_pa" | "fx_n" => vec![],
             "sensor" => flag("sensor"),
             other => flag(&other.replace('_', "-")),
         });

@@ -10,11 +10,12 @@ pub const RECORD_COLUMNS: [&str; 7] = [
     "t_s", "phi_rad", "strain", "w_m", "dz_m", "a_r_mps2", "a_t_mps2",
 ];
 
-/// The condition keys a record may give as `# key=value` lines or overrides.
+/// The condition keys a record may give as `# key=value` lines or overrides. The pressure of
+/// the record is `p0_pa` (a condition with its unit, as `fz_n`; `p0` is the tire's key).
 pub const RECORD_CONDITIONS: [&str; 24] = [
     "fz_n",
     "speed_kmh",
-    "p0",
+    "p0_pa",
     "slip",
     "fx_n",
     "signal",
@@ -186,7 +187,7 @@ pub fn record_from_reader<R: std::io::BufRead>(
         fz_n,
         speed_kmh,
         longitudinal,
-        p0: cond.number("p0")?,
+        p0_pa: cond.number("p0_pa")?,
         sensor,
         sensor_offset_m: cond.number("sensor_offset_m")?,
         x_is_time,
@@ -202,6 +203,17 @@ type Abscissa = dyn Fn(&reader::Row) -> Option<f64>;
 
 /// The record's conditions by key: its `# key=value` lines, then the overrides (which win),
 /// each with the line it came from (0 for an override). Unknown keys are errors.
+/// Conditions by an older name, and their names now: records written before keep working.
+pub const RENAMED_CONDITIONS: [(&str, &str); 1] = [("p0", "p0_pa")];
+
+/// A condition's name now (an older name mapped by [`RENAMED_CONDITIONS`]).
+fn condition_name(key: &str) -> &str {
+    RENAMED_CONDITIONS
+        .iter()
+        .find(|(old, _)| *old == key)
+        .map_or(key, |(_, new)| new)
+}
+
 struct Conditions<'a> {
     by_key: std::collections::BTreeMap<String, (String, usize)>,
     name: &'a str,
@@ -217,7 +229,7 @@ impl<'a> Conditions<'a> {
         // A key given twice in the file is ambiguous (an override may replace it).
         let mut seen: std::collections::BTreeMap<&str, usize> = std::collections::BTreeMap::new();
         for (k, _, ln) in lines {
-            if let Some(first) = seen.insert(k.as_str(), *ln) {
+            if let Some(first) = seen.insert(condition_name(k), *ln) {
                 return Err(record_error(
                     name,
                     *ln,
@@ -228,7 +240,8 @@ impl<'a> Conditions<'a> {
         let given = lines
             .iter()
             .cloned()
-            .chain(overrides.iter().map(|(k, v)| (k.clone(), v.clone(), 0)));
+            .chain(overrides.iter().map(|(k, v)| (k.clone(), v.clone(), 0)))
+            .map(|(k, v, ln)| (condition_name(&k).to_string(), v, ln));
         for (k, v, ln) in given {
             if !RECORD_CONDITIONS.contains(&k.as_str()) {
                 return Err(record_error(

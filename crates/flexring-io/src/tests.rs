@@ -133,3 +133,26 @@ fn a_record_names_at_most_one_tire() {
     let e = record_tire("# params=int1\n# preset=int2\n", "r").unwrap_err();
     assert!(e.to_string().contains("r:2"), "{e}");
 }
+
+/// A record's pressure is the condition `p0_pa`; `# p0=`, its old name, still reads, and
+/// both at once are the same condition given twice.
+#[test]
+fn a_records_pressure_is_p0_pa_and_its_old_name_still_reads() {
+    let rows: String = (0..20)
+        .map(|i| format!("{},{}\n", -1.0 + 0.1 * i as f64, 1e-3 * (i % 3) as f64))
+        .collect();
+    let body = format!("# fz_n=1500\nphi_rad,strain\n{rows}");
+    let body = body.as_str();
+    for line in ["# p0_pa=130000\n", "# p0=130000\n"] {
+        let r = crate::parse_record(&format!("{line}{body}"), "r", &[]).unwrap();
+        assert_eq!(r.p0_pa, Some(130000.0), "{line}");
+    }
+    let both = format!("# p0=1e5\n# p0_pa=1.3e5\n{body}");
+    let e = crate::parse_record(&both, "r", &[])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("r:2") && e.contains("twice"), "{e}");
+    let over = [("p0".to_string(), "2e5".to_string())];
+    let r = crate::parse_record(body, "r", &over).unwrap();
+    assert_eq!(r.p0_pa, Some(2e5));
+}

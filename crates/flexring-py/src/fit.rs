@@ -11,8 +11,8 @@ use pyo3::types::{PyDict, PyList};
 
 /// Fits parameters to records. `records`: file paths (as `flexring signal` writes) or dicts
 /// with `phi_rad` or `t_s`, one signal array (`strain`, `w_m`/`dz_m`, `a_r_mps2`) and the
-/// condition (`fz_n`, `speed_kmh`, `slip` or `fx_n`, optional `p0`). Returns a dict report
-/// with `params` (a Params), `values`, `std_errors`, `correlation`, `rmse`, `records`, ...
+/// condition (`fz_n`, `speed_kmh`, `slip` or `fx_n`, optional `p0_pa`, the pressure [Pa];
+/// `p0`, its old name, is deprecated). Returns a dict report with `params` (a Params), `values`, `std_errors`, `correlation`, `rmse`, `records`, ...
 #[pyfunction]
 #[pyo3(signature = (records, fit, params, modes=None, load_steps=None, starts=3, load=flexring::LoadModel::DEFAULT.name()))]
 #[allow(clippy::too_many_arguments)]

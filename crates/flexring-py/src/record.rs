@@ -83,7 +83,10 @@ pub(crate) fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> 
         let key: String = key.extract()?;
         let known = key == "name"
             || flexring_io::RECORD_COLUMNS.contains(&key.as_str())
-            || flexring_io::RECORD_CONDITIONS.contains(&key.as_str());
+            || flexring_io::RECORD_CONDITIONS.contains(&key.as_str())
+            || flexring_io::RENAMED_CONDITIONS
+                .iter()
+                .any(|(old, _)| *old == key);
         if !known {
             return Err(PyValueError::new_err(format!(
                 "record {i}: unknown key {key:?} (known: name, {}, {})",
@@ -123,7 +126,7 @@ pub(crate) fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> 
         fz_n: fz,
         speed_kmh: num("speed_kmh")?.unwrap_or(0.0),
         longitudinal,
-        p0: num("p0")?,
+        p0_pa: crate::errors::renamed(obj.py(), num("p0_pa")?, num("p0")?, "p0_pa", "p0")?,
         sensor,
         sensor_offset_m: num("sensor_offset_m")?,
         x_is_time,

@@ -497,7 +497,7 @@ fn fit_and_estimate_take_the_unilateral_contact() {
             fz_n: fz,
             speed_kmh: 30.0,
             longitudinal: Longitudinal::Slip(0.0),
-            p0: None,
+            p0_pa: None,
             sensor: SensorKind::Strain,
             sensor_offset_m: None,
             x_is_time: false,

@@ -77,8 +77,9 @@ pub struct Record {
     pub speed_kmh: f64,
     /// Slip or measured Fx.
     pub longitudinal: Longitudinal,
-    /// Inflation pressure of this test \[Pa\], overriding the parameter set's `p0`.
-    pub p0: Option<f64>,
+    /// Inflation pressure of this test \[Pa\] (the record's condition `p0_pa`), overriding
+    /// the parameter set's `p0`.
+    pub p0_pa: Option<f64>,
     /// The sensor whose first channel was measured (strain, laser dz or radial
     /// acceleration; the accelerometer record has no gravity).
     pub sensor: SensorKind,
@@ -197,11 +198,11 @@ impl<'a> FitProblem<'a> {
                 reason: "choose at least one parameter to fit",
             });
         }
-        if fit_keys.contains(&"p0") && records.iter().any(|r| r.p0.is_some()) {
+        if fit_keys.contains(&"p0") && records.iter().any(|r| r.p0_pa.is_some()) {
             return Err(Error::InvalidChoice {
                 name: "p0",
                 reason: "p0 cannot be fitted when records give their own pressure: remove \
-                         their `# p0=` lines (or the `p0=` of --data FILE:...) to fit one \
+                         their `# p0_pa=` lines (or the `p0_pa=` of --data FILE:...) to fit one \
                          pressure to them all",
             });
         }
@@ -228,7 +229,7 @@ impl<'a> FitProblem<'a> {
                 n - 1
             }));
             let mut p = *base;
-            if let Some(p0) = r.p0 {
+            if let Some(p0) = r.p0_pa {
                 p.p0 = p0;
             }
             let mut model = Model::new(
@@ -335,7 +336,7 @@ impl<'a> FitProblem<'a> {
         for r in 0..self.records.len() {
             let rec = &self.records[r];
             let mut p = params;
-            if let Some(p0) = rec.p0 {
+            if let Some(p0) = rec.p0_pa {
                 p.p0 = p0;
             }
             let model = &mut self.models[r];
