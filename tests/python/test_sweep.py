@@ -215,3 +215,14 @@ def test_ctrl_c_leaves_a_valid_file_of_the_chunks_done(tmp_path):
             n = len(lines) - 1
             assert lines[-1].split(",")[0] == str(n - 1)
         assert 0 < n < 10_000_000 and n % 640 == 0, n
+
+
+def test_sweep_limits_are_the_clis():
+    # The rules of every interface (flexring::rules::THREADS, the sweep's list bound): no
+    # thousand threads for one case, no empty pool, no 10**7-point curves.
+    p = flexring.Params.preset("int1")
+    for kw, word in [({"threads": 10**6}, "threads"), ({"threads": 0}, "threads"),
+                     ({"curves_points": 10**7}, "list values")]:
+        with pytest.raises(ValueError, match=word):
+            flexring.sweep(p, grid={"fz_n": [1000.0]}, **kw)
+    flexring.sweep(p, grid={"fz_n": [1000.0]}, threads=1)

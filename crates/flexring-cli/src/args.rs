@@ -546,8 +546,8 @@ pub(crate) struct SweepArgs {
     /// The plot's y axis: an output column.
     #[arg(long, value_name = "COLUMN", default_value = "fx_n")]
     pub(crate) plot_y: String,
-    /// Threads (default: every core). The rows are the same whatever the number.
-    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    /// Threads (default: every core; at most 1024). The rows are the same whatever the number.
+    #[arg(long)]
     pub(crate) threads: Option<u16>,
     /// Cases per chunk (a Parquet row group; memory is bounded by it), rounded up to a
     /// multiple of 64. Default: 65536, or with signals or curves as many as keep their lists

@@ -2,7 +2,7 @@
 
 use crate::args::{SensorArg, SweepArgs, SweepFormat};
 use anyhow::{Context, Result, bail};
-use flexring_sweep::{Axis, Base, Cases, SweepOptions, WARM_BLOCK};
+use flexring_sweep::{Axis, Base, Cases, SweepOptions};
 use flexring_sweep::{Sweep, Table};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::Write;
@@ -58,62 +58,6 @@ impl SweepArgs {
     }
 }
 
-/// The values per case of the list columns, at most: the curves' 3 x points and the signal's
-/// channels x samples of one revolution at the slowest positive speed of the cases.
-fn list_values_per_case(sweep: &Sweep) -> usize {
-    let o = &sweep.options;
-    let curves = 3 * o.curves_points;
-    let Some(kind) = o.signal else {
-        return curves;
-    };
-    let speeds: Vec<f64> = sweep
-        .cases
-        .axes()
-        .iter()
-        .filter(|a| a.key == flexring_sweep::SweepKey::SpeedKmh)
-        .flat_map(|a| match &a.values {
-            flexring_sweep::Values::Numbers(v) => v.clone(),
-            flexring_sweep::Values::Presets(_) => vec![],
-        })
-        .collect();
-    let speeds = if speeds.is_empty() {
-        vec![sweep.base.speed_kmh]
-    } else {
-        speeds
-    };
-    let slowest = speeds
-        .iter()
-        .copied()
-        .filter(|v| *v > 0.0)
-        .fold(f64::INFINITY, f64::min);
-    if !slowest.is_finite() {
-        return curves;
-    }
-    let per_rev = o.sample_rate_hz * 2.0 * std::f64::consts::PI * sweep.base.params.radius
-        / flexring::kmh_to_mps(slowest);
-    curves + kind.channels().len() * per_rev.ceil() as usize
-}
-
-/// The most list values one case may carry (8 MB), so that a block of 64 stays within 512 MB.
-const MAX_LIST_VALUES: usize = 1_000_000;
-
-/// The default chunk: 65536 summary cases, or with list columns as many as keep them within
-/// 64 MB (64 to 1024 cases).
-fn default_chunk(sweep: &Sweep) -> Result<usize> {
-    let values = list_values_per_case(sweep);
-    if values == 0 {
-        return Ok(1024 * WARM_BLOCK);
-    }
-    if values > MAX_LIST_VALUES {
-        bail!(
-            "each case would carry {values} list values (signal samples and curve points), more \
-             than {MAX_LIST_VALUES}: lower --sample-rate-hz or --points, or raise the slowest speed"
-        );
-    }
-    let fit = (64 << 20) / (8 * values);
-    Ok((fit / WARM_BLOCK).clamp(1, 16) * WARM_BLOCK)
-}
-
 /// Counts the error rows of a table.
 fn errors_in(t: &Table) -> usize {
     match t.column("error") {
@@ -146,7 +90,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         None => None,
     };
     crate::distinct_outputs(&[a.out.as_deref(), a.plot.as_deref()])?;
-    let default = default_chunk(&sweep)?;
+    let default = sweep.default_chunk()?;
     let chunk = a.chunk_size.map_or(default, |c| c as usize);
     let threads = a.threads.map(usize::from);
     let stop = flexring_io::interrupt_flag();

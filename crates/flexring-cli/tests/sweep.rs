@@ -178,3 +178,12 @@ fn a_plot_has_one_curve_per_combination_of_the_other_axes() {
     assert!(!png.exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--threads` is checked by the rule every interface uses (`flexring::rules::THREADS`).
+#[test]
+fn threads_outside_the_rule_are_refused() {
+    for t in ["0", "1025"] {
+        let e = stderr_of_failure(&flexring(&["sweep", "--grid", "fz_n=1000", "--threads", t]));
+        assert!(e.contains("threads") && e.contains("1024"), "{e}");
+    }
+}

@@ -18,6 +18,18 @@ pub enum SweepError {
     /// The model (or a rule of the core) refused a value.
     #[error(transparent)]
     Model(#[from] flexring::Error),
+    /// One case's list columns (signal samples and curve points) would be too long.
+    #[error(
+        "each case would carry {values} list values (signal samples and curve points), more \
+         than {max}: lower sample_rate_hz (--sample-rate-hz) or curves_points (--points), or \
+         raise the slowest speed"
+    )]
+    TooManyListValues {
+        /// The values one case would carry.
+        values: usize,
+        /// The most allowed ([`crate::MAX_LIST_VALUES`]).
+        max: usize,
+    },
     /// The worker threads cannot start.
     #[error("cannot start {threads} sweep threads: {message}")]
     Threads {

@@ -47,7 +47,7 @@ mod table;
 mod worker;
 
 pub use error::{Result, SweepError};
-pub use runner::Sweep;
+pub use runner::{MAX_LIST_VALUES, Sweep};
 pub use table::{Column, Table};
 
 pub use row::{FEATURE_COLUMNS, ROW_COLUMNS, SweepOptions, SweepRow};

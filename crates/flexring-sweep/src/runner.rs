@@ -241,9 +241,13 @@ impl Sweep {
             })
             .into());
         }
+        self.default_chunk()?;
         let mut builder = rayon::ThreadPoolBuilder::new();
         if let Some(t) = threads {
-            builder = builder.num_threads(t.max(1));
+            flexring::rules::THREADS
+                .check(t as f64)
+                .map_err(SweepError::Model)?;
+            builder = builder.num_threads(t);
         }
         let pool = builder.build().map_err(|e| SweepError::Threads {
             threads: threads.unwrap_or(0),
@@ -369,5 +373,68 @@ impl Sweep {
             ));
         }
         m
+    }
+}
+
+/// The most list values one case may carry (8 MB), so that a block of [`WARM_BLOCK`] cases
+/// stays within 512 MB: every interface's sweep is refused beyond it ([`Sweep::run`]).
+pub const MAX_LIST_VALUES: usize = 1_000_000;
+
+impl Sweep {
+    /// The values per case of the list columns, at most: the curves' 3 × points and the
+    /// signal's channels × samples of one revolution at the slowest positive speed of the
+    /// cases.
+    pub fn list_values_per_case(&self) -> usize {
+        let o = &self.options;
+        let curves = 3 * o.curves_points;
+        let Some(kind) = o.signal else {
+            return curves;
+        };
+        let mut speeds: Vec<f64> = self
+            .cases
+            .axes()
+            .iter()
+            .filter(|a| a.key == SweepKey::SpeedKmh)
+            .flat_map(|a| match &a.values {
+                Values::Numbers(v) => v.clone(),
+                Values::Presets(_) => vec![],
+            })
+            .collect();
+        if speeds.is_empty() {
+            speeds.push(self.base.speed_kmh);
+        }
+        let slowest = speeds
+            .iter()
+            .copied()
+            .filter(|v| *v > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        if !slowest.is_finite() {
+            return curves;
+        }
+        let per_rev = o.sample_rate_hz * 2.0 * std::f64::consts::PI * self.base.params.radius
+            / flexring::kmh_to_mps(slowest);
+        curves.saturating_add(
+            kind.channels()
+                .len()
+                .saturating_mul(per_rev.ceil() as usize),
+        )
+    }
+
+    /// The default chunk: 65536 summary cases, or with list columns as many as keep them
+    /// within 64 MB (64 to 1024 cases). An error when one case's lists exceed
+    /// [`MAX_LIST_VALUES`].
+    pub fn default_chunk(&self) -> Result<usize> {
+        let values = self.list_values_per_case();
+        if values == 0 {
+            return Ok(1024 * WARM_BLOCK);
+        }
+        if values > MAX_LIST_VALUES {
+            return Err(SweepError::TooManyListValues {
+                values,
+                max: MAX_LIST_VALUES,
+            });
+        }
+        let fit = (64 << 20) / (8 * values);
+        Ok((fit / WARM_BLOCK).clamp(1, 16) * WARM_BLOCK)
     }
 }

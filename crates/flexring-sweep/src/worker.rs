@@ -73,13 +73,11 @@ impl SweepWorker {
         if options.sampled().is_some() {
             flexring::rules::SAMPLE_RATE_HZ.check(options.sample_rate_hz)?;
         }
-        if options.curves_points > 10_000_000 {
-            return Err(Error::InvalidInput {
-                name: "points",
-                value: options.curves_points as f64,
-                reason: "number of points must be between 1 and 10000000",
-            }
-            .into());
+        if options.curves_points.saturating_mul(3) > crate::MAX_LIST_VALUES {
+            return Err(crate::SweepError::TooManyListValues {
+                values: options.curves_points.saturating_mul(3),
+                max: crate::MAX_LIST_VALUES,
+            });
         }
         if let Some(s) = options.load_steps {
             flexring::contact::check_load_steps(s)?;

@@ -384,3 +384,26 @@ fn a_case_allocates_nothing() {
     });
     assert_eq!(n, 0);
 }
+
+/// The limits of every interface: threads by `rules::THREADS`, a case's list columns by
+/// `MAX_LIST_VALUES`, both before any case runs.
+#[test]
+fn a_sweep_refuses_absurd_threads_and_lists() {
+    use flexring_sweep::{Sweep, SweepError};
+    let sweep = |curves_points| Sweep {
+        cases: grid(&["fz_n=1000"]),
+        base: Base::new(Preset::Int1.params()),
+        options: SweepOptions {
+            curves_points,
+            ..Default::default()
+        },
+    };
+    for t in [0, 1025, 1_000_000] {
+        let e = sweep(0).table_of(0..1, Some(t)).unwrap_err();
+        assert!(e.to_string().contains("threads"), "{e}");
+    }
+    assert_eq!(sweep(0).table_of(0..1, Some(1)).unwrap().len(), 1);
+    let e = sweep(10_000_000).table_of(0..1, None).unwrap_err();
+    assert!(matches!(e, SweepError::TooManyListValues { .. }), "{e}");
+    assert!(SweepWorker::new(sweep(10_000_000).options).is_err());
+}

@@ -138,8 +138,17 @@ pub const MAX_ACCELERATION_MPS2: Rule = rule(
     "the largest acceleration must be finite, positive and at most 1000 m/s^2",
 );
 
+/// `threads`: the number of threads must be from 1 to 1024.
+pub const THREADS: Rule = rule(
+    "threads",
+    "threads",
+    (1.0, true),
+    (1024.0, true),
+    "the number of threads must be from 1 to 1024",
+);
+
 /// Every rule (the table `flexring.limits()` in Python lists).
-pub const RULES: [Rule; 10] = [
+pub const RULES: [Rule; 11] = [
     FZ_N,
     SLIP,
     SPEED_KMH,
@@ -150,6 +159,7 @@ pub const RULES: [Rule; 10] = [
     MIN_SPEED_KMH,
     FX_N,
     MAX_ACCELERATION_MPS2,
+    THREADS,
 ];
 
 /// The rule `id`, for tables that name their rules (a sweep column's, a record's).
