@@ -524,3 +524,42 @@ fn a_closed_stdout_is_an_error() {
     let o = run("\"$1\" simulate --modes 30 | head -1 > /dev/null; exit ${PIPESTATUS:-0}");
     assert!(o.status.success());
 }
+
+/// `signal` refuses gravity for a sensor that does not read it (#24, item 19): `estimate`
+/// refused the records it wrote.
+#[test]
+fn signal_refuses_gravity_for_a_strain_gauge() {
+    let e = stderr_of_failure(&flexring(&[
+        "signal",
+        "--sensor",
+        "strain",
+        "--gravity",
+        "--revolutions",
+        "1",
+        "--sample-rate-hz",
+        "5000",
+        "--speed-kmh",
+        "40",
+    ]));
+    assert!(
+        e.contains("gravity is read by the accelerometer only"),
+        "{e}"
+    );
+    let ok = flexring(&[
+        "signal",
+        "--sensor",
+        "accel",
+        "--gravity",
+        "--revolutions",
+        "1",
+        "--sample-rate-hz",
+        "5000",
+        "--speed-kmh",
+        "40",
+    ]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+}

@@ -302,6 +302,19 @@ impl SensorKind {
         }
     }
 
+    /// Whether gravity may be asked of this sensor: only the accelerometer reads it, so a
+    /// record or an estimator of another sensor with gravity is refused (one rule for
+    /// `flexring signal`, Python's `signal` and the estimators, which read such records).
+    pub fn check_gravity(self, gravity: bool) -> crate::Result<()> {
+        if gravity && self != SensorKind::Accelerometer {
+            return Err(crate::Error::InvalidChoice {
+                name: "gravity",
+                reason: "gravity is read by the accelerometer only",
+            });
+        }
+        Ok(())
+    }
+
     /// The readings `(channel 1, channel 2)` at the fixed-frame angle `phi` \[rad\] from the
     /// fields there ([`SensorKind::field_weights`]; unused fields are ignored): the field
     /// itself for the strain gauge and the laser (channel 2 is 0), and for the accelerometer

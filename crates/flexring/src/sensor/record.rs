@@ -47,6 +47,7 @@ pub fn make_signal(
     case: &LoadCase,
     degradation: Degradation,
 ) -> Result<Signal> {
+    kind.check_gravity(sampling.gravity)?;
     let params = *model.params();
     let config = *model.config();
     let mut plan = SensorPlan::new(&params, config.speed_kmh, config.modes, kind, sampling)?;

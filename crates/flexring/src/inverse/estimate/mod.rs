@@ -275,12 +275,7 @@ impl Estimator {
     pub fn new(params: &Params, speed_kmh: f64, mut cfg: EstimatorConfig) -> Result<Estimator> {
         params.validate()?;
         cfg.patch_modes = crate::modes::resolve_modes(params, cfg.patch_modes);
-        if cfg.gravity && cfg.kind != SensorKind::Accelerometer {
-            return Err(Error::InvalidChoice {
-                name: "gravity",
-                reason: "gravity is read by the accelerometer only",
-            });
-        }
+        cfg.kind.check_gravity(cfg.gravity)?;
         if cfg.modes < 4 {
             return Err(Error::InvalidInput {
                 name: "modes",
