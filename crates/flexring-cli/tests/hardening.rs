@@ -563,3 +563,58 @@ fn signal_refuses_gravity_for_a_strain_gauge() {
         String::from_utf8_lossy(&ok.stderr)
     );
 }
+
+/// Numbers outside the model's range are errors naming the culprit, not results (#24, items
+/// 14-16 and 21): infinite modal coefficients, an overflowing quantisation, a rim lowering
+/// beyond the linear theory, features at a speed the record does not have, a vanishing patch.
+#[test]
+fn out_of_range_outputs_are_errors_naming_their_cause() {
+    let d = temp_dir("hardening-range");
+    let rec = d.join("r.csv");
+    common::int1_strain_record(&rec, &["--revolutions", "2"]);
+    let r = rec.to_str().unwrap();
+    for (args, says) in [
+        (&["modes", "--set", "ei=1e300"][..], "k_n_n_per_m2"),
+        (
+            &["modes", "--set", "rho_a=1e-300", "--format", "json"],
+            "natural_frequency_hz",
+        ),
+        (
+            &[
+                "signal",
+                "--sensor",
+                "strain",
+                "--sample-rate-hz",
+                "5000",
+                "--speed-kmh",
+                "40",
+                "--quantize",
+                "1e-320",
+            ],
+            "quantisation step",
+        ),
+        (
+            &["simulate", "--load", "concentrated", "--fz-n", "150000"],
+            "linear ring theory",
+        ),
+        (
+            &["features", "--input", r, "--speed-kmh", "1e-9"],
+            "not one revolution",
+        ),
+        (
+            &[
+                "simulate",
+                "--load",
+                "distributed",
+                "--patch-half-angle-rad",
+                "1e-300",
+            ],
+            "patch_half_angle_rad",
+        ),
+    ] {
+        let e = stderr_of_failure(&flexring(args));
+        assert!(e.contains(says), "{args:?}: {e}");
+        assert!(!e.contains("`load case`"), "{args:?}: {e}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

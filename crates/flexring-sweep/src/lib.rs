@@ -47,9 +47,9 @@ mod table;
 mod worker;
 
 pub use error::{Result, SweepError};
-pub use runner::{MAX_LIST_VALUES, Sweep};
+pub use runner::Sweep;
 pub use table::{Column, Table};
 
-pub use row::{FEATURE_COLUMNS, ROW_COLUMNS, SweepOptions, SweepRow};
+pub use row::{FEATURE_COLUMNS, MAX_LIST_VALUES, ROW_COLUMNS, SweepOptions, SweepRow};
 pub use spec::{Axis, Base, Cases, MAX_CASES, SWEEP_KEYS, SweepCase, SweepKey, Values};
 pub use worker::{SweepWorker, WARM_BLOCK};

@@ -174,3 +174,8 @@ impl SweepRow {
         ]
     }
 }
+
+/// The most list values one case may carry (8 MB), so that a block of [`crate::WARM_BLOCK`]
+/// cases stays within 512 MB: every interface's sweep is refused beyond it
+/// ([`crate::Sweep::run`], [`crate::SweepWorker::new`]).
+pub const MAX_LIST_VALUES: usize = 1_000_000;

@@ -7,8 +7,8 @@
 //! cold start, and the blocks are put back in order.
 
 use crate::{
-    Base, Cases, Column, FEATURE_COLUMNS, ROW_COLUMNS, Result, SweepCase, SweepError, SweepKey,
-    SweepOptions, SweepRow, SweepWorker, Table, Values, WARM_BLOCK,
+    Base, Cases, Column, FEATURE_COLUMNS, MAX_LIST_VALUES, ROW_COLUMNS, Result, SweepCase,
+    SweepError, SweepKey, SweepOptions, SweepRow, SweepWorker, Table, Values, WARM_BLOCK,
 };
 use rayon::prelude::*;
 use std::ops::Range;
@@ -375,10 +375,6 @@ impl Sweep {
         m
     }
 }
-
-/// The most list values one case may carry (8 MB), so that a block of [`WARM_BLOCK`] cases
-/// stays within 512 MB: every interface's sweep is refused beyond it ([`Sweep::run`]).
-pub const MAX_LIST_VALUES: usize = 1_000_000;
 
 impl Sweep {
     /// The values per case of the list columns, at most: the curves' 3 × points and the

@@ -73,10 +73,10 @@ impl SweepWorker {
         if options.sampled().is_some() {
             flexring::rules::SAMPLE_RATE_HZ.check(options.sample_rate_hz)?;
         }
-        if options.curves_points.saturating_mul(3) > crate::MAX_LIST_VALUES {
+        if options.curves_points.saturating_mul(3) > crate::row::MAX_LIST_VALUES {
             return Err(crate::SweepError::TooManyListValues {
                 values: options.curves_points.saturating_mul(3),
-                max: crate::MAX_LIST_VALUES,
+                max: crate::row::MAX_LIST_VALUES,
             });
         }
         if let Some(s) = options.load_steps {

@@ -28,6 +28,12 @@ pub const CONVERGED_MIN_MODES: usize = 120;
 /// (30), and enough for the point-load convergence studies (≈ 2000).
 pub const MAX_MODES: usize = 20_000;
 
+/// The largest rim lowering a solve may report, as a share of the radius: beyond a quarter
+/// of the radius the ring's deflection is far outside the small-displacement theory the
+/// model is (eq. 1 linearises about the circle; a passenger tire lowers by 5-10 % of R at
+/// its rated load). A solve beyond it is an error ([`crate::Error::BeyondLinearRange`]).
+pub const MAX_RIM_LOWERING_OVER_RADIUS: f64 = 0.25;
+
 /// A number of modes of 0 means "the converged rule for this tire" (the C ABI's, the FMUs'
 /// `modes`, [`crate::inverse::estimate::EstimatorConfig::patch_modes`];
 /// [`crate::modes::resolve_modes`]).

@@ -100,6 +100,30 @@ pub enum Error {
         /// Its compliance \[m²/N\].
         a_n1: f64,
     },
+    /// An output would not be a finite number (an overflow of extreme inputs): the one
+    /// finiteness check of outputs ([`check_finite`]) names the output and its cause.
+    #[error("output `{name}` = {value} is not a finite number: {cause}")]
+    NonFinite {
+        /// The output (its JSON key or column).
+        name: &'static str,
+        /// The first value that is not finite.
+        value: f64,
+        /// What makes it overflow.
+        cause: &'static str,
+    },
+    /// The solve's deflection is outside the linear ring theory's range
+    /// ([`crate::config::MAX_RIM_LOWERING_OVER_RADIUS`]).
+    #[error(
+        "rim lowering {rim_lowering_m:.4} m is more than {limit} of the radius {radius_m} m: outside the range of the linear ring theory (lower fz_n, or check the tire's stiffnesses)"
+    )]
+    BeyondLinearRange {
+        /// The solve's rim lowering \[m\].
+        rim_lowering_m: f64,
+        /// The tire's radius \[m\].
+        radius_m: f64,
+        /// The largest share of the radius allowed.
+        limit: f64,
+    },
     /// A mode's static stiffness is not positive: the ring would buckle.
     #[error(
         "mode n = {n} has non-positive static stiffness k_n = {k_n} N/m^2: the ring is unstable"
@@ -110,6 +134,15 @@ pub enum Error {
         /// Its stiffness \[N/m²\].
         k_n: f64,
     },
+}
+
+/// The one finiteness check of outputs: `Ok` when every value is finite, else
+/// [`Error::NonFinite`] with the output's `name`, its first non-finite value and `cause`.
+pub fn check_finite(name: &'static str, values: &[f64], cause: &'static str) -> Result<(), Error> {
+    match values.iter().find(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(&value) => Err(Error::NonFinite { name, value, cause }),
+    }
 }
 
 /// A number in a message: as written when moderate, in `{:e}` form when very large or very

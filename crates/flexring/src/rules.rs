@@ -147,8 +147,18 @@ pub const THREADS: Rule = rule(
     "the number of threads must be from 1 to 1024",
 );
 
+/// `patch_half_angle_rad`: a given patch half-angle must be from 1e-6 rad (a shorter patch
+/// concentrates the load beyond what floating point holds) to below pi/2.
+pub const PATCH_HALF_ANGLE_RAD: Rule = rule(
+    "patch_half_angle_rad",
+    "patch_half_angle_rad",
+    (1e-6, true),
+    (core::f64::consts::FRAC_PI_2, false),
+    "patch half-angle must be finite, at least 1e-6 rad and below pi/2",
+);
+
 /// Every rule (the table `flexring.limits()` in Python lists).
-pub const RULES: [Rule; 11] = [
+pub const RULES: [Rule; 12] = [
     FZ_N,
     SLIP,
     SPEED_KMH,
@@ -160,6 +170,7 @@ pub const RULES: [Rule; 11] = [
     FX_N,
     MAX_ACCELERATION_MPS2,
     THREADS,
+    PATCH_HALF_ANGLE_RAD,
 ];
 
 /// The rule `id`, for tables that name their rules (a sweep column's, a record's).

@@ -281,3 +281,61 @@ fn presets_are_valid_and_round_trip_by_key() {
         assert_eq!(p, q);
     }
 }
+
+/// No infinity leaves as a result (#24, item 14): modal coefficients that overflow and a
+/// quantisation that overflows are errors naming the output.
+#[test]
+fn outputs_that_overflow_are_errors_naming_them() {
+    use flexring::modes::ModalBasis;
+    for (key, value, output) in [
+        ("ei", 1e300, "k_n_n_per_m2"),
+        ("b", 1e300, "k_n_n_per_m2"),
+        ("rho_a", 1e-300, "natural_frequency_hz"),
+    ] {
+        let mut p = Preset::Table2.params();
+        p.set(key, value).unwrap();
+        match ModalBasis::new(&p, 0.0, 30) {
+            Err(Error::NonFinite { name, value, .. }) => {
+                assert_eq!(name, output, "{key}");
+                assert!(!value.is_finite());
+            }
+            other => panic!("{key} = {value}: {other:?}"),
+        }
+    }
+    let mut s = vec![1e-3, -2e-3];
+    let e = flexring::sensor::quantize(&mut s, 1e-320).unwrap_err();
+    assert!(matches!(e, Error::NonFinite { name: "signal", .. }), "{e}");
+    let mut s = vec![1e-3, -2e-3];
+    flexring::sensor::quantize(&mut s, 1e-6).unwrap();
+}
+
+/// A deflection outside the linear ring theory is an error, not a result (#24, item 15):
+/// the concentrated load at 150 kN lowered the rim by 0.96 m on a 0.3 m radius.
+#[test]
+fn a_rim_lowering_beyond_a_quarter_of_the_radius_is_an_error() {
+    use flexring::LoadModel;
+    let p = table2();
+    for load in [LoadModel::Concentrated, LoadModel::Distributed] {
+        let mut m = Model::new(&p, ModelConfig::default()).unwrap();
+        let case = |fz_n| LoadCase {
+            fz_n,
+            slip: 0.0,
+            load,
+            patch: PatchSpec::Geometric,
+        };
+        match m.solve(&case(150_000.0)) {
+            Err(Error::BeyondLinearRange {
+                rim_lowering_m,
+                radius_m,
+                limit,
+            }) => {
+                assert!(rim_lowering_m > limit * radius_m, "{load:?}");
+                assert_eq!(limit, flexring::config::MAX_RIM_LOWERING_OVER_RADIUS);
+            }
+            other => panic!("{load:?}: {other:?}"),
+        }
+        // The model stays usable, and a rated load is within the range.
+        let s = m.solve(&case(3000.0)).unwrap();
+        assert!(s.rim_lowering_m < 0.1 * p.radius, "{load:?}: {s:?}");
+    }
+}

@@ -10,7 +10,6 @@ use crate::math::{asin, cos, sin};
 use crate::{Error, Params, Result};
 use alloc::vec;
 use alloc::vec::Vec;
-use core::f64::consts::FRAC_PI_2;
 
 /// How the contact patch half-angle φ_r is set.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -78,29 +77,29 @@ pub fn tangential_loads(tau_x: f64, cos_phi: f64, sin_phi: f64) -> (f64, f64) {
     (-tau_x * sin_phi, -tau_x * cos_phi)
 }
 
-/// Checks a patch half-angle: finite and in (0, π/2).
+/// Checks a patch half-angle by its rule, [`crate::rules::PATCH_HALF_ANGLE_RAD`]: finite and
+/// in [10⁻⁶, π/2).
 pub fn check_half_angle(phi_r: f64) -> Result<f64> {
-    if !phi_r.is_finite() || phi_r <= 0.0 || phi_r >= FRAC_PI_2 {
-        return Err(Error::InvalidInput {
-            name: "patch_half_angle_rad",
-            value: phi_r,
-            reason: "patch half-angle must be finite, positive and below pi/2",
-        });
-    }
-    Ok(phi_r)
+    crate::rules::PATCH_HALF_ANGLE_RAD.check(phi_r)
 }
 
 /// The half-angle of a patch of road length `length` \[m\] on a ring of radius `radius` \[m\]:
 /// `φ_r = arcsin(L / 2R)`, the circle cut by the road along a chord of length L.
 pub fn half_angle_from_length(length: f64, radius: f64) -> Result<f64> {
-    if !length.is_finite() || length <= 0.0 || length >= 2.0 * radius {
+    let phi_r = asin(length / (2.0 * radius));
+    if !length.is_finite()
+        || length <= 0.0
+        || length >= 2.0 * radius
+        || !crate::rules::PATCH_HALF_ANGLE_RAD.allows(phi_r)
+    {
         return Err(Error::InvalidInput {
             name: "patch_length_m",
             value: length,
-            reason: "contact length must be finite, positive and below the diameter 2R",
+            reason: "contact length must be finite, below the diameter 2R, and span at least \
+                     the shortest patch half-angle (1e-6 rad: 2e-6 R)",
         });
     }
-    Ok(asin(length / (2.0 * radius)))
+    Ok(phi_r)
 }
 
 /// The road contact length of a half-angle: `L = 2 R sin φ_r` \[m\].

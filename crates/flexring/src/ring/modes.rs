@@ -119,6 +119,23 @@ impl ModeCoefficients {
         }
     }
 
+    /// Every coefficient with its JSON key, in the order of the struct.
+    pub fn named(&self) -> [(&'static str, f64); 11] {
+        [
+            ("k_n_n_per_m2", self.k_n),
+            ("m_n_kg_per_m", self.m_n),
+            ("g_n_kg_per_m_s", self.g_n),
+            ("c_n_n_s_per_m2", self.c_n),
+            ("big_m_n_n_per_m2", self.big_m_n),
+            ("big_g_n_n_per_m2", self.big_g_n),
+            ("big_c_n_n_per_m2", self.big_c_n),
+            ("a_n1_m2_per_n", self.a_n1),
+            ("a_n2_m2_per_n", self.a_n2),
+            ("n_gamma_n_rad", self.n_gamma_n),
+            ("natural_frequency_hz", self.natural_frequency_hz),
+        ]
+    }
+
     /// The static stiffness at rest, k_n with Ω = 0 \[N/m²\]; equal to `M_n − G_n` at any
     /// speed.
     pub fn static_stiffness(&self) -> f64 {
@@ -213,6 +230,16 @@ impl ModalBasis {
                     k_n: k,
                     a_n1: c.a_n1,
                 });
+            }
+            // Every coefficient is an output (`flexring modes`, Python's `Model.modes()`):
+            // one that overflows (ei = 1e300, rho_a = 1e-300) is an error naming it.
+            for (name, value) in c.named() {
+                crate::error::check_finite(
+                    name,
+                    &[value],
+                    "a parameter (ei, b, radius, rho_a, k_w, k_v, p0, ...) is so large or so \
+                     small that the mode's coefficient overflows",
+                )?;
             }
         }
         self.params = *params;

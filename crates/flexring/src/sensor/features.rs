@@ -257,6 +257,19 @@ pub fn extract_features(
     phi_at_t0: f64,
 ) -> Result<Features> {
     check_revolution(t, signal)?;
+    // The samples are one revolution: at Ω they span 2π (n samples over n − 1 steps). A
+    // speed that disagrees with the record by more than a factor of 2 would give features
+    // of no revolution (a 1e-9 km/h speed made a 2e-11 m contact length).
+    let n = t.len() as f64;
+    let turns = omega * (t[t.len() - 1] - t[0]) * n / (n - 1.0) / (2.0 * core::f64::consts::PI);
+    if !(0.5..=2.0).contains(&turns) {
+        return Err(Error::InvalidInput {
+            name: "speed_kmh",
+            value: crate::mps_to_kmh(omega * radius),
+            reason: "at this speed the samples are not one revolution (they span less than \
+                     half or more than two): the speed and the record disagree",
+        });
+    }
     let (left, peak, right) = passage(signal, kind.patch_sign())?;
     let k = (right.saturating_sub(left) / 32).max(2);
     let entry = edge_time(kind, t, signal, (left, peak), peak, k)?;

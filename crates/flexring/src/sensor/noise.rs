@@ -63,10 +63,14 @@ pub fn quantize(signal: &mut [f64], step: f64) -> Result<()> {
             reason: "quantisation step must be finite and positive",
         });
     }
-    for x in signal {
+    for x in signal.iter_mut() {
         *x = libm::round(*x / step) * step;
     }
-    Ok(())
+    crate::error::check_finite(
+        "signal",
+        signal,
+        "the quantisation step is so small that signal / step overflows",
+    )
 }
 
 /// Degrades a recorded signal as a real sensor chain would: Gaussian noise of standard

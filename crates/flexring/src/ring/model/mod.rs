@@ -251,15 +251,31 @@ impl Model {
         ];
         // A branch-free pass first (it vectorises), the search for the culprit only on failure.
         let finite = |x: &[f64]| x.iter().fold(true, |ok, v| ok & v.is_finite());
-        let all_finite = finite(&values) & finite(a) & finite(b);
-        if let Some(bad) = (!all_finite)
-            .then(|| values.iter().chain(a).chain(b).find(|v| !v.is_finite()))
-            .flatten()
-        {
-            return Err(Error::InvalidInput {
-                name: "load case",
-                value: *bad,
-                reason: "the solve gave a non-finite result: the parameters or the load are out of the model's range",
+        if !(finite(&values) & finite(a) & finite(b)) {
+            const NAMES: [&str; 9] = [
+                "fz_integrated_n",
+                "fx_n",
+                "my_nm",
+                "rolling_resistance",
+                "patch_half_angle_rad",
+                "patch_lead_rad",
+                "patch_trail_rad",
+                "contact_length_m",
+                "rim_lowering_m",
+            ];
+            let cause = "the parameters or the load are out of the model's range";
+            for (name, v) in NAMES.iter().zip(values) {
+                crate::error::check_finite(name, &[v], cause)?;
+            }
+            crate::error::check_finite("modal coefficients a_n", a, cause)?;
+            crate::error::check_finite("modal coefficients b_n", b, cause)?;
+        }
+        let radius = self.params().radius;
+        if summary.rim_lowering_m > crate::config::MAX_RIM_LOWERING_OVER_RADIUS * radius {
+            return Err(Error::BeyondLinearRange {
+                rim_lowering_m: summary.rim_lowering_m,
+                radius_m: radius,
+                limit: crate::config::MAX_RIM_LOWERING_OVER_RADIUS,
             });
         }
         self.last = Some(Last {
