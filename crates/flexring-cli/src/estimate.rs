@@ -143,7 +143,7 @@ impl Output<'_> {
         match &r.estimate {
             Ok(e) => writeln!(
                 self.w,
-                "{rev},{t:.6},{:.3},{:.3},{:.3},{:.3},{},{:.6},{:.7},{:.6e},{}",
+                "{rev},{t:.6},{:.3},{:.3},{:.3},{:.3},{},{:.6},{:.7},{:.6e},{},",
                 e.fz_n,
                 e.fz_se_n,
                 e.fx_n,
@@ -155,19 +155,14 @@ impl Output<'_> {
                 e.rms,
                 flag_text(e.flags)
             )?,
-            Err(e) => {
-                let faults: Vec<&str> = flags::names(r.faults).collect();
-                let prefix = if faults.is_empty() {
-                    String::new()
-                } else {
-                    format!("{}|", faults.join("|"))
-                };
-                writeln!(
-                    self.w,
-                    "{rev},{t:.6},,,,,,,,,{prefix}error: {}",
-                    e.to_string().replace(',', ";")
-                )?
-            }
+            // No estimate: the flags cell keeps to flag names (the faults of the
+            // revolution, empty when none), the message goes in its own quoted cell.
+            Err(e) => writeln!(
+                self.w,
+                "{rev},{t:.6},,,,,,,,,{},\"{}\"",
+                flags::names(r.faults).collect::<Vec<_>>().join("|"),
+                e.to_string().replace('"', "\"\"")
+            )?,
         }
         self.w.flush()?;
         Ok(())

@@ -5,7 +5,7 @@ use flexring::inverse::estimate::flags;
 
 /// The CSV columns of `flexring estimate`, one line per revolution.
 pub(crate) const ESTIMATE_HEADER: &str =
-    "rev,t_s,fz_n,fz_se_n,fx_n,fx_se_n,slip,contact_length_m,rim_lowering_m,rms,flags";
+    "rev,t_s,fz_n,fz_se_n,fx_n,fx_se_n,slip,contact_length_m,rim_lowering_m,rms,flags,error";
 
 /// `flexring help estimate`'s output paragraph: the columns and every flag, from their tables.
 pub(crate) fn estimate_output_help() -> String {
@@ -15,7 +15,7 @@ pub(crate) fn estimate_output_help() -> String {
         .collect();
     format!(
         "Output, one line per revolution: CSV ({ESTIMATE_HEADER}; flags `ok` or names joined \
-         by `|`) or JSON lines (every field of the estimate; flags a list of names). Flags: {} \
+         by `|`, error empty or why the revolution has no estimate) or JSON lines (every field of the estimate; flags a list of names). Flags: {} \
          (with sliding the slip is empty: not identifiable).",
         names.join(", ")
     )

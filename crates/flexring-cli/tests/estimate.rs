@@ -46,7 +46,7 @@ fn one_line_per_revolution_from_a_file_and_from_stdin() {
     let text = String::from_utf8(o.stdout).unwrap();
     assert_eq!(
         text.lines().next().unwrap(),
-        "rev,t_s,fz_n,fz_se_n,fx_n,fx_se_n,slip,contact_length_m,rim_lowering_m,rms,flags"
+        "rev,t_s,fz_n,fz_se_n,fx_n,fx_se_n,slip,contact_length_m,rim_lowering_m,rms,flags,error"
     );
     let r = rows(&text);
     assert!(r.len() >= 5, "{text}");

@@ -372,3 +372,32 @@ fn the_wheel_angle_integrates_the_speed() {
     let th2 = a.advance(12.0, 0.1).unwrap();
     assert!((th2 - th - 12.0 * 0.1 / 0.25).abs() < 1e-12, "{th2}");
 }
+
+/// A revolution without an estimate is written with the keys of every row: `flags` (its
+/// faults, as names) and `error`, not a key of its own (`faults`, #24 item 21).
+#[cfg(feature = "serde")]
+#[test]
+fn a_revolution_without_an_estimate_has_flags_and_an_error() {
+    let r = Revolution {
+        rev: 3,
+        t_s: 0.25,
+        first_sample: 100,
+        samples: 900,
+        faults: flags::DROPOUT | flags::PARSE_ERROR,
+        estimate: Err(flexring::Error::InvalidChoice {
+            name: "signal",
+            reason: "too short",
+        }),
+    };
+    let v: serde_json::Value = serde_json::to_value(&r).unwrap();
+    assert_eq!(
+        v["flags"],
+        serde_json::json!(["dropout", "parse_error"]),
+        "{v}"
+    );
+    assert!(v["error"].as_str().unwrap().contains("too short"), "{v}");
+    assert!(v.get("faults").is_none(), "{v}");
+    let clean = Revolution { faults: 0, ..r };
+    let v: serde_json::Value = serde_json::to_value(&clean).unwrap();
+    assert_eq!(v["flags"], serde_json::json!([]), "{v}");
+}

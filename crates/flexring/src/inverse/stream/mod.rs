@@ -139,8 +139,13 @@ impl serde::Serialize for Revolution {
             samples: usize,
             #[serde(flatten)]
             estimate: Option<&'a Estimate>,
-            #[serde(serialize_with = "flags::serialize", skip_serializing_if = "no_faults")]
-            faults: u32,
+            // An error row's flags (its faults) under the key every row has, `flags`.
+            #[serde(
+                rename = "flags",
+                serialize_with = "error_flags",
+                skip_serializing_if = "Option::is_none"
+            )]
+            faults: Option<u32>,
             #[serde(skip_serializing_if = "Option::is_none")]
             error: Option<String>,
         }
@@ -151,11 +156,7 @@ impl serde::Serialize for Revolution {
             samples: self.samples,
             estimate: self.estimate.as_ref().ok(),
             // With an estimate its flags hold the faults.
-            faults: if self.estimate.is_ok() {
-                0
-            } else {
-                self.faults
-            },
+            faults: self.estimate.is_err().then_some(self.faults),
             error: self.estimate.as_ref().err().map(ToString::to_string),
         }
         .serialize(s)
@@ -163,8 +164,11 @@ impl serde::Serialize for Revolution {
 }
 
 #[cfg(feature = "serde")]
-fn no_faults(f: &u32) -> bool {
-    *f == 0
+fn error_flags<S: serde::Serializer>(
+    bits: &Option<u32>,
+    s: S,
+) -> core::result::Result<S::Ok, S::Error> {
+    flags::serialize(&bits.unwrap_or(0), s)
 }
 
 /// The wheel angle integrated from a speed signal by the trapezoidal rule, for
