@@ -427,7 +427,8 @@ extern "C" {
 /*
  The number of modes that converges the strain of a tire (`max(120, 8·√(p0·b·R³/EI))`:
  strain within 0.5 % of a 2000-mode result, peak angles within 2 mrad), the default of
- every interface; 0 for a NULL `params`.
+ every interface; 0 for a NULL `params` or invalid ones (then
+ `flexring_last_error_message` says why).
  */
 uint32_t flexring_converged_modes(const struct FlexringParams *params);
 
@@ -479,7 +480,8 @@ enum FlexringStatus flexring_solve(struct FlexringModel *model,
 /*
  Evaluates the last solve's w \[m\], v \[m\] and strain \[-\] (at offset `y` \[m\] from the
  mid-surface, outward) at `n` angles `phi` \[rad\] into the caller's buffers of length `n`.
- Allocation-free.
+ Allocation-free. Before any successful solve: `FLEXRING_STATUS_INVALID_ARGUMENT` (there is
+ no response to evaluate).
  */
 enum FlexringStatus flexring_evaluate(const struct FlexringModel *model,
                                       const double *phi,

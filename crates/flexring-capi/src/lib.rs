@@ -4,9 +4,12 @@
 //! cases and evaluate the response into caller buffers; plan a sensor once
 //! (`flexring_sensor_new`) and sample revolutions into caller buffers. Every call returns a
 //! [`FlexringStatus`]; on failure [`flexring_last_error_message`] gives the text (kept in a
-//! fixed thread-local buffer of 512 bytes). No successful call allocates after its `*_new`
-//! (formatting an error message may), and every body runs under `catch_unwind`, so no panic
-//! crosses into C.
+//! fixed thread-local buffer of 512 bytes). No successful call of a model, sensor or
+//! estimator allocates after its `*_new` (formatting an error message may), and every body
+//! runs under `catch_unwind`, so no panic crosses into C. A stream's pushes allocate only
+//! while they warm up (their buffers grow to the longest revolution seen) or when the caller
+//! leaves more than 64 completed revolutions queued (`capacity` smaller than what a push
+//! completes); warm and drained, they do not (`tests/alloc_free.rs` counts both claims).
 //!
 //! Units are SI; frames and signs are those of the `flexring` crate.
 #![allow(clippy::missing_safety_doc)]

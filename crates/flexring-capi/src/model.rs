@@ -245,7 +245,8 @@ pub unsafe extern "C" fn flexring_solve(
 
 /// Evaluates the last solve's w \[m\], v \[m\] and strain \[-\] (at offset `y` \[m\] from the
 /// mid-surface, outward) at `n` angles `phi` \[rad\] into the caller's buffers of length `n`.
-/// Allocation-free.
+/// Allocation-free. Before any successful solve: `FLEXRING_STATUS_INVALID_ARGUMENT` (there is
+/// no response to evaluate).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_evaluate(
     model: *const FlexringModel,
@@ -272,6 +273,12 @@ pub unsafe extern "C" fn flexring_evaluate(
                 std::slice::from_raw_parts_mut(strain, n),
             )
         };
+        if !m.has_solved() {
+            return Err(invalid(flexring::Error::InvalidChoice {
+                name: "model",
+                reason: "no load case has been solved yet: call flexring_solve first",
+            }));
+        }
         m.response().evaluate(phi, y, w, v, e).map_err(invalid)
     })
 }
@@ -319,5 +326,47 @@ mod tests {
             flexring_model_free(m);
         }
         assert_eq!(message(), "");
+    }
+
+    /// #24, item 22: no zeros with OK before a solve, no mode count for invalid parameters,
+    /// preset names in any case (as the CLI and the FMU take them).
+    #[test]
+    fn what_the_abi_refuses_and_what_it_takes() {
+        let mut m = ptr::null_mut();
+        unsafe {
+            assert_eq!(
+                flexring_model_new_preset(c"TABLE2".as_ptr(), 0.0, 30, 100, &mut m),
+                FlexringStatus::Ok
+            );
+            let phi = [0.0];
+            let (mut w, mut v, mut e) = ([7.0], [7.0], [7.0]);
+            let status = flexring_evaluate(
+                m,
+                phi.as_ptr(),
+                1,
+                0.0,
+                w.as_mut_ptr(),
+                v.as_mut_ptr(),
+                e.as_mut_ptr(),
+            );
+            assert_eq!(status, FlexringStatus::InvalidArgument);
+            assert!(
+                message().contains("no load case has been solved"),
+                "{}",
+                message()
+            );
+            flexring_model_free(m);
+            let mut p = FlexringParams::from(Params::default());
+            assert_eq!(
+                flexring_params_preset(c"Int1".as_ptr(), &mut p),
+                FlexringStatus::Ok
+            );
+            let good = crate::modes::flexring_converged_modes(&p);
+            assert_eq!(good, 674);
+            p.ei = -1.0;
+            assert_eq!(crate::modes::flexring_converged_modes(&p), 0);
+            assert!(message().contains("ei"), "{}", message());
+            assert_eq!(crate::modes::flexring_converged_modes(ptr::null()), 0);
+        }
     }
 }

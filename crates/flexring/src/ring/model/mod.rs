@@ -197,9 +197,17 @@ impl Model {
     }
 
     /// The response of the last solve; evaluate it with
-    /// [`ModalResponse::evaluate`] or a [`crate::response::GridEvaluator`].
+    /// [`ModalResponse::evaluate`] or a [`crate::response::GridEvaluator`]. Before any
+    /// successful solve it is the undeformed ring (every coefficient 0): see
+    /// [`Model::has_solved`].
     pub fn response(&self) -> &ModalResponse {
         &self.response
+    }
+
+    /// Whether a solve has succeeded on this model, so that [`Model::response`] is a load
+    /// case's and not the undeformed ring.
+    pub fn has_solved(&self) -> bool {
+        self.last.is_some()
     }
 
     /// The self-consistent geometric patch for a vertical load `fz` \[N\]
