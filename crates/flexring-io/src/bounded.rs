@@ -51,3 +51,8 @@ pub fn read_text_at_most(path: &Path, max: u64) -> Result<String> {
         )
     })
 }
+
+/// The most bytes a file may hold before its header (a record's `# key=value` lines, a case
+/// table's comments): 1 MiB, some ten thousand condition lines. Beyond it the file is
+/// refused, rather than read into memory line by line.
+pub const MAX_PREAMBLE_BYTES: usize = 1 << 20;

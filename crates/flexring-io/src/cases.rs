@@ -9,14 +9,23 @@ pub const MAX_CASE_ROWS: usize = 10_000_000;
 
 /// Columns of a case table: each a key ([`flexring_sweep::SWEEP_KEYS`]) and its values as
 /// text cells, with the line of each row (for the errors).
-fn cases_from_cells(path: &str, names: &[String], rows: &[CellRow]) -> Result<Cases> {
+fn cases_from_cells(
+    path: &str,
+    header_line: usize,
+    names: &[String],
+    rows: &[CellRow],
+) -> Result<Cases> {
     let mut axes = Vec::with_capacity(names.len());
     for (c, name) in names.iter().enumerate() {
-        let key = SweepKey::from_name(name.trim()).map_err(|e| {
+        let key = SweepKey::from_name(name.trim()).map_err(|_| {
             crate::record_error(
                 path,
-                1,
-                format!("column `{}`: {e}", crate::reader::quote(name)),
+                header_line,
+                format!(
+                    "column `{}` is not a sweep key (known: {})",
+                    crate::reader::quote(name),
+                    flexring_sweep::SWEEP_KEYS.join(", ")
+                ),
             )
         })?;
         let values = if key == SweepKey::Preset {
@@ -65,7 +74,7 @@ pub fn read_cases(path: &str) -> Result<Cases> {
         #[cfg(feature = "parquet")]
         {
             let (names, rows) = crate::parquet_io::read_cells(path, MAX_CASE_ROWS)?;
-            return cases_from_cells(path, &names, &rows);
+            return cases_from_cells(path, 0, &names, &rows);
         }
         #[cfg(not(feature = "parquet"))]
         return Err(crate::record_error(
@@ -82,23 +91,77 @@ pub fn read_cases(path: &str) -> Result<Cases> {
     cases_from_csv(std::io::Read::take(file, crate::MAX_TEXT_BYTES), path)
 }
 
-/// A CSV case table from `reader` (called `path` in errors), as [`read_cases`] reads it.
+/// A CSV case table from `reader` (called `path` in errors), as [`read_cases`] reads it: a
+/// header of keys after any `#` lines (at most [`crate::MAX_PREAMBLE_BYTES`] of them), cells
+/// separated by commas, semicolons or tabs (the header's most frequent), lines of at most
+/// [`crate::reader::MAX_LINE_BYTES`], at most [`MAX_CASE_ROWS`] cases. Errors name the line
+/// and quote at most 80 characters of it.
 pub fn cases_from_csv(reader: impl std::io::Read, path: &str) -> Result<Cases> {
-    let mut r = csv::ReaderBuilder::new()
+    use crate::reader::{LineLimit, detect_delimiter, read_line};
+    let mut r = std::io::BufReader::new(reader);
+    let (mut buf, mut ln, mut preamble) = (vec![], 0, 0);
+    let header = loop {
+        ln += 1;
+        if read_line(&mut r, path, ln, &mut buf)?.is_none() {
+            return Err(crate::record_error(path, 0, "no header line".into()));
+        }
+        preamble += buf.len();
+        if preamble > crate::MAX_PREAMBLE_BYTES {
+            return Err(crate::record_error(
+                path,
+                ln,
+                format!(
+                    "more than {} bytes before the header line",
+                    crate::MAX_PREAMBLE_BYTES
+                ),
+            ));
+        }
+        let text = String::from_utf8_lossy(&buf).into_owned();
+        let t = text.trim().trim_start_matches('\u{feff}');
+        if !t.is_empty() && !t.starts_with('#') {
+            break t.to_string();
+        }
+    };
+    let delimiter = detect_delimiter(&header);
+    let cells = |line: &str| -> Vec<String> {
+        line.split(delimiter as char)
+            .map(|c| c.trim().trim_matches('"').to_string())
+            .collect()
+    };
+    let names = cells(&header);
+    let mut rdr = csv::ReaderBuilder::new()
+        .delimiter(delimiter)
+        .has_headers(false)
+        .flexible(true)
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
-        .from_reader(std::io::BufReader::new(reader));
-    let bad = |line: usize, e: csv::Error| crate::record_error(path, line, e.to_string());
-    let names: Vec<String> = r
-        .headers()
-        .map_err(|e| bad(1, e))?
-        .iter()
-        .map(|h| h.trim_start_matches('\u{feff}').to_string())
-        .collect();
+        .from_reader(LineLimit::new(r));
     let mut rows = Vec::new();
-    for rec in r.records() {
-        let rec = rec.map_err(|e| bad(0, e))?;
-        let line = rec.position().map_or(0, |p| p.line() as usize);
+    let mut rec = csv::StringRecord::new();
+    loop {
+        let more = rdr.read_record(&mut rec).map_err(|e| {
+            let line = e.position().map_or(0, |p| p.line() as usize + ln);
+            crate::record_error(path, line, e.to_string())
+        })?;
+        if !more {
+            break;
+        }
+        let line = rec.position().map_or(0, |p| p.line() as usize + ln);
+        if rec.iter().all(str::is_empty) {
+            continue;
+        }
+        if rec.len() != names.len() {
+            return Err(crate::record_error(
+                path,
+                line,
+                format!(
+                    "{} cells where the header has {} (`{}`)",
+                    rec.len(),
+                    names.len(),
+                    crate::reader::quote(&rec.iter().collect::<Vec<_>>().join(","))
+                ),
+            ));
+        }
         if rows.len() >= MAX_CASE_ROWS {
             return Err(crate::record_error(
                 path,
@@ -108,5 +171,5 @@ pub fn cases_from_csv(reader: impl std::io::Read, path: &str) -> Result<Cases> {
         }
         rows.push((line, rec.iter().map(String::from).collect::<Vec<_>>()));
     }
-    cases_from_cells(path, &names, &rows)
+    cases_from_cells(path, ln, &names, &rows)
 }

@@ -45,7 +45,8 @@ pub use parquet_io::{TableWriter, write_parquet};
 pub use table::table_to_csv;
 
 pub use bounded::{
-    MAX_PARAMS_BYTES, MAX_TEXT_BYTES, read_bytes_at_most, read_text, read_text_at_most,
+    MAX_PARAMS_BYTES, MAX_PREAMBLE_BYTES, MAX_TEXT_BYTES, read_bytes_at_most, read_text,
+    read_text_at_most,
 };
 pub(crate) use error::record_error;
 pub use error::{IoError, Result};

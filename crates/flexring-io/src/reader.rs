@@ -376,7 +376,7 @@ pub struct LineLimit<R> {
 }
 
 impl<R> LineLimit<R> {
-    fn new(inner: R) -> LineLimit<R> {
+    pub(crate) fn new(inner: R) -> LineLimit<R> {
         LineLimit {
             inner,
             since_newline: 0,
@@ -449,7 +449,7 @@ pub struct RecordReader<R: BufRead> {
 pub type FileReader = RecordReader<std::io::BufReader<Box<dyn Read>>>;
 
 /// Reads one line (at most [`MAX_LINE_BYTES`]); None at the end.
-fn read_line<R: BufRead>(
+pub(crate) fn read_line<R: BufRead>(
     r: &mut R,
     name: &str,
     ln: usize,
@@ -480,7 +480,7 @@ fn read_line<R: BufRead>(
 
 /// The delimiter of a header line: the most frequent of comma, semicolon and tab outside
 /// quotes (comma when none).
-fn detect_delimiter(line: &str) -> u8 {
+pub(crate) fn detect_delimiter(line: &str) -> u8 {
     let (mut counts, mut quoted) = ([0usize; 3], false);
     for c in line.chars() {
         match c {
@@ -505,10 +505,22 @@ impl<R: BufRead> RecordReader<R> {
         let mut conditions = vec![];
         let mut buf = vec![];
         let mut ln = 0;
+        let mut preamble = 0;
         let header_line = loop {
             ln += 1;
             if read_line(&mut r, name, ln, &mut buf)?.is_none() {
                 return Err(record_error(name, 0, "empty record: no header line".into()));
+            }
+            preamble += buf.len();
+            if preamble > crate::bounded::MAX_PREAMBLE_BYTES {
+                return Err(record_error(
+                    name,
+                    ln,
+                    format!(
+                        "more than {} bytes before the header line",
+                        crate::bounded::MAX_PREAMBLE_BYTES
+                    ),
+                ));
             }
             let text = String::from_utf8_lossy(&buf).into_owned();
             let text = if ln == 1 {

@@ -156,3 +156,59 @@ fn a_records_pressure_is_p0_pa_and_its_old_name_still_reads() {
     let r = crate::parse_record(body, "r", &over).unwrap();
     assert_eq!(r.p0_pa, Some(2e5));
 }
+
+/// Case tables are bounded and say where they are wrong (#24, items 5 and 21): a file
+/// without line ends (`/dev/zero`) is one over-long line, refused at once; a 5 MB header cell
+/// is quoted to 80 characters; `;` and tabs separate cells as in records; errors name the
+/// file line.
+#[test]
+fn case_tables_are_bounded_and_name_their_lines() {
+    use crate::cases_from_csv;
+    let zeros = std::io::Read::take(std::io::repeat(0), 50 << 20);
+    let e = cases_from_csv(zeros, "z.csv").unwrap_err().to_string();
+    assert!(e.contains("z.csv:1") && e.contains("longer than"), "{e}");
+    let big = format!("{}\n1\n", "k".repeat(5 << 20));
+    let e = cases_from_csv(big.as_bytes(), "b.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(e.len() < 400, "{} bytes: {}", e.len(), &e[..200]);
+    let wide = format!("{},fz_n\n1,2\n", "x".repeat(200_000));
+    let e = cases_from_csv(wide.as_bytes(), "w.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("w.csv:1") && e.contains("not a sweep key") && e.len() < 400,
+        "{e}"
+    );
+    for sep in [";", "\t", ","] {
+        let text = format!("# a comment\nfz_n{sep}slip\n1000{sep}0.1\n2000{sep}-0.1\n");
+        let cases = cases_from_csv(text.as_bytes(), "s.csv").unwrap();
+        assert_eq!(cases.len(), 2, "{sep:?}");
+    }
+    let e = cases_from_csv("# c\nfz_n,slip\n1000,0.1\n2000,x\n".as_bytes(), "l.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("l.csv:4"), "{e}");
+    let e = cases_from_csv("fz_n,slip\n1000,0.1,3\n".as_bytes(), "c.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("c.csv:2") && e.contains("3 cells"), "{e}");
+}
+
+/// The lines before a header are bounded (#24, item 6): 3 M condition lines took 357 MB.
+#[test]
+fn the_preamble_is_bounded() {
+    let mut text = String::new();
+    while text.len() <= crate::MAX_PREAMBLE_BYTES {
+        text.push_str("# fz_n=1500\n");
+    }
+    text.push_str("phi_rad,strain\n0,0\n");
+    let e = crate::parse_record(&text, "p.csv", &[])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bytes before the header"), "{e}");
+    let e = crate::cases_from_csv(text.as_bytes(), "p.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bytes before the header"), "{e}");
+}

@@ -28,6 +28,11 @@ pub const CONVERGED_MIN_MODES: usize = 120;
 /// (30), and enough for the point-load convergence studies (≈ 2000).
 pub const MAX_MODES: usize = 20_000;
 
+/// The most samples a planned sensor record may have (`flexring signal`, Python's `signal`,
+/// a sensor plan): 10 million, some 17 minutes at 10 kHz. The CLI holds a record in memory
+/// with its text (about 170 bytes a sample), so this keeps `signal` within some 1.7 GB.
+pub const MAX_RECORD_SAMPLES: usize = 10_000_000;
+
 /// The largest rim lowering a solve may report, as a share of the radius: beyond a quarter
 /// of the radius the ring's deflection is far outside the small-displacement theory the
 /// model is (eq. 1 linearises about the circle; a passenger tire lowers by 5-10 % of R at

@@ -339,3 +339,24 @@ fn a_rim_lowering_beyond_a_quarter_of_the_radius_is_an_error() {
         assert!(s.rim_lowering_m < 0.1 * p.radius, "{load:?}: {s:?}");
     }
 }
+
+/// A planned record is bounded by config::MAX_RECORD_SAMPLES (#24, item 6: `signal` held
+/// 50 million samples at about 170 bytes each).
+#[test]
+fn a_record_beyond_its_sample_cap_is_refused_naming_the_samples() {
+    use flexring::sensor::{Sampling, SensorKind, SensorPlan};
+    let p = table2();
+    let mut s = Sampling::new(&p, 1e6);
+    s.revolutions = 1000.0;
+    let e = SensorPlan::new(&p, 60.0, 30, SensorKind::Strain, &s).unwrap_err();
+    match e {
+        Error::InvalidInput { name, value, .. } => {
+            assert_eq!(name, "samples");
+            assert!(value > flexring::config::MAX_RECORD_SAMPLES as f64);
+        }
+        other => panic!("{other:?}"),
+    }
+    let mut s = Sampling::new(&p, 10_000.0);
+    s.revolutions = 10.0;
+    assert!(SensorPlan::new(&p, 60.0, 30, SensorKind::Strain, &s).is_ok());
+}

@@ -76,11 +76,13 @@ impl SensorPlan {
         let omega = crate::kmh_to_mps(speed_kmh) / params.radius;
         let per_rev = fs * 2.0 * PI / omega;
         let total = revs * per_rev;
-        if total > 5e7 {
+        if total > crate::config::MAX_RECORD_SAMPLES as f64 {
             return Err(Error::InvalidInput {
-                name: "sample_rate_hz",
-                value: fs,
-                reason: "the record would exceed 50 million samples",
+                name: "samples",
+                value: libm::ceil(total),
+                reason: "a record has at most 10 million samples (sample_rate_hz x revolutions x \
+                         the revolution's time, config::MAX_RECORD_SAMPLES): lower the rate or \
+                         the revolutions",
             });
         }
         let n = (libm::ceil(total - 1e-9) as usize).max(1);
