@@ -124,7 +124,10 @@ impl SignalRun {
                 ("p0_pa".into(), format!("{:?}", self.params.p0)),
                 ("fx_n".into(), format!("{:?}", r.summary.fx_n)),
                 ("sensor_offset_m".into(), format!("{:?}", r.sensor_offset_m)),
-                ("params".into(), r.params_source.clone()),
+                (
+                    "params".into(),
+                    flexring_io::self_contained_source(&self.params, &r.params_source),
+                ),
             ]
             .into_iter()
             .chain(self.made_with.iter().cloned())

@@ -29,6 +29,11 @@ pub(crate) struct ParamSource {
     #[arg(long, value_name = "MODEL",
           value_parser = clap::builder::PossibleValuesParser::new(flexring::TreadKind::ALL.map(flexring::TreadKind::name)))]
     pub(crate) tread: Option<String>,
+    /// Read a tire file that a record's `# params=` line names wherever it is (an absolute
+    /// path, `..`). Without it only a file beside the record is read: records come from
+    /// others.
+    #[arg(long)]
+    pub(crate) trust_record_params: bool,
 }
 
 impl ParamSource {
@@ -146,8 +151,12 @@ impl ParamSource {
     pub(crate) fn resolve(&self, tires: &[TireLine], free: &[&str]) -> Result<(Params, String)> {
         let mut named: Option<(Params, &TireLine)> = None;
         for tire in tires {
-            let file = flexring_io::params_from_source(&tire.source, tire.dir.as_deref())
-                .with_context(|| format!("{}: the record's tire", tire.at))?;
+            let file = flexring_io::params_from_record(
+                &tire.source,
+                tire.dir.as_deref(),
+                self.trust_record_params,
+            )
+            .with_context(|| format!("{}: the record's tire", tire.at))?;
             note_once(file.note(&format!("{}: the record's tire", tire.at)));
             let p = file.params;
             match &named {

@@ -618,3 +618,83 @@ fn out_of_range_outputs_are_errors_naming_their_cause() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A record's `# params=` may name a preset, or a file beside the record, unless
+/// --trust-record-params (#24, item 20): `# params=/etc/passwd` was read and its first line
+/// echoed. And a record made from a tire file names its whole tire, so it needs no file.
+#[test]
+fn a_records_tire_line_reads_no_file_outside_its_folder() {
+    let d = temp_dir("hardening-params");
+    let tire = d.join("mine.toml");
+    std::fs::write(
+        &tire,
+        stdout_of(&flexring(&[
+            "params",
+            "--preset",
+            "int1",
+            "--set",
+            "k_w=5.5e5",
+        ])),
+    )
+    .unwrap();
+    let rec = d.join("r.csv");
+    stdout_of(&flexring(&[
+        "signal",
+        "--sensor",
+        "strain",
+        "--params",
+        tire.to_str().unwrap(),
+        "--fz-n",
+        "1500",
+        "--speed-kmh",
+        "60",
+        "--sample-rate-hz",
+        "10000",
+        "--revolutions",
+        "3",
+        "--out",
+        rec.to_str().unwrap(),
+    ]));
+    let text = std::fs::read_to_string(&rec).unwrap();
+    let line = text.lines().find(|l| l.starts_with("# params=")).unwrap();
+    assert!(
+        line.starts_with("# params=table2 b=") && line.contains("k_w=550000.0"),
+        "{line}"
+    );
+    // The record needs no file: the tire file gone, estimate reads the record's tire.
+    std::fs::remove_file(&tire).unwrap();
+    let out = stdout_of(&flexring(&["estimate", "--input", rec.to_str().unwrap()]));
+    assert!(out.lines().count() >= 2, "{out}");
+    let body: String = text
+        .lines()
+        .filter(|l| !l.starts_with("# params="))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let secret = d.join("secret.txt");
+    std::fs::write(&secret, "root:x:0:0:secret line\n").unwrap();
+    for (source, says) in [
+        (secret.to_str().unwrap().to_string(), "plain relative path"),
+        ("../secret.txt".to_string(), "plain relative path"),
+        ("secret.txt".to_string(), "not valid TOML"),
+    ] {
+        let r = d.join("bad.csv");
+        std::fs::write(&r, format!("# params={source}\n{body}")).unwrap();
+        let e = stderr_of_failure(&flexring(&["estimate", "--input", r.to_str().unwrap()]));
+        assert!(e.contains(says), "{source}: {e}");
+        assert!(!e.contains("root:x"), "{source}: the file is echoed: {e}");
+    }
+    // Trusted, a TOML file anywhere is read.
+    std::fs::write(&tire, stdout_of(&flexring(&["params", "--preset", "int1"]))).unwrap();
+    let r = d.join("trusted.csv");
+    std::fs::write(&r, format!("# params={}\n{body}", tire.display())).unwrap();
+    let e = stderr_of_failure(&flexring(&["estimate", "--input", r.to_str().unwrap()]));
+    assert!(e.contains("--trust-record-params"), "{e}");
+    let o = flexring(&[
+        "estimate",
+        "--input",
+        r.to_str().unwrap(),
+        "--trust-record-params",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(&d);
+}

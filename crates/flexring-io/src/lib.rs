@@ -61,6 +61,7 @@ pub use record::{
     record_from_reader,
 };
 pub use tire::{
-    TireFile, defaulted_note, params_from_source, params_from_toml, params_to_toml, read_params,
-    record_tire, tire_from_toml, tire_line, tire_of,
+    TireFile, defaulted_note, params_from_record, params_from_source, params_from_toml,
+    params_to_toml, read_params, record_tire, self_contained_source, tire_from_toml, tire_line,
+    tire_of,
 };

@@ -143,7 +143,26 @@ pub fn read_params(path: &Path) -> Result<TireFile> {
 /// `# params=` line: a preset name (`table2`, `int1`, `int2`) or a TOML parameter file,
 /// then any `key=value` overrides, space separated, e.g. `int1 p0=200000`. A relative file
 /// is looked for as given, then beside the record (`base_dir`). The result is validated.
+/// The source is trusted (a tire the user named): see [`params_from_record`] for a
+/// record's.
 pub fn params_from_source(source: &str, base_dir: Option<&Path>) -> Result<TireFile> {
+    tire_of_source(source, base_dir, true)
+}
+
+/// A record's tire line ([`params_from_source`]'s syntax), read as records from others are:
+/// a file it names must be a plain relative path (no root, no `..`), read beside the record
+/// (`record_dir`; the working folder for standard input), and a file that is not TOML is
+/// refused without quoting it. `trusted` (`--trust-record-params`) reads it as
+/// [`params_from_source`] does.
+pub fn params_from_record(
+    source: &str,
+    record_dir: Option<&Path>,
+    trusted: bool,
+) -> Result<TireFile> {
+    tire_of_source(source, record_dir, trusted)
+}
+
+fn tire_of_source(source: &str, base_dir: Option<&Path>, trusted: bool) -> Result<TireFile> {
     let name = format!("params={source}");
     let mut tokens = source.split_whitespace();
     let first = tokens.next().ok_or_else(|| IoError::Record {
@@ -156,11 +175,37 @@ pub fn params_from_source(source: &str, base_dir: Option<&Path>) -> Result<TireF
         Ok(p) => p.params(),
         Err(_) => {
             let given = Path::new(first);
-            let path = match base_dir {
-                Some(dir) if given.is_relative() && !given.exists() => dir.join(given),
-                _ => given.to_path_buf(),
+            let path = if trusted {
+                match base_dir {
+                    Some(dir) if given.is_relative() && !given.exists() => dir.join(given),
+                    _ => given.to_path_buf(),
+                }
+            } else {
+                let plain = given
+                    .components()
+                    .all(|c| matches!(c, std::path::Component::Normal(_)));
+                if !plain {
+                    return Err(IoError::Record {
+                        path: name,
+                        line: 0,
+                        message: "a record's tire file must be a plain relative path beside the \
+                                  record (no absolute path, no `..`): records come from others; \
+                                  pass --trust-record-params to read it, or --params FILE"
+                            .into(),
+                    });
+                }
+                base_dir.map_or_else(|| given.to_path_buf(), |dir| dir.join(given))
             };
-            let file = read_params(&path)?;
+            let file = match read_params(&path) {
+                // A file that is not TOML is not quoted (it may be anything).
+                Err(IoError::Toml { message, .. }) if !trusted => {
+                    return Err(IoError::Toml {
+                        source_name: path.display().to_string(),
+                        message: message.lines().next().unwrap_or("").to_string(),
+                    });
+                }
+                other => other?,
+            };
             defaulted = file.defaulted;
             file.params
         }
@@ -186,6 +231,23 @@ pub fn params_from_source(source: &str, base_dir: Option<&Path>) -> Result<TireF
         error: source,
     })?;
     Ok(TireFile { params, defaulted })
+}
+
+/// The tire line a record made from `params` writes (`# params=`), so that the record names
+/// its whole tire wherever it goes: `source` itself when it is a preset with overrides (as
+/// [`params_from_source`] reads it), else (a tire file, whose path means nothing on another
+/// machine and that a reader will not open: [`params_from_record`]) the preset `table2`
+/// with every key of `params` as an override, in round-trip notation.
+pub fn self_contained_source(params: &Params, source: &str) -> String {
+    let first = source.split_whitespace().next().unwrap_or("");
+    if Preset::from_name(first).is_ok() {
+        return source.to_string();
+    }
+    let mut out = Preset::Table2.name().to_string();
+    for (key, value) in params.values() {
+        out.push_str(&format!(" {key}={value:?}"));
+    }
+    out
 }
 
 /// The tire source of one record line, if it is a `# params=SOURCE` or `# preset=SOURCE`
