@@ -170,7 +170,7 @@ fn a_speed_or_wheel_angle_column_gives_the_revolutions_their_angle() {
         assert!(rows.len() >= 38, "{column}: {out}");
         for (r, line) in rows.iter().zip(out.lines().skip(1)) {
             assert!((r[2] - 1500.0).abs() < 0.02 * 1500.0, "{column}: {line}");
-            assert!(line.ends_with(",ok"), "{column}: {line}");
+            assert!(line.ends_with(",ok,"), "{column}: {line}");
         }
     }
     std::fs::remove_dir_all(&d).ok();

@@ -355,7 +355,7 @@ fn estimate_with_one_mode_or_an_overflowing_signal_is_no_ok_estimate() {
     let o = flexring(&["estimate", "--input", p.to_str().unwrap()]);
     let out = String::from_utf8_lossy(&o.stdout);
     for l in out.lines().skip(1) {
-        assert!(!l.ends_with(",ok") || !l.contains("inf"), "{l}");
+        assert!(!l.ends_with(",ok,") || !l.contains("inf"), "{l}");
     }
 }
 
@@ -572,7 +572,11 @@ fn out_of_range_outputs_are_errors_naming_their_cause() {
     let d = temp_dir("hardening-range");
     let rec = d.join("r.csv");
     common::int1_strain_record(&rec, &["--revolutions", "2"]);
-    let r = rec.to_str().unwrap();
+    // Without its speed line, so that --speed-kmh gives the speed (a record's own speed and
+    // another on the command line conflict).
+    let norate = d.join("s.csv");
+    common::copy_without(&rec, &norate, "# speed_kmh=");
+    let r = norate.to_str().unwrap();
     for (args, says) in [
         (&["modes", "--set", "ei=1e300"][..], "k_n_n_per_m2"),
         (
@@ -696,5 +700,69 @@ fn a_records_tire_line_reads_no_file_outside_its_folder() {
         "--trust-record-params",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A record's condition and a command-line override that disagree are refused (#24, item
+/// 11): `fit --data r.csv:fz_n=700` on a `# fz_n=500` record fitted ei = 0.47 (true 0.03) and
+/// said converged. The same value is no conflict; a fit that does not fit says so.
+#[test]
+fn a_record_and_the_command_line_that_disagree_are_refused() {
+    let d = temp_dir("hardening-conflict");
+    let rec = d.join("r.csv");
+    common::int1_strain_record(&rec, &["--revolutions", "2"]);
+    let r = rec.to_str().unwrap();
+    let e = stderr_of_failure(&flexring(&[
+        "fit",
+        "--data",
+        &format!("{r}:fz_n=700"),
+        "--fit",
+        "ei",
+    ]));
+    assert!(
+        e.contains("fz_n=1500") && e.contains("fz_n=700") && e.contains("conflict"),
+        "{e}"
+    );
+    let o = flexring(&[
+        "fit",
+        "--data",
+        &format!("{r}:fz_n=1500"),
+        "--fit",
+        "ei",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["converged"], true, "{j}");
+    assert!(
+        j["stop_reason"]
+            .as_str()
+            .unwrap()
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c == '_'),
+        "{j}"
+    );
+    // A record without its load line, given a wrong load: the fit cannot fit it, and says so.
+    let noload = d.join("n.csv");
+    common::copy_without(&rec, &noload, "# fz_n=");
+    let o = flexring(&[
+        "fit",
+        "--data",
+        &format!("{}:fz_n=700", noload.display()),
+        "--fit",
+        "ei",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["converged"], false, "{j}");
+    assert!(j["warnings"].to_string().contains("is not fitted"), "{j}");
     let _ = std::fs::remove_dir_all(&d);
 }

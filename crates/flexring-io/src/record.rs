@@ -214,6 +214,14 @@ fn condition_name(key: &str) -> &str {
         .map_or(key, |(_, new)| new)
 }
 
+/// Whether two values of a condition agree: as numbers to 1e-9 relative, else as text.
+fn same_condition(a: &str, b: &str) -> bool {
+    match (a.trim().parse::<f64>(), b.trim().parse::<f64>()) {
+        (Ok(x), Ok(y)) => (x - y).abs() <= 1e-9 * x.abs().max(y.abs()),
+        _ => a.trim() == b.trim(),
+    }
+}
+
 struct Conditions<'a> {
     by_key: std::collections::BTreeMap<String, (String, usize)>,
     name: &'a str,
@@ -225,7 +233,8 @@ impl<'a> Conditions<'a> {
         overrides: &[(String, String)],
         name: &'a str,
     ) -> Result<Conditions<'a>> {
-        let mut by_key = std::collections::BTreeMap::new();
+        let mut by_key: std::collections::BTreeMap<String, (String, usize)> =
+            std::collections::BTreeMap::new();
         // A key given twice in the file is ambiguous (an override may replace it).
         let mut seen: std::collections::BTreeMap<&str, usize> = std::collections::BTreeMap::new();
         for (k, _, ln) in lines {
@@ -243,6 +252,23 @@ impl<'a> Conditions<'a> {
             .chain(overrides.iter().map(|(k, v)| (k.clone(), v.clone(), 0)))
             .map(|(k, v, ln)| (condition_name(&k).to_string(), v, ln));
         for (k, v, ln) in given {
+            // An override that contradicts the file is refused, as tire conflicts are: a fit
+            // of a 500 N record told 700 N "converged" on a wrong tire (#24, item 11).
+            if ln == 0
+                && let Some((file_value, file_line)) = by_key.get::<String>(&k)
+                && !same_condition(file_value, &v)
+            {
+                return Err(record_error(
+                    name,
+                    *file_line,
+                    format!(
+                        "the record gives `{k}={}` and the command line `{k}={}`: they \
+                         conflict (drop one, or fix the record)",
+                        reader::quote(file_value),
+                        reader::quote(&v)
+                    ),
+                ));
+            }
             if !RECORD_CONDITIONS.contains(&k.as_str()) {
                 return Err(record_error(
                     name,

@@ -86,7 +86,7 @@ pub mod record;
 pub mod sampling;
 
 pub use features::{Features, extract_features};
-pub use noise::{SplitMix64, add_noise, degrade, quantize};
+pub use noise::{SplitMix64, add_noise, degrade, quantize, sample_noise};
 pub use sampling::{Sampling, SensorPlan};
 
 /// Standard gravity \[m/s²\].

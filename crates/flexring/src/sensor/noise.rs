@@ -94,3 +94,21 @@ pub fn degrade(
     }
     Ok(())
 }
+
+/// The sample noise σ of a signal \[its unit\], from the median absolute second difference
+/// `|y_{j+2} − 2y_{j+1} + y_j|`, robust to the signal itself: for white noise the second
+/// difference has standard deviation `√6 σ`, and the median of its absolute value is
+/// `0.6745` of that (hence `1.4826/√6`). `work` holds at least `signal.len()` values; a
+/// signal of fewer than 3 samples has noise 0. Allocation-free.
+pub fn sample_noise(signal: &[f64], work: &mut [f64]) -> f64 {
+    let n = signal.len().min(work.len() + 2);
+    if n < 3 {
+        return 0.0;
+    }
+    let work = &mut work[..n - 2];
+    for j in 0..n - 2 {
+        work[j] = (signal[j + 2] - 2.0 * signal[j + 1] + signal[j]).abs();
+    }
+    let mid = work.len() / 2;
+    1.4826 * *work.select_nth_unstable_by(mid, f64::total_cmp).1 / sqrt(6.0)
+}

@@ -53,9 +53,9 @@ mod solve;
 use quality::extremes;
 use solve::covariance;
 
+pub use crate::sensor::sample_noise;
 pub use quality::{
     MISFIT_ALPHA, MISFIT_Z, SLIDING_FORCE, SLIDING_SLOPE, clipped, misfit_cost, model_error_floor,
-    sample_noise,
 };
 
 /// Estimator set-up.

@@ -666,6 +666,13 @@ impl FitProblem<'_> {
     }
 }
 
+/// A fitted record is a misfit (the fit is not `converged`) when its residual is above this
+/// many times its sample noise ([`crate::sensor::sample_noise`])...
+pub const FIT_MISFIT_NOISE: f64 = 5.0;
+/// ... and above this share of its signal's RMS (a noiseless record's residual is the
+/// model's own discretisation, well below 1 %).
+pub const FIT_MISFIT_SHARE: f64 = 0.05;
+
 /// Fits the parameters `keys` (from [`FITTABLE`]) of `start` to `records`.
 pub fn fit(
     start: &Params,
@@ -709,10 +716,32 @@ pub fn fit(
     }
     let (std_errors, correlation) =
         p.statistics(&mut lm, &theta, best.cost, &values, &mut warnings)?;
-    let converged = best.stop.converged() && !on_bound && std_errors.iter().all(|e| e.is_finite());
     // `statistics` ends with an evaluation at the optimum: the residuals, signals, patches
     // and slips below are those of the solution, not of a Jacobian column.
     let (records_out, rmse) = p.record_fits(&theta, lm.residuals());
+    // A record the optimum does not fit: its residual far above its own sample noise and a
+    // visible share of its signal (a wrong condition, such as fz_n, fits "converged"
+    // otherwise, #24 item 11).
+    let mut misfit = false;
+    let mut work = vec![0.0; records.iter().map(|r| r.y.len()).max().unwrap_or(0)];
+    for (rec, out) in records.iter().zip(&records_out) {
+        let noise = crate::sensor::sample_noise(&rec.y, &mut work);
+        let rms = sqrt(rec.y.iter().map(|v| v * v).sum::<f64>() / rec.y.len().max(1) as f64);
+        if out.rmse > FIT_MISFIT_NOISE * noise && out.rmse > FIT_MISFIT_SHARE * rms {
+            misfit = true;
+            warnings.push(alloc::format!(
+                "`{}` is not fitted: its residual {:.3e} is {:.0} times its sample noise and {:.0} % \
+                 of its signal (RMS): the model does not describe this record (check its \
+                 conditions: fz_n, slip or fx_n, speed_kmh, p0_pa, the sensor)",
+                rec.name,
+                out.rmse,
+                out.rmse / noise.max(f64::MIN_POSITIVE),
+                100.0 * out.rmse / rms
+            ));
+        }
+    }
+    let converged =
+        best.stop.converged() && !on_bound && !misfit && std_errors.iter().all(|e| e.is_finite());
     Ok(FitReport {
         params,
         keys: p.u.keys.clone(),

@@ -90,7 +90,7 @@ impl serde::Serialize for FitReport {
         m.serialize_entry("records", &self.records)?;
         m.serialize_entry("iterations", &self.iterations)?;
         m.serialize_entry("evaluations", &self.evaluations)?;
-        m.serialize_entry("stop_reason", self.stop_reason.describe())?;
+        m.serialize_entry("stop_reason", self.stop_reason.name())?;
         m.serialize_entry("converged", &self.converged)?;
         m.serialize_entry("warnings", &self.warnings)?;
         m.end()
