@@ -102,9 +102,14 @@ pub fn run(a: FitArgs) -> Result<()> {
         ReportFormat::Toml => toml_report(&report, &records, &source, time_ms),
         ReportFormat::Json => json_report(&report, time_ms)?,
     };
+    // The plot's data is checked before the report is written.
+    let fig = a.plot.as_ref().map(|_| figure(&report, &records));
+    if let (Some(path), Some(fig)) = (&a.plot, &fig) {
+        flexring_plot::validate(fig, path)?;
+    }
     flexring_io::write_output(a.out.as_deref(), &text)?;
-    if let Some(path) = &a.plot {
-        flexring_plot::render(&figure(&report, &records), path)?;
+    if let (Some(path), Some(fig)) = (&a.plot, &fig) {
+        flexring_plot::render(fig, path)?;
     }
     eprintln!("{}", human(&report, time_ms));
     for w in &report.warnings {

@@ -185,11 +185,13 @@ fn simulate(a: SimulateArgs) -> Result<()> {
             flexring_io::curves_to_json(&run.curves, &pressure, &run.record)
         }
     };
-    flexring_io::write_output(a.out.as_deref(), &text)?;
+    // The plots' data is checked before any output is written (a plot that cannot be drawn
+    // does not leave --out replaced behind an error).
     let title = plots::case_title(&run.record, &run.params);
+    let mut figures = vec![];
     if let Some(path) = &a.plot {
         let fig = plots::response_figure(&title, &[plots::Curve::new("", &run.curves, 0)]);
-        flexring_plot::render(&fig, path)?;
+        figures.push((fig, path));
     }
     if let Some(path) = &a.plot_shape {
         let fig = plots::shape_figure(
@@ -199,7 +201,14 @@ fn simulate(a: SimulateArgs) -> Result<()> {
             run.record.summary.rim_lowering_m,
             a.shape_scale,
         );
-        flexring_plot::render(&fig, path)?;
+        figures.push((fig, path));
+    }
+    for (fig, path) in &figures {
+        flexring_plot::validate(fig, path)?;
+    }
+    flexring_io::write_output(a.out.as_deref(), &text)?;
+    for (fig, path) in &figures {
+        flexring_plot::render(fig, path)?;
     }
     eprintln!("{}", run.record.one_line());
     Ok(())

@@ -165,6 +165,12 @@ pub fn run(a: SignalArgs) -> Result<()> {
     } else {
         None
     };
+    // The plot's data is checked before any output is written, so that a plot that cannot
+    // be drawn does not leave --out replaced behind an error.
+    let fig = a.plot.as_ref().map(|_| figure(&run));
+    if let (Some(path), Some(fig)) = (&a.plot, &fig) {
+        flexring_plot::validate(fig, path)?;
+    }
     let table = run.table();
     let parquet = a
         .out
@@ -186,8 +192,8 @@ pub fn run(a: SignalArgs) -> Result<()> {
         };
         flexring_io::write_output(a.out.as_deref(), &text)?;
     }
-    if let Some(path) = &a.plot {
-        flexring_plot::render(&figure(&run), path)?;
+    if let (Some(path), Some(fig)) = (&a.plot, &fig) {
+        flexring_plot::render(fig, path)?;
     }
     eprintln!(
         "{} sensor, {} samples at {} Hz ({:.1} per revolution): {}",

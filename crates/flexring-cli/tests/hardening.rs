@@ -606,6 +606,10 @@ fn out_of_range_outputs_are_errors_naming_their_cause() {
             "not one revolution",
         ),
         (
+            &["estimate", "--input", r, "--min-speed-kmh", "0.001"],
+            "raise min_speed_kmh",
+        ),
+        (
             &[
                 "simulate",
                 "--load",
@@ -764,5 +768,39 @@ fn a_record_and_the_command_line_that_disagree_are_refused() {
     let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(j["converged"], false, "{j}");
     assert!(j["warnings"].to_string().contains("is not fitted"), "{j}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A plot that cannot be made fails before --out is written (#24, item 21): the output
+/// already there is left as it was.
+#[test]
+fn a_plot_that_cannot_be_made_leaves_out_untouched() {
+    let d = temp_dir("hardening-plot");
+    let out = d.join("o.csv");
+    let nodir = d.join("missing").join("p.svg");
+    for args in [
+        vec!["simulate", "--modes", "30", "--load-steps", "100"],
+        vec![
+            "signal",
+            "--sensor",
+            "strain",
+            "--sample-rate-hz",
+            "5000",
+            "--speed-kmh",
+            "40",
+        ],
+    ] {
+        std::fs::write(&out, "mine\n").unwrap();
+        let mut a = args.clone();
+        a.extend([
+            "--out",
+            out.to_str().unwrap(),
+            "--plot",
+            nodir.to_str().unwrap(),
+        ]);
+        let e = stderr_of_failure(&flexring(&a));
+        assert!(e.contains("does not exist"), "{args:?}: {e}");
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), "mine\n", "{args:?}");
+    }
     let _ = std::fs::remove_dir_all(&d);
 }

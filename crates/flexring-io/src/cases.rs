@@ -88,7 +88,8 @@ pub fn read_cases(path: &str) -> Result<Cases> {
         action: "read",
         source,
     })?;
-    cases_from_csv(std::io::Read::take(file, crate::MAX_TEXT_BYTES), path)
+    let file = crate::reader::LineEnds::new(std::io::Read::take(file, crate::MAX_TEXT_BYTES));
+    cases_from_csv(file, path)
 }
 
 /// A CSV case table from `reader` (called `path` in errors), as [`read_cases`] reads it: a

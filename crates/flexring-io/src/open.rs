@@ -1,7 +1,7 @@
 //! Opening a record file: CSV or Parquet by its first bytes. Above both readers
 //! ([`crate::reader`] and the Parquet one), so neither needs the other.
 
-use crate::reader::{ColumnOptions, FileReader, RecordReader};
+use crate::reader::{ColumnOptions, FileReader, LineEnds, RecordReader};
 #[cfg(not(feature = "parquet"))]
 use crate::record_error;
 use crate::{IoError, Result};
@@ -16,7 +16,7 @@ pub fn open_record(path: &str, opts: &ColumnOptions) -> Result<FileReader> {
         source,
     };
     if path == "-" {
-        let r: Box<dyn Read> = Box::new(std::io::stdin());
+        let r: Box<dyn Read> = Box::new(LineEnds::new(std::io::stdin()));
         return RecordReader::csv(std::io::BufReader::new(r), "<stdin>", opts);
     }
     let mut f = std::fs::File::open(path).map_err(file_error)?;
@@ -33,7 +33,7 @@ pub fn open_record(path: &str, opts: &ColumnOptions) -> Result<FileReader> {
             "a Parquet file: this build of flexring was made without the `parquet` feature".into(),
         ));
     }
-    let r: Box<dyn Read> = Box::new(head.chain(f));
+    let r: Box<dyn Read> = Box::new(LineEnds::new(head.chain(f)));
     RecordReader::csv(std::io::BufReader::new(r), path, opts)
 }
 

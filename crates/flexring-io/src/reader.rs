@@ -420,6 +420,50 @@ impl<R: Read> Read for LineLimit<R> {
     }
 }
 
+/// A reader that ends lines as the rest of flexring reads them: a lone CR (old Mac files)
+/// becomes LF, and CR LF one LF, so that a CR-only file is read line by line (it was one
+/// line: "0 samples") and line numbers stay those of the file.
+pub struct LineEnds<R> {
+    inner: R,
+    after_cr: bool,
+}
+
+impl<R> LineEnds<R> {
+    /// Wraps `inner`.
+    pub fn new(inner: R) -> LineEnds<R> {
+        LineEnds {
+            inner,
+            after_cr: false,
+        }
+    }
+}
+
+impl<R: Read> Read for LineEnds<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        loop {
+            let n = self.inner.read(buf)?;
+            if n == 0 {
+                return Ok(0);
+            }
+            let mut kept = 0;
+            for i in 0..n {
+                let b = buf[i];
+                let after_cr = std::mem::replace(&mut self.after_cr, b == b'\r');
+                match b {
+                    // The LF of a CR LF: the CR already ended the line.
+                    b'\n' if after_cr => continue,
+                    b'\r' => buf[kept] = b'\n',
+                    _ => buf[kept] = b,
+                }
+                kept += 1;
+            }
+            if kept > 0 {
+                return Ok(kept);
+            }
+        }
+    }
+}
+
 /// Where rows come from: a CSV stream or a Parquet table.
 enum Rows<R: BufRead> {
     Csv {

@@ -56,16 +56,17 @@ pub fn read_record(
 
 /// Parses a measurement record: a CSV with a header, preceded by optional `# key=value`
 /// condition lines (what `flexring signal` writes), e.g. `# fz_n=500`, `# speed_kmh=10`,
-/// `# p0=1e5`, `# slip=0` or `# fx_n=-510`, `# signal=strain`. `overrides` (from the command
-/// line) win over the file's lines. Read by [`reader::RecordReader`] with the default
-/// column options (see [`record_from_reader`]).
+/// `# p0_pa=1e5`, `# slip=0` or `# fx_n=-510`, `# signal=strain`. `overrides` (from the
+/// command line) add conditions; one that contradicts the file's is an error. Read by
+/// [`reader::RecordReader`] with the default column options (see [`record_from_reader`]);
+/// lines may end in LF, CR LF or CR.
 pub fn parse_record(
     text: &str,
     name: &str,
     overrides: &[(String, String)],
 ) -> Result<flexring::inverse::identify::Record> {
-    let mut r =
-        reader::RecordReader::csv(text.as_bytes(), name, &reader::ColumnOptions::default())?;
+    let bytes = std::io::BufReader::new(reader::LineEnds::new(text.as_bytes()));
+    let mut r = reader::RecordReader::csv(bytes, name, &reader::ColumnOptions::default())?;
     record_from_reader(&mut r, overrides)
 }
 

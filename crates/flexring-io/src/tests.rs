@@ -212,3 +212,31 @@ fn the_preamble_is_bounded() {
         .to_string();
     assert!(e.contains("bytes before the header"), "{e}");
 }
+
+/// Lines end in LF, CR LF or a lone CR (#24, item 21: a CR-only file read as "0 samples"),
+/// and line numbers are the file's whichever it is.
+#[test]
+fn records_with_any_line_end_read_alike() {
+    let mut lf = String::from("# fz_n=1500\nphi_rad,strain\n");
+    for i in 0..20 {
+        lf.push_str(&format!(
+            "{},{}\n",
+            -1.0 + 0.1 * i as f64,
+            1e-3 * (i % 3) as f64
+        ));
+    }
+    let want = crate::parse_record(&lf, "r", &[]).unwrap();
+    for end in ["\r\n", "\r"] {
+        let text = lf.replace('\n', end);
+        let r = crate::parse_record(&text, "r", &[]).unwrap();
+        assert_eq!(
+            (r.x.clone(), r.y.clone()),
+            (want.x.clone(), want.y.clone()),
+            "{end:?}"
+        );
+        // A bad cell on file line 8 is reported there.
+        let bad = text.replacen("-0.5,", "-0.5x,", 1);
+        let e = crate::parse_record(&bad, "r", &[]).unwrap_err().to_string();
+        assert!(e.contains("r:8"), "{end:?}: {e}");
+    }
+}

@@ -138,15 +138,29 @@ fn register_font() {
     });
 }
 
-/// Checks that `path` names a format [`render`] can write (`.svg` or `.png`), so that callers
-/// can refuse a bad name before doing any work.
+/// Checks that `path` names a format [`render`] can write (`.svg` or `.png`) in a folder that
+/// exists, so that callers can refuse a bad name before doing any work.
 pub fn check_path(path: &Path) -> Result<()> {
-    match format_of(path) {
-        Some(_) => Ok(()),
-        None => Err(PlotError::Format {
+    if format_of(path).is_none() {
+        return Err(PlotError::Format {
             path: path.display().to_string(),
-        }),
+        });
     }
+    // The folder must exist: found now, before a command writes its other outputs.
+    match path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(dir) if !dir.is_dir() => Err(PlotError::Draw {
+            path: path.display().to_string(),
+            message: format!("the folder {} does not exist", dir.display()),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// Whether `figure` can be drawn to `path` ([`render`]'s checks of the data, without
+/// drawing), so that a command checks its plot before it writes its other outputs.
+pub fn validate(figure: &Figure, path: &Path) -> Result<()> {
+    check_path(path)?;
+    check(figure, &path.display().to_string())
 }
 
 #[derive(Clone, Copy)]

@@ -276,10 +276,13 @@ impl StreamEstimator {
         let period = |kmh: f64| 2.0 * PI * r * fs / crate::kmh_to_mps(kmh);
         let max_period = libm::ceil(period(stream.min_speed_kmh)) as usize;
         if max_period > 4_000_000 {
+            // The lowest speed is what sets the longest revolution (a 0.001 km/h one blamed
+            // the sample rate, #24 item 21).
             return Err(Error::InvalidInput {
-                name: "sample_rate_hz",
-                value: fs,
-                reason: "a revolution at the lowest speed would exceed 4 million samples",
+                name: "min_speed_kmh",
+                value: stream.min_speed_kmh,
+                reason: "at this lowest speed a revolution would exceed 4 million samples at the \
+                         sample rate: raise min_speed_kmh (or lower sample_rate_hz)",
             });
         }
         if max_period < 64 {
