@@ -40,8 +40,13 @@ FMU_DIR = Path(os.environ.get("FLEXRING_FMU_DIR", ROOT / "target" / "fmu"))
 SENSOR = FMU_DIR / "flexring_sensor.fmu"
 HEADER = ROOT / "crates" / "flexring-capi" / "include" / "flexring.h"
 
-# The load every interface simulates: the CLI's default.
+# The load every interface simulates: the CLI's default, or the case's own `fz_n` (a tire
+# so small that the default load deflects it beyond the linear ring theory).
 FZ_N = flexring._flexring.DEFAULTS["fz_n"]
+
+
+def load_of(case):
+    return case.get("fz_n", FZ_N)
 
 CASES = json.loads(TABLE.read_text())["cases"]
 INTERFACES = ["python", "python_toml", "cli", "c", "fmu"]
@@ -98,7 +103,7 @@ def python_verdict(case, tmp_path):
             except ValueError as e:
                 return False, f"Params({list(kw)}): {e}"
         try:
-            flexring.Model(p).simulate(fz_n=FZ_N)
+            flexring.Model(p).simulate(fz_n=load_of(case))
         except ValueError as e:
             return False, f"simulate: {e}"
     return True, "accepted"
@@ -121,7 +126,7 @@ def python_toml_verdict(case, tmp_path):
 def cli_verdict(case, tmp_path):
     assert Path(BIN).is_file(), f"{BIN}: build it (cargo build --release -p flexring-cli)"
     path = write_toml(case, tmp_path)
-    out = subprocess.run([BIN, "simulate", "--params", str(path), "--fz-n", repr(FZ_N),
+    out = subprocess.run([BIN, "simulate", "--params", str(path), "--fz-n", repr(load_of(case)),
                           "--format", "json"], capture_output=True, text=True)
     if out.returncode != 0:
         return False, f"exit {out.returncode}: {out.stderr.strip()}"
@@ -188,7 +193,7 @@ def c_verdict(case, tmp_path):
     if status != 0:
         return False, f"flexring_model_new: status {status}: {lib.flexring_last_error_message().decode()}"
     try:
-        load_case = FlexringLoadCase(fz_n=FZ_N, slip=0.0, load=0, patch_half_angle_rad=0.0)
+        load_case = FlexringLoadCase(fz_n=load_of(case), slip=0.0, load=0, patch_half_angle_rad=0.0)
         summary = ctypes.create_string_buffer(4096)  # larger than FlexringSummary
         status = lib.flexring_solve(model, ctypes.byref(load_case), summary)
         if status != 0:
@@ -213,7 +218,7 @@ def fmu():
     return _fmu
 
 
-def fmu_run(preset, order):
+def fmu_run(preset, order, fz_n):
     """Sets the tire on a new sensor instance and initialises it; (accepted, what)."""
     md, unzipped = fmu()
     vr = {v.name: v.valueReference for v in md.modelVariables}
@@ -239,6 +244,8 @@ def fmu_run(preset, order):
             name = "p0_pa" if k == "p0" else k
             step = f"fmi2SetReal({name}={v})"
             s.setReal([vr[name]], [v])
+        step = f"fmi2SetReal(fz_n={fz_n})"
+        s.setReal([vr["fz_n"]], [fz_n])
         step = "fmi2ExitInitializationMode"
         s.exitInitializationMode()
         step = "fmi2DoStep"
@@ -254,7 +261,7 @@ def fmu_run(preset, order):
 def fmu_verdict(case, tmp_path):
     preset, keys = tire(case)
     for order in orders(keys):
-        ok, what = fmu_run(preset, order)
+        ok, what = fmu_run(preset, order, load_of(case))
         if not ok:
             return False, f"{[k for k, _ in order]}: {what}"
     return True, "initialised"
