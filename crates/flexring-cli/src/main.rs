@@ -25,6 +25,9 @@ use args::*;
 
 fn main() {
     let cli = Cli::parse();
+    // SIGINT and SIGTERM remove the temporary files of writes under way (a sweep stops after
+    // its cases in progress and finishes its output instead).
+    flexring_io::interrupt::install();
     let result = match cli.command {
         Command::Simulate(a) => simulate(a),
         Command::Signal(a) => signal::run(a),

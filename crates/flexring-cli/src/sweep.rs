@@ -156,11 +156,13 @@ pub fn run(a: SweepArgs) -> Result<()> {
         .out
         .as_ref()
         .map_or("standard output".to_string(), |p| p.display().to_string());
-    if stop.load(Ordering::Relaxed) && done < n {
+    if stop.load(Ordering::Relaxed) {
+        // Interrupted (SIGINT or SIGTERM): the output is finished, with the cases done; the
+        // status says so even when every case was done.
         eprintln!(
             "interrupted: {done} of {n} cases ({errors} error rows) in {secs:.2} s; {to} holds them"
         );
-        std::process::exit(130);
+        std::process::exit(flexring_io::interrupt::exit_code().unwrap_or(130));
     }
     eprintln!(
         "sweep: {done} cases ({errors} error rows) in {secs:.2} s, {:.0} cases/s, on {} threads -> {to}",

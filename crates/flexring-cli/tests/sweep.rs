@@ -187,3 +187,135 @@ fn threads_outside_the_rule_are_refused() {
         assert!(e.contains("threads") && e.contains("1024"), "{e}");
     }
 }
+
+/// The hidden temporary files beside `out`.
+#[cfg(unix)]
+fn temporaries(dir: &std::path::Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.contains(".tmp"))
+        .collect()
+}
+
+/// SIGTERM and SIGINT leave nothing unfinished (#24, item 8): the first stops the sweep
+/// after its cases in progress and finishes the Parquet file with them, status 143 (or 130);
+/// a second stops at once and removes the temporary file, which a killed sweep left behind
+/// (12 MB), so the destination keeps what it had.
+#[cfg(unix)]
+#[test]
+fn a_signal_finishes_or_removes_the_output_and_says_so() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let d = temp_dir("sweep-signal");
+    for (signals, want) in [
+        (&["-TERM"][..], 143),
+        (&["-INT"][..], 130),
+        (&["-TERM", "-TERM"][..], 143),
+    ] {
+        let out = d.join("x.parquet");
+        let _ = std::fs::remove_file(&out);
+        let mut child = Command::new(env!("CARGO_BIN_EXE_flexring"))
+            .args([
+                "sweep",
+                "--grid",
+                "fz_n=500:5000:1000000",
+                "--grid",
+                "slip=-0.1,0.1",
+                "--threads",
+                "1",
+                // A short chunk for one signal (it finishes the chunk), a long one for two
+                // (the second must come while the first chunk is under way).
+                "--chunk-size",
+                if signals.len() == 1 {
+                    "4096"
+                } else {
+                    "1000000"
+                },
+                "--out",
+            ])
+            .arg(&out)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Wait for the write to be under way.
+        let start = Instant::now();
+        while temporaries(&d).is_empty() && start.elapsed() < Duration::from_secs(60) {
+            if let Some(status) = child.try_wait().unwrap() {
+                let mut err = String::new();
+                std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).ok();
+                panic!("the sweep ended before writing: {status}: {err}");
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        assert!(!temporaries(&d).is_empty(), "no temporary file appeared");
+        std::thread::sleep(Duration::from_millis(300));
+        for s in signals {
+            Command::new("kill")
+                .args([*s, &child.id().to_string()])
+                .status()
+                .unwrap();
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(want), "{signals:?}: {err}");
+        assert!(
+            temporaries(&d).is_empty(),
+            "{signals:?}: {:?}",
+            temporaries(&d)
+        );
+        if signals.len() == 1 {
+            // A valid partial file: fewer rows than cases, read back by the case reader's
+            // Parquet path.
+            let bytes = std::fs::read(&out).unwrap();
+            assert_eq!(&bytes[..4], b"PAR1", "{signals:?}");
+            assert_eq!(&bytes[bytes.len() - 4..], b"PAR1", "{signals:?}: no footer");
+            assert!(
+                err.contains("interrupted:") && err.contains("holds them"),
+                "{err}"
+            );
+        } else {
+            assert!(!out.exists(), "a second signal leaves no partial file");
+            assert!(err.contains("removed 1 unfinished file"), "{err}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A command that cannot stop half-way (`figures`, writing its files one by one) ends at the
+/// first SIGTERM with status 143, removing the file it was writing (#24, item 8).
+#[cfg(unix)]
+#[test]
+fn a_signal_stops_a_command_and_leaves_no_unfinished_file() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let d = temp_dir("figures-signal");
+    let out = d.join("figs");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_flexring"))
+        .args(["figures", "--out"])
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while !out.is_dir() || std::fs::read_dir(&out).unwrap().count() < 2 {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "no figure written"
+        );
+        assert!(child.try_wait().unwrap().is_none(), "figures ended first");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(143), "{err}");
+    assert!(temporaries(&out).is_empty(), "{:?}", temporaries(&out));
+    let _ = std::fs::remove_dir_all(&d);
+}

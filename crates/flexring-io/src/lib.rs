@@ -8,7 +8,7 @@
 //! | `error` | [`IoError`], the one error type |
 //! | `bounded` | bounded reads |
 //! | [`files`] | atomic writes, never over what the command did not write |
-//! | [`interrupt`] | Ctrl-C as a flag that long commands poll |
+//! | [`interrupt`] | SIGINT and SIGTERM: unfinished files removed, or a flag long commands poll |
 //! | `table` | the column tables of sweeps as CSV; a case table's cells |
 //! | [`reader`] | the one record reader: CSV as people have it, its columns and conditions |
 //! | `parquet_io` | Parquet records and tables (feature `parquet`) |
