@@ -247,3 +247,56 @@ fn a_small_lone_spike_is_repaired() {
     assert_eq!(hit.len(), 1, "{hit:?}");
     assert!(hit[0].0 <= at && at < hit[0].0 + hit[0].1, "{hit:?}");
 }
+
+/// A standstill whose sensor reads one constant value (an ADC at rest) is visible and costs
+/// only its own revolutions (#24, item 12): its zero noise let the samples before it pass for
+/// passages after a re-detection, and the stream never recovered (24 of 31 revolutions
+/// flagged); and a standstill left no row at all ("16 revolutions, 16 ok" for 18). A long
+/// one (3 s) is one row flagged `standstill` without an estimate; a short one (1 s) flags
+/// the two revolutions around it.
+#[test]
+fn a_constant_standstill_is_one_flagged_row_and_the_stream_recovers() {
+    use flexring::inverse::estimate::flags;
+    let p = Preset::Int1.params();
+    let clean =
+        flexring::sensor::record::strain_record(&p, 1500.0, |_| 60.0, 2.0, FS, 0.01).unwrap();
+    let at = 8000;
+    for (seconds, rows_without) in [(3.0, 1), (1.0, 0)] {
+        let mut y = clean.clone();
+        let still = vec![y[at]; (seconds * FS) as usize];
+        y.splice(at..at, still);
+        let revs = run(&p, &y);
+        let standstill: Vec<&Revolution> = revs
+            .iter()
+            .filter(|r| {
+                r.faults & flags::STANDSTILL != 0
+                    || r.estimate
+                        .as_ref()
+                        .is_ok_and(|e| e.flags & flags::STANDSTILL != 0)
+            })
+            .collect();
+        assert!(!standstill.is_empty(), "{seconds} s: no standstill flag");
+        let without = revs.iter().filter(|r| r.estimate.is_err()).count();
+        assert_eq!(without, rows_without, "{seconds} s");
+        // Every revolution clear of the standstill is estimated as on the clean record.
+        let per_rev = 2.0 * PI * p.radius / flexring::kmh_to_mps(60.0) * FS;
+        let clear = |r: &Revolution| {
+            let (a, b) = (r.first_sample as f64, (r.first_sample + r.samples) as f64);
+            b + per_rev < at as f64 || a > at as f64 + seconds * FS + per_rev
+        };
+        let mut after = 0;
+        for r in revs.iter().filter(|r| clear(r)) {
+            let e = r.estimate.as_ref().unwrap();
+            assert_eq!(e.flags, 0, "{seconds} s: rev {}: {:?}", r.rev, r);
+            assert!(
+                (e.fz_n - 1500.0).abs() < 0.02 * 1500.0,
+                "{seconds} s: {r:?}"
+            );
+            after += usize::from(r.first_sample > at);
+        }
+        assert!(
+            after >= 10,
+            "{seconds} s: {after} clean revolutions after the standstill"
+        );
+    }
+}

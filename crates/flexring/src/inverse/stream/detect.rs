@@ -70,15 +70,33 @@ impl StreamEstimator {
     /// halfway between. None when the passages do not stand out of the noise (`high − med`
     /// under 8 noise deviations: a standstill, a flat or a pure-noise signal).
     pub(super) fn detection_level(&mut self, n: usize) -> Option<(f64, f64, f64)> {
+        // The finite samples, less the runs of one repeated value longer than half the
+        // longest revolution: no moving wheel reads one value that long (a passage would
+        // interrupt it), a wheel at rest read by an ADC does. Left in, such a standstill set
+        // the median (the strain where the wheel stopped, possibly a compressive peak) and
+        // its zero noise, and after it the stream took bumps for passages and never
+        // recovered (#24 item 12).
+        let long = (self.max_period / 2).max(64);
         let mut m = 0;
-        for v in self.s[..n].iter().filter(|v| v.is_finite()) {
-            self.sorted[m] = *v;
-            m += 1;
+        let mut j = 0;
+        while j < n {
+            let v = self.s[j];
+            let mut end = j + 1;
+            while end < n && self.s[end] == v {
+                end += 1;
+            }
+            if v.is_finite() && end - j < long {
+                for k in j..end {
+                    self.sorted[m] = self.s[k];
+                    m += 1;
+                }
+            }
+            j = end;
         }
         if m < 64 {
             return None;
         }
-        // The noise of the finite samples in order, before the selections reorder them (its
+        // The noise of the samples in order, before the selections reorder them (its
         // scratch: the second half of `sorted`).
         let noise = {
             let (head, tail) = self.sorted.split_at_mut(m);
@@ -155,12 +173,16 @@ impl StreamEstimator {
         let typical = match self.known_period {
             Some(p) => p,
             None => {
-                // The median gap, by selection in the scratch buffer.
+                // The median gap, by selection in the scratch buffer, or the last clean
+                // revolution's when shorter: with few passages in the buffer the median may
+                // be the long gap itself (a dropout, a standstill).
                 let g = &mut self.sorted[..k - 1];
                 for (i, w) in self.cents.windows(2).enumerate() {
                     g[i] = w[1] - w[0];
                 }
-                *g.select_nth_unstable_by((k - 1) / 2, f64::total_cmp).1
+                g.select_nth_unstable_by((k - 1) / 2, f64::total_cmp)
+                    .1
+                    .min(self.last_clean_period)
             }
         };
         if typical.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {

@@ -248,6 +248,9 @@ pub struct StreamEstimator {
     last_estimated: usize,
     /// The usual gap between passages \[samples\] (the median of the last pass).
     typical: f64,
+    /// The length of the last revolution estimated without a flag \[samples\] (infinite
+    /// before the first).
+    last_clean_period: f64,
     rev: usize,
     /// The passage (absolute centroid) whose early map (from two passages and their widths)
     /// misfit: it waits for the passage after it instead.
@@ -324,6 +327,7 @@ impl StreamEstimator {
             done_until: f64::NEG_INFINITY,
             last_estimated: 0,
             typical: f64::NAN,
+            last_clean_period: f64::INFINITY,
             rev: 0,
             early_failed: f64::NAN,
         })
@@ -427,16 +431,18 @@ impl StreamEstimator {
     }
 
     /// Drops the oldest samples so that `keep` remain, forgetting the last passage (the
-    /// next revolution cannot use it).
-    fn trim(&mut self, keep: usize) {
+    /// next revolution cannot use it). Returns the passage forgotten (its absolute sample),
+    /// if there was one.
+    fn trim(&mut self, keep: usize) -> Option<f64> {
         if self.buf.len() > keep {
             let drop = self.buf.len() - keep;
             self.buf.drain(..drop);
             self.pbuf.drain(..drop);
             self.abuf.drain(..drop);
             self.offset += drop;
-            self.last_centroid = None;
+            return self.last_centroid.take();
         }
+        None
     }
 
     /// Cuts the buffered samples into revolutions and estimates each complete one; `last`
@@ -446,8 +452,29 @@ impl StreamEstimator {
         self.estimate_revolutions(out);
         // Bounded memory: what is left when the buffer is nearly full cannot become a
         // revolution (no passage in it has a complete revolution around it).
-        if self.buf.len() + BLOCK > self.cap {
-            self.trim(2 * self.max_period);
+        if self.buf.len() + BLOCK > self.cap
+            && let Some(passage) = self.trim(2 * self.max_period)
+        {
+            // A passage and no other for longer than the longest revolution the stream
+            // follows: the wheel stands still (or turns slower than min_speed_kmh). One row
+            // says so, from that passage, so that the gap is visible in the revolutions
+            // (the revolutions around it cannot be estimated: #24 item 12).
+            let fs = self.cfg.sample_rate_hz;
+            self.rev += 1;
+            out(Revolution {
+                rev: self.rev,
+                t_s: passage / fs,
+                first_sample: libm::round(passage).max(0.0) as usize,
+                samples: self
+                    .total
+                    .saturating_sub(libm::round(passage).max(0.0) as usize),
+                faults: flags::STANDSTILL,
+                estimate: Err(Error::InvalidChoice {
+                    name: "revolution",
+                    reason: "standstill: no patch passage for longer than a revolution at the \
+                             lowest speed followed (min_speed_kmh)",
+                }),
+            });
         }
     }
 }

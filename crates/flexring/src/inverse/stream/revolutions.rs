@@ -186,6 +186,7 @@ impl StreamEstimator {
             }
             if estimate.as_ref().is_ok_and(|e| e.flags == 0) {
                 self.last_estimated = self.total;
+                self.last_clean_period = 2.0 * PI / map.a;
             }
             self.rev += 1;
             out(Revolution {
