@@ -501,3 +501,54 @@ fn the_fmi3_functions_refuse_null_stale_and_fmi2_pointers() {
     assert_eq!(stale, 3);
     assert_eq!(fmi3Reset(std::ptr::null_mut()), 3);
 }
+
+/// The estimator's revolutions, with `revolutions` and `revolution_t_s`, after feeding `y`
+/// from sample `k0` at `speed_kmh` (0: not known).
+fn feed(i: &mut Instance, y: &[f64], k0: usize, speed_kmh: f64) -> Vec<(f64, f64)> {
+    let e = FmuKind::Estimator;
+    let mut seen = vec![];
+    for (k, v) in y.iter().enumerate() {
+        let t = (k0 + k) as f64 * 1e-4;
+        i.set(vr(e, "strain"), Value::Real(*v)).unwrap();
+        i.set(vr(e, "speed_kmh"), Value::Real(speed_kmh)).unwrap();
+        i.do_step(t, 1e-4).unwrap();
+        let n = match i.get(vr(e, "revolutions"), VarType::Integer).unwrap() {
+            Value::Integer(n) => *n as f64,
+            v => panic!("{v:?}"),
+        };
+        if seen.last().is_none_or(|l: &(f64, f64)| l.0 != n) {
+            seen.push((n, real(i, "revolution_t_s")));
+        }
+    }
+    seen
+}
+
+/// A rollback of the estimator FMU (a state copied, then restored and the same samples fed
+/// again) gives the revolutions of the run without it, at an unknown speed too (#24, item
+/// 17: no further revolution appeared, and the old outputs were held as valid).
+#[test]
+fn the_estimators_rollback_gives_the_same_revolutions() {
+    let p = flexring::Preset::Table2.params();
+    let y = flexring::sensor::record::strain_record(&p, 3000.0, |_| 60.0, 1.0, 1e4, 0.01).unwrap();
+    for speed in [0.0, 60.0] {
+        let mut i = started(FmuKind::Estimator, &[]);
+        feed(&mut i, &y[..6000], 0, speed);
+        let saved = i.clone();
+        let bytes = state::serialize(&i).unwrap();
+        let straight = feed(&mut i, &y[6000..], 6000, speed);
+        assert!(straight.len() >= 3, "{speed}: {straight:?}");
+        let mut back = saved;
+        assert_eq!(
+            feed(&mut back, &y[6000..], 6000, speed),
+            straight,
+            "{speed}: a copy"
+        );
+        let mut read = state::deserialize(&bytes).unwrap();
+        let again = feed(&mut read, &y[6000..], 6000, speed);
+        assert_eq!(again.len(), straight.len(), "{speed}: a serialised state");
+        for (a, b) in again.iter().zip(&straight) {
+            assert_eq!(a.0, b.0, "{speed}");
+            assert!((a.1 - b.1).abs() < 1e-9, "{speed}: {a:?} vs {b:?}");
+        }
+    }
+}

@@ -54,7 +54,7 @@ impl StreamEstimator {
         }
         let Some(level) = self.level else { return };
         let s = &self.s[..n];
-        passages(s, level, min_gap, last, &mut self.found);
+        passages(s, level, min_gap, last, self.passages_cap, &mut self.found);
         for &(p, complete) in &self.found {
             if !complete {
                 break;
@@ -120,7 +120,7 @@ impl StreamEstimator {
     pub(super) fn two_passages(&mut self, level: f64, med: f64, high: f64, strict: bool) -> bool {
         const GAP: usize = 32;
         let s = &self.s[..self.buf.len()];
-        passages(s, level, GAP, false, &mut self.found);
+        passages(s, level, GAP, false, self.passages_cap, &mut self.found);
         let fs = self.cfg.sample_rate_hz;
         let shortest = 2.0 * PI * self.radius * fs / crate::kmh_to_mps(400.0);
         let longest = self.max_period as f64;
@@ -155,7 +155,7 @@ impl StreamEstimator {
             .last_centroid
             .map(|l| l - self.offset as f64)
             .filter(|l| self.cents.first().is_some_and(|c| c > l))
-            .filter(|_| self.cents.len() < self.cents.capacity());
+            .filter(|_| self.cents.len() < 2 * self.passages_cap);
         if let Some(l) = before {
             self.cents.insert(0, l);
         }
@@ -203,7 +203,7 @@ impl StreamEstimator {
             if gap > 1.5 * typical && (gap < 3.5 * typical || missing) {
                 let parts = libm::round(gap / typical).max(2.0) as usize;
                 for m in (1..parts).rev() {
-                    if self.cents.len() == self.cents.capacity() {
+                    if self.cents.len() >= 2 * self.passages_cap {
                         return;
                     }
                     let c = self.cents[i - 1] + gap * m as f64 / parts as f64;

@@ -230,6 +230,10 @@ pub struct StreamEstimator {
     sorted: Vec<f64>,
     /// Passages of the current pass: the highest sample's index, whether its run is complete.
     found: Vec<(usize, bool)>,
+    /// The most passages `found` holds (and half of what `cents` holds): fixed at
+    /// construction, not read from the vectors' capacities, which a clone (an FMU state
+    /// copy) does not keep (a copied stream found no passage any more, #24 item 17).
+    passages_cap: usize,
     /// Their centroids (buffer indices), with the missing ones filled in.
     cents: Vec<f64>,
     /// The revolution resampled to uniform angle.
@@ -318,6 +322,7 @@ impl StreamEstimator {
             // Twice the buffer: the finite samples, and the noise's scratch after them.
             sorted: vec![0.0; 2 * cap],
             found: Vec::with_capacity(passages_cap),
+            passages_cap,
             cents: Vec::with_capacity(2 * passages_cap),
             window: vec![0.0; max_period + 8],
             offset: 0,

@@ -76,17 +76,18 @@ pub(super) fn despike(y: &mut [f64], work: &mut [f64]) -> bool {
 
 /// The passages in `s`: the highest sample of every run above `level` (runs closer than
 /// `min_gap` samples merge), and whether the run is complete (ends `min_gap` samples before
-/// the end of `s`, or `last`). Within the capacity of `out`.
+/// the end of `s`, or `last`). At most `cap` of them, into `out`.
 pub(super) fn passages(
     s: &[f64],
     level: f64,
     min_gap: usize,
     last: bool,
+    cap: usize,
     out: &mut Vec<(usize, bool)>,
 ) {
     out.clear();
     let mut i = 0;
-    while i < s.len() && out.len() < out.capacity() {
+    while i < s.len() && out.len() < cap {
         if s[i] >= level {
             let mut best = i;
             let mut j = i;
