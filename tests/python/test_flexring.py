@@ -278,6 +278,33 @@ def test_stream_estimator_refuses_what_the_cli_refuses():
         flexring.StreamEstimator(p, 10000.0, speed_kmh=float("nan"))
 
 
+def test_stream_estimator_takes_a_wrapped_or_holed_wheel_angle(tmp_path):
+    # #24 item 18: a wrapped angle is unwrapped; NaN cells cost no revolution, the ones the
+    # angle cannot serve take theirs from the passages and are counted.
+    rec = tmp_path / "a.csv"
+    cli("signal", "--sensor", "strain", "--preset", "int1", "--fz-n", "1500", "--speed-kmh", "60",
+        "--sample-rate-hz", "10000", "--revolutions", "8", "--noise", "2e-5", "--out", str(rec))
+    cols, data = read_record(rec)
+    y, phi = data[:, cols.index("strain")], data[:, cols.index("phi_rad")]
+    angle = np.unwrap(phi)
+    p = flexring.Params.preset("int1")
+    wrapped = np.angle(np.exp(1j * angle))
+    holed = angle.copy()
+    holed[500::997] = np.nan
+    results = {}
+    for name, a in [("clean", angle), ("wrapped", wrapped), ("holed", holed)]:
+        s = flexring.StreamEstimator(p, 10000.0)
+        revs = s.push(y, wheel_angle_rad=a) + s.finish()
+        results[name] = (revs, s.angle_fallbacks)
+    clean, none = results["clean"]
+    assert none == 0 and len(clean) >= 6
+    revs, n = results["wrapped"]
+    assert n == 0 and [r["fz_n"] for r in revs] == [r["fz_n"] for r in clean]
+    revs, n = results["holed"]
+    assert n >= 1 and len(revs) >= len(clean) - 1
+    assert all(abs(r["fz_n"] - 1500.0) < 0.02 * 1500.0 and r["flags"] == [] for r in revs), revs
+
+
 def test_stream_estimator_takes_a_pressure_per_sample(tmp_path):
     rec = tmp_path / "p13.csv"
     cli("signal", "--sensor", "strain", "--preset", "int1", "--set", "p0=130000", "--fz-n", "1500",

@@ -302,8 +302,15 @@ pub fn run(a: EstimateArgs) -> Result<()> {
                 .with_context(|| format!("{name}: {n} row(s): too few for a revolution"))?
         }
     };
-    f.finish(&mut out)?;
+    let fallbacks = f.finish(&mut out)?;
     eprintln!("{}", out.summary(&name, unreadable));
+    if fallbacks > 0 {
+        eprintln!(
+            "{name}: the wheel angle (its `wheel_angle_rad` column, or the `speed_kmh` column \
+             integrated) is missing, constant or decreasing around {fallbacks} revolution(s): \
+             they took their angle from the patch passages"
+        );
+    }
     if out.revolutions == out.errors {
         bail!("{name}: no revolution estimated");
     }
@@ -409,14 +416,16 @@ impl Feed {
         }
     }
 
-    /// Places the last row held, and finishes the stream.
-    fn finish(mut self, out: &mut Output) -> Result<()> {
+    /// Places the last row held, and finishes the stream; returns how many revolutions could
+    /// not use the record's wheel angle (or speed) and took their angle from the passages.
+    fn finish(mut self, out: &mut Output) -> Result<usize> {
         if let Some(held) = self.held.take() {
             self.place(held, None, out)?;
         }
         let t0 = self.clock.t0();
         self.stream.finish(&mut |r| out.revolution(t0, &r));
-        out.result()
+        out.result()?;
+        Ok(self.stream.angle_fallbacks())
     }
 
     /// The stream index of the clock's next slot.

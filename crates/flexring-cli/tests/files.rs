@@ -143,29 +143,45 @@ fn a_speed_or_wheel_angle_column_gives_the_revolutions_their_angle() {
     let kmh = |t: f64| 40.0 + 20.0 * t.clamp(0.0, 3.0);
     let y = flexring::sensor::record::strain_record(&p, 1500.0, kmh, 3.0, fs, 0.01).unwrap();
     let angle = flexring::sensor::record::wheel_angle(p.radius, &kmh, 3.0, fs);
-    for column in ["speed_kmh", "wheel_angle_rad"] {
+    for (column, holes) in [
+        ("speed_kmh", false),
+        ("wheel_angle_rad", false),
+        ("speed_kmh", true),
+        ("wheel_angle_rad", true),
+    ] {
         // flexring::sensor::record::strain_record is the paper's model: the record says so.
         let mut text = format!(
             "# params=int1\n# load=distributed\n# sample_rate_hz=10000\nt_s,strain,{column}\n"
         );
         for (j, v) in y.iter().enumerate() {
             let t = j as f64 / fs;
-            let extra = if column == "speed_kmh" {
+            // With holes: a NaN cell every 997 rows (#24 item 18: every revolution was an
+            // error), which costs no revolution.
+            let extra = if holes && j % 997 == 500 {
+                f64::NAN
+            } else if column == "speed_kmh" {
                 kmh(t)
             } else {
                 angle[j]
             };
             text.push_str(&format!("{t:?},{v:?},{extra:?}\n"));
         }
-        let f = d.join(format!("{column}.csv"));
+        let f = d.join(format!("{column}-{holes}.csv"));
         std::fs::write(&f, text).unwrap();
-        let out = stdout_of(&flexring(&[
+        let o = flexring(&[
             "estimate",
             "--input",
             f.to_str().unwrap(),
             "--patch-modes",
             "120",
-        ]));
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(
+            err.contains("took their angle from the patch passages"),
+            holes,
+            "{err}"
+        );
+        let out = stdout_of(&o);
         let rows = numbers(&out);
         assert!(rows.len() >= 38, "{column}: {out}");
         for (r, line) in rows.iter().zip(out.lines().skip(1)) {

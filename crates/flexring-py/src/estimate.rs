@@ -189,6 +189,14 @@ impl StreamEstimator {
         self.inner.samples()
     }
 
+    /// Revolutions so far whose wheel angle (push's `wheel_angle_rad`) was missing,
+    /// constant or decreasing around their passage, and that took their angle from the
+    /// passages instead.
+    #[getter]
+    fn angle_fallbacks(&self) -> usize {
+        self.inner.angle_fallbacks()
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "StreamEstimator({} samples at {} Hz, {} revolutions)",

@@ -290,14 +290,21 @@ fn a_wheel_angle_column_gives_each_revolution_its_angle() {
         revs.len(),
         100.0 * worst
     );
-    // An angle that does not increase is an error of that revolution, not a panic.
+    // An angle that does not increase is not used: the revolutions take their angle from
+    // the passages, and the stream counts them (#24 item 18: they were errors, or silently
+    // estimated).
     let mut st = stream(&p, fs, None);
     let flat = vec![1.0; y.len()];
-    let mut errs = 0;
+    let mut ok = 0;
     st.push_with(&y, None, Some(&flat), &mut |r| {
-        errs += r.estimate.is_err() as usize
+        ok += r.estimate.as_ref().is_ok_and(|e| e.flags == 0) as usize
     })
     .unwrap();
+    assert!(
+        ok >= 25 && st.angle_fallbacks() >= ok,
+        "{ok} {}",
+        st.angle_fallbacks()
+    );
     assert!(
         st.push_with(&y[..5], None, Some(&flat[..4]), &mut |_| {})
             .is_err()
@@ -358,7 +365,7 @@ fn first_estimate_at_any_start_phase() {
 }
 
 /// The wheel angle from a speed signal: the trapezoidal rule from 0 at the first known
-/// speed; a sample without a speed gives no angle and leaves the integration where it was.
+/// speed; a sample without a speed gives no angle, and the next speed bridges its time.
 #[test]
 fn the_wheel_angle_integrates_the_speed() {
     use flexring::inverse::stream::WheelAngle;
@@ -370,7 +377,65 @@ fn the_wheel_angle_integrates_the_speed() {
     assert!((th - 11.0 * 0.1 / 0.25).abs() < 1e-12, "{th}");
     assert_eq!(a.advance(f64::NAN, 0.1), None);
     let th2 = a.advance(12.0, 0.1).unwrap();
-    assert!((th2 - th - 12.0 * 0.1 / 0.25).abs() < 1e-12, "{th2}");
+    assert!((th2 - th - 12.0 * 0.2 / 0.25).abs() < 1e-12, "{th2}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 8, ..ProptestConfig::default() })]
+
+    /// A wheel-angle column as lab data has it (#24, item 18): NaN cells (0.1 %), wrapped to
+    /// ±π, or decreasing. Wrapped, it is unwrapped and gives the revolutions the clean
+    /// column gives; with NaN cells or decreasing, the revolutions it cannot serve take
+    /// their angle from the passages (counted), and every revolution is estimated within 2 %
+    /// (a NaN cell made every revolution an error; a wrapped column gave none).
+    #[test]
+    fn a_faulty_wheel_angle_column_costs_no_revolution(seed in any::<u64>(), kind in 0usize..3) {
+        let p = Preset::Int1.params();
+        let fs = 10_000.0;
+        let kmh = |_: f64| 60.0;
+        let y = record(&p, 1500.0, kmh, 1.5, fs, 0.01);
+        let clean = flexring::sensor::record::wheel_angle(p.radius, &kmh, 1.5, fs);
+        let mut rng = flexring::sensor::SplitMix64::new(seed);
+        let faulty: Vec<f64> = clean
+            .iter()
+            .map(|a| match kind {
+                0 if rng.uniform() < 0.001 => f64::NAN,
+                0 => *a,
+                1 => (a + PI).rem_euclid(2.0 * PI) - PI,
+                _ => -a,
+            })
+            .collect();
+        let revs_of = |angle: &[f64]| {
+            let mut st = stream(&p, fs, None);
+            let mut revs = vec![];
+            for (c, a) in y.chunks(500).zip(angle.chunks(500)) {
+                st.push_with(c, None, Some(a), &mut |r| revs.push(r)).unwrap();
+            }
+            st.finish(&mut |r| revs.push(r));
+            (revs, st.angle_fallbacks())
+        };
+        let (want, none) = revs_of(&clean);
+        prop_assert_eq!(none, 0);
+        let (got, fallbacks) = revs_of(&faulty);
+        prop_assert!(got.len() >= want.len() - 1, "{} of {}", got.len(), want.len());
+        for r in &got {
+            let e = r.estimate.as_ref().unwrap();
+            prop_assert!(fz_error(r, 1500.0).abs() < 0.02, "{:?}", r);
+            prop_assert_eq!(e.flags, 0);
+        }
+        match kind {
+            1 => {
+                prop_assert_eq!(fallbacks, 0);
+                for (a, b) in got.iter().zip(&want) {
+                    prop_assert!((a.t_s - b.t_s).abs() < 1e-9);
+                    let (ea, eb) = (a.estimate.as_ref().unwrap(), b.estimate.as_ref().unwrap());
+                    prop_assert!((ea.fz_n - eb.fz_n).abs() < 1e-6 * eb.fz_n);
+                }
+            }
+            2 => prop_assert!(fallbacks >= got.len() - 1),
+            _ => {}
+        }
+    }
 }
 
 /// A revolution without an estimate is written with the keys of every row: `flags` (its

@@ -133,11 +133,16 @@ class StreamEstimator:
         p0_range_pa: the pressures [Pa] push's p0_pa may take (tables made over it)."""
     def push(self, samples: ArrayLike, p0_pa: Optional[ArrayLike] = None, wheel_angle_rad: Optional[ArrayLike] = None) -> list[dict[str, Any]]:
         """The revolutions these samples complete; p0_pa: the pressure at each sample [Pa];
-        wheel_angle_rad: the wheel angle at each sample (increasing) [rad]."""
+        wheel_angle_rad: the wheel angle at each sample (increasing; wrapped to ±pi is
+        unwrapped) [rad]."""
     def finish(self) -> list[dict[str, Any]]:
         """Ends the stream: the revolutions the last samples complete."""
     @property
     def samples(self) -> int: ...
+    @property
+    def angle_fallbacks(self) -> int:
+        """Revolutions whose wheel angle was missing, constant or decreasing around their
+        passage, and that took their angle from the passages instead."""
 
 class Estimator:
     """Real-time estimation of Fz [N], slip, Fx [N], contact length [m] and rim lowering [m]

@@ -89,6 +89,41 @@ impl AngleMap {
         })
     }
 
+    /// The map of a wheel-angle column at the passage `c` when the column is usable over
+    /// the revolution around it (finite and strictly increasing from θ_c − π to θ_c + π):
+    /// `Ok(Some(map))`; `Ok(None)` while the samples up to θ_c + π have not all arrived;
+    /// `Err(())` when it is not usable there (missing, constant or decreasing), so that the
+    /// revolution takes its angle from the passages.
+    pub(super) fn of_usable_column(
+        c: f64,
+        angle: &[f64],
+    ) -> core::result::Result<Option<AngleMap>, ()> {
+        let Some(map) = AngleMap::of_column(c, angle) else {
+            return Err(());
+        };
+        let (Some(tc), i) = (map.column, libm::floor(c) as usize) else {
+            return Err(());
+        };
+        let mut k = i;
+        while k > 0 && angle[k] > tc - PI {
+            if !(angle[k - 1].is_finite() && angle[k - 1] < angle[k]) {
+                return Err(());
+            }
+            k -= 1;
+        }
+        let mut k = i;
+        while angle[k] < tc + PI {
+            if k + 1 >= angle.len() {
+                return Ok(None);
+            }
+            if !(angle[k + 1].is_finite() && angle[k + 1] > angle[k]) {
+                return Err(());
+            }
+            k += 1;
+        }
+        Ok(Some(map))
+    }
+
     /// The sample index at angle θ from the passage: the root of `b x² + a x − θ` nearest
     /// 0, or the column's fractional index; None where the map is not monotonic.
     pub(super) fn index(&self, theta: f64, angle: &[f64]) -> Option<f64> {

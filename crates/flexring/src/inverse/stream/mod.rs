@@ -179,6 +179,8 @@ pub struct WheelAngle {
     radius_m: f64,
     /// The angle \[rad\] and the speed \[m/s\] at the last sample with a speed.
     last: Option<(f64, f64)>,
+    /// The time since that sample over samples without a speed \[s\].
+    skipped_s: f64,
 }
 
 impl WheelAngle {
@@ -188,18 +190,24 @@ impl WheelAngle {
         WheelAngle {
             radius_m,
             last: None,
+            skipped_s: 0.0,
         }
     }
 
     /// The angle \[rad\] at a sample `dt_s` \[s\] after the previous one, at `speed_mps`
-    /// \[m/s\]: `θ + (v₀ + v) dt / 2R`. A non-finite speed (not known there) gives None and
-    /// leaves the integration at its last sample with a speed.
+    /// \[m/s\]: `θ + (v₀ + v) Δt / 2R`, Δt from the last sample with a speed. A non-finite
+    /// speed (not known there) gives None, and its time is bridged by the next speed (a
+    /// lone NaN in a speed column cost its interval: the angle drifted 7 mrad a NaN).
     pub fn advance(&mut self, speed_mps: f64, dt_s: f64) -> Option<f64> {
         if !speed_mps.is_finite() {
+            if dt_s.is_finite() {
+                self.skipped_s += dt_s;
+            }
             return None;
         }
+        let dt = dt_s + core::mem::replace(&mut self.skipped_s, 0.0);
         let a = match self.last {
-            Some((a, v0)) => a + 0.5 * (v0 + speed_mps) / self.radius_m * dt_s,
+            Some((a, v0)) => a + 0.5 * (v0 + speed_mps) / self.radius_m * dt,
             None => 0.0,
         };
         self.last = Some((a, speed_mps));
@@ -255,6 +263,13 @@ pub struct StreamEstimator {
     /// The length of the last revolution estimated without a flag \[samples\] (infinite
     /// before the first).
     last_clean_period: f64,
+    /// The wheel angle's unwrapping: the last finite angle given and the multiple of 2π
+    /// added to it (a column wrapped to ±π, or to [0, 2π), is unwrapped as it comes).
+    angle_last: f64,
+    angle_turns: f64,
+    /// Revolutions whose wheel angle could not be used (missing, constant or decreasing
+    /// around the passage) and that took their angle from the passages instead.
+    angle_fallbacks: usize,
     rev: usize,
     /// The passage (absolute centroid) whose early map (from two passages and their widths)
     /// misfit: it waits for the passage after it instead.
@@ -333,6 +348,9 @@ impl StreamEstimator {
             last_estimated: 0,
             typical: f64::NAN,
             last_clean_period: f64::INFINITY,
+            angle_last: f64::NAN,
+            angle_turns: 0.0,
+            angle_fallbacks: 0,
             rev: 0,
             early_failed: f64::NAN,
         })
@@ -416,11 +434,18 @@ impl StreamEstimator {
             let room = BLOCK - self.total % BLOCK;
             let take = room.min(samples.len() - at);
             self.buf.extend(samples[at..at + take].iter().map(finite));
-            for (buf, given) in [(&mut self.pbuf, p0_pa), (&mut self.abuf, wheel_angle_rad)] {
-                match given {
-                    Some(p) => buf.extend(p[at..at + take].iter().map(finite)),
-                    None => buf.extend((0..take).map(|_| f64::NAN)),
+            match p0_pa {
+                Some(p) => self.pbuf.extend(p[at..at + take].iter().map(finite)),
+                None => self.pbuf.extend((0..take).map(|_| f64::NAN)),
+            }
+            match wheel_angle_rad {
+                Some(a) => {
+                    for &raw in &a[at..at + take] {
+                        let unwrapped = self.unwrap_angle(raw);
+                        self.abuf.push(unwrapped);
+                    }
                 }
+                None => self.abuf.extend((0..take).map(|_| f64::NAN)),
             }
             self.total += take;
             at += take;
@@ -428,6 +453,32 @@ impl StreamEstimator {
                 self.process(false, out);
             }
         }
+    }
+
+    /// The wheel angle `raw` \[rad\] unwrapped: a step back of more than π from the last
+    /// finite angle is a wrap (2π added from there on), a step forward of more than π one
+    /// the other way. NaN (not known) stays NaN.
+    fn unwrap_angle(&mut self, raw: f64) -> f64 {
+        if !raw.is_finite() {
+            return f64::NAN;
+        }
+        if self.angle_last.is_finite() {
+            let step = raw - self.angle_last;
+            if step < -PI {
+                self.angle_turns += 2.0 * PI * libm::round(-step / (2.0 * PI)).max(1.0);
+            } else if step > PI {
+                self.angle_turns -= 2.0 * PI * libm::round(step / (2.0 * PI)).max(1.0);
+            }
+        }
+        self.angle_last = raw;
+        raw + self.angle_turns
+    }
+
+    /// How many revolutions so far could not use the wheel angle given with the samples
+    /// (missing, constant or decreasing around their passage) and took their angle from the
+    /// passages instead (what `flexring estimate` says at the end).
+    pub fn angle_fallbacks(&self) -> usize {
+        self.angle_fallbacks
     }
 
     /// Ends the stream: estimates what the last samples complete. Allocation-free.

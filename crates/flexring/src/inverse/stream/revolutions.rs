@@ -22,7 +22,18 @@ impl StreamEstimator {
                 self.last_centroid.map(|l| l - self.offset as f64)
             };
             let next = self.cents.get(k + 1).copied();
-            let column = AngleMap::of_column(c, &self.abuf);
+            // The wheel angle, when the stream gives one and it is usable around this
+            // passage; else (missing, constant or decreasing there) the passages give the
+            // angle, and the revolution is counted in `angle_fallbacks`.
+            let (column, fallback) = if self.angle_last.is_finite() {
+                match AngleMap::of_usable_column(c, &self.abuf) {
+                    Ok(Some(m)) => (Some(m), false),
+                    Ok(None) => break, // the samples to half a revolution after it
+                    Err(()) => (None, true),
+                }
+            } else {
+                (None, false)
+            };
             // The stream's first revolution need not wait for a passage on each side: with
             // one neighbour, the ratio of the two passages' widths gives the acceleration
             // (from the passage before; or, for the first passage when its whole revolution
@@ -189,6 +200,9 @@ impl StreamEstimator {
                 self.last_clean_period = 2.0 * PI / map.a;
             }
             self.rev += 1;
+            if fallback {
+                self.angle_fallbacks += 1;
+            }
             out(Revolution {
                 rev: self.rev,
                 t_s: abs / fs,
