@@ -299,7 +299,9 @@ def test_stream_estimator_takes_a_wrapped_or_holed_wheel_angle(tmp_path):
     clean, none = results["clean"]
     assert none == 0 and len(clean) >= 6
     revs, n = results["wrapped"]
-    assert n == 0 and [r["fz_n"] for r in revs] == [r["fz_n"] for r in clean]
+    assert n == 0 and len(revs) == len(clean)
+    # The same revolutions, to the rounding of the unwrapped angles (θ + 2πk).
+    assert all(abs(a["fz_n"] - b["fz_n"]) < 1e-9 * b["fz_n"] for a, b in zip(revs, clean))
     revs, n = results["holed"]
     assert n >= 1 and len(revs) >= len(clean) - 1
     assert all(abs(r["fz_n"] - 1500.0) < 0.02 * 1500.0 and r["flags"] == [] for r in revs), revs

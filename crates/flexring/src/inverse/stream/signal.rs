@@ -114,7 +114,9 @@ pub(super) fn passages(
 }
 
 /// The run of samples at or above `level` connected to `p` in the `len` samples `s(i)`:
-/// its first and last indices.
+/// its first and last indices. A lone missing sample (NaN) with the run going on beyond it
+/// is part of the run (a dropped sample at a patch's top cut the run in two, and moved the
+/// centroid and the neighbouring revolutions' angle maps with it).
 pub(super) fn run_around(
     s: impl Fn(usize) -> f64,
     len: usize,
@@ -122,23 +124,54 @@ pub(super) fn run_around(
     level: f64,
 ) -> (usize, usize) {
     let (mut lo, mut hi) = (p, p);
-    while lo > 0 && s(lo - 1) >= level {
-        lo -= 1;
+    loop {
+        if lo > 0 && s(lo - 1) >= level {
+            lo -= 1;
+        } else if lo > 1 && s(lo - 1).is_nan() && s(lo - 2) >= level {
+            lo -= 2;
+        } else {
+            break;
+        }
     }
-    while hi + 1 < len && s(hi + 1) >= level {
-        hi += 1;
+    loop {
+        if hi + 1 < len && s(hi + 1) >= level {
+            hi += 1;
+        } else if hi + 2 < len && s(hi + 1).is_nan() && s(hi + 2) >= level {
+            hi += 2;
+        } else {
+            break;
+        }
     }
     (lo, hi)
 }
 
+/// `s[i]`, or for a missing sample (NaN) the mean of its finite neighbours.
+fn bridged(s: &[f64], i: usize) -> f64 {
+    let v = s[i];
+    if v.is_finite() {
+        return v;
+    }
+    let a = i.checked_sub(1).map(|k| s[k]).filter(|x| x.is_finite());
+    let b = s.get(i + 1).copied().filter(|x| x.is_finite());
+    match (a, b) {
+        (Some(a), Some(b)) => 0.5 * (a + b),
+        (Some(x), None) | (None, Some(x)) => x,
+        (None, None) => f64::NAN,
+    }
+}
+
 /// The centroid of the passage around `p`: the mean sample index weighted by `s − level`
-/// over the samples at or above `level` connected to `p` \[samples\].
+/// over the samples at or above `level` connected to `p` \[samples\] (a lone missing sample
+/// taking its neighbours' mean).
 pub(super) fn centroid(s: &[f64], p: usize, level: f64) -> f64 {
     let (lo, hi) = run_around(|i| s[i], s.len(), p, level);
     let (mut w, mut wi) = (0.0, 0.0);
-    for (i, v) in s.iter().enumerate().take(hi + 1).skip(lo) {
-        w += v - level;
-        wi += (v - level) * i as f64;
+    for i in lo..=hi {
+        let v = bridged(s, i);
+        if v.is_finite() {
+            w += v - level;
+            wi += (v - level) * i as f64;
+        }
     }
     if w > 0.0 { wi / w } else { p as f64 }
 }
@@ -151,8 +184,12 @@ pub(super) fn spread(y: &[f64], sign: f64, c: f64, level: f64) -> Option<f64> {
     if !(p >= 1.0 && p + 1.0 < y.len() as f64) {
         return None;
     }
-    let p = p as usize;
+    let mut p = p as usize;
     let s = |i: usize| sign * y[i];
+    // A missing sample at the top: its neighbour's run (as the centroid bridges it).
+    if s(p).is_nan() && s(p + 1) >= level {
+        p += 1;
+    }
     if s(p).is_nan() || s(p) < level || level.is_nan() {
         return None;
     }
@@ -162,9 +199,12 @@ pub(super) fn spread(y: &[f64], sign: f64, c: f64, level: f64) -> Option<f64> {
     }
     let (mut w, mut m2) = (0.0, 0.0);
     for i in lo..=hi {
-        let d = i as f64 - c;
-        w += s(i) - level;
-        m2 += (s(i) - level) * d * d;
+        let v = sign * bridged(y, i);
+        if v.is_finite() {
+            let d = i as f64 - c;
+            w += v - level;
+            m2 += (v - level) * d * d;
+        }
     }
     let sd = sqrt(m2 / w);
     (w > 0.0 && sd.is_finite() && sd > 0.0).then_some(sd)
