@@ -579,6 +579,7 @@ fn out_of_range_outputs_are_errors_naming_their_cause() {
     let r = norate.to_str().unwrap();
     for (args, says) in [
         (&["modes", "--set", "ei=1e300"][..], "k_n_n_per_m2"),
+        (&["simulate", "--set", "radius=1e300"], "overflows"),
         (
             &["modes", "--set", "rho_a=1e-300", "--format", "json"],
             "natural_frequency_hz",

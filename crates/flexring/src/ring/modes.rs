@@ -219,7 +219,17 @@ impl ModalBasis {
             let c = ModeCoefficients::new(params, omega, n);
             self.spare[n] = c;
             let k = c.static_stiffness();
-            if k.is_nan() || k <= 0.0 {
+            if k.is_nan() {
+                // Not a buckling ring: an overflow of extreme parameters (radius = 1e300
+                // said "non-positive k_n = NaN").
+                return Err(Error::NonFinite {
+                    name: "k_n_n_per_m2",
+                    value: k,
+                    cause: "a parameter (radius, ei, b, rho_a, k_w, k_v, p0, ...) is so large or \
+                            so small that the mode's stiffness overflows",
+                });
+            }
+            if k <= 0.0 {
                 return Err(Error::UnstableMode { n, k_n: k });
             }
             // A stiffness so small (or large) that the mode's compliance is not a finite
