@@ -220,7 +220,7 @@ fn paths_in(code: &str) -> Vec<String> {
 /// The root's re-exports: name → the path it stands for (relative to the root).
 fn reexports(root: &str) -> BTreeMap<String, Vec<String>> {
     let mut map = BTreeMap::new();
-    for stmt in statements(root) {
+    for (_, stmt) in statements(root) {
         let s = stmt.trim_start();
         let Some(rest) = s
             .strip_prefix("pub use ")
@@ -239,19 +239,27 @@ fn reexports(root: &str) -> BTreeMap<String, Vec<String>> {
     map
 }
 
-/// The statements of a source joined over lines (for the `use` lists that span lines).
-fn statements(text: &str) -> Vec<String> {
+/// The code of a source as statements, each with the (0-based) line it starts on: a `use`
+/// whose `{…}` list spans lines is joined into one; every other line is its own. The one
+/// joiner of the module table's re-exports and of the edges.
+fn statements(text: &str) -> Vec<(usize, String)> {
     let mut out = vec![];
-    let mut cur = String::new();
-    for code in code_lines(text) {
-        if cur.is_empty() && !code.trim_start().starts_with("pub") {
+    let mut joined = String::new();
+    let mut first = 0;
+    for (ln, code) in code_lines(text).into_iter().enumerate() {
+        if joined.is_empty() {
+            first = ln;
+        }
+        joined.push_str(&code);
+        joined.push(' ');
+        let open = joined.matches('{').count() > joined.matches('}').count();
+        if open && (joined.trim_start().starts_with("use ") || joined.contains(" use ")) {
             continue;
         }
-        cur.push_str(code.trim());
-        cur.push(' ');
-        if code.trim_end().ends_with(';') || code.trim_end().ends_with('}') {
-            out.push(std::mem::take(&mut cur));
-        }
+        out.push((first, std::mem::take(&mut joined)));
+    }
+    if !joined.is_empty() {
+        out.push((first, joined));
     }
     out
 }
@@ -280,20 +288,9 @@ impl Graph {
             let rel = f.strip_prefix(src).unwrap_or(f);
             let from = module_path(rel);
             let text = std::fs::read_to_string(f)?;
-            // A `use` list may span lines: join a statement before reading its paths.
-            let mut joined = String::new();
-            let mut first = 0;
-            for (ln, code) in code_lines(&text).into_iter().enumerate() {
-                if joined.is_empty() {
-                    first = ln;
-                }
-                joined.push_str(&code);
-                joined.push(' ');
-                let open = joined.matches('{').count() > joined.matches('}').count();
-                if open && (joined.trim_start().starts_with("use ") || joined.contains(" use ")) {
-                    continue;
-                }
-                for p in paths_in(&joined) {
+            // A `use` list may span lines: its statement is read whole.
+            for (first, stmt) in statements(&text) {
+                for p in paths_in(&stmt) {
                     if let Some(to) = g.resolve(&from, &p, &alias)
                         && to != from
                     {
@@ -302,7 +299,6 @@ impl Graph {
                             .or_insert_with(|| format!("{}:{}", f.display(), first + 1));
                     }
                 }
-                joined.clear();
             }
         }
         Ok(g)
