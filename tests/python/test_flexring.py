@@ -429,3 +429,15 @@ def test_every_public_class_and_function_has_a_docstring():
                if not n.startswith("_") and (inspect.isclass(o) or callable(o))
                and not (o.__doc__ or "").strip()]
     assert not missing, missing
+
+
+def test_the_wheel_reads_parquet_records(tmp_path):
+    # #25 item 1: the wheel built the README's way has every feature the README shows; a
+    # Parquet record reads as its CSV twin.
+    csv, pq = tmp_path / "r.csv", tmp_path / "r.parquet"
+    for out in (csv, pq):
+        cli("signal", "--sensor", "strain", "--preset", "int1", "--fz-n", "1500", "--speed-kmh", "60",
+            "--sample-rate-hz", "10000", "--revolutions", "2", "--noise", "2e-5", "--out", str(out))
+    a, b = flexring.read_record(str(csv)), flexring.read_record(str(pq))
+    assert np.array_equal(a["t_s"], b["t_s"]) and np.array_equal(a["strain"], b["strain"])
+    assert a["conditions"]["fz_n"] == b["conditions"]["fz_n"]
