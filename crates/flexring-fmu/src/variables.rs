@@ -5,6 +5,9 @@
 //! [`flexring::params::KEYS`] (the CLI's `--set` keys and the TOML keys), with the default
 //! preset's values as start values; `p0` is not among them: the inflation pressure is the
 //! input `p0_pa` (the name of the estimator's TPMS column), so that one concept has one name.
+//! A tire key set to its start value means the chosen `preset`'s value, and `p0_pa` at its
+//! start or 0 the tire's pressure (the instance's `given`): an importer that writes every
+//! start value gets the preset.
 
 use crate::version::FmiVersion;
 use flexring::Preset;

@@ -552,3 +552,49 @@ fn the_estimators_rollback_gives_the_same_revolutions() {
         }
     }
 }
+
+/// An importer that writes every start value (as block dialogs do) with `preset = "int1"`
+/// gets int1, not a tire mixed with Table 2's start values (#25 item 2: strain max 0.0079
+/// instead of 0.0024); a `p0_pa` at its start value or at 0 (an unconnected port) is the
+/// tire's pressure, in both FMUs.
+#[test]
+fn start_values_written_back_mean_the_preset() {
+    use flexring_fmu::variables::{Causality, variables};
+    for kind in FmuKind::ALL {
+        let table = variables(kind);
+        let mut every: Vec<(&str, Value)> = table
+            .iter()
+            .filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
+            .filter(|v| v.name != "preset")
+            .map(|v| (v.name, v.start.clone()))
+            .collect();
+        every.push(("preset", Value::String("int1".into())));
+        let alone = [("preset", Value::String("int1".into()))];
+        let mut a = started(kind, &every);
+        let mut b = started(kind, &alone);
+        for (name, _) in flexring_fmu::variables::tire_keys() {
+            assert_eq!(real(&a, name), real(&b, name), "{kind:?}: {name}");
+        }
+        assert_eq!(
+            real(&a, "p0_pa"),
+            flexring::Preset::Int1.params().p0,
+            "{kind:?}"
+        );
+        if kind == FmuKind::Sensor {
+            let e = FmuKind::Sensor;
+            for i in [&mut a, &mut b] {
+                i.set(vr(e, "fz_n"), Value::Real(1500.0)).unwrap();
+                i.set(vr(e, "speed_kmh"), Value::Real(60.0)).unwrap();
+            }
+            for (k, p0) in [f64::NAN, 0.0, 120_000.0].into_iter().enumerate() {
+                if !p0.is_nan() {
+                    a.set(vr(e, "p0_pa"), Value::Real(p0)).unwrap();
+                }
+                let t = k as f64 * 1e-4;
+                a.do_step(t, 1e-4).unwrap();
+                b.do_step(t, 1e-4).unwrap();
+                assert_eq!(real(&a, "strain"), real(&b, "strain"), "p0_pa = {p0}");
+            }
+        }
+    }
+}

@@ -84,6 +84,8 @@ pub struct Instance {
     /// The value references of the outputs, in the table's order (the order the units give
     /// them in), found once.
     outputs: Vec<usize>,
+    /// The tire's pressure once resolved \[Pa\]: what an unset `p0_pa` input means.
+    tire_p0_pa: f64,
 }
 
 #[derive(Debug, Clone)]
@@ -127,6 +129,7 @@ impl Instance {
             unit: None,
             inputs,
             outputs,
+            tire_p0_pa: f64::NAN,
         }
     }
 
@@ -265,8 +268,13 @@ impl Instance {
         }
     }
 
-    fn was_set(&self, name: &str) -> bool {
-        index_of(&self.table, name).is_some_and(|i| self.explicit[i])
+    /// Whether the Real `name` was given a value of its own: set, and not to its start
+    /// value. A tire key at its start value (Table 2's) means "the preset's": an importer
+    /// that writes every start value, as block dialogs do, with `preset = "int1"` got a
+    /// mixed tire (#25 item 2).
+    fn given(&self, name: &str) -> bool {
+        index_of(&self.table, name)
+            .is_some_and(|i| self.explicit[i] && self.values[i] != self.table[i].start)
     }
 
     /// The parameters: the preset's values, overridden by those set explicitly, the
@@ -283,21 +291,24 @@ impl Instance {
         };
         let mut params = preset.params();
         for (key, _) in tire_keys() {
-            if self.was_set(key) {
+            if self.given(key) {
                 params.set(key, self.real(key))?;
             }
         }
-        // The pressure: the input once set, else the preset's.
-        if self.was_set("p0_pa") {
+        // The pressure: the input once given a pressure of its own (> 0, not its start
+        // value), else the preset's.
+        if self.given("p0_pa") && self.real("p0_pa") > 0.0 {
             params.set("p0", self.real("p0_pa"))?;
         }
         params.validate()?;
+        self.tire_p0_pa = params.p0;
         self.set_named("p0_pa", Value::Real(params.p0));
         for (key, _) in tire_keys() {
             let v = params.get(key)?;
             self.set_named(key, Value::Real(v));
         }
-        let sensor_offset_m = if self.was_set("sensor_offset_m") {
+        // The offset's start value is Table 2's inner liner (−h/2): at it, the preset's.
+        let sensor_offset_m = if self.given("sensor_offset_m") {
             self.real("sensor_offset_m")
         } else {
             params.inner_liner_offset()
@@ -361,12 +372,19 @@ impl Instance {
         })
     }
 
-    /// The inputs `fz_n`, `slip`, `speed_kmh`, `p0_pa` (NaN where the FMU has none).
+    /// The inputs `fz_n`, `slip`, `speed_kmh`, `p0_pa` (NaN where the FMU has none). A
+    /// `p0_pa` not given (0: an unconnected port, or its start value) is the tire's pressure.
     fn sensor_inputs(&self) -> [f64; 4] {
-        self.inputs.map(|i| match i.map(|i| &self.values[i]) {
+        let mut x = self.inputs.map(|i| match i.map(|i| &self.values[i]) {
             Some(Value::Real(x)) => *x,
             _ => f64::NAN,
-        })
+        });
+        if let Some(i) = self.inputs[3]
+            && (x[3].is_nan() || x[3] <= 0.0 || self.values[i] == self.table[i].start)
+        {
+            x[3] = self.tire_p0_pa;
+        }
+        x
     }
 
     /// Recomputes the outputs at the current time from the unit.
@@ -555,6 +573,8 @@ impl Instance {
             // (flexring::params::check_value); those between keys (mu_d <= mu_s, h < radius,
             // ...) are checked on the whole set when it is used, so that the keys may be set
             // in any order.
+            // A pressure of 0 is an input not given (an unconnected port): the tire's.
+            ("p0_pa", Value::Real(x)) if *x == 0.0 => {}
             (key, Value::Real(x)) if key == "p0_pa" || tire_keys().any(|(k, _)| k == key) => {
                 flexring::params::check_value(if key == "p0_pa" { "p0" } else { key }, *x)
                     .map_err(|e| invalid(e.to_string()))?;
