@@ -410,7 +410,8 @@ typedef struct FlexringRevolution {
   uint64_t samples;
   /*
    `FLEXRING_STATUS_OK` with an estimate, or why there is none (then `estimate` is all
-   NaN; `flexring_last_error_message` does not hold the reason: a later call may have
+   NaN but its `flags`, the revolution's faults such as `dropout` or `standstill`;
+   `flexring_last_error_message` does not hold the reason: a later call may have
    replaced it).
    */
   enum FlexringStatus status;

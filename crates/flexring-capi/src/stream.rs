@@ -29,7 +29,8 @@ pub struct FlexringRevolution {
     /// Raw samples it spans.
     pub samples: u64,
     /// `FLEXRING_STATUS_OK` with an estimate, or why there is none (then `estimate` is all
-    /// NaN; `flexring_last_error_message` does not hold the reason: a later call may have
+    /// NaN but its `flags`, the revolution's faults such as `dropout` or `standstill`;
+    /// `flexring_last_error_message` does not hold the reason: a later call may have
     /// replaced it).
     pub status: FlexringStatus,
     /// The estimate.
@@ -39,7 +40,14 @@ pub struct FlexringRevolution {
 fn c_revolution(r: flexring::inverse::stream::Revolution) -> FlexringRevolution {
     let (status, estimate) = match &r.estimate {
         Ok(e) => (FlexringStatus::Ok, c_estimate(e)),
-        Err(e) => (invalid(e.clone()).0, FlexringEstimate::none()),
+        // No estimate: its faults still say why (a standstill row, a dropout).
+        Err(e) => (
+            invalid(e.clone()).0,
+            FlexringEstimate {
+                flags: r.faults,
+                ..FlexringEstimate::none()
+            },
+        ),
     };
     FlexringRevolution {
         rev: r.rev as u64,
@@ -305,6 +313,53 @@ mod tests {
             );
             flexring_stream_free(st);
             flexring_stream_free(ptr::null_mut());
+        }
+    }
+
+    /// A revolution without an estimate keeps its faults in `estimate.flags` (a dropout
+    /// here), as JSON and Python have them.
+    #[test]
+    fn a_revolution_without_an_estimate_says_why_in_its_flags() {
+        let p = FlexringParams::from(Params::preset(flexring::Preset::Int1));
+        let mut st: *mut FlexringStream = ptr::null_mut();
+        let mut y: Vec<f64> = (0..867 * 8)
+            .map(|j| {
+                let phi = (j % 867) as f64 / 867.0 * 2.0 * std::f64::consts::PI - 3.0;
+                2e-3 * (-phi * phi / 0.02).exp()
+            })
+            .collect();
+        for v in &mut y[867 * 4 + 300..867 * 4 + 400] {
+            *v = f64::NAN;
+        }
+        let blank = FlexringRevolution {
+            rev: 0,
+            t_s: 0.0,
+            first_sample: 0,
+            samples: 0,
+            status: FlexringStatus::Ok,
+            estimate: FlexringEstimate::default(),
+        };
+        let mut out = [blank; 16];
+        let mut written = 0usize;
+        unsafe {
+            assert_eq!(
+                flexring_stream_new(&p, 0, 10_000.0, 60.0, 30, 0, 0, 0.0, 0.0, &mut st),
+                FlexringStatus::Ok
+            );
+            flexring_stream_push(st, y.as_ptr(), y.len(), out.as_mut_ptr(), 16, &mut written);
+            let mut n = written;
+            flexring_stream_finish(st, out[n..].as_mut_ptr(), 16 - n, &mut written);
+            n += written;
+            flexring_stream_free(st);
+            let bad: Vec<_> = out[..n]
+                .iter()
+                .filter(|r| r.status != FlexringStatus::Ok)
+                .collect();
+            assert!(!bad.is_empty(), "{:?}", &out[..n]);
+            for r in bad {
+                assert!(r.estimate.fz_n.is_nan());
+                assert_ne!(r.estimate.flags & flexring::inverse::estimate::flags::DROPOUT, 0);
+            }
         }
     }
 }
