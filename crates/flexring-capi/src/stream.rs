@@ -358,7 +358,10 @@ mod tests {
             assert!(!bad.is_empty(), "{:?}", &out[..n]);
             for r in bad {
                 assert!(r.estimate.fz_n.is_nan());
-                assert_ne!(r.estimate.flags & flexring::inverse::estimate::flags::DROPOUT, 0);
+                assert_ne!(
+                    r.estimate.flags & flexring::inverse::estimate::flags::DROPOUT,
+                    0
+                );
             }
         }
     }
