@@ -300,3 +300,36 @@ fn a_constant_standstill_is_one_flagged_row_and_the_stream_recovers() {
         );
     }
 }
+
+/// After a standstill the wheel may roll again at another speed (80 km/h, stop, 30 km/h):
+/// the revolutions after it are estimated at their own speed, and no passage is invented in
+/// their longer gaps from the period before the stop.
+#[test]
+fn after_a_standstill_the_wheel_may_come_back_slower() {
+    let p = Preset::Int1.params();
+    let fast =
+        flexring::sensor::record::strain_record(&p, 1500.0, |_| 80.0, 1.0, FS, 0.01).unwrap();
+    let slow =
+        flexring::sensor::record::strain_record(&p, 1500.0, |_| 30.0, 2.0, FS, 0.01).unwrap();
+    let mut y = fast.clone();
+    y.extend(std::iter::repeat_n(fast[fast.len() - 1], 30_000));
+    let at = y.len();
+    y.extend_from_slice(&slow);
+    let revs = run(&p, &y);
+    let per_rev = 2.0 * PI * p.radius / flexring::kmh_to_mps(30.0) * FS;
+    let after: Vec<&Revolution> = revs
+        .iter()
+        .filter(|r| r.first_sample as f64 > at as f64 + per_rev)
+        .collect();
+    assert!(
+        after.len() >= 5,
+        "{} revolutions after the stop",
+        after.len()
+    );
+    for r in after {
+        let e = r.estimate.as_ref().unwrap();
+        assert_eq!(e.flags, 0, "{r:?}");
+        assert!((e.speed_kmh - 30.0).abs() < 0.3, "{r:?}");
+        assert!((e.fz_n - 1500.0).abs() < 0.02 * 1500.0, "{r:?}");
+    }
+}

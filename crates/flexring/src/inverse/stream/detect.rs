@@ -22,6 +22,9 @@ impl StreamEstimator {
         if self.level.is_some() && self.total > self.last_estimated + 4 * self.max_period {
             self.level = None;
             self.last_estimated = self.total;
+            // The wheel may come back at another speed: the old period says nothing (kept, a
+            // shorter one would fill the new, longer gaps with passages that are not there).
+            self.last_clean_period = f64::INFINITY;
         }
         if self.level.is_none() {
             // The level's statistics over the buffer, every 256 samples (each an O(n)

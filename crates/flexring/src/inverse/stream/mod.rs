@@ -260,8 +260,8 @@ pub struct StreamEstimator {
     last_estimated: usize,
     /// The usual gap between passages \[samples\] (the median of the last pass).
     typical: f64,
-    /// The length of the last revolution estimated without a flag \[samples\] (infinite
-    /// before the first).
+    /// The length of the last revolution estimated at a steady speed \[samples\] (no
+    /// `speed_change` or `standstill`; infinite before the first and after a re-arm).
     last_clean_period: f64,
     /// The wheel angle's unwrapping: the last finite angle given and the multiple of 2π
     /// added to it (a column wrapped to ±π, or to [0, 2π), is unwrapped as it comes).
@@ -516,6 +516,7 @@ impl StreamEstimator {
             // says so, from that passage, so that the gap is visible in the revolutions
             // (the revolutions around it cannot be estimated: #24 item 12).
             let fs = self.cfg.sample_rate_hz;
+            self.last_clean_period = f64::INFINITY;
             self.rev += 1;
             out(Revolution {
                 rev: self.rev,

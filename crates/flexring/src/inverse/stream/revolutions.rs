@@ -197,6 +197,10 @@ impl StreamEstimator {
             }
             if estimate.as_ref().is_ok_and(|e| e.flags == 0) {
                 self.last_estimated = self.total;
+            }
+            // The period of a revolution whose speed held (whatever its fit), so that it
+            // follows the wheel through braking as through a bad stretch of the signal.
+            if estimate.is_ok() && faults & (flags::SPEED_CHANGE | flags::STANDSTILL) == 0 {
                 self.last_clean_period = 2.0 * PI / map.a;
             }
             self.rev += 1;
