@@ -202,8 +202,6 @@ pub fn record_from_reader<R: std::io::BufRead>(
 /// Which value of a row is the abscissa.
 type Abscissa = dyn Fn(&reader::Row) -> Option<f64>;
 
-/// The record's conditions by key: its `# key=value` lines, then the overrides (which win),
-/// each with the line it came from (0 for an override). Unknown keys are errors.
 /// Conditions by an older name, and their names now: records written before keep working.
 pub const RENAMED_CONDITIONS: [(&str, &str); 1] = [("p0", "p0_pa")];
 
@@ -223,6 +221,9 @@ fn same_condition(a: &str, b: &str) -> bool {
     }
 }
 
+/// The record's conditions by key: its `# key=value` lines, then the overrides (which add
+/// conditions, and may not contradict the file's), each with the line it came from (0 for an
+/// override). Unknown keys are errors.
 struct Conditions<'a> {
     by_key: std::collections::BTreeMap<String, (String, usize)>,
     name: &'a str,
