@@ -49,6 +49,16 @@
 //!    \[samples\], the mean angular acceleration `α = (2π/T₂ − 2π/T₁) f_s² / ((T₁+T₂)/2)`
 //!    \[rad/s²\]; a revolution with `|α| R` above [`StreamConfig::max_acceleration_mps2`]
 //!    is flagged [`flags::SPEED_CHANGE`] (a speed step, or a missed or false passage).
+//! 5. **Gaps and standstills.** Passages missing from a run of regular ones (1.5 to 3.5
+//!    typical gaps, or any gap over missing samples) are filled in evenly, so a dropout
+//!    costs one revolution per lost one; the typical gap is the median, or the last
+//!    steady revolution's when shorter. A neighbour over two typical gaps away flags a
+//!    revolution [`flags::STANDSTILL`]; a passage left without a next one for longer than
+//!    the stream buffers is one row without an estimate, flagged `standstill`. Runs of one
+//!    repeated value longer than half the longest revolution (a sensor at rest) stay out of
+//!    the detection level. A wheel angle given with the samples is unwrapped; where it is
+//!    missing, constant or decreasing a revolution takes its angle from the passages
+//!    ([`StreamEstimator::angle_fallbacks`]).
 //!
 //! ## Memory
 //! Every buffer is sized in [`StreamEstimator::new`] for the longest revolution, at
