@@ -55,7 +55,10 @@ python3 -m venv target/test-venv
 target/test-venv/bin/pip install --quiet --disable-pip-version-check "maturin>=1.16,<2" numpy pytest \
     "pyarrow>=26" "dask[distributed,dataframe]>=2026.11" "fmpy>=0.3.32,<0.4"
 rm -rf target/wheels
-target/test-venv/bin/maturin build --release --quiet -m crates/flexring-py/Cargo.toml -o target/wheels
+# The dev profile (the core and the sweep optimised in it, as in every test) reuses the Rust
+# tests' build of the dependencies, Parquet's among them: 30 s instead of 3 minutes for a
+# release wheel. The README's `pip install ./crates/flexring-py` builds the release one.
+target/test-venv/bin/maturin build --profile dev --quiet -m crates/flexring-py/Cargo.toml -o target/wheels
 target/test-venv/bin/pip install --quiet --force-reinstall --no-deps target/wheels/flexring-*.whl
 (cd target && test-venv/bin/python ../examples/python/quickstart.py)
 
