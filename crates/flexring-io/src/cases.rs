@@ -98,31 +98,12 @@ pub fn read_cases(path: &str) -> Result<Cases> {
 /// [`crate::reader::MAX_LINE_BYTES`], at most [`MAX_CASE_ROWS`] cases. Errors name the line
 /// and quote at most 80 characters of it.
 pub fn cases_from_csv(reader: impl std::io::Read, path: &str) -> Result<Cases> {
-    use crate::reader::{LineLimit, detect_delimiter, read_line};
+    use crate::reader::{LineLimit, detect_delimiter, read_preamble};
     let mut r = std::io::BufReader::new(reader);
-    let (mut buf, mut ln, mut preamble) = (vec![], 0, 0);
-    let header = loop {
-        ln += 1;
-        if read_line(&mut r, path, ln, &mut buf)?.is_none() {
-            return Err(crate::record_error(path, 0, "no header line".into()));
-        }
-        preamble += buf.len();
-        if preamble > crate::MAX_PREAMBLE_BYTES {
-            return Err(crate::record_error(
-                path,
-                ln,
-                format!(
-                    "more than {} bytes before the header line",
-                    crate::MAX_PREAMBLE_BYTES
-                ),
-            ));
-        }
-        let text = String::from_utf8_lossy(&buf).into_owned();
-        let t = text.trim().trim_start_matches('\u{feff}');
-        if !t.is_empty() && !t.starts_with('#') {
-            break t.to_string();
-        }
+    let Some((header, ln, _)) = read_preamble(&mut r, path)? else {
+        return Err(crate::record_error(path, 0, "no header line".into()));
     };
+    let header = header.trim().to_string();
     let delimiter = detect_delimiter(&header);
     let cells = |line: &str| -> Vec<String> {
         line.split(delimiter as char)

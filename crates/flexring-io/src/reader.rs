@@ -522,6 +522,54 @@ pub(crate) fn read_line<R: BufRead>(
     Ok(Some(()))
 }
 
+/// A header line, its line number, and the `# key=value` lines before it with theirs.
+pub(crate) type Preamble = (String, usize, Vec<(String, String, usize)>);
+
+/// The lines before a header, as records and case tables have them (the one reader of
+/// both): blank lines and `#` lines (the `# key=value` ones kept, with their line numbers),
+/// at most [`crate::MAX_PREAMBLE_BYTES`] of them. Returns the header line (a byte-order mark
+/// removed), its line number and the conditions; None at the end of the input.
+pub(crate) fn read_preamble<R: BufRead>(r: &mut R, name: &str) -> Result<Option<Preamble>> {
+    let mut conditions = vec![];
+    let mut buf = vec![];
+    let mut ln = 0;
+    let mut preamble = 0;
+    loop {
+        ln += 1;
+        if read_line(r, name, ln, &mut buf)?.is_none() {
+            return Ok(None);
+        }
+        preamble += buf.len();
+        if preamble > crate::bounded::MAX_PREAMBLE_BYTES {
+            return Err(record_error(
+                name,
+                ln,
+                format!(
+                    "more than {} bytes before the header line",
+                    crate::bounded::MAX_PREAMBLE_BYTES
+                ),
+            ));
+        }
+        let text = String::from_utf8_lossy(&buf).into_owned();
+        let text = if ln == 1 {
+            text.trim_start_matches('\u{feff}').to_string()
+        } else {
+            text
+        };
+        let t = text.trim();
+        if t.is_empty() {
+            continue;
+        }
+        if let Some(c) = t.strip_prefix('#') {
+            if let Some((k, v)) = c.split_once('=') {
+                conditions.push((k.trim().to_string(), v.trim().to_string(), ln));
+            }
+            continue;
+        }
+        return Ok(Some((text, ln, conditions)));
+    }
+}
+
 /// The delimiter of a header line: the most frequent of comma, semicolon and tab outside
 /// quotes (comma when none).
 pub(crate) fn detect_delimiter(line: &str) -> u8 {
@@ -546,43 +594,8 @@ pub(crate) fn detect_delimiter(line: &str) -> u8 {
 impl<R: BufRead> RecordReader<R> {
     /// Reads a CSV record's condition lines and header from `r`.
     pub fn csv(mut r: R, name: &str, opts: &ColumnOptions) -> Result<RecordReader<R>> {
-        let mut conditions = vec![];
-        let mut buf = vec![];
-        let mut ln = 0;
-        let mut preamble = 0;
-        let header_line = loop {
-            ln += 1;
-            if read_line(&mut r, name, ln, &mut buf)?.is_none() {
-                return Err(record_error(name, 0, "empty record: no header line".into()));
-            }
-            preamble += buf.len();
-            if preamble > crate::bounded::MAX_PREAMBLE_BYTES {
-                return Err(record_error(
-                    name,
-                    ln,
-                    format!(
-                        "more than {} bytes before the header line",
-                        crate::bounded::MAX_PREAMBLE_BYTES
-                    ),
-                ));
-            }
-            let text = String::from_utf8_lossy(&buf).into_owned();
-            let text = if ln == 1 {
-                text.trim_start_matches('\u{feff}').to_string()
-            } else {
-                text
-            };
-            let t = text.trim();
-            if t.is_empty() {
-                continue;
-            }
-            if let Some(c) = t.strip_prefix('#') {
-                if let Some((k, v)) = c.split_once('=') {
-                    conditions.push((k.trim().to_string(), v.trim().to_string(), ln));
-                }
-                continue;
-            }
-            break text;
+        let Some((header_line, ln, conditions)) = read_preamble(&mut r, name)? else {
+            return Err(record_error(name, 0, "empty record: no header line".into()));
         };
         let delimiter = detect_delimiter(&header_line);
         let columns: Vec<String> = {
