@@ -4,25 +4,7 @@ use crate::args::{FitArgs, ReportFormat};
 use anyhow::{Context, Result, bail};
 use flexring::inverse::identify::{self, FitConfig, FitReport, Record};
 use flexring_plot::{Figure, LineStyle, Panel, Series};
-use std::path::PathBuf;
 use std::time::Instant;
-
-/// `FILE` or `FILE:key=value,key=value` (conditions given on the command line).
-fn split_data(arg: &str) -> Result<(PathBuf, Vec<(String, String)>)> {
-    if let Some((path, rest)) = arg.rsplit_once(':')
-        && rest.contains('=')
-    {
-        let mut kv = vec![];
-        for item in rest.split(',') {
-            let (k, v) = item
-                .split_once('=')
-                .with_context(|| format!("--data {arg}: `{item}` is not key=value"))?;
-            kv.push((k.trim().to_string(), v.trim().to_string()));
-        }
-        return Ok((PathBuf::from(path), kv));
-    }
-    Ok((PathBuf::from(arg), vec![]))
-}
 
 pub fn run(a: FitArgs) -> Result<()> {
     if let Some(p) = &a.plot {
@@ -44,7 +26,7 @@ pub fn run(a: FitArgs) -> Result<()> {
     let (mut modes, mut load_steps) = (Made::default(), Made::default());
     let mut loads = vec![];
     for d in &a.data {
-        let (path, overrides) = split_data(d)?;
+        let (path, overrides) = flexring_io::split_record_spec(d)?;
         let mut reader = a.columns.open(&path.display().to_string())?;
         tires.extend(crate::tire::TireLine::of(&reader)?);
         modes.add(&reader, "modes")?;
@@ -96,7 +78,13 @@ pub fn run(a: FitArgs) -> Result<()> {
         ..FitConfig::default()
     };
     let t0 = Instant::now();
-    let report = identify::fit(&params, &keys, &records, &cfg)?;
+    let busy = crate::progress::spinner(
+        format!("fitting {} to {} record(s)", keys.join(", "), records.len()),
+        true,
+    );
+    let report = identify::fit(&params, &keys, &records, &cfg);
+    busy.finish_and_clear();
+    let report = report?;
     let time_ms = t0.elapsed().as_secs_f64() * 1e3;
     let text = match a.format {
         ReportFormat::Toml => toml_report(&report, &records, &source, time_ms),

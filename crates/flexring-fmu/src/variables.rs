@@ -431,35 +431,17 @@ pub const UNITS_USED: [Unit; 13] = [
     unit("1", [0, 0, 0, 0], 1.0),
 ];
 
-/// The unit of a variable: a tire key's from `params::UNITS`, else from the SI suffix of its
-/// name (`_n` N, `_m` m, `_s` s, `_rad` rad, `_pa` Pa, `_mps2` m/s², `_kmh` km/h), `1` for the
-/// strain and the slip; None for the rest (integers, booleans, strings).
+/// The unit of a variable, as [`UNITS_USED`] names it: the unit of its name
+/// ([`flexring::names::unit_of`], one rule for every interface) in FMI's spelling (`N.m2` for
+/// `N m^2`); None for the rest (integers, booleans, strings).
 pub fn unit_of(name: &str) -> Option<&'static str> {
-    if let Some((_, u)) = tire_keys().find(|(k, _)| *k == name) {
-        return Some(match u {
-            "N m^2" => "N.m2",
-            "N/m^2" => "N/m2",
-            "N s/m^2" => "N.s/m2",
-            "m" => "m",
-            "kg/m" => "kg/m",
-            "N/m" => "N/m",
-            "Pa" => "Pa",
-            _ => "1",
-        });
-    }
-    const SUFFIXES: [(&str, &str); 7] = [
-        ("_mps2", "m/s2"),
-        ("_kmh", "km/h"),
-        ("_rad", "rad"),
-        ("_pa", "Pa"),
-        ("_n", "N"),
-        ("_m", "m"),
-        ("_s", "s"),
-    ];
-    if let Some((_, u)) = SUFFIXES.iter().find(|(s, _)| name.ends_with(s)) {
-        return Some(u);
-    }
-    matches!(name, "strain" | "slip").then_some("1")
+    Some(match flexring::names::unit_of(name)? {
+        "N m^2" => "N.m2",
+        "N/m^2" => "N/m2",
+        "N s/m^2" => "N.s/m2",
+        "m/s^2" => "m/s2",
+        u => u,
+    })
 }
 
 /// The `<UnitDefinitions>` of the units `table`'s Real variables use, and `extra`.

@@ -57,8 +57,8 @@ pub use output::{
     modes_to_json, modes_to_table, push_curve_rows, signal_to_csv, signal_to_json,
 };
 pub use record::{
-    RECORD_COLUMNS, RECORD_CONDITIONS, RENAMED_CONDITIONS, parse_record, read_record,
-    record_from_reader,
+    ConditionValue, RECORD_COLUMNS, RECORD_CONDITIONS, RENAMED_CONDITIONS, parse_record,
+    read_record, record_from_reader, split_record_spec,
 };
 pub use tire::{
     TireFile, defaulted_note, params_from_record, params_from_source, params_from_toml,

@@ -204,7 +204,7 @@ pub fn signal_to_json(
         serde_json::Value::Object(
             s.conditions
                 .iter()
-                .map(|(k, v)| (k.clone(), serde_json::Value::String(v.clone())))
+                .map(|(k, v)| (k.clone(), crate::ConditionValue::parse(v).to_json()))
                 .collect(),
         ),
     );

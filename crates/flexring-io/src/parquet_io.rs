@@ -112,20 +112,35 @@ pub(crate) fn read(path: &str, opts: &ColumnOptions) -> Result<FileReader> {
     Ok(RecordReader::table(path, conditions, header, rows))
 }
 
-/// Writes a record as Parquet: float64 columns, the conditions as key–value metadata;
-/// atomically (a temporary file in the same folder, then renamed).
+/// A column's field: its type and, when its name has one, its unit as the field metadata
+/// `unit` ([`flexring::names::unit_of`]: `fz_n` → `N`).
+fn field(name: &str, data_type: DataType, nullable: bool) -> Field {
+    let f = Field::new(name, data_type, nullable);
+    match flexring::names::unit_of(name) {
+        Some(u) => f.with_metadata([("unit".to_string(), u.to_string())].into()),
+        None => f,
+    }
+}
+
+/// Writes a record as Parquet: float64 columns with their units, the conditions as the Arrow
+/// schema's metadata (pyarrow's `schema.metadata`, pandas' `attrs`) and the file's key–value
+/// metadata (readers without Arrow); atomically (a temporary file in the same folder, then
+/// renamed).
 pub fn write_parquet(
     path: &std::path::Path,
     conditions: &[(String, String)],
     columns: &[(&str, &[f64])],
 ) -> Result<()> {
     let name = path.display().to_string();
-    let schema = Arc::new(Schema::new(
-        columns
-            .iter()
-            .map(|(c, _)| Field::new(*c, DataType::Float64, false))
-            .collect::<Vec<_>>(),
-    ));
+    let schema = Arc::new(
+        Schema::new(
+            columns
+                .iter()
+                .map(|(c, _)| field(c, DataType::Float64, false))
+                .collect::<Vec<_>>(),
+        )
+        .with_metadata(conditions.iter().cloned().collect()),
+    );
     let arrays: Vec<Arc<dyn Array>> = columns
         .iter()
         .map(|(_, v)| Arc::new(Float64Array::from(v.to_vec())) as Arc<dyn Array>)
@@ -207,7 +222,8 @@ pub(crate) fn read_cells(
 }
 
 /// Writes sweep tables as Parquet, one row group per table: floats (NaN → null), integers,
-/// text and lists of floats, the sweep's description as the file's key–value metadata.
+/// text and lists of floats, each with its unit as the field metadata `unit`, the sweep's
+/// description as the schema's and the file's key–value metadata.
 pub struct TableWriter<W: std::io::Write + Send> {
     writer: ArrowWriter<W>,
     schema: Arc<Schema>,
@@ -239,7 +255,7 @@ impl<W: std::io::Write + Send> TableWriter<W> {
                 first
                     .columns
                     .iter()
-                    .map(|(name, c)| Field::new(name, data_type(c), true))
+                    .map(|(name, c)| field(name, data_type(c), true))
                     .collect::<Vec<_>>(),
             )
             .with_metadata(metadata.iter().cloned().collect()),

@@ -11,9 +11,12 @@
 //! metadata are the condition lines.
 //!
 //! **Columns.** The time is `t_s`, or the column named by `--time-column`, or one whose name
-//! is `time` or `t` with a unit in brackets (`Time [ms]`); the signal is one of
-//! [`flexring::sensor::SIGNAL_COLUMNS`], or the column named by `--signal-column`, or one
-//! whose name is `strain`, `dz`, `w` or `a_r` with a unit in brackets (`Strain [ue]`). Units
+//! is `time` or `t` (`Time`, seconds, or `Time [ms]`); the signal is one of
+//! [`flexring::sensor::SIGNAL_COLUMNS`], or the column named by `--signal-column` (with or
+//! without its bracketed unit: `DMS1` finds `DMS1 [µε]`), or one whose name is `strain`
+//! (`Strain`, `Strain [ue]`), or `dz`, `w` or `a_r` with a unit in brackets, or else the one
+//! column whose bracketed unit only one sensor's signal has (`DMS1 [µε]` is a strain). A
+//! units row under the header (`s;µε`, no cell a number) gives the columns their units. Units
 //! come from `--time-unit`/`--signal-unit`, else from the brackets, else SI; values are
 //! converted to SI (s, strain, m, m/s²) as they are read. `phi_rad` (the angle), `p0_pa`
 //! (a pressure per sample, e.g. TPMS), `wheel_angle_rad` (an encoder), `speed_kmh` (the
@@ -63,8 +66,11 @@ pub fn signal_units(kind: SensorKind) -> &'static [(&'static str, f64)] {
             ("-", 1.0),
             ("ue", 1e-6),
             ("µε", 1e-6),
+            ("με", 1e-6),
             ("um/m", 1e-6),
             ("µm/m", 1e-6),
+            ("microstrain", 1e-6),
+            ("µstrain", 1e-6),
         ],
         SensorKind::Laser => &[("m", 1.0), ("mm", 1e-3), ("um", 1e-6), ("µm", 1e-6)],
         SensorKind::Accelerometer => &[
@@ -73,6 +79,35 @@ pub fn signal_units(kind: SensorKind) -> &'static [(&'static str, f64)] {
             ("m/s^2", 1.0),
             ("g", 9.806_65),
         ],
+    }
+}
+
+/// The factor to SI of a signal unit of `kind` (the words case-insensitively).
+fn signal_unit_factor(kind: SensorKind, unit: &str) -> Option<f64> {
+    let u = unit.trim();
+    signal_units(kind)
+        .iter()
+        .find(|(n, _)| *n == u || n.eq_ignore_ascii_case(u))
+        .map(|(_, f)| *f)
+}
+
+/// The sensor whose signal a column's bracketed unit is (`DMS1 [µε]` a strain): a unit only
+/// one sensor's signal has (not `1`, `-` or `m`, which other columns have too).
+fn kind_of_unit(column: &str) -> Option<SensorKind> {
+    let unit = base_and_unit(column).1?;
+    if ["1", "-", "m"].contains(&unit.trim()) {
+        return None;
+    }
+    let mut kinds = [
+        SensorKind::Strain,
+        SensorKind::Laser,
+        SensorKind::Accelerometer,
+    ]
+    .into_iter()
+    .filter(|k| signal_unit_factor(*k, &unit).is_some());
+    match (kinds.next(), kinds.next()) {
+        (Some(k), None) => Some(k),
+        _ => None,
     }
 }
 
@@ -140,12 +175,21 @@ impl Header {
         line: usize,
     ) -> Result<Header> {
         let err = |m: String| record_error(name, line, m);
+        // A column by its name: as written, then in any case, then without its unit
+        // (`--signal-column DMS1` finds `DMS1 [µε]`).
         let find = |want: &str| {
-            columns.iter().position(|c| c.trim() == want).or_else(|| {
-                columns
-                    .iter()
-                    .position(|c| c.trim().eq_ignore_ascii_case(want))
-            })
+            columns
+                .iter()
+                .position(|c| c.trim() == want)
+                .or_else(|| {
+                    columns
+                        .iter()
+                        .position(|c| c.trim().eq_ignore_ascii_case(want))
+                })
+                .or_else(|| {
+                    let (want, _) = base_and_unit(want);
+                    columns.iter().position(|c| base_and_unit(c).0 == want)
+                })
         };
         let mut seen = std::collections::BTreeSet::new();
         for c in &columns {
@@ -164,20 +208,21 @@ impl Header {
             })?),
             None => find("t_s").or_else(|| {
                 columns.iter().position(|c| {
-                    let (b, u) = base_and_unit(c);
-                    (b == "time" || b == "t") && u.is_some()
+                    let (b, _) = base_and_unit(c);
+                    b == "time" || b == "t"
                 })
             }),
         };
         let angle = find("phi_rad");
         // Signal.
+        // A signal by its name's base (`Strain`, `Strain [ue]`, `dz [mm]`), else by a unit
+        // only one sensor's signal has (`DMS1 [µε]`).
         let by_base = |c: &str| -> Option<SensorKind> {
             let (b, u) = base_and_unit(c);
-            u.as_ref()?;
-            match b.as_str() {
-                "strain" => Some(SensorKind::Strain),
-                "dz" | "w" => Some(SensorKind::Laser),
-                "a_r" => Some(SensorKind::Accelerometer),
+            match (b.as_str(), u) {
+                ("strain", _) => Some(SensorKind::Strain),
+                ("dz" | "w", Some(_)) => Some(SensorKind::Laser),
+                ("a_r", Some(_)) => Some(SensorKind::Accelerometer),
                 _ => None,
             }
         };
@@ -193,13 +238,13 @@ impl Header {
                 (
                     i,
                     SensorKind::from_signal_column(columns[i].trim())
-                        .or_else(|| by_base(&columns[i])),
+                        .or_else(|| by_base(&columns[i]))
+                        .or_else(|| kind_of_unit(&columns[i])),
                 )
             }
             None => {
-                let found: Vec<(usize, SensorKind)> = columns
-                    .iter()
-                    .enumerate()
+                let others = || columns.iter().enumerate().filter(|(i, _)| Some(*i) != time);
+                let mut found: Vec<(usize, SensorKind)> = others()
                     .filter_map(|(i, c)| {
                         SIGNAL_COLUMNS
                             .iter()
@@ -208,6 +253,11 @@ impl Header {
                             .or_else(|| by_base(c).map(|k| (i, k)))
                     })
                     .collect();
+                if found.is_empty() {
+                    found = others()
+                        .filter_map(|(i, c)| kind_of_unit(c).map(|k| (i, k)))
+                        .collect();
+                }
                 match found.as_slice() {
                     [one] => (one.0, Some(one.1)),
                     [] => {
@@ -270,20 +320,15 @@ impl Header {
             });
             match unit {
                 None => 1.0,
-                Some(u) => signal_units(kind)
-                    .iter()
-                    .find(|(n, _)| *n == u.trim())
-                    .map(|(_, f)| *f)
-                    .ok_or_else(|| {
-                        let allowed: Vec<&str> =
-                            signal_units(kind).iter().map(|(n, _)| *n).collect();
-                        err(format!(
-                            "{} signal unit `{}`: use {}",
-                            kind.name(),
-                            quote(&u),
-                            allowed.join(", ")
-                        ))
-                    })?,
+                Some(u) => signal_unit_factor(kind, &u).ok_or_else(|| {
+                    let allowed: Vec<&str> = signal_units(kind).iter().map(|(n, _)| *n).collect();
+                    err(format!(
+                        "{} signal unit `{}`: use {}",
+                        kind.name(),
+                        quote(&u),
+                        allowed.join(", ")
+                    ))
+                })?,
             }
         };
         let p0 = find("p0_pa");
@@ -570,6 +615,64 @@ pub(crate) fn read_preamble<R: BufRead>(r: &mut R, name: &str) -> Result<Option<
     }
 }
 
+/// The units row under a header, if the next line is one: as many cells as the header, none
+/// a number but `1` (the dimensionless unit), some not empty (`s;µε`, `[s],[ue]`, `s,1`). It is consumed; any other line is left to
+/// be read. Only a line already in `r`'s buffer is looked at (a units row is short).
+fn units_row<R: BufRead>(r: &mut R, delimiter: u8, columns: usize) -> Option<Vec<String>> {
+    let buf = r.fill_buf().ok()?;
+    let end = buf.iter().position(|b| *b == b'\n')?;
+    let line = std::str::from_utf8(&buf[..end]).ok()?;
+    let mut rdr = csv::ReaderBuilder::new()
+        .delimiter(delimiter)
+        .has_headers(false)
+        .from_reader(line.as_bytes());
+    let mut rec = csv::StringRecord::new();
+    rdr.read_record(&mut rec).ok()?;
+    let cells: Vec<String> = rec
+        .iter()
+        .map(|c| {
+            let c = c.trim();
+            c.strip_prefix(['[', '('])
+                .and_then(|c| c.strip_suffix([']', ')']))
+                .unwrap_or(c)
+                .trim()
+                .to_string()
+        })
+        .collect();
+    // A cell `1` is the dimensionless unit; a row of numbers only is data.
+    let number = |c: &String| c.parse::<f64>().is_ok();
+    let is_units = cells.len() == columns
+        && cells.iter().any(|c| !c.is_empty() && !number(c))
+        && cells
+            .iter()
+            .all(|c| !c.starts_with('#') && (c == "1" || !number(c)));
+    if !is_units {
+        return None;
+    }
+    r.consume(end + 1);
+    Some(cells)
+}
+
+/// The columns with the units of a units row (`Time` and `ms` → `Time [ms]`); a column with
+/// its own bracketed unit or one in its name (`t_s`, `dz_m`), or an empty unit cell, stays as
+/// it is.
+fn with_units(columns: Vec<String>, units: &[String]) -> Vec<String> {
+    columns
+        .into_iter()
+        .zip(units)
+        .map(|(c, u)| {
+            if u.is_empty()
+                || base_and_unit(&c).1.is_some()
+                || flexring::names::unit_of(c.trim()).is_some()
+            {
+                c
+            } else {
+                format!("{c} [{u}]")
+            }
+        })
+        .collect()
+}
+
 /// The delimiter of a header line: the most frequent of comma, semicolon and tab outside
 /// quotes (comma when none).
 pub(crate) fn detect_delimiter(line: &str) -> u8 {
@@ -608,7 +711,12 @@ impl<R: BufRead> RecordReader<R> {
                 .map_err(|e| record_error(name, ln, format!("the header does not parse: {e}")))?;
             rec.iter().map(|c| c.trim().to_string()).collect()
         };
+        let (columns, units_row) = match units_row(&mut r, delimiter, columns.len()) {
+            Some(units) => (with_units(columns, &units), 1),
+            None => (columns, 0),
+        };
         let header = Header::resolve(columns, opts, name, ln)?;
+        let ln = ln + units_row;
         let rdr = csv::ReaderBuilder::new()
             .delimiter(delimiter)
             .has_headers(false)
@@ -833,5 +941,56 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("give --sensor"), "{e}");
+    }
+
+    /// The rig files of #25, item 7: each reads as the plain `t_s,strain` file.
+    #[test]
+    fn rig_columns_read_as_the_plain_file() {
+        let o = ColumnOptions::default();
+        let (plain_h, plain) = read("t_s,strain\n0,0.0001\n0.001,0.0002\n", &o).unwrap();
+        assert_eq!(plain_h.kind, SensorKind::Strain);
+        let named = |c: &str| ColumnOptions {
+            signal_column: Some(c.into()),
+            ..ColumnOptions::default()
+        };
+        for (text, opts) in [
+            // The unit tells the sensor.
+            ("Time [s],DMS1 [µε]\n0,100\n0.001,200\n", o.clone()),
+            ("Time [ms];DMS1 [µε]\n0;100\n1;200\n", o.clone()),
+            // The column named without its unit.
+            (
+                "Time [s],DMS1 [µε],DMS2 [µε]\n0,100,7\n0.001,200,7\n",
+                named("DMS1"),
+            ),
+            // Plain headers.
+            ("Time,Strain\n0,0.0001\n0.001,0.0002\n", o.clone()),
+            // The unit words.
+            (
+                "Time [s],Strain [microstrain]\n0,100\n0.001,200\n",
+                o.clone(),
+            ),
+            ("Time [s],Strain [um/m]\n0,100\n0.001,200\n", o.clone()),
+            (
+                "Time [s],Strain [Microstrain]\n0,100\n0.001,200\n",
+                o.clone(),
+            ),
+            // A units row, without flags, and not an unreadable line.
+            ("Time,DMS1\ns,µε\n0,100\n0.001,200\n", o.clone()),
+            ("Time;Strain\r\n[ms];[ue]\r\n0;100\r\n1;200\r\n", o.clone()),
+            ("t_s,strain\ns,1\n0,0.0001\n0.001,0.0002\n", o.clone()),
+        ] {
+            let (h, rows) = read(text, &opts).unwrap_or_else(|e| panic!("{text:?}: {e}"));
+            assert_eq!(h.kind, SensorKind::Strain, "{text:?}");
+            assert_eq!(rows.len(), plain.len(), "{text:?}");
+            for (a, b) in rows.iter().zip(&plain) {
+                approx::assert_relative_eq!(a.y, b.y, max_relative = 1e-12);
+                approx::assert_relative_eq!(a.t_s.unwrap(), b.t_s.unwrap(), max_relative = 1e-12);
+            }
+        }
+        // The first data row is data, not units, when it has a number.
+        let (_, rows) = read("Time,Strain\n0,x\n", &o)
+            .map(|(h, r)| (h, r.len()))
+            .map_or((plain_h.clone(), 99), |x| x);
+        assert_eq!(rows, 99, "a row `0,x` is an unreadable row, not units");
     }
 }

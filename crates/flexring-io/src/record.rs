@@ -202,6 +202,24 @@ pub fn record_from_reader<R: std::io::BufRead>(
 /// Which value of a row is the abscissa.
 type Abscissa = dyn Fn(&reader::Row) -> Option<f64>;
 
+/// A record argument, `FILE` or `FILE:key=value,key=value` (conditions given beside the file,
+/// as `flexring fit --data` and Python's `fit` take them): the path and the overrides.
+pub fn split_record_spec(arg: &str) -> Result<(std::path::PathBuf, Vec<(String, String)>)> {
+    if let Some((path, rest)) = arg.rsplit_once(':')
+        && rest.contains('=')
+    {
+        let mut kv = vec![];
+        for item in rest.split(',') {
+            let (k, v) = item.split_once('=').ok_or_else(|| {
+                record_error(path, 0, format!("`{item}` is not key=value (in `{arg}`)"))
+            })?;
+            kv.push((k.trim().to_string(), v.trim().to_string()));
+        }
+        return Ok((std::path::PathBuf::from(path), kv));
+    }
+    Ok((std::path::PathBuf::from(arg), vec![]))
+}
+
 /// Conditions by an older name, and their names now: records written before keep working.
 pub const RENAMED_CONDITIONS: [(&str, &str); 1] = [("p0", "p0_pa")];
 
@@ -211,6 +229,40 @@ fn condition_name(key: &str) -> &str {
         .iter()
         .find(|(old, _)| *old == key)
         .map_or(key, |(_, new)| new)
+}
+
+/// A condition's value as its type: a finite number, `true`/`false`, or text. JSON writes
+/// conditions this way, as Python's record dicts do (`{"fz_n": 1500.0}`, not `"1500"`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ConditionValue<'a> {
+    /// A number (`fz_n=1500`).
+    Number(f64),
+    /// A flag (`gravity=true`).
+    Bool(bool),
+    /// Anything else (`preset=int1`).
+    Text(&'a str),
+}
+
+impl<'a> ConditionValue<'a> {
+    /// The value of the text of a `# key=value` line.
+    pub fn parse(text: &'a str) -> ConditionValue<'a> {
+        let t = text.trim();
+        match (t, t.parse::<f64>()) {
+            (_, Ok(x)) if x.is_finite() => ConditionValue::Number(x),
+            ("true", _) => ConditionValue::Bool(true),
+            ("false", _) => ConditionValue::Bool(false),
+            _ => ConditionValue::Text(t),
+        }
+    }
+
+    /// As a JSON value.
+    pub fn to_json(self) -> serde_json::Value {
+        match self {
+            ConditionValue::Number(x) => serde_json::json!(x),
+            ConditionValue::Bool(b) => serde_json::Value::Bool(b),
+            ConditionValue::Text(t) => serde_json::Value::String(t.to_string()),
+        }
+    }
 }
 
 /// Whether two values of a condition agree: as numbers to 1e-9 relative, else as text.

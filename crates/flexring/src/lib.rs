@@ -46,6 +46,7 @@
 //! | [`rules`] | the one table of input rules, typed constants used by every interface |
 //! | [`numeric`] | numerics without physics: math, SIMD dispatch, root finders, linear algebra |
 //! | [`params`] | the tire (Table 1), presets, validation |
+//! | [`names`] | the unit of every name (its suffix, or a tire key's) |
 //! | [`ring`] | the ring and its contact: modes, brush, loads, response, patch, tread, unilateral contact, [`Model`] |
 //! | [`sensor`] | virtual sensors: [`sensor::SensorKind`], sampling, features, noise |
 //! | [`inverse`] | Levenberg–Marquardt, identification, estimation, streams |
@@ -107,6 +108,7 @@ extern crate alloc;
 pub mod config;
 pub mod error;
 pub mod inverse;
+pub mod names;
 pub mod numeric;
 pub mod params;
 pub mod ring;
