@@ -51,9 +51,10 @@ PY
 
 step "Python package: build the wheel with maturin, install it in a venv, run pytest"
 python3 -m venv target/test-venv
-# pyarrow and dask are the optional extras (flexring[dask]) that the sweep tests check against.
+# pyarrow and dask are the optional extras (flexring[dask]) that the sweep tests check against;
+# matplotlib the extra of flexring.plot.
 target/test-venv/bin/pip install --quiet --disable-pip-version-check "maturin>=1.16,<2" numpy pytest \
-    "pyarrow>=26" "dask[distributed,dataframe]>=2026.11" "fmpy>=0.3.32,<0.4"
+    "pyarrow>=26" "dask[distributed,dataframe]>=2026.11" "fmpy>=0.3.32,<0.4" matplotlib
 rm -rf target/wheels
 # The dev profile (the core and the sweep optimised in it, as in every test) reuses the Rust
 # tests' build of the dependencies, Parquet's among them: 30 s instead of 3 minutes for a

@@ -334,7 +334,7 @@ def test_read_record_reads_odd_files_like_the_cli(tmp_path):
     odd.write_bytes("\ufeff# fz_n=1500\r\n\"Time [ms]\";\"Strain [ue]\";extra\r\n0;150;1\r\n1;250;2\r\n".encode())
     a, b = flexring.read_record(str(plain)), flexring.read_record(str(odd))
     assert np.allclose(a["t_s"], b["t_s"]) and np.allclose(a["strain"], b["strain"], rtol=1e-12)
-    assert b["conditions"] == {"fz_n": "1500"} and b["ignored"] == ["extra"]
+    assert b["conditions"] == {"fz_n": 1500.0} and b["ignored"] == ["extra"]
     named = tmp_path / "named.csv"
     named.write_text("zeit,dehnung\n0,150\n1,250\n")
     c = flexring.read_record(str(named), time_column="zeit", time_unit="ms",

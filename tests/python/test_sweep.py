@@ -172,7 +172,10 @@ def test_dask_sweep_and_estimate_equal_the_local_runs(tmp_path):
     int1 = flexring.Params.preset("int1")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, distributed.Client(cluster) as client:
-        df = flexring.dask.sweep(params, grid, client, str(tmp_path / "sweep"), partition_size=200, threads=1)
+        calls = []
+        df = flexring.dask.sweep(params, grid, client, str(tmp_path / "sweep"), partition_size=200, threads=1,
+                                 progress=lambda done, total: calls.append((done, total)))
+        assert calls[-1] == (900, 900) and len(calls) == 4, calls
         remote = df.compute().reset_index(drop=True)
         est = flexring.dask.estimate(records, int1, client, str(tmp_path / "est")).compute().reset_index(drop=True)
     assert len(list((tmp_path / "sweep").glob("part-*.parquet"))) == 4

@@ -114,7 +114,8 @@ impl Estimator {
 /// each a dict with the keys of
 /// `flexring estimate --format json` (`rev`, `t_s` from the first sample, `first_sample`,
 /// `samples`, then the estimate's keys, or `error`); `.finish()` ends the stream. The same
-/// samples give the same revolutions whatever the chunks.
+/// samples give the same revolutions whatever the chunks. The lists are `flexring.Rows`: also
+/// a table, `.to_arrow()` and `.to_pandas()`, with units.
 #[pyclass(name = "StreamEstimator", module = "flexring")]
 pub(crate) struct StreamEstimator {
     inner: flexring::inverse::stream::StreamEstimator,
@@ -163,7 +164,7 @@ impl StreamEstimator {
         samples: &Bound<'py, PyAny>,
         p0_pa: Option<&Bound<'py, PyAny>>,
         wheel_angle_rad: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyList>> {
+    ) -> PyResult<Bound<'py, PyAny>> {
         let y = to_vec(samples, "samples")?;
         let p = p0_pa.map(|p| to_vec(p, "p0_pa")).transpose()?;
         let a = wheel_angle_rad
@@ -177,7 +178,7 @@ impl StreamEstimator {
     }
 
     /// Ends the stream; returns the revolutions the last samples complete.
-    fn finish<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+    fn finish<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let mut revs = vec![];
         self.inner.finish(&mut |r| revs.push(r));
         revolutions(py, &revs)
@@ -207,13 +208,63 @@ impl StreamEstimator {
     }
 }
 
+/// The revolutions as a `flexring.Rows` (a list of dicts with `.to_arrow()` and
+/// `.to_pandas()`).
 fn revolutions<'py>(
     py: Python<'py>,
     revs: &[flexring::inverse::stream::Revolution],
-) -> PyResult<Bound<'py, PyList>> {
+) -> PyResult<Bound<'py, PyAny>> {
     let list = PyList::empty(py);
     for r in revs {
         list.append(to_py(py, r)?)?;
     }
-    Ok(list)
+    py.import("flexring")?.getattr("Rows")?.call1((list,))
+}
+
+/// The keys of a revolution's dict, in their order, and `error`: the columns of
+/// `flexring.Rows.to_arrow` (the same in every file of a dataset, whatever its revolutions).
+/// From the one serialised form of a revolution (a literal estimate: a new field of
+/// `Estimate` is a compile error here until it is given).
+pub(crate) fn revolution_keys() -> Vec<String> {
+    use flexring::inverse::estimate::Estimate;
+    use flexring::inverse::lm::StopReason;
+    let r = flexring::inverse::stream::Revolution {
+        rev: 0,
+        t_s: 0.0,
+        first_sample: 0,
+        samples: 0,
+        faults: 0,
+        estimate: Ok(Estimate {
+            fz_n: 0.0,
+            fz_se_n: 0.0,
+            slip: Some(0.0),
+            slip_se: Some(0.0),
+            fx_n: 0.0,
+            fx_se_n: 0.0,
+            contact_length_m: 0.0,
+            contact_length_se_m: 0.0,
+            rim_lowering_m: 0.0,
+            rim_lowering_se_m: 0.0,
+            rms: 0.0,
+            noise: 0.0,
+            offset_rad: 0.0,
+            speed_kmh: 0.0,
+            p0_pa: 0.0,
+            iterations: 0,
+            stop_reason: StopReason::CostChange,
+            flags: 0,
+        }),
+    };
+    // serde_json's map is sorted; the first four keys lead, as the struct has them.
+    let keys: Vec<String> = serde_json::to_value(&r)
+        .ok()
+        .and_then(|v| v.as_object().map(|m| m.keys().cloned().collect()))
+        .unwrap_or_default();
+    let first = ["rev", "t_s", "first_sample", "samples"];
+    first
+        .iter()
+        .map(|k| k.to_string())
+        .chain(keys.into_iter().filter(|k| !first.contains(&k.as_str())))
+        .chain(["error".to_string()])
+        .collect()
 }

@@ -45,6 +45,14 @@ mod limits;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+/// The unit of a name flexring writes (`"N"` for `fz_n`, `"1"` for `strain`), or None (an
+/// index, a count, text): the one rule of `flexring::names::unit_of`, also the units of the
+/// Arrow tables' field metadata.
+#[pyfunction]
+fn unit_of(name: &str) -> Option<&'static str> {
+    flexring::names::unit_of(name)
+}
+
 #[pymodule]
 fn _flexring(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<params::Params>()?;
@@ -58,7 +66,9 @@ fn _flexring(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(limits::limits, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep_len, m)?)?;
+    m.add_function(wrap_pyfunction!(unit_of, m)?)?;
     m.add("WARM_BLOCK", flexring_sweep::WARM_BLOCK)?;
+    m.add("REVOLUTION_KEYS", estimate::revolution_keys())?;
     // The defaults of flexring::config the keywords take, by keyword (what a signature shows
     // as `...`; the package's sweep wrapper and the .pyi test read them).
     let defaults = PyDict::new(m.py());

@@ -7,6 +7,7 @@ use crate::options::{config, load_model, patch_spec};
 use crate::params::Params;
 use flexring::{LoadCase, LoadModel, Model as CoreModel};
 use numpy::PyArray1;
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -81,6 +82,9 @@ impl SimResult {
 pub(crate) struct Model {
     inner: CoreModel,
     speed_kmh: f64,
+    /// `modes` and `load_steps` as given (None: the converged rule), for `simulate` over
+    /// arrays.
+    given: (Option<usize>, Option<usize>),
     grid: flexring::response::GridEvaluator,
     curves: flexring::Curves,
 }
@@ -93,6 +97,7 @@ impl Model {
     #[new]
     #[pyo3(signature = (params, modes=None, speed_kmh=0.0, load_steps=None))]
     fn new(
+        py: Python<'_>,
         params: &Params,
         modes: Option<usize>,
         speed_kmh: f64,
@@ -103,10 +108,24 @@ impl Model {
             config(&params.inner, speed_kmh, modes, load_steps),
         )
         .map_err(value_error)?;
+        if speed_kmh > 0.0 && params.inner.is_undamped() {
+            let msg = std::ffi::CString::new(
+                flexring::config::UNDAMPED_NOTE
+                    .replace("--damped", "Params.preset(name, damped=True)"),
+            )
+            .map_err(value_error)?;
+            PyErr::warn(
+                py,
+                &py.get_type::<pyo3::exceptions::PyUserWarning>(),
+                &msg,
+                1,
+            )?;
+        }
         let zeros = || vec![0.0; DEFAULT_POINTS];
         Ok(Model {
             inner,
             speed_kmh,
+            given: (modes, load_steps),
             grid: flexring::response::GridEvaluator::new(DEFAULT_POINTS).map_err(value_error)?,
             curves: flexring::Curves {
                 phi: zeros(),
@@ -130,13 +149,19 @@ impl Model {
     ///
     /// The old names `fz`, `patch`, `phi`, `sensor_offset`, `patch_length` still work, with a
     /// DeprecationWarning.
-    #[pyo3(signature = (fz_n=None, slip=0.0, patch_half_angle_rad=None, phi_rad=None, load=None, sensor_offset_m=None, patch_length_m=None, *, fz=None, patch=None, phi=None, sensor_offset=None, patch_length=None))]
+    ///
+    /// Over arrays: `fz_n` and `slip` may be arrays (numpy broadcasting). The cases run as
+    /// one sweep on every core (`flexring.sweep`, the same model), with the geometric patch
+    /// on the default angles, and the result is a dict of arrays of the broadcast shape: the
+    /// summary's values (`fx_n`, `contact_length_m`, ...), and `w_m`, `v_m`, `strain` of that
+    /// shape and 360 angles, on `phi_rad`.
+    #[pyo3(signature = (fz_n=None, slip=None, patch_half_angle_rad=None, phi_rad=None, load=None, sensor_offset_m=None, patch_length_m=None, *, fz=None, patch=None, phi=None, sensor_offset=None, patch_length=None))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &mut self,
         py: Python<'py>,
-        fz_n: Option<f64>,
-        slip: f64,
+        fz_n: Option<&Bound<'py, PyAny>>,
+        slip: Option<&Bound<'py, PyAny>>,
         patch_half_angle_rad: Option<f64>,
         phi_rad: Option<&Bound<'py, PyAny>>,
         load: Option<&str>,
@@ -147,7 +172,48 @@ impl Model {
         phi: Option<&Bound<'py, PyAny>>,
         sensor_offset: Option<f64>,
         patch_length: Option<f64>,
-    ) -> PyResult<SimResult> {
+    ) -> PyResult<Py<PyAny>> {
+        let is_array =
+            |v: Option<&Bound<'py, PyAny>>| v.is_some_and(|v| v.extract::<f64>().is_err());
+        if is_array(fz_n) || is_array(slip) {
+            if patch_half_angle_rad.is_some() || patch_length_m.is_some() || phi_rad.is_some() {
+                return Err(PyTypeError::new_err(
+                    "simulate over arrays takes the geometric patch and the default angles: \
+                     leave patch_half_angle_rad, patch_length_m and phi_rad out, or loop",
+                ));
+            }
+            let kwargs = PyDict::new(py);
+            kwargs.set_item(
+                "params",
+                Py::new(
+                    py,
+                    Params {
+                        inner: *self.inner.params(),
+                    },
+                )?,
+            )?;
+            kwargs.set_item("fz_n", fz_n)?;
+            kwargs.set_item(
+                "slip",
+                slip.map_or_else(
+                    || 0.0f64.into_pyobject(py).map(|v| v.into_any()),
+                    |s| Ok(s.clone()),
+                )?,
+            )?;
+            kwargs.set_item("speed_kmh", self.speed_kmh)?;
+            kwargs.set_item("modes", self.given.0)?;
+            kwargs.set_item("load_steps", self.given.1)?;
+            kwargs.set_item("load", load)?;
+            kwargs.set_item("sensor_offset_m", sensor_offset_m)?;
+            kwargs.set_item("points", DEFAULT_POINTS)?;
+            return Ok(py
+                .import("flexring")?
+                .getattr("_simulate_many")?
+                .call((), Some(&kwargs))?
+                .unbind());
+        }
+        let fz_n: Option<f64> = fz_n.map(|v| v.extract()).transpose()?;
+        let slip: f64 = slip.map(|v| v.extract()).transpose()?.unwrap_or(0.0);
         let fz = required(py, fz_n, fz, "fz_n", "fz")?;
         let patch = renamed(
             py,
@@ -228,7 +294,10 @@ impl Model {
             z_m: array(py, z).unbind(),
             pressure_n_per_m: array(py, pressure).unbind(),
             summary: summary.unbind(),
-        })
+        }
+        .into_pyobject(py)?
+        .into_any()
+        .unbind())
     }
 
     /// The modal coefficients of eq. (5) as a dict of arrays (n, k_n, m_n, ..., natural

@@ -58,11 +58,18 @@ impl Params {
         Ok(Params { inner: p })
     }
 
-    /// The parameters of a preset: "table2", "int1" or "int2".
+    /// The parameters of a preset: "table2", "int1" or "int2"; `damped=True` with its
+    /// documented foundation damping (the CLI's `--damped`; the presets are undamped).
     #[staticmethod]
-    fn preset(name: &str) -> PyResult<Self> {
+    #[pyo3(signature = (name, damped=false))]
+    fn preset(name: &str, damped: bool) -> PyResult<Self> {
+        let p = Preset::from_name(name).map_err(value_error)?;
         Ok(Params {
-            inner: Preset::from_name(name).map_err(value_error)?.params(),
+            inner: if damped {
+                p.damped_params()
+            } else {
+                p.params()
+            },
         })
     }
 

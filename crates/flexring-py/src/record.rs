@@ -54,7 +54,12 @@ pub(crate) fn read_record<'py>(
     d.set_item("sensor", h.kind.name())?;
     let cond = PyDict::new(py);
     for (k, v, _) in &r.conditions {
-        cond.set_item(k, v)?;
+        use flexring_io::ConditionValue;
+        match ConditionValue::parse(v) {
+            ConditionValue::Number(x) => cond.set_item(k, x)?,
+            ConditionValue::Bool(b) => cond.set_item(k, b)?,
+            ConditionValue::Text(t) => cond.set_item(k, t)?,
+        }
     }
     d.set_item("conditions", cond)?;
     d.set_item("ignored", h.ignored.clone())?;
@@ -62,8 +67,10 @@ pub(crate) fn read_record<'py>(
 }
 
 pub(crate) fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> {
-    if let Ok(path) = obj.extract::<String>() {
-        return flexring_io::read_record(std::path::Path::new(&path), &[]).map_err(value_error);
+    if let Ok(arg) = obj.extract::<String>() {
+        // `rig.csv` or `rig.csv:fz_n=500,speed_kmh=10`, as `flexring fit --data`.
+        let (path, overrides) = flexring_io::split_record_spec(&arg).map_err(value_error)?;
+        return flexring_io::read_record(&path, &overrides).map_err(value_error);
     }
     let d = obj
         .cast::<PyDict>()

@@ -17,18 +17,25 @@ use pyo3::types::PyDict;
 /// `mount_angle_rad` (default −π), `sensor_offset_m`, `patch_half_angle_rad`; the old names
 /// `fz`, `sample_rate`, `mount_angle`, `sensor_offset`, `patch` still work, with a
 /// DeprecationWarning.
+///
+/// Over arrays: `fz_n`, `slip` and `speed_kmh` may be arrays (numpy broadcasting). The cases
+/// run as one sweep on every core (`flexring.sweep(signal=...)`): one revolution from the
+/// mount angle −π, with `modes`, `load_steps`, `sensor_offset_m` and `load` (the other
+/// keywords at their defaults). The result is a dict of arrays of the broadcast shape: each
+/// channel (`strain`, ...) an object array of the revolutions' arrays (their lengths differ
+/// with the speed), the summary's values and the features (`features_*`).
 #[pyfunction]
-#[pyo3(signature = (params, sensor, fz_n=None, speed_kmh=None, sample_rate_hz=None, revolutions=1.0, slip=0.0, mount_angle_rad=None, noise=None, seed=0, quantize=None, gravity=false, modes=None, load_steps=None, sensor_offset_m=None, patch_half_angle_rad=None, load=None, *, fz=None, sample_rate=None, mount_angle=None, sensor_offset=None, patch=None))]
+#[pyo3(signature = (params, sensor, fz_n=None, speed_kmh=None, sample_rate_hz=None, revolutions=1.0, slip=None, mount_angle_rad=None, noise=None, seed=0, quantize=None, gravity=false, modes=None, load_steps=None, sensor_offset_m=None, patch_half_angle_rad=None, load=None, *, fz=None, sample_rate=None, mount_angle=None, sensor_offset=None, patch=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn signal<'py>(
     py: Python<'py>,
     params: &Params,
     sensor: &str,
-    fz_n: Option<f64>,
-    speed_kmh: Option<f64>,
+    fz_n: Option<&Bound<'py, PyAny>>,
+    speed_kmh: Option<&Bound<'py, PyAny>>,
     sample_rate_hz: Option<f64>,
     revolutions: f64,
-    slip: f64,
+    slip: Option<&Bound<'py, PyAny>>,
     mount_angle_rad: Option<f64>,
     noise: Option<f64>,
     seed: u64,
@@ -45,6 +52,61 @@ pub(crate) fn signal<'py>(
     sensor_offset: Option<f64>,
     patch: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let is_array = |v: Option<&Bound<'py, PyAny>>| v.is_some_and(|v| v.extract::<f64>().is_err());
+    if is_array(fz_n) || is_array(slip) || is_array(speed_kmh) {
+        // Over arrays: one sweep with a sampled revolution (see the docs above).
+        let defaults = revolutions == 1.0
+            && mount_angle_rad.is_none()
+            && noise.is_none()
+            && quantize.is_none()
+            && !gravity
+            && patch_half_angle_rad.is_none()
+            && [fz, sample_rate, mount_angle, sensor_offset, patch]
+                .iter()
+                .all(Option::is_none);
+        if !defaults {
+            return Err(PyTypeError::new_err(
+                "signal over arrays samples one revolution from the mount angle -pi without \
+                 noise, quantisation, gravity or a given patch (a sweep's signal), with \
+                 modes, load_steps, sensor_offset_m and load: loop over the cases for the other \
+                 keywords",
+            ));
+        }
+        let kwargs = PyDict::new(py);
+        kwargs.set_item(
+            "params",
+            Py::new(
+                py,
+                Params {
+                    inner: params.inner,
+                },
+            )?,
+        )?;
+        kwargs.set_item("sensor", sensor)?;
+        kwargs.set_item("fz_n", fz_n)?;
+        kwargs.set_item(
+            "slip",
+            slip.map_or_else(
+                || 0.0f64.into_pyobject(py).map(|v| v.into_any()),
+                |s| Ok(s.clone()),
+            )?,
+        )?;
+        kwargs.set_item("speed_kmh", speed_kmh)?;
+        kwargs.set_item("sample_rate_hz", sample_rate_hz)?;
+        kwargs.set_item("modes", modes)?;
+        kwargs.set_item("load_steps", load_steps)?;
+        kwargs.set_item("sensor_offset_m", sensor_offset_m)?;
+        kwargs.set_item("load", load)?;
+        return py
+            .import("flexring")?
+            .getattr("_signal_many")?
+            .call((), Some(&kwargs))?
+            .cast_into::<PyDict>()
+            .map_err(Into::into);
+    }
+    let fz_n: Option<f64> = fz_n.map(|v| v.extract()).transpose()?;
+    let speed_kmh: Option<f64> = speed_kmh.map(|v| v.extract()).transpose()?;
+    let slip: f64 = slip.map(|v| v.extract()).transpose()?.unwrap_or(0.0);
     let fz = required(py, fz_n, fz, "fz_n", "fz")?;
     let speed_kmh =
         speed_kmh.ok_or_else(|| PyTypeError::new_err("missing required argument `speed_kmh`"))?;

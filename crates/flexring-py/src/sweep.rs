@@ -68,7 +68,7 @@ fn cases_of(
 /// `(name, kind, data...)`: `("f64", array)`, `("i64", array, valid)`, `("str", list)`,
 /// `("list", offsets, values)`, and the sweep's metadata (a dict, as the Parquet file's).
 #[pyfunction]
-#[pyo3(signature = (params, grid=None, cases=None, fz_n=flexring::config::FZ_N, slip=0.0, speed_kmh=0.0, load=flexring::LoadModel::DEFAULT.name(), modes=None, load_steps=None, sensor_offset_m=None, signal=None, features=false, sample_rate_hz=10000.0, curves_points=0, threads=None, start=0, stop=None))]
+#[pyo3(signature = (params, grid=None, cases=None, fz_n=flexring::config::FZ_N, slip=0.0, speed_kmh=0.0, load=flexring::LoadModel::DEFAULT.name(), modes=None, load_steps=None, sensor_offset_m=None, signal=None, features=false, sample_rate_hz=10000.0, curves_points=0, threads=None, start=0, stop=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn _sweep<'py>(
     py: Python<'py>,
@@ -89,6 +89,7 @@ pub(crate) fn _sweep<'py>(
     threads: Option<usize>,
     start: usize,
     stop: Option<usize>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<(Bound<'py, PyList>, Bound<'py, PyDict>)> {
     use flexring_sweep::{Base, SweepOptions};
     use flexring_sweep::{Column, Sweep};
@@ -132,9 +133,50 @@ pub(crate) fn _sweep<'py>(
     for (k, v) in sweep.metadata("Python Params", &axes_text) {
         meta.set_item(k, v)?;
     }
-    let table = py
-        .detach(|| sweep.table_of(start..stop, threads))
-        .map_err(value_error)?;
+    let table = match progress {
+        None => py
+            .detach(|| sweep.table_of(start..stop, threads))
+            .map_err(value_error)?,
+        // `progress(done, total)` on this thread, at least every PROGRESS_EVERY; an
+        // exception in it stops the sweep after the chunk in progress and is raised.
+        Some(callback) => {
+            let callback = callback.unbind();
+            let total = stop - start;
+            let stop_flag = std::sync::atomic::AtomicBool::new(false);
+            let mut raised: Option<PyErr> = None;
+            let mut all: Option<flexring_sweep::Table> = None;
+            py.detach(|| {
+                sweep.run::<flexring_sweep::SweepError>(
+                    start..stop,
+                    sweep.default_chunk()?,
+                    threads,
+                    Some(&stop_flag),
+                    |t| {
+                        match all.as_mut() {
+                            Some(a) => a.append(t),
+                            None => all = Some(t),
+                        }
+                        Ok(())
+                    },
+                    |done| {
+                        Python::attach(|py| {
+                            if raised.is_none()
+                                && let Err(e) = callback.call1(py, (done, total))
+                            {
+                                raised = Some(e);
+                                stop_flag.store(true, std::sync::atomic::Ordering::Relaxed);
+                            }
+                        })
+                    },
+                )
+            })
+            .map_err(value_error)?;
+            if let Some(e) = raised {
+                return Err(e);
+            }
+            all.unwrap_or_else(|| sweep.empty_table())
+        }
+    };
     let out = PyList::empty(py);
     for (name, col) in table.columns {
         let item = match col {

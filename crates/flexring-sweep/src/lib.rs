@@ -47,7 +47,7 @@ mod table;
 mod worker;
 
 pub use error::{Result, SweepError};
-pub use runner::Sweep;
+pub use runner::{PROGRESS_EVERY, Sweep};
 pub use table::{Column, Table};
 
 pub use row::{FEATURE_COLUMNS, MAX_LIST_VALUES, ROW_COLUMNS, SweepOptions, SweepRow};

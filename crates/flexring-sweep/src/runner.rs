@@ -13,7 +13,11 @@ use crate::{
 use rayon::prelude::*;
 use std::ops::Range;
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+/// The longest time between two progress reports of [`Sweep::run`] (a bar that moves at
+/// least five times a second).
+pub const PROGRESS_EVERY: std::time::Duration = std::time::Duration::from_millis(100);
 
 /// A sweep: its cases, what they take from outside their axes, and what to compute.
 #[derive(Debug, Clone)]
@@ -222,7 +226,8 @@ impl Sweep {
     /// Solves the cases `range` on `threads` threads (all cores when `None`), `chunk` cases
     /// at a time (rounded up to a multiple of [`WARM_BLOCK`], so that the rows do not depend
     /// on it), handing each chunk's
-    /// table to `sink` in order and the cases done so far to `progress`. Stops after the
+    /// table to `sink` in order and the cases done so far to `progress` (at least every
+    /// [`PROGRESS_EVERY`], within a chunk too, and after each chunk). Stops after the
     /// chunk in progress when `stop` becomes true. Returns the cases done.
     pub fn run<E: From<SweepError>>(
         &self,
@@ -272,15 +277,38 @@ impl Sweep {
                 blocks.push(lo..hi);
                 lo = hi;
             }
-            let out: Vec<Block> = pool.install(|| {
-                blocks
-                    .into_par_iter()
-                    .map(|r| {
-                        let i = rayon::current_thread_index().unwrap_or(0) % workers.len();
-                        let mut w = workers[i].lock().unwrap_or_else(|p| p.into_inner());
-                        self.run_block(&mut w, r)
-                    })
-                    .collect()
+            // The chunk runs on the pool while this thread reports the cases done every
+            // PROGRESS_EVERY (a chunk may take many seconds).
+            let in_chunk = AtomicUsize::new(0);
+            let out: Vec<Block> = std::thread::scope(|scope| {
+                let (tx, rx) = std::sync::mpsc::channel();
+                let (pool, workers, in_chunk) = (&pool, &workers, &in_chunk);
+                scope.spawn(move || {
+                    let out: Vec<Block> = pool.install(|| {
+                        blocks
+                            .into_par_iter()
+                            .map(|r| {
+                                let i = rayon::current_thread_index().unwrap_or(0) % workers.len();
+                                let mut w = workers[i].lock().unwrap_or_else(|p| p.into_inner());
+                                let n = r.len();
+                                let b = self.run_block(&mut w, r);
+                                in_chunk.fetch_add(n, Ordering::Relaxed);
+                                b
+                            })
+                            .collect()
+                    });
+                    let _ = tx.send(out);
+                });
+                loop {
+                    match rx.recv_timeout(PROGRESS_EVERY) {
+                        Ok(out) => break out,
+                        Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                            progress(done + in_chunk.load(Ordering::Relaxed));
+                        }
+                        // The worker thread panicked: the scope re-raises its panic.
+                        Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break Vec::new(),
+                    }
+                }
             });
             sink(self.table(at, out))?;
             done += end - at;
@@ -317,7 +345,7 @@ impl Sweep {
 
     /// The sweep's description as key–value pairs (the Parquet file's metadata, the CSV's
     /// `# key=value` lines): the flexring version, the base tire (JSON, every key), where
-    /// it came from, the load case's defaults, the options and the axes.
+    /// it came from, the load case's defaults (those no axis gives), the options and the axes.
     pub fn metadata(&self, params_source: &str, axes: &[String]) -> Vec<(String, String)> {
         let o = &self.options;
         let mut m = vec![
@@ -330,12 +358,29 @@ impl Sweep {
                 serde_json::to_string(&self.base.params).unwrap_or_default(),
             ),
             ("params_source".to_string(), params_source.to_string()),
-            ("fz_n".to_string(), format!("{:?}", self.base.fz_n)),
-            ("slip".to_string(), format!("{:?}", self.base.slip)),
+        ];
+        // The load case's base values, but those the axes (or a case table's columns) give:
+        // a value every case overrides is no description of the cases (a target force
+        // `fx_n` gives the slip).
+        let given = |k: SweepKey| self.cases.axes().iter().any(|a| a.key == k);
+        for (key, value, overridden) in [
+            (SweepKey::FzN, self.base.fz_n, given(SweepKey::FzN)),
             (
-                "speed_kmh".to_string(),
-                format!("{:?}", self.base.speed_kmh),
+                SweepKey::Slip,
+                self.base.slip,
+                given(SweepKey::Slip) || given(SweepKey::FxN),
             ),
+            (
+                SweepKey::SpeedKmh,
+                self.base.speed_kmh,
+                given(SweepKey::SpeedKmh),
+            ),
+        ] {
+            if !overridden {
+                m.push((key.name().to_string(), format!("{value:?}")));
+            }
+        }
+        m.extend([
             ("load".to_string(), o.load.name().to_string()),
             (
                 "modes".to_string(),
@@ -352,7 +397,7 @@ impl Sweep {
                 "row-major: the first axis varies slowest, the last fastest".to_string(),
             ),
             ("axes".to_string(), axes.join(" ")),
-        ];
+        ]);
         if let Some(kind) = o.sampled() {
             m.push(("sensor".to_string(), kind.name().to_string()));
             m.push((
@@ -377,6 +422,23 @@ impl Sweep {
 }
 
 impl Sweep {
+    /// Whether the sweep asks speed-dependent rows of an undamped tire: some case rolls
+    /// (the base speed or a `speed_kmh` axis above 0), and the tire is undamped
+    /// ([`flexring::Params::is_undamped`]) with no axis giving it a damping. The rows then
+    /// equal those at rest ([`flexring::config::UNDAMPED_NOTE`], which the CLI prints).
+    pub fn rolls_undamped(&self) -> bool {
+        let axes = self.cases.axes();
+        let rolls = self.base.speed_kmh > 0.0
+            || axes.iter().any(|a| {
+                a.key == SweepKey::SpeedKmh
+                    && matches!(&a.values, Values::Numbers(v) if v.iter().any(|x| *x > 0.0))
+            });
+        let damping_axis = axes
+            .iter()
+            .any(|a| matches!(a.key, SweepKey::Param("c_w" | "c_v")));
+        rolls && self.base.params.is_undamped() && !damping_axis
+    }
+
     /// The values per case of the list columns, at most: the curves' 3 × points and the
     /// signal's channels × samples of one revolution at the slowest positive speed of the
     /// cases.

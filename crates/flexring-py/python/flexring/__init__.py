@@ -14,10 +14,127 @@ import copyreg as _copyreg
 
 import numpy as _np
 
-from ._flexring import Estimator, Model, Params, Result, StreamEstimator, __version__, fit, limits, read_record, signal
+from ._flexring import Estimator, Model, Params, Result, StreamEstimator, __version__, fit, limits, read_record, signal, unit_of
 from . import _flexring
 
-__all__ = ["Estimator", "Model", "Params", "Result", "StreamEstimator", "fit", "limits", "read_record", "signal", "sweep", "sweep_len", "__version__"]
+__all__ = ["Estimator", "Model", "Params", "Result", "Rows", "StreamEstimator", "fit", "limits", "read_record", "signal", "sweep", "sweep_len", "unit_of", "__version__"]
+
+
+def _field(pa, name, type_):
+    """An Arrow field with its unit as the field metadata ``unit`` (:func:`unit_of`)."""
+    unit = unit_of(name)
+    return pa.field(name, type_, metadata={"unit": unit} if unit else None)
+
+
+class Rows(list):
+    """The revolutions of :class:`StreamEstimator` (``push``, ``finish``): a list of dicts, one
+    per revolution, with the keys of ``flexring estimate --format json``; and as a table.
+    """
+
+    _INTEGERS = ("rev", "first_sample", "samples", "iterations")
+    _STRINGS = ("stop_reason", "error")
+
+    def __add__(self, other):
+        return Rows(list.__add__(self, list(other)))
+
+    def to_arrow(self):
+        """A ``pyarrow.Table``: one row per revolution, the same columns whatever the
+        revolutions (``flexring._flexring.REVOLUTION_KEYS``: ``rev``, ``t_s``,
+        ``first_sample``, ``samples``, the estimate's keys, ``error``), integers as int64,
+        ``flags`` a list of names, each column's unit as its field metadata ``unit``; a
+        value a revolution does not have is null."""
+        import pyarrow as pa
+
+        fields, arrays = [], []
+        for k in _flexring.REVOLUTION_KEYS:
+            values = [r.get(k) for r in self]
+            if k == "flags":
+                t = pa.list_(pa.string())
+            elif k in self._INTEGERS:
+                t = pa.int64()
+            elif k in self._STRINGS:
+                t = pa.string()
+            else:
+                t = pa.float64()
+            fields.append(_field(pa, k, t))
+            arrays.append(pa.array(values, type=t))
+        return pa.Table.from_arrays(arrays, schema=pa.schema(fields))
+
+    def to_pandas(self):
+        """A ``pandas.DataFrame`` (through :meth:`to_arrow`; integers nullable ``Int64``),
+        with the units in ``df.attrs["units"]`` (column → unit)."""
+        import pandas as pd
+
+        table = self.to_arrow()
+        df = table.to_pandas(types_mapper={__import__("pyarrow").int64(): pd.Int64Dtype()}.get)
+        df.attrs["units"] = {f.name: f.metadata[b"unit"].decode() for f in table.schema
+                             if f.metadata and b"unit" in f.metadata}
+        return df
+
+
+def _broadcast(**values):
+    """The values broadcast together (numpy rules): their shape and each as a flat float64
+    array."""
+    arrays = _np.broadcast_arrays(*[_np.asarray(v, dtype=float) for v in values.values()])
+    return arrays[0].shape, {k: a.ravel() for k, a in zip(values, arrays)}
+
+
+def _is_array(*values):
+    return any(_np.ndim(v) > 0 for v in values if v is not None)
+
+
+def _sweep_dict(table, shape, skip=("case", "error", "preset")):
+    """A sweep's dict of columns (``arrow=False``) reshaped to ``shape``: floats and integers
+    as arrays of the shape, lists as arrays of the shape and the lists' length when they all
+    have it (else object arrays of arrays); an error row raises ``ValueError``."""
+    errors = [e for e in table.get("error", []) if e]
+    if errors:
+        raise ValueError(errors[0])
+    out = {}
+    for name, col in table.items():
+        if name in skip:
+            continue
+        if col.dtype == object and len(col) and isinstance(col[0], _np.ndarray):
+            if len({len(x) for x in col}) == 1:
+                col = _np.stack(list(col))
+                out[name] = col.reshape(shape + col.shape[1:])
+            else:
+                out[name] = col.reshape(shape)
+        else:
+            out[name] = col.reshape(shape)
+    return out
+
+
+def _simulate_many(params, fz_n, slip, speed_kmh, modes, load_steps, load, sensor_offset_m,
+                   points):
+    """``Model.simulate`` over arrays: the rows of a sweep (one call, every core), as a dict
+    of arrays of the broadcast shape of ``fz_n`` and ``slip``: the summary's values, and
+    ``w_m``, ``v_m``, ``strain`` of that shape and ``points`` angles, on ``phi_rad``."""
+    shape, cases = _broadcast(fz_n=fz_n, slip=slip)
+    t = sweep(params, cases=cases, speed_kmh=speed_kmh, modes=modes, load_steps=load_steps,
+              load=load or _flexring.DEFAULTS["load"], sensor_offset_m=sensor_offset_m,
+              curves_points=points, arrow=False)
+    out = _sweep_dict(t, shape)
+    for name in ("w_m", "v_m", "strain"):
+        out[name] = out.pop("curve_" + name)
+    out["phi_rad"] = -_np.pi + 2.0 * _np.pi * _np.arange(points) / points
+    return out
+
+
+def _signal_many(params, sensor, fz_n, slip, speed_kmh, sample_rate_hz, modes, load_steps,
+                 sensor_offset_m, load):
+    """``signal`` over arrays: the rows of a sweep with one sampled revolution (one call, every
+    core), as a dict of arrays of the broadcast shape of ``fz_n``, ``slip`` and ``speed_kmh``:
+    each channel an object array of the revolutions' arrays (their lengths differ with the
+    speed), the summary's values and the features (``features_*``)."""
+    shape, cases = _broadcast(fz_n=fz_n, slip=slip, speed_kmh=speed_kmh)
+    t = sweep(params, cases=cases, signal=sensor, sample_rate_hz=sample_rate_hz, modes=modes,
+              load_steps=load_steps, sensor_offset_m=sensor_offset_m,
+              load=load or _flexring.DEFAULTS["load"], arrow=False)
+    channels = {k[len("signal_"):]: v.reshape(shape) for k, v in t.items() if k.startswith("signal_")}
+    out = _sweep_dict({k: v for k, v in t.items() if not k.startswith("signal_")}, shape)
+    out.update(channels)
+    return out
 
 
 def _params_from_dict(d):
@@ -36,7 +153,8 @@ def sweep_len(grid=None, cases=None):
 def sweep(params, grid=None, *, cases=None, signal=None, sample_rate_hz=10000.0, features=False,
           curves_points=0, fz_n=_flexring.DEFAULTS["fz_n"], slip=0.0, speed_kmh=0.0,
           load=_flexring.DEFAULTS["load"], modes=None,
-          load_steps=None, sensor_offset_m=None, threads=None, start=0, stop=None, arrow=None):
+          load_steps=None, sensor_offset_m=None, threads=None, start=0, stop=None, arrow=None,
+          progress=None):
     """Solves many cases, one row each, in Rust on every core (the GIL released): the same
     rows as ``flexring sweep``.
 
@@ -53,15 +171,30 @@ def sweep(params, grid=None, *, cases=None, signal=None, sample_rate_hz=10000.0,
     the cases (rows equal the whole sweep's when ``start`` is a multiple of
     ``flexring._flexring.WARM_BLOCK``).
 
+    ``progress``: a callable ``progress(done, total)``, called with the cases done at least
+    every 0.1 s (an exception in it stops the sweep and is raised), or ``True`` for a tqdm bar
+    (tqdm must be installed).
+
     Returns a ``pyarrow.Table`` (an error row has its message in ``error`` and nulls) with
-    the sweep's description in its schema metadata, or, without pyarrow (or ``arrow=False``),
+    the sweep's description in its schema metadata and each column's unit as its field
+    metadata ``unit``, or, without pyarrow (or ``arrow=False``),
     a dict of numpy arrays (NaN where missing; lists as object arrays of arrays).
     """
-    cols, meta = _flexring._sweep(
-        params, grid=grid, cases=cases, fz_n=fz_n, slip=slip, speed_kmh=speed_kmh, load=load,
-        modes=modes, load_steps=load_steps, sensor_offset_m=sensor_offset_m, signal=signal,
-        features=features, sample_rate_hz=sample_rate_hz, curves_points=curves_points,
-        threads=threads, start=start, stop=stop)
+    bar = None
+    if progress is True:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=(stop if stop is not None else sweep_len(grid, cases)) - start, unit="cases")
+        progress = lambda done, total: bar.update(done - bar.n)  # noqa: E731
+    try:
+        cols, meta = _flexring._sweep(
+            params, grid=grid, cases=cases, fz_n=fz_n, slip=slip, speed_kmh=speed_kmh, load=load,
+            modes=modes, load_steps=load_steps, sensor_offset_m=sensor_offset_m, signal=signal,
+            features=features, sample_rate_hz=sample_rate_hz, curves_points=curves_points,
+            threads=threads, start=start, stop=stop, progress=progress or None)
+    finally:
+        if bar is not None:
+            bar.close()
     if arrow is None:
         try:
             import pyarrow  # noqa: F401
@@ -86,7 +219,7 @@ def sweep(params, grid=None, *, cases=None, signal=None, sample_rate_hz=10000.0,
                 out[name] = lists
         return out
     import pyarrow as pa
-    arrays, names = [], []
+    arrays, fields = [], []
     for name, kind, *data in cols:
         if kind == "f64":
             x = data[0]
@@ -101,6 +234,6 @@ def sweep(params, grid=None, *, cases=None, signal=None, sample_rate_hz=10000.0,
             arrays.append(pa.ListArray.from_arrays(
                 pa.array(offsets.astype(_np.int32)), pa.array(values, type=pa.float64()),
                 type=pa.list_(pa.field("item", pa.float64(), nullable=False))))
-        names.append(name)
-    table = pa.Table.from_arrays(arrays, names=names)
-    return table.replace_schema_metadata({str(k): str(v) for k, v in meta.items()})
+        fields.append(_field(pa, name, arrays[-1].type))
+    schema = pa.schema(fields, metadata={str(k): str(v) for k, v in meta.items()})
+    return pa.Table.from_arrays(arrays, schema=schema)

@@ -21,8 +21,9 @@ class Params:
 
     def __init__(self, preset: Optional[str] = None, **keys: float) -> None: ...
     @staticmethod
-    def preset(name: str) -> "Params":
-        """The parameters of "table2", "int1" or "int2"."""
+    def preset(name: str, damped: bool = False) -> "Params":
+        """The parameters of "table2", "int1" or "int2"; damped=True: with the preset's
+        documented foundation damping (the presets are undamped)."""
     @staticmethod
     def from_toml(path: str) -> "Params":
         """Reads a TOML parameter file."""
@@ -63,30 +64,31 @@ class Model:
         """modes, load_steps None: the converged rule for the tire (max(120, 8 n*) modes)."""
     def simulate(
         self,
-        fz_n: float,
-        slip: float = 0.0,
+        fz_n: Union[float, ArrayLike],
+        slip: Union[float, ArrayLike, None] = None,
         patch_half_angle_rad: Optional[float] = None,
         phi_rad: Optional[ArrayLike] = None,
         load: Optional[str] = None,
         sensor_offset_m: Optional[float] = None,
         patch_length_m: Optional[float] = None,
-    ) -> Result:
-        """Solve one load case (fz_n [N], SAE slip, patch half-angle [rad] or None for the
+    ) -> Union[Result, dict[str, npt.NDArray[Any]]]:
+        """Solve one load case (fz_n [N], SAE slip (None: 0), patch half-angle [rad] or None for the
         geometric patch) and evaluate w, v, strain at phi_rad [rad] (default: 360 angles).
         load: "unilateral" (the default, the contact that sits on the road; "distributed"
         when a patch is given), "distributed" (the paper's parabola) or "concentrated".
-        The old keywords fz, patch, phi, sensor_offset, patch_length warn and still work."""
+        The old keywords fz, patch, phi, sensor_offset, patch_length warn and still work.
+        fz_n and slip as arrays (broadcast): one sweep, a dict of arrays of their shape."""
     def modes(self) -> dict[str, npt.NDArray[np.float64]]:
         """The columns of `flexring modes`: n, k_n_n_per_m2, ..., natural_frequency_hz."""
 
 def signal(
     params: Params,
     sensor: str,
-    fz_n: float,
-    speed_kmh: float,
+    fz_n: Union[float, ArrayLike],
+    speed_kmh: Union[float, ArrayLike],
     sample_rate_hz: float,
     revolutions: float = 1.0,
-    slip: float = 0.0,
+    slip: Union[float, ArrayLike, None] = None,
     mount_angle_rad: Optional[float] = None,
     noise: Optional[float] = None,
     seed: int = 0,
@@ -101,7 +103,8 @@ def signal(
     """The signal of a "strain", "laser" or "accel" sensor: t_s [s], phi_rad [rad], the
     channel arrays, summary and features, on the load model `load` (as Model.simulate's:
     "unilateral" by default). The old keywords fz, sample_rate, mount_angle,
-    sensor_offset, patch warn and still work."""
+    sensor_offset, patch warn and still work. fz_n, slip, speed_kmh as arrays (broadcast):
+    one sweep of one revolution each, a dict of arrays of their shape."""
 
 def fit(
     records: Sequence[Union[str, Mapping[str, Any]]],
@@ -123,6 +126,17 @@ def read_record(path: str, time_column: Optional[str] = None, signal_column: Opt
     t_s, phi_rad (if any), the signal under strain/dz_m/a_r_mps2 in SI, p0_pa (if any),
     sensor, conditions (a dict of the # key=value lines) and ignored (columns not read)."""
 
+def unit_of(name: str) -> Optional[str]:
+    """The unit of a name flexring writes ("N" for fz_n, "1" for strain), or None."""
+
+class Rows(list[dict[str, Any]]):
+    """Revolutions (StreamEstimator.push, finish): a list of dicts, and a table."""
+
+    def to_arrow(self) -> Any:
+        """A pyarrow.Table: integers int64, flags a list of names, units as field metadata."""
+    def to_pandas(self) -> Any:
+        """A pandas.DataFrame, the units in df.attrs["units"]."""
+
 class StreamEstimator:
     """The streaming estimator of `flexring estimate`: push samples in any chunks, get one
     dict per revolution (the keys of `flexring estimate --format json`: rev, t_s from the
@@ -131,11 +145,11 @@ class StreamEstimator:
     def __init__(self, params: Params, sample_rate_hz: float, sensor: str = "strain", speed_kmh: Optional[float] = None, modes: int = 30, patch_modes: Optional[int] = None, load: str = "unilateral", gravity: bool = False, min_speed_kmh: float = 10.0, max_acceleration_mps2: float = 15.0, p0_range_pa: Optional[tuple[float, float]] = None) -> None:
         """speed_kmh: the known constant speed, or None for each revolution's own.
         p0_range_pa: the pressures [Pa] push's p0_pa may take (tables made over it)."""
-    def push(self, samples: ArrayLike, p0_pa: Optional[ArrayLike] = None, wheel_angle_rad: Optional[ArrayLike] = None) -> list[dict[str, Any]]:
+    def push(self, samples: ArrayLike, p0_pa: Optional[ArrayLike] = None, wheel_angle_rad: Optional[ArrayLike] = None) -> Rows:
         """The revolutions these samples complete; p0_pa: the pressure at each sample [Pa];
         wheel_angle_rad: the wheel angle at each sample (increasing; wrapped to ±pi is
         unwrapped) [rad]."""
-    def finish(self) -> list[dict[str, Any]]:
+    def finish(self) -> Rows:
         """Ends the stream: the revolutions the last samples complete."""
     @property
     def samples(self) -> int: ...
@@ -163,6 +177,6 @@ class Estimator:
 def sweep_len(grid: Optional[dict[str, Any]] = None, cases: Optional[dict[str, Any]] = None) -> int:
     """The number of cases of a sweep's grid or case table."""
 
-def sweep(params: Params, grid: Optional[dict[str, Any]] = None, *, cases: Optional[dict[str, Any]] = None, signal: Optional[str] = None, sample_rate_hz: float = 10000.0, features: bool = False, curves_points: int = 0, fz_n: float = 3000.0, slip: float = 0.0, speed_kmh: float = 0.0, load: str = "unilateral", modes: Optional[int] = None, load_steps: Optional[int] = None, sensor_offset_m: Optional[float] = None, threads: Optional[int] = None, start: int = 0, stop: Optional[int] = None, arrow: Optional[bool] = None) -> Any:
+def sweep(params: Params, grid: Optional[dict[str, Any]] = None, *, cases: Optional[dict[str, Any]] = None, signal: Optional[str] = None, sample_rate_hz: float = 10000.0, features: bool = False, curves_points: int = 0, fz_n: float = 3000.0, slip: float = 0.0, speed_kmh: float = 0.0, load: str = "unilateral", modes: Optional[int] = None, load_steps: Optional[int] = None, sensor_offset_m: Optional[float] = None, threads: Optional[int] = None, start: int = 0, stop: Optional[int] = None, arrow: Optional[bool] = None, progress: Any = None) -> Any:
     """Many cases, one row each (as `flexring sweep`): a pyarrow.Table, or a dict of numpy
     arrays without pyarrow (or with arrow=False)."""

@@ -26,13 +26,14 @@ def _sweep_part(params, grid, start, stop, path, kwargs):
     return path, table.num_rows
 
 
-def sweep(params, grid, client, path, partition_size=65536, threads=None, **kwargs):
+def sweep(params, grid, client, path, partition_size=65536, threads=None, progress=None, **kwargs):
     """The sweep of ``grid`` (as :func:`flexring.sweep`) over the workers of ``client``, into
     the Parquet dataset folder ``path`` (``part-00000.parquet``, ... in case order), rows
     equal to the local sweep's. ``partition_size`` cases per task, rounded up to a multiple
     of ``flexring._flexring.WARM_BLOCK``; ``threads`` per task (default: every core of the
-    worker); other keywords go to :func:`flexring.sweep`. Returns a ``dask.dataframe`` over
-    the dataset (the files' row order is the cases' order).
+    worker); ``progress(done, total)``, if given, is called with the cases done as each
+    partition completes; other keywords go to :func:`flexring.sweep`. Returns a
+    ``dask.dataframe`` over the dataset (the files' row order is the cases' order).
     """
     import dask.dataframe as dd
 
@@ -47,6 +48,13 @@ def sweep(params, grid, client, path, partition_size=65536, threads=None, **kwar
                       dict(kwargs, threads=threads), pure=False)
         for i, lo, hi in parts
     ]
+    if progress is not None:
+        from dask.distributed import as_completed
+
+        cases = 0
+        for f in as_completed(futures):
+            cases += f.result()[1]
+            progress(cases, n)
     done = client.gather(futures)
     return dd.read_parquet([p for p, _ in done])
 
@@ -66,14 +74,8 @@ def _estimate_file(params, file, kwargs, out):
         rate = float(cond) if cond is not None else 1.0 / float(np.median(np.diff(t[:17])))
     est = flexring.StreamEstimator(params, rate, sensor=sensor, **kwargs)
     revs = est.push(record[column], p0_pa=record.get("p0_pa")) + est.finish()
-    keys = ["rev", "t_s", "first_sample", "samples", "fz_n", "fz_se_n", "fx_n", "fx_se_n",
-            "slip", "contact_length_m", "rim_lowering_m", "rms", "p0_pa"]
-    cols = {"file": [file] * len(revs)}
-    for k in keys:
-        cols[k] = [float(r[k]) if r.get(k) is not None else None for r in revs]
-    cols["flags"] = ["|".join(r.get("flags", [])) or "ok" for r in revs]
-    cols["error"] = [r.get("error") for r in revs]
-    table = pa.table(cols)
+    table = revs.to_arrow()
+    table = table.add_column(0, pa.field("file", pa.string()), pa.array([file] * len(revs), pa.string()))
     tmp = f"{out}.tmp"
     pq.write_table(table, tmp)
     os.replace(tmp, out)
@@ -85,7 +87,8 @@ def estimate(files, params, client, path, **kwargs):
     ``sample_rate_hz``: default the record's ``# sample_rate_hz=`` line or its time steps)
     over each recording of ``files`` (CSV or Parquet, read by :func:`flexring.read_record`),
     one task per file, into the Parquet dataset folder ``path``: one row per revolution with
-    its ``file``, the estimate's keys and ``flags``. Returns a ``dask.dataframe``.
+    its ``file`` and the columns of :meth:`flexring.Rows.to_arrow` (units as field metadata,
+    ``flags`` a list of names). Returns a ``dask.dataframe``.
     """
     import dask.dataframe as dd
 
