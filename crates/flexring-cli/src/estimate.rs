@@ -243,7 +243,20 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     // Lines that do not parse are skipped; the revolution where they were is flagged
     // `parse_error` (the first few are named on stderr).
     let mut unreadable = 0usize;
+    // A long run into a file shows how far it is on the terminal.
+    let busy = crate::progress::spinner(
+        format!("{name}: estimating"),
+        crate::progress::stdout_redirected(),
+    );
+    let mut rows = 0u64;
     loop {
+        rows += 1;
+        if rows.is_multiple_of(65_536) {
+            busy.set_message(format!(
+                "{name}: {rows} rows, {} revolutions",
+                out.revolutions
+            ));
+        }
         let item = match reader.next_row() {
             Ok(Some(row)) => {
                 let t = row.t_s.unwrap_or(f64::NAN);
@@ -303,6 +316,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         }
     };
     let fallbacks = f.finish(&mut out)?;
+    busy.finish_and_clear();
     eprintln!("{}", out.summary(&name, unreadable));
     if fallbacks > 0 {
         eprintln!(

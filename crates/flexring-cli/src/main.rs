@@ -11,6 +11,7 @@ mod fit;
 #[cfg(feature = "fmu")]
 mod fmu;
 mod plots;
+mod progress;
 mod signal;
 mod sweep;
 mod tables;
@@ -124,6 +125,9 @@ pub(crate) fn converged_config(
 /// Solves the case that `simulate` arguments describe (shared by `simulate` and `figures`).
 fn run_case(a: &SimulateArgs) -> Result<Run> {
     let s = a.model.setup()?;
+    if s.config.speed_kmh > 0.0 && s.params.is_undamped() {
+        eprintln!("note: {}", flexring::config::UNDAMPED_NOTE);
+    }
     let mut model = Model::new(&s.params, s.config)?;
     let (summary, curves) = model.simulate(&s.case, a.points, s.y)?;
     let record = RunSummary::new(&summary, &model.contact_check(), s.y, &s.params, &s.source);

@@ -102,8 +102,40 @@ pub fn response_figure(title: &str, curves: &[Curve]) -> Figure {
     )
 }
 
+/// The road `z = −(R − δ)` under the same map as the ring: each point at angle φ moved from
+/// the undeformed circle by `scale` times its distance from it, radially. At `scale` 1 the
+/// line itself; at any scale the scaled belt lies on it where the belt lies on the road
+/// (a straight line at `z = −(R − scale·δ)` would cut the scaled belt: its patch edges,
+/// which do not move, hang below it). Drawn out to 10 % of R (at scale 1) off the circle.
+pub fn road_series(r: f64, rim_lowering_m: f64, scale: f64) -> Series {
+    let mm = |v: f64| v * 1e3;
+    let h = r - rim_lowering_m;
+    let phi_max = (h / (r * (1.0 + 0.1 / scale.max(1.0))))
+        .clamp(-1.0, 1.0)
+        .acos();
+    let n = 201;
+    let (mut x, mut y) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for j in 0..n {
+        let phi = -phi_max + 2.0 * phi_max * j as f64 / (n - 1) as f64;
+        let rr = r + scale * (h / phi.cos() - r);
+        x.push(mm(-rr * phi.sin()));
+        y.push(mm(-rr * phi.cos()));
+    }
+    Series {
+        label: if scale == 1.0 {
+            "road".into()
+        } else {
+            format!("road (mapped x{scale} as the ring)")
+        },
+        x,
+        y,
+        color: 3,
+        style: LineStyle::Solid,
+    }
+}
+
 /// The deformed ring (displacements scaled by `scale`) over the undeformed circle and the road
-/// line `z = −(R − scale·δ)`, in wheel-fixed x/z at true aspect ratio, in mm.
+/// ([`road_series`], mapped as the ring is), in wheel-fixed x/z at true aspect ratio, in mm.
 pub fn shape_figure(
     title: &str,
     params: &Params,
@@ -145,14 +177,7 @@ pub fn shape_figure(
             style: c.style,
         });
     }
-    let road = mm(-(r - scale * rim_lowering_m));
-    series.push(Series {
-        label: "road".into(),
-        x: vec![mm(-1.1 * r), mm(1.1 * r)],
-        y: vec![road, road],
-        color: 3,
-        style: LineStyle::Solid,
-    });
+    series.push(road_series(r, rim_lowering_m, scale));
     let mut fig = Figure::new(
         format!("{title} (displacements x{scale})"),
         vec![Panel {
@@ -165,4 +190,52 @@ pub fn shape_figure(
     fig.width = 820;
     fig.panel_height = 800;
     fig
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// #25, item 8: at any scale the drawn belt stays on or above the drawn road (it went
+    /// through a straight road line at scale 3, with no penetration in the solution).
+    #[test]
+    fn the_scaled_belt_does_not_cross_the_scaled_road() {
+        let p = flexring::Preset::Int1.params();
+        let mut model =
+            flexring::Model::new(&p, flexring::ModelConfig::converged(&p, 0.0)).unwrap();
+        let case = flexring::LoadCase {
+            fz_n: 1500.0,
+            ..Default::default()
+        };
+        let (s, c) = model.simulate(&case, 3600, p.inner_liner_offset()).unwrap();
+        let h = p.radius - s.rim_lowering_m;
+        // The belt's reach beyond the road along each ray, at a scale (the road's radius on
+        // the ray is larger where they do not touch), the most of it.
+        let beyond = |scale: f64| {
+            let road = road_series(p.radius, s.rim_lowering_m, scale);
+            let x_max = road.x.iter().fold(0.0f64, |m, x| m.max(x.abs())) * 1e-3;
+            let mut most = f64::NEG_INFINITY;
+            for (j, phi) in c.phi.iter().enumerate() {
+                let belt = p.radius + scale * c.w[j];
+                if (belt * phi.sin()).abs() < 0.9 * x_max && phi.cos() > 0.0 {
+                    let ground = p.radius + scale * (h / phi.cos() - p.radius);
+                    most = most.max(belt - ground);
+                }
+            }
+            most
+        };
+        // At scale 1 the mid-surface reaches past the road by the tread's compression
+        // (a fraction of a millimetre), no more.
+        let at_one = beyond(1.0);
+        assert!(at_one < 5e-4, "{at_one}");
+        // Mapped as the ring, what the belt reaches beyond the road grows with the scale and
+        // no more (a straight road at the scaled lowering was crossed by millimetres).
+        for scale in [3.0, 10.0] {
+            let b = beyond(scale);
+            assert!(
+                b <= scale * at_one.max(0.0) + 1e-12,
+                "scale {scale}: {b}, {at_one}"
+            );
+        }
+    }
 }

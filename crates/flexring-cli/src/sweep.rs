@@ -90,6 +90,9 @@ pub fn run(a: SweepArgs) -> Result<()> {
         None => None,
     };
     crate::distinct_outputs(&[a.out.as_deref(), a.plot.as_deref()])?;
+    if sweep.rolls_undamped() {
+        eprintln!("note: {}", flexring::config::UNDAMPED_NOTE);
+    }
     let default = sweep.default_chunk()?;
     let chunk = a.chunk_size.map_or(default, |c| c as usize);
     let threads = a.threads.map(usize::from);
@@ -97,9 +100,10 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let bar = ProgressBar::new(n as u64);
     bar.set_style(
         ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} cases, {per_sec}, {elapsed_precise} (eta {eta})",
+            "{bar:40} {pos}/{len} cases, {rate}, {elapsed_precise} (eta {eta})",
         )
         .expect("static template")
+        .with_key("rate", crate::progress::cases_per_second)
         .progress_chars("=> "),
     );
     let meta = sweep.metadata(&source, &axes);
@@ -396,11 +400,20 @@ impl PlotData {
                 self.y_key, self.x_key
             ),
             vec![flexring_plot::Panel {
-                x_label: self.x_key,
-                y_label: self.y_key,
+                x_label: with_unit(&self.x_key),
+                y_label: with_unit(&self.y_key),
                 series,
                 equal_aspect: false,
             }],
         )
+    }
+}
+
+/// An axis label: the column's name and its unit (`fz_n [N]`, `slip [1]`), from the one rule
+/// of units ([`flexring::names::unit_of`]).
+fn with_unit(name: &str) -> String {
+    match flexring::names::unit_of(name) {
+        Some(u) => format!("{name} [{u}]"),
+        None => name.to_string(),
     }
 }

@@ -326,8 +326,15 @@ where
         .x_label_area_size(X_LABEL_AREA)
         .y_label_area_size(Y_LABEL_AREA)
         .build_cartesian_2d(x0..x1, y0..y1)?;
+    let (x_span, y_span) = (x1 - x0, y1 - y0);
+    let (x_fmt, y_fmt) = (
+        move |v: &f64| tick_label(*v, x_span),
+        move |v: &f64| tick_label(*v, y_span),
+    );
     chart
         .configure_mesh()
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
         .x_desc(panel.x_label.as_str())
         .y_desc(panel.y_label.as_str())
         .label_style((FAMILY, 15).into_font())
@@ -364,6 +371,34 @@ where
             .draw()?;
     }
     Ok(())
+}
+
+/// A tick's label on an axis spanning `span`: as many digits as tell the ticks apart (about
+/// a tenth of the span), in exponent notation for very small or large values, and `0` for a
+/// value that is zero at that resolution (not `-0.0`; a noiseless residual at 1e-18 is
+/// labelled `1.0e-18`, not `0.0`).
+pub fn tick_label(v: f64, span: f64) -> String {
+    let step = (span / 10.0).abs();
+    if !v.is_finite() || !step.is_finite() || step == 0.0 {
+        return format!("{v}");
+    }
+    if v.abs() < step * 1e-3 {
+        return "0".into();
+    }
+    let mag = v.abs().max(step);
+    if !(1e-3..1e5).contains(&mag) {
+        let digits = (mag.log10() - step.log10()).ceil().clamp(0.0, 6.0) as usize;
+        let text = format!("{v:.digits$e}");
+        // `2.0e-18` → `2e-18`.
+        return match text.split_once('e') {
+            Some((m, e)) if m.contains('.') => {
+                format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+            }
+            _ => text,
+        };
+    }
+    let decimals = (-step.log10()).ceil().clamp(0.0, 9.0) as usize;
+    format!("{v:.decimals$}")
 }
 
 /// The corner of the plot whose box (35 % of the width, 40 % of the height) holds the fewest
@@ -426,6 +461,18 @@ mod tests {
                 equal_aspect: false,
             }],
         )
+    }
+
+    #[test]
+    fn tick_labels_tell_ticks_apart() {
+        assert_eq!(tick_label(0.0, 1e-17), "0");
+        assert_eq!(tick_label(-1e-30, 1e-17), "0");
+        assert_eq!(tick_label(2e-18, 1e-17), "2e-18");
+        assert_eq!(tick_label(-4e-18, 1e-17), "-4e-18");
+        assert_eq!(tick_label(1.25, 2.0), "1.2");
+        assert_eq!(tick_label(-30.0, 60.0), "-30");
+        assert_eq!(tick_label(2.5e-6, 1e-5), "2.5e-6");
+        assert_eq!(tick_label(150000.0, 1e5), "1.5e5");
     }
 
     #[test]

@@ -79,3 +79,10 @@ pub const MAX_ACCELERATION_MPS2: f64 = 15.0;
 /// The vertical load of the built-in default case \[N\] (`flexring simulate` with no
 /// options, [`crate::LoadCase::default`], the sweep's and Python's default `fz_n`).
 pub const FZ_N: f64 = 3000.0;
+
+/// What is said when a speed-dependent output is asked of an undamped tire
+/// ([`crate::Params::is_undamped`]).
+pub const UNDAMPED_NOTE: &str = "the tire is undamped (c_w = c_v = 0, as every preset): its \
+     steady deformation and forces do not depend on the rolling speed (the speed terms cancel \
+     in eq. 5); give it a damping (--damped, each preset's documented foundation damping, or \
+     --set c_w=...,c_v=...) for a speed that matters";

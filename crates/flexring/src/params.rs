@@ -574,4 +574,10 @@ impl Params {
     pub fn inner_liner_offset(&self) -> f64 {
         -self.h / 2.0
     }
+
+    /// Whether the foundation has no damping (`c_w = c_v = 0`, as every preset): the steady
+    /// response then does not depend on the rolling speed ([`crate::config::UNDAMPED_NOTE`]).
+    pub fn is_undamped(&self) -> bool {
+        self.c_w == 0.0 && self.c_v == 0.0
+    }
 }
