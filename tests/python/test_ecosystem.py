@@ -180,3 +180,30 @@ def test_an_undamped_model_at_speed_warns_and_a_damped_preset_does_not():
         damped = flexring.Params.preset("table2", damped=True)
         assert damped.c_w > 0 and damped.c_v > 0
         flexring.Model(damped, speed_kmh=80.0)
+
+
+def test_the_plot_module_draws_a_notebooks_figures(tmp_path):
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")
+    import flexring.plot
+
+    int1 = flexring.Params.preset("int1")
+    r = flexring.Model(int1).simulate(1500.0)
+    fig = flexring.plot.ring_shape(r, int1, scale=3.0)
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "x_m [mm]" and len(ax.lines) == 3
+    # The drawn belt does not cross the drawn road beyond the tread's compression, scaled.
+    x, z = ax.lines[1].get_data()
+    rx, rz = ax.lines[2].get_data()
+    inside = np.abs(x) < 0.9 * np.max(np.abs(rx))
+    assert np.min(z[inside] - np.interp(x[inside], rx, rz)) > -3 * 0.5, "belt below the road by mm"
+    sig = flexring.signal(int1, "strain", fz_n=1500.0, speed_kmh=60.0, sample_rate_hz=10000.0)
+    fig = flexring.plot.signal(sig)
+    assert fig.axes[0].get_ylabel() == "strain [µm/m]" and fig.axes[0].get_xlabel() == "t_s [s]"
+    assert len(fig.axes[0].patches) == 1  # the patch
+    est = flexring.StreamEstimator(int1, 10000.0)
+    rec = flexring.signal(int1, "strain", fz_n=1500.0, speed_kmh=60.0, sample_rate_hz=10000.0, revolutions=4.5)
+    fig = flexring.plot.estimates(est.push(rec["strain"]) + est.finish())
+    assert fig.axes[0].get_ylabel() == "fz_n, fx_n [N]" and len(fig.axes[0].lines) == 2
+    fig.savefig(tmp_path / "e.png")
+    assert (tmp_path / "e.png").stat().st_size > 1000
