@@ -207,3 +207,15 @@ def test_the_plot_module_draws_a_notebooks_figures(tmp_path):
     assert fig.axes[0].get_ylabel() == "fz_n, fx_n [N]" and len(fig.axes[0].lines) == 2
     fig.savefig(tmp_path / "e.png")
     assert (tmp_path / "e.png").stat().st_size > 1000
+
+
+def test_lab_sheets_from_characterize_fit_back_in_python(tmp_path):
+    cli("characterize", "--preset", "int1", "--fz-n", "1500", "--out-dir", str(tmp_path))
+    start = flexring.Params.preset("int1")
+    truth = {k: getattr(start, k) for k in ("ei", "k_w", "k_v", "k_x")}
+    start = flexring.Params(**dict(start.to_dict(), ei=0.04, k_w=4.2e5, k_v=1.25e5, k_x=4e5))
+    sheets = [str(tmp_path / f"{s}.csv") for s in ("deflection", "footprint", "modes", "slip_curve")]
+    r = flexring.fit(sheets, list(truth), start, starts=1)
+    assert r["converged"], r["warnings"]
+    for k, v in truth.items():
+        assert r["values"][k] == pytest.approx(v, rel=0.01), k

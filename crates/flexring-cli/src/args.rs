@@ -65,8 +65,14 @@ period. Nothing is printed until the detection level is set.\n\n\
     /// or simulated: one revolution around the first patch passage. Angles are fixed-frame
     /// for records against phi_rad, and counted from the patch centre for records against time.
     Features(FeaturesArgs),
-    /// Fit ring parameters (EI, k_w, k_v, k_x, ...) to measured records.
+    /// Fit ring parameters (EI, k_w, k_v, k_x, ...) to measured records: sensor signals and
+    /// lab sheets (`fz_n,deflection_m`; `fz_n,p0_pa,contact_length_m`;
+    /// `mode,natural_frequency_hz`; `slip,fx_n` with `# fz_n=`), in one cost.
     Fit(FitArgs),
+    /// A tire's standard characteristics from its parameters: deflection and vertical
+    /// stiffness at a load, contact length, slip stiffness, loaded and effective rolling
+    /// radius, natural frequencies; and its lab sheets (--out-dir), which `fit` reads.
+    Characterize(CharacterizeArgs),
     /// Solve many cases (a grid or a case table: tire x load x slip or force x speed) into one
     /// table, Parquet or CSV, one row per case: the pre-calibration data set.
     Sweep(SweepArgs),
@@ -446,6 +452,31 @@ pub(crate) struct ModesArgs {
     /// Output file (default: standard output).
     #[arg(long, value_name = "FILE")]
     pub(crate) out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+pub(crate) struct CharacterizeArgs {
+    #[command(flatten)]
+    pub(crate) source: ParamSource,
+    /// The load of the characteristics [N]; the sheets' loads are fractions of it.
+    #[arg(long, default_value_t = flexring::config::FZ_N)]
+    pub(crate) fz_n: f64,
+    /// Contact load model of the solves (as `simulate --load`).
+    #[arg(long, value_parser = load_model_parser())]
+    pub(crate) load: Option<LoadModel>,
+    /// Highest mode number (default: the converged rule, as `fit`'s).
+    #[arg(long)]
+    pub(crate) modes: Option<usize>,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    pub(crate) format: TextFormat,
+    /// Write the lab sheets into this folder (deflection.csv, footprint.csv, modes.csv,
+    /// slip_curve.csv; refused where they exist): `fit --data` reads them.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) out_dir: Option<PathBuf>,
+    /// Also plot the sheets (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) plot: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]

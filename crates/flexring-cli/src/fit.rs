@@ -25,8 +25,14 @@ pub fn run(a: FitArgs) -> Result<()> {
     // The model the records were made with (`# modes=`, `# load_steps=`): the fit's default.
     let (mut modes, mut load_steps) = (Made::default(), Made::default());
     let mut loads = vec![];
+    let mut lab = vec![];
     for d in &a.data {
         let (path, overrides) = flexring_io::split_record_spec(d)?;
+        // A lab sheet (deflections, footprints, frequencies, a slip curve), by its header.
+        if let Some(l) = flexring_io::read_lab_record(&path, &overrides)? {
+            lab.push(l);
+            continue;
+        }
         let mut reader = a.columns.open(&path.display().to_string())?;
         tires.extend(crate::tire::TireLine::of(&reader)?);
         modes.add(&reader, "modes")?;
@@ -45,7 +51,7 @@ pub fn run(a: FitArgs) -> Result<()> {
     }
     // The records' own pressures win over the tire's p0, so p0 may differ there too.
     let mut free = keys.clone();
-    if records.iter().all(|r| r.p0_pa.is_some()) {
+    if !records.is_empty() && records.iter().all(|r| r.p0_pa.is_some()) {
         free.push("p0");
     }
     let (params, source) = a.source.resolve(&tires, &free)?;
@@ -79,10 +85,14 @@ pub fn run(a: FitArgs) -> Result<()> {
     };
     let t0 = Instant::now();
     let busy = crate::progress::spinner(
-        format!("fitting {} to {} record(s)", keys.join(", "), records.len()),
+        format!(
+            "fitting {} to {} record(s)",
+            keys.join(", "),
+            records.len() + lab.len()
+        ),
         true,
     );
-    let report = identify::fit(&params, &keys, &records, &cfg);
+    let report = identify::fit_with_lab(&params, &keys, &records, &lab, &cfg);
     busy.finish_and_clear();
     let report = report?;
     let time_ms = t0.elapsed().as_secs_f64() * 1e3;

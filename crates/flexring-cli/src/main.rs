@@ -4,6 +4,7 @@
 
 mod args;
 mod bench;
+mod characterize;
 mod estimate;
 mod features;
 mod figures;
@@ -38,6 +39,7 @@ fn main() {
         Command::Bench(a) => bench::run(a.format == BenchFormat::Json, usize::from(a.samples)),
         Command::Figures(a) => figures::run(&a.out, a.format == TextFormat::Json),
         Command::Fit(a) => fit::run(a),
+        Command::Characterize(a) => characterize::run(a),
         Command::Features(a) => features::run(a),
         Command::Estimate(a) => estimate::run(a),
         Command::Sweep(a) => sweep::run(a),

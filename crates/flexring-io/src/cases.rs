@@ -93,24 +93,53 @@ pub fn read_cases(path: &str) -> Result<Cases> {
 }
 
 /// A CSV case table from `reader` (called `path` in errors), as [`read_cases`] reads it: a
-/// header of keys after any `#` lines (at most [`crate::MAX_PREAMBLE_BYTES`] of them), cells
-/// separated by commas, semicolons or tabs (the header's most frequent), lines of at most
-/// [`crate::reader::MAX_LINE_BYTES`], at most [`MAX_CASE_ROWS`] cases. Errors name the line
-/// and quote at most 80 characters of it.
+/// header of keys after any `#` lines, then the cells (`csv_cells`), at most
+/// [`MAX_CASE_ROWS`] cases.
 pub fn cases_from_csv(reader: impl std::io::Read, path: &str) -> Result<Cases> {
+    let t =
+        csv_cells(reader, path, MAX_CASE_ROWS, "cases", |_| true)?.expect("every header accepted");
+    cases_from_cells(path, t.header_line, &t.names, &t.rows)
+}
+
+/// A CSV table as text cells: its header's names and line, the `# key=value` lines before
+/// it, and its rows with their lines.
+pub(crate) struct CellTable {
+    pub(crate) names: Vec<String>,
+    pub(crate) header_line: usize,
+    pub(crate) conditions: Vec<(String, String, usize)>,
+    pub(crate) rows: Vec<CellRow>,
+}
+
+/// The cells of a CSV table (case tables, lab records): a header after any `#` lines (at most
+/// [`crate::MAX_PREAMBLE_BYTES`] of them), cells separated by commas, semicolons or tabs (the
+/// header's most frequent), lines of at most [`crate::reader::MAX_LINE_BYTES`], at most
+/// `max_rows` rows (`what` in the error), blank lines skipped; None, with nothing read past
+/// the header, when `accept` refuses its names (a file of another kind). Errors name the
+/// line and quote at most 80 characters of it.
+pub(crate) fn csv_cells(
+    reader: impl std::io::Read,
+    path: &str,
+    max_rows: usize,
+    what: &str,
+    accept: impl Fn(&[String]) -> bool,
+) -> Result<Option<CellTable>> {
     use crate::reader::{LineLimit, detect_delimiter, read_preamble};
     let mut r = std::io::BufReader::new(reader);
-    let Some((header, ln, _)) = read_preamble(&mut r, path)? else {
+    let Some((header, ln, conditions)) = read_preamble(&mut r, path)? else {
+        if !accept(&[]) {
+            return Ok(None);
+        }
         return Err(crate::record_error(path, 0, "no header line".into()));
     };
     let header = header.trim().to_string();
     let delimiter = detect_delimiter(&header);
-    let cells = |line: &str| -> Vec<String> {
-        line.split(delimiter as char)
-            .map(|c| c.trim().trim_matches('"').to_string())
-            .collect()
-    };
-    let names = cells(&header);
+    let names: Vec<String> = header
+        .split(delimiter as char)
+        .map(|c| c.trim().trim_matches('"').to_string())
+        .collect();
+    if !accept(&names) {
+        return Ok(None);
+    }
     let mut rdr = csv::ReaderBuilder::new()
         .delimiter(delimiter)
         .has_headers(false)
@@ -144,14 +173,19 @@ pub fn cases_from_csv(reader: impl std::io::Read, path: &str) -> Result<Cases> {
                 ),
             ));
         }
-        if rows.len() >= MAX_CASE_ROWS {
+        if rows.len() >= max_rows {
             return Err(crate::record_error(
                 path,
                 line,
-                format!("more than {MAX_CASE_ROWS} cases"),
+                format!("more than {max_rows} {what}"),
             ));
         }
         rows.push((line, rec.iter().map(String::from).collect::<Vec<_>>()));
     }
-    cases_from_cells(path, ln, &names, &rows)
+    Ok(Some(CellTable {
+        names,
+        header_line: ln,
+        conditions,
+        rows,
+    }))
 }

@@ -16,7 +16,8 @@
 //! | `record` | a record read into samples |
 //! | `tire` | tire files (TOML) and a record's tire |
 //! | `output` | the CSV and JSON tables of `simulate`, `signal` and `modes` |
-//! | `cases` | case tables of sweeps |
+//! | `cases` | case tables of sweeps; the cells of CSV tables |
+//! | `lab` | lab sheets (deflections, footprints, frequencies, slip curves) as fit records |
 //! | `tests` | the unit tests |
 //!
 //! Each module uses only those above it (flexring-testkit's `tests/module_graph.rs`).
@@ -26,6 +27,7 @@ mod cases;
 mod error;
 pub mod files;
 pub mod interrupt;
+mod lab;
 mod open;
 mod output;
 #[cfg(feature = "parquet")]
@@ -39,6 +41,9 @@ mod tire;
 pub use cases::{MAX_CASE_ROWS, cases_from_csv, read_cases};
 pub use files::{check_stdout, write_atomically, write_output};
 pub use interrupt::interrupt_flag;
+pub use lab::{
+    LAB_CONDITIONS, MAX_LAB_POINTS, lab_record_from_csv, lab_record_to_csv, read_lab_record,
+};
 pub use open::open_record;
 #[cfg(feature = "parquet")]
 pub use parquet_io::{TableWriter, write_parquet};

@@ -12,7 +12,10 @@ use pyo3::types::{PyDict, PyList};
 /// Fits parameters to records. `records`: file paths (as `flexring signal` writes) or dicts
 /// with `phi_rad` or `t_s`, one signal array (`strain`, `w_m`/`dz_m`, `a_r_mps2`) and the
 /// condition (`fz_n`, `speed_kmh`, `slip` or `fx_n`, optional `p0_pa`, the pressure [Pa];
-/// `p0`, its old name, is deprecated). Returns a dict report with `params` (a Params), `values`, `std_errors`, `correlation`, `rmse`, `records`, ...
+/// `p0`, its old name, is deprecated); a path may carry conditions (`"rig.csv:fz_n=500"`)
+/// and may be a lab sheet (`fz_n,deflection_m`; `fz_n,p0_pa,contact_length_m`;
+/// `mode,natural_frequency_hz`; `slip,fx_n`, as `flexring characterize --out-dir` writes).
+/// Returns a dict report with `params` (a Params), `values`, `std_errors`, `correlation`, `rmse`, `records`, ...
 #[pyfunction]
 #[pyo3(signature = (records, fit, params, modes=None, load_steps=None, starts=3, load=flexring::LoadModel::DEFAULT.name()))]
 #[allow(clippy::too_many_arguments)]
@@ -26,11 +29,19 @@ pub(crate) fn fit<'py>(
     starts: usize,
     load: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let recs: Vec<Record> = records
-        .iter()
-        .enumerate()
-        .map(|(i, r)| record_from(&r, i))
-        .collect::<PyResult<_>>()?;
+    // Lab sheets (a path whose header is a lab record's), then sensor records.
+    let mut recs: Vec<Record> = vec![];
+    let mut lab = vec![];
+    for (i, r) in records.iter().enumerate() {
+        if let Ok(arg) = r.extract::<String>() {
+            let (path, overrides) = flexring_io::split_record_spec(&arg).map_err(value_error)?;
+            if let Some(l) = flexring_io::read_lab_record(&path, &overrides).map_err(value_error)? {
+                lab.push(l);
+                continue;
+            }
+        }
+        recs.push(record_from(&r, i)?);
+    }
     let keys: Vec<&str> = fit.iter().map(String::as_str).collect();
     let model = config(&params.inner, 0.0, modes, load_steps);
     let cfg = FitConfig {
@@ -40,8 +51,8 @@ pub(crate) fn fit<'py>(
         load: load_model(load)?,
         ..FitConfig::default()
     };
-    let r =
-        flexring::inverse::identify::fit(&params.inner, &keys, &recs, &cfg).map_err(value_error)?;
+    let r = flexring::inverse::identify::fit_with_lab(&params.inner, &keys, &recs, &lab, &cfg)
+        .map_err(value_error)?;
     // The report's serde form (the CLI's JSON report), with the parameters as a Params and
     // each record's fitted signal as an array.
     let d = to_py(py, &r)?.cast_into::<PyDict>()?;

@@ -39,16 +39,19 @@
 //!   standard error is finite; each failure is a warning.
 
 use super::lm::{self, Lm, StopReason};
-use crate::contact::PatchSpec;
 use crate::math::sqrt;
 use crate::sensor::{Placement, SensorKind, wrap_angle};
-use crate::{Error, LoadCase, LoadModel, Model, ModelConfig, Params, Result};
+use crate::{Error, LoadModel, Model, ModelConfig, Params, Result};
 use alloc::string::{String, ToString};
 use alloc::vec;
 use alloc::vec::Vec;
 
+pub mod lab;
+mod records;
 mod report;
 
+pub use lab::{LabKind, LabRecord};
+use records::{check_record, initial_offset, load_case, slip_for_force};
 pub use report::{FitReport, RecordFit};
 
 /// The keys that can be fitted.
@@ -143,6 +146,10 @@ struct Unknowns {
 struct FitProblem<'a> {
     base: Params,
     records: &'a [Record],
+    /// The lab records ([`lab`]), each with its model at rest and its last values.
+    lab: &'a [LabRecord],
+    lab_models: Vec<Model>,
+    lab_out: Vec<Vec<f64>>,
     models: Vec<Model>,
     scales: Vec<f64>,
     offsets0: Vec<f64>,
@@ -166,9 +173,15 @@ fn invalid(name: &'static str, value: f64, reason: &'static str) -> Error {
 }
 
 impl<'a> FitProblem<'a> {
-    fn new(base: &Params, records: &'a [Record], keys: &[&str], cfg: &FitConfig) -> Result<Self> {
+    fn new(
+        base: &Params,
+        records: &'a [Record],
+        lab: &'a [LabRecord],
+        keys: &[&str],
+        cfg: &FitConfig,
+    ) -> Result<Self> {
         base.validate()?;
-        if records.is_empty() {
+        if records.is_empty() && lab.is_empty() {
             return Err(Error::InvalidChoice {
                 name: "records",
                 reason: "a fit needs at least one record",
@@ -254,7 +267,13 @@ impl<'a> FitProblem<'a> {
             scales.push(rms);
             offsets0.push(initial_offset(r, base.radius));
         }
-        let total: usize = records.iter().map(|r| r.y.len()).sum();
+        let mut lab_models = vec![];
+        for l in lab {
+            l.check(cfg.modes)?;
+            lab_models.push(lab::lab_model(base, cfg.modes, cfg.load_steps, cfg.load)?);
+        }
+        let total: usize = records.iter().map(|r| r.y.len()).sum::<usize>()
+            + lab.iter().map(|l| l.y.len()).sum::<usize>();
         if total <= n {
             return Err(invalid(
                 "samples",
@@ -265,6 +284,9 @@ impl<'a> FitProblem<'a> {
         Ok(FitProblem {
             base: *base,
             records,
+            lab,
+            lab_models,
+            lab_out: lab.iter().map(|l| vec![0.0; l.y.len()]).collect(),
             phi: records.iter().map(|r| vec![0.0; r.y.len()]).collect(),
             out: records.iter().map(|r| vec![0.0; r.y.len()]).collect(),
             fields: records
@@ -295,7 +317,8 @@ impl<'a> FitProblem<'a> {
     }
 
     fn total(&self) -> usize {
-        self.records.iter().map(|r| r.y.len()).sum()
+        self.records.iter().map(|r| r.y.len()).sum::<usize>()
+            + self.lab.iter().map(|l| l.y.len()).sum::<usize>()
     }
 
     fn params_of(&self, theta: &[f64]) -> Result<Params> {
@@ -407,104 +430,25 @@ impl<'a> FitProblem<'a> {
             }
             at += rec.y.len();
         }
+        // The lab records: each point's value, over its σ.
+        for (l, rec) in self.lab.iter().enumerate() {
+            let sigma = rec.sigma();
+            for (i, (x, y)) in rec.x.iter().zip(&rec.y).enumerate() {
+                let v = lab::lab_value(
+                    &mut self.lab_models[l],
+                    &params,
+                    self.load,
+                    rec.kind,
+                    *x,
+                    rec.fz_n,
+                )?;
+                self.lab_out[l][i] = v;
+                res[at + i] = (v - y) / sigma;
+            }
+            at += rec.y.len();
+        }
         Ok(())
     }
-}
-
-/// The load case of a record: the patch half-angle `phi_r` for the paper's models, none (the
-/// solve finds it) for the unilateral contact.
-fn load_case(load: LoadModel, fz_n: f64, slip: f64, phi_r: f64) -> LoadCase {
-    LoadCase {
-        fz_n,
-        slip,
-        load,
-        patch: if load == LoadModel::Unilateral {
-            PatchSpec::Geometric
-        } else {
-            PatchSpec::HalfAngle(phi_r)
-        },
-    }
-}
-
-/// The slip whose brush force is `fx` \[N\] on the patch `phi_r`
-/// ([`crate::brush::slip_for_force`], each force a solve).
-fn slip_for_force(model: &mut Model, load: LoadModel, fz: f64, fx: f64, phi_r: f64) -> Result<f64> {
-    crate::brush::slip_for_force(
-        &mut |s| model.solve(&load_case(load, fz, s, phi_r)).map(|x| x.fx_n),
-        fx,
-    )
-}
-
-/// The offset that puts the record's patch passage (strain peak, deepest w, a_r dip) at
-/// φ = 0: `−Ω t_peak` for a time record (Ω = V/R with the start radius), 0 for angles.
-fn initial_offset(r: &Record, radius: f64) -> f64 {
-    if !r.x_is_time {
-        return 0.0;
-    }
-    let sign = r.sensor.patch_sign();
-    let mut best = 0;
-    for i in 0..r.y.len() {
-        if sign * r.y[i] > sign * r.y[best] {
-            best = i;
-        }
-    }
-    -(crate::kmh_to_mps(r.speed_kmh) / radius) * r.x[best]
-}
-
-fn check_record(r: &Record, base: &Params) -> Result<()> {
-    if r.x.len() != r.y.len() {
-        return Err(Error::BufferLength {
-            name: "record samples",
-            expected: r.x.len(),
-            got: r.y.len(),
-        });
-    }
-    if r.y.len() < 8 {
-        return Err(invalid(
-            "samples",
-            r.y.len() as f64,
-            "a record needs at least 8 samples",
-        ));
-    }
-    if !r.fz_n.is_finite() || r.fz_n <= 0.0 {
-        return Err(invalid(
-            "fz_n",
-            r.fz_n,
-            "vertical load must be finite and positive",
-        ));
-    }
-    if !r.speed_kmh.is_finite() || r.speed_kmh < 0.0 {
-        return Err(invalid(
-            "speed_kmh",
-            r.speed_kmh,
-            "speed must be finite and not negative",
-        ));
-    }
-    if r.x_is_time && r.speed_kmh <= 0.0 {
-        return Err(invalid(
-            "speed_kmh",
-            r.speed_kmh,
-            "a record against time needs a positive speed",
-        ));
-    }
-    if let Some(y) = r.sensor_offset_m {
-        base.check_sensor_offset(y)?;
-    }
-    if let Some(bad) = r.x.iter().chain(&r.y).find(|v| !v.is_finite()) {
-        return Err(invalid(
-            "samples",
-            *bad,
-            "a record holds a non-finite value",
-        ));
-    }
-    if let Some(w) = r.x.windows(2).find(|w| w[1] <= w[0]) {
-        return Err(invalid(
-            "samples",
-            w[1],
-            "record abscissae must increase strictly",
-        ));
-    }
-    Ok(())
 }
 
 impl lm::Problem for FitProblem<'_> {
@@ -662,7 +606,25 @@ impl FitProblem<'_> {
             });
             at += k;
         }
-        (out, sqrt(ssr_unit / self.total() as f64))
+        for (l, rec) in self.lab.iter().enumerate() {
+            let k = rec.y.len();
+            let s = rec.sigma();
+            let ssr: f64 = r[at..at + k].iter().map(|v| v * v * s * s).sum();
+            out.push(RecordFit {
+                name: rec.name.clone(),
+                samples: k,
+                rmse: sqrt(ssr / k as f64),
+                offset_rad: 0.0,
+                patch_half_angle_rad: f64::NAN,
+                slip: f64::NAN,
+                fitted: self.lab_out[l].clone(),
+            });
+            at += k;
+        }
+        // The overall RMS in the signals' unit: of the sensor records (a lab record's unit
+        // is its own).
+        let samples: usize = self.records.iter().map(|r| r.y.len()).sum();
+        (out, sqrt(ssr_unit / samples.max(1) as f64))
     }
 }
 
@@ -680,7 +642,20 @@ pub fn fit(
     records: &[Record],
     cfg: &FitConfig,
 ) -> Result<FitReport> {
-    let mut p = FitProblem::new(start, records, keys, cfg)?;
+    fit_with_lab(start, keys, records, &[], cfg)
+}
+
+/// [`fit`] to sensor `records` and `lab` records ([`lab`]: deflections, footprints, modal
+/// frequencies, slip curves) in one cost, each residual over its record's noise. The report's
+/// records are the sensor records, then the lab records.
+pub fn fit_with_lab(
+    start: &Params,
+    keys: &[&str],
+    records: &[Record],
+    lab: &[LabRecord],
+    cfg: &FitConfig,
+) -> Result<FitReport> {
+    let mut p = FitProblem::new(start, records, lab, keys, cfg)?;
     let theta0 = p.start()?;
     let m = p.total();
     let mut lm = Lm::new(m, p.u.n)?;
@@ -737,6 +712,18 @@ pub fn fit(
                 out.rmse,
                 out.rmse / noise.max(f64::MIN_POSITIVE),
                 100.0 * out.rmse / rms
+            ));
+        }
+    }
+    for (rec, out) in lab.iter().zip(&records_out[records.len()..]) {
+        if out.rmse > FIT_MISFIT_NOISE * rec.sigma() {
+            misfit = true;
+            warnings.push(alloc::format!(
+                "`{}` ({}) is not fitted: its residual {:.3e} is {:.0} times its noise",
+                rec.name,
+                rec.kind.name(),
+                out.rmse,
+                out.rmse / rec.sigma()
             ));
         }
     }
