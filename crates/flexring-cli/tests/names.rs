@@ -1,6 +1,7 @@
 //! The README's Names table covers every column and key that flexring writes: the sweep's
 //! columns (from the column table itself), the record's columns and conditions, and what
-//! `simulate`, `modes` and `estimate` write, in CSV and JSON. A name is covered when it
+//! `simulate`, `modes`, `characterize` and `estimate` write, in CSV and JSON, and the lab
+//! sheets' columns. A name is covered when it
 //! stands in backticks in the table, or matches a pattern there (`features_*`, `*_se_n`).
 
 mod common;
@@ -115,19 +116,34 @@ fn every_written_name_is_in_the_names_table() {
             "json",
         ][..],
         &["modes", "--modes", "4", "--format", "json"],
+        &["characterize", "--preset", "int1", "--format", "json"],
     ] {
         let v: serde_json::Value = serde_json::from_str(&stdout_of(&flexring(args))).unwrap();
         let mut keys = vec![];
         json_keys(&v, &mut keys);
         add(
-            if args[0] == "simulate" {
-                "simulate JSON"
-            } else {
-                "modes JSON"
+            match args[0] {
+                "simulate" => "simulate JSON",
+                "modes" => "modes JSON",
+                _ => "characterize JSON",
             },
             keys,
         );
     }
+    // The lab sheets' columns and conditions.
+    for kind in flexring::inverse::identify::LabKind::ALL {
+        add(
+            "lab sheet",
+            kind.columns().iter().map(|s| s.to_string()).collect(),
+        );
+    }
+    add(
+        "lab conditions",
+        flexring_io::LAB_CONDITIONS
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+    );
     for args in [
         &[
             "simulate",
