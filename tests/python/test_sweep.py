@@ -177,7 +177,10 @@ def test_dask_sweep_and_estimate_equal_the_local_runs(tmp_path):
                                  progress=lambda done, total: calls.append((done, total)))
         assert calls[-1] == (900, 900) and len(calls) == 4, calls
         remote = df.compute().reset_index(drop=True)
-        est = flexring.dask.estimate(records, int1, client, str(tmp_path / "est")).compute().reset_index(drop=True)
+        files_done = []
+        est = flexring.dask.estimate(records, int1, client, str(tmp_path / "est"),
+                                     progress=lambda d, n: files_done.append((d, n))).compute().reset_index(drop=True)
+        assert files_done == [(1, 2), (2, 2)], files_done
     assert len(list((tmp_path / "sweep").glob("part-*.parquet"))) == 4
     assert list(remote.columns) == list(local.columns)
     for c in local.columns:

@@ -49,11 +49,7 @@ def sweep(params, grid, client, path, partition_size=65536, threads=None, progre
         for i, lo, hi in parts
     ]
     if progress is not None:
-        from dask.distributed import as_completed
-
-        cases = 0
-        for f in as_completed(futures):
-            cases += f.result()[1]
+        for cases in _report(futures, lambda r: r[1]):
             progress(cases, n)
     done = client.gather(futures)
     return dd.read_parquet([p for p, _ in done])
@@ -82,13 +78,24 @@ def _estimate_file(params, file, kwargs, out):
     return out, len(revs)
 
 
-def estimate(files, params, client, path, **kwargs):
+def _report(futures, count):
+    """The work done as the ``futures`` complete: the running sum of ``count(result)``."""
+    from dask.distributed import as_completed
+
+    done = 0
+    for f in as_completed(futures):
+        done += count(f.result())
+        yield done
+
+
+def estimate(files, params, client, path, progress=None, **kwargs):
     """The streaming estimator (:class:`flexring.StreamEstimator`, keywords as it takes, and
     ``sample_rate_hz``: default the record's ``# sample_rate_hz=`` line or its time steps)
     over each recording of ``files`` (CSV or Parquet, read by :func:`flexring.read_record`),
     one task per file, into the Parquet dataset folder ``path``: one row per revolution with
     its ``file`` and the columns of :meth:`flexring.Rows.to_arrow` (units as field metadata,
-    ``flags`` a list of names). Returns a ``dask.dataframe``.
+    ``flags`` a list of names). ``progress(done, total)``, if given, is called with the files
+    done as each completes. Returns a ``dask.dataframe``.
     """
     import dask.dataframe as dd
 
@@ -98,5 +105,8 @@ def estimate(files, params, client, path, **kwargs):
                       os.path.join(path, f"part-{i:05d}.parquet"), pure=False)
         for i, f in enumerate(files)
     ]
+    if progress is not None:
+        for done in _report(futures, lambda r: 1):
+            progress(done, len(futures))
     done = client.gather(futures)
     return dd.read_parquet([p for p, _ in done])
