@@ -3,6 +3,7 @@
 //! | module | what |
 //! |---|---|
 //! | [`lm`] | a general Levenberg–Marquardt solver for n unknowns (QR of the scaled Jacobian, its workspace allocated once, its end a [`lm::StopReason`]) |
+//! | [`track`] | the tracking filter of self-calibration: recursive Gauss–Newton with forgetting on a few tire parameters, its identifiability test and its saved state |
 //! | `second_order` | the accelerometer's reading beyond first order, as harmonics |
 //! | [`clock`] | place a record's rows on the stream's sample clock (gaps, duplicated or backward times, quantised clocks, the rate fitted to the times) |
 //! | [`identify`] | fit a tire's ring parameters to measured records (uses [`lm`]) |
@@ -18,3 +19,4 @@ pub mod identify;
 pub mod lm;
 mod second_order;
 pub mod stream;
+pub mod track;
