@@ -28,7 +28,7 @@ use crate::{IoError, Result, record_error};
 mod lines;
 use flexring::sensor::{SIGNAL_COLUMNS, SensorKind};
 pub use lines::{LineEnds, LineLimit};
-pub(crate) use lines::{detect_delimiter, read_preamble};
+pub(crate) use lines::{detect_delimiter, parse_number, read_preamble};
 use lines::{units_row, with_units};
 use std::io::{BufRead, Read};
 
@@ -460,7 +460,10 @@ impl<R: BufRead> RecordReader<R> {
             rec.iter().map(|c| c.trim().to_string()).collect()
         };
         let (columns, units_row) = match units_row(&mut r, delimiter, columns.len()) {
-            Some(units) => (with_units(columns, &units), 1),
+            Some(units) => (
+                with_units(columns, &units).map_err(|m| record_error(name, ln + 1, m))?,
+                1,
+            ),
             None => (columns, 0),
         };
         let header = Header::resolve(columns, opts, name, ln)?;
@@ -585,12 +588,8 @@ impl<R: BufRead> RecordReader<R> {
         }
         let value = |c: usize| -> Result<f64> {
             let f = record.get(c).unwrap_or("").trim();
-            let v = f.parse::<f64>().ok().or_else(|| {
-                // A decimal comma, in a file whose delimiter is not the comma.
-                (delimiter != b',' && f.matches(',').count() == 1)
-                    .then(|| f.replace(',', ".").parse::<f64>().ok())
-                    .flatten()
-            });
+            // A decimal comma too, in a file whose delimiter is not the comma.
+            let v = parse_number(f, delimiter);
             v.ok_or_else(|| {
                 record_error(
                     name,

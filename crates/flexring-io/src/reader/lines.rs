@@ -212,8 +212,9 @@ pub(super) fn units_row<R: BufRead>(
                 .to_string()
         })
         .collect();
-    // A cell `1` is the dimensionless unit; a row of numbers only is data.
-    let number = |c: &String| c.parse::<f64>().is_ok();
+    // A cell `1` is the dimensionless unit; a row of numbers only (decimal commas too) is
+    // data.
+    let number = |c: &String| parse_number(c, delimiter).is_some();
     let is_units = cells.len() == columns
         && cells.iter().any(|c| !c.is_empty() && !number(c))
         && cells
@@ -226,22 +227,49 @@ pub(super) fn units_row<R: BufRead>(
     Some(cells)
 }
 
+/// A cell's number: `0.5`, or with a delimiter that is not the comma a decimal comma
+/// (`0,5`). The one rule of records, units rows and lab sheets.
+pub(crate) fn parse_number(cell: &str, delimiter: u8) -> Option<f64> {
+    let f = cell.trim();
+    f.parse::<f64>().ok().or_else(|| {
+        (delimiter != b',' && f.matches(',').count() == 1)
+            .then(|| f.replace(',', ".").parse::<f64>().ok())
+            .flatten()
+    })
+}
+
 /// The columns with the units of a units row (`Time` and `ms` → `Time [ms]`); a column with
 /// its own bracketed unit or one in its name (`t_s`, `dz_m`), or an empty unit cell, stays as
-/// it is.
-pub(super) fn with_units(columns: Vec<String>, units: &[String]) -> Vec<String> {
+/// it is. A bracketed unit the row contradicts is an error (the message).
+pub(super) fn with_units(
+    columns: Vec<String>,
+    units: &[String],
+) -> std::result::Result<Vec<String>, String> {
     columns
         .into_iter()
         .zip(units)
         .map(|(c, u)| {
-            if u.is_empty()
-                || base_and_unit(&c).1.is_some()
-                || flexring::names::unit_of(c.trim()).is_some()
+            if let Some(own) = base_and_unit(&c).1
+                && !u.is_empty()
+                && own.trim() != u.trim()
             {
-                c
-            } else {
-                format!("{c} [{u}]")
+                return Err(format!(
+                    "the column `{}` says its unit is `{}` and the units row `{}`: give one",
+                    crate::reader::quote(&c),
+                    crate::reader::quote(&own),
+                    crate::reader::quote(u)
+                ));
             }
+            Ok(
+                if u.is_empty()
+                    || base_and_unit(&c).1.is_some()
+                    || flexring::names::unit_of(c.trim()).is_some()
+                {
+                    c
+                } else {
+                    format!("{c} [{u}]")
+                },
+            )
         })
         .collect()
 }

@@ -125,3 +125,20 @@ fn rig_columns_read_as_the_plain_file() {
         .map_or((plain_h.clone(), 99), |x| x);
     assert_eq!(rows, 99, "a row `0,x` is an unreadable row, not units");
 }
+
+/// A first data row of decimal commas is data, not a units row (it was dropped); a header
+/// unit the units row contradicts is an error naming both.
+#[test]
+fn decimal_commas_are_data_and_contradicting_units_are_refused() {
+    let o = ColumnOptions::default();
+    let (_, rows) = read("Time [ms];DMS1 [µε]\n1,5;40,2\n1,7;41,3\n1,9;42,4\n", &o).unwrap();
+    assert_eq!(rows.len(), 3);
+    approx::assert_relative_eq!(rows[0].t_s.unwrap(), 1.5e-3, max_relative = 1e-12);
+    approx::assert_relative_eq!(rows[0].y, 40.2e-6, max_relative = 1e-12);
+    let (_, rows) = read("Time\tStrain\n0,5\t0,001\n0,6\t0,002\n", &o).unwrap();
+    assert_eq!(rows.len(), 2);
+    let e = read("Time [ms],DMS1 [µε]\ns,1\n0,1\n", &o)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("t.csv:2") && e.contains("`ms`") && e.contains("`s`"), "{e}");
+}
