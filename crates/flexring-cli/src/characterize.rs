@@ -32,7 +32,8 @@ pub fn run(a: CharacterizeArgs) -> Result<()> {
     };
     if let Some(dir) = &a.out_dir {
         flexring_io::files::create_folder(dir)?;
-        if let Some((p, _)) = files.iter().find(|(p, _)| p.exists()) {
+        // A dangling symbolic link counts too: what it names is not ours to create.
+        if let Some((p, _)) = files.iter().find(|(p, _)| p.symlink_metadata().is_ok()) {
             bail!(
                 "{} exists: characterize writes its sheets only where there are none",
                 p.display()

@@ -83,6 +83,11 @@ pub fn run(a: FitArgs) -> Result<()> {
         load,
         ..FitConfig::default()
     };
+    // Each sheet against this fit's modes, named (the reader checked it against the most).
+    for l in &lab {
+        l.check(cfg.modes)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", l.name))?;
+    }
     let t0 = Instant::now();
     let busy = crate::progress::spinner(
         format!(
@@ -109,7 +114,7 @@ pub fn run(a: FitArgs) -> Result<()> {
     if let (Some(path), Some(fig)) = (&a.plot, &fig) {
         flexring_plot::render(fig, path)?;
     }
-    eprintln!("{}", human(&report, time_ms));
+    eprintln!("{}", human(&report, records.len(), time_ms));
     for w in &report.warnings {
         eprintln!("warning: {w}");
     }
@@ -162,7 +167,9 @@ impl std::fmt::Display for NotConverged {
 
 impl std::error::Error for NotConverged {}
 
-fn human(r: &FitReport, time_ms: f64) -> String {
+/// The report for a person; `sensor_records` of `r.records` are sensor records (the rest lab
+/// sheets, each with its own unit, so there is no overall RMS in one unit without them).
+fn human(r: &FitReport, sensor_records: usize, time_ms: f64) -> String {
     let mut s = format!(
         "fit of {} record(s): {} iterations, {} evaluations, {time_ms:.1} ms, stopped: {}\n",
         r.records.len(),
@@ -179,10 +186,18 @@ fn human(r: &FitReport, time_ms: f64) -> String {
             rec.name, rec.rmse, rec.samples
         ));
     }
-    s.push_str(&format!(
-        "  overall rmse {:.4e} (normalised {:.4e})",
-        r.rmse, r.rmse_normalised
-    ));
+    if sensor_records > 0 {
+        s.push_str(&format!(
+            "  overall rmse {:.4e} (normalised {:.4e})",
+            r.rmse, r.rmse_normalised
+        ));
+    } else {
+        s.push_str(&format!(
+            "  overall normalised rmse {:.4e} (lab sheets only: each rmse above is in its \
+             sheet's unit)",
+            r.rmse_normalised
+        ));
+    }
     s
 }
 

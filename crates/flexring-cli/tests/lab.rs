@@ -109,4 +109,85 @@ fn a_bad_lab_sheet_is_an_error_naming_its_line() {
         &format!("{}:fz_n=1500", p.display()),
     ]);
     assert!(!String::from_utf8_lossy(&o.stderr).contains("needs its load"));
+    // A point's error names its line; values that cannot be are refused.
+    let e = fit("d.csv", "mode,natural_frequency_hz\n2,80\n3,-5\n");
+    assert!(e.contains("d.csv:3") && e.contains("positive"), "{e}");
+    let e = fit("e.csv", "fz_n,deflection_m\n500,0.004\n700,0\n");
+    assert!(e.contains("e.csv:3") && e.contains("positive"), "{e}");
+    let e = fit("f.csv", "mode,natural_frequency_hz\n2,80\n80,90\n");
+    assert!(e.contains("f.csv") && e.contains("mode"), "{e}");
+    // A header alone has no points; a load condition belongs to slip curves only.
+    let e = fit("g.csv", "fz_n,deflection_m\n");
+    assert!(e.contains("no points"), "{e}");
+    let e = fit("h.csv", "# fz_n=1500\nfz_n,deflection_m\n500,0.004\n");
+    assert!(e.contains("slip curve"), "{e}");
+    // An override that contradicts the sheet's condition is refused, naming both.
+    let p = d.join("i.csv");
+    std::fs::write(&p, "# fz_n=1500\nslip,fx_n\n0.01,100\n0.02,200\n").unwrap();
+    let e = stderr_of_failure(&flexring(&[
+        "fit",
+        "--preset",
+        "int1",
+        "--fit",
+        "k_x",
+        "--data",
+        &format!("{}:fz_n=3000", p.display()),
+    ]));
+    assert!(e.contains("fz_n=3000") && e.contains("fz_n=1500"), "{e}");
+    // Decimal commas, with semicolons.
+    let p = d.join("j.csv");
+    std::fs::write(&p, "slip;fx_n\n0,01;100,5\n0,02;200,5\n").unwrap();
+    let o = flexring(&[
+        "fit",
+        "--preset",
+        "int1",
+        "--fit",
+        "k_x",
+        "--data",
+        &format!("{}:fz_n=1500", p.display()),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("not a finite number"), "{err}");
+}
+
+/// A lab-only fit has no overall RMS in one unit: it says so rather than print 0.
+#[test]
+fn a_lab_only_fit_reports_its_sheets_rmse() {
+    let d = temp_dir("lab_only");
+    let p = d.join("s.csv");
+    std::fs::write(
+        &p,
+        "slip,fx_n\n-0.02,-300\n-0.01,-150\n0.01,150\n0.02,300\n",
+    )
+    .unwrap();
+    let o = flexring(&[
+        "fit",
+        "--preset",
+        "int1",
+        "--fit",
+        "k_x",
+        "--data",
+        &format!("{}:fz_n=1500", p.display()),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("lab sheets only") && !err.contains("overall rmse 0"),
+        "{err}"
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn characterize_refuses_a_dangling_link_where_a_sheet_goes() {
+    let d = temp_dir("lab_link");
+    std::os::unix::fs::symlink(d.join("nowhere.csv"), d.join("deflection.csv")).unwrap();
+    let e = stderr_of_failure(&flexring(&[
+        "characterize",
+        "--preset",
+        "int1",
+        "--out-dir",
+        d.to_str().unwrap(),
+    ]));
+    assert!(e.contains("deflection.csv") && e.contains("exists"), "{e}");
+    assert!(!d.join("nowhere.csv").exists());
 }

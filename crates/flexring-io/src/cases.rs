@@ -8,12 +8,14 @@ use flexring_sweep::{Cases, SweepKey, Values};
 pub const MAX_CASE_ROWS: usize = 10_000_000;
 
 /// Columns of a case table: each a key ([`flexring_sweep::SWEEP_KEYS`]) and its values as
-/// text cells, with the line of each row (for the errors).
+/// text cells, with the line of each row (for the errors); with a `delimiter` other than the
+/// comma, a cell may have a decimal comma.
 fn cases_from_cells(
     path: &str,
     header_line: usize,
     names: &[String],
     rows: &[CellRow],
+    delimiter: u8,
 ) -> Result<Cases> {
     let mut axes = Vec::with_capacity(names.len());
     for (c, name) in names.iter().enumerate() {
@@ -39,10 +41,7 @@ fn cases_from_cells(
         } else {
             let mut v = Vec::with_capacity(rows.len());
             for (line, r) in rows {
-                let x = r[c]
-                    .trim()
-                    .parse::<f64>()
-                    .ok()
+                let x = crate::reader::parse_number(&r[c], delimiter)
                     .filter(|x| x.is_finite())
                     .ok_or_else(|| {
                         crate::record_error(
@@ -74,7 +73,7 @@ pub fn read_cases(path: &str) -> Result<Cases> {
         #[cfg(feature = "parquet")]
         {
             let (names, rows) = crate::parquet_io::read_cells(path, MAX_CASE_ROWS)?;
-            return cases_from_cells(path, 0, &names, &rows);
+            return cases_from_cells(path, 0, &names, &rows, b',');
         }
         #[cfg(not(feature = "parquet"))]
         return Err(crate::record_error(
@@ -98,7 +97,7 @@ pub fn read_cases(path: &str) -> Result<Cases> {
 pub fn cases_from_csv(reader: impl std::io::Read, path: &str) -> Result<Cases> {
     let t =
         csv_cells(reader, path, MAX_CASE_ROWS, "cases", |_| true)?.expect("every header accepted");
-    cases_from_cells(path, t.header_line, &t.names, &t.rows)
+    cases_from_cells(path, t.header_line, &t.names, &t.rows, t.delimiter)
 }
 
 /// A CSV table as text cells: its header's names and line, the `# key=value` lines before
@@ -108,6 +107,9 @@ pub(crate) struct CellTable {
     pub(crate) header_line: usize,
     pub(crate) conditions: Vec<(String, String, usize)>,
     pub(crate) rows: Vec<CellRow>,
+    /// The cell delimiter (`,`, `;` or a tab): with another than the comma a cell may have a
+    /// decimal comma.
+    pub(crate) delimiter: u8,
 }
 
 /// The cells of a CSV table (case tables, lab records): a header after any `#` lines (at most
@@ -185,6 +187,7 @@ pub(crate) fn csv_cells(
     Ok(Some(CellTable {
         names,
         header_line: ln,
+        delimiter,
         conditions,
         rows,
     }))

@@ -53,9 +53,7 @@ pub fn lab_record_from_csv(
     let kind = kind_of(&t.names).expect("accepted");
     let names: Vec<&str> = t.names.iter().map(|n| n.trim()).collect();
     let number = |text: &str, line: usize, what: &str| -> Result<f64> {
-        text.trim()
-            .parse::<f64>()
-            .ok()
+        crate::reader::parse_number(text, t.delimiter)
             .filter(|x| x.is_finite())
             .ok_or_else(|| {
                 record_error(
@@ -76,9 +74,27 @@ pub fn lab_record_from_csv(
         .map(|(k, v, l)| (k.as_str(), v.as_str(), *l))
         .chain(overrides.iter().map(|(k, v)| (k.as_str(), v.as_str(), 0)))
     {
+        // An override that contradicts the sheet's own condition is refused: which is the
+        // truth is the user's to say.
+        let set = |slot: &mut Option<f64>, x: f64| -> Result<()> {
+            match *slot {
+                Some(old) if line == 0 && old != x => Err(record_error(
+                    name,
+                    0,
+                    format!(
+                        "the override `{k}={v}` contradicts the sheet's `# {k}={old}`: \
+                         give one (edit the sheet, or drop the override)"
+                    ),
+                )),
+                _ => {
+                    *slot = Some(x);
+                    Ok(())
+                }
+            }
+        };
         match k {
-            "fz_n" => fz_n = Some(number(v, line, "fz_n")?),
-            "noise" => noise = Some(number(v, line, "noise")?),
+            "fz_n" => set(&mut fz_n, number(v, line, "fz_n")?)?,
+            "noise" => set(&mut noise, number(v, line, "noise")?)?,
             _ if line == 0 => {
                 return Err(record_error(
                     name,
@@ -112,8 +128,11 @@ pub fn lab_record_from_csv(
         for (j, c) in inputs.iter().enumerate() {
             p[j] = number(&cells[*c], *line, &t.names[*c])?;
         }
+        let v = number(&cells[*value_col], *line, &t.names[*value_col])?;
+        LabRecord::check_point(kind, p, v, flexring::config::MAX_MODES)
+            .map_err(|e| record_error(name, *line, e.to_string()))?;
         x.push(p);
-        y.push(number(&cells[*value_col], *line, &t.names[*value_col])?);
+        y.push(v);
     }
     let rec = LabRecord {
         name: name.to_string(),

@@ -51,6 +51,10 @@ pub(crate) fn fit<'py>(
         load: load_model(load)?,
         ..FitConfig::default()
     };
+    for l in &lab {
+        l.check(cfg.modes)
+            .map_err(|e| pyo3::exceptions::PyValueError::new_err(format!("{}: {e}", l.name)))?;
+    }
     let r = flexring::inverse::identify::fit_with_lab(&params.inner, &keys, &recs, &lab, &cfg)
         .map_err(value_error)?;
     // The report's serde form (the CLI's JSON report), with the parameters as a Params and

@@ -96,56 +96,83 @@ fn invalid(name: &'static str, value: f64, reason: &'static str) -> Error {
 }
 
 impl LabRecord {
+    /// Checks one point of a sheet of `kind`: its inputs `x` (the second unused but by
+    /// footprints) and its value `y`, against the model's highest mode `modes`. The rule of
+    /// [`LabRecord::check`], which readers call per row to name its line.
+    pub fn check_point(kind: LabKind, x: [f64; 2], y: f64, modes: usize) -> Result<()> {
+        if let Some(bad) = x.iter().chain([&y]).find(|v| !v.is_finite()) {
+            return Err(invalid("lab record", *bad, "a value is not finite"));
+        }
+        match kind {
+            LabKind::Deflection | LabKind::Footprint => {
+                crate::rules::FZ_N.check(x[0])?;
+            }
+            LabKind::Modes if x[0] < 0.0 || x[0] > modes as f64 || libm::trunc(x[0]) != x[0] => {
+                return Err(invalid(
+                    "mode",
+                    x[0],
+                    "a mode is a whole number from 0 to the fit's modes",
+                ));
+            }
+            LabKind::SlipCurve => {
+                crate::rules::SLIP.check(x[0])?;
+            }
+            LabKind::Modes => {}
+        }
+        if kind == LabKind::Footprint && x[1] < 0.0 {
+            return Err(invalid(
+                "p0_pa",
+                x[1],
+                "a pressure is not negative (0: the tire's)",
+            ));
+        }
+        // A deflection, a contact length and a frequency are positive; a slip curve's
+        // force has the slip's sign, any.
+        let value = kind.columns()[kind.columns().len() - 1];
+        if kind != LabKind::SlipCurve && y <= 0.0 {
+            return Err(Error::InvalidInput {
+                name: value,
+                value: y,
+                reason: "a deflection, a contact length or a frequency is positive",
+            });
+        }
+        Ok(())
+    }
+
     /// Checks the record against the model's highest mode `modes`.
     pub fn check(&self, modes: usize) -> Result<()> {
-        if self.x.len() != self.y.len() || self.y.is_empty() {
+        if self.y.is_empty() {
+            return Err(Error::InvalidChoice {
+                name: "lab record",
+                reason: "a lab sheet has no points: give one row at least under its header",
+            });
+        }
+        if self.x.len() != self.y.len() {
             return Err(Error::BufferLength {
                 name: "lab record points",
-                expected: self.x.len().max(1),
+                expected: self.x.len(),
                 got: self.y.len(),
             });
         }
-        if let Some(bad) = self
-            .x
-            .iter()
-            .flatten()
-            .chain(&self.y)
-            .find(|v| !v.is_finite())
-        {
-            return Err(invalid("lab record", *bad, "a value is not finite"));
+        for (x, y) in self.x.iter().zip(&self.y) {
+            Self::check_point(self.kind, *x, *y, modes)?;
         }
-        for p in &self.x {
-            match self.kind {
-                LabKind::Deflection | LabKind::Footprint => {
-                    crate::rules::FZ_N.check(p[0])?;
-                }
-                LabKind::Modes
-                    if p[0] < 0.0 || p[0] > modes as f64 || libm::trunc(p[0]) != p[0] =>
-                {
-                    return Err(invalid(
-                        "mode",
-                        p[0],
-                        "a mode is a whole number from 0 to the fit's modes",
-                    ));
-                }
-                LabKind::SlipCurve => {
-                    crate::rules::SLIP.check(p[0])?;
-                }
-                LabKind::Modes => {}
+        match (self.kind, self.fz_n) {
+            (LabKind::SlipCurve, f) => {
+                crate::rules::FZ_N.check(f.ok_or(Error::InvalidChoice {
+                    name: "fz_n",
+                    reason: "a slip curve needs its load: the condition `# fz_n=`",
+                })?)?;
             }
-            if self.kind == LabKind::Footprint && p[1] < 0.0 {
-                return Err(invalid(
-                    "p0_pa",
-                    p[1],
-                    "a pressure is not negative (0: the tire's)",
-                ));
+            (_, Some(f)) => {
+                return Err(Error::InvalidInput {
+                    name: "fz_n",
+                    value: f,
+                    reason: "only a slip curve has a load condition; this sheet's loads are its \
+                             fz_n column",
+                });
             }
-        }
-        if self.kind == LabKind::SlipCurve {
-            crate::rules::FZ_N.check(self.fz_n.ok_or(Error::InvalidChoice {
-                name: "fz_n",
-                reason: "a slip curve needs its load: the condition `# fz_n=`",
-            })?)?;
+            (_, None) => {}
         }
         if let Some(s) = self.noise
             && !(s.is_finite() && s > 0.0)

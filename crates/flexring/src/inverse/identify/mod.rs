@@ -278,7 +278,7 @@ impl<'a> FitProblem<'a> {
             return Err(invalid(
                 "samples",
                 total as f64,
-                "fewer samples than unknowns",
+                "a fit needs more samples than unknowns (the fitted keys and offsets)",
             ));
         }
         Ok(FitProblem {
