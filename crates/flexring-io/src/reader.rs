@@ -46,8 +46,9 @@ pub struct ColumnOptions {
     pub signal_column: Option<String>,
     /// The time column's unit: `s`, `ms` or `us`.
     pub time_unit: Option<String>,
-    /// The signal column's unit: strain `1`, `ue` or `um/m`; laser `m`, `mm` or `um`;
-    /// accelerometer `mps2` or `g`.
+    /// The signal column's unit ([`signal_units`]: strain `1`, `ue`, `mε`, ...; laser `m`,
+    /// `mm` or `um`; accelerometer `mps2`, `m/s²` or `g`). A unit of one sensor only tells
+    /// the sensor too.
     pub signal_unit: Option<String>,
     /// The sensor (needed when the signal column's name does not tell it).
     pub sensor: Option<SensorKind>,
@@ -76,12 +77,15 @@ pub fn signal_units(kind: SensorKind) -> &'static [(&'static str, f64)] {
             ("µm/m", 1e-6),
             ("microstrain", 1e-6),
             ("µstrain", 1e-6),
+            ("ustrain", 1e-6),
+            ("mε", 1e-3),
         ],
         SensorKind::Laser => &[("m", 1.0), ("mm", 1e-3), ("um", 1e-6), ("µm", 1e-6)],
         SensorKind::Accelerometer => &[
             ("mps2", 1.0),
             ("m/s2", 1.0),
             ("m/s^2", 1.0),
+            ("m/s²", 1.0),
             ("g", 9.806_65),
         ],
     }
@@ -99,7 +103,11 @@ fn signal_unit_factor(kind: SensorKind, unit: &str) -> Option<f64> {
 /// The sensor whose signal a column's bracketed unit is (`DMS1 [µε]` a strain): a unit only
 /// one sensor's signal has (not `1`, `-` or `m`, which other columns have too).
 fn kind_of_unit(column: &str) -> Option<SensorKind> {
-    let unit = base_and_unit(column).1?;
+    kind_of_signal_unit(&base_and_unit(column).1?)
+}
+
+/// The sensor whose signal `unit` is, when only one sensor's signal has it.
+fn kind_of_signal_unit(unit: &str) -> Option<SensorKind> {
     if ["1", "-", "m"].contains(&unit.trim()) {
         return None;
     }
@@ -291,6 +299,12 @@ impl Header {
                 )));
             }
             (Some(k), _) | (None, Some(k)) => k,
+            // `--signal-unit ue` says a strain as a bracketed unit would.
+            (None, None)
+                if let Some(k) = opts.signal_unit.as_deref().and_then(kind_of_signal_unit) =>
+            {
+                k
+            }
             (None, None) => {
                 return Err(err(format!(
                     "the signal column `{}` does not say its sensor: give --sensor",

@@ -140,5 +140,31 @@ fn decimal_commas_are_data_and_contradicting_units_are_refused() {
     let e = read("Time [ms],DMS1 [µε]\ns,1\n0,1\n", &o)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("t.csv:2") && e.contains("`ms`") && e.contains("`s`"), "{e}");
+    assert!(
+        e.contains("t.csv:2") && e.contains("`ms`") && e.contains("`s`"),
+        "{e}"
+    );
+}
+
+/// The units rigs write: `mε`, `ustrain`, `m/s²`; `--signal-unit ue` tells the sensor as a
+/// bracketed unit does.
+#[test]
+fn rig_units_and_a_signal_unit_that_tells_the_sensor() {
+    let o = ColumnOptions::default();
+    let (h, rows) = read("t_s,DMS [mε]\n0,1.5\n0.001,2.5\n", &o).unwrap();
+    assert_eq!(h.kind, SensorKind::Strain);
+    approx::assert_relative_eq!(rows[0].y, 1.5e-3, max_relative = 1e-12);
+    let (_, rows) = read("t_s,DMS [ustrain]\n0,150\n0.001,250\n", &o).unwrap();
+    approx::assert_relative_eq!(rows[0].y, 150e-6, max_relative = 1e-12);
+    let (h, rows) = read("t_s,Acc [m/s²]\n0,15\n0.001,25\n", &o).unwrap();
+    assert_eq!(h.kind, SensorKind::Accelerometer);
+    approx::assert_relative_eq!(rows[0].y, 15.0, max_relative = 1e-12);
+    let o = ColumnOptions {
+        signal_column: Some("dms".into()),
+        signal_unit: Some("ue".into()),
+        ..ColumnOptions::default()
+    };
+    let (h, rows) = read("t_s,dms\n0,150\n0.001,250\n", &o).unwrap();
+    assert_eq!(h.kind, SensorKind::Strain);
+    approx::assert_relative_eq!(rows[1].y, 250e-6, max_relative = 1e-12);
 }
