@@ -117,7 +117,7 @@ fn kind_of_signal_unit(unit: &str) -> Option<SensorKind> {
         SensorKind::Accelerometer,
     ]
     .into_iter()
-    .filter(|k| signal_unit_factor(*k, &unit).is_some());
+    .filter(|k| signal_unit_factor(*k, unit).is_some());
     match (kinds.next(), kinds.next()) {
         (Some(k), None) => Some(k),
         _ => None,

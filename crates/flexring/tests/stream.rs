@@ -453,6 +453,7 @@ fn a_revolution_without_an_estimate_has_flags_and_an_error() {
             name: "signal",
             reason: "too short",
         }),
+        track: None,
     };
     let v: serde_json::Value = serde_json::to_value(&r).unwrap();
     assert_eq!(

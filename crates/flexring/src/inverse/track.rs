@@ -16,8 +16,9 @@
 //! - standard errors `σ_θ = √diag(I⁻¹)`, and of `p_k` the delta method, `p_k σ_θk`.
 //!
 //! **Identifiability.** Over the memory, the revolutions' information `W ← λ W + JᵀJ/σ²`
-//! must fix every direction of θ: the Cholesky pivots of W scaled to a unit diagonal must all
-//! exceed [`TrackConfig::min_pivot`]. A load that does not vary gives the same rows again and
+//! must fix every direction of θ: each key seen (`1/√W_kk` at most [`IDENTIFIED_SHARE`] of
+//! the prior's standard error), and the Cholesky pivots of W scaled to a unit diagonal all
+//! above [`TrackConfig::min_pivot`] (no two keys' effects alike). A load that does not vary gives the same rows again and
 //! again, and a direction they do not see stays unfixed: the tracker then says so
 //! ([`Update::identifiable`] false, the stream's flag `track_unidentifiable`) and holds: θ and
 //! I do not change, so nothing drifts and nothing is forgotten.
@@ -30,6 +31,11 @@ use crate::{Error, Result};
 
 /// The most keys a tracker follows.
 pub const MAX_TRACK_KEYS: usize = 6;
+
+/// A key counts as seen by the revolutions in memory when they alone give its `θ_k` a
+/// standard error `1/√W_kk` of at most this share of the prior's
+/// ([`TrackConfig::prior_log_se`]): 15 % of the value with the default prior of 30 %.
+pub const IDENTIFIED_SHARE: f64 = 0.5;
 
 /// The tracker's settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -244,7 +250,11 @@ impl Tracker {
                 0.0
             }
         });
-        if d[..n].iter().any(|v| v.is_nan() || *v <= 0.0) {
+        // Each key seen: the memory alone gives it a standard error of at most
+        // IDENTIFIED_SHARE of the prior's (a key the revolutions barely touch, as k_x
+        // without slip, has a tiny but positive diagonal that the scaling below would hide).
+        let seen = 1.0 / (IDENTIFIED_SHARE * self.config.prior_log_se);
+        if d[..n].iter().any(|v| v.is_nan() || *v < seen) {
             return false;
         }
         for a in 0..n {

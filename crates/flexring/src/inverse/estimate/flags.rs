@@ -34,10 +34,14 @@ pub const STANDSTILL: u32 = 512;
 /// Set by the readers (`flexring estimate`): a line of the revolution did not parse
 /// (its sample counts as missing).
 pub const PARSE_ERROR: u32 = 1024;
+/// In a stream that tracks tire parameters ([`crate::inverse::stream::TrackSpec`]): the
+/// revolutions in the tracker's memory do not fix every tracked key (the load did not vary
+/// enough), so the tracker holds its values rather than drift.
+pub const TRACK_UNIDENTIFIABLE: u32 = 2048;
 
 /// The flags with their names, for reports: the one table of the names that JSON files,
 /// Python and the C ABI (`flexring_flag_name`, hence NUL-terminated) use.
-pub const NAMES: [(u32, &CStr); 11] = [
+pub const NAMES: [(u32, &CStr); 12] = [
     (CLIPPED, c"clipped"),
     (NO_PATCH, c"no_patch"),
     (MISFIT, c"misfit"),
@@ -49,6 +53,7 @@ pub const NAMES: [(u32, &CStr); 11] = [
     (DROPOUT, c"dropout"),
     (STANDSTILL, c"standstill"),
     (PARSE_ERROR, c"parse_error"),
+    (TRACK_UNIDENTIFIABLE, c"track_unidentifiable"),
 ];
 
 fn text(name: &'static CStr) -> &'static str {

@@ -47,6 +47,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 pub mod flags;
+mod harmonics;
 mod quality;
 mod solve;
 

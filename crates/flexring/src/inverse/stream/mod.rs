@@ -78,6 +78,10 @@ mod angle;
 mod detect;
 mod revolutions;
 mod signal;
+mod tracking;
+
+use tracking::Tracking;
+pub use tracking::{SavedTrack, TRACK_RELINEARISE, TRACK_STEP, TRACKABLE, TrackSpec, TrackValues};
 
 use angle::AngleMap;
 use signal::{centroid, cubic, despike, passages, spread};
@@ -132,6 +136,9 @@ pub struct Revolution {
     pub faults: u32,
     /// The estimate, or why there is none (e.g. a dropout).
     pub estimate: Result<Estimate>,
+    /// The tracked tire parameters after this revolution, when the stream tracks
+    /// ([`StreamEstimator::with_tracking`]).
+    pub track: Option<TrackValues>,
 }
 
 /// The one serialised form of a revolution (with the `serde` feature): `rev`, `t_s`,
@@ -158,6 +165,8 @@ impl serde::Serialize for Revolution {
             faults: Option<u32>,
             #[serde(skip_serializing_if = "Option::is_none")]
             error: Option<String>,
+            #[serde(flatten, skip_serializing_if = "Option::is_none")]
+            track: Option<&'a TrackValues>,
         }
         Repr {
             rev: self.rev,
@@ -168,6 +177,7 @@ impl serde::Serialize for Revolution {
             // With an estimate its flags hold the faults.
             faults: self.estimate.is_err().then_some(self.faults),
             error: self.estimate.as_ref().err().map(ToString::to_string),
+            track: self.track.as_ref(),
         }
         .serialize(s)
     }
@@ -284,6 +294,8 @@ pub struct StreamEstimator {
     /// The passage (absolute centroid) whose early map (from two passages and their widths)
     /// misfit: it waits for the passage after it instead.
     early_failed: f64,
+    /// The tracking layer, when the stream tracks tire parameters.
+    track: Option<alloc::boxed::Box<Tracking>>,
 }
 
 impl StreamEstimator {
@@ -363,7 +375,39 @@ impl StreamEstimator {
             angle_fallbacks: 0,
             rev: 0,
             early_failed: f64::NAN,
+            track: None,
         })
+    }
+
+    /// [`Self::new`] with self-calibration: while each revolution's loads are estimated the
+    /// keys of `spec` are tracked ([`TrackSpec`], `tracking` below), and every
+    /// [`Revolution::track`] reports their values. The estimator is made for the tracked
+    /// tire (from the saved state when `spec` has one) and rebuilt as it moves (a set-up of
+    /// milliseconds that allocates, when a value moved more than [`TRACK_RELINEARISE`]).
+    pub fn with_tracking(
+        params: &Params,
+        cfg: EstimatorConfig,
+        stream: StreamConfig,
+        spec: &TrackSpec,
+    ) -> Result<Self> {
+        let mut s = Self::new(params, cfg, stream)?;
+        let ecfg = *s.est.config();
+        let (t, now) = Tracking::new(params, spec, stream.speed_kmh.unwrap_or(0.0), ecfg)?;
+        if now != *params {
+            s.est = Estimator::new(&now, stream.speed_kmh.unwrap_or(0.0), ecfg)?;
+        }
+        s.track = Some(alloc::boxed::Box::new(t));
+        Ok(s)
+    }
+
+    /// What the tracker has learned (to start the next trip from), when the stream tracks.
+    pub fn track_state(&self) -> Option<SavedTrack> {
+        self.track.as_ref().map(|t| t.saved())
+    }
+
+    /// The tracked values now, when the stream tracks.
+    pub fn track_values(&self) -> Option<TrackValues> {
+        self.track.as_ref().map(|t| t.values())
     }
 
     /// The stream's configuration.
@@ -541,6 +585,7 @@ impl StreamEstimator {
                     reason: "standstill: no patch passage for longer than a revolution at the \
                              lowest speed followed (min_speed_kmh)",
                 }),
+                track: self.track_values(),
             });
         }
     }

@@ -140,7 +140,10 @@ impl StreamEstimator {
             let raw = &self.buf[first..end];
             // The pressure at the passage, when the stream gives one.
             let pressure = self.pbuf[(libm::round(c).max(0.0) as usize).min(self.pbuf.len() - 1)];
-            let estimate = if faults & flags::DROPOUT != 0 {
+            let speed_mps = map.a * fs * self.radius;
+            let mut noise = f64::NAN;
+            let raw_len = raw.len();
+            let mut estimate = if faults & flags::DROPOUT != 0 {
                 Err(Error::InvalidChoice {
                     name: "revolution",
                     reason: "dropout: it holds missing samples",
@@ -152,8 +155,7 @@ impl StreamEstimator {
                 })
             } else {
                 // `s` is free now: scratch for the noise.
-                let noise = sample_noise(raw, &mut self.s);
-                let speed_mps = map.a * fs * self.radius;
+                noise = sample_noise(raw, &mut self.s);
                 let fs_eq = n_out as f64 * map.a * fs / (2.0 * PI);
                 let set = if pressure.is_finite() {
                     self.est.set_pressure(pressure)
@@ -207,13 +209,15 @@ impl StreamEstimator {
             if fallback {
                 self.angle_fallbacks += 1;
             }
+            let track = self.track_revolution(&mut estimate, raw_len, noise, speed_mps);
             out(Revolution {
                 rev: self.rev,
                 t_s: abs / fs,
                 first_sample: first + self.offset,
-                samples: raw.len(),
+                samples: raw_len,
                 faults,
                 estimate,
+                track,
             });
             self.handled(abs);
             // Keep from a quarter revolution after this passage: the next revolution's

@@ -1,0 +1,75 @@
+//! The estimator's harmonics from outside the solve, for the tracking layer
+//! ([`crate::inverse::stream`] with tracked keys): the measured harmonics of the last
+//! revolution and the model's at any load, in the layout of the solver's residuals (the
+//! mean `C_0`, then `√2·Re`, `√2·Im` of each harmonic n = 1..M, so that the squared sum is the
+//! mean squared misfit, Parseval).
+
+use super::{Estimator, Target};
+use crate::{Error, Result};
+
+impl Estimator {
+    /// The length of a harmonics vector: `2M + 1`.
+    pub fn harmonics_len(&self) -> usize {
+        2 * self.cfg.modes + 1
+    }
+
+    /// The measured harmonics of the last revolution estimated, into `out`
+    /// ([`Estimator::harmonics_len`] values).
+    pub fn measured_harmonics(&self, out: &mut [f64]) -> Result<()> {
+        self.check_len(out.len())?;
+        let s2 = core::f64::consts::SQRT_2;
+        out[0] = self.meas[0].0;
+        for n in 1..=self.cfg.modes {
+            out[2 * n - 1] = s2 * self.meas[n].0;
+            out[2 * n] = s2 * self.meas[n].1;
+        }
+        Ok(())
+    }
+
+    /// The model's harmonics at the load `fz_n` \[N\], `slip`, the offset `offset_rad` (the
+    /// estimate's) and the rolling speed `speed_mps` \[m/s\], into `out`
+    /// ([`Estimator::harmonics_len`] values). One load case (1-3 µs); allocates nothing.
+    pub fn model_harmonics(
+        &mut self,
+        fz_n: f64,
+        slip: f64,
+        offset_rad: f64,
+        speed_mps: f64,
+        out: &mut [f64],
+    ) -> Result<()> {
+        self.check_len(out.len())?;
+        self.speed = speed_mps;
+        self.model_coefficients(fz_n, slip, Target::Model)?;
+        self.set_rotation(offset_rad);
+        let s2 = core::f64::consts::SQRT_2;
+        out[0] = self.model_d[0].0;
+        for n in 1..=self.cfg.modes {
+            let (dr, di) = self.model_d[n];
+            let (c, s) = self.rot[n];
+            out[2 * n - 1] = s2 * 0.5 * (dr * c - di * s);
+            out[2 * n] = s2 * 0.5 * (dr * s + di * c);
+        }
+        Ok(())
+    }
+
+    fn check_len(&self, got: usize) -> Result<()> {
+        if got != self.harmonics_len() {
+            return Err(Error::BufferLength {
+                name: "harmonics",
+                expected: self.harmonics_len(),
+                got,
+            });
+        }
+        Ok(())
+    }
+
+    /// The tire the estimator was made for (with its current pressure).
+    pub fn params(&self) -> &crate::Params {
+        &self.params
+    }
+
+    /// The estimator's set-up.
+    pub fn config(&self) -> &super::EstimatorConfig {
+        &self.cfg
+    }
+}
