@@ -280,3 +280,79 @@ impl StreamCase {
         (revs, ok)
     }
 }
+
+/// The tracking layer's bench case (#26): int1 strain at 10 kHz and 60 km/h, a new load every
+/// three revolutions (1000-3000 N), 0.5 % noise, the default estimator (unilateral contact),
+/// streamed twice over: tracking `p0` and `k_w` (the tire is the preset, so the tracked
+/// values stay within the rebuild threshold: a warm revolution), and untracked. The
+/// difference per revolution is the tracking layer's cost.
+pub struct TrackCase {
+    /// The record.
+    pub record: Vec<f64>,
+    /// The tracking stream.
+    pub tracked: flexring::inverse::stream::StreamEstimator,
+    /// The same stream without tracking.
+    pub plain: flexring::inverse::stream::StreamEstimator,
+}
+
+impl TrackCase {
+    /// Sets the case up (allocates).
+    pub fn new() -> Result<TrackCase> {
+        use flexring::inverse::estimate::EstimatorConfig;
+        use flexring::inverse::stream::{StreamConfig, StreamEstimator, TrackSpec};
+        let p = Preset::Int1.params();
+        let loads = [1000.0, 2600.0, 1700.0, 3000.0, 1300.0, 2200.0];
+        let mut record = Vec::new();
+        for r in 0..36 {
+            let (rev, _) = flexring::sensor::record::revolution(
+                &p,
+                flexring::sensor::SensorKind::Strain,
+                loads[(r / 3) % loads.len()],
+                0.0,
+                60.0,
+                flexring::LoadModel::Unilateral,
+            )?;
+            record.extend_from_slice(&rev);
+        }
+        let (lo, hi) = record
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(*v), b.max(*v))
+            });
+        flexring::sensor::add_noise(&mut record, 0.005 * (hi - lo), 5)?;
+        let cfg = EstimatorConfig::new(flexring::sensor::SensorKind::Strain);
+        let s = StreamConfig::new(10_000.0);
+        let spec = TrackSpec {
+            keys: vec!["p0", "k_w"],
+            config: flexring::inverse::track::TrackConfig::default(),
+            state: None,
+        };
+        let mut tracked = StreamEstimator::with_tracking(&p, cfg, s, &spec)?;
+        let mut plain = StreamEstimator::new(&p, cfg, s)?;
+        // One pass first: the tracker learns (its information fills), the estimators warm.
+        for c in record.chunks(4096) {
+            tracked.push(c, &mut |_| {});
+            plain.push(c, &mut |_| {});
+        }
+        Ok(TrackCase {
+            record,
+            tracked,
+            plain,
+        })
+    }
+
+    /// Pushes the record once more through one stream (`tracked` or not); returns the
+    /// revolutions it completed.
+    pub fn run(&mut self, tracked: bool) -> usize {
+        let mut revs = 0;
+        let st = if tracked {
+            &mut self.tracked
+        } else {
+            &mut self.plain
+        };
+        for c in self.record.chunks(4096) {
+            st.push(c, &mut |_| revs += 1);
+        }
+        revs
+    }
+}

@@ -313,6 +313,21 @@ pub(crate) struct EstimateArgs {
     /// line also turns this on): the model adds its once-per-revolution `g cos(phi)`.
     #[arg(long)]
     pub(crate) gravity: bool,
+    /// Self-calibration: track these tire keys while estimating (comma-separated, of ei,
+    /// k_w, k_v, k_x, p0, k_t, e_t, t_t): every revolution reports `track_<key>` and
+    /// `track_<key>_se`, and its loads use the tracked tire. The load must vary (and the slip,
+    /// for k_x): where the revolutions in memory do not fix a key, they are flagged
+    /// `track_unidentifiable` and the values hold.
+    #[arg(long, value_name = "KEYS", value_delimiter = ',')]
+    pub(crate) track: Vec<String>,
+    /// The tracker's memory [revolutions]: what it learned that long ago weighs 1/e
+    /// (forgetting factor 1 - 1/N).
+    #[arg(long, value_name = "N", default_value_t = flexring::inverse::track::TrackConfig::default().memory_revs)]
+    pub(crate) track_memory_revs: f64,
+    /// The tracker's saved state (JSON): read when it exists (the tracking starts from what
+    /// an earlier trip learned; the same --track keys), written at the end.
+    #[arg(long, value_name = "FILE", requires = "track")]
+    pub(crate) track_state: Option<PathBuf>,
 }
 
 #[derive(Args)]

@@ -26,6 +26,39 @@ fn median_ns(samples: usize, batch: usize, bar: &ProgressBar, mut f: impl FnMut(
     t[t.len() / 2]
 }
 
+/// The median over `samples` pairs of the time of `a` less that of `b` \[ns\], the two run in
+/// turn so that each pair sees the same state of a shared machine (after one warm-up pair).
+fn paired_difference_ns(
+    samples: usize,
+    bar: &ProgressBar,
+    mut a: impl FnMut(),
+    mut b: impl FnMut(),
+) -> f64 {
+    a();
+    b();
+    let time = |f: &mut dyn FnMut()| {
+        let start = Instant::now();
+        f();
+        start.elapsed().as_nanos() as f64
+    };
+    let mut d: Vec<f64> = (0..samples)
+        .map(|i| {
+            // Alternate which goes first.
+            let (ta, tb) = if i % 2 == 0 {
+                let ta = time(&mut a);
+                (ta, time(&mut b))
+            } else {
+                let tb = time(&mut b);
+                (time(&mut a), tb)
+            };
+            bar.inc(1);
+            ta - tb
+        })
+        .collect();
+    d.sort_by(f64::total_cmp);
+    d[d.len() / 2]
+}
+
 /// Median times per call \[ns\] of `f` with the kernels' dispatch on and off (the SSE2
 /// baseline), over `samples` samples of `batch` calls each, the two builds alternating sample
 /// by sample so that both see the same state of a shared machine; after a warm-up of at least
@@ -138,10 +171,11 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     let mut estimate = EstimateCase::new()?;
     let mut estimate_uni = EstimateCase::with_load(flexring::LoadModel::Unilateral)?;
     let mut stream = StreamCase::new()?;
+    let track = flexring_bench::TrackCase::new()?;
     let stream_samples = samples.div_ceil(20).max(3);
     let sweep_samples = samples.div_ceil(20).max(3);
     let bar = ProgressBar::new(
-        (11 * samples + direct_samples + stream_samples + 4 * sweep_samples) as u64,
+        (11 * samples + direct_samples + 4 * stream_samples + 4 * sweep_samples) as u64,
     );
     bar.set_style(
         ProgressStyle::with_template("{msg:>18} [{bar:40}] {pos}/{len} samples")
@@ -209,6 +243,21 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
         anyhow::bail!("the stream's bench case gave no revolution");
     }
     let varying = pass / revs as f64;
+    // The tracking layer: the same record through a tracking and a plain stream, per
+    // revolution; the difference is the layer's cost.
+    bar.set_message("stream, tracking");
+    let (mut t_revs, mut p_revs) = (0, 0);
+    let track = std::cell::RefCell::new(track);
+    let diff = paired_difference_ns(
+        3 * stream_samples,
+        &bar,
+        || t_revs = track.borrow_mut().run(true),
+        || p_revs = track.borrow_mut().run(false),
+    );
+    if t_revs == 0 || t_revs != p_revs {
+        anyhow::bail!("the tracking bench case gave {t_revs} and {p_revs} revolutions");
+    }
+    let tracking = diff / t_revs as f64;
     // Sweeps: whole runs of the in-memory sweep (no file), the median run.
     bar.set_message("sweep, 2 threads");
     let summary = sweep_fixture(false, false)?;
@@ -290,6 +339,8 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
                 "estimate_case": "int1 strain, 1500 N, slip -0.08, 10 kHz, 60 km/h, 1 % noise, 30 harmonics, per revolution (the parabola; the unilateral keys: signal and estimate on the unilateral contact, INT1's tread layer, contact on 120 modes)",
                 "stream_case": "int1 strain, 1500 N, 10 kHz, 40-100-40 km/h in 6 s, 1 % noise, per revolution (cut, resampled, estimated)",
                 "stream_revolutions": revs,
+                "estimate_tracking_warm_ns": tracking,
+                "estimate_tracking_case": "int1 strain, 10 kHz, 60 km/h, a new load every 3 revolutions (1000-3000 N), 0.5 % noise, the default estimator (unilateral); tracking p0 and k_w of the matched tire (no rebuild), per revolution, less the same stream untracked",
                 "stream_revolutions_unflagged": ok,
                 "sweep_cases_per_s": 1e9 / sweep2,
                 "sweep_signal_cases_per_s": 1e9 / sweep_sig,
@@ -328,6 +379,9 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
             "estimate, warm     {warm:>14.0} ns  per revolution (int1 strain, 10 kHz, 60 km/h)"
         );
         println!("estimate, cold     {cold:>14.0} ns  per revolution");
+        println!(
+            "tracking layer     {tracking:>14.0} ns  per revolution, warm (p0 and k_w tracked, less the untracked stream)"
+        );
         println!(
             "estimate, unilat.  {uni_est_warm:>14.0} ns  per revolution, warm (the same, made and estimated on the unilateral contact)"
         );

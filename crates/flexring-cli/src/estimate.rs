@@ -5,7 +5,9 @@ use crate::args::{DataFormat, EstimateArgs};
 use anyhow::{Context, Result, bail};
 use flexring::inverse::clock::{MAX_GAP_S, SampleClock, Slot};
 use flexring::inverse::estimate::{EstimatorConfig, flags};
-use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator, WheelAngle};
+use flexring::inverse::stream::{
+    Revolution, SavedTrack, StreamConfig, StreamEstimator, TrackSpec, WheelAngle,
+};
 use std::io::Write;
 
 fn flag_text(f: u32) -> String {
@@ -137,13 +139,20 @@ impl Output<'_> {
         self.error.take().map_or(Ok(()), Err)
     }
 
-    /// One CSV line (the columns of [`HEADER`]).
+    /// One CSV line (the columns of [`HEADER`], then the tracked keys' when the stream
+    /// tracks).
     fn csv_line(&mut self, r: &Revolution) -> Result<()> {
         let (rev, t) = (r.rev, r.t_s);
+        let mut track = String::new();
+        if let Some(v) = &r.track {
+            for k in 0..v.n {
+                track.push_str(&format!(",{:e},{:e}", v.values[k], v.std_errors[k]));
+            }
+        }
         match &r.estimate {
             Ok(e) => writeln!(
                 self.w,
-                "{rev},{t:.6},{:.3},{:.3},{:.3},{:.3},{},{:.6},{:.7},{:.6e},{},",
+                "{rev},{t:.6},{:.3},{:.3},{:.3},{:.3},{},{:.6},{:.7},{:.6e},{},{track}",
                 e.fz_n,
                 e.fz_se_n,
                 e.fx_n,
@@ -159,7 +168,7 @@ impl Output<'_> {
             // revolution, empty when none), the message goes in its own quoted cell.
             Err(e) => writeln!(
                 self.w,
-                "{rev},{t:.6},,,,,,,,,{},\"{}\"",
+                "{rev},{t:.6},,,,,,,,,{},\"{}\"{track}",
                 flags::names(r.faults).collect::<Vec<_>>().join("|"),
                 e.to_string().replace('"', "\"\"")
             )?,
@@ -222,10 +231,12 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     stream_cfg.speed_kmh = a.speed_kmh;
     stream_cfg.min_speed_kmh = a.min_speed_kmh;
     stream_cfg.max_acceleration_mps2 = a.max_acceleration_mps2;
+    let track = track_spec(&a)?;
     let made = Made {
         params,
         cfg,
         stream: stream_cfg,
+        track,
     };
     flexring_io::check_stdout()?;
     let mut out = Output::new(
@@ -233,7 +244,13 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         a.format == DataFormat::Json,
     );
     if !out.json {
-        writeln!(out.w, "{HEADER}")?;
+        let mut header = HEADER.to_string();
+        if let Some(t) = &made.track {
+            for k in &t.keys {
+                header.push_str(&format!(",track_{k},track_{k}_se"));
+            }
+        }
+        writeln!(out.w, "{header}")?;
     }
     // Rows wait until the clock is known: the first FIRST_ROWS rows with a time.
     let mut pending: Vec<Pending> = Vec::with_capacity(FIRST_ROWS + 1);
@@ -315,9 +332,23 @@ pub fn run(a: EstimateArgs) -> Result<()> {
                 .with_context(|| format!("{name}: {n} row(s): too few for a revolution"))?
         }
     };
-    let fallbacks = f.finish(&mut out)?;
+    let (fallbacks, learned) = f.finish(&mut out)?;
     busy.finish_and_clear();
     eprintln!("{}", out.summary(&name, unreadable));
+    if let Some((state, values)) = learned {
+        let text: Vec<String> = (0..values.n)
+            .map(|k| {
+                format!(
+                    "{} = {:.6e} ± {:.2e}",
+                    values.keys[k], values.values[k], values.std_errors[k]
+                )
+            })
+            .collect();
+        eprintln!("{name}: tracked {}", text.join(", "));
+        if let Some(path) = &a.track_state {
+            flexring_io::write_output(Some(path), &serde_json::to_string_pretty(&state)?)?;
+        }
+    }
     if fallbacks > 0 {
         eprintln!(
             "{name}: the wheel angle (its `wheel_angle_rad` column, or the `speed_kmh` column \
@@ -340,6 +371,51 @@ struct Made {
     params: flexring::Params,
     cfg: EstimatorConfig,
     stream: StreamConfig,
+    track: Option<TrackSpec>,
+}
+
+/// The keys to track (`--track`), with the memory and the saved state to start from
+/// (`--track-state`, when the file exists); None without --track.
+fn track_spec(a: &EstimateArgs) -> Result<Option<TrackSpec>> {
+    if a.track.is_empty() {
+        return Ok(None);
+    }
+    let mut keys = vec![];
+    for k in &a.track {
+        let k = k.trim();
+        let key = flexring::inverse::stream::TRACKABLE
+            .iter()
+            .find(|t| **t == k)
+            .with_context(|| {
+                format!(
+                    "--track {k}: not a key that can be tracked (known: {})",
+                    flexring::inverse::stream::TRACKABLE.join(", ")
+                )
+            })?;
+        keys.push(*key);
+    }
+    let config = flexring::inverse::track::TrackConfig {
+        memory_revs: a.track_memory_revs,
+        ..Default::default()
+    };
+    let state = match &a.track_state {
+        Some(path) if path.symlink_metadata().is_ok() => {
+            let text = flexring_io::read_text_at_most(path, 1 << 20)?;
+            let saved: SavedTrack = serde_json::from_str(&text).with_context(|| {
+                format!(
+                    "--track-state {}: not a saved tracker state",
+                    path.display()
+                )
+            })?;
+            Some(saved)
+        }
+        _ => None,
+    };
+    Ok(Some(TrackSpec {
+        keys,
+        config,
+        state,
+    }))
 }
 
 /// A row as read: a sample, or a line that did not parse.
@@ -404,7 +480,11 @@ impl Feed {
         };
         let mut cfg = made.stream;
         cfg.sample_rate_hz = clock.sample_rate_hz();
-        let stream = StreamEstimator::new(&made.params, made.cfg, cfg)?;
+        let stream = match &made.track {
+            Some(spec) => StreamEstimator::with_tracking(&made.params, made.cfg, cfg, spec)
+                .with_context(|| "--track")?,
+            None => StreamEstimator::new(&made.params, made.cfg, cfg)?,
+        };
         let mut feed = Feed {
             stream,
             clock,
@@ -431,15 +511,23 @@ impl Feed {
     }
 
     /// Places the last row held, and finishes the stream; returns how many revolutions could
-    /// not use the record's wheel angle (or speed) and took their angle from the passages.
-    fn finish(mut self, out: &mut Output) -> Result<usize> {
+    /// not use the record's wheel angle (or speed) and took their angle from the passages,
+    /// and what the tracker learned (when the stream tracks).
+    fn finish(
+        mut self,
+        out: &mut Output,
+    ) -> Result<(
+        usize,
+        Option<(SavedTrack, flexring::inverse::stream::TrackValues)>,
+    )> {
         if let Some(held) = self.held.take() {
             self.place(held, None, out)?;
         }
         let t0 = self.clock.t0();
         self.stream.finish(&mut |r| out.revolution(t0, &r));
         out.result()?;
-        Ok(self.stream.angle_fallbacks())
+        let learned = self.stream.track_state().zip(self.stream.track_values());
+        Ok((self.stream.angle_fallbacks(), learned))
     }
 
     /// The stream index of the clock's next slot.

@@ -52,6 +52,51 @@ impl Estimator {
         Ok(())
     }
 
+    /// The model's harmonics at the last estimate, into `m0`, and their derivatives with
+    /// respect to ln Fz, the slip and the offset \[rad\], into `ju` (row-major, 3 per
+    /// harmonic): what the estimate's report left in the estimator (its forward steps of
+    /// [`super::REPORT_STEP`]; the offset's analytic, `∂/∂δ` of `d e^{inδ}` being `in` times
+    /// it), so no model is solved. Valid right after [`Estimator::estimate_with_noise`]
+    /// returned an estimate.
+    pub fn solution_harmonics(&self, m0: &mut [f64], ju: &mut [f64]) -> Result<()> {
+        self.check_len(m0.len())?;
+        if ju.len() != 3 * m0.len() {
+            return Err(Error::BufferLength {
+                name: "harmonics jacobian",
+                expected: 3 * m0.len(),
+                got: ju.len(),
+            });
+        }
+        let s2 = core::f64::consts::SQRT_2;
+        let h = super::REPORT_STEP;
+        let rotated = |d: (f64, f64), n: usize| {
+            let (c, s) = self.rot[n];
+            (
+                s2 * 0.5 * (d.0 * c - d.1 * s),
+                s2 * 0.5 * (d.0 * s + d.1 * c),
+            )
+        };
+        m0[0] = self.model_d[0].0;
+        ju[0] = (self.jac_fz[0].0 - self.model_d[0].0) / h;
+        ju[1] = (self.jac_slip[0].0 - self.model_d[0].0) / h;
+        ju[2] = 0.0;
+        for n in 1..=self.cfg.modes {
+            let (r0, i0) = rotated(self.model_d[n], n);
+            let (rf, i_f) = rotated(self.jac_fz[n], n);
+            let (rs, is) = rotated(self.jac_slip[n], n);
+            let (a, b) = (2 * n - 1, 2 * n);
+            m0[a] = r0;
+            m0[b] = i0;
+            ju[3 * a] = (rf - r0) / h;
+            ju[3 * b] = (i_f - i0) / h;
+            ju[3 * a + 1] = (rs - r0) / h;
+            ju[3 * b + 1] = (is - i0) / h;
+            ju[3 * a + 2] = -(n as f64) * i0;
+            ju[3 * b + 2] = (n as f64) * r0;
+        }
+        Ok(())
+    }
+
     fn check_len(&self, got: usize) -> Result<()> {
         if got != self.harmonics_len() {
             return Err(Error::BufferLength {

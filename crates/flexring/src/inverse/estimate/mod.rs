@@ -48,6 +48,10 @@ use alloc::vec::Vec;
 
 pub mod flags;
 mod harmonics;
+
+/// The forward steps in ln Fz and slip of an estimate's report (the delta method), whose
+/// model coefficients the estimator then holds ([`Estimator::solution_harmonics`]).
+const REPORT_STEP: f64 = 1e-5;
 mod quality;
 mod solve;
 
@@ -686,7 +690,7 @@ impl Estimator {
         let (lnf, slip) = (fit.lnf, fit.slip);
         self.set_rotation(fit.delta);
         let fz = libm::exp(lnf);
-        let d = 1e-5;
+        let d = REPORT_STEP;
         let sf = self.model_coefficients(libm::exp(lnf + d), slip, Target::StepFz)?;
         let ss = self.model_coefficients(fz, slip + d, Target::StepSlip)?;
         // Last, so that the model holds the solution.

@@ -5,8 +5,9 @@
 //! 1. The revolution's measured harmonics `C` and the model's `m0` at its estimate (Fz,
 //!    slip, offset) on the estimator built for the tracked tire at `θ_b` (the last build).
 //! 2. The Jacobian against the keys: the same load on one estimator per key, built at
-//!    `θ_b + h e_k` (h = [`TRACK_STEP`]), `J_k = (m_k − m0)/h`; and against the loads, on the
-//!    main estimator, forward steps in ln Fz, slip and the offset.
+//!    `θ_b + h e_k` (h = [`TRACK_STEP`]), `J_k = (m_k − m0)/h`; and against the loads, as the
+//!    estimate's report left them on the main estimator (forward steps in ln Fz and slip,
+//!    the offset's analytic): one model solve per key and revolution, no more.
 //! 3. The residual at the current θ, linearised: `r = C − m0 − J (θ − θ_b)`.
 //! 4. `r` and `J` projected off the loads' three columns (what the revolution's own Fz,
 //!    slip and offset explain tells nothing of the tire), with σ = the raw samples' noise
@@ -27,6 +28,10 @@ use alloc::vec::Vec;
 
 /// The step in `ln p` of the keys' Jacobian.
 pub const TRACK_STEP: f64 = 0.02;
+/// The tracker observes every this many usable revolutions (the slow layer needs no more:
+/// consecutive revolutions carry nearly the same information), so that its cost, one model
+/// solve per key, is shared by them; its memory is counted in revolutions all the same.
+pub const TRACK_EVERY: usize = 2;
 /// How far θ moves from the last build before the estimators are rebuilt at it.
 pub const TRACK_RELINEARISE: f64 = 0.01;
 /// The keys that can be tracked: the belt's bending stiffness, the foundation's radial and
@@ -92,6 +97,14 @@ pub(super) struct Tracking {
     speed_kmh: f64,
     ecfg: EstimatorConfig,
     last: TrackValues,
+    /// Usable revolutions seen (every [`TRACK_EVERY`]th is observed).
+    usable: usize,
+}
+
+/// The filter's settings per update: the memory in revolutions over [`TRACK_EVERY`].
+fn per_update(mut c: TrackConfig) -> TrackConfig {
+    c.memory_revs /= TRACK_EVERY as f64;
+    c
 }
 
 fn with_theta(start: &Params, keys: &[&'static str], theta: &[f64]) -> Result<Params> {
@@ -138,8 +151,17 @@ impl Tracking {
             }
             keys.push(key);
         }
+        let memory = spec.config.memory_revs;
+        if !(memory.is_finite() && memory > TRACK_EVERY as f64) {
+            return Err(Error::InvalidInput {
+                name: "track_memory_revs",
+                value: memory,
+                reason: "the memory is more than two revolutions (the tracker observes every \
+                         second usable one)",
+            });
+        }
         let (start, tracker) = match &spec.state {
-            None => (*params, Tracker::new(keys.len(), spec.config)?),
+            None => (*params, Tracker::new(keys.len(), per_update(spec.config))?),
             Some(saved) => {
                 if saved.keys.len() != keys.len()
                     || saved.keys.iter().zip(&keys).any(|(a, b)| a != b)
@@ -156,7 +178,7 @@ impl Tracking {
                     p.set(k, *v)?;
                 }
                 p.validate()?;
-                (p, Tracker::restore(&saved.filter, spec.config)?)
+                (p, Tracker::restore(&saved.filter, per_update(spec.config))?)
             }
         };
         let theta = tracker.log_ratios().to_vec();
@@ -178,6 +200,7 @@ impl Tracking {
             res: vec![0.0; m],
             speed_kmh,
             ecfg,
+            usable: 0,
             last: TrackValues {
                 n,
                 keys: [""; MAX_TRACK_KEYS],
@@ -271,31 +294,15 @@ impl Tracking {
         if e.flags & bad != 0 || noise.is_nan() || noise <= 0.0 || samples == 0 {
             return Ok(None);
         }
+        self.usable += 1;
+        if !(self.usable - 1).is_multiple_of(TRACK_EVERY) {
+            return Ok(None);
+        }
         let (n, m) = (self.keys.len(), self.m0.len());
         let (fz, off) = (e.fz_n, e.offset_rad);
         est.measured_harmonics(&mut self.meas)?;
-        // The loads' columns, then the model at the estimate (last: the estimator then
-        // holds the solution's load case).
-        let h = 1e-4;
-        for (c, (f, s, o)) in [
-            (fz * libm::exp(h), slip, off),
-            (fz, slip + h, off),
-            (fz, slip, off + h),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            est.model_harmonics(f, s, o, speed_mps, &mut self.mk)?;
-            for i in 0..m {
-                self.ju[i * 3 + c] = self.mk[i];
-            }
-        }
-        est.model_harmonics(fz, slip, off, speed_mps, &mut self.m0)?;
-        for i in 0..m {
-            for c in 0..3 {
-                self.ju[i * 3 + c] = (self.ju[i * 3 + c] - self.m0[i]) / h;
-            }
-        }
+        // The model at the estimate and its load columns, as the estimate left them.
+        est.solution_harmonics(&mut self.m0, &mut self.ju)?;
         for (k, pe) in self.perturbed.iter_mut().enumerate() {
             pe.model_harmonics(fz, slip, off, speed_mps, &mut self.mk)?;
             for i in 0..m {
