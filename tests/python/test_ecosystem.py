@@ -53,8 +53,44 @@ def test_signal_over_arrays_equals_the_scalar_calls():
             np.testing.assert_allclose(s["strain"][i, j], one["strain"], rtol=0, atol=1e-12)
             assert s["features_contact_length_m"][i, j] == pytest.approx(
                 one["features"]["contact_length_m"], rel=1e-9)
+            np.testing.assert_allclose(s["t_s"][i, j], one["t_s"], rtol=0, atol=1e-15)
+            np.testing.assert_allclose(s["phi_rad"][i, j], one["phi_rad"], rtol=0, atol=1e-12)
+    # Another sensor's features (NaN in every case) are left out, as the scalar call does.
+    assert not any(k.startswith("features_peak_to_peak") for k in s)
     with pytest.raises(TypeError, match="loop over the cases"):
         flexring.signal(TABLE2, "strain", fz_n=fz, speed_kmh=60.0, sample_rate_hz=5000.0, noise=1e-6)
+
+
+def test_arrays_follow_numpys_habits_and_the_old_names():
+    m = flexring.Model(TABLE2, speed_kmh=40.0)
+    # Empty in, empty out, with the keys and trailing shapes of a case.
+    r = m.simulate(np.array([]))
+    assert r["fx_n"].shape == (0,) and r["strain"].shape == (0, 360) and len(r["phi_rad"]) == 360
+    s = flexring.signal(TABLE2, "strain", fz_n=np.zeros((0, 2)), speed_kmh=60.0,
+                        sample_rate_hz=5000.0)
+    assert s["strain"].shape == (0, 2) and s["t_s"].shape == (0, 2)
+    # Only real numbers.
+    for bad in (np.array([True, False]), np.array(["1000", "2000"]), np.array([1000 + 0j])):
+        with pytest.raises(TypeError, match="real numbers"):
+            m.simulate(bad)
+    # The deprecated names take arrays too, with their warning.
+    with pytest.warns(DeprecationWarning, match="fz_n"):
+        r = m.simulate(fz=np.array([1000.0, 2000.0]))
+    assert r["fx_n"].shape == (2,)
+    with pytest.warns(DeprecationWarning, match="sample_rate_hz"):
+        s = flexring.signal(TABLE2, "strain", fz_n=np.array([1000.0, 2000.0]), speed_kmh=60.0,
+                            sample_rate=5000.0)
+    assert s["strain"].shape == (2,)
+
+
+def test_a_slice_of_revolutions_is_revolutions():
+    sig = flexring.signal(TABLE2, "strain", fz_n=3000.0, speed_kmh=60.0, sample_rate_hz=5000.0,
+                          revolutions=4.5)
+    est = flexring.StreamEstimator(TABLE2, 5000.0)
+    revs = est.push(sig["strain"]) + est.finish()
+    assert isinstance(revs[1:], flexring.Rows) and len(revs[1:]) == len(revs) - 1
+    assert revs[1:].to_arrow().num_rows == len(revs) - 1
+    assert isinstance(revs[0], dict)
 
 
 def test_revolutions_as_arrow_and_pandas_with_units_and_integers():

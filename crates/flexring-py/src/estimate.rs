@@ -5,7 +5,7 @@ use crate::convert::{to_py, to_vec};
 use crate::errors::{required, value_error};
 use crate::options::{load_model, sensor_kind};
 use crate::params::Params;
-use pyo3::exceptions::PyTypeError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -116,6 +116,12 @@ impl Estimator {
 /// `samples`, then the estimate's keys, or `error`); `.finish()` ends the stream. The same
 /// samples give the same revolutions whatever the chunks. The lists are `flexring.Rows`: also
 /// a table, `.to_arrow()` and `.to_pandas()`, with units.
+///
+/// Self-calibration (`estimate --track`): `track=["k_w", "ei"]` tracks those tire keys while
+/// estimating (each revolution then has `track_<key>` and `track_<key>_se`, its loads use the
+/// tracked tire, and the flag `track_unidentifiable` says where the load did not vary
+/// enough), with the memory `track_memory_revs`; `.track_state` is what it learned (a dict,
+/// JSON-ready), which `track_state=` gives the next stream to start from.
 #[pyclass(name = "StreamEstimator", module = "flexring")]
 pub(crate) struct StreamEstimator {
     inner: flexring::inverse::stream::StreamEstimator,
@@ -124,7 +130,7 @@ pub(crate) struct StreamEstimator {
 #[pymethods]
 impl StreamEstimator {
     #[new]
-    #[pyo3(signature = (params, sample_rate_hz, sensor="strain", speed_kmh=None, modes=flexring::config::HARMONICS, patch_modes=None, load=flexring::LoadModel::DEFAULT.name(), gravity=false, min_speed_kmh=flexring::config::MIN_SPEED_KMH, max_acceleration_mps2=flexring::config::MAX_ACCELERATION_MPS2, p0_range_pa=None))]
+    #[pyo3(signature = (params, sample_rate_hz, sensor="strain", speed_kmh=None, modes=flexring::config::HARMONICS, patch_modes=None, load=flexring::LoadModel::DEFAULT.name(), gravity=false, min_speed_kmh=flexring::config::MIN_SPEED_KMH, max_acceleration_mps2=flexring::config::MAX_ACCELERATION_MPS2, p0_range_pa=None, track=None, track_memory_revs=flexring::inverse::track::TrackConfig::default().memory_revs, track_state=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         params: &Params,
@@ -138,6 +144,9 @@ impl StreamEstimator {
         min_speed_kmh: f64,
         max_acceleration_mps2: f64,
         p0_range_pa: Option<(f64, f64)>,
+        track: Option<Vec<String>>,
+        track_memory_revs: f64,
+        track_state: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
         cfg.modes = modes;
@@ -149,10 +158,74 @@ impl StreamEstimator {
         stream.speed_kmh = speed_kmh;
         stream.min_speed_kmh = min_speed_kmh;
         stream.max_acceleration_mps2 = max_acceleration_mps2;
+        let keys = track.unwrap_or_default();
+        if keys.is_empty() {
+            if track_state.is_some() {
+                return Err(PyValueError::new_err(
+                    "track_state is what a tracking stream learned: give track=[...] too",
+                ));
+            }
+            return Ok(StreamEstimator {
+                inner: flexring::inverse::stream::StreamEstimator::new(&params.inner, cfg, stream)
+                    .map_err(value_error)?,
+            });
+        }
+        let mut tracked = vec![];
+        for k in &keys {
+            tracked.push(
+                *flexring::inverse::stream::TRACKABLE
+                    .iter()
+                    .find(|t| **t == k.as_str())
+                    .ok_or_else(|| {
+                        PyValueError::new_err(format!(
+                            "track: `{k}` is not a key that can be tracked (known: {})",
+                            flexring::inverse::stream::TRACKABLE.join(", ")
+                        ))
+                    })?,
+            );
+        }
+        let state = match track_state {
+            None => None,
+            Some(s) => {
+                let text: String = match s.extract::<String>() {
+                    Ok(t) => t,
+                    Err(_) => s
+                        .py()
+                        .import("json")?
+                        .getattr("dumps")?
+                        .call1((s,))?
+                        .extract()?,
+                };
+                Some(serde_json::from_str(&text).map_err(|e| {
+                    PyValueError::new_err(format!("track_state: not a saved tracker state: {e}"))
+                })?)
+            }
+        };
+        let spec = flexring::inverse::stream::TrackSpec {
+            keys: tracked,
+            config: flexring::inverse::track::TrackConfig {
+                memory_revs: track_memory_revs,
+                ..Default::default()
+            },
+            state,
+        };
         Ok(StreamEstimator {
-            inner: flexring::inverse::stream::StreamEstimator::new(&params.inner, cfg, stream)
-                .map_err(value_error)?,
+            inner: flexring::inverse::stream::StreamEstimator::with_tracking(
+                &params.inner,
+                cfg,
+                stream,
+                &spec,
+            )
+            .map_err(value_error)?,
         })
+    }
+
+    /// What the tracker learned (`track=`), to start the next stream from
+    /// (`track_state=`): a dict of its keys, their start values and the filter's state; None
+    /// without tracking.
+    #[getter]
+    fn track_state<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.inner.track_state().map(|s| to_py(py, &s)).transpose()
     }
 
     /// Pushes samples, and optionally the pressure at each [Pa] (within `p0_range_pa`);

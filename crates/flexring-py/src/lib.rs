@@ -80,6 +80,10 @@ fn _flexring(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "max_acceleration_mps2",
         flexring::config::MAX_ACCELERATION_MPS2,
     )?;
+    defaults.set_item(
+        "track_memory_revs",
+        flexring::inverse::track::TrackConfig::default().memory_revs,
+    )?;
     m.add("DEFAULTS", defaults)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -2,7 +2,7 @@
 //! `flexring.Result`, what `Model.simulate` returns.
 
 use crate::convert::{array, summary_dict, to_py, to_vec};
-use crate::errors::{renamed, required, value_error};
+use crate::errors::{renamed, value_error};
 use crate::options::{config, load_model, patch_spec};
 use crate::params::Params;
 use flexring::{LoadCase, LoadModel, Model as CoreModel};
@@ -154,7 +154,8 @@ impl Model {
     /// one sweep on every core (`flexring.sweep`, the same model), with the geometric patch
     /// on the default angles, and the result is a dict of arrays of the broadcast shape: the
     /// summary's values (`fx_n`, `contact_length_m`, ...), and `w_m`, `v_m`, `strain` of that
-    /// shape and 360 angles, on `phi_rad`.
+    /// shape and 360 angles, on `phi_rad`. Empty arrays give empty results; the arrays are of
+    /// real numbers.
     #[pyo3(signature = (fz_n=None, slip=None, patch_half_angle_rad=None, phi_rad=None, load=None, sensor_offset_m=None, patch_length_m=None, *, fz=None, patch=None, phi=None, sensor_offset=None, patch_length=None))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
@@ -167,12 +168,14 @@ impl Model {
         load: Option<&str>,
         sensor_offset_m: Option<f64>,
         patch_length_m: Option<f64>,
-        fz: Option<f64>,
+        fz: Option<&Bound<'py, PyAny>>,
         patch: Option<f64>,
         phi: Option<&Bound<'py, PyAny>>,
         sensor_offset: Option<f64>,
         patch_length: Option<f64>,
     ) -> PyResult<Py<PyAny>> {
+        // The old name first, so that it takes arrays too.
+        let fz_n = renamed(py, fz_n, fz, "fz_n", "fz")?;
         let is_array =
             |v: Option<&Bound<'py, PyAny>>| v.is_some_and(|v| v.extract::<f64>().is_err());
         if is_array(fz_n) || is_array(slip) {
@@ -212,9 +215,10 @@ impl Model {
                 .call((), Some(&kwargs))?
                 .unbind());
         }
-        let fz_n: Option<f64> = fz_n.map(|v| v.extract()).transpose()?;
+        let fz: f64 = fz_n
+            .ok_or_else(|| PyTypeError::new_err("missing required argument `fz_n`"))?
+            .extract()?;
         let slip: f64 = slip.map(|v| v.extract()).transpose()?.unwrap_or(0.0);
-        let fz = required(py, fz_n, fz, "fz_n", "fz")?;
         let patch = renamed(
             py,
             patch_half_angle_rad,

@@ -1,7 +1,7 @@
 //! `flexring.signal`: what a sensor records over revolutions, as `flexring signal`.
 
 use crate::convert::{array, summary_dict, to_py};
-use crate::errors::{renamed, required, value_error};
+use crate::errors::{renamed, value_error};
 use crate::options::{config, load_model, patch_spec, sensor_kind};
 use crate::params::Params;
 use flexring::sensor::record::{Degradation, make_signal};
@@ -22,8 +22,9 @@ use pyo3::types::PyDict;
 /// run as one sweep on every core (`flexring.sweep(signal=...)`): one revolution from the
 /// mount angle −π, with `modes`, `load_steps`, `sensor_offset_m` and `load` (the other
 /// keywords at their defaults). The result is a dict of arrays of the broadcast shape: each
-/// channel (`strain`, ...) an object array of the revolutions' arrays (their lengths differ
-/// with the speed), the summary's values and the features (`features_*`).
+/// channel (`strain`, ...), `t_s` and `phi_rad` an object array of the revolutions' arrays
+/// (their lengths differ with the speed), the summary's values and the sensor's features
+/// (`features_*`). Empty arrays give empty results; the arrays are of real numbers.
 #[pyfunction]
 #[pyo3(signature = (params, sensor, fz_n=None, speed_kmh=None, sample_rate_hz=None, revolutions=1.0, slip=None, mount_angle_rad=None, noise=None, seed=0, quantize=None, gravity=false, modes=None, load_steps=None, sensor_offset_m=None, patch_half_angle_rad=None, load=None, *, fz=None, sample_rate=None, mount_angle=None, sensor_offset=None, patch=None))]
 #[allow(clippy::too_many_arguments)]
@@ -46,12 +47,21 @@ pub(crate) fn signal<'py>(
     sensor_offset_m: Option<f64>,
     patch_half_angle_rad: Option<f64>,
     load: Option<&str>,
-    fz: Option<f64>,
+    fz: Option<&Bound<'py, PyAny>>,
     sample_rate: Option<f64>,
     mount_angle: Option<f64>,
     sensor_offset: Option<f64>,
     patch: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    // The old names first, so that they go with arrays too.
+    let fz_n = renamed(py, fz_n, fz, "fz_n", "fz")?;
+    let sample_rate_hz = renamed(
+        py,
+        sample_rate_hz,
+        sample_rate,
+        "sample_rate_hz",
+        "sample_rate",
+    )?;
     let is_array = |v: Option<&Bound<'py, PyAny>>| v.is_some_and(|v| v.extract::<f64>().is_err());
     if is_array(fz_n) || is_array(slip) || is_array(speed_kmh) {
         // Over arrays: one sweep with a sampled revolution (see the docs above).
@@ -61,7 +71,7 @@ pub(crate) fn signal<'py>(
             && quantize.is_none()
             && !gravity
             && patch_half_angle_rad.is_none()
-            && [fz, sample_rate, mount_angle, sensor_offset, patch]
+            && [mount_angle, sensor_offset, patch]
                 .iter()
                 .all(Option::is_none);
         if !defaults {
@@ -92,7 +102,12 @@ pub(crate) fn signal<'py>(
             )?,
         )?;
         kwargs.set_item("speed_kmh", speed_kmh)?;
-        kwargs.set_item("sample_rate_hz", sample_rate_hz)?;
+        kwargs.set_item(
+            "sample_rate_hz",
+            sample_rate_hz.ok_or_else(|| {
+                PyTypeError::new_err("missing required argument `sample_rate_hz`")
+            })?,
+        )?;
         kwargs.set_item("modes", modes)?;
         kwargs.set_item("load_steps", load_steps)?;
         kwargs.set_item("sensor_offset_m", sensor_offset_m)?;
@@ -104,19 +119,15 @@ pub(crate) fn signal<'py>(
             .cast_into::<PyDict>()
             .map_err(Into::into);
     }
-    let fz_n: Option<f64> = fz_n.map(|v| v.extract()).transpose()?;
+    let fz: f64 = fz_n
+        .ok_or_else(|| PyTypeError::new_err("missing required argument `fz_n`"))?
+        .extract()?;
     let speed_kmh: Option<f64> = speed_kmh.map(|v| v.extract()).transpose()?;
     let slip: f64 = slip.map(|v| v.extract()).transpose()?.unwrap_or(0.0);
-    let fz = required(py, fz_n, fz, "fz_n", "fz")?;
     let speed_kmh =
         speed_kmh.ok_or_else(|| PyTypeError::new_err("missing required argument `speed_kmh`"))?;
-    let sample_rate = required(
-        py,
-        sample_rate_hz,
-        sample_rate,
-        "sample_rate_hz",
-        "sample_rate",
-    )?;
+    let sample_rate = sample_rate_hz
+        .ok_or_else(|| PyTypeError::new_err("missing required argument `sample_rate_hz`"))?;
     let mount_angle = renamed(
         py,
         mount_angle_rad,

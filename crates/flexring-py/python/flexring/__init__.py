@@ -37,16 +37,27 @@ class Rows(list):
     def __add__(self, other):
         return Rows(list.__add__(self, list(other)))
 
+    def __getitem__(self, index):
+        # A slice of revolutions is revolutions still (with to_arrow, to_pandas).
+        item = list.__getitem__(self, index)
+        return Rows(item) if isinstance(index, slice) else item
+
+    def copy(self):
+        return Rows(self)
+
     def to_arrow(self):
         """A ``pyarrow.Table``: one row per revolution, the same columns whatever the
         revolutions (``flexring._flexring.REVOLUTION_KEYS``: ``rev``, ``t_s``,
-        ``first_sample``, ``samples``, the estimate's keys, ``error``), integers as int64,
+        ``first_sample``, ``samples``, the estimate's keys, ``error``; then a tracking
+        stream's ``track_<key>`` and ``track_<key>_se``), integers as int64,
         ``flags`` a list of names, each column's unit as its field metadata ``unit``; a
         value a revolution does not have is null."""
         import pyarrow as pa
 
         fields, arrays = [], []
-        for k in _flexring.REVOLUTION_KEYS:
+        # The tracked keys' columns (a tracking stream's track_<key>, track_<key>_se) follow.
+        tracked = list(dict.fromkeys(k for r in self for k in r if k.startswith("track_")))
+        for k in list(_flexring.REVOLUTION_KEYS) + tracked:
             values = [r.get(k) for r in self]
             if k == "flags":
                 t = pa.list_(pa.string())
@@ -74,9 +85,27 @@ class Rows(list):
 
 def _broadcast(**values):
     """The values broadcast together (numpy rules): their shape and each as a flat float64
-    array."""
-    arrays = _np.broadcast_arrays(*[_np.asarray(v, dtype=float) for v in values.values()])
+    array. Only real numbers are taken (not booleans, strings or complex numbers)."""
+    arrays = []
+    for k, v in values.items():
+        a = _np.asarray(v)
+        if a.dtype.kind not in "iuf":
+            raise TypeError(f"`{k}` must be real numbers, not an array of {a.dtype}")
+        arrays.append(a.astype(float))
+    arrays = _np.broadcast_arrays(*arrays)
     return arrays[0].shape, {k: a.ravel() for k, a in zip(values, arrays)}
+
+
+def _empty_like_case(out, shape):
+    """``out`` (the dict of one case, shape ``(1,)``) as the dict of no case, shape ``shape``
+    (numpy's rule: empty in, empty out, with the same keys and trailing shapes)."""
+    empty = {}
+    for k, v in out.items():
+        if k == "phi_rad" and v.ndim == 1 and v.dtype != object:
+            empty[k] = v
+        else:
+            empty[k] = _np.empty(shape + v.shape[1:], dtype=v.dtype)
+    return empty
 
 
 def _is_array(*values):
@@ -111,6 +140,10 @@ def _simulate_many(params, fz_n, slip, speed_kmh, modes, load_steps, load, senso
     of arrays of the broadcast shape of ``fz_n`` and ``slip``: the summary's values, and
     ``w_m``, ``v_m``, ``strain`` of that shape and ``points`` angles, on ``phi_rad``."""
     shape, cases = _broadcast(fz_n=fz_n, slip=slip)
+    if 0 in shape:
+        one = _simulate_many(params, _flexring.DEFAULTS["fz_n"], [0.0], speed_kmh, modes,
+                             load_steps, load, sensor_offset_m, points)
+        return _empty_like_case(one, shape)
     t = sweep(params, cases=cases, speed_kmh=speed_kmh, modes=modes, load_steps=load_steps,
               load=load or _flexring.DEFAULTS["load"], sensor_offset_m=sensor_offset_m,
               curves_points=points, arrow=False)
@@ -125,14 +158,33 @@ def _signal_many(params, sensor, fz_n, slip, speed_kmh, sample_rate_hz, modes, l
                  sensor_offset_m, load):
     """``signal`` over arrays: the rows of a sweep with one sampled revolution (one call, every
     core), as a dict of arrays of the broadcast shape of ``fz_n``, ``slip`` and ``speed_kmh``:
-    each channel an object array of the revolutions' arrays (their lengths differ with the
-    speed), the summary's values and the features (``features_*``)."""
+    each channel, ``t_s`` and ``phi_rad`` an object array of the revolutions' arrays (their
+    lengths differ with the speed), the summary's values and the sensor's features
+    (``features_*``; those of another sensor, NaN in every case, left out)."""
     shape, cases = _broadcast(fz_n=fz_n, slip=slip, speed_kmh=speed_kmh)
+    if 0 in shape:
+        one = _signal_many(params, sensor, _flexring.DEFAULTS["fz_n"], [0.0], 60.0,
+                           sample_rate_hz, modes, load_steps, sensor_offset_m, load)
+        return _empty_like_case(one, shape)
     t = sweep(params, cases=cases, signal=sensor, sample_rate_hz=sample_rate_hz, modes=modes,
               load_steps=load_steps, sensor_offset_m=sensor_offset_m,
               load=load or _flexring.DEFAULTS["load"], arrow=False)
     channels = {k[len("signal_"):]: v.reshape(shape) for k, v in t.items() if k.startswith("signal_")}
     out = _sweep_dict({k: v for k, v in t.items() if not k.startswith("signal_")}, shape)
+    for k in [k for k in out if k.startswith("features_")]:
+        if out[k].dtype.kind == "f" and _np.isnan(out[k]).all():
+            del out[k]
+    # Each revolution's times and angles, as the scalar signal's: from the mount angle -pi,
+    # turning at the speed over the radius.
+    first = next(iter(channels.values()))
+    t_s = _np.empty(shape, dtype=object)
+    phi = _np.empty(shape, dtype=object)
+    omega = cases["speed_kmh"].reshape(shape) / 3.6 / params.to_dict()["radius"]
+    for i in _np.ndindex(shape):
+        t_s[i] = _np.arange(len(first[i])) / sample_rate_hz
+        phi[i] = -_np.pi + omega[i] * t_s[i]
+    out["t_s"] = t_s
+    out["phi_rad"] = phi
     out.update(channels)
     return out
 

@@ -142,9 +142,13 @@ class StreamEstimator:
     dict per revolution (the keys of `flexring estimate --format json`: rev, t_s from the
     first sample, first_sample, samples, then Estimator.estimate's keys, or error)."""
 
-    def __init__(self, params: Params, sample_rate_hz: float, sensor: str = "strain", speed_kmh: Optional[float] = None, modes: int = 30, patch_modes: Optional[int] = None, load: str = "unilateral", gravity: bool = False, min_speed_kmh: float = 10.0, max_acceleration_mps2: float = 15.0, p0_range_pa: Optional[tuple[float, float]] = None) -> None:
+    def __init__(self, params: Params, sample_rate_hz: float, sensor: str = "strain", speed_kmh: Optional[float] = None, modes: int = 30, patch_modes: Optional[int] = None, load: str = "unilateral", gravity: bool = False, min_speed_kmh: float = 10.0, max_acceleration_mps2: float = 15.0, p0_range_pa: Optional[tuple[float, float]] = None, track: Optional[list[str]] = None, track_memory_revs: float = 50.0, track_state: Optional[Union[dict[str, Any], str]] = None) -> None:
         """speed_kmh: the known constant speed, or None for each revolution's own.
-        p0_range_pa: the pressures [Pa] push's p0_pa may take (tables made over it)."""
+        p0_range_pa: the pressures [Pa] push's p0_pa may take (tables made over it).
+        track: tire keys to track while estimating (of ei, k_w, k_v, k_x, p0, k_t, e_t,
+        t_t): each revolution gains track_<key> and track_<key>_se; track_memory_revs: the
+        tracker's memory [revolutions]; track_state: what an earlier stream learned
+        (its .track_state) to start from."""
     def push(self, samples: ArrayLike, p0_pa: Optional[ArrayLike] = None, wheel_angle_rad: Optional[ArrayLike] = None) -> Rows:
         """The revolutions these samples complete; p0_pa: the pressure at each sample [Pa];
         wheel_angle_rad: the wheel angle at each sample (increasing; wrapped to ±pi is
@@ -157,6 +161,10 @@ class StreamEstimator:
     def angle_fallbacks(self) -> int:
         """Revolutions whose wheel angle was missing, constant or decreasing around their
         passage, and that took their angle from the passages instead."""
+    @property
+    def track_state(self) -> Optional[dict[str, Any]]:
+        """What the tracker learned (track=), for the next stream's track_state=; None
+        without tracking."""
 
 class Estimator:
     """Real-time estimation of Fz [N], slip, Fx [N], contact length [m] and rim lowering [m]
