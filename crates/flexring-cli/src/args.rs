@@ -328,6 +328,10 @@ pub(crate) struct EstimateArgs {
     /// an earlier trip learned; the same --track keys), written at the end.
     #[arg(long, value_name = "FILE", requires = "track")]
     pub(crate) track_state: Option<PathBuf>,
+    /// Also plot the estimated loads against time and, with --track, each tracked key with
+    /// its band of two standard errors (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) plot: Option<PathBuf>,
 }
 
 #[derive(Args)]

@@ -38,6 +38,8 @@ struct Output<'a> {
     ok: usize,
     errors: usize,
     by_flag: Vec<(u32, usize)>,
+    /// The figure's data (`--plot`).
+    history: Option<crate::estimate_plot::History>,
 }
 
 impl Output<'_> {
@@ -52,6 +54,7 @@ impl Output<'_> {
             ok: 0,
             errors: 0,
             by_flag: flags::NAMES.iter().map(|(b, _)| (*b, 0)).collect(),
+            history: None,
         }
     }
 
@@ -93,6 +96,9 @@ impl Output<'_> {
         };
         if set == 0 && r.estimate.is_ok() {
             self.ok += 1;
+        }
+        if let Some(h) = &mut self.history {
+            h.push(&r);
         }
         for (bit, n) in &mut self.by_flag {
             if set & *bit != 0 {
@@ -243,6 +249,10 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         Box::new(std::io::stdout().lock()),
         a.format == DataFormat::Json,
     );
+    if let Some(path) = &a.plot {
+        flexring_plot::check_path(path)?;
+        out.history = Some(Default::default());
+    }
     if !out.json {
         let mut header = HEADER.to_string();
         if let Some(t) = &made.track {
@@ -358,6 +368,11 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     }
     if out.revolutions == out.errors {
         bail!("{name}: no revolution estimated");
+    }
+    if let (Some(path), Some(h)) = (&a.plot, &out.history) {
+        let fig = h.figure(&name);
+        flexring_plot::validate(&fig, path)?;
+        flexring_plot::render(&fig, path)?;
     }
     Ok(())
 }

@@ -6,6 +6,7 @@ mod args;
 mod bench;
 mod characterize;
 mod estimate;
+mod estimate_plot;
 mod features;
 mod figures;
 mod fit;

@@ -81,6 +81,26 @@ fn estimate_tracks_the_pressure_and_keeps_what_it_learned() {
     let first: Vec<&str> = rows.next().unwrap().split(',').collect();
     let p0: f64 = first[first.len() - 2].parse().unwrap();
     assert!((p0 - truth).abs() < 0.05 * truth, "{first:?}");
+    // The figure: the loads, and the tracked pressure with its band.
+    let fig = d.join("track.svg");
+    let o = flexring(&[
+        "estimate",
+        "--preset",
+        "int1",
+        "--input",
+        rec.to_str().unwrap(),
+        "--track",
+        "p0",
+        "--plot",
+        fig.to_str().unwrap(),
+    ]);
+    stdout_of(&o);
+    let svg = std::fs::read_to_string(&fig).unwrap();
+    assert!(
+        svg.contains("tracked p0 [Pa]") && svg.contains("+2 SE"),
+        "{}",
+        &svg[..200]
+    );
 }
 
 #[test]

@@ -52,6 +52,13 @@ const DIMENSIONLESS: [&str; 6] = [
 /// assert_eq!(unit_of("rev"), None);
 /// ```
 pub fn unit_of(name: &str) -> Option<&'static str> {
+    // A tracked key's value and standard error (`track_p0`, `track_p0_se`): the key's unit.
+    if let Some(rest) = name.strip_prefix("track_") {
+        let key = rest.strip_suffix("_se").unwrap_or(rest);
+        if KEYS.contains(&key) {
+            return unit_of(key);
+        }
+    }
     if let Some(i) = KEYS.iter().position(|k| *k == name) {
         return Some(if UNITS[i] == "-" { "1" } else { UNITS[i] });
     }
@@ -87,6 +94,10 @@ mod tests {
         }
         assert_eq!(unit_of("p0"), Some("Pa"));
         assert_eq!(unit_of("mu_s"), Some("1"));
+        // A tracked key's columns have its unit.
+        assert_eq!(unit_of("track_p0"), Some("Pa"));
+        assert_eq!(unit_of("track_k_w_se"), Some(unit_of("k_w").unwrap()));
+        assert_eq!(unit_of("track_radius_m"), Some("m"));
     }
 
     #[test]
