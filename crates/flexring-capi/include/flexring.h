@@ -389,6 +389,31 @@ typedef struct FlexringEstimate {
 } FlexringEstimate;
 
 /*
+ The tracked tire keys after a revolution (self-calibration): `n` keys (0 when the stream
+ does not track; their names: `flexring_stream_track_key`), their values and standard
+ errors in the keys' units, and whether the revolutions in memory fix them all (0: the
+ revolution is flagged `track_unidentifiable` and the values hold).
+ */
+typedef struct FlexringTrack {
+  /*
+   How many keys (the first `n` entries count).
+   */
+  uint32_t n;
+  /*
+   Their values.
+   */
+  double values[6];
+  /*
+   Their standard errors.
+   */
+  double std_errors[6];
+  /*
+   1 when the revolutions in memory fix every key, else 0.
+   */
+  int32_t identifiable;
+} FlexringTrack;
+
+/*
  One revolution of a stream.
  */
 typedef struct FlexringRevolution {
@@ -419,6 +444,10 @@ typedef struct FlexringRevolution {
    The estimate.
    */
   struct FlexringEstimate estimate;
+  /*
+   The tracked tire keys after it, when the stream tracks (`flexring_stream_track`).
+   */
+  struct FlexringTrack track;
 } FlexringRevolution;
 
 #ifdef __cplusplus
@@ -662,6 +691,37 @@ enum FlexringStatus flexring_stream_finish(struct FlexringStream *stream,
  behaviour.
  */
 void flexring_stream_free(struct FlexringStream *stream);
+
+/*
+ Makes the stream track the tire keys `keys` (comma-separated, of `ei`, `k_w`, `k_v`,
+ `k_x`, `p0`, `k_t`, `e_t`, `t_t`; at most 6) while it estimates, with a memory of
+ `memory_revs` revolutions (≤ 0: the default, 50), starting from `state_json` (what
+ `flexring_stream_track_state` wrote on an earlier trip, the same keys; NULL: from the
+ stream's tire). Before any sample is pushed. Every revolution then carries its `track`;
+ its loads use the tracked tire.
+ */
+enum FlexringStatus flexring_stream_track(struct FlexringStream *stream,
+                                          const char *keys,
+                                          double memory_revs,
+                                          const char *state_json);
+
+/*
+ The name of tracked key `k` (0-based, in the order given to `flexring_stream_track`: the
+ order of `FlexringTrack`'s values), or NULL when there is no such key. The text lives as
+ long as the stream.
+ */
+const char *flexring_stream_track_key(const struct FlexringStream *stream, uint32_t k);
+
+/*
+ Writes what the tracker has learned, as JSON (NUL-terminated), into `buf` of `capacity`
+ bytes, and the bytes it needs (with the NUL) into `*needed`; `FLEXRING_STATUS_BUFFER_TOO_SMALL`
+ when they do not fit (call again with `*needed`). Give it to `flexring_stream_track` on the
+ next trip.
+ */
+enum FlexringStatus flexring_stream_track_state(const struct FlexringStream *stream,
+                                                char *buf,
+                                                size_t capacity,
+                                                size_t *needed);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -17,7 +17,7 @@
 // The modules are declared in the order of the header: cbindgen emits the functions in the
 // order it reads them (this file, then each module in turn); each stands alone, as rustfmt
 // sorts adjacent declarations.
-// The layering is error < params < modes < model < sensor < estimator < stream: each uses only
+// The layering is error < params < modes < model < sensor < estimator < stream < track: each uses only
 // those before it (flexring-testkit's module-graph test checks that there is no cycle).
 mod modes;
 
@@ -32,6 +32,8 @@ mod sensor;
 mod estimator;
 
 mod stream;
+
+mod track;
 
 pub use error::{FlexringStatus, flexring_last_error_message};
 pub use estimator::{
@@ -51,6 +53,7 @@ pub use sensor::{
     flexring_sensor_new, flexring_sensor_sample,
 };
 pub use stream::{
-    FlexringRevolution, FlexringStream, flexring_stream_finish, flexring_stream_free,
-    flexring_stream_new, flexring_stream_push, flexring_stream_push_with,
+    FlexringRevolution, FlexringStream, FlexringTrack, flexring_stream_finish,
+    flexring_stream_free, flexring_stream_new, flexring_stream_push, flexring_stream_push_with,
 };
+pub use track::{flexring_stream_track, flexring_stream_track_key, flexring_stream_track_state};

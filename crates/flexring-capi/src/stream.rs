@@ -11,9 +11,17 @@ use flexring::Params;
 /// A streaming estimator (see `flexring::inverse::stream`): the one behind `flexring
 /// estimate` and Python's `StreamEstimator`, with the same numbers on the same samples.
 pub struct FlexringStream {
-    stream: flexring::inverse::stream::StreamEstimator,
+    pub(crate) stream: flexring::inverse::stream::StreamEstimator,
     /// Revolutions completed but not yet taken by the caller.
-    queue: std::collections::VecDeque<FlexringRevolution>,
+    pub(crate) queue: std::collections::VecDeque<FlexringRevolution>,
+    /// What it was made with (`flexring_stream_track` makes it again, tracking).
+    pub(crate) made: (
+        Params,
+        flexring::inverse::estimate::EstimatorConfig,
+        flexring::inverse::stream::StreamConfig,
+    ),
+    /// The tracked keys' names, NUL-terminated (`flexring_stream_track_key`).
+    pub(crate) track_keys: Vec<std::ffi::CString>,
 }
 
 /// One revolution of a stream.
@@ -35,9 +43,28 @@ pub struct FlexringRevolution {
     pub status: FlexringStatus,
     /// The estimate.
     pub estimate: FlexringEstimate,
+    /// The tracked tire keys after it, when the stream tracks (`flexring_stream_track`).
+    pub track: FlexringTrack,
 }
 
-fn c_revolution(r: flexring::inverse::stream::Revolution) -> FlexringRevolution {
+/// The tracked tire keys after a revolution (self-calibration): `n` keys (0 when the stream
+/// does not track; their names: `flexring_stream_track_key`), their values and standard
+/// errors in the keys' units, and whether the revolutions in memory fix them all (0: the
+/// revolution is flagged `track_unidentifiable` and the values hold).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FlexringTrack {
+    /// How many keys (the first `n` entries count).
+    pub n: u32,
+    /// Their values.
+    pub values: [f64; 6],
+    /// Their standard errors.
+    pub std_errors: [f64; 6],
+    /// 1 when the revolutions in memory fix every key, else 0.
+    pub identifiable: i32,
+}
+
+pub(crate) fn c_revolution(r: flexring::inverse::stream::Revolution) -> FlexringRevolution {
     let (status, estimate) = match &r.estimate {
         Ok(e) => (FlexringStatus::Ok, c_estimate(e)),
         // No estimate: its faults still say why (a standstill row, a dropout).
@@ -56,6 +83,14 @@ fn c_revolution(r: flexring::inverse::stream::Revolution) -> FlexringRevolution 
         samples: r.samples as u64,
         status,
         estimate,
+        track: r
+            .track
+            .map_or_else(FlexringTrack::default, |t| FlexringTrack {
+                n: t.n as u32,
+                values: core::array::from_fn(|k| t.values[k]),
+                std_errors: core::array::from_fn(|k| t.std_errors[k]),
+                identifiable: i32::from(t.identifiable),
+            }),
     }
 }
 
@@ -109,6 +144,8 @@ pub unsafe extern "C" fn flexring_stream_new(
         let s = FlexringStream {
             stream,
             queue: std::collections::VecDeque::with_capacity(64),
+            made: (p, cfg, sc),
+            track_keys: vec![],
         };
         // SAFETY: checked non-null.
         unsafe { *out = Box::into_raw(Box::new(s)) };
@@ -291,6 +328,7 @@ mod tests {
                 samples: 0,
                 status: FlexringStatus::Ok,
                 estimate: FlexringEstimate::default(),
+                track: FlexringTrack::default(),
             }; 2];
             let mut got = vec![];
             loop {
@@ -338,6 +376,7 @@ mod tests {
             samples: 0,
             status: FlexringStatus::Ok,
             estimate: FlexringEstimate::default(),
+            track: FlexringTrack::default(),
         };
         let mut out = [blank; 16];
         let mut written = 0usize;
