@@ -213,6 +213,26 @@ pub fn tire_keys() -> impl Iterator<Item = (&'static str, &'static str)> {
         .filter(|(k, _)| *k != "p0")
 }
 
+/// The estimator's output of a tracked key: `track_<key>`, or its standard error
+/// `track_<key>_se`.
+pub fn track_output(key: &str, se: bool) -> &'static str {
+    const NAMES: [[&str; 2]; 8] = [
+        ["track_ei", "track_ei_se"],
+        ["track_k_w", "track_k_w_se"],
+        ["track_k_v", "track_k_v_se"],
+        ["track_k_x", "track_k_x_se"],
+        ["track_p0", "track_p0_se"],
+        ["track_k_t", "track_k_t_se"],
+        ["track_e_t", "track_e_t_se"],
+        ["track_t_t", "track_t_t_se"],
+    ];
+    let i = flexring::inverse::stream::TRACKABLE
+        .iter()
+        .position(|k| *k == key)
+        .unwrap_or(0);
+    NAMES[i][usize::from(se)]
+}
+
 fn var(name: &'static str, causality: Causality, start: Value, description: &str) -> Variable {
     Variable {
         name,
@@ -329,6 +349,20 @@ pub fn variables(kind: FmuKind) -> Vec<Variable> {
                 "The sensor whose input is read: 0 strain, 1 laser (dz_m), 2 accelerometer \
                  (a_r_mps2) (the C ABI's FlexringSensorKind)",
             ));
+            v.push(var(
+                "track",
+                Parameter,
+                Value::String(String::new()),
+                "Self-calibration: the tire keys tracked while estimating, comma-separated (of \
+                 ei, k_w, k_v, k_x, p0, k_t, e_t, t_t; empty: none); their outputs track_<key>, \
+                 track_<key>_se. With p0 tracked, leave the input p0_pa unset",
+            ));
+            v.push(var(
+                "track_memory_revs",
+                Parameter,
+                Value::Real(flexring::inverse::track::TrackConfig::default().memory_revs),
+                "The tracker's memory [revolutions] (forgetting factor 1 - 1/N)",
+            ));
             for (name, description) in [
                 ("strain", "Strain gauge sample [-] (sensor = 0)"),
                 ("dz_m", "Rim laser sample [m] (sensor = 1)"),
@@ -393,6 +427,20 @@ pub fn variables(kind: FmuKind) -> Vec<Variable> {
                 Value::Integer(0),
                 "Revolutions completed so far",
             ));
+            for key in flexring::inverse::stream::TRACKABLE {
+                v.push(var(
+                    track_output(key, false),
+                    Output,
+                    Value::Real(0.0),
+                    &format!("Tracked {key} after the latest revolution (NaN when not tracked)"),
+                ));
+                v.push(var(
+                    track_output(key, true),
+                    Output,
+                    Value::Real(0.0),
+                    &format!("Standard error of the tracked {key}"),
+                ));
+            }
         }
     }
     v
@@ -662,4 +710,16 @@ pub fn model_description_fmi3(kind: FmuKind) -> String {
     let _ = writeln!(x, "  </ModelStructure>");
     let _ = writeln!(x, "</fmiModelDescription>");
     x
+}
+
+#[cfg(test)]
+mod tests {
+    /// The tracked outputs' names are the core's keys, in its order.
+    #[test]
+    fn every_trackable_key_has_its_outputs() {
+        for key in flexring::inverse::stream::TRACKABLE {
+            assert_eq!(super::track_output(key, false), format!("track_{key}"));
+            assert_eq!(super::track_output(key, true), format!("track_{key}_se"));
+        }
+    }
 }

@@ -28,8 +28,10 @@ const SUFFIXES: [(&str, &str); 17] = [
 
 /// Dimensionless names (their unit is `1`): a strain, a slip ratio, a ratio of forces, and
 /// names ending in them after an underscore (`peak_strain`, `features_strain`).
-const DIMENSIONLESS: [&str; 6] = [
+const DIMENSIONLESS: [&str; 7] = [
     "strain",
+    // A count of revolutions (`track_memory_revs`).
+    "revs",
     "slip",
     "slip_se",
     "rolling_resistance",

@@ -6,7 +6,9 @@ use crate::error::{FmuError, Result};
 use crate::variables::Value;
 use crate::version::{FmiFunction, FmiVersion};
 use flexring::inverse::estimate::{EstimatorConfig, flags};
-use flexring::inverse::stream::{Revolution, StreamConfig, StreamEstimator, WheelAngle};
+use flexring::inverse::stream::{
+    Revolution, StreamConfig, StreamEstimator, TRACKABLE, TrackSpec, WheelAngle,
+};
 use flexring::sensor::SensorKind;
 
 /// The flags after which an estimate is not to be trusted (`valid` is false): everything
@@ -50,10 +52,17 @@ pub struct EstimatorUnit {
     pub(super) history_limit: usize,
     last: Option<Revolution>,
     revolutions: usize,
+    /// The tire keys tracked (the parameter `track`), if any.
+    track: Option<TrackSpec>,
 }
 
 impl EstimatorUnit {
-    pub(super) fn new(setup: Setup, kind: SensorKind, sample_input: usize) -> EstimatorUnit {
+    pub(super) fn new(
+        setup: Setup,
+        kind: SensorKind,
+        sample_input: usize,
+        track: Option<TrackSpec>,
+    ) -> EstimatorUnit {
         EstimatorUnit {
             angle: WheelAngle::new(setup.params.radius),
             setup,
@@ -67,6 +76,7 @@ impl EstimatorUnit {
             history_limit: MAX_HISTORY_STEPS,
             last: None,
             revolutions: 0,
+            track,
         }
     }
 
@@ -78,7 +88,10 @@ impl EstimatorUnit {
         cfg.sensor_offset_m = Some(self.setup.sensor_offset_m);
         cfg.p0_range_pa = Some(flexring::config::pressure_range_pa(params.p0));
         let stream = StreamConfig::new(1.0 / step_s);
-        Ok(StreamEstimator::new(&params, cfg, stream)?)
+        Ok(match &self.track {
+            Some(spec) => StreamEstimator::with_tracking(&params, cfg, stream, spec)?,
+            None => StreamEstimator::new(&params, cfg, stream)?,
+        })
     }
 
     /// A step of the stream; an error names the step function of FMI `version`.
@@ -118,6 +131,14 @@ impl EstimatorUnit {
             f64::NAN
         };
         let theta = self.angle.advance(v, step_s).unwrap_or(f64::NAN);
+        // A tracked pressure is the tracker's: the input at the tire's own value (not set)
+        // does not reset it every revolution.
+        let tracks_p0 = self.track.as_ref().is_some_and(|t| t.keys.contains(&"p0"));
+        let p0_pa = if tracks_p0 && p0_pa == self.setup.params.p0 {
+            f64::NAN
+        } else {
+            p0_pa
+        };
         let (mut last, mut count) = (None, 0);
         let stream = self.stream.as_mut().ok_or(FmuError::NotSettable {
             name: "stream",
@@ -139,8 +160,9 @@ impl EstimatorUnit {
         Ok(())
     }
 
-    /// The outputs, in the table's order. Allocation-free.
-    pub(super) fn outputs(&self) -> [(&'static str, Value); 10] {
+    /// The outputs, in the table's order: the estimate's, then each trackable key's value and
+    /// standard error (NaN when not tracked). Allocation-free.
+    pub(super) fn outputs(&self) -> [(&'static str, Value); 10 + 2 * TRACKABLE.len()] {
         let nan = f64::NAN;
         let (fz, fz_se, fx, slip, len, low, t, valid, fl) = match &self.last {
             Some(Revolution {
@@ -172,7 +194,7 @@ impl EstimatorUnit {
             // Before the first revolution: no estimate (NaN), not valid.
             None => (nan, nan, nan, nan, nan, nan, nan, false, 0),
         };
-        [
+        let head = [
             ("fz_n", Value::Real(fz)),
             ("fz_se_n", Value::Real(fz_se)),
             ("fx_n", Value::Real(fx)),
@@ -183,7 +205,23 @@ impl EstimatorUnit {
             ("valid", Value::Boolean(valid)),
             ("flags", Value::Integer(fl as i32)),
             ("revolutions", Value::Integer(self.revolutions as i32)),
-        ]
+        ];
+        let track = self.last.as_ref().and_then(|r| r.track.as_ref());
+        core::array::from_fn(|i| {
+            if i < head.len() {
+                return head[i].clone();
+            }
+            let (k, se) = ((i - head.len()) / 2, (i - head.len()) % 2 == 1);
+            let key = TRACKABLE[k];
+            let v = track
+                .and_then(|t| {
+                    (0..t.n)
+                        .find(|j| t.keys[*j] == key)
+                        .map(|j| if se { t.std_errors[j] } else { t.values[j] })
+                })
+                .unwrap_or(f64::NAN);
+            (crate::variables::track_output(key, se), Value::Real(v))
+        })
     }
 
     /// The steps of `history` taken again (for a state read back in FMI `version`).

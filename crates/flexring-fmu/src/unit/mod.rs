@@ -367,9 +367,47 @@ impl Instance {
                     name: "sensor",
                     reason: "the estimator has no input for this sensor's samples",
                 })?;
-                Unit::Estimator(Box::new(EstimatorUnit::new(setup, kind, sample_input)))
+                let track = self.track_spec()?;
+                Unit::Estimator(Box::new(EstimatorUnit::new(
+                    setup,
+                    kind,
+                    sample_input,
+                    track,
+                )))
             }
         })
+    }
+
+    /// The estimator's tracked keys (the parameters `track` and `track_memory_revs`), if any.
+    fn track_spec(&self) -> Result<Option<flexring::inverse::stream::TrackSpec>> {
+        let text = match index_of(&self.table, "track").map(|i| &self.values[i]) {
+            Some(Value::String(s)) if !s.trim().is_empty() => s.clone(),
+            _ => return Ok(None),
+        };
+        let mut keys = vec![];
+        for k in text.split(',').map(str::trim) {
+            keys.push(
+                *flexring::inverse::stream::TRACKABLE
+                    .iter()
+                    .find(|t| **t == k)
+                    .ok_or_else(|| FmuError::InvalidValue {
+                        name: "track",
+                        value: text.clone(),
+                        reason: format!(
+                            "`{k}` is not a key that can be tracked (known: {})",
+                            flexring::inverse::stream::TRACKABLE.join(", ")
+                        ),
+                    })?,
+            );
+        }
+        Ok(Some(flexring::inverse::stream::TrackSpec {
+            keys,
+            config: flexring::inverse::track::TrackConfig {
+                memory_revs: self.real("track_memory_revs"),
+                ..Default::default()
+            },
+            state: None,
+        }))
     }
 
     /// The inputs `fz_n`, `slip`, `speed_kmh`, `p0_pa` (NaN where the FMU has none). A
