@@ -16,6 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import flexring
+
 import fmpy  # noqa: E402  (scripts/test.sh installs it: a missing fmpy fails, never skips)
 from fmpy import extract, read_model_description, simulate_fmu  # noqa: E402
 from fmpy.fmi1 import FMICallException  # noqa: E402
@@ -257,6 +259,28 @@ def test_estimator_state_rollback_reproduces_its_revolutions():
     for s in (tire, est):
         s.fmu.terminate()
         s.fmu.freeInstance()
+
+
+def test_the_estimator_fmu_tracks_the_pressure_through_fmpy():
+    """#26: the parameter `track` set through fmpy; the estimator's `track_p0` follows a
+    tire at 80 % of int1's pressure whose load changes every three revolutions, and the
+    keys it does not track are NaN."""
+    d = flexring.Params.preset("int1").to_dict()
+    d["p0"] *= 0.8
+    tire = flexring.Params(**d)
+    y = np.concatenate([flexring.signal(tire, "strain", fz_n=f, speed_kmh=60.0,
+                                        sample_rate_hz=10000.0, revolutions=3.0)["strain"]
+                        for f in (1000.0, 2600.0, 1700.0, 3000.0) * 2])
+    est = Slave(ESTIMATOR, "track")
+    est.start(preset="int1", track="p0")
+    h = 1e-4
+    for k, v in enumerate(y):
+        est.fmu.setReal([est.vr["strain"]], [v])
+        est.fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+    p0, se, kw = est.real("track_p0", "track_p0_se", "track_k_w")
+    assert abs(p0 - d["p0"]) < 0.05 * d["p0"] and se > 0 and np.isnan(kw)
+    est.fmu.terminate()
+    est.fmu.freeInstance()
 
 
 def test_two_instances_in_one_process_do_not_interfere():
