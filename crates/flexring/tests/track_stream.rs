@@ -400,3 +400,30 @@ fn the_solution_harmonics_are_the_models_at_the_estimate() {
         assert!(diff < 0.02 * norm, "column {c}: {diff} of {norm}");
     }
 }
+
+/// The report's table over 200 revolutions (BENCHMARKS.md): `cargo test -p flexring --test
+/// track_stream -- --ignored --nocapture`. Ignored in the suite for its minute.
+#[test]
+#[ignore]
+fn the_table_over_200_revolutions() {
+    let start = Params::preset(Preset::Int1);
+    let mut a = start;
+    a.k_w *= 1.15;
+    a.ei *= 0.85;
+    let mut b = start;
+    b.p0 *= 0.8;
+    let mut c = start;
+    c.e_t *= 1.3;
+    c.t_t *= 0.6;
+    for (name, truth, keys) in [
+        ("k_w ×1.15, ei ×0.85", a, vec!["k_w", "ei"]),
+        ("p0 ×0.8", b, vec!["p0"]),
+        ("e_t ×1.3, t_t ×0.6", c, vec!["e_t", "t_t"]),
+    ] {
+        let (revs, et, _) = case(name, &start, &truth, &keys, &LOADS, 200);
+        for (k, key) in keys.iter().enumerate() {
+            assert!(rel(&revs, revs.len(), k, truth.get(key).unwrap()).abs() < 0.05);
+        }
+        assert!(et < 0.02);
+    }
+}
