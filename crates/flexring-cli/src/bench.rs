@@ -158,6 +158,9 @@ fn fmu_sensor_new_load_ns(samples: usize, bar: &ProgressBar) -> Result<f64> {
     }
 }
 
+/// The fewest pairs of passes the tracking layer's figure is the median of.
+const TRACK_PAIRS: usize = 30;
+
 /// Runs the measurements and prints them.
 pub fn run(json: bool, samples: usize) -> Result<()> {
     let samples = samples.max(1);
@@ -175,7 +178,11 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     let stream_samples = samples.div_ceil(20).max(3);
     let sweep_samples = samples.div_ceil(20).max(3);
     let bar = ProgressBar::new(
-        (11 * samples + direct_samples + 4 * stream_samples + 4 * sweep_samples) as u64,
+        (11 * samples
+            + direct_samples
+            + stream_samples
+            + 3 * stream_samples.max(TRACK_PAIRS / 3)
+            + 4 * sweep_samples) as u64,
     );
     bar.set_style(
         ProgressStyle::with_template("{msg:>18} [{bar:40}] {pos}/{len} samples")
@@ -248,8 +255,11 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     bar.set_message("stream, tracking");
     let (mut t_revs, mut p_revs) = (0, 0);
     let track = std::cell::RefCell::new(track);
+    // Enough pairs that the median of a difference is steady (9 pairs spread it 30-78 µs,
+    // 30 pairs 23.2-23.5 µs): a pair is two passes of 36 revolutions, some 7 ms.
+    let pairs = (3 * stream_samples).max(TRACK_PAIRS);
     let diff = paired_difference_ns(
-        3 * stream_samples,
+        pairs,
         &bar,
         || t_revs = track.borrow_mut().run(true),
         || p_revs = track.borrow_mut().run(false),
