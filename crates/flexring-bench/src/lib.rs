@@ -302,24 +302,15 @@ impl TrackCase {
         use flexring::inverse::stream::{StreamConfig, StreamEstimator, TrackSpec};
         let p = Preset::Int1.params();
         let loads = [1000.0, 2600.0, 1700.0, 3000.0, 1300.0, 2200.0];
-        let mut record = Vec::new();
-        for r in 0..36 {
-            let (rev, _) = flexring::sensor::record::revolution(
-                &p,
-                flexring::sensor::SensorKind::Strain,
-                loads[(r / 3) % loads.len()],
-                0.0,
-                60.0,
-                flexring::LoadModel::Unilateral,
-            )?;
-            record.extend_from_slice(&rev);
-        }
-        let (lo, hi) = record
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(*v), b.max(*v))
-            });
-        flexring::sensor::add_noise(&mut record, 0.005 * (hi - lo), 5)?;
+        let (record, _) = flexring::sensor::record::varying_load_record(
+            |_| p,
+            &loads,
+            3,
+            36,
+            |_| 60.0,
+            0.005,
+            5,
+        )?;
         let cfg = EstimatorConfig::new(flexring::sensor::SensorKind::Strain);
         let s = StreamConfig::new(10_000.0);
         let spec = TrackSpec {

@@ -42,22 +42,8 @@ pub unsafe extern "C" fn flexring_stream_track(
                 "flexring_stream_track: call it before the first push".into(),
             ));
         }
-        let mut tracked = vec![];
-        for k in text(keys, "keys")?.split(',').map(str::trim) {
-            let key = flexring::inverse::stream::TRACKABLE
-                .iter()
-                .find(|t| **t == k)
-                .ok_or_else(|| {
-                    (
-                        FlexringStatus::InvalidArgument,
-                        format!(
-                            "`keys`: `{k}` is not a key that can be tracked (known: {})",
-                            flexring::inverse::stream::TRACKABLE.join(", ")
-                        ),
-                    )
-                })?;
-            tracked.push(*key);
-        }
+        let tracked =
+            flexring::inverse::stream::track_keys(text(keys, "keys")?).map_err(invalid)?;
         let state = if state_json.is_null() {
             None
         } else {

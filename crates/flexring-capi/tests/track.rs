@@ -2,8 +2,7 @@
 //! pressure (loads changing every three revolutions) brings `track.values[0]` to the truth;
 //! the key's name, the saved state as JSON that starts the next stream, and the refusals.
 
-use flexring::sensor::SensorKind;
-use flexring::{LoadModel, Params, Preset};
+use flexring::{Params, Preset};
 use flexring_capi::*;
 use std::ffi::{CStr, CString};
 use std::ptr;
@@ -12,20 +11,9 @@ fn record() -> (Vec<f64>, f64) {
     let mut p = Params::preset(Preset::Int1);
     p.p0 *= 0.8;
     let loads = [1000.0, 2600.0, 1700.0, 3000.0];
-    let mut y = vec![];
-    for r in 0..30 {
-        let (rev, _) = flexring::sensor::record::revolution(
-            &p,
-            SensorKind::Strain,
-            loads[(r / 3) % 4],
-            0.0,
-            60.0,
-            LoadModel::Unilateral,
-        )
-        .unwrap();
-        y.extend_from_slice(&rev);
-    }
-    flexring::sensor::add_noise(&mut y, 2e-5, 9).unwrap();
+    let (y, _) =
+        flexring::sensor::record::varying_load_record(|_| p, &loads, 3, 30, |_| 60.0, 0.005, 9)
+            .unwrap();
     (y, p.p0)
 }
 

@@ -395,20 +395,8 @@ fn track_spec(a: &EstimateArgs) -> Result<Option<TrackSpec>> {
     if a.track.is_empty() {
         return Ok(None);
     }
-    let mut keys = vec![];
-    for k in &a.track {
-        let k = k.trim();
-        let key = flexring::inverse::stream::TRACKABLE
-            .iter()
-            .find(|t| **t == k)
-            .with_context(|| {
-                format!(
-                    "--track {k}: not a key that can be tracked (known: {})",
-                    flexring::inverse::stream::TRACKABLE.join(", ")
-                )
-            })?;
-        keys.push(*key);
-    }
+    let keys = flexring::inverse::stream::track_keys(&a.track.join(","))
+        .with_context(|| format!("--track {}", a.track.join(",")))?;
     let config = flexring::inverse::track::TrackConfig {
         memory_revs: a.track_memory_revs,
         ..Default::default()

@@ -4,8 +4,7 @@
 
 mod common;
 use common::{flexring, stderr_of_failure, stdout_of, temp_dir};
-use flexring::sensor::SensorKind;
-use flexring::{LoadModel, Params, Preset};
+use flexring::{Params, Preset};
 
 /// 40 revolutions of int1 at 80 % of its pressure, a new load every 3 (1000-3000 N), at
 /// 60 km/h, with 0.5 % noise, as a CSV record.
@@ -13,22 +12,9 @@ fn low_pressure_record(path: &std::path::Path) {
     let mut p = Params::preset(Preset::Int1);
     p.p0 *= 0.8;
     let loads = [1000.0, 2600.0, 1700.0, 3000.0, 1300.0, 2200.0];
-    let mut y = vec![];
-    for r in 0..40 {
-        let (rev, _) = flexring::sensor::record::revolution(
-            &p,
-            SensorKind::Strain,
-            loads[(r / 3) % loads.len()],
-            0.0,
-            60.0,
-            LoadModel::Unilateral,
-        )
-        .unwrap();
-        y.extend_from_slice(&rev);
-    }
-    let range = y.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
-        - y.iter().cloned().fold(f64::INFINITY, f64::min);
-    flexring::sensor::add_noise(&mut y, 0.005 * range, 3).unwrap();
+    let (y, _) =
+        flexring::sensor::record::varying_load_record(|_| p, &loads, 3, 40, |_| 60.0, 0.005, 3)
+            .unwrap();
     let mut text = String::from("# sample_rate_hz=10000\nt_s,strain\n");
     for (i, v) in y.iter().enumerate() {
         text.push_str(&format!("{:.6},{v:e}\n", i as f64 / 1e4));

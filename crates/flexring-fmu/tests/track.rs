@@ -3,8 +3,7 @@
 //! record of int1 at 80 % of its pressure brings `track_p0` to the truth; a bad key is
 //! refused naming the parameter.
 
-use flexring::sensor::SensorKind;
-use flexring::{LoadModel, Params, Preset};
+use flexring::{Params, Preset};
 use flexring_fmu::variables::value_reference;
 use flexring_fmu::{FmuKind, Instance, Value, VarType};
 
@@ -21,20 +20,9 @@ fn the_estimator_fmu_tracks_the_pressure() {
     let mut p = Params::preset(Preset::Int1);
     p.p0 *= 0.8;
     let loads = [1000.0, 2600.0, 1700.0, 3000.0];
-    let mut y = vec![];
-    for r in 0..24 {
-        let (rev, _) = flexring::sensor::record::revolution(
-            &p,
-            SensorKind::Strain,
-            loads[(r / 3) % 4],
-            0.0,
-            60.0,
-            LoadModel::Unilateral,
-        )
-        .unwrap();
-        y.extend_from_slice(&rev);
-    }
-    flexring::sensor::add_noise(&mut y, 2e-5, 2).unwrap();
+    let (y, _) =
+        flexring::sensor::record::varying_load_record(|_| p, &loads, 3, 24, |_| 60.0, 0.005, 2)
+            .unwrap();
     let mut i = Instance::initialised(
         FmuKind::Estimator,
         &[

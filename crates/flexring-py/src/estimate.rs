@@ -170,20 +170,8 @@ impl StreamEstimator {
                     .map_err(value_error)?,
             });
         }
-        let mut tracked = vec![];
-        for k in &keys {
-            tracked.push(
-                *flexring::inverse::stream::TRACKABLE
-                    .iter()
-                    .find(|t| **t == k.as_str())
-                    .ok_or_else(|| {
-                        PyValueError::new_err(format!(
-                            "track: `{k}` is not a key that can be tracked (known: {})",
-                            flexring::inverse::stream::TRACKABLE.join(", ")
-                        ))
-                    })?,
-            );
-        }
+        let tracked =
+            flexring::inverse::stream::track_keys(&keys.join(",")).map_err(value_error)?;
         let state = match track_state {
             None => None,
             Some(s) => {

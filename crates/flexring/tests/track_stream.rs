@@ -25,7 +25,8 @@ fn record(
     record_of(|_| *p, loads, per, revs, noise)
 }
 
-/// [`record`] of a tire that changes: revolution r of `tire(r)`.
+/// [`record`] of a tire that changes: revolution r of `tire(r)`
+/// ([`flexring::sensor::record::varying_load_record`], seed 11).
 fn record_of(
     tire: impl Fn(usize) -> Params,
     loads: &[f64],
@@ -33,31 +34,8 @@ fn record_of(
     revs: usize,
     noise: f64,
 ) -> (Vec<f64>, Vec<(f64, usize)>) {
-    let mut y = vec![];
-    let mut truth = vec![];
-    for r in 0..revs {
-        let p = &tire(r);
-        let fz = loads[(r / per) % loads.len()];
-        let v = 60.0 + 30.0 * (2.0 * std::f64::consts::PI * r as f64 / 80.0).sin();
-        let (rev, _) = flexring::sensor::record::revolution(
-            p,
-            SensorKind::Strain,
-            fz,
-            0.0,
-            v,
-            LoadModel::Unilateral,
-        )
-        .unwrap();
-        truth.push((fz, y.len()));
-        y.extend_from_slice(&rev);
-    }
-    let (lo, hi) = y
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(*v), b.max(*v))
-        });
-    flexring::sensor::add_noise(&mut y, noise * (hi - lo), 11).unwrap();
-    (y, truth)
+    let kmh = |r: usize| 60.0 + 30.0 * (2.0 * std::f64::consts::PI * r as f64 / 80.0).sin();
+    flexring::sensor::record::varying_load_record(tire, loads, per, revs, kmh, noise, 11).unwrap()
 }
 
 fn run(st: &mut StreamEstimator, y: &[f64]) -> Vec<Revolution> {

@@ -384,22 +384,12 @@ impl Instance {
             Some(Value::String(s)) if !s.trim().is_empty() => s.clone(),
             _ => return Ok(None),
         };
-        let mut keys = vec![];
-        for k in text.split(',').map(str::trim) {
-            keys.push(
-                *flexring::inverse::stream::TRACKABLE
-                    .iter()
-                    .find(|t| **t == k)
-                    .ok_or_else(|| FmuError::InvalidValue {
-                        name: "track",
-                        value: text.clone(),
-                        reason: format!(
-                            "`{k}` is not a key that can be tracked (known: {})",
-                            flexring::inverse::stream::TRACKABLE.join(", ")
-                        ),
-                    })?,
-            );
-        }
+        let keys =
+            flexring::inverse::stream::track_keys(&text).map_err(|e| FmuError::InvalidValue {
+                name: "track",
+                value: text.clone(),
+                reason: e.to_string(),
+            })?;
         Ok(Some(flexring::inverse::stream::TrackSpec {
             keys,
             config: flexring::inverse::track::TrackConfig {

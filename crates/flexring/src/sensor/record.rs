@@ -206,3 +206,51 @@ pub fn revolution(
         .truncate(s.plan.samples_per_revolution().round() as usize);
     Ok((s.ch1, s.summary))
 }
+
+/// A varying-load record: its samples, and each revolution's load \[N\] and first sample.
+pub type VaryingLoadRecord = (Vec<f64>, Vec<(f64, usize)>);
+
+/// A strain record of a tire whose load changes: `revs` revolutions of `tire(r)` (a tire
+/// that may change too, a leak say), revolution r at the load `loads[(r / per) % len]`
+/// \[N\] and the speed `kmh(r)` \[km/h\], each one noiseless [`revolution`] on the unilateral
+/// contact (from the mount angle −π, so that they join), then Gaussian noise of `noise` times
+/// the record's range (seed `seed`). Returns the samples (10 kHz) and each revolution's load
+/// and first sample. The record of the self-calibration tests and bench.
+pub fn varying_load_record(
+    tire: impl Fn(usize) -> crate::Params,
+    loads: &[f64],
+    per: usize,
+    revs: usize,
+    kmh: impl Fn(usize) -> f64,
+    noise: f64,
+    seed: u64,
+) -> Result<VaryingLoadRecord> {
+    if loads.is_empty() {
+        return Err(crate::Error::InvalidChoice {
+            name: "loads",
+            reason: "a varying-load record needs one load at least",
+        });
+    }
+    let mut y = Vec::new();
+    let mut at = Vec::with_capacity(revs);
+    for r in 0..revs {
+        let fz = loads[(r / per.max(1)) % loads.len()];
+        let (rev, _) = revolution(
+            &tire(r),
+            SensorKind::Strain,
+            fz,
+            0.0,
+            kmh(r),
+            crate::LoadModel::Unilateral,
+        )?;
+        at.push((fz, y.len()));
+        y.extend_from_slice(&rev);
+    }
+    let (lo, hi) = y
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    crate::sensor::add_noise(&mut y, noise * (hi - lo), seed)?;
+    Ok((y, at))
+}

@@ -55,7 +55,7 @@ impl Estimator {
     /// The model's harmonics at the last estimate, into `m0`, and their derivatives with
     /// respect to ln Fz, the slip and the offset \[rad\], into `ju` (row-major, 3 per
     /// harmonic): what the estimate's report left in the estimator (its forward steps of
-    /// [`super::REPORT_STEP`]; the offset's analytic, `∂/∂δ` of `d e^{inδ}` being `in` times
+    /// `REPORT_STEP` = 1e-5; the offset's analytic, `∂/∂δ` of `d e^{inδ}` being `in` times
     /// it), so no model is solved. Valid right after [`Estimator::estimate_with_noise`]
     /// returned an estimate.
     pub fn solution_harmonics(&self, m0: &mut [f64], ju: &mut [f64]) -> Result<()> {

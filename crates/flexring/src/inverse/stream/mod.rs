@@ -81,7 +81,10 @@ mod signal;
 mod tracking;
 
 use tracking::Tracking;
-pub use tracking::{SavedTrack, TRACK_RELINEARISE, TRACK_STEP, TRACKABLE, TrackSpec, TrackValues};
+pub use tracking::{
+    SavedTrack, TRACK_EVERY, TRACK_RELINEARISE, TRACK_STEP, TRACKABLE, TrackSpec, TrackValues,
+    track_keys,
+};
 
 use angle::AngleMap;
 use signal::{centroid, cubic, despike, passages, spread};

@@ -40,6 +40,42 @@ pub const TRACK_RELINEARISE: f64 = 0.01;
 /// temperature, the wear).
 pub const TRACKABLE: [&str; 8] = ["ei", "k_w", "k_v", "k_x", "p0", "k_t", "e_t", "t_t"];
 
+/// The keys of a comma-separated list (`p0,k_w`; spaces around a key dropped): each one of
+/// [`TRACKABLE`], once, at most six. The one reading of the CLI's `--track`,
+/// Python's `track=`, C's `flexring_stream_track` and the estimator FMU's `track`.
+pub fn track_keys(list: &str) -> Result<Vec<&'static str>> {
+    checked_keys(list.split(',').map(str::trim))
+}
+
+/// Each key one of [`TRACKABLE`], once, at most six of them.
+fn checked_keys<'a>(list: impl IntoIterator<Item = &'a str>) -> Result<Vec<&'static str>> {
+    let mut keys: Vec<&'static str> = Vec::new();
+    for k in list {
+        let key = TRACKABLE
+            .iter()
+            .find(|t| **t == k)
+            .ok_or(Error::UnknownKey {
+                key: alloc::string::ToString::to_string(k),
+                known: &TRACKABLE,
+            })?;
+        if keys.contains(key) {
+            return Err(Error::DuplicateKey {
+                name: "track",
+                key: alloc::string::ToString::to_string(k),
+            });
+        }
+        keys.push(key);
+    }
+    if keys.len() > MAX_TRACK_KEYS {
+        return Err(Error::InvalidInput {
+            name: "track",
+            value: keys.len() as f64,
+            reason: "a tracker follows at most 6 keys",
+        });
+    }
+    Ok(keys)
+}
+
 /// What to track: the keys (from [`TRACKABLE`]), the filter's settings and a saved state to
 /// start from.
 #[derive(Debug, Clone, PartialEq)]
@@ -125,15 +161,8 @@ impl Tracking {
         speed_kmh: f64,
         ecfg: EstimatorConfig,
     ) -> Result<(Tracking, Params)> {
-        let mut keys: Vec<&'static str> = vec![];
-        for k in &spec.keys {
-            let key = TRACKABLE
-                .iter()
-                .find(|t| *t == k)
-                .ok_or(Error::UnknownKey {
-                    key: alloc::string::ToString::to_string(k),
-                    known: &TRACKABLE,
-                })?;
+        let keys = checked_keys(spec.keys.iter().map(|k| k.as_ref()))?;
+        for key in &keys {
             let v = params.get(key)?;
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::InvalidParameter {
@@ -143,13 +172,6 @@ impl Tracking {
                              the tread of the layer: track e_t or t_t)",
                 });
             }
-            if keys.contains(key) {
-                return Err(Error::DuplicateKey {
-                    name: "track",
-                    key: alloc::string::ToString::to_string(k),
-                });
-            }
-            keys.push(key);
         }
         let memory = spec.config.memory_revs;
         if !(memory.is_finite() && memory > TRACK_EVERY as f64) {
