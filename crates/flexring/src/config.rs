@@ -86,3 +86,17 @@ pub const UNDAMPED_NOTE: &str = "the tire is undamped (c_w = c_v = 0, as every p
      steady deformation and forces do not depend on the rolling speed (the speed terms cancel \
      in eq. 5); give it a damping (--damped, each preset's documented foundation damping, or \
      --set c_w=...,c_v=...) for a speed that matters";
+
+/// Poisson's ratio of the belt's section for the derived torsional stiffness
+/// `gj = 2·ei/(1 + ν)` (a thin rectangle of the in-plane section's material,
+/// [`crate::ring::lateral::LateralParams::derived`]).
+pub const BELT_POISSON: f64 = 0.3;
+
+/// The lateral foundation's share of the radial one, `k_y = 0.5·k_w`: a passenger tire's
+/// lateral stiffness is about half its vertical one
+/// ([`crate::ring::lateral::LateralParams::derived`]).
+pub const LATERAL_FOUNDATION_SHARE: f64 = 0.5;
+
+/// The modes of the out-of-plane ring's contact kernel ([`crate::ring::lateral`]): its
+/// point compliance falls as n⁻⁴, so the series is converged to some 1e-8 here.
+pub const LATERAL_MODES: usize = 256;

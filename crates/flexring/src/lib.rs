@@ -118,7 +118,9 @@ pub mod sensor;
 // The ring's and the numerics' modules under their short paths (`flexring::model`, ...).
 pub(crate) use numeric::math;
 pub use numeric::{linalg, simd};
-pub use ring::{brush, contact, model, modes, patch, reference, response, tread, unilateral};
+pub use ring::{
+    brush, contact, lateral, model, modes, patch, reference, response, tread, unilateral,
+};
 
 pub use contact::PatchSpec;
 pub use error::Error;

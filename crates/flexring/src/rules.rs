@@ -157,8 +157,18 @@ pub const PATCH_HALF_ANGLE_RAD: Rule = rule(
     "patch half-angle must be finite, at least 1e-6 rad and below pi/2",
 );
 
+/// `slip_angle_rad`: the slip angle (ISO 8855) must be finite and within (-pi/2, pi/2):
+/// the lateral brush takes its tangent.
+pub const SLIP_ANGLE_RAD: Rule = rule(
+    "slip_angle_rad",
+    "slip_angle_rad",
+    (-core::f64::consts::FRAC_PI_2, false),
+    (core::f64::consts::FRAC_PI_2, false),
+    "slip angle must be finite and within (-pi/2, pi/2) rad",
+);
+
 /// Every rule (the table `flexring.limits()` in Python lists).
-pub const RULES: [Rule; 12] = [
+pub const RULES: [Rule; 13] = [
     FZ_N,
     SLIP,
     SPEED_KMH,
@@ -171,6 +181,7 @@ pub const RULES: [Rule; 12] = [
     MAX_ACCELERATION_MPS2,
     THREADS,
     PATCH_HALF_ANGLE_RAD,
+    SLIP_ANGLE_RAD,
 ];
 
 /// The rule `id`, for tables that name their rules (a sweep column's, a record's).

@@ -19,6 +19,14 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     libm::atan2(y, x)
 }
 #[inline]
+pub(crate) fn tan(x: f64) -> f64 {
+    libm::tan(x)
+}
+#[inline]
+pub(crate) fn hypot(x: f64, y: f64) -> f64 {
+    libm::hypot(x, y)
+}
+#[inline]
 pub(crate) fn acos(x: f64) -> f64 {
     libm::acos(x)
 }

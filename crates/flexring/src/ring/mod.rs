@@ -11,6 +11,7 @@
 //! | [`tread`] | the tread as a bonded elastic layer: compliance, spreading, bending |
 //! | [`unilateral`] | the unilateral contact: the pressure of a patch that sits on the road |
 //! | [`model`] | plan once, solve many: [`crate::Model`] |
+//! | [`lateral`] | out of the plane: lateral bending and twist, the lateral brush (Fy, Mz) |
 //! | [`mod@reference`] | the slow, obviously correct triple sum of eq. (15) |
 //!
 //! Each module uses only those above it (flexring-testkit's `tests/module_graph.rs`). The crate root re-exports
@@ -18,6 +19,7 @@
 
 pub mod brush;
 pub mod contact;
+pub mod lateral;
 pub mod model;
 pub mod modes;
 pub mod patch;

@@ -1,0 +1,381 @@
+//! The lateral brush on the solved contact pressure, with combined slip and a flexible
+//! carcass.
+
+use super::{LateralParams, LateralRing};
+use crate::contact::Loads;
+use crate::linalg::{lu_factor, lu_solve};
+use crate::math::{hypot, tan};
+use crate::{Error, Params, Result};
+use alloc::vec;
+use alloc::vec::Vec;
+
+/// The most load points of the lateral brush (its dense system is `n²` numbers).
+const MAX_POINTS: usize = 2000;
+
+/// The most iterations of the stick-slip split of one solve.
+const MAX_ITERATIONS: usize = 100;
+
+/// The slip angle of the one-sided difference that gives the cornering and aligning
+/// stiffnesses at α = 0 \[rad\].
+const STIFFNESS_STEP_RAD: f64 = 1e-6;
+
+/// The lateral results of one load case ([`LateralContact::solve`]); signs as
+/// [ISO 8855](crate::ring::lateral#signs-iso-8855-once).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LateralSummary {
+    /// The slip angle α \[rad\].
+    pub slip_angle_rad: f64,
+    /// The lateral force `Fy = Σ τ_y,i R Δφ` \[N\].
+    pub fy_n: f64,
+    /// The self-aligning moment `Mz = Σ x_i τ_y,i R Δφ` \[N m\], `x_i = −R φ_i`: the
+    /// inextensible belt laid flat on the road, its arc length along x.
+    pub mz_nm: f64,
+    /// The longitudinal force of the combined brush \[N\] (the in-plane one at α = 0).
+    pub fx_combined_n: f64,
+    /// The pneumatic trail `t_p = −Mz/Fy` \[m\] (at α = 0 its small-α limit).
+    pub pneumatic_trail_m: f64,
+    /// The cornering stiffness `C_α = −∂Fy/∂α` at α = 0 \[N/rad\].
+    pub cornering_stiffness_n_per_rad: f64,
+    /// The aligning stiffness `∂Mz/∂α` at α = 0 \[N m/rad\].
+    pub aligning_stiffness_nm_per_rad: f64,
+    /// The share of the patch's points that slide \[-\].
+    pub sliding_share: f64,
+    /// The iterations of the stick-slip split.
+    pub iterations: usize,
+}
+
+/// The lateral brush with a flexible carcass, planned once for a tire, a speed and a
+/// number of load points.
+///
+/// A bristle at φ entered the patch at its leading edge φ_f; its tip sticks to the road
+/// where its base then was, while the wheel moves sideways at `tan α` per metre rolled and
+/// the base moves with the carcass's lateral deflection `u`. Its lateral deflection and the
+/// stress on the tire \[N/m\], per unit arc length:
+///
+/// ```text
+/// δ_y(φ) = −R(φ − φ_f) tan α + u(φ_f) − u(φ)                              (L4)
+/// τ_y^a  = k_y_tread δ_y,   τ_x^a = k_x s (φ − φ_f)                       (L5, eq. 10)
+/// adhesion  |(τ_x^a, τ_y^a)| ≤ μ_s q_z:  τ = τ^a
+/// sliding   elsewhere:                   τ = μ_d q_z τ^a/|τ^a|            (L6)
+/// u(φ_i) = Σ_j g(φ_i − φ_j) τ_y,j R Δφ                                    (L7)
+/// ```
+///
+/// `g` is [`LateralRing::kernel`]: the carcass's lateral displacement under a unit lateral
+/// force at the road, `ℓ = h/2 + t_t` outward of the belt's centreline (so with the twisting
+/// moment `−ℓ` about `e_φ`). (L4)-(L7) are linear where the bristles adhere; the
+/// stick-slip split is found by iteration (each step one LU solve of the patch's points),
+/// as the sliding direction of (L6) is the adhesion stress's. One friction limit bounds
+/// the resultant: at full sliding `|(Fx, Fy)| = μ_d Fz`, the friction circle.
+///
+/// Departures, chosen: the sliding direction is the adhesion stress's (not the sliding
+/// velocity's), as the brush models of Pacejka's chapter 3 do with one friction
+/// coefficient; the longitudinal bristle does not feel the carcass's tangential
+/// deflection, as eq. (10) does not.
+#[derive(Debug, Clone)]
+pub struct LateralContact {
+    ring: LateralRing,
+    radius: f64,
+    lever: f64,
+    k_y_tread: f64,
+    k_x: f64,
+    mu_s: f64,
+    mu_d: f64,
+    capacity: usize,
+    len: usize,
+    dphi: f64,
+    lead: f64,
+    slip: f64,
+    phi: Vec<f64>,
+    q: Vec<f64>,
+    tau_y: Vec<f64>,
+    tau_x: Vec<f64>,
+    dir: Vec<f64>,
+    sliding: Vec<bool>,
+    kernel: Vec<f64>,
+    lead_kernel: Vec<f64>,
+    a: Vec<f64>,
+    perm: Vec<usize>,
+    rhs: Vec<f64>,
+    work: Vec<f64>,
+}
+
+impl LateralContact {
+    /// Plans the brush for `params` with the out-of-plane keys `lateral`, at `speed_kmh`
+    /// \[km/h\], for up to `capacity` load points (the in-plane model's load steps), with the
+    /// ring's [`crate::config::LATERAL_MODES`] modes.
+    pub fn new(
+        params: &Params,
+        lateral: &LateralParams,
+        speed_kmh: f64,
+        capacity: usize,
+    ) -> Result<LateralContact> {
+        let ring = LateralRing::new(params, lateral, speed_kmh, crate::config::LATERAL_MODES)?;
+        let capacity = crate::contact::check_load_steps(capacity)?;
+        if capacity > MAX_POINTS {
+            return Err(Error::InvalidInput {
+                name: "load_steps",
+                value: capacity as f64,
+                reason: "the lateral brush solves its points densely: at most 2000",
+            });
+        }
+        let n = capacity;
+        Ok(LateralContact {
+            ring,
+            radius: params.radius,
+            lever: 0.5 * params.h + params.t_t,
+            k_y_tread: lateral.k_y_tread,
+            k_x: params.k_x,
+            mu_s: params.mu_s,
+            mu_d: params.mu_d,
+            capacity,
+            len: 0,
+            dphi: 0.0,
+            lead: 0.0,
+            slip: 0.0,
+            phi: vec![0.0; n],
+            q: vec![0.0; n],
+            tau_y: vec![0.0; n],
+            tau_x: vec![0.0; n],
+            dir: vec![0.0; n],
+            sliding: vec![false; n],
+            kernel: vec![0.0; 2 * n],
+            lead_kernel: vec![0.0; n],
+            a: vec![0.0; n * n],
+            perm: vec![0; n],
+            rhs: vec![0.0; n],
+            work: vec![0.0; n],
+        })
+    }
+
+    /// The out-of-plane ring.
+    pub fn ring(&self) -> &LateralRing {
+        &self.ring
+    }
+
+    /// The lateral force's lever `ℓ = h/2 + t_t` \[m\] outward of the belt's centreline.
+    pub fn lever(&self) -> f64 {
+        self.lever
+    }
+
+    /// The solved lateral stress τ_y at the load points \[N/m\] (ISO y, on the tire).
+    pub fn tau_y(&self) -> &[f64] {
+        &self.tau_y[..self.len]
+    }
+
+    /// The solved combined longitudinal stress τ_x at the load points \[N/m\].
+    pub fn tau_x(&self) -> &[f64] {
+        &self.tau_x[..self.len]
+    }
+
+    /// The load points φ_i \[rad\] of the last solve.
+    pub fn phi(&self) -> &[f64] {
+        &self.phi[..self.len]
+    }
+
+    /// Solves the lateral brush at slip angle `slip_angle_rad` \[rad\] and slip ratio `slip`
+    /// on the contact pressure of `loads` (a distributed fill of the in-plane model, on its
+    /// uniform grid) with leading edge `lead_rad` \[rad\] ([`crate::Summary::patch_lead_rad`]).
+    /// Allocation-free.
+    pub fn solve(
+        &mut self,
+        loads: &Loads,
+        lead_rad: f64,
+        slip: f64,
+        slip_angle_rad: f64,
+    ) -> Result<LateralSummary> {
+        crate::rules::SLIP_ANGLE_RAD.check(slip_angle_rad)?;
+        crate::rules::SLIP.check(slip)?;
+        let (phi, q, dphi) = (loads.phi(), loads.pressure(), loads.dphi());
+        let m = phi.len();
+        if dphi <= 0.0 || m == 0 {
+            return Err(Error::InvalidChoice {
+                name: "load",
+                reason: "the lateral brush needs a distributed contact pressure (not the \
+                         concentrated load)",
+            });
+        }
+        if m > self.capacity {
+            return Err(Error::BufferLength {
+                name: "loads",
+                expected: self.capacity,
+                got: m,
+            });
+        }
+        let uniform = phi
+            .windows(2)
+            .all(|w| ((w[1] - w[0]) - dphi).abs() <= 1e-9 * dphi.max(1e-300));
+        if !uniform || !lead_rad.is_finite() {
+            return Err(Error::InvalidChoice {
+                name: "loads",
+                reason: "the lateral brush needs the load points on a uniform grid and a finite \
+                         leading edge",
+            });
+        }
+        self.len = m;
+        self.dphi = dphi;
+        self.lead = lead_rad;
+        self.slip = slip;
+        self.phi[..m].copy_from_slice(phi);
+        self.q[..m].copy_from_slice(q);
+        for k in 0..2 * m - 1 {
+            let delta = (k as f64 - (m - 1) as f64) * dphi;
+            self.kernel[k] = self.ring.kernel(self.lever, delta);
+        }
+        for j in 0..m {
+            self.lead_kernel[j] = self.ring.kernel(self.lever, lead_rad - self.phi[j]);
+        }
+        let (fy0, mz0, _, _, _) = self.run(tan(STIFFNESS_STEP_RAD))?;
+        let c_alpha = -fy0 / STIFFNESS_STEP_RAD;
+        let c_mz = mz0 / STIFFNESS_STEP_RAD;
+        let (fy, mz, fx, sliding, iterations) = self.run(tan(slip_angle_rad))?;
+        let trail = if fy != 0.0 { -mz / fy } else { c_mz / c_alpha };
+        let out = LateralSummary {
+            slip_angle_rad,
+            fy_n: fy,
+            mz_nm: mz,
+            fx_combined_n: fx,
+            pneumatic_trail_m: trail,
+            cornering_stiffness_n_per_rad: c_alpha,
+            aligning_stiffness_nm_per_rad: c_mz,
+            sliding_share: sliding as f64 / m as f64,
+            iterations,
+        };
+        for (name, v) in [
+            ("fy_n", out.fy_n),
+            ("mz_nm", out.mz_nm),
+            ("fx_n", out.fx_combined_n),
+            ("pneumatic_trail_m", out.pneumatic_trail_m),
+            (
+                "cornering_stiffness_n_per_rad",
+                out.cornering_stiffness_n_per_rad,
+            ),
+        ] {
+            if !v.is_finite() {
+                return Err(Error::NonFinite {
+                    name,
+                    value: v,
+                    cause: "extreme out-of-plane stiffnesses or pressures",
+                });
+            }
+        }
+        Ok(out)
+    }
+
+    /// `G_ij − G_fj`: the carcass's lateral displacement at point i less that at the leading
+    /// edge, per unit force at point j.
+    fn relative(&self, i: usize, j: usize) -> f64 {
+        self.kernel[i + self.len - 1 - j] - self.lead_kernel[j]
+    }
+
+    /// One solve at `tan α = t`: (Fy, Mz, Fx, sliding points, iterations).
+    fn run(&mut self, t: f64) -> Result<(f64, f64, f64, usize, usize)> {
+        let m = self.len;
+        let w = self.radius * self.dphi;
+        let k = self.k_y_tread;
+        self.sliding[..m].fill(false);
+        self.dir[..m].fill(0.0);
+        let mut iterations = 0;
+        loop {
+            iterations += 1;
+            for i in 0..m {
+                let row = &mut self.a[i * m..(i + 1) * m];
+                if self.sliding[i] {
+                    row.fill(0.0);
+                    row[i] = 1.0;
+                    self.rhs[i] = self.mu_d * self.q[i] * self.dir[i];
+                } else {
+                    for (j, a) in row.iter_mut().enumerate() {
+                        *a = k * w * (self.kernel[i + m - 1 - j] - self.lead_kernel[j]);
+                        // (= k w relative(i, j), inlined: the row is borrowed)
+                    }
+                    row[i] += 1.0;
+                    self.rhs[i] = -k * self.radius * (self.phi[i] - self.lead) * t;
+                }
+            }
+            if !lu_factor(&mut self.a[..m * m], m, &mut self.perm[..m], 1e-14) {
+                return Err(Error::InvalidChoice {
+                    name: "k_y_tread",
+                    reason: "the lateral brush's system is singular: a carcass far softer than \
+                             its bristles",
+                });
+            }
+            self.tau_y[..m].copy_from_slice(&self.rhs[..m]);
+            lu_solve(
+                &self.a[..m * m],
+                m,
+                &self.perm[..m],
+                &mut self.tau_y[..m],
+                &mut self.work[..m],
+            );
+            let mut changed = false;
+            for i in 0..m {
+                let mut du = 0.0;
+                for j in 0..m {
+                    du += self.relative(i, j) * w * self.tau_y[j];
+                }
+                let ty = -k * (self.radius * (self.phi[i] - self.lead) * t + du);
+                let tx = self.k_x * self.slip * (self.phi[i] - self.lead);
+                let mag = hypot(tx, ty);
+                let slides = mag > self.mu_s * self.q[i];
+                let dir = if mag > 0.0 { ty / mag } else { 0.0 };
+                if slides != self.sliding[i] || (slides && (dir - self.dir[i]).abs() > 1e-12) {
+                    changed = true;
+                }
+                self.sliding[i] = slides;
+                self.dir[i] = dir;
+                self.tau_x[i] = if slides {
+                    if mag > 0.0 {
+                        self.mu_d * self.q[i] * tx / mag
+                    } else {
+                        0.0
+                    }
+                } else {
+                    tx
+                };
+            }
+            if !changed {
+                break;
+            }
+            if iterations >= MAX_ITERATIONS {
+                return Err(Error::InvalidChoice {
+                    name: "slip_angle_rad",
+                    reason: "the lateral brush's stick-slip split did not settle in 100 \
+                             iterations",
+                });
+            }
+        }
+        let (mut fy, mut mz, mut fx) = (0.0, 0.0, 0.0);
+        let mut sliding = 0;
+        for i in 0..m {
+            fy += self.tau_y[i] * w;
+            fx += self.tau_x[i] * w;
+            mz += -self.radius * self.phi[i] * self.tau_y[i] * w;
+            sliding += usize::from(self.sliding[i]);
+        }
+        Ok((fy, mz, fx, sliding, iterations))
+    }
+
+    /// The carcass's lateral displacement `u` \[m\] and twist `θ` \[rad\] at `phi_out` under the
+    /// last solve's lateral stress. Allocation-free.
+    pub fn respond(
+        &mut self,
+        phi_out: &[f64],
+        u_out: &mut [f64],
+        theta_out: &mut [f64],
+    ) -> Result<()> {
+        let m = self.len;
+        let w = self.radius * self.dphi;
+        for i in 0..m {
+            self.work[i] = self.tau_y[i] * w;
+        }
+        self.ring.respond(
+            self.lever,
+            &self.phi[..m],
+            &self.work[..m],
+            phi_out,
+            u_out,
+            theta_out,
+        )
+    }
+}

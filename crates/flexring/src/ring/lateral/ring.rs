@@ -1,0 +1,204 @@
+//! The out-of-plane ring's modes, eq. (L3), and its response to lateral loads.
+
+use super::LateralParams;
+use crate::math::{cos, sin};
+use crate::{Error, Params, Result};
+use alloc::vec;
+use alloc::vec::Vec;
+use core::f64::consts::PI;
+
+/// A complex number as (re, im).
+type C = (f64, f64);
+
+fn mul(a: C, b: C) -> C {
+    (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
+}
+
+fn div(a: C, b: C) -> C {
+    let d = b.0 * b.0 + b.1 * b.1;
+    ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+}
+
+/// The out-of-plane ring of one tire at one speed: the inverse `H_n` of each mode's 2×2
+/// matrix of eq. (L3), n = 0..=modes (plan once, then any number of load cases).
+#[derive(Debug, Clone)]
+pub struct LateralRing {
+    radius: f64,
+    /// Per mode: H_uu, H_uθ, H_θu, H_θθ, each (re, im).
+    h: Vec<[C; 4]>,
+    /// The modal loads of the last [`LateralRing::respond`], (Q_n, M_n) per mode.
+    work: Vec<[C; 2]>,
+}
+
+impl LateralRing {
+    /// The ring of `params` with the out-of-plane keys `lateral`, rolling at `speed_kmh`
+    /// \[km/h\], with modes `0..=modes` (1 ≤ modes ≤ [`crate::config::MAX_MODES`]).
+    pub fn new(
+        params: &Params,
+        lateral: &LateralParams,
+        speed_kmh: f64,
+        modes: usize,
+    ) -> Result<LateralRing> {
+        params.validate()?;
+        lateral.validate()?;
+        crate::rules::SPEED_KMH.check(speed_kmh)?;
+        if modes == 0 || modes > crate::config::MAX_MODES {
+            return Err(Error::InvalidInput {
+                name: "modes",
+                value: modes as f64,
+                reason: "number of modes must be between 1 and 20000",
+            });
+        }
+        let r = params.radius;
+        let omega = speed_kmh / 3.6 / r;
+        let tension = params.p0 * params.b * r;
+        let c_y = params.c_w * lateral.k_y / params.k_w;
+        let c_t = params.c_w * lateral.k_theta / params.k_w;
+        let (ei, gj) = (lateral.ei_lat, lateral.gj);
+        let mut h = Vec::with_capacity(modes + 1);
+        for n in 0..=modes {
+            let nf = n as f64;
+            let n2 = nf * nf;
+            let r2 = r * r;
+            let kuu =
+                ei * n2 * n2 / (r2 * r2) + gj * n2 / (r2 * r2) + tension * n2 / r2 + lateral.k_y;
+            let kut = (ei + gj) * n2 / (r2 * r);
+            let ktt = ei / r2 + gj * n2 / r2 + lateral.k_theta;
+            let a: C = (kuu, nf * omega * c_y);
+            let d: C = (ktt, nf * omega * c_t);
+            let det = mul(a, d);
+            let det = (det.0 - kut * kut, det.1);
+            if !(det.0.is_finite() && det.1.is_finite()) || (det.0 == 0.0 && det.1 == 0.0) {
+                return Err(Error::SingularMode {
+                    n,
+                    k_n: kuu,
+                    a_n1: ktt / det.0,
+                });
+            }
+            let huu = div(d, det);
+            let hut = div((-kut, 0.0), det);
+            let htt = div(a, det);
+            h.push([huu, hut, hut, htt]);
+        }
+        Ok(LateralRing {
+            radius: r,
+            h,
+            work: vec![[(0.0, 0.0); 2]; modes + 1],
+        })
+    }
+
+    /// The highest mode.
+    pub fn modes(&self) -> usize {
+        self.h.len() - 1
+    }
+
+    /// The response `(u, θ)` \[m, rad\] at `phi` \[rad\] to a point force `force_n` \[N\]
+    /// along `e_y` and a point moment `moment_nm` \[N m\] about `e_φ`, both at `at_rad`:
+    /// eq. (L3) summed over the modes, `u = (1/πR) Σ ε_n Re((H_uu F + H_uθ M) e^{in(φ−φ')})`,
+    /// ε_0 = ½, ε_n = 1.
+    pub fn point_response(
+        &self,
+        force_n: f64,
+        moment_nm: f64,
+        at_rad: f64,
+        phi: f64,
+    ) -> (f64, f64) {
+        let (mut u, mut t) = (0.0, 0.0);
+        let (c1, s1) = (cos(phi - at_rad), sin(phi - at_rad));
+        let mut e: C = (1.0, 0.0);
+        for (n, hn) in self.h.iter().enumerate() {
+            let w = if n == 0 { 0.5 } else { 1.0 };
+            let du = mul(
+                (
+                    hn[0].0 * force_n + hn[1].0 * moment_nm,
+                    hn[0].1 * force_n + hn[1].1 * moment_nm,
+                ),
+                e,
+            );
+            let dt = mul(
+                (
+                    hn[2].0 * force_n + hn[3].0 * moment_nm,
+                    hn[2].1 * force_n + hn[3].1 * moment_nm,
+                ),
+                e,
+            );
+            u += w * du.0;
+            t += w * dt.0;
+            e = mul(e, (c1, s1));
+        }
+        let scale = 1.0 / (PI * self.radius);
+        (u * scale, t * scale)
+    }
+
+    /// The lateral displacement \[m\] at an angle `delta` \[rad\] past a unit lateral force
+    /// (1 N) applied `lever` \[m\] outward of the centreline (so with the moment `−lever`
+    /// about `e_φ`): the contact kernel of [`super::LateralContact`].
+    pub fn kernel(&self, lever: f64, delta: f64) -> f64 {
+        self.point_response(1.0, -lever, 0.0, delta).0
+    }
+
+    /// The response at `phi_out` to point forces `forces` \[N\] along `e_y` at `phi_in`, each
+    /// applied `lever` \[m\] outward of the centreline: `u_out` \[m\], `theta_out` \[rad\].
+    /// Allocation-free. An error if the lengths differ.
+    pub fn respond(
+        &mut self,
+        lever: f64,
+        phi_in: &[f64],
+        forces: &[f64],
+        phi_out: &[f64],
+        u_out: &mut [f64],
+        theta_out: &mut [f64],
+    ) -> Result<()> {
+        if phi_in.len() != forces.len() {
+            return Err(Error::BufferLength {
+                name: "forces",
+                expected: phi_in.len(),
+                got: forces.len(),
+            });
+        }
+        for (name, len) in [("u_out", u_out.len()), ("theta_out", theta_out.len())] {
+            if len != phi_out.len() {
+                return Err(Error::BufferLength {
+                    name,
+                    expected: phi_out.len(),
+                    got: len,
+                });
+            }
+        }
+        for (n, w) in self.work.iter_mut().enumerate() {
+            let mut q: C = (0.0, 0.0);
+            for (p, f) in phi_in.iter().zip(forces) {
+                let a = n as f64 * p;
+                q.0 += f * cos(a);
+                q.1 -= f * sin(a);
+            }
+            let hn = self.h[n];
+            let m = (-lever * q.0, -lever * q.1);
+            let uu = mul(hn[0], q);
+            let um = mul(hn[1], m);
+            let tu = mul(hn[2], q);
+            let tm = mul(hn[3], m);
+            let eps = if n == 0 { 0.5 } else { 1.0 } / (PI * self.radius);
+            *w = [
+                (eps * (uu.0 + um.0), eps * (uu.1 + um.1)),
+                (eps * (tu.0 + tm.0), eps * (tu.1 + tm.1)),
+            ];
+        }
+        for ((phi, u), t) in phi_out
+            .iter()
+            .zip(u_out.iter_mut())
+            .zip(theta_out.iter_mut())
+        {
+            let (mut su, mut st) = (0.0, 0.0);
+            for (n, w) in self.work.iter().enumerate() {
+                let a = n as f64 * phi;
+                let (c, s) = (cos(a), sin(a));
+                su += w[0].0 * c - w[0].1 * s;
+                st += w[1].0 * c - w[1].1 * s;
+            }
+            *u = su;
+            *t = st;
+        }
+        Ok(())
+    }
+}
