@@ -190,6 +190,13 @@ pub(crate) struct ModelArgs {
 pub(crate) struct SimulateArgs {
     #[command(flatten)]
     pub(crate) model: ModelArgs,
+    /// Slip angle [rad], ISO 8855 (positive: the wheel moves to its left; Fy < 0): adds the
+    /// lateral brush's fy_n, mz_nm, pneumatic_trail_m, cornering_stiffness_n_per_rad to the
+    /// summary and the columns u_m (lateral displacement), theta_rad (twist). The
+    /// out-of-plane keys (ei_lat, gj, k_y, k_theta, k_y_tread) take --set; by default they
+    /// are derived from the tire (docs/model.md, "Out of the plane").
+    #[arg(long, value_name = "RAD")]
+    pub(crate) slip_angle_rad: Option<f64>,
     /// Output points, uniform over [-pi, pi) starting at -pi.
     #[arg(long, default_value_t = 360)]
     pub(crate) points: usize,

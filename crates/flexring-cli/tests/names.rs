@@ -115,6 +115,15 @@ fn every_written_name_is_in_the_names_table() {
             "--format",
             "json",
         ][..],
+        &[
+            "simulate",
+            "--slip-angle-rad",
+            "0.02",
+            "--points",
+            "8",
+            "--format",
+            "json",
+        ],
         &["modes", "--modes", "4", "--format", "json"],
         &["characterize", "--preset", "int1", "--format", "json"],
     ] {

@@ -58,8 +58,9 @@ pub use error::{IoError, Result};
 #[cfg(feature = "parquet")]
 pub use output::signal_to_parquet;
 pub use output::{
-    CURVES_HEADER, RunSummary, SignalTable, curves_to_csv, curves_to_json, modes_to_csv,
-    modes_to_json, modes_to_table, push_curve_rows, signal_to_csv, signal_to_json,
+    CURVES_HEADER, LATERAL_CURVES_HEADER, RunSummary, SignalTable, curves_to_csv,
+    curves_to_csv_with, curves_to_json, modes_to_csv, modes_to_json, modes_to_table,
+    push_curve_rows, signal_to_csv, signal_to_json,
 };
 pub use record::{
     ConditionValue, RECORD_COLUMNS, RECORD_CONDITIONS, RENAMED_CONDITIONS, parse_record,

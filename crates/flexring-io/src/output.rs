@@ -4,6 +4,7 @@
 use crate::error::Result;
 #[cfg(feature = "parquet")]
 use crate::parquet_io::write_parquet;
+use flexring::lateral::LateralSummary;
 use flexring::modes::ModeCoefficients;
 use flexring::sensor::Features;
 use flexring::{Curves, Params, Summary};
@@ -28,6 +29,13 @@ pub struct RunSummary {
     pub params_source: String,
     /// The parameters used, by key.
     pub params: Params,
+    /// The lateral brush's results (`simulate --slip-angle-rad`): `fy_n`, `mz_nm`,
+    /// `pneumatic_trail_m`, `cornering_stiffness_n_per_rad`, ... ([`LateralSummary`]).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub lateral: Option<LateralSummary>,
+    /// The out-of-plane keys used, with the lateral results.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lateral_params: Option<flexring::lateral::LateralParams>,
 }
 
 impl RunSummary {
@@ -46,6 +54,8 @@ impl RunSummary {
             sensor_offset_m,
             params_source: params_source.to_string(),
             params: *params,
+            lateral: None,
+            lateral_params: None,
         }
     }
 
@@ -63,9 +73,21 @@ impl RunSummary {
         } else {
             String::new()
         };
+        let lateral = match &self.lateral {
+            Some(l) => format!(
+                ", slip angle {:+.4} rad: Fy {:.1} N, Mz {:.2} N m, pneumatic trail {:.1} mm, \
+                 cornering stiffness {:.0} N/rad",
+                l.slip_angle_rad,
+                l.fy_n,
+                l.mz_nm,
+                l.pneumatic_trail_m * 1e3,
+                l.cornering_stiffness_n_per_rad
+            ),
+            None => String::new(),
+        };
         format!(
             "{} {} load, Fz {:.1} N, slip {:+.4}, {:.1} km/h: Fx {:.1} N, patch half-angle {:.4} rad \
-             ({} rule), contact length {:.1} mm, rim lowering {:.2} mm{rolling} ({} modes, {} {steps})",
+             ({} rule), contact length {:.1} mm, rim lowering {:.2} mm{rolling}{lateral} ({} modes, {} {steps})",
             self.params_source,
             s.load.name(),
             s.fz_n,
@@ -88,10 +110,33 @@ pub const CURVES_HEADER: &str = "phi_rad,w_m,v_m,strain,x_m,z_m";
 /// The curves as CSV: a header line, then `phi_rad,w_m,v_m,strain,x_m,z_m` per angle, in
 /// shortest round-trip notation.
 pub fn curves_to_csv(c: &Curves) -> String {
-    let mut out = String::with_capacity(c.phi.len() * 120);
+    curves_to_csv_with(c, None)
+}
+
+/// The lateral columns `simulate --slip-angle-rad` appends: `u_m` (the lateral
+/// displacement) and `theta_rad` (the twist).
+pub const LATERAL_CURVES_HEADER: &str = "u_m,theta_rad";
+
+/// [`curves_to_csv`], with the lateral displacement and twist `(u_m, theta_rad)` at the
+/// same angles as two more columns when given.
+pub fn curves_to_csv_with(c: &Curves, lateral: Option<(&[f64], &[f64])>) -> String {
+    let mut out = String::with_capacity(c.phi.len() * 160);
     out.push_str(CURVES_HEADER);
+    let Some((u, theta)) = lateral else {
+        out.push('\n');
+        push_curve_rows(&mut out, None, c);
+        return out;
+    };
+    out.push(',');
+    out.push_str(LATERAL_CURVES_HEADER);
     out.push('\n');
-    push_curve_rows(&mut out, None, c);
+    for j in 0..c.phi.len() {
+        let _ = writeln!(
+            out,
+            "{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+            c.phi[j], c.w[j], c.v[j], c.strain[j], c.x[j], c.z[j], u[j], theta[j]
+        );
+    }
     out
 }
 
@@ -120,13 +165,25 @@ struct CurvesJson<'a> {
     x_m: &'a [f64],
     z_m: &'a [f64],
     pressure_n_per_m: &'a [f64],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    u_m: Option<&'a [f64]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    theta_rad: Option<&'a [f64]>,
     summary: &'a RunSummary,
 }
 
 /// The curves and summary as a JSON object (arrays named like the CSV columns, the road's
-/// vertical pressure `pressure_n_per_m` \[N/m\] at the same angles, and `summary`).
-pub fn curves_to_json(c: &Curves, pressure_n_per_m: &[f64], summary: &RunSummary) -> String {
+/// vertical pressure `pressure_n_per_m` \[N/m\] at the same angles, the lateral
+/// displacement `u_m` and twist `theta_rad` when given, and `summary`).
+pub fn curves_to_json(
+    c: &Curves,
+    pressure_n_per_m: &[f64],
+    lateral: Option<(&[f64], &[f64])>,
+    summary: &RunSummary,
+) -> String {
     let j = CurvesJson {
+        u_m: lateral.map(|l| l.0),
+        theta_rad: lateral.map(|l| l.1),
         pressure_n_per_m,
         phi_rad: &c.phi,
         w_m: &c.w,

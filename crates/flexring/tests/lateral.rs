@@ -331,3 +331,31 @@ fn print_the_lateral_curves() {
         }
     }
 }
+
+/// The lateral brush works on the unilateral contact's pressure too (its grid is wider than
+/// the patch: only the points in contact are solved): rigid, its small-α cornering
+/// stiffness is `2 k a²` whatever the pressure's shape, with `a` half the patch's arc; the
+/// flexible carcass lowers it.
+#[test]
+fn the_unilateral_pressure_carries_the_lateral_brush() {
+    for preset in Preset::ALL {
+        let p = preset.params();
+        let lat = LateralParams::derived(&p);
+        let mut model = Model::new(&p, ModelConfig::converged(&p, 0.0)).unwrap();
+        let s = model.solve(&LoadCase::default()).unwrap();
+        let loads = model.loads();
+        let in_contact = loads.pressure().iter().filter(|q| **q > 0.0).count();
+        let a = 0.5 * p.radius * (s.patch_trail_rad - s.patch_lead_rad);
+        let mut rigid_c = LateralContact::new(&p, &rigid(&p), 0.0, in_contact).unwrap();
+        let r0 = rigid_c.solve(loads, s.patch_lead_rad, 0.0, 0.0).unwrap();
+        assert_relative_eq!(
+            r0.cornering_stiffness_n_per_rad,
+            2.0 * lat.k_y_tread * a * a,
+            max_relative = 2e-3
+        );
+        let mut c = LateralContact::new(&p, &lat, 0.0, in_contact).unwrap();
+        let r = c.solve(loads, s.patch_lead_rad, 0.0, 0.02).unwrap();
+        assert!(r.fy_n < 0.0 && r.mz_nm > 0.0, "{r:?}");
+        assert!(r.cornering_stiffness_n_per_rad < r0.cornering_stiffness_n_per_rad);
+    }
+}

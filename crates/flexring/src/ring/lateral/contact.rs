@@ -158,7 +158,8 @@ impl LateralContact {
         self.lever
     }
 
-    /// The solved lateral stress τ_y at the load points \[N/m\] (ISO y, on the tire).
+    /// The solved lateral stress τ_y at the load points in contact \[N/m\] (ISO y, on the
+    /// tire), at [`LateralContact::phi`].
     pub fn tau_y(&self) -> &[f64] {
         &self.tau_y[..self.len]
     }
@@ -168,7 +169,8 @@ impl LateralContact {
         &self.tau_x[..self.len]
     }
 
-    /// The load points φ_i \[rad\] of the last solve.
+    /// The load points φ_i in contact \[rad\] of the last solve (where the pressure is
+    /// positive).
     pub fn phi(&self) -> &[f64] {
         &self.phi[..self.len]
     }
@@ -187,6 +189,15 @@ impl LateralContact {
         crate::rules::SLIP_ANGLE_RAD.check(slip_angle_rad)?;
         crate::rules::SLIP.check(slip)?;
         let (phi, q, dphi) = (loads.phi(), loads.pressure(), loads.dphi());
+        // Only the points in contact carry a stress (a tabulated pressure's grid is wider
+        // than its patch).
+        let first = q.iter().position(|v| *v > 0.0).unwrap_or(0);
+        let last = q.iter().rposition(|v| *v > 0.0).map_or(0, |i| i + 1);
+        let (phi, q) = if first < last {
+            (&phi[first..last], &q[first..last])
+        } else {
+            (&phi[..0], &q[..0])
+        };
         let m = phi.len();
         if dphi <= 0.0 || m == 0 {
             return Err(Error::InvalidChoice {

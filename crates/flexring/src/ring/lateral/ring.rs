@@ -28,6 +28,9 @@ pub struct LateralRing {
     h: Vec<[C; 4]>,
     /// The modal loads of the last [`LateralRing::respond`], (Q_n, M_n) per mode.
     work: Vec<[C; 2]>,
+    /// `lim n² H_θθ,n = R²/GJ` \[m²/N\]: the twist's compliance to a moment falls only as
+    /// n⁻², so a point moment's series gets its tail in closed form.
+    twist_tail: f64,
 }
 
 impl LateralRing {
@@ -82,6 +85,7 @@ impl LateralRing {
         }
         Ok(LateralRing {
             radius: r,
+            twist_tail: r * r / gj,
             h,
             work: vec![[(0.0, 0.0); 2]; modes + 1],
         })
@@ -95,7 +99,9 @@ impl LateralRing {
     /// The response `(u, θ)` \[m, rad\] at `phi` \[rad\] to a point force `force_n` \[N\]
     /// along `e_y` and a point moment `moment_nm` \[N m\] about `e_φ`, both at `at_rad`:
     /// eq. (L3) summed over the modes, `u = (1/πR) Σ ε_n Re((H_uu F + H_uθ M) e^{in(φ−φ')})`,
-    /// ε_0 = ½, ε_n = 1.
+    /// ε_0 = ½, ε_n = 1. The twist under a point moment has a kink (its compliance falls as
+    /// `R²/(GJ n²)`): the series of that leading term beyond the last mode is added in closed
+    /// form, `Σ_{n≥1} cos(nx)/n² = π²/6 − π|x|/2 + x²/4` for |x| ≤ π.
     pub fn point_response(
         &self,
         force_n: f64,
@@ -104,28 +110,31 @@ impl LateralRing {
         phi: f64,
     ) -> (f64, f64) {
         let (mut u, mut t) = (0.0, 0.0);
-        let (c1, s1) = (cos(phi - at_rad), sin(phi - at_rad));
+        let delta = phi - at_rad;
+        let (c1, s1) = (cos(delta), sin(delta));
         let mut e: C = (1.0, 0.0);
+        let mut partial = 0.0;
         for (n, hn) in self.h.iter().enumerate() {
             let w = if n == 0 { 0.5 } else { 1.0 };
-            let du = mul(
-                (
-                    hn[0].0 * force_n + hn[1].0 * moment_nm,
-                    hn[0].1 * force_n + hn[1].1 * moment_nm,
-                ),
-                e,
+            let fu = (
+                hn[0].0 * force_n + hn[1].0 * moment_nm,
+                hn[0].1 * force_n + hn[1].1 * moment_nm,
             );
-            let dt = mul(
-                (
-                    hn[2].0 * force_n + hn[3].0 * moment_nm,
-                    hn[2].1 * force_n + hn[3].1 * moment_nm,
-                ),
-                e,
+            let ft = (
+                hn[2].0 * force_n + hn[3].0 * moment_nm,
+                hn[2].1 * force_n + hn[3].1 * moment_nm,
             );
-            u += w * du.0;
-            t += w * dt.0;
+            u += w * mul(fu, e).0;
+            t += w * mul(ft, e).0;
+            if n > 0 {
+                partial += e.0 / (n * n) as f64;
+            }
             e = mul(e, (c1, s1));
         }
+        // The wrapped |x| in [0, π].
+        let x = crate::math::atan2(s1, c1).abs();
+        let whole = PI * PI / 6.0 - PI * x / 2.0 + x * x / 4.0;
+        t += moment_nm * self.twist_tail * (whole - partial);
         let scale = 1.0 / (PI * self.radius);
         (u * scale, t * scale)
     }

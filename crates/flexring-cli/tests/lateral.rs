@@ -1,0 +1,114 @@
+//! `simulate --slip-angle-rad`: the lateral brush's summary keys and columns, ISO signs, the
+//! out-of-plane keys through `--set`, and the errors that name what the user gave.
+
+mod common;
+use common::{flexring, stdout_of};
+
+#[test]
+fn simulate_with_a_slip_angle_reports_the_lateral_force() {
+    let json = |alpha: &str, extra: &[&str]| -> serde_json::Value {
+        let mut args = vec![
+            "simulate",
+            "--slip-angle-rad",
+            alpha,
+            "--points",
+            "16",
+            "--format",
+            "json",
+        ];
+        args.extend_from_slice(extra);
+        serde_json::from_str(&stdout_of(&flexring(&args))).unwrap()
+    };
+    let v = json("0.03", &[]);
+    let s = &v["summary"];
+    let fy = s["fy_n"].as_f64().unwrap();
+    assert!(fy < 0.0, "ISO: a positive slip angle gives Fy < 0: {fy}");
+    assert!(s["mz_nm"].as_f64().unwrap() > 0.0);
+    assert!(s["pneumatic_trail_m"].as_f64().unwrap() > 0.0);
+    assert!(s["cornering_stiffness_n_per_rad"].as_f64().unwrap() > 0.0);
+    assert_eq!(s["slip_angle_rad"].as_f64().unwrap(), 0.03);
+    assert_eq!(v["u_m"].as_array().unwrap().len(), 16);
+    assert_eq!(v["theta_rad"].as_array().unwrap().len(), 16);
+    assert!(s["lateral_params"]["k_y"].as_f64().unwrap() > 0.0);
+    // Odd in α.
+    let m = json("-0.03", &[]);
+    approx::assert_relative_eq!(
+        m["summary"]["fy_n"].as_f64().unwrap(),
+        -fy,
+        max_relative = 1e-9
+    );
+    // A softer carcass (--set k_y) moves the patch more and lowers the cornering stiffness.
+    let soft = json("0.03", &["--set", "k_y=5e4"]);
+    assert!(
+        soft["summary"]["cornering_stiffness_n_per_rad"]
+            .as_f64()
+            .unwrap()
+            < s["cornering_stiffness_n_per_rad"].as_f64().unwrap()
+    );
+    assert_eq!(
+        soft["summary"]["lateral_params"]["k_y"].as_f64().unwrap(),
+        5e4
+    );
+    assert!(
+        soft["summary"]["params_source"]
+            .as_str()
+            .unwrap()
+            .contains("k_y=50000")
+    );
+    // Without a slip angle the output is as before.
+    let plain: serde_json::Value = serde_json::from_str(&stdout_of(&flexring(&[
+        "simulate", "--points", "4", "--format", "json",
+    ])))
+    .unwrap();
+    assert!(plain.get("u_m").is_none() && plain["summary"].get("fy_n").is_none());
+    // CSV: two more columns.
+    let csv = stdout_of(&flexring(&[
+        "simulate",
+        "--slip-angle-rad",
+        "0.01",
+        "--points",
+        "4",
+    ]));
+    assert!(
+        csv.starts_with("phi_rad,w_m,v_m,strain,x_m,z_m,u_m,theta_rad\n"),
+        "{csv}"
+    );
+}
+
+#[test]
+fn lateral_errors_name_what_was_given() {
+    for (args, says) in [
+        (
+            &["simulate", "--set", "k_y=1e5"][..],
+            "--set k_y=1e5: an out-of-plane key",
+        ),
+        (
+            &["simulate", "--slip-angle-rad", "0.1", "--set", "k_y=-1"],
+            "`k_y` = -1",
+        ),
+        (
+            &["simulate", "--slip-angle-rad", "2"],
+            "`slip_angle_rad` = 2",
+        ),
+        (
+            &["simulate", "--slip-angle-rad", "nan"],
+            "`slip_angle_rad` = NaN",
+        ),
+        (
+            &[
+                "simulate",
+                "--slip-angle-rad",
+                "0.1",
+                "--load",
+                "concentrated",
+            ],
+            "distributed contact pressure",
+        ),
+    ] {
+        let out = flexring(args);
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+    }
+}
