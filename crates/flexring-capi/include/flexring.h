@@ -127,7 +127,9 @@ typedef struct FlexringStream FlexringStream;
  Tire parameters (Table 1 of the paper), SI units; the fields are the TOML keys. The tread
  fields `k_t`, `e_t`, `nu_t`, `t_t` may be left zero (a struct initialised with the paper's
  keys only): `k_t = 0` is no Winkler tread (the tread is the layer), and a zero `e_t`,
- `nu_t` or `t_t` takes the presets' value (`flexring::params::DEFAULTS`).
+ `nu_t` or `t_t` takes the presets' value (`flexring::params::DEFAULTS`). The out-of-plane
+ fields `ei_lat`, `gj`, `k_y`, `k_theta`, `k_y_tread` may be left zero too: derived from
+ the in-plane fields.
  */
 typedef struct FlexringParams {
   /*
@@ -199,6 +201,27 @@ typedef struct FlexringParams {
    Thickness of the tread layer \[m\] (0: the default, 8 mm).
    */
   double t_t;
+  /*
+   The belt's bending stiffness across its width \[N m^2\] (out of the plane; 0:
+   derived from the in-plane fields, `Params::lateral_defaults`).
+   */
+  double ei_lat;
+  /*
+   The belt's torsional stiffness \[N m^2\] (0: derived).
+   */
+  double gj;
+  /*
+   The lateral foundation stiffness \[N/m^2\] (0: derived).
+   */
+  double k_y;
+  /*
+   The torsional foundation stiffness \[N\] (0: derived).
+   */
+  double k_theta;
+  /*
+   The lateral bristle stiffness \[N/m^2\] (0: derived).
+   */
+  double k_y_tread;
 } FlexringParams;
 
 /*

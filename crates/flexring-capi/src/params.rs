@@ -8,7 +8,9 @@ use std::ffi::{CStr, c_char};
 /// Tire parameters (Table 1 of the paper), SI units; the fields are the TOML keys. The tread
 /// fields `k_t`, `e_t`, `nu_t`, `t_t` may be left zero (a struct initialised with the paper's
 /// keys only): `k_t = 0` is no Winkler tread (the tread is the layer), and a zero `e_t`,
-/// `nu_t` or `t_t` takes the presets' value (`flexring::params::DEFAULTS`).
+/// `nu_t` or `t_t` takes the presets' value (`flexring::params::DEFAULTS`). The out-of-plane
+/// fields `ei_lat`, `gj`, `k_y`, `k_theta`, `k_y_tread` may be left zero too: derived from
+/// the in-plane fields.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FlexringParams {
@@ -47,6 +49,17 @@ pub struct FlexringParams {
     pub nu_t: f64,
     /// Thickness of the tread layer \[m\] (0: the default, 8 mm).
     pub t_t: f64,
+    /// The belt's bending stiffness across its width \[N m^2\] (out of the plane; 0:
+    /// derived from the in-plane fields, `Params::lateral_defaults`).
+    pub ei_lat: f64,
+    /// The belt's torsional stiffness \[N m^2\] (0: derived).
+    pub gj: f64,
+    /// The lateral foundation stiffness \[N/m^2\] (0: derived).
+    pub k_y: f64,
+    /// The torsional foundation stiffness \[N\] (0: derived).
+    pub k_theta: f64,
+    /// The lateral bristle stiffness \[N/m^2\] (0: derived).
+    pub k_y_tread: f64,
 }
 
 impl From<Params> for FlexringParams {
@@ -69,6 +82,11 @@ impl From<Params> for FlexringParams {
             e_t: p.e_t,
             nu_t: p.nu_t,
             t_t: p.t_t,
+            ei_lat: p.ei_lat,
+            gj: p.gj,
+            k_y: p.k_y,
+            k_theta: p.k_theta,
+            k_y_tread: p.k_y_tread,
         }
     }
 }
@@ -101,6 +119,11 @@ impl From<FlexringParams> for Params {
             e_t: or_default(p.e_t, "e_t"),
             nu_t: or_default(p.nu_t, "nu_t"),
             t_t: or_default(p.t_t, "t_t"),
+            ei_lat: or_default(p.ei_lat, "ei_lat"),
+            gj: or_default(p.gj, "gj"),
+            k_y: or_default(p.k_y, "k_y"),
+            k_theta: or_default(p.k_theta, "k_theta"),
+            k_y_tread: or_default(p.k_y_tread, "k_y_tread"),
         }
     }
 }

@@ -19,7 +19,7 @@ mod sweep;
 mod tables;
 mod tire;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use clap::Parser;
 use flexring::{LoadCase, LoadModel, Model, ModelConfig, Params, PatchSpec, Preset};
 use flexring_io::RunSummary;
@@ -130,54 +130,34 @@ pub(crate) fn converged_config(
 /// Solves the case that `simulate` arguments describe (shared by `simulate` and `figures`),
 /// with the lateral brush when a slip angle is given.
 fn run_case(a: &SimulateArgs) -> Result<Run> {
-    // The out-of-plane keys of --set are the lateral brush's; the rest are the tire's.
-    let mut model_args = a.model.clone();
-    let (lateral_sets, tire_sets): (Vec<String>, Vec<String>) =
-        model_args.source.set.iter().cloned().partition(|kv| {
-            let key = kv.split_once('=').map_or(kv.as_str(), |(k, _)| k).trim();
-            flexring::lateral::LATERAL_KEYS.contains(&key)
-        });
-    model_args.source.set = tire_sets;
-    if a.slip_angle_rad.is_none() && !lateral_sets.is_empty() {
-        bail!(
-            "--set {}: an out-of-plane key, used by the lateral brush only: give --slip-angle-rad",
-            lateral_sets[0]
-        );
-    }
-    let s = model_args.setup()?;
+    let s = a.model.setup()?;
     if s.config.speed_kmh > 0.0 && s.params.is_undamped() {
         eprintln!("note: {}", flexring::config::UNDAMPED_NOTE);
     }
     let mut model = Model::new(&s.params, s.config)?;
     let (summary, curves) = model.simulate(&s.case, a.points, s.y)?;
-    let mut source = s.source.clone();
-    let mut record = RunSummary::new(&summary, &model.contact_check(), s.y, &s.params, &source);
+    let mut record = RunSummary::new(&summary, &model.contact_check(), s.y, &s.params, &s.source);
     let mut lateral = None;
     if let Some(alpha) = a.slip_angle_rad {
-        let mut lp = flexring::lateral::LateralParams::derived(&s.params);
-        for kv in &lateral_sets {
-            let Some((key, value)) = kv.split_once('=') else {
-                bail!("--set {kv}: expected KEY=VALUE");
-            };
-            let value: f64 = value
-                .trim()
-                .parse()
-                .with_context(|| format!("--set {kv}: `{}` is not a number", value.trim()))?;
-            lp.set(key.trim(), value)?;
-            source.push_str(&format!(" {}={}", key.trim(), flexring::error::Num(value)));
-        }
+        let lp = flexring::lateral::LateralParams::of(&s.params);
+        // The brush solves the points in contact only (a tabulated pressure's grid is wider).
+        let in_contact = model
+            .loads()
+            .pressure()
+            .iter()
+            .filter(|q| **q > 0.0)
+            .count();
         let mut brush = flexring::lateral::LateralContact::new(
             &s.params,
             &lp,
             s.config.speed_kmh,
-            model.loads().capacity(),
+            in_contact.max(1),
         )?;
         let l = brush.solve(model.loads(), summary.patch_lead_rad, summary.slip, alpha)?;
         let (mut u, mut theta) = (vec![0.0; curves.phi.len()], vec![0.0; curves.phi.len()]);
         brush.respond(&curves.phi, &mut u, &mut theta)?;
         record.lateral = Some(l);
         record.lateral_params = Some(lp);
-        record.params_source = source;
         lateral = Some((u, theta));
     }
     Ok(Run {

@@ -79,11 +79,7 @@ fn simulate_with_a_slip_angle_reports_the_lateral_force() {
 fn lateral_errors_name_what_was_given() {
     for (args, says) in [
         (
-            &["simulate", "--set", "k_y=1e5"][..],
-            "--set k_y=1e5: an out-of-plane key",
-        ),
-        (
-            &["simulate", "--slip-angle-rad", "0.1", "--set", "k_y=-1"],
+            &["simulate", "--slip-angle-rad", "0.1", "--set", "k_y=-1"][..],
             "`k_y` = -1",
         ),
         (

@@ -392,7 +392,9 @@ fn old_tire_file(d: &Path, preset: &str) -> PathBuf {
         .lines()
         .filter(|l| {
             let key = l.split('=').next().unwrap_or("").trim();
-            !l.starts_with('#') && !["k_t", "e_t", "nu_t", "t_t"].contains(&key)
+            !l.starts_with('#')
+                && !["k_t", "e_t", "nu_t", "t_t"].contains(&key)
+                && !flexring::params::LATERAL_KEYS.contains(&key)
         })
         .map(|l| format!("{l}\n"))
         .collect();

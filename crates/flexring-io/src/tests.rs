@@ -73,16 +73,33 @@ fn a_file_without_the_tread_keys_takes_their_defaults_and_says_so() {
         .collect();
     let file = tire_from_toml(&text, "old.toml").unwrap();
     assert_eq!(file.params, p, "the presets' tread");
-    assert_eq!(file.defaulted, ["k_t", "e_t", "nu_t", "t_t"]);
+    assert_eq!(
+        file.defaulted,
+        [
+            "k_t",
+            "e_t",
+            "nu_t",
+            "t_t",
+            "ei_lat",
+            "gj",
+            "k_y",
+            "k_theta",
+            "k_y_tread"
+        ]
+    );
     let note = file.note("old.toml").unwrap();
     assert!(
-        note.contains("old.toml gives no k_t, e_t, nu_t, t_t"),
+        note.contains("old.toml gives no k_t, e_t, nu_t, t_t, ei_lat"),
         "{note}"
     );
     // A file with its k_t keeps its meaning: a Winkler tread of that stiffness.
     let file = tire_from_toml(&format!("{text}k_t = 7e7\n"), "winkler.toml").unwrap();
     assert_eq!(file.params.tread(), flexring::Tread::Winkler(7e7));
-    assert!(file.defaulted.is_empty(), "{:?}", file.defaulted);
+    // (its layer keys unused, so not said; the out-of-plane keys are derived)
+    assert_eq!(
+        file.defaulted,
+        ["ei_lat", "gj", "k_y", "k_theta", "k_y_tread"]
+    );
     // A key that has no default is still required.
     let short: String = text.lines().skip(1).map(|l| format!("{l}\n")).collect();
     let err = tire_from_toml(&short, "short.toml")

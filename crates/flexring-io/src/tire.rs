@@ -37,7 +37,8 @@ pub fn defaulted_note(defaulted: &[&str], name: &str) -> Option<String> {
         .collect();
     Some(format!(
         "{name} gives no {}: they take their defaults ({}; k_t = 0 is no Winkler tread: the \
-         tread is the elastic layer e_t, nu_t, t_t, as in the presets)",
+         tread is the elastic layer e_t, nu_t, t_t, as in the presets; an out-of-plane key \
+         ei_lat, gj, k_y, k_theta, k_y_tread = 0 is derived from the in-plane keys)",
         defaulted.join(", "),
         values.join(", ")
     ))

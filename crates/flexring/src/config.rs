@@ -87,14 +87,19 @@ pub const UNDAMPED_NOTE: &str = "the tire is undamped (c_w = c_v = 0, as every p
      in eq. 5); give it a damping (--damped, each preset's documented foundation damping, or \
      --set c_w=...,c_v=...) for a speed that matters";
 
+/// The value of an out-of-plane key (`ei_lat`, `gj`, `k_y`, `k_theta`, `k_y_tread`) that
+/// means "derived from the in-plane keys" ([`crate::Params::lateral_defaults`]): what a
+/// tire file written before they existed, or a C struct that leaves them zero, gets.
+pub const LATERAL_DERIVED: f64 = 0.0;
+
 /// Poisson's ratio of the belt's section for the derived torsional stiffness
 /// `gj = 2·ei/(1 + ν)` (a thin rectangle of the in-plane section's material,
-/// [`crate::ring::lateral::LateralParams::derived`]).
+/// [`crate::Params::lateral_defaults`]).
 pub const BELT_POISSON: f64 = 0.3;
 
 /// The lateral foundation's share of the radial one, `k_y = 0.5·k_w`: a passenger tire's
 /// lateral stiffness is about half its vertical one
-/// ([`crate::ring::lateral::LateralParams::derived`]).
+/// ([`crate::Params::lateral_defaults`]).
 pub const LATERAL_FOUNDATION_SHARE: f64 = 0.5;
 
 /// The modes of the out-of-plane ring's contact kernel ([`crate::ring::lateral`]): its

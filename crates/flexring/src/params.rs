@@ -53,6 +53,26 @@ pub struct Params {
     /// `t_t`: thickness of the tread layer \[m\] (the non-skid depth).
     #[cfg_attr(feature = "serde", serde(default = "default_t_t"))]
     pub t_t: f64,
+    /// `ei_lat`: the belt's bending stiffness across its width \[N m²\] (out of the plane,
+    /// [`crate::ring::lateral`]); [`crate::config::LATERAL_DERIVED`] = 0: derived from the
+    /// in-plane keys ([`Params::lateral_defaults`]).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub ei_lat: f64,
+    /// `gj`: the belt's torsional stiffness \[N m²\]; 0: derived.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub gj: f64,
+    /// `k_y`: the sidewalls' lateral foundation stiffness per unit length \[N/m²\]; 0:
+    /// derived.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub k_y: f64,
+    /// `k_theta`: the sidewalls' torsional foundation stiffness per unit length
+    /// \[N = N m/rad per m\]; 0: derived.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub k_theta: f64,
+    /// `k_y_tread`: the lateral bristle stiffness per unit length of the patch \[N/m²\]; 0:
+    /// derived.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub k_y_tread: f64,
 }
 
 #[cfg(feature = "serde")]
@@ -134,6 +154,9 @@ fn serialize_stiffness<S: serde::Serializer>(
 ///   flexring uses Table 2's bristle stiffness.
 /// - `p0`: Table 2 gives 1.2 bar; INT1 is at 1 bar and INT2 at 2.6 bar, the pressures of the
 ///   paper's tests (section 4).
+/// - The out-of-plane keys (`ei_lat`, `gj`, `k_y`, `k_theta`, `k_y_tread`; the tables have
+///   none): 0, derived from the other keys where they are used
+///   ([`Params::lateral_defaults`]).
 /// - Tables 3 and 4 print ρ in kg/m; it is a density in kg/m³ (docs/corrections.md, C6), and
 ///   `rho_a = ρ·b·h`.
 /// - The tread of the unilateral contact model (the paper has none): the elastic layer
@@ -155,29 +178,58 @@ pub enum Preset {
 }
 
 /// The number of parameter keys.
-pub const KEY_COUNT: usize = 17;
+pub const KEY_COUNT: usize = 22;
 
 /// The parameter keys, in the order of Table 1, then the friction and the tread.
 pub const KEYS: [&str; KEY_COUNT] = [
-    "b", "h", "ei", "radius", "rho_a", "k_w", "k_v", "c_w", "c_v", "k_x", "p0", "mu_s", "mu_d",
-    "k_t", "e_t", "nu_t", "t_t",
+    "b",
+    "h",
+    "ei",
+    "radius",
+    "rho_a",
+    "k_w",
+    "k_v",
+    "c_w",
+    "c_v",
+    "k_x",
+    "p0",
+    "mu_s",
+    "mu_d",
+    "k_t",
+    "e_t",
+    "nu_t",
+    "t_t",
+    "ei_lat",
+    "gj",
+    "k_y",
+    "k_theta",
+    "k_y_tread",
 ];
 
 /// The unit of each key in [`KEYS`], for tables and docs.
 pub const UNITS: [&str; KEY_COUNT] = [
     "m", "m", "N m^2", "m", "kg/m", "N/m^2", "N/m^2", "N s/m^2", "N s/m^2", "N/m", "Pa", "-", "-",
-    "N/m^2", "Pa", "-", "m",
+    "N/m^2", "Pa", "-", "m", "N m^2", "N m^2", "N/m^2", "N", "N/m^2",
 ];
 
 /// The keys a tire may leave out (a file written before they existed, a C struct with them
-/// zero), each with the value it then takes: the presets' tread ([`crate::config`]). Every
-/// other key is required.
-pub const DEFAULTS: [(&str, f64); 4] = [
+/// zero), each with the value it then takes: the presets' tread ([`crate::config`]) and
+/// the out-of-plane keys derived from the in-plane ones
+/// ([`crate::config::LATERAL_DERIVED`]). Every other key is required.
+pub const DEFAULTS: [(&str, f64); 9] = [
     ("k_t", crate::config::TREAD_FROM_LAYER),
     ("e_t", crate::config::TREAD_MODULUS_PA),
     ("nu_t", crate::config::TREAD_POISSON),
     ("t_t", crate::config::TREAD_THICKNESS_M),
+    ("ei_lat", crate::config::LATERAL_DERIVED),
+    ("gj", crate::config::LATERAL_DERIVED),
+    ("k_y", crate::config::LATERAL_DERIVED),
+    ("k_theta", crate::config::LATERAL_DERIVED),
+    ("k_y_tread", crate::config::LATERAL_DERIVED),
 ];
+
+/// The out-of-plane keys ([`crate::ring::lateral`]), the last five of [`KEYS`].
+pub const LATERAL_KEYS: [&str; 5] = ["ei_lat", "gj", "k_y", "k_theta", "k_y_tread"];
 
 /// The value a key left out takes ([`DEFAULTS`]), if it may be left out.
 pub fn default_of(key: &str) -> Option<f64> {
@@ -240,7 +292,10 @@ impl Preset {
             })
     }
 
-    /// The preset's parameters.
+    /// The preset's parameters. Its out-of-plane keys are
+    /// [`crate::config::LATERAL_DERIVED`]: derived from the tables' keys where they are used
+    /// ([`Params::lateral_defaults`]; the tables have none), so a changed `ei`, `k_w`, ...
+    /// carries them along.
     pub fn params(self) -> Params {
         self.paper_params()
     }
@@ -293,6 +348,11 @@ impl Preset {
                 e_t: crate::config::TREAD_MODULUS_PA,
                 nu_t: crate::config::TREAD_POISSON,
                 t_t: crate::config::TREAD_THICKNESS_M,
+                ei_lat: crate::config::LATERAL_DERIVED,
+                gj: crate::config::LATERAL_DERIVED,
+                k_y: crate::config::LATERAL_DERIVED,
+                k_theta: crate::config::LATERAL_DERIVED,
+                k_y_tread: crate::config::LATERAL_DERIVED,
             },
             Preset::Int1 => Params {
                 b: 0.175,
@@ -312,6 +372,11 @@ impl Preset {
                 e_t: crate::config::TREAD_MODULUS_PA,
                 nu_t: crate::config::TREAD_POISSON,
                 t_t: crate::config::TREAD_THICKNESS_M,
+                ei_lat: crate::config::LATERAL_DERIVED,
+                gj: crate::config::LATERAL_DERIVED,
+                k_y: crate::config::LATERAL_DERIVED,
+                k_theta: crate::config::LATERAL_DERIVED,
+                k_y_tread: crate::config::LATERAL_DERIVED,
             },
             Preset::Int2 => Params {
                 b: 0.16,
@@ -331,6 +396,11 @@ impl Preset {
                 e_t: crate::config::TREAD_MODULUS_PA,
                 nu_t: crate::config::TREAD_POISSON,
                 t_t: crate::config::TREAD_THICKNESS_M,
+                ei_lat: crate::config::LATERAL_DERIVED,
+                gj: crate::config::LATERAL_DERIVED,
+                k_y: crate::config::LATERAL_DERIVED,
+                k_theta: crate::config::LATERAL_DERIVED,
+                k_y_tread: crate::config::LATERAL_DERIVED,
             },
         }
     }
@@ -447,6 +517,11 @@ impl Params {
             self.e_t,
             self.nu_t,
             self.t_t,
+            self.ei_lat,
+            self.gj,
+            self.k_y,
+            self.k_theta,
+            self.k_y_tread,
         ];
         core::array::from_fn(|i| (KEYS[i], v[i]))
     }
@@ -469,7 +544,12 @@ impl Params {
             13 => &mut self.k_t,
             14 => &mut self.e_t,
             15 => &mut self.nu_t,
-            _ => &mut self.t_t,
+            16 => &mut self.t_t,
+            17 => &mut self.ei_lat,
+            18 => &mut self.gj,
+            19 => &mut self.k_y,
+            20 => &mut self.k_theta,
+            _ => &mut self.k_y_tread,
         })
     }
 
@@ -482,9 +562,35 @@ impl Params {
             })
     }
 
+    /// The out-of-plane keys' defaults, derived from the in-plane ones (not measured: fit
+    /// them to lateral records where there are some), in the order of [`LATERAL_KEYS`]:
+    ///
+    /// ```text
+    /// ei_lat    = ei (b/h)²        the in-plane section's material, bent across its width
+    /// gj        = 2 ei / (1 + ν)   a thin rectangle (J = b h³/3, G = E/2(1+ν)), ν = 0.3
+    /// k_y       = 0.5 k_w          a passenger tire's lateral/vertical stiffness ratio
+    /// k_theta   = k_w b²/4         the radial foundation at the belt's edges ±b/2
+    /// k_y_tread = k_x / R          an isotropic brush: eq. (10)'s bristle per unit length
+    /// ```
+    ///
+    /// With [`crate::config::BELT_POISSON`] and [`crate::config::LATERAL_FOUNDATION_SHARE`].
+    /// What the presets (whose out-of-plane keys are 0) use; for table2 392 N m²,
+    /// 3.08 N m², 3.15·10⁵ N/m², 3087 N, 1.81·10⁶ N/m².
+    pub fn lateral_defaults(&self) -> [f64; 5] {
+        let width_over_thickness = self.b / self.h;
+        [
+            self.ei * width_over_thickness * width_over_thickness,
+            2.0 * self.ei / (1.0 + crate::config::BELT_POISSON),
+            crate::config::LATERAL_FOUNDATION_SHARE * self.k_w,
+            self.k_w * self.b * self.b / 4.0,
+            self.k_x / self.radius,
+        ]
+    }
+
     /// Checks that every value is finite and physically possible.
     ///
     /// Rules: `b, h, ei, radius, rho_a, k_w, k_v, k_x, mu_s, e_t, nu_t, t_t` > 0;
+    /// `ei_lat, gj, k_y, k_theta, k_y_tread` > 0 or 0 (derived);
     /// `k_t` > 0, `inf` (a rigid Winkler tread) or 0 (no Winkler tread: the layer);
     /// `h < radius` (a thin ring); `nu_t < 0.5`;
     /// `c_w, c_v, p0` ≥ 0; `0 ≤ mu_d ≤ mu_s` (sliding friction cannot exceed static

@@ -359,3 +359,41 @@ fn the_unilateral_pressure_carries_the_lateral_brush() {
         assert!(r.cornering_stiffness_n_per_rad < r0.cornering_stiffness_n_per_rad);
     }
 }
+
+/// The extremes a hostile tester found: a vanishing sidewall stiffness is a limit, not the
+/// rigid answer (the uniform translation, which cancels in the brush, is left out of its
+/// kernel); huge stiffnesses are the rigid carcass, not an overflow.
+#[test]
+fn extreme_stiffnesses_are_limits() {
+    let p = Preset::Table2.params();
+    let (model, s) = solved(&p, 3000.0, 0.0);
+    let c_alpha = |key: &str, v: f64| {
+        let mut lat = LateralParams::derived(&p);
+        lat.set(key, v).unwrap();
+        let mut c = LateralContact::new(&p, &lat, 0.0, model.loads().capacity()).unwrap();
+        c.solve(model.loads(), s.patch_lead_rad, 0.0, 0.01)
+            .unwrap()
+            .cornering_stiffness_n_per_rad
+    };
+    let rigid = {
+        let mut c = LateralContact::new(&p, &rigid(&p), 0.0, model.loads().capacity()).unwrap();
+        c.solve(model.loads(), s.patch_lead_rad, 0.0, 0.01)
+            .unwrap()
+            .cornering_stiffness_n_per_rad
+    };
+    let soft = c_alpha("k_y", 1e-12);
+    assert_relative_eq!(soft, c_alpha("k_y", 1e-3), max_relative = 1e-6);
+    assert!(soft < c_alpha("k_y", 1e5) && c_alpha("k_y", 1e5) < rigid);
+    for (key, v) in [
+        ("k_y", 1e300),
+        ("k_theta", 1e200),
+        ("ei_lat", 1e19),
+        ("gj", 1e19),
+    ] {
+        let c = c_alpha(key, v);
+        assert!(
+            c.is_finite() && c > 0.0 && c <= rigid * (1.0 + 1e-6),
+            "{key}={v}: {c}"
+        );
+    }
+}

@@ -15,9 +15,9 @@ const MAX_POINTS: usize = 2000;
 /// The most iterations of the stick-slip split of one solve.
 const MAX_ITERATIONS: usize = 100;
 
-/// The slip angle of the one-sided difference that gives the cornering and aligning
-/// stiffnesses at α = 0 \[rad\].
-const STIFFNESS_STEP_RAD: f64 = 1e-6;
+/// Below this slip angle \[rad\] the pneumatic trail is the small-α limit
+/// `(∂Mz/∂α)/C_α` (Fy and Mz are then too small for their ratio).
+const SMALL_SLIP_ANGLE_RAD: f64 = 1e-9;
 
 /// The lateral results of one load case ([`LateralContact::solve`]); signs as
 /// [ISO 8855](crate::ring::lateral#signs-iso-8855-once).
@@ -236,11 +236,13 @@ impl LateralContact {
         for j in 0..m {
             self.lead_kernel[j] = self.ring.kernel(self.lever, lead_rad - self.phi[j]);
         }
-        let (fy0, mz0, _, _, _) = self.run(tan(STIFFNESS_STEP_RAD))?;
-        let c_alpha = -fy0 / STIFFNESS_STEP_RAD;
-        let c_mz = mz0 / STIFFNESS_STEP_RAD;
+        let (c_alpha, c_mz) = self.slopes()?;
         let (fy, mz, fx, sliding, iterations) = self.run(tan(slip_angle_rad))?;
-        let trail = if fy != 0.0 { -mz / fy } else { c_mz / c_alpha };
+        let trail = if slip_angle_rad.abs() < SMALL_SLIP_ANGLE_RAD || fy == 0.0 {
+            c_mz / c_alpha
+        } else {
+            -mz / fy
+        };
         let out = LateralSummary {
             slip_angle_rad,
             fy_n: fy,
@@ -279,6 +281,61 @@ impl LateralContact {
         self.kernel[i + self.len - 1 - j] - self.lead_kernel[j]
     }
 
+    /// The slopes `(C_α, ∂Mz/∂α)` at α = 0: (L4)-(L7) linearised there, one solve. A point
+    /// that adheres at α = 0 keeps `τ_y = k δ_y`; one that slides under the longitudinal
+    /// stress alone (or carries no pressure) takes `τ_y = μ_d q_z τ_y^a/|τ_x^a|` (its
+    /// direction's first-order turn), so each row is the adhesion row scaled by
+    /// `f_i = 1` or `μ_d q_z/|τ_x^a|`, at `tan α = 1`.
+    fn slopes(&mut self) -> Result<(f64, f64)> {
+        let m = self.len;
+        let w = self.radius * self.dphi;
+        let k = self.k_y_tread;
+        for i in 0..m {
+            let tx = self.k_x * self.slip * (self.phi[i] - self.lead);
+            let f = if self.q[i] <= 0.0 {
+                0.0
+            } else if tx.abs() > self.mu_s * self.q[i] {
+                self.mu_d * self.q[i] / tx.abs()
+            } else {
+                1.0
+            };
+            for j in 0..m {
+                self.a[i * m + j] = f * k * w * self.relative(i, j);
+            }
+            self.a[i * m + i] += 1.0;
+            self.rhs[i] = -f * k * self.radius * (self.phi[i] - self.lead);
+        }
+        self.factor_and_solve()?;
+        let (mut fy, mut mz) = (0.0, 0.0);
+        for i in 0..m {
+            fy += self.tau_y[i] * w;
+            mz += -self.radius * self.phi[i] * self.tau_y[i] * w;
+        }
+        Ok((-fy, mz))
+    }
+
+    /// LU-solves the assembled `a τ_y = rhs`.
+    fn factor_and_solve(&mut self) -> Result<()> {
+        let m = self.len;
+        if !lu_factor(&mut self.a[..m * m], m, &mut self.perm[..m], 1e-14) {
+            return Err(Error::InvalidParameter {
+                name: "k_y_tread",
+                value: self.k_y_tread,
+                reason: "the lateral brush's system is singular: bristles far stiffer than the \
+                         carcass under them (k_y_tread against ei_lat, gj, k_y)",
+            });
+        }
+        self.tau_y[..m].copy_from_slice(&self.rhs[..m]);
+        lu_solve(
+            &self.a[..m * m],
+            m,
+            &self.perm[..m],
+            &mut self.tau_y[..m],
+            &mut self.work[..m],
+        );
+        Ok(())
+    }
+
     /// One solve at `tan α = t`: (Fy, Mz, Fx, sliding points, iterations).
     fn run(&mut self, t: f64) -> Result<(f64, f64, f64, usize, usize)> {
         let m = self.len;
@@ -304,21 +361,7 @@ impl LateralContact {
                     self.rhs[i] = -k * self.radius * (self.phi[i] - self.lead) * t;
                 }
             }
-            if !lu_factor(&mut self.a[..m * m], m, &mut self.perm[..m], 1e-14) {
-                return Err(Error::InvalidChoice {
-                    name: "k_y_tread",
-                    reason: "the lateral brush's system is singular: a carcass far softer than \
-                             its bristles",
-                });
-            }
-            self.tau_y[..m].copy_from_slice(&self.rhs[..m]);
-            lu_solve(
-                &self.a[..m * m],
-                m,
-                &self.perm[..m],
-                &mut self.tau_y[..m],
-                &mut self.work[..m],
-            );
+            self.factor_and_solve()?;
             let mut changed = false;
             for i in 0..m {
                 let mut du = 0.0;
@@ -349,10 +392,12 @@ impl LateralContact {
                 break;
             }
             if iterations >= MAX_ITERATIONS {
-                return Err(Error::InvalidChoice {
-                    name: "slip_angle_rad",
+                return Err(Error::InvalidParameter {
+                    name: "k_y_tread",
+                    value: self.k_y_tread,
                     reason: "the lateral brush's stick-slip split did not settle in 100 \
-                             iterations",
+                             iterations at this slip angle: bristles far stiffer than the \
+                             carcass under them",
                 });
             }
         }

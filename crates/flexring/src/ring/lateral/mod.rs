@@ -85,5 +85,5 @@ mod params;
 mod ring;
 
 pub use contact::{LateralContact, LateralSummary};
-pub use params::{LATERAL_KEYS, LATERAL_UNITS, LateralParams};
+pub use params::{LATERAL_KEYS, LateralParams};
 pub use ring::LateralRing;

@@ -3,11 +3,7 @@
 use crate::{Error, Params, Result};
 use alloc::string::ToString;
 
-/// The out-of-plane keys, as `--set KEY=VALUE` and tire files name them.
-pub const LATERAL_KEYS: [&str; 5] = ["ei_lat", "gj", "k_y", "k_theta", "k_y_tread"];
-
-/// The unit of each of [`LATERAL_KEYS`].
-pub const LATERAL_UNITS: [&str; 5] = ["N m^2", "N m^2", "N/m^2", "N", "N/m^2"];
+pub use crate::params::LATERAL_KEYS;
 
 /// The out-of-plane stiffnesses of a tire ([`crate::ring::lateral`], eq. L2), SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,27 +23,36 @@ pub struct LateralParams {
 }
 
 impl LateralParams {
-    /// The defaults every preset (and a tire that does not give them) takes, derived from
-    /// its in-plane keys, not measured (fit them to lateral records where there are some):
-    ///
-    /// ```text
-    /// ei_lat    = ei (b/h)²            the in-plane section's material, bent across its width
-    /// gj        = 2 ei / (1 + ν)       a thin rectangle (J = b h³/3, G = E/2(1+ν)), ν = 0.3
-    /// k_y       = 0.5 k_w              a passenger tire's lateral/vertical stiffness ratio
-    /// k_theta   = k_w b²/4             the radial foundation at the belt's edges ±b/2
-    /// k_y_tread = k_x / R              an isotropic brush: eq. (10)'s bristle per unit length
-    /// ```
-    ///
-    /// With [`crate::config::BELT_POISSON`] and [`crate::config::LATERAL_FOUNDATION_SHARE`].
-    /// For table2: 392 N m², 3.08 N m², 3.15·10⁵ N/m², 3087 N, 1.81·10⁶ N/m².
-    pub fn derived(p: &Params) -> LateralParams {
-        let width_over_thickness = p.b / p.h;
+    /// The out-of-plane keys of `p`, each one left at
+    /// [`crate::config::LATERAL_DERIVED`] (0) taken from [`Params::lateral_defaults`].
+    pub fn of(p: &Params) -> LateralParams {
+        let d = p.lateral_defaults();
+        let pick = |v: f64, i: usize| {
+            if v == crate::config::LATERAL_DERIVED {
+                d[i]
+            } else {
+                v
+            }
+        };
         LateralParams {
-            ei_lat: p.ei * width_over_thickness * width_over_thickness,
-            gj: 2.0 * p.ei / (1.0 + crate::config::BELT_POISSON),
-            k_y: crate::config::LATERAL_FOUNDATION_SHARE * p.k_w,
-            k_theta: p.k_w * p.b * p.b / 4.0,
-            k_y_tread: p.k_x / p.radius,
+            ei_lat: pick(p.ei_lat, 0),
+            gj: pick(p.gj, 1),
+            k_y: pick(p.k_y, 2),
+            k_theta: pick(p.k_theta, 3),
+            k_y_tread: pick(p.k_y_tread, 4),
+        }
+    }
+
+    /// The defaults derived from the in-plane keys alone ([`Params::lateral_defaults`]),
+    /// whatever `p`'s out-of-plane keys are.
+    pub fn derived(p: &Params) -> LateralParams {
+        let [ei_lat, gj, k_y, k_theta, k_y_tread] = p.lateral_defaults();
+        LateralParams {
+            ei_lat,
+            gj,
+            k_y,
+            k_theta,
+            k_y_tread,
         }
     }
 

@@ -14,9 +14,17 @@ fn mul(a: C, b: C) -> C {
     (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
 }
 
+/// `a / b` by Smith's method (no overflow of `|b|²`).
 fn div(a: C, b: C) -> C {
-    let d = b.0 * b.0 + b.1 * b.1;
-    ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+    if b.1.abs() <= b.0.abs() {
+        let r = b.1 / b.0;
+        let d = b.0 + b.1 * r;
+        ((a.0 + a.1 * r) / d, (a.1 - a.0 * r) / d)
+    } else {
+        let r = b.0 / b.1;
+        let d = b.0 * r + b.1;
+        ((a.0 * r + a.1) / d, (a.1 * r - a.0) / d)
+    }
 }
 
 /// The out-of-plane ring of one tire at one speed: the inverse `H_n` of each mode's 2×2
@@ -69,13 +77,21 @@ impl LateralRing {
             let ktt = ei / r2 + gj * n2 / r2 + lateral.k_theta;
             let a: C = (kuu, nf * omega * c_y);
             let d: C = (ktt, nf * omega * c_t);
-            let det = mul(a, d);
-            let det = (det.0 - kut * kut, det.1);
-            if !(det.0.is_finite() && det.1.is_finite()) || (det.0 == 0.0 && det.1 == 0.0) {
-                return Err(Error::SingularMode {
-                    n,
-                    k_n: kuu,
-                    a_n1: ktt / det.0,
+            // K_uu K_θθ − K_uθ², expanded so that nothing cancels: the bending and torsion
+            // terms leave `EI_lat GJ n²(n² − 1)²/R⁶` (zero for the rigid tilt n = 1).
+            let r6 = r2 * r2 * r2;
+            let det_static = ei * gj * n2 * (n2 - 1.0) * (n2 - 1.0) / r6
+                + (ei * n2 * n2 + gj * n2) * lateral.k_theta / (r2 * r2)
+                + (tension * n2 / r2 + lateral.k_y) * ktt;
+            let det: C = (det_static - a.1 * d.1, a.1 * d.0 + d.1 * a.0);
+            if !(det.0.is_finite() && det.1.is_finite() && kuu.is_finite() && ktt.is_finite())
+                || (det.0 == 0.0 && det.1 == 0.0)
+            {
+                return Err(Error::InvalidParameter {
+                    name: "ei_lat",
+                    value: ei,
+                    reason: "the out-of-plane stiffnesses (ei_lat, gj, k_y, k_theta) are so large \
+                             or so small that a mode's matrix overflows",
                 });
             }
             let huu = div(d, det);
@@ -141,9 +157,19 @@ impl LateralRing {
 
     /// The lateral displacement \[m\] at an angle `delta` \[rad\] past a unit lateral force
     /// (1 N) applied `lever` \[m\] outward of the centreline (so with the moment `−lever`
-    /// about `e_φ`): the contact kernel of [`super::LateralContact`].
+    /// about `e_φ`), without the mode n = 0: the contact kernel of [`super::LateralContact`],
+    /// which uses only differences of displacements in the patch, where the uniform
+    /// translation `1/(2πR k_y)` cancels (and, for a soft `k_y`, would swamp the rest).
     pub fn kernel(&self, lever: f64, delta: f64) -> f64 {
-        self.point_response(1.0, -lever, 0.0, delta).0
+        let (c1, s1) = (cos(delta), sin(delta));
+        let mut e: C = (c1, s1);
+        let mut u = 0.0;
+        for hn in &self.h[1..] {
+            let f = (hn[0].0 - lever * hn[1].0, hn[0].1 - lever * hn[1].1);
+            u += mul(f, e).0;
+            e = mul(e, (c1, s1));
+        }
+        u / (PI * self.radius)
     }
 
     /// The response at `phi_out` to point forces `forces` \[N\] along `e_y` at `phi_in`, each
