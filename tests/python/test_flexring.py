@@ -60,7 +60,7 @@ def test_signal_matches_the_cli():
 def test_params_round_trip_and_repr(tmp_path):
     p = flexring.Params.preset("int2")
     d = p.to_dict()
-    assert d["p0"] == 2.6e5 and len(d) == 17
+    assert d["p0"] == 2.6e5 and len(d) == 22
     assert flexring.Params(**d) == p
     f = tmp_path / "p.toml"
     f.write_text(p.to_toml())
@@ -75,7 +75,8 @@ def test_params_round_trip_and_repr(tmp_path):
 
 def test_a_tire_with_the_papers_13_keys_takes_the_preset_tread_and_warns(tmp_path):
     p = flexring.Params.preset("int1")
-    old = {k: v for k, v in p.to_dict().items() if k not in ("k_t", "e_t", "nu_t", "t_t")}
+    later = ("k_t", "e_t", "nu_t", "t_t", "ei_lat", "gj", "k_y", "k_theta", "k_y_tread")
+    old = {k: v for k, v in p.to_dict().items() if k not in later}
     assert len(old) == 13
     with pytest.warns(UserWarning, match="gives no k_t, e_t, nu_t, t_t"):
         q = flexring.Params(**old)
