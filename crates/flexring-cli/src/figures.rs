@@ -28,6 +28,8 @@ enum Kind {
     FxSlip,
     /// The road's pressure and the belt's gap to the road near the patch, at true scale.
     Contact,
+    /// Fy and Mz against the slip angle, with the friction limit.
+    FyMzAlpha,
 }
 
 struct CurveDef {
@@ -82,7 +84,8 @@ struct Entry {
     width: u32,
     height: u32,
     curves: Vec<CurveEntry>,
-    /// Slip values of an Fx-slip figure (each curve is run at each slip).
+    /// Slip values of an Fx-slip figure, slip angles [rad] of the Fy-Mz one (each curve is
+    /// run at each).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     slips: Vec<f64>,
 }
@@ -113,6 +116,11 @@ fn caption_of(def: &FigureDef) -> String {
 
 fn slips() -> Vec<f64> {
     (-30..=30).map(|i| i as f64 / 100.0).collect()
+}
+
+/// The slip angles of the Fy-Mz figure \[rad\]: 0 to 0.3 (17°).
+fn slip_angles() -> Vec<f64> {
+    (0..=30).map(|i| i as f64 / 100.0).collect()
 }
 
 fn definitions() -> Vec<FigureDef> {
@@ -348,6 +356,39 @@ fn definitions() -> Vec<FigureDef> {
             ),
         ],
     });
+    // Beyond the paper: out of the plane (issue #27).
+    defs.push(FigureDef {
+        id: "fy_mz_slip_angle",
+        title: "Fy and Mz against slip angle, table2, unilateral contact, mu_s 1.0, mu_d 0.8"
+            .into(),
+        caption: "Not in the paper: the lateral brush on the flexible out-of-plane ring \
+                  (docs/model.md, \"Out of the plane\"), on flexring's default unilateral \
+                  contact, for 1000, 3000 and 5000 N on Table 2 with its derived out-of-plane \
+                  keys. ISO 8855 signs: a positive slip angle gives Fy < 0 and a self-aligning \
+                  Mz > 0. Dotted: the friction limit -mu_d Fz, reached when the whole patch \
+                  slides; Mz falls to zero there."
+            .into(),
+        kind: Kind::FyMzAlpha,
+        curves: [1000, 3000, 5000]
+            .iter()
+            .enumerate()
+            .map(|(i, fz)| {
+                curve(
+                    &format!("{fz} N"),
+                    &[
+                        "--fz-n",
+                        leak(fz.to_string()),
+                        "--load",
+                        "unilateral",
+                        "--points",
+                        "8",
+                    ],
+                    i,
+                    LineStyle::Solid,
+                )
+            })
+            .collect(),
+    });
     defs
 }
 
@@ -485,6 +526,53 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
                 }],
             )
         }
+        Kind::FyMzAlpha => {
+            csv.push_str("curve,slip_angle_rad,fy_n,mz_nm\n");
+            let (mut fy_series, mut mz_series) = (vec![], vec![]);
+            let deg: Vec<f64> = slip_angles().iter().map(|a| a.to_degrees()).collect();
+            for c in &def.curves {
+                let (mut fy, mut mz, mut limit) = (vec![], vec![], vec![]);
+                for alpha in slip_angles() {
+                    let mut args = c.args.clone();
+                    args.extend(["--slip-angle-rad".to_string(), alpha.to_string()]);
+                    let r = solve(&CurveDef {
+                        args,
+                        label: c.label.clone(),
+                        color: c.color,
+                        style: c.style,
+                    })?;
+                    let l = r.record.lateral.context("a lateral run")?;
+                    let _ = writeln!(csv, "{},{alpha:?},{:?},{:?}", c.label, l.fy_n, l.mz_nm);
+                    fy.push(l.fy_n);
+                    mz.push(l.mz_nm);
+                    limit.push(-r.params.mu_d * r.record.summary.fz_n);
+                }
+                let series = |label: String, y: Vec<f64>, style| Series {
+                    label,
+                    x: deg.clone(),
+                    y,
+                    color: c.color,
+                    style,
+                };
+                fy_series.push(series(c.label.clone(), fy, c.style));
+                fy_series.push(series(
+                    format!("{} limit", c.label),
+                    limit,
+                    LineStyle::Dotted,
+                ));
+                mz_series.push(series(c.label.clone(), mz, c.style));
+            }
+            let panel = |y_label: &str, series| Panel {
+                x_label: "slip angle [deg]".into(),
+                y_label: y_label.into(),
+                series,
+                equal_aspect: false,
+            };
+            Figure::new(
+                &def.title,
+                vec![panel("Fy [N]", fy_series), panel("Mz [N m]", mz_series)],
+            )
+        }
         Kind::FxSlip => {
             csv.push_str("curve,slip,fx_n\n");
             let mut series = vec![];
@@ -596,6 +684,13 @@ fn write_all(out: &Path, json_stdout: bool) -> Result<usize> {
                         c.label, c.command
                     );
                 }
+                Kind::FyMzAlpha => {
+                    let _ = writeln!(
+                        index,
+                        "- {}: `{} --slip-angle-rad A` for A = 0, 0.01, …, 0.30",
+                        c.label, c.command
+                    );
+                }
                 _ => {
                     let _ = writeln!(index, "- {}: `{}`", c.label, c.command);
                 }
@@ -611,6 +706,7 @@ fn write_all(out: &Path, json_stdout: bool) -> Result<usize> {
                 Kind::Traction => "traction",
                 Kind::FxSlip => "fx_slip",
                 Kind::Contact => "contact",
+                Kind::FyMzAlpha => "fy_mz_slip_angle",
             },
             svg,
             png,
@@ -620,6 +716,7 @@ fn write_all(out: &Path, json_stdout: bool) -> Result<usize> {
             curves,
             slips: match def.kind {
                 Kind::FxSlip => slips(),
+                Kind::FyMzAlpha => slip_angles(),
                 _ => vec![],
             },
         });

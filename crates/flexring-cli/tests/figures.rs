@@ -156,6 +156,32 @@ fn figures_writes_every_panel_with_data_that_simulate_reproduces() {
                     );
                 }
             }
+            "fy_mz_slip_angle" => {
+                // Each row is simulate's Fy and Mz at that slip angle; Fy is ISO-signed and
+                // within the friction limit (μ_d times the pressure's integral along the arc,
+                // which is Fz/cos φ on average: 0.4 % above μ_d Fz at 5000 N).
+                assert_eq!(header, "curve,slip_angle_rad,fy_n,mz_nm");
+                let c = &curves[2];
+                let label = c["label"].as_str().unwrap();
+                for row in rows.iter().filter(|r| r.starts_with(label)).step_by(7) {
+                    let f: Vec<&str> = row.split(',').collect();
+                    let mut a = args(c);
+                    a.extend(["--slip-angle-rad".to_string(), f[1].to_string()]);
+                    let s = simulate_summary(&a);
+                    assert_eq!(
+                        f[2].parse::<f64>().unwrap(),
+                        s["fy_n"].as_f64().unwrap(),
+                        "{row}"
+                    );
+                    assert_eq!(
+                        f[3].parse::<f64>().unwrap(),
+                        s["mz_nm"].as_f64().unwrap(),
+                        "{row}"
+                    );
+                    let fy = f[2].parse::<f64>().unwrap();
+                    assert!(fy <= 0.0 && fy >= -0.8 * 5000.0 * 1.01, "{row}");
+                }
+            }
             "contact" => {
                 // The pressure is simulate's `pressure_n_per_m` at the same angles; the
                 // unilateral belts have no gap where there is pressure.

@@ -570,12 +570,17 @@ impl Params {
     /// gj        = 2 ei / (1 + ν)   a thin rectangle (J = b h³/3, G = E/2(1+ν)), ν = 0.3
     /// k_y       = 0.5 k_w          a passenger tire's lateral/vertical stiffness ratio
     /// k_theta   = k_w b²/4         the radial foundation at the belt's edges ±b/2
-    /// k_y_tread = k_x / R          an isotropic brush: eq. (10)'s bristle per unit length
+    /// k_y_tread = G_t b / t_t      the tread layer in shear, G_t = e_t / 2(1 + nu_t)
     /// ```
+    ///
+    /// The tread's own shear stiffness, not eq. (10)'s `k_x/R` (an isotropic brush): the
+    /// paper's `k_x` was identified with its parabola's long patch and is some 13 times
+    /// softer (1.81·10⁶ against 2.41·10⁷ N/m² on table2), which would put the cornering
+    /// stiffness on the short unilateral patch far below a passenger tire's.
     ///
     /// With [`crate::config::BELT_POISSON`] and [`crate::config::LATERAL_FOUNDATION_SHARE`].
     /// What the presets (whose out-of-plane keys are 0) use; for table2 392 N m²,
-    /// 3.08 N m², 3.15·10⁵ N/m², 3087 N, 1.81·10⁶ N/m².
+    /// 3.08 N m², 3.15·10⁵ N/m², 3087 N, 2.41·10⁷ N/m².
     pub fn lateral_defaults(&self) -> [f64; 5] {
         let width_over_thickness = self.b / self.h;
         [
@@ -583,7 +588,7 @@ impl Params {
             2.0 * self.ei / (1.0 + crate::config::BELT_POISSON),
             crate::config::LATERAL_FOUNDATION_SHARE * self.k_w,
             self.k_w * self.b * self.b / 4.0,
-            self.k_x / self.radius,
+            self.e_t * self.b / (2.0 * (1.0 + self.nu_t) * self.t_t),
         ]
     }
 

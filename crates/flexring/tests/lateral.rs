@@ -47,7 +47,7 @@ fn a_rigid_carcass_is_the_rigid_brush() {
             let (model, s) = solved(&p, fz, 0.0);
             let mut c = LateralContact::new(&p, &lat, 0.0, model.loads().capacity()).unwrap();
             let a = p.radius * s.patch_half_angle_rad;
-            let small = c.solve(model.loads(), s.patch_lead_rad, 0.0, 1e-4).unwrap();
+            let small = c.solve(model.loads(), s.patch_lead_rad, 0.0, 1e-8).unwrap();
             // C_α = 2 k a², t_p = a/3 (the midpoint rule's error is 1/(4N²)).
             assert_relative_eq!(
                 small.cornering_stiffness_n_per_rad,
@@ -254,7 +254,13 @@ fn combined_slip_traces_the_friction_circle() {
             let f = r.fx_combined_n.hypot(r.fy_n);
             assert!(f <= p.mu_s * fz * (1.0 + 1e-9), "{slip} {alpha}: {f}");
             if r.sliding_share == 1.0 {
-                assert_relative_eq!(f, p.mu_d * fz, max_relative = 1e-3);
+                // At most μ_d times the pressure's integral (Fz to the discretisation): equal
+                // where every point slides the same way (within 0.6 % here: the feedback
+                // turns the directions along the patch).
+                let w = p.radius * model.loads().dphi();
+                let carried: f64 = model.loads().pressure().iter().sum::<f64>() * w;
+                assert!(f <= p.mu_d * carried * (1.0 + 1e-12), "{f} {carried}");
+                assert_relative_eq!(f, p.mu_d * carried, max_relative = 1e-2);
                 // Sliding along the adhesion stress: Fy opposes α, Fx follows the slip.
                 assert!(r.fy_n < 0.0 && r.fx_combined_n * slip >= 0.0, "{r:?}");
             }
