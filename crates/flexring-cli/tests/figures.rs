@@ -179,7 +179,7 @@ fn figures_writes_every_panel_with_data_that_simulate_reproduces() {
                         "{row}"
                     );
                     let fy = f[2].parse::<f64>().unwrap();
-                    assert!(fy <= 0.0 && fy >= -0.8 * 5000.0 * 1.01, "{row}");
+                    assert!((-0.8 * 5000.0 * 1.01..=0.0).contains(&fy), "{row}");
                 }
             }
             "contact" => {
