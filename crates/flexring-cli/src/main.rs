@@ -139,25 +139,11 @@ fn run_case(a: &SimulateArgs) -> Result<Run> {
     let mut record = RunSummary::new(&summary, &model.contact_check(), s.y, &s.params, &s.source);
     let mut lateral = None;
     if let Some(alpha) = a.slip_angle_rad {
-        let lp = flexring::lateral::LateralParams::of(&s.params);
-        // The brush solves the points in contact only (a tabulated pressure's grid is wider).
-        let in_contact = model
-            .loads()
-            .pressure()
-            .iter()
-            .filter(|q| **q > 0.0)
-            .count();
-        let mut brush = flexring::lateral::LateralContact::new(
-            &s.params,
-            &lp,
-            s.config.speed_kmh,
-            in_contact.max(1),
-        )?;
-        let l = brush.solve(model.loads(), summary.patch_lead_rad, summary.slip, alpha)?;
+        let (mut brush, l) = flexring::lateral::LateralContact::of_solved(&model, &summary, alpha)?;
         let (mut u, mut theta) = (vec![0.0; curves.phi.len()], vec![0.0; curves.phi.len()]);
         brush.respond(&curves.phi, &mut u, &mut theta)?;
         record.lateral = Some(l);
-        record.lateral_params = Some(lp);
+        record.lateral_params = Some(flexring::lateral::LateralParams::of(&s.params));
         lateral = Some((u, theta));
     }
     Ok(Run {

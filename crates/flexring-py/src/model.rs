@@ -12,7 +12,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 /// The result of `Model.simulate`: arrays `phi_rad`, `w_m`, `v_m`, `strain`, `x_m`, `z_m`
-/// (the columns of `flexring simulate`) and the `summary` dict (its JSON `summary`). The old
+/// (the columns of `flexring simulate`), with `slip_angle_rad=` also `u_m` and `theta_rad`
+/// (None without), and the `summary` dict (its JSON `summary`). The old
 /// attribute names `phi`, `w`, `v`, `x`, `z` still work, with a DeprecationWarning.
 #[pyclass(name = "Result", module = "flexring", get_all)]
 pub(crate) struct SimResult {
@@ -23,6 +24,10 @@ pub(crate) struct SimResult {
     x_m: Py<PyArray1<f64>>,
     z_m: Py<PyArray1<f64>>,
     pressure_n_per_m: Py<PyArray1<f64>>,
+    /// The lateral displacement \[m\] and twist \[rad\] at `phi_rad` (`slip_angle_rad=`
+    /// given), else None.
+    u_m: Option<Py<PyArray1<f64>>>,
+    theta_rad: Option<Py<PyArray1<f64>>>,
     summary: Py<PyDict>,
 }
 
@@ -156,7 +161,13 @@ impl Model {
     /// summary's values (`fx_n`, `contact_length_m`, ...), and `w_m`, `v_m`, `strain` of that
     /// shape and 360 angles, on `phi_rad`. Empty arrays give empty results; the arrays are of
     /// real numbers.
-    #[pyo3(signature = (fz_n=None, slip=None, patch_half_angle_rad=None, phi_rad=None, load=None, sensor_offset_m=None, patch_length_m=None, *, fz=None, patch=None, phi=None, sensor_offset=None, patch_length=None))]
+    ///
+    /// `slip_angle_rad` [rad] (ISO 8855, keyword only, one case): the lateral brush on the
+    /// solved pressure, as `flexring simulate --slip-angle-rad`: the summary gains `fy_n`,
+    /// `mz_nm`, `pneumatic_trail_m`, `cornering_stiffness_n_per_rad`, ... and
+    /// `lateral_params`; the result's `u_m` and `theta_rad` are the lateral displacement and
+    /// twist (None without it).
+    #[pyo3(signature = (fz_n=None, slip=None, patch_half_angle_rad=None, phi_rad=None, load=None, sensor_offset_m=None, patch_length_m=None, *, slip_angle_rad=None, fz=None, patch=None, phi=None, sensor_offset=None, patch_length=None))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &mut self,
@@ -168,6 +179,7 @@ impl Model {
         load: Option<&str>,
         sensor_offset_m: Option<f64>,
         patch_length_m: Option<f64>,
+        slip_angle_rad: Option<f64>,
         fz: Option<&Bound<'py, PyAny>>,
         patch: Option<f64>,
         phi: Option<&Bound<'py, PyAny>>,
@@ -179,6 +191,11 @@ impl Model {
         let is_array =
             |v: Option<&Bound<'py, PyAny>>| v.is_some_and(|v| v.extract::<f64>().is_err());
         if is_array(fz_n) || is_array(slip) {
+            if slip_angle_rad.is_some() {
+                return Err(PyTypeError::new_err(
+                    "slip_angle_rad takes one case: give fz_n and slip as numbers, or loop",
+                ));
+            }
             if patch_half_angle_rad.is_some() || patch_length_m.is_some() || phi_rad.is_some() {
                 return Err(PyTypeError::new_err(
                     "simulate over arrays takes the geometric patch and the default angles: \
@@ -288,6 +305,22 @@ impl Model {
         let summary = summary_dict(py, &s)?.cast_into::<PyDict>()?;
         summary
             .update(to_py(py, &self.inner.contact_check())?.cast::<pyo3::types::PyMapping>()?)?;
+        // The lateral brush, as `simulate --slip-angle-rad` runs it.
+        let (mut u_m, mut theta_rad) = (None, None);
+        if let Some(alpha) = slip_angle_rad {
+            let (mut brush, l) =
+                flexring::lateral::LateralContact::of_solved(&self.inner, &s, alpha)
+                    .map_err(value_error)?;
+            let (mut u, mut t) = (vec![0.0; c.phi.len()], vec![0.0; c.phi.len()]);
+            brush.respond(&c.phi, &mut u, &mut t).map_err(value_error)?;
+            summary.update(to_py(py, &l)?.cast::<pyo3::types::PyMapping>()?)?;
+            summary.set_item(
+                "lateral_params",
+                to_py(py, &flexring::lateral::LateralParams::of(&p))?,
+            )?;
+            u_m = Some(array(py, u).unbind());
+            theta_rad = Some(array(py, t).unbind());
+        }
         let (angles, w, v, e, x, z) = (c.phi, c.w, c.v, c.strain, c.x, c.z);
         Ok(SimResult {
             phi_rad: array(py, angles).unbind(),
@@ -297,6 +330,8 @@ impl Model {
             x_m: array(py, x).unbind(),
             z_m: array(py, z).unbind(),
             pressure_n_per_m: array(py, pressure).unbind(),
+            u_m,
+            theta_rad,
             summary: summary.unbind(),
         }
         .into_pyobject(py)?

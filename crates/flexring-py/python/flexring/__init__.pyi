@@ -52,10 +52,15 @@ class Result:
     """Deformed shape, wheel-fixed x [m] (forward)."""
     z_m: npt.NDArray[np.float64]
     """Deformed shape, wheel-fixed z [m] (up)."""
+    u_m: Optional[npt.NDArray[np.float64]]
+    """Lateral displacement [m] at phi_rad (slip_angle_rad given), else None."""
+    theta_rad: Optional[npt.NDArray[np.float64]]
+    """Twist [rad] at phi_rad (slip_angle_rad given), else None."""
     summary: dict[str, Any]
     """The `summary` of `flexring simulate --format json`: fz_n, fz_integrated_n, fx_n [N],
     slip, patch_half_angle_rad, contact_length_m, rim_lowering_m, patch_iterations, modes,
-    load_steps, speed_kmh, load, patch_rule."""
+    load_steps, speed_kmh, load, patch_rule; with slip_angle_rad also fy_n, mz_nm,
+    pneumatic_trail_m, cornering_stiffness_n_per_rad, ... and lateral_params."""
 
 class Model:
     """The modal basis for a parameter set, speed and number of modes, built once."""
@@ -71,13 +76,17 @@ class Model:
         load: Optional[str] = None,
         sensor_offset_m: Optional[float] = None,
         patch_length_m: Optional[float] = None,
+        *,
+        slip_angle_rad: Optional[float] = None,
     ) -> Union[Result, dict[str, npt.NDArray[Any]]]:
         """Solve one load case (fz_n [N], SAE slip (None: 0), patch half-angle [rad] or None for the
         geometric patch) and evaluate w, v, strain at phi_rad [rad] (default: 360 angles).
         load: "unilateral" (the default, the contact that sits on the road; "distributed"
         when a patch is given), "distributed" (the paper's parabola) or "concentrated".
         The old keywords fz, patch, phi, sensor_offset, patch_length warn and still work.
-        fz_n and slip as arrays (broadcast): one sweep, a dict of arrays of their shape."""
+        fz_n and slip as arrays (broadcast): one sweep, a dict of arrays of their shape.
+        slip_angle_rad [rad] (ISO 8855; one case): the lateral brush, as `flexring simulate
+        --slip-angle-rad`: Fy, Mz, ... in the summary, u_m and theta_rad on the result."""
     def modes(self) -> dict[str, npt.NDArray[np.float64]]:
         """The columns of `flexring modes`: n, k_n_n_per_m2, ..., natural_frequency_hz."""
 

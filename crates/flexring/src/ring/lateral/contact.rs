@@ -148,6 +148,30 @@ impl LateralContact {
         })
     }
 
+    /// The lateral brush of a solved in-plane case: planned for the model's tire (its
+    /// out-of-plane keys resolved by [`LateralParams::of`]) and speed, sized by the points in
+    /// contact, then solved at `slip_angle_rad` \[rad\] with the case's slip. The one way
+    /// every interface (the CLI's `simulate --slip-angle-rad`, Python's
+    /// `Model.simulate(slip_angle_rad=...)`) runs it; for many slip angles on one case, keep
+    /// the brush and call [`LateralContact::solve`].
+    pub fn of_solved(
+        model: &crate::Model,
+        summary: &crate::Summary,
+        slip_angle_rad: f64,
+    ) -> Result<(LateralContact, LateralSummary)> {
+        let params = model.params();
+        let loads = model.loads();
+        let in_contact = loads.pressure().iter().filter(|q| **q > 0.0).count();
+        let mut brush = LateralContact::new(
+            params,
+            &LateralParams::of(params),
+            model.config().speed_kmh,
+            in_contact.max(1),
+        )?;
+        let out = brush.solve(loads, summary.patch_lead_rad, summary.slip, slip_angle_rad)?;
+        Ok((brush, out))
+    }
+
     /// The out-of-plane ring.
     pub fn ring(&self) -> &LateralRing {
         &self.ring
