@@ -60,3 +60,18 @@ def test_the_out_of_plane_keys_are_tire_keys():
 def test_bad_lateral_inputs_name_what_was_given(kwargs, needle):
     with pytest.raises((ValueError, TypeError), match=needle):
         flexring.Model(flexring.Params.preset("table2")).simulate(**kwargs)
+
+
+def test_a_sweep_over_slip_angles_has_the_lateral_columns_with_units():
+    t = flexring.sweep(
+        flexring.Params.preset("table2"), {"fz_n": [2000.0, 4000.0], "slip_angle_rad": [0.0, 0.05]}
+    )
+    assert t.num_rows == 4
+    fy = t.column("fy_n").to_pylist()
+    assert fy[0] == 0.0 and fy[1] < 0.0
+    units = {f.name: (f.metadata or {}).get(b"unit") for f in t.schema}
+    assert units["cornering_stiffness_n_per_rad"] == b"N/rad"
+    assert units["mz_nm"] == b"N m"
+    assert units["slip_angle_rad"] == b"rad"
+    one = flexring.Model(flexring.Params.preset("table2")).simulate(4000.0, slip_angle_rad=0.05)
+    assert t.column("fy_n").to_pylist()[3] == pytest.approx(one.summary["fy_n"], rel=1e-12)

@@ -534,9 +534,10 @@ pub(crate) struct SweepArgs {
     pub(crate) source: ParamSource,
     /// An axis of the grid, KEY=SPEC (repeatable): SPEC is start:stop:count (both ends
     /// included) or v1,v2,...; KEY is fz_n, slip, fx_n (a target force: the slip is solved
-    /// for), speed_kmh, preset (names) or a parameter key (p0, k_w, ...). The cases are the
-    /// Cartesian product, the first axis varying slowest: put the tire and speed axes first
-    /// and fz_n, slip last.
+    /// for), speed_kmh, preset (names), slip_angle_rad (ISO 8855: adds the lateral brush's
+    /// columns fy_n, mz_nm, pneumatic_trail_m, cornering_stiffness_n_per_rad, ...) or a
+    /// parameter key (p0, k_w, ...). The cases are the Cartesian product, the first axis
+    /// varying slowest: put the tire and speed axes first and fz_n, slip last.
     #[arg(long = "grid", value_name = "KEY=SPEC")]
     pub(crate) grid: Vec<String>,
     /// A case table instead of a grid (CSV or Parquet): one case per row, columns named as

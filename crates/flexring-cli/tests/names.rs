@@ -69,6 +69,7 @@ fn every_written_name_is_in_the_names_table() {
             flexring_sweep::Axis::parse("fz_n=1000").unwrap(),
             flexring_sweep::Axis::parse("preset=int1").unwrap(),
             flexring_sweep::Axis::parse("k_w=5e5").unwrap(),
+            flexring_sweep::Axis::parse("slip_angle_rad=0.01").unwrap(),
         ])
         .unwrap(),
         base: flexring_sweep::Base::new(flexring::Preset::Table2.params()),

@@ -50,6 +50,8 @@ pub use error::{Result, SweepError};
 pub use runner::{PROGRESS_EVERY, Sweep};
 pub use table::{Column, Table};
 
-pub use row::{FEATURE_COLUMNS, MAX_LIST_VALUES, ROW_COLUMNS, SweepOptions, SweepRow};
+pub use row::{
+    FEATURE_COLUMNS, LATERAL_COLUMNS, MAX_LIST_VALUES, ROW_COLUMNS, SweepOptions, SweepRow,
+};
 pub use spec::{Axis, Base, Cases, MAX_CASES, SWEEP_KEYS, SweepCase, SweepKey, Values};
 pub use worker::{SweepWorker, WARM_BLOCK};

@@ -92,6 +92,8 @@ pub struct SweepRow {
     pub load_steps: usize,
     /// The features of the sampled revolution, when asked.
     pub features: Option<Features>,
+    /// The lateral brush's results, when the case has a slip angle.
+    pub lateral: Option<flexring::lateral::LateralSummary>,
 }
 
 /// The names of [`SweepRow::values`], in order.
@@ -130,7 +132,35 @@ pub const FEATURE_COLUMNS: [&str; 9] = [
     "features_peak_to_peak_a_r_mps2",
 ];
 
+/// The names of [`SweepRow::lateral_values`], in order: the columns a sweep with a
+/// `slip_angle_rad` axis adds.
+pub const LATERAL_COLUMNS: [&str; 7] = [
+    "slip_angle_rad",
+    "fy_n",
+    "mz_nm",
+    "pneumatic_trail_m",
+    "cornering_stiffness_n_per_rad",
+    "aligning_stiffness_nm_per_rad",
+    "fx_combined_n",
+];
+
 impl SweepRow {
+    /// The values of [`LATERAL_COLUMNS`] (NaN without a slip angle).
+    pub fn lateral_values(&self) -> [f64; 7] {
+        let Some(l) = self.lateral else {
+            return [f64::NAN; 7];
+        };
+        [
+            l.slip_angle_rad,
+            l.fy_n,
+            l.mz_nm,
+            l.pneumatic_trail_m,
+            l.cornering_stiffness_n_per_rad,
+            l.aligning_stiffness_nm_per_rad,
+            l.fx_combined_n,
+        ]
+    }
+
     /// The values of [`ROW_COLUMNS`] (counts as floats).
     pub fn values(&self) -> [f64; 18] {
         [

@@ -7,8 +7,9 @@
 //! cold start, and the blocks are put back in order.
 
 use crate::{
-    Base, Cases, Column, FEATURE_COLUMNS, MAX_LIST_VALUES, ROW_COLUMNS, Result, SweepCase,
-    SweepError, SweepKey, SweepOptions, SweepRow, SweepWorker, Table, Values, WARM_BLOCK,
+    Base, Cases, Column, FEATURE_COLUMNS, LATERAL_COLUMNS, MAX_LIST_VALUES, ROW_COLUMNS, Result,
+    SweepCase, SweepError, SweepKey, SweepOptions, SweepRow, SweepWorker, Table, Values,
+    WARM_BLOCK,
 };
 use rayon::prelude::*;
 use std::ops::Range;
@@ -40,8 +41,17 @@ struct Block {
 }
 
 impl Sweep {
+    /// Whether the cases have a slip angle (a `slip_angle_rad` axis): the lateral brush runs.
+    fn lateral(&self) -> bool {
+        self.cases
+            .axes()
+            .iter()
+            .any(|a| a.key == SweepKey::SlipAngleRad)
+    }
+
     /// The names of the output columns, in order: `case` (the index), `preset` (if an axis),
-    /// the parameter axes' keys, [`ROW_COLUMNS`], with features [`FEATURE_COLUMNS`], with a
+    /// the parameter axes' keys, [`ROW_COLUMNS`], with a `slip_angle_rad` axis
+    /// [`LATERAL_COLUMNS`], with features [`FEATURE_COLUMNS`], with a
     /// signal `signal_` and its channels' columns (`signal_strain`, `signal_dz_m`,
     /// `signal_a_r_mps2` and `signal_a_t_mps2`), with curves `curve_w_m`, `curve_v_m`,
     /// `curve_strain`, and last `error`.
@@ -53,6 +63,9 @@ impl Sweep {
             }
         }
         c.extend(ROW_COLUMNS.iter().map(|s| s.to_string()));
+        if self.lateral() {
+            c.extend(LATERAL_COLUMNS.iter().map(|s| s.to_string()));
+        }
         if self.options.features {
             c.extend(FEATURE_COLUMNS.iter().map(|s| s.to_string()));
         }
@@ -91,6 +104,7 @@ impl Sweep {
                         slip: self.base.slip,
                         fx_n: None,
                         speed_kmh: self.base.speed_kmh,
+                        slip_angle_rad: None,
                     },
                     Err(e.to_string()),
                 ),
@@ -167,6 +181,19 @@ impl Sweep {
             } else {
                 Column::F64(it.collect())
             });
+        }
+        if self.lateral() {
+            for j in 0..LATERAL_COLUMNS.len() {
+                // An error row keeps its slip angle.
+                let value = |c: &SweepCase, r: &std::result::Result<SweepRow, String>| match r {
+                    Ok(row) => row.lateral_values()[j],
+                    Err(_) if j == 0 => c.slip_angle_rad.unwrap_or(f64::NAN),
+                    Err(_) => f64::NAN,
+                };
+                cols.push(Column::F64(
+                    cases().zip(rows()).map(|(c, r)| value(c, r)).collect(),
+                ));
+            }
         }
         if self.options.features {
             for j in 0..FEATURE_COLUMNS.len() {

@@ -20,6 +20,8 @@ pub enum SweepKey {
     SpeedKmh,
     /// A built-in parameter set.
     Preset,
+    /// Slip angle \[rad\] (ISO 8855): the lateral brush runs and its columns are added.
+    SlipAngleRad,
     /// A tire parameter ([`flexring::params::KEYS`]).
     Param(&'static str),
 }
@@ -33,6 +35,7 @@ impl SweepKey {
             "fx_n" => SweepKey::FxN,
             "speed_kmh" => SweepKey::SpeedKmh,
             "preset" => SweepKey::Preset,
+            "slip_angle_rad" => SweepKey::SlipAngleRad,
             other => match flexring::params::KEYS.iter().find(|k| **k == other) {
                 Some(k) => SweepKey::Param(k),
                 None => {
@@ -54,13 +57,21 @@ impl SweepKey {
             SweepKey::FxN => "fx_n",
             SweepKey::SpeedKmh => "speed_kmh",
             SweepKey::Preset => "preset",
+            SweepKey::SlipAngleRad => "slip_angle_rad",
             SweepKey::Param(k) => k,
         }
     }
 }
 
 /// The keys of a sweep axis that are not tire parameters.
-pub(super) const CASE_KEYS: [&str; 5] = ["fz_n", "slip", "fx_n", "speed_kmh", "preset"];
+pub(super) const CASE_KEYS: [&str; 6] = [
+    "fz_n",
+    "slip",
+    "fx_n",
+    "speed_kmh",
+    "preset",
+    "slip_angle_rad",
+];
 
 /// Every key a sweep axis may have: the case keys, then every tire parameter
 /// ([`flexring::params::KEYS`], the one list of them).
@@ -245,6 +256,8 @@ pub struct SweepCase {
     pub fx_n: Option<f64>,
     /// Rolling speed \[km/h\].
     pub speed_kmh: f64,
+    /// Slip angle \[rad\], when the sweep has that axis (the lateral brush runs).
+    pub slip_angle_rad: Option<f64>,
 }
 
 /// The cases of a sweep: a Cartesian product of axes or the rows of a table.
@@ -365,6 +378,7 @@ impl Cases {
             slip: base.slip,
             fx_n: None,
             speed_kmh: base.speed_kmh,
+            slip_angle_rad: None,
         };
         // The tire first: a preset replaces the base, then the overrides and parameters.
         for (a, axis) in self.axes.iter().enumerate() {
@@ -385,6 +399,7 @@ impl Cases {
                 SweepKey::Slip => c.slip = x,
                 SweepKey::FxN => c.fx_n = Some(x),
                 SweepKey::SpeedKmh => c.speed_kmh = x,
+                SweepKey::SlipAngleRad => c.slip_angle_rad = Some(x),
                 SweepKey::Param(k) => c.params.set(k, x)?,
                 SweepKey::Preset => {}
             }

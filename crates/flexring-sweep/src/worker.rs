@@ -28,6 +28,9 @@ struct Slot {
     grid: Option<flexring::response::GridEvaluator>,
     hint: Option<PatchHint>,
     peaks: PeakGrid,
+    /// The lateral brush of the cases with a slip angle, with the tire and speed it was
+    /// planned for (re-planned when they change).
+    lateral: Option<(Params, f64, flexring::lateral::LateralContact)>,
     used: u64,
 }
 
@@ -178,6 +181,7 @@ impl SweepWorker {
                     grid: None,
                     hint: None,
                     peaks: PeakGrid::new(config.modes)?,
+                    lateral: None,
                     used: 0,
                 };
                 if self.slots.len() < SLOTS {
@@ -321,7 +325,30 @@ impl SweepWorker {
             modes: summary.modes,
             load_steps: summary.load_steps,
             features: None,
+            lateral: None,
         };
+        if let Some(alpha) = case.slip_angle_rad {
+            let fresh = slot
+                .lateral
+                .as_ref()
+                .is_none_or(|(p, v, _)| *p != params || *v != case.speed_kmh);
+            if fresh {
+                let brush = flexring::lateral::LateralContact::new(
+                    &params,
+                    &flexring::lateral::LateralParams::of(&params),
+                    case.speed_kmh,
+                    slot.model.loads().capacity(),
+                )?;
+                slot.lateral = Some((params, case.speed_kmh, brush));
+            }
+            let (_, _, brush) = slot.lateral.as_mut().expect("planned above");
+            row.lateral = Some(brush.solve(
+                slot.model.loads(),
+                summary.patch_lead_rad,
+                load_case.slip,
+                alpha,
+            )?);
+        }
         if let Some(kind) = o.sampled() {
             let fresh = slot.plan.as_ref().is_none_or(|p| {
                 p.radius != params.radius

@@ -6,8 +6,10 @@
 use crate::params::{KEYS, UNITS};
 
 /// The suffixes and their units, longest first (so `_n_per_m2` wins over `_m2`, `_n`).
-const SUFFIXES: [(&str, &str); 17] = [
+const SUFFIXES: [(&str, &str); 19] = [
     ("_kg_per_m_s", "kg/(m s)"),
+    ("_nm_per_rad", "N m/rad"),
+    ("_n_per_rad", "N/rad"),
     ("_n_s_per_m2", "N s/m^2"),
     ("_m2_per_n", "m^2/N"),
     ("_n_per_m2", "N/m^2"),
@@ -28,8 +30,10 @@ const SUFFIXES: [(&str, &str); 17] = [
 
 /// Dimensionless names (their unit is `1`): a strain, a slip ratio, a ratio of forces, and
 /// names ending in them after an underscore (`peak_strain`, `features_strain`).
-const DIMENSIONLESS: [&str; 7] = [
+const DIMENSIONLESS: [&str; 8] = [
     "strain",
+    // The share of the patch's points that slide (the lateral brush).
+    "sliding_share",
     // A count of revolutions (`track_memory_revs`).
     "revs",
     "slip",
@@ -113,6 +117,13 @@ mod tests {
             ("n_gamma_n_rad", "rad"),
             ("pressure_n_per_m", "N/m"),
             ("my_nm", "N m"),
+            ("cornering_stiffness_n_per_rad", "N/rad"),
+            ("aligning_stiffness_nm_per_rad", "N m/rad"),
+            ("mz_nm", "N m"),
+            ("pneumatic_trail_m", "m"),
+            ("slip_angle_rad", "rad"),
+            ("theta_rad", "rad"),
+            ("sliding_share", "1"),
             ("a_r_mps2", "m/s^2"),
             ("speed_kmh", "km/h"),
             ("fz_se_n", "N"),
