@@ -267,6 +267,16 @@ pub(crate) struct SignalArgs {
     /// Also plot the signal against time (.svg or .png).
     #[arg(long, value_name = "FILE")]
     pub(crate) plot: Option<PathBuf>,
+    /// Slip angle [rad], ISO 8855: the lateral brush runs (its Fy, Mz in the summary) and the
+    /// sensor reads the out-of-plane ring too: the strain gauge at --sensor-offset-lat-m adds
+    /// its bending strain, with the column strain_diff (left minus right gauges at
+    /// +-offset) when the offset is not 0; the accelerometer adds the column a_y_mps2.
+    #[arg(long, value_name = "RAD")]
+    pub(crate) slip_angle_rad: Option<f64>,
+    /// The gauge's offset across the width from the centreline [m], positive to the left
+    /// (ISO y), within half the belt's width (with --slip-angle-rad).
+    #[arg(long, value_name = "M", default_value_t = 0.0)]
+    pub(crate) sensor_offset_lat_m: f64,
 }
 
 #[derive(Args)]

@@ -18,6 +18,8 @@ pub struct SignalRun {
     pub phi: Vec<f64>,
     pub ch1: Vec<f64>,
     pub ch2: Vec<f64>,
+    /// The lateral channels (`--slip-angle-rad`): `strain_diff`, `a_y_mps2`.
+    pub lateral: Vec<(&'static str, Vec<f64>)>,
     /// The rest of what made the record (sampling, noise, model), as `# key=value` lines.
     pub made_with: Vec<(String, String)>,
 }
@@ -53,19 +55,61 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
         sensor_offset_m: s.y,
     };
     let mut model = Model::new(&s.params, s.config)?;
-    let made = make_signal(
+    // Made clean, then the lateral parts added, then degraded: the noise is the record's.
+    let mut made = make_signal(
         &mut model,
         kind,
         &sampling,
         &s.case,
         Degradation {
-            noise: a.noise,
+            noise: None,
             seed: a.seed,
-            quantize: a.quantize,
+            quantize: None,
         },
     )?;
     let summary = made.summary;
-    let record = RunSummary::new(&summary, &model.contact_check(), s.y, &s.params, &s.source);
+    let mut record = RunSummary::new(&summary, &model.contact_check(), s.y, &s.params, &s.source);
+    let mut lateral = vec![];
+    if let Some(alpha) = a.slip_angle_rad {
+        let (mut brush, l) = flexring::lateral::LateralContact::of_solved(&model, &summary, alpha)?;
+        let r = sensor::lateral::lateral_readings(
+            &mut brush,
+            &s.params,
+            s.config.speed_kmh,
+            s.y,
+            a.sensor_offset_lat_m,
+            &made.phi_rad,
+        )?;
+        match kind {
+            SensorKind::Strain => {
+                for (e, d) in made.ch1.iter_mut().zip(&r.strain_lat) {
+                    *e += d;
+                }
+                if a.sensor_offset_lat_m != 0.0 {
+                    lateral.push(("strain_diff", r.strain_diff));
+                }
+            }
+            SensorKind::Accelerometer => lateral.push(("a_y_mps2", r.a_y_mps2)),
+            SensorKind::Laser => {}
+        }
+        record.lateral = Some(l);
+        record.lateral_params = Some(flexring::lateral::LateralParams::of(&s.params));
+    } else if a.sensor_offset_lat_m != 0.0 {
+        anyhow::bail!(
+            "--sensor-offset-lat-m {}: a lateral offset matters under a slip angle only: give --slip-angle-rad",
+            a.sensor_offset_lat_m
+        );
+    }
+    flexring::sensor::degrade(&mut made.ch1, &mut made.ch2, a.noise, a.seed, a.quantize)?;
+    for (k, (_, ch)) in lateral.iter_mut().enumerate() {
+        flexring::sensor::degrade(
+            ch,
+            &mut [],
+            a.noise,
+            a.seed.wrapping_add(1 + k as u64),
+            a.quantize,
+        )?;
+    }
     let mut made_with = vec![
         ("sample_rate_hz", format!("{:?}", a.sample_rate_hz)),
         ("revolutions", format!("{:?}", a.revolutions)),
@@ -78,6 +122,13 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
         ("load_steps", s.config.load_steps.to_string()),
         ("load", s.case.load.name().to_string()),
     ];
+    if let Some(alpha) = a.slip_angle_rad {
+        made_with.push(("slip_angle_rad", format!("{alpha:?}")));
+        made_with.push((
+            "sensor_offset_lat_m",
+            format!("{:?}", a.sensor_offset_lat_m),
+        ));
+    }
     match s.case.patch {
         flexring::PatchSpec::HalfAngle(v) => {
             made_with.push(("patch_half_angle_rad", format!("{v:?}")))
@@ -99,6 +150,7 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
         record,
         ch1: made.ch1,
         ch2: made.ch2,
+        lateral,
     })
 }
 
@@ -109,6 +161,7 @@ impl SignalRun {
             .iter()
             .zip([self.ch1.as_slice(), self.ch2.as_slice()])
             .map(|(c, v)| (c.column, v))
+            .chain(self.lateral.iter().map(|(c, v)| (*c, v.as_slice())))
             .collect()
     }
 
@@ -228,6 +281,13 @@ fn figure(run: &SignalRun) -> Figure {
         .iter()
         .zip([&run.ch1, &run.ch2])
         .map(|(c, v)| panel(c.label, v.iter().map(|x| x * c.display_scale).collect()))
+        .chain(run.lateral.iter().map(|(c, v)| match *c {
+            "strain_diff" => panel(
+                "strain left - right [µm/m]",
+                v.iter().map(|x| x * 1e6).collect(),
+            ),
+            _ => panel("a_y [m/s²]", v.clone()),
+        }))
         .collect();
     Figure::new(
         format!(

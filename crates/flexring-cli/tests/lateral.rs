@@ -108,3 +108,79 @@ fn lateral_errors_name_what_was_given() {
         assert!(out.stdout.is_empty(), "{args:?}");
     }
 }
+
+/// `signal --slip-angle-rad`: the gauge at a lateral offset adds its bending strain (half the
+/// left-minus-right pair's), the accelerometer adds a_y_mps2, the record says how it was
+/// made, and `estimate` still reads it (its in-plane channel).
+#[test]
+fn signal_with_a_slip_angle_records_the_lateral_channels() {
+    let dir = common::temp_dir("lateral-signal");
+    let base = [
+        "signal",
+        "--sensor",
+        "strain",
+        "--speed-kmh",
+        "60",
+        "--sample-rate-hz",
+        "2000",
+        "--revolutions",
+        "3",
+    ];
+    let rows = |text: &str| -> Vec<Vec<f64>> {
+        text.lines()
+            .filter(|l| !l.starts_with('#'))
+            .skip(1)
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect()
+    };
+    let plain = stdout_of(&flexring(&base));
+    let mut args = base.to_vec();
+    args.extend(["--slip-angle-rad", "0.03", "--sensor-offset-lat-m", "0.04"]);
+    let lat = stdout_of(&flexring(&args));
+    assert!(lat.contains("# slip_angle_rad=0.03") && lat.contains("# sensor_offset_lat_m=0.04"));
+    assert!(
+        lat.lines().any(|l| l == "t_s,phi_rad,strain,strain_diff"),
+        "{}",
+        &lat[..300]
+    );
+    let (p, l) = (rows(&plain), rows(&lat));
+    assert_eq!(p.len(), l.len());
+    let mut biggest = 0.0f64;
+    for (a, b) in p.iter().zip(&l) {
+        assert!((b[2] - a[2] - 0.5 * b[3]).abs() < 1e-15, "{a:?} {b:?}");
+        biggest = biggest.max(b[3].abs());
+    }
+    assert!(biggest > 1e-5, "a lateral strain: {biggest}");
+    // The accelerometer's lateral axis.
+    let acc = stdout_of(&flexring(&[
+        "signal",
+        "--sensor",
+        "accel",
+        "--speed-kmh",
+        "60",
+        "--sample-rate-hz",
+        "2000",
+        "--slip-angle-rad",
+        "0.03",
+    ]));
+    assert!(
+        acc.lines()
+            .any(|l| l == "t_s,phi_rad,a_r_mps2,a_t_mps2,a_y_mps2")
+    );
+    // The record reads back.
+    let rec = dir.join("lateral.csv");
+    std::fs::write(&rec, &lat).unwrap();
+    let out = flexring(&[
+        "estimate",
+        "--input",
+        rec.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

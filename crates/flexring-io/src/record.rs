@@ -6,13 +6,22 @@ use crate::reader;
 use std::path::Path;
 
 /// The columns a record may have.
-pub const RECORD_COLUMNS: [&str; 7] = [
-    "t_s", "phi_rad", "strain", "w_m", "dz_m", "a_r_mps2", "a_t_mps2",
+pub const RECORD_COLUMNS: [&str; 9] = [
+    "t_s",
+    "phi_rad",
+    "strain",
+    "w_m",
+    "dz_m",
+    "a_r_mps2",
+    "a_t_mps2",
+    // The lateral channels of `flexring signal --slip-angle-rad` (issue #27).
+    "strain_diff",
+    "a_y_mps2",
 ];
 
 /// The condition keys a record may give as `# key=value` lines or overrides. The pressure of
 /// the record is `p0_pa` (a condition with its unit, as `fz_n`; `p0` is the tire's key).
-pub const RECORD_CONDITIONS: [&str; 24] = [
+pub const RECORD_CONDITIONS: [&str; 26] = [
     "fz_n",
     "speed_kmh",
     "p0_pa",
@@ -39,6 +48,9 @@ pub const RECORD_CONDITIONS: [&str; 24] = [
     "load",
     "patch_half_angle_rad",
     "patch_length_m",
+    // A lateral record's (`flexring signal --slip-angle-rad`).
+    "slip_angle_rad",
+    "sensor_offset_lat_m",
 ];
 
 /// Reads a measurement record file ([`open_record`]: CSV, or Parquet with the

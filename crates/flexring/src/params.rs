@@ -681,6 +681,19 @@ impl Params {
         Ok(y)
     }
 
+    /// Checks a lateral sensor offset \[m\] (across the width from the centreline, ISO y:
+    /// positive to the left): finite and on the belt, `|y_lat| ≤ b/2`. Returns it.
+    pub fn check_sensor_offset_lat(&self, y_lat: f64) -> Result<f64> {
+        if !y_lat.is_finite() || y_lat.abs() > 0.5 * self.b {
+            return Err(Error::InvalidInput {
+                name: "sensor_offset_lat_m",
+                value: y_lat,
+                reason: "a lateral sensor offset must be finite and on the belt: |y| <= b/2",
+            });
+        }
+        Ok(y_lat)
+    }
+
     /// The default sensor offset: the inner liner, `y = −h/2` \[m\].
     pub fn inner_liner_offset(&self) -> f64 {
         -self.h / 2.0

@@ -403,3 +403,46 @@ fn extreme_stiffnesses_are_limits() {
         );
     }
 }
+
+/// The lateral sensor channels (L8)-(L10) against second differences of the solved u and θ.
+#[test]
+fn the_lateral_readings_are_the_rings_curvature_and_acceleration() {
+    use flexring::sensor::lateral::lateral_readings;
+    let p = Preset::Int1.params();
+    let (model, s) = solved(&p, 3000.0, 0.0);
+    let (mut brush, _) = LateralContact::of_solved(&model, &s, 0.03).unwrap();
+    let phi: Vec<f64> = (0..200).map(|i| -0.6 + 0.006 * i as f64).collect();
+    let (y, y_lat, kmh) = (p.inner_liner_offset(), 0.05, 60.0);
+    let r = lateral_readings(&mut brush, &p, kmh, y, y_lat, &phi).unwrap();
+    let h = 1e-3;
+    let at = |brush: &mut LateralContact, f: f64| {
+        let (mut u, mut t) = ([0.0; 3], [0.0; 3]);
+        brush.respond(&[f - h, f, f + h], &mut u, &mut t).unwrap();
+        (
+            (u[0] - 2.0 * u[1] + u[2]) / (h * h),
+            (t[0] - 2.0 * t[1] + t[2]) / (h * h),
+            t[1],
+        )
+    };
+    let omega = kmh / 3.6 / p.radius;
+    let (emax, amax) = (
+        r.strain_lat.iter().fold(0.0f64, |m, x| m.max(x.abs())),
+        r.a_y_mps2.iter().fold(0.0f64, |m, x| m.max(x.abs())),
+    );
+    for (j, f) in phi.iter().enumerate() {
+        let (u2, t2, t) = at(&mut brush, *f);
+        let kappa = u2 / (p.radius * p.radius) - t / p.radius;
+        assert!((r.strain_lat[j] + y_lat * kappa).abs() < 1e-3 * emax, "{f}");
+        assert_eq!(r.strain_diff[j], 2.0 * r.strain_lat[j]);
+        let a = omega * omega * (u2 - y * t2);
+        assert!(
+            (r.a_y_mps2[j] - a).abs() < 1e-3 * amax,
+            "{f}: {} vs {a}",
+            r.a_y_mps2[j]
+        );
+    }
+    assert!(
+        lateral_readings(&mut brush, &p, kmh, y, 0.2, &phi).is_err(),
+        "off the belt"
+    );
+}

@@ -80,6 +80,7 @@ use crate::math::parabolic_vertex;
 use core::f64::consts::PI;
 
 pub mod features;
+pub mod lateral;
 pub mod noise;
 #[cfg(feature = "std")]
 pub mod record;

@@ -458,4 +458,28 @@ impl LateralContact {
             theta_out,
         )
     }
+
+    /// [`LateralContact::respond`] with the second φ-derivatives of u \[m/rad²\] and θ
+    /// \[1/rad\] ([`LateralRing::respond_with_second`]): what the lateral sensor channels
+    /// need. Allocation-free.
+    pub fn respond_with_second(
+        &mut self,
+        phi_out: &[f64],
+        first: (&mut [f64], &mut [f64]),
+        second: (&mut [f64], &mut [f64]),
+    ) -> Result<()> {
+        let m = self.len;
+        let w = self.radius * self.dphi;
+        for i in 0..m {
+            self.work[i] = self.tau_y[i] * w;
+        }
+        self.ring.respond_with_second(
+            self.lever,
+            &self.phi[..m],
+            &self.work[..m],
+            phi_out,
+            first,
+            second,
+        )
+    }
 }

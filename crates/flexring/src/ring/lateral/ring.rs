@@ -184,21 +184,37 @@ impl LateralRing {
         u_out: &mut [f64],
         theta_out: &mut [f64],
     ) -> Result<()> {
+        self.project(lever, phi_in, forces)?;
+        self.evaluate(phi_out, 0, u_out, theta_out)
+    }
+
+    /// [`LateralRing::respond`] and the second derivatives along φ, `∂²u/∂φ²` \[m/rad²\] and
+    /// `∂²θ/∂φ²` \[1/rad\] (mode n times `−n²`), for the sensors' curvature and acceleration.
+    /// Allocation-free.
+    #[allow(clippy::too_many_arguments)]
+    pub fn respond_with_second(
+        &mut self,
+        lever: f64,
+        phi_in: &[f64],
+        forces: &[f64],
+        phi_out: &[f64],
+        (u_out, theta_out): (&mut [f64], &mut [f64]),
+        (u_pp_out, theta_pp_out): (&mut [f64], &mut [f64]),
+    ) -> Result<()> {
+        self.project(lever, phi_in, forces)?;
+        self.evaluate(phi_out, 0, u_out, theta_out)?;
+        self.evaluate(phi_out, 2, u_pp_out, theta_pp_out)
+    }
+
+    /// The modal loads of the point forces (with their lever's moments) times `H_n`, into
+    /// `work`, scaled by `ε_n/(πR)`.
+    fn project(&mut self, lever: f64, phi_in: &[f64], forces: &[f64]) -> Result<()> {
         if phi_in.len() != forces.len() {
             return Err(Error::BufferLength {
                 name: "forces",
                 expected: phi_in.len(),
                 got: forces.len(),
             });
-        }
-        for (name, len) in [("u_out", u_out.len()), ("theta_out", theta_out.len())] {
-            if len != phi_out.len() {
-                return Err(Error::BufferLength {
-                    name,
-                    expected: phi_out.len(),
-                    got: len,
-                });
-            }
         }
         for (n, w) in self.work.iter_mut().enumerate() {
             let mut q: C = (0.0, 0.0);
@@ -219,6 +235,26 @@ impl LateralRing {
                 (eps * (tu.0 + tm.0), eps * (tu.1 + tm.1)),
             ];
         }
+        Ok(())
+    }
+
+    /// The `order`-th φ-derivative (0 or 2) of u and θ at `phi_out` from `work`.
+    fn evaluate(
+        &self,
+        phi_out: &[f64],
+        order: u32,
+        u_out: &mut [f64],
+        theta_out: &mut [f64],
+    ) -> Result<()> {
+        for (name, len) in [("u_out", u_out.len()), ("theta_out", theta_out.len())] {
+            if len != phi_out.len() {
+                return Err(Error::BufferLength {
+                    name,
+                    expected: phi_out.len(),
+                    got: len,
+                });
+            }
+        }
         for ((phi, u), t) in phi_out
             .iter()
             .zip(u_out.iter_mut())
@@ -228,8 +264,9 @@ impl LateralRing {
             for (n, w) in self.work.iter().enumerate() {
                 let a = n as f64 * phi;
                 let (c, s) = (cos(a), sin(a));
-                su += w[0].0 * c - w[0].1 * s;
-                st += w[1].0 * c - w[1].1 * s;
+                let f = if order == 2 { -((n * n) as f64) } else { 1.0 };
+                su += f * (w[0].0 * c - w[0].1 * s);
+                st += f * (w[1].0 * c - w[1].1 * s);
             }
             *u = su;
             *t = st;

@@ -1,0 +1,71 @@
+//! The lateral channels of the inner-liner sensors (issue #27): what a strain gauge off the
+//! centreline, a pair of gauges and an accelerometer's lateral axis read under a slip angle.
+//!
+//! From the out-of-plane ring's `u(φ)`, `θ(φ)` ([`crate::ring::lateral`], eq. L1), steady in
+//! the fixed frame, read by a sensor passing at `φ_s(t) = φ_mount + Ω t`:
+//!
+//! ```text
+//! κ        = u_ss − θ/R = (∂²u/∂φ²)/R² − θ/R                    [1/m]   eq. (L1)
+//! ε_lat    = −y_lat κ                                           [-]     (L8)
+//! ε(+y_lat) − ε(−y_lat) = −2 y_lat κ                             [-]     (L9)
+//! a_y      = Ω² ∂²(u − y θ)/∂φ²                                 [m/s²]  (L10)
+//! ```
+//!
+//! - `y_lat` \[m\]: the gauge's offset across the width from the centreline, positive to the
+//!   left (ISO y); (L8) is the circumferential strain of out-of-plane bending there, added to
+//!   the in-plane strain of eq. (2); (L9) is a left-minus-right pair of gauges at ±y_lat, in
+//!   which the in-plane strain cancels.
+//! - `y` \[m\]: the sensor's radial offset (−h/2 at the inner liner); the twist θ moves the
+//!   point at `y e_r` by `−θ y` along `e_y`, so the liner moves by `u + θ h/2`.
+//! - `Ω = V/R` \[rad/s\]; the material moves at Ω through the steady field, so the
+//!   acceleration is `Ω² ∂²/∂φ²` of the point's lateral displacement (first order; the axle
+//!   is horizontal, so gravity has no lateral part).
+
+use crate::lateral::LateralContact;
+use crate::{Params, Result};
+use alloc::vec;
+use alloc::vec::Vec;
+
+/// The lateral readings at a sensor's angles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LateralReadings {
+    /// The strain of out-of-plane bending at the gauge's lateral offset, (L8) \[-\].
+    pub strain_lat: Vec<f64>,
+    /// Left minus right gauges at ±y_lat, (L9) \[-\] (the record column `strain_diff`).
+    pub strain_diff: Vec<f64>,
+    /// The lateral acceleration of the sensor point, (L10) \[m/s²\] (`a_y_mps2`).
+    pub a_y_mps2: Vec<f64>,
+}
+
+/// The lateral readings at the fixed-frame angles `phi` \[rad\] of the solved brush `brush`
+/// on the tire `params`, rolling at `speed_kmh`, for a sensor at radial offset `y` \[m\] and
+/// lateral offset `y_lat` \[m\] (checked: `|y_lat| ≤ b/2`). Allocates the readings.
+pub fn lateral_readings(
+    brush: &mut LateralContact,
+    params: &Params,
+    speed_kmh: f64,
+    y: f64,
+    y_lat: f64,
+    phi: &[f64],
+) -> Result<LateralReadings> {
+    let y = params.check_sensor_offset(y)?;
+    let y_lat = params.check_sensor_offset_lat(y_lat)?;
+    crate::rules::SPEED_KMH.check(speed_kmh)?;
+    let n = phi.len();
+    let (mut u, mut t, mut u2, mut t2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    brush.respond_with_second(phi, (&mut u, &mut t), (&mut u2, &mut t2))?;
+    let r = params.radius;
+    let omega = crate::kmh_to_mps(speed_kmh) / r;
+    let mut out = LateralReadings {
+        strain_lat: vec![0.0; n],
+        strain_diff: vec![0.0; n],
+        a_y_mps2: vec![0.0; n],
+    };
+    for j in 0..n {
+        let kappa = u2[j] / (r * r) - t[j] / r;
+        out.strain_lat[j] = -y_lat * kappa;
+        out.strain_diff[j] = -2.0 * y_lat * kappa;
+        out.a_y_mps2[j] = omega * omega * (u2[j] - y * t2[j]);
+    }
+    Ok(out)
+}
