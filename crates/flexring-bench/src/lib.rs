@@ -347,3 +347,79 @@ impl TrackCase {
         revs
     }
 }
+
+/// The lateral estimate case of BENCHMARKS.md (#27): table2 on the unilateral contact at
+/// 3000 N, 60 km/h, one revolution of a left-minus-right gauge pair at ±4 cm under a
+/// 0.02 rad slip angle at 10 kHz, 0.5 % noise; the in-plane case known, 30 harmonics.
+#[derive(Debug)]
+pub struct LateralCase {
+    model: flexring::Model,
+    summary: flexring::Summary,
+    phi: Vec<f64>,
+    revs: Vec<Vec<f64>>,
+    est: flexring::inverse::lateral::LateralEstimator,
+    next: usize,
+}
+
+/// The gauge pair of [`LateralCase`].
+const LATERAL_CHANNEL: flexring::inverse::lateral::LateralChannel =
+    flexring::inverse::lateral::LateralChannel::StrainDiff { y_lat: 0.04 };
+
+impl LateralCase {
+    /// Sets the case up (allocates).
+    pub fn new() -> Result<LateralCase> {
+        use flexring::lateral::LateralContact;
+        let p = Preset::Table2.params();
+        let kmh = 60.0;
+        let mut model = flexring::Model::new(&p, flexring::ModelConfig::converged(&p, kmh))?;
+        let summary = model.solve(&flexring::LoadCase::default())?;
+        let (mut brush, _) = LateralContact::of_solved(&model, &summary, 0.02)?;
+        let n = (10_000.0 * 2.0 * std::f64::consts::PI * p.radius / (kmh / 3.6)) as usize;
+        let phi: Vec<f64> = (0..n)
+            .map(|j| -std::f64::consts::PI + 2.0 * std::f64::consts::PI * j as f64 / n as f64)
+            .collect();
+        let r = flexring::sensor::lateral::lateral_readings(
+            &mut brush,
+            &p,
+            kmh,
+            p.inner_liner_offset(),
+            0.04,
+            &phi,
+        )?;
+        let peak = r.strain_diff.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut revs = vec![];
+        for s in 0..8 {
+            let mut x = r.strain_diff.clone();
+            flexring::sensor::add_noise(&mut x, 0.005 * peak, s)?;
+            revs.push(x);
+        }
+        let in_contact = model
+            .loads()
+            .pressure()
+            .iter()
+            .filter(|q| **q > 0.0)
+            .count();
+        let est = flexring::inverse::lateral::LateralEstimator::new(&p, kmh, in_contact, 30)?;
+        Ok(LateralCase {
+            model,
+            summary,
+            phi,
+            revs,
+            est,
+            next: 0,
+        })
+    }
+
+    /// Estimates the next revolution's slip angle and Fy.
+    pub fn run(&mut self) -> Result<flexring::inverse::lateral::LateralEstimate> {
+        self.next = (self.next + 1) % self.revs.len();
+        self.est.estimate(
+            self.model.loads(),
+            self.summary.patch_lead_rad,
+            self.summary.slip,
+            LATERAL_CHANNEL,
+            &self.phi,
+            &self.revs[self.next],
+        )
+    }
+}

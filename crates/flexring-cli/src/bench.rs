@@ -175,10 +175,11 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     let mut estimate_uni = EstimateCase::with_load(flexring::LoadModel::Unilateral)?;
     let mut stream = StreamCase::new()?;
     let track = flexring_bench::TrackCase::new()?;
+    let mut lateral = flexring_bench::LateralCase::new()?;
     let stream_samples = samples.div_ceil(20).max(3);
     let sweep_samples = samples.div_ceil(20).max(3);
     let bar = ProgressBar::new(
-        (11 * samples
+        (12 * samples
             + direct_samples
             + stream_samples
             + 3 * stream_samples.max(TRACK_PAIRS / 3)
@@ -197,6 +198,10 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
     bar.set_message("patch solve");
     let patch = median_ns(samples, 100, &bar, || {
         black_box(case.run_patch_solve().expect("reference patch solves"));
+    });
+    bar.set_message("lateral estimate");
+    let lateral_ns = median_ns(samples, 20, &bar, || {
+        black_box(lateral.run().expect("the lateral case estimates"));
     });
     bar.set_message("unilateral case");
     let uni = median_ns(samples, 10, &bar, || {
@@ -359,6 +364,8 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
                 "sweep_signal_case": SWEEP_SIGNAL_CASE,
                 "sweep_unilateral_cases_per_s": 1e9 / sweep_uni,
                 "sweep_unilateral_case": SWEEP_UNILATERAL_CASE,
+                "estimate_lateral_warm_ns": lateral_ns,
+                "estimate_lateral_case": "table2, the unilateral contact, 3000 N, 60 km/h, a gauge pair at +-4 cm (strain_diff), slip angle 0.02 rad, 10 kHz, 0.5 % noise, 30 harmonics, the in-plane case known; per revolution (the measured harmonics, the linear start, Gauss-Newton steps of two brush solves each)",
                 "fmu_sensor_new_load_ns": fmu_new_load,
                 "fmu_case": "the sensor FMU (table2, 121 modes, the unilateral contact), a new fz_n at every 0.1 ms step",
             })
@@ -376,6 +383,9 @@ pub fn run(json: bool, samples: usize) -> Result<()> {
         println!("direct triple sum  {direct:>14.0} ns");
         println!("ratio              {ratio:>14.0} x");
         println!("patch solve        {patch:>14.0} ns");
+        println!(
+            "lateral estimate   {lateral_ns:>14.0} ns  (table2, unilateral, 3000 N, gauge pair, 0.02 rad, per revolution)"
+        );
         println!(
             "unilateral case    {uni:>14.0} ns  (int1, 4500-5500 N, 120 modes, >= {points} points in contact; general solver, Winkler tread)"
         );

@@ -446,3 +446,27 @@ fn the_lateral_readings_are_the_rings_curvature_and_acceleration() {
         "off the belt"
     );
 }
+
+/// The brush's kernel table against the series it tabulates, at off-grid angles.
+#[test]
+fn the_kernel_table_is_the_series() {
+    for preset in Preset::ALL {
+        let p = preset.damped_params();
+        let ring = LateralRing::new(
+            &p,
+            &LateralParams::of(&p),
+            80.0,
+            flexring::config::LATERAL_MODES,
+        )
+        .unwrap();
+        let lever = 0.5 * p.h + p.t_t;
+        let table = ring.kernel_table(lever, 1.2, 4096);
+        let scale = ring.kernel(lever, 0.0).abs();
+        for k in 0..997 {
+            let d = -1.19 + 2.38 * k as f64 / 997.0 + 1.234e-5;
+            let (a, b) = (table.at(d).unwrap(), ring.kernel(lever, d));
+            assert!((a - b).abs() < 1e-8 * scale, "{preset:?} {d}: {a} vs {b}");
+        }
+        assert!(table.at(1.5).is_none() && table.at(-1.5).is_none());
+    }
+}

@@ -1,7 +1,7 @@
 //! The lateral brush on the solved contact pressure, with combined slip and a flexible
 //! carcass.
 
-use super::{LateralParams, LateralRing};
+use super::{KernelTable, LateralParams, LateralRing};
 use crate::contact::Loads;
 use crate::linalg::{lu_factor, lu_solve};
 use crate::math::{hypot, tan};
@@ -11,6 +11,14 @@ use alloc::vec::Vec;
 
 /// The most load points of the lateral brush (its dense system is `n²` numbers).
 const MAX_POINTS: usize = 2000;
+
+/// The half-span of the contact kernel's table \[rad\]: differences of angles in a patch of
+/// half-angle up to 0.6 rad (some 3 times a passenger tire's at its rated load); beyond it
+/// the series is summed.
+const KERNEL_SPAN_RAD: f64 = 1.2;
+
+/// The kernel table's intervals (a step of 5.9e-4 rad, a tenth of the brush's grid).
+const KERNEL_POINTS: usize = 4096;
 
 /// The most iterations of the stick-slip split of one solve.
 const MAX_ITERATIONS: usize = 100;
@@ -75,6 +83,7 @@ pub struct LateralSummary {
 #[derive(Debug, Clone)]
 pub struct LateralContact {
     ring: LateralRing,
+    table: KernelTable,
     radius: f64,
     lever: f64,
     k_y_tread: f64,
@@ -120,8 +129,11 @@ impl LateralContact {
             });
         }
         let n = capacity;
+        let lever = 0.5 * params.h + params.t_t;
+        let table = ring.kernel_table(lever, KERNEL_SPAN_RAD, KERNEL_POINTS);
         Ok(LateralContact {
             ring,
+            table,
             radius: params.radius,
             lever: 0.5 * params.h + params.t_t,
             k_y_tread: lateral.k_y_tread,
@@ -201,8 +213,8 @@ impl LateralContact {
 
     /// Solves the lateral brush at slip angle `slip_angle_rad` \[rad\] and slip ratio `slip`
     /// on the contact pressure of `loads` (a distributed fill of the in-plane model, on its
-    /// uniform grid) with leading edge `lead_rad` \[rad\] ([`crate::Summary::patch_lead_rad`]).
-    /// Allocation-free.
+    /// uniform grid) with leading edge `lead_rad` \[rad\] ([`crate::Summary::patch_lead_rad`]):
+    /// [`LateralContact::prepare`] then [`LateralContact::solve_prepared`]. Allocation-free.
     pub fn solve(
         &mut self,
         loads: &Loads,
@@ -211,6 +223,14 @@ impl LateralContact {
         slip_angle_rad: f64,
     ) -> Result<LateralSummary> {
         crate::rules::SLIP_ANGLE_RAD.check(slip_angle_rad)?;
+        self.prepare(loads, lead_rad, slip)?;
+        self.solve_prepared(slip_angle_rad)
+    }
+
+    /// Takes the patch of `loads` (the points in contact, their pressure, the leading edge
+    /// `lead_rad` \[rad\]) and the slip ratio `slip`, and fills the carcass kernel (L7) of
+    /// those points: what every slip angle on that patch shares. Allocation-free.
+    pub fn prepare(&mut self, loads: &Loads, lead_rad: f64, slip: f64) -> Result<()> {
         crate::rules::SLIP.check(slip)?;
         let (phi, q, dphi) = (loads.phi(), loads.pressure(), loads.dphi());
         // Only the points in contact carry a stress (a tabulated pressure's grid is wider
@@ -255,11 +275,25 @@ impl LateralContact {
         self.q[..m].copy_from_slice(q);
         for k in 0..2 * m - 1 {
             let delta = (k as f64 - (m - 1) as f64) * dphi;
-            self.kernel[k] = self.ring.kernel(self.lever, delta);
+            self.kernel[k] = self.kernel_at(delta);
         }
         for j in 0..m {
-            self.lead_kernel[j] = self.ring.kernel(self.lever, lead_rad - self.phi[j]);
+            self.lead_kernel[j] = self.kernel_at(lead_rad - self.phi[j]);
         }
+        Ok(())
+    }
+
+    /// Solves the prepared patch ([`LateralContact::prepare`]) at `slip_angle_rad` \[rad\]:
+    /// the stress, Fy, Mz, and the slopes at α = 0. Allocation-free.
+    pub fn solve_prepared(&mut self, slip_angle_rad: f64) -> Result<LateralSummary> {
+        crate::rules::SLIP_ANGLE_RAD.check(slip_angle_rad)?;
+        if self.len == 0 {
+            return Err(Error::InvalidChoice {
+                name: "loads",
+                reason: "no patch prepared: call prepare (or solve) first",
+            });
+        }
+        let m = self.len;
         let (c_alpha, c_mz) = self.slopes()?;
         let (fy, mz, fx, sliding, iterations) = self.run(tan(slip_angle_rad))?;
         let trail = if slip_angle_rad.abs() < SMALL_SLIP_ANGLE_RAD || fy == 0.0 {
@@ -297,6 +331,34 @@ impl LateralContact {
             }
         }
         Ok(out)
+    }
+
+    /// The stress alone at `slip_angle_rad` on the prepared patch (no slopes): `(Fy, Mz)`
+    /// \[N, N m\], the stress left in [`LateralContact::tau_y`]. What an estimator iterates
+    /// on. Allocation-free.
+    pub fn stress_at(&mut self, slip_angle_rad: f64) -> Result<(f64, f64)> {
+        crate::rules::SLIP_ANGLE_RAD.check(slip_angle_rad)?;
+        let (fy, mz, _, _, _) = self.run(tan(slip_angle_rad))?;
+        Ok((fy, mz))
+    }
+
+    /// The ring's harmonics n = 0..out.len() of `(u, θ)` under the last stress
+    /// ([`LateralRing::harmonics`]): `u = Re Σ U_n e^{inφ}`. Allocation-free.
+    pub fn harmonics(&mut self, out: &mut [[(f64, f64); 2]]) {
+        let m = self.len;
+        let w = self.radius * self.dphi;
+        for i in 0..m {
+            self.work[i] = self.tau_y[i] * w;
+        }
+        self.ring
+            .harmonics(self.lever, &self.phi[..m], &self.work[..m], out);
+    }
+
+    /// The contact kernel at `delta` \[rad\]: the table's, or the series beyond it.
+    fn kernel_at(&self, delta: f64) -> f64 {
+        self.table
+            .at(delta)
+            .unwrap_or_else(|| self.ring.kernel(self.lever, delta))
     }
 
     /// `G_ij − G_fj`: the carcass's lateral displacement at point i less that at the leading

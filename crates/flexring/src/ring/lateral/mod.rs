@@ -86,4 +86,4 @@ mod ring;
 
 pub use contact::{LateralContact, LateralSummary};
 pub use params::{LATERAL_KEYS, LateralParams};
-pub use ring::LateralRing;
+pub use ring::{KernelTable, LateralRing};

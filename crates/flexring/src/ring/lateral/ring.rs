@@ -27,6 +27,36 @@ fn div(a: C, b: C) -> C {
     }
 }
 
+/// [`LateralRing::kernel`] on a uniform grid, read by Catmull–Rom interpolation (its
+/// error, some 1e-9 of the kernel's range at the brush's grid, is checked in
+/// tests/lateral.rs).
+#[derive(Debug, Clone)]
+pub struct KernelTable {
+    span: f64,
+    h: f64,
+    values: Vec<f64>,
+}
+
+impl KernelTable {
+    /// The kernel at `delta` \[rad\], or None outside the table (less a step at each end).
+    pub fn at(&self, delta: f64) -> Option<f64> {
+        let x = (delta + self.span) / self.h;
+        let i = x.floor();
+        if !(i >= 1.0 && i + 2.0 < self.values.len() as f64) {
+            return None;
+        }
+        let (k, t) = (i as usize, x - i);
+        let v = &self.values;
+        Some(crate::math::catmull_rom(
+            v[k - 1],
+            v[k],
+            v[k + 1],
+            v[k + 2],
+            t,
+        ))
+    }
+}
+
 /// The out-of-plane ring of one tire at one speed: the inverse `H_n` of each mode's 2×2
 /// matrix of eq. (L3), n = 0..=modes (plan once, then any number of load cases).
 #[derive(Debug, Clone)]
@@ -172,6 +202,16 @@ impl LateralRing {
         u / (PI * self.radius)
     }
 
+    /// [`LateralRing::kernel`] tabulated on `points + 1` uniform angles over `[−span, span]`
+    /// \[rad\] (plan once: the brush then interpolates it for any patch).
+    pub fn kernel_table(&self, lever: f64, span: f64, points: usize) -> KernelTable {
+        let h = 2.0 * span / points as f64;
+        let values = (0..=points)
+            .map(|k| self.kernel(lever, -span + k as f64 * h))
+            .collect();
+        KernelTable { span, h, values }
+    }
+
     /// The response at `phi_out` to point forces `forces` \[N\] along `e_y` at `phi_in`, each
     /// applied `lever` \[m\] outward of the centreline: `u_out` \[m\], `theta_out` \[rad\].
     /// Allocation-free. An error if the lengths differ.
@@ -204,6 +244,41 @@ impl LateralRing {
         self.project(lever, phi_in, forces)?;
         self.evaluate(phi_out, 0, u_out, theta_out)?;
         self.evaluate(phi_out, 2, u_pp_out, theta_pp_out)
+    }
+
+    /// The harmonics n = 0..out.len() (at most the modes) of `(u, θ)` under point forces
+    /// `forces` \[N\] at `phi_in`, each `lever` \[m\] outward: `u = Re Σ U_n e^{inφ}` with
+    /// `out[n] = [U_n, Θ_n]` (as (re, im)). The phase factors by recurrence, so it costs a
+    /// complex product per force and harmonic. Allocation-free; extra entries are zeroed.
+    pub fn harmonics(&self, lever: f64, phi_in: &[f64], forces: &[f64], out: &mut [[C; 2]]) {
+        let k = out.len().min(self.h.len());
+        for o in out.iter_mut() {
+            *o = [(0.0, 0.0); 2];
+        }
+        // Q_n = Σ P_j e^{−inφ_j}, accumulated into out[n][0] first.
+        for (p, f) in phi_in.iter().zip(forces) {
+            let step: C = (cos(*p), -sin(*p));
+            let mut e: C = (1.0, 0.0);
+            for o in out[..k].iter_mut() {
+                o[0].0 += f * e.0;
+                o[0].1 += f * e.1;
+                e = mul(e, step);
+            }
+        }
+        for (n, o) in out[..k].iter_mut().enumerate() {
+            let q = o[0];
+            let hn = self.h[n];
+            let m = (-lever * q.0, -lever * q.1);
+            let u = mul(hn[0], q);
+            let um = mul(hn[1], m);
+            let t = mul(hn[2], q);
+            let tm = mul(hn[3], m);
+            let eps = if n == 0 { 0.5 } else { 1.0 } / (PI * self.radius);
+            *o = [
+                (eps * (u.0 + um.0), eps * (u.1 + um.1)),
+                (eps * (t.0 + tm.0), eps * (t.1 + tm.1)),
+            ];
+        }
     }
 
     /// The modal loads of the point forces (with their lever's moments) times `H_n`, into

@@ -1,0 +1,158 @@
+//! The lateral estimator (#27 item 4) on lateral records the sensor model made: the slip
+//! angle within 0.5 mrad and Fy within 2 % at 0.5 % noise, on every preset, for a gauge pair
+//! and for the lateral accelerometer; its standard error is honest; bad input is an error.
+
+use flexring::inverse::lateral::{LateralChannel, LateralEstimator};
+use flexring::lateral::LateralContact;
+use flexring::sensor::lateral::lateral_readings;
+use flexring::{LoadCase, Model, ModelConfig, Preset};
+
+const KMH: f64 = 60.0;
+
+fn record(
+    preset: Preset,
+    fz: f64,
+    alpha: f64,
+    channel: LateralChannel,
+    noise_share: f64,
+    seed: u64,
+) -> (Model, flexring::Summary, Vec<f64>, Vec<f64>, f64) {
+    let p = preset.params();
+    let mut model = Model::new(&p, ModelConfig::converged(&p, KMH)).unwrap();
+    let s = model
+        .solve(&LoadCase {
+            fz_n: fz,
+            ..LoadCase::default()
+        })
+        .unwrap();
+    let (mut brush, l) = LateralContact::of_solved(&model, &s, alpha).unwrap();
+    let n = 1200;
+    let phi: Vec<f64> = (0..n)
+        .map(|j| -std::f64::consts::PI + 2.0 * std::f64::consts::PI * j as f64 / n as f64)
+        .collect();
+    let (y, y_lat) = match channel {
+        LateralChannel::StrainDiff { y_lat } => (p.inner_liner_offset(), y_lat),
+        LateralChannel::AccelY { y } => (y, 0.0),
+    };
+    let r = lateral_readings(&mut brush, &p, KMH, y, y_lat, &phi).unwrap();
+    let mut x = match channel {
+        LateralChannel::StrainDiff { .. } => r.strain_diff,
+        LateralChannel::AccelY { .. } => r.a_y_mps2,
+    };
+    let peak = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if noise_share > 0.0 {
+        flexring::sensor::add_noise(&mut x, noise_share * peak, seed).unwrap();
+    }
+    (model, s, phi, x, l.fy_n)
+}
+
+#[test]
+fn lateral_records_are_estimated_back_on_every_preset() {
+    let mut table = vec![];
+    for preset in Preset::ALL {
+        let p = preset.params();
+        for channel in [
+            LateralChannel::StrainDiff { y_lat: 0.04 },
+            LateralChannel::AccelY {
+                y: p.inner_liner_offset(),
+            },
+        ] {
+            for (fz, alpha) in [
+                (1500.0, 0.01),
+                (3000.0, 0.02),
+                (4500.0, 0.005),
+                (3000.0, -0.015),
+            ] {
+                let (model, s, phi, x, fy) = record(preset, fz, alpha, channel, 0.005, 7);
+                let in_contact = model
+                    .loads()
+                    .pressure()
+                    .iter()
+                    .filter(|q| **q > 0.0)
+                    .count();
+                let mut e = LateralEstimator::new(&p, KMH, in_contact, 30).unwrap();
+                let r = e
+                    .estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
+                    .unwrap();
+                let (da, dfy) = (r.slip_angle_rad - alpha, (r.fy_n - fy) / fy);
+                table.push(format!(
+                    "{preset:?} {channel:?} Fz {fz} alpha {alpha}: {:.6} (se {:.2e}) Fy {:.1} vs {fy:.1} ({:+.3} %), {} steps",
+                    r.slip_angle_rad,
+                    r.slip_angle_se_rad,
+                    r.fy_n,
+                    100.0 * dfy,
+                    r.iterations
+                ));
+                assert!(da.abs() < 5e-4, "{}", table.last().unwrap());
+                assert!(dfy.abs() < 0.02, "{}", table.last().unwrap());
+                assert!(
+                    da.abs() < 6.0 * r.slip_angle_se_rad + 1e-6,
+                    "{}",
+                    table.last().unwrap()
+                );
+            }
+        }
+    }
+    eprintln!("{}", table.join("\n"));
+}
+
+#[test]
+fn a_clean_record_is_estimated_exactly() {
+    let p = Preset::Table2.params();
+    let channel = LateralChannel::StrainDiff { y_lat: 0.05 };
+    let (model, s, phi, x, fy) = record(Preset::Table2, 3000.0, 0.03, channel, 0.0, 0);
+    let n = model
+        .loads()
+        .pressure()
+        .iter()
+        .filter(|q| **q > 0.0)
+        .count();
+    let mut e = LateralEstimator::new(&p, KMH, n, 30).unwrap();
+    let r = e
+        .estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
+        .unwrap();
+    assert!((r.slip_angle_rad - 0.03).abs() < 1e-7, "{r:?}");
+    assert!((r.fy_n - fy).abs() < 1e-5 * fy.abs(), "{r:?}");
+}
+
+#[test]
+fn bad_lateral_input_is_an_error() {
+    let p = Preset::Table2.params();
+    let channel = LateralChannel::StrainDiff { y_lat: 0.04 };
+    let (model, s, phi, mut x, _) = record(Preset::Table2, 3000.0, 0.02, channel, 0.0, 0);
+    let n = model
+        .loads()
+        .pressure()
+        .iter()
+        .filter(|q| **q > 0.0)
+        .count();
+    let mut e = LateralEstimator::new(&p, KMH, n, 30).unwrap();
+    assert!(
+        e.estimate(
+            model.loads(),
+            s.patch_lead_rad,
+            s.slip,
+            channel,
+            &phi[..10],
+            &x[..10]
+        )
+        .is_err()
+    );
+    assert!(
+        e.estimate(
+            model.loads(),
+            s.patch_lead_rad,
+            s.slip,
+            LateralChannel::StrainDiff { y_lat: -1.0 },
+            &phi,
+            &x
+        )
+        .is_err()
+    );
+    x[5] = f64::NAN;
+    assert!(
+        e.estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
+            .is_err()
+    );
+    assert!(LateralEstimator::new(&p, KMH, n, 0).is_err());
+}
