@@ -18,8 +18,15 @@
 //! ([`crate::lateral::LateralContact::harmonics`]). The mean (n = 0) is left out: a gauge's
 //! offset drifts. The start is the linear one (`C_n(α) ≈ α C_n'(0)`, one solve at a small
 //! α), then Gauss–Newton steps whose derivative is the secant of the last two solves (one
-//! brush solve a step), until the step is below a hundredth of the standard error. The standard error is `σ_h/√(Σ|∂C_n/∂α|²)`, `σ_h² = RSS/(2K − 1)` the
-//! residual's variance per real harmonic component; Fy's is `|∂Fy/∂α|` times it.
+//! brush solve a step, its stick-slip split started from the last), until the step is below
+//! a tenth of the standard error. The standard error is `σ_h/√(Σ|∂C_n/∂α|²)`,
+//! `σ_h² = RSS/(2K − 1)` the residual's variance per real harmonic component; Fy's is
+//! `|∂Fy/∂α|` times it.
+//!
+//! Cost (table2, 62 points in contact, 1130 samples, 30 harmonics; BENCHMARKS.md): the
+//! measured harmonics `N·K` complex products, the patch's all-adhering factorisation
+//! `2M³/3` once, then per brush solve a `2M²` back-substitution per stick-slip iteration
+//! (the sliding points by their Schur complement), some five solves a revolution.
 
 use crate::lateral::{LateralContact, LateralParams};
 use crate::math::{cos, sin, sqrt};
@@ -211,7 +218,7 @@ impl LateralEstimator {
         prev_fy = self.last_fy;
         loop {
             iterations += 1;
-            let (f, m) = self.predict(channel, alpha, false)?;
+            let (f, m) = self.predict(channel, alpha, true)?;
             (fy, mz) = (f, m);
             let h = alpha - prev_alpha;
             dfy = (fy - prev_fy) / h;
@@ -235,8 +242,8 @@ impl LateralEstimator {
             }
             let step = jr / j2;
             let se = sqrt(rss / dof / j2);
-            if step.abs() < (1e-2 * se).max(1e-10) || iterations >= MAX_STEPS {
-                // The last step is within a hundredth of the standard error: take it, with
+            if step.abs() < (0.1 * se).max(1e-10) || iterations >= MAX_STEPS {
+                // The last step is within a tenth of the standard error: take it, with
                 // Fy and Mz to first order.
                 alpha = (alpha + step).clamp(-limit, limit);
                 fy += dfy * step;
@@ -277,22 +284,17 @@ impl LateralEstimator {
         Ok(out)
     }
 
-    /// The channel's model harmonics at α into `model` (or `shifted`), and `(Fy, Mz)`.
-    fn predict(
-        &mut self,
-        channel: LateralChannel,
-        alpha: f64,
-        shifted: bool,
-    ) -> Result<(f64, f64)> {
-        let (fy, mz) = self.brush.stress_at(alpha)?;
+    /// The channel's model harmonics at α into `model`, and `(Fy, Mz)`; the brush's
+    /// stick-slip split from all adhering, or from the last solve's when `warm`.
+    fn predict(&mut self, channel: LateralChannel, alpha: f64, warm: bool) -> Result<(f64, f64)> {
+        let (fy, mz) = if warm {
+            self.brush.stress_near(alpha)?
+        } else {
+            self.brush.stress_at(alpha)?
+        };
         self.brush.harmonics(&mut self.ring);
         let r = self.radius;
-        let out = if shifted {
-            &mut self.shifted
-        } else {
-            &mut self.model
-        };
-        for (n, (o, h)) in out.iter_mut().zip(&self.ring).enumerate() {
+        for (n, (o, h)) in self.model.iter_mut().zip(&self.ring).enumerate() {
             let n2 = (n * n) as f64;
             let (u, t) = (h[0], h[1]);
             *o = match channel {

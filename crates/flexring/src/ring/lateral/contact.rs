@@ -10,7 +10,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 /// The most load points of the lateral brush (its dense system is `n²` numbers).
-const MAX_POINTS: usize = 2000;
+const MAX_POINTS: usize = 1200;
 
 /// The half-span of the contact kernel's table \[rad\]: differences of angles in a patch of
 /// half-angle up to 0.6 rad (some 3 times a passenger tire's at its rated load); beyond it
@@ -105,6 +105,19 @@ pub struct LateralContact {
     lead_kernel: Vec<f64>,
     a: Vec<f64>,
     perm: Vec<usize>,
+    /// The all-adhering system `I + k w (G − G_f)` of the prepared patch, factored once.
+    full: Vec<f64>,
+    full_perm: Vec<usize>,
+    full_ready: bool,
+    /// Columns of its inverse for the points that slide (column j at `j·capacity`), made
+    /// when a point first slides on the patch.
+    inverse_columns: Vec<f64>,
+    column_ready: Vec<bool>,
+    /// The sliding points of an iteration, their Schur system and its solution.
+    slide_index: Vec<usize>,
+    schur: Vec<f64>,
+    schur_perm: Vec<usize>,
+    schur_rhs: Vec<f64>,
     rhs: Vec<f64>,
     work: Vec<f64>,
 }
@@ -125,7 +138,7 @@ impl LateralContact {
             return Err(Error::InvalidInput {
                 name: "load_steps",
                 value: capacity as f64,
-                reason: "the lateral brush solves its points densely: at most 2000",
+                reason: "the lateral brush solves its points densely: at most 1200",
             });
         }
         let n = capacity;
@@ -155,6 +168,15 @@ impl LateralContact {
             lead_kernel: vec![0.0; n],
             a: vec![0.0; n * n],
             perm: vec![0; n],
+            full: vec![0.0; n * n],
+            full_perm: vec![0; n],
+            full_ready: false,
+            inverse_columns: vec![0.0; n * n],
+            column_ready: vec![false; n],
+            slide_index: vec![0; n],
+            schur: vec![0.0; n * n],
+            schur_perm: vec![0; n],
+            schur_rhs: vec![0.0; n],
             rhs: vec![0.0; n],
             work: vec![0.0; n],
         })
@@ -270,6 +292,8 @@ impl LateralContact {
         self.len = m;
         self.dphi = dphi;
         self.lead = lead_rad;
+        self.full_ready = false;
+        self.column_ready[..m].fill(false);
         self.slip = slip;
         self.phi[..m].copy_from_slice(phi);
         self.q[..m].copy_from_slice(q);
@@ -342,6 +366,15 @@ impl LateralContact {
         Ok((fy, mz))
     }
 
+    /// [`LateralContact::stress_at`] with the stick-slip split started from the last
+    /// solve's on this patch (an estimator's next slip angle is near its last): the same
+    /// split wherever it settles on one, in fewer factorisations. Allocation-free.
+    pub fn stress_near(&mut self, slip_angle_rad: f64) -> Result<(f64, f64)> {
+        crate::rules::SLIP_ANGLE_RAD.check(slip_angle_rad)?;
+        let (fy, mz, _, _, _) = self.run_from(tan(slip_angle_rad), true)?;
+        Ok((fy, mz))
+    }
+
     /// The ring's harmonics n = 0..out.len() of `(u, θ)` under the last stress
     /// ([`LateralRing::harmonics`]): `u = Re Σ U_n e^{inφ}`. Allocation-free.
     pub fn harmonics(&mut self, out: &mut [[(f64, f64); 2]]) {
@@ -400,6 +433,111 @@ impl LateralContact {
         Ok((-fy, mz))
     }
 
+    /// Solves (L4)-(L7) for τ_y on the current stick-slip split at `tan α = t`, the sliding
+    /// points' stress `μ_d q_z dir` given: with `F = I + k w (G − G_f)` the all-adhering
+    /// system (factored once per patch) and `S` the sliding points,
+    /// `τ = F⁻¹b + F⁻¹E_S y`, `y` from the |S|×|S| system `(E_Sᵀ F⁻¹ E_S) y = σ_S − (F⁻¹b)_S`
+    /// (the adhering rows keep `Fτ = b`, the sliding ones get `τ = σ`). The columns
+    /// `F⁻¹ e_s` are made once per patch, when a point first slides. `2M²` a solve, plus
+    /// `2M²` per new sliding point and `|S|³/3`, where the dense solve was `2M³/3`.
+    fn solve_split(&mut self, t: f64) -> Result<()> {
+        let m = self.len;
+        let w = self.radius * self.dphi;
+        let k = self.k_y_tread;
+        if !self.full_ready {
+            for i in 0..m {
+                for j in 0..m {
+                    self.full[i * m + j] = k * w * self.relative(i, j);
+                }
+                self.full[i * m + i] += 1.0;
+            }
+            if !lu_factor(&mut self.full[..m * m], m, &mut self.full_perm[..m], 1e-14) {
+                return Err(Error::InvalidParameter {
+                    name: "k_y_tread",
+                    value: self.k_y_tread,
+                    reason: "the lateral brush's system is singular: bristles far stiffer than \
+                             the carcass under them (k_y_tread against ei_lat, gj, k_y)",
+                });
+            }
+            self.full_ready = true;
+        }
+        // x0 = F⁻¹ b (b zero on the sliding rows).
+        let mut n_slide = 0;
+        for i in 0..m {
+            if self.sliding[i] {
+                self.rhs[i] = 0.0;
+                self.slide_index[n_slide] = i;
+                n_slide += 1;
+            } else {
+                self.rhs[i] = -k * self.radius * (self.phi[i] - self.lead) * t;
+            }
+        }
+        self.tau_y[..m].copy_from_slice(&self.rhs[..m]);
+        lu_solve(
+            &self.full[..m * m],
+            m,
+            &self.full_perm[..m],
+            &mut self.tau_y[..m],
+            &mut self.work[..m],
+        );
+        if n_slide == 0 {
+            return Ok(());
+        }
+        let cap = self.capacity;
+        for a in 0..n_slide {
+            let s = self.slide_index[a];
+            if !self.column_ready[s] {
+                let col = &mut self.inverse_columns[s * cap..s * cap + m];
+                col.fill(0.0);
+                col[s] = 1.0;
+                lu_solve(
+                    &self.full[..m * m],
+                    m,
+                    &self.full_perm[..m],
+                    col,
+                    &mut self.work[..m],
+                );
+                self.column_ready[s] = true;
+            }
+        }
+        for a in 0..n_slide {
+            let sa = self.slide_index[a];
+            for b in 0..n_slide {
+                let sb = self.slide_index[b];
+                self.schur[a * n_slide + b] = self.inverse_columns[sb * cap + sa];
+            }
+            self.schur_rhs[a] = self.mu_d * self.q[sa] * self.dir[sa] - self.tau_y[sa];
+        }
+        let ns = n_slide;
+        if !lu_factor(
+            &mut self.schur[..ns * ns],
+            ns,
+            &mut self.schur_perm[..ns],
+            1e-14,
+        ) {
+            return Err(Error::InvalidParameter {
+                name: "k_y_tread",
+                value: self.k_y_tread,
+                reason: "the lateral brush's sliding points' system is singular",
+            });
+        }
+        lu_solve(
+            &self.schur[..ns * ns],
+            ns,
+            &self.schur_perm[..ns],
+            &mut self.schur_rhs[..ns],
+            &mut self.work[..ns],
+        );
+        for b in 0..ns {
+            let (sb, y) = (self.slide_index[b], self.schur_rhs[b]);
+            let col = &self.inverse_columns[sb * cap..sb * cap + m];
+            for (tau, z) in self.tau_y[..m].iter_mut().zip(col) {
+                *tau += y * z;
+            }
+        }
+        Ok(())
+    }
+
     /// LU-solves the assembled `a τ_y = rhs`.
     fn factor_and_solve(&mut self) -> Result<()> {
         let m = self.len;
@@ -424,30 +562,23 @@ impl LateralContact {
 
     /// One solve at `tan α = t`: (Fy, Mz, Fx, sliding points, iterations).
     fn run(&mut self, t: f64) -> Result<(f64, f64, f64, usize, usize)> {
+        self.run_from(t, false)
+    }
+
+    /// [`LateralContact::run`], the stick-slip split started from the last solve's when
+    /// `warm` (its points sliding in their directions) instead of all adhering.
+    fn run_from(&mut self, t: f64, warm: bool) -> Result<(f64, f64, f64, usize, usize)> {
         let m = self.len;
         let w = self.radius * self.dphi;
         let k = self.k_y_tread;
-        self.sliding[..m].fill(false);
-        self.dir[..m].fill(0.0);
+        if !warm {
+            self.sliding[..m].fill(false);
+            self.dir[..m].fill(0.0);
+        }
         let mut iterations = 0;
         loop {
             iterations += 1;
-            for i in 0..m {
-                let row = &mut self.a[i * m..(i + 1) * m];
-                if self.sliding[i] {
-                    row.fill(0.0);
-                    row[i] = 1.0;
-                    self.rhs[i] = self.mu_d * self.q[i] * self.dir[i];
-                } else {
-                    for (j, a) in row.iter_mut().enumerate() {
-                        *a = k * w * (self.kernel[i + m - 1 - j] - self.lead_kernel[j]);
-                        // (= k w relative(i, j), inlined: the row is borrowed)
-                    }
-                    row[i] += 1.0;
-                    self.rhs[i] = -k * self.radius * (self.phi[i] - self.lead) * t;
-                }
-            }
-            self.factor_and_solve()?;
+            self.solve_split(t)?;
             let mut changed = false;
             for i in 0..m {
                 let mut du = 0.0;
