@@ -326,6 +326,45 @@ typedef struct FlexringSummary {
 } FlexringSummary;
 
 /*
+ The lateral brush's results (ISO 8855 signs: a positive slip angle gives `fy_n < 0`,
+ `mz_nm > 0`), the keys of `flexring simulate --slip-angle-rad`.
+ */
+typedef struct FlexringLateral {
+  /*
+   Slip angle \[rad\].
+   */
+  double slip_angle_rad;
+  /*
+   Lateral force \[N\].
+   */
+  double fy_n;
+  /*
+   Self-aligning moment \[N m\].
+   */
+  double mz_nm;
+  /*
+   The combined brush's longitudinal force \[N\].
+   */
+  double fx_combined_n;
+  /*
+   Pneumatic trail `−Mz/Fy` \[m\] (the small-α limit at α = 0).
+   */
+  double pneumatic_trail_m;
+  /*
+   Cornering stiffness `−∂Fy/∂α` at α = 0 \[N/rad\].
+   */
+  double cornering_stiffness_n_per_rad;
+  /*
+   Aligning stiffness `∂Mz/∂α` at α = 0 \[N m/rad\].
+   */
+  double aligning_stiffness_nm_per_rad;
+  /*
+   Share of the patch's points that slide \[-\].
+   */
+  double sliding_share;
+} FlexringLateral;
+
+/*
  One revolution's estimate; standard errors are one sigma. The C layout of the core's
  `Estimate`, field for field (the JSON keys), with the flags as bits.
  */
@@ -543,6 +582,23 @@ enum FlexringStatus flexring_evaluate(const struct FlexringModel *model,
                                       double *w,
                                       double *v,
                                       double *strain);
+
+/*
+ Solves the lateral brush at `slip_angle_rad` \[rad\] on the model's last solve (its
+ pressure, patch and slip; the tire's out-of-plane keys, 0 meaning derived), as
+ `flexring simulate --slip-angle-rad` does, into `out` (may be NULL), and the carcass's
+ lateral displacement `u` \[m\] and twist `theta` \[rad\] at `n` angles `phi` \[rad\] into the
+ caller's buffers (`n` = 0: none; the pointers may then be NULL). Plans the brush each call
+ (allocates). Before any successful solve, with a concentrated load or a slip angle
+ outside (−π/2, π/2): `FLEXRING_STATUS_INVALID_ARGUMENT`.
+ */
+enum FlexringStatus flexring_lateral(const struct FlexringModel *model,
+                                     double slip_angle_rad,
+                                     const double *phi,
+                                     size_t n,
+                                     double *u,
+                                     double *theta,
+                                     struct FlexringLateral *out);
 
 /*
  Plans a sensor: `kind` (a `FlexringSensorKind` value), tire `params`, speed `speed_kmh` \[km/h\] > 0, modes 0..=`modes`

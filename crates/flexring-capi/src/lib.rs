@@ -17,7 +17,7 @@
 // The modules are declared in the order of the header: cbindgen emits the functions in the
 // order it reads them (this file, then each module in turn); each stands alone, as rustfmt
 // sorts adjacent declarations.
-// The layering is error < params < modes < model < sensor < estimator < stream < track: each uses only
+// The layering is error < params < modes < model < lateral < sensor < estimator < stream < track: each uses only
 // those before it (flexring-testkit's module-graph test checks that there is no cycle).
 mod modes;
 
@@ -26,6 +26,8 @@ mod error;
 mod params;
 
 mod model;
+
+mod lateral;
 
 mod sensor;
 
@@ -41,6 +43,7 @@ pub use estimator::{
     flexring_estimator_new, flexring_estimator_new_with, flexring_estimator_set_pressure,
     flexring_flag_name,
 };
+pub use lateral::{FlexringLateral, flexring_lateral};
 pub use model::{
     FlexringLoadCase, FlexringLoadModel, FlexringModel, FlexringPatchRule, FlexringSummary,
     flexring_evaluate, flexring_model_free, flexring_model_new, flexring_model_new_preset,

@@ -97,6 +97,8 @@ pub struct FlexringSummary {
 /// A model: modal basis and buffers for one parameter set, speed and number of modes.
 pub struct FlexringModel {
     pub(crate) model: Model,
+    /// The last successful solve's summary (the lateral brush runs on it).
+    pub(crate) last: Option<flexring::Summary>,
 }
 
 pub(crate) fn case_of(c: &FlexringLoadCase) -> Result<LoadCase, (FlexringStatus, String)> {
@@ -187,7 +189,7 @@ pub unsafe extern "C" fn flexring_model_new(
         // The default load model's solver, made here so that no solve allocates.
         model.prepare_unilateral().map_err(invalid)?;
         // SAFETY: checked non-null.
-        unsafe { *out = Box::into_raw(Box::new(FlexringModel { model })) };
+        unsafe { *out = Box::into_raw(Box::new(FlexringModel { model, last: None })) };
         Ok(())
     })
 }
@@ -233,8 +235,10 @@ pub unsafe extern "C" fn flexring_solve(
         non_null(model, "model")?;
         non_null(case, "case")?;
         // SAFETY: checked non-null; the caller owns both.
-        let (m, c) = unsafe { (&mut (*model).model, &*case) };
-        let s = m.solve(&case_of(c)?).map_err(invalid)?;
+        let (fm, c) = unsafe { (&mut *model, &*case) };
+        fm.last = None;
+        let s = fm.model.solve(&case_of(c)?).map_err(invalid)?;
+        fm.last = Some(s);
         if !out.is_null() {
             // SAFETY: checked non-null.
             unsafe { *out = summary_of(&s) };
