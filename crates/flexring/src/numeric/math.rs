@@ -19,6 +19,10 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     libm::atan2(y, x)
 }
 #[inline]
+pub(crate) fn floor(x: f64) -> f64 {
+    libm::floor(x)
+}
+#[inline]
 pub(crate) fn tan(x: f64) -> f64 {
     libm::tan(x)
 }

@@ -41,7 +41,7 @@ impl KernelTable {
     /// The kernel at `delta` \[rad\], or None outside the table (less a step at each end).
     pub fn at(&self, delta: f64) -> Option<f64> {
         let x = (delta + self.span) / self.h;
-        let i = x.floor();
+        let i = crate::math::floor(x);
         if !(i >= 1.0 && i + 2.0 < self.values.len() as f64) {
             return None;
         }
