@@ -149,6 +149,19 @@ fn bad_lateral_input_is_an_error() {
         )
         .is_err()
     );
+    // Half a revolution is refused.
+    let half = phi.len() / 2;
+    assert!(
+        e.estimate(
+            model.loads(),
+            s.patch_lead_rad,
+            s.slip,
+            channel,
+            &phi[..half],
+            &x[..half]
+        )
+        .is_err()
+    );
     x[5] = f64::NAN;
     assert!(
         e.estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)

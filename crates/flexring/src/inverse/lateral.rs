@@ -127,7 +127,8 @@ impl LateralEstimator {
     }
 
     /// Estimates the slip angle and Fy from one revolution `values` of `channel` at the
-    /// fixed-frame angles `phi` \[rad\] (uniform, one revolution), on the in-plane case of
+    /// fixed-frame angles `phi` \[rad\] (uniform, one revolution: checked by their first
+    /// harmonic, `|Σ e^{iφ_j}| ≤ 1e-3 N`), on the in-plane case of
     /// `loads` (the points in contact, their pressure), `lead_rad` \[rad\] and `slip`.
     pub fn estimate(
         &mut self,
@@ -174,8 +175,11 @@ impl LateralEstimator {
         for m in self.measured.iter_mut() {
             *m = (0.0, 0.0);
         }
+        // One revolution, uniform in φ: the samples' first harmonic of 1 vanishes.
+        let mut first = (0.0, 0.0);
         for (p, x) in phi.iter().zip(values) {
             let step = (cos(*p), -sin(*p));
+            first = (first.0 + step.0, first.1 + step.1);
             let mut e = (1.0, 0.0);
             for m in self.measured.iter_mut() {
                 m.0 += x * e.0;
@@ -186,6 +190,13 @@ impl LateralEstimator {
         for m in self.measured.iter_mut() {
             m.0 *= 2.0 / n_samples;
             m.1 *= 2.0 / n_samples;
+        }
+        if crate::math::hypot(first.0, first.1) > 1e-3 * n_samples {
+            return Err(Error::InvalidChoice {
+                name: "phi_rad",
+                reason: "the lateral estimator takes one whole revolution of samples, uniform \
+                         in angle",
+            });
         }
         self.brush.prepare(loads, lead_rad, slip)?;
         // The linear start.
