@@ -393,12 +393,7 @@ impl LateralCase {
             flexring::sensor::add_noise(&mut x, 0.005 * peak, s)?;
             revs.push(x);
         }
-        let in_contact = model
-            .loads()
-            .pressure()
-            .iter()
-            .filter(|q| **q > 0.0)
-            .count();
+        let in_contact = model.loads().points_in_contact();
         let est = flexring::inverse::lateral::LateralEstimator::new(&p, kmh, in_contact, 30)?;
         Ok(LateralCase {
             model,

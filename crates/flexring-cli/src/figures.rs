@@ -402,6 +402,18 @@ fn solve(c: &CurveDef) -> Result<Run> {
     run_case(&args).with_context(|| format!("case `flexring simulate {}`", c.args.join(" ")))
 }
 
+/// The curve's case with one more flag and value (a point of an Fx-slip or Fy-α curve).
+fn solve_at(c: &CurveDef, flag: &str, value: f64) -> Result<Run> {
+    let mut args = c.args.clone();
+    args.extend([flag.to_string(), value.to_string()]);
+    solve(&CurveDef {
+        args,
+        label: c.label.clone(),
+        color: c.color,
+        style: c.style,
+    })
+}
+
 /// Makes one figure: its data (CSV text) and plot.
 fn build(def: &FigureDef) -> Result<(Figure, String)> {
     let mut csv = String::new();
@@ -533,14 +545,7 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
             for c in &def.curves {
                 let (mut fy, mut mz, mut limit) = (vec![], vec![], vec![]);
                 for alpha in slip_angles() {
-                    let mut args = c.args.clone();
-                    args.extend(["--slip-angle-rad".to_string(), alpha.to_string()]);
-                    let r = solve(&CurveDef {
-                        args,
-                        label: c.label.clone(),
-                        color: c.color,
-                        style: c.style,
-                    })?;
+                    let r = solve_at(c, "--slip-angle-rad", alpha)?;
                     let l = r.record.lateral.context("a lateral run")?;
                     let _ = writeln!(csv, "{},{alpha:?},{:?},{:?}", c.label, l.fy_n, l.mz_nm);
                     fy.push(l.fy_n);
@@ -579,14 +584,7 @@ fn build(def: &FigureDef) -> Result<(Figure, String)> {
             for c in &def.curves {
                 let mut fx = vec![];
                 for slip in slips() {
-                    let mut args = c.args.clone();
-                    args.extend(["--slip".to_string(), slip.to_string()]);
-                    let r = solve(&CurveDef {
-                        args,
-                        label: c.label.clone(),
-                        color: c.color,
-                        style: c.style,
-                    })?;
+                    let r = solve_at(c, "--slip", slip)?;
                     let _ = writeln!(csv, "{},{slip:?},{:?}", c.label, r.record.summary.fx_n);
                     fx.push(r.record.summary.fx_n);
                 }

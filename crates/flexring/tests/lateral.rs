@@ -350,7 +350,7 @@ fn the_unilateral_pressure_carries_the_lateral_brush() {
         let mut model = Model::new(&p, ModelConfig::converged(&p, 0.0)).unwrap();
         let s = model.solve(&LoadCase::default()).unwrap();
         let loads = model.loads();
-        let in_contact = loads.pressure().iter().filter(|q| **q > 0.0).count();
+        let in_contact = loads.points_in_contact();
         let a = 0.5 * p.radius * (s.patch_trail_rad - s.patch_lead_rad);
         let mut rigid_c = LateralContact::new(&p, &rigid(&p), 0.0, in_contact).unwrap();
         let r0 = rigid_c.solve(loads, s.patch_lead_rad, 0.0, 0.0).unwrap();

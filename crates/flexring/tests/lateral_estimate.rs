@@ -64,12 +64,7 @@ fn lateral_records_are_estimated_back_on_every_preset() {
                 (3000.0, -0.015),
             ] {
                 let (model, s, phi, x, fy) = record(preset, fz, alpha, channel, 0.005, 7);
-                let in_contact = model
-                    .loads()
-                    .pressure()
-                    .iter()
-                    .filter(|q| **q > 0.0)
-                    .count();
+                let in_contact = model.loads().points_in_contact();
                 let mut e = LateralEstimator::new(&p, KMH, in_contact, 30).unwrap();
                 let r = e
                     .estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
@@ -101,12 +96,7 @@ fn a_clean_record_is_estimated_exactly() {
     let p = Preset::Table2.params();
     let channel = LateralChannel::StrainDiff { y_lat: 0.05 };
     let (model, s, phi, x, fy) = record(Preset::Table2, 3000.0, 0.03, channel, 0.0, 0);
-    let n = model
-        .loads()
-        .pressure()
-        .iter()
-        .filter(|q| **q > 0.0)
-        .count();
+    let n = model.loads().points_in_contact();
     let mut e = LateralEstimator::new(&p, KMH, n, 30).unwrap();
     let r = e
         .estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
@@ -120,12 +110,7 @@ fn bad_lateral_input_is_an_error() {
     let p = Preset::Table2.params();
     let channel = LateralChannel::StrainDiff { y_lat: 0.04 };
     let (model, s, phi, mut x, _) = record(Preset::Table2, 3000.0, 0.02, channel, 0.0, 0);
-    let n = model
-        .loads()
-        .pressure()
-        .iter()
-        .filter(|q| **q > 0.0)
-        .count();
+    let n = model.loads().points_in_contact();
     let mut e = LateralEstimator::new(&p, KMH, n, 30).unwrap();
     assert!(
         e.estimate(

@@ -208,6 +208,11 @@ impl Loads {
     pub fn pressure(&self) -> &[f64] {
         &self.q_z[..self.len]
     }
+    /// How many load points carry pressure (`q_z > 0`): the patch's points in contact, where
+    /// a tabulated pressure's grid is wider than its patch (the lateral brush's size).
+    pub fn points_in_contact(&self) -> usize {
+        self.pressure().iter().filter(|q| **q > 0.0).count()
+    }
     /// Brush stress τ_x at the load points \[N/m\], positive forward (eq. 10).
     pub fn tau_x(&self) -> &[f64] {
         &self.tau[..self.len]

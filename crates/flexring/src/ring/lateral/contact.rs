@@ -195,7 +195,7 @@ impl LateralContact {
     ) -> Result<(LateralContact, LateralSummary)> {
         let params = model.params();
         let loads = model.loads();
-        let in_contact = loads.pressure().iter().filter(|q| **q > 0.0).count();
+        let in_contact = loads.points_in_contact();
         let mut brush = LateralContact::new(
             params,
             &LateralParams::of(params),

@@ -282,7 +282,7 @@ impl LateralRing {
     }
 
     /// The modal loads of the point forces (with their lever's moments) times `H_n`, into
-    /// `work`, scaled by `ε_n/(πR)`.
+    /// `work`, scaled by `ε_n/(πR)`: [`LateralRing::harmonics`] over every mode.
     fn project(&mut self, lever: f64, phi_in: &[f64], forces: &[f64]) -> Result<()> {
         if phi_in.len() != forces.len() {
             return Err(Error::BufferLength {
@@ -291,25 +291,9 @@ impl LateralRing {
                 got: forces.len(),
             });
         }
-        for (n, w) in self.work.iter_mut().enumerate() {
-            let mut q: C = (0.0, 0.0);
-            for (p, f) in phi_in.iter().zip(forces) {
-                let a = n as f64 * p;
-                q.0 += f * cos(a);
-                q.1 -= f * sin(a);
-            }
-            let hn = self.h[n];
-            let m = (-lever * q.0, -lever * q.1);
-            let uu = mul(hn[0], q);
-            let um = mul(hn[1], m);
-            let tu = mul(hn[2], q);
-            let tm = mul(hn[3], m);
-            let eps = if n == 0 { 0.5 } else { 1.0 } / (PI * self.radius);
-            *w = [
-                (eps * (uu.0 + um.0), eps * (uu.1 + um.1)),
-                (eps * (tu.0 + tm.0), eps * (tu.1 + tm.1)),
-            ];
-        }
+        let mut work = core::mem::take(&mut self.work);
+        self.harmonics(lever, phi_in, forces, &mut work);
+        self.work = work;
         Ok(())
     }
 
