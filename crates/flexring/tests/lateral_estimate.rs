@@ -7,6 +7,9 @@ use flexring::lateral::LateralContact;
 use flexring::sensor::lateral::lateral_readings;
 use flexring::{LoadCase, Model, ModelConfig, Preset};
 
+#[global_allocator]
+static ALLOC: flexring_testkit::Counting = flexring_testkit::Counting;
+
 const KMH: f64 = 60.0;
 
 fn record(
@@ -153,4 +156,29 @@ fn bad_lateral_input_is_an_error() {
             .is_err()
     );
     assert!(LateralEstimator::new(&p, KMH, n, 0).is_err());
+}
+
+/// The estimator's revolution, and the brush's solve and response, allocate nothing once
+/// planned (the counting allocator).
+#[test]
+fn a_lateral_estimate_allocates_nothing() {
+    use flexring_testkit::allocations;
+    let p = Preset::Table2.params();
+    let channel = LateralChannel::StrainDiff { y_lat: 0.04 };
+    let (model, s, phi, x, _) = record(Preset::Table2, 3000.0, 0.02, channel, 0.005, 3);
+    let n = model.loads().points_in_contact();
+    let mut e = LateralEstimator::new(&p, KMH, n, 30).unwrap();
+    let (mut brush, _) = LateralContact::of_solved(&model, &s, 0.02).unwrap();
+    let (mut u, mut t) = (vec![0.0; phi.len()], vec![0.0; phi.len()]);
+    e.estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
+        .unwrap();
+    let count = allocations(|| {
+        e.estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
+            .unwrap();
+        brush
+            .solve(model.loads(), s.patch_lead_rad, s.slip, 0.03)
+            .unwrap();
+        brush.respond(&phi, &mut u, &mut t).unwrap();
+    });
+    assert_eq!(count, 0);
 }
