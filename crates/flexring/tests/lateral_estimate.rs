@@ -150,6 +150,13 @@ fn bad_lateral_input_is_an_error() {
         )
         .is_err()
     );
+    // So is a revolution whose angles are not uniform (one sample 1e-3 rad off).
+    let mut jittered = phi.clone();
+    jittered[7] += 1e-3;
+    let err = e
+        .estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &jittered, &x)
+        .unwrap_err();
+    assert!(err.to_string().contains("phi_rad"), "{err}");
     x[5] = f64::NAN;
     assert!(
         e.estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)

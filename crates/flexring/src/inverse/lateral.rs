@@ -24,21 +24,27 @@
 //! `|∂Fy/∂α|` times it.
 //!
 //! Cost (table2, 62 points in contact, 1130 samples, 30 harmonics; BENCHMARKS.md): the
-//! measured harmonics `N·K` complex products, the patch's all-adhering factorisation
-//! `2M³/3` once, then per brush solve a `2M²` back-substitution per stick-slip iteration
-//! (the sliding points by their Schur complement), some five solves a revolution.
+//! measured harmonics by Goertzel's recurrence (`3NK` flops, [`crate::numeric::dft`]), the
+//! patch's all-adhering factorisation `2M³/3` once, a column of its inverse (`2M²`) per point
+//! that slides, then per brush solve `M(|S| + 1)` and the sliding points' `|S|³/3` per
+//! stick-slip iteration ([`crate::lateral::LateralContact`]), some five solves a revolution.
 
 use crate::lateral::{LateralContact, LateralParams};
-use crate::math::{cos, sin, sqrt};
+use crate::math::sqrt;
 use crate::{Error, Params, Result};
 use alloc::vec;
 use alloc::vec::Vec;
+use core::f64::consts::PI;
 
 /// The most Gauss–Newton steps of one estimate.
 const MAX_STEPS: usize = 12;
 
 /// The slip angle of the linear start \[rad\].
 const START_RAD: f64 = 1e-4;
+
+/// How far a sample's angle may be from a uniform revolution's \[rad\] (a timing jitter of
+/// 1e-6 rad moves a harmonic by that share of the signal: far below a sensor's noise).
+const UNIFORM_TOLERANCE_RAD: f64 = 1e-6;
 
 /// The least secant step \[rad\].
 const DERIVATIVE_STEP_RAD: f64 = 1e-6;
@@ -127,8 +133,8 @@ impl LateralEstimator {
     }
 
     /// Estimates the slip angle and Fy from one revolution `values` of `channel` at the
-    /// fixed-frame angles `phi` \[rad\] (uniform, one revolution: checked by their first
-    /// harmonic, `|Σ e^{iφ_j}| ≤ 1e-3 N`), on the in-plane case of
+    /// fixed-frame angles `phi` \[rad\] (one revolution, uniform: `φ_j = φ₀ + jΔ`, `|NΔ| = 2π`,
+    /// each within 1e-6 rad), on the in-plane case of
     /// `loads` (the points in contact, their pressure), `lead_rad` \[rad\] and `slip`.
     pub fn estimate(
         &mut self,
@@ -170,33 +176,20 @@ impl LateralEstimator {
             }
             _ => {}
         }
-        // The measured harmonics, by recurrence of the phase factors.
-        let n_samples = phi.len() as f64;
-        for m in self.measured.iter_mut() {
-            *m = (0.0, 0.0);
-        }
-        // One revolution, uniform in φ: the samples' first harmonic of 1 vanishes.
-        let mut first = (0.0, 0.0);
-        for (p, x) in phi.iter().zip(values) {
-            let step = (cos(*p), -sin(*p));
-            first = (first.0 + step.0, first.1 + step.1);
-            let mut e = (1.0, 0.0);
-            for m in self.measured.iter_mut() {
-                m.0 += x * e.0;
-                m.1 += x * e.1;
-                e = (e.0 * step.0 - e.1 * step.1, e.0 * step.1 + e.1 * step.0);
-            }
-        }
-        for m in self.measured.iter_mut() {
-            m.0 *= 2.0 / n_samples;
-            m.1 *= 2.0 / n_samples;
-        }
-        if crate::math::hypot(first.0, first.1) > 1e-3 * n_samples {
-            return Err(Error::InvalidChoice {
+        // One revolution, uniform in φ: φ_j = φ₀ + jΔ with |NΔ| = 2π.
+        let n_samples = phi.len();
+        let dphi = crate::numeric::dft::uniform_step(phi, UNIFORM_TOLERANCE_RAD)
+            .filter(|d| (n_samples as f64 * d.abs() - 2.0 * PI).abs() <= UNIFORM_TOLERANCE_RAD)
+            .ok_or(Error::InvalidChoice {
                 name: "phi_rad",
                 reason: "the lateral estimator takes one whole revolution of samples, uniform \
                          in angle",
-            });
+            })?;
+        // The measured harmonics, by Goertzel's recurrence.
+        crate::numeric::dft::uniform_dft(values, phi[0], dphi, &mut self.measured);
+        let scale = 2.0 / n_samples as f64;
+        for m in self.measured.iter_mut() {
+            *m = (m.0 * scale, m.1 * scale);
         }
         self.brush.prepare(loads, lead_rad, slip)?;
         // The linear start.

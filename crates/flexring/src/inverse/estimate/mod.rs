@@ -40,7 +40,7 @@
 //! not allocate (checked by the counting-allocator test).
 
 use crate::inverse::lm::StopReason;
-use crate::math::{catmull_rom, cos, sin, sqrt};
+use crate::math::{catmull_rom, sin, sqrt};
 use crate::sensor::{SensorKind, extract_features, patch_peak};
 use crate::{Error, LoadModel, Model, ModelConfig, Params, Result};
 use alloc::vec;
@@ -600,36 +600,13 @@ impl Estimator {
     }
 
     /// The measured coefficients `C_n = (1/N) Σ_j y_j e^{−inφ_j}`, `φ_j = (j − peak)Δ`, into
-    /// `self.meas`, by Goertzel's recurrence per mode (3 flops per sample and mode; the modes
-    /// are the lanes of the inner loop, so it vectorises):
-    /// `X_k = Σ_j y_j e^{−ikΔj} = e^{−ikΔ(N−1)} (s_{N−1} − e^{−ikΔ} s_{N−2})`,
-    /// `s_j = y_j + 2cos(kΔ) s_{j−1} − s_{j−2}`.
+    /// `self.meas`, by Goertzel's recurrence ([`crate::numeric::dft::uniform_dft`]).
     fn measure(&mut self, signal: &[f64], peak: f64, dphi: f64) {
-        let n = signal.len();
         let m = self.cfg.modes + 1;
-        let phi0 = -peak * dphi;
-        let (c2, rest) = self.work[..3 * m].split_at_mut(m);
-        let (s1, s2) = rest.split_at_mut(m);
-        for k in 0..m {
-            c2[k] = 2.0 * cos(k as f64 * dphi);
-            s1[k] = 0.0;
-            s2[k] = 0.0;
-        }
-        for &v in signal {
-            for k in 0..m {
-                let s0 = v + c2[k] * s1[k] - s2[k];
-                s2[k] = s1[k];
-                s1[k] = s0;
-            }
-        }
-        let inv = 1.0 / n as f64;
-        for k in 0..m {
-            let w = k as f64 * dphi;
-            // s_{N−1} − e^{−iw} s_{N−2}, times e^{−ik(φ0 + Δ(N−1))}.
-            let (xr, xi) = (s1[k] - cos(w) * s2[k], sin(w) * s2[k]);
-            let ph = -(k as f64) * (phi0 + dphi * (n - 1) as f64);
-            let (c, sn) = (cos(ph), sin(ph));
-            self.meas[k] = ((xr * c - xi * sn) * inv, (xr * sn + xi * c) * inv);
+        crate::numeric::dft::uniform_dft(signal, -peak * dphi, dphi, &mut self.meas[..m]);
+        let inv = 1.0 / signal.len() as f64;
+        for c in self.meas[..m].iter_mut() {
+            *c = (c.0 * inv, c.1 * inv);
         }
     }
 

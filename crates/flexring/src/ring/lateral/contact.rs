@@ -109,6 +109,10 @@ pub struct LateralContact {
     full: Vec<f64>,
     full_perm: Vec<usize>,
     full_ready: bool,
+    /// `F⁻¹ b̂`, `b̂_i = −k R (φ_i − φ_f)`: the all-adhering stress per unit `tan α`.
+    adhering: Vec<f64>,
+    /// The sliding rows' residuals `η` of the last split (0 where a point adheres).
+    eta: Vec<f64>,
     /// Columns of its inverse for the points that slide (column j at `j·capacity`), made
     /// when a point first slides on the patch.
     inverse_columns: Vec<f64>,
@@ -171,6 +175,8 @@ impl LateralContact {
             full: vec![0.0; n * n],
             full_perm: vec![0; n],
             full_ready: false,
+            adhering: vec![0.0; n],
+            eta: vec![0.0; n],
             inverse_columns: vec![0.0; n * n],
             column_ready: vec![false; n],
             slide_index: vec![0; n],
@@ -434,12 +440,19 @@ impl LateralContact {
     }
 
     /// Solves (L4)-(L7) for τ_y on the current stick-slip split at `tan α = t`, the sliding
-    /// points' stress `μ_d q_z dir` given: with `F = I + k w (G − G_f)` the all-adhering
-    /// system (factored once per patch) and `S` the sliding points,
-    /// `τ = F⁻¹b + F⁻¹E_S y`, `y` from the |S|×|S| system `(E_Sᵀ F⁻¹ E_S) y = σ_S − (F⁻¹b)_S`
-    /// (the adhering rows keep `Fτ = b`, the sliding ones get `τ = σ`). The columns
-    /// `F⁻¹ e_s` are made once per patch, when a point first slides. `2M²` a solve, plus
-    /// `2M²` per new sliding point and `|S|³/3`, where the dense solve was `2M³/3`.
+    /// points' stress `σ_s = μ_d q_z dir` given. With `F = I + k w (G − G_f)` the all-adhering
+    /// system and `b̂_i = −k R (φ_i − φ_f)`, both the patch's, and `S` the sliding points:
+    ///
+    /// ```text
+    /// F τ = t b̂ + Σ_{s∈S} η_s e_s        (the adhering rows hold, the sliding ones get η_s)
+    /// τ = t z + Σ_s η_s c_s,   z = F⁻¹ b̂,   c_s = F⁻¹ e_s
+    /// (c_{s'})_s η_{s'} = σ_s − t z_s      (the |S|×|S| Schur system: τ_s = σ_s)
+    /// ```
+    ///
+    /// `F` is factored, and `z` solved, once per patch; a column `c_s` when its point first
+    /// slides on the patch. A split then costs `M(|S| + 1)` and `|S|³/3`, where the dense
+    /// solve was `2M³/3`. The adhesion stress (L4)-(L5) the split is checked with is then
+    /// `t b̂ − k w (G − G_f) τ = τ − η` (with η = 0 off S): no product with the kernel.
     fn solve_split(&mut self, t: f64) -> Result<()> {
         let m = self.len;
         let w = self.radius * self.dphi;
@@ -459,27 +472,27 @@ impl LateralContact {
                              the carcass under them (k_y_tread against ei_lat, gj, k_y)",
                 });
             }
+            for i in 0..m {
+                self.adhering[i] = -k * self.radius * (self.phi[i] - self.lead);
+            }
+            lu_solve(
+                &self.full[..m * m],
+                m,
+                &self.full_perm[..m],
+                &mut self.adhering[..m],
+                &mut self.work[..m],
+            );
             self.full_ready = true;
         }
-        // x0 = F⁻¹ b (b zero on the sliding rows).
         let mut n_slide = 0;
         for i in 0..m {
+            self.tau_y[i] = t * self.adhering[i];
+            self.eta[i] = 0.0;
             if self.sliding[i] {
-                self.rhs[i] = 0.0;
                 self.slide_index[n_slide] = i;
                 n_slide += 1;
-            } else {
-                self.rhs[i] = -k * self.radius * (self.phi[i] - self.lead) * t;
             }
         }
-        self.tau_y[..m].copy_from_slice(&self.rhs[..m]);
-        lu_solve(
-            &self.full[..m * m],
-            m,
-            &self.full_perm[..m],
-            &mut self.tau_y[..m],
-            &mut self.work[..m],
-        );
         if n_slide == 0 {
             return Ok(());
         }
@@ -530,6 +543,7 @@ impl LateralContact {
         );
         for b in 0..ns {
             let (sb, y) = (self.slide_index[b], self.schur_rhs[b]);
+            self.eta[sb] = y;
             let col = &self.inverse_columns[sb * cap..sb * cap + m];
             for (tau, z) in self.tau_y[..m].iter_mut().zip(col) {
                 *tau += y * z;
@@ -570,7 +584,6 @@ impl LateralContact {
     fn run_from(&mut self, t: f64, warm: bool) -> Result<(f64, f64, f64, usize, usize)> {
         let m = self.len;
         let w = self.radius * self.dphi;
-        let k = self.k_y_tread;
         if !warm {
             self.sliding[..m].fill(false);
             self.dir[..m].fill(0.0);
@@ -581,11 +594,9 @@ impl LateralContact {
             self.solve_split(t)?;
             let mut changed = false;
             for i in 0..m {
-                let mut du = 0.0;
-                for j in 0..m {
-                    du += self.relative(i, j) * w * self.tau_y[j];
-                }
-                let ty = -k * (self.radius * (self.phi[i] - self.lead) * t + du);
+                // The adhesion stress (L4)-(L5) under the solved τ: τ − η
+                // ([`LateralContact::solve_split`]).
+                let ty = self.tau_y[i] - self.eta[i];
                 let tx = self.k_x * self.slip * (self.phi[i] - self.lead);
                 let mag = hypot(tx, ty);
                 let slides = mag > self.mu_s * self.q[i];

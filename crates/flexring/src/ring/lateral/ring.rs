@@ -248,21 +248,32 @@ impl LateralRing {
 
     /// The harmonics n = 0..out.len() (at most the modes) of `(u, θ)` under point forces
     /// `forces` \[N\] at `phi_in`, each `lever` \[m\] outward: `u = Re Σ U_n e^{inφ}` with
-    /// `out[n] = [U_n, Θ_n]` (as (re, im)). The phase factors by recurrence, so it costs a
-    /// complex product per force and harmonic. Allocation-free; extra entries are zeroed.
+    /// `out[n] = [U_n, Θ_n]` (as (re, im)). On a uniform grid by Goertzel's recurrence
+    /// ([`crate::numeric::dft`], 3 flops per force and harmonic), else by the phase factors'
+    /// recurrence (a complex product per force and harmonic). Allocation-free; extra entries
+    /// are zeroed.
     pub fn harmonics(&self, lever: f64, phi_in: &[f64], forces: &[f64], out: &mut [[C; 2]]) {
         let k = out.len().min(self.h.len());
         for o in out.iter_mut() {
             *o = [(0.0, 0.0); 2];
         }
-        // Q_n = Σ P_j e^{−inφ_j}, accumulated into out[n][0] first.
-        for (p, f) in phi_in.iter().zip(forces) {
-            let step: C = (cos(*p), -sin(*p));
-            let mut e: C = (1.0, 0.0);
-            for o in out[..k].iter_mut() {
-                o[0].0 += f * e.0;
-                o[0].1 += f * e.1;
-                e = mul(e, step);
+        // Q_n = Σ P_j e^{−inφ_j}, into out[n][0] first: on a uniform grid (a brush's patch)
+        // by Goertzel's recurrence, else by recurrence of each point's phase factors.
+        let m = phi_in.len().min(forces.len());
+        let grid = crate::numeric::dft::uniform_step(&phi_in[..m], 1e-12);
+        if let Some(dphi) = grid {
+            crate::numeric::dft::uniform_dft_each(&forces[..m], phi_in[0], dphi, k, |n, x| {
+                out[n][0] = x
+            });
+        } else {
+            for (p, f) in phi_in.iter().zip(forces) {
+                let step: C = (cos(*p), -sin(*p));
+                let mut e: C = (1.0, 0.0);
+                for o in out[..k].iter_mut() {
+                    o[0].0 += f * e.0;
+                    o[0].1 += f * e.1;
+                    e = mul(e, step);
+                }
             }
         }
         for (n, o) in out[..k].iter_mut().enumerate() {
