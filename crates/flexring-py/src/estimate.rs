@@ -317,6 +317,8 @@ pub(crate) fn revolution_keys() -> Vec<String> {
         }),
         // The tracked keys' columns (`track_<key>`, `track_<key>_se`) follow these.
         track: None,
+        // Python's stream has no lateral channel yet.
+        lateral: None,
     };
     // serde_json's map is sorted; the first four keys lead, as the struct has them.
     let keys: Vec<String> = serde_json::to_value(&r)

@@ -105,3 +105,7 @@ pub const LATERAL_FOUNDATION_SHARE: f64 = 0.5;
 /// The modes of the out-of-plane ring's contact kernel ([`crate::ring::lateral`]): its
 /// point compliance falls as n⁻⁴, so the series is converged to some 1e-8 here.
 pub const LATERAL_MODES: usize = 256;
+
+/// The most load points of the lateral brush ([`crate::lateral::LateralContact`]): its
+/// dense system is `n²` numbers, four such buffers.
+pub const LATERAL_MAX_POINTS: usize = 1200;

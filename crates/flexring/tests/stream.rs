@@ -454,6 +454,7 @@ fn a_revolution_without_an_estimate_has_flags_and_an_error() {
             reason: "too short",
         }),
         track: None,
+        lateral: None,
     };
     let v: serde_json::Value = serde_json::to_value(&r).unwrap();
     assert_eq!(

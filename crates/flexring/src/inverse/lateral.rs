@@ -89,6 +89,11 @@ pub struct LateralEstimate {
 #[derive(Debug, Clone)]
 pub struct LateralEstimator {
     brush: LateralContact,
+    params: Params,
+    /// The speed the brush's ring was planned at \[km/h\] (it matters through the rolling
+    /// damping `c_w` only).
+    planned_kmh: f64,
+    capacity: usize,
     radius: f64,
     omega: f64,
     harmonics: usize,
@@ -121,6 +126,9 @@ impl LateralEstimator {
         let k = harmonics + 1;
         Ok(LateralEstimator {
             brush,
+            params: *params,
+            planned_kmh: speed_kmh,
+            capacity,
             radius: params.radius,
             omega: crate::kmh_to_mps(speed_kmh) / params.radius,
             harmonics,
@@ -132,10 +140,31 @@ impl LateralEstimator {
         })
     }
 
+    /// The rolling speed of the revolutions that follow \[km/h\] (the accelerometer's
+    /// `Ω²`). The ring depends on the speed through its rolling damping only: with
+    /// `c_w > 0`, a speed more than 2 % from the one planned re-plans the brush (which
+    /// allocates; with `c_w = 0`, the presets', nothing is re-planned).
+    pub fn set_speed(&mut self, speed_kmh: f64) -> Result<()> {
+        crate::rules::SPEED_KMH.check(speed_kmh)?;
+        self.omega = crate::kmh_to_mps(speed_kmh) / self.radius;
+        if self.params.c_w != 0.0
+            && (speed_kmh - self.planned_kmh).abs() > 0.02 * self.planned_kmh.max(1.0)
+        {
+            self.brush = LateralContact::new(
+                &self.params,
+                &LateralParams::of(&self.params),
+                speed_kmh,
+                self.capacity,
+            )?;
+            self.planned_kmh = speed_kmh;
+        }
+        Ok(())
+    }
+
     /// Estimates the slip angle and Fy from one revolution `values` of `channel` at the
     /// fixed-frame angles `phi` \[rad\] (one revolution, uniform: `φ_j = φ₀ + jΔ`, `|NΔ| = 2π`,
-    /// each within 1e-6 rad), on the in-plane case of
-    /// `loads` (the points in contact, their pressure), `lead_rad` \[rad\] and `slip`.
+    /// each within 1e-6 rad), on the in-plane case of `loads` (the points in contact, their
+    /// pressure), `lead_rad` \[rad\] and `slip`: [`LateralEstimator::estimate_uniform`].
     pub fn estimate(
         &mut self,
         loads: &crate::contact::Loads,
@@ -152,11 +181,80 @@ impl LateralEstimator {
                 got: values.len(),
             });
         }
-        if let Some(bad) = values.iter().chain(phi).find(|v| !v.is_finite()) {
+        if let Some(bad) = phi.iter().find(|v| !v.is_finite()) {
+            return Err(Error::InvalidInput {
+                name: "phi_rad",
+                value: *bad,
+                reason: "a revolution's angles must be finite",
+            });
+        }
+        let dphi = crate::numeric::dft::uniform_step(phi, UNIFORM_TOLERANCE_RAD).ok_or(
+            Error::InvalidChoice {
+                name: "phi_rad",
+                reason: "the lateral estimator takes one whole revolution of samples, uniform \
+                         in angle",
+            },
+        )?;
+        self.estimate_uniform(loads, lead_rad, slip, channel, phi[0], dphi, values)
+    }
+
+    /// [`LateralEstimator::estimate_uniform`] on the in-plane estimator's last revolution
+    /// ([`crate::inverse::estimate::Estimator::solved`]): its loads, patch, slip and frame,
+    /// `values` the lateral channel's samples of that same revolution.
+    pub fn estimate_solved(
+        &mut self,
+        loads: &crate::contact::Loads,
+        frame: &crate::inverse::estimate::SolvedFrame,
+        channel: LateralChannel,
+        values: &[f64],
+    ) -> Result<LateralEstimate> {
+        self.estimate_uniform(
+            loads,
+            frame.summary.patch_lead_rad,
+            frame.summary.slip,
+            channel,
+            frame.phi0_rad,
+            frame.dphi_rad,
+            values,
+        )
+    }
+
+    /// Estimates the slip angle and Fy from one revolution `values` of `channel`, sample j
+    /// at the model angle `phi0_rad + j dphi_rad` \[rad\] (`|N dphi_rad| = 2π` within
+    /// 1e-6 rad), on the in-plane case of `loads`, `lead_rad` \[rad\] and `slip`.
+    /// Allocation-free.
+    #[allow(clippy::too_many_arguments)]
+    pub fn estimate_uniform(
+        &mut self,
+        loads: &crate::contact::Loads,
+        lead_rad: f64,
+        slip: f64,
+        channel: LateralChannel,
+        phi0_rad: f64,
+        dphi_rad: f64,
+        values: &[f64],
+    ) -> Result<LateralEstimate> {
+        let n_samples = values.len();
+        if n_samples < 2 * self.harmonics + 2 {
+            return Err(Error::BufferLength {
+                name: "values",
+                expected: 2 * self.harmonics + 2,
+                got: n_samples,
+            });
+        }
+        if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
             return Err(Error::InvalidInput {
                 name: "values",
                 value: *bad,
-                reason: "a revolution's samples and angles must be finite",
+                reason: "a revolution's samples must be finite",
+            });
+        }
+        let whole = (n_samples as f64 * dphi_rad.abs() - 2.0 * PI).abs() <= UNIFORM_TOLERANCE_RAD;
+        if !(whole && phi0_rad.is_finite()) {
+            return Err(Error::InvalidChoice {
+                name: "phi_rad",
+                reason: "the lateral estimator takes one whole revolution of samples, uniform \
+                         in angle",
             });
         }
         match channel {
@@ -176,17 +274,8 @@ impl LateralEstimator {
             }
             _ => {}
         }
-        // One revolution, uniform in φ: φ_j = φ₀ + jΔ with |NΔ| = 2π.
-        let n_samples = phi.len();
-        let dphi = crate::numeric::dft::uniform_step(phi, UNIFORM_TOLERANCE_RAD)
-            .filter(|d| (n_samples as f64 * d.abs() - 2.0 * PI).abs() <= UNIFORM_TOLERANCE_RAD)
-            .ok_or(Error::InvalidChoice {
-                name: "phi_rad",
-                reason: "the lateral estimator takes one whole revolution of samples, uniform \
-                         in angle",
-            })?;
         // The measured harmonics, by Goertzel's recurrence.
-        crate::numeric::dft::uniform_dft(values, phi[0], dphi, &mut self.measured);
+        crate::numeric::dft::uniform_dft(values, phi0_rad, dphi_rad, &mut self.measured);
         let scale = 2.0 / n_samples as f64;
         for m in self.measured.iter_mut() {
             *m = (m.0 * scale, m.1 * scale);

@@ -39,6 +39,8 @@ impl Estimator {
     ) -> Result<()> {
         self.check_len(out.len())?;
         self.speed = speed_mps;
+        // The model leaves the last estimate's case.
+        self.solved = None;
         self.model_coefficients(fz_n, slip, Target::Model)?;
         self.set_rotation(offset_rad);
         let s2 = core::f64::consts::SQRT_2;
@@ -95,6 +97,15 @@ impl Estimator {
             ju[3 * b + 2] = (n as f64) * r0;
         }
         Ok(())
+    }
+
+    /// The load points in contact of the model at `fz_n` \[N\], free rolling (what a
+    /// lateral brush on the estimator's patches is sized by: the largest at the load
+    /// range's top). Solves the model (forgets [`Estimator::solved`]); allocates nothing.
+    pub fn patch_points_at(&mut self, fz_n: f64) -> Result<usize> {
+        self.solved = None;
+        self.model_coefficients(fz_n, 0.0, Target::Model)?;
+        Ok(self.model.loads().points_in_contact())
     }
 
     fn check_len(&self, got: usize) -> Result<()> {

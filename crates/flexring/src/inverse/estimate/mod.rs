@@ -244,6 +244,22 @@ pub struct Estimator {
     misfit_cost: f64,
     /// The accelerometer's reading beyond first order (None for the other sensors).
     second: Option<super::second_order::SecondOrder>,
+    /// The last revolution's solved case (its model's summary at the estimate) and frame.
+    solved: Option<SolvedFrame>,
+}
+
+/// The in-plane case of the last revolution estimated ([`Estimator::solved`]): what a
+/// lateral estimate of the same revolution works on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolvedFrame {
+    /// The model's summary at the estimate (its patch, its slip).
+    pub summary: crate::Summary,
+    /// The model angle of the revolution's first sample \[rad\]: sample j is at
+    /// `φ₀ + jΔ` in the model's frame (the patch centred on φ = 0), from the signal's peak
+    /// and the fitted offset.
+    pub phi0_rad: f64,
+    /// The angle step Δ per sample \[rad\] (2π/N for a whole revolution).
+    pub dphi_rad: f64,
 }
 
 const TABLE: usize = 160;
@@ -364,6 +380,7 @@ impl Estimator {
             misfit_cost: f64::INFINITY,
             second: (cfg.kind == SensorKind::Accelerometer)
                 .then(|| super::second_order::SecondOrder::new(cfg.modes)),
+            solved: None,
         };
         if cfg.load == LoadModel::Unilateral {
             // The contact is found on the converged ring (the patch table's modes): the
@@ -422,6 +439,15 @@ impl Estimator {
     /// The geometric patch half-angle at `fz` \[N\], from the table \[rad\].
     pub fn patch_half_angle(&self, fz: f64) -> f64 {
         interp(&self.ln_fz, &self.phi_r, libm::log(fz))
+    }
+
+    /// The last revolution's in-plane case, right after [`Estimator::estimate`] (or
+    /// [`Estimator::estimate_with_noise`]) returned an estimate: the model's loads at the
+    /// estimate (its contact pressure on the load grid) and the [`SolvedFrame`]. None after
+    /// an error, and stale once the model is solved at another load
+    /// ([`Estimator::model_harmonics`]).
+    pub fn solved(&self) -> Option<(&crate::contact::Loads, SolvedFrame)> {
+        self.solved.map(|f| (self.model.loads(), f))
     }
 
     /// Forgets the warm start.
@@ -495,6 +521,7 @@ impl Estimator {
         speed_kmh: Option<f64>,
         noise: Option<f64>,
     ) -> Result<Estimate> {
+        self.solved = None;
         let speed = self.check_revolution(signal, sample_rate_hz, speed_kmh)?;
         self.speed = speed;
         let n = signal.len();
@@ -530,7 +557,14 @@ impl Estimator {
         if fit.cost > self.misfit_cost {
             flags |= flags::MISFIT;
         }
-        let est = self.report(&fit, noise, var, flags)?;
+        let est = self
+            .report(&fit, noise, var, flags)
+            .inspect_err(|_| self.solved = None)?;
+        if let Some(f) = self.solved.as_mut() {
+            // x(φ_j) = s(φ_j + δ): measured C_n = D_n e^{inδ} (`set_rotation`).
+            f.phi0_rad = -(jp as f64 + off) * dphi + fit.delta;
+            f.dphi_rad = dphi;
+        }
         self.warm = if flags & (flags::NO_PATCH | flags::NOT_CONVERGED) == 0 {
             Some((fit.lnf, fit.slip, fit.delta))
         } else {
@@ -672,6 +706,11 @@ impl Estimator {
         let ss = self.model_coefficients(fz, slip + d, Target::StepSlip)?;
         // Last, so that the model holds the solution.
         let s0 = self.model_coefficients(fz, slip, Target::Model)?;
+        self.solved = Some(SolvedFrame {
+            summary: s0,
+            phi0_rad: 0.0,
+            dphi_rad: 0.0,
+        });
         let mut cov = covariance(fit.jtj);
         let dfx_ds = (ss.fx_n - s0.fx_n) / d;
         let phi_r = interp(&self.ln_fz, &self.phi_r, lnf);

@@ -76,6 +76,7 @@ use core::f64::consts::PI;
 
 mod angle;
 mod detect;
+mod lateral;
 mod revolutions;
 mod signal;
 mod tracking;
@@ -142,6 +143,10 @@ pub struct Revolution {
     /// The tracked tire parameters after this revolution, when the stream tracks
     /// ([`StreamEstimator::with_tracking`]).
     pub track: Option<TrackValues>,
+    /// The lateral estimate of this revolution, or why there is none, when the stream has
+    /// a lateral channel ([`StreamEstimator::with_lateral`]) and the in-plane estimate
+    /// succeeded.
+    pub lateral: Option<Result<crate::inverse::lateral::LateralEstimate>>,
 }
 
 /// The one serialised form of a revolution (with the `serde` feature): `rev`, `t_s`,
@@ -170,6 +175,8 @@ impl serde::Serialize for Revolution {
             error: Option<String>,
             #[serde(flatten, skip_serializing_if = "Option::is_none")]
             track: Option<&'a TrackValues>,
+            #[serde(flatten, skip_serializing_if = "Option::is_none")]
+            lateral: Option<lateral::LateralRepr>,
         }
         Repr {
             rev: self.rev,
@@ -181,6 +188,7 @@ impl serde::Serialize for Revolution {
             faults: self.estimate.is_err().then_some(self.faults),
             error: self.estimate.as_ref().err().map(ToString::to_string),
             track: self.track.as_ref(),
+            lateral: self.lateral.as_ref().map(lateral::LateralRepr::of),
         }
         .serialize(s)
     }
@@ -299,6 +307,8 @@ pub struct StreamEstimator {
     early_failed: f64,
     /// The tracking layer, when the stream tracks tire parameters.
     track: Option<alloc::boxed::Box<Tracking>>,
+    /// The lateral layer, when the stream has a lateral channel.
+    lateral: Option<alloc::boxed::Box<lateral::StreamLateral>>,
 }
 
 impl StreamEstimator {
@@ -379,6 +389,7 @@ impl StreamEstimator {
             rev: 0,
             early_failed: f64::NAN,
             track: None,
+            lateral: None,
         })
     }
 
@@ -431,7 +442,7 @@ impl StreamEstimator {
     /// Pushes samples (a non-finite one is kept as NaN: the revolution that holds it gets an
     /// error) and calls `out` for every revolution completed. Allocation-free.
     pub fn push(&mut self, samples: &[f64], out: &mut dyn FnMut(Revolution)) {
-        self.push_inner(samples, None, None, out);
+        self.push_inner(samples, None, None, None, out);
     }
 
     /// [`Self::push`] with the inflation pressure at each sample \[Pa\] (a TPMS reading; a
@@ -463,7 +474,23 @@ impl StreamEstimator {
         wheel_angle_rad: Option<&[f64]>,
         out: &mut dyn FnMut(Revolution),
     ) -> Result<()> {
-        for (name, v) in [("p0_pa", p0_pa), ("wheel_angle_rad", wheel_angle_rad)] {
+        self.push_channels(samples, None, p0_pa, wheel_angle_rad, out)
+    }
+
+    /// [`Self::push_with`] and, with a lateral layer, its samples (None: missing).
+    fn push_channels(
+        &mut self,
+        samples: &[f64],
+        lateral: Option<&[f64]>,
+        p0_pa: Option<&[f64]>,
+        wheel_angle_rad: Option<&[f64]>,
+        out: &mut dyn FnMut(Revolution),
+    ) -> Result<()> {
+        for (name, v) in [
+            ("p0_pa", p0_pa),
+            ("wheel_angle_rad", wheel_angle_rad),
+            ("lateral", lateral),
+        ] {
             if let Some(v) = v
                 && v.len() != samples.len()
             {
@@ -474,13 +501,14 @@ impl StreamEstimator {
                 });
             }
         }
-        self.push_inner(samples, p0_pa, wheel_angle_rad, out);
+        self.push_inner(samples, lateral, p0_pa, wheel_angle_rad, out);
         Ok(())
     }
 
     fn push_inner(
         &mut self,
         samples: &[f64],
+        lateral: Option<&[f64]>,
         p0_pa: Option<&[f64]>,
         wheel_angle_rad: Option<&[f64]>,
         out: &mut dyn FnMut(Revolution),
@@ -494,6 +522,12 @@ impl StreamEstimator {
             match p0_pa {
                 Some(p) => self.pbuf.extend(p[at..at + take].iter().map(finite)),
                 None => self.pbuf.extend((0..take).map(|_| f64::NAN)),
+            }
+            if let Some(l) = self.lateral.as_mut() {
+                match lateral {
+                    Some(v) => l.buf.extend(v[at..at + take].iter().map(finite)),
+                    None => l.buf.extend((0..take).map(|_| f64::NAN)),
+                }
             }
             match wheel_angle_rad {
                 Some(a) => {
@@ -552,6 +586,9 @@ impl StreamEstimator {
             self.buf.drain(..drop);
             self.pbuf.drain(..drop);
             self.abuf.drain(..drop);
+            if let Some(l) = self.lateral.as_mut() {
+                l.buf.drain(..drop);
+            }
             self.offset += drop;
             return self.last_centroid.take();
         }
@@ -589,6 +626,7 @@ impl StreamEstimator {
                              lowest speed followed (min_speed_kmh)",
                 }),
                 track: self.track_values(),
+                lateral: None,
             });
         }
     }

@@ -209,6 +209,18 @@ impl StreamEstimator {
             if fallback {
                 self.angle_fallbacks += 1;
             }
+            // The lateral channel, while the estimator's model holds this revolution's
+            // case (before the tracking solves it elsewhere).
+            let lateral = match (self.lateral.as_mut(), &estimate) {
+                (Some(l), Ok(_)) => l.revolution(
+                    &self.est,
+                    &self.abuf,
+                    &map,
+                    n_out,
+                    crate::mps_to_kmh(speed_mps),
+                ),
+                _ => None,
+            };
             let track = self.track_revolution(&mut estimate, raw_len, noise, speed_mps);
             out(Revolution {
                 rev: self.rev,
@@ -218,6 +230,7 @@ impl StreamEstimator {
                 faults,
                 estimate,
                 track,
+                lateral,
             });
             self.handled(abs);
             // Keep from a quarter revolution after this passage: the next revolution's
@@ -230,6 +243,9 @@ impl StreamEstimator {
             self.buf.drain(..drop_to);
             self.pbuf.drain(..drop_to);
             self.abuf.drain(..drop_to);
+            if let Some(l) = self.lateral.as_mut() {
+                l.buf.drain(..drop_to);
+            }
             self.offset += drop_to;
         }
     }

@@ -9,9 +9,6 @@ use crate::{Error, Params, Result};
 use alloc::vec;
 use alloc::vec::Vec;
 
-/// The most load points of the lateral brush (its dense system is `n²` numbers).
-const MAX_POINTS: usize = 1200;
-
 /// The half-span of the contact kernel's table \[rad\]: differences of angles in a patch of
 /// half-angle up to 0.6 rad (some 3 times a passenger tire's at its rated load); beyond it
 /// the series is summed.
@@ -138,7 +135,7 @@ impl LateralContact {
     ) -> Result<LateralContact> {
         let ring = LateralRing::new(params, lateral, speed_kmh, crate::config::LATERAL_MODES)?;
         let capacity = crate::contact::check_load_steps(capacity)?;
-        if capacity > MAX_POINTS {
+        if capacity > crate::config::LATERAL_MAX_POINTS {
             return Err(Error::InvalidInput {
                 name: "load_steps",
                 value: capacity as f64,
