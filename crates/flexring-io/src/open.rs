@@ -66,4 +66,38 @@ mod tests {
         assert_eq!(n, 20);
         std::fs::remove_dir_all(&dir).ok();
     }
+
+    /// The wheel's angle and speed and the lateral channel are read from Parquet as from CSV
+    /// (the angle and speed columns once indexed past the columns read: a panic).
+    #[test]
+    fn a_parquet_record_gives_its_wheel_angle_speed_and_lateral_channel() {
+        let dir = std::env::temp_dir().join(format!("flexring-pq-wheel-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("r.parquet");
+        let col = |k: f64| -> Vec<f64> { (0..20).map(|j| k * j as f64).collect() };
+        let (t, y, a, v, d) = (col(1e-4), col(1e-5), col(0.01), col(2.0), col(3e-6));
+        write_parquet(
+            &p,
+            &[],
+            &[
+                ("t_s", &t),
+                ("strain", &y),
+                ("wheel_angle_rad", &a),
+                ("speed_kmh", &v),
+                ("strain_diff", &d),
+            ],
+        )
+        .unwrap();
+        let mut r = open_record(p.to_str().unwrap(), &ColumnOptions::default()).unwrap();
+        assert!(r.header.ignored.is_empty(), "{:?}", r.header.ignored);
+        let mut n = 0;
+        while let Some(row) = r.next_row().unwrap() {
+            assert_eq!(row.wheel_angle_rad, Some(a[n]));
+            assert_eq!(row.speed_kmh, Some(v[n]));
+            assert_eq!(row.lateral, Some(d[n]));
+            n += 1;
+        }
+        assert_eq!(n, 20);
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

@@ -82,9 +82,16 @@ pub(crate) fn read(path: &str, opts: &ColumnOptions) -> Result<FileReader> {
         .map(|f| f.name().clone())
         .collect();
     let header = Header::resolve(columns, opts, path, 0)?;
-    let wanted: Vec<Option<usize>> =
-        vec![header.time, header.angle, Some(header.signal), header.p0];
-    let mut cols: Vec<Vec<f64>> = vec![vec![]; 4];
+    let wanted: Vec<Option<usize>> = vec![
+        header.time,
+        header.angle,
+        Some(header.signal),
+        header.p0,
+        header.wheel_angle,
+        header.speed,
+        header.lateral,
+    ];
+    let mut cols: Vec<Vec<f64>> = vec![vec![]; wanted.len()];
     for batch in builder.build().map_err(|e| parquet_error(path, e))? {
         let batch = batch.map_err(|e| parquet_error(path, e))?;
         for (k, w) in wanted.iter().enumerate() {
@@ -107,6 +114,7 @@ pub(crate) fn read(path: &str, opts: &ColumnOptions) -> Result<FileReader> {
             p0_pa: header.p0.map(|_| cols[3][j]),
             wheel_angle_rad: header.wheel_angle.map(|_| cols[4][j]),
             speed_kmh: header.speed.map(|_| cols[5][j]),
+            lateral: header.lateral.map(|_| cols[6][j]),
         })
         .collect();
     Ok(RecordReader::table(path, conditions, header, rows))

@@ -20,7 +20,8 @@
 //! come from `--time-unit`/`--signal-unit`, else from the brackets, else SI; values are
 //! converted to SI (s, strain, m, m/s²) as they are read. `phi_rad` (the angle), `p0_pa`
 //! (a pressure per sample, e.g. TPMS), `wheel_angle_rad` (an encoder), `speed_kmh` (the
-//! wheel's speed) and `a_t_mps2` (the accelerometer's other axis) are known; any other column is ignored and listed in [`Header::ignored`] (the commands print
+//! wheel's speed), `a_t_mps2` (the accelerometer's other axis) and the lateral channel of the
+//! signal's sensor (`strain_diff`, `a_y_mps2`) are known; any other column is ignored and listed in [`Header::ignored`] (the commands print
 //! a note).
 
 use crate::{IoError, Result, record_error};
@@ -142,12 +143,14 @@ fn base_and_unit(name: &str) -> (String, Option<String>) {
 }
 
 /// The columns that are read silently besides the time and the signal.
-const KNOWN_EXTRA: [&str; 5] = [
+const KNOWN_EXTRA: [&str; 7] = [
     "phi_rad",
     "a_t_mps2",
     "p0_pa",
     "wheel_angle_rad",
     "speed_kmh",
+    flexring::sensor::lateral::LATERAL_COLUMNS[0].0,
+    flexring::sensor::lateral::LATERAL_COLUMNS[1].0,
 ];
 
 /// A record's header, resolved: which column is what, and the factors to SI.
@@ -169,6 +172,10 @@ pub struct Header {
     pub wheel_angle: Option<usize>,
     /// The `speed_kmh` column (the wheel's speed).
     pub speed: Option<usize>,
+    /// The lateral channel of the signal's sensor
+    /// ([`flexring::sensor::lateral::LATERAL_COLUMNS`]: `strain_diff` beside a strain,
+    /// `a_y_mps2` beside an acceleration).
+    pub lateral: Option<usize>,
     /// Columns that are not read (for a note).
     pub ignored: Vec<String>,
     /// Factor of the time column to seconds.
@@ -352,6 +359,10 @@ impl Header {
         };
         let p0 = find("p0_pa");
         let (wheel_angle, speed) = (find("wheel_angle_rad"), find("speed_kmh"));
+        let lateral = flexring::sensor::lateral::LATERAL_COLUMNS
+            .iter()
+            .find(|(_, k)| *k == kind)
+            .and_then(|(c, _)| columns.iter().position(|n| n.trim() == *c));
         let ignored = columns
             .iter()
             .enumerate()
@@ -381,6 +392,7 @@ impl Header {
             p0,
             wheel_angle,
             speed,
+            lateral,
             ignored,
             time_factor,
             signal_factor,
@@ -426,6 +438,8 @@ pub struct Row {
     pub wheel_angle_rad: Option<f64>,
     /// Wheel speed \[km/h\].
     pub speed_kmh: Option<f64>,
+    /// The lateral channel (SI: strain, m/s²).
+    pub lateral: Option<f64>,
 }
 
 /// Where rows come from: a CSV stream or a Parquet table.
@@ -624,6 +638,7 @@ impl<R: BufRead> RecordReader<R> {
             p0_pa: h.p0.map(&value).transpose()?,
             wheel_angle_rad: h.wheel_angle.map(&value).transpose()?,
             speed_kmh: h.speed.map(&value).transpose()?,
+            lateral: h.lateral.map(&value).transpose()?,
         }))
     }
 }

@@ -15,8 +15,8 @@ pub const RECORD_COLUMNS: [&str; 9] = [
     "a_r_mps2",
     "a_t_mps2",
     // The lateral channels of `flexring signal --slip-angle-rad` (issue #27).
-    "strain_diff",
-    "a_y_mps2",
+    flexring::sensor::lateral::LATERAL_COLUMNS[0].0,
+    flexring::sensor::lateral::LATERAL_COLUMNS[1].0,
 ];
 
 /// The condition keys a record may give as `# key=value` lines or overrides. The pressure of

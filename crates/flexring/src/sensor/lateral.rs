@@ -26,6 +26,20 @@ use crate::{Params, Result};
 use alloc::vec;
 use alloc::vec::Vec;
 
+/// The record columns of the lateral channels and the sensor each belongs to: a gauge
+/// pair's `strain_diff` (L9) and the accelerometer's lateral axis `a_y_mps2` (L10).
+pub const LATERAL_COLUMNS: [(&str, crate::sensor::SensorKind); 2] = [
+    ("strain_diff", crate::sensor::SensorKind::Strain),
+    ("a_y_mps2", crate::sensor::SensorKind::Accelerometer),
+];
+
+/// The in-plane strain of a gauge pair, the mean of its gauges at ±y_lat, from the gauge at
+/// +y_lat (`left`, which reads the in-plane strain plus (L8)) and the pair's difference
+/// `diff` (L9): `ε = ε(+y_lat) − strain_diff/2`.
+pub fn pair_mean(left: f64, diff: f64) -> f64 {
+    left - 0.5 * diff
+}
+
 /// The lateral readings at a sensor's angles.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LateralReadings {
