@@ -349,6 +349,14 @@ pub(crate) struct EstimateArgs {
     /// its band of two standard errors (.svg or .png).
     #[arg(long, value_name = "FILE")]
     pub(crate) plot: Option<PathBuf>,
+    /// The lateral offset [m] of a gauge pair's gauges (at +-M across the width), for a
+    /// `strain_diff` column (default: the record's `# sensor_offset_lat_m=` line, as `signal`
+    /// writes it). With a lateral column (`strain_diff` beside a strain, `a_y_mps2` beside
+    /// an acceleration) every revolution also gets its slip angle, Fy and Mz; beside
+    /// `strain_diff` the `strain` column is the gauge at +M (as `signal` writes it) and the
+    /// loads are estimated from the pair's mean, `strain - strain_diff/2`.
+    #[arg(long, value_name = "M")]
+    pub(crate) sensor_offset_lat_m: Option<f64>,
 }
 
 #[derive(Args)]

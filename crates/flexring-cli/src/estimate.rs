@@ -5,6 +5,7 @@ use crate::args::{DataFormat, EstimateArgs};
 use anyhow::{Context, Result, bail};
 use flexring::inverse::clock::{MAX_GAP_S, SampleClock, Slot};
 use flexring::inverse::estimate::{EstimatorConfig, flags};
+use flexring::inverse::lateral::LateralChannel;
 use flexring::inverse::stream::{
     Revolution, SavedTrack, StreamConfig, StreamEstimator, TrackSpec, WheelAngle,
 };
@@ -40,6 +41,8 @@ struct Output<'a> {
     by_flag: Vec<(u32, usize)>,
     /// The figure's data (`--plot`).
     history: Option<crate::estimate_plot::History>,
+    /// The stream has a lateral channel (its CSV columns follow).
+    lateral: bool,
 }
 
 impl Output<'_> {
@@ -55,6 +58,7 @@ impl Output<'_> {
             errors: 0,
             by_flag: flags::NAMES.iter().map(|(b, _)| (*b, 0)).collect(),
             history: None,
+            lateral: false,
         }
     }
 
@@ -155,6 +159,18 @@ impl Output<'_> {
                 track.push_str(&format!(",{:e},{:e}", v.values[k], v.std_errors[k]));
             }
         }
+        match &r.lateral {
+            Some(Ok(l)) => track.push_str(&format!(
+                ",{:.7},{:.3e},{:.3},{:.3},{:.4},",
+                l.slip_angle_rad, l.slip_angle_se_rad, l.fy_n, l.fy_se_n, l.mz_nm
+            )),
+            Some(Err(e)) => {
+                track.push_str(&format!(",,,,,,\"{}\"", e.to_string().replace('"', "\"\"")))
+            }
+            // A stream with a lateral channel, a revolution without an in-plane estimate.
+            None if self.lateral => track.push_str(",,,,,,"),
+            None => {}
+        }
         match &r.estimate {
             Ok(e) => writeln!(
                 self.w,
@@ -238,11 +254,13 @@ pub fn run(a: EstimateArgs) -> Result<()> {
     stream_cfg.min_speed_kmh = a.min_speed_kmh;
     stream_cfg.max_acceleration_mps2 = a.max_acceleration_mps2;
     let track = track_spec(&a)?;
+    let lateral = lateral_channel(&a, &reader, &params)?;
     let made = Made {
         params,
         cfg,
         stream: stream_cfg,
         track,
+        lateral,
     };
     flexring_io::check_stdout()?;
     let mut out = Output::new(
@@ -253,12 +271,17 @@ pub fn run(a: EstimateArgs) -> Result<()> {
         flexring_plot::check_path(path)?;
         out.history = Some(Default::default());
     }
+    out.lateral = made.lateral.is_some();
     if !out.json {
         let mut header = HEADER.to_string();
         if let Some(t) = &made.track {
             for k in &t.keys {
                 header.push_str(&format!(",track_{k},track_{k}_se"));
             }
+        }
+        if out.lateral {
+            header.push(',');
+            header.push_str(crate::tables::ESTIMATE_LATERAL_HEADER);
         }
         writeln!(out.w, "{header}")?;
     }
@@ -301,9 +324,16 @@ pub fn run(a: EstimateArgs) -> Result<()> {
                 }
                 Pending::Row(Sample {
                     t,
-                    y: row.y,
+                    // Beside a gauge pair's difference, the pair's mean.
+                    y: match (made.lateral, row.lateral) {
+                        (Some(LateralChannel::StrainDiff { .. }), Some(d)) => {
+                            flexring::sensor::lateral::pair_mean(row.y, d)
+                        }
+                        _ => row.y,
+                    },
                     p0: row.p0_pa,
                     wheel: angle,
+                    lateral: row.lateral,
                 })
             }
             Ok(None) => break,
@@ -387,6 +417,63 @@ struct Made {
     cfg: EstimatorConfig,
     stream: StreamConfig,
     track: Option<TrackSpec>,
+    /// The record's lateral channel, when it has one.
+    lateral: Option<LateralChannel>,
+}
+
+/// The record's lateral channel: `strain_diff` beside a strain (its gauges' offset from
+/// --sensor-offset-lat-m or the record's line), `a_y_mps2` beside an acceleration (on the
+/// inner liner); None without one.
+fn lateral_channel(
+    a: &EstimateArgs,
+    reader: &flexring_io::reader::RecordReader<impl std::io::BufRead>,
+    params: &flexring::Params,
+) -> Result<Option<LateralChannel>> {
+    let name = reader.name();
+    let Some(column) = reader.header.lateral else {
+        if let Some(m) = a.sensor_offset_lat_m {
+            bail!(
+                "--sensor-offset-lat-m {m}: {name} has no lateral column (strain_diff beside a \
+                 strain, a_y_mps2 beside an acceleration)"
+            );
+        }
+        return Ok(None);
+    };
+    if reader.header.kind == flexring::sensor::SensorKind::Accelerometer {
+        if let Some(m) = a.sensor_offset_lat_m {
+            bail!(
+                "--sensor-offset-lat-m {m}: a gauge pair's offset, for a strain_diff column; \
+                 {name}'s lateral column is the accelerometer's a_y_mps2"
+            );
+        }
+        return Ok(Some(LateralChannel::AccelY {
+            y: params.inner_liner_offset(),
+        }));
+    }
+    let y_lat = match (
+        a.sensor_offset_lat_m,
+        reader.condition("sensor_offset_lat_m"),
+    ) {
+        (Some(m), _) => m,
+        (None, Some((v, ln))) => v.parse::<f64>().ok().with_context(|| {
+            format!("{name}:{ln}: `sensor_offset_lat_m={v}` must be a number [m]")
+        })?,
+        (None, None) => bail!(
+            "{name}: the column `{}` needs its gauges' lateral offset: give \
+             --sensor-offset-lat-m M",
+            reader.header.columns[column].trim()
+        ),
+    };
+    let y_lat = params
+        .check_sensor_offset_lat(y_lat)
+        .with_context(|| format!("--sensor-offset-lat-m {y_lat}"))?;
+    if y_lat <= 0.0 {
+        bail!(
+            "--sensor-offset-lat-m {y_lat}: a gauge pair's offset must be positive (its gauges \
+             at +-{y_lat} m)"
+        );
+    }
+    Ok(Some(LateralChannel::StrainDiff { y_lat }))
 }
 
 /// The keys to track (`--track`), with the memory and the saved state to start from
@@ -483,11 +570,14 @@ impl Feed {
         };
         let mut cfg = made.stream;
         cfg.sample_rate_hz = clock.sample_rate_hz();
-        let stream = match &made.track {
+        let mut stream = match &made.track {
             Some(spec) => StreamEstimator::with_tracking(&made.params, made.cfg, cfg, spec)
                 .with_context(|| "--track")?,
             None => StreamEstimator::new(&made.params, made.cfg, cfg)?,
         };
+        if let Some(ch) = made.lateral {
+            stream = stream.with_lateral(ch)?;
+        }
         let mut feed = Feed {
             stream,
             clock,
@@ -577,6 +667,7 @@ impl Feed {
             y: f64::NAN,
             p0: None,
             wheel: None,
+            lateral: Some(f64::NAN),
         };
         for _ in 0..missing {
             push(&mut self.stream, &gap, &mut |r| out.revolution(t0, &r))?;
@@ -591,17 +682,22 @@ struct Sample {
     y: f64,
     p0: Option<f64>,
     wheel: Option<f64>,
+    /// The lateral channel (None: the record has none).
+    lateral: Option<f64>,
 }
 
-/// Pushes one sample, with its pressure and wheel angle when the record has them.
+/// Pushes one sample, with its pressure, wheel angle and lateral channel when the record has
+/// them.
 fn push(st: &mut StreamEstimator, s: &Sample, out: &mut dyn FnMut(Revolution)) -> Result<()> {
     let p0 = s.p0.map(|p| [p]);
     let wheel = s.wheel.map(|a| [a]);
-    st.push_with(
-        &[s.y],
+    let (p0, wheel) = (
         p0.as_ref().map(|p| p.as_slice()),
         wheel.as_ref().map(|a| a.as_slice()),
-        out,
-    )?;
+    );
+    match s.lateral {
+        Some(l) if st.has_lateral() => st.push_with_lateral(&[s.y], &[l], p0, wheel, out)?,
+        _ => st.push_with(&[s.y], p0, wheel, out)?,
+    }
     Ok(())
 }

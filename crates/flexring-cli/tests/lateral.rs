@@ -184,3 +184,118 @@ fn signal_with_a_slip_angle_records_the_lateral_channels() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `estimate` on a `signal` record with a lateral channel: every revolution's slip angle,
+/// Fy and Mz beside its loads, in CSV and JSON, for the gauge pair (from its record line or
+/// --sensor-offset-lat-m) and the accelerometer; what cannot be used is an error that says
+/// so.
+#[test]
+fn estimate_reads_the_slip_angle_from_a_lateral_record() {
+    let dir = common::temp_dir("lateral-estimate");
+    let make = |sensor: &str, name: &str, extra: &[&str]| {
+        let path = dir.join(name);
+        let mut args = vec![
+            "signal",
+            "--sensor",
+            sensor,
+            "--preset",
+            "int1",
+            "--fz-n",
+            "3000",
+            "--speed-kmh",
+            "60",
+            "--sample-rate-hz",
+            "10000",
+            "--revolutions",
+            "5",
+            "--slip-angle-rad",
+            "0.02",
+            "--out",
+            path.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let out = flexring(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        path
+    };
+    let pair = make(
+        "strain",
+        "pair.csv",
+        &["--sensor-offset-lat-m", "0.04", "--noise", "5e-6"],
+    );
+    let accel = make("accel", "accel.csv", &["--noise", "0.5"]);
+    let csv = stdout_of(&flexring(&["estimate", "--input", pair.to_str().unwrap()]));
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |k: &str| header.iter().position(|h| *h == k).unwrap();
+    let mut n = 0;
+    for l in lines {
+        let cells: Vec<&str> = l.split(',').collect();
+        let get = |k: &str| cells[col(k)].parse::<f64>().unwrap();
+        assert!((get("fz_n") - 3000.0).abs() < 15.0, "{l}");
+        assert!((get("slip_angle_rad") - 0.02).abs() < 5e-4, "{l}");
+        assert!((get("fy_n") + 911.7).abs() < 0.02 * 911.7, "{l}");
+        assert!(get("mz_nm") > 0.0 && get("slip_angle_se_rad") > 0.0, "{l}");
+        assert_eq!(cells[col("lateral_error")], "", "{l}");
+        n += 1;
+    }
+    assert!(n >= 3, "{csv}");
+    let json = stdout_of(&flexring(&[
+        "estimate",
+        "--input",
+        accel.to_str().unwrap(),
+        "--format",
+        "json",
+    ]));
+    for l in json.lines() {
+        let v: serde_json::Value = serde_json::from_str(l).unwrap();
+        let a = v["slip_angle_rad"].as_f64().unwrap();
+        assert!((a - 0.02).abs() < 5e-4, "{l}");
+        assert!(v["fy_n"].as_f64().unwrap() < 0.0 && v["lateral_rms"].as_f64().is_some());
+    }
+    // The pair's offset from the command line when the record has no line for it; errors.
+    let bare = dir.join("bare.csv");
+    let text = std::fs::read_to_string(&pair).unwrap();
+    let kept: String = text
+        .lines()
+        .filter(|l| !l.starts_with("# sensor_offset_lat_m="))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&bare, kept).unwrap();
+    let (bare, accel) = (bare.to_str().unwrap(), accel.to_str().unwrap());
+    let given = stdout_of(&flexring(&[
+        "estimate",
+        "--input",
+        bare,
+        "--sensor-offset-lat-m",
+        "0.04",
+    ]));
+    assert_eq!(given, csv);
+    for (args, says) in [
+        (&["estimate", "--input", bare][..], "--sensor-offset-lat-m"),
+        (
+            &["estimate", "--input", bare, "--sensor-offset-lat-m=-0.04"],
+            "must be positive",
+        ),
+        (
+            &[
+                "estimate",
+                "--input",
+                accel,
+                "--sensor-offset-lat-m",
+                "0.04",
+            ],
+            "a_y_mps2",
+        ),
+    ] {
+        let out = flexring(args);
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -171,17 +171,31 @@ fn every_written_name_is_in_the_names_table() {
     let d = temp_dir("names");
     let rec = d.join("r.csv");
     int1_strain_record(&rec, &["--revolutions", "3"]);
-    let r = rec.to_str().unwrap();
-    add(
-        "estimate CSV",
-        csv_header(&stdout_of(&flexring(&["estimate", "--input", r]))),
+    // And a record with a gauge pair's lateral channel (estimate's lateral columns).
+    let pair = d.join("pair.csv");
+    int1_strain_record(
+        &pair,
+        &[
+            "--revolutions",
+            "3",
+            "--slip-angle-rad",
+            "0.02",
+            "--sensor-offset-lat-m",
+            "0.04",
+        ],
     );
-    let lines = stdout_of(&flexring(&["estimate", "--input", r, "--format", "json"]));
-    let mut keys = vec![];
-    for l in lines.lines().take(1) {
-        json_keys(&serde_json::from_str(l).unwrap(), &mut keys);
+    for r in [rec.to_str().unwrap(), pair.to_str().unwrap()] {
+        add(
+            "estimate CSV",
+            csv_header(&stdout_of(&flexring(&["estimate", "--input", r]))),
+        );
+        let lines = stdout_of(&flexring(&["estimate", "--input", r, "--format", "json"]));
+        let mut keys = vec![];
+        for l in lines.lines().take(1) {
+            json_keys(&serde_json::from_str(l).unwrap(), &mut keys);
+        }
+        add("estimate JSON", keys);
     }
-    add("estimate JSON", keys);
     let signal = std::fs::read_to_string(&rec).unwrap();
     add("signal CSV", csv_header(&signal));
     let _ = std::fs::remove_dir_all(&d);

@@ -53,6 +53,11 @@ impl StreamEstimator {
         Ok(self)
     }
 
+    /// Whether the stream has a lateral channel ([`StreamEstimator::with_lateral`]).
+    pub fn has_lateral(&self) -> bool {
+        self.lateral.is_some()
+    }
+
     /// [`StreamEstimator::push_with`] with the lateral channel's samples `lateral` (the
     /// length of `samples`; a non-finite one is missing: its revolution's lateral estimate
     /// is an error). An error without [`StreamEstimator::with_lateral`]. Allocation-free.
