@@ -45,6 +45,7 @@ fn record(truth: &Params, fz: f64, speed_kmh: f64) -> Record {
         y: e,
         fit_offset: false,
         fit_patch: false,
+        lateral: None,
     }
 }
 

@@ -195,6 +195,17 @@ pub fn record_from_reader<R: std::io::BufRead>(
             ),
         ));
     }
+    let lateral = lateral_of(&h, &cond, &rows, &name)?;
+    let mut y: Vec<f64> = rows.iter().map(|r| r.y).collect();
+    if let Some(l) = &lateral
+        && sensor == flexring::sensor::SensorKind::Strain
+    {
+        // Beside a gauge pair's difference, `strain` is the gauge at +y_lat (as `signal`
+        // writes it): the in-plane signal is the pair's mean.
+        for (v, d) in y.iter_mut().zip(&l.y) {
+            *v = flexring::sensor::lateral::pair_mean(*v, *d);
+        }
+    }
     Ok(Record {
         name: name.clone(),
         fz_n,
@@ -205,10 +216,65 @@ pub fn record_from_reader<R: std::io::BufRead>(
         sensor_offset_m: cond.number("sensor_offset_m")?,
         x_is_time,
         x: rows.iter().map(|r| x_of(r).unwrap_or(f64::NAN)).collect(),
-        y: rows.iter().map(|r| r.y).collect(),
+        y,
         fit_offset: cond.flag("fit_offset", x_is_time)?,
         fit_patch: cond.flag("fit_patch", false)?,
+        lateral,
     })
+}
+
+/// The record's lateral channel (`strain_diff` beside a strain, `a_y_mps2` beside an
+/// acceleration), with its `slip_angle_rad` and, for a gauge pair, `sensor_offset_lat_m`
+/// conditions; None without a lateral column.
+fn lateral_of(
+    h: &reader::Header,
+    cond: &Conditions,
+    rows: &[reader::Row],
+    name: &str,
+) -> Result<Option<flexring::inverse::identify::LateralRecord>> {
+    let Some(col) = h.lateral else {
+        return Ok(None);
+    };
+    let column = h.columns[col].trim();
+    let need = |key: &str| {
+        record_error(
+            name,
+            0,
+            format!(
+                "the lateral column `{}` needs the condition `{key}` (a `# {key}=...` line or \
+                 `FILE:{key}=...`)",
+                reader::quote(column)
+            ),
+        )
+    };
+    let alpha = cond
+        .checked(&flexring::rules::SLIP_ANGLE_RAD)?
+        .ok_or_else(|| need("slip_angle_rad"))?;
+    let sensor_offset_lat_m = match h.kind {
+        flexring::sensor::SensorKind::Strain => Some(
+            cond.number("sensor_offset_lat_m")?
+                .ok_or_else(|| need("sensor_offset_lat_m"))?,
+        ),
+        _ => None,
+    };
+    let mut y = Vec::with_capacity(rows.len());
+    for r in rows {
+        match r.lateral {
+            Some(v) if v.is_finite() => y.push(v),
+            v => {
+                return Err(record_error(
+                    name,
+                    r.line,
+                    format!("non-finite {column} value {}", v.unwrap_or(f64::NAN)),
+                ));
+            }
+        }
+    }
+    Ok(Some(flexring::inverse::identify::LateralRecord {
+        slip_angle_rad: alpha,
+        sensor_offset_lat_m,
+        y,
+    }))
 }
 
 /// Which value of a row is the abscissa.

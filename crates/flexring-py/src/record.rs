@@ -147,5 +147,7 @@ pub(crate) fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> 
             .map(|v| v.extract())
             .transpose()?
             .unwrap_or(false),
+        // Python's record dicts carry no lateral channel yet.
+        lateral: None,
     })
 }

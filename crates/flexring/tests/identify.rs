@@ -73,6 +73,7 @@ fn simulated(
         y,
         fit_offset: false,
         fit_patch: false,
+        lateral: None,
     }
 }
 
@@ -380,6 +381,7 @@ fn accelerometer_records_round_trip() {
         y: ar,
         fit_offset: false,
         fit_patch: false,
+        lateral: None,
     };
     let keys = ["ei", "k_w"];
     let start = off(&truth, &keys, &[1.25, 0.8]);

@@ -470,3 +470,65 @@ fn the_kernel_table_is_the_series() {
         assert!(table.at(1.5).is_none() && table.at(-1.5).is_none());
     }
 }
+
+/// The ring's response (Clenshaw's recurrence over the modes) against its harmonics summed
+/// term by term, `Re Σ U_n e^{inφ}` and `Re Σ −n² U_n e^{inφ}`, at angles around the ring.
+#[test]
+fn the_response_is_its_harmonics_summed() {
+    for preset in Preset::ALL {
+        let p = preset.damped_params();
+        let mut ring = LateralRing::new(
+            &p,
+            &LateralParams::of(&p),
+            80.0,
+            flexring::config::LATERAL_MODES,
+        )
+        .unwrap();
+        let lever = 0.5 * p.h + p.t_t;
+        let phi_in: Vec<f64> = (0..40).map(|i| -0.2 + 0.01 * i as f64).collect();
+        let forces: Vec<f64> = phi_in
+            .iter()
+            .map(|f| 100.0 * (1.0 - 25.0 * f * f))
+            .collect();
+        let mut h = vec![[(0.0, 0.0); 2]; ring.modes() + 1];
+        ring.harmonics(lever, &phi_in, &forces, &mut h);
+        let phi_out: Vec<f64> = (0..61).map(|i| -3.1 + 0.1033 * i as f64).collect();
+        let n = phi_out.len();
+        let (mut u, mut t, mut u2, mut t2) =
+            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        ring.respond_with_second(
+            lever,
+            &phi_in,
+            &forces,
+            &phi_out,
+            (&mut u, &mut t),
+            (&mut u2, &mut t2),
+        )
+        .unwrap();
+        let sum = |phi: f64, q: usize, order: i32| -> f64 {
+            h.iter()
+                .enumerate()
+                .map(|(k, w)| {
+                    let f = if order == 2 { -((k * k) as f64) } else { 1.0 };
+                    let a = k as f64 * phi;
+                    f * (w[q].0 * a.cos() - w[q].1 * a.sin())
+                })
+                .sum()
+        };
+        let scale = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let (su, st, su2, st2) = (scale(&u), scale(&t), scale(&u2), scale(&t2));
+        for (j, phi) in phi_out.iter().enumerate() {
+            for (got, want, s) in [
+                (u[j], sum(*phi, 0, 0), su),
+                (t[j], sum(*phi, 1, 0), st),
+                (u2[j], sum(*phi, 0, 2), su2),
+                (t2[j], sum(*phi, 1, 2), st2),
+            ] {
+                assert!(
+                    (got - want).abs() < 1e-10 * s,
+                    "{preset:?} {phi}: {got} vs {want}"
+                );
+            }
+        }
+    }
+}

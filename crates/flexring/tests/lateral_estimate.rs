@@ -154,7 +154,14 @@ fn bad_lateral_input_is_an_error() {
     let mut jittered = phi.clone();
     jittered[7] += 1e-3;
     let err = e
-        .estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &jittered, &x)
+        .estimate(
+            model.loads(),
+            s.patch_lead_rad,
+            s.slip,
+            channel,
+            &jittered,
+            &x,
+        )
         .unwrap_err();
     assert!(err.to_string().contains("phi_rad"), "{err}");
     x[5] = f64::NAN;

@@ -505,6 +505,7 @@ fn fit_and_estimate_take_the_unilateral_contact() {
             y: pairs.iter().map(|p| p.1).collect(),
             fit_offset: false,
             fit_patch: false,
+            lateral: None,
         });
     }
     let mut start = truth;

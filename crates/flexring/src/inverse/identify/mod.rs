@@ -47,16 +47,32 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 pub mod lab;
+pub mod lateral;
 mod records;
 mod report;
 
 pub use lab::{LabKind, LabRecord};
+pub use lateral::{LATERAL_FITTABLE, LateralRecord};
 use records::{check_record, initial_offset, load_case, slip_for_force};
 pub use report::{FitReport, RecordFit};
 
-/// The keys that can be fitted.
-pub const FITTABLE: [&str; 9] = [
-    "ei", "k_w", "k_v", "k_x", "c_w", "c_v", "mu_s", "mu_d", "p0",
+/// The keys that can be fitted: the in-plane ones, then the out-of-plane ones
+/// ([`LATERAL_FITTABLE`], from records with a lateral channel).
+pub const FITTABLE: [&str; 14] = [
+    "ei",
+    "k_w",
+    "k_v",
+    "k_x",
+    "c_w",
+    "c_v",
+    "mu_s",
+    "mu_d",
+    "p0",
+    "ei_lat",
+    "gj",
+    "k_y",
+    "k_theta",
+    "k_y_tread",
 ];
 
 /// The longitudinal condition of a record.
@@ -98,6 +114,8 @@ pub struct Record {
     pub fit_offset: bool,
     /// Fit this record's patch half-angle (instead of the geometric rule).
     pub fit_patch: bool,
+    /// Its lateral channel, when it was made under a slip angle ([`lateral`]).
+    pub lateral: Option<LateralRecord>,
 }
 
 /// Solver settings.
@@ -162,6 +180,8 @@ struct FitProblem<'a> {
     load: LoadModel,
     last_patch: Vec<f64>,
     last_slip: Vec<f64>,
+    /// The records' lateral channels.
+    lateral: lateral::LateralFits,
 }
 
 fn invalid(name: &'static str, value: f64, reason: &'static str) -> Error {
@@ -225,6 +245,16 @@ impl<'a> FitProblem<'a> {
                 reason: "the unilateral contact finds its own patch: it cannot be fitted",
             });
         }
+        let lateral = lateral::LateralFits::new(records, base)?;
+        if let Some(k) = fit_keys.iter().find(|k| LATERAL_FITTABLE.contains(k))
+            && lateral.index.is_empty()
+        {
+            return Err(Error::InvalidChoice {
+                name: k,
+                reason: "an out-of-plane key is fitted to lateral channels: give a record made \
+                         under a slip angle with its strain_diff or a_y_mps2",
+            });
+        }
         let mut n = fit_keys.len();
         let mut offsets = vec![];
         let mut patches = vec![];
@@ -273,7 +303,8 @@ impl<'a> FitProblem<'a> {
             lab_models.push(lab::lab_model(base, cfg.modes, cfg.load_steps, cfg.load)?);
         }
         let total: usize = records.iter().map(|r| r.y.len()).sum::<usize>()
-            + lab.iter().map(|l| l.y.len()).sum::<usize>();
+            + lab.iter().map(|l| l.y.len()).sum::<usize>()
+            + lateral.total(records);
         if total <= n {
             return Err(invalid(
                 "samples",
@@ -313,12 +344,14 @@ impl<'a> FitProblem<'a> {
             load: cfg.load,
             last_patch: vec![0.0; records.len()],
             last_slip: vec![0.0; records.len()],
+            lateral,
         })
     }
 
     fn total(&self) -> usize {
         self.records.iter().map(|r| r.y.len()).sum::<usize>()
             + self.lab.iter().map(|l| l.y.len()).sum::<usize>()
+            + self.lateral.total(self.records)
     }
 
     fn params_of(&self, theta: &[f64]) -> Result<Params> {
@@ -334,7 +367,11 @@ impl<'a> FitProblem<'a> {
     fn start(&mut self) -> Result<Vec<f64>> {
         let mut t = vec![0.0; self.u.n];
         for (k, key) in self.u.keys.iter().enumerate() {
-            let v = self.base.get(key)?;
+            let v = if LATERAL_FITTABLE.contains(key) {
+                lateral::start_value(&self.base, key)?
+            } else {
+                self.base.get(key)?
+            };
             // Damping may start at zero; a small positive start keeps the log finite.
             let v = if v > 0.0 { v } else { 1.0 };
             t[k] = libm::log(v);
@@ -356,6 +393,10 @@ impl<'a> FitProblem<'a> {
         self.evaluations += 1;
         let params = self.params_of(theta)?;
         let mut at = 0;
+        // The lateral channels' residuals follow the records' and the lab records'.
+        let mut lat_at = self.records.iter().map(|r| r.y.len()).sum::<usize>()
+            + self.lab.iter().map(|l| l.y.len()).sum::<usize>();
+        let mut lat_k = 0;
         for r in 0..self.records.len() {
             let rec = &self.records[r];
             let mut p = params;
@@ -429,6 +470,19 @@ impl<'a> FitProblem<'a> {
                 res[at + i] = (m - v) / s;
             }
             at += rec.y.len();
+            if let Some(l) = &rec.lateral {
+                let n = l.y.len();
+                self.lateral.fill(
+                    lat_k,
+                    rec,
+                    &self.models[r],
+                    &summary,
+                    &self.phi[r],
+                    &mut res[lat_at..lat_at + n],
+                )?;
+                lat_at += n;
+                lat_k += 1;
+            }
         }
         // The lab records: each point's value, over its σ.
         for (l, rec) in self.lab.iter().enumerate() {
@@ -580,52 +634,6 @@ impl FitProblem<'_> {
         }
         Ok((se, corr))
     }
-
-    /// The per-record outcome from the residuals `r` of the last evaluation (at the
-    /// optimum), and the overall RMS residual in the signals' unit.
-    fn record_fits(&self, theta: &[f64], r: &[f64]) -> (Vec<RecordFit>, f64) {
-        let mut out = vec![];
-        let mut at = 0;
-        let mut ssr_unit = 0.0;
-        for (i, rec) in self.records.iter().enumerate() {
-            let k = rec.y.len();
-            let s = self.scales[i];
-            let ssr: f64 = r[at..at + k].iter().map(|v| v * v * s * s).sum();
-            ssr_unit += ssr;
-            out.push(RecordFit {
-                name: rec.name.clone(),
-                samples: k,
-                rmse: sqrt(ssr / k as f64),
-                offset_rad: match self.u.offsets[i] {
-                    Some(j) => theta[j],
-                    None => self.offsets0[i],
-                },
-                patch_half_angle_rad: self.last_patch[i],
-                slip: self.last_slip[i],
-                fitted: self.out[i].clone(),
-            });
-            at += k;
-        }
-        for (l, rec) in self.lab.iter().enumerate() {
-            let k = rec.y.len();
-            let s = rec.sigma();
-            let ssr: f64 = r[at..at + k].iter().map(|v| v * v * s * s).sum();
-            out.push(RecordFit {
-                name: rec.name.clone(),
-                samples: k,
-                rmse: sqrt(ssr / k as f64),
-                offset_rad: 0.0,
-                patch_half_angle_rad: f64::NAN,
-                slip: f64::NAN,
-                fitted: self.lab_out[l].clone(),
-            });
-            at += k;
-        }
-        // The overall RMS in the signals' unit: of the sensor records (a lab record's unit
-        // is its own).
-        let samples: usize = self.records.iter().map(|r| r.y.len()).sum();
-        (out, sqrt(ssr_unit / samples.max(1) as f64))
-    }
 }
 
 /// A fitted record is a misfit (the fit is not `converged`) when its residual is above this
@@ -727,6 +735,10 @@ pub fn fit_with_lab(
             ));
         }
     }
+    let first_lateral = records.len() + lab.len();
+    misfit |= p
+        .lateral
+        .misfits(records, &records_out[first_lateral..], &mut warnings);
     let converged =
         best.stop.converged() && !on_bound && !misfit && std_errors.iter().all(|e| e.is_finite());
     Ok(FitReport {

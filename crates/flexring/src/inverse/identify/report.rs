@@ -1,8 +1,11 @@
 //! What a fit reports: per record and overall, with its JSON form.
 
+use super::FitProblem;
 use super::lm::StopReason;
 use crate::Params;
+use crate::math::sqrt;
 use alloc::string::String;
+use alloc::vec;
 use alloc::vec::Vec;
 
 /// Per-record outcome. With the `serde` feature it serialises without `fitted` (the signal
@@ -94,5 +97,54 @@ impl serde::Serialize for FitReport {
         m.serialize_entry("converged", &self.converged)?;
         m.serialize_entry("warnings", &self.warnings)?;
         m.end()
+    }
+}
+
+impl FitProblem<'_> {
+    /// The per-record outcome from the residuals `r` of the last evaluation (at the
+    /// optimum), and the overall RMS residual in the signals' unit.
+    pub(super) fn record_fits(&self, theta: &[f64], r: &[f64]) -> (Vec<RecordFit>, f64) {
+        let mut out = vec![];
+        let mut at = 0;
+        let mut ssr_unit = 0.0;
+        for (i, rec) in self.records.iter().enumerate() {
+            let k = rec.y.len();
+            let s = self.scales[i];
+            let ssr: f64 = r[at..at + k].iter().map(|v| v * v * s * s).sum();
+            ssr_unit += ssr;
+            out.push(RecordFit {
+                name: rec.name.clone(),
+                samples: k,
+                rmse: sqrt(ssr / k as f64),
+                offset_rad: match self.u.offsets[i] {
+                    Some(j) => theta[j],
+                    None => self.offsets0[i],
+                },
+                patch_half_angle_rad: self.last_patch[i],
+                slip: self.last_slip[i],
+                fitted: self.out[i].clone(),
+            });
+            at += k;
+        }
+        for (l, rec) in self.lab.iter().enumerate() {
+            let k = rec.y.len();
+            let s = rec.sigma();
+            let ssr: f64 = r[at..at + k].iter().map(|v| v * v * s * s).sum();
+            out.push(RecordFit {
+                name: rec.name.clone(),
+                samples: k,
+                rmse: sqrt(ssr / k as f64),
+                offset_rad: 0.0,
+                patch_half_angle_rad: f64::NAN,
+                slip: f64::NAN,
+                fitted: self.lab_out[l].clone(),
+            });
+            at += k;
+        }
+        out.extend(self.lateral.record_fits(self.records, &r[at..]));
+        // The overall RMS in the signals' unit: of the sensor records (a lab record's unit
+        // is its own).
+        let samples: usize = self.records.iter().map(|r| r.y.len()).sum();
+        (out, sqrt(ssr_unit / samples.max(1) as f64))
     }
 }

@@ -204,11 +204,39 @@ impl LateralRing {
 
     /// [`LateralRing::kernel`] tabulated on `points + 1` uniform angles over `[−span, span]`
     /// \[rad\] (plan once: the brush then interpolates it for any patch).
+    ///
+    /// The series at the table's angles by Clenshaw's recurrence, eight angles to a pass:
+    /// with `f_n = H_uu,n − ℓ H_uθ,n`, `Re Σ_{n≥1} f_n e^{inδ} = (y₁ cos δ − y₂) − z₁ sin δ`,
+    /// `y_k = Re f_k + 2cos δ y_{k+1} − y_{k+2}` (and z with `Im f_k`) from the last mode
+    /// down: four flops per mode and angle, no sine or cosine per term (a complex product
+    /// per term in [`LateralRing::kernel`]).
     pub fn kernel_table(&self, lever: f64, span: f64, points: usize) -> KernelTable {
+        const LANES: usize = 8;
         let h = 2.0 * span / points as f64;
-        let values = (0..=points)
-            .map(|k| self.kernel(lever, -span + k as f64 * h))
-            .collect();
+        let mut values = vec![0.0; points + 1];
+        let scale = 1.0 / (PI * self.radius);
+        for (chunk, block) in values.chunks_mut(LANES).enumerate() {
+            let (mut c2, mut cs, mut sn) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            for l in 0..LANES {
+                let delta = -span + (chunk * LANES + l) as f64 * h;
+                (cs[l], sn[l]) = (cos(delta), sin(delta));
+                c2[l] = 2.0 * cs[l];
+            }
+            let (mut y1, mut y2, mut z1, mut z2) =
+                ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            for hn in self.h[1..].iter().rev() {
+                let f = (hn[0].0 - lever * hn[1].0, hn[0].1 - lever * hn[1].1);
+                for l in 0..LANES {
+                    let y0 = f.0 + c2[l] * y1[l] - y2[l];
+                    let z0 = f.1 + c2[l] * z1[l] - z2[l];
+                    (y2[l], y1[l]) = (y1[l], y0);
+                    (z2[l], z1[l]) = (z1[l], z0);
+                }
+            }
+            for (l, v) in block.iter_mut().enumerate() {
+                *v = scale * ((y1[l] * cs[l] - y2[l]) - z1[l] * sn[l]);
+            }
+        }
         KernelTable { span, h, values }
     }
 
@@ -225,7 +253,7 @@ impl LateralRing {
         theta_out: &mut [f64],
     ) -> Result<()> {
         self.project(lever, phi_in, forces)?;
-        self.evaluate(phi_out, 0, u_out, theta_out)
+        self.evaluate(phi_out, u_out, theta_out, None)
     }
 
     /// [`LateralRing::respond`] and the second derivatives along φ, `∂²u/∂φ²` \[m/rad²\] and
@@ -242,8 +270,7 @@ impl LateralRing {
         (u_pp_out, theta_pp_out): (&mut [f64], &mut [f64]),
     ) -> Result<()> {
         self.project(lever, phi_in, forces)?;
-        self.evaluate(phi_out, 0, u_out, theta_out)?;
-        self.evaluate(phi_out, 2, u_pp_out, theta_pp_out)
+        self.evaluate(phi_out, u_out, theta_out, Some((u_pp_out, theta_pp_out)))
     }
 
     /// The harmonics n = 0..out.len() (at most the modes) of `(u, θ)` under point forces
@@ -308,38 +335,82 @@ impl LateralRing {
         Ok(())
     }
 
-    /// The `order`-th φ-derivative (0 or 2) of u and θ at `phi_out` from `work`.
+    /// u and θ at `phi_out` from `work` and, with `second`, their second φ-derivatives
+    /// (mode n times `−n²`), in one pass.
+    ///
+    /// `Re Σ_n W_n e^{inφ} = Re W_0 + (y₁ cos φ − y₂) − z₁ sin φ` by Clenshaw's recurrence
+    /// `y_k = Re W_k + 2cos φ y_{k+1} − y_{k+2}` (z with `Im W_k`) from the last mode down,
+    /// eight angles to a pass: three flops per mode, series and angle, one sine and cosine
+    /// per angle (instead of one per mode and angle).
     fn evaluate(
         &self,
         phi_out: &[f64],
-        order: u32,
         u_out: &mut [f64],
         theta_out: &mut [f64],
+        mut second: Option<(&mut [f64], &mut [f64])>,
     ) -> Result<()> {
-        for (name, len) in [("u_out", u_out.len()), ("theta_out", theta_out.len())] {
-            if len != phi_out.len() {
+        let mut lens = [
+            ("u_out", u_out.len()),
+            ("theta_out", theta_out.len()),
+            ("", 0),
+            ("", 0),
+        ];
+        if let Some((a, b)) = &second {
+            lens[2] = ("u_pp_out", a.len());
+            lens[3] = ("theta_pp_out", b.len());
+        }
+        for (name, len) in lens.iter().take(if second.is_some() { 4 } else { 2 }) {
+            if *len != phi_out.len() {
                 return Err(Error::BufferLength {
                     name,
                     expected: phi_out.len(),
-                    got: len,
+                    got: *len,
                 });
             }
         }
-        for ((phi, u), t) in phi_out
-            .iter()
-            .zip(u_out.iter_mut())
-            .zip(theta_out.iter_mut())
-        {
-            let (mut su, mut st) = (0.0, 0.0);
-            for (n, w) in self.work.iter().enumerate() {
-                let a = n as f64 * phi;
-                let (c, s) = (cos(a), sin(a));
-                let f = if order == 2 { -((n * n) as f64) } else { 1.0 };
-                su += f * (w[0].0 * c - w[0].1 * s);
-                st += f * (w[1].0 * c - w[1].1 * s);
+        const LANES: usize = 8;
+        // The series: u, θ, and (with `second`) u'', θ''.
+        let series = if second.is_some() { 4 } else { 2 };
+        for (chunk, phis) in phi_out.chunks(LANES).enumerate() {
+            let (mut cs, mut sn, mut c2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            for (l, p) in phis.iter().enumerate() {
+                (cs[l], sn[l]) = (cos(*p), sin(*p));
+                c2[l] = 2.0 * cs[l];
             }
-            *u = su;
-            *t = st;
+            // [series][re/im][lane] for y_{k+1} and y_{k+2}.
+            let mut y1 = [[[0.0; LANES]; 2]; 4];
+            let mut y2 = [[[0.0; LANES]; 2]; 4];
+            for (n, w) in self.work.iter().enumerate().skip(1).rev() {
+                let nn = -((n * n) as f64);
+                let coef = [
+                    w[0],
+                    w[1],
+                    (nn * w[0].0, nn * w[0].1),
+                    (nn * w[1].0, nn * w[1].1),
+                ];
+                for q in 0..series {
+                    let (re, im) = coef[q];
+                    for l in 0..LANES {
+                        let a = re + c2[l] * y1[q][0][l] - y2[q][0][l];
+                        let b = im + c2[l] * y1[q][1][l] - y2[q][1][l];
+                        y2[q][0][l] = y1[q][0][l];
+                        y1[q][0][l] = a;
+                        y2[q][1][l] = y1[q][1][l];
+                        y1[q][1][l] = b;
+                    }
+                }
+            }
+            let w0 = self.work.first().copied().unwrap_or([(0.0, 0.0); 2]);
+            let at = chunk * LANES;
+            for l in 0..phis.len() {
+                let v = |q: usize| (y1[q][0][l] * cs[l] - y2[q][0][l]) - y1[q][1][l] * sn[l];
+                u_out[at + l] = w0[0].0 + v(0);
+                theta_out[at + l] = w0[1].0 + v(1);
+                if let Some((a, b)) = second.as_mut() {
+                    a[at + l] = v(2);
+                    b[at + l] = v(3);
+                }
+            }
         }
         Ok(())
     }
