@@ -75,3 +75,76 @@ def test_a_sweep_over_slip_angles_has_the_lateral_columns_with_units():
     assert units["slip_angle_rad"] == b"rad"
     one = flexring.Model(flexring.Params.preset("table2")).simulate(4000.0, slip_angle_rad=0.05)
     assert t.column("fy_n").to_pylist()[3] == pytest.approx(one.summary["fy_n"], rel=1e-12)
+
+
+def _cli_record(tmp_path, name, args):
+    path = tmp_path / name
+    subprocess.run([CLI, "signal", *args, "--out", str(path)], check=True, capture_output=True)
+    return path
+
+
+SIGNAL_ARGS = dict(fz_n=3000.0, speed_kmh=60.0, sample_rate_hz=5000.0, noise=2e-6, seed=3)
+CLI_ARGS = ["--preset", "int1", "--fz-n", "3000", "--speed-kmh", "60",
+            "--sample-rate-hz", "5000", "--noise", "2e-6", "--seed", "3"]
+
+
+@pytest.mark.parametrize(
+    "sensor, column, extra, cli_extra",
+    [
+        ("strain", "strain_diff", dict(sensor_offset_lat_m=0.04), ["--sensor-offset-lat-m", "0.04"]),
+        ("accel", "a_y_mps2", {}, []),
+    ],
+)
+def test_signal_with_a_slip_angle_is_the_cli_record(tmp_path, sensor, column, extra, cli_extra):
+    p = flexring.Params.preset("int1")
+    s = flexring.signal(p, sensor, slip_angle_rad=0.02, **SIGNAL_ARGS, **extra)
+    assert s[column].shape == s["t_s"].shape
+    assert s["summary"]["fy_n"] < 0 and s["summary"]["lateral_params"]["k_y"] > 0
+    path = _cli_record(tmp_path, f"{sensor}.csv",
+                       ["--sensor", sensor, *CLI_ARGS, "--slip-angle-rad", "0.02", *cli_extra])
+    rec = flexring.read_record(str(path))
+    assert rec["conditions"]["slip_angle_rad"] == 0.02
+    first = "strain" if sensor == "strain" else "a_r_mps2"
+    np.testing.assert_array_equal(rec[first], s[first])
+    np.testing.assert_array_equal(rec[column], s[column])
+
+
+def test_signal_without_a_slip_angle_has_no_lateral_channel():
+    s = flexring.signal(flexring.Params.preset("int1"), "strain", **SIGNAL_ARGS)
+    assert "strain_diff" not in s and "fy_n" not in s["summary"]
+    with pytest.raises(ValueError, match="slip_angle_rad"):
+        flexring.signal(flexring.Params.preset("int1"), "strain", sensor_offset_lat_m=0.04,
+                        **SIGNAL_ARGS)
+
+
+def test_fit_takes_lateral_record_dicts_as_it_takes_the_files(tmp_path):
+    truth = flexring.Params(preset="int1", ei_lat=388.17)
+    records, paths = [], []
+    for fz, alpha in [(1500.0, 0.01), (3000.0, 0.03)]:
+        kw = dict(SIGNAL_ARGS, fz_n=fz)
+        s = flexring.signal(truth, "strain", slip_angle_rad=alpha, sensor_offset_lat_m=0.04, **kw)
+        records.append({"phi_rad": s["phi_rad"], "strain": s["strain"],
+                        "strain_diff": s["strain_diff"], "fz_n": fz, "speed_kmh": 60.0,
+                        "slip_angle_rad": alpha, "sensor_offset_lat_m": 0.04})
+        paths.append(str(_cli_record(tmp_path, f"r{fz:.0f}.csv",
+                                     ["--sensor", "strain", "--preset", "int1", "--set",
+                                      "ei_lat=388.17", "--fz-n", str(fz), "--speed-kmh", "60",
+                                      "--sample-rate-hz", "5000", "--noise", "2e-6", "--seed",
+                                      "3", f"--slip-angle-rad={alpha}",
+                                      "--sensor-offset-lat-m", "0.04"])))
+    start = flexring.Params(preset="int1", ei_lat=250.0)
+    from_files = flexring.fit(paths, ["ei_lat"], start)
+    assert from_files["values"]["ei_lat"] == pytest.approx(388.17, rel=2e-3)
+    assert len(from_files["records"]) == 4
+    from_dicts = flexring.fit(records, ["ei_lat"], start)
+    assert from_dicts["values"]["ei_lat"] == pytest.approx(from_files["values"]["ei_lat"], rel=1e-9)
+    # The files' rule: a lateral channel needs its slip angle; an accelerometer's a_y goes
+    # with an acceleration.
+    bare = dict(records[0])
+    del bare["slip_angle_rad"]
+    with pytest.raises(ValueError, match="slip_angle_rad"):
+        flexring.fit([bare], ["ei_lat"], start)
+    wrong = dict(records[0])
+    wrong["a_y_mps2"] = wrong.pop("strain_diff")
+    with pytest.raises(ValueError, match="a_y_mps2"):
+        flexring.fit([wrong], ["ei_lat"], start)

@@ -2,7 +2,7 @@
 
 use crate::args::{DataFormat, SensorArg, SignalArgs};
 use anyhow::{Context, Result};
-use flexring::sensor::record::{Degradation, make_signal};
+use flexring::sensor::record::{Degradation, make_lateral_signal, make_signal};
 use flexring::sensor::{self, Features, Sampling, SensorKind, SensorPlan};
 use flexring::{Model, Params};
 use flexring_io::{RunSummary, SignalTable};
@@ -55,61 +55,45 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
         sensor_offset_m: s.y,
     };
     let mut model = Model::new(&s.params, s.config)?;
-    // Made clean, then the lateral parts added, then degraded: the noise is the record's.
-    let mut made = make_signal(
-        &mut model,
-        kind,
-        &sampling,
-        &s.case,
-        Degradation {
-            noise: None,
-            seed: a.seed,
-            quantize: None,
-        },
-    )?;
-    let summary = made.summary;
-    let mut record = RunSummary::new(&summary, &model.contact_check(), s.y, &s.params, &s.source);
-    let mut lateral = vec![];
-    if let Some(alpha) = a.slip_angle_rad {
-        let (mut brush, l) = flexring::lateral::LateralContact::of_solved(&model, &summary, alpha)?;
-        let r = sensor::lateral::lateral_readings(
-            &mut brush,
-            &s.params,
-            s.config.speed_kmh,
-            s.y,
-            a.sensor_offset_lat_m,
-            &made.phi_rad,
-        )?;
-        match kind {
-            SensorKind::Strain => {
-                for (e, d) in made.ch1.iter_mut().zip(&r.strain_lat) {
-                    *e += d;
-                }
-                if a.sensor_offset_lat_m != 0.0 {
-                    lateral.push(("strain_diff", r.strain_diff));
-                }
-            }
-            SensorKind::Accelerometer => lateral.push(("a_y_mps2", r.a_y_mps2)),
-            SensorKind::Laser => {}
+    let degradation = Degradation {
+        noise: a.noise,
+        seed: a.seed,
+        quantize: a.quantize,
+    };
+    let (made, lateral) = match a.slip_angle_rad {
+        Some(alpha) => {
+            let (made, l) = make_lateral_signal(
+                &mut model,
+                kind,
+                &sampling,
+                &s.case,
+                degradation,
+                alpha,
+                a.sensor_offset_lat_m,
+            )?;
+            (made, Some(l))
         }
-        record.lateral = Some(l);
-        record.lateral_params = Some(flexring::lateral::LateralParams::of(&s.params));
-    } else if a.sensor_offset_lat_m != 0.0 {
-        anyhow::bail!(
+        None if a.sensor_offset_lat_m != 0.0 => anyhow::bail!(
             "--sensor-offset-lat-m {}: a lateral offset matters under a slip angle only: give --slip-angle-rad",
             a.sensor_offset_lat_m
-        );
+        ),
+        None => (
+            make_signal(&mut model, kind, &sampling, &s.case, degradation)?,
+            None,
+        ),
+    };
+    let mut record = RunSummary::new(
+        &made.summary,
+        &model.contact_check(),
+        s.y,
+        &s.params,
+        &s.source,
+    );
+    if let Some(l) = &lateral {
+        record.lateral = Some(l.loads);
+        record.lateral_params = Some(flexring::lateral::LateralParams::of(&s.params));
     }
-    flexring::sensor::degrade(&mut made.ch1, &mut made.ch2, a.noise, a.seed, a.quantize)?;
-    for (k, (_, ch)) in lateral.iter_mut().enumerate() {
-        flexring::sensor::degrade(
-            ch,
-            &mut [],
-            a.noise,
-            a.seed.wrapping_add(1 + k as u64),
-            a.quantize,
-        )?;
-    }
+    let lateral: Vec<_> = lateral.and_then(|l| l.channel).into_iter().collect();
     let mut made_with = vec![
         ("sample_rate_hz", format!("{:?}", a.sample_rate_hz)),
         ("revolutions", format!("{:?}", a.revolutions)),

@@ -299,3 +299,90 @@ fn estimate_reads_the_slip_angle_from_a_lateral_record() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `fit` on lateral records `signal` made: the out-of-plane keys come back from the gauge
+/// pair's difference beside the strain (a stiffer lateral bending and foundation than
+/// int1's derived keys; 2 µm/m noise), and the misfit of a record without its slip angle is
+/// named.
+#[test]
+fn fit_recovers_the_out_of_plane_keys_from_signal_records() {
+    let dir = common::temp_dir("lateral_fit");
+    let mut data = vec![];
+    for (fz, alpha) in [("1500", "0.01"), ("3000", "0.03"), ("4500", "-0.02")] {
+        let path = dir.join(format!("r{fz}.csv"));
+        let out = flexring(&[
+            "signal",
+            "--sensor",
+            "strain",
+            "--preset",
+            "int1",
+            "--set",
+            "ei_lat=388.17",
+            "--set",
+            "k_y=390625",
+            "--fz-n",
+            fz,
+            "--speed-kmh",
+            "60",
+            "--sample-rate-hz",
+            "5000",
+            "--slip-angle-rad",
+            alpha,
+            "--sensor-offset-lat-m",
+            "0.04",
+            "--noise",
+            "2e-6",
+            "--seed",
+            "3",
+            "--out",
+            path.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", common::stderr_of_failure(&out));
+        data.push(path.to_str().unwrap().to_string());
+    }
+    let mut args = vec![
+        "fit",
+        "--preset",
+        "int1",
+        "--set",
+        "ei_lat=250",
+        "--fit",
+        "ei_lat,k_y,k_y_tread",
+        "--format",
+        "json",
+    ];
+    for d in &data {
+        args.extend(["--data", d.as_str()]);
+    }
+    let v: serde_json::Value = serde_json::from_str(&stdout_of(&flexring(&args))).unwrap();
+    assert_eq!(v["converged"], true, "{v}");
+    let got = |k: &str| v["values"][k].as_f64().unwrap();
+    // Truth: ei_lat 388.17, k_y 390625, k_y_tread int1's derived 3.0172e7.
+    approx::assert_relative_eq!(got("ei_lat"), 388.17, max_relative = 2e-3);
+    approx::assert_relative_eq!(got("k_y"), 390625.0, max_relative = 2e-3);
+    approx::assert_relative_eq!(got("k_y_tread"), 3.0172414e7, max_relative = 2e-3);
+    // Six records: each file's strain and its strain_diff.
+    assert_eq!(v["records"].as_array().unwrap().len(), 6, "{v}");
+    // A lateral column without the record's slip angle is refused by name.
+    let bare = dir.join("bare.csv");
+    let text = std::fs::read_to_string(&data[0]).unwrap();
+    let kept: String = text
+        .lines()
+        .filter(|l| !l.starts_with("# slip_angle_rad="))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&bare, kept).unwrap();
+    let out = flexring(&[
+        "fit",
+        "--preset",
+        "int1",
+        "--fit",
+        "ei_lat",
+        "--data",
+        bare.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let err = common::stderr_of_failure(&out);
+    assert!(err.contains("slip_angle_rad"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

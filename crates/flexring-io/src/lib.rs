@@ -63,8 +63,8 @@ pub use output::{
     push_curve_rows, signal_to_csv, signal_to_json,
 };
 pub use record::{
-    ConditionValue, RECORD_COLUMNS, RECORD_CONDITIONS, RENAMED_CONDITIONS, parse_record,
-    read_record, record_from_reader, split_record_spec,
+    ConditionValue, RECORD_COLUMNS, RECORD_CONDITIONS, RENAMED_CONDITIONS, lateral_record,
+    parse_record, read_record, record_from_reader, split_record_spec,
 };
 pub use tire::{
     TireFile, defaulted_note, params_from_record, params_from_source, params_from_toml,

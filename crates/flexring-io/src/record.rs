@@ -195,17 +195,8 @@ pub fn record_from_reader<R: std::io::BufRead>(
             ),
         ));
     }
-    let lateral = lateral_of(&h, &cond, &rows, &name)?;
     let mut y: Vec<f64> = rows.iter().map(|r| r.y).collect();
-    if let Some(l) = &lateral
-        && sensor == flexring::sensor::SensorKind::Strain
-    {
-        // Beside a gauge pair's difference, `strain` is the gauge at +y_lat (as `signal`
-        // writes it): the in-plane signal is the pair's mean.
-        for (v, d) in y.iter_mut().zip(&l.y) {
-            *v = flexring::sensor::lateral::pair_mean(*v, *d);
-        }
-    }
+    let lateral = lateral_of(&h, &cond, &rows, &name, &mut y)?;
     Ok(Record {
         name: name.clone(),
         fz_n,
@@ -225,17 +216,48 @@ pub fn record_from_reader<R: std::io::BufRead>(
 
 /// The record's lateral channel (`strain_diff` beside a strain, `a_y_mps2` beside an
 /// acceleration), with its `slip_angle_rad` and, for a gauge pair, `sensor_offset_lat_m`
-/// conditions; None without a lateral column.
+/// conditions ([`lateral_record`]); None without a lateral column.
 fn lateral_of(
     h: &reader::Header,
     cond: &Conditions,
     rows: &[reader::Row],
     name: &str,
+    y: &mut [f64],
 ) -> Result<Option<flexring::inverse::identify::LateralRecord>> {
     let Some(col) = h.lateral else {
         return Ok(None);
     };
-    let column = h.columns[col].trim();
+    let channel: Vec<f64> = rows.iter().map(|r| r.lateral.unwrap_or(f64::NAN)).collect();
+    lateral_record(
+        name,
+        h.kind,
+        h.columns[col].trim(),
+        cond.checked(&flexring::rules::SLIP_ANGLE_RAD)?,
+        cond.number("sensor_offset_lat_m")?,
+        channel,
+        &|j| rows[j].line,
+        y,
+    )
+    .map(Some)
+}
+
+/// A record's lateral part, the one rule of it for files and Python's record dicts: the
+/// lateral channel `channel` (column `column`, finite at every sample; `line(j)` the file line
+/// of sample j, 0 where there is none) needs the record's `slip_angle_rad` \[rad\] and, beside
+/// a strain (a gauge pair's `strain_diff`), its `sensor_offset_lat_m` \[m\]; the record's
+/// strain `y` is then the gauge at +y_lat (as `flexring signal` writes it) and becomes the
+/// pair's mean, the in-plane strain ([`flexring::sensor::lateral::pair_mean`]).
+#[allow(clippy::too_many_arguments)]
+pub fn lateral_record(
+    name: &str,
+    sensor: flexring::sensor::SensorKind,
+    column: &str,
+    slip_angle_rad: Option<f64>,
+    sensor_offset_lat_m: Option<f64>,
+    channel: Vec<f64>,
+    line: &dyn Fn(usize) -> usize,
+    y: &mut [f64],
+) -> Result<flexring::inverse::identify::LateralRecord> {
     let need = |key: &str| {
         record_error(
             name,
@@ -247,34 +269,43 @@ fn lateral_of(
             ),
         )
     };
-    let alpha = cond
-        .checked(&flexring::rules::SLIP_ANGLE_RAD)?
-        .ok_or_else(|| need("slip_angle_rad"))?;
-    let sensor_offset_lat_m = match h.kind {
-        flexring::sensor::SensorKind::Strain => Some(
-            cond.number("sensor_offset_lat_m")?
-                .ok_or_else(|| need("sensor_offset_lat_m"))?,
-        ),
-        _ => None,
+    let alpha = slip_angle_rad.ok_or_else(|| need("slip_angle_rad"))?;
+    flexring::rules::SLIP_ANGLE_RAD
+        .check(alpha)
+        .map_err(|e| record_error(name, 0, format!("condition `slip_angle_rad`: {e}")))?;
+    let is_strain = sensor == flexring::sensor::SensorKind::Strain;
+    let sensor_offset_lat_m = match is_strain {
+        true => Some(sensor_offset_lat_m.ok_or_else(|| need("sensor_offset_lat_m"))?),
+        false => None,
     };
-    let mut y = Vec::with_capacity(rows.len());
-    for r in rows {
-        match r.lateral {
-            Some(v) if v.is_finite() => y.push(v),
-            v => {
-                return Err(record_error(
-                    name,
-                    r.line,
-                    format!("non-finite {column} value {}", v.unwrap_or(f64::NAN)),
-                ));
-            }
+    if let Some(j) = channel.iter().position(|v| !v.is_finite()) {
+        return Err(record_error(
+            name,
+            line(j),
+            format!("non-finite {column} value {}", channel[j]),
+        ));
+    }
+    if channel.len() != y.len() {
+        return Err(record_error(
+            name,
+            0,
+            format!(
+                "the lateral column `{column}` has {} samples, the signal {}",
+                channel.len(),
+                y.len()
+            ),
+        ));
+    }
+    if is_strain {
+        for (v, d) in y.iter_mut().zip(&channel) {
+            *v = flexring::sensor::lateral::pair_mean(*v, *d);
         }
     }
-    Ok(Some(flexring::inverse::identify::LateralRecord {
+    Ok(flexring::inverse::identify::LateralRecord {
         slip_angle_rad: alpha,
         sensor_offset_lat_m,
-        y,
-    }))
+        y: channel,
+    })
 }
 
 /// Which value of a row is the abscissa.

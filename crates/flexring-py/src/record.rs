@@ -13,7 +13,8 @@ use pyo3::types::PyDict;
 /// delimiter, BOM, units, named columns): `read_record(path, time_column=None,
 /// signal_column=None, time_unit=None, signal_unit=None, sensor=None)` returns a dict with
 /// `t_s` (or NaN where the file has none), `phi_rad` (if any), the signal under its column
-/// name (`strain`, `dz_m` or `a_r_mps2`) in SI, `p0_pa` (if any), `sensor`, `conditions`
+/// name (`strain`, `dz_m` or `a_r_mps2`) in SI, its lateral channel (`strain_diff` or
+/// `a_y_mps2`, if any; the strain as written, the gauge at +y_lat), `p0_pa` (if any), `sensor`, `conditions`
 /// (the `# key=value` lines, a dict) and `ignored` (columns not read).
 #[pyfunction]
 #[pyo3(signature = (path, time_column=None, signal_column=None, time_unit=None, signal_unit=None, sensor=None))]
@@ -34,9 +35,10 @@ pub(crate) fn read_record<'py>(
         sensor: sensor.map(sensor_kind).transpose()?,
     };
     let mut r = flexring_io::open_record(path, &opts).map_err(value_error)?;
-    let (mut t, mut phi, mut y, mut p0) = (vec![], vec![], vec![], vec![]);
+    let (mut t, mut phi, mut y, mut p0, mut lat) = (vec![], vec![], vec![], vec![], vec![]);
     while let Some(row) = r.next_row().map_err(value_error)? {
         t.push(row.t_s.unwrap_or(f64::NAN));
+        lat.push(row.lateral.unwrap_or(f64::NAN));
         phi.extend(row.phi_rad);
         y.push(row.y);
         p0.extend(row.p0_pa);
@@ -50,6 +52,13 @@ pub(crate) fn read_record<'py>(
     d.set_item(h.kind.channels()[0].column, array(py, y))?;
     if h.p0.is_some() {
         d.set_item("p0_pa", array(py, p0))?;
+    }
+    if h.lateral.is_some()
+        && let Some((column, _)) = flexring::sensor::lateral::LATERAL_COLUMNS
+            .iter()
+            .find(|(_, s)| *s == h.kind)
+    {
+        d.set_item(*column, array(py, lat))?;
     }
     d.set_item("sensor", h.kind.name())?;
     let cond = PyDict::new(py);
@@ -113,23 +122,51 @@ pub(crate) fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> 
             found = Some((s, to_vec(&v, k)?, k));
         }
     }
-    let (sensor, y, _) = found.ok_or_else(|| {
+    let (sensor, mut y, _) = found.ok_or_else(|| {
         PyValueError::new_err(format!(
             "record {i}: no signal (strain, w_m, dz_m or a_r_mps2)"
         ))
     })?;
     let fz = num("fz_n")?
         .ok_or_else(|| PyValueError::new_err(format!("record {i}: fz_n is required")))?;
+    let name: String = get("name")?
+        .map(|v| v.extract())
+        .transpose()?
+        .unwrap_or_else(|| format!("record {i}"));
+    // The lateral channel of the signal's sensor (`strain_diff` beside a strain, `a_y_mps2`
+    // beside an acceleration), under the files' rule.
+    let mut lateral = None;
+    for (k, s) in flexring::sensor::lateral::LATERAL_COLUMNS {
+        if let Some(v) = get(k)? {
+            if s != sensor {
+                return Err(PyValueError::new_err(format!(
+                    "record {i}: the lateral channel {k:?} goes with a {} signal, not a {} one",
+                    s.name(),
+                    sensor.name()
+                )));
+            }
+            lateral = Some(
+                flexring_io::lateral_record(
+                    &name,
+                    sensor,
+                    k,
+                    num("slip_angle_rad")?,
+                    num("sensor_offset_lat_m")?,
+                    to_vec(&v, k)?,
+                    &|_| 0,
+                    &mut y,
+                )
+                .map_err(value_error)?,
+            );
+        }
+    }
     let longitudinal = match (num("slip")?, num("fx_n")?) {
         (Some(s), _) => Longitudinal::Slip(s),
         (None, Some(f)) => Longitudinal::Force(f),
         (None, None) => Longitudinal::Slip(0.0),
     };
     Ok(Record {
-        name: get("name")?
-            .map(|v| v.extract())
-            .transpose()?
-            .unwrap_or_else(|| format!("record {i}")),
+        name,
         fz_n: fz,
         speed_kmh: num("speed_kmh")?.unwrap_or(0.0),
         longitudinal,
@@ -147,7 +184,6 @@ pub(crate) fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> 
             .map(|v| v.extract())
             .transpose()?
             .unwrap_or(false),
-        // Python's record dicts carry no lateral channel yet.
-        lateral: None,
+        lateral,
     })
 }

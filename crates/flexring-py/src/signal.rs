@@ -4,7 +4,7 @@ use crate::convert::{array, summary_dict, to_py};
 use crate::errors::{renamed, value_error};
 use crate::options::{config, load_model, patch_spec, sensor_kind};
 use crate::params::Params;
-use flexring::sensor::record::{Degradation, make_signal};
+use flexring::sensor::record::{Degradation, make_lateral_signal, make_signal};
 use flexring::sensor::{self, Sampling};
 use flexring::{LoadCase, LoadModel, Model as CoreModel};
 use pyo3::exceptions::PyTypeError;
@@ -25,8 +25,15 @@ use pyo3::types::PyDict;
 /// channel (`strain`, ...), `t_s` and `phi_rad` an object array of the revolutions' arrays
 /// (their lengths differ with the speed), the summary's values and the sensor's features
 /// (`features_*`). Empty arrays give empty results; the arrays are of real numbers.
+///
+/// Under a slip angle (`slip_angle_rad` [rad], ISO 8855, keyword only, one case): the lateral
+/// brush on the case, as `flexring signal --slip-angle-rad`; a strain gauge at
+/// `sensor_offset_lat_m` [m] across the width reads the out-of-plane bending too and the
+/// result gains `strain_diff` (the pair at ±offset, left minus right), an accelerometer gains
+/// `a_y_mps2`; the summary gains `fy_n`, `mz_nm`, `pneumatic_trail_m`,
+/// `cornering_stiffness_n_per_rad` and `lateral_params`.
 #[pyfunction]
-#[pyo3(signature = (params, sensor, fz_n=None, speed_kmh=None, sample_rate_hz=None, revolutions=1.0, slip=None, mount_angle_rad=None, noise=None, seed=0, quantize=None, gravity=false, modes=None, load_steps=None, sensor_offset_m=None, patch_half_angle_rad=None, load=None, *, fz=None, sample_rate=None, mount_angle=None, sensor_offset=None, patch=None))]
+#[pyo3(signature = (params, sensor, fz_n=None, speed_kmh=None, sample_rate_hz=None, revolutions=1.0, slip=None, mount_angle_rad=None, noise=None, seed=0, quantize=None, gravity=false, modes=None, load_steps=None, sensor_offset_m=None, patch_half_angle_rad=None, load=None, *, slip_angle_rad=None, sensor_offset_lat_m=None, fz=None, sample_rate=None, mount_angle=None, sensor_offset=None, patch=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn signal<'py>(
     py: Python<'py>,
@@ -47,6 +54,8 @@ pub(crate) fn signal<'py>(
     sensor_offset_m: Option<f64>,
     patch_half_angle_rad: Option<f64>,
     load: Option<&str>,
+    slip_angle_rad: Option<f64>,
+    sensor_offset_lat_m: Option<f64>,
     fz: Option<&Bound<'py, PyAny>>,
     sample_rate: Option<f64>,
     mount_angle: Option<f64>,
@@ -71,13 +80,15 @@ pub(crate) fn signal<'py>(
             && quantize.is_none()
             && !gravity
             && patch_half_angle_rad.is_none()
+            && slip_angle_rad.is_none()
+            && sensor_offset_lat_m.is_none()
             && [mount_angle, sensor_offset, patch]
                 .iter()
                 .all(Option::is_none);
         if !defaults {
             return Err(PyTypeError::new_err(
                 "signal over arrays samples one revolution from the mount angle -pi without \
-                 noise, quantisation, gravity or a given patch (a sweep's signal), with \
+                 noise, quantisation, gravity, a slip angle or a given patch (a sweep's signal), with \
                  modes, load_steps, sensor_offset_m and load: loop over the cases for the other \
                  keywords",
             ));
@@ -169,18 +180,35 @@ pub(crate) fn signal<'py>(
         load: LoadModel::of_case(load.map(load_model).transpose()?, patch),
         patch,
     };
-    let made = make_signal(
-        &mut model,
-        kind,
-        &sampling,
-        &case,
-        Degradation {
-            noise,
-            seed,
-            quantize,
-        },
-    )
-    .map_err(value_error)?;
+    let degradation = Degradation {
+        noise,
+        seed,
+        quantize,
+    };
+    let (made, lateral) = match slip_angle_rad {
+        Some(alpha) => {
+            let (made, l) = make_lateral_signal(
+                &mut model,
+                kind,
+                &sampling,
+                &case,
+                degradation,
+                alpha,
+                sensor_offset_lat_m.unwrap_or(0.0),
+            )
+            .map_err(value_error)?;
+            (made, Some(l))
+        }
+        None if sensor_offset_lat_m.is_some_and(|y| y != 0.0) => {
+            return Err(value_error(
+                "sensor_offset_lat_m: a lateral offset matters under a slip angle only: give slip_angle_rad",
+            ));
+        }
+        None => (
+            make_signal(&mut model, kind, &sampling, &case, degradation).map_err(value_error)?,
+            None,
+        ),
+    };
     let (plan, s, a, b, t, phi) = (
         made.plan,
         made.summary,
@@ -210,6 +238,18 @@ pub(crate) fn signal<'py>(
     if names.len() > 1 {
         d.set_item(names[1].column, array(py, b))?;
     }
-    d.set_item("summary", summary_dict(py, &s)?)?;
+    let summary = summary_dict(py, &s)?.cast_into::<PyDict>()?;
+    if let Some(l) = lateral {
+        // The lateral brush's keys in the summary, as `Model.simulate(slip_angle_rad=)`.
+        summary.update(to_py(py, &l.loads)?.cast::<pyo3::types::PyMapping>()?)?;
+        summary.set_item(
+            "lateral_params",
+            to_py(py, &flexring::lateral::LateralParams::of(&p))?,
+        )?;
+        if let Some((column, ch)) = l.channel {
+            d.set_item(column, array(py, ch))?;
+        }
+    }
+    d.set_item("summary", summary)?;
     Ok(d)
 }

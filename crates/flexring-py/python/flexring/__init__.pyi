@@ -108,12 +108,18 @@ def signal(
     sensor_offset_m: Optional[float] = None,
     patch_half_angle_rad: Optional[float] = None,
     load: Optional[str] = None,
+    *,
+    slip_angle_rad: Optional[float] = None,
+    sensor_offset_lat_m: Optional[float] = None,
 ) -> dict[str, Any]:
     """The signal of a "strain", "laser" or "accel" sensor: t_s [s], phi_rad [rad], the
     channel arrays, summary and features, on the load model `load` (as Model.simulate's:
     "unilateral" by default). The old keywords fz, sample_rate, mount_angle,
     sensor_offset, patch warn and still work. fz_n, slip, speed_kmh as arrays (broadcast):
-    one sweep of one revolution each, a dict of arrays of their shape."""
+    one sweep of one revolution each, a dict of arrays of their shape.
+    slip_angle_rad [rad] (ISO 8855; one case): the lateral channel, as `flexring signal
+    --slip-angle-rad`: strain_diff (a gauge pair at +-sensor_offset_lat_m [m]) or a_y_mps2,
+    and Fy, Mz, ... in the summary."""
 
 def fit(
     records: Sequence[Union[str, Mapping[str, Any]]],

@@ -78,6 +78,77 @@ pub fn make_signal(
     })
 }
 
+/// A made record's lateral part (issue #27): the lateral channel of its sensor, if it has
+/// one (`strain_diff` for a gauge pair off the centreline, `a_y_mps2` for an accelerometer;
+/// none for a laser or a gauge on the centreline), and the lateral brush's loads.
+#[derive(Debug)]
+pub struct LateralSignal {
+    /// The lateral channel's record column and samples (degraded as the record).
+    pub channel: Option<(&'static str, Vec<f64>)>,
+    /// The lateral brush's solve: Fy, Mz, trail, cornering stiffness.
+    pub loads: crate::lateral::LateralSummary,
+}
+
+/// [`make_signal`] under a slip angle `slip_angle_rad` \[rad\] (ISO 8855): the record made
+/// clean, the lateral brush solved on its case ([`crate::lateral::LateralContact::of_solved`]),
+/// the strain of out-of-plane bending at the gauge's lateral offset `sensor_offset_lat_m`
+/// \[m\] added to a strain gauge's channel (L8), the lateral channel sampled at the same angles
+/// (L9 or L10, [`crate::sensor::lateral::lateral_readings`]), then all degraded: the in-plane
+/// channels with `degradation`'s seed, the lateral one with the seed + 1. What `flexring signal
+/// --slip-angle-rad` and Python's `signal(slip_angle_rad=...)` call. Allocates the record.
+pub fn make_lateral_signal(
+    model: &mut Model,
+    kind: SensorKind,
+    sampling: &Sampling,
+    case: &LoadCase,
+    degradation: Degradation,
+    slip_angle_rad: f64,
+    sensor_offset_lat_m: f64,
+) -> Result<(Signal, LateralSignal)> {
+    let mut made = make_signal(
+        model,
+        kind,
+        sampling,
+        case,
+        Degradation {
+            noise: None,
+            quantize: None,
+            ..degradation
+        },
+    )?;
+    let (mut brush, loads) =
+        crate::lateral::LateralContact::of_solved(model, &made.summary, slip_angle_rad)?;
+    let params = *model.params();
+    let r = crate::sensor::lateral::lateral_readings(
+        &mut brush,
+        &params,
+        model.config().speed_kmh,
+        sampling.sensor_offset_m,
+        sensor_offset_lat_m,
+        &made.phi_rad,
+    )?;
+    let mut channel = match kind {
+        SensorKind::Strain => {
+            for (e, d) in made.ch1.iter_mut().zip(&r.strain_lat) {
+                *e += d;
+            }
+            (sensor_offset_lat_m != 0.0).then_some(("strain_diff", r.strain_diff))
+        }
+        SensorKind::Accelerometer => Some(("a_y_mps2", r.a_y_mps2)),
+        SensorKind::Laser => None,
+    };
+    let Degradation {
+        noise,
+        seed,
+        quantize,
+    } = degradation;
+    degrade(&mut made.ch1, &mut made.ch2, noise, seed, quantize)?;
+    if let Some((_, ch)) = channel.as_mut() {
+        degrade(ch, &mut [], noise, seed.wrapping_add(1), quantize)?;
+    }
+    Ok((made, LateralSignal { channel, loads }))
+}
+
 /// The wheel angle of [`strain_record`] at each sample \[rad\]: the speed `kmh(t)` \[km/h\]
 /// integrated (trapezoidal rule, 16 steps per sample) for a radius `r` \[m\], from 0.3
 /// revolutions before a passage (the passages are at multiples of 2π).
