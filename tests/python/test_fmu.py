@@ -119,6 +119,35 @@ def test_sensor_fmu_equals_flexring_signal(preset, load_model, fz, slip, speed):
     assert np.all(r["fx_n"] == cli["strain"]["summary"]["fx_n"])
 
 
+@pytest.mark.parametrize("preset,fz,slip,alpha", [("int1", 3000.0, 0.0, 0.03),
+                                                   ("table2", 4000.0, -0.02, -0.02)])
+def test_sensor_fmu_under_a_slip_angle_equals_flexring_signal(preset, fz, slip, alpha):
+    """Issue #27 in the FMU: the input slip_angle_rad, the outputs fy_n, mz_nm and the
+    lateral channels (strain_diff of a gauge pair at +-4 cm, whose +y gauge is `strain`, and
+    a_y_mps2) equal `flexring signal --slip-angle-rad` at every sample of a revolution to
+    1e-9 of the channel's range; Fy and Mz are the CLI summary's."""
+    fs, speed = 10_000, 60.0
+    r = simulate_fmu(
+        str(SENSOR), start_time=0.0, stop_time=0.12, step_size=1 / fs, output_interval=1 / fs,
+        start_values={"preset": preset, "fz_n": fz, "slip": slip, "speed_kmh": speed,
+                      "slip_angle_rad": alpha, "sensor_offset_lat_m": 0.04},
+        output=["strain", "strain_diff", "a_y_mps2", "fy_n", "mz_nm"],
+    )
+    common = ["--preset", preset, "--fz-n", str(fz), "--slip", str(slip), "--speed-kmh",
+              str(speed), f"--slip-angle-rad={alpha}"]
+    pair = signal("strain", fs, 1.0, *common, "--sensor-offset-lat-m", "0.04")
+    accel = signal("accel", fs, 1.0, *common)
+    n = min(len(r), len(pair["t_s"]))
+    assert n > 800  # a revolution
+    for out, rec in [("strain", pair), ("strain_diff", pair), ("a_y_mps2", accel)]:
+        want = np.array(rec[out][:n])
+        err = np.max(np.abs(r[out][:n] - want)) / np.ptp(want)
+        assert err <= 1e-9, f"{out}: {err:.2e} of its range"
+    assert np.all(r["fy_n"] == pair["summary"]["fy_n"])
+    assert np.all(r["mz_nm"] == pair["summary"]["mz_nm"])
+    assert np.sign(pair["summary"]["fy_n"]) == -np.sign(alpha)
+
+
 def load_example():
     spec = importlib.util.spec_from_file_location(
         "fmu_braking", ROOT / "examples" / "python" / "fmu_braking.py")

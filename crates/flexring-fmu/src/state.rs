@@ -2,10 +2,11 @@
 //! explicitly, the phase and time, and what brings the unit back to that time: the sensor's
 //! last solved inputs and angle, or the estimator's inputs so far (replayed on reading).
 //!
-//! Layout, little-endian: `b"FLXFMU1\0"`, kind (u8), phase (u8), start time, time (f64), the
+//! Layout, little-endian: `b"FLXFMU2\0"` (`FLXFMU1`: before the slip angle, refused by
+//! name), kind (u8), phase (u8), start time, time (f64), the
 //! count of values (u32), each value (a type tag u8, then f64 / i32 / u8 / u32 length and
 //! UTF-8 bytes), one u8 per value for "set explicitly", then a u8 tag: 0 nothing, 1 the
-//! sensor (four inputs, angle, time base: f64), 2 the estimator (step f64, count u64, four
+//! sensor (five inputs: Fz, slip, speed, p0, slip angle; angle, time base: f64), 2 the estimator (step f64, count u64, four
 //! f64 per step). Reads are bounded by the buffer and checked field by field.
 
 use crate::error::{FmuError, Result};
@@ -13,7 +14,9 @@ use crate::unit::{Instance, OwnedParts, Phase, SensorReplay};
 use crate::variables::{FmuKind, Value};
 use crate::version::{FmiFunction, FmiVersion};
 
-const MAGIC: &[u8; 8] = b"FLXFMU1\0";
+const MAGIC: &[u8; 8] = b"FLXFMU2\0";
+/// The layout before the sensor's slip angle input.
+const OLD_MAGIC: &[u8; 8] = b"FLXFMU1\0";
 
 fn phase_code(p: Phase) -> u8 {
     match p {
@@ -154,8 +157,15 @@ pub fn deserialize_for(bytes: &[u8], version: FmiVersion) -> Result<Instance> {
         at: 0,
         function,
     };
-    if r.take(8)? != MAGIC {
-        return Err(bad("not a flexring FMU state"));
+    match r.take(8)? {
+        m if m == MAGIC => {}
+        m if m == OLD_MAGIC => {
+            return Err(bad(
+                "a state of an earlier flexring FMU (before the slip angle input): save it again \
+                 with this one",
+            ));
+        }
+        _ => return Err(bad("not a flexring FMU state")),
     }
     let kind = match r.u8()? {
         0 => FmuKind::Sensor,
@@ -196,14 +206,14 @@ pub fn deserialize_for(bytes: &[u8], version: FmiVersion) -> Result<Instance> {
     match r.u8()? {
         0 => {}
         1 => {
-            let mut x = [0.0; 6];
+            let mut x = [0.0; 7];
             for v in &mut x {
                 *v = r.f64()?;
             }
             sensor = Some(SensorReplay {
-                solved: [x[0], x[1], x[2], x[3]],
-                angle_base_rad: x[4],
-                t_base_s: x[5],
+                solved: [x[0], x[1], x[2], x[3], x[4]],
+                angle_base_rad: x[5],
+                t_base_s: x[6],
             });
         }
         2 => {

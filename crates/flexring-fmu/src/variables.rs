@@ -322,8 +322,25 @@ pub fn variables(kind: FmuKind) -> Vec<Variable> {
                 Value::Real(p.p0),
                 "Inflation pressure [Pa]; until set: the preset's p0",
             ));
+            v.push(var(
+                "slip_angle_rad",
+                Input,
+                Value::Real(0.0),
+                "Slip angle [rad], ISO 8855 (positive: Fy < 0); 0: no lateral load",
+            ));
+            v.push(var(
+                "sensor_offset_lat_m",
+                Parameter,
+                Value::Real(0.0),
+                "Strain gauge's offset across the width from the centreline [m], positive to \
+                 the left (ISO y); strain_diff is the pair at +/- this offset",
+            ));
             for (name, description) in [
-                ("strain", "Circumferential strain at the sensor offset [-]"),
+                (
+                    "strain",
+                    "Circumferential strain at the sensor offset (and the lateral \
+                  offset, under a slip angle) [-]",
+                ),
                 ("dz_m", "Rim laser: change of the rim-to-liner distance [m]"),
                 (
                     "a_r_mps2",
@@ -337,6 +354,19 @@ pub fn variables(kind: FmuKind) -> Vec<Variable> {
                 ("rim_lowering_m", "Rim lowering [m]"),
                 ("contact_length_m", "Contact length on the road [m]"),
                 ("fx_n", "Longitudinal force Fx of the brush model [N]"),
+                (
+                    "strain_diff",
+                    "Gauge pair at +/- sensor_offset_lat_m, left minus right [-]",
+                ),
+                (
+                    "a_y_mps2",
+                    "Accelerometer, lateral axis (ISO y, to the left) [m/s^2]",
+                ),
+                (
+                    "fy_n",
+                    "Lateral force Fy of the lateral brush, ISO 8855 [N]",
+                ),
+                ("mz_nm", "Self-aligning moment Mz, ISO 8855 [N m]"),
             ] {
                 v.push(var(name, Output, Value::Real(0.0), description));
             }
@@ -463,8 +493,9 @@ const fn unit(name: &'static str, base: [i32; 4], factor: f64) -> Unit {
 }
 
 /// The units the FMUs' variables use.
-pub const UNITS_USED: [Unit; 13] = [
+pub const UNITS_USED: [Unit; 14] = [
     unit("N", [1, 1, -2, 0], 1.0),
+    unit("N.m", [1, 2, -2, 0], 1.0),
     unit("m", [0, 1, 0, 0], 1.0),
     unit("s", [0, 0, 1, 0], 1.0),
     unit("rad", [0, 0, 0, 1], 1.0),
@@ -485,6 +516,7 @@ pub const UNITS_USED: [Unit; 13] = [
 pub fn unit_of(name: &str) -> Option<&'static str> {
     Some(match flexring::names::unit_of(name)? {
         "N m^2" => "N.m2",
+        "N m" => "N.m",
         "N/m^2" => "N/m2",
         "N s/m^2" => "N.s/m2",
         "m/s^2" => "m/s2",

@@ -222,7 +222,7 @@ fn a_failed_step_stops_the_instance_until_a_reset() {
     assert_eq!(i.phase(), Phase::Instantiated);
 }
 
-fn step_ramp(i: &mut Instance, k0: usize, n: usize) -> Vec<[f64; 3]> {
+fn step_ramp(i: &mut Instance, k0: usize, n: usize) -> Vec<[f64; 5]> {
     let h = 1e-4;
     (k0..k0 + n)
         .map(|k| {
@@ -231,11 +231,16 @@ fn step_ramp(i: &mut Instance, k0: usize, n: usize) -> Vec<[f64; 3]> {
             i.set(vr(s, "fz_n"), Value::Real(2000.0 + 1e5 * t)).unwrap();
             i.set(vr(s, "speed_kmh"), Value::Real(60.0 - 50.0 * t))
                 .unwrap();
+            // A slip angle from the 20th step: the lateral brush's state is replayed too.
+            let alpha = if k >= 20 { 0.01 + 10.0 * t } else { 0.0 };
+            i.set(vr(s, "slip_angle_rad"), Value::Real(alpha)).unwrap();
             i.do_step(t, h).unwrap();
             [
                 real(i, "strain"),
                 real(i, "a_t_mps2"),
                 real(i, "sensor_angle_rad"),
+                real(i, "fy_n"),
+                real(i, "a_y_mps2"),
             ]
         })
         .collect()
@@ -244,15 +249,16 @@ fn step_ramp(i: &mut Instance, k0: usize, n: usize) -> Vec<[f64; 3]> {
 #[test]
 fn a_state_copy_and_a_serialised_state_reproduce_the_run() {
     let mut i = started(FmuKind::Sensor, &[("preset", Value::String("int2".into()))]);
-    step_ramp(&mut i, 0, 15);
+    step_ramp(&mut i, 0, 25);
     let copy = i.clone();
     let bytes = state::serialize(&i).unwrap();
-    let later = step_ramp(&mut i, 15, 15);
+    let later = step_ramp(&mut i, 25, 15);
+    assert!(later.iter().all(|r| r[3] < 0.0), "Fy under the slip angle");
     let mut back = copy;
-    assert_eq!(step_ramp(&mut back, 15, 15), later);
+    assert_eq!(step_ramp(&mut back, 25, 15), later);
     let mut read = state::deserialize(&bytes).unwrap();
-    assert_eq!(read.time_s(), 15e-4);
-    for (a, b) in step_ramp(&mut read, 15, 15).iter().zip(&later) {
+    assert_eq!(read.time_s(), 25e-4);
+    for (a, b) in step_ramp(&mut read, 25, 15).iter().zip(&later) {
         for (x, y) in a.iter().zip(b) {
             assert!((x - y).abs() <= 1e-12 * y.abs().max(1e-30), "{x} vs {y}");
         }

@@ -30,8 +30,10 @@ const SUFFIXES: [(&str, &str); 19] = [
 
 /// Dimensionless names (their unit is `1`): a strain, a slip ratio, a ratio of forces, and
 /// names ending in them after an underscore (`peak_strain`, `features_strain`).
-const DIMENSIONLESS: [&str; 8] = [
+const DIMENSIONLESS: [&str; 9] = [
     "strain",
+    // A gauge pair's difference (the lateral channel).
+    "strain_diff",
     // The share of the patch's points that slide (the lateral brush).
     "sliding_share",
     // A count of revolutions (`track_memory_revs`).

@@ -195,4 +195,72 @@ fn a_lateral_estimate_allocates_nothing() {
         brush.respond(&phi, &mut u, &mut t).unwrap();
     });
     assert_eq!(count, 0);
+    // Re-planned in place for another pressure and speed (what the sensor FMU does), then
+    // solved and read at one angle.
+    let mut q = p;
+    q.p0 *= 1.1;
+    q.c_w = 2.0;
+    let lateral = flexring::lateral::LateralParams::of(&q);
+    let count = allocations(|| {
+        brush.set_tire(&q, &lateral, KMH + 5.0).unwrap();
+    });
+    assert_eq!(count, 0, "set_tire");
+    let count = allocations(|| {
+        brush
+            .solve(model.loads(), s.patch_lead_rad, s.slip, 0.03)
+            .unwrap();
+    });
+    assert_eq!(count, 0, "solve after set_tire");
+    let count = allocations(|| {
+        flexring::sensor::lateral::lateral_reading_at(
+            &mut brush, p.radius, 30.0, -0.005, 0.04, 0.1,
+        )
+        .unwrap();
+    });
+    assert_eq!(count, 0, "reading_at");
+}
+
+/// A brush re-planned in place (`set_tire`: another pressure, rolling damping and speed)
+/// solves as a brush planned new for that tire, to the last bit.
+#[test]
+fn a_brush_re_planned_in_place_is_a_new_brush() {
+    let p = Preset::Int1.params();
+    let (model, s, phi, _, _) = record(
+        Preset::Int1,
+        3000.0,
+        0.02,
+        LateralChannel::AccelY { y: -0.001 },
+        0.0,
+        1,
+    );
+    let (mut brush, _) = LateralContact::of_solved(&model, &s, 0.02).unwrap();
+    let mut q = p;
+    q.p0 *= 1.2;
+    q.c_w = 3.0;
+    let lateral = flexring::lateral::LateralParams::of(&q);
+    brush.set_tire(&q, &lateral, KMH + 10.0).unwrap();
+    let n = model.loads().points_in_contact();
+    let mut fresh = LateralContact::new(&q, &lateral, KMH + 10.0, n).unwrap();
+    let a = brush
+        .solve(model.loads(), s.patch_lead_rad, s.slip, 0.03)
+        .unwrap();
+    let b = fresh
+        .solve(model.loads(), s.patch_lead_rad, s.slip, 0.03)
+        .unwrap();
+    assert_eq!(a, b);
+    let (mut u1, mut t1) = (vec![0.0; phi.len()], vec![0.0; phi.len()]);
+    let (mut u2, mut t2) = (vec![0.0; phi.len()], vec![0.0; phi.len()]);
+    brush.respond(&phi, &mut u1, &mut t1).unwrap();
+    fresh.respond(&phi, &mut u2, &mut t2).unwrap();
+    assert_eq!((u1, t1), (u2, t2));
+    // A bad tire leaves the brush as it was.
+    let mut bad = lateral;
+    bad.k_y = f64::NAN;
+    assert!(brush.set_tire(&q, &bad, KMH).is_err());
+    assert_eq!(
+        brush
+            .solve(model.loads(), s.patch_lead_rad, s.slip, 0.03)
+            .unwrap(),
+        b
+    );
 }

@@ -61,6 +61,8 @@ impl Phase {
 struct Setup {
     params: Params,
     sensor_offset_m: f64,
+    /// The gauge's lateral offset \[m\] (the sensor FMU's; 0 for the estimator).
+    sensor_offset_lat_m: f64,
     load: LoadModel,
     gravity: bool,
 }
@@ -78,9 +80,9 @@ pub struct Instance {
     start_time_s: f64,
     time_s: f64,
     unit: Option<Unit>,
-    /// The value references of the inputs `fz_n`, `slip`, `speed_kmh`, `p0_pa` (None where
-    /// the FMU has no such input), found once.
-    inputs: [Option<usize>; 4],
+    /// The value references of the inputs `fz_n`, `slip`, `speed_kmh`, `p0_pa`,
+    /// `slip_angle_rad` (None where the FMU has no such input), found once.
+    inputs: [Option<usize>; 5],
     /// The value references of the outputs, in the table's order (the order the units give
     /// them in), found once.
     outputs: Vec<usize>,
@@ -113,6 +115,7 @@ impl Instance {
             input("slip"),
             input("speed_kmh"),
             input("p0_pa"),
+            input("slip_angle_rad"),
         ];
         let outputs = (0..table.len())
             .filter(|&i| table[i].causality == Causality::Output)
@@ -315,10 +318,15 @@ impl Instance {
         };
         params.check_sensor_offset(sensor_offset_m)?;
         self.set_named("sensor_offset_m", Value::Real(sensor_offset_m));
+        let sensor_offset_lat_m = match index_of(&self.table, "sensor_offset_lat_m") {
+            Some(_) => params.check_sensor_offset_lat(self.real("sensor_offset_lat_m"))?,
+            None => 0.0,
+        };
         let load = load_model(self.integer("load_model"))?;
         Ok(Setup {
             params,
             sensor_offset_m,
+            sensor_offset_lat_m,
             load,
             gravity: self.boolean("gravity"),
         })
@@ -400,9 +408,10 @@ impl Instance {
         }))
     }
 
-    /// The inputs `fz_n`, `slip`, `speed_kmh`, `p0_pa` (NaN where the FMU has none). A
-    /// `p0_pa` not given (0: an unconnected port, or its start value) is the tire's pressure.
-    fn sensor_inputs(&self) -> [f64; 4] {
+    /// The inputs `fz_n`, `slip`, `speed_kmh`, `p0_pa`, `slip_angle_rad` (NaN where the FMU
+    /// has none). A `p0_pa` not given (0: an unconnected port, or its start value) is the
+    /// tire's pressure.
+    fn sensor_inputs(&self) -> [f64; 5] {
         let mut x = self.inputs.map(|i| match i.map(|i| &self.values[i]) {
             Some(Value::Real(x)) => *x,
             _ => f64::NAN,
@@ -581,6 +590,12 @@ impl Instance {
             }
             ("slip", Value::Real(x)) => {
                 flexring::rules::SLIP.check(*x)?;
+            }
+            ("slip_angle_rad", Value::Real(x)) => {
+                flexring::rules::SLIP_ANGLE_RAD.check(*x)?;
+            }
+            ("sensor_offset_lat_m", Value::Real(x)) if !x.is_finite() => {
+                return Err(invalid("the offset must be finite".into()));
             }
             ("speed_kmh", Value::Real(x)) => {
                 if self.kind == FmuKind::Sensor {

@@ -76,10 +76,66 @@ pub fn lateral_readings(
         a_y_mps2: vec![0.0; n],
     };
     for j in 0..n {
-        let kappa = u2[j] / (r * r) - t[j] / r;
-        out.strain_lat[j] = -y_lat * kappa;
-        out.strain_diff[j] = -2.0 * y_lat * kappa;
-        out.a_y_mps2[j] = omega * omega * (u2[j] - y * t2[j]);
+        let v = reading(u2[j], t[j], t2[j], r, omega, y, y_lat);
+        out.strain_lat[j] = v.strain_lat;
+        out.strain_diff[j] = v.strain_diff;
+        out.a_y_mps2[j] = v.a_y_mps2;
     }
     Ok(out)
+}
+
+/// The lateral readings at one angle (all 0: no lateral load).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LateralReading {
+    /// (L8) \[-\].
+    pub strain_lat: f64,
+    /// (L9) \[-\] (`strain_diff`).
+    pub strain_diff: f64,
+    /// (L10) \[m/s²\] (`a_y_mps2`).
+    pub a_y_mps2: f64,
+}
+
+/// Equations (L8)-(L10) at one angle, from `u'' = ∂²u/∂φ²` \[m/rad²\], `θ` \[rad\] and
+/// `θ'' = ∂²θ/∂φ²` \[1/rad²\] on a ring of radius `r` \[m\] rolling at `omega` \[rad/s\], for a
+/// sensor at radial offset `y` \[m\] and lateral offset `y_lat` \[m\]: the one place of them.
+fn reading(
+    u2: f64,
+    theta: f64,
+    theta2: f64,
+    r: f64,
+    omega: f64,
+    y: f64,
+    y_lat: f64,
+) -> LateralReading {
+    let kappa = u2 / (r * r) - theta / r;
+    LateralReading {
+        strain_lat: -y_lat * kappa,
+        strain_diff: -2.0 * y_lat * kappa,
+        a_y_mps2: omega * omega * (u2 - y * theta2),
+    }
+}
+
+/// [`lateral_readings`] at one fixed-frame angle `phi` \[rad\]: what the sensor FMU reads at
+/// each communication point. The offsets are the caller's to check
+/// ([`Params::check_sensor_offset`], [`Params::check_sensor_offset_lat`]) once.
+/// Allocation-free.
+pub fn lateral_reading_at(
+    brush: &mut LateralContact,
+    radius_m: f64,
+    omega_rad_per_s: f64,
+    y: f64,
+    y_lat: f64,
+    phi: f64,
+) -> Result<LateralReading> {
+    let (mut u, mut t, mut u2, mut t2) = ([0.0], [0.0], [0.0], [0.0]);
+    brush.respond_with_second(&[phi], (&mut u, &mut t), (&mut u2, &mut t2))?;
+    Ok(reading(
+        u2[0],
+        t[0],
+        t2[0],
+        radius_m,
+        omega_rad_per_s,
+        y,
+        y_lat,
+    ))
 }

@@ -54,7 +54,7 @@ fn checked_keys<'a>(list: impl IntoIterator<Item = &'a str>) -> Result<Vec<&'sta
         let key = TRACKABLE
             .iter()
             .find(|t| **t == k)
-            .ok_or(Error::UnknownKey {
+            .ok_or_else(|| Error::UnknownKey {
                 key: alloc::string::ToString::to_string(k),
                 known: &TRACKABLE,
             })?;

@@ -185,6 +185,31 @@ impl LateralContact {
         })
     }
 
+    /// The brush re-planned in place for another tire or speed (its capacity and modes
+    /// kept): the ring's modes, the kernel's table and the tread's keys, as
+    /// [`LateralContact::new`] makes them; the next solve prepares its patch afresh.
+    /// Allocation-free (some 8 Mflop: the table's 4097 angles over 256 modes); on an error
+    /// the brush is as it was.
+    pub fn set_tire(
+        &mut self,
+        params: &Params,
+        lateral: &LateralParams,
+        speed_kmh: f64,
+    ) -> Result<()> {
+        self.ring.set_tire(params, lateral, speed_kmh)?;
+        self.lever = 0.5 * params.h + params.t_t;
+        self.ring.kernel_table_into(self.lever, &mut self.table);
+        self.radius = params.radius;
+        self.k_y_tread = lateral.k_y_tread;
+        self.k_x = params.k_x;
+        self.mu_s = params.mu_s;
+        self.mu_d = params.mu_d;
+        self.len = 0;
+        self.full_ready = false;
+        self.column_ready.fill(false);
+        Ok(())
+    }
+
     /// The lateral brush of a solved in-plane case: planned for the model's tire (its
     /// out-of-plane keys resolved by [`LateralParams::of`]) and speed, sized by the points in
     /// contact, then solved at `slip_angle_rad` \[rad\] with the case's slip. The one way

@@ -73,7 +73,7 @@ impl LateralParams {
             .iter()
             .find(|(k, _)| *k == key)
             .map(|(_, v)| *v)
-            .ok_or(Error::UnknownKey {
+            .ok_or_else(|| Error::UnknownKey {
                 key: key.to_string(),
                 known: &LATERAL_KEYS,
             })
@@ -108,7 +108,7 @@ fn check(key: &str, value: f64) -> Result<&'static str> {
         .iter()
         .copied()
         .find(|k| *k == key)
-        .ok_or(Error::UnknownKey {
+        .ok_or_else(|| Error::UnknownKey {
             key: key.to_string(),
             known: &LATERAL_KEYS,
         })?;

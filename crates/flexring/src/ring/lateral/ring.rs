@@ -71,6 +71,64 @@ pub struct LateralRing {
     twist_tail: f64,
 }
 
+/// `H_n`, the inverse of mode n's 2×2 matrix of eq. (L3), for `params` with the out-of-plane
+/// keys `lateral` rolling at `speed_kmh` \[km/h\]: an error where the matrix overflows.
+fn mode_inverse(
+    params: &Params,
+    lateral: &LateralParams,
+    speed_kmh: f64,
+    n: usize,
+) -> Result<[C; 4]> {
+    let r = params.radius;
+    let omega = speed_kmh / 3.6 / r;
+    let tension = params.p0 * params.b * r;
+    let c_y = params.c_w * lateral.k_y / params.k_w;
+    let c_t = params.c_w * lateral.k_theta / params.k_w;
+    let (ei, gj) = (lateral.ei_lat, lateral.gj);
+    let nf = n as f64;
+    let n2 = nf * nf;
+    let r2 = r * r;
+    let kuu = ei * n2 * n2 / (r2 * r2) + gj * n2 / (r2 * r2) + tension * n2 / r2 + lateral.k_y;
+    let kut = (ei + gj) * n2 / (r2 * r);
+    let ktt = ei / r2 + gj * n2 / r2 + lateral.k_theta;
+    let a: C = (kuu, nf * omega * c_y);
+    let d: C = (ktt, nf * omega * c_t);
+    // K_uu K_θθ − K_uθ², expanded so that nothing cancels: the bending and torsion
+    // terms leave `EI_lat GJ n²(n² − 1)²/R⁶` (zero for the rigid tilt n = 1).
+    let r6 = r2 * r2 * r2;
+    let det_static = ei * gj * n2 * (n2 - 1.0) * (n2 - 1.0) / r6
+        + (ei * n2 * n2 + gj * n2) * lateral.k_theta / (r2 * r2)
+        + (tension * n2 / r2 + lateral.k_y) * ktt;
+    let det: C = (det_static - a.1 * d.1, a.1 * d.0 + d.1 * a.0);
+    if !(det.0.is_finite() && det.1.is_finite() && kuu.is_finite() && ktt.is_finite())
+        || (det.0 == 0.0 && det.1 == 0.0)
+    {
+        return Err(Error::InvalidParameter {
+            name: "ei_lat",
+            value: ei,
+            reason: "the out-of-plane stiffnesses (ei_lat, gj, k_y, k_theta) are so large \
+                     or so small that a mode's matrix overflows",
+        });
+    }
+    let huu = div(d, det);
+    let hut = div((-kut, 0.0), det);
+    let htt = div(a, det);
+    Ok([huu, hut, hut, htt])
+}
+
+/// Every mode's [`mode_inverse`] into `h` (mode n at `h[n]`).
+fn fill_modes(
+    params: &Params,
+    lateral: &LateralParams,
+    speed_kmh: f64,
+    h: &mut [[C; 4]],
+) -> Result<()> {
+    for (n, hn) in h.iter_mut().enumerate() {
+        *hn = mode_inverse(params, lateral, speed_kmh, n)?;
+    }
+    Ok(())
+}
+
 impl LateralRing {
     /// The ring of `params` with the out-of-plane keys `lateral`, rolling at `speed_kmh`
     /// \[km/h\], with modes `0..=modes` (1 ≤ modes ≤ [`crate::config::MAX_MODES`]).
@@ -90,51 +148,36 @@ impl LateralRing {
                 reason: "number of modes must be between 1 and 20000",
             });
         }
-        let r = params.radius;
-        let omega = speed_kmh / 3.6 / r;
-        let tension = params.p0 * params.b * r;
-        let c_y = params.c_w * lateral.k_y / params.k_w;
-        let c_t = params.c_w * lateral.k_theta / params.k_w;
-        let (ei, gj) = (lateral.ei_lat, lateral.gj);
-        let mut h = Vec::with_capacity(modes + 1);
-        for n in 0..=modes {
-            let nf = n as f64;
-            let n2 = nf * nf;
-            let r2 = r * r;
-            let kuu =
-                ei * n2 * n2 / (r2 * r2) + gj * n2 / (r2 * r2) + tension * n2 / r2 + lateral.k_y;
-            let kut = (ei + gj) * n2 / (r2 * r);
-            let ktt = ei / r2 + gj * n2 / r2 + lateral.k_theta;
-            let a: C = (kuu, nf * omega * c_y);
-            let d: C = (ktt, nf * omega * c_t);
-            // K_uu K_θθ − K_uθ², expanded so that nothing cancels: the bending and torsion
-            // terms leave `EI_lat GJ n²(n² − 1)²/R⁶` (zero for the rigid tilt n = 1).
-            let r6 = r2 * r2 * r2;
-            let det_static = ei * gj * n2 * (n2 - 1.0) * (n2 - 1.0) / r6
-                + (ei * n2 * n2 + gj * n2) * lateral.k_theta / (r2 * r2)
-                + (tension * n2 / r2 + lateral.k_y) * ktt;
-            let det: C = (det_static - a.1 * d.1, a.1 * d.0 + d.1 * a.0);
-            if !(det.0.is_finite() && det.1.is_finite() && kuu.is_finite() && ktt.is_finite())
-                || (det.0 == 0.0 && det.1 == 0.0)
-            {
-                return Err(Error::InvalidParameter {
-                    name: "ei_lat",
-                    value: ei,
-                    reason: "the out-of-plane stiffnesses (ei_lat, gj, k_y, k_theta) are so large \
-                             or so small that a mode's matrix overflows",
-                });
-            }
-            let huu = div(d, det);
-            let hut = div((-kut, 0.0), det);
-            let htt = div(a, det);
-            h.push([huu, hut, hut, htt]);
-        }
+        let mut h = vec![[(0.0, 0.0); 4]; modes + 1];
+        fill_modes(params, lateral, speed_kmh, &mut h)?;
         Ok(LateralRing {
-            radius: r,
-            twist_tail: r * r / gj,
+            radius: params.radius,
+            twist_tail: params.radius * params.radius / lateral.gj,
             h,
             work: vec![[(0.0, 0.0); 2]; modes + 1],
         })
+    }
+
+    /// The ring re-planned in place for another tire or speed (as [`LateralRing::new`], the
+    /// same modes): what the sensor FMU does when the pressure or the speed moves.
+    /// Allocation-free; on an error the ring is as it was.
+    pub fn set_tire(
+        &mut self,
+        params: &Params,
+        lateral: &LateralParams,
+        speed_kmh: f64,
+    ) -> Result<()> {
+        params.validate()?;
+        lateral.validate()?;
+        crate::rules::SPEED_KMH.check(speed_kmh)?;
+        // Every mode checked before one is written.
+        for n in 0..self.h.len() {
+            mode_inverse(params, lateral, speed_kmh, n)?;
+        }
+        fill_modes(params, lateral, speed_kmh, &mut self.h)?;
+        self.radius = params.radius;
+        self.twist_tail = params.radius * params.radius / lateral.gj;
+        Ok(())
     }
 
     /// The highest mode.
@@ -211,11 +254,22 @@ impl LateralRing {
     /// down: four flops per mode and angle, no sine or cosine per term (a complex product
     /// per term in [`LateralRing::kernel`]).
     pub fn kernel_table(&self, lever: f64, span: f64, points: usize) -> KernelTable {
+        let mut table = KernelTable {
+            span,
+            h: 2.0 * span / points as f64,
+            values: vec![0.0; points + 1],
+        };
+        self.kernel_table_into(lever, &mut table);
+        table
+    }
+
+    /// [`LateralRing::kernel_table`] written into `table` (its span and points kept):
+    /// allocation-free, for a ring re-planned in place.
+    pub fn kernel_table_into(&self, lever: f64, table: &mut KernelTable) {
         const LANES: usize = 8;
-        let h = 2.0 * span / points as f64;
-        let mut values = vec![0.0; points + 1];
+        let (span, h) = (table.span, table.h);
         let scale = 1.0 / (PI * self.radius);
-        for (chunk, block) in values.chunks_mut(LANES).enumerate() {
+        for (chunk, block) in table.values.chunks_mut(LANES).enumerate() {
             let (mut c2, mut cs, mut sn) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
             for l in 0..LANES {
                 let delta = -span + (chunk * LANES + l) as f64 * h;
@@ -237,7 +291,6 @@ impl LateralRing {
                 *v = scale * ((y1[l] * cs[l] - y2[l]) - z1[l] * sn[l]);
             }
         }
-        KernelTable { span, h, values }
     }
 
     /// The response at `phi_out` to point forces `forces` \[N\] along `e_y` at `phi_in`, each
