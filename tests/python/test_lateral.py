@@ -2,6 +2,7 @@
 `simulate --slip-angle-rad`, ISO-signed, with the lateral displacement and twist."""
 
 import json
+import math
 import os
 import pathlib
 import subprocess
@@ -148,3 +149,65 @@ def test_fit_takes_lateral_record_dicts_as_it_takes_the_files(tmp_path):
     wrong["a_y_mps2"] = wrong.pop("strain_diff")
     with pytest.raises(ValueError, match="a_y_mps2"):
         flexring.fit([wrong], ["ei_lat"], start)
+
+
+@pytest.mark.parametrize("sensor, column, offset", [("strain", "strain_diff", 0.04),
+                                                    ("accel", "a_y_mps2", None)])
+def test_a_lateral_stream_equals_the_cli_estimate(tmp_path, sensor, column, offset):
+    """StreamEstimator(lateral=...) on a record signal made under a slip angle: each
+    revolution's keys and values are `flexring estimate --format json`'s on the same file,
+    in any chunks; the slip angle within 0.5 mrad and Fy within 2 % of the truth; to_arrow
+    has the lateral columns."""
+    extra = ["--sensor-offset-lat-m", str(offset)] if offset else []
+    path = _cli_record(tmp_path, "rec.csv",
+                       ["--sensor", sensor, "--preset", "int1", "--fz-n", "3000", "--speed-kmh",
+                        "60", "--sample-rate-hz", "10000", "--revolutions", "5",
+                        "--slip-angle-rad", "0.02", "--noise", "5e-6" if offset else "0.5",
+                        *extra])
+    want = [json.loads(l) for l in subprocess.run(
+        [CLI, "estimate", "--input", str(path), "--format", "json"],
+        check=True, capture_output=True, text=True).stdout.splitlines()]
+    assert len(want) >= 3
+    rec = flexring.read_record(str(path))
+    first = "strain" if sensor == "strain" else "a_r_mps2"
+    y, lat = rec[first], rec[column]
+    truth = rec["conditions"]
+    assert truth["slip_angle_rad"] == 0.02
+    kw = dict(lateral=column, sensor_offset_lat_m=offset) if offset else dict(lateral=column)
+    p = flexring.Params.preset("int1")
+    for chunk in [777, len(y)]:
+        s = flexring.StreamEstimator(p, 10000.0, sensor=sensor, **kw)
+        got = []
+        for i in range(0, len(y), chunk):
+            got += s.push(y[i:i + chunk], lateral=lat[i:i + chunk])
+        got += s.finish()
+        assert len(got) == len(want)
+        for g, w in zip(got, want):
+            assert set(g) == set(w)
+            for k in w:
+                assert w[k] == g[k] or (w[k] is None and math.isnan(g[k])), (k, w[k], g[k])
+    fy = flexring.Model(p).simulate(3000.0, slip_angle_rad=0.02).summary["fy_n"]
+    for g in got:
+        assert abs(g["slip_angle_rad"] - 0.02) < 5e-4
+        assert abs(g["fy_n"] - fy) < 0.02 * abs(fy)
+    t = flexring.Rows(got).to_arrow()
+    assert t.column_names[-7:] == list(flexring._flexring.REVOLUTION_LATERAL_KEYS)
+    units = {f.name: (f.metadata or {}).get(b"unit") for f in t.schema}
+    assert units["fy_n"] == b"N" and units["slip_angle_rad"] == b"rad"
+
+
+def test_a_lateral_stream_refuses_what_does_not_fit():
+    p = flexring.Params.preset("int1")
+    for kw, needle in [
+        (dict(lateral="a_y_mps2"), "strain sensor's lateral channel is \"strain_diff\""),
+        (dict(lateral="strain_diff"), "sensor_offset_lat_m"),
+        (dict(lateral="strain_diff", sensor_offset_lat_m=-0.04), "positive"),
+        (dict(sensor_offset_lat_m=0.04), "lateral="),
+    ]:
+        with pytest.raises(ValueError, match=needle):
+            flexring.StreamEstimator(p, 10000.0, **kw)
+    s = flexring.StreamEstimator(p, 10000.0, lateral="strain_diff", sensor_offset_lat_m=0.04)
+    with pytest.raises(ValueError, match="lateral="):
+        s.push(np.zeros(10))
+    with pytest.raises(ValueError, match="lateral channel"):
+        flexring.StreamEstimator(p, 10000.0).push(np.zeros(10), lateral=np.zeros(10))

@@ -439,41 +439,30 @@ fn lateral_channel(
         }
         return Ok(None);
     };
-    if reader.header.kind == flexring::sensor::SensorKind::Accelerometer {
-        if let Some(m) = a.sensor_offset_lat_m {
-            bail!(
-                "--sensor-offset-lat-m {m}: a gauge pair's offset, for a strain_diff column; \
-                 {name}'s lateral column is the accelerometer's a_y_mps2"
-            );
-        }
-        return Ok(Some(LateralChannel::AccelY {
-            y: params.inner_liner_offset(),
-        }));
-    }
+    let kind = reader.header.kind;
     let y_lat = match (
+        kind,
         a.sensor_offset_lat_m,
         reader.condition("sensor_offset_lat_m"),
     ) {
-        (Some(m), _) => m,
-        (None, Some((v, ln))) => v.parse::<f64>().ok().with_context(|| {
-            format!("{name}:{ln}: `sensor_offset_lat_m={v}` must be a number [m]")
-        })?,
-        (None, None) => bail!(
+        (flexring::sensor::SensorKind::Strain, None, Some((v, ln))) => {
+            Some(v.parse::<f64>().ok().with_context(|| {
+                format!("{name}:{ln}: `sensor_offset_lat_m={v}` must be a number [m]")
+            })?)
+        }
+        (flexring::sensor::SensorKind::Strain, None, None) => bail!(
             "{name}: the column `{}` needs its gauges' lateral offset: give \
              --sensor-offset-lat-m M",
             reader.header.columns[column].trim()
         ),
+        (_, m, _) => m,
     };
-    let y_lat = params
-        .check_sensor_offset_lat(y_lat)
-        .with_context(|| format!("--sensor-offset-lat-m {y_lat}"))?;
-    if y_lat <= 0.0 {
-        bail!(
-            "--sensor-offset-lat-m {y_lat}: a gauge pair's offset must be positive (its gauges \
-             at +-{y_lat} m)"
-        );
-    }
-    Ok(Some(LateralChannel::StrainDiff { y_lat }))
+    // The rule of the channel beside the sensor is the core's.
+    let channel = LateralChannel::beside(kind, params, y_lat).with_context(|| match y_lat {
+        Some(m) => format!("--sensor-offset-lat-m {m} ({name})"),
+        None => format!("{name}'s lateral column"),
+    })?;
+    Ok(Some(channel))
 }
 
 /// The keys to track (`--track`), with the memory and the saved state to start from

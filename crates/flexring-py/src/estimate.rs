@@ -125,12 +125,14 @@ impl Estimator {
 #[pyclass(name = "StreamEstimator", module = "flexring")]
 pub(crate) struct StreamEstimator {
     inner: flexring::inverse::stream::StreamEstimator,
+    /// The lateral channel beside the sensor's (`lateral=`), if any.
+    lateral: Option<flexring::inverse::lateral::LateralChannel>,
 }
 
 #[pymethods]
 impl StreamEstimator {
     #[new]
-    #[pyo3(signature = (params, sample_rate_hz, sensor="strain", speed_kmh=None, modes=flexring::config::HARMONICS, patch_modes=None, load=flexring::LoadModel::DEFAULT.name(), gravity=false, min_speed_kmh=flexring::config::MIN_SPEED_KMH, max_acceleration_mps2=flexring::config::MAX_ACCELERATION_MPS2, p0_range_pa=None, track=None, track_memory_revs=flexring::inverse::track::TrackConfig::default().memory_revs, track_state=None))]
+    #[pyo3(signature = (params, sample_rate_hz, sensor="strain", speed_kmh=None, modes=flexring::config::HARMONICS, patch_modes=None, load=flexring::LoadModel::DEFAULT.name(), gravity=false, min_speed_kmh=flexring::config::MIN_SPEED_KMH, max_acceleration_mps2=flexring::config::MAX_ACCELERATION_MPS2, p0_range_pa=None, track=None, track_memory_revs=flexring::inverse::track::TrackConfig::default().memory_revs, track_state=None, *, lateral=None, sensor_offset_lat_m=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         params: &Params,
@@ -147,8 +149,46 @@ impl StreamEstimator {
         track: Option<Vec<String>>,
         track_memory_revs: f64,
         track_state: Option<&Bound<'_, PyAny>>,
+        lateral: Option<&str>,
+        sensor_offset_lat_m: Option<f64>,
     ) -> PyResult<Self> {
-        let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(sensor_kind(sensor)?);
+        let kind = sensor_kind(sensor)?;
+        let lateral = match lateral {
+            None if sensor_offset_lat_m.is_some() => {
+                return Err(PyValueError::new_err(
+                    "sensor_offset_lat_m is a gauge pair's offset: give lateral=\"strain_diff\" too",
+                ));
+            }
+            None => None,
+            Some(column) => {
+                // The column must be the sensor's lateral channel (one table).
+                match flexring::sensor::lateral::LATERAL_COLUMNS
+                    .iter()
+                    .find(|(c, _)| *c == column)
+                {
+                    Some((_, s)) if *s == kind => {}
+                    _ => {
+                        return Err(PyValueError::new_err(format!(
+                            "lateral={column:?}: a {} sensor's lateral channel is {}",
+                            kind.name(),
+                            flexring::sensor::lateral::LATERAL_COLUMNS
+                                .iter()
+                                .find(|(_, s)| *s == kind)
+                                .map_or("none".to_string(), |(c, _)| format!("{c:?}"))
+                        )));
+                    }
+                }
+                Some(
+                    flexring::inverse::lateral::LateralChannel::beside(
+                        kind,
+                        &params.inner,
+                        sensor_offset_lat_m,
+                    )
+                    .map_err(value_error)?,
+                )
+            }
+        };
+        let mut cfg = flexring::inverse::estimate::EstimatorConfig::new(kind);
         cfg.modes = modes;
         cfg.patch_modes = patch_modes.unwrap_or(flexring::config::MODES_CONVERGED);
         cfg.load = load_model(load)?;
@@ -165,10 +205,9 @@ impl StreamEstimator {
                     "track_state is what a tracking stream learned: give track=[...] too",
                 ));
             }
-            return Ok(StreamEstimator {
-                inner: flexring::inverse::stream::StreamEstimator::new(&params.inner, cfg, stream)
-                    .map_err(value_error)?,
-            });
+            let inner = flexring::inverse::stream::StreamEstimator::new(&params.inner, cfg, stream)
+                .map_err(value_error)?;
+            return with_lateral(inner, lateral);
         }
         let tracked =
             flexring::inverse::stream::track_keys(&keys.join(",")).map_err(value_error)?;
@@ -197,15 +236,14 @@ impl StreamEstimator {
             },
             state,
         };
-        Ok(StreamEstimator {
-            inner: flexring::inverse::stream::StreamEstimator::with_tracking(
-                &params.inner,
-                cfg,
-                stream,
-                &spec,
-            )
-            .map_err(value_error)?,
-        })
+        let inner = flexring::inverse::stream::StreamEstimator::with_tracking(
+            &params.inner,
+            cfg,
+            stream,
+            &spec,
+        )
+        .map_err(value_error)?;
+        with_lateral(inner, lateral)
     }
 
     /// What the tracker learned (`track=`), to start the next stream from
@@ -217,24 +255,53 @@ impl StreamEstimator {
     }
 
     /// Pushes samples, and optionally the pressure at each [Pa] (within `p0_range_pa`);
-    /// returns the revolutions they complete (a list of dicts).
-    #[pyo3(signature = (samples, p0_pa=None, wheel_angle_rad=None))]
+    /// returns the revolutions they complete (a list of dicts). A stream with a lateral
+    /// channel takes its samples as `lateral=` (one per sample); beside a gauge pair's
+    /// `strain_diff`, `samples` is the gauge at +y_lat (as `signal` writes `strain`), whose
+    /// pair mean is the in-plane strain.
+    #[pyo3(signature = (samples, p0_pa=None, wheel_angle_rad=None, lateral=None))]
     fn push<'py>(
         &mut self,
         py: Python<'py>,
         samples: &Bound<'py, PyAny>,
         p0_pa: Option<&Bound<'py, PyAny>>,
         wheel_angle_rad: Option<&Bound<'py, PyAny>>,
+        lateral: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let y = to_vec(samples, "samples")?;
+        let mut y = to_vec(samples, "samples")?;
         let p = p0_pa.map(|p| to_vec(p, "p0_pa")).transpose()?;
         let a = wheel_angle_rad
             .map(|a| to_vec(a, "wheel_angle_rad"))
             .transpose()?;
         let mut revs = vec![];
-        self.inner
-            .push_with(&y, p.as_deref(), a.as_deref(), &mut |r| revs.push(r))
-            .map_err(value_error)?;
+        match (self.lateral, lateral) {
+            (None, None) => self
+                .inner
+                .push_with(&y, p.as_deref(), a.as_deref(), &mut |r| revs.push(r))
+                .map_err(value_error)?,
+            (Some(channel), Some(l)) => {
+                let l = to_vec(l, "lateral")?;
+                if let flexring::inverse::lateral::LateralChannel::StrainDiff { .. } = channel {
+                    for (v, d) in y.iter_mut().zip(&l) {
+                        *v = flexring::sensor::lateral::pair_mean(*v, *d);
+                    }
+                }
+                self.inner
+                    .push_with_lateral(&y, &l, p.as_deref(), a.as_deref(), &mut |r| revs.push(r))
+                    .map_err(value_error)?
+            }
+            (Some(_), None) => {
+                return Err(PyValueError::new_err(
+                    "the stream has a lateral channel: give its samples as lateral=",
+                ));
+            }
+            (None, Some(_)) => {
+                return Err(PyValueError::new_err(
+                    "lateral= samples need a stream with a lateral channel: \
+                     StreamEstimator(..., lateral=\"strain_diff\" or \"a_y_mps2\")",
+                ));
+            }
+        }
         revolutions(py, &revs)
     }
 
@@ -267,6 +334,18 @@ impl StreamEstimator {
             self.inner.revolutions()
         )
     }
+}
+
+/// The stream `inner` with the lateral channel `lateral`, if any.
+fn with_lateral(
+    inner: flexring::inverse::stream::StreamEstimator,
+    lateral: Option<flexring::inverse::lateral::LateralChannel>,
+) -> PyResult<StreamEstimator> {
+    let inner = match lateral {
+        Some(c) => inner.with_lateral(c).map_err(value_error)?,
+        None => inner,
+    };
+    Ok(StreamEstimator { inner, lateral })
 }
 
 /// The revolutions as a `flexring.Rows` (a list of dicts with `.to_arrow()` and
@@ -317,7 +396,7 @@ pub(crate) fn revolution_keys() -> Vec<String> {
         }),
         // The tracked keys' columns (`track_<key>`, `track_<key>_se`) follow these.
         track: None,
-        // Python's stream has no lateral channel yet.
+        // A lateral stream's columns (REVOLUTION_LATERAL_KEYS) follow these.
         lateral: None,
     };
     // serde_json's map is sorted; the first four keys lead, as the struct has them.

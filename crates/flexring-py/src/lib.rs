@@ -69,6 +69,10 @@ fn _flexring(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(unit_of, m)?)?;
     m.add("WARM_BLOCK", flexring_sweep::WARM_BLOCK)?;
     m.add("REVOLUTION_KEYS", estimate::revolution_keys())?;
+    m.add(
+        "REVOLUTION_LATERAL_KEYS",
+        flexring::inverse::stream::REVOLUTION_LATERAL_KEYS.to_vec(),
+    )?;
     // The defaults of flexring::config the keywords take, by keyword (what a signature shows
     // as `...`; the package's sweep wrapper and the .pyi test read them).
     let defaults = PyDict::new(m.py());

@@ -32,7 +32,7 @@ class Rows(list):
     """
 
     _INTEGERS = ("rev", "first_sample", "samples", "iterations")
-    _STRINGS = ("stop_reason", "error")
+    _STRINGS = ("stop_reason", "error", "lateral_error")
 
     def __add__(self, other):
         return Rows(list.__add__(self, list(other)))
@@ -49,7 +49,8 @@ class Rows(list):
         """A ``pyarrow.Table``: one row per revolution, the same columns whatever the
         revolutions (``flexring._flexring.REVOLUTION_KEYS``: ``rev``, ``t_s``,
         ``first_sample``, ``samples``, the estimate's keys, ``error``; then a tracking
-        stream's ``track_<key>`` and ``track_<key>_se``), integers as int64,
+        stream's ``track_<key>`` and ``track_<key>_se``, and a lateral stream's
+        ``REVOLUTION_LATERAL_KEYS``: ``slip_angle_rad`` ... ``lateral_error``), integers as int64,
         ``flags`` a list of names, each column's unit as its field metadata ``unit``; a
         value a revolution does not have is null."""
         import pyarrow as pa
@@ -57,7 +58,10 @@ class Rows(list):
         fields, arrays = [], []
         # The tracked keys' columns (a tracking stream's track_<key>, track_<key>_se) follow.
         tracked = list(dict.fromkeys(k for r in self for k in r if k.startswith("track_")))
-        for k in list(_flexring.REVOLUTION_KEYS) + tracked:
+        # A lateral stream's columns, when a revolution has them.
+        keys = _flexring.REVOLUTION_LATERAL_KEYS
+        lateral = list(keys) if any(k in r for r in self for k in keys) else []
+        for k in list(_flexring.REVOLUTION_KEYS) + tracked + lateral:
             values = [r.get(k) for r in self]
             if k == "flags":
                 t = pa.list_(pa.string())

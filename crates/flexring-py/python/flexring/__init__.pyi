@@ -157,17 +157,21 @@ class StreamEstimator:
     dict per revolution (the keys of `flexring estimate --format json`: rev, t_s from the
     first sample, first_sample, samples, then Estimator.estimate's keys, or error)."""
 
-    def __init__(self, params: Params, sample_rate_hz: float, sensor: str = "strain", speed_kmh: Optional[float] = None, modes: int = 30, patch_modes: Optional[int] = None, load: str = "unilateral", gravity: bool = False, min_speed_kmh: float = 10.0, max_acceleration_mps2: float = 15.0, p0_range_pa: Optional[tuple[float, float]] = None, track: Optional[list[str]] = None, track_memory_revs: float = 50.0, track_state: Optional[Union[dict[str, Any], str]] = None) -> None:
+    def __init__(self, params: Params, sample_rate_hz: float, sensor: str = "strain", speed_kmh: Optional[float] = None, modes: int = 30, patch_modes: Optional[int] = None, load: str = "unilateral", gravity: bool = False, min_speed_kmh: float = 10.0, max_acceleration_mps2: float = 15.0, p0_range_pa: Optional[tuple[float, float]] = None, track: Optional[list[str]] = None, track_memory_revs: float = 50.0, track_state: Optional[Union[dict[str, Any], str]] = None, *, lateral: Optional[str] = None, sensor_offset_lat_m: Optional[float] = None) -> None:
         """speed_kmh: the known constant speed, or None for each revolution's own.
         p0_range_pa: the pressures [Pa] push's p0_pa may take (tables made over it).
         track: tire keys to track while estimating (of ei, k_w, k_v, k_x, p0, k_t, e_t,
         t_t): each revolution gains track_<key> and track_<key>_se; track_memory_revs: the
         tracker's memory [revolutions]; track_state: what an earlier stream learned
-        (its .track_state) to start from."""
-    def push(self, samples: ArrayLike, p0_pa: Optional[ArrayLike] = None, wheel_angle_rad: Optional[ArrayLike] = None) -> Rows:
+        (its .track_state) to start from.
+        lateral: the lateral channel beside the sensor's, "strain_diff" (a gauge pair at
+        +-sensor_offset_lat_m [m]) or "a_y_mps2": each revolution gains slip_angle_rad,
+        slip_angle_se_rad, fy_n, fy_se_n, mz_nm, lateral_rms (or lateral_error)."""
+    def push(self, samples: ArrayLike, p0_pa: Optional[ArrayLike] = None, wheel_angle_rad: Optional[ArrayLike] = None, lateral: Optional[ArrayLike] = None) -> Rows:
         """The revolutions these samples complete; p0_pa: the pressure at each sample [Pa];
         wheel_angle_rad: the wheel angle at each sample (increasing; wrapped to ±pi is
-        unwrapped) [rad]."""
+        unwrapped) [rad]; lateral: the lateral channel's samples (a stream made with
+        lateral=; beside strain_diff, samples is the gauge at +y_lat, as signal's strain)."""
     def finish(self) -> Rows:
         """Ends the stream: the revolutions the last samples complete."""
     @property

@@ -106,9 +106,21 @@ impl StreamLateral {
     }
 }
 
+/// The keys a revolution of a stream with a lateral channel adds to its serialised form, in
+/// their order (the columns of Python's `Rows.to_arrow`): those of [`LateralRepr`].
+pub const REVOLUTION_LATERAL_KEYS: [&str; 7] = [
+    "slip_angle_rad",
+    "slip_angle_se_rad",
+    "fy_n",
+    "fy_se_n",
+    "mz_nm",
+    "lateral_rms",
+    "lateral_error",
+];
+
 /// A revolution's lateral keys in its serialised form: `slip_angle_rad`,
 /// `slip_angle_se_rad`, `fy_n`, `fy_se_n`, `mz_nm` and `lateral_rms` (in the lateral
-/// channel's unit), or `lateral_error` (its message).
+/// channel's unit), or `lateral_error` (its message): [`REVOLUTION_LATERAL_KEYS`].
 #[cfg(feature = "serde")]
 #[derive(serde::Serialize)]
 pub(super) struct LateralRepr {

@@ -81,6 +81,7 @@ mod revolutions;
 mod signal;
 mod tracking;
 
+pub use lateral::REVOLUTION_LATERAL_KEYS;
 use tracking::Tracking;
 pub use tracking::{
     SavedTrack, TRACK_EVERY, TRACK_RELINEARISE, TRACK_STEP, TRACKABLE, TrackSpec, TrackValues,
