@@ -476,6 +476,47 @@ typedef struct FlexringTrack {
 } FlexringTrack;
 
 /*
+ A revolution's lateral estimate (issue #27; ISO 8855 signs): `present` 1 when the stream
+ has a lateral channel and the revolution an in-plane estimate, then `status`
+ `FLEXRING_STATUS_OK` with the values, or why there is none (the values NaN); `present`
+ 0: all NaN.
+ */
+typedef struct FlexringLateralEstimate {
+  /*
+   1 when there is a lateral result (an estimate or its error), else 0.
+   */
+  int32_t present;
+  /*
+   `FLEXRING_STATUS_OK` with an estimate, or why there is none.
+   */
+  enum FlexringStatus status;
+  /*
+   The slip angle \[rad\].
+   */
+  double slip_angle_rad;
+  /*
+   Its standard error \[rad\].
+   */
+  double slip_angle_se_rad;
+  /*
+   The lateral force \[N\].
+   */
+  double fy_n;
+  /*
+   Its standard error \[N\].
+   */
+  double fy_se_n;
+  /*
+   The self-aligning moment \[N m\].
+   */
+  double mz_nm;
+  /*
+   The fit's residual, in the lateral channel's unit.
+   */
+  double rms;
+} FlexringLateralEstimate;
+
+/*
  One revolution of a stream.
  */
 typedef struct FlexringRevolution {
@@ -510,6 +551,11 @@ typedef struct FlexringRevolution {
    The tracked tire keys after it, when the stream tracks (`flexring_stream_track`).
    */
   struct FlexringTrack track;
+  /*
+   Its lateral estimate, when the stream has a lateral channel
+   (`flexring_stream_lateral`).
+   */
+  struct FlexringLateralEstimate lateral;
 } FlexringRevolution;
 
 #ifdef __cplusplus
@@ -754,6 +800,33 @@ enum FlexringStatus flexring_stream_push_with(struct FlexringStream *stream,
                                               struct FlexringRevolution *out,
                                               size_t capacity,
                                               size_t *written);
+
+/*
+ Gives the stream a lateral channel beside its sensor's (before any sample is pushed): a
+ strain stream's gauge pair at ±`sensor_offset_lat_m` \[m\] (> 0, on the belt; the
+ `strain_diff` column), an accelerometer stream's lateral axis `a_y` (`sensor_offset_lat_m`
+ 0). Push with `flexring_stream_push_lateral`; every revolution then carries its
+ `lateral`. As Python's `StreamEstimator(lateral=...)` and `flexring estimate` on a record
+ with a lateral column (the same numbers). Allocates.
+ */
+enum FlexringStatus flexring_stream_lateral(struct FlexringStream *stream,
+                                            double sensor_offset_lat_m);
+
+/*
+ `flexring_stream_push_with` on a stream with a lateral channel (`flexring_stream_lateral`),
+ with its `n` samples `lateral` (a non-finite one is missing). Beside a gauge pair's
+ difference, `samples` is the gauge at +y_lat (as `flexring signal` writes `strain`),
+ whose pair mean is the in-plane strain. `p0_pa` and `wheel_angle_rad` may be NULL.
+ */
+enum FlexringStatus flexring_stream_push_lateral(struct FlexringStream *stream,
+                                                 const double *samples,
+                                                 const double *lateral,
+                                                 const double *p0_pa,
+                                                 const double *wheel_angle_rad,
+                                                 size_t n,
+                                                 struct FlexringRevolution *out,
+                                                 size_t capacity,
+                                                 size_t *written);
 
 /*
  Ends the stream (the revolutions its last samples complete) and writes the queued

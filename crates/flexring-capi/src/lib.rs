@@ -56,7 +56,8 @@ pub use sensor::{
     flexring_sensor_new, flexring_sensor_sample,
 };
 pub use stream::{
-    FlexringRevolution, FlexringStream, FlexringTrack, flexring_stream_finish,
-    flexring_stream_free, flexring_stream_new, flexring_stream_push, flexring_stream_push_with,
+    FlexringLateralEstimate, FlexringRevolution, FlexringStream, FlexringTrack,
+    flexring_stream_finish, flexring_stream_free, flexring_stream_lateral, flexring_stream_new,
+    flexring_stream_push, flexring_stream_push_lateral, flexring_stream_push_with,
 };
 pub use track::{flexring_stream_track, flexring_stream_track_key, flexring_stream_track_state};

@@ -22,6 +22,10 @@ pub struct FlexringStream {
     ),
     /// The tracked keys' names, NUL-terminated (`flexring_stream_track_key`).
     pub(crate) track_keys: Vec<std::ffi::CString>,
+    /// The lateral channel (`flexring_stream_lateral`), kept for a stream made again.
+    pub(crate) lateral: Option<flexring::inverse::lateral::LateralChannel>,
+    /// A pushed chunk's in-plane samples (the pair's mean beside a `strain_diff`).
+    pub(crate) mean: Vec<f64>,
 }
 
 /// One revolution of a stream.
@@ -45,6 +49,77 @@ pub struct FlexringRevolution {
     pub estimate: FlexringEstimate,
     /// The tracked tire keys after it, when the stream tracks (`flexring_stream_track`).
     pub track: FlexringTrack,
+    /// Its lateral estimate, when the stream has a lateral channel
+    /// (`flexring_stream_lateral`).
+    pub lateral: FlexringLateralEstimate,
+}
+
+/// A revolution's lateral estimate (issue #27; ISO 8855 signs): `present` 1 when the stream
+/// has a lateral channel and the revolution an in-plane estimate, then `status`
+/// `FLEXRING_STATUS_OK` with the values, or why there is none (the values NaN); `present`
+/// 0: all NaN.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlexringLateralEstimate {
+    /// 1 when there is a lateral result (an estimate or its error), else 0.
+    pub present: i32,
+    /// `FLEXRING_STATUS_OK` with an estimate, or why there is none.
+    pub status: FlexringStatus,
+    /// The slip angle \[rad\].
+    pub slip_angle_rad: f64,
+    /// Its standard error \[rad\].
+    pub slip_angle_se_rad: f64,
+    /// The lateral force \[N\].
+    pub fy_n: f64,
+    /// Its standard error \[N\].
+    pub fy_se_n: f64,
+    /// The self-aligning moment \[N m\].
+    pub mz_nm: f64,
+    /// The fit's residual, in the lateral channel's unit.
+    pub rms: f64,
+}
+
+impl Default for FlexringLateralEstimate {
+    /// No lateral result: `present` 0, the values NaN.
+    fn default() -> Self {
+        Self::none()
+    }
+}
+
+impl FlexringLateralEstimate {
+    fn none() -> Self {
+        FlexringLateralEstimate {
+            present: 0,
+            status: FlexringStatus::Ok,
+            slip_angle_rad: f64::NAN,
+            slip_angle_se_rad: f64::NAN,
+            fy_n: f64::NAN,
+            fy_se_n: f64::NAN,
+            mz_nm: f64::NAN,
+            rms: f64::NAN,
+        }
+    }
+
+    fn of(r: &Option<flexring::Result<flexring::inverse::lateral::LateralEstimate>>) -> Self {
+        match r {
+            None => Self::none(),
+            Some(Ok(e)) => FlexringLateralEstimate {
+                present: 1,
+                status: FlexringStatus::Ok,
+                slip_angle_rad: e.slip_angle_rad,
+                slip_angle_se_rad: e.slip_angle_se_rad,
+                fy_n: e.fy_n,
+                fy_se_n: e.fy_se_n,
+                mz_nm: e.mz_nm,
+                rms: e.rms,
+            },
+            Some(Err(e)) => FlexringLateralEstimate {
+                present: 1,
+                status: invalid(e.clone()).0,
+                ..Self::none()
+            },
+        }
+    }
 }
 
 /// The tracked tire keys after a revolution (self-calibration): `n` keys (0 when the stream
@@ -76,7 +151,9 @@ pub(crate) fn c_revolution(r: flexring::inverse::stream::Revolution) -> Flexring
             },
         ),
     };
+    let lateral = FlexringLateralEstimate::of(&r.lateral);
     FlexringRevolution {
+        lateral,
         rev: r.rev as u64,
         t_s: r.t_s,
         first_sample: r.first_sample as u64,
@@ -146,6 +223,8 @@ pub unsafe extern "C" fn flexring_stream_new(
             queue: std::collections::VecDeque::with_capacity(64),
             made: (p, cfg, sc),
             track_keys: vec![],
+            lateral: None,
+            mean: vec![],
         };
         // SAFETY: checked non-null.
         unsafe { *out = Box::into_raw(Box::new(s)) };
@@ -232,6 +311,103 @@ pub unsafe extern "C" fn flexring_stream_push_with(
             let queue = &mut s.queue;
             s.stream
                 .push_with(y, slice(p0_pa), slice(wheel_angle_rad), &mut |r| {
+                    queue.push_back(c_revolution(r))
+                })
+                .map_err(invalid)?;
+        }
+        // SAFETY: checked non-null.
+        drain(s, out, capacity, unsafe { &mut *written });
+        Ok(())
+    })
+}
+
+/// Gives the stream a lateral channel beside its sensor's (before any sample is pushed): a
+/// strain stream's gauge pair at ±`sensor_offset_lat_m` \[m\] (> 0, on the belt; the
+/// `strain_diff` column), an accelerometer stream's lateral axis `a_y` (`sensor_offset_lat_m`
+/// 0). Push with `flexring_stream_push_lateral`; every revolution then carries its
+/// `lateral`. As Python's `StreamEstimator(lateral=...)` and `flexring estimate` on a record
+/// with a lateral column (the same numbers). Allocates.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn flexring_stream_lateral(
+    stream: *mut FlexringStream,
+    sensor_offset_lat_m: f64,
+) -> FlexringStatus {
+    guard(|| {
+        non_null(stream, "stream")?;
+        // SAFETY: checked non-null.
+        let s = unsafe { &mut *stream };
+        if s.stream.samples() > 0 {
+            return Err((
+                FlexringStatus::InvalidArgument,
+                "flexring_stream_lateral: call it before the first push".into(),
+            ));
+        }
+        let (p, cfg, _) = s.made;
+        let offset = (sensor_offset_lat_m != 0.0).then_some(sensor_offset_lat_m);
+        let channel = flexring::inverse::lateral::LateralChannel::beside(cfg.kind, &p, offset)
+            .map_err(invalid)?;
+        s.stream.set_lateral(channel).map_err(invalid)?;
+        s.lateral = Some(channel);
+        Ok(())
+    })
+}
+
+/// `flexring_stream_push_with` on a stream with a lateral channel (`flexring_stream_lateral`),
+/// with its `n` samples `lateral` (a non-finite one is missing). Beside a gauge pair's
+/// difference, `samples` is the gauge at +y_lat (as `flexring signal` writes `strain`),
+/// whose pair mean is the in-plane strain. `p0_pa` and `wheel_angle_rad` may be NULL.
+#[unsafe(no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn flexring_stream_push_lateral(
+    stream: *mut FlexringStream,
+    samples: *const f64,
+    lateral: *const f64,
+    p0_pa: *const f64,
+    wheel_angle_rad: *const f64,
+    n: usize,
+    out: *mut FlexringRevolution,
+    capacity: usize,
+    written: *mut usize,
+) -> FlexringStatus {
+    guard(|| {
+        non_null(stream, "stream")?;
+        non_null(written, "written")?;
+        if n > 0 {
+            non_null(samples, "samples")?;
+            non_null(lateral, "lateral")?;
+        }
+        if capacity > 0 {
+            non_null(out, "out")?;
+        }
+        // SAFETY: checked non-null; the caller guarantees n values behind each non-NULL.
+        let s = unsafe { &mut *stream };
+        let Some(channel) = s.lateral else {
+            return Err((
+                FlexringStatus::InvalidArgument,
+                "the stream has no lateral channel: call flexring_stream_lateral first".into(),
+            ));
+        };
+        let slice = |p: *const f64| {
+            (!p.is_null() && n > 0).then(|| unsafe { std::slice::from_raw_parts(p, n) })
+        };
+        if n > 0 {
+            let (y, l) = unsafe {
+                (
+                    std::slice::from_raw_parts(samples, n),
+                    std::slice::from_raw_parts(lateral, n),
+                )
+            };
+            // The pair's mean beside its difference, in the stream's buffer of the chunk.
+            s.mean.clear();
+            s.mean.extend_from_slice(y);
+            if let flexring::inverse::lateral::LateralChannel::StrainDiff { .. } = channel {
+                for (v, d) in s.mean.iter_mut().zip(l) {
+                    *v = flexring::sensor::lateral::pair_mean(*v, *d);
+                }
+            }
+            let queue = &mut s.queue;
+            s.stream
+                .push_with_lateral(&s.mean, l, slice(p0_pa), slice(wheel_angle_rad), &mut |r| {
                     queue.push_back(c_revolution(r))
                 })
                 .map_err(invalid)?;
@@ -329,6 +505,7 @@ mod tests {
                 status: FlexringStatus::Ok,
                 estimate: FlexringEstimate::default(),
                 track: FlexringTrack::default(),
+                lateral: FlexringLateralEstimate::default(),
             }; 2];
             let mut got = vec![];
             loop {
@@ -377,6 +554,7 @@ mod tests {
             status: FlexringStatus::Ok,
             estimate: FlexringEstimate::default(),
             track: FlexringTrack::default(),
+            lateral: FlexringLateralEstimate::default(),
         };
         let mut out = [blank; 16];
         let mut written = 0usize;

@@ -66,8 +66,14 @@ pub unsafe extern "C" fn flexring_stream_track(
             state,
         };
         let (p, cfg, sc) = s.made;
-        s.stream = flexring::inverse::stream::StreamEstimator::with_tracking(&p, cfg, sc, &spec)
-            .map_err(invalid)?;
+        let mut made =
+            flexring::inverse::stream::StreamEstimator::with_tracking(&p, cfg, sc, &spec)
+                .map_err(invalid)?;
+        // A lateral channel given before stays.
+        if let Some(channel) = s.lateral {
+            made.set_lateral(channel).map_err(invalid)?;
+        }
+        s.stream = made;
         s.track_keys = tracked
             .iter()
             .map(|k| CString::new(*k).expect("no NUL in a key"))

@@ -110,6 +110,7 @@ proptest! {
             status: FlexringStatus::Ok,
             estimate: FlexringEstimate::default(),
             track: Default::default(),
+            lateral: Default::default(),
         }; 4];
         let mut n = 0usize;
         let y: Vec<f64> = samples.iter().map(|v| 1e-4 * v).collect();

@@ -145,3 +145,256 @@ fn a_concentrated_load_has_no_lateral_brush() {
     );
     unsafe { flexring_model_free(m) };
 }
+
+/// A record `signal --slip-angle-rad 0.02` would make (int1, 3000 N, 60 km/h, 10 kHz, five
+/// revolutions): the in-plane channel (the gauge at +y_lat for a strain) and the lateral one.
+fn lateral_record(
+    kind: flexring::sensor::SensorKind,
+    y_lat: f64,
+    noise: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    use flexring::sensor::record::{Degradation, make_lateral_signal};
+    let p = Params::preset(Preset::Int1);
+    let mut model = Model::new(&p, ModelConfig::converged(&p, 60.0)).unwrap();
+    let sampling = flexring::sensor::Sampling {
+        sample_rate_hz: 10_000.0,
+        revolutions: 5.0,
+        mount_angle_rad: -std::f64::consts::PI,
+        gravity: false,
+        sensor_offset_m: p.inner_liner_offset(),
+    };
+    let case = LoadCase {
+        fz_n: 3000.0,
+        ..LoadCase::default()
+    };
+    let degradation = Degradation {
+        noise: Some(noise),
+        seed: 4,
+        quantize: None,
+    };
+    let (made, l) =
+        make_lateral_signal(&mut model, kind, &sampling, &case, degradation, 0.02, y_lat).unwrap();
+    (made.ch1, l.channel.unwrap().1)
+}
+
+/// The revolutions of a C stream with a lateral channel, pushed in chunks of `chunk`.
+fn c_stream(
+    kind: i32,
+    offset: f64,
+    y: &[f64],
+    lat: &[f64],
+    chunk: usize,
+) -> Vec<FlexringRevolution> {
+    let p = FlexringParams::from(Params::preset(Preset::Int1));
+    let mut s = ptr::null_mut();
+    assert_eq!(
+        unsafe { flexring_stream_new(&p, kind, 10_000.0, 0.0, 0, 0, 0, 0.0, 0.0, &mut s) },
+        FlexringStatus::Ok
+    );
+    assert_eq!(
+        unsafe { flexring_stream_lateral(s, offset) },
+        FlexringStatus::Ok
+    );
+    let mut revs = vec![];
+    let mut out = [FlexringRevolution {
+        rev: 0,
+        t_s: 0.0,
+        first_sample: 0,
+        samples: 0,
+        status: FlexringStatus::Ok,
+        estimate: FlexringEstimate::default(),
+        track: FlexringTrack::default(),
+        lateral: FlexringLateralEstimate::default(),
+    }; 8];
+    let mut written = 0;
+    for (a, b) in y.chunks(chunk).zip(lat.chunks(chunk)) {
+        let status = unsafe {
+            flexring_stream_push_lateral(
+                s,
+                a.as_ptr(),
+                b.as_ptr(),
+                ptr::null(),
+                ptr::null(),
+                a.len(),
+                out.as_mut_ptr(),
+                out.len(),
+                &mut written,
+            )
+        };
+        assert_eq!(status, FlexringStatus::Ok);
+        revs.extend_from_slice(&out[..written]);
+    }
+    loop {
+        assert_eq!(
+            unsafe { flexring_stream_finish(s, out.as_mut_ptr(), out.len(), &mut written) },
+            FlexringStatus::Ok
+        );
+        revs.extend_from_slice(&out[..written]);
+        if written < out.len() {
+            break;
+        }
+    }
+    unsafe { flexring_stream_free(s) };
+    revs
+}
+
+/// The C stream's lateral estimates are the core stream's (to the bit, in any chunks), within
+/// 0.5 mrad and 2 % of the truth, for a gauge pair and an accelerometer.
+#[test]
+fn a_lateral_stream_through_the_abi_is_the_core_stream() {
+    use flexring::inverse::lateral::LateralChannel;
+    use flexring::sensor::SensorKind;
+    let p = Params::preset(Preset::Int1);
+    let fy = {
+        let mut model = Model::new(&p, ModelConfig::converged(&p, 60.0)).unwrap();
+        let s = model
+            .solve(&LoadCase {
+                fz_n: 3000.0,
+                ..LoadCase::default()
+            })
+            .unwrap();
+        flexring::lateral::LateralContact::of_solved(&model, &s, 0.02)
+            .unwrap()
+            .1
+            .fy_n
+    };
+    for (kind, offset, noise) in [
+        (SensorKind::Strain, 0.04, 5e-6),
+        (SensorKind::Accelerometer, 0.0, 0.5),
+    ] {
+        let (y, lat) = lateral_record(kind, offset, noise);
+        let whole = c_stream(kind.code(), offset, &y, &lat, y.len());
+        assert!(whole.len() >= 3, "{kind:?}");
+        assert_eq!(c_stream(kind.code(), offset, &y, &lat, 777), whole);
+        // The core's stream on the pair's mean.
+        let channel = LateralChannel::beside(kind, &p, (offset != 0.0).then_some(offset)).unwrap();
+        let mut core = flexring::inverse::stream::StreamEstimator::new(
+            &p,
+            flexring::inverse::estimate::EstimatorConfig::new(kind),
+            flexring::inverse::stream::StreamConfig::new(10_000.0),
+        )
+        .unwrap()
+        .with_lateral(channel)
+        .unwrap();
+        let mean: Vec<f64> = match kind {
+            SensorKind::Strain => y
+                .iter()
+                .zip(&lat)
+                .map(|(v, d)| flexring::sensor::lateral::pair_mean(*v, *d))
+                .collect(),
+            _ => y.clone(),
+        };
+        let mut want = vec![];
+        core.push_with_lateral(&mean, &lat, None, None, &mut |r| want.push(r))
+            .unwrap();
+        core.finish(&mut |r| want.push(r));
+        assert_eq!(want.len(), whole.len());
+        for (w, g) in want.iter().zip(&whole) {
+            let e = *w.lateral.as_ref().unwrap().as_ref().unwrap();
+            assert_eq!(g.lateral.present, 1);
+            assert_eq!(g.lateral.status, FlexringStatus::Ok);
+            assert_eq!(
+                (g.lateral.slip_angle_rad, g.lateral.fy_n, g.lateral.mz_nm),
+                (e.slip_angle_rad, e.fy_n, e.mz_nm)
+            );
+            assert!((e.slip_angle_rad - 0.02).abs() < 5e-4, "{kind:?} {e:?}");
+            assert!((e.fy_n - fy).abs() < 0.02 * fy.abs(), "{kind:?} {e:?}");
+        }
+    }
+}
+
+#[test]
+fn a_lateral_stream_refuses_what_does_not_fit() {
+    let p = FlexringParams::from(Params::preset(Preset::Int1));
+    let new = |kind: i32| {
+        let mut s = ptr::null_mut();
+        assert_eq!(
+            unsafe { flexring_stream_new(&p, kind, 10_000.0, 0.0, 0, 0, 0, 0.0, 0.0, &mut s) },
+            FlexringStatus::Ok
+        );
+        s
+    };
+    let strain = new(0);
+    // A pair needs its positive offset; a laser has no lateral channel; an accelerometer no
+    // offset.
+    for offset in [0.0, -0.04, f64::NAN, 1.0] {
+        assert_eq!(
+            unsafe { flexring_stream_lateral(strain, offset) },
+            FlexringStatus::InvalidArgument,
+            "{offset}"
+        );
+    }
+    let laser = new(1);
+    assert_eq!(
+        unsafe { flexring_stream_lateral(laser, 0.0) },
+        FlexringStatus::InvalidArgument
+    );
+    let accel = new(2);
+    assert_eq!(
+        unsafe { flexring_stream_lateral(accel, 0.04) },
+        FlexringStatus::InvalidArgument
+    );
+    // Pushing lateral samples needs the channel.
+    let y = [0.0; 4];
+    let mut written = 0;
+    assert_eq!(
+        unsafe {
+            flexring_stream_push_lateral(
+                strain,
+                y.as_ptr(),
+                y.as_ptr(),
+                ptr::null(),
+                ptr::null(),
+                4,
+                ptr::null_mut(),
+                0,
+                &mut written,
+            )
+        },
+        FlexringStatus::InvalidArgument
+    );
+    // After a push, too late; a null lateral pointer is refused.
+    assert_eq!(
+        unsafe { flexring_stream_lateral(strain, 0.04) },
+        FlexringStatus::Ok
+    );
+    assert_eq!(
+        unsafe {
+            flexring_stream_push_lateral(
+                strain,
+                y.as_ptr(),
+                ptr::null(),
+                ptr::null(),
+                ptr::null(),
+                4,
+                ptr::null_mut(),
+                0,
+                &mut written,
+            )
+        },
+        FlexringStatus::NullPointer
+    );
+    assert_eq!(
+        unsafe {
+            flexring_stream_push_lateral(
+                strain,
+                y.as_ptr(),
+                y.as_ptr(),
+                ptr::null(),
+                ptr::null(),
+                4,
+                ptr::null_mut(),
+                0,
+                &mut written,
+            )
+        },
+        FlexringStatus::Ok
+    );
+    assert_eq!(
+        unsafe { flexring_stream_lateral(strain, 0.04) },
+        FlexringStatus::InvalidArgument
+    );
+    for s in [strain, laser, accel] {
+        unsafe { flexring_stream_free(s) };
+    }
+}

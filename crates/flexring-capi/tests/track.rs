@@ -26,6 +26,7 @@ fn blank() -> FlexringRevolution {
         status: FlexringStatus::Ok,
         estimate: FlexringEstimate::default(),
         track: FlexringTrack::default(),
+        lateral: FlexringLateralEstimate::default(),
     }
 }
 

@@ -31,6 +31,13 @@ impl StreamEstimator {
     /// patch of the estimator's load range, comparing as many harmonics as the in-plane fit.
     /// Allocates.
     pub fn with_lateral(mut self, channel: LateralChannel) -> Result<Self> {
+        self.set_lateral(channel)?;
+        Ok(self)
+    }
+
+    /// [`StreamEstimator::with_lateral`] on a stream in place (the C ABI's
+    /// `flexring_stream_lateral`). Allocates.
+    pub fn set_lateral(&mut self, channel: LateralChannel) -> Result<()> {
         let ecfg = *self.est.config();
         // The top load's patch, with room for the slip's shift of it.
         let top = self.est.patch_points_at(ecfg.fz_max_n)?;
@@ -50,7 +57,7 @@ impl StreamEstimator {
             buf,
             window: vec![0.0; self.window.len()],
         }));
-        Ok(self)
+        Ok(())
     }
 
     /// Whether the stream has a lateral channel ([`StreamEstimator::with_lateral`]).
