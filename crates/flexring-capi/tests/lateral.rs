@@ -398,3 +398,58 @@ fn a_lateral_stream_refuses_what_does_not_fit() {
         unsafe { flexring_stream_free(s) };
     }
 }
+
+/// `flexring_stream_track` makes the stream again: a lateral channel given before stays.
+#[test]
+fn a_tracking_stream_keeps_its_lateral_channel() {
+    let (y, lat) = lateral_record(flexring::sensor::SensorKind::Strain, 0.04, 5e-6);
+    let p = FlexringParams::from(Params::preset(Preset::Int1));
+    let mut s = ptr::null_mut();
+    let blank = FlexringRevolution {
+        rev: 0,
+        t_s: 0.0,
+        first_sample: 0,
+        samples: 0,
+        status: FlexringStatus::Ok,
+        estimate: FlexringEstimate::default(),
+        track: FlexringTrack::default(),
+        lateral: FlexringLateralEstimate::default(),
+    };
+    let mut out = [blank; 16];
+    let mut written = 0;
+    unsafe {
+        assert_eq!(
+            flexring_stream_new(&p, 0, 10_000.0, 0.0, 0, 0, 0, 0.0, 0.0, &mut s),
+            FlexringStatus::Ok
+        );
+        assert_eq!(flexring_stream_lateral(s, 0.04), FlexringStatus::Ok);
+        assert_eq!(
+            flexring_stream_track(s, c"k_w".as_ptr(), 0.0, ptr::null()),
+            FlexringStatus::Ok
+        );
+        assert_eq!(
+            flexring_stream_push_lateral(
+                s,
+                y.as_ptr(),
+                lat.as_ptr(),
+                ptr::null(),
+                ptr::null(),
+                y.len(),
+                out.as_mut_ptr(),
+                16,
+                &mut written,
+            ),
+            FlexringStatus::Ok
+        );
+        flexring_stream_free(s);
+    }
+    assert!(written >= 3);
+    for r in &out[..written] {
+        assert_eq!(r.track.n, 1);
+        assert_eq!(
+            (r.lateral.present, r.lateral.status),
+            (1, FlexringStatus::Ok)
+        );
+        assert!((r.lateral.slip_angle_rad - 0.02).abs() < 5e-4, "{r:?}");
+    }
+}
