@@ -264,3 +264,32 @@ fn a_brush_re_planned_in_place_is_a_new_brush() {
         b
     );
 }
+
+/// The estimator re-planned for another tire (`set_tire`: what a tracking stream does) and
+/// at another speed of a damped tire (`set_speed`, in place) estimates as one made new for
+/// them, to the last bit, allocating nothing.
+#[test]
+fn an_estimator_re_planned_in_place_is_a_new_estimator() {
+    use flexring_testkit::allocations;
+    let channel = LateralChannel::StrainDiff { y_lat: 0.04 };
+    let (model, s, phi, x, _) = record(Preset::Int1, 3000.0, 0.02, channel, 0.005, 5);
+    let n = model.loads().points_in_contact() + 8;
+    let p = Preset::Int1.params();
+    let mut q = p;
+    q.p0 *= 0.9;
+    q.c_w = 2.0;
+    let mut e = LateralEstimator::new(&p, KMH, n, 30).unwrap();
+    let count = allocations(|| {
+        e.set_tire(&q).unwrap();
+        e.set_speed(KMH + 6.0).unwrap();
+    });
+    assert_eq!(count, 0);
+    let mut fresh = LateralEstimator::new(&q, KMH + 6.0, n, 30).unwrap();
+    let a = e
+        .estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
+        .unwrap();
+    let b = fresh
+        .estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
+        .unwrap();
+    assert_eq!(a, b);
+}

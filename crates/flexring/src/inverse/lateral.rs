@@ -140,7 +140,6 @@ pub struct LateralEstimator {
     /// The speed the brush's ring was planned at \[km/h\] (it matters through the rolling
     /// damping `c_w` only).
     planned_kmh: f64,
-    capacity: usize,
     radius: f64,
     omega: f64,
     harmonics: usize,
@@ -175,7 +174,6 @@ impl LateralEstimator {
             brush,
             params: *params,
             planned_kmh: speed_kmh,
-            capacity,
             radius: params.radius,
             omega: crate::kmh_to_mps(speed_kmh) / params.radius,
             harmonics,
@@ -189,22 +187,33 @@ impl LateralEstimator {
 
     /// The rolling speed of the revolutions that follow \[km/h\] (the accelerometer's
     /// `Ω²`). The ring depends on the speed through its rolling damping only: with
-    /// `c_w > 0`, a speed more than 2 % from the one planned re-plans the brush (which
-    /// allocates; with `c_w = 0`, the presets', nothing is re-planned).
+    /// `c_w > 0`, a speed more than 2 % from the one planned re-plans the brush in place
+    /// ([`LateralContact::set_tire`]: some 8 Mflop, allocation-free; with `c_w = 0`, the
+    /// presets', nothing is re-planned).
     pub fn set_speed(&mut self, speed_kmh: f64) -> Result<()> {
         crate::rules::SPEED_KMH.check(speed_kmh)?;
-        self.omega = crate::kmh_to_mps(speed_kmh) / self.radius;
         if self.params.c_w != 0.0
             && (speed_kmh - self.planned_kmh).abs() > 0.02 * self.planned_kmh.max(1.0)
         {
-            self.brush = LateralContact::new(
-                &self.params,
-                &LateralParams::of(&self.params),
-                speed_kmh,
-                self.capacity,
-            )?;
+            self.brush
+                .set_tire(&self.params, &LateralParams::of(&self.params), speed_kmh)?;
             self.planned_kmh = speed_kmh;
         }
+        self.omega = crate::kmh_to_mps(speed_kmh) / self.radius;
+        Ok(())
+    }
+
+    /// The estimator re-planned in place for the tire `params` (its out-of-plane keys by
+    /// [`LateralParams::of`], so a tracked pressure or foundation moves the derived ones):
+    /// what a tracking stream does when it rebuilds its in-plane estimator at the tracked
+    /// tire. Allocation-free; on an error the estimator is as it was.
+    pub fn set_tire(&mut self, params: &Params) -> Result<()> {
+        self.brush
+            .set_tire(params, &LateralParams::of(params), self.planned_kmh)?;
+        let speed = self.omega * self.radius;
+        self.params = *params;
+        self.radius = params.radius;
+        self.omega = speed / self.radius;
         Ok(())
     }
 

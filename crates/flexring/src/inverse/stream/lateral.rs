@@ -87,6 +87,12 @@ impl StreamEstimator {
 }
 
 impl StreamLateral {
+    /// The lateral estimator at the tracked tire `params` (a tracking stream's rebuild); a
+    /// tire it refuses leaves it at the last one.
+    pub(super) fn set_tire(&mut self, params: &Params) {
+        let _ = self.est.set_tire(params);
+    }
+
     /// The revolution `n_out` samples long on `map` (the in-plane window's angles) of the
     /// lateral channel, estimated on the in-plane estimator's last case `est` at
     /// `speed_kmh`; None when the in-plane revolution has no estimate.

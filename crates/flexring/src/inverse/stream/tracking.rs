@@ -417,6 +417,10 @@ impl StreamEstimator {
                 && let Ok(rebuilt) = Estimator::new(&p, self.cfg.speed_kmh.unwrap_or(0.0), t.ecfg)
             {
                 self.est = rebuilt;
+                // The lateral ring at the tracked tire too (its tension, its derived keys).
+                if let Some(l) = self.lateral.as_mut() {
+                    l.set_tire(&p);
+                }
             }
             if !t.values().identifiable {
                 e.flags |= flags::TRACK_UNIDENTIFIABLE;
