@@ -293,6 +293,8 @@ struct PlotData {
     len: usize,
     labels: Vec<String>,
     curves: Vec<(Vec<f64>, Vec<f64>)>,
+    /// The grid has a preset axis: the title names no one tire.
+    presets: bool,
 }
 
 /// The most curves a plot shows.
@@ -358,6 +360,9 @@ impl PlotData {
             len,
             labels,
             curves: vec![(Vec::new(), Vec::new()); groups],
+            presets: axes
+                .iter()
+                .any(|a| matches!(a.values, flexring_sweep::Values::Presets(_))),
         })
     }
 
@@ -390,10 +395,16 @@ impl PlotData {
                 label,
                 x,
                 y,
-                color: i,
-                ..flexring_plot::Series::default()
+                // Past the palette's six colours, the next six dashed: no two curves alike.
+                color: i % flexring_plot::PALETTE.len(),
+                style: if i < flexring_plot::PALETTE.len() {
+                    flexring_plot::LineStyle::Solid
+                } else {
+                    flexring_plot::LineStyle::Dashed
+                },
             })
             .collect();
+        let source = if self.presets { "presets" } else { source };
         flexring_plot::Figure::new(
             format!(
                 "flexring sweep, {source}: {} against {}",
