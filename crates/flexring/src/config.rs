@@ -106,6 +106,11 @@ pub const LATERAL_FOUNDATION_SHARE: f64 = 0.5;
 /// point compliance falls as n⁻⁴, so the series is converged to some 1e-8 here.
 pub const LATERAL_MODES: usize = 256;
 
+/// How far the speed moves, as a share of the one planned, before a damped tire's lateral
+/// brush is re-planned (its ring depends on the speed through the rolling damping `c_w`
+/// only; some 8 Mflop a re-plan): the stream's lateral estimator and the sensor FMU.
+pub const LATERAL_REPLAN_SPEED_SHARE: f64 = 0.02;
+
 /// The most load points of the lateral brush ([`crate::lateral::LateralContact`]): its
 /// dense system is `n²` numbers, four such buffers.
 pub const LATERAL_MAX_POINTS: usize = 1200;

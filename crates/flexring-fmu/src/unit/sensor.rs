@@ -72,8 +72,9 @@ impl SensorUnit {
     }
 
     /// The lateral brush on the current solve at the slip angle `solved[4]`: re-planned in
-    /// place first if the tire moved (its pressure, or its speed where the rolling damping
-    /// `c_w` makes the ring depend on it), skipped at a slip angle of 0 (no lateral load).
+    /// place first if the tire moved (its pressure, or its speed by more than
+    /// [`flexring::config::LATERAL_REPLAN_SPEED_SHARE`] where the rolling damping `c_w` makes
+    /// the ring depend on it), skipped at a slip angle of 0 (no lateral load).
     fn solve_lateral(&mut self) -> Result<()> {
         let alpha = self.solved[4];
         if alpha == 0.0 || alpha.is_nan() {
@@ -82,7 +83,10 @@ impl SensorUnit {
         }
         let (p, speed) = (self.setup.params, self.solved[2]);
         let (planned, planned_kmh) = self.brush_tire;
-        if planned != p || (p.c_w != 0.0 && planned_kmh != speed) {
+        let share = flexring::config::LATERAL_REPLAN_SPEED_SHARE;
+        if planned != p
+            || (p.c_w != 0.0 && (speed - planned_kmh).abs() > share * planned_kmh.max(1.0))
+        {
             self.brush.set_tire(&p, &LateralParams::of(&p), speed)?;
             self.brush_tire = (p, speed);
         }

@@ -193,7 +193,8 @@ impl LateralEstimator {
     pub fn set_speed(&mut self, speed_kmh: f64) -> Result<()> {
         crate::rules::SPEED_KMH.check(speed_kmh)?;
         if self.params.c_w != 0.0
-            && (speed_kmh - self.planned_kmh).abs() > 0.02 * self.planned_kmh.max(1.0)
+            && (speed_kmh - self.planned_kmh).abs()
+                > crate::config::LATERAL_REPLAN_SPEED_SHARE * self.planned_kmh.max(1.0)
         {
             self.brush
                 .set_tire(&self.params, &LateralParams::of(&self.params), speed_kmh)?;
