@@ -199,7 +199,7 @@ def test_a_lateral_stream_equals_the_cli_estimate(tmp_path, sensor, column, offs
 def test_a_lateral_stream_refuses_what_does_not_fit():
     p = flexring.Params.preset("int1")
     for kw, needle in [
-        (dict(lateral="a_y_mps2"), "strain sensor's lateral channel is \"strain_diff\""),
+        (dict(lateral="a_y_mps2"), "beside sensor='strain' is \"strain_diff\""),
         (dict(lateral="strain_diff"), "sensor_offset_lat_m"),
         (dict(lateral="strain_diff", sensor_offset_lat_m=-0.04), "positive"),
         (dict(sensor_offset_lat_m=0.04), "lateral="),

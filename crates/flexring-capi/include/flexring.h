@@ -491,11 +491,12 @@ typedef struct FlexringLateralEstimate {
    */
   enum FlexringStatus status;
   /*
-   The slip angle \[rad\].
+   The slip angle \[rad\]; NaN with `status` OK when the patch slides whole (the
+   slip angle is then not identified; Fy is the friction limit).
    */
   double slip_angle_rad;
   /*
-   Its standard error \[rad\].
+   Its standard error \[rad\] (NaN with it).
    */
   double slip_angle_se_rad;
   /*
@@ -636,7 +637,7 @@ enum FlexringStatus flexring_evaluate(const struct FlexringModel *model,
  lateral displacement `u` \[m\] and twist `theta` \[rad\] at `n` angles `phi` \[rad\] into the
  caller's buffers (`n` = 0: none; the pointers may then be NULL). Plans the brush each call
  (allocates). Before any successful solve, with a concentrated load or a slip angle
- outside (−π/2, π/2): `FLEXRING_STATUS_INVALID_ARGUMENT`.
+ outside [−1.5, 1.5] rad: `FLEXRING_STATUS_INVALID_ARGUMENT`.
  */
 enum FlexringStatus flexring_lateral(const struct FlexringModel *model,
                                      double slip_angle_rad,
@@ -805,8 +806,9 @@ enum FlexringStatus flexring_stream_push_with(struct FlexringStream *stream,
  Gives the stream a lateral channel beside its sensor's (before any sample is pushed): a
  strain stream's gauge pair at ±`sensor_offset_lat_m` \[m\] (> 0, on the belt; the
  `strain_diff` column), an accelerometer stream's lateral axis `a_y` (`sensor_offset_lat_m`
- 0). Push with `flexring_stream_push_lateral`; every revolution then carries its
- `lateral`. As Python's `StreamEstimator(lateral=...)` and `flexring estimate` on a record
+ 0). Push with `flexring_stream_push_lateral` (`flexring_stream_push` and `_push_with` are
+ then refused: the sensor's samples alone would leave the lateral ones missing); every
+ revolution then carries its `lateral`. Once per stream. As Python's `StreamEstimator(lateral=...)` and `flexring estimate` on a record
  with a lateral column (the same numbers). Allocates.
  */
 enum FlexringStatus flexring_stream_lateral(struct FlexringStream *stream,
@@ -814,9 +816,10 @@ enum FlexringStatus flexring_stream_lateral(struct FlexringStream *stream,
 
 /*
  `flexring_stream_push_with` on a stream with a lateral channel (`flexring_stream_lateral`),
- with its `n` samples `lateral` (a non-finite one is missing). Beside a gauge pair's
- difference, `samples` is the gauge at +y_lat (as `flexring signal` writes `strain`),
- whose pair mean is the in-plane strain. `p0_pa` and `wheel_angle_rad` may be NULL.
+ with its `n` samples `lateral` (a non-finite one is missing: it costs its revolution's
+ lateral estimate only). Beside a gauge pair's difference, `samples` is the pair's mean,
+ the in-plane strain (as `flexring signal` writes `strain`). `p0_pa` and
+ `wheel_angle_rad` may be NULL.
  */
 enum FlexringStatus flexring_stream_push_lateral(struct FlexringStream *stream,
                                                  const double *samples,

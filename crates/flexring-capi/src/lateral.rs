@@ -32,7 +32,7 @@ pub struct FlexringLateral {
 /// lateral displacement `u` \[m\] and twist `theta` \[rad\] at `n` angles `phi` \[rad\] into the
 /// caller's buffers (`n` = 0: none; the pointers may then be NULL). Plans the brush each call
 /// (allocates). Before any successful solve, with a concentrated load or a slip angle
-/// outside (−π/2, π/2): `FLEXRING_STATUS_INVALID_ARGUMENT`.
+/// outside [−1.5, 1.5] rad: `FLEXRING_STATUS_INVALID_ARGUMENT`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_lateral(
     model: *const FlexringModel,

@@ -24,8 +24,6 @@ pub struct FlexringStream {
     pub(crate) track_keys: Vec<std::ffi::CString>,
     /// The lateral channel (`flexring_stream_lateral`), kept for a stream made again.
     pub(crate) lateral: Option<flexring::inverse::lateral::LateralChannel>,
-    /// A pushed chunk's in-plane samples (the pair's mean beside a `strain_diff`).
-    pub(crate) mean: Vec<f64>,
 }
 
 /// One revolution of a stream.
@@ -65,9 +63,10 @@ pub struct FlexringLateralEstimate {
     pub present: i32,
     /// `FLEXRING_STATUS_OK` with an estimate, or why there is none.
     pub status: FlexringStatus,
-    /// The slip angle \[rad\].
+    /// The slip angle \[rad\]; NaN with `status` OK when the patch slides whole (the
+    /// slip angle is then not identified; Fy is the friction limit).
     pub slip_angle_rad: f64,
-    /// Its standard error \[rad\].
+    /// Its standard error \[rad\] (NaN with it).
     pub slip_angle_se_rad: f64,
     /// The lateral force \[N\].
     pub fy_n: f64,
@@ -106,8 +105,8 @@ impl FlexringLateralEstimate {
             Some(Ok(e)) => FlexringLateralEstimate {
                 present: 1,
                 status: FlexringStatus::Ok,
-                slip_angle_rad: e.slip_angle_rad,
-                slip_angle_se_rad: e.slip_angle_se_rad,
+                slip_angle_rad: e.slip_angle_rad.unwrap_or(f64::NAN),
+                slip_angle_se_rad: e.slip_angle_se_rad.unwrap_or(f64::NAN),
                 fy_n: e.fy_n,
                 fy_se_n: e.fy_se_n,
                 mz_nm: e.mz_nm,
@@ -224,7 +223,6 @@ pub unsafe extern "C" fn flexring_stream_new(
             made: (p, cfg, sc),
             track_keys: vec![],
             lateral: None,
-            mean: vec![],
         };
         // SAFETY: checked non-null.
         unsafe { *out = Box::into_raw(Box::new(s)) };
@@ -303,6 +301,14 @@ pub unsafe extern "C" fn flexring_stream_push_with(
         }
         // SAFETY: checked non-null; the caller guarantees n values behind each non-NULL.
         let s = unsafe { &mut *stream };
+        if s.lateral.is_some() && n > 0 {
+            return Err((
+                FlexringStatus::InvalidArgument,
+                "the stream has a lateral channel: push its samples beside the sensor's with \
+                 flexring_stream_push_lateral"
+                    .into(),
+            ));
+        }
         let slice = |p: *const f64| {
             (!p.is_null() && n > 0).then(|| unsafe { std::slice::from_raw_parts(p, n) })
         };
@@ -324,8 +330,9 @@ pub unsafe extern "C" fn flexring_stream_push_with(
 /// Gives the stream a lateral channel beside its sensor's (before any sample is pushed): a
 /// strain stream's gauge pair at ±`sensor_offset_lat_m` \[m\] (> 0, on the belt; the
 /// `strain_diff` column), an accelerometer stream's lateral axis `a_y` (`sensor_offset_lat_m`
-/// 0). Push with `flexring_stream_push_lateral`; every revolution then carries its
-/// `lateral`. As Python's `StreamEstimator(lateral=...)` and `flexring estimate` on a record
+/// 0). Push with `flexring_stream_push_lateral` (`flexring_stream_push` and `_push_with` are
+/// then refused: the sensor's samples alone would leave the lateral ones missing); every
+/// revolution then carries its `lateral`. Once per stream. As Python's `StreamEstimator(lateral=...)` and `flexring estimate` on a record
 /// with a lateral column (the same numbers). Allocates.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn flexring_stream_lateral(
@@ -342,6 +349,12 @@ pub unsafe extern "C" fn flexring_stream_lateral(
                 "flexring_stream_lateral: call it before the first push".into(),
             ));
         }
+        if s.lateral.is_some() {
+            return Err((
+                FlexringStatus::InvalidArgument,
+                "flexring_stream_lateral: the stream has its lateral channel already".into(),
+            ));
+        }
         let (p, cfg, _) = s.made;
         let offset = (sensor_offset_lat_m != 0.0).then_some(sensor_offset_lat_m);
         let channel = flexring::inverse::lateral::LateralChannel::beside(cfg.kind, &p, offset)
@@ -353,9 +366,10 @@ pub unsafe extern "C" fn flexring_stream_lateral(
 }
 
 /// `flexring_stream_push_with` on a stream with a lateral channel (`flexring_stream_lateral`),
-/// with its `n` samples `lateral` (a non-finite one is missing). Beside a gauge pair's
-/// difference, `samples` is the gauge at +y_lat (as `flexring signal` writes `strain`),
-/// whose pair mean is the in-plane strain. `p0_pa` and `wheel_angle_rad` may be NULL.
+/// with its `n` samples `lateral` (a non-finite one is missing: it costs its revolution's
+/// lateral estimate only). Beside a gauge pair's difference, `samples` is the pair's mean,
+/// the in-plane strain (as `flexring signal` writes `strain`). `p0_pa` and
+/// `wheel_angle_rad` may be NULL.
 #[unsafe(no_mangle)]
 #[allow(clippy::too_many_arguments)]
 pub unsafe extern "C" fn flexring_stream_push_lateral(
@@ -381,12 +395,12 @@ pub unsafe extern "C" fn flexring_stream_push_lateral(
         }
         // SAFETY: checked non-null; the caller guarantees n values behind each non-NULL.
         let s = unsafe { &mut *stream };
-        let Some(channel) = s.lateral else {
+        if s.lateral.is_none() {
             return Err((
                 FlexringStatus::InvalidArgument,
                 "the stream has no lateral channel: call flexring_stream_lateral first".into(),
             ));
-        };
+        }
         let slice = |p: *const f64| {
             (!p.is_null() && n > 0).then(|| unsafe { std::slice::from_raw_parts(p, n) })
         };
@@ -397,17 +411,9 @@ pub unsafe extern "C" fn flexring_stream_push_lateral(
                     std::slice::from_raw_parts(lateral, n),
                 )
             };
-            // The pair's mean beside its difference, in the stream's buffer of the chunk.
-            s.mean.clear();
-            s.mean.extend_from_slice(y);
-            if let flexring::inverse::lateral::LateralChannel::StrainDiff { .. } = channel {
-                for (v, d) in s.mean.iter_mut().zip(l) {
-                    *v = flexring::sensor::lateral::pair_mean(*v, *d);
-                }
-            }
             let queue = &mut s.queue;
             s.stream
-                .push_with_lateral(&s.mean, l, slice(p0_pa), slice(wheel_angle_rad), &mut |r| {
+                .push_with_lateral(y, l, slice(p0_pa), slice(wheel_angle_rad), &mut |r| {
                     queue.push_back(c_revolution(r))
                 })
                 .map_err(invalid)?;

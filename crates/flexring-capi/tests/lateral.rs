@@ -147,7 +147,7 @@ fn a_concentrated_load_has_no_lateral_brush() {
 }
 
 /// A record `signal --slip-angle-rad 0.02` would make (int1, 3000 N, 60 km/h, 10 kHz, five
-/// revolutions): the in-plane channel (the gauge at +y_lat for a strain) and the lateral one.
+/// revolutions): the in-plane channel (the pair's mean for a strain) and the lateral one.
 fn lateral_record(
     kind: flexring::sensor::SensorKind,
     y_lat: f64,
@@ -276,16 +276,8 @@ fn a_lateral_stream_through_the_abi_is_the_core_stream() {
         .unwrap()
         .with_lateral(channel)
         .unwrap();
-        let mean: Vec<f64> = match kind {
-            SensorKind::Strain => y
-                .iter()
-                .zip(&lat)
-                .map(|(v, d)| flexring::sensor::lateral::pair_mean(*v, *d))
-                .collect(),
-            _ => y.clone(),
-        };
         let mut want = vec![];
-        core.push_with_lateral(&mean, &lat, None, None, &mut |r| want.push(r))
+        core.push_with_lateral(&y, &lat, None, None, &mut |r| want.push(r))
             .unwrap();
         core.finish(&mut |r| want.push(r));
         assert_eq!(want.len(), whole.len());
@@ -295,9 +287,12 @@ fn a_lateral_stream_through_the_abi_is_the_core_stream() {
             assert_eq!(g.lateral.status, FlexringStatus::Ok);
             assert_eq!(
                 (g.lateral.slip_angle_rad, g.lateral.fy_n, g.lateral.mz_nm),
-                (e.slip_angle_rad, e.fy_n, e.mz_nm)
+                (e.slip_angle_rad.unwrap(), e.fy_n, e.mz_nm)
             );
-            assert!((e.slip_angle_rad - 0.02).abs() < 5e-4, "{kind:?} {e:?}");
+            assert!(
+                (e.slip_angle_rad.unwrap() - 0.02).abs() < 5e-4,
+                "{kind:?} {e:?}"
+            );
             assert!((e.fy_n - fy).abs() < 0.02 * fy.abs(), "{kind:?} {e:?}");
         }
     }
@@ -357,6 +352,16 @@ fn a_lateral_stream_refuses_what_does_not_fit() {
     assert_eq!(
         unsafe { flexring_stream_lateral(strain, 0.04) },
         FlexringStatus::Ok
+    );
+    // Once; and the sensor's samples alone are refused (every lateral sample would be
+    // missing).
+    assert_eq!(
+        unsafe { flexring_stream_lateral(strain, 0.05) },
+        FlexringStatus::InvalidArgument
+    );
+    assert_eq!(
+        unsafe { flexring_stream_push(strain, y.as_ptr(), 4, ptr::null_mut(), 0, &mut written) },
+        FlexringStatus::InvalidArgument
     );
     assert_eq!(
         unsafe {

@@ -268,13 +268,14 @@ pub(crate) struct SignalArgs {
     #[arg(long, value_name = "FILE")]
     pub(crate) plot: Option<PathBuf>,
     /// Slip angle [rad], ISO 8855: the lateral brush runs (its Fy, Mz in the summary) and the
-    /// sensor reads the out-of-plane ring too: the strain gauge at --sensor-offset-lat-m adds
-    /// its bending strain, with the column strain_diff (left minus right gauges at
-    /// +-offset) when the offset is not 0; the accelerometer adds the column a_y_mps2.
+    /// sensor reads the out-of-plane ring too: a strain gauge pair at +-(--sensor-offset-lat-m)
+    /// gives the column strain_diff (left minus right) beside strain (the pair's mean, the
+    /// in-plane strain); the accelerometer adds the column a_y_mps2.
     #[arg(long, value_name = "RAD")]
     pub(crate) slip_angle_rad: Option<f64>,
-    /// The gauge's offset across the width from the centreline [m], positive to the left
-    /// (ISO y), within half the belt's width (with --slip-angle-rad).
+    /// A strain gauge pair's offset across the width from the centreline [m], its left gauge
+    /// at +M (ISO y) and its right at -M: 0 < M <= half the belt's width (with
+    /// --slip-angle-rad and --sensor strain).
     #[arg(long, value_name = "M", default_value_t = 0.0)]
     pub(crate) sensor_offset_lat_m: f64,
 }
@@ -353,8 +354,8 @@ pub(crate) struct EstimateArgs {
     /// `strain_diff` column (default: the record's `# sensor_offset_lat_m=` line, as `signal`
     /// writes it). With a lateral column (`strain_diff` beside a strain, `a_y_mps2` beside
     /// an acceleration) every revolution also gets its slip angle, Fy and Mz; beside
-    /// `strain_diff` the `strain` column is the gauge at +M (as `signal` writes it) and the
-    /// loads are estimated from the pair's mean, `strain - strain_diff/2`.
+    /// `strain_diff` the `strain` column is the pair's mean, the in-plane strain (as `signal`
+    /// writes it: `(left + right)/2`, and `strain_diff = left - right`).
     #[arg(long, value_name = "M")]
     pub(crate) sensor_offset_lat_m: Option<f64>,
 }
@@ -396,7 +397,8 @@ pub(crate) struct FitArgs {
     /// lines can follow the name: `FILE:fz_n=500,speed_kmh=10,slip=0`. Repeatable.
     #[arg(long, value_name = "FILE", required = true)]
     pub(crate) data: Vec<String>,
-    /// The parameters to fit, comma separated (ei, k_w, k_v, k_x, c_w, c_v, mu_s, mu_d, p0).
+    /// The parameters to fit, comma separated (ei, k_w, k_v, k_x, c_w, c_v, mu_s, mu_d, p0;
+    /// from records with a lateral channel also ei_lat, gj, k_y, k_theta, k_y_tread).
     #[arg(long, value_name = "KEYS")]
     pub(crate) fit: String,
     /// Also fit every record's angular offset.

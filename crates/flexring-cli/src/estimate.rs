@@ -160,9 +160,16 @@ impl Output<'_> {
             }
         }
         match &r.lateral {
+            // A patch that slides whole: the slip angle empty (not identified).
             Some(Ok(l)) => track.push_str(&format!(
-                ",{:.7},{:.3e},{:.3},{:.3},{:.4},",
-                l.slip_angle_rad, l.slip_angle_se_rad, l.fy_n, l.fy_se_n, l.mz_nm
+                ",{},{},{:.3},{:.3},{:.4},",
+                l.slip_angle_rad
+                    .map_or(String::new(), |a| format!("{a:.7}")),
+                l.slip_angle_se_rad
+                    .map_or(String::new(), |a| format!("{a:.3e}")),
+                l.fy_n,
+                l.fy_se_n,
+                l.mz_nm
             )),
             Some(Err(e)) => {
                 track.push_str(&format!(",,,,,,\"{}\"", e.to_string().replace('"', "\"\"")))
@@ -324,13 +331,7 @@ pub fn run(a: EstimateArgs) -> Result<()> {
                 }
                 Pending::Row(Sample {
                     t,
-                    // Beside a gauge pair's difference, the pair's mean.
-                    y: match (made.lateral, row.lateral) {
-                        (Some(LateralChannel::StrainDiff { .. }), Some(d)) => {
-                            flexring::sensor::lateral::pair_mean(row.y, d)
-                        }
-                        _ => row.y,
-                    },
+                    y: row.y,
                     p0: row.p0_pa,
                     wheel: angle,
                     lateral: row.lateral,

@@ -171,7 +171,7 @@ impl std::error::Error for NotConverged {}
 /// sheets, each with its own unit, so there is no overall RMS in one unit without them).
 fn human(r: &FitReport, sensor_records: usize, time_ms: f64) -> String {
     let mut s = format!(
-        "fit of {} record(s): {} iterations, {} evaluations, {time_ms:.1} ms, stopped: {}\n",
+        "fit of {} signal(s): {} iterations, {} evaluations, {time_ms:.1} ms, stopped: {}\n",
         r.records.len(),
         r.iterations,
         r.evaluations,

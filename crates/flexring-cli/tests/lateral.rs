@@ -147,7 +147,8 @@ fn signal_with_a_slip_angle_records_the_lateral_channels() {
     assert_eq!(p.len(), l.len());
     let mut biggest = 0.0f64;
     for (a, b) in p.iter().zip(&l) {
-        assert!((b[2] - a[2] - 0.5 * b[3]).abs() < 1e-15, "{a:?} {b:?}");
+        // The strain is the pair's mean: the in-plane strain, as without a slip angle.
+        assert_eq!(b[2], a[2], "{a:?} {b:?}");
         biggest = biggest.max(b[3].abs());
     }
     assert!(biggest > 1e-5, "a lateral strain: {biggest}");
@@ -279,7 +280,7 @@ fn estimate_reads_the_slip_angle_from_a_lateral_record() {
         (&["estimate", "--input", bare][..], "--sensor-offset-lat-m"),
         (
             &["estimate", "--input", bare, "--sensor-offset-lat-m=-0.04"],
-            "must be positive",
+            "offset is positive",
         ),
         (
             &[

@@ -231,6 +231,9 @@ fn step_ramp(i: &mut Instance, k0: usize, n: usize) -> Vec<[f64; 5]> {
             i.set(vr(s, "fz_n"), Value::Real(2000.0 + 1e5 * t)).unwrap();
             i.set(vr(s, "speed_kmh"), Value::Real(60.0 - 50.0 * t))
                 .unwrap();
+            // The pressure moves too: a state restored into a new instance runs on the modes
+            // the first one chose at its start pressure.
+            i.set(vr(s, "p0_pa"), Value::Real(2.0e5 + 1e8 * t)).unwrap();
             // A slip angle from the 20th step: the lateral brush's state is replayed too.
             let alpha = if k >= 20 { 0.01 + 10.0 * t } else { 0.0 };
             i.set(vr(s, "slip_angle_rad"), Value::Real(alpha)).unwrap();

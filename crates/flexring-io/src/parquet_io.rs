@@ -114,7 +114,7 @@ pub(crate) fn read(path: &str, opts: &ColumnOptions) -> Result<FileReader> {
             p0_pa: header.p0.map(|_| cols[3][j]),
             wheel_angle_rad: header.wheel_angle.map(|_| cols[4][j]),
             speed_kmh: header.speed.map(|_| cols[5][j]),
-            lateral: header.lateral.map(|_| cols[6][j]),
+            lateral: header.lateral.map(|_| cols[6][j] * header.lateral_factor),
         })
         .collect();
     Ok(RecordReader::table(path, conditions, header, rows))

@@ -182,6 +182,8 @@ pub struct Header {
     pub time_factor: f64,
     /// Factor of the signal column to SI.
     pub signal_factor: f64,
+    /// The lateral column's factor to SI (its own unit, else the signal's).
+    pub lateral_factor: f64,
     /// The header's line (1-based; 0 for Parquet).
     pub line: usize,
 }
@@ -359,10 +361,33 @@ impl Header {
         };
         let p0 = find("p0_pa");
         let (wheel_angle, speed) = (find("wheel_angle_rad"), find("speed_kmh"));
+        // The lateral channel of the signal's sensor: its name, bare or with a bracketed unit
+        // (`strain_diff [ue]`); in its own unit, else in the signal's (`--signal-unit`, the
+        // signal column's bracket): one sensor's two channels.
         let lateral = flexring::sensor::lateral::LATERAL_COLUMNS
             .iter()
             .find(|(_, k)| *k == kind)
-            .and_then(|(c, _)| columns.iter().position(|n| n.trim() == *c));
+            .and_then(|(c, _)| {
+                columns
+                    .iter()
+                    .position(|n| n.trim() == *c || base_and_unit(n).0 == *c)
+            });
+        let lateral_factor = match lateral {
+            None => 1.0,
+            Some(l) => match base_and_unit(&columns[l]).1 {
+                None => signal_factor,
+                Some(u) => signal_unit_factor(kind, &u).ok_or_else(|| {
+                    let allowed: Vec<&str> = signal_units(kind).iter().map(|(n, _)| *n).collect();
+                    err(format!(
+                        "the lateral column `{}`: {} unit `{}`: use {}",
+                        quote(&columns[l]),
+                        kind.name(),
+                        quote(&u),
+                        allowed.join(", ")
+                    ))
+                })?,
+            },
+        };
         let ignored = columns
             .iter()
             .enumerate()
@@ -371,6 +396,7 @@ impl Header {
                     && *i != signal
                     && Some(*i) != angle
                     && Some(*i) != p0
+                    && Some(*i) != lateral
                     && !KNOWN_EXTRA.contains(&c.trim())
                     && !(SIGNAL_COLUMNS.iter().any(|(n, _)| *n == c.trim())
                         && opts.signal_column.is_some())
@@ -396,6 +422,7 @@ impl Header {
             ignored,
             time_factor,
             signal_factor,
+            lateral_factor,
             line,
         })
     }
@@ -638,7 +665,12 @@ impl<R: BufRead> RecordReader<R> {
             p0_pa: h.p0.map(&value).transpose()?,
             wheel_angle_rad: h.wheel_angle.map(&value).transpose()?,
             speed_kmh: h.speed.map(&value).transpose()?,
-            lateral: h.lateral.map(&value).transpose()?,
+            // A lateral cell that is empty or not a number is a missing lateral sample: the
+            // in-plane one stands, and only that revolution's lateral estimate is lost.
+            lateral: h.lateral.map(|c| {
+                parse_number(record.get(c).unwrap_or("").trim(), delimiter)
+                    .map_or(f64::NAN, |v| v * h.lateral_factor)
+            }),
         }))
     }
 }

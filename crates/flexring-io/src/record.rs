@@ -245,8 +245,8 @@ fn lateral_of(
 /// lateral channel `channel` (column `column`, finite at every sample; `line(j)` the file line
 /// of sample j, 0 where there is none) needs the record's `slip_angle_rad` \[rad\] and, beside
 /// a strain (a gauge pair's `strain_diff`), its `sensor_offset_lat_m` \[m\]; the record's
-/// strain `y` is then the gauge at +y_lat (as `flexring signal` writes it) and becomes the
-/// pair's mean, the in-plane strain ([`flexring::sensor::lateral::pair_mean`]).
+/// strain `y` is the pair's mean, the in-plane strain (as `flexring signal` writes it), of
+/// the same length.
 #[allow(clippy::too_many_arguments)]
 pub fn lateral_record(
     name: &str,
@@ -274,9 +274,30 @@ pub fn lateral_record(
         .check(alpha)
         .map_err(|e| record_error(name, 0, format!("condition `slip_angle_rad`: {e}")))?;
     let is_strain = sensor == flexring::sensor::SensorKind::Strain;
-    let sensor_offset_lat_m = match is_strain {
-        true => Some(sensor_offset_lat_m.ok_or_else(|| need("sensor_offset_lat_m"))?),
-        false => None,
+    let sensor_offset_lat_m = match (is_strain, sensor_offset_lat_m) {
+        (true, None) => return Err(need("sensor_offset_lat_m")),
+        (true, Some(y)) if !(y.is_finite() && y > 0.0) => {
+            return Err(record_error(
+                name,
+                0,
+                format!(
+                    "condition `sensor_offset_lat_m` = {y}: a gauge pair's offset is positive \
+                     (its left gauge at +offset, its right at -offset)"
+                ),
+            ));
+        }
+        (true, y) => y,
+        (false, Some(y)) if y != 0.0 => {
+            return Err(record_error(
+                name,
+                0,
+                format!(
+                    "condition `sensor_offset_lat_m` = {y}: a gauge pair's offset, for \
+                     strain_diff; the lateral column `{column}` has none"
+                ),
+            ));
+        }
+        (false, _) => None,
     };
     if let Some(j) = channel.iter().position(|v| !v.is_finite()) {
         return Err(record_error(
@@ -295,11 +316,6 @@ pub fn lateral_record(
                 y.len()
             ),
         ));
-    }
-    if is_strain {
-        for (v, d) in y.iter_mut().zip(&channel) {
-            *v = flexring::sensor::lateral::pair_mean(*v, *d);
-        }
     }
     Ok(flexring::inverse::identify::LateralRecord {
         slip_angle_rad: alpha,

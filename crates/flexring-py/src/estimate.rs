@@ -122,6 +122,12 @@ impl Estimator {
 /// tracked tire, and the flag `track_unidentifiable` says where the load did not vary
 /// enough), with the memory `track_memory_revs`; `.track_state` is what it learned (a dict,
 /// JSON-ready), which `track_state=` gives the next stream to start from.
+///
+/// Out of the plane (issue #27): `lateral="strain_diff"` with `sensor_offset_lat_m=` (a gauge
+/// pair at ± that offset [m]; the pushed samples their mean) or `lateral="a_y_mps2"` (an
+/// accelerometer's lateral axis), pushed as `push(samples, lateral=...)`: each revolution
+/// then has `slip_angle_rad`, `slip_angle_se_rad`, `fy_n`, `fy_se_n`, `mz_nm`, `lateral_rms`
+/// (or `lateral_error`); `slip_angle_rad` is None when the patch slides whole.
 #[pyclass(name = "StreamEstimator", module = "flexring")]
 pub(crate) struct StreamEstimator {
     inner: flexring::inverse::stream::StreamEstimator,
@@ -169,12 +175,14 @@ impl StreamEstimator {
                     Some((_, s)) if *s == kind => {}
                     _ => {
                         return Err(PyValueError::new_err(format!(
-                            "lateral={column:?}: a {} sensor's lateral channel is {}",
+                            "lateral={column:?}: the lateral channel beside sensor={:?} is {}",
                             kind.name(),
                             flexring::sensor::lateral::LATERAL_COLUMNS
                                 .iter()
                                 .find(|(_, s)| *s == kind)
-                                .map_or("none".to_string(), |(c, _)| format!("{c:?}"))
+                                .map_or("none: it has no lateral channel".to_string(), |(c, _)| {
+                                    format!("{c:?}")
+                                })
                         )));
                     }
                 }
@@ -257,8 +265,9 @@ impl StreamEstimator {
     /// Pushes samples, and optionally the pressure at each [Pa] (within `p0_range_pa`);
     /// returns the revolutions they complete (a list of dicts). A stream with a lateral
     /// channel takes its samples as `lateral=` (one per sample); beside a gauge pair's
-    /// `strain_diff`, `samples` is the gauge at +y_lat (as `signal` writes `strain`), whose
-    /// pair mean is the in-plane strain.
+    /// `strain_diff`, `samples` is the pair's mean, the in-plane strain (as `signal` writes
+    /// `strain`). A missing lateral sample (NaN) costs its revolution's lateral estimate
+    /// only.
     #[pyo3(signature = (samples, p0_pa=None, wheel_angle_rad=None, lateral=None))]
     fn push<'py>(
         &mut self,
@@ -268,7 +277,7 @@ impl StreamEstimator {
         wheel_angle_rad: Option<&Bound<'py, PyAny>>,
         lateral: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let mut y = to_vec(samples, "samples")?;
+        let y = to_vec(samples, "samples")?;
         let p = p0_pa.map(|p| to_vec(p, "p0_pa")).transpose()?;
         let a = wheel_angle_rad
             .map(|a| to_vec(a, "wheel_angle_rad"))
@@ -279,13 +288,8 @@ impl StreamEstimator {
                 .inner
                 .push_with(&y, p.as_deref(), a.as_deref(), &mut |r| revs.push(r))
                 .map_err(value_error)?,
-            (Some(channel), Some(l)) => {
+            (Some(_), Some(l)) => {
                 let l = to_vec(l, "lateral")?;
-                if let flexring::inverse::lateral::LateralChannel::StrainDiff { .. } = channel {
-                    for (v, d) in y.iter_mut().zip(&l) {
-                        *v = flexring::sensor::lateral::pair_mean(*v, *d);
-                    }
-                }
                 self.inner
                     .push_with_lateral(&y, &l, p.as_deref(), a.as_deref(), &mut |r| revs.push(r))
                     .map_err(value_error)?

@@ -15,6 +15,9 @@ use pyo3::types::{PyDict, PyList};
 /// `p0`, its old name, is deprecated); a path may carry conditions (`"rig.csv:fz_n=500"`)
 /// and may be a lab sheet (`fz_n,deflection_m`; `fz_n,p0_pa,contact_length_m`;
 /// `mode,natural_frequency_hz`; `slip,fx_n`, as `flexring characterize --out-dir` writes).
+/// A record with a lateral channel (`strain_diff` beside `strain`, the pair's mean, with
+/// `sensor_offset_lat_m` [m]; or `a_y_mps2` beside `a_r_mps2`; and `slip_angle_rad` [rad])
+/// also fits the out-of-plane keys `ei_lat`, `gj`, `k_y`, `k_theta`, `k_y_tread`.
 /// Returns a dict report with `params` (a Params), `values`, `std_errors`, `correlation`, `rmse`, `records`, ...
 #[pyfunction]
 #[pyo3(signature = (records, fit, params, modes=None, load_steps=None, starts=3, load=flexring::LoadModel::DEFAULT.name()))]

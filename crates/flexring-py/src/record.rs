@@ -14,7 +14,7 @@ use pyo3::types::PyDict;
 /// signal_column=None, time_unit=None, signal_unit=None, sensor=None)` returns a dict with
 /// `t_s` (or NaN where the file has none), `phi_rad` (if any), the signal under its column
 /// name (`strain`, `dz_m` or `a_r_mps2`) in SI, its lateral channel (`strain_diff` or
-/// `a_y_mps2`, if any; the strain as written, the gauge at +y_lat), `p0_pa` (if any), `sensor`, `conditions`
+/// `a_y_mps2`, if any; beside it the strain is the pair's mean), `p0_pa` (if any), `sensor`, `conditions`
 /// (the `# key=value` lines, a dict) and `ignored` (columns not read).
 #[pyfunction]
 #[pyo3(signature = (path, time_column=None, signal_column=None, time_unit=None, signal_unit=None, sensor=None))]

@@ -157,14 +157,16 @@ pub const PATCH_HALF_ANGLE_RAD: Rule = rule(
     "patch half-angle must be finite, at least 1e-6 rad and below pi/2",
 );
 
-/// `slip_angle_rad`: the slip angle (ISO 8855) must be finite and within (-pi/2, pi/2):
-/// the lateral brush takes its tangent.
+/// `slip_angle_rad`: the slip angle (ISO 8855) must be finite and within [-1.5, 1.5] rad
+/// (86°): the lateral brush takes its tangent, which near π/2 (1.6e16 at the last double
+/// below it) swamps every other term of the bristles' deflection; a rolling tire's patch
+/// slides whole long before (Fy at the friction limit from some 0.3 rad).
 pub const SLIP_ANGLE_RAD: Rule = rule(
     "slip_angle_rad",
     "slip_angle_rad",
-    (-core::f64::consts::FRAC_PI_2, false),
-    (core::f64::consts::FRAC_PI_2, false),
-    "slip angle must be finite and within (-pi/2, pi/2) rad",
+    (-1.5, true),
+    (1.5, true),
+    "slip angle must be finite and within [-1.5, 1.5] rad (86 degrees)",
 );
 
 /// Every rule (the table `flexring.limits()` in Python lists).

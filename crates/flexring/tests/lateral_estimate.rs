@@ -72,22 +72,19 @@ fn lateral_records_are_estimated_back_on_every_preset() {
                 let r = e
                     .estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
                     .unwrap();
-                let (da, dfy) = (r.slip_angle_rad - alpha, (r.fy_n - fy) / fy);
+                let (a, se) = (r.slip_angle_rad.unwrap(), r.slip_angle_se_rad.unwrap());
+                let (da, dfy) = (a - alpha, (r.fy_n - fy) / fy);
                 table.push(format!(
                     "{preset:?} {channel:?} Fz {fz} alpha {alpha}: {:.6} (se {:.2e}) Fy {:.1} vs {fy:.1} ({:+.3} %), {} steps",
-                    r.slip_angle_rad,
-                    r.slip_angle_se_rad,
+                    a,
+                    se,
                     r.fy_n,
                     100.0 * dfy,
                     r.iterations
                 ));
                 assert!(da.abs() < 5e-4, "{}", table.last().unwrap());
                 assert!(dfy.abs() < 0.02, "{}", table.last().unwrap());
-                assert!(
-                    da.abs() < 6.0 * r.slip_angle_se_rad + 1e-6,
-                    "{}",
-                    table.last().unwrap()
-                );
+                assert!(da.abs() < 6.0 * se + 1e-6, "{}", table.last().unwrap());
             }
         }
     }
@@ -104,7 +101,7 @@ fn a_clean_record_is_estimated_exactly() {
     let r = e
         .estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
         .unwrap();
-    assert!((r.slip_angle_rad - 0.03).abs() < 1e-7, "{r:?}");
+    assert!((r.slip_angle_rad.unwrap() - 0.03).abs() < 1e-7, "{r:?}");
     assert!((r.fy_n - fy).abs() < 1e-5 * fy.abs(), "{r:?}");
 }
 
@@ -292,4 +289,44 @@ fn an_estimator_re_planned_in_place_is_a_new_estimator() {
         .estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
         .unwrap();
     assert_eq!(a, b);
+}
+
+/// A patch that slides whole (α far past saturation): the stress no longer depends on the
+/// slip angle, so the estimate says none (None, not a wrong one with a small error), and Fy
+/// is the friction limit.
+#[test]
+fn a_patch_that_slides_whole_has_no_slip_angle() {
+    let p = Preset::Table2.params();
+    for (channel, alpha) in [
+        (LateralChannel::StrainDiff { y_lat: 0.04 }, 0.5),
+        (LateralChannel::StrainDiff { y_lat: 0.04 }, -0.3),
+        (LateralChannel::AccelY { y: -0.005 }, 0.3),
+    ] {
+        let (model, s, phi, x, fy) = record(Preset::Table2, 3000.0, alpha, channel, 0.001, 2);
+        let n = model.loads().points_in_contact();
+        let mut e = LateralEstimator::new(&p, KMH, n, 30).unwrap();
+        let r = e
+            .estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
+            .unwrap();
+        assert_eq!(r.slip_angle_rad, None, "{channel:?} {alpha}: {r:?}");
+        assert_eq!(r.slip_angle_se_rad, None);
+        assert!((r.fy_n - fy).abs() < 0.01 * fy.abs(), "{r:?} vs {fy}");
+        assert!((fy.abs() - p.mu_d * 3000.0).abs() < 0.01 * p.mu_d * 3000.0);
+    }
+    // Most of the patch sliding but short of saturation (77 % of the points at 0.1 rad):
+    // still identified, at 0.5 % noise.
+    for channel in [
+        LateralChannel::StrainDiff { y_lat: 0.04 },
+        LateralChannel::AccelY { y: -0.005 },
+    ] {
+        let (model, s, phi, x, fy) = record(Preset::Table2, 3000.0, 0.1, channel, 0.005, 3);
+        let n = model.loads().points_in_contact();
+        let mut e = LateralEstimator::new(&p, KMH, n, 30).unwrap();
+        let r = e
+            .estimate(model.loads(), s.patch_lead_rad, s.slip, channel, &phi, &x)
+            .unwrap();
+        let a = r.slip_angle_rad.expect("identified short of saturation");
+        assert!((a - 0.1).abs() < 5e-3, "{channel:?}: {r:?}");
+        assert!((r.fy_n - fy).abs() < 0.01 * fy.abs(), "{r:?} vs {fy}");
+    }
 }

@@ -121,12 +121,13 @@ fn the_stream_estimates_the_slip_angle_beside_the_load() {
                 for r in &revs {
                     let e = r.estimate.as_ref().unwrap();
                     let l = r.lateral.as_ref().unwrap().as_ref().unwrap();
-                    let (da, dfy) = (l.slip_angle_rad - alpha, (l.fy_n - fy) / fy);
+                    let a = l.slip_angle_rad.expect("the patch does not slide whole");
+                    let (da, dfy) = (a - alpha, (l.fy_n - fy) / fy);
                     println!(
                         "{preset:?} {kind:?} Fz {fz} ({:.1}) alpha {alpha}: {:.6} (se {:.1e}) Fy {:.1} vs {fy:.1} ({:+.2} %)",
                         e.fz_n,
-                        l.slip_angle_rad,
-                        l.slip_angle_se_rad,
+                        a,
+                        l.slip_angle_se_rad.unwrap(),
                         l.fy_n,
                         100.0 * dfy
                     );

@@ -319,7 +319,10 @@ impl Instance {
         params.check_sensor_offset(sensor_offset_m)?;
         self.set_named("sensor_offset_m", Value::Real(sensor_offset_m));
         let sensor_offset_lat_m = match index_of(&self.table, "sensor_offset_lat_m") {
-            Some(_) => params.check_sensor_offset_lat(self.real("sensor_offset_lat_m"))?,
+            Some(_) => flexring::sensor::lateral::check_pair_offset(
+                &params,
+                self.real("sensor_offset_lat_m"),
+            )?,
             None => 0.0,
         };
         let load = load_model(self.integer("load_model"))?;
@@ -350,13 +353,11 @@ impl Instance {
                 };
                 let inputs = self.sensor_inputs();
                 let mount = flexring::rules::MOUNT_ANGLE_RAD.check(self.real("mount_angle_rad"))?;
-                Unit::Sensor(Box::new(SensorUnit::new(
-                    setup,
-                    modes,
-                    mount,
-                    inputs,
-                    self.time_s,
-                )?))
+                let unit = SensorUnit::new(setup, modes, mount, inputs, self.time_s)?;
+                // The modes the rule chose, written back: a state restored elsewhere (at
+                // another pressure) runs on the same modes, and getting `modes` says them.
+                self.set_named("modes", Value::Integer(unit.modes() as i32));
+                Unit::Sensor(Box::new(unit))
             }
             FmuKind::Estimator => {
                 let kind = match SensorKind::try_from(self.integer("sensor")) {

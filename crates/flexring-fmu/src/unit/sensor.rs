@@ -140,6 +140,11 @@ impl SensorUnit {
         self.solve_lateral()
     }
 
+    /// The model's highest mode.
+    pub(super) fn modes(&self) -> usize {
+        self.model.config().modes
+    }
+
     fn omega(&self) -> f64 {
         flexring::kmh_to_mps(self.solved[2]) / self.setup.params.radius
     }
@@ -191,7 +196,7 @@ impl SensorUnit {
         };
         let s = &self.summary;
         Ok([
-            ("strain", strain + lat.strain_lat),
+            ("strain", strain),
             ("dz_m", dz),
             ("a_r_mps2", ar),
             ("a_t_mps2", at_),

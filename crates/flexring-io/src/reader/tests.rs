@@ -168,3 +168,50 @@ fn rig_units_and_a_signal_unit_that_tells_the_sensor() {
     assert_eq!(h.kind, SensorKind::Strain);
     approx::assert_relative_eq!(rows[1].y, 250e-6, max_relative = 1e-12);
 }
+
+/// The lateral channel (#27): in its own bracketed unit, else in the signal's; read whatever
+/// the header calls it (`strain_diff`, `strain_diff [ue]`); an empty or unreadable lateral
+/// cell is a missing lateral sample (NaN), not a lost row.
+#[test]
+fn the_lateral_column_takes_the_signals_unit_and_a_bad_cell_costs_it_alone() {
+    let o = ColumnOptions::default();
+    let si = "t_s,strain,strain_diff\n0,1.5e-4,2e-5\n0.001,2.5e-4,-1e-5\n";
+    let (h, a) = read(si, &o).unwrap();
+    assert!(h.lateral.is_some() && h.ignored.is_empty());
+    for text in [
+        "t_s,Strain [ue],strain_diff\n0,150,20\n0.001,250,-10\n",
+        "t_s,strain,strain_diff [ue]\n0,1.5e-4,20\n0.001,2.5e-4,-10\n",
+        "t_s,Strain [ue],Strain_Diff [µε]\n0,150,20\n0.001,250,-10\n",
+    ] {
+        let (h, b) = read(text, &o).unwrap();
+        assert!(h.lateral.is_some() && h.ignored.is_empty(), "{text}");
+        for (x, y) in a.iter().zip(&b) {
+            approx::assert_relative_eq!(x.y, y.y, max_relative = 1e-12);
+            approx::assert_relative_eq!(
+                x.lateral.unwrap(),
+                y.lateral.unwrap(),
+                max_relative = 1e-12
+            );
+        }
+    }
+    // --signal-unit for both.
+    let o_ue = ColumnOptions {
+        signal_unit: Some("ue".into()),
+        ..ColumnOptions::default()
+    };
+    let (_, c) = read("t_s,strain,strain_diff\n0,150,20\n0.001,250,-10\n", &o_ue).unwrap();
+    approx::assert_relative_eq!(c[0].lateral.unwrap(), 2e-5, max_relative = 1e-12);
+    // A lateral unit of another sensor is refused by name.
+    let e = read("t_s,strain,strain_diff [m/s2]\n0,1,2\n", &o).unwrap_err();
+    assert!(e.to_string().contains("strain_diff"), "{e}");
+    // Empty, NaN and garbage lateral cells: the row stands, its lateral sample missing.
+    let (_, d) = read(
+        "t_s,strain,strain_diff\n0,1.5e-4,\n0.001,2.5e-4,x\n0.002,3e-4,NaN\n0.003,3e-4,1e-6\n",
+        &o,
+    )
+    .unwrap();
+    assert_eq!(d.len(), 4);
+    assert!(d[..3].iter().all(|r| r.lateral.unwrap().is_nan()));
+    assert_eq!(d[3].lateral, Some(1e-6));
+    assert_eq!(d[1].y, 2.5e-4);
+}

@@ -155,7 +155,8 @@ class Rows(list[dict[str, Any]]):
 class StreamEstimator:
     """The streaming estimator of `flexring estimate`: push samples in any chunks, get one
     dict per revolution (the keys of `flexring estimate --format json`: rev, t_s from the
-    first sample, first_sample, samples, then Estimator.estimate's keys, or error)."""
+    first sample, first_sample, samples, then Estimator.estimate's keys, or error); with
+    lateral=, also slip_angle_rad (None when the patch slides whole), fy_n, mz_nm, ..."""
 
     def __init__(self, params: Params, sample_rate_hz: float, sensor: str = "strain", speed_kmh: Optional[float] = None, modes: int = 30, patch_modes: Optional[int] = None, load: str = "unilateral", gravity: bool = False, min_speed_kmh: float = 10.0, max_acceleration_mps2: float = 15.0, p0_range_pa: Optional[tuple[float, float]] = None, track: Optional[list[str]] = None, track_memory_revs: float = 50.0, track_state: Optional[Union[dict[str, Any], str]] = None, *, lateral: Optional[str] = None, sensor_offset_lat_m: Optional[float] = None) -> None:
         """speed_kmh: the known constant speed, or None for each revolution's own.
@@ -171,7 +172,7 @@ class StreamEstimator:
         """The revolutions these samples complete; p0_pa: the pressure at each sample [Pa];
         wheel_angle_rad: the wheel angle at each sample (increasing; wrapped to ±pi is
         unwrapped) [rad]; lateral: the lateral channel's samples (a stream made with
-        lateral=; beside strain_diff, samples is the gauge at +y_lat, as signal's strain)."""
+        lateral=; beside strain_diff, samples is the pair's mean, as signal's strain)."""
     def finish(self) -> Rows:
         """Ends the stream: the revolutions the last samples complete."""
     @property

@@ -46,6 +46,10 @@ const START_RAD: f64 = 1e-4;
 /// 1e-6 rad moves a harmonic by that share of the signal: far below a sensor's noise).
 const UNIFORM_TOLERANCE_RAD: f64 = 1e-6;
 
+/// The share of the patch's points sliding at the estimate from which the estimator checks
+/// that the slip angle is identified (a model at a much larger angle must differ).
+const SATURATION_PROBE_SHARE: f64 = 0.5;
+
 /// The least secant step \[rad\].
 const DERIVATIVE_STEP_RAD: f64 = 1e-6;
 
@@ -83,8 +87,8 @@ impl LateralChannel {
                          offset",
             }),
             (SensorKind::Strain, Some(y_lat)) => {
-                let y_lat = params.check_sensor_offset_lat(y_lat)?;
-                if y_lat <= 0.0 {
+                let y_lat = crate::sensor::lateral::check_pair_offset(params, y_lat)?;
+                if y_lat == 0.0 {
                     return Err(Error::InvalidInput {
                         name: "sensor_offset_lat_m",
                         value: y_lat,
@@ -115,11 +119,14 @@ impl LateralChannel {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LateralEstimate {
-    /// The slip angle \[rad\] (ISO 8855).
-    pub slip_angle_rad: f64,
-    /// Its standard error \[rad\].
-    pub slip_angle_se_rad: f64,
-    /// The lateral force at it \[N\].
+    /// The slip angle \[rad\] (ISO 8855); None when the patch slides whole (every point at
+    /// the friction limit: the stress no longer depends on the slip angle, which is then only
+    /// bounded below, as the in-plane slip is under the flag `sliding`).
+    pub slip_angle_rad: Option<f64>,
+    /// Its standard error \[rad\] (None with it).
+    pub slip_angle_se_rad: Option<f64>,
+    /// The lateral force at it \[N\] (sliding whole: the friction limit on the in-plane
+    /// estimate's pressure, whose error is Fz's).
     pub fy_n: f64,
     /// Its standard error \[N\].
     pub fy_se_n: f64,
@@ -408,9 +415,23 @@ impl LateralEstimator {
         }
         let sigma = sqrt(rss / dof);
         let se = sigma / sqrt(jj);
+        // Past saturation the channel hardly changes with α: a larger angle fits as well, and
+        // the slip angle is only bounded below. Where most of the patch slides, the fit at a
+        // much larger angle is compared with the estimate's: a residual within 3σ of it
+        // (Δχ² < 9) leaves the slip angle unidentified.
+        let identified = self.brush.sliding_share() < SATURATION_PROBE_SHARE || {
+            let probe = alpha.signum() * limit.min((2.0 * alpha.abs()).max(alpha.abs() + 0.1));
+            self.predict(channel, probe, true)?;
+            let mut rss_probe = 0.0;
+            for n in 1..=self.harmonics {
+                let (m, x) = (self.model[n], self.measured[n]);
+                rss_probe += (x.0 - m.0) * (x.0 - m.0) + (x.1 - m.1) * (x.1 - m.1);
+            }
+            rss_probe > rss + 9.0 * sigma * sigma
+        };
         let out = LateralEstimate {
-            slip_angle_rad: alpha,
-            slip_angle_se_rad: se,
+            slip_angle_rad: identified.then_some(alpha),
+            slip_angle_se_rad: identified.then_some(se),
             fy_n: fy,
             fy_se_n: dfy.abs() * se,
             mz_nm: mz,
@@ -418,8 +439,8 @@ impl LateralEstimator {
             iterations,
         };
         for (name, v) in [
-            ("slip_angle_rad", out.slip_angle_rad),
-            ("slip_angle_se_rad", out.slip_angle_se_rad),
+            ("slip_angle_rad", alpha),
+            ("slip_angle_se_rad", se),
             ("fy_n", out.fy_n),
             ("fy_se_n", out.fy_se_n),
         ] {

@@ -33,11 +33,21 @@ pub const LATERAL_COLUMNS: [(&str, crate::sensor::SensorKind); 2] = [
     ("a_y_mps2", crate::sensor::SensorKind::Accelerometer),
 ];
 
-/// The in-plane strain of a gauge pair, the mean of its gauges at ±y_lat, from the gauge at
-/// +y_lat (`left`, which reads the in-plane strain plus (L8)) and the pair's difference
-/// `diff` (L9): `ε = ε(+y_lat) − strain_diff/2`.
-pub fn pair_mean(left: f64, diff: f64) -> f64 {
-    left - 0.5 * diff
+/// A strain gauge pair's lateral offset `y_lat` \[m\] checked, the one rule of it (`signal
+/// --sensor-offset-lat-m`, the sensor FMU's `sensor_offset_lat_m`, the estimator's
+/// [`crate::inverse::lateral::LateralChannel::beside`]): finite and `0 ≤ y_lat ≤ b/2`, the
+/// left gauge at +y_lat and the right at −y_lat (0: no pair, no `strain_diff`).
+pub fn check_pair_offset(params: &Params, y_lat: f64) -> Result<f64> {
+    let y_lat = params.check_sensor_offset_lat(y_lat)?;
+    if y_lat < 0.0 {
+        return Err(crate::Error::InvalidInput {
+            name: "sensor_offset_lat_m",
+            value: y_lat,
+            reason: "a gauge pair's offset is positive: its left gauge at +offset, its right at \
+                     -offset (strain_diff is left minus right)",
+        });
+    }
+    Ok(y_lat)
 }
 
 /// The lateral readings at a sensor's angles.

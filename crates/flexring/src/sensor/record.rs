@@ -91,8 +91,9 @@ pub struct LateralSignal {
 
 /// [`make_signal`] under a slip angle `slip_angle_rad` \[rad\] (ISO 8855): the record made
 /// clean, the lateral brush solved on its case ([`crate::lateral::LateralContact::of_solved`]),
-/// the strain of out-of-plane bending at the gauge's lateral offset `sensor_offset_lat_m`
-/// \[m\] added to a strain gauge's channel (L8), the lateral channel sampled at the same angles
+/// a strain gauge pair at ±`sensor_offset_lat_m` \[m\] across the width whose mean is the
+/// in-plane strain channel (the out-of-plane bending, L8, is odd in the offset) and whose
+/// difference is the lateral channel, or an accelerometer's lateral axis, sampled at the same angles
 /// (L9 or L10, [`crate::sensor::lateral::lateral_readings`]), then all degraded: the in-plane
 /// channels with `degradation`'s seed, the lateral one with the seed + 1. What `flexring signal
 /// --slip-angle-rad` and Python's `signal(slip_angle_rad=...)` call. Allocates the record.
@@ -116,9 +117,18 @@ pub fn make_lateral_signal(
             ..degradation
         },
     )?;
+    // The channel beside the sensor, by the estimator's rule: a gauge pair at a positive
+    // offset, an accelerometer without one; a centreline gauge or a laser has none.
+    let params = *model.params();
+    if !(sensor_offset_lat_m == 0.0 && kind != SensorKind::Accelerometer) {
+        crate::inverse::lateral::LateralChannel::beside(
+            kind,
+            &params,
+            (sensor_offset_lat_m != 0.0).then_some(sensor_offset_lat_m),
+        )?;
+    }
     let (mut brush, loads) =
         crate::lateral::LateralContact::of_solved(model, &made.summary, slip_angle_rad)?;
-    let params = *model.params();
     let r = crate::sensor::lateral::lateral_readings(
         &mut brush,
         &params,
@@ -127,11 +137,9 @@ pub fn make_lateral_signal(
         sensor_offset_lat_m,
         &made.phi_rad,
     )?;
+    // The strain channel stays the in-plane strain: the pair's mean (L8 is odd in y_lat).
     let mut channel = match kind {
         SensorKind::Strain => {
-            for (e, d) in made.ch1.iter_mut().zip(&r.strain_lat) {
-                *e += d;
-            }
             (sensor_offset_lat_m != 0.0).then_some(("strain_diff", r.strain_diff))
         }
         SensorKind::Accelerometer => Some(("a_y_mps2", r.a_y_mps2)),

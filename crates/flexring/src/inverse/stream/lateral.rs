@@ -159,8 +159,8 @@ impl LateralRepr {
         use alloc::string::ToString;
         let e = r.as_ref().ok();
         LateralRepr {
-            slip_angle_rad: e.map(|e| e.slip_angle_rad),
-            slip_angle_se_rad: e.map(|e| e.slip_angle_se_rad),
+            slip_angle_rad: e.and_then(|e| e.slip_angle_rad),
+            slip_angle_se_rad: e.and_then(|e| e.slip_angle_se_rad),
             fy_n: e.map(|e| e.fy_n),
             fy_se_n: e.map(|e| e.fy_se_n),
             mz_nm: e.map(|e| e.mz_nm),

@@ -403,6 +403,16 @@ impl LateralContact {
         Ok((fy, mz))
     }
 
+    /// The share of the patch's points that slide under the last stress (1: the patch slides
+    /// whole, and its stress no longer depends on the slip angle).
+    pub fn sliding_share(&self) -> f64 {
+        let m = self.len;
+        if m == 0 {
+            return 0.0;
+        }
+        self.sliding[..m].iter().filter(|s| **s).count() as f64 / m as f64
+    }
+
     /// The ring's harmonics n = 0..out.len() of `(u, θ)` under the last stress
     /// ([`LateralRing::harmonics`]): `u = Re Σ U_n e^{inφ}`. Allocation-free.
     pub fn harmonics(&mut self, out: &mut [[(f64, f64); 2]]) {
