@@ -199,7 +199,7 @@ def test_a_lateral_stream_equals_the_cli_estimate(tmp_path, sensor, column, offs
 def test_a_lateral_stream_refuses_what_does_not_fit():
     p = flexring.Params.preset("int1")
     for kw, needle in [
-        (dict(lateral="a_y_mps2"), "beside sensor='strain' is \"strain_diff\""),
+        (dict(lateral="a_y_mps2"), 'beside sensor="strain" is "strain_diff"'),
         (dict(lateral="strain_diff"), "sensor_offset_lat_m"),
         (dict(lateral="strain_diff", sensor_offset_lat_m=-0.04), "positive"),
         (dict(sensor_offset_lat_m=0.04), "lateral="),
@@ -211,3 +211,47 @@ def test_a_lateral_stream_refuses_what_does_not_fit():
         s.push(np.zeros(10))
     with pytest.raises(ValueError, match="lateral channel"):
         flexring.StreamEstimator(p, 10000.0).push(np.zeros(10), lateral=np.zeros(10))
+
+
+def test_a_missing_lateral_channel_costs_the_lateral_estimate_only(tmp_path):
+    """A gauge pair's strain is their mean: with every lateral sample missing (NaN, or blank
+    cells in a file) the in-plane estimates stand and each revolution says why it has no
+    lateral one."""
+    p = flexring.Params.preset("int1")
+    s = flexring.signal(p, "strain", fz_n=3000.0, speed_kmh=60.0, sample_rate_hz=10000.0,
+                        revolutions=6, slip_angle_rad=0.02, sensor_offset_lat_m=0.04, noise=5e-6)
+    st = flexring.StreamEstimator(p, 10000.0, lateral="strain_diff", sensor_offset_lat_m=0.04)
+    got = st.push(s["strain"], lateral=np.full_like(s["strain"], np.nan)) + st.finish()
+    assert len(got) >= 4
+    for r in got:
+        assert abs(r["fz_n"] - 3000.0) < 30.0, r
+        assert "slip_angle_rad" not in r and r["lateral_error"], r
+    path = _cli_record(tmp_path, "rec.csv",
+                       ["--sensor", "strain", "--preset", "int1", "--fz-n", "3000", "--speed-kmh",
+                        "60", "--sample-rate-hz", "10000", "--revolutions", "6",
+                        "--slip-angle-rad", "0.02", "--sensor-offset-lat-m", "0.04"])
+    lines = path.read_text().splitlines()
+    blank = tmp_path / "blank.csv"
+    blank.write_text("\n".join(l if l.startswith("#") or l.startswith("t_s")
+                               else l.rsplit(",", 1)[0] + "," for l in lines) + "\n")
+    out = subprocess.run([CLI, "estimate", "--input", str(blank), "--format", "json"],
+                         check=True, capture_output=True, text=True).stdout.splitlines()
+    assert len(out) >= 4
+    for l in map(json.loads, out):
+        assert abs(l["fz_n"] - 3000.0) < 30.0 and l["lateral_error"], l
+
+
+def test_past_saturation_the_slip_angle_is_left_empty(tmp_path):
+    """A patch that slides whole does not tell its slip angle: estimate leaves it empty (CSV)
+    or null (JSON) and keeps Fy, the friction limit."""
+    path = _cli_record(tmp_path, "e.csv",
+                       ["--sensor", "strain", "--preset", "table2", "--fz-n", "3000",
+                        "--speed-kmh", "60", "--sample-rate-hz", "5000", "--revolutions", "4",
+                        "--slip-angle-rad", "0.5", "--sensor-offset-lat-m", "0.04",
+                        "--noise", "1e-6", "--seed", "1"])
+    out = subprocess.run([CLI, "estimate", "--input", str(path), "--format", "json"],
+                         check=True, capture_output=True, text=True).stdout.splitlines()
+    assert len(out) >= 2
+    for l in map(json.loads, out):
+        assert "slip_angle_rad" not in l or l["slip_angle_rad"] is None, l
+        assert abs(l["fy_n"] + 0.8 * l["fz_n"]) < 0.01 * l["fz_n"], l
