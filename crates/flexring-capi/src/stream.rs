@@ -290,24 +290,66 @@ pub unsafe extern "C" fn flexring_stream_push_with(
     capacity: usize,
     written: *mut usize,
 ) -> FlexringStatus {
+    // SAFETY: the caller's guarantees, passed on; no lateral samples.
+    unsafe {
+        push_chunk(
+            stream,
+            samples,
+            None,
+            p0_pa,
+            wheel_angle_rad,
+            n,
+            (out, capacity, written),
+        )
+    }
+}
+
+/// The one body of `flexring_stream_push_with` (`lateral` None) and
+/// `flexring_stream_push_lateral` (`lateral` the lateral samples): each refuses the other's
+/// stream.
+///
+/// # Safety
+/// As theirs: `n` values behind `samples` and every non-NULL pointer, `capacity` behind
+/// `out`.
+unsafe fn push_chunk(
+    stream: *mut FlexringStream,
+    samples: *const f64,
+    lateral: Option<*const f64>,
+    p0_pa: *const f64,
+    wheel_angle_rad: *const f64,
+    n: usize,
+    (out, capacity, written): (*mut FlexringRevolution, usize, *mut usize),
+) -> FlexringStatus {
     guard(|| {
         non_null(stream, "stream")?;
         non_null(written, "written")?;
         if n > 0 {
             non_null(samples, "samples")?;
+            if let Some(l) = lateral {
+                non_null(l, "lateral")?;
+            }
         }
         if capacity > 0 {
             non_null(out, "out")?;
         }
         // SAFETY: checked non-null; the caller guarantees n values behind each non-NULL.
         let s = unsafe { &mut *stream };
-        if s.lateral.is_some() && n > 0 {
-            return Err((
-                FlexringStatus::InvalidArgument,
-                "the stream has a lateral channel: push its samples beside the sensor's with \
-                 flexring_stream_push_lateral"
-                    .into(),
-            ));
+        match (s.lateral.is_some(), lateral.is_some()) {
+            (true, false) if n > 0 => {
+                return Err((
+                    FlexringStatus::InvalidArgument,
+                    "the stream has a lateral channel: push its samples beside the sensor's \
+                     with flexring_stream_push_lateral"
+                        .into(),
+                ));
+            }
+            (false, true) => {
+                return Err((
+                    FlexringStatus::InvalidArgument,
+                    "the stream has no lateral channel: call flexring_stream_lateral first".into(),
+                ));
+            }
+            _ => {}
         }
         let slice = |p: *const f64| {
             (!p.is_null() && n > 0).then(|| unsafe { std::slice::from_raw_parts(p, n) })
@@ -315,11 +357,21 @@ pub unsafe extern "C" fn flexring_stream_push_with(
         if n > 0 {
             let y = unsafe { std::slice::from_raw_parts(samples, n) };
             let queue = &mut s.queue;
-            s.stream
-                .push_with(y, slice(p0_pa), slice(wheel_angle_rad), &mut |r| {
-                    queue.push_back(c_revolution(r))
-                })
-                .map_err(invalid)?;
+            let mut take = |r| queue.push_back(c_revolution(r));
+            match lateral {
+                None => s
+                    .stream
+                    .push_with(y, slice(p0_pa), slice(wheel_angle_rad), &mut take),
+                Some(l) => s.stream.push_with_lateral(
+                    y,
+                    // SAFETY: checked non-null; n values.
+                    unsafe { std::slice::from_raw_parts(l, n) },
+                    slice(p0_pa),
+                    slice(wheel_angle_rad),
+                    &mut take,
+                ),
+            }
+            .map_err(invalid)?;
         }
         // SAFETY: checked non-null.
         drain(s, out, capacity, unsafe { &mut *written });
@@ -383,45 +435,18 @@ pub unsafe extern "C" fn flexring_stream_push_lateral(
     capacity: usize,
     written: *mut usize,
 ) -> FlexringStatus {
-    guard(|| {
-        non_null(stream, "stream")?;
-        non_null(written, "written")?;
-        if n > 0 {
-            non_null(samples, "samples")?;
-            non_null(lateral, "lateral")?;
-        }
-        if capacity > 0 {
-            non_null(out, "out")?;
-        }
-        // SAFETY: checked non-null; the caller guarantees n values behind each non-NULL.
-        let s = unsafe { &mut *stream };
-        if s.lateral.is_none() {
-            return Err((
-                FlexringStatus::InvalidArgument,
-                "the stream has no lateral channel: call flexring_stream_lateral first".into(),
-            ));
-        }
-        let slice = |p: *const f64| {
-            (!p.is_null() && n > 0).then(|| unsafe { std::slice::from_raw_parts(p, n) })
-        };
-        if n > 0 {
-            let (y, l) = unsafe {
-                (
-                    std::slice::from_raw_parts(samples, n),
-                    std::slice::from_raw_parts(lateral, n),
-                )
-            };
-            let queue = &mut s.queue;
-            s.stream
-                .push_with_lateral(y, l, slice(p0_pa), slice(wheel_angle_rad), &mut |r| {
-                    queue.push_back(c_revolution(r))
-                })
-                .map_err(invalid)?;
-        }
-        // SAFETY: checked non-null.
-        drain(s, out, capacity, unsafe { &mut *written });
-        Ok(())
-    })
+    // SAFETY: the caller's guarantees, passed on.
+    unsafe {
+        push_chunk(
+            stream,
+            samples,
+            Some(lateral),
+            p0_pa,
+            wheel_angle_rad,
+            n,
+            (out, capacity, written),
+        )
+    }
 }
 
 /// Ends the stream (the revolutions its last samples complete) and writes the queued
