@@ -127,7 +127,7 @@ fn reading(
 
 /// [`lateral_readings`] at one fixed-frame angle `phi` \[rad\]: what the sensor FMU reads at
 /// each communication point. The offsets are the caller's to check
-/// ([`Params::check_sensor_offset`], [`Params::check_sensor_offset_lat`]) once.
+/// ([`Params::check_sensor_offset`], [`check_pair_offset`]) once.
 /// Allocation-free.
 pub fn lateral_reading_at(
     brush: &mut LateralContact,

@@ -120,7 +120,8 @@ impl StreamLateral {
 }
 
 /// The keys a revolution of a stream with a lateral channel adds to its serialised form, in
-/// their order (the columns of Python's `Rows.to_arrow`): those of [`LateralRepr`].
+/// their order (the columns of Python's `Rows.to_arrow`): what [`Revolution::lateral`]
+/// serialises to.
 pub const REVOLUTION_LATERAL_KEYS: [&str; 7] = [
     "slip_angle_rad",
     "slip_angle_se_rad",
