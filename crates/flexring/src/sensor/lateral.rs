@@ -33,9 +33,71 @@ pub const LATERAL_COLUMNS: [(&str, crate::sensor::SensorKind); 2] = [
     ("a_y_mps2", crate::sensor::SensorKind::Accelerometer),
 ];
 
+/// The lateral channel a record holds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LateralChannel {
+    /// `strain_diff`: left minus right gauges at ±`y_lat` \[m\] (ISO y) from the centreline.
+    StrainDiff {
+        /// The gauges' lateral offset \[m\], > 0.
+        y_lat: f64,
+    },
+    /// `a_y_mps2`: the accelerometer's lateral axis at the radial offset `y` \[m\].
+    AccelY {
+        /// The sensor's radial offset from the mid-surface, outward \[m\] (−h/2: the liner).
+        y: f64,
+    },
+}
+
+impl LateralChannel {
+    /// The lateral channel beside a `sensor`'s signal on the tire `params`, the one rule of it
+    /// (`flexring estimate` and Python's `StreamEstimator(lateral=...)`): beside a strain, a
+    /// gauge pair's `strain_diff` at ±`sensor_offset_lat_m` \[m\] (given, > 0, on the belt);
+    /// beside an acceleration, `a_y_mps2` on the inner liner (no lateral offset); a laser has
+    /// none.
+    pub fn beside(
+        sensor: crate::sensor::SensorKind,
+        params: &Params,
+        sensor_offset_lat_m: Option<f64>,
+    ) -> Result<LateralChannel> {
+        use crate::sensor::SensorKind;
+        match (sensor, sensor_offset_lat_m) {
+            (SensorKind::Strain, None) => Err(crate::Error::InvalidChoice {
+                name: "sensor_offset_lat_m",
+                reason: "a gauge pair's difference (strain_diff) needs its gauges' lateral \
+                         offset",
+            }),
+            (SensorKind::Strain, Some(y_lat)) => {
+                let y_lat = check_pair_offset(params, y_lat)?;
+                if y_lat == 0.0 {
+                    return Err(crate::Error::InvalidInput {
+                        name: "sensor_offset_lat_m",
+                        value: y_lat,
+                        reason: "a gauge pair's offset must be positive (its gauges at \
+                                 +-offset)",
+                    });
+                }
+                Ok(LateralChannel::StrainDiff { y_lat })
+            }
+            (SensorKind::Accelerometer, None) => Ok(LateralChannel::AccelY {
+                y: params.inner_liner_offset(),
+            }),
+            (SensorKind::Accelerometer, Some(_)) => Err(crate::Error::InvalidChoice {
+                name: "sensor_offset_lat_m",
+                reason: "a lateral offset is a gauge pair's, for strain_diff; an \
+                         accelerometer's lateral channel is a_y_mps2",
+            }),
+            (SensorKind::Laser, _) => Err(crate::Error::InvalidChoice {
+                name: "sensor",
+                reason: "a rim laser has no lateral channel (strain_diff beside a strain, \
+                         a_y_mps2 beside an acceleration)",
+            }),
+        }
+    }
+}
+
 /// A strain gauge pair's lateral offset `y_lat` \[m\] checked, the one rule of it (`signal
 /// --sensor-offset-lat-m`, the sensor FMU's `sensor_offset_lat_m`, the estimator's
-/// [`crate::inverse::lateral::LateralChannel::beside`]): finite and `0 ≤ y_lat ≤ b/2`, the
+/// [`LateralChannel::beside`]): finite and `0 ≤ y_lat ≤ b/2`, the
 /// left gauge at +y_lat and the right at −y_lat (0: no pair, no `strain_diff`).
 pub fn check_pair_offset(params: &Params, y_lat: f64) -> Result<f64> {
     let y_lat = params.check_sensor_offset_lat(y_lat)?;

@@ -121,7 +121,7 @@ pub fn make_lateral_signal(
     // offset, an accelerometer without one; a centreline gauge or a laser has none.
     let params = *model.params();
     if !(sensor_offset_lat_m == 0.0 && kind != SensorKind::Accelerometer) {
-        crate::inverse::lateral::LateralChannel::beside(
+        crate::sensor::lateral::LateralChannel::beside(
             kind,
             &params,
             (sensor_offset_lat_m != 0.0).then_some(sensor_offset_lat_m),

@@ -13,9 +13,9 @@
 //! [`crate::Params::lateral_defaults`]) starts from its derived value.
 
 use super::{FIT_MISFIT_NOISE, FIT_MISFIT_SHARE, Record, RecordFit, invalid};
-use crate::inverse::lateral::LateralChannel;
 use crate::lateral::{LateralContact, LateralParams};
 use crate::math::sqrt;
+use crate::sensor::lateral::LateralChannel;
 use crate::{Error, Model, Params, Result, Summary};
 use alloc::string::String;
 use alloc::vec;
