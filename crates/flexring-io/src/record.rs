@@ -195,8 +195,8 @@ pub fn record_from_reader<R: std::io::BufRead>(
             ),
         ));
     }
-    let mut y: Vec<f64> = rows.iter().map(|r| r.y).collect();
-    let lateral = lateral_of(&h, &cond, &rows, &name, &mut y)?;
+    let y: Vec<f64> = rows.iter().map(|r| r.y).collect();
+    let lateral = lateral_of(&h, &cond, &rows, &name, &y)?;
     Ok(Record {
         name: name.clone(),
         fz_n,
@@ -222,7 +222,7 @@ fn lateral_of(
     cond: &Conditions,
     rows: &[reader::Row],
     name: &str,
-    y: &mut [f64],
+    y: &[f64],
 ) -> Result<Option<flexring::inverse::identify::LateralRecord>> {
     let Some(col) = h.lateral else {
         return Ok(None);
@@ -256,7 +256,7 @@ pub fn lateral_record(
     sensor_offset_lat_m: Option<f64>,
     channel: Vec<f64>,
     line: &dyn Fn(usize) -> usize,
-    y: &mut [f64],
+    y: &[f64],
 ) -> Result<flexring::inverse::identify::LateralRecord> {
     let need = |key: &str| {
         record_error(

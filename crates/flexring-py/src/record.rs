@@ -122,7 +122,7 @@ pub(crate) fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> 
             found = Some((s, to_vec(&v, k)?, k));
         }
     }
-    let (sensor, mut y, _) = found.ok_or_else(|| {
+    let (sensor, y, _) = found.ok_or_else(|| {
         PyValueError::new_err(format!(
             "record {i}: no signal (strain, w_m, dz_m or a_r_mps2)"
         ))
@@ -154,7 +154,7 @@ pub(crate) fn record_from(obj: &Bound<'_, PyAny>, i: usize) -> PyResult<Record> 
                     num("sensor_offset_lat_m")?,
                     to_vec(&v, k)?,
                     &|_| 0,
-                    &mut y,
+                    &y,
                 )
                 .map_err(value_error)?,
             );
