@@ -52,6 +52,22 @@ pub struct FlexringRevolution {
     pub lateral: FlexringLateralEstimate,
 }
 
+impl Default for FlexringRevolution {
+    /// A blank slot for a caller's output array: zeros, `FLEXRING_STATUS_OK`, no estimate.
+    fn default() -> Self {
+        FlexringRevolution {
+            rev: 0,
+            t_s: 0.0,
+            first_sample: 0,
+            samples: 0,
+            status: FlexringStatus::Ok,
+            estimate: FlexringEstimate::default(),
+            track: FlexringTrack::default(),
+            lateral: FlexringLateralEstimate::default(),
+        }
+    }
+}
+
 /// A revolution's lateral estimate (issue #27; ISO 8855 signs): `present` 1 when the stream
 /// has a lateral channel and the revolution an in-plane estimate, then `status`
 /// `FLEXRING_STATUS_OK` with the values, or why there is none (the values NaN); `present`
@@ -528,16 +544,7 @@ mod tests {
                 FlexringStatus::Ok
             );
             assert_eq!(written, 0);
-            let mut out = [FlexringRevolution {
-                rev: 0,
-                t_s: 0.0,
-                first_sample: 0,
-                samples: 0,
-                status: FlexringStatus::Ok,
-                estimate: FlexringEstimate::default(),
-                track: FlexringTrack::default(),
-                lateral: FlexringLateralEstimate::default(),
-            }; 2];
+            let mut out = [FlexringRevolution::default(); 2];
             let mut got = vec![];
             loop {
                 assert_eq!(
@@ -577,16 +584,7 @@ mod tests {
         for v in &mut y[867 * 4 + 300..867 * 4 + 400] {
             *v = f64::NAN;
         }
-        let blank = FlexringRevolution {
-            rev: 0,
-            t_s: 0.0,
-            first_sample: 0,
-            samples: 0,
-            status: FlexringStatus::Ok,
-            estimate: FlexringEstimate::default(),
-            track: FlexringTrack::default(),
-            lateral: FlexringLateralEstimate::default(),
-        };
+        let blank = FlexringRevolution::default();
         let mut out = [blank; 16];
         let mut written = 0usize;
         unsafe {

@@ -102,16 +102,7 @@ proptest! {
         if s != FlexringStatus::Ok {
             return Ok(());
         }
-        let mut out = [FlexringRevolution {
-            rev: 0,
-            t_s: 0.0,
-            first_sample: 0,
-            samples: 0,
-            status: FlexringStatus::Ok,
-            estimate: FlexringEstimate::default(),
-            track: Default::default(),
-            lateral: Default::default(),
-        }; 4];
+        let mut out = [FlexringRevolution::default(); 4];
         let mut n = 0usize;
         let y: Vec<f64> = samples.iter().map(|v| 1e-4 * v).collect();
         let s = unsafe { flexring_stream_push(st, y.as_ptr(), y.len(), out.as_mut_ptr(), 4, &mut n) };

@@ -196,16 +196,7 @@ fn c_stream(
         FlexringStatus::Ok
     );
     let mut revs = vec![];
-    let mut out = [FlexringRevolution {
-        rev: 0,
-        t_s: 0.0,
-        first_sample: 0,
-        samples: 0,
-        status: FlexringStatus::Ok,
-        estimate: FlexringEstimate::default(),
-        track: FlexringTrack::default(),
-        lateral: FlexringLateralEstimate::default(),
-    }; 8];
+    let mut out = [FlexringRevolution::default(); 8];
     let mut written = 0;
     for (a, b) in y.chunks(chunk).zip(lat.chunks(chunk)) {
         let status = unsafe {
@@ -410,16 +401,7 @@ fn a_tracking_stream_keeps_its_lateral_channel() {
     let (y, lat) = lateral_record(flexring::sensor::SensorKind::Strain, 0.04, 5e-6);
     let p = FlexringParams::from(Params::preset(Preset::Int1));
     let mut s = ptr::null_mut();
-    let blank = FlexringRevolution {
-        rev: 0,
-        t_s: 0.0,
-        first_sample: 0,
-        samples: 0,
-        status: FlexringStatus::Ok,
-        estimate: FlexringEstimate::default(),
-        track: FlexringTrack::default(),
-        lateral: FlexringLateralEstimate::default(),
-    };
+    let blank = FlexringRevolution::default();
     let mut out = [blank; 16];
     let mut written = 0;
     unsafe {

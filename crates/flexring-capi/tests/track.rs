@@ -17,19 +17,6 @@ fn record() -> (Vec<f64>, f64) {
     (y, p.p0)
 }
 
-fn blank() -> FlexringRevolution {
-    FlexringRevolution {
-        rev: 0,
-        t_s: 0.0,
-        first_sample: 0,
-        samples: 0,
-        status: FlexringStatus::Ok,
-        estimate: FlexringEstimate::default(),
-        track: FlexringTrack::default(),
-        lateral: FlexringLateralEstimate::default(),
-    }
-}
-
 unsafe fn new_stream() -> *mut FlexringStream {
     let p = FlexringParams::from(Params::preset(Preset::Int1));
     let mut st = ptr::null_mut();
@@ -52,7 +39,7 @@ fn a_stream_tracks_the_pressure_and_saves_what_it_learned() {
         );
         assert_eq!(CStr::from_ptr(flexring_stream_track_key(st, 0)), c"p0");
         assert!(flexring_stream_track_key(st, 1).is_null());
-        let mut out = vec![blank(); 64];
+        let mut out = vec![FlexringRevolution::default(); 64];
         let mut n = 0usize;
         assert_eq!(
             flexring_stream_push(st, y.as_ptr(), y.len(), out.as_mut_ptr(), 64, &mut n),
