@@ -172,9 +172,17 @@ fn lateral_record(
         seed: 4,
         quantize: None,
     };
-    let (made, l) =
-        make_lateral_signal(&mut model, kind, &sampling, &case, degradation, 0.02, y_lat).unwrap();
-    (made.ch1, l.channel.unwrap().1)
+    let (made, l) = make_lateral_signal(
+        &mut model,
+        kind,
+        &sampling,
+        &case,
+        degradation,
+        Some(0.02),
+        y_lat,
+    )
+    .unwrap();
+    (made.ch1, l.unwrap().channel.unwrap().1)
 }
 
 /// The revolutions of a C stream with a lateral channel, pushed in chunks of `chunk`.

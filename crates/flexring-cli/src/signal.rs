@@ -2,7 +2,7 @@
 
 use crate::args::{DataFormat, SensorArg, SignalArgs};
 use anyhow::{Context, Result};
-use flexring::sensor::record::{Degradation, make_lateral_signal, make_signal};
+use flexring::sensor::record::{Degradation, make_lateral_signal};
 use flexring::sensor::{self, Features, Sampling, SensorKind, SensorPlan};
 use flexring::{Model, Params};
 use flexring_io::{RunSummary, SignalTable};
@@ -60,28 +60,15 @@ pub fn record(a: &SignalArgs) -> Result<SignalRun> {
         seed: a.seed,
         quantize: a.quantize,
     };
-    let (made, lateral) = match a.slip_angle_rad {
-        Some(alpha) => {
-            let (made, l) = make_lateral_signal(
-                &mut model,
-                kind,
-                &sampling,
-                &s.case,
-                degradation,
-                alpha,
-                a.sensor_offset_lat_m,
-            )?;
-            (made, Some(l))
-        }
-        None if a.sensor_offset_lat_m != 0.0 => anyhow::bail!(
-            "--sensor-offset-lat-m {}: a lateral offset matters under a slip angle only: give --slip-angle-rad",
-            a.sensor_offset_lat_m
-        ),
-        None => (
-            make_signal(&mut model, kind, &sampling, &s.case, degradation)?,
-            None,
-        ),
-    };
+    let (made, lateral) = make_lateral_signal(
+        &mut model,
+        kind,
+        &sampling,
+        &s.case,
+        degradation,
+        a.slip_angle_rad,
+        a.sensor_offset_lat_m,
+    )?;
     let mut record = RunSummary::new(
         &made.summary,
         &model.contact_check(),

@@ -4,7 +4,7 @@ use crate::convert::{array, summary_dict, to_py};
 use crate::errors::{renamed, value_error};
 use crate::options::{config, load_model, patch_spec, sensor_kind};
 use crate::params::Params;
-use flexring::sensor::record::{Degradation, make_lateral_signal, make_signal};
+use flexring::sensor::record::{Degradation, make_lateral_signal};
 use flexring::sensor::{self, Sampling};
 use flexring::{LoadCase, LoadModel, Model as CoreModel};
 use pyo3::exceptions::PyTypeError;
@@ -185,30 +185,16 @@ pub(crate) fn signal<'py>(
         seed,
         quantize,
     };
-    let (made, lateral) = match slip_angle_rad {
-        Some(alpha) => {
-            let (made, l) = make_lateral_signal(
-                &mut model,
-                kind,
-                &sampling,
-                &case,
-                degradation,
-                alpha,
-                sensor_offset_lat_m.unwrap_or(0.0),
-            )
-            .map_err(value_error)?;
-            (made, Some(l))
-        }
-        None if sensor_offset_lat_m.is_some_and(|y| y != 0.0) => {
-            return Err(value_error(
-                "sensor_offset_lat_m: a lateral offset matters under a slip angle only: give slip_angle_rad",
-            ));
-        }
-        None => (
-            make_signal(&mut model, kind, &sampling, &case, degradation).map_err(value_error)?,
-            None,
-        ),
-    };
+    let (made, lateral) = make_lateral_signal(
+        &mut model,
+        kind,
+        &sampling,
+        &case,
+        degradation,
+        slip_angle_rad,
+        sensor_offset_lat_m.unwrap_or(0.0),
+    )
+    .map_err(value_error)?;
     let (plan, s, a, b, t, phi) = (
         made.plan,
         made.summary,

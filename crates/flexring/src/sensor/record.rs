@@ -96,16 +96,28 @@ pub struct LateralSignal {
 /// difference is the lateral channel, or an accelerometer's lateral axis, sampled at the same angles
 /// (L9 or L10, [`crate::sensor::lateral::lateral_readings`]), then all degraded: the in-plane
 /// channels with `degradation`'s seed, the lateral one with the seed + 1. What `flexring signal
-/// --slip-angle-rad` and Python's `signal(slip_angle_rad=...)` call. Allocates the record.
+/// --slip-angle-rad` and Python's `signal(slip_angle_rad=...)` call. Without a slip angle
+/// (None) it is [`make_signal`], and a lateral offset other than 0 is refused (it matters
+/// under a slip angle only). Allocates the record.
 pub fn make_lateral_signal(
     model: &mut Model,
     kind: SensorKind,
     sampling: &Sampling,
     case: &LoadCase,
     degradation: Degradation,
-    slip_angle_rad: f64,
+    slip_angle_rad: Option<f64>,
     sensor_offset_lat_m: f64,
-) -> Result<(Signal, LateralSignal)> {
+) -> Result<(Signal, Option<LateralSignal>)> {
+    let Some(slip_angle_rad) = slip_angle_rad else {
+        if sensor_offset_lat_m != 0.0 {
+            return Err(crate::Error::InvalidInput {
+                name: "sensor_offset_lat_m",
+                value: sensor_offset_lat_m,
+                reason: "a lateral offset matters under a slip angle only: give slip_angle_rad",
+            });
+        }
+        return Ok((make_signal(model, kind, sampling, case, degradation)?, None));
+    };
     let mut made = make_signal(
         model,
         kind,
@@ -154,7 +166,7 @@ pub fn make_lateral_signal(
     if let Some((_, ch)) = channel.as_mut() {
         degrade(ch, &mut [], noise, seed.wrapping_add(1), quantize)?;
     }
-    Ok((made, LateralSignal { channel, loads }))
+    Ok((made, Some(LateralSignal { channel, loads })))
 }
 
 /// The wheel angle of [`strain_record`] at each sample \[rad\]: the speed `kmh(t)` \[km/h\]
