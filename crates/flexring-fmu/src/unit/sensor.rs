@@ -1,6 +1,7 @@
 //! The sensor FMU's unit: the model, re-solved when the inputs change, read at the sensor's
-//! angle; under a slip angle, the lateral brush on the solved case (issue #27), planned once
-//! and re-planned in place when the pressure or (with rolling damping) the speed moves.
+//! angle; under a slip angle, the lateral brush on the solved case (issue #27), planned at the
+//! first slip angle and re-planned in place when the pressure or (with rolling damping) the
+//! speed moves.
 
 use super::Setup;
 use crate::error::Result;
@@ -29,9 +30,9 @@ pub struct SensorUnit {
     /// The inputs (Fz, slip, speed, p0, slip angle) of the current solve.
     solved: Inputs,
     summary: flexring::Summary,
-    /// The lateral brush, planned with the unit for the tire and speed of `brush_tire`.
-    brush: LateralContact,
-    brush_tire: (Params, f64),
+    /// The lateral brush and the tire and speed it is planned for: planned at the first
+    /// slip angle other than 0 (a unit that never has one plans none).
+    brush: Option<(LateralContact, Params, f64)>,
     /// The lateral brush's solve under the current slip angle (None at 0).
     lateral: Option<LateralSummary>,
     /// The sensor's fixed-frame angle at `t_base` \[rad\] (unwrapped).
@@ -51,18 +52,12 @@ impl SensorUnit {
         let mut model = Model::new(&setup.params, config)?;
         let mut params = setup.params;
         let summary = Self::solve_on(&mut model, &mut params, setup.load, inputs, None)?;
-        // Sized by the model's load points: the points in contact are a part of them.
-        let capacity = config
-            .load_steps
-            .clamp(1, flexring::config::LATERAL_MAX_POINTS);
-        let brush = LateralContact::new(&params, &LateralParams::of(&params), inputs[2], capacity)?;
         let mut unit = SensorUnit {
             setup: Setup { params, ..setup },
             model,
             solved: inputs,
             summary,
-            brush,
-            brush_tire: (params, inputs[2]),
+            brush: None,
             lateral: None,
             angle_base_rad: mount_angle_rad,
             t_base_s: t0,
@@ -82,15 +77,27 @@ impl SensorUnit {
             return Ok(());
         }
         let (p, speed) = (self.setup.params, self.solved[2]);
-        let (planned, planned_kmh) = self.brush_tire;
+        let (brush, planned, planned_kmh) = match &mut self.brush {
+            Some(b) => b,
+            slot => {
+                // Sized by the model's load points: the points in contact are a part of them.
+                let capacity = self
+                    .model
+                    .config()
+                    .load_steps
+                    .clamp(1, flexring::config::LATERAL_MAX_POINTS);
+                let b = LateralContact::new(&p, &LateralParams::of(&p), speed, capacity)?;
+                slot.insert((b, p, speed))
+            }
+        };
         let share = flexring::config::LATERAL_REPLAN_SPEED_SHARE;
-        if planned != p
-            || (p.c_w != 0.0 && (speed - planned_kmh).abs() > share * planned_kmh.max(1.0))
+        if *planned != p
+            || (p.c_w != 0.0 && (speed - *planned_kmh).abs() > share * planned_kmh.max(1.0))
         {
-            self.brush.set_tire(&p, &LateralParams::of(&p), speed)?;
-            self.brush_tire = (p, speed);
+            brush.set_tire(&p, &LateralParams::of(&p), speed)?;
+            (*planned, *planned_kmh) = (p, speed);
         }
-        self.lateral = Some(self.brush.solve(
+        self.lateral = Some(brush.solve(
             self.model.loads(),
             self.summary.patch_lead_rad,
             self.summary.slip,
@@ -173,12 +180,11 @@ impl SensorUnit {
         let (strain, _) = SensorKind::Strain.read_at(response, phi, &at, g)?;
         let (dz, _) = SensorKind::Laser.read_at(response, phi, &at, g)?;
         let (ar, at_) = SensorKind::Accelerometer.read_at(response, phi, &at, g)?;
-        // Under a slip angle: the out-of-plane bending at the gauge's lateral offset (L8), the
-        // pair's difference (L9) and the lateral acceleration (L10).
-        let (lat, fy, mz) = match self.lateral {
-            Some(l) => (
+        // Under a slip angle: the pair's difference (L9) and the lateral acceleration (L10).
+        let (lat, fy, mz) = match (self.lateral, self.brush.as_mut()) {
+            (Some(l), Some((brush, _, _))) => (
                 flexring::sensor::lateral::lateral_reading_at(
-                    &mut self.brush,
+                    brush,
                     at.radius_m,
                     at.omega_rad_per_s,
                     at.sensor_offset_m,
@@ -188,7 +194,7 @@ impl SensorUnit {
                 l.fy_n,
                 l.mz_nm,
             ),
-            None => (
+            _ => (
                 flexring::sensor::lateral::LateralReading::default(),
                 0.0,
                 0.0,
